@@ -6,19 +6,9 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
-# Every study: the driver build/release/studies/drivers/study_<name> writes out/<name>/,
-# and studies/plot/<name>.py renders its figure(s) from it into docs/figures/.
-STUDIES=(
-  saddle_surface
-  eigen_flow_stationary
-  eigen_flow_rotating
-  mcgehee_stationary
-  mcgehee_rotating
-  position_flow_stationary
-  position_flow_rotating
-  transition_tube_stationary
-  transition_tube_rotating
-)
+# Every study listed in studies/STUDIES: the driver build/release/studies/drivers/study_<name>
+# writes out/<name>/, and studies/plot/<name>.py renders its figure(s) into docs/figures/.
+mapfile -t STUDIES < <(grep -v -e '^#' -e '^[[:space:]]*$' studies/STUDIES)
 
 # Debian's interpreter, which sees Debian's matplotlib (a pyenv python3 on PATH may not).
 PYTHON=/usr/bin/python3

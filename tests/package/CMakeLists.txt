@@ -29,12 +29,10 @@ set_tests_properties(package.readme_example PROPERTIES LABELS package)
 
 # The figure pipeline of each study: driver -> out/ files -> plot script -> PNG, in a
 # scratch directory (the real figures are made by scripts/main-job.sh).
-set(ESCAPE_STUDIES
-  saddle_surface
-  eigen_flow_stationary eigen_flow_rotating
-  mcgehee_stationary mcgehee_rotating
-  position_flow_stationary position_flow_rotating
-  transition_tube_stationary transition_tube_rotating)
+# The studies of the main job: studies/STUDIES, one name per line ('#' comments).
+file(STRINGS ${PROJECT_SOURCE_DIR}/studies/STUDIES ESCAPE_STUDIES REGEX "^[^#]")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${PROJECT_SOURCE_DIR}/studies/STUDIES)
 if(TARGET study_saddle_surface)
   if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
     # Debian's interpreter sees Debian's matplotlib; a pyenv python3 on PATH may not.
