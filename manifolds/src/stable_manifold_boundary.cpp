@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <Eigen/QR>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -11,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
+#include <utility>
 
 #include "escape/core/transition_boundary.hpp"
 
@@ -31,6 +33,8 @@ struct Shot {
   Eigen::Vector2d residual = Eigen::Vector2d::Zero();
   Eigen::Matrix2d jacobian = Eigen::Matrix2d::Zero();
   double along_ray = 0.0;  // |w|: the distance from the reference centre, must be > 0
+  Eigen::Vector2d w = Eigen::Vector2d::Zero();   // P in normalized reference coordinates
+  Eigen::Matrix2d dw = Eigen::Matrix2d::Zero();  // its derivative in the unknowns
 };
 
 // Everything fixed during one boundary computation.
@@ -154,6 +158,8 @@ class Shooter {
     shot.jacobian.row(0) = gradient.transpose() * dP;
     shot.jacobian.row(1) = (w[0] * dw.row(1) - w[1] * dw.row(0)) / r2;
     shot.along_ray = std::sqrt(r2);
+    shot.w = w;
+    shot.dw = dw;
     shot.ok = true;
     return shot;
   }
@@ -184,6 +190,160 @@ bool converged(const Shot& s, double h, double tolerance) {
          s.along_ray > 0.0;
 }
 
+bool energy_converged(const Shot& s, double h, double tolerance) {
+  return s.ok && std::abs(s.residual[0]) <= tolerance * h && s.along_ray > 0.0;
+}
+
+// A point of the traced curve r1(b, s) = 0.
+struct TracePoint {
+  Eigen::Vector2d y;        // (b, s)
+  Eigen::Vector2d tangent;  // unit, in the direction of travel
+  double phi = 0.0;         // polar angle of the image about the reference centre, unwrapped
+  double dphi = 0.0;        // d phi / d arclength
+  double polar = 0.0;       // phi wrapped, as the shot measured it
+  Eigen::Vector2d w;        // the image in normalized reference coordinates
+  double speed = 0.0;       // |dw / d arclength|
+};
+
+// Shot at theta = 0: residual[1] is then the image's polar angle, jacobian.row(1) its
+// gradient. The tangent of r1 = 0 is orthogonal to grad r1, oriented along `previous`
+// (or, at the start, so that the image turns counterclockwise).
+TracePoint trace_point(const Eigen::Vector2d& y, const Shot& shot, const Eigen::Vector2d* previous,
+                       double phi) {
+  TracePoint p;
+  p.y = y;
+  p.tangent = Eigen::Vector2d(shot.jacobian(0, 1), -shot.jacobian(0, 0)).normalized();
+  if (previous != nullptr ? p.tangent.dot(*previous) < 0.0
+                          : shot.jacobian.row(1).dot(p.tangent) < 0.0) {
+    p.tangent = -p.tangent;
+  }
+  p.dphi = shot.jacobian.row(1).dot(p.tangent);
+  p.w = shot.w;
+  p.speed = (shot.dw * p.tangent).norm();
+  p.polar = shot.residual[1];
+  p.phi = phi;
+  return p;
+}
+
+// The first point on the curve: for a fixed azimuth b, r1 grows with the scale s, so a
+// safeguarded scalar Newton iteration in s from s = 1 finds it; azimuths are tried in turn.
+std::optional<std::pair<Eigen::Vector2d, Shot>> find_start(const Shooter& shooter, double h,
+                                                           const ManifoldBoundaryOptions& options,
+                                                           ManifoldBoundarySummary& summary) {
+  constexpr int kAzimuths = 8;
+  const double linear = shooter.linear_guess(0.0)[0];
+  summary.linear_azimuth = linear;
+  for (int attempt = 0; attempt < kAzimuths; ++attempt) {
+    ++summary.start_attempts;
+    Eigen::Vector2d y(linear + 2.0 * kPi * attempt / kAzimuths, 1.0);
+    for (int iteration = 0; iteration < 2 * options.max_newton_iterations; ++iteration) {
+      const Shot shot = shooter.shoot(y, 0.0, &summary.integrations);
+      ++summary.start_iterations;
+      if (!shot.ok) break;
+      if (energy_converged(shot, h, options.tolerance)) {
+        summary.start_azimuth = y[0];
+        summary.start_scale = y[1];
+        return std::make_pair(y, shot);
+      }
+      const double slope = shot.jacobian(0, 1);
+      double step = slope > 0.0 ? -shot.residual[0] / slope : -0.3 * y[1];
+      if (!(slope > 0.0) && shot.residual[0] < 0.0) step = -step;
+      if (!std::isfinite(step)) break;
+      y[1] += std::clamp(step, -0.5 * y[1], 0.5 * y[1]);  // s stays positive
+    }
+  }
+  return std::nullopt;
+}
+
+// Pseudo-arclength continuation of r1 = 0 from `start` until the image has turned once
+// around the reference centre. Returns the trace points; summary.trace_stop says why it
+// ended ("closed" when it went around).
+std::vector<TracePoint> trace_curve(const Shooter& shooter, double h,
+                                    const std::pair<Eigen::Vector2d, Shot>& start,
+                                    const ManifoldBoundaryOptions& options,
+                                    ManifoldBoundarySummary& summary) {
+  const double max_turn = 2.0 * kPi / options.trace_points;
+  std::vector<TracePoint> trace{trace_point(start.first, start.second, nullptr, 0.0)};
+  trace.front().phi = start.second.residual[1];
+  if (!(trace.front().speed > 0.0)) {
+    summary.trace_stop = "the image does not move along the curve at the start";
+    return trace;
+  }
+  const double phi_end = trace.front().phi + 2.0 * kPi;
+  // Steps are limited both in the turn about the centre and in the image's chord (in
+  // normalized coordinates, where the linear trace is the unit circle), so that the curve
+  // is resolved even where it turns back in angle.
+  double step = 0.5 * max_turn / trace.front().speed;
+  const double min_step = 1e-9 * step;
+  while (trace.back().phi < phi_end) {
+    if (summary.trace_steps + summary.trace_rejected >= options.max_trace_steps) {
+      summary.trace_stop = "max trace steps (" + std::to_string(options.max_trace_steps) + ")";
+      return trace;
+    }
+    const TracePoint& last = trace.back();
+    const Eigen::Vector2d predicted = last.y + step * last.tangent;
+    Eigen::Vector2d y = predicted;
+    Shot shot;
+    bool ok = false;
+    int iterations = 0;
+    for (; iterations < options.max_newton_iterations; ++iterations) {
+      shot = shooter.shoot(y, 0.0, &summary.integrations);
+      if (!shot.ok || !(y[1] > 0.0)) break;
+      if (energy_converged(shot, h, options.tolerance)) {
+        ok = true;
+        break;
+      }
+      Eigen::Matrix2d j;
+      j.row(0) = shot.jacobian.row(0);
+      j.row(1) = last.tangent.transpose();
+      const Eigen::Vector2d g(shot.residual[0], last.tangent.dot(y - predicted));
+      const Eigen::Vector2d d = -j.fullPivLu().solve(g);
+      if (!d.allFinite() || d.norm() > 0.5 * step + 1e-3) break;  // leaving the basin
+      y += d;
+    }
+    double turn = 0.0;
+    if (ok) turn = wrap_angle(shot.residual[1] - last.polar);
+    const double chord = ok ? (shot.w - last.w).norm() : 0.0;
+    if (!ok || std::abs(turn) > 1.5 * max_turn || chord > 1.5 * max_turn) {
+      ++summary.trace_rejected;
+      step *= 0.5;
+      if (step < min_step) {
+        summary.trace_stop = "step size below minimum at image angle " + std::to_string(last.phi);
+        return trace;
+      }
+      continue;
+    }
+    ++summary.trace_steps;
+    trace.push_back(trace_point(y, shot, &last.tangent, last.phi + turn));
+    const TracePoint& next = trace.back();
+    if (iterations <= 2) step *= 1.5;
+    if (iterations >= 5) step *= 0.6;
+    step = std::min(step, max_turn / std::max(std::abs(next.dphi), next.speed));
+  }
+  summary.trace_stop = "closed";
+  return trace;
+}
+
+// (b, s) on the ray of image angle theta, interpolated on the trace (cubic Hermite in phi).
+Eigen::Vector2d ray_predictor(const std::vector<TracePoint>& trace, double theta) {
+  const double phi0 = trace.front().phi;
+  const double phi = phi0 + std::fmod(std::fmod(theta - phi0, 2.0 * kPi) + 2.0 * kPi, 2.0 * kPi);
+  std::size_t i = 0;
+  while (i + 2 < trace.size() && !(std::min(trace[i].phi, trace[i + 1].phi) <= phi &&
+                                   phi <= std::max(trace[i].phi, trace[i + 1].phi))) {
+    ++i;
+  }
+  const TracePoint& a = trace[i];
+  const TracePoint& c = trace[i + 1];
+  const double width = c.phi - a.phi;
+  const double u = std::clamp((phi - a.phi) / width, 0.0, 1.0);
+  if (!(a.dphi > 0.0) || !(c.dphi > 0.0)) return a.y + u * (c.y - a.y);
+  const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
+  const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
+  return h00 * a.y + h10 * width * a.tangent / a.dphi + h01 * c.y +
+         h11 * width * c.tangent / c.dphi;
+}
+
 }  // namespace
 
 bool ManifoldBoundaryOptions::IsValid(std::string* error) const {
@@ -196,6 +356,9 @@ bool ManifoldBoundaryOptions::IsValid(std::string* error) const {
   if (!(forward_time >= 0.0)) return fail("forward_time must be >= 0 (0: automatic)");
   if (!(time_limit >= 0.0)) return fail("time_limit must be >= 0 (0: automatic)");
   if (max_newton_iterations < 1) return fail("max_newton_iterations must be >= 1");
+  if (trace_points < 8)
+    return fail("trace_points must be >= 8, got " + std::to_string(trace_points));
+  if (max_trace_steps < 1) return fail("max_trace_steps must be >= 1");
   return flow.IsValid(error);
 }
 
@@ -203,7 +366,11 @@ std::string ManifoldBoundarySummary::BriefReport() const {
   std::ostringstream out;
   out << "stable manifold: " << points_ok << "/" << points << " points, " << integrations
       << " variational shots (" << newton_iterations << " Newton iterations), tolerance "
-      << tolerance << ", tau " << forward_time << ", " << (closed ? "closed" : "NOT closed") << ", "
+      << tolerance << ", tau " << forward_time << ", flights from " << min_flight_time << " (start "
+      << start_flight_time << "); start b " << start_azimuth << " s " << start_scale
+      << " (linear b " << linear_azimuth << " s 1) after " << start_iterations << " shots at "
+      << start_attempts << " azimuth(s); trace " << trace_steps << " steps (" << trace_rejected
+      << " rejected): " << trace_stop << "; " << (closed ? "closed" : "NOT closed") << ", "
       << wall_seconds << " s";
   return out.str();
 }
@@ -222,80 +389,76 @@ ManifoldBoundary stable_manifold_boundary(const DynamicalSystem& system, const S
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("stable_manifold_boundary: " + error);
   const auto start = std::chrono::steady_clock::now();
-  const Shooter shooter(system, saddle, section, reference, options);
   const double h = section.energy();
 
   ManifoldBoundary result;
   ManifoldBoundarySummary& summary = result.summary;
   summary.points = options.points;
   summary.tolerance = options.tolerance;
+  const Shooter shooter(system, saddle, section, reference, options);
+  const auto start_point = find_start(shooter, h, options, summary);
   summary.forward_time = shooter.forward_time();
-  std::optional<Eigen::Vector2d> previous_offset;  // solution minus linear guess at theta_{k-1}
+  summary.start_flight_time = start_point ? start_point->second.flight_time : 0.0;
+  if (!start_point) {
+    summary.trace_stop = "no start point: the scalar Newton iteration in s failed at " +
+                         std::to_string(summary.start_attempts) + " azimuths";
+  }
+  const std::vector<TracePoint> trace =
+      start_point ? trace_curve(shooter, h, *start_point, options, summary)
+                  : std::vector<TracePoint>{};
+  const bool traced = summary.trace_stop == "closed";
 
   for (int k = 0; k < options.points; ++k) {
     ManifoldBoundaryPoint point;
     point.angle = 2.0 * kPi * k / options.points;
-    const Eigen::Vector2d linear = shooter.linear_guess(point.angle);
-    Eigen::Vector2d angles = linear + previous_offset.value_or(Eigen::Vector2d::Zero());
-    if (!previous_offset) {
-      // No predictor yet: the nonlinear flight can shift the phase along the curve a lot,
-      // so pick the best of a few azimuths as the start.
-      double best = INFINITY;
-      for (int j = 0; j < 16; ++j) {
-        const Eigen::Vector2d candidate(linear[0] + 2.0 * kPi * j / 16, 1.0);
-        const Shot probe = shooter.shoot(candidate, point.angle, &summary.integrations);
-        if (probe.ok && std::abs(probe.residual[1]) < best) {
-          best = std::abs(probe.residual[1]);
-          angles = candidate;
-        }
-      }
+    if (!traced) {
+      point.failure = "no closed trace: " + summary.trace_stop;
+      result.points.push_back(point);
+      continue;
     }
+    Eigen::Vector2d y = ray_predictor(trace, point.angle);
     Shot shot;
-    for (int attempt = 0; attempt < 2 && !point.ok; ++attempt) {
-      if (attempt == 1) angles = linear;  // the predictor failed: restart from the linear guess
-      for (int iteration = 0; iteration < options.max_newton_iterations; ++iteration) {
-        shot = shooter.shoot(angles, point.angle, &summary.integrations);
-        ++point.newton_iterations;
-        if (!shot.ok) {
-          point.failure = shot.failure;
-          break;
-        }
-        if (converged(shot, h, options.tolerance)) {
-          point.ok = true;
-          break;
-        }
-        Eigen::Vector2d step = -shot.jacobian.fullPivLu().solve(shot.residual);
-        if (!step.allFinite()) {
-          point.failure = "singular shooting Jacobian";
-          break;
-        }
-        const double length = step.norm();
-        if (length > 0.3) step *= 0.3 / length;  // stay in the Newton basin
-        angles += step;
+    for (int iteration = 0; iteration < options.max_newton_iterations; ++iteration) {
+      shot = shooter.shoot(y, point.angle, &summary.integrations);
+      ++point.newton_iterations;
+      if (!shot.ok) {
+        point.failure = shot.failure;
+        break;
       }
-      if (!point.ok && point.failure.empty()) {
-        point.failure = "Newton did not converge: residuals " + std::to_string(shot.residual[0]) +
-                        ", " + std::to_string(shot.residual[1]);
+      if (converged(shot, h, options.tolerance)) {
+        point.ok = true;
+        break;
       }
+      Eigen::Vector2d step = -shot.jacobian.fullPivLu().solve(shot.residual);
+      if (!step.allFinite()) {
+        point.failure = "singular shooting Jacobian";
+        break;
+      }
+      const double length = step.norm();
+      if (length > 0.3) step *= 0.3 / length;  // stay in the Newton basin
+      y += step;
+    }
+    if (!point.ok && point.failure.empty()) {
+      point.failure = "Newton did not converge: residuals " + std::to_string(shot.residual[0]) +
+                      ", " + std::to_string(shot.residual[1]);
     }
     summary.newton_iterations += point.newton_iterations;
     if (point.ok) {
-      point.failure.clear();
       point.state = shot.P;
       point.point = shooter.section_point(shot.P);
-      point.azimuth = angles[0];
-      point.scale = angles[1];
+      point.azimuth = y[0];
+      point.scale = y[1];
       point.flight_time = shot.flight_time;
+      summary.min_flight_time = summary.points_ok == 0
+                                    ? shot.flight_time
+                                    : std::min(summary.min_flight_time, shot.flight_time);
       point.energy_residual = shot.residual[0];
       point.angle_residual = shot.residual[1];
-      previous_offset = Eigen::Vector2d(wrap_angle(angles[0] - linear[0]), angles[1] - linear[1]);
       ++summary.points_ok;
-    } else {
-      previous_offset.reset();
     }
     result.points.push_back(point);
   }
-  summary.closed = summary.points_ok == summary.points;
+  summary.closed = traced && summary.points_ok == summary.points;
   summary.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

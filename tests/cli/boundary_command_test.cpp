@@ -188,6 +188,87 @@ TEST_F(cliBoundaryBisection, QuadraticEnergyModeGivesAnotherBoundary) {
   EXPECT_LT(hausdorff, 0.1);
 }
 
+// The stable-manifold boundary of the same ball, against the bisection boundary above.
+class cliBoundaryManifold : public cliBoundaryBisection {
+ protected:
+  static void SetUpTestSuite() {
+    cliBoundaryBisection::SetUpTestSuite();
+    manifold_ = new Json(run_json(
+        ball_args("boundary", "0.5",
+                  {"--method", "manifold", "--points", std::to_string(kRays), "--tol", "1e-10"})));
+  }
+  static void TearDownTestSuite() {
+    delete manifold_;
+    manifold_ = nullptr;
+    cliBoundaryBisection::TearDownTestSuite();
+  }
+  static const Json& manifold() { return *manifold_; }
+
+ private:
+  static Json* manifold_;
+};
+
+Json* cliBoundaryManifold::manifold_ = nullptr;
+
+TEST_F(cliBoundaryManifold, PrintsTheKeysOfTheOtherMethodsAndItsOwnSummary) {
+  const Json& j = manifold();
+  for (const char* key :
+       {"method", "model", "parameters", "equilibrium", "energy", "energy_mode", "kind", "section",
+        "points", "summary", "failed_rays", "linear_trace", "comparison"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  EXPECT_FALSE(j.contains("neck"));
+  EXPECT_EQ(j["method"], "manifold");
+  EXPECT_EQ(j["linear_trace"], result()["linear_trace"]);
+  const Json& summary = j["summary"];
+  for (const char* key :
+       {"rays", "rays_ok", "rays_failed", "integrations", "undecided", "wall_time", "threads",
+        "tolerance", "newton_iterations", "forward_time"}) {
+    EXPECT_TRUE(summary[key].is_number()) << key;
+  }
+  EXPECT_EQ(summary["rays"], kRays);
+  EXPECT_EQ(summary["rays_ok"], kRays);
+  EXPECT_EQ(summary["rays_failed"], 0);
+  EXPECT_EQ(summary["tolerance"], 1e-10);
+  EXPECT_EQ(summary["closed"], true);
+  EXPECT_EQ(summary["trace"]["stop"], "closed");
+  EXPECT_GE(summary["trace"]["steps"].get<int>(), 32);  // at most 2 pi / 32 per step
+  EXPECT_GE(summary["start"]["shots"].get<int>(), 1);
+  EXPECT_TRUE(j["failed_rays"].empty());
+}
+
+TEST_F(cliBoundaryManifold, AgreesWithBisectionRayByRay) {
+  const Json& m = manifold()["points"];
+  const Json& b = result()["points"];
+  ASSERT_EQ(m.size(), static_cast<std::size_t>(kRays));
+  ASSERT_EQ(b.size(), m.size());
+  // Bisection ran to 1e-8 of the trace's size; the semi-axes set the scale.
+  const double size = result()["linear_trace"]["semi_axes"][1].get<double>();
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    const double d = std::hypot(m[i][0].get<double>() - b[i][0].get<double>(),
+                                m[i][1].get<double>() - b[i][1].get<double>());
+    EXPECT_LT(d, 1e-6 * size) << "ray " << i;
+  }
+  EXPECT_NEAR(manifold()["comparison"]["relative_hausdorff"].get<double>(),
+              result()["comparison"]["relative_hausdorff"].get<double>(), 1e-6);
+}
+
+TEST_F(cliBoundaryManifold, CsvIsTheJsonPoints) {
+  const ProcessResult csv = run_escape(ball_args(
+      "boundary", "0.5",
+      {"--method", "manifold", "--rays", std::to_string(kRays), "--tol", "1e-10", "--csv"}));
+  ASSERT_EQ(csv.exit_code, 0) << csv.err;
+  const std::vector<std::string> rows = lines(csv.out);
+  ASSERT_EQ(rows.size(), static_cast<std::size_t>(kRays + 1));
+  EXPECT_EQ(rows[0], "dy,dpy");
+  const auto values = csv_rows(rows);
+  const Json& points = manifold()["points"];
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    EXPECT_EQ(values[i][0], points[i][0].get<double>()) << rows[i + 1];
+    EXPECT_EQ(values[i][1], points[i][1].get<double>()) << rows[i + 1];
+  }
+}
+
 TEST(cliBoundary, LinearMethodIsTheTransitionTrace) {
   const Json boundary = run_json(boundary_args("linear", "0.5"));
   const Json transition =
@@ -288,10 +369,11 @@ void expect_exit(const std::vector<std::string>& args, int code,
   }
 }
 
-TEST(cliBoundary, MethodMustBeBisectionOrLinear) {
+TEST(cliBoundary, MethodMustBeBisectionManifoldOrLinear) {
   expect_exit(boundary_args("newton", "0.5"), kExitUsage,
-              {"--method", "bisection, linear", "newton"});
-  expect_exit(ball_args("boundary", "0.5"), kExitUsage, {"--method", "bisection, linear"});
+              {"--method", "bisection, manifold, linear", "newton"});
+  expect_exit(ball_args("boundary", "0.5"), kExitUsage,
+              {"--method", "bisection, manifold, linear"});
 }
 
 TEST(cliBoundary, BadOptionValuesAreReported) {
@@ -306,9 +388,17 @@ TEST(cliBoundary, BadOptionValuesAreReported) {
   expect_exit(bisection({"--neck-width", "-1"}), kExitFailure, {"--neck-width", "-1"});
   expect_exit(bisection({"--time-limit", "0"}), kExitFailure, {"--time-limit", "> 0"});
   expect_exit(bisection({"--rays", "many"}), kExitUsage, {"--rays"});
-  expect_exit(bisection({"--points", "12"}), kExitUsage, {"--points"});
+  expect_exit(bisection({"--points", "2"}), kExitFailure, {"--rays (--points)", "2"});
+  expect_exit(bisection({"--points", "12", "--rays", "16"}), kExitFailure,
+              {"--points 12", "--rays 16", "disagree"});
   expect_exit(bisection({"--json", "--csv"}), kExitUsage, {"--json", "--csv"});
   expect_exit(bisection({"--energy-mode", "cubic"}), kExitUsage, {"cubic", "full", "quadratic"});
+}
+
+TEST(cliBoundary, ManifoldNeedsDampingAndRejectsTheNeckWidth) {
+  expect_exit(boundary_args("manifold", "0"), kExitFailure, {"damped saddle", "Lyapunov"});
+  expect_exit(boundary_args("manifold", "0.5", {"--neck-width", "0.5"}), kExitFailure,
+              {"--neck-width", "bisection only"});
 }
 
 TEST(cliBoundary, NeckMustContainTheSection) {
@@ -328,7 +418,8 @@ TEST(cliBoundary, HelpDescribesTheOptionsAndTheOutput) {
         "--compact", "relative_hausdorff", "failed_rays", "Examples:"}) {
     EXPECT_NE(result.out.find(word), std::string::npos) << word;
   }
-  EXPECT_EQ(result.out.find("--points"), std::string::npos);
+  EXPECT_NE(result.out.find("--points"), std::string::npos);
+  EXPECT_NE(result.out.find("manifold"), std::string::npos);
   EXPECT_NE(run_escape({"--help"}).out.find("boundary"), std::string::npos);
 }
 

@@ -3,7 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <iostream>
+#include <map>
+#include <memory>
+#include <string>
 
+#include "escape/core/model_registry.hpp"
+#include "escape/core/section.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
 #include "manifold_test_support.hpp"
@@ -11,57 +16,125 @@
 namespace escape {
 namespace {
 
+// A saddle of a registry model, its section and the linear trace at energy h.
+struct ModelCase {
+  std::unique_ptr<DynamicalSystem> system;
+  Saddle saddle;
+  SectionPlane plane;
+  double energy = 0.0;
+  EnergyMode mode = EnergyMode::kFull;
+
+  SectionTrace linear_trace() const {
+    return LinearTransitionBoundary(saddle.linearization, saddle.normal_form, energy)
+        .trace(plane, 256);
+  }
+};
+
 struct Case {
   const char* name;
-  double omega, c_d, h;
+  const char* model;
+  std::map<std::string, std::string> parameters;
+  const char* equilibrium;
+  int coordinate;
+  double displacement;
+  double h;
+  EnergyMode mode;
+  double forward_rates = 0.0;  // tau of the start surface in units of 1 / beta1; 0: default
 };
+
+ModelCase make_case(const Case& k) {
+  const ModelEntry& entry = find_model(k.model);
+  const ParameterValues values = resolve_parameters(k.model, entry.parameters, k.parameters);
+  ModelCase c;
+  c.system = entry.make_system(values);
+  c.saddle = analyze_saddle(*c.system, find_equilibrium(entry, values, k.equilibrium).guess);
+  c.plane = make_section(k.coordinate, k.displacement, entry.coordinate_names);
+  c.energy = k.h;
+  c.mode = k.mode;
+  return c;
+}
+
+// The neck must contain the section: 5 x the largest |xi| on the linear trace (as the CLI).
+NeckOptions neck_for(const ModelCase& c, const SectionTrace& trace) {
+  NeckOptions options;
+  options.half_width = 1.0;
+  const NeckClassifier probe(*c.system, c.saddle, options);
+  double reach = 0.0;
+  for (const State& dz : trace.states) {
+    reach = std::max(reach, std::abs(probe.neck_coordinate(c.saddle.state() + dz)));
+  }
+  options.half_width = 5.0 * reach;
+  return options;
+}
 
 class StableManifoldBoundary : public ::testing::TestWithParam<Case> {};
 
-// The manifold boundary and the bisection boundary agree ray by ray.
+// The manifold boundary and the bisection boundary agree ray by ray (and so in the relative
+// Hausdorff distance) to 1e-6.
 TEST_P(StableManifoldBoundary, AgreesWithBisection) {
   const Case k = GetParam();
-  const double dx = -0.02 * std::sqrt(k.h / 0.01);
-  const testing::SaddleCase c(testing::ball(k.omega, k.c_d), k.h, dx, false);
-  const EnergySection section(*c.system, c.saddle, c.plane, k.h, EnergyMode::kFull);
+  const ModelCase c = make_case(k);
+  const EnergySection section(*c.system, c.saddle, c.plane, k.h, k.mode);
   const SectionTrace trace = c.linear_trace();
-  ASSERT_FALSE(trace.empty);
+  ASSERT_FALSE(trace.empty) << trace.reason;
 
+  constexpr int kRays = 12;
   ManifoldBoundaryOptions options;
-  options.points = 12;
+  options.points = kRays;
+  options.forward_time = k.forward_rates / c.saddle.normal_form.damped.beta1;
   const ManifoldBoundary manifold =
       stable_manifold_boundary(*c.system, c.saddle, section, trace.ellipse, options);
   ASSERT_TRUE(manifold.summary.closed)
       << manifold.summary.BriefReport() << " " << manifold.points[0].failure;
 
-  const NeckClassifier neck(*c.system, c.saddle, testing::neck_options(10 * std::abs(dx)));
+  const NeckClassifier neck(*c.system, c.saddle, neck_for(c, trace));
   BisectionOptions bisection;
-  bisection.rays = 12;
+  bisection.rays = kRays;
   const BisectionBoundary reference = bisection_boundary(section, neck, trace.ellipse, bisection);
-  ASSERT_EQ(reference.summary.rays_ok, 12);
+  ASSERT_EQ(reference.summary.rays_ok, kRays);
   const Curve a = normalize(manifold.curve(), trace.ellipse);
   const Curve b = normalize(reference.points(), trace.ellipse);
   double worst = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, (a[i] - b[i]).norm());
+  const double hausdorff =
+      compare_boundaries(manifold.curve(), reference.points(), trace.ellipse).relative_hausdorff;
   EXPECT_LT(worst, 1e-6) << k.name << ": " << manifold.summary.BriefReport();
-  EXPECT_GT((b[0].norm() - 1.0), -1.0);  // sanity: a real curve
+  EXPECT_LT(hausdorff, 1e-6);
   RecordProperty("max_relative_distance", std::to_string(worst));
-  std::cout << k.name << ": max relative distance manifold-bisection " << worst << "; "
-            << manifold.summary.BriefReport() << "; " << reference.summary.BriefReport() << "\n";
+  RecordProperty("relative_hausdorff", std::to_string(hausdorff));
+  std::cout << k.name << ": relative Hausdorff manifold-bisection " << hausdorff
+            << " (max ray distance " << worst << "); " << manifold.summary.BriefReport() << "; "
+            << reference.summary.BriefReport() << "\n";
 }
 
-INSTANTIATE_TEST_SUITE_P(Ball, StableManifoldBoundary,
-                         ::testing::Values(Case{"stationary_h01", 0.0, 0.5, 0.01},
-                                           Case{"stationary_h04", 0.0, 0.5, 0.04},
-                                           Case{"stationary_strong_damping", 0.0, 2.0, 0.01}),
-                         [](const ::testing::TestParamInfo<Case>& param_info) {
-                           return std::string(param_info.param.name);
-                         });
+constexpr EnergyMode kFull = EnergyMode::kFull;
+const std::map<std::string, std::string> kStationary = {{"omega", "0"}, {"c_d", "0.5"}};
+const std::map<std::string, std::string> kRotating = {{"omega", "1"}, {"c_d", "0.5"}};
+
+INSTANTIATE_TEST_SUITE_P(
+    Models, StableManifoldBoundary,
+    ::testing::Values(
+        Case{"ball_stationary_h01", "ball", kStationary, "saddle", 0, -0.02, 0.01, kFull},
+        Case{"ball_stationary_h04", "ball", kStationary, "saddle", 0, -0.04, 0.04, kFull},
+        Case{"ball_stationary_strong_damping",
+             "ball",
+             {{"omega", "0"}, {"c_d", "2"}},
+             "saddle",
+             0,
+             -0.02,
+             0.01,
+             kFull},
+        Case{"ball_rotating_h01", "ball", kRotating, "saddle", 0, -0.02, 0.01, kFull},
+        Case{"ball_rotating_h02", "ball", kRotating, "saddle", 0, -0.028, 0.02, kFull}),
+    [](const ::testing::TestParamInfo<Case>& param_info) {
+      return std::string(param_info.param.name);
+    });
 
 // Moving the start surface 4 times closer to the saddle along the fastest direction does
-// not move the curve.
-TEST(StableManifoldBoundaryStart, IndependentOfTheStartSurface) {
-  const testing::SaddleCase c(testing::ball(0.0, 0.5), 0.01, -0.02, false);
+// not move the curve (to the accuracy of each: 1e-8 on the stationary ball, 1e-6 on the
+// rotating one, whose start points fly back to the section in less than tau).
+void expect_independent_of_the_start_surface(double omega, double tolerance) {
+  const testing::SaddleCase c(testing::ball(omega, 0.5), 0.01, -0.02, false);
   const EnergySection section(*c.system, c.saddle, c.plane, 0.01, EnergyMode::kFull);
   const SectionTrace trace = c.linear_trace();
   ManifoldBoundaryOptions options;
@@ -72,10 +145,23 @@ TEST(StableManifoldBoundaryStart, IndependentOfTheStartSurface) {
       near.summary.forward_time + std::log(4.0) / c.saddle.normal_form.damped.beta2;
   const ManifoldBoundary nearer =
       stable_manifold_boundary(*c.system, c.saddle, section, trace.ellipse, options);
-  ASSERT_TRUE(near.summary.closed && nearer.summary.closed);
+  ASSERT_TRUE(near.summary.closed && nearer.summary.closed)
+      << near.summary.BriefReport() << "; " << nearer.summary.BriefReport();
   const Curve a = normalize(near.curve(), trace.ellipse);
   const Curve b = normalize(nearer.curve(), trace.ellipse);
-  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_LT((a[i] - b[i]).norm(), 1e-8);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, (a[i] - b[i]).norm());
+  EXPECT_LT(worst, tolerance);
+  std::cout << "omega " << omega << ": start surface 4x closer moves the curve by " << worst
+            << "\n";
+}
+
+TEST(StableManifoldBoundaryStart, IndependentOfTheStartSurface) {
+  expect_independent_of_the_start_surface(0.0, 1e-8);
+}
+
+TEST(StableManifoldBoundaryStart, IndependentOfTheStartSurfaceOnTheRotatingBall) {
+  expect_independent_of_the_start_surface(1.0, 1e-6);
 }
 
 // The coupled (rotating) case on the linearized model, where the method is exact.

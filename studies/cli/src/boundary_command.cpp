@@ -1,6 +1,7 @@
-// escape boundary: the boundary of transit orbits on a section at energy h, either the
-// nonlinear one by bisection along rays (manifolds/bisection_boundary.hpp) or the linear
-// trace, as JSON (default) or the boundary points as CSV.
+// escape boundary: the boundary of transit orbits on a section at energy h: the nonlinear
+// one by bisection along rays (manifolds/bisection_boundary.hpp) or as the stable manifold
+// of the saddle cut by the energy and the section (manifolds/stable_manifold_boundary.hpp),
+// or the linear trace; as JSON (default) or the boundary points as CSV.
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -19,13 +20,14 @@
 #include "escape/manifolds/boundary_comparison.hpp"
 #include "escape/manifolds/energy_section.hpp"
 #include "escape/manifolds/neck_classifier.hpp"
+#include "escape/manifolds/stable_manifold_boundary.hpp"
 
 namespace escape::cli {
 namespace {
 
-enum class BoundaryMethod { kBisection, kLinear };
+enum class BoundaryMethod { kBisection, kManifold, kLinear };
 
-constexpr const char* kMethodNames = "bisection, linear";
+constexpr const char* kMethodNames = "bisection, manifold, linear";
 
 // Default neck half width, in multiples of the largest |xi| on the linear trace.
 constexpr double kNeckWidthFactor = 5.0;
@@ -35,6 +37,7 @@ constexpr int kNeckSamples = 360;
 
 BoundaryMethod parse_method(const std::string& text) {
   if (text == "bisection") return BoundaryMethod::kBisection;
+  if (text == "manifold") return BoundaryMethod::kManifold;
   if (text == "linear") return BoundaryMethod::kLinear;
   std::string message("--method must be one of: ");
   message += kMethodNames;
@@ -43,12 +46,21 @@ BoundaryMethod parse_method(const std::string& text) {
 }
 
 std::string to_string(BoundaryMethod method) {
-  return method == BoundaryMethod::kBisection ? "bisection" : "linear";
+  switch (method) {
+    case BoundaryMethod::kBisection:
+      return "bisection";
+    case BoundaryMethod::kManifold:
+      return "manifold";
+    case BoundaryMethod::kLinear:
+      return "linear";
+  }
+  return "?";
 }
 
 struct BoundaryArguments {
   std::string method;
   int rays = 128;
+  std::optional<int> points;  // --points, the same as --rays
   double tolerance = 1e-10;
   int threads = 0;  // 0: all hardware threads
   std::optional<double> neck_width;
@@ -59,27 +71,43 @@ po::options_description boundary_options(BoundaryArguments& arguments) {
   po::options_description options("Boundary options");
   auto add = options.add_options();
   add("method", po::value(&arguments.method)->value_name("M"),
-      "'bisection' (the nonlinear boundary: bisection along rays on the full flow) or 'linear' "
+      "'bisection' (the nonlinear boundary: bisection along rays on the full flow), 'manifold' "
+      "(the nonlinear boundary as the saddle's stable manifold cut by the energy and the "
+      "section: shooting and pseudo-arclength continuation; damped saddles only) or 'linear' "
       "(the linear trace, as `escape transition` gives it) (required)");
   add("rays", po::value(&arguments.rays)->value_name("N"),
-      "number of rays (bisection) or of trace points (linear), N >= 3 (default: 128)");
+      "number of rays (bisection, manifold) or of trace points (linear), N >= 3 (default: 128)");
+  add("points", po::value<int>()->value_name("N"), "the same as --rays");
   add("tol", po::value(&arguments.tolerance)->value_name("TOL"),
-      "bisection tolerance along each ray, relative to the linear trace's size (the distance "
-      "from the centre to the trace along the ray), TOL > 0 (default: 1e-10)");
+      "bisection: tolerance along each ray, relative to the linear trace's size (the distance "
+      "from the centre to the trace along the ray); manifold: Newton tolerance on the energy "
+      "(relative to h) and on the ray angle; TOL > 0 (default: 1e-10)");
   add("threads", po::value(&arguments.threads)->value_name("N"),
-      "threads for the rays, N >= 1 (default: all hardware threads)");
+      "threads for the bisection rays, N >= 1 (default: all hardware threads; the manifold "
+      "continuation is sequential)");
   add("neck-width", po::value<double>()->value_name("W"),
       "half width w of the neck |xi| < w, in units of the neck position coordinate xi; it must "
       "contain the section (default: 5 x the largest |xi| on the linear trace)");
   add("time-limit", po::value<double>()->value_name("T"),
-      "integration time after which an orbit still in the neck is undecided, T > 0 "
-      "(default: 60 / lambda)");
+      "bisection: integration time after which an orbit still in the neck is undecided; "
+      "manifold: limit of each backward flight to the section; T > 0 (default: 60 / lambda; "
+      "manifold: 4 tau + 20 / beta2)");
   return options;
 }
 
 void validate_boundary_arguments(BoundaryArguments& arguments, const po::variables_map& vm) {
+  if (vm.count("points") != 0) {
+    const int points = vm["points"].as<int>();
+    if (vm.count("rays") != 0 && points != arguments.rays) {
+      throw std::invalid_argument("--points " + std::to_string(points) + " and --rays " +
+                                  std::to_string(arguments.rays) +
+                                  " disagree (they are the same option)");
+    }
+    arguments.rays = points;
+  }
   if (arguments.rays < 3) {
-    throw std::invalid_argument("--rays must be >= 3, got " + std::to_string(arguments.rays));
+    throw std::invalid_argument("--rays (--points) must be >= 3, got " +
+                                std::to_string(arguments.rays));
   }
   if (!std::isfinite(arguments.tolerance) || !(arguments.tolerance > 0.0)) {
     throw std::invalid_argument("--tol must be > 0, got " + format_number(arguments.tolerance));
@@ -153,6 +181,34 @@ Curve linear_at_rays(const Curve& boundary, const Ellipse2& reference) {
   return out;
 }
 
+// The boundary against the linear trace at the same ray directions (null when a boundary
+// point sits at the centre: no direction to compare).
+Json json_comparison_with_linear(const Curve& points, const Ellipse2& reference) {
+  const Curve linear = linear_at_rays(points, reference);
+  if (linear.size() != points.size()) return nullptr;
+  const BoundaryComparison comparison = compare_boundaries(points, linear, reference);
+  return Json{
+      {"relative_hausdorff", comparison.relative_hausdorff},
+      {"relative_area_linear", comparison.relative_area_second},
+      {"relative_area_boundary", comparison.relative_area_first},
+      {"relative_area_overlap", comparison.relative_area_overlap},
+  };
+}
+
+// A nonlinear method needs the linear trace (its start and reference).
+SectionTrace nonempty_trace(const TransitionSetup& setup, const BoundaryArguments& arguments,
+                            BoundaryMethod method) {
+  SectionTrace trace = setup.boundary->trace(setup.section, arguments.rays);
+  if (trace.empty) {
+    std::string message(to_string(method));
+    message += " needs a transit start point, but the linear trace is empty (";
+    message += trace.reason;
+    message += "); `escape boundary --method linear` reports the empty trace as a result";
+    throw std::invalid_argument(message);
+  }
+  return trace;
+}
+
 int write_linear(const CommandContext& context, const TransitionSetup& setup,
                  const BoundaryArguments& arguments, TraceFormat format, JsonStyle style) {
   const auto start = std::chrono::steady_clock::now();
@@ -180,13 +236,7 @@ int write_linear(const CommandContext& context, const TransitionSetup& setup,
 
 int write_bisection(const CommandContext& context, const TransitionSetup& setup,
                     const BoundaryArguments& arguments, TraceFormat format, JsonStyle style) {
-  const SectionTrace trace = setup.boundary->trace(setup.section, arguments.rays);
-  if (trace.empty) {
-    std::string message("bisection needs a transit start point, but the linear trace is empty (");
-    message += trace.reason;
-    message += "); `escape boundary --method linear` reports the empty trace as a result";
-    throw std::invalid_argument(message);
-  }
+  const SectionTrace trace = nonempty_trace(setup, arguments, BoundaryMethod::kBisection);
   const DynamicalSystem& system = *setup.model.system;
   const EnergySection section(system, setup.saddle, setup.section, setup.energy, setup.energy_mode);
 
@@ -275,18 +325,86 @@ int write_bisection(const CommandContext& context, const TransitionSetup& setup,
   }
   out["failed_rays"] = std::move(failed);
   out["linear_trace"] = json_linear_trace(trace);
-  const Curve linear = linear_at_rays(points, trace.ellipse);
-  if (linear.size() == points.size()) {
-    const BoundaryComparison comparison = compare_boundaries(points, linear, trace.ellipse);
-    out["comparison"] = Json{
-        {"relative_hausdorff", comparison.relative_hausdorff},
-        {"relative_area_linear", comparison.relative_area_second},
-        {"relative_area_boundary", comparison.relative_area_first},
-        {"relative_area_overlap", comparison.relative_area_overlap},
-    };
-  } else {
-    out["comparison"] = nullptr;  // a boundary point at the centre: no direction to compare
+  out["comparison"] = json_comparison_with_linear(points, trace.ellipse);
+  write_json(context.out, out, style);
+  return kExitSuccess;
+}
+
+int write_manifold(const CommandContext& context, const TransitionSetup& setup,
+                   const BoundaryArguments& arguments, TraceFormat format, JsonStyle style) {
+  if (arguments.neck_width) {
+    throw std::invalid_argument(
+        "--neck-width applies to --method bisection only (the manifold method classifies no "
+        "orbits)");
   }
+  const SectionTrace trace = nonempty_trace(setup, arguments, BoundaryMethod::kManifold);
+  const DynamicalSystem& system = *setup.model.system;
+  const EnergySection section(system, setup.saddle, setup.section, setup.energy, setup.energy_mode);
+  ManifoldBoundaryOptions options;
+  options.points = arguments.rays;
+  options.tolerance = arguments.tolerance;
+  options.time_limit = arguments.time_limit.value_or(0.0);  // 0: the library's default
+  const ManifoldBoundary boundary =
+      stable_manifold_boundary(system, setup.saddle, section, trace.ellipse, options);
+  const ManifoldBoundarySummary& summary = boundary.summary;
+  const Curve points = boundary.curve();
+  const int failed = summary.points - summary.points_ok;
+  if (points.size() < 3) {
+    std::string message("the stable-manifold continuation found only ");
+    message += std::to_string(points.size());
+    message += " of ";
+    message += std::to_string(summary.points);
+    message += " boundary points (" + summary.trace_stop + ")";
+    for (const ManifoldBoundaryPoint& point : boundary.points) {
+      if (!point.ok) {
+        message += "; first failure (ray at angle " + format_number(point.angle) + "): ";
+        message += point.failure;
+        break;
+      }
+    }
+    throw std::runtime_error(message);
+  }
+  if (failed > 0) {
+    context.err << "escape: warning: " << failed << " of " << summary.points
+                << " rays failed; their points are left out"
+                << (format == TraceFormat::kJson ? " (see failed_rays)" : "") << "\n";
+  }
+  if (format == TraceFormat::kCsv) {
+    write_points_csv(context.out, setup.section, points);
+    return kExitSuccess;
+  }
+
+  Json out = Json{{"method", to_string(BoundaryMethod::kManifold)}};
+  out.update(transition_header_json(setup));
+  out["points"] = json_points(points);
+  out["summary"] = Json{
+      {"rays", summary.points},
+      {"rays_ok", summary.points_ok},
+      {"rays_failed", failed},
+      {"integrations", summary.integrations},
+      {"undecided", 0},
+      {"wall_time", summary.wall_seconds},
+      {"threads", 1},
+      {"tolerance", summary.tolerance},
+      {"newton_iterations", summary.newton_iterations},
+      {"closed", summary.closed},
+      {"forward_time", summary.forward_time},
+      {"start", Json{{"azimuth", summary.start_azimuth},
+                     {"scale", summary.start_scale},
+                     {"linear_azimuth", summary.linear_azimuth},
+                     {"shots", summary.start_iterations},
+                     {"azimuths_tried", summary.start_attempts}}},
+      {"trace", Json{{"steps", summary.trace_steps},
+                     {"rejected", summary.trace_rejected},
+                     {"stop", summary.trace_stop}}},
+  };
+  Json failed_rays = Json::array();
+  for (const ManifoldBoundaryPoint& point : boundary.points) {
+    if (!point.ok) failed_rays.push_back(Json{{"angle", point.angle}, {"reason", point.failure}});
+  }
+  out["failed_rays"] = std::move(failed_rays);
+  out["linear_trace"] = json_linear_trace(trace);
+  out["comparison"] = json_comparison_with_linear(points, trace.ellipse);
   write_json(context.out, out, style);
   return kExitSuccess;
 }
@@ -310,6 +428,9 @@ int run_boundary(const CommandContext& context) {
   const TransitionSetup setup = setup_transition(model, energy, section);
   if (method == BoundaryMethod::kLinear) {
     return write_linear(context, setup, boundary, format, output.style());
+  }
+  if (method == BoundaryMethod::kManifold) {
+    return write_manifold(context, setup, boundary, format, output.style());
   }
   return write_bisection(context, setup, boundary, format, output.style());
 }

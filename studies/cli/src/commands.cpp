@@ -8,7 +8,8 @@ namespace escape::cli {
 const std::vector<Command>& commands() {
   static const std::vector<Command> list = {
       {"boundary",
-       "the boundary of transit orbits on a section at energy h: nonlinear (bisection) or linear",
+       "the boundary of transit orbits on a section at energy h: nonlinear (bisection or stable "
+       "manifold) or linear",
        "The boundary of the transit orbits on a section at energy h (Zhong & Ross, section\n"
        "4.3), in the section's free coordinates. The model, energy and section options are\n"
        "those of `escape transition` (see `escape transition --help`).\n"
@@ -34,9 +35,19 @@ const std::vector<Command>& commands() {
        "                  (--energy-mode quadratic, the paper's choice for the PCR3BP with\n"
        "                  drag). Bisection needs a transit start point: an empty linear\n"
        "                  trace is an error (exit status 1). Rays run on --threads threads.\n"
+       "--method manifold  the nonlinear boundary as the saddle's stable manifold cut by\n"
+       "                  {energy = h} and the section (damped saddles only): shots from the\n"
+       "                  linear stable subspace near the saddle, integrated backward to the\n"
+       "                  section with the variational equations, traced around by\n"
+       "                  pseudo-arclength continuation, then solved by Newton on the same\n"
+       "                  --rays (or --points) rays as bisection, to --tol (energy relative\n"
+       "                  to h, ray angle in radians). --time-limit bounds each backward\n"
+       "                  flight. Its summary adds newton_iterations, closed, forward_time,\n"
+       "                  start {azimuth, scale, linear_azimuth, shots, azimuths_tried} and\n"
+       "                  trace {steps, rejected, stop}; neck is absent, threads is 1.\n"
        "\n"
        "Output. JSON is the default (--json says so explicitly), with the keys\n"
-       "  method               \"bisection\" or \"linear\"\n"
+       "  method               \"bisection\", \"manifold\" or \"linear\"\n"
        "  model, parameters, equilibrium, energy, energy_mode, kind, section\n"
        "                       as in `escape transition`\n"
        "  neck                 {half_width, time_limit} (bisection only)\n"
@@ -47,7 +58,7 @@ const std::vector<Command>& commands() {
        "  failed_rays          [{angle (radians, in the trace's own coordinates), reason}]\n"
        "  linear_trace         {empty, reason (only when empty), center, semi_axes, angle,\n"
        "                        area}: the linear trace's ellipse, as in `escape transition`\n"
-       "  comparison           (bisection only) the bisection boundary against the linear\n"
+       "  comparison           (bisection, manifold) the boundary against the linear\n"
        "                       trace at the same ray directions, in the trace's own\n"
        "                       coordinates: {relative_hausdorff (Hausdorff distance in units\n"
        "                       of the trace's size), relative_area_linear,\n"
@@ -61,6 +72,8 @@ const std::vector<Command>& commands() {
        "Examples:\n"
        "  escape boundary --method bisection --model ball --set omega=1 --set c_d=0.5 \\\n"
        "      --energy 0.01 --section dx=-0.02 --rays 64\n"
+       "  escape boundary --method manifold --model ball --set omega=1 --set c_d=0.5 \\\n"
+       "      --energy 0.01 --section dx=-0.02 --points 256 --tol 1e-10\n"
        "  escape boundary --method linear --model ball --set omega=1 --set c_d=0.5 \\\n"
        "      --energy 0.01 --section dx=-0.02 --csv > linear.csv\n",
        run_boundary},

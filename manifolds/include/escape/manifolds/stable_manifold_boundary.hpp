@@ -13,13 +13,31 @@
 // moves the start along the slow decay and controls the energy at the section, which the
 // second angle could not: energies at the section vary only weakly across one L(h).)
 // Each sigma is integrated backward (nonlinear) until its first crossing of the section,
-// at P(b, s); the flight time is fixed by that crossing, and the residuals are
-//   r1 = E(P) - h                          (E = H - H(z*), or H2 in quadratic mode)
-//   r2 = w(P) x (cos theta, sin theta)     (P on the ray of angle theta from the reference
-//                                           ellipse's centre, in its normalized coordinates)
-// solved by Newton with the exact Jacobian from the variational equations (plus the
-// event-time correction). The curve is followed in theta (natural-parameter continuation
-// with a predictor from the previous solution) and closes when theta returns to its start.
+// at P(b, s); the flight time is fixed by that crossing. The boundary is the solution set
+// of the single equation
+//   r1(b, s) = E(P) - h = 0                (E = H - H(z*), or H2 in quadratic mode)
+// a closed curve in the (b, s) plane, and its image P is the boundary on the section.
+// Jacobians are exact, from the variational equations (plus the event-time correction).
+//
+// Start. The linear predictor (b, s) = (b_lin(0), 1) can be far off in the nonlinear
+// problem (on the rotating ball, ~1 rad in b and ~30 % in s), so the start point is found
+// in one unknown only: for a fixed azimuth b, r1 is a monotone function of the scale s
+// (the energy at the section grows with s), and a safeguarded Newton iteration in s
+// converges from s = 1. Azimuths are tried in turn (the linear one first) until one works.
+//
+// Trace. Pseudo-arclength continuation of r1 = 0 in (b, s): tangent predictor, corrector
+// on [r1; t . (y - y_pred)] = 0, step adapted to the Newton iteration count and limited so
+// that the image turns by at most 2 pi / trace_points about the reference centre. The
+// curve is closed when the image has turned once around (the unwrapped polar angle of P
+// about the reference centre has advanced by 2 pi). Implemented here rather than with
+// continue_branch: each evaluation is one variational shot giving r1, its gradient and the
+// image angle together, closure is decided on the image, and the shots are reused below.
+//
+// Rays. The output is resampled onto N rays of angle theta_k = 2 pi k / N from the
+// reference ellipse's centre (as the bisection boundary, to compare vertex by vertex):
+// a cubic Hermite predictor in the image angle from the two trace points around theta_k,
+// then Newton on
+//   r1 = E(P) - h,  r2 = angle(w(P)) - theta_k   (w: normalized reference coordinates).
 //
 // Why this start surface: a sigma is off the true W^s by O(|sigma - z*|^2), and the backward
 // flight contracts that error by exp(-beta1 tau) while the parametrization only slides
@@ -51,6 +69,9 @@ struct ManifoldBoundaryOptions {
   double forward_time = 0.0;
   double time_limit = 0.0;  // backward flight limit; 0: 4 tau + 20 / beta2
   int max_newton_iterations = 15;
+  // The trace turns by at most 2 pi / trace_points per step around the reference centre.
+  int trace_points = 32;
+  int max_trace_steps = 2000;
   FlowOptions flow;
 
   bool IsValid(std::string* error) const;
@@ -62,10 +83,10 @@ struct ManifoldBoundaryPoint {
   std::string failure;
   Eigen::Vector2d point = Eigen::Vector2d::Zero();  // (u, v) on the section
   State state = State::Zero();
-  double azimuth = 0.0;      // b
-  double scale = 1.0;        // s
-  double flight_time = 0.0;  // backward, from the sphere to the section
-  int newton_iterations = 0;
+  double azimuth = 0.0;       // b
+  double scale = 1.0;         // s
+  double flight_time = 0.0;   // backward, from the sphere to the section
+  int newton_iterations = 0;  // of the ray correction
   double energy_residual = 0.0;
   double angle_residual = 0.0;
 };
@@ -77,7 +98,25 @@ struct ManifoldBoundarySummary {
   long newton_iterations = 0;
   double forward_time = 0.0;
   double tolerance = 0.0;
-  bool closed = false;  // the curve was followed all around
+  // Start: the azimuth the scalar Newton iteration in s converged at (the linear
+  // predictor's azimuth, unless it failed there), the scale found, the iterations it took,
+  // how many azimuths were tried, and the linear predictor's (b, s) for comparison.
+  double start_azimuth = 0.0;
+  double start_scale = 0.0;
+  double linear_azimuth = 0.0;
+  int start_iterations = 0;
+  int start_attempts = 0;
+  // Backward flights of the start point and the shortest of a boundary point. The start
+  // surface's O(eps^2) error shrinks by exp(-beta1 T) over a flight T, and the first
+  // crossing can come well before tau (a focus turns the orbit back to the section early):
+  // beta1 * min_flight_time is the accuracy's exponent.
+  double start_flight_time = 0.0;
+  double min_flight_time = 0.0;
+  // Trace: accepted and rejected pseudo-arclength steps, and why it stopped.
+  int trace_steps = 0;
+  int trace_rejected = 0;
+  std::string trace_stop;
+  bool closed = false;  // the trace went once around and every ray converged
   double wall_seconds = 0.0;
 
   std::string BriefReport() const;
