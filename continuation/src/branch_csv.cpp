@@ -12,6 +12,17 @@ namespace {
 
 using SaddleColumn = std::vector<std::optional<SaddleRates>>;
 
+void check_sizes(const EquilibriumBranch& family) {
+  const std::size_t n = family.branch.points.size();
+  for (const PointQuantity& q : family.quantities) {
+    if (q.values.size() != n) {
+      throw std::invalid_argument("write_branch_csv: quantity '" + q.name + "' has " +
+                                  std::to_string(q.values.size()) + " values for " +
+                                  std::to_string(n) + " points");
+    }
+  }
+}
+
 std::ofstream open(const std::filesystem::path& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot open " + path.string() + " for writing");
@@ -28,7 +39,8 @@ void write_header(std::ostream& out, const std::vector<std::string>& header) {
   out << '\n';
 }
 
-void write_points(const Branch& branch, const SaddleColumn* saddle, std::ostream& out) {
+void write_points(const Branch& branch, const SaddleColumn* saddle,
+                  const std::vector<PointQuantity>& quantities, std::ostream& out) {
   if (saddle != nullptr && saddle->size() != branch.points.size()) {
     throw std::invalid_argument("write_branch_csv: " + std::to_string(saddle->size()) +
                                 " saddle entries for " + std::to_string(branch.points.size()) +
@@ -54,6 +66,7 @@ void write_points(const Branch& branch, const SaddleColumn* saddle, std::ostream
     }
   }
   if (saddle != nullptr) header.insert(header.end(), {"is_saddle", "lambda", "omega_p"});
+  for (const PointQuantity& q : quantities) header.push_back(q.name);
   write_header(out, header);
 
   out.precision(std::numeric_limits<double>::max_digits10);
@@ -84,6 +97,10 @@ void write_points(const Branch& branch, const SaddleColumn* saddle, std::ostream
         out << ",0,,";
       }
     }
+    for (const PointQuantity& q : quantities) {
+      out << ',';
+      if (q.values[i]) out << *q.values[i];
+    }
     out << '\n';
   }
 }
@@ -91,11 +108,12 @@ void write_points(const Branch& branch, const SaddleColumn* saddle, std::ostream
 }  // namespace
 
 void write_branch_csv(const Branch& branch, std::ostream& out) {
-  write_points(branch, nullptr, out);
+  write_points(branch, nullptr, {}, out);
 }
 
 void write_branch_csv(const EquilibriumBranch& family, std::ostream& out) {
-  write_points(family.branch, &family.saddle, out);
+  check_sizes(family);
+  write_points(family.branch, &family.saddle, family.quantities, out);
 }
 
 void write_special_points_csv(const Branch& branch, std::ostream& out) {

@@ -110,6 +110,21 @@ Json branch_to_json(const EquilibriumBranch& family) {
     out["points"][i]["saddle"] =
         rates ? Json{{"lambda", rates->lambda}, {"omega_p", rates->omega_p}} : Json(nullptr);
   }
+  for (const PointQuantity& q : family.quantities) {
+    if (q.values.size() != family.branch.points.size()) {
+      throw std::invalid_argument("branch_to_json: quantity '" + q.name + "' has " +
+                                  std::to_string(q.values.size()) + " values for " +
+                                  std::to_string(family.branch.points.size()) + " points");
+    }
+    for (std::size_t i = 0; i < q.values.size(); ++i) {
+      Json& point = out["points"][i];
+      if (point.contains(q.name)) {
+        throw std::invalid_argument("branch_to_json: quantity name '" + q.name +
+                                    "' is already a key of a point");
+      }
+      point[q.name] = q.values[i] ? Json(*q.values[i]) : Json(nullptr);
+    }
+  }
   return out;
 }
 

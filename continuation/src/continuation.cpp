@@ -408,6 +408,27 @@ Branch BranchTracer::run(const Vector& x0, double s0) {
     } else {
       failure = trial.failure;
     }
+    // A predictor beyond a parameter bound may not be evaluable at all (a model rejects the
+    // parameter value, e.g. a negative drag coefficient), which halving alone would only
+    // approach: then solve on the bound itself, between the point and the predictor.
+    bool reached_bound = false;
+    if (!trial.node) {
+      const double s_predicted = current.s() + h * current.ds();
+      const double bound = s_predicted < options_.parameter_min   ? options_.parameter_min
+                           : s_predicted > options_.parameter_max ? options_.parameter_max
+                                                                  : current.s();
+      if (bound != current.s()) {
+        Node predicted = current;
+        predicted.y = current.y + h * current.tangent;
+        Trial last = at_parameter(current, predicted, bound);
+        if (last.node) {
+          trial = std::move(last);
+          reached_bound = true;
+        } else {
+          failure += "; the natural-parameter solve on the bound failed too: " + last.failure;
+        }
+      }
+    }
 
     // Does the step end early: on the target, on a bound, or back at the start?
     // (A flag beside the reason rather than std::optional: GCC 12 misreads the latter as
@@ -415,7 +436,14 @@ Branch BranchTracer::run(const Vector& x0, double s0) {
     bool ends = false;
     ContinuationStopReason end_reason = ContinuationStopReason::kMaxSteps;
     std::string end_message;
-    if (trial.node) {
+    if (reached_bound) {
+      ends = true;
+      end_reason = ContinuationStopReason::kParameterLeftBounds;
+      end_message =
+          problem_.parameter_name + " reached " +
+          (trial.node->s() == options_.parameter_min ? "parameter_min = " : "parameter_max = ") +
+          format(trial.node->s());
+    } else if (trial.node) {
       const double s_from = current.s();
       const double s_to = trial.node->s();
       double first_alpha = 2.0;

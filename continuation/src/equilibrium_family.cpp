@@ -147,4 +147,33 @@ EquilibriumBranch continue_equilibrium(const SystemAtParameter& system_at, const
   return family;
 }
 
+void add_point_quantities(EquilibriumBranch& family, const std::vector<std::string>& names,
+                          const PointQuantityFunction& f) {
+  if (names.empty()) throw std::invalid_argument("add_point_quantities: no quantity names");
+  if (!f) throw std::invalid_argument("add_point_quantities: empty quantity function");
+  for (const std::string& name : names) {
+    const bool taken = name == family.branch.parameter_name ||
+                       std::any_of(family.quantities.begin(), family.quantities.end(),
+                                   [&name](const PointQuantity& q) { return q.name == name; });
+    if (name.empty() || taken) {
+      throw std::invalid_argument("add_point_quantities: quantity name '" + name +
+                                  "' is empty or already used on this branch");
+    }
+  }
+  std::vector<PointQuantity> added(names.size());
+  for (std::size_t k = 0; k < names.size(); ++k) added[k].name = names[k];
+  for (const BranchPoint& point : family.branch.points) {
+    const std::optional<std::vector<double>> values = f(State(point.state), point.parameter);
+    if (values && values->size() != names.size()) {
+      throw std::invalid_argument("add_point_quantities: the function returned " +
+                                  std::to_string(values->size()) + " values for " +
+                                  std::to_string(names.size()) + " names");
+    }
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      added[k].values.push_back(values ? std::optional<double>((*values)[k]) : std::nullopt);
+    }
+  }
+  family.quantities.insert(family.quantities.end(), added.begin(), added.end());
+}
+
 }  // namespace escape

@@ -163,4 +163,27 @@ double Pcr3bp::mu_bar(double mu, double x_e) {
          (1.0 - mu) * std::pow(std::abs(x_e + mu), -3);
 }
 
+Pcr3bpQuadraticCoefficients Pcr3bp::quadratic_coefficients(double mu, double x_e, double y_e) {
+  if (!(mu > 0.0 && mu <= 0.5)) {
+    throw std::invalid_argument("pcr3bp: mass parameter mu must be in (0, 1/2], got " + format(mu));
+  }
+  if (!std::isfinite(x_e) || !std::isfinite(y_e)) {
+    throw std::invalid_argument("pcr3bp: quadratic_coefficients needs a finite position, got (" +
+                                format(x_e) + ", " + format(y_e) + ")");
+  }
+  const double d1 = x_e + mu, d2 = x_e - 1.0 + mu;
+  const double r1_squared = d1 * d1 + y_e * y_e, r2_squared = d2 * d2 + y_e * y_e;
+  check_collision(1, x_e, y_e, r1_squared);
+  check_collision(2, x_e, y_e, r2_squared);
+  // U = -(x^2 + y^2)/2 - m1/r1 - m2/r2: U_ij = -delta_ij + sum_k m_k (delta_ij / r_k^3
+  // - 3 d_ki d_kj / r_k^5), with d_k the offsets from primary k.
+  const double r1 = std::sqrt(r1_squared), r2 = std::sqrt(r2_squared);
+  const double a3 = (1.0 - mu) / (r1_squared * r1), b3 = mu / (r2_squared * r2);
+  const double a5 = 3.0 * a3 / r1_squared, b5 = 3.0 * b3 / r2_squared;
+  const double u_xx = -1.0 + a3 + b3 - a5 * d1 * d1 - b5 * d2 * d2;
+  const double u_xy = -(a5 * d1 + b5 * d2) * y_e;
+  const double u_yy = -1.0 + a3 + b3 - (a5 + b5) * y_e * y_e;
+  return {-u_xx - 1.0, -u_xy, -u_yy - 1.0};
+}
+
 }  // namespace escape

@@ -39,3 +39,10 @@ foreach(family eigen_flow mcgehee position_flow transition_tube)
   escape_add_study(${family}_rotating SOURCES ${family}.cpp LIBS escape_study_linear_ball
                    DEFINITIONS ESCAPE_STUDY_ROTATING=1)
 endforeach()
+
+# The shallow arch's potential landscape (symmetric and imperfect) with its five equilibria.
+escape_add_study(arch_landscape SOURCES arch_landscape.cpp LIBS escape_study_linear_ball)
+
+# L1 / L2 of the PCR3BP with external drag continued in c_h (continuation library).
+escape_add_study(pcr3bp_drag_equilibria SOURCES pcr3bp_drag_equilibria.cpp
+                 LIBS escape_study_linear_ball escape::continuation)

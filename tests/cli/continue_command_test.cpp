@@ -26,6 +26,82 @@ TEST(cliContinue, PcrtbpL1WithExternalDragReachesTheTarget) {
   EXPECT_NEAR(j["points"][0]["state"][1].get<double>(), 0.0, 1e-12);
   EXPECT_LT(last["state"][1].get<double>(), -0.01);
   EXPECT_TRUE(j.contains("special_points"));
+  // Every point is an index-1 saddle with its rates, and carries b1, b2, b3 of the effective
+  // quadratic Hamiltonian: (2 mu_bar, 0, -mu_bar) at c_h = 0, b2 != 0 once L1 has moved.
+  for (const auto& p : j["points"]) {
+    ASSERT_TRUE(p["saddle"].is_object()) << p.dump();
+    EXPECT_GT(p["saddle"]["lambda"].get<double>(), 2.0);
+    EXPECT_GT(p["saddle"]["omega_p"].get<double>(), 1.0);
+  }
+  const Json& first = j["points"][0];
+  EXPECT_NEAR(first["saddle"]["lambda"].get<double>(), 2.681129, 1e-6);
+  EXPECT_NEAR(first["b1"].get<double>(), -2 * first["b3"].get<double>(), 1e-9);
+  EXPECT_NEAR(first["b2"].get<double>(), 0.0, 1e-12);
+  EXPECT_GT(first["b1"].get<double>(), 2.0);
+  EXPECT_GT(std::abs(last["b2"].get<double>()), 1e-3);
+}
+
+// L2 meets another equilibrium in a fold at c_h = 0.1756 and turns back; with --min 0 the
+// run stops where the branch returns to c_h = 0. Past the fold the points are no saddles.
+TEST(cliContinue, PcrtbpL2FoldsAndStopsOnTheBound) {
+  const auto r = run_escape({"continue", "--model", "pcr3bp", "--set", "drag=external", "--from",
+                             "L2", "--param", "c_h", "--to", "0.2", "--min", "0", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json j = parse_output(r);
+  EXPECT_EQ(j["summary"]["stop_reason"], "parameter left bounds");
+  EXPECT_EQ(j["points"].back()["c_h"].get<double>(), 0.0);
+  int folds = 0;
+  for (const auto& p : j["special_points"]) {
+    if (p["type"] == "fold") {
+      ++folds;
+      EXPECT_NEAR(p["c_h"].get<double>(), 0.175608, 1e-5);
+    }
+  }
+  EXPECT_EQ(folds, 1);
+  EXPECT_TRUE(j["points"][0]["saddle"].is_object());
+  EXPECT_TRUE(j["points"].back()["saddle"].is_null());
+  EXPECT_TRUE(j["points"].back()["b1"].is_number());
+}
+
+// Other models: lambda, omega_p where the point is an index-1 saddle, no b columns.
+TEST(cliContinue, ShipAndArchBranches) {
+  const auto ship = run_escape({"continue", "--model", "ship", "--from", "saddle+", "--param",
+                                "c_1", "--to", "0.3", "--json"});
+  ASSERT_EQ(ship.exit_code, 0) << ship.err;
+  const Json s = parse_output(ship);
+  EXPECT_EQ(s["summary"]["stop_reason"], "target reached");
+  for (const auto& p : s["points"]) {
+    EXPECT_TRUE(p["saddle"].is_object());
+    EXPECT_FALSE(p.contains("b1"));
+    EXPECT_NEAR(p["state"][0].get<double>(), 1.0, 1e-12);
+    EXPECT_NEAR(p["state"][1].get<double>(), 0.5, 1e-12);
+  }
+  const auto arch =
+      run_escape({"continue", "--model", "arch", "--set", "gamma_2=2e-5", "--from", "S1", "--param",
+                  "gamma_1", "--to", "1e-4", "--initial-step", "1e-5", "--max-step", "2e-5"});
+  ASSERT_EQ(arch.exit_code, 0) << arch.err;
+  EXPECT_NE(arch.err.find("target reached"), std::string::npos) << arch.err;
+  const std::string header = arch.out.substr(0, arch.out.find('\n'));
+  EXPECT_EQ(header.rfind("index,gamma_1,X,Y,pX,pY,", 0), 0u) << header;
+  EXPECT_NE(header.find(",is_saddle,lambda,omega_p"), std::string::npos) << header;
+  EXPECT_EQ(header.find("b1"), std::string::npos) << header;
+  // The same with Newton, which takes larger steps here (see model_families_test.cpp).
+  const auto newton = run_escape({"continue", "--model", "arch", "--set", "gamma_2=2e-5", "--from",
+                                  "S1", "--param", "gamma_1", "--to", "1e-4", "--initial-step",
+                                  "1e-5", "--max-step", "2e-5", "--corrector", "newton", "--json"});
+  ASSERT_EQ(newton.exit_code, 0) << newton.err;
+  const Json n = parse_output(newton);
+  EXPECT_EQ(n["summary"]["stop_reason"], "target reached");
+  EXPECT_EQ(n["summary"]["corrector"], "newton");
+  EXPECT_TRUE(n["points"].back()["saddle"].is_object());
+  const auto bad_corrector = run_escape({"continue", "--model", "ship", "--from", "saddle+",
+                                         "--param", "c_1", "--to", "1", "--corrector", "lm"});
+  EXPECT_EQ(bad_corrector.exit_code, 1);
+  EXPECT_NE(bad_corrector.err.find("ceres or newton"), std::string::npos) << bad_corrector.err;
+  const auto bad = run_escape({"continue", "--model", "arch", "--from", "S1", "--param", "gamma_1",
+                               "--to", "1e-4", "--max-step", "-1"});
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("max_step"), std::string::npos) << bad.err;
 }
 
 TEST(cliContinue, CsvAndErrors) {
@@ -33,6 +109,9 @@ TEST(cliContinue, CsvAndErrors) {
                                "L1", "--param", "c_h", "--to", "0.05"});
   ASSERT_EQ(csv.exit_code, 0) << csv.err;
   EXPECT_EQ(csv.out.rfind("index,c_h,", 0), 0u) << csv.out.substr(0, 80);
+  const std::string header = csv.out.substr(0, csv.out.find('\n'));
+  EXPECT_GE(header.size(), 33u);
+  EXPECT_EQ(header.substr(header.size() - 33), "is_saddle,lambda,omega_p,b1,b2,b3") << header;
   const auto bad =
       run_escape({"continue", "--model", "pcr3bp", "--from", "L1", "--param", "drag", "--to", "1"});
   EXPECT_EQ(bad.exit_code, 1);

@@ -7,6 +7,7 @@ escape_add_test(continuation_tests
     continuation_test.cpp
     equilibrium_family_test.cpp
     golden_test.cpp
+    model_families_test.cpp
     newton_corrector_test.cpp
     problem_test.cpp
   LIBS escape::continuation escape::core)

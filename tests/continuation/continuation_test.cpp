@@ -262,6 +262,35 @@ TEST(continuationStop, ParameterBoundStopsOnTheBound) {
   EXPECT_EQ(branch.special_points.size(), 2u);  // both folds lie below p = 2
 }
 
+// A problem that cannot be evaluated beyond the bound (like a model rejecting c_h < 0):
+// the branch still ends on the bound rather than halving its step towards it.
+TEST(continuationStop, ParameterBoundReachedWhenBeyondItCannotBeEvaluated) {
+  ContinuationProblem problem = cubic_problem();
+  const auto cubic = problem.function;
+  int beyond = 0;
+  problem.function = [cubic, &beyond](const Eigen::VectorXd& x, double p, Eigen::VectorXd* f,
+                                      Eigen::MatrixXd* jacobian) {
+    if (p > 2.0) {
+      ++beyond;
+      return false;
+    }
+    return cubic(x, p, f, jacobian);
+  };
+  ContinuationOptions options;
+  options.target_parameter = 3.0;
+  options.parameter_max = 2.0;
+  options.max_step = 0.5;
+  const Branch branch = continue_branch(problem, Eigen::VectorXd::Constant(1, -1.5), -1.0, options);
+  ASSERT_EQ(branch.summary.stop_reason, ContinuationStopReason::kParameterLeftBounds)
+      << branch.summary.BriefReport();
+  EXPECT_GT(beyond, 0);  // the predictor did leave the range
+  EXPECT_EQ(branch.points.back().parameter, 2.0);
+  EXPECT_LE(branch.points.back().residual, 1e-12);
+  const double u = branch.points.back().state(0);
+  EXPECT_NEAR(u * u * u - u - 1.0, 0.0, 1e-12);
+  EXPECT_NE(branch.summary.message.find("parameter_max = 2"), std::string::npos);
+}
+
 TEST(continuationStop, MaxSteps) {
   ContinuationOptions options;
   options.target_parameter = 3.0;

@@ -1,8 +1,14 @@
 // escape continue: follow a named equilibrium of a model in one of its real parameters by
-// pseudo-arclength continuation, printing the branch (CSV, or JSON with --json).
+// pseudo-arclength continuation, printing the branch (CSV, or JSON with --json). Every point
+// has the saddle's lambda, omega_p (empty / null where it is no index-1 saddle); for the
+// PCR3BP also b1, b2, b3 of the effective quadratic Hamiltonian.
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 #include <sstream>
+#include <vector>
 
 #include "escape/cli/command.hpp"
 #include "escape/cli/json.hpp"
@@ -11,6 +17,7 @@
 #include "escape/continuation/branch_json.hpp"
 #include "escape/continuation/equilibrium_family.hpp"
 #include "escape/core/equilibrium.hpp"
+#include "escape/core/models/pcr3bp.hpp"
 
 namespace escape::cli {
 
@@ -20,6 +27,11 @@ int run_continue(const CommandContext& context) {
   std::string parameter;
   double target = 0.0;
   int max_steps = 500;
+  double initial_step = ContinuationOptions().initial_step;
+  double max_step = ContinuationOptions().max_step;
+  double lower = -std::numeric_limits<double>::infinity();
+  double upper = std::numeric_limits<double>::infinity();
+  std::string corrector = "ceres";
   bool json = false;
   po::options_description branch("Continuation options");
   branch.add_options()("from", po::value<std::string>(&model.equilibrium),
@@ -27,7 +39,16 @@ int run_continue(const CommandContext& context) {
       "param", po::value<std::string>(&parameter)->required(), "real parameter to continue in")(
       "to", po::value<double>(&target)->required(), "target value of the parameter")(
       "max-steps", po::value<int>(&max_steps)->default_value(500), "step limit")(
-      "json", po::bool_switch(&json), "JSON instead of CSV");
+      "initial-step", po::value<double>(&initial_step)->default_value(initial_step),
+      "first pseudo-arclength step in (state, parameter); choose it on the scale of the "
+      "state (e.g. 1e-5 for the arch, whose states are in metres)")(
+      "max-step", po::value<double>(&max_step)->default_value(max_step),
+      "largest pseudo-arclength step")("min", po::value<double>(&lower),
+                                       "stop where the parameter falls to this value")(
+      "max", po::value<double>(&upper), "stop where the parameter rises to this value")(
+      "corrector", po::value<std::string>(&corrector)->default_value(corrector),
+      "ceres (Levenberg-Marquardt) or newton; Newton converges in fewer iterations on badly "
+      "scaled states such as the arch's")("json", po::bool_switch(&json), "JSON instead of CSV");
   if (!parse_command_line(context, {model_options(model), branch, output_options(output)})) {
     return kExitSuccess;
   }
@@ -46,22 +67,44 @@ int run_continue(const CommandContext& context) {
   if (!std::isfinite(target) || target == start) {
     throw std::invalid_argument("--to must differ from the start value " + std::to_string(start));
   }
+  if (corrector != "ceres" && corrector != "newton") {
+    throw std::invalid_argument("--corrector must be ceres or newton, got '" + corrector + "'");
+  }
   auto settings = parse_settings(model.settings);
   const ModelEntry& entry = *setup.entry;
-  const SystemAtParameter system_at = [&entry, settings, parameter](double s) {
+  const auto parameters_at = [&entry, settings, parameter](double s) {
     auto values = settings;
     std::ostringstream text;
     text.precision(17);
     text << s;
     values[parameter] = text.str();
-    return entry.make_system(resolve_parameters(entry.name, entry.parameters, values));
+    return resolve_parameters(entry.name, entry.parameters, values);
+  };
+  const SystemAtParameter system_at = [&entry, parameters_at](double s) {
+    return entry.make_system(parameters_at(s));
   };
   const Equilibrium first = solve_equilibrium(*system_at(start), setup.equilibrium.guess);
   EquilibriumContinuationOptions options;
   options.parameter_name = parameter;
+  options.continuation.corrector.residual_tolerance = 1e-12;
+  options.corrector =
+      corrector == "newton" ? EquilibriumCorrector::kNewton : EquilibriumCorrector::kCeres;
   options.continuation.max_steps = max_steps;
-  const EquilibriumBranch family =
-      continue_equilibrium(system_at, first.state, start, target, options);
+  options.continuation.initial_step = initial_step;
+  options.continuation.max_step = max_step;
+  options.continuation.min_step = std::min(options.continuation.min_step, 1e-3 * initial_step);
+  options.continuation.parameter_min = lower;
+  options.continuation.parameter_max = upper;
+  EquilibriumBranch family = continue_equilibrium(system_at, first.state, start, target, options);
+  family.branch.state_names = entry.coordinate_names;
+  if (entry.name == "pcr3bp") {
+    // The effective quadratic Hamiltonian's coefficients along the branch (appendix A.4).
+    add_point_quantities(family, {"b1", "b2", "b3"}, [&parameters_at](const State& z, double s) {
+      const double mu = Pcr3bpParameters::from(parameters_at(s)).mu;
+      const auto b = Pcr3bp::quadratic_coefficients(mu, z[0], z[1]);
+      return std::optional<std::vector<double>>(std::vector<double>{b.b1, b.b2, b.b3});
+    });
+  }
   if (json) {
     Json out = Json::object();
     out["model"] = setup.entry->name;

@@ -239,6 +239,12 @@ TEST(Pcr3bpModel, ExternalDragShiftsTheCollinearPointsAndGivesTheEffectiveHamilt
       Matrix4 M;
       M << 0, 1, 1, 0, -1, 0, 0, 1, b1, b2, 0, 1, b2, b3, -1, 0;
       EXPECT_LT(max_abs(lin.M - M), 1e-10 * mb);
+      // The library's closed form against the autodiffed M (rows p_x, p_y: b1 x + b2 y, ...).
+      const Pcr3bpQuadraticCoefficients b = Pcr3bp::quadratic_coefficients(mu, xe, ye);
+      EXPECT_NEAR(b.b1, lin.M(2, 0), 1e-12 * mb);
+      EXPECT_NEAR(b.b2, lin.M(2, 1), 1e-12 * mb);
+      EXPECT_NEAR(b.b2, lin.M(3, 0), 1e-12 * mb);
+      EXPECT_NEAR(b.b3, lin.M(3, 1), 1e-12 * mb);
       EXPECT_LT(max_abs(lin.D - Matrix4(Eigen::Vector4d(0, 0, -c_h, -c_h).asDiagonal())), 1e-15);
       if (c_h == 0.0) {
         EXPECT_NEAR(b1, 2 * mb, 1e-10 * mb);
@@ -277,6 +283,23 @@ TEST(Pcr3bpModel, ExternalDragShiftsTheCollinearPointsAndGivesTheEffectiveHamilt
                 c_h > 0 ? DampedSaddleType::kSaddleFocus : DampedSaddleType::kSaddleCenter);
     }
   }
+}
+
+TEST(Pcr3bpModel, QuadraticCoefficientsWithoutDragAndBadInput) {
+  for (double mu : {kSunJupiterMu, kEarthMoonMu}) {
+    for (int i : {1, 2, 3}) {
+      const double xe = Pcr3bp::collinear_point(mu, i);
+      const double mb = Pcr3bp::mu_bar(mu, xe);
+      const Pcr3bpQuadraticCoefficients b = Pcr3bp::quadratic_coefficients(mu, xe, 0.0);
+      EXPECT_NEAR(b.b1, 2 * mb, 1e-12 * mb);
+      EXPECT_EQ(b.b2, 0.0);
+      EXPECT_NEAR(b.b3, -mb, 1e-12 * mb);
+    }
+  }
+  EXPECT_THROW(Pcr3bp::quadratic_coefficients(kSunJupiterMu, 1 - kSunJupiterMu, 0.0),
+               CollisionError);
+  EXPECT_THROW(Pcr3bp::quadratic_coefficients(0.0, 0.9, 0.0), std::invalid_argument);
+  EXPECT_THROW(Pcr3bp::quadratic_coefficients(kSunJupiterMu, NAN, 0.0), std::invalid_argument);
 }
 
 TEST(Pcr3bpModel, EffectiveEnergyRatesAlongTheLinearFlow) {

@@ -55,14 +55,35 @@ struct SaddleRates {
   double omega_p = 0.0;
 };
 
+// A named quantity of a model evaluated at every point of a branch (e.g. the PCR3BP's
+// effective coefficients b1, b2, b3); values[i] belongs to branch.points[i], empty where
+// the point has no such value.
+struct PointQuantity {
+  std::string name;
+  std::vector<std::optional<double>> values;
+};
+
 struct EquilibriumBranch {
   Branch branch;  // states z = (q1, q2, p1, p2), stability from the vector-field Jacobian
   // saddle[i] belongs to branch.points[i]: the rates when compute_normal_form succeeds
   // there, empty where the equilibrium is no index-1 saddle (it threw SpectrumError).
   std::vector<std::optional<SaddleRates>> saddle;
+  // Extra per-point columns, in order (see add_point_quantities); none by default.
+  std::vector<PointQuantity> quantities;
 
   State state(std::size_t i) const { return State(branch.points.at(i).state); }
 };
+
+// The values of `names` at one point (state z, parameter s), in the same order, or
+// std::nullopt where they are not defined there.
+using PointQuantityFunction =
+    std::function<std::optional<std::vector<double>>(const State& z, double s)>;
+
+// Evaluates f at every point of the branch and appends one PointQuantity per name.
+// Throws std::invalid_argument for an empty name list, a name that is already a
+// quantity or the parameter's name, an empty f, or f returning the wrong number of values.
+void add_point_quantities(EquilibriumBranch& family, const std::vector<std::string>& names,
+                          const PointQuantityFunction& f);
 
 // Throws std::invalid_argument for invalid options, an empty system_at, a non-finite z0,
 // s0 or s_target, or s_target == s0 (see continue_branch for the rest).

@@ -70,6 +70,16 @@ double value_of(const T& x) {
 [[noreturn]] void throw_collision(int primary, double x, double y, double distance);
 }  // namespace pcr3bp_detail
 
+// Coefficients of the effective quadratic Hamiltonian at an equilibrium (x_e, y_e)
+// (appendix A.4, eq. T: H2 in dissipative):
+//   H2 = (p_x^2 + p_y^2)/2 + p_x y - p_y x - (b1 x^2 + 2 b2 x y + b3 y^2)/2,
+//   b1 = -U_xx - 1,  b2 = -U_xy,  b3 = -U_yy - 1  at (x_e, y_e).
+// Without drag (or with internal drag) the equilibria stay on the axis and
+// (b1, b2, b3) = (2 mu_bar, 0, -mu_bar); external drag moves them and makes b2 != 0.
+struct Pcr3bpQuadraticCoefficients {
+  double b1 = 0.0, b2 = 0.0, b3 = 0.0;
+};
+
 class Pcr3bp {
  public:
   using Parameters = Pcr3bpParameters;
@@ -131,6 +141,11 @@ class Pcr3bp {
   static State lagrange_point(double mu, int which);
   // mu_bar = mu |x_e - 1 + mu|^-3 + (1 - mu) |x_e + mu|^-3 at a collinear point x_e.
   static double mu_bar(double mu, double x_e);
+  // b1, b2, b3 at the position (x_e, y_e) of an equilibrium, from the closed-form second
+  // derivatives of U. Defined at any position off the primaries (the caller passes an
+  // equilibrium); throws CollisionError within kCollisionDistance of a primary and
+  // std::invalid_argument for a non-finite position or mu outside (0, 1/2].
+  static Pcr3bpQuadraticCoefficients quadratic_coefficients(double mu, double x_e, double y_e);
 
  private:
   static void check_collision(int primary, double x, double y, double r_squared) {
