@@ -2,8 +2,10 @@ escape_add_library(manifolds
   SOURCES
     src/bisection_boundary.cpp
     src/boundary_comparison.cpp
+    src/configuration_transit_region.cpp
     src/energy_section.cpp
     src/neck_classifier.cpp
+    src/power_law_fit.cpp
     src/stable_manifold_boundary.cpp
   DEPENDS
     escape::core

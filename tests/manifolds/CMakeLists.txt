@@ -1,9 +1,12 @@
 escape_add_test(manifolds_tests
   SOURCES
     bisection_boundary_test.cpp
+    boundary_convergence_test.cpp
     boundary_comparison_test.cpp
+    configuration_transit_region_test.cpp
     energy_section_test.cpp
     neck_classifier_test.cpp
+    power_law_fit_test.cpp
     stable_manifold_boundary_test.cpp
   LIBS escape::manifolds)
 target_include_directories(manifolds_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../core)
