@@ -17,22 +17,6 @@
 namespace escape {
 namespace {
 
-// One SUNDIALS context per thread: contexts must not be shared between threads, and
-// creating one per trajectory would cost more than a short integration.
-SUNContext thread_context() {
-  struct Holder {
-    SUNContext ctx = nullptr;
-    Holder() {
-      if (SUNContext_Create(nullptr, &ctx) != 0) {
-        throw std::runtime_error("SUNContext_Create failed");
-      }
-    }
-    ~Holder() { SUNContext_Free(&ctx); }
-  };
-  thread_local Holder holder;
-  return holder.ctx;
-}
-
 struct NVectorDeleter {
   void operator()(_generic_N_Vector* v) const { N_VDestroy(v); }
 };
@@ -141,19 +125,6 @@ int jacobian_callback(sunrealtype, N_Vector y, N_Vector, SUNMatrix jac, void* us
   }
 }
 
-enum class SolveStatus { kSuccess, kRoot, kTooMuchWork, kCallbackFailure, kFailure };
-
-// The part of an integrator the driver loop needs; one implementation per SUNDIALS package.
-class Stepper {
- public:
-  virtual ~Stepper() = default;
-  virtual SolveStatus solve(double target, N_Vector y, double* t_reached, std::string* flag) = 0;
-  virtual std::vector<int> root_info(int count) = 0;
-  virtual void set_max_steps(long steps) = 0;
-  virtual long steps() = 0;
-  virtual long rhs_evaluations() = 0;
-};
-
 std::vector<int> root_directions(const std::vector<FlowEvent>& events) {
   std::vector<int> dirs;
   for (const auto& e : events) {
@@ -164,109 +135,158 @@ std::vector<int> root_directions(const std::vector<FlowEvent>& events) {
   return dirs;
 }
 
-class ErkStepper final : public Stepper {
- public:
-  ErkStepper(const FlowOptions& options, double t0, N_Vector y0, CallbackData* data,
-             std::size_t event_count) {
-    mem_ = ERKStepCreate(rhs_callback, t0, y0, thread_context());
-    if (mem_ == nullptr) throw std::runtime_error("ERKStepCreate failed");
-    check(ERKStepSStolerances(mem_, options.relative_tolerance, options.absolute_tolerance),
-          "ERKStepSStolerances");
-    check(ERKStepSetUserData(mem_, data), "ERKStepSetUserData");
-    check(ERKStepSetErrHandlerFn(mem_, error_handler, data), "ERKStepSetErrHandlerFn");
-    check(ERKStepSetMaxHnilWarns(mem_, -1), "ERKStepSetMaxHnilWarns");
-    const ARKODE_ERKTableID table =
-        options.method == FlowMethod::kFehlberg8 ? ARKODE_FEHLBERG_13_7_8
-        : options.method == FlowMethod::kVerner6 ? ARKODE_VERNER_8_5_6
-                                                 : ARKODE_DORMAND_PRINCE_7_4_5;
-    check(ERKStepSetTableNum(mem_, table), "ERKStepSetTableNum");
-    if (options.max_step_size > 0)
-      check(ERKStepSetMaxStep(mem_, options.max_step_size), "ERKStepSetMaxStep");
-    if (event_count > 0) {
-      check(ERKStepRootInit(mem_, static_cast<int>(event_count), root_callback), "ERKStepRootInit");
-      std::vector<int> dirs = root_directions(*data->events);
-      check(ERKStepSetRootDirection(mem_, dirs.data()), "ERKStepSetRootDirection");
-      check(ERKStepSetNoInactiveRootWarn(mem_), "ERKStepSetNoInactiveRootWarn");
-    }
-  }
-  ~ErkStepper() override { ERKStepFree(&mem_); }
+enum class SolveStatus { kSuccess, kRoot, kTooMuchWork, kCallbackFailure, kFailure };
 
-  SolveStatus solve(double target, N_Vector y, double* t_reached, std::string* flag) override {
-    const int result = ERKStepEvolve(mem_, target, y, t_reached, ARK_NORMAL);
-    if (result == ARK_SUCCESS || result == ARK_TSTOP_RETURN) return SolveStatus::kSuccess;
-    if (result == ARK_ROOT_RETURN) return SolveStatus::kRoot;
-    *flag = ERKStepGetReturnFlagName(result);
-    if (result == ARK_TOO_MUCH_WORK) return SolveStatus::kTooMuchWork;
-    if (result == ARK_RHSFUNC_FAIL || result == ARK_UNREC_RHSFUNC_ERR ||
-        result == ARK_FIRST_RHSFUNC_ERR || result == ARK_RTFUNC_FAIL) {
-      return SolveStatus::kCallbackFailure;
-    }
-    return SolveStatus::kFailure;
-  }
-  std::vector<int> root_info(int count) override {
-    std::vector<int> info(static_cast<std::size_t>(count), 0);
-    ERKStepGetRootInfo(mem_, info.data());
-    return info;
-  }
-  void set_max_steps(long steps) override { ERKStepSetMaxNumSteps(mem_, steps); }
-  long steps() override {
-    long n = 0;
-    ERKStepGetNumSteps(mem_, &n);
-    return n;
-  }
-  long rhs_evaluations() override {
-    long n = 0;
-    ERKStepGetNumRhsEvals(mem_, &n);
-    return n;
-  }
-
- private:
-  static void check(int flag, const char* what) {
-    if (flag < 0)
-      throw std::runtime_error(std::string(what) + " failed with flag " + std::to_string(flag));
-  }
-  void* mem_ = nullptr;
+// The SUNDIALS calls the driver needs. ARKODE's ERKStep and CVODES have the same
+// signatures and return codes for all of them except creation and re-initialization, so
+// one integrator class serves both through this table.
+struct PackageApi {
+  int (*reinit)(void* mem, double t0, N_Vector y0);
+  int (*tolerances)(void*, sunrealtype, sunrealtype);
+  int (*user_data)(void*, void*);
+  int (*error_handler)(void*, ARKErrHandlerFn, void*);
+  int (*max_hnil_warns)(void*, int);
+  int (*max_step)(void*, sunrealtype);
+  int (*root_init)(void*, int, ARKRootFn);
+  int (*root_direction)(void*, int*);
+  int (*no_inactive_root_warn)(void*);
+  int (*root_info)(void*, int*);
+  int (*max_num_steps)(void*, long);
+  int (*num_steps)(void*, long*);
+  int (*num_rhs_evals)(void*, long*);
+  int (*evolve)(void*, sunrealtype, N_Vector, sunrealtype*, int);
+  char* (*flag_name)(long);
+  void (*free)(void**);
 };
 
-class CvodesStepper final : public Stepper {
+static_assert(ARK_SUCCESS == CV_SUCCESS && ARK_TSTOP_RETURN == CV_TSTOP_RETURN &&
+              ARK_ROOT_RETURN == CV_ROOT_RETURN && ARK_TOO_MUCH_WORK == CV_TOO_MUCH_WORK &&
+              ARK_RHSFUNC_FAIL == CV_RHSFUNC_FAIL &&
+              ARK_FIRST_RHSFUNC_ERR == CV_FIRST_RHSFUNC_ERR &&
+              ARK_UNREC_RHSFUNC_ERR == CV_UNREC_RHSFUNC_ERR && ARK_RTFUNC_FAIL == CV_RTFUNC_FAIL &&
+              ARK_NORMAL == CV_NORMAL);
+
+const PackageApi kErkApi{
+    [](void* mem, double t0, N_Vector y0) { return ERKStepReInit(mem, rhs_callback, t0, y0); },
+    ERKStepSStolerances,
+    ERKStepSetUserData,
+    ERKStepSetErrHandlerFn,
+    ERKStepSetMaxHnilWarns,
+    ERKStepSetMaxStep,
+    ERKStepRootInit,
+    ERKStepSetRootDirection,
+    ERKStepSetNoInactiveRootWarn,
+    ERKStepGetRootInfo,
+    ERKStepSetMaxNumSteps,
+    ERKStepGetNumSteps,
+    ERKStepGetNumRhsEvals,
+    ERKStepEvolve,
+    ERKStepGetReturnFlagName,
+    ERKStepFree,
+};
+
+const PackageApi kCvodesApi{
+    [](void* mem, double t0, N_Vector y0) { return CVodeReInit(mem, t0, y0); },
+    CVodeSStolerances,
+    CVodeSetUserData,
+    CVodeSetErrHandlerFn,
+    CVodeSetMaxHnilWarns,
+    CVodeSetMaxStep,
+    CVodeRootInit,
+    CVodeSetRootDirection,
+    CVodeSetNoInactiveRootWarn,
+    CVodeGetRootInfo,
+    CVodeSetMaxNumSteps,
+    CVodeGetNumSteps,
+    CVodeGetNumRhsEvals,
+    CVode,
+    CVodeGetReturnFlagName,
+    CVodeFree,
+};
+
+void check(int flag, const char* what) {
+  if (flag < 0) {
+    throw std::runtime_error(std::string(what) + " failed with flag " + std::to_string(flag));
+  }
+}
+
+bool is_erk(FlowMethod method) {
+  return method != FlowMethod::kAdams && method != FlowMethod::kBdf;
+}
+
+ARKODE_ERKTableID erk_table(FlowMethod method) {
+  return method == FlowMethod::kFehlberg8 ? ARKODE_FEHLBERG_13_7_8
+         : method == FlowMethod::kVerner6 ? ARKODE_VERNER_8_5_6
+                                          : ARKODE_DORMAND_PRINCE_7_4_5;
+}
+
+// One SUNDIALS integrator (memory, state vector and solvers) for states of `length`
+// components. Creating one costs dozens of allocations, so integrate() keeps them per
+// thread and re-initializes them for each trajectory (ERKStepReInit / CVodeReInit);
+// everything a call sets is set again by the next one.
+class Integrator {
  public:
-  CvodesStepper(const FlowOptions& options, double t0, N_Vector y0, CallbackData* data,
-                std::size_t event_count) {
-    const bool bdf = options.method == FlowMethod::kBdf;
-    mem_ = CVodeCreate(bdf ? CV_BDF : CV_ADAMS, thread_context());
-    if (mem_ == nullptr) throw std::runtime_error("CVodeCreate failed");
-    check(CVodeInit(mem_, rhs_callback, t0, y0), "CVodeInit");
-    check(CVodeSStolerances(mem_, options.relative_tolerance, options.absolute_tolerance),
-          "CVodeSStolerances");
-    check(CVodeSetUserData(mem_, data), "CVodeSetUserData");
-    check(CVodeSetErrHandlerFn(mem_, error_handler, data), "CVodeSetErrHandlerFn");
-    check(CVodeSetMaxHnilWarns(mem_, -1), "CVodeSetMaxHnilWarns");
-    if (bdf) {
-      matrix_.reset(SUNDenseMatrix(4, 4, thread_context()));
-      linear_solver_.reset(SUNLinSol_Dense(y0, matrix_.get(), thread_context()));
-      check(CVodeSetLinearSolver(mem_, linear_solver_.get(), matrix_.get()),
-            "CVodeSetLinearSolver");
-      check(CVodeSetJacFn(mem_, jacobian_callback), "CVodeSetJacFn");
+  Integrator(FlowMethod method, int length, SUNContext ctx)
+      : method_(method), length_(length), api_(is_erk(method) ? &kErkApi : &kCvodesApi) {
+    y_.reset(N_VNew_Serial(length, ctx));
+    if (!y_) throw std::runtime_error("N_VNew_Serial failed");
+    N_VConst(0.0, y_.get());
+    if (is_erk(method)) {
+      mem_ = ERKStepCreate(rhs_callback, 0.0, y_.get(), ctx);
+      if (mem_ == nullptr) throw std::runtime_error("ERKStepCreate failed");
+      // Once: ERKStep sizes its stage vectors at the first step and does not resize them
+      // for a table with more stages set later.
+      check(ERKStepSetTableNum(mem_, erk_table(method)), "ERKStepSetTableNum");
     } else {
-      nonlinear_solver_.reset(SUNNonlinSol_FixedPoint(y0, 0, thread_context()));
-      check(CVodeSetNonlinearSolver(mem_, nonlinear_solver_.get()), "CVodeSetNonlinearSolver");
+      const bool bdf = method == FlowMethod::kBdf;
+      mem_ = CVodeCreate(bdf ? CV_BDF : CV_ADAMS, ctx);
+      if (mem_ == nullptr) throw std::runtime_error("CVodeCreate failed");
+      check(CVodeInit(mem_, rhs_callback, 0.0, y_.get()), "CVodeInit");
+      if (bdf) {
+        matrix_.reset(SUNDenseMatrix(length, length, ctx));
+        linear_solver_.reset(SUNLinSol_Dense(y_.get(), matrix_.get(), ctx));
+        check(CVodeSetLinearSolver(mem_, linear_solver_.get(), matrix_.get()),
+              "CVodeSetLinearSolver");
+        check(CVodeSetJacFn(mem_, jacobian_callback), "CVodeSetJacFn");
+      } else {
+        nonlinear_solver_.reset(SUNNonlinSol_FixedPoint(y_.get(), 0, ctx));
+        check(CVodeSetNonlinearSolver(mem_, nonlinear_solver_.get()), "CVodeSetNonlinearSolver");
+      }
     }
-    if (options.max_step_size > 0)
-      check(CVodeSetMaxStep(mem_, options.max_step_size), "CVodeSetMaxStep");
-    if (event_count > 0) {
-      check(CVodeRootInit(mem_, static_cast<int>(event_count), root_callback), "CVodeRootInit");
+    check(api_->max_hnil_warns(mem_, -1), "SetMaxHnilWarns");
+  }
+  ~Integrator() {
+    api_->free(&mem_);  // before the solvers and the vector it uses
+  }
+  Integrator(const Integrator&) = delete;
+  Integrator& operator=(const Integrator&) = delete;
+
+  FlowMethod method() const { return method_; }
+  int length() const { return length_; }
+  N_Vector y() { return y_.get(); }
+
+  // Starts a trajectory from the current content of y() at t0.
+  void start(const FlowOptions& options, double t0, CallbackData* data) {
+    check(api_->reinit(mem_, t0, y_.get()), "ReInit");
+    check(api_->tolerances(mem_, options.relative_tolerance, options.absolute_tolerance),
+          "SStolerances");
+    check(api_->user_data(mem_, data), "SetUserData");
+    check(api_->error_handler(mem_, error_handler, data), "SetErrHandlerFn");
+    check(api_->max_step(mem_, options.max_step_size), "SetMaxStep");  // 0: no limit
+    const int events = static_cast<int>(data->events->size());
+    check(api_->root_init(mem_, events, events > 0 ? root_callback : nullptr), "RootInit");
+    if (events > 0) {
       std::vector<int> dirs = root_directions(*data->events);
-      check(CVodeSetRootDirection(mem_, dirs.data()), "CVodeSetRootDirection");
-      check(CVodeSetNoInactiveRootWarn(mem_), "CVodeSetNoInactiveRootWarn");
+      check(api_->root_direction(mem_, dirs.data()), "SetRootDirection");
+      check(api_->no_inactive_root_warn(mem_), "SetNoInactiveRootWarn");
     }
   }
-  ~CvodesStepper() override { CVodeFree(&mem_); }
 
-  SolveStatus solve(double target, N_Vector y, double* t_reached, std::string* flag) override {
-    const int result = CVode(mem_, target, y, t_reached, CV_NORMAL);
+  SolveStatus solve(double target, double* t_reached, std::string* flag) {
+    const int result = api_->evolve(mem_, target, y_.get(), t_reached, CV_NORMAL);
     if (result == CV_SUCCESS || result == CV_TSTOP_RETURN) return SolveStatus::kSuccess;
     if (result == CV_ROOT_RETURN) return SolveStatus::kRoot;
-    *flag = CVodeGetReturnFlagName(result);
+    *flag = api_->flag_name(result);
     if (result == CV_TOO_MUCH_WORK) return SolveStatus::kTooMuchWork;
     if (result == CV_RHSFUNC_FAIL || result == CV_UNREC_RHSFUNC_ERR ||
         result == CV_FIRST_RHSFUNC_ERR || result == CV_RTFUNC_FAIL) {
@@ -274,32 +294,85 @@ class CvodesStepper final : public Stepper {
     }
     return SolveStatus::kFailure;
   }
-  std::vector<int> root_info(int count) override {
+  std::vector<int> root_info(int count) {
     std::vector<int> info(static_cast<std::size_t>(count), 0);
-    CVodeGetRootInfo(mem_, info.data());
+    api_->root_info(mem_, info.data());
     return info;
   }
-  void set_max_steps(long steps) override { CVodeSetMaxNumSteps(mem_, steps); }
-  long steps() override {
+  void set_max_steps(long steps) { api_->max_num_steps(mem_, steps); }
+  long steps() {
     long n = 0;
-    CVodeGetNumSteps(mem_, &n);
+    api_->num_steps(mem_, &n);
     return n;
   }
-  long rhs_evaluations() override {
+  long rhs_evaluations() {
     long n = 0;
-    CVodeGetNumRhsEvals(mem_, &n);
+    api_->num_rhs_evals(mem_, &n);
     return n;
   }
 
  private:
-  static void check(int flag, const char* what) {
-    if (flag < 0)
-      throw std::runtime_error(std::string(what) + " failed with flag " + std::to_string(flag));
-  }
-  void* mem_ = nullptr;
+  FlowMethod method_;
+  int length_;
+  const PackageApi* api_;
+  NVectorPtr y_;
   std::unique_ptr<_generic_SUNMatrix, MatrixDeleter> matrix_;
   std::unique_ptr<_generic_SUNLinearSolver, LinearSolverDeleter> linear_solver_;
   std::unique_ptr<_generic_SUNNonlinearSolver, NonlinearSolverDeleter> nonlinear_solver_;
+  void* mem_ = nullptr;
+};
+
+// Per thread: the SUNDIALS context (contexts must not be shared between threads, and one
+// per trajectory would cost more than a short integration) and the idle integrators.
+// One struct, so that the integrators are freed before their context.
+struct ThreadIntegrators {
+  SUNContext ctx = nullptr;
+  std::vector<std::unique_ptr<Integrator>> idle;
+
+  ThreadIntegrators() {
+    if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNContext_Create failed");
+  }
+  ~ThreadIntegrators() {
+    idle.clear();
+    SUNContext_Free(&ctx);
+  }
+};
+
+ThreadIntegrators& thread_integrators() {
+  thread_local ThreadIntegrators state;
+  return state;
+}
+
+// An integrator for one call: taken from this thread's idle ones (or made) and given back
+// at the end, so that nested or concurrent calls on one thread never share one.
+class IntegratorLease {
+ public:
+  IntegratorLease(FlowMethod method, int length, bool reuse) : reuse_(reuse) {
+    ThreadIntegrators& pool = thread_integrators();
+    if (reuse_) {
+      for (auto it = pool.idle.begin(); it != pool.idle.end(); ++it) {
+        if ((*it)->method() == method && (*it)->length() == length) {
+          integrator_ = std::move(*it);
+          pool.idle.erase(it);
+          return;
+        }
+      }
+    }
+    integrator_ = std::make_unique<Integrator>(method, length, pool.ctx);
+  }
+  ~IntegratorLease() {
+    constexpr std::size_t kMaxIdle = 8;
+    ThreadIntegrators& pool = thread_integrators();
+    if (reuse_ && pool.idle.size() < kMaxIdle) pool.idle.push_back(std::move(integrator_));
+  }
+  IntegratorLease(const IntegratorLease&) = delete;
+  IntegratorLease& operator=(const IntegratorLease&) = delete;
+
+  Integrator* operator->() { return integrator_.get(); }
+
+ private:
+  bool reuse_;
+  std::unique_ptr<Integrator> integrator_;
 };
 
 }  // namespace
@@ -392,17 +465,12 @@ FlowResult run_flow(const DynamicalSystem& system, const State& z0, const Tangen
         "integrate_variational: use an explicit or the Adams method, not BDF");
   }
   if (!v0.allFinite()) throw std::invalid_argument("integrate_variational: tangents not finite");
-  NVectorPtr y(N_VNew_Serial(4 * (1 + data.tangents), thread_context()));
-  as_state(y.get()) = z0;
-  auto tangents = [&] { return TangentMap(N_VGetArrayPointer(y.get()) + 4, 4, data.tangents); };
+  IntegratorLease stepper(options.method, 4 * (1 + data.tangents), options.reuse_integrator);
+  N_Vector y = stepper->y();
+  as_state(y) = z0;
+  auto tangents = [&] { return TangentMap(N_VGetArrayPointer(y) + 4, 4, data.tangents); };
   if (data.tangents > 0) tangents() = v0;
-
-  std::unique_ptr<Stepper> stepper;
-  if (options.method != FlowMethod::kAdams && options.method != FlowMethod::kBdf) {
-    stepper = std::make_unique<ErkStepper>(options, t_start, y.get(), &data, events.size());
-  } else {
-    stepper = std::make_unique<CvodesStepper>(options, t_start, y.get(), &data, events.size());
-  }
+  stepper->start(options, t_start, &data);
 
   FlowResult result;
   double t = t_start;
@@ -414,15 +482,15 @@ FlowResult run_flow(const DynamicalSystem& system, const State& z0, const Tangen
       if (remaining <= 0) {
         result.stop = FlowStop::kMaxSteps;
         result.message = "max_steps = " + std::to_string(options.max_steps) + " reached at " +
-                         describe(t, as_state(y.get()));
+                         describe(t, as_state(y));
         finished = true;
         break;
       }
       stepper->set_max_steps(remaining);
       std::string flag;
-      const SolveStatus status = stepper->solve(target, y.get(), &t, &flag);
+      const SolveStatus status = stepper->solve(target, &t, &flag);
       if (status == SolveStatus::kSuccess) {
-        if (k < output_count) result.samples.push_back({t, as_state(y.get())});
+        if (k < output_count) result.samples.push_back({t, as_state(y)});
         break;
       }
       if (status == SolveStatus::kRoot) {
@@ -430,7 +498,7 @@ FlowResult run_flow(const DynamicalSystem& system, const State& z0, const Tangen
         const std::vector<int> info = stepper->root_info(static_cast<int>(events.size()));
         for (std::size_t i = 0; i < events.size(); ++i) {
           if (info[i] == 0) continue;
-          result.events.push_back({static_cast<int>(i), events[i].name, t, as_state(y.get())});
+          result.events.push_back({static_cast<int>(i), events[i].name, t, as_state(y)});
           if (tangents_at_events != nullptr) tangents_at_events->push_back(tangents());
           terminal = terminal || events[i].terminal;
         }
@@ -463,7 +531,7 @@ FlowResult run_flow(const DynamicalSystem& system, const State& z0, const Tangen
     result.message = "reached t_end = " + std::to_string(t_end);
   }
   result.t_final = t;
-  result.z_final = as_state(y.get());
+  result.z_final = as_state(y);
   result.steps = stepper->steps();
   result.rhs_evaluations = stepper->rhs_evaluations();
   if (tangents_final != nullptr) *tangents_final = tangents();

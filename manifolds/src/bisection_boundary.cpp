@@ -1,9 +1,11 @@
 #include "escape/manifolds/bisection_boundary.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -12,77 +14,203 @@
 namespace escape {
 namespace {
 
-enum class Probe { kTransit, kOutside, kUndecided };
+// One classified point of a ray: g > 0 transit, g < 0 outside (non-transit or forbidden).
+struct Sample {
+  double r = 0.0;
+  double g = 0.0;          // the neck classifier's transit indicator; -1 where forbidden
+  bool forbidden = false;  // energetically forbidden: no orbit, g carries no distance
+  State z = State::Zero();
+
+  bool transit() const { return g > 0.0; }
+};
 
 struct RayContext {
   const EnergySection& section;
   const NeckClassifier& neck;
+  const BisectionOptions& options;
   Eigen::Vector2d center;
   Eigen::Matrix2d map;  // reference units -> section coordinates
+  Sample center_sample;
 };
 
-Probe probe(const RayContext& ctx, const Eigen::Vector2d& uv, BisectionRay* ray, State* state) {
+// Classifies the point at radius r of the ray with direction `dir`; nothing if the orbit
+// stays undecided after the retries with longer time limits (the ray then fails).
+std::optional<Sample> probe(const RayContext& ctx, const Eigen::Vector2d& uv, double r,
+                            BisectionRay* ray) {
+  Sample s;
+  s.r = r;
   const std::optional<State> z = ctx.section.state(uv[0], uv[1]);
-  if (!z) return Probe::kOutside;  // energetically forbidden: no orbit of this energy here
-  ++ray->integrations;
-  const NeckResult r = ctx.neck.classify(*z);
-  if (r.outcome == NeckOutcome::kUndecided) {
-    ++ray->undecided;
-    ray->failure = "undecided orbit at (" + std::to_string(uv[0]) + ", " + std::to_string(uv[1]) +
-                   "): " + r.message;
-    return Probe::kUndecided;
+  if (!z) {  // energetically forbidden: no orbit of this energy here
+    s.g = -1.0;
+    s.forbidden = true;
+    return s;
   }
-  if (state != nullptr) *state = *z;
-  return r.outcome == NeckOutcome::kNonTransit ? Probe::kOutside : Probe::kTransit;
+  s.z = *z;
+  double time_limit = ctx.neck.time_limit();
+  for (int attempt = 0;; ++attempt) {
+    ++ray->integrations;
+    const NeckResult result = ctx.neck.classify(*z, time_limit);
+    if (result.outcome != NeckOutcome::kUndecided) {
+      s.g = ctx.neck.transit_indicator(result);
+      return s;
+    }
+    // Only an orbit still in the neck at the time limit can be decided by waiting longer.
+    if (result.flow_stop != FlowStop::kReachedEnd || attempt >= ctx.options.undecided_retries) {
+      ++ray->undecided;
+      ray->failure = "undecided orbit at (" + std::to_string(uv[0]) + ", " + std::to_string(uv[1]) +
+                     "): " + result.message;
+      return std::nullopt;
+    }
+    ++ray->retries;
+    time_limit *= 4.0;
+  }
 }
 
-void run_ray(const RayContext& ctx, const BisectionOptions& options, BisectionRay* ray) {
-  const Eigen::Vector2d dir = ctx.map * Eigen::Vector2d(std::cos(ray->angle), std::sin(ray->angle));
+void finish_ray(const RayContext& ctx, const Eigen::Vector2d& dir, const Sample& inside,
+                const Sample& outside, BisectionRay* ray) {
+  ray->ok = true;
+  ray->failure.clear();
+  ray->radius = inside.r;
+  ray->bracket = outside.r - inside.r;
+  ray->point = ctx.center + inside.r * dir;
+  ray->state = inside.z;
+}
+
+// The paper's method: grow the bracket from initial_radius by `expansion`, then bisect.
+void bisect_ray(const RayContext& ctx, const Eigen::Vector2d& dir, BisectionRay* ray) {
+  const BisectionOptions& options = ctx.options;
   auto at = [&](double r) { return Eigen::Vector2d(ctx.center + r * dir); };
-  double lo = 0.0;
-  double hi = options.initial_radius;
-  State lo_state = State::Zero();
-  // Expand until the outer end is outside.
-  int expansions = 0;
-  while (true) {
-    State s;
-    const Probe p = probe(ctx, at(hi), ray, &s);
-    if (p == Probe::kUndecided) return;
-    if (p == Probe::kOutside) break;
-    lo = hi;
-    lo_state = s;
-    hi *= options.expansion;
-    if (++expansions > options.max_expansions) {
-      ray->failure = "no non-transit point found along the ray up to radius " + std::to_string(hi);
+  Sample lo = ctx.center_sample;
+  Sample hi;
+  double r = options.initial_radius;
+  for (int expansions = 0;; ++expansions) {
+    const std::optional<Sample> s = probe(ctx, at(r), r, ray);
+    if (!s) return;
+    if (!s->transit()) {
+      hi = *s;
+      break;
+    }
+    lo = *s;
+    r *= options.expansion;
+    if (expansions + 1 > options.max_expansions) {
+      ray->failure = "no non-transit point found along the ray up to radius " + std::to_string(r);
       return;
     }
   }
-  while (hi - lo > options.tolerance) {
-    const double mid = 0.5 * (lo + hi);
-    State s;
-    const Probe p = probe(ctx, at(mid), ray, &s);
-    if (p == Probe::kUndecided) return;
-    if (p == Probe::kTransit) {
-      lo = mid;
-      lo_state = s;
-    } else {
-      hi = mid;
+  while (hi.r - lo.r > options.tolerance) {
+    const double mid = 0.5 * (lo.r + hi.r);
+    const std::optional<Sample> s = probe(ctx, at(mid), mid, ray);
+    if (!s) return;
+    (s->transit() ? lo : hi) = *s;
+  }
+  finish_ray(ctx, dir, lo, hi, ray);
+}
+
+// The secant estimate of the boundary from the two latest samples of one side.
+std::optional<double> one_sided_secant(const std::vector<Sample>& side) {
+  if (side.size() < 2) return std::nullopt;
+  const Sample& p = side[side.size() - 1];
+  const Sample& q = side[side.size() - 2];
+  if (p.g == q.g) return std::nullopt;
+  const double estimate = p.r - p.g * (p.r - q.r) / (p.g - q.g);
+  if (!std::isfinite(estimate)) return std::nullopt;
+  return estimate;
+}
+
+// Bracket near initial_radius, then narrow it with the one-sided secant (see the header).
+void secant_ray(const RayContext& ctx, const Eigen::Vector2d& dir, BisectionRay* ray) {
+  const BisectionOptions& options = ctx.options;
+  const double tol = options.tolerance;
+  auto at = [&](double r) { return Eigen::Vector2d(ctx.center + r * dir); };
+  std::vector<Sample> inside_side, outside_side;  // in the order found; forbidden points left out
+  auto record = [&](const Sample& s) {
+    if (s.forbidden) return;
+    (s.transit() ? inside_side : outside_side).push_back(s);
+  };
+
+  const double r0 = options.initial_radius;
+  std::optional<Sample> first = probe(ctx, at(r0), r0, ray);
+  if (!first) return;
+  record(*first);
+  Sample a, b;  // a transit, b outside, a.r < b.r
+  double step = options.bracket_step * r0;
+  if (first->transit()) {
+    a = *first;
+    for (int expansions = 0;; ++expansions) {
+      if (expansions >= options.max_expansions) {
+        ray->failure =
+            "no non-transit point found along the ray up to radius " + std::to_string(a.r);
+        return;
+      }
+      const double r = a.r + step;
+      const std::optional<Sample> s = probe(ctx, at(r), r, ray);
+      if (!s) return;
+      record(*s);
+      if (!s->transit()) {
+        b = *s;
+        break;
+      }
+      a = *s;
+      step *= 2.0;
+    }
+  } else {
+    b = *first;
+    while (true) {
+      const double r = b.r - step;
+      if (r <= 0.0) {
+        a = ctx.center_sample;
+        break;
+      }
+      const std::optional<Sample> s = probe(ctx, at(r), r, ray);
+      if (!s) return;
+      record(*s);
+      if (s->transit()) {
+        a = *s;
+        break;
+      }
+      b = *s;
+      step *= 2.0;
     }
   }
-  if (lo == 0.0) {
-    // Keep a state on the transit side even when the first bracket was [0, r0].
-    const std::optional<State> z = ctx.section.state(at(lo)[0], at(lo)[1]);
-    if (z) lo_state = *z;
+
+  double width_mark = b.r - a.r;  // the bracket must halve at least every few steps
+  int stalled = 0;
+  for (int iteration = 0; b.r - a.r > tol; ++iteration) {
+    if (iteration > 400) {
+      ray->failure = "the bracket did not shrink to the tolerance in 400 steps";
+      return;
+    }
+    const double width = b.r - a.r;
+    const bool a_nearer = b.forbidden || std::abs(a.g) <= std::abs(b.g);
+    std::optional<double> estimate = one_sided_secant(a_nearer ? inside_side : outside_side);
+    if (!estimate && !b.forbidden) estimate = a.r - a.g * (b.r - a.r) / (b.g - a.g);
+    double x = 0.5 * (a.r + b.r);
+    if (estimate && *estimate > a.r && *estimate < b.r && stalled < 3 && width > 2.0 * tol) {
+      // Step just past the estimate towards the farther end, so that a good estimate
+      // moves that end to within the tolerance of the boundary.
+      const bool farther_b = b.r - *estimate > *estimate - a.r;
+      x = *estimate + (farther_b ? 0.45 : -0.45) * tol;
+      x = std::clamp(x, a.r + 0.5 * tol, b.r - 0.5 * tol);
+    }
+    const std::optional<Sample> s = probe(ctx, at(x), x, ray);
+    if (!s) return;
+    record(*s);
+    (s->transit() ? a : b) = *s;
+    if (b.r - a.r <= 0.5 * width_mark) {
+      width_mark = b.r - a.r;
+      stalled = 0;
+    } else {
+      ++stalled;
+    }
   }
-  ray->ok = true;
-  ray->failure.clear();
-  ray->radius = lo;
-  ray->bracket = hi - lo;
-  ray->point = at(lo);
-  ray->state = lo_state;
+  finish_ray(ctx, dir, a, b, ray);
 }
 
 }  // namespace
+
+std::string to_string(BoundarySearch search) {
+  return search == BoundarySearch::kSecant ? "secant" : "bisection";
+}
 
 bool BisectionOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& why) {
@@ -95,6 +223,12 @@ bool BisectionOptions::IsValid(std::string* error) const {
   if (!(expansion > 1.0)) return fail("expansion must be > 1");
   if (max_expansions < 0) return fail("max_expansions must be >= 0");
   if (threads < 0) return fail("threads must be >= 0");
+  if (!(bracket_step > 0.0) || !std::isfinite(bracket_step)) {
+    return fail("bracket_step must be a finite number > 0, got " + std::to_string(bracket_step));
+  }
+  if (undecided_retries < 0) {
+    return fail("undecided_retries must be >= 0, got " + std::to_string(undecided_retries));
+  }
   return true;
 }
 
@@ -102,8 +236,9 @@ std::string BisectionSummary::BriefReport() const {
   std::ostringstream out;
   out << "bisection: " << rays_ok << "/" << rays << " rays, " << integrations << " integrations ("
       << (rays_ok > 0 ? static_cast<double>(integrations) / rays : 0.0) << " per ray), "
-      << undecided << " undecided, tolerance " << tolerance << ", " << threads << " threads, "
-      << wall_seconds << " s";
+      << undecided << " undecided, " << retries << " retried, " << to_string(search)
+      << " to tolerance " << tolerance << ", " << threads << " threads, " << wall_seconds
+      << " s wall, " << cpu_seconds << " s CPU";
   return out.str();
 }
 
@@ -120,23 +255,24 @@ BisectionBoundary bisection_boundary(const EnergySection& section, const NeckCla
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("bisection_boundary: " + error);
   const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
 
   // Rays in the reference's normalized coordinates w = shape^(1/2) (uv - centre), the same
   // ones boundary_comparison.hpp and the manifold method use, so results share angles.
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(reference.shape);
-  const RayContext ctx{section, neck, options.center.value_or(reference.center),
-                       eig.operatorInverseSqrt()};
+  RayContext ctx{
+      section, neck, options, options.center.value_or(reference.center), eig.operatorInverseSqrt(),
+      Sample{}};
 
   BisectionRay check;
-  const Probe centre = probe(ctx, ctx.center, &check, nullptr);
-  if (centre != Probe::kTransit) {
+  const std::optional<Sample> centre = probe(ctx, ctx.center, 0.0, &check);
+  if (!centre || !centre->transit()) {
     throw std::invalid_argument(
         "bisection_boundary: the start point (" + std::to_string(ctx.center[0]) + ", " +
         std::to_string(ctx.center[1]) + ") is not a transit orbit (" +
-        (centre == Probe::kOutside ? std::string("non-transit or energetically forbidden")
-                                   : check.failure) +
-        ")");
+        (centre ? std::string("non-transit or energetically forbidden") : check.failure) + ")");
   }
+  ctx.center_sample = *centre;
 
   BisectionBoundary result;
   result.rays.resize(static_cast<std::size_t>(options.rays));
@@ -149,8 +285,14 @@ BisectionBoundary bisection_boundary(const EnergySection& section, const NeckCla
   auto worker = [&] {
     for (int k = next++; k < options.rays; k = next++) {
       BisectionRay& ray = result.rays[static_cast<std::size_t>(k)];
+      const Eigen::Vector2d dir =
+          ctx.map * Eigen::Vector2d(std::cos(ray.angle), std::sin(ray.angle));
       try {
-        run_ray(ctx, options, &ray);
+        if (options.search == BoundarySearch::kSecant) {
+          secant_ray(ctx, dir, &ray);
+        } else {
+          bisect_ray(ctx, dir, &ray);
+        }
       } catch (const std::exception& e) {  // e.g. a ray leaving the neck: a failed ray, not a crash
         ray.ok = false;
         ray.failure = e.what();
@@ -166,13 +308,17 @@ BisectionBoundary bisection_boundary(const EnergySection& section, const NeckCla
   s.rays = options.rays;
   s.threads = threads;
   s.tolerance = options.tolerance;
+  s.search = options.search;
   s.integrations = check.integrations;
+  s.retries = check.retries;
   for (const auto& r : result.rays) {
     s.integrations += r.integrations;
     s.undecided += r.undecided;
+    s.retries += r.retries;
     (r.ok ? s.rays_ok : s.rays_failed) += 1;
   }
   s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  s.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   return result;
 }
 

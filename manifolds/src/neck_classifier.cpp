@@ -45,10 +45,34 @@ NeckClassifier::NeckClassifier(const DynamicalSystem& system, const Saddle& sadd
     throw std::invalid_argument("NeckClassifier: the neck coordinate does not involve q_neck");
   }
   functional_ = l / l[a];
-  time_limit_ = options.time_limit > 0.0 ? options.time_limit : 60.0 / saddle.normal_form.lambda;
+  lambda_ = saddle.normal_form.lambda;
+  const State f = functional_;
+  const State eq = equilibrium_;
+  const double w = options.half_width;
+  events_ = {
+      {"right bounding section", [f, eq, w](double, const State& s) { return f.dot(s - eq) - w; },
+       EventDirection::kIncreasing, true},
+      {"left bounding section", [f, eq, w](double, const State& s) { return f.dot(s - eq) + w; },
+       EventDirection::kDecreasing, true},
+  };
+  time_limit_ = options.time_limit > 0.0 ? options.time_limit : 60.0 / lambda_;
 }
 
 NeckResult NeckClassifier::classify(const State& z) const {
+  return classify(z, time_limit_);
+}
+
+double NeckClassifier::transit_indicator(const NeckResult& result) const {
+  if (result.outcome == NeckOutcome::kUndecided) return 0.0;
+  const double magnitude = std::exp(-lambda_ * result.exit_time);
+  return result.outcome == NeckOutcome::kNonTransit ? -magnitude : magnitude;
+}
+
+NeckResult NeckClassifier::classify(const State& z, double time_limit) const {
+  if (!(time_limit > 0.0) || !std::isfinite(time_limit)) {
+    throw std::invalid_argument("NeckClassifier::classify: time_limit must be > 0, got " +
+                                std::to_string(time_limit));
+  }
   if (!z.allFinite()) throw std::invalid_argument("NeckClassifier::classify: state not finite");
   const double xi = neck_coordinate(z);
   const double w = options_.half_width;
@@ -56,15 +80,7 @@ NeckResult NeckClassifier::classify(const State& z) const {
     throw std::invalid_argument("NeckClassifier::classify: the state is outside the neck (xi = " +
                                 std::to_string(xi) + ", half width " + std::to_string(w) + ")");
   }
-  const State l = functional_;
-  const State eq = equilibrium_;
-  const std::vector<FlowEvent> events = {
-      {"right bounding section", [l, eq, w](double, const State& s) { return l.dot(s - eq) - w; },
-       EventDirection::kIncreasing, true},
-      {"left bounding section", [l, eq, w](double, const State& s) { return l.dot(s - eq) + w; },
-       EventDirection::kDecreasing, true},
-  };
-  const FlowResult flow = integrate(system_, z, 0.0, time_limit_, events, options_.flow);
+  const FlowResult flow = integrate(system_, z, 0.0, time_limit, events_, options_.flow);
 
   NeckResult result;
   result.start_side = xi < 0.0 ? -1 : 1;
@@ -73,7 +89,7 @@ NeckResult NeckClassifier::classify(const State& z) const {
   if (flow.stop != FlowStop::kTerminalEvent) {
     result.outcome = NeckOutcome::kUndecided;
     result.message = flow.stop == FlowStop::kReachedEnd
-                         ? "still in the neck at the time limit " + std::to_string(time_limit_)
+                         ? "still in the neck at the time limit " + std::to_string(time_limit)
                          : to_string(flow.stop) + ": " + flow.message;
     return result;
   }

@@ -6,3 +6,11 @@ target_link_libraries(boundary_benchmark PRIVATE escape::manifolds benchmark::be
 target_include_directories(boundary_benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../core
                                                       ${CMAKE_CURRENT_SOURCE_DIR}/../manifolds)
 escape_set_warnings(boundary_benchmark)
+
+# Bisection boundary cost per point (PCR3BP with drag and the ball), secant and plain search:
+#   build/release/tests/benchmarks/bisection_benchmark --benchmark_counters_tabular=true
+add_executable(bisection_benchmark bisection_benchmark.cpp)
+target_link_libraries(bisection_benchmark PRIVATE escape::manifolds benchmark::benchmark)
+target_include_directories(bisection_benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../core
+                                                       ${CMAKE_CURRENT_SOURCE_DIR}/../manifolds)
+escape_set_warnings(bisection_benchmark)

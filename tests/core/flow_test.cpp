@@ -107,6 +107,58 @@ TEST(Flow, EventsHonourDirectionAndTerminalFlag) {
   EXPECT_EQ(stopped.events.size(), 2u);
 }
 
+// integrate() re-initializes one SUNDIALS integrator per thread instead of creating one
+// per call: the results must be those of a fresh integrator, bit for bit, whatever ran on
+// it before (other methods, other event counts, variational runs, failures).
+TEST(Flow, ReusedIntegratorGivesTheResultsOfAFreshOne) {
+  const auto system = make_system(BallOnSurface(testing::ball(1.0, 0.3)));
+  const State z0(-0.02, 0.004, 0.25, 0.01);
+  const FlowEvent cross{"x = 0.01", [](double, const State& z) { return z[0] - 0.01; },
+                        EventDirection::kIncreasing, false};
+  const FlowEvent back{"x = -0.03", [](double, const State& z) { return z[0] + 0.03; },
+                       EventDirection::kDecreasing, true};
+  for (FlowMethod method : {FlowMethod::kFehlberg8, FlowMethod::kVerner6,
+                            FlowMethod::kDormandPrince5, FlowMethod::kAdams, FlowMethod::kBdf}) {
+    FlowOptions fresh;
+    fresh.method = method;
+    fresh.output_times = {0.05, 0.2};
+    fresh.reuse_integrator = false;
+    const FlowResult reference = integrate(*system, z0, 0.0, 3.0, {cross, back}, fresh);
+    FlowOptions reused = fresh;
+    reused.reuse_integrator = true;
+    for (int round = 0; round < 3; ++round) {
+      // Leave the thread's integrators in other states in between.
+      FlowOptions other;
+      other.method = round == 1 ? FlowMethod::kAdams : FlowMethod::kDormandPrince5;
+      other.max_step_size = 0.01;
+      other.relative_tolerance = 1e-6;
+      integrate(*system, -z0, 0.0, -1.0, {back}, other);
+      integrate_variational(*system, z0, TangentMatrix::Identity(4, 2), 0.0, 0.3, {}, other);
+      other.max_steps = 3;
+      integrate(*system, z0, 0.0, 1.0, {}, other);
+
+      const FlowResult r = integrate(*system, z0, 0.0, 3.0, {cross, back}, reused);
+      SCOPED_TRACE(to_string(method) + " round " + std::to_string(round));
+      EXPECT_EQ(r.stop, reference.stop);
+      EXPECT_EQ(r.t_final, reference.t_final);
+      EXPECT_EQ(r.z_final, reference.z_final);
+      EXPECT_EQ(r.steps, reference.steps);
+      EXPECT_EQ(r.rhs_evaluations, reference.rhs_evaluations);
+      ASSERT_EQ(r.events.size(), reference.events.size());
+      for (std::size_t k = 0; k < r.events.size(); ++k) {
+        EXPECT_EQ(r.events[k].index, reference.events[k].index);
+        EXPECT_EQ(r.events[k].t, reference.events[k].t);
+        EXPECT_EQ(r.events[k].z, reference.events[k].z);
+      }
+      ASSERT_EQ(r.samples.size(), reference.samples.size());
+      for (std::size_t k = 0; k < r.samples.size(); ++k) {
+        EXPECT_EQ(r.samples[k].z, reference.samples[k].z);
+      }
+    }
+    EXPECT_FALSE(reference.events.empty()) << reference.message;
+  }
+}
+
 // A long transit orbit of the undamped ball on the rotating surface keeps its energy.
 TEST(Flow, ConservativeEnergyDriftIsBelowTheStatedBound) {
   const auto system = make_system(BallOnSurface(testing::ball(1.0, 0.0)));

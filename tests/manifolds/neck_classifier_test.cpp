@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "manifold_test_support.hpp"
 
 namespace escape {
@@ -35,6 +37,34 @@ TEST(NeckClassifier, TimeLimitGivesUndecidedNotAGuess) {
   const NeckResult r = neck.classify(*section.state(0.0, 0.0));
   EXPECT_EQ(r.outcome, NeckOutcome::kUndecided);
   EXPECT_NE(r.message.find("time limit"), std::string::npos) << r.message;
+}
+
+// The transit indicator carries the outcome in its sign and the exit time in its size;
+// a longer time limit decides an orbit that a short one left undecided.
+TEST(NeckClassifier, TransitIndicatorAndLongerTimeLimit) {
+  const testing::SaddleCase c(testing::ball(1.0, 0.3), 0.01, -0.02, false);
+  NeckOptions options = testing::neck_options(0.2);
+  const NeckClassifier neck(*c.system, c.saddle, options);
+  EXPECT_DOUBLE_EQ(neck.lambda(), c.saddle.normal_form.lambda);
+  const EnergySection section(*c.system, c.saddle, c.plane, 0.01, EnergyMode::kFull);
+  const SectionTrace trace = c.linear_trace();
+  const Eigen::Vector2d centre = trace.ellipse.center;
+  const Eigen::Vector2d far = centre + 1.3 * (trace.ellipse.point(1.0) - centre);
+  const NeckResult transit = neck.classify(*section.state(centre[0], centre[1]));
+  const NeckResult back = neck.classify(*section.state(far[0], far[1]));
+  ASSERT_EQ(back.outcome, NeckOutcome::kNonTransit);
+  EXPECT_DOUBLE_EQ(neck.transit_indicator(transit), std::exp(-neck.lambda() * transit.exit_time));
+  EXPECT_DOUBLE_EQ(neck.transit_indicator(back), -std::exp(-neck.lambda() * back.exit_time));
+
+  const State z = *section.state(centre[0], centre[1]);
+  const NeckResult hasty = neck.classify(z, 0.5 * transit.exit_time);
+  EXPECT_EQ(hasty.outcome, NeckOutcome::kUndecided);
+  EXPECT_EQ(neck.transit_indicator(hasty), 0.0);
+  const NeckResult patient = neck.classify(z, 2.0 * transit.exit_time);
+  EXPECT_EQ(patient.outcome, transit.outcome);
+  // (the first step size depends on the time limit, hence not bit for bit)
+  EXPECT_NEAR(patient.exit_time, transit.exit_time, 1e-9);
+  EXPECT_THROW(neck.classify(z, 0.0), std::invalid_argument);
 }
 
 TEST(NeckClassifier, RejectsBadInput) {

@@ -51,6 +51,9 @@ struct FlowOptions {
   // Dense output: the state is recorded at these times (in the direction of integration,
   // between t_start and t_end; others are rejected).
   std::vector<double> output_times;
+  // Re-initialize one of this thread's SUNDIALS integrators instead of creating one per
+  // call (same results, bit for bit; false only to check exactly that).
+  bool reuse_integrator = true;
 
   bool IsValid(std::string* error) const;
 };

@@ -5,10 +5,23 @@
 // Rays leave a transit point (by default the centre of a reference ellipse, normally the
 // linear trace) in the reference ellipse's normalized coordinates, where the linear trace
 // is the unit circle: point(theta, r) = centre + shape^(-1/2) (r cos theta, r sin theta)
-// (see boundary_comparison.hpp). Along
-// each ray a transit / non-transit bracket is found by expanding from r = 1 and bisected to
-// `tolerance` in r, i.e. to tolerance * a along the major axis. Energetically forbidden
-// points count as outside. Rays run in parallel threads.
+// (see boundary_comparison.hpp). Along each ray a transit / non-transit bracket is found
+// near r = initial_radius and narrowed to `tolerance` in r, i.e. to tolerance * a along
+// the major axis. Energetically forbidden points count as outside. Rays run in parallel
+// threads.
+//
+// Two ways to narrow the bracket (BisectionOptions::search):
+//   kSecant (default): a safeguarded one-sided secant on the neck classifier's transit
+//     indicator +-exp(-lambda T_exit) (neck_classifier.hpp), which near the boundary is
+//     proportional to the distance from it, with a different slope on each side; the
+//     secant uses the two latest points of the side nearest the boundary, falls back to
+//     bisection when the bracket stops halving, and ends with a probe on the far side so
+//     that the final bracket is a true transit / non-transit pair of width <= tolerance.
+//     About 10 integrations per boundary point instead of about 35.
+//   kBisection: plain bisection of a bracket grown from r = initial_radius by `expansion`
+//     (the paper's method, kept as the reference).
+// An undecided orbit (still in the neck at the time limit) is classified again with the
+// time limit multiplied by 4, up to `undecided_retries` times, before its ray fails.
 
 #include <optional>
 #include <string>
@@ -20,6 +33,10 @@
 
 namespace escape {
 
+enum class BoundarySearch { kSecant, kBisection };
+
+std::string to_string(BoundarySearch search);
+
 struct BisectionOptions {
   int rays = 128;
   double tolerance = 1e-10;  // in units of the reference ellipse (relative to its size)
@@ -27,6 +44,11 @@ struct BisectionOptions {
   double expansion = 1.5;  // bracket growth factor when r = initial_radius still transits
   int max_expansions = 30;
   int threads = 0;  // 0: all hardware threads
+  BoundarySearch search = BoundarySearch::kSecant;
+  // kSecant: the first bracket is [r0 - d, r0] or [r0, r0 + d] with d = bracket_step * r0,
+  // the step doubling until the bracket holds (at most max_expansions times).
+  double bracket_step = 0.05;
+  int undecided_retries = 2;  // re-classifications with a 4x longer time limit
   // Transit point to start from; default the reference ellipse's centre.
   std::optional<Eigen::Vector2d> center;
 
@@ -42,18 +64,22 @@ struct BisectionRay {
   double radius = 0.0;                              // in reference units
   double bracket = 0.0;                             // final bracket width in reference units
   int integrations = 0;
-  int undecided = 0;
+  int undecided = 0;  // orbits still undecided after all retries (then the ray failed)
+  int retries = 0;    // re-classifications of undecided orbits with a longer time limit
 };
 
 struct BisectionSummary {
   int rays = 0;
   int rays_ok = 0;
   int rays_failed = 0;
-  long integrations = 0;
+  long integrations = 0;  // classifications, retries included
   int undecided = 0;
+  int retries = 0;
   int threads = 0;
   double tolerance = 0.0;
+  BoundarySearch search = BoundarySearch::kSecant;
   double wall_seconds = 0.0;
+  double cpu_seconds = 0.0;  // CPU time of the whole process during the call (all threads)
 
   std::string BriefReport() const;
 };

@@ -11,6 +11,7 @@
 // whose integration fails, are undecided — counted and reported, never guessed.
 
 #include <string>
+#include <vector>
 
 #include "escape/core/dynamical_system.hpp"
 #include "escape/core/flow.hpp"
@@ -48,10 +49,23 @@ class NeckClassifier {
   double neck_coordinate(const State& z) const { return functional_.dot(z - equilibrium_); }
   double half_width() const { return options_.half_width; }
   double time_limit() const { return time_limit_; }
+  // The saddle's real eigenvalue lambda: near the boundary an orbit leaves the neck
+  // after ~ -log(distance) / lambda.
+  double lambda() const { return lambda_; }
 
   // Classifies the orbit of the state z (not a displacement). Throws
   // std::invalid_argument if z is outside the neck (|xi| >= w) or not finite.
   NeckResult classify(const State& z) const;
+  // The same with another time limit (> 0), e.g. to retry an undecided orbit.
+  NeckResult classify(const State& z, double time_limit) const;
+
+  // A signed, continuous measure of how far the orbit is from the transit boundary:
+  // +exp(-lambda T) for a transit, -exp(-lambda T) for a non-transit, with T the exit
+  // time; 0 for an undecided orbit. Close to the boundary it is proportional to the
+  // orbit's unstable component (the exit time grows like -log|component| / lambda), so
+  // it changes sign there like a smooth function with a kink (the slopes on the two
+  // sides differ by the neck's asymmetry), which lets root finders converge fast.
+  double transit_indicator(const NeckResult& result) const;
 
  private:
   const DynamicalSystem& system_;
@@ -59,6 +73,8 @@ class NeckClassifier {
   State functional_;
   NeckOptions options_;
   double time_limit_;
+  double lambda_;
+  std::vector<FlowEvent> events_;  // the two bounding sections
 };
 
 }  // namespace escape
