@@ -154,9 +154,10 @@ TEST_F(cliBoundaryBisection, AllRaysSucceedNearTheLinearTraceInFewIntegrations) 
   EXPECT_LE(overlap, std::min(boundary, linear) * (1 + 1e-12));
   EXPECT_GT(overlap, 0.9 * linear);
 
-  // Bisection from a bracket of width ~1 to 1e-8 takes ~27 halvings, plus the bracket.
+  // The secant search (bisection_boundary.hpp) narrows a bracket of width ~0.05 to 1e-8
+  // in ~5-10 classifications (plain bisection would take ~27 halvings), plus the bracket.
   const double per_ray = summary["integrations"].get<double>() / kRays;
-  EXPECT_GE(per_ray, 20.0);
+  EXPECT_GE(per_ray, 5.0);
   EXPECT_LE(per_ray, 60.0);
 }
 

@@ -168,6 +168,7 @@ TEST(Bisection, UndecidedOrbitsAreRetriedWithALongerTimeLimit) {
   BisectionOptions options;
   options.rays = 6;
   options.tolerance = 1e-9;
+  options.undecided_retries = 2;
   const BisectionBoundary reference = bisection_boundary(section, patient, trace.ellipse, options);
   const BisectionBoundary retried = bisection_boundary(section, hasty, trace.ellipse, options);
   ASSERT_EQ(reference.summary.rays_ok, 6) << reference.summary.BriefReport();

@@ -20,8 +20,11 @@
 //     About 10 integrations per boundary point instead of about 35.
 //   kBisection: plain bisection of a bracket grown from r = initial_radius by `expansion`
 //     (the paper's method, kept as the reference).
-// An undecided orbit (still in the neck at the time limit) is classified again with the
-// time limit multiplied by 4, up to `undecided_retries` times, before its ray fails.
+// An undecided orbit (still in the neck at the time limit) fails its ray, unless
+// `undecided_retries` > 0: then it is classified again with the time limit multiplied by 4,
+// up to that many times. Off by default: with the default limit 60 / lambda an orbit is
+// undecided only within ~exp(-60) of the boundary, and a shorter limit is the caller's
+// explicit choice (e.g. `escape boundary --time-limit`).
 
 #include <optional>
 #include <string>
@@ -48,7 +51,7 @@ struct BisectionOptions {
   // kSecant: the first bracket is [r0 - d, r0] or [r0, r0 + d] with d = bracket_step * r0,
   // the step doubling until the bracket holds (at most max_expansions times).
   double bracket_step = 0.05;
-  int undecided_retries = 2;  // re-classifications with a 4x longer time limit
+  int undecided_retries = 0;  // re-classifications with a 4x longer time limit
   // Transit point to start from; default the reference ellipse's centre.
   std::optional<Eigen::Vector2d> center;
 
