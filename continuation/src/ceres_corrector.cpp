@@ -90,6 +90,12 @@ CorrectionResult CeresCorrector::correct(const ContinuationProblem& problem,
   ceres::Solver::Options solver_options;
   solver_options.linear_solver_type = ceres::DENSE_QR;
   solver_options.max_num_iterations = options.max_iterations;
+  // Start as (almost) Gauss-Newton: the guess is a predictor close to the branch. With
+  // Ceres' default radius 1e4 the damping held back the steps on badly scaled problems (the
+  // arch in SI units: forces ~N against states ~1e-3 m), and the radius, tripling per
+  // iteration, needed the whole iteration budget for the last digits. Failed steps still
+  // shrink the radius.
+  solver_options.initial_trust_region_radius = 1e12;
   solver_options.function_tolerance = 1e-20;
   solver_options.gradient_tolerance = 1e-20;
   solver_options.parameter_tolerance = 1e-16;

@@ -112,12 +112,19 @@ bool BranchTracer::add_stability(Node& node) const {
   Eigen::VectorXcd eig = problem_.stability(node.y.head(n_), node.s());
   if (!eig.allFinite()) return false;
   std::vector<std::complex<double>> sorted(eig.data(), eig.data() + eig.size());
-  std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) {
-    return a.real() != b.real() ? a.real() > b.real() : a.imag() > b.imag();
-  });
   double scale = 1.0;
   for (const auto& value : sorted) scale = std::max(scale, std::abs(value));
   const double bound = options_.stability_tolerance * scale;
+  // Real parts that agree to the tolerance count as equal (e.g. all four are -c_h / 2 under
+  // uniform drag), so that round-off does not reorder pairs; rounding to a grid keeps the
+  // comparison a strict weak order.
+  const auto real_key = [bound](const std::complex<double>& v) {
+    return std::round(v.real() / bound);
+  };
+  std::sort(sorted.begin(), sorted.end(), [&real_key](const auto& a, const auto& b) {
+    const double ka = real_key(a), kb = real_key(b);
+    return ka != kb ? ka > kb : a.imag() > b.imag();
+  });
   StabilityCounts counts;
   for (Eigen::Index i = 0; i < eig.size(); ++i) {
     eig(i) = sorted[static_cast<std::size_t>(i)];

@@ -85,7 +85,7 @@ TEST(cliContinue, ShipAndArchBranches) {
   EXPECT_EQ(header.rfind("index,gamma_1,X,Y,pX,pY,", 0), 0u) << header;
   EXPECT_NE(header.find(",is_saddle,lambda,omega_p"), std::string::npos) << header;
   EXPECT_EQ(header.find("b1"), std::string::npos) << header;
-  // The same with Newton, which takes larger steps here (see model_families_test.cpp).
+  // The same with Newton as the corrector.
   const auto newton = run_escape({"continue", "--model", "arch", "--set", "gamma_2=2e-5", "--from",
                                   "S1", "--param", "gamma_1", "--to", "1e-4", "--initial-step",
                                   "1e-5", "--max-step", "2e-5", "--corrector", "newton", "--json"});

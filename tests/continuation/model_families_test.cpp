@@ -73,10 +73,8 @@ TEST(continuationModelFamilies, ShipSaddlesDoNotMoveWithDamping) {
 // well in a generic fold rather than in a pitchfork). Found here: W2 and S1 meet at
 // gamma_1 = 9.449e-4 m; W1, S2 and H go on unchanged in type to kGamma1Max.
 //
-// The corrector is Newton, not Ceres: in the arch's SI units (states ~1e-3 m, forces ~N)
-// Ceres' Levenberg-Marquardt needs its full 10 iterations per step although every step
-// converges, so the step never grows (400 steps reach gamma_1 = 4e-5 where Newton needs 23
-// steps of 2 iterations to reach 4e-4). Both reach the same points.
+// The corrector is Ceres, as for every equilibrium family; the same branch with Newton is
+// checked against it at the end.
 
 constexpr double kGamma2 = 2e-5;  // [m], as in docs/models/arch.md
 constexpr double kGamma1Max = 1.2e-3;
@@ -109,10 +107,11 @@ State direct_solve(const std::string& name, double gamma_1) {
   return State::Zero();
 }
 
-EquilibriumBranch arch_family(const std::string& name) {
+EquilibriumBranch arch_family(const std::string& name,
+                              EquilibriumCorrector corrector = EquilibriumCorrector::kCeres) {
   EquilibriumContinuationOptions options;
   options.parameter_name = "gamma_1";
-  options.corrector = EquilibriumCorrector::kNewton;
+  options.corrector = corrector;
   // The states are ~1e-3 m: steps on the scale of the imperfection.
   options.continuation.initial_step = 1e-5;
   options.continuation.max_step = 2e-5;
@@ -174,6 +173,15 @@ TEST(continuationModelFamilies, ArchEquilibriaKeepTheirTypeAsTheImperfectionGrow
     EXPECT_TRUE(branch.special_points.empty());
     ASSERT_GE(branch.points.size(), 20u);
     check_arch_family(c, family, branch.points.size(), kGamma1Max + 1e-9);
+    // Newton as the corrector reaches the same end point.
+    const EquilibriumBranch newton = arch_family(c.name, EquilibriumCorrector::kNewton);
+    ASSERT_EQ(newton.branch.summary.stop_reason, ContinuationStopReason::kTargetReached);
+    EXPECT_LE(
+        (newton.state(newton.branch.points.size() - 1) - family.state(branch.points.size() - 1))
+            .cwiseAbs()
+            .maxCoeff(),
+        1e-12);
+    std::cout << c.name << ": " << branch.summary.BriefReport() << "\n";
   }
 }
 

@@ -47,8 +47,8 @@ int run_continue(const CommandContext& context) {
                                        "stop where the parameter falls to this value")(
       "max", po::value<double>(&upper), "stop where the parameter rises to this value")(
       "corrector", po::value<std::string>(&corrector)->default_value(corrector),
-      "ceres (Levenberg-Marquardt) or newton; Newton converges in fewer iterations on badly "
-      "scaled states such as the arch's")("json", po::bool_switch(&json), "JSON instead of CSV");
+      "ceres (Levenberg-Marquardt) or newton (plain Newton on the bordered system)")(
+      "json", po::bool_switch(&json), "JSON instead of CSV");
   if (!parse_command_line(context, {model_options(model), branch, output_options(output)})) {
     return kExitSuccess;
   }

@@ -19,8 +19,9 @@ struct BranchPoint {
   double step_size = 0.0;
   // Unit tangent (dx, ds) of the branch here, oriented in the direction of travel.
   Eigen::VectorXd tangent;
-  // Only with a stability callback: its eigenvalues (sorted by decreasing real part, then
-  // decreasing imaginary part) and how many have a positive real part.
+  // Only with a stability callback: its eigenvalues (sorted by decreasing real part, real
+  // parts equal to stability_tolerance counting as equal, then by decreasing imaginary part)
+  // and how many have a positive real part.
   Eigen::VectorXcd eigenvalues;
   std::optional<int> unstable_count;
 
