@@ -2,8 +2,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "escape/continuation/branch_csv.hpp"
 #include "escape/continuation/branch_json.hpp"
@@ -129,6 +131,51 @@ TEST(continuationBranchCsv, EquilibriumColumns) {
   const std::string row0 =
       text.substr(text.find('\n') + 1, text.find('\n', text.find('\n') + 1) - text.find('\n') - 1);
   EXPECT_EQ(row0.substr(row0.size() - 6), ",1,2,3");
+}
+
+// Named per-point quantities: extra CSV columns and JSON keys, empty / null where absent,
+// and the input checks of add_point_quantities.
+TEST(continuationBranchCsv, PointQuantities) {
+  EquilibriumBranch family;
+  family.branch =
+      continue_branch(testing::circle_problem(), Eigen::VectorXd::Constant(1, 1.0), 0.0);
+  family.saddle.assign(family.branch.points.size(), std::nullopt);
+  const std::size_t n = family.branch.points.size();
+  // x0^2 and x0 + s where x0 > 0, nothing elsewhere.
+  add_point_quantities(family, {"square", "sum"}, [](const State& z, double s) {
+    return z[0] > 0 ? std::optional<std::vector<double>>(std::vector<double>{z[0] * z[0], z[0] + s})
+                    : std::nullopt;
+  });
+  ASSERT_EQ(family.quantities.size(), 2u);
+  ASSERT_EQ(family.quantities[0].values.size(), n);
+  EXPECT_EQ(family.quantities[0].name, "square");
+  EXPECT_EQ(*family.quantities[0].values[0], 1.0);  // the start x0 = 1, s = 0
+  EXPECT_EQ(*family.quantities[1].values[0], 1.0);
+  std::ostringstream out;
+  write_branch_csv(family, out);
+  EXPECT_EQ(first_line(out.str()).substr(first_line(out.str()).size() - 35),
+            "is_saddle,lambda,omega_p,square,sum");
+  const nlohmann::ordered_json json = branch_to_json(family);
+  EXPECT_EQ(json["points"][0]["square"], 1.0);
+  bool some_null = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_EQ(json["points"][i]["sum"].is_null(), !family.quantities[1].values[i].has_value());
+    some_null = some_null || json["points"][i]["sum"].is_null();
+  }
+  EXPECT_TRUE(some_null);  // the circle has x0 < 0 on its far side
+
+  auto f = [](const State&, double) {
+    return std::optional<std::vector<double>>(std::vector<double>{1.0});
+  };
+  EXPECT_THROW(add_point_quantities(family, {"square"}, f), std::invalid_argument);  // taken
+  EXPECT_THROW(add_point_quantities(family, {"s"}, f), std::invalid_argument);       // parameter
+  EXPECT_THROW(add_point_quantities(family, {}, f), std::invalid_argument);
+  EXPECT_THROW(add_point_quantities(family, {"a", "b"}, f), std::invalid_argument);  // 1 value
+  EXPECT_THROW(add_point_quantities(family, {"a"}, {}), std::invalid_argument);
+  family.quantities[0].values.pop_back();
+  std::ostringstream bad;
+  EXPECT_THROW(write_branch_csv(family, bad), std::invalid_argument);
+  EXPECT_THROW(branch_to_json(family), std::invalid_argument);
 }
 
 }  // namespace
