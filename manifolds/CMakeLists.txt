@@ -7,7 +7,10 @@ escape_add_library(manifolds
     src/neck_classifier.cpp
     src/power_law_fit.cpp
     src/stable_manifold_boundary.cpp
+    src/lyapunov_orbit.cpp
+    src/stable_tube.cpp
   DEPENDS
     escape::core
+    escape::continuation
     Boost::headers
     Threads::Threads)

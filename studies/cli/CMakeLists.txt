@@ -10,6 +10,7 @@ add_library(escape_cli STATIC
   src/boundary_command.cpp
   src/continue_command.cpp
   src/linearize_command.cpp
+  src/lyapunov_command.cpp
   src/models_command.cpp
   src/transition_command.cpp)
 add_library(escape::cli ALIAS escape_cli)

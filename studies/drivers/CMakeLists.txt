@@ -53,3 +53,7 @@ escape_add_study(boundary_convergence SOURCES boundary_convergence.cpp
                  LIBS escape_study_linear_ball escape::manifolds)
 escape_add_study(pcr3bp_drag_transit SOURCES pcr3bp_drag_transit.cpp
                  LIBS escape_study_linear_ball escape::manifolds)
+
+# The nonlinear transition tube (stable tube of the Lyapunov orbit) of the rotating ball.
+escape_add_study(transition_tube_nonlinear_rotating SOURCES transition_tube_nonlinear.cpp
+                 LIBS escape_study_linear_ball escape::manifolds)

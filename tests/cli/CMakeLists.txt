@@ -10,6 +10,7 @@ escape_add_test(cli_tests
     cli_test.cpp
     json_test.cpp
     linearize_command_test.cpp
+    lyapunov_command_test.cpp
     models_command_test.cpp
     transition_command_test.cpp
   LIBS escape_cli escape::core)

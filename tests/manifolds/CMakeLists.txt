@@ -8,5 +8,7 @@ escape_add_test(manifolds_tests
     neck_classifier_test.cpp
     power_law_fit_test.cpp
     stable_manifold_boundary_test.cpp
+    lyapunov_orbit_test.cpp
+    stable_tube_test.cpp
   LIBS escape::manifolds)
 target_include_directories(manifolds_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../core)

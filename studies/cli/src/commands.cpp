@@ -101,6 +101,34 @@ const std::vector<Command>& commands() {
        "Example:\n"
        "  escape linearize --model ball --set omega=1.5 --set c_d=0.1\n",
        run_linearize},
+      {"lyapunov",
+       "the family of Lyapunov periodic orbits of a conservative saddle over an energy range",
+       "Lyapunov periodic orbits around the named saddle (--from, e.g. L1; default the model's\n"
+       "first equilibrium) at energies h = H - H(saddle) in --energy-range a:b. Each orbit is\n"
+       "found by differential correction (Newton with the exact monodromy matrix from the\n"
+       "variational equations) on the section q2 = 0 of the saddle's normal form, at fixed\n"
+       "energy; the family is followed from h = a to h = b by pseudo-arclength continuation\n"
+       "in h. The first orbit starts from the linear periodic orbit, so take a small. The\n"
+       "model must be conservative (no damping / drag).\n"
+       "\n"
+       "--orbits N (N >= 2) reports N orbits at energies evenly spaced in [a, b], each\n"
+       "corrected at its own energy; without it every point of the continuation is reported.\n"
+       "\n"
+       "Output. CSV by default: index, energy, hamiltonian (H on the orbit), period,\n"
+       "stability_index ((lambda_u + 1/lambda_u) / 2), the four Floquet multipliers (re, im;\n"
+       "lambda_u, the trivial pair near 1, 1/lambda_u), the initial state (the model's\n"
+       "coordinates), periodicity_residual (max |z(T) - z(0)|), iterations, residual, stop.\n"
+       "--json: model, parameters, equilibrium, lambda, omega_p, linear_period (2 pi /\n"
+       "omega_p), energy_range, `orbits` [{energy, hamiltonian, period, multipliers [[re, im],\n"
+       "...], stability_index, state, periodicity_residual, summary {stop, iterations,\n"
+       "residual, tolerance}}] and `summary` {complete, message, orbits, continuation\n"
+       "{stop_reason, steps, rejected_steps, newton_iterations, max_residual}, wall_time}.\n"
+       "Exit status 1 if the family is incomplete (the orbits found are still printed).\n"
+       "\n"
+       "Example:\n"
+       "  escape lyapunov --model pcr3bp --set mu=9.537e-4 --from L1 --energy-range 1e-4:1e-3 \\\n"
+       "      --orbits 5 --json\n",
+       run_lyapunov},
       {"models", "list the built-in models, their parameters, coordinates and equilibria",
        "Example:\n"
        "  escape models\n"

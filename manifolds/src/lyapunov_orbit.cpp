@@ -1,0 +1,468 @@
+#include "escape/manifolds/lyapunov_orbit.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+namespace escape {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+std::string format(double value) {
+  std::ostringstream out;
+  out.precision(6);
+  out << value;
+  return out.str();
+}
+
+// Normal-form indices of the unknowns y = (q1, p1, p2) and of the section coordinate q2.
+constexpr std::array<int, 3> kUnknowns = {0, 2, 3};
+constexpr int kSectionIndex = 1;
+
+// One return to Sigma = {q2 = 0} from the start point with section coordinates y: the
+// residual F(y; h), its Jacobian dF/dy and what the orbit needs afterwards.
+struct ReturnMap {
+  bool ok = false;
+  std::string failure;
+  double period = 0.0;
+  State z0 = State::Zero();
+  State z_return = State::Zero();
+  Matrix4 monodromy = Matrix4::Identity();
+  Eigen::Vector3d residual = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d jacobian = Eigen::Matrix3d::Zero();
+};
+
+class ReturnProblem {
+ public:
+  ReturnProblem(const DynamicalSystem& system, const Saddle& saddle,
+                const LyapunovOrbitOptions& options)
+      : system_(system),
+        saddle_(saddle),
+        options_(options),
+        section_normal_(saddle.normal_form.C_inverse.row(kSectionIndex).transpose()),
+        saddle_energy_(system.hamiltonian(saddle.state())),
+        linear_period_(2.0 * std::numbers::pi / saddle.normal_form.omega_p),
+        time_limit_(options.max_period_factor * linear_period_) {}
+
+  double saddle_energy() const { return saddle_energy_; }
+
+  // Return-map evaluations so far (each one integration of the variational equations over
+  // a revolution).
+  long evaluations() const { return evaluations_; }
+
+  ReturnMap evaluate(const Eigen::Vector3d& y, double energy) const {
+    ++evaluations_;
+    ReturnMap r;
+    r.z0 = lyapunov_section_state(saddle_, y);
+    const State& z_star = saddle_.state();
+    const State n = section_normal_;
+    auto g = [n, z_star](double, const State& z) { return n.dot(z - z_star); };
+    // Start on Sigma with q2 decreasing: the half-way crossing (q2 increasing) first, then
+    // the full return (q2 decreasing). Two stages, so that a start a round-off away from
+    // Sigma can never count as the return.
+    const FlowEvent half{"q2 = 0 increasing", g, EventDirection::kIncreasing, true};
+    const FlowEvent full{"q2 = 0 decreasing", g, EventDirection::kDecreasing, true};
+    const VariationalResult first = integrate_variational(system_, r.z0, Matrix4::Identity(), 0.0,
+                                                          time_limit_, {half}, options_.flow);
+    if (first.flow.stop != FlowStop::kTerminalEvent) {
+      r.failure = "no half-way crossing of q2 = 0 within t = " + format(time_limit_) + " (" +
+                  first.flow.message + ")";
+      return r;
+    }
+    const VariationalResult second =
+        integrate_variational(system_, first.flow.z_final, first.tangents_final, first.flow.t_final,
+                              time_limit_, {full}, options_.flow);
+    if (second.flow.stop != FlowStop::kTerminalEvent) {
+      r.failure = "no return to q2 = 0 within t = " + format(time_limit_) + " (" +
+                  second.flow.message + ")";
+      return r;
+    }
+    r.period = second.flow.t_final;
+    // A return after a small fraction of the linear period is a wiggle across Sigma, not a
+    // revolution (and z(T) ~ z0 there would attract Newton to a spurious solution).
+    if (first.flow.t_final < 0.1 * linear_period_ || r.period < 0.25 * linear_period_) {
+      r.failure = "return to q2 = 0 after t = " + format(r.period) +
+                  ", far below the linear period " + format(linear_period_);
+      return r;
+    }
+    r.z_return = second.flow.z_final;
+    r.monodromy = second.tangents_final;
+    // The return map's derivative, with the return time eliminated.
+    const State f = system_.vector_field(r.z_return);
+    const double crossing_speed = n.dot(f);
+    if (!(std::abs(crossing_speed) > 0.0)) {
+      r.failure = "the orbit touches q2 = 0 tangentially at the return";
+      return r;
+    }
+    const Matrix4 projector = Matrix4::Identity() - f * n.transpose() / crossing_speed;
+    const Matrix4 d_normal =
+        saddle_.normal_form.C_inverse * projector * r.monodromy * saddle_.normal_form.C;
+    const State w0 = saddle_.normal_form.to_normal(r.z0 - z_star);
+    const State w1 = saddle_.normal_form.to_normal(r.z_return - z_star);
+    const State grad_h = system_.hamiltonian_gradient(r.z0);
+    const Eigen::RowVector4d energy_row = grad_h.transpose() * saddle_.normal_form.C;
+    r.residual << w1[0] - w0[0], w1[2] - w0[2], system_.hamiltonian(r.z0) - saddle_energy_ - energy;
+    for (int j = 0; j < 3; ++j) {
+      const int c = kUnknowns[static_cast<std::size_t>(j)];
+      r.jacobian(0, j) = d_normal(0, c) - (c == 0 ? 1.0 : 0.0);
+      r.jacobian(1, j) = d_normal(2, c) - (c == 2 ? 1.0 : 0.0);
+      r.jacobian(2, j) = energy_row[c];
+    }
+    r.ok = r.residual.allFinite() && r.jacobian.allFinite();
+    if (!r.ok) r.failure = "non-finite residual or jacobian";
+    return r;
+  }
+
+ private:
+  const DynamicalSystem& system_;
+  const Saddle& saddle_;
+  const LyapunovOrbitOptions& options_;
+  State section_normal_;
+  double saddle_energy_;
+  double linear_period_;
+  double time_limit_;
+  mutable long evaluations_ = 0;
+};
+
+void fill_orbit(const DynamicalSystem& system, const ReturnMap& map, const Eigen::Vector3d& y,
+                double saddle_energy, LyapunovOrbit* orbit) {
+  orbit->initial_state = map.z0;
+  orbit->section_coordinates = y;
+  orbit->hamiltonian = system.hamiltonian(map.z0);
+  orbit->energy = orbit->hamiltonian - saddle_energy;
+  orbit->period = map.period;
+  orbit->monodromy = map.monodromy;
+  orbit->periodicity_residual = (map.z_return - map.z0).cwiseAbs().maxCoeff();
+  Eigen::EigenSolver<Matrix4> eig(map.monodromy, false);
+  std::array<std::complex<double>, 4> values;
+  for (int i = 0; i < 4; ++i) values[static_cast<std::size_t>(i)] = eig.eigenvalues()[i];
+  // lambda_u first, 1 / lambda_u last, the trivial pair (closest to 1) in between.
+  std::sort(values.begin(), values.end(),
+            [](const auto& a, const auto& b) { return std::abs(a) > std::abs(b); });
+  if (values[1].real() < values[2].real()) {
+    std::swap(values[1], values[2]);
+  }
+  orbit->multipliers = values;
+  orbit->stability_index = 0.5 * (values[0].real() + values[3].real());
+}
+
+void check_input(const DynamicalSystem& system, const Saddle& saddle, double energy,
+                 const LyapunovOrbitOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("lyapunov_orbit: " + error);
+  if (!(energy > 0.0) || !std::isfinite(energy)) {
+    throw std::invalid_argument("lyapunov_orbit: energy h = " + format(energy) +
+                                " must be positive and finite");
+  }
+  if (!system.is_conservative()) {
+    throw std::invalid_argument(
+        "lyapunov_orbit: the system is not conservative (a Lyapunov orbit needs c_d = 0 / no "
+        "drag)");
+  }
+  if (!(saddle.normal_form.omega_p > 0.0) || !(saddle.normal_form.lambda > 0.0)) {
+    throw std::invalid_argument("lyapunov_orbit: the saddle has no centre frequency omega_p = " +
+                                format(saddle.normal_form.omega_p));
+  }
+}
+
+}  // namespace
+
+bool LyapunovOrbitOptions::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& text) {
+    if (error != nullptr) *error = text;
+    return false;
+  };
+  if (!(residual_tolerance > 0.0)) {
+    return fail("residual_tolerance = " + format(residual_tolerance) + " must be positive");
+  }
+  if (!(step_tolerance >= 0.0)) {
+    return fail("step_tolerance = " + format(step_tolerance) + " must be >= 0");
+  }
+  if (max_iterations < 1) {
+    return fail("max_iterations = " + std::to_string(max_iterations) + " must be >= 1");
+  }
+  if (!(max_period_factor > 1.0) || !std::isfinite(max_period_factor)) {
+    return fail("max_period_factor = " + format(max_period_factor) + " must be > 1");
+  }
+  if (flow.method == FlowMethod::kBdf) {
+    return fail("flow.method = bdf: the variational equations need another method");
+  }
+  return flow.IsValid(error);
+}
+
+bool LyapunovFamilyOptions::IsValid(std::string* error) const {
+  if (!orbit.IsValid(error)) return false;
+  if (orbits == 1 || orbits < 0) {
+    if (error != nullptr) *error = "orbits = " + std::to_string(orbits) + " must be 0 or >= 2";
+    return false;
+  }
+  return continuation.IsValid(error);
+}
+
+std::string to_string(LyapunovStop stop) {
+  switch (stop) {
+    case LyapunovStop::kConverged:
+      return "converged";
+    case LyapunovStop::kMaxIterations:
+      return "max iterations";
+    case LyapunovStop::kNoReturn:
+      return "no return to the section";
+    case LyapunovStop::kSingularJacobian:
+      return "singular jacobian";
+  }
+  return "unknown";
+}
+
+std::string LyapunovSummary::BriefReport() const {
+  std::ostringstream out;
+  out << "lyapunov orbit: " << to_string(stop) << ", " << iterations << " iterations, "
+      << integrations << " integrations, residual " << residual << " (tolerance " << tolerance
+      << "), " << wall_seconds << " s";
+  if (!message.empty()) out << ": " << message;
+  return out.str();
+}
+
+State lyapunov_section_state(const Saddle& saddle, const Eigen::Vector3d& y) {
+  State w = State::Zero();
+  for (int j = 0; j < 3; ++j) w[kUnknowns[static_cast<std::size_t>(j)]] = y[j];
+  return saddle.state() + saddle.normal_form.from_normal(w);
+}
+
+namespace {
+
+Eigen::Vector3d linear_guess(const Saddle& saddle, double energy) {
+  return Eigen::Vector3d(0.0, 0.0, -std::sqrt(2.0 * energy / saddle.normal_form.omega_p));
+}
+
+// Newton on F(y; h) = 0 from y (no fallback).
+LyapunovOrbit correct_orbit(const DynamicalSystem& system, const Saddle& saddle, double energy,
+                            const LyapunovOrbitOptions& options, Eigen::Vector3d y) {
+  const auto start = Clock::now();
+  const ReturnProblem problem(system, saddle, options);
+
+  LyapunovOrbit orbit;
+  LyapunovSummary& s = orbit.summary;
+  s.tolerance = options.residual_tolerance;
+  ReturnMap map = problem.evaluate(y, energy);
+  s.integrations = 1;
+  double residual = map.ok ? map.residual.cwiseAbs().maxCoeff() : INFINITY;
+  while (true) {
+    if (!map.ok) {
+      s.stop = LyapunovStop::kNoReturn;
+      s.message = map.failure;
+      break;
+    }
+    if (residual <= options.residual_tolerance) {
+      s.stop = LyapunovStop::kConverged;
+      break;
+    }
+    if (s.iterations >= options.max_iterations) {
+      s.stop = LyapunovStop::kMaxIterations;
+      s.message =
+          "residual " + format(residual) + " after " + std::to_string(s.iterations) + " iterations";
+      break;
+    }
+    Eigen::FullPivLU<Eigen::Matrix3d> lu(map.jacobian);
+    if (!lu.isInvertible()) {
+      s.stop = LyapunovStop::kSingularJacobian;
+      s.message = "the Newton matrix is singular at residual " + format(residual);
+      break;
+    }
+    const Eigen::Vector3d step = -lu.solve(map.residual);
+    ++s.iterations;
+
+    // Backtracking: halve the step while the residual grows (or the orbit is lost).
+    double factor = 1.0;
+    ReturnMap trial;
+    double trial_residual = INFINITY;
+    for (int halving = 0; halving < 6; ++halving, factor *= 0.5) {
+      trial = problem.evaluate(y + factor * step, energy);
+      ++s.integrations;
+      trial_residual = trial.ok ? trial.residual.cwiseAbs().maxCoeff() : INFINITY;
+      if (trial_residual < residual || trial_residual <= options.residual_tolerance) break;
+    }
+    const bool small_step =
+        factor * step.cwiseAbs().maxCoeff() <= options.step_tolerance * std::max(1.0, y.norm());
+    if (!(trial_residual < residual) && !small_step) {
+      s.stop = LyapunovStop::kMaxIterations;
+      s.message = "no decrease of the residual " + format(residual) + " along the Newton step";
+      break;
+    }
+    if (trial.ok) {
+      y += factor * step;
+      map = trial;
+      residual = trial_residual;
+    }
+    if (small_step && residual <= 100.0 * options.residual_tolerance) {
+      s.stop = LyapunovStop::kConverged;
+      s.message = "step below step_tolerance";
+      break;
+    }
+  }
+  s.residual = residual;
+  if (map.ok) fill_orbit(system, map, y, problem.saddle_energy(), &orbit);
+  s.wall_seconds = seconds_since(start);
+  return orbit;
+}
+
+// Pseudo-arclength branch of F(y; h) = 0 from the corrected (y0, h0) to h_end.
+Branch trace_branch(const ReturnProblem& returns, const Eigen::Vector3d& y0, double h0,
+                    double h_end, const ContinuationOptions& base) {
+  ContinuationProblem problem;
+  problem.parameter_name = "energy";
+  problem.state_names = {"q1", "p1", "p2"};
+  problem.function = [&returns](const Eigen::VectorXd& x, double s, Eigen::VectorXd* residual,
+                                Eigen::MatrixXd* jacobian) {
+    const ReturnMap map = returns.evaluate(Eigen::Vector3d(x), s);
+    if (!map.ok) return false;
+    *residual = map.residual;
+    if (jacobian != nullptr) {
+      jacobian->setZero(3, 4);
+      jacobian->leftCols<3>() = map.jacobian;
+      (*jacobian)(2, 3) = -1.0;
+    }
+    return true;
+  };
+  ContinuationOptions continuation = base;
+  continuation.target_parameter = h_end;
+  return continue_branch(problem, Eigen::VectorXd(y0), h0, continuation);
+}
+
+}  // namespace
+
+LyapunovOrbit lyapunov_orbit(const DynamicalSystem& system, const Saddle& saddle, double energy,
+                             const LyapunovOrbitOptions& options,
+                             const std::optional<Eigen::Vector3d>& guess) {
+  check_input(system, saddle, energy, options);
+  if (guess) {
+    if (!guess->allFinite()) throw std::invalid_argument("lyapunov_orbit: the guess is not finite");
+    return correct_orbit(system, saddle, energy, options, *guess);
+  }
+  const auto start = Clock::now();
+  LyapunovOrbit direct =
+      correct_orbit(system, saddle, energy, options, linear_guess(saddle, energy));
+  if (direct.summary.converged()) return direct;
+  // Too far from the linear orbit for single shooting over a period (an error delta in q1
+  // grows like exp(lambda T)): find an energy where the linear guess converges and continue
+  // the family from there.
+  int integrations = direct.summary.integrations;
+  double h0 = energy;
+  LyapunovOrbit small;
+  for (int halving = 0; halving < 40 && !small.summary.converged(); ++halving) {
+    h0 *= 0.25;
+    small = correct_orbit(system, saddle, h0, options, linear_guess(saddle, h0));
+    integrations += small.summary.integrations;
+  }
+  if (!small.summary.converged()) {
+    direct.summary.message += "; no energy below h converged from the linear guess either";
+    return direct;
+  }
+  const ReturnProblem returns(system, saddle, options);
+  const Branch branch = trace_branch(returns, small.section_coordinates, h0, energy,
+                                     LyapunovFamilyOptions::default_continuation());
+  integrations += static_cast<int>(returns.evaluations());
+  if (branch.summary.stop_reason != ContinuationStopReason::kTargetReached) {
+    direct.summary.message +=
+        "; continuation from h = " + format(h0) + " stopped: " + branch.summary.BriefReport();
+    return direct;
+  }
+  LyapunovOrbit orbit =
+      correct_orbit(system, saddle, energy, options, Eigen::Vector3d(branch.points.back().state));
+  orbit.summary.integrations += integrations;
+  orbit.summary.message = "continued in h from h = " + format(h0) + " (" +
+                          std::to_string(branch.summary.steps) + " steps)" +
+                          (orbit.summary.message.empty() ? "" : "; " + orbit.summary.message);
+  orbit.summary.wall_seconds = seconds_since(start);
+  return orbit;
+}
+
+LyapunovFamily lyapunov_family(const DynamicalSystem& system, const Saddle& saddle, double h_start,
+                               double h_end, const LyapunovFamilyOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("lyapunov_family: " + error);
+  check_input(system, saddle, h_start, options.orbit);
+  check_input(system, saddle, h_end, options.orbit);
+  if (h_start == h_end) {
+    throw std::invalid_argument("lyapunov_family: h_start = h_end = " + format(h_start));
+  }
+  const auto start = Clock::now();
+  LyapunovFamily family;
+  const LyapunovOrbit first = lyapunov_orbit(system, saddle, h_start, options.orbit);
+  if (!first.summary.converged()) {
+    family.message = "the first orbit (h = " + format(h_start) +
+                     ") did not converge: " + first.summary.BriefReport();
+    family.wall_seconds = seconds_since(start);
+    return family;
+  }
+
+  const ReturnProblem returns(system, saddle, options.orbit);
+  family.branch =
+      trace_branch(returns, first.section_coordinates, h_start, h_end, options.continuation);
+  ContinuationOptions continuation = options.continuation;
+  const auto& points = family.branch.points;
+  bool all_converged = true;
+
+  if (options.orbits == 0) {
+    for (const BranchPoint& p : points) {
+      const Eigen::Vector3d y(p.state);
+      const ReturnMap map = returns.evaluate(y, p.parameter);
+      LyapunovOrbit orbit;
+      orbit.summary.iterations = p.newton_iterations;
+      orbit.summary.integrations = 1;
+      orbit.summary.tolerance = continuation.corrector.residual_tolerance;
+      if (map.ok) {
+        fill_orbit(system, map, y, returns.saddle_energy(), &orbit);
+        orbit.summary.residual = map.residual.cwiseAbs().maxCoeff();
+        orbit.summary.stop = LyapunovStop::kConverged;
+        orbit.summary.message = "point of the continuation branch";
+      } else {
+        orbit.summary.message = map.failure;
+        all_converged = false;
+      }
+      family.orbits.push_back(orbit);
+    }
+  } else {
+    for (int k = 0; k < options.orbits; ++k) {
+      const double h = h_start + (h_end - h_start) * k / (options.orbits - 1);
+      // Guess: linear interpolation between the branch points around h (nearest otherwise).
+      Eigen::Vector3d guess = first.section_coordinates;
+      double best = INFINITY;
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        const double d = std::abs(points[i].parameter - h);
+        if (d < best) {
+          best = d;
+          guess = Eigen::Vector3d(points[i].state);
+        }
+        if (i + 1 < points.size()) {
+          const double a = points[i].parameter, b = points[i + 1].parameter;
+          if ((a - h) * (b - h) <= 0.0 && a != b) {
+            const double t = (h - a) / (b - a);
+            guess = Eigen::Vector3d((1.0 - t) * points[i].state + t * points[i + 1].state);
+            best = 0.0;
+          }
+        }
+      }
+      LyapunovOrbit orbit = lyapunov_orbit(system, saddle, h, options.orbit, guess);
+      all_converged = all_converged && orbit.summary.converged();
+      family.orbits.push_back(std::move(orbit));
+    }
+  }
+  const bool reached = family.branch.summary.stop_reason == ContinuationStopReason::kTargetReached;
+  family.complete = reached && all_converged;
+  family.message = family.branch.summary.BriefReport();
+  if (!all_converged) family.message += "; some orbits did not converge";
+  family.wall_seconds = seconds_since(start);
+  return family;
+}
+
+}  // namespace escape

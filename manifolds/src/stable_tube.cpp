@@ -1,0 +1,308 @@
+#include "escape/manifolds/stable_tube.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <boost/math/tools/toms748_solve.hpp>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+namespace escape {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+std::string format(double value) {
+  std::ostringstream out;
+  out.precision(6);
+  out << value;
+  return out.str();
+}
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+}  // namespace
+
+bool StableTubeOptions::IsValid(std::string* error) const {
+  auto fail = [error](const std::string& text) {
+    if (error != nullptr) *error = text;
+    return false;
+  };
+  if (!(displacement > 0.0) || !std::isfinite(displacement)) {
+    return fail("displacement = " + format(displacement) + " must be positive and finite");
+  }
+  if (orbit_points < 8) {
+    return fail("orbit_points = " + std::to_string(orbit_points) + " must be >= 8");
+  }
+  if (!(time_limit_periods > 0.0) || !std::isfinite(time_limit_periods)) {
+    return fail("time_limit_periods = " + format(time_limit_periods) + " must be positive");
+  }
+  if (!(phase_tolerance > 0.0)) {
+    return fail("phase_tolerance = " + format(phase_tolerance) + " must be positive");
+  }
+  if (max_ray_iterations < 1) {
+    return fail("max_ray_iterations = " + std::to_string(max_ray_iterations) + " must be >= 1");
+  }
+  if (flow.method == FlowMethod::kBdf) {
+    return fail("flow.method = bdf: the variational equations need another method");
+  }
+  return flow.IsValid(error);
+}
+
+std::string StableTubeSummary::BriefReport() const {
+  std::ostringstream out;
+  out << "stable tube: " << points_ok << "/" << points << " points, " << integrations
+      << " integrations, max angle error " << max_angle_error << ", " << wall_seconds << " s";
+  return out.str();
+}
+
+std::vector<Eigen::Vector2d> StableTubeTrace::curve() const {
+  std::vector<Eigen::Vector2d> out;
+  for (const auto& p : points) {
+    if (p.ok) out.push_back(p.point);
+  }
+  return out;
+}
+
+StableTube::StableTube(const DynamicalSystem& system, const Saddle& saddle,
+                       const LyapunovOrbit& orbit, const StableTubeOptions& options)
+    : system_(system), saddle_(saddle), orbit_(orbit), options_(options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("StableTube: " + error);
+  if (!system.is_conservative()) {
+    throw std::invalid_argument("StableTube: the system is not conservative");
+  }
+  if (!(orbit.period > 0.0) || !orbit.initial_state.allFinite()) {
+    throw std::invalid_argument(
+        "StableTube: the orbit has no period (period = " + format(orbit.period) + ")");
+  }
+  // The stable eigenvector of the monodromy: the real eigenvalue of smallest modulus.
+  Eigen::EigenSolver<Matrix4> eig(orbit.monodromy, true);
+  int k = 0;
+  for (int i = 1; i < 4; ++i) {
+    if (std::abs(eig.eigenvalues()[i]) < std::abs(eig.eigenvalues()[k])) k = i;
+  }
+  const std::complex<double> mu = eig.eigenvalues()[k];
+  if (std::abs(mu.imag()) > 1e-9 || !(std::abs(mu.real()) < 0.5)) {
+    throw std::invalid_argument("StableTube: the smallest multiplier (" + format(mu.real()) + ", " +
+                                format(mu.imag()) +
+                                ") is not a real stable multiplier 1 / lambda_u");
+  }
+  stable_multiplier_ = mu.real();
+  State v = eig.eigenvectors().col(k).real();
+  v.normalize();
+
+  // Globalize backward along the orbit (v_s grows backward: a stable propagation).
+  const int n = options.orbit_points;
+  const double period = orbit.period;
+  State z = orbit.initial_state;
+  for (int i = 0; i < n; ++i) {
+    phases_.push_back(period * i / n);
+    states_.push_back(z);
+    directions_.push_back(v);
+    if (i + 1 == n) break;
+    const VariationalResult r = integrate_variational(system, z, TangentMatrix(v), -phases_.back(),
+                                                      -period * (i + 1) / n, {}, options.flow);
+    ++globalization_integrations_;
+    if (!r.flow.ok()) {
+      throw std::runtime_error("StableTube: integration along the orbit failed: " + r.flow.message);
+    }
+    z = r.flow.z_final;
+    v = r.tangents_final.col(0).normalized();
+  }
+}
+
+std::pair<State, State> StableTube::at(double phase) const {
+  const double period = orbit_.period;
+  if (!(phase >= 0.0) || !(phase <= period)) {
+    throw std::invalid_argument("StableTube::at: phase " + format(phase) + " outside [0, " +
+                                format(period) + "]");
+  }
+  const int n = options_.orbit_points;
+  const int k = std::min(n - 1, static_cast<int>(std::floor(phase / period * n)));
+  const double from = phases_[static_cast<std::size_t>(k)];
+  if (phase == from)
+    return {states_[static_cast<std::size_t>(k)], directions_[static_cast<std::size_t>(k)]};
+  const VariationalResult r = integrate_variational(
+      system_, states_[static_cast<std::size_t>(k)],
+      TangentMatrix(directions_[static_cast<std::size_t>(k)]), -from, -phase, {}, options_.flow);
+  if (!r.flow.ok()) {
+    throw std::runtime_error("StableTube::at: integration along the orbit failed: " +
+                             r.flow.message);
+  }
+  return {r.flow.z_final, State(r.tangents_final.col(0).normalized())};
+}
+
+TubePoint StableTube::point_at_phase(double phase, const SectionPlane& plane) const {
+  TubePoint p;
+  p.phase = phase;
+  const auto [z, v] = at(phase);
+  const std::size_t k = std::min(
+      static_cast<std::size_t>(phase / orbit_.period * options_.orbit_points), phases_.size() - 1);
+  p.integrations = phase == phases_[k] ? 0 : 1;  // at(): a short integration off the grid
+  // The branch: approach from the left means a displacement with q1 - p1 < 0.
+  const State w = saddle_.normal_form.to_normal(v);
+  const double neck = w[0] - w[2];
+  const double wanted = options_.side == TubeSide::kLeft ? -1.0 : 1.0;
+  const double sigma = neck * wanted >= 0.0 ? 1.0 : -1.0;
+  State start = z + sigma * options_.displacement * v;
+  // Back onto H = H(z0) (one gradient step; the energy error is O(eps^2)).
+  const State grad = system_.hamiltonian_gradient(start);
+  start -= (system_.hamiltonian(start) - orbit_.hamiltonian) / grad.squaredNorm() * grad;
+  p.start = start;
+
+  const int c = plane.coordinate;
+  const double value = saddle_.state()[c] + plane.displacement;
+  const FlowEvent section{"section", [c, value](double, const State& s) { return s[c] - value; },
+                          EventDirection::kAny, true};
+  const double t_limit = options_.time_limit_periods * orbit_.period;
+  const FlowResult r = integrate(system_, start, 0.0, -t_limit, {section}, options_.flow);
+  ++p.integrations;
+  if (r.stop != FlowStop::kTerminalEvent) {
+    p.failure =
+        "no crossing of the section within " + format(t_limit) + " backward (" + r.message + ")";
+    return p;
+  }
+  p.crossing = r.z_final;
+  p.flight_time = -r.t_final;
+  // Forward in time the orbit must cross towards the orbit's side of the section.
+  const double towards = options_.side == TubeSide::kLeft ? 1.0 : -1.0;
+  if (system_.vector_field(p.crossing)[c] * towards <= 0.0) {
+    p.failure = "the first backward crossing moves away from the saddle";
+    return p;
+  }
+  p.point = Eigen::Vector2d(p.crossing[plane.u] - saddle_.state()[plane.u],
+                            p.crossing[plane.v] - saddle_.state()[plane.v]);
+  p.ok = true;
+  return p;
+}
+
+StableTubeTrace StableTube::trace(const SectionPlane& plane) const {
+  const auto start = Clock::now();
+  StableTubeTrace out;
+  for (double phase : phases_) {
+    out.points.push_back(point_at_phase(phase, plane));
+    out.summary.integrations += out.points.back().integrations;
+    out.summary.points_ok += out.points.back().ok ? 1 : 0;
+  }
+  out.summary.points = static_cast<int>(out.points.size());
+  out.summary.integrations += globalization_integrations_;
+  out.summary.wall_seconds = seconds_since(start);
+  return out;
+}
+
+StableTubeTrace StableTube::trace_on_rays(const SectionPlane& plane, const Ellipse2& reference,
+                                          int rays,
+                                          const std::optional<Eigen::Vector2d>& center) const {
+  if (rays < 3) {
+    throw std::invalid_argument("StableTube::trace_on_rays: rays = " + std::to_string(rays) +
+                                " must be >= 3");
+  }
+  const auto start = Clock::now();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(reference.shape);
+  const Eigen::Matrix2d to_unit = eig.operatorSqrt();
+  const Eigen::Vector2d c = center.value_or(reference.center);
+  auto angle_of = [&](const Eigen::Vector2d& point) {
+    const Eigen::Vector2d w = to_unit * (point - c);
+    return std::atan2(w[1], w[0]);
+  };
+
+  StableTubeTrace coarse = trace(plane);
+  StableTubeTrace out;
+  out.summary.integrations = coarse.summary.integrations;
+  if (coarse.summary.points_ok != coarse.summary.points) {
+    for (const auto& p : coarse.points) {
+      if (!p.ok) throw std::runtime_error("StableTube::trace_on_rays: " + p.failure);
+    }
+  }
+  // Unwrapped angles of the coarse trace, closed by the first point at phase T.
+  const int n = static_cast<int>(coarse.points.size());
+  std::vector<double> unwrapped(static_cast<std::size_t>(n + 1));
+  unwrapped[0] = angle_of(coarse.points[0].point);
+  for (int k = 1; k <= n; ++k) {
+    const double a = angle_of(coarse.points[static_cast<std::size_t>(k % n)].point);
+    const double prev = unwrapped[static_cast<std::size_t>(k - 1)];
+    unwrapped[static_cast<std::size_t>(k)] = prev + std::remainder(a - prev, kTwoPi);
+  }
+  const double winding = (unwrapped[static_cast<std::size_t>(n)] - unwrapped[0]) / kTwoPi;
+  if (std::abs(std::abs(winding) - 1.0) > 1e-6) {
+    throw std::runtime_error("StableTube::trace_on_rays: the trace winds " + format(winding) +
+                             " times around the centre, not once");
+  }
+  const double period = orbit_.period;
+  for (int j = 0; j < rays; ++j) {
+    const double theta = kTwoPi * j / rays;
+    // The coarse interval [phi_k, phi_k+1] whose angles bracket theta (mod 2 pi).
+    int k = -1;
+    double shifted = theta;
+    for (int i = 0; i < n && k < 0; ++i) {
+      const double a = unwrapped[static_cast<std::size_t>(i)];
+      const double b = unwrapped[static_cast<std::size_t>(i + 1)];
+      const double t = a + std::remainder(theta - a, kTwoPi);  // theta's copy nearest a
+      if ((t - a) * (t - b) <= 0.0) {
+        k = i;
+        shifted = t;
+      }
+    }
+    TubePoint point;
+    point.angle = theta;
+    if (k < 0) {
+      point.failure = "no interval of the coarse trace brackets the ray";
+      out.points.push_back(point);
+      continue;
+    }
+    int evaluations = 0;
+    std::string failure;
+    auto f = [&](double phase) {
+      const TubePoint p = point_at_phase(phase, plane);
+      ++evaluations;
+      out.summary.integrations += p.integrations;
+      if (!p.ok) {
+        failure = p.failure;
+        return 0.0;  // stops the solver; the failure is reported below
+      }
+      point = p;
+      return std::remainder(angle_of(p.point) - shifted, kTwoPi);
+    };
+    const double a = phases_[static_cast<std::size_t>(k)];
+    const double b = k + 1 < n ? phases_[static_cast<std::size_t>(k + 1)] : period;
+    const double fa = unwrapped[static_cast<std::size_t>(k)] - shifted;
+    const double fb = unwrapped[static_cast<std::size_t>(k + 1)] - shifted;
+    if (fa == 0.0 || fb == 0.0) {
+      point = point_at_phase(fa == 0.0 ? a : b, plane);
+      out.summary.integrations += point.integrations;
+    } else {
+      std::uintmax_t iterations = static_cast<std::uintmax_t>(options_.max_ray_iterations);
+      const double tol = options_.phase_tolerance * period;
+      const auto bracket = boost::math::tools::toms748_solve(
+          f, a, b, fa, fb, [tol](double lo, double hi) { return std::abs(hi - lo) <= tol; },
+          iterations);
+      // The last evaluation is not always the best end of the bracket: evaluate its middle.
+      if (failure.empty()) f(0.5 * (bracket.first + bracket.second));
+      if (!failure.empty()) {
+        point = TubePoint();
+        point.failure = failure;
+      } else if (static_cast<int>(iterations) >= options_.max_ray_iterations) {
+        point.ok = false;
+        point.failure =
+            "the phase solve did not converge in " + std::to_string(iterations) + " iterations";
+      }
+    }
+    point.angle = theta;
+    if (point.ok) {
+      const double err = std::abs(std::remainder(angle_of(point.point) - theta, kTwoPi));
+      out.summary.max_angle_error = std::max(out.summary.max_angle_error, err);
+    }
+    out.points.push_back(point);
+  }
+  out.summary.points = rays;
+  for (const auto& p : out.points) out.summary.points_ok += p.ok ? 1 : 0;
+  out.summary.wall_seconds = seconds_since(start);
+  return out;
+}
+
+}  // namespace escape

@@ -1,0 +1,83 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <sstream>
+
+#include "run_escape.hpp"
+
+namespace escape::cli {
+namespace {
+
+using testing::parse_output;
+using testing::run_escape;
+
+// Sun-Jupiter L1: five orbits evenly spaced in h, each periodic, with the multipliers of a
+// Hamiltonian periodic orbit, and periods above the linear 2 pi / omega_p growing with h.
+TEST(cliLyapunov, PcrtbpL1FamilyAsJson) {
+  const auto r = run_escape({"lyapunov", "--model", "pcr3bp", "--set", "mu=9.537e-4", "--from",
+                             "L1", "--energy-range", "1e-4:1e-3", "--orbits", "5", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json j = parse_output(r);
+  ASSERT_EQ(j["orbits"].size(), 5u);
+  EXPECT_TRUE(j["summary"]["complete"].get<bool>());
+  EXPECT_EQ(j["summary"]["continuation"]["stop_reason"], "target reached");
+  const double linear = j["linear_period"].get<double>();
+  EXPECT_NEAR(linear, 2.0 * std::numbers::pi / j["omega_p"].get<double>(), 1e-14);
+  double previous = 0.0;
+  for (std::size_t i = 0; i < 5; ++i) {
+    const Json& o = j["orbits"][i];
+    EXPECT_NEAR(o["energy"].get<double>(), 1e-4 + 9e-4 * i / 4.0, 1e-12);
+    EXPECT_NEAR(o["hamiltonian"].get<double>() - j["equilibrium"]["hamiltonian"].get<double>(),
+                o["energy"].get<double>(), 1e-12);
+    EXPECT_LE(o["periodicity_residual"].get<double>(), 1e-9);
+    EXPECT_EQ(o["summary"]["stop"], "converged");
+    ASSERT_EQ(o["state"].size(), 4u);
+    ASSERT_EQ(o["multipliers"].size(), 4u);
+    std::complex<double> product = 1.0;
+    for (const auto& m : o["multipliers"]) {
+      ASSERT_EQ(m.size(), 2u);
+      product *= std::complex<double>(m[0].get<double>(), m[1].get<double>());
+    }
+    EXPECT_NEAR(std::abs(product - 1.0), 0.0, 1e-7);
+    EXPECT_GT(o["multipliers"][0][0].get<double>(), 100.0);
+    const double period = o["period"].get<double>();
+    EXPECT_GT(period, linear);
+    EXPECT_GT(period, previous);
+    previous = period;
+  }
+}
+
+TEST(cliLyapunov, CsvByDefaultAndErrors) {
+  const auto csv = run_escape({"lyapunov", "--model", "ball", "--set", "omega=1", "--energy-range",
+                               "1e-3:4e-3", "--orbits", "3"});
+  ASSERT_EQ(csv.exit_code, 0) << csv.err;
+  EXPECT_EQ(csv.out.rfind("index,energy,hamiltonian,period,", 0), 0u) << csv.out.substr(0, 80);
+  std::istringstream lines(csv.out);
+  std::string line;
+  int rows = 0;
+  std::getline(lines, line);
+  EXPECT_NE(line.find(",x,y,px,py,"), std::string::npos) << line;
+  while (std::getline(lines, line)) {
+    ++rows;
+    EXPECT_NE(line.find(",converged"), std::string::npos) << line;
+  }
+  EXPECT_EQ(rows, 3);
+
+  const auto damped = run_escape(
+      {"lyapunov", "--model", "ball", "--set", "c_d=0.5", "--energy-range", "1e-3:4e-3"});
+  EXPECT_EQ(damped.exit_code, 1);
+  EXPECT_NE(damped.err.find("not conservative"), std::string::npos) << damped.err;
+  const auto bad_range = run_escape({"lyapunov", "--model", "ball", "--energy-range", "1e-3:-1"});
+  EXPECT_EQ(bad_range.exit_code, 2);
+  EXPECT_NE(bad_range.err.find("--energy-range"), std::string::npos) << bad_range.err;
+  const auto missing = run_escape({"lyapunov", "--model", "ball"});
+  EXPECT_EQ(missing.exit_code, 2);
+  const auto one =
+      run_escape({"lyapunov", "--model", "ball", "--energy-range", "1e-3:2e-3", "--orbits", "1"});
+  EXPECT_EQ(one.exit_code, 2);
+}
+
+}  // namespace
+}  // namespace escape::cli
