@@ -25,6 +25,42 @@ double wrap_angle(double x) {
   return std::remainder(x, 2.0 * kPi);
 }
 
+// The quadratic term of W^s as a graph over the stable subspace. With dz = B c + g(c) u1
+// (B an orthonormal basis of E^s, u1 the unstable eigenvector, n its left eigenvector,
+// n . u1 = 1) and f(z* + dz) = A dz + F2(dz, dz) / 2 + ..., invariance of g(c) = c^T G c / 2
+// at second order is the Sylvester equation
+//   A_s^T G + G A_s - beta1 G = Q,   A_s = B^T A B,   Q_ij = n . F2(b_i, b_j),
+// solvable because every lambda_i + lambda_j - beta1 (stable lambdas) has a negative real
+// part. Q comes from central differences of the exact Jacobian of the vector field.
+Eigen::Matrix3d quadratic_graph(const DynamicalSystem& system, const Saddle& saddle,
+                                const Eigen::Matrix<double, 4, 3>& basis) {
+  const State& eq = saddle.state();
+  const State& n = saddle.normal_form.damped.unstable_left;
+  const double beta1 = saddle.normal_form.damped.beta1;
+  const double step = 1e-5 * (1.0 + eq.norm());
+  Eigen::Matrix3d q;
+  for (int j = 0; j < 3; ++j) {
+    const Matrix4 dj = (system.vector_field_jacobian(eq + step * basis.col(j)) -
+                        system.vector_field_jacobian(eq - step * basis.col(j))) /
+                       (2.0 * step);
+    for (int i = 0; i < 3; ++i) q(i, j) = n.dot(dj * basis.col(i));
+  }
+  q = (0.5 * (q + q.transpose())).eval();
+  const Eigen::Matrix3d as = basis.transpose() * saddle.linearization.A * basis;
+  // vec(A_s^T G + G A_s) = (I (x) A_s^T + A_s^T (x) I) vec(G), column-major vec.
+  Eigen::Matrix<double, 9, 9> k = -beta1 * Eigen::Matrix<double, 9, 9>::Identity();
+  for (int a = 0; a < 3; ++a) {
+    for (int b = 0; b < 3; ++b) {
+      k.block<3, 3>(3 * a, 3 * b) += as(b, a) * Eigen::Matrix3d::Identity();
+      if (a == b) k.block<3, 3>(3 * a, 3 * b) += as.transpose();
+    }
+  }
+  const Eigen::Matrix<double, 9, 1> g =
+      k.fullPivLu().solve(Eigen::Map<const Eigen::Matrix<double, 9, 1>>(q.data()));
+  Eigen::Matrix3d out = Eigen::Map<const Eigen::Matrix3d>(g.data());
+  return 0.5 * (out + out.transpose());
+}
+
 struct Shot {
   bool ok = false;
   std::string failure;
@@ -67,6 +103,8 @@ class Shooter {
     to_x_ = std::sqrt(h) * eig.operatorInverseSqrt();
     to_y_ = eig.operatorSqrt() / std::sqrt(h);
     start_map_ = (saddle.linearization.A * tau_).exp() * basis_ * to_x_;
+    unstable_ = damped.basis.col(0);
+    if (options.start_order == 2) graph_ = quadratic_graph(system, saddle, basis_);
 
     // The section within y-space: g . y = c.
     const SectionPlane& plane = section.plane();
@@ -107,10 +145,16 @@ class Shooter {
     const Eigen::Vector3d ring = std::cos(b) * e1_ + std::sin(b) * e2_;
     const Eigen::Vector3d y = std::cos(a) * pole_ + std::sin(a) * ring;
     const Eigen::Vector3d dy_db = std::sin(a) * (-std::sin(b) * e1_ + std::cos(b) * e2_);
-    const State sigma = saddle_.state() + scale * start_map_ * y;
+    // The linear stable part x and, at order 2, the unstable coordinate of W^s over it.
+    const State linear = scale * start_map_ * y;
+    const Eigen::Vector3d c = basis_.transpose() * linear;
+    const State sigma = saddle_.state() + linear + 0.5 * c.dot(graph_ * c) * unstable_;
     TangentMatrix tangents(4, 2);
     tangents.col(0) = scale * start_map_ * dy_db;
     tangents.col(1) = start_map_ * y;
+    for (int k = 0; k < 2; ++k) {
+      tangents.col(k) += c.dot(graph_ * (basis_.transpose() * tangents.col(k))) * unstable_;
+    }
 
     const SectionPlane& plane = section_.plane();
     const int i = plane.coordinate;
@@ -181,6 +225,8 @@ class Shooter {
   Eigen::Matrix<double, 4, 3> basis_;
   Eigen::Matrix3d to_x_, to_y_;
   Eigen::Matrix<double, 4, 3> start_map_;
+  State unstable_ = State::Zero();
+  Eigen::Matrix3d graph_ = Eigen::Matrix3d::Zero();  // G: n . dz = c^T G c / 2 on W^s
   Eigen::Vector3d pole_, e1_, e2_;
   Eigen::Matrix2d normalize_, unnormalize_;
 };
@@ -356,6 +402,9 @@ bool ManifoldBoundaryOptions::IsValid(std::string* error) const {
   if (!(forward_time >= 0.0)) return fail("forward_time must be >= 0 (0: automatic)");
   if (!(time_limit >= 0.0)) return fail("time_limit must be >= 0 (0: automatic)");
   if (max_newton_iterations < 1) return fail("max_newton_iterations must be >= 1");
+  if (start_order != 1 && start_order != 2) {
+    return fail("start_order must be 1 or 2, got " + std::to_string(start_order));
+  }
   if (trace_points < 8)
     return fail("trace_points must be >= 8, got " + std::to_string(trace_points));
   if (max_trace_steps < 1) return fail("max_trace_steps must be >= 1");

@@ -1,69 +1,170 @@
-// Cost of a nonlinear transit boundary: bisection (per ray, single thread and all threads)
-// against the stable-manifold shooting, on the stationary damped ball (omega = 0,
-// c_d = 0.5, h = 0.01, section dx = -0.02), both to 1e-10 of the trace size.
-// Counters: integrations per boundary point and wall time per point.
+// Cost of a full closed nonlinear transit boundary of 256 points at tolerance 1e-10:
+// bisection along rays (single thread, and all threads) against the stable-manifold
+// continuation, in one run, on
+//   ball_stationary  omega = 0, c_d = 0.5, h = 0.01, section dx = -0.02
+//   ball_rotating    omega = 1, c_d = 0.5, h = 0.01, section dx = -0.02
+//   ship             c_1 = c_2 = 0.5, saddle+, h = 0.0025, section dX = -0.05
+//   pcr3bp           Sun-Jupiter mu = 9.537e-4, external drag c_h = 0.05, L1, quadratic
+//                    energy h = 1e-4, section dx = -0.006
+// Counters: integrations per boundary, and for the manifold runs the relative Hausdorff
+// distance to the bisection boundary of the same run (the benchmarks of a case run in
+// order: bisection first). Google Benchmark reports both wall ("Time", UseRealTime) and
+// CPU time; on a loaded machine the CPU time of the single-threaded runs is the figure to
+// compare.
+//   build/release/tests/benchmarks/boundary_benchmark --benchmark_counters_tabular=true
 
 #include <benchmark/benchmark.h>
 
+#include <map>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "escape/manifolds/bisection_boundary.hpp"
+#include "escape/manifolds/boundary_comparison.hpp"
 #include "escape/manifolds/stable_manifold_boundary.hpp"
 #include "manifold_test_support.hpp"
 
 namespace escape {
 namespace {
 
-const testing::SaddleCase& ball_case() {
-  static const testing::SaddleCase c(testing::ball(0.0, 0.5), 0.01, -0.02, false);
-  return c;
+constexpr int kPoints = 256;
+constexpr double kTolerance = 1e-10;
+
+const std::vector<testing::Case>& cases() {
+  static const std::vector<testing::Case> list = {
+      {"ball_stationary",
+       "ball",
+       {{"omega", "0"}, {"c_d", "0.5"}},
+       "saddle",
+       0,
+       -0.02,
+       0.01,
+       EnergyMode::kFull},
+      {"ball_rotating",
+       "ball",
+       {{"omega", "1"}, {"c_d", "0.5"}},
+       "saddle",
+       0,
+       -0.02,
+       0.01,
+       EnergyMode::kFull},
+      {"ship",
+       "ship",
+       {{"c_1", "0.5"}, {"c_2", "0.5"}},
+       "saddle+",
+       0,
+       -0.05,
+       0.0025,
+       EnergyMode::kFull},
+      {"pcr3bp",
+       "pcr3bp",
+       {{"mu", "9.537e-4"}, {"drag", "external"}, {"c_h", "0.05"}},
+       "L1",
+       0,
+       -0.006,
+       1e-4,
+       EnergyMode::kQuadratic},
+  };
+  return list;
+}
+
+struct Prepared {
+  testing::ModelCase c;
+  SectionTrace trace;
+};
+
+const Prepared& prepared(int index) {
+  static std::map<int, Prepared> cache;
+  auto it = cache.find(index);
+  if (it == cache.end()) {
+    Prepared p{testing::make_case(cases()[index]), {}};
+    p.trace = p.c.linear_trace();
+    it = cache.emplace(index, std::move(p)).first;
+  }
+  return it->second;
+}
+
+// The last bisection boundary of each case, for the manifold runs' accuracy counter.
+std::map<int, Curve>& bisection_curves() {
+  static std::map<int, Curve> curves;
+  return curves;
 }
 
 void BM_Bisection(benchmark::State& state) {
-  const auto& c = ball_case();
-  const EnergySection section(*c.system, c.saddle, c.plane, 0.01, EnergyMode::kFull);
-  const NeckClassifier neck(*c.system, c.saddle, testing::neck_options(0.2));
-  const SectionTrace trace = c.linear_trace();
+  const int index = static_cast<int>(state.range(0));
+  const Prepared& p = prepared(index);
+  const EnergySection section(*p.c.system, p.c.saddle, p.c.plane, p.c.energy, p.c.mode);
+  const NeckClassifier neck(*p.c.system, p.c.saddle, testing::neck_for(p.c, p.trace));
   BisectionOptions options;
-  options.rays = static_cast<int>(state.range(0));
+  options.rays = kPoints;
+  options.tolerance = kTolerance;
   options.threads = static_cast<int>(state.range(1));
   long integrations = 0;
+  int ok = 0;
   for (auto _ : state) {
-    const BisectionBoundary b = bisection_boundary(section, neck, trace.ellipse, options);
+    const BisectionBoundary b = bisection_boundary(section, neck, p.trace.ellipse, options);
     integrations += b.summary.integrations;
+    ok = b.summary.rays_ok;
+    bisection_curves()[index] = b.points();
   }
-  const double points = static_cast<double>(state.iterations()) * options.rays;
-  state.counters["integrations_per_point"] = integrations / points;
-  state.counters["time_per_point"] =
-      benchmark::Counter(points, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.SetLabel(cases()[index].name);
+  state.counters["integrations"] = static_cast<double>(integrations) / state.iterations();
+  state.counters["points_ok"] = ok;
 }
 
 void BM_StableManifold(benchmark::State& state) {
-  const auto& c = ball_case();
-  const EnergySection section(*c.system, c.saddle, c.plane, 0.01, EnergyMode::kFull);
-  const SectionTrace trace = c.linear_trace();
+  const int index = static_cast<int>(state.range(0));
+  const Prepared& p = prepared(index);
+  const EnergySection section(*p.c.system, p.c.saddle, p.c.plane, p.c.energy, p.c.mode);
   ManifoldBoundaryOptions options;
-  options.points = static_cast<int>(state.range(0));
+  options.points = kPoints;
+  options.tolerance = kTolerance;
   long integrations = 0;
+  int ok = 0;
+  Curve curve;
   for (auto _ : state) {
     const ManifoldBoundary m =
-        stable_manifold_boundary(*c.system, c.saddle, section, trace.ellipse, options);
+        stable_manifold_boundary(*p.c.system, p.c.saddle, section, p.trace.ellipse, options);
     integrations += m.summary.integrations;
+    ok = m.summary.points_ok;
+    curve = m.curve();
   }
-  const double points = static_cast<double>(state.iterations()) * options.points;
-  state.counters["integrations_per_point"] = integrations / points;
-  state.counters["time_per_point"] =
-      benchmark::Counter(points, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.SetLabel(cases()[index].name);
+  state.counters["integrations"] = static_cast<double>(integrations) / state.iterations();
+  state.counters["points_ok"] = ok;
+  const auto reference = bisection_curves().find(index);
+  if (reference != bisection_curves().end() && !curve.empty() && !reference->second.empty()) {
+    state.counters["hausdorff_vs_bisection"] =
+        compare_boundaries(curve, reference->second, p.trace.ellipse).relative_hausdorff;
+  }
 }
 
-BENCHMARK(BM_Bisection)
-    ->Args({256, 1})
-    ->Args({256, static_cast<long>(std::max(1u, std::thread::hardware_concurrency()))})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
-BENCHMARK(BM_StableManifold)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
+void register_all() {
+  const long threads = static_cast<long>(std::max(1u, std::thread::hardware_concurrency()));
+  for (int i = 0; i < static_cast<int>(cases().size()); ++i) {
+    const std::string name = cases()[i].name;
+    benchmark::RegisterBenchmark(("Bisection/" + name).c_str(), BM_Bisection)
+        ->Args({i, 1})
+        ->Args({i, threads})
+        ->Iterations(1)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    benchmark::RegisterBenchmark(("StableManifold/" + name).c_str(), BM_StableManifold)
+        ->Arg(i)
+        ->Iterations(3)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+  }
+}
 
 }  // namespace
 }  // namespace escape
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  escape::register_all();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

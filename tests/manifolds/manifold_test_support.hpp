@@ -1,9 +1,15 @@
 #pragma once
 // A ball saddle with its section, energy section and neck classifier, for the tests.
 
+#include <algorithm>
+#include <cmath>
+#include <map>
 #include <memory>
+#include <string>
 
+#include "escape/core/model_registry.hpp"
 #include "escape/core/models/linearized_model.hpp"
+#include "escape/core/section.hpp"
 #include "escape/core/transition_boundary.hpp"
 #include "escape/manifolds/energy_section.hpp"
 #include "escape/manifolds/neck_classifier.hpp"
@@ -39,6 +45,58 @@ inline NeckOptions neck_options(double half_width) {
   NeckOptions o;
   o.half_width = half_width;
   return o;
+}
+
+// A saddle of a registry model, its section and the linear trace at energy h.
+struct ModelCase {
+  std::unique_ptr<DynamicalSystem> system;
+  Saddle saddle;
+  SectionPlane plane;
+  double energy = 0.0;
+  EnergyMode mode = EnergyMode::kFull;
+
+  SectionTrace linear_trace() const {
+    return LinearTransitionBoundary(saddle.linearization, saddle.normal_form, energy)
+        .trace(plane, 256);
+  }
+};
+
+// A registry model's saddle, section and energy, by name (for tables of cases).
+struct Case {
+  const char* name;
+  const char* model;
+  std::map<std::string, std::string> parameters;
+  const char* equilibrium;
+  int coordinate;
+  double displacement;
+  double h;
+  EnergyMode mode;
+  double forward_rates = 0.0;  // tau of the start surface in units of 1 / beta1; 0: default
+};
+
+inline ModelCase make_case(const Case& k) {
+  const ModelEntry& entry = find_model(k.model);
+  const ParameterValues values = resolve_parameters(k.model, entry.parameters, k.parameters);
+  ModelCase c;
+  c.system = entry.make_system(values);
+  c.saddle = analyze_saddle(*c.system, find_equilibrium(entry, values, k.equilibrium).guess);
+  c.plane = make_section(k.coordinate, k.displacement, entry.coordinate_names);
+  c.energy = k.h;
+  c.mode = k.mode;
+  return c;
+}
+
+// The neck must contain the section: 5 x the largest |xi| on the linear trace (as the CLI).
+inline NeckOptions neck_for(const ModelCase& c, const SectionTrace& trace) {
+  NeckOptions options;
+  options.half_width = 1.0;
+  const NeckClassifier probe(*c.system, c.saddle, options);
+  double reach = 0.0;
+  for (const State& dz : trace.states) {
+    reach = std::max(reach, std::abs(probe.neck_coordinate(c.saddle.state() + dz)));
+  }
+  options.half_width = 5.0 * reach;
+  return options;
 }
 
 }  // namespace escape::testing

@@ -16,56 +16,10 @@
 namespace escape {
 namespace {
 
-// A saddle of a registry model, its section and the linear trace at energy h.
-struct ModelCase {
-  std::unique_ptr<DynamicalSystem> system;
-  Saddle saddle;
-  SectionPlane plane;
-  double energy = 0.0;
-  EnergyMode mode = EnergyMode::kFull;
-
-  SectionTrace linear_trace() const {
-    return LinearTransitionBoundary(saddle.linearization, saddle.normal_form, energy)
-        .trace(plane, 256);
-  }
-};
-
-struct Case {
-  const char* name;
-  const char* model;
-  std::map<std::string, std::string> parameters;
-  const char* equilibrium;
-  int coordinate;
-  double displacement;
-  double h;
-  EnergyMode mode;
-  double forward_rates = 0.0;  // tau of the start surface in units of 1 / beta1; 0: default
-};
-
-ModelCase make_case(const Case& k) {
-  const ModelEntry& entry = find_model(k.model);
-  const ParameterValues values = resolve_parameters(k.model, entry.parameters, k.parameters);
-  ModelCase c;
-  c.system = entry.make_system(values);
-  c.saddle = analyze_saddle(*c.system, find_equilibrium(entry, values, k.equilibrium).guess);
-  c.plane = make_section(k.coordinate, k.displacement, entry.coordinate_names);
-  c.energy = k.h;
-  c.mode = k.mode;
-  return c;
-}
-
-// The neck must contain the section: 5 x the largest |xi| on the linear trace (as the CLI).
-NeckOptions neck_for(const ModelCase& c, const SectionTrace& trace) {
-  NeckOptions options;
-  options.half_width = 1.0;
-  const NeckClassifier probe(*c.system, c.saddle, options);
-  double reach = 0.0;
-  for (const State& dz : trace.states) {
-    reach = std::max(reach, std::abs(probe.neck_coordinate(c.saddle.state() + dz)));
-  }
-  options.half_width = 5.0 * reach;
-  return options;
-}
+using testing::Case;
+using testing::make_case;
+using testing::ModelCase;
+using testing::neck_for;
 
 class StableManifoldBoundary : public ::testing::TestWithParam<Case> {};
 
@@ -110,6 +64,7 @@ TEST_P(StableManifoldBoundary, AgreesWithBisection) {
 constexpr EnergyMode kFull = EnergyMode::kFull;
 const std::map<std::string, std::string> kStationary = {{"omega", "0"}, {"c_d", "0.5"}};
 const std::map<std::string, std::string> kRotating = {{"omega", "1"}, {"c_d", "0.5"}};
+const std::map<std::string, std::string> kShip = {{"c_1", "0.5"}, {"c_2", "0.5"}};
 
 INSTANTIATE_TEST_SUITE_P(
     Models, StableManifoldBoundary,
@@ -125,10 +80,46 @@ INSTANTIATE_TEST_SUITE_P(
              0.01,
              kFull},
         Case{"ball_rotating_h01", "ball", kRotating, "saddle", 0, -0.02, 0.01, kFull},
-        Case{"ball_rotating_h02", "ball", kRotating, "saddle", 0, -0.028, 0.02, kFull}),
+        Case{"ball_rotating_h02", "ball", kRotating, "saddle", 0, -0.028, 0.02, kFull},
+        Case{"ship_h0025", "ship", kShip, "saddle+", 0, -0.05, 0.0025, kFull},
+        Case{"ship_h005", "ship", kShip, "saddle+", 0, -0.07, 0.005, kFull}),
     [](const ::testing::TestParamInfo<Case>& param_info) {
       return std::string(param_info.param.name);
     });
+
+// The quadratic term of W^s in the start surface matters where the nonlinearity has even
+// terms (the ship; the ball's are odd): without it the curve is off by O(eps^2).
+TEST(StableManifoldBoundaryStart, QuadraticStartSurfaceIsMoreAccurateOnTheShip) {
+  const ModelCase c =
+      make_case(Case{"ship", "ship", kShip, "saddle+", 0, -0.05, 0.0025, EnergyMode::kFull});
+  const EnergySection section(*c.system, c.saddle, c.plane, c.energy, c.mode);
+  const SectionTrace trace = c.linear_trace();
+  constexpr int kRays = 8;
+  const NeckClassifier neck(*c.system, c.saddle, neck_for(c, trace));
+  BisectionOptions bisection;
+  bisection.rays = kRays;
+  const Curve reference = normalize(
+      bisection_boundary(section, neck, trace.ellipse, bisection).points(), trace.ellipse);
+  double error[2] = {0.0, 0.0};
+  for (int order = 1; order <= 2; ++order) {
+    ManifoldBoundaryOptions options;
+    options.points = kRays;
+    options.start_order = order;
+    const ManifoldBoundary m =
+        stable_manifold_boundary(*c.system, c.saddle, section, trace.ellipse, options);
+    ASSERT_TRUE(m.summary.closed) << m.summary.BriefReport();
+    const Curve a = normalize(m.curve(), trace.ellipse);
+    ASSERT_EQ(a.size(), reference.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      error[order - 1] = std::max(error[order - 1], (a[i] - reference[i]).norm());
+    }
+  }
+  std::cout << "ship: distance to bisection " << error[0] << " (linear start surface), " << error[1]
+            << " (quadratic)\n";
+  EXPECT_GT(error[0], 1e-7);
+  EXPECT_LT(error[1], 1e-6);
+  EXPECT_LT(error[1], 1e-2 * error[0]);
+}
 
 // Moving the start surface 4 times closer to the saddle along the fastest direction does
 // not move the curve (to the accuracy of each: 1e-8 on the stationary ball, 1e-6 on the

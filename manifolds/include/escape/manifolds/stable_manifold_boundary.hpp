@@ -65,6 +65,9 @@ struct ManifoldBoundaryOptions {
   int points = 256;
   // Newton stops when |r1| <= tolerance * h and |r2| <= tolerance (reference units).
   double tolerance = 1e-10;
+  // Start surface: 1, the linear stable subspace; 2, with the quadratic term of W^s as a
+  // graph over it (the start error drops from O(eps^2) to O(eps^3)).
+  int start_order = 2;
   // Linear forward time tau of the start surface; 0: 14 / beta1.
   double forward_time = 0.0;
   double time_limit = 0.0;  // backward flight limit; 0: 4 tau + 20 / beta2
