@@ -71,6 +71,7 @@ struct Shot {
   double along_ray = 0.0;  // |w|: the distance from the reference centre, must be > 0
   Eigen::Vector2d w = Eigen::Vector2d::Zero();   // P in normalized reference coordinates
   Eigen::Matrix2d dw = Eigen::Matrix2d::Zero();  // its derivative in the unknowns
+  Eigen::Matrix<double, 4, 2> dP = Eigen::Matrix<double, 4, 2>::Zero();
 };
 
 // Everything fixed during one boundary computation.
@@ -183,6 +184,7 @@ class Shooter {
     // dP = V + f dT, with dT from staying on the section: (V + f dT)_i = 0.
     Eigen::Matrix<double, 4, 2> dP = v;
     dP += f * (-v.row(i) / f[i]);
+    shot.dP = dP;
 
     const State gradient = section_.mode() == EnergyMode::kQuadratic
                                ? State(saddle_.linearization.hessian * (shot.P - saddle_.state()))
@@ -408,19 +410,22 @@ bool ManifoldBoundaryOptions::IsValid(std::string* error) const {
   if (trace_points < 8)
     return fail("trace_points must be >= 8, got " + std::to_string(trace_points));
   if (max_trace_steps < 1) return fail("max_trace_steps must be >= 1");
+  if (linear_final_step && !(tolerance < 1e-2)) {
+    return fail("linear_final_step needs tolerance < 1e-2 (the step bound is 0.1 sqrt(tol))");
+  }
   return flow.IsValid(error);
 }
 
 std::string ManifoldBoundarySummary::BriefReport() const {
   std::ostringstream out;
   out << "stable manifold: " << points_ok << "/" << points << " points, " << integrations
-      << " variational shots (" << newton_iterations << " Newton iterations), tolerance "
-      << tolerance << ", tau " << forward_time << ", flights from " << min_flight_time << " (start "
-      << start_flight_time << "); start b " << start_azimuth << " s " << start_scale
-      << " (linear b " << linear_azimuth << " s 1) after " << start_iterations << " shots at "
-      << start_attempts << " azimuth(s); trace " << trace_steps << " steps (" << trace_rejected
-      << " rejected): " << trace_stop << "; " << (closed ? "closed" : "NOT closed") << ", "
-      << wall_seconds << " s";
+      << " variational shots (" << newton_iterations << " Newton iterations, " << linear_final_steps
+      << " ended by a linear step), tolerance " << tolerance << ", tau " << forward_time
+      << ", flights from " << min_flight_time << " (start " << start_flight_time << "); start b "
+      << start_azimuth << " s " << start_scale << " (linear b " << linear_azimuth << " s 1) after "
+      << start_iterations << " shots at " << start_attempts << " azimuth(s); trace " << trace_steps
+      << " steps (" << trace_rejected << " rejected): " << trace_stop << "; "
+      << (closed ? "closed" : "NOT closed") << ", " << wall_seconds << " s";
   return out.str();
 }
 
@@ -484,6 +489,17 @@ ManifoldBoundary stable_manifold_boundary(const DynamicalSystem& system, const S
         break;
       }
       const double length = step.norm();
+      if (options.linear_final_step && length <= 0.1 * std::sqrt(options.tolerance)) {
+        // The residual after this step is second order in it (below the tolerance): take
+        // the step on the shot's own sensitivities instead of shooting again.
+        y += step;
+        shot.P += shot.dP * step;
+        point.ok = true;
+        point.linear_final_step = true;
+        point.final_step = length;
+        ++summary.linear_final_steps;
+        break;
+      }
       if (length > 0.3) step *= 0.3 / length;  // stay in the Newton basin
       y += step;
     }

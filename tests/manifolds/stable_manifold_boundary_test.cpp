@@ -121,6 +121,28 @@ TEST(StableManifoldBoundaryStart, QuadraticStartSurfaceIsMoreAccurateOnTheShip) 
   EXPECT_LT(error[1], 1e-2 * error[0]);
 }
 
+// Ending a ray's Newton iteration with a linear step (no verifying shot) gives the same
+// points as verifying every one to the tolerance, with fewer shots.
+TEST(StableManifoldBoundaryStart, LinearFinalStepGivesTheVerifiedPoints) {
+  const testing::SaddleCase c(testing::ball(1.0, 0.5), 0.01, -0.02, false);
+  const EnergySection section(*c.system, c.saddle, c.plane, 0.01, EnergyMode::kFull);
+  const SectionTrace trace = c.linear_trace();
+  ManifoldBoundaryOptions options;
+  options.points = 16;
+  const ManifoldBoundary fast =
+      stable_manifold_boundary(*c.system, c.saddle, section, trace.ellipse, options);
+  options.linear_final_step = false;
+  const ManifoldBoundary verified =
+      stable_manifold_boundary(*c.system, c.saddle, section, trace.ellipse, options);
+  ASSERT_TRUE(fast.summary.closed && verified.summary.closed);
+  EXPECT_GT(fast.summary.linear_final_steps, 0);
+  EXPECT_EQ(verified.summary.linear_final_steps, 0);
+  EXPECT_LT(fast.summary.integrations, verified.summary.integrations);
+  const Curve a = normalize(fast.curve(), trace.ellipse);
+  const Curve b = normalize(verified.curve(), trace.ellipse);
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_LT((a[i] - b[i]).norm(), 1e-9) << i;
+}
+
 // Moving the start surface 4 times closer to the saddle along the fastest direction does
 // not move the curve (to the accuracy of each: 1e-8 on the stationary ball, 1e-6 on the
 // rotating one, whose start points fly back to the section in less than tau).

@@ -7,9 +7,10 @@
 // L(h) = E^s ∩ {H2 = h} carried forward by the linear flow for a time tau. On L, sphere
 // angles (a, b) with the pole normal to the section make the linear trace the latitude
 // a = a0. The start point is
-//   sigma(b, s) = z* + s exp(A tau) q(a0, b),   q(a0, b) in L(h),
+//   sigma(b, s) = z* + x + g(x) u1,   x = s exp(A tau) q(a0, b),   q(a0, b) in L(h),
 // i.e. the linear trace point of azimuth b on the ellipsoid of energy s^2 h, carried
-// forward. (The scale s plays the role of the flight time of the formulation: it
+// forward, lifted by the quadratic term g of W^s as a graph over E^s along the unstable
+// eigenvector u1 (start_order = 2; see quadratic_graph in the source). (The scale s plays the role of the flight time of the formulation: it
 // moves the start along the slow decay and controls the energy at the section, which the
 // second angle could not: energies at the section vary only weakly across one L(h).)
 // Each sigma is integrated backward (nonlinear) until its first crossing of the section,
@@ -39,14 +40,17 @@
 // then Newton on
 //   r1 = E(P) - h,  r2 = angle(w(P)) - theta_k   (w: normalized reference coordinates).
 //
-// Why this start surface: a sigma is off the true W^s by O(|sigma - z*|^2), and the backward
-// flight contracts that error by exp(-beta1 tau) while the parametrization only slides
-// along W^s. A tiny sphere around the saddle would need very long flights when the focus
+// Why this start surface: a sigma is off the true W^s by O(|sigma - z*|^3) (O(^2) with
+// start_order = 1), and the backward flight contracts that error by exp(-beta1 T), T the
+// flight to the first crossing, while the parametrization only slides along W^s. A tiny sphere around the saddle would need very long flights when the focus
 // is weakly damped (its points spread at the slow rate delta), and round-off grows like
 // exp(beta2 tau) along the manifold; carrying the linear ellipsoid forward keeps every
 // flight near tau. The default tau = 14 / beta1 balances the two. A test checks that the
 // curve does not change when the start surface is moved 4 times closer to the saddle
 // along the fastest direction (tau -> tau + ln 4 / beta2).
+// Limitation: with a weakly damped focus the start points stay at |x| ~ sqrt(h) however
+// large tau is, and the first crossing can come after T << tau (summary.min_flight_time):
+// on the PCR3BP (L1, c_h = 0.05, h = 1e-4) T ~ 3.7 / beta1 and the curve is off by ~1e-4.
 //
 // Valid for damped saddles (a 3-dimensional stable subspace); the conservative boundary is
 // the stable tube of the Lyapunov orbit instead.
@@ -72,6 +76,11 @@ struct ManifoldBoundaryOptions {
   double forward_time = 0.0;
   double time_limit = 0.0;  // backward flight limit; 0: 4 tau + 20 / beta2
   int max_newton_iterations = 15;
+  // A ray's Newton iteration ends without a further shot when its step in (b, s) is at
+  // most 0.1 sqrt(tolerance): the residual after it is second order in the step, so the
+  // point is moved along the shot's sensitivities (dP) instead. Off: every point is
+  // verified by a shot with residuals below the tolerance.
+  bool linear_final_step = true;
   // The trace turns by at most 2 pi / trace_points per step around the reference centre.
   int trace_points = 32;
   int max_trace_steps = 2000;
@@ -92,6 +101,9 @@ struct ManifoldBoundaryPoint {
   int newton_iterations = 0;  // of the ray correction
   double energy_residual = 0.0;
   double angle_residual = 0.0;
+  // Ended by a linear step (the residuals above are those of the last shot, before it).
+  bool linear_final_step = false;
+  double final_step = 0.0;  // |step| in (b, s) of that last step
 };
 
 struct ManifoldBoundarySummary {
@@ -99,6 +111,7 @@ struct ManifoldBoundarySummary {
   int points_ok = 0;
   long integrations = 0;  // backward shots, each with the variational equations
   long newton_iterations = 0;
+  int linear_final_steps = 0;  // rays ended by a linear step (see the options)
   double forward_time = 0.0;
   double tolerance = 0.0;
   // Start: the azimuth the scalar Newton iteration in s converged at (the linear
