@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "escape/core/models/pcr3bp.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
 #include "manifold_test_support.hpp"
@@ -86,11 +87,43 @@ TEST_P(StableTubeCase, AgreesWithBisection) {
 
 INSTANTIATE_TEST_SUITE_P(Ball, StableTubeCase,
                          ::testing::Values(Case{"stationary_h0_01", 0.0, 0.01},
+                                           Case{"stationary_h0_02", 0.0, 0.02},
                                            Case{"rotating_h0_01", 1.0, 0.01},
                                            Case{"rotating_h0_02", 1.0, 0.02}),
                          [](const ::testing::TestParamInfo<Case>& param_info) {
                            return std::string(param_info.param.name);
                          });
+
+// The Sun-Jupiter L1 (conservative): the stable tube of the Lyapunov orbit of energy h
+// against bisection on a section on the Sun's side of L1.
+TEST(StableTube, Pcr3bpL1AgreesWithBisection) {
+  Pcr3bpParameters parameters;
+  parameters.mu = kSunJupiterMu;
+  const auto system = make_system(Pcr3bp(parameters));
+  const Saddle saddle = analyze_saddle(*system, Pcr3bp::lagrange_point(parameters.mu, 1));
+  const double h = 1e-4;
+  const SectionPlane plane = make_section(0, -0.005, {"x", "y", "px", "py"});
+  const LyapunovOrbit orbit = lyapunov_orbit(*system, saddle, h);
+  ASSERT_TRUE(orbit.summary.converged()) << orbit.summary.BriefReport();
+  const SectionTrace linear =
+      LinearTransitionBoundary(saddle.linearization, saddle.normal_form, h).trace(plane, 512);
+  ASSERT_FALSE(linear.empty) << linear.reason;
+  const StableTube tube(*system, saddle, orbit);
+  const StableTubeTrace on_rays = tube.trace_on_rays(plane, linear.ellipse, kRays);
+  ASSERT_EQ(on_rays.summary.points_ok, kRays) << on_rays.summary.BriefReport();
+  const NeckClassifier neck(*system, saddle, testing::neck_options(0.02));
+  const EnergySection section(*system, saddle, plane, h, EnergyMode::kFull);
+  BisectionOptions options;
+  options.rays = kRays;
+  options.tolerance = 1e-10;
+  const BisectionBoundary bisection = bisection_boundary(section, neck, linear.ellipse, options);
+  ASSERT_EQ(bisection.summary.rays_ok, kRays) << bisection.summary.BriefReport();
+  const double pointwise = max_pointwise(on_rays.points, bisection.points(), linear.ellipse);
+  EXPECT_LE(pointwise, 1e-6);
+  std::cout << "pcr3bp L1 h 1e-4: tube vs bisection max pointwise " << pointwise << "; "
+            << on_rays.summary.BriefReport() << "; " << bisection.summary.BriefReport() << "\n";
+  RecordProperty("pointwise", std::to_string(pointwise));
+}
 
 // The trace does not depend on the displacement eps off the orbit.
 TEST(StableTube, IndependentOfTheDisplacement) {

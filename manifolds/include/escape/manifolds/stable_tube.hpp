@@ -38,13 +38,19 @@ namespace escape {
 enum class TubeSide { kLeft, kRight };
 
 struct StableTubeOptions {
-  double displacement = 1e-6;  // eps, Euclidean in the state
-  int orbit_points = 64;       // phases of the coarse trace (and of the globalized v_s)
+  // eps, Euclidean in the state. The flights' integration error (relative tolerance times
+  // |z|, e.g. |z| ~ 1 at the PCR3BP's L1) is amplified like the displacement itself, so the
+  // trace's noise is ~ tolerance |z| / eps: eps = 1e-5 with Fehlberg 8 at 1e-13 keeps it
+  // below 1e-9, while the O(eps^2) error of the linear local manifold is contracted by
+  // 1 / lambda_u per revolution on the way back.
+  double displacement = 1e-5;
+  int orbit_points = 64;  // phases of the coarse trace (and of the globalized v_s)
   TubeSide side = TubeSide::kLeft;
   double time_limit_periods = 40.0;  // longest backward flight to the section, in periods
   double phase_tolerance = 1e-13;    // ray solves: bracket width in phase / T
   int max_ray_iterations = 80;
-  FlowOptions flow;  // backward flights (the default: CVODES Adams at 1e-12)
+  // Backward flights and the globalization (Fehlberg 8 at 1e-13, as the orbit itself).
+  FlowOptions flow = LyapunovOrbitOptions::default_flow();
 
   bool IsValid(std::string* error) const;
 };
