@@ -108,7 +108,11 @@ struct LyapunovOrbit {
 
 // Differential correction of the Lyapunov orbit of energy h > 0 from `guess` (section
 // coordinates y, e.g. of a nearby orbit of the family) or, without one, from the linear
-// orbit (0, 0, -sqrt(2 h / omega_p)). Throws std::invalid_argument for h <= 0 or not finite,
+// orbit (0, 0, -sqrt(2 h / omega_p)). Single shooting over a period amplifies an error in q1
+// by exp(lambda T) (~2000 for the ball and the PCR3BP L1), so without a guess, when the
+// linear orbit is too far, h is quartered until the linear guess converges and the family is
+// continued from there to h (the summary's message says from where; its integrations count
+// all of it). Throws std::invalid_argument for h <= 0 or not finite,
 // invalid options, or a system that is not conservative. Numerical failure is reported in
 // the summary.
 LyapunovOrbit lyapunov_orbit(const DynamicalSystem& system, const Saddle& saddle, double energy,
