@@ -5,6 +5,7 @@ escape_add_library(manifolds
     src/configuration_transit_region.cpp
     src/energy_section.cpp
     src/neck_classifier.cpp
+    src/nonlinear_transition_ellipsoid.cpp
     src/power_law_fit.cpp
     src/stable_manifold_boundary.cpp
     src/lyapunov_orbit.cpp

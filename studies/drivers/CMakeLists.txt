@@ -57,3 +57,10 @@ escape_add_study(pcr3bp_drag_transit SOURCES pcr3bp_drag_transit.cpp
 # The nonlinear transition tube (stable tube of the Lyapunov orbit) of the rotating ball.
 escape_add_study(transition_tube_nonlinear_rotating SOURCES transition_tube_nonlinear.cpp
                  LIBS escape_study_linear_ball escape::manifolds)
+
+# The nonlinear transition ellipsoid W^s ∩ {E = h} beside the linear one (rotating ball),
+# and the family of transit boundaries on a section as h and the damping vary.
+escape_add_study(transition_ellipsoid_nonlinear_rotating SOURCES transition_ellipsoid_nonlinear.cpp
+                 LIBS escape_study_linear_ball escape::manifolds)
+escape_add_study(boundary_family SOURCES boundary_family.cpp
+                 LIBS escape_study_linear_ball escape::manifolds)

@@ -6,6 +6,7 @@ escape_add_test(manifolds_tests
     configuration_transit_region_test.cpp
     energy_section_test.cpp
     neck_classifier_test.cpp
+    nonlinear_transition_ellipsoid_test.cpp
     power_law_fit_test.cpp
     stable_manifold_boundary_test.cpp
     lyapunov_orbit_test.cpp

@@ -1,0 +1,236 @@
+#pragma once
+// The nonlinear transition ellipsoid: the stable manifold W^s of a damped saddle cut by
+// {E = h} (E = H - H(z*), or H2 in quadratic mode), a 2-sphere that the linear transition
+// ellipsoid E^s ∩ {H2 = h} approximates for small h (Zhong & Ross, sections 3.1.4, 4.1.4
+// and the closing remark on "the stable manifold of the saddle point, as foliated by
+// energy").
+//
+// Parametrization. W^s is 3-dimensional; its points near the saddle are those of E^s up to
+// second order. Let q(a, b) be the point of polar angle a and azimuth b on the linear
+// ellipsoid L(h) (a sphere in H2-normalized coordinates of E^s, with the pole normal to a
+// coordinate plane {z_i = const}, so that the linear trace on a section {z_i = c} is a
+// latitude). The start point sigma(a, b) = z* + exp(A tau) q(a, b) is L(h) carried forward
+// by the linear flow: close to the saddle, hence on W^s up to O(|sigma - z*|^2). Integrated
+// backward (nonlinear flow) until E = h (a terminal event; E grows monotonically backward
+// under damping), it gives P(a, b), the point of W^s ∩ {E = h} on that orbit: a 2-D family
+// over (a, b). The linear flow would bring sigma back exactly onto q after the time tau.
+//
+// Why this start surface (as stable_manifold_boundary.hpp): the backward flight contracts
+// the start error off W^s by exp(-beta1 tau) while only sliding along W^s, and carrying
+// L(h) forward keeps every flight near tau even for a weakly damped focus (a small sphere
+// would spread at the slow rate delta). Default tau = 14 / beta1.
+//
+// Accuracy. The points lie on W^s ∩ {E = h} to the start error contracted by the flight
+// (tested: pushed off by 1e-7 of their size along the unstable eigenvector, the orbits
+// leave the neck on opposite sides) and |E - h| ~ 1e-15 at the event. WHICH point of the
+// surface an (a, b) lands on is not controlled: the start surface exp(A tau) L(h) is a
+// pancake, thin in the fast stable direction (by exp(-(beta2 - delta) tau), ~1e-7 for the
+// rotating ball with c_d = 2), and the nonlinear terms of the flow near the saddle
+// (relative size ~1e-3 there) are larger than that thickness, so the backward flights
+// reshuffle the points over the surface (on the linearized model they return onto q(a, b)
+// up to the growth of round-off, ~1e-3 relative at worst). The points are a correct but
+// unevenly spread sample of the surface: plot them as a point cloud or triangulate them
+// by their directions (sphere_direction), and order the trace by angle (ordered_curve).
+// trace() needs no parametrization: on each meridian it cuts the section between two
+// bracketing orbits, with the chord between their (exact) surface points.
+//
+//   NonlinearTransitionEllipsoid ellipsoid(system, saddle, /*energy=*/0.01);
+//   EllipsoidSurface s = ellipsoid.surface(25, 48);       // W^s ∩ {E = h} on a grid
+//   EllipsoidTrace t = ellipsoid.trace(plane, 128);       // its cut by the section
+//   EllipsoidReach r = ellipsoid.reach(0, -1);            // min of x on it: the section
+//                                                         // {x = c} is cut iff c > r.value
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "escape/core/dynamical_system.hpp"
+#include "escape/core/ellipse.hpp"
+#include "escape/core/flow.hpp"
+#include "escape/core/saddle.hpp"
+#include "escape/core/section.hpp"
+#include "escape/manifolds/energy_section.hpp"
+
+namespace escape {
+
+struct NonlinearEllipsoidOptions {
+  EnergyMode mode = EnergyMode::kFull;
+  double forward_time = 0.0;  // tau of the start surface; 0: 14 / beta1
+  double time_limit = 0.0;    // backward flight limit; 0: 4 tau + 20 / beta2
+  // The pole of surface()'s and point()'s sphere is normal to {z_i = const}, i = this.
+  int pole_coordinate = 0;
+  // trace(): the latitude is solved until the bracket in a is below angle_tolerance [rad],
+  // the section residual |z_i - c| below section_tolerance, or the chord between the two
+  // bracketing points of W^s ∩ {E = h} below chord_tolerance (both relative to the linear
+  // ellipsoid's extent along z_i); the trace point is then the chord's cut by the section
+  // (on the surface up to the chord's sagitta, ~ chord^2).
+  double angle_tolerance = 1e-13;
+  double section_tolerance = 1e-13;
+  double chord_tolerance = 1e-6;
+  int max_trace_iterations = 60;
+  // reach(): Newton on the sphere chart stops when the step is below this [rad] (the
+  // extreme value is then exact to second order in it).
+  double reach_tolerance = 1e-7;
+  int max_reach_iterations = 20;
+  int threads = 0;  // for surface() and trace(); 0: all hardware threads
+  FlowOptions flow;
+
+  bool IsValid(std::string* error) const;
+};
+
+// One orbit of W^s: from its start point near the saddle backward to E = h.
+struct EllipsoidPoint {
+  double polar = 0.0;    // a
+  double azimuth = 0.0;  // b
+  bool ok = false;
+  std::string failure;           // why there is no point (the flight did not reach E = h)
+  State linear = State::Zero();  // z* + q(a, b), on the linear ellipsoid L(h)
+  State start = State::Zero();   // sigma(a, b) = z* + exp(A tau) q(a, b)
+  State state = State::Zero();   // P(a, b): on W^s with E(P) = h
+  double flight_time = 0.0;      // backward, from sigma to P
+  double energy_residual = 0.0;  // E(P) - h
+};
+
+struct EllipsoidSurfaceSummary {
+  int points = 0;
+  int points_ok = 0;
+  long integrations = 0;
+  double forward_time = 0.0;
+  double max_energy_residual = 0.0;  // max |E(P) - h| over the points
+  double min_flight_time = 0.0;
+  double max_flight_time = 0.0;
+  int threads = 0;
+  double wall_seconds = 0.0;
+
+  std::string BriefReport() const;
+};
+
+// The surface on a grid: rows i = 0..rows-1 at polar angles a_i = pi i / (rows - 1) (poles
+// included), columns j = 0..columns-1 at azimuths b_j = 2 pi j / columns.
+struct EllipsoidSurface {
+  int rows = 0;
+  int columns = 0;
+  std::vector<EllipsoidPoint> points;  // row-major
+  EllipsoidSurfaceSummary summary;
+
+  const EllipsoidPoint& at(int i, int j) const {
+    return points[static_cast<std::size_t>(i * columns + j)];
+  }
+};
+
+struct EllipsoidTracePoint {
+  double azimuth = 0.0;  // b, in the frame whose pole is normal to the section
+  double polar = 0.0;    // the latitude a found on this meridian
+  bool ok = false;
+  std::string failure;
+  Eigen::Vector2d point = Eigen::Vector2d::Zero();  // (u, v) on the section
+  State state = State::Zero();                      // P(a, b) on the section
+  double flight_time = 0.0;
+  int iterations = 0;             // backward flights on this meridian
+  double section_residual = 0.0;  // z_i(P) - c
+  double energy_residual = 0.0;   // E(P) - h
+  bool toward_saddle = false;     // the velocity crosses the section towards the saddle
+};
+
+struct EllipsoidTraceSummary {
+  int points = 0;
+  int points_ok = 0;
+  long integrations = 0;
+  bool closed = false;  // every meridian cut the section
+  double max_section_residual = 0.0;
+  double max_energy_residual = 0.0;
+  double toward_saddle_fraction = 0.0;  // among the points found
+  int threads = 0;
+  double wall_seconds = 0.0;
+
+  std::string BriefReport() const;
+};
+
+struct EllipsoidTrace {
+  // No meridian reaches the section: no transit orbit of energy h crosses it.
+  bool empty = true;
+  std::string reason;
+  std::vector<EllipsoidTracePoint> points;  // at azimuths 2 pi k / points
+  EllipsoidTraceSummary summary;
+
+  std::vector<Eigen::Vector2d> curve() const;  // (u, v) of the points found, meridian order
+  // The points found, ordered by their angle around the reference's centre in its
+  // normalized coordinates (those of bisection_boundary.hpp's rays): the closed curve.
+  std::vector<Eigen::Vector2d> ordered_curve(const Ellipse2& reference) const;
+};
+
+// The largest distance, in the reference's normalized coordinates, from `points` (u, v) to
+// the closed curve given by its radii on equally spaced rays from the reference's centre
+// (angles 2 pi k / N, as bisection_boundary.hpp's rays), measured along each point's ray,
+// with the radii interpolated trigonometrically in the angle (spectrally accurate for a
+// smooth star-shaped curve). Compares an unevenly sampled trace with a bisection boundary
+// without chord errors. Throws std::invalid_argument for fewer than 3 radii.
+double radial_deviation(const std::vector<Eigen::Vector2d>& points,
+                        const std::vector<double>& ray_radii, const Ellipse2& reference);
+
+// The extreme value of z_i over the surface (direction -1: minimum, +1: maximum).
+struct EllipsoidReach {
+  bool converged = false;
+  std::string failure;
+  int coordinate = 0;
+  int direction = -1;
+  double value = 0.0;           // z_i - z*_i at the extreme, a displacement
+  double linear_value = 0.0;    // the same on the linear ellipsoid L(h)
+  State state = State::Zero();  // the extreme point of W^s ∩ {E = h}
+  int iterations = 0;
+  long integrations = 0;
+  double last_step = 0.0;
+};
+
+class NonlinearTransitionEllipsoid {
+ public:
+  // Throws std::invalid_argument for h <= 0, invalid options, or a saddle without damping
+  // (its stable set near the saddle is the 2-D tube, not a 3-D W^s).
+  NonlinearTransitionEllipsoid(const DynamicalSystem& system, const Saddle& saddle, double energy,
+                               const NonlinearEllipsoidOptions& options = {});
+
+  double energy() const { return energy_; }
+  double forward_time() const { return tau_; }
+  double time_limit() const { return time_limit_; }
+  // E(z): H - H(z*) (full) or H2(z - z*) (quadratic).
+  double energy_of(const State& z) const;
+  // The direction on the unit sphere of L(h)'s parametrization (frame of
+  // options.pole_coordinate) of z - z* projected onto E^s along the unstable eigenvector:
+  // for points of the surface, a star-shaped deformation of L(h), a chart of the sphere.
+  Eigen::Vector3d sphere_direction(const State& z) const;
+
+  // One orbit, in the frame of options.pole_coordinate.
+  EllipsoidPoint point(double polar, double azimuth) const;
+  // Throws std::invalid_argument unless rows >= 3 and columns >= 3.
+  EllipsoidSurface surface(int rows, int columns) const;
+  // The trace on the section (`points` meridians). Throws std::invalid_argument if
+  // points < 3.
+  EllipsoidTrace trace(const SectionPlane& plane, int points) const;
+  // The extreme of z_i (i a position or momentum index 0..3) over W^s ∩ {E = h}, by Newton
+  // with finite-difference derivatives on a chart around the linear extreme.
+  EllipsoidReach reach(int coordinate, int direction) const;
+
+ private:
+  struct Frame {
+    Eigen::Vector3d pole, e1, e2;
+    double pole_extent = 0.0;  // max of z_i - z*_i on L(h): at the pole
+  };
+  Frame frame(int coordinate) const;
+  EllipsoidPoint shoot(const Frame& f, double polar, double azimuth) const;
+  EllipsoidPoint shoot_direction(const Eigen::Vector3d& y) const;
+
+  const DynamicalSystem& system_;
+  Saddle saddle_;
+  double energy_;
+  NonlinearEllipsoidOptions options_;
+  double saddle_energy_ = 0.0;
+  double tau_ = 0.0;
+  double time_limit_ = 0.0;
+  Eigen::Matrix<double, 4, 3> to_linear_;    // unit sphere y -> q on L(h)
+  Eigen::Matrix<double, 4, 3> to_start_;     // unit sphere y -> exp(A tau) q
+  Eigen::Matrix<double, 3, 4> from_linear_;  // E^s component of dz -> y
+  Frame frame_;
+};
+
+}  // namespace escape

@@ -1,0 +1,509 @@
+#include "escape/manifolds/nonlinear_transition_ellipsoid.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <Eigen/QR>
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+#include <unsupported/Eigen/MatrixFunctions>
+
+namespace escape {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Runs body(k) for k = 0..count-1 on `threads` threads (0: all hardware threads); returns
+// the number of threads used.
+template <class Body>
+int parallel_for(int count, int threads, const Body& body) {
+  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int n = std::max(1, std::min(count, threads > 0 ? threads : hardware));
+  std::atomic<int> next{0};
+  auto worker = [&] {
+    for (int k = next++; k < count; k = next++) body(k);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  return n;
+}
+
+// The periodic interpolant's kernel for n equispaced nodes: 1 at x = 0, 0 at the other
+// nodes (Dirichlet kernel; for even n the Nyquist mode is split evenly).
+double periodic_kernel(double x, int n) {
+  x = std::remainder(x, 2.0 * kPi);
+  const double s = std::sin(0.5 * x);
+  if (std::abs(s) < 1e-14) return 1.0;
+  if (n % 2 == 1) return std::sin(0.5 * n * x) / (n * s);
+  return std::sin(0.5 * n * x) * std::cos(0.5 * x) / (n * s);
+}
+
+}  // namespace
+
+double radial_deviation(const std::vector<Eigen::Vector2d>& points,
+                        const std::vector<double>& ray_radii, const Ellipse2& reference) {
+  const int n = static_cast<int>(ray_radii.size());
+  if (n < 3) {
+    throw std::invalid_argument("radial_deviation: need at least 3 ray radii, got " +
+                                std::to_string(n));
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(reference.shape);
+  double worst = 0.0;
+  for (const auto& p : points) {
+    const Eigen::Vector2d w = eig.operatorSqrt() * (p - reference.center);
+    const double theta = std::atan2(w[1], w[0]);
+    double r = 0.0;
+    for (int k = 0; k < n; ++k) {
+      r += ray_radii[static_cast<std::size_t>(k)] * periodic_kernel(theta - 2.0 * kPi * k / n, n);
+    }
+    worst = std::max(worst, std::abs(w.norm() - r));
+  }
+  return worst;
+}
+
+bool NonlinearEllipsoidOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& why) {
+    if (error != nullptr) *error = why;
+    return false;
+  };
+  if (!(forward_time >= 0.0) || !std::isfinite(forward_time))
+    return fail("forward_time must be >= 0 (0: automatic), got " + std::to_string(forward_time));
+  if (!(time_limit >= 0.0) || !std::isfinite(time_limit))
+    return fail("time_limit must be >= 0 (0: automatic), got " + std::to_string(time_limit));
+  if (pole_coordinate < 0 || pole_coordinate >= kStateDimension)
+    return fail("pole_coordinate must be 0..3, got " + std::to_string(pole_coordinate));
+  if (!(angle_tolerance > 0.0)) return fail("angle_tolerance must be > 0");
+  if (!(section_tolerance > 0.0)) return fail("section_tolerance must be > 0");
+  if (!(chord_tolerance > 0.0)) return fail("chord_tolerance must be > 0");
+  if (max_trace_iterations < 2) return fail("max_trace_iterations must be >= 2");
+  if (!(reach_tolerance > 0.0)) return fail("reach_tolerance must be > 0");
+  if (max_reach_iterations < 1) return fail("max_reach_iterations must be >= 1");
+  if (threads < 0) return fail("threads must be >= 0, got " + std::to_string(threads));
+  return flow.IsValid(error);
+}
+
+std::string EllipsoidSurfaceSummary::BriefReport() const {
+  std::ostringstream out;
+  out << "nonlinear ellipsoid surface: " << points_ok << "/" << points << " points, "
+      << integrations << " backward flights (tau " << forward_time << ", flight times "
+      << min_flight_time << " to " << max_flight_time << "), max |E - h| " << max_energy_residual
+      << ", " << threads << " threads, " << wall_seconds << " s";
+  return out.str();
+}
+
+std::string EllipsoidTraceSummary::BriefReport() const {
+  std::ostringstream out;
+  out << "nonlinear ellipsoid trace: " << points_ok << "/" << points << " meridians, "
+      << integrations << " backward flights ("
+      << (points > 0 ? static_cast<double>(integrations) / points : 0.0)
+      << " per point), max |section residual| " << max_section_residual << ", max |E - h| "
+      << max_energy_residual << ", towards the saddle " << toward_saddle_fraction << ", "
+      << (closed ? "closed" : "NOT closed") << ", " << threads << " threads, " << wall_seconds
+      << " s";
+  return out.str();
+}
+
+std::vector<Eigen::Vector2d> EllipsoidTrace::curve() const {
+  std::vector<Eigen::Vector2d> out;
+  for (const auto& p : points) {
+    if (p.ok) out.push_back(p.point);
+  }
+  return out;
+}
+
+std::vector<Eigen::Vector2d> EllipsoidTrace::ordered_curve(const Ellipse2& reference) const {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(reference.shape);
+  const Eigen::Matrix2d normalize = eig.operatorSqrt();
+  std::vector<std::pair<double, Eigen::Vector2d>> keyed;
+  for (const auto& p : points) {
+    if (!p.ok) continue;
+    const Eigen::Vector2d w = normalize * (p.point - reference.center);
+    keyed.emplace_back(std::atan2(w[1], w[0]), p.point);
+  }
+  std::sort(keyed.begin(), keyed.end(),
+            [](const auto& l, const auto& r) { return l.first < r.first; });
+  std::vector<Eigen::Vector2d> out;
+  for (const auto& k : keyed) out.push_back(k.second);
+  return out;
+}
+
+NonlinearTransitionEllipsoid::NonlinearTransitionEllipsoid(const DynamicalSystem& system,
+                                                           const Saddle& saddle, double energy,
+                                                           const NonlinearEllipsoidOptions& options)
+    : system_(system), saddle_(saddle), energy_(energy), options_(options) {
+  std::string error;
+  if (!options.IsValid(&error)) {
+    throw std::invalid_argument("NonlinearTransitionEllipsoid: " + error);
+  }
+  if (!(energy > 0.0) || !std::isfinite(energy)) {
+    throw std::invalid_argument(
+        "NonlinearTransitionEllipsoid: the energy above the saddle must be > 0, got " +
+        std::to_string(energy));
+  }
+  const DampedSpectrum& damped = saddle.normal_form.damped;
+  if (damped.type != DampedSaddleType::kSaddleFocus &&
+      damped.type != DampedSaddleType::kOverdamped) {
+    throw std::invalid_argument(
+        "NonlinearTransitionEllipsoid: needs a damped saddle (" + damped.description +
+        "); without damping the stable set of energy h is the tube of the Lyapunov orbit");
+  }
+  saddle_energy_ = system.hamiltonian(saddle.state());
+  tau_ = options.forward_time > 0.0 ? options.forward_time : 14.0 / damped.beta1;
+  time_limit_ = options.time_limit > 0.0 ? options.time_limit : 4.0 * tau_ + 20.0 / damped.beta2;
+
+  // Orthonormal basis B of E^s and H2 on it: q = B Q^(-1/2) sqrt(h) y maps the unit sphere
+  // onto L(h).
+  const Eigen::Matrix<double, 4, 3> stable = damped.basis.rightCols<3>();
+  Eigen::HouseholderQR<Eigen::Matrix<double, 4, 3>> qr(stable);
+  const Eigen::Matrix<double, 4, 3> basis =
+      qr.householderQ() * Eigen::Matrix<double, 4, 3>::Identity();
+  const Eigen::Matrix3d q = 0.5 * basis.transpose() * saddle.linearization.hessian * basis;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(q);
+  if (!(eig.eigenvalues()[0] > 0.0)) {
+    throw std::invalid_argument(
+        "NonlinearTransitionEllipsoid: H2 is not positive on the stable subspace (smallest "
+        "eigenvalue " +
+        std::to_string(eig.eigenvalues()[0]) + "), so {H2 = h} is no ellipsoid there");
+  }
+  to_linear_ = basis * (std::sqrt(energy) * eig.operatorInverseSqrt());
+  to_start_ = (saddle.linearization.A * tau_).exp() * to_linear_;
+  // y from dz: drop the unstable component (n . dz) u1, then invert q = to_linear_ y.
+  const Matrix4 drop_unstable =
+      Matrix4::Identity() - damped.basis.col(0) * damped.unstable_left.transpose();
+  from_linear_ =
+      (to_linear_.transpose() * to_linear_).inverse() * to_linear_.transpose() * drop_unstable;
+  frame_ = frame(options.pole_coordinate);
+}
+
+double NonlinearTransitionEllipsoid::energy_of(const State& z) const {
+  if (options_.mode == EnergyMode::kQuadratic) {
+    return saddle_.linearization.quadratic_energy(z - saddle_.state());
+  }
+  return system_.hamiltonian(z) - saddle_energy_;
+}
+
+Eigen::Vector3d NonlinearTransitionEllipsoid::sphere_direction(const State& z) const {
+  const Eigen::Vector3d y = from_linear_ * (z - saddle_.state());
+  // Frame coordinates: (e1, e2, pole) components, so that the pole is the third axis.
+  return Eigen::Vector3d(y.dot(frame_.e1), y.dot(frame_.e2), y.dot(frame_.pole)).normalized();
+}
+
+NonlinearTransitionEllipsoid::Frame NonlinearTransitionEllipsoid::frame(int coordinate) const {
+  if (coordinate < 0 || coordinate >= kStateDimension) {
+    throw std::invalid_argument("NonlinearTransitionEllipsoid: coordinate must be 0..3, got " +
+                                std::to_string(coordinate));
+  }
+  // z_i - z*_i = g . y on L(h): the pole g / |g| is where L(h) reaches furthest along z_i.
+  const Eigen::Vector3d g = to_linear_.row(coordinate).transpose();
+  Frame f;
+  f.pole_extent = g.norm();
+  f.pole = g / f.pole_extent;
+  f.e1 = f.pole.unitOrthogonal();
+  f.e2 = f.pole.cross(f.e1);
+  return f;
+}
+
+EllipsoidPoint NonlinearTransitionEllipsoid::shoot_direction(const Eigen::Vector3d& y) const {
+  EllipsoidPoint p;
+  const State& eq = saddle_.state();
+  p.linear = eq + to_linear_ * y;
+  p.start = eq + to_start_ * y;
+  const double h = energy_;
+  const std::vector<FlowEvent> events = {
+      {"E = h", [this, h](double, const State& z) { return energy_of(z) - h; },
+       EventDirection::kAny, true}};
+  const FlowResult r = integrate(system_, p.start, 0.0, -time_limit_, events, options_.flow);
+  if (r.stop != FlowStop::kTerminalEvent || r.events.empty()) {
+    p.failure = "the backward orbit did not reach E = h within " + std::to_string(time_limit_) +
+                " (" + to_string(r.stop) + (r.message.empty() ? "" : ": " + r.message) + ")";
+    return p;
+  }
+  p.state = r.events.back().z;
+  p.flight_time = -r.events.back().t;
+  p.energy_residual = energy_of(p.state) - h;
+  p.ok = true;
+  return p;
+}
+
+EllipsoidPoint NonlinearTransitionEllipsoid::shoot(const Frame& f, double polar,
+                                                   double azimuth) const {
+  const Eigen::Vector3d y = std::cos(polar) * f.pole +
+                            std::sin(polar) * (std::cos(azimuth) * f.e1 + std::sin(azimuth) * f.e2);
+  EllipsoidPoint p = shoot_direction(y);
+  p.polar = polar;
+  p.azimuth = azimuth;
+  return p;
+}
+
+EllipsoidPoint NonlinearTransitionEllipsoid::point(double polar, double azimuth) const {
+  return shoot(frame_, polar, azimuth);
+}
+
+EllipsoidSurface NonlinearTransitionEllipsoid::surface(int rows, int columns) const {
+  if (rows < 3 || columns < 3) {
+    throw std::invalid_argument(
+        "NonlinearTransitionEllipsoid::surface: need rows >= 3 and "
+        "columns >= 3, got " +
+        std::to_string(rows) + " x " + std::to_string(columns));
+  }
+  const auto start = std::chrono::steady_clock::now();
+  EllipsoidSurface s;
+  s.rows = rows;
+  s.columns = columns;
+  s.points.resize(static_cast<std::size_t>(rows * columns));
+  s.summary.threads = parallel_for(rows * columns, options_.threads, [&](int k) {
+    const int i = k / columns, j = k % columns;
+    s.points[static_cast<std::size_t>(k)] =
+        shoot(frame_, kPi * i / (rows - 1), 2.0 * kPi * j / columns);
+  });
+  EllipsoidSurfaceSummary& sum = s.summary;
+  sum.points = rows * columns;
+  sum.integrations = sum.points;
+  sum.forward_time = tau_;
+  sum.min_flight_time = INFINITY;
+  sum.max_flight_time = 0.0;
+  for (const auto& p : s.points) {
+    if (!p.ok) continue;
+    ++sum.points_ok;
+    sum.max_energy_residual = std::max(sum.max_energy_residual, std::abs(p.energy_residual));
+    sum.min_flight_time = std::min(sum.min_flight_time, p.flight_time);
+    sum.max_flight_time = std::max(sum.max_flight_time, p.flight_time);
+  }
+  if (sum.points_ok == 0) sum.min_flight_time = 0.0;
+  sum.wall_seconds = seconds_since(start);
+  return s;
+}
+
+EllipsoidTrace NonlinearTransitionEllipsoid::trace(const SectionPlane& plane, int points) const {
+  if (points < 3) {
+    throw std::invalid_argument(
+        "NonlinearTransitionEllipsoid::trace: need at least 3 points, "
+        "got " +
+        std::to_string(points));
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const Frame f = frame(plane.coordinate);
+  const int i = plane.coordinate;
+  const double c = plane.displacement;
+  const double z_star = saddle_.state()[i];
+  const double section_tolerance = options_.section_tolerance * f.pole_extent;
+  // The linear trace is the latitude a0 (z_i = |g| cos a on L(h)); beyond the linear
+  // ellipsoid's reach start from the nearer pole.
+  const double a0 = std::acos(std::clamp(c / f.pole_extent, -1.0, 1.0));
+  const double toward = plane.displacement > 0.0 ? -1.0 : 1.0;
+
+  EllipsoidTrace t;
+  t.points.resize(static_cast<std::size_t>(points));
+  t.summary.threads = parallel_for(points, options_.threads, [&](int k) {
+    EllipsoidTracePoint& tp = t.points[static_cast<std::size_t>(k)];
+    tp.azimuth = 2.0 * kPi * k / points;
+    // F(a) = z_i(P(a, b)) - z*_i - c, decreasing in a (from the pole of max z_i).
+    EllipsoidPoint best;
+    auto F = [&](double a, EllipsoidPoint* out) {
+      ++tp.iterations;
+      *out = shoot(f, a, tp.azimuth);
+      if (!out->ok) throw std::runtime_error(out->failure);
+      return out->state[i] - z_star - c;
+    };
+    try {
+      EllipsoidPoint pa, pb;
+      double a = a0, fa = F(a, &pa);
+      if (std::abs(fa) <= section_tolerance) {
+        best = pa;
+      } else {
+        // Bracket: step away from a0 towards the root, doubling, up to the pole.
+        const double sign = fa > 0.0 ? 1.0 : -1.0;  // fa > 0: increase a
+        double step = 0.02;
+        double b = a, fb = fa;
+        while (fb * fa > 0.0) {
+          a = b;
+          fa = fb;
+          pa = pb.ok ? pb : pa;
+          const double limit = sign > 0.0 ? kPi : 0.0;
+          if (a == limit) {
+            throw std::runtime_error(
+                "the surface does not reach the section on this meridian (z_i - z*_i = " +
+                std::to_string(fa + c) + " at the pole, section at " + std::to_string(c) + ")");
+          }
+          b = sign > 0.0 ? std::min(a + step, kPi) : std::max(a - step, 0.0);
+          fb = F(b, &pb);
+          step *= 2.0;
+        }
+        // Illinois (regula falsi halving the weight of a retained end) on the bracket
+        // [a, b]; fa, fb are the true residuals, wa, wb the weighted ones.
+        double wa = fa, wb = fb;
+        const double chord_tolerance = options_.chord_tolerance * f.pole_extent;
+        while (std::abs(b - a) > options_.angle_tolerance &&
+               std::min(std::abs(fa), std::abs(fb)) > section_tolerance &&
+               (pa.state - pb.state).norm() > chord_tolerance) {
+          if (tp.iterations >= options_.max_trace_iterations) {
+            throw std::runtime_error(
+                "no convergence in " + std::to_string(options_.max_trace_iterations) +
+                " flights (bracket " + std::to_string(std::abs(b - a)) + " rad, chord " +
+                std::to_string((pa.state - pb.state).norm()) + ")");
+          }
+          const double m = b - wb * (b - a) / (wb - wa);
+          EllipsoidPoint pm;
+          const double fm = F(m, &pm);
+          if (fm * fb < 0.0) {
+            a = b;
+            fa = fb;
+            wa = wb;
+            pa = pb;
+          } else {
+            wa *= 0.5;
+          }
+          b = m;
+          fb = wb = fm;
+          pb = pm;
+        }
+        // The chord between the two orbits of the bracket, cut by the section: the
+        // parametrization a -> P is noisy along W^s (start errors in the fast stable
+        // direction grow like exp(beta2 tau) in the backward flight, see the header) but
+        // both ends lie on W^s ∩ {E = h}, so the chord's point is on it up to the chord's
+        // sagitta.
+        if (std::abs(fa) <= section_tolerance || std::abs(fb) <= section_tolerance) {
+          best = std::abs(fa) < std::abs(fb) ? pa : pb;
+        } else {
+          const double w = fa / (fa - fb);
+          best = pa;
+          best.polar = a + w * (b - a);
+          best.state = pa.state + w * (pb.state - pa.state);
+          best.flight_time = pa.flight_time + w * (pb.flight_time - pa.flight_time);
+          best.energy_residual = energy_of(best.state) - energy_;
+        }
+      }
+      tp.ok = true;
+      tp.polar = best.polar;
+      tp.state = best.state;
+      tp.flight_time = best.flight_time;
+      tp.energy_residual = best.energy_residual;
+      const State dz = best.state - saddle_.state();
+      tp.section_residual = dz[i] - c;
+      tp.point = Eigen::Vector2d(dz[plane.u], dz[plane.v]);
+      tp.toward_saddle = toward * system_.vector_field(best.state)[i] > 0.0;
+    } catch (const std::exception& e) {
+      tp.ok = false;
+      tp.failure = e.what();
+    }
+  });
+
+  EllipsoidTraceSummary& sum = t.summary;
+  sum.points = points;
+  int toward_count = 0;
+  for (const auto& p : t.points) {
+    sum.integrations += p.iterations;
+    if (!p.ok) continue;
+    ++sum.points_ok;
+    toward_count += p.toward_saddle ? 1 : 0;
+    sum.max_section_residual = std::max(sum.max_section_residual, std::abs(p.section_residual));
+    sum.max_energy_residual = std::max(sum.max_energy_residual, std::abs(p.energy_residual));
+  }
+  sum.closed = sum.points_ok == points;
+  sum.toward_saddle_fraction =
+      sum.points_ok > 0 ? static_cast<double>(toward_count) / sum.points_ok : 0.0;
+  t.empty = sum.points_ok == 0;
+  if (t.empty) {
+    t.reason =
+        "W^s ∩ {E = h} does not reach the section " + plane.spec + ": " + t.points.front().failure;
+  } else if (!sum.closed) {
+    for (const auto& p : t.points) {
+      if (!p.ok) {
+        t.reason = "some meridians do not reach the section (first: " + p.failure + ")";
+        break;
+      }
+    }
+  }
+  sum.wall_seconds = seconds_since(start);
+  return t;
+}
+
+EllipsoidReach NonlinearTransitionEllipsoid::reach(int coordinate, int direction) const {
+  if (direction != -1 && direction != 1) {
+    throw std::invalid_argument(
+        "NonlinearTransitionEllipsoid::reach: direction must be -1 "
+        "(minimum) or +1 (maximum), got " +
+        std::to_string(direction));
+  }
+  const Frame f = frame(coordinate);
+  EllipsoidReach r;
+  r.coordinate = coordinate;
+  r.direction = direction;
+  r.linear_value = direction * f.pole_extent;
+  const double z_star = saddle_.state()[coordinate];
+  // Maximize s(y) = direction * (z_i(P(y)) - z*_i) on a chart around y0:
+  // y(u, v) = normalize(y0 + u e1 + v e2).
+  Eigen::Vector3d y0 = direction * f.pole;
+  auto value = [&](const Eigen::Vector3d& y, EllipsoidPoint* out) {
+    ++r.integrations;
+    *out = shoot_direction(y.normalized());
+    if (!out->ok) throw std::runtime_error(out->failure);
+    return direction * (out->state[coordinate] - z_star);
+  };
+  try {
+    double step = 1e-3;  // finite-difference step on the chart [rad]
+    EllipsoidPoint centre;
+    for (r.iterations = 1; r.iterations <= options_.max_reach_iterations; ++r.iterations) {
+      const Eigen::Vector3d e1 = y0.unitOrthogonal();
+      const Eigen::Vector3d e2 = y0.cross(e1);
+      auto at = [&](double u, double v) {
+        EllipsoidPoint p;
+        return value(y0 + u * e1 + v * e2, &p);
+      };
+      const double f0 = value(y0, &centre);
+      const double fpu = at(step, 0), fmu = at(-step, 0), fpv = at(0, step), fmv = at(0, -step);
+      const double fpp = at(step, step), fmm = at(-step, -step), fpm = at(step, -step),
+                   fmp = at(-step, step);
+      const Eigen::Vector2d grad((fpu - fmu) / (2 * step), (fpv - fmv) / (2 * step));
+      Eigen::Matrix2d hess;
+      hess(0, 0) = (fpu - 2 * f0 + fmu) / (step * step);
+      hess(1, 1) = (fpv - 2 * f0 + fmv) / (step * step);
+      hess(0, 1) = hess(1, 0) = (fpp - fpm - fmp + fmm) / (4 * step * step);
+      // A maximum: -hess positive definite; otherwise a bounded gradient step.
+      Eigen::Vector2d delta;
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> he(hess);
+      if (he.eigenvalues().maxCoeff() < 0.0) {
+        delta = -hess.ldlt().solve(grad);
+      } else {
+        delta = 0.1 * grad.normalized();
+      }
+      if (delta.norm() > 0.3) delta *= 0.3 / delta.norm();
+      r.last_step = delta.norm();
+      r.value = direction * f0;
+      r.state = centre.state;
+      y0 = (y0 + delta[0] * e1 + delta[1] * e2).normalized();
+      if (r.last_step <= options_.reach_tolerance) {
+        r.converged = true;
+        break;
+      }
+      step = std::clamp(10.0 * r.last_step, 1e-4, 1e-3);
+    }
+    if (!r.converged) {
+      r.failure = "no convergence in " + std::to_string(options_.max_reach_iterations) +
+                  " Newton steps (last step " + std::to_string(r.last_step) + " rad)";
+    } else {
+      // The value at the final point (the step just taken is below the tolerance).
+      EllipsoidPoint p;
+      r.value = direction * value(y0, &p);
+      r.state = p.state;
+    }
+  } catch (const std::exception& e) {
+    r.converged = false;
+    r.failure = e.what();
+  }
+  return r;
+}
+
+}  // namespace escape

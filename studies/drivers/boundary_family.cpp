@@ -1,0 +1,416 @@
+// Study: the boundary of transit orbits on a fixed section as a family, in the energy h and
+// in the damping c_d (c_h = c_d / I), for the ball on the rotating surface (Zhong & Ross,
+// section 4.1.4 and the discussion of figure "R: dissipative position space": "An increase
+// of energy gives more transit orbits, while an increase in damping reduces the proportion
+// of transit orbits").
+//
+// Problem. On the section Sigma: x = section_x (free coordinates (y, p_y), p_x closed by
+// the full energy E = H - H(z*) = h towards the saddle) the transit orbits of energy h fill
+// a disc bounded by W^s ∩ {E = h} ∩ Sigma. For each member of the two families
+//   energy:  h in energies (c_d fixed),       damping: c_d in dampings (h fixed),
+// the boundary is computed by bisection along rays (bisection_boundary.hpp, the reference
+// method) and, for c_d > 0, as the trace of the nonlinear transition ellipsoid
+// (nonlinear_transition_ellipsoid.hpp), compared along the rays (radial_deviation); the
+// linear trace (an ellipse) is the ray origin and normalization. Areas: the bisection area is the
+// trapezoidal rule of (1/2) r(theta)^2 over the equally spaced rays in the linear trace's
+// normalized coordinates (spectrally accurate for a smooth star-shaped curve), times the
+// normalization's Jacobian.
+//
+// Where the region vanishes. The region on Sigma is empty exactly when the transition
+// ellipsoid does not reach the plane x = section_x. Linear: bisection on the damping (or
+// energy) on the emptiness of the linear trace. Nonlinear: the root of
+// reach_x(c_d) = section_x, with reach_x the minimum of x over W^s ∩ {E = h}
+// (NonlinearTransitionEllipsoid::reach), by a bracketed secant (Illinois) iteration; the
+// result is checked by classifying orbits: just below the threshold the orbit on Sigma
+// under the leftmost point of the ellipsoid transits, just above it does not.
+//
+// Output (directory = first argument, default out/boundary_family):
+//   members.csv   family (0 energy, 1 damping), member, h, c_d, c_h, linear_area,
+//                 bisection_area, polygon_area, nonlinear_area, relative_area (bisection /
+//                 linear), linear_vs_bisection (relative Hausdorff), nonlinear_vs_bisection
+//                 (ray by ray, relative; -1 without damping), bisection_integrations,
+//                 nonlinear_integrations
+//   curves.csv    curve, family, member, method (0 linear trace, 1 bisection, 2 nonlinear
+//                 trace), y, py, pbar2 (section coordinates, displacements)
+//   meta.json     parameters, the members, the thresholds with their checks, timings
+//
+// Usage: study_boundary_family [OUTPUT_DIR] [NAME=VALUE ...]
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <iostream>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "escape/core/models/ball_on_surface.hpp"
+#include "escape/core/saddle.hpp"
+#include "escape/core/section.hpp"
+#include "escape/manifolds/bisection_boundary.hpp"
+#include "escape/manifolds/boundary_comparison.hpp"
+#include "escape/manifolds/energy_section.hpp"
+#include "escape/manifolds/neck_classifier.hpp"
+#include "escape/manifolds/nonlinear_transition_ellipsoid.hpp"
+#include "linear_ball.hpp"
+
+namespace {
+
+using namespace escape;
+using namespace escape::studies;
+
+const std::string kStudy = "boundary_family";
+constexpr double kPi = std::numbers::pi;
+constexpr double kNeckWidthFactor = 5.0;  // neck half width / the section's reach in xi
+const std::vector<std::string> kNames = {"x", "y", "px", "py"};
+
+struct Ball {
+  BallParameters parameters;
+  std::unique_ptr<DynamicalSystem> system;
+  Saddle saddle;
+};
+
+Ball make_ball(double omega, double c_d, double inertia) {
+  Ball b;
+  b.parameters.omega = omega;
+  b.parameters.c_d = c_d;
+  b.parameters.I = inertia;
+  b.parameters.validate();
+  b.system = make_system(BallOnSurface(b.parameters));
+  b.saddle = analyze_saddle(*b.system, State::Zero());
+  return b;
+}
+
+SectionTrace linear_trace(const Ball& b, const SectionPlane& plane, double h, int points) {
+  return LinearTransitionBoundary(b.saddle.linearization, b.saddle.normal_form, h)
+      .trace(plane, points);
+}
+
+struct Member {
+  int family = 0, index = 0;
+  double h = 0.0, c_d = 0.0;
+  nlohmann::json json;
+  std::vector<double> row;
+};
+
+// One member: linear trace, bisection boundary and (damped) nonlinear trace; curves go to
+// `curves` as rows.
+Member run_member(int family, int index, const StudyArgs& args, double h, double c_d,
+                  CsvWriter& curves, int* curve_index) {
+  const auto start = std::chrono::steady_clock::now();
+  Member m;
+  m.family = family;
+  m.index = index;
+  m.h = h;
+  m.c_d = c_d;
+  const Ball b = make_ball(args["omega"], c_d, args["I"]);
+  const double I = b.parameters.I;
+  const SectionPlane plane = make_section(0, args["section_x"], kNames);
+  const int rays = static_cast<int>(args["rays"]);
+  const SectionTrace linear = linear_trace(b, plane, h, rays);
+  m.json = {
+      {"family", family == 0 ? "energy" : "damping"}, {"h", h}, {"c_d", c_d}, {"c_h", c_d / I}};
+  if (linear.empty) {
+    throw std::runtime_error("member h = " + std::to_string(h) + ", c_d = " + std::to_string(c_d) +
+                             ": the linear trace is empty (" + linear.reason +
+                             "); choose members inside the thresholds");
+  }
+  auto write_curve = [&](int method, const std::vector<Eigen::Vector2d>& points) {
+    for (const auto& p : points) {
+      curves.row({static_cast<double>(*curve_index), static_cast<double>(family),
+                  static_cast<double>(index), static_cast<double>(method), p[0], p[1], p[1] / I});
+    }
+    ++*curve_index;
+  };
+  write_curve(0, linear.points);
+
+  // Bisection.
+  const EnergySection section(*b.system, b.saddle, plane, h, EnergyMode::kFull);
+  NeckOptions neck_options;
+  neck_options.half_width = 1.0;  // only to read the neck coordinate
+  const NeckClassifier probe(*b.system, b.saddle, neck_options);
+  double reach = 0.0;
+  for (const State& dz : linear.states) {
+    reach = std::max(reach, std::abs(probe.neck_coordinate(b.saddle.state() + dz)));
+  }
+  neck_options.half_width = kNeckWidthFactor * reach;
+  const NeckClassifier neck(*b.system, b.saddle, neck_options);
+  BisectionOptions options;
+  options.rays = rays;
+  options.tolerance = args["bisection_tolerance"];
+  const BisectionBoundary bisection = bisection_boundary(section, neck, linear.ellipse, options);
+  if (bisection.summary.rays_ok != rays) {
+    throw std::runtime_error("bisection failed on some rays: " + bisection.summary.BriefReport());
+  }
+  write_curve(1, bisection.points());
+  const Ellipse2& ref = linear.ellipse;
+  const double jacobian = 1.0 / std::sqrt(ref.shape.determinant());  // normalized -> (y, p_y)
+  double sum_r2 = 0.0;
+  for (const auto& r : bisection.rays) sum_r2 += r.radius * r.radius;
+  const double bisection_area = jacobian * kPi * sum_r2 / rays;
+  const double polygon = polygon_area(bisection.points());
+  const BoundaryComparison vs_linear = compare_boundaries(linear.points, bisection.points(), ref);
+
+  // The nonlinear ellipsoid's trace, ray by ray against bisection.
+  double nonlinear_area = -1.0, ray_deviation = -1.0;
+  long nonlinear_integrations = 0;
+  if (c_d > 0.0) {
+    const NonlinearTransitionEllipsoid ellipsoid(*b.system, b.saddle, h);
+    const EllipsoidTrace trace = ellipsoid.trace(plane, static_cast<int>(args["trace_points"]));
+    if (!trace.summary.closed) throw std::runtime_error("nonlinear trace: " + trace.reason);
+    nonlinear_integrations = trace.summary.integrations;
+    write_curve(2, trace.ordered_curve(ref));
+    std::vector<double> radii;
+    for (const auto& r : bisection.rays) radii.push_back(r.radius);
+    ray_deviation = radial_deviation(trace.curve(), radii, ref);
+    nonlinear_area = polygon_area(trace.ordered_curve(ref));
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  m.json["linear_area"] = ref.area();
+  m.json["bisection_area"] = bisection_area;
+  m.json["polygon_area"] = polygon;
+  m.json["nonlinear_trace_polygon_area"] = nonlinear_area;
+  m.json["relative_area"] = bisection_area / ref.area();
+  m.json["linear_vs_bisection_hausdorff"] = vs_linear.relative_hausdorff;
+  m.json["nonlinear_vs_bisection_ray_by_ray"] = ray_deviation;
+  m.json["bisection"] = bisection.summary.BriefReport();
+  m.json["bisection_integrations"] = bisection.summary.integrations;
+  m.json["nonlinear_integrations"] = nonlinear_integrations;
+  m.json["neck_half_width"] = neck.half_width();
+  m.json["wall_seconds"] = wall;
+  m.row = {static_cast<double>(family),
+           static_cast<double>(index),
+           h,
+           c_d,
+           c_d / I,
+           ref.area(),
+           bisection_area,
+           polygon,
+           nonlinear_area,
+           bisection_area / ref.area(),
+           vs_linear.relative_hausdorff,
+           ray_deviation,
+           static_cast<double>(bisection.summary.integrations),
+           static_cast<double>(nonlinear_integrations)};
+  std::cout << "  h " << h << ", c_d " << c_d << ": area " << bisection_area << " (linear "
+            << ref.area() << "), nonlinear trace vs bisection " << ray_deviation << ", " << wall
+            << " s\n";
+  return m;
+}
+
+// Root of f on [lo, hi] (f(lo) < 0 < f(hi) or the reverse) by Illinois, to `tolerance` in
+// the argument.
+struct Root {
+  double value = 0.0;
+  int evaluations = 0;
+  double bracket = 0.0;
+};
+
+Root illinois(const std::function<double(double)>& f, double lo, double hi, double tolerance) {
+  Root r;
+  double flo = f(lo), fhi = f(hi);
+  r.evaluations = 2;
+  if (!(flo * fhi < 0.0)) {
+    throw std::runtime_error("no sign change on [" + std::to_string(lo) + ", " +
+                             std::to_string(hi) + "]: " + std::to_string(flo) + ", " +
+                             std::to_string(fhi));
+  }
+  double a = lo, fa = flo, b = hi, fb = fhi;
+  while (std::abs(b - a) > tolerance && r.evaluations < 80) {
+    const double m = b - fb * (b - a) / (fb - fa);
+    const double fm = f(m);
+    ++r.evaluations;
+    if (fm == 0.0) {
+      a = b = m;
+      break;
+    }
+    if (fm * fb < 0.0) {
+      a = b;
+      fa = fb;
+    } else {
+      fa *= 0.5;
+    }
+    b = m;
+    fb = fm;
+  }
+  r.value = b;
+  r.bracket = std::abs(b - a);
+  return r;
+}
+
+// Bisection on a monotone predicate empty(x) (false at lo, true at hi).
+double bisect_emptiness(const std::function<bool(double)>& empty, double lo, double hi,
+                        double tolerance) {
+  while (hi - lo > tolerance) {
+    const double mid = 0.5 * (lo + hi);
+    (empty(mid) ? hi : lo) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// The nonlinear threshold in a parameter: reach_x(parameter) = section_x. `setup` gives
+// (c_d, h) of a parameter value; the region is non-empty on the side `inside_sign` (-1:
+// below the threshold, +1: above). Checked by classifying the orbit on the section under
+// the leftmost point of the ellipsoid just inside and just outside the threshold.
+nlohmann::json nonlinear_threshold(const std::string& name, double lo, double hi,
+                                   double inside_sign,
+                                   const std::function<std::pair<double, double>(double)>& setup,
+                                   const StudyArgs& args) {
+  const double section_x = args["section_x"];
+  long flights = 0;
+  auto reach_at = [&](double value) {
+    const auto [c_d, h] = setup(value);
+    const Ball b = make_ball(args["omega"], c_d, args["I"]);
+    const NonlinearTransitionEllipsoid ellipsoid(*b.system, b.saddle, h);
+    const EllipsoidReach r = ellipsoid.reach(0, -1);
+    flights += r.integrations;
+    if (!r.converged)
+      throw std::runtime_error("reach at " + name + " = " + std::to_string(value) + ": " +
+                               r.failure);
+    return r;
+  };
+  const Root root = illinois([&](double v) { return reach_at(v).value - section_x; }, lo, hi,
+                             1e-10 * std::max(1.0, std::abs(hi)));
+  // Check by orbits: the section point under the leftmost point, closed by the energy.
+  auto classify_near = [&](double value) {
+    const auto [c_d, h] = setup(value);
+    const Ball b = make_ball(args["omega"], c_d, args["I"]);
+    const NonlinearTransitionEllipsoid ellipsoid(*b.system, b.saddle, h);
+    const EllipsoidReach r = ellipsoid.reach(0, -1);
+    const SectionPlane plane = make_section(0, section_x, kNames);
+    const EnergySection section(*b.system, b.saddle, plane, h, EnergyMode::kFull);
+    const State dz = r.state - b.saddle.state();
+    const auto z = section.state(dz[1], dz[3]);
+    if (!z) return std::string("energetically forbidden");
+    NeckOptions o;
+    o.half_width = 5.0 * std::abs(section_x);
+    return to_string(NeckClassifier(*b.system, b.saddle, o).classify(*z).outcome);
+  };
+  const double inside = root.value * (1.0 + 1e-4 * inside_sign);
+  const double outside = root.value * (1.0 - 1e-4 * inside_sign);
+  return {
+      {"value", root.value},
+      {"bracket", root.bracket},
+      {"evaluations", root.evaluations},
+      {"flights", flights},
+      {"check_inside", {{name, inside}, {"outcome_under_leftmost_point", classify_near(inside)}}},
+      {"check_outside",
+       {{name, outside}, {"outcome_under_leftmost_point", classify_near(outside)}}}};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::map<std::string, double> defaults = {
+      {"omega", 1.0},    {"I", 1.4},      {"section_x", -0.02}, {"c_d_fixed", 2.0},
+      {"h_fixed", 0.01}, {"rays", 48},    {"trace_points", 48}, {"bisection_tolerance", 1e-8},
+      {"h_min", 0.006},  {"h_max", 0.04}, {"energies", 7},      {"c_d_max", 6.0},
+      {"dampings", 7}};
+  return run_driver(
+      argc, argv, kStudy,
+      "The transit boundary on the section x = section_x as h varies (c_d = c_d_fixed) and as "
+      "c_d varies\n(h = h_fixed): energies h geometrically from h_min to h_max, dampings c_d "
+      "evenly from 0 to c_d_max;\nthe thresholds where the transit region vanishes.",
+      defaults, [](const StudyArgs& args) {
+        StudyOutput out(kStudy, args.directory);
+        const double I = args["I"];
+        const double section_x = args["section_x"];
+        const SectionPlane plane = make_section(0, section_x, kNames);
+        const int n_h = static_cast<int>(args["energies"]);
+        const int n_c = static_cast<int>(args["dampings"]);
+        if (n_h < 2 || n_c < 2) throw std::invalid_argument("energies and dampings must be >= 2");
+        std::vector<double> energies, dampings;
+        for (int k = 0; k < n_h; ++k) {
+          energies.push_back(args["h_min"] *
+                             std::pow(args["h_max"] / args["h_min"], k / (n_h - 1.0)));
+        }
+        for (int k = 0; k < n_c; ++k) dampings.push_back(args["c_d_max"] * k / (n_c - 1.0));
+
+        auto members_csv =
+            out.csv("members.csv",
+                    {"family", "member", "h", "c_d", "c_h", "linear_area", "bisection_area",
+                     "polygon_area", "nonlinear_area", "relative_area", "linear_vs_bisection",
+                     "nonlinear_vs_bisection", "bisection_integrations", "nonlinear_integrations"});
+        auto curves_csv =
+            out.csv("curves.csv", {"curve", "family", "member", "method", "y", "py", "pbar2"});
+        int curve_index = 0;
+        nlohmann::json members = nlohmann::json::array();
+        std::cout << "energy family (c_d = " << args["c_d_fixed"] << "):\n";
+        for (int k = 0; k < n_h; ++k) {
+          const Member m =
+              run_member(0, k, args, energies[k], args["c_d_fixed"], curves_csv, &curve_index);
+          members_csv.row(m.row);
+          members.push_back(m.json);
+        }
+        std::cout << "damping family (h = " << args["h_fixed"] << "):\n";
+        for (int k = 0; k < n_c; ++k) {
+          const Member m =
+              run_member(1, k, args, args["h_fixed"], dampings[k], curves_csv, &curve_index);
+          members_csv.row(m.row);
+          members.push_back(m.json);
+        }
+
+        // Thresholds. Linear: emptiness of the linear trace.
+        const double h_fixed = args["h_fixed"], c_fixed = args["c_d_fixed"];
+        auto linear_empty = [&](double c_d, double h) {
+          const Ball b = make_ball(args["omega"], c_d, I);
+          return linear_trace(b, plane, h, 16).empty;
+        };
+        double c_hi = std::max(args["c_d_max"], 1.0);
+        while (!linear_empty(c_hi, h_fixed)) {
+          c_hi *= 1.5;
+          if (c_hi > 1e3)
+            throw std::runtime_error("the linear trace does not vanish for c_d <= 1e3");
+        }
+        const double c_linear =
+            bisect_emptiness([&](double c) { return linear_empty(c, h_fixed); }, 0.0, c_hi, 1e-10);
+        const double h_linear = bisect_emptiness(
+            [&](double h) { return !linear_empty(c_fixed, h); }, 1e-8, args["h_max"], 1e-14);
+        // Nonlinear: the ellipsoid's reach in x equals section_x. Brackets around the linear
+        // thresholds.
+        const nlohmann::json c_nonlinear = nonlinear_threshold(
+            "c_d", 0.5 * c_linear, 2.0 * c_linear, -1.0,
+            [&](double c) { return std::make_pair(c, h_fixed); }, args);
+        const nlohmann::json h_nonlinear = nonlinear_threshold(
+            "h", 0.5 * h_linear, 2.0 * h_linear, 1.0,
+            [&](double h) { return std::make_pair(c_fixed, h); }, args);
+        std::cout << "transit region vanishes at c_d = " << c_nonlinear["value"] << " (linear "
+                  << c_linear << ") for h = " << h_fixed << ", at h = " << h_nonlinear["value"]
+                  << " (linear " << h_linear << ") for c_d = " << c_fixed << "\n";
+
+        auto& meta = out.meta();
+        meta["description"] =
+            "transit boundary on a section as a family in the energy and in the damping";
+        meta["arguments"] = args.values;
+        meta["model"] = {{"name", "ball on a rotating saddle surface"},
+                         {"parameters", to_json(make_ball(args["omega"], c_fixed, I).parameters)},
+                         {"damping", "internal, c_h = c_d / I"}};
+        meta["section"] = {{"spec", plane.spec},
+                           {"x", section_x},
+                           {"free_coordinates", {"y", "py"}},
+                           {"closed", "px, towards the saddle"}};
+        meta["energy_mode"] = "full";
+        meta["energies"] = energies;
+        meta["dampings"] = dampings;
+        meta["members"] = members;
+        meta["curve_methods"] = {"linear trace", "bisection", "nonlinear ellipsoid trace"};
+        meta["thresholds"] = {
+            {"damping",
+             {{"h", h_fixed},
+              {"linear_c_d", c_linear},
+              {"linear_c_h", c_linear / I},
+              {"nonlinear", c_nonlinear},
+              {"nonlinear_c_h", c_nonlinear["value"].get<double>() / I}}},
+            {"energy", {{"c_d", c_fixed}, {"linear_h", h_linear}, {"nonlinear", h_nonlinear}}},
+            {"method",
+             "linear: bisection on the emptiness of the linear trace; nonlinear: root of "
+             "min_x(W^s ∩ {E = h}) = section_x, checked by classifying the orbit on the section "
+             "under the leftmost point at 1e-4 relative either side"}};
+        out.write_meta();
+        std::cout << kStudy << ": wrote " << args.directory.string() << " in "
+                  << out.elapsed_seconds() << " s\n";
+      });
+}
