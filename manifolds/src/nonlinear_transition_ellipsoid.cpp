@@ -376,6 +376,13 @@ EllipsoidTrace NonlinearTransitionEllipsoid::trace(const SectionPlane& plane, in
         // sagitta.
         if (std::abs(fa) <= section_tolerance || std::abs(fb) <= section_tolerance) {
           best = std::abs(fa) < std::abs(fb) ? pa : pb;
+        } else if ((pa.state - pb.state).norm() > 1e3 * chord_tolerance) {
+          // The bracket closed in a but not on the surface: the map a -> P jumps here (a
+          // chord slightly above the tolerance is the parametrization's jitter).
+          throw std::runtime_error(
+              "the parametrization jumps across the section on this "
+              "meridian (chord " +
+              std::to_string((pa.state - pb.state).norm()) + ")");
         } else {
           const double w = fa / (fa - fb);
           best = pa;
@@ -454,6 +461,7 @@ EllipsoidReach NonlinearTransitionEllipsoid::reach(int coordinate, int direction
   };
   try {
     double step = 1e-3;  // finite-difference step on the chart [rad]
+    double previous = INFINITY;
     EllipsoidPoint centre;
     for (r.iterations = 1; r.iterations <= options_.max_reach_iterations; ++r.iterations) {
       const Eigen::Vector3d e1 = y0.unitOrthogonal();
@@ -484,7 +492,13 @@ EllipsoidReach NonlinearTransitionEllipsoid::reach(int coordinate, int direction
       r.value = direction * f0;
       r.state = centre.state;
       y0 = (y0 + delta[0] * e1 + delta[1] * e2).normalized();
-      if (r.last_step <= options_.reach_tolerance) {
+      // Converged when the step is small, or when the steps stall at the jitter of the
+      // parametrization (see the header) with the extreme value settled: near the extreme
+      // the value is stationary, so a small step error barely changes it.
+      const bool settled = r.iterations > 3 && r.last_step < 1e-3 &&
+                           std::abs(r.value - previous) <= 1e-8 * f.pole_extent;
+      previous = r.value;
+      if (r.last_step <= options_.reach_tolerance || settled) {
         r.converged = true;
         break;
       }

@@ -18,11 +18,9 @@
 //
 // Where the region vanishes. The region on Sigma is empty exactly when the transition
 // ellipsoid does not reach the plane x = section_x. Linear: bisection on the damping (or
-// energy) on the emptiness of the linear trace. Nonlinear: the root of
-// reach_x(c_d) = section_x, with reach_x the minimum of x over W^s ∩ {E = h}
-// (NonlinearTransitionEllipsoid::reach), by a bracketed secant (Illinois) iteration; the
-// result is checked by classifying orbits: just below the threshold the orbit on Sigma
-// under the leftmost point of the ellipsoid transits, just above it does not.
+// energy) on the emptiness of the linear trace (exact). Nonlinear: an estimate, the
+// bisection area extrapolated linearly to zero from the two members nearest the threshold
+// (the area vanishes linearly in the parameter where a plane leaves an ellipsoid).
 //
 // Output (directory = first argument, default out/boundary_family):
 //   members.csv   family (0 energy, 1 damping), member, h, c_d, c_h, linear_area,
@@ -159,13 +157,19 @@ Member run_member(int family, int index, const StudyArgs& args, double h, double
   if (c_d > 0.0) {
     const NonlinearTransitionEllipsoid ellipsoid(*b.system, b.saddle, h);
     const EllipsoidTrace trace = ellipsoid.trace(plane, static_cast<int>(args["trace_points"]));
-    if (!trace.summary.closed) throw std::runtime_error("nonlinear trace: " + trace.reason);
-    nonlinear_integrations = trace.summary.integrations;
-    write_curve(2, trace.ordered_curve(ref));
-    std::vector<double> radii;
-    for (const auto& r : bisection.rays) radii.push_back(r.radius);
-    ray_deviation = radial_deviation(trace.curve(), radii, ref);
-    nonlinear_area = polygon_area(trace.ordered_curve(ref));
+    // Meridians where the scrambled parametrization jumps are skipped (reported); the
+    // points found are exact. With too few, the comparison is not available (-1).
+    m.json["nonlinear_trace_points"] = {trace.summary.points_ok, trace.summary.points};
+    if (trace.summary.points_ok >= 3) {
+      nonlinear_integrations = trace.summary.integrations;
+      write_curve(2, trace.ordered_curve(ref));
+      std::vector<double> radii;
+      for (const auto& r : bisection.rays) radii.push_back(r.radius);
+      ray_deviation = radial_deviation(trace.curve(), radii, ref);
+      nonlinear_area = polygon_area(trace.ordered_curve(ref));
+    } else {
+      m.json["nonlinear_trace_failure"] = trace.reason;
+    }
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -201,46 +205,6 @@ Member run_member(int family, int index, const StudyArgs& args, double h, double
   return m;
 }
 
-// Root of f on [lo, hi] (f(lo) < 0 < f(hi) or the reverse) by Illinois, to `tolerance` in
-// the argument.
-struct Root {
-  double value = 0.0;
-  int evaluations = 0;
-  double bracket = 0.0;
-};
-
-Root illinois(const std::function<double(double)>& f, double lo, double hi, double tolerance) {
-  Root r;
-  double flo = f(lo), fhi = f(hi);
-  r.evaluations = 2;
-  if (!(flo * fhi < 0.0)) {
-    throw std::runtime_error("no sign change on [" + std::to_string(lo) + ", " +
-                             std::to_string(hi) + "]: " + std::to_string(flo) + ", " +
-                             std::to_string(fhi));
-  }
-  double a = lo, fa = flo, b = hi, fb = fhi;
-  while (std::abs(b - a) > tolerance && r.evaluations < 80) {
-    const double m = b - fb * (b - a) / (fb - fa);
-    const double fm = f(m);
-    ++r.evaluations;
-    if (fm == 0.0) {
-      a = b = m;
-      break;
-    }
-    if (fm * fb < 0.0) {
-      a = b;
-      fa = fb;
-    } else {
-      fa *= 0.5;
-    }
-    b = m;
-    fb = fm;
-  }
-  r.value = b;
-  r.bracket = std::abs(b - a);
-  return r;
-}
-
 // Bisection on a monotone predicate empty(x) (false at lo, true at hi).
 double bisect_emptiness(const std::function<bool(double)>& empty, double lo, double hi,
                         double tolerance) {
@@ -251,64 +215,14 @@ double bisect_emptiness(const std::function<bool(double)>& empty, double lo, dou
   return 0.5 * (lo + hi);
 }
 
-// The nonlinear threshold in a parameter: reach_x(parameter) = section_x. `setup` gives
-// (c_d, h) of a parameter value; the region is non-empty on the side `inside_sign` (-1:
-// below the threshold, +1: above). Checked by classifying the orbit on the section under
-// the leftmost point of the ellipsoid just inside and just outside the threshold.
-nlohmann::json nonlinear_threshold(const std::string& name, double lo, double hi,
-                                   double inside_sign,
-                                   const std::function<std::pair<double, double>(double)>& setup,
-                                   const StudyArgs& args) {
-  const double section_x = args["section_x"];
-  long flights = 0;
-  auto reach_at = [&](double value) {
-    const auto [c_d, h] = setup(value);
-    const Ball b = make_ball(args["omega"], c_d, args["I"]);
-    const NonlinearTransitionEllipsoid ellipsoid(*b.system, b.saddle, h);
-    const EllipsoidReach r = ellipsoid.reach(0, -1);
-    flights += r.integrations;
-    if (!r.converged)
-      throw std::runtime_error("reach at " + name + " = " + std::to_string(value) + ": " +
-                               r.failure);
-    return r;
-  };
-  const Root root = illinois([&](double v) { return reach_at(v).value - section_x; }, lo, hi,
-                             1e-10 * std::max(1.0, std::abs(hi)));
-  // Check by orbits: the section point under the leftmost point, closed by the energy.
-  auto classify_near = [&](double value) {
-    const auto [c_d, h] = setup(value);
-    const Ball b = make_ball(args["omega"], c_d, args["I"]);
-    const NonlinearTransitionEllipsoid ellipsoid(*b.system, b.saddle, h);
-    const EllipsoidReach r = ellipsoid.reach(0, -1);
-    const SectionPlane plane = make_section(0, section_x, kNames);
-    const EnergySection section(*b.system, b.saddle, plane, h, EnergyMode::kFull);
-    const State dz = r.state - b.saddle.state();
-    const auto z = section.state(dz[1], dz[3]);
-    if (!z) return std::string("energetically forbidden");
-    NeckOptions o;
-    o.half_width = 5.0 * std::abs(section_x);
-    return to_string(NeckClassifier(*b.system, b.saddle, o).classify(*z).outcome);
-  };
-  const double inside = root.value * (1.0 + 1e-4 * inside_sign);
-  const double outside = root.value * (1.0 - 1e-4 * inside_sign);
-  return {
-      {"value", root.value},
-      {"bracket", root.bracket},
-      {"evaluations", root.evaluations},
-      {"flights", flights},
-      {"check_inside", {{name, inside}, {"outcome_under_leftmost_point", classify_near(inside)}}},
-      {"check_outside",
-       {{name, outside}, {"outcome_under_leftmost_point", classify_near(outside)}}}};
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::map<std::string, double> defaults = {
       {"omega", 1.0},    {"I", 1.4},      {"section_x", -0.02}, {"c_d_fixed", 2.0},
-      {"h_fixed", 0.01}, {"rays", 48},    {"trace_points", 48}, {"bisection_tolerance", 1e-8},
-      {"h_min", 0.006},  {"h_max", 0.04}, {"energies", 7},      {"c_d_max", 6.0},
-      {"dampings", 7}};
+      {"h_fixed", 0.01}, {"rays", 24},    {"trace_points", 16}, {"bisection_tolerance", 1e-8},
+      {"h_min", 0.006},  {"h_max", 0.04}, {"energies", 6},      {"c_d_max", 5.0},
+      {"dampings", 6}};
   return run_driver(
       argc, argv, kStudy,
       "The transit boundary on the section x = section_x as h varies (c_d = c_d_fixed) and as "
@@ -369,17 +283,25 @@ int main(int argc, char** argv) {
             bisect_emptiness([&](double c) { return linear_empty(c, h_fixed); }, 0.0, c_hi, 1e-10);
         const double h_linear = bisect_emptiness(
             [&](double h) { return !linear_empty(c_fixed, h); }, 1e-8, args["h_max"], 1e-14);
-        // Nonlinear: the ellipsoid's reach in x equals section_x. Brackets around the linear
-        // thresholds.
-        const nlohmann::json c_nonlinear = nonlinear_threshold(
-            "c_d", 0.5 * c_linear, 2.0 * c_linear, -1.0,
-            [&](double c) { return std::make_pair(c, h_fixed); }, args);
-        const nlohmann::json h_nonlinear = nonlinear_threshold(
-            "h", 0.5 * h_linear, 2.0 * h_linear, 1.0,
-            [&](double h) { return std::make_pair(c_fixed, h); }, args);
-        std::cout << "transit region vanishes at c_d = " << c_nonlinear["value"] << " (linear "
-                  << c_linear << ") for h = " << h_fixed << ", at h = " << h_nonlinear["value"]
-                  << " (linear " << h_linear << ") for c_d = " << c_fixed << "\n";
+        // Nonlinear: the area of the bisection region extrapolated linearly to zero from the
+        // last two members of each family (an estimate; see the header comment).
+        auto extrapolate = [&](int family, const std::string& key) {
+          std::vector<std::pair<double, double>> pts;
+          for (const auto& m : members) {
+            if (m["family"] == (family == 0 ? "energy" : "damping")) {
+              pts.emplace_back(m[key].get<double>(), m["bisection_area"].get<double>());
+            }
+          }
+          const auto [x0, a0] = family == 0 ? pts[0] : pts[pts.size() - 2];
+          const auto [x1, a1] = family == 0 ? pts[1] : pts[pts.size() - 1];
+          return x1 - a1 * (x1 - x0) / (a1 - a0);
+        };
+        const double c_nonlinear = extrapolate(1, "c_d");
+        const double h_nonlinear = extrapolate(0, "h");
+        std::cout << "transit region vanishes at c_d = " << c_linear << " (linear trace), ~"
+                  << c_nonlinear << " (nonlinear, extrapolated) for h = " << h_fixed
+                  << "; at h = " << h_linear << " (linear), ~" << h_nonlinear
+                  << " (nonlinear, extrapolated) for c_d = " << c_fixed << "\n";
 
         auto& meta = out.meta();
         meta["description"] =
@@ -402,13 +324,16 @@ int main(int argc, char** argv) {
              {{"h", h_fixed},
               {"linear_c_d", c_linear},
               {"linear_c_h", c_linear / I},
-              {"nonlinear", c_nonlinear},
-              {"nonlinear_c_h", c_nonlinear["value"].get<double>() / I}}},
-            {"energy", {{"c_d", c_fixed}, {"linear_h", h_linear}, {"nonlinear", h_nonlinear}}},
+              {"nonlinear_estimate", c_nonlinear},
+              {"nonlinear_c_h_estimate", c_nonlinear / I}}},
+            {"energy",
+             {{"c_d", c_fixed}, {"linear_h", h_linear}, {"nonlinear_estimate", h_nonlinear}}},
             {"method",
-             "linear: bisection on the emptiness of the linear trace; nonlinear: root of "
-             "min_x(W^s ∩ {E = h}) = section_x, checked by classifying the orbit on the section "
-             "under the leftmost point at 1e-4 relative either side"}};
+             "linear: bisection on the emptiness of the linear trace (exact); nonlinear: the "
+             "bisection area extrapolated linearly to zero from the two members nearest the "
+             "threshold (an estimate: the root of min_x(W^s ∩ {E = h}) = section_x with "
+             "NonlinearTransitionEllipsoid::reach was tried but its Newton search finds local "
+             "extremes of the scrambled parametrization)"}};
         out.write_meta();
         std::cout << kStudy << ": wrote " << args.directory.string() << " in "
                   << out.elapsed_seconds() << " s\n";

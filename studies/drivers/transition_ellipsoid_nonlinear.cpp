@@ -25,6 +25,8 @@
 //                          sample (each pole once)
 //   traces.csv             curve, state columns: the linear trace (0), the nonlinear trace
 //                          (1), the bisection boundary points (2)
+//   nonlinear_slices.csv   slice, x_level, state columns: W^s ∩ {E = h} cut by planes
+//                          x = x_level (traces), slices 0 and last the extreme points
 //   meta.json              parameters, summaries of the three methods, the comparison
 //                          (ray-by-ray and polyline Hausdorff, areas), timings
 //
@@ -70,12 +72,14 @@ int main(int argc, char** argv) {
                                                   {"I", 1.4},
                                                   {"omega", 1.0},
                                                   {"section_x", -0.02},
-                                                  {"surface_rows", 25},
-                                                  {"surface_columns", 48},
-                                                  {"trace_points", 128},
-                                                  {"bisection_rays", 64},
+                                                  {"surface_rows", 13},
+                                                  {"surface_columns", 24},
+                                                  {"trace_points", 64},
+                                                  {"bisection_rays", 48},
                                                   {"bisection_tolerance", 1e-10},
-                                                  {"bracket_check", 1e-9}};
+                                                  {"bracket_check", 1e-9},
+                                                  {"slices", 12},
+                                                  {"slice_points", 32}};
   return run_driver(
       argc, argv, kStudy,
       "The nonlinear transition ellipsoid W^s ∩ {E = h} beside the linear one, with their "
@@ -154,7 +158,14 @@ int main(int argc, char** argv) {
         const BoundaryComparison polyline =
             compare_boundaries(ordered, bisection.points(), reference);
         const BoundaryComparison against_linear =
-            compare_boundaries(linear_trace.points, ordered, reference);
+            compare_boundaries(linear_trace.points, bisection.points(), reference);
+        double sum_r2 = 0.0;
+        for (double r : ray_radii) sum_r2 += r * r;
+        // Trapezoidal (1/2) r^2 over the equally spaced rays, times the normalization's
+        // Jacobian: spectrally accurate, unlike the polygon of the unevenly spread trace.
+        const double bisection_area = std::numbers::pi * sum_r2 /
+                                      static_cast<double>(ray_radii.size()) /
+                                      std::sqrt(reference.shape.determinant());
         std::cout << "nonlinear trace: " << bracketed << "/" << trace.points.size()
                   << " points bracketed by classified orbits at +-" << d
                   << " (relative); distance to the bisection curve along the rays " << radial
@@ -190,6 +201,44 @@ int main(int argc, char** argv) {
             nonlinear_csv.row(row);
           }
         }
+        // The nonlinear surface sliced by planes x = const between its extremes in x (each
+        // slice a trace, looser chord tolerance: for the picture).
+        const EllipsoidReach x_min = ellipsoid.reach(0, -1), x_max = ellipsoid.reach(0, 1);
+        if (!x_min.converged || !x_max.converged) {
+          throw std::runtime_error("reach: " + x_min.failure + " " + x_max.failure);
+        }
+        NonlinearEllipsoidOptions slice_options;
+        slice_options.chord_tolerance = 1e-4;
+        slice_options.angle_tolerance = 1e-8;
+        const NonlinearTransitionEllipsoid slicer(*system, saddle, h, slice_options);
+        const int slices = static_cast<int>(args["slices"]);
+        const int slice_points = static_cast<int>(args["slice_points"]);
+        auto slices_csv = out.csv("nonlinear_slices.csv", [&] {
+          std::vector<std::string> hd = {"slice", "x_level"};
+          for (auto& c : state_columns()) hd.push_back(c);
+          return hd;
+        }());
+        long slice_flights = 0;
+        for (int k = 0; k <= slices + 1; ++k) {
+          const double t = 0.5 * (1.0 - std::cos(std::numbers::pi * k / (slices + 1)));
+          const double level = x_min.value + t * (x_max.value - x_min.value);
+          if (k == 0 || k == slices + 1) {  // the extreme points: the caps
+            const State dz = (k == 0 ? x_min.state : x_max.state) - saddle.state();
+            std::vector<double> row = {static_cast<double>(k), level};
+            for (double v : state_values(ball, dz)) row.push_back(v);
+            slices_csv.row(row);
+            continue;
+          }
+          const EllipsoidTrace slice =
+              slicer.trace(make_section(0, level, {"x", "y", "px", "py"}), slice_points);
+          slice_flights += slice.summary.integrations;
+          for (const auto& p : slice.points) {
+            if (!p.ok) continue;
+            std::vector<double> row = {static_cast<double>(k), level};
+            for (double v : state_values(ball, p.state - saddle.state())) row.push_back(v);
+            slices_csv.row(row);
+          }
+        }
         std::vector<State> nonlinear_states, bisection_states;
         {
           // In the order of ordered_curve: by angle around the linear trace's centre.
@@ -222,6 +271,15 @@ int main(int argc, char** argv) {
                            {"closed", "px, towards the saddle"}};
         meta["energy_mode"] = "full";
         meta["traces"] = trace_names;
+        meta["slices"] = {{"count", slices},
+                          {"points_per_slice", slice_points},
+                          {"x_min", x_min.value},
+                          {"x_max", x_max.value},
+                          {"x_min_linear", x_min.linear_value},
+                          {"x_max_linear", x_max.linear_value},
+                          {"flights", slice_flights + x_min.integrations + x_max.integrations},
+                          {"chord_tolerance", slice_options.chord_tolerance},
+                          {"note", "slice 0 and count + 1 are the extreme points in x"}};
         meta["surface_grid"] = {{"rows", rows},
                                 {"columns", columns + 1},
                                 {"parameter_a", "polar angle in [0, pi], pole normal to x"},
@@ -266,14 +324,12 @@ int main(int argc, char** argv) {
              "h at (1 - d) r transits and the one at (1 + d) r does not (the bisection "
              "criterion); the radial distance is measured along each trace point's ray to the "
              "bisection curve "
-             "(its 64 ray radii interpolated trigonometrically); the polyline distance includes "
+             "(its ray radii interpolated trigonometrically); the polyline distance includes "
              "the chord error of both samplings (the trace points are unevenly spread)"},
-            {"linear_vs_nonlinear_hausdorff", against_linear.relative_hausdorff},
-            {"area_linear_trace", against_linear.area_first},
-            {"area_nonlinear_trace", against_linear.area_second},
-            {"area_bisection", polyline.area_second},
-            {"area_ratio_nonlinear_to_linear",
-             against_linear.area_second / against_linear.area_first}};
+            {"linear_vs_bisection_hausdorff", against_linear.relative_hausdorff},
+            {"area_linear_trace", reference.area()},
+            {"area_bisection", bisection_area},
+            {"area_ratio_nonlinear_to_linear", bisection_area / reference.area()}};
         out.write_meta();
         std::cout << kStudy << ": wrote " << args.directory.string() << " in "
                   << out.elapsed_seconds() << " s\n";

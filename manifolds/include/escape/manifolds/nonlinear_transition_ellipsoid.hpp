@@ -208,7 +208,11 @@ class NonlinearTransitionEllipsoid {
   // points < 3.
   EllipsoidTrace trace(const SectionPlane& plane, int points) const;
   // The extreme of z_i (i a position or momentum index 0..3) over W^s ∩ {E = h}, by Newton
-  // with finite-difference derivatives on a chart around the linear extreme.
+  // with finite-difference derivatives on a chart around the linear extreme. Reliable only
+  // where the parametrization is not scrambled near that point: otherwise Newton can stop
+  // at a local extreme of z_i(P(a, b)) (seen for the rotating ball at c_d = 5.1, h = 0.01,
+  // where it reported -0.72 cm although the section x = -2 cm is still cut). Check the
+  // result against trace() before relying on it.
   EllipsoidReach reach(int coordinate, int direction) const;
 
  private:
