@@ -10,9 +10,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
+
+#include "dop853.hpp"
 
 namespace escape {
 namespace {
@@ -347,7 +351,10 @@ ThreadIntegrators& thread_integrators() {
 // at the end, so that nested or concurrent calls on one thread never share one.
 class IntegratorLease {
  public:
-  IntegratorLease(FlowMethod method, int length, bool reuse) : reuse_(reuse) {
+  // ERKStep integrators are not reused: after ERKStepReInit the trajectory is the same but
+  // ARKODE may spend a few more right-hand sides than a fresh one (seen after a terminal
+  // root return), so reuse would not be exactly "the results of a fresh integrator".
+  IntegratorLease(FlowMethod method, int length, bool reuse) : reuse_(reuse && !is_erk(method)) {
     ThreadIntegrators& pool = thread_integrators();
     if (reuse_) {
       for (auto it = pool.idle.begin(); it != pool.idle.end(); ++it) {
@@ -389,6 +396,8 @@ std::string to_string(FlowMethod method) {
       return "cvodes-adams";
     case FlowMethod::kBdf:
       return "cvodes-bdf";
+    case FlowMethod::kDop853:
+      return "dop853";
   }
   return "unknown";
 }
@@ -424,6 +433,212 @@ bool FlowOptions::IsValid(std::string* error) const {
 }
 
 namespace {
+
+// kDop853: the same contract as the SUNDIALS driver below (stop reasons, events with
+// direction and terminal flag, dense output, messages), on the native DOP853 stepper.
+// Events are found from the sign of each event function at the ends of every step and
+// located on the step's 7th-order interpolant by Illinois-modified regula falsi; the time
+// reported is the end of the final bracket on which the event function has changed sign.
+template <class Vec>
+FlowResult run_dop853(const DynamicalSystem& system, const Vec& y0, int tangents, double t_start,
+                      double t_end, const std::vector<FlowEvent>& events,
+                      const FlowOptions& options, const std::vector<double>& outputs,
+                      std::vector<TangentMatrix>* tangents_at_events,
+                      TangentMatrix* tangents_final) {
+  std::string error;
+  auto rhs = [&](double t, const Vec& y, Vec& f) -> bool {
+    const State z = y.template head<4>();
+    try {
+      const State fz = system.vector_field(z);
+      if (!z.allFinite() || !fz.allFinite()) {
+        error = "the vector field is not finite at " + describe(t, z) +
+                " (a singularity of the model, e.g. a collision)";
+        return false;
+      }
+      f.template head<4>() = fz;
+      if (tangents > 0) {
+        const Matrix4 jac = system.vector_field_jacobian(z);
+        if (!jac.allFinite()) {
+          error = "the Jacobian is not finite at " + describe(t, z);
+          return false;
+        }
+        TangentMap(f.data() + 4, 4, tangents) =
+            jac * TangentMap(const_cast<double*>(y.data()) + 4, 4, tangents);
+      }
+      return true;
+    } catch (const std::exception& e) {
+      error = std::string("the model threw at ") + describe(t, z) + ": " + e.what();
+      return false;
+    }
+  };
+  // Event values; false (with `error`) when one is not finite or throws.
+  auto event_value = [&](std::size_t i, double t, const Vec& y, double* g) -> bool {
+    const State z = y.template head<4>();
+    try {
+      *g = events[i].function(t, z);
+    } catch (const std::exception& e) {
+      error = std::string("an event function threw at ") + describe(t, z) + ": " + e.what();
+      return false;
+    }
+    if (!std::isfinite(*g)) {
+      error = "event '" + events[i].name + "' is not finite at " + describe(t, z);
+      return false;
+    }
+    return true;
+  };
+  auto tangents_of = [&](const Vec& y) {
+    return TangentMatrix(TangentMap(const_cast<double*>(y.data()) + 4, 4, tangents));
+  };
+
+  FlowResult result;
+  const double direction = t_end > t_start ? 1.0 : -1.0;
+  dop853::Stepper<Vec> stepper;
+  auto fail = [&](FlowStop stop, const std::string& message, double t, const Vec& y) {
+    result.stop = stop;
+    result.message = message;
+    result.t_final = t;
+    result.z_final = y.template head<4>();
+    result.rhs_evaluations = stepper.evaluations();
+    if (tangents_final != nullptr) *tangents_final = tangents_of(y);
+    return result;
+  };
+  if (!stepper.start(rhs, t_start, y0, direction, options.relative_tolerance,
+                     options.absolute_tolerance, options.max_step_size)) {
+    return fail(FlowStop::kNonFiniteState, error, t_start, y0);
+  }
+  std::vector<double> g_old(events.size());
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    if (!event_value(i, t_start, y0, &g_old[i])) {
+      return fail(FlowStop::kNonFiniteState, error, t_start, y0);
+    }
+  }
+  std::size_t next_output = 0;
+  while (next_output < outputs.size() && outputs[next_output] == t_start) {
+    result.samples.push_back({t_start, y0.template head<4>()});
+    ++next_output;
+  }
+
+  struct Crossing {
+    double t;
+    std::size_t index;
+  };
+  std::vector<double> g_new(events.size());
+  std::vector<Crossing> crossings;
+  while (true) {
+    if (result.steps >= options.max_steps) {
+      return fail(FlowStop::kMaxSteps,
+                  "max_steps = " + std::to_string(options.max_steps) + " reached at " +
+                      describe(stepper.t(), stepper.y().template head<4>()),
+                  stepper.t(), stepper.y());
+    }
+    const dop853::StepStatus status = stepper.step(rhs, t_end);
+    if (status == dop853::StepStatus::kRhsFailure) {
+      return fail(FlowStop::kNonFiniteState, error, stepper.t(), stepper.y());
+    }
+    if (status == dop853::StepStatus::kStepTooSmall) {
+      return fail(FlowStop::kIntegratorFailure,
+                  "dop853: the step size became too small at " +
+                      describe(stepper.t(), stepper.y().template head<4>()),
+                  stepper.t(), stepper.y());
+    }
+    ++result.steps;
+    const double t_old = stepper.t_old(), t_new = stepper.t();
+    bool dense_ready = false;
+    auto dense = [&](double t) -> std::optional<Vec> {
+      if (!dense_ready && !stepper.prepare_dense(rhs)) return std::nullopt;
+      dense_ready = true;
+      return stepper.dense(t);
+    };
+
+    crossings.clear();
+    for (std::size_t i = 0; i < events.size(); ++i) {
+      if (!event_value(i, t_new, stepper.y(), &g_new[i])) {
+        return fail(FlowStop::kNonFiniteState, error, t_new, stepper.y());
+      }
+      const double a = g_old[i], b = g_new[i];
+      const bool up = a < 0.0 && b >= 0.0, down = a > 0.0 && b <= 0.0;
+      const EventDirection d = events[i].direction;
+      if (!((up && d != EventDirection::kDecreasing) ||
+            (down && d != EventDirection::kIncreasing))) {
+        continue;
+      }
+      // Illinois on the interpolant: [lo, hi] with g(lo) of the old sign, g(hi) of the new.
+      double lo = t_old, hi = t_new, g_lo = a, g_hi = b;
+      int side = 0;
+      const double resolution =
+          4.0 * std::numeric_limits<double>::epsilon() * std::max(std::abs(t_old), std::abs(t_new));
+      for (int iteration = 0; iteration < 100 && std::abs(hi - lo) > resolution && g_hi != 0.0;
+           ++iteration) {
+        double t = hi - g_hi * (hi - lo) / (g_hi - g_lo);
+        if (!(direction * (t - lo) > 0.0 && direction * (hi - t) > 0.0)) t = 0.5 * (lo + hi);
+        const std::optional<Vec> y = dense(t);
+        double g = 0.0;
+        if (!y) return fail(FlowStop::kNonFiniteState, error, t_old, stepper.y());
+        if (!event_value(i, t, *y, &g)) return fail(FlowStop::kNonFiniteState, error, t, *y);
+        if ((g < 0.0) == (a < 0.0) && g != 0.0) {
+          lo = t;
+          g_lo = g;
+          if (side == -1) g_hi *= 0.5;
+          side = -1;
+        } else {
+          hi = t;
+          g_hi = g;
+          if (side == 1) g_lo *= 0.5;
+          side = 1;
+        }
+      }
+      crossings.push_back({hi, i});
+    }
+    std::sort(crossings.begin(), crossings.end(), [&](const Crossing& x, const Crossing& y) {
+      return direction * x.t < direction * y.t;
+    });
+    // Events up to and including the first terminal one; outputs up to where it stops.
+    std::size_t recorded = crossings.size();
+    bool terminal = false;
+    for (std::size_t k = 0; k < crossings.size(); ++k) {
+      if (events[crossings[k].index].terminal) {
+        recorded = k + 1;
+        terminal = true;
+        break;
+      }
+    }
+    const double t_stop = terminal ? crossings[recorded - 1].t : t_new;
+    while (next_output < outputs.size() && direction * (outputs[next_output] - t_stop) <= 0.0) {
+      const double t = outputs[next_output++];
+      const std::optional<Vec> y = t == t_new ? std::optional<Vec>(stepper.y()) : dense(t);
+      if (!y) return fail(FlowStop::kNonFiniteState, error, t_old, stepper.y());
+      result.samples.push_back({t, y->template head<4>()});
+    }
+    for (std::size_t k = 0; k < recorded; ++k) {
+      const Crossing& c = crossings[k];
+      const std::optional<Vec> y = c.t == t_new ? std::optional<Vec>(stepper.y()) : dense(c.t);
+      if (!y) return fail(FlowStop::kNonFiniteState, error, t_old, stepper.y());
+      result.events.push_back(
+          {static_cast<int>(c.index), events[c.index].name, c.t, y->template head<4>()});
+      if (tangents_at_events != nullptr) tangents_at_events->push_back(tangents_of(*y));
+      if (k + 1 == recorded && terminal) {
+        result.stop = FlowStop::kTerminalEvent;
+        result.message =
+            "terminal event '" + events[c.index].name + "' at t = " + std::to_string(c.t);
+        result.t_final = c.t;
+        result.z_final = y->template head<4>();
+        result.rhs_evaluations = stepper.evaluations();
+        if (tangents_final != nullptr) *tangents_final = tangents_of(*y);
+        return result;
+      }
+    }
+    g_old = g_new;
+    if (t_new == t_end) {
+      result.stop = FlowStop::kReachedEnd;
+      result.message = "reached t_end = " + std::to_string(t_end);
+      result.t_final = t_new;
+      result.z_final = stepper.y().template head<4>();
+      result.rhs_evaluations = stepper.evaluations();
+      if (tangents_final != nullptr) *tangents_final = tangents_of(stepper.y());
+      return result;
+    }
+  }
+}
 
 // The driver shared by integrate() and integrate_variational(): y = (z, V) with V the
 // tangent columns (none for a plain flow).
@@ -465,6 +680,19 @@ FlowResult run_flow(const DynamicalSystem& system, const State& z0, const Tangen
         "integrate_variational: use an explicit or the Adams method, not BDF");
   }
   if (!v0.allFinite()) throw std::invalid_argument("integrate_variational: tangents not finite");
+  if (options.method == FlowMethod::kDop853) {
+    const std::vector<double> outputs(targets.begin(),
+                                      targets.begin() + static_cast<long>(output_count));
+    if (data.tangents == 0) {
+      return run_dop853<State>(system, z0, 0, t_start, t_end, events, options, outputs, nullptr,
+                               tangents_final);
+    }
+    Eigen::VectorXd y0(4 * (1 + data.tangents));
+    y0.head<4>() = z0;
+    TangentMap(y0.data() + 4, 4, data.tangents) = v0;
+    return run_dop853<Eigen::VectorXd>(system, y0, data.tangents, t_start, t_end, events, options,
+                                       outputs, tangents_at_events, tangents_final);
+  }
   IntegratorLease stepper(options.method, 4 * (1 + data.tangents), options.reuse_integrator);
   N_Vector y = stepper->y();
   as_state(y) = z0;

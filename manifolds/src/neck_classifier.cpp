@@ -19,6 +19,12 @@ std::string to_string(NeckOutcome outcome) {
   return "unknown";
 }
 
+FlowOptions NeckOptions::DefaultFlow() {
+  FlowOptions flow;
+  flow.method = FlowMethod::kDop853;
+  return flow;
+}
+
 bool NeckOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& why) {
     if (error != nullptr) *error = why;

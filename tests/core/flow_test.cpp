@@ -78,7 +78,7 @@ TEST_P(FlowMethods, DenseOutputMatchesTheExactSolutionForwardAndBackward) {
 INSTANTIATE_TEST_SUITE_P(AllMethods, FlowMethods,
                          ::testing::Values(FlowMethod::kFehlberg8, FlowMethod::kVerner6,
                                            FlowMethod::kDormandPrince5, FlowMethod::kAdams,
-                                           FlowMethod::kBdf),
+                                           FlowMethod::kBdf, FlowMethod::kDop853),
                          [](const ::testing::TestParamInfo<FlowMethod>& param_info) {
                            std::string name = to_string(param_info.param);
                            std::replace(name.begin(), name.end(), '-', '_');
@@ -87,24 +87,30 @@ INSTANTIATE_TEST_SUITE_P(AllMethods, FlowMethods,
 
 TEST(Flow, EventsHonourDirectionAndTerminalFlag) {
   const auto system = make_system(Oscillators{});
-  // q1 = cos t crosses zero at pi/2 (decreasing), 3 pi/2 (increasing), 5 pi/2, ...
-  FlowEvent down{"q1 = 0 decreasing", [](double, const State& z) { return z[0]; },
-                 EventDirection::kDecreasing, false};
-  FlowEvent up{"q1 = 0 increasing", [](double, const State& z) { return z[0]; },
-               EventDirection::kIncreasing, false};
-  const FlowResult r = integrate(*system, kStart, 0.0, 4 * std::numbers::pi, {down, up});
-  ASSERT_EQ(r.stop, FlowStop::kReachedEnd);
-  ASSERT_EQ(r.events.size(), 4u);
-  for (std::size_t k = 0; k < 4; ++k) {
-    EXPECT_NEAR(r.events[k].t, std::numbers::pi / 2 + k * std::numbers::pi, 1e-10);
-    EXPECT_EQ(r.events[k].index, k % 2 == 0 ? 0 : 1);
-    EXPECT_NEAR(r.events[k].z[0], 0.0, 1e-10);
+  for (FlowMethod method : {FlowMethod::kAdams, FlowMethod::kFehlberg8, FlowMethod::kDop853}) {
+    SCOPED_TRACE(to_string(method));
+    FlowOptions options;
+    options.method = method;
+    // q1 = cos t crosses zero at pi/2 (decreasing), 3 pi/2 (increasing), 5 pi/2, ...
+    FlowEvent down{"q1 = 0 decreasing", [](double, const State& z) { return z[0]; },
+                   EventDirection::kDecreasing, false};
+    FlowEvent up{"q1 = 0 increasing", [](double, const State& z) { return z[0]; },
+                 EventDirection::kIncreasing, false};
+    const FlowResult r = integrate(*system, kStart, 0.0, 4 * std::numbers::pi, {down, up}, options);
+    ASSERT_EQ(r.stop, FlowStop::kReachedEnd);
+    ASSERT_EQ(r.events.size(), 4u);
+    for (std::size_t k = 0; k < 4; ++k) {
+      EXPECT_NEAR(r.events[k].t, std::numbers::pi / 2 + k * std::numbers::pi, 1e-10);
+      EXPECT_EQ(r.events[k].index, k % 2 == 0 ? 0 : 1);
+      EXPECT_NEAR(r.events[k].z[0], 0.0, 1e-10);
+    }
+    up.terminal = true;
+    const FlowResult stopped =
+        integrate(*system, kStart, 0.0, 4 * std::numbers::pi, {down, up}, options);
+    EXPECT_EQ(stopped.stop, FlowStop::kTerminalEvent);
+    EXPECT_NEAR(stopped.t_final, 1.5 * std::numbers::pi, 1e-10);
+    EXPECT_EQ(stopped.events.size(), 2u);
   }
-  up.terminal = true;
-  const FlowResult stopped = integrate(*system, kStart, 0.0, 4 * std::numbers::pi, {down, up});
-  EXPECT_EQ(stopped.stop, FlowStop::kTerminalEvent);
-  EXPECT_NEAR(stopped.t_final, 1.5 * std::numbers::pi, 1e-10);
-  EXPECT_EQ(stopped.events.size(), 2u);
 }
 
 // integrate() re-initializes one SUNDIALS integrator per thread instead of creating one
@@ -173,35 +179,47 @@ TEST(Flow, ConservativeEnergyDriftIsBelowTheStatedBound) {
   const double h0 = system->hamiltonian(z0);
   FlowEvent right{"x = +0.5", [](double, const State& z) { return z[0] - 0.5; },
                   EventDirection::kIncreasing, true};
-  const FlowResult r = integrate(*system, z0, 0.0, 50.0, {right});
-  ASSERT_EQ(r.stop, FlowStop::kTerminalEvent) << r.message;  // it transits
-  EXPECT_GT(r.steps, 50);
-  // Drift relative to the energy above the saddle (0.01), after passing through states
-  // whose kinetic and potential energies are ~700 times larger.
-  const double drift = std::abs(system->hamiltonian(r.z_final) - h0) / std::abs(h0);
-  EXPECT_LT(drift, 1e-9) << "relative energy drift " << drift;
-  RecordProperty("relative_energy_drift", std::to_string(drift));
+  for (FlowMethod method : {FlowMethod::kAdams, FlowMethod::kDop853}) {
+    FlowOptions options;
+    options.method = method;
+    const FlowResult r = integrate(*system, z0, 0.0, 50.0, {right}, options);
+    ASSERT_EQ(r.stop, FlowStop::kTerminalEvent) << r.message;  // it transits
+    EXPECT_GT(r.steps, 20);
+    // Drift relative to the energy above the saddle (0.01), after passing through states
+    // whose kinetic and potential energies are ~700 times larger.
+    const double drift = std::abs(system->hamiltonian(r.z_final) - h0) / std::abs(h0);
+    EXPECT_LT(drift, 1e-9) << to_string(method) << ": relative energy drift " << drift;
+    RecordProperty("relative_energy_drift_" + to_string(method), std::to_string(drift));
+  }
 }
 
 TEST(Flow, CollisionIsReportedNotHidden) {
   const auto system = make_system(Kepler{});
-  const FlowResult r = integrate(*system, State(1.0, 0.0, 0.0, 0.0), 0.0, 10.0);
-  EXPECT_FALSE(r.ok());
-  EXPECT_TRUE(r.stop == FlowStop::kNonFiniteState || r.stop == FlowStop::kIntegratorFailure ||
-              r.stop == FlowStop::kMaxSteps)
-      << to_string(r.stop);
-  EXPECT_LT(r.t_final, 1.2);  // the fall time is pi / (2 sqrt 2) = 1.11
-  EXPECT_FALSE(r.message.empty());
-  std::cout << "collision reported as: " << to_string(r.stop) << ": " << r.message << "\n";
+  for (FlowMethod method : {FlowMethod::kAdams, FlowMethod::kDop853}) {
+    FlowOptions options;
+    options.method = method;
+    const FlowResult r = integrate(*system, State(1.0, 0.0, 0.0, 0.0), 0.0, 10.0, {}, options);
+    EXPECT_FALSE(r.ok());
+    EXPECT_TRUE(r.stop == FlowStop::kNonFiniteState || r.stop == FlowStop::kIntegratorFailure ||
+                r.stop == FlowStop::kMaxSteps)
+        << to_string(r.stop);
+    EXPECT_LT(r.t_final, 1.2);  // the fall time is pi / (2 sqrt 2) = 1.11
+    EXPECT_FALSE(r.message.empty());
+    std::cout << to_string(method) << ": collision reported as: " << to_string(r.stop) << ": "
+              << r.message << "\n";
+  }
 }
 
 TEST(Flow, MaxStepsAndBadInput) {
   const auto system = make_system(Oscillators{});
   FlowOptions options;
   options.max_steps = 5;
-  const FlowResult r = integrate(*system, kStart, 0.0, 100.0, {}, options);
-  EXPECT_EQ(r.stop, FlowStop::kMaxSteps);
-  EXPECT_LE(r.steps, 5);
+  for (FlowMethod method : {FlowMethod::kAdams, FlowMethod::kDop853}) {
+    options.method = method;
+    const FlowResult r = integrate(*system, kStart, 0.0, 100.0, {}, options);
+    EXPECT_EQ(r.stop, FlowStop::kMaxSteps) << to_string(method);
+    EXPECT_LE(r.steps, 5);
+  }
   EXPECT_THROW(integrate(*system, kStart, 0.0, 0.0), std::invalid_argument);
   EXPECT_THROW(integrate(*system, State::Constant(NAN), 0.0, 1.0), std::invalid_argument);
   options = FlowOptions();
@@ -224,7 +242,7 @@ TEST(FlowVariational, TangentsMatchCentralDifferences) {
   const auto system = make_system(BallOnSurface(testing::ball(1.0, 0.4)));
   const State z0(-0.02, 0.004, 0.25, 0.01);
   TangentMatrix v0 = TangentMatrix::Identity(4, 4);
-  for (FlowMethod method : {FlowMethod::kFehlberg8, FlowMethod::kAdams}) {
+  for (FlowMethod method : {FlowMethod::kFehlberg8, FlowMethod::kAdams, FlowMethod::kDop853}) {
     FlowOptions options;
     options.method = method;
     const VariationalResult r = integrate_variational(*system, z0, v0, 0.0, 0.4, {}, options);

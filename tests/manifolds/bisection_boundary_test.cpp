@@ -154,6 +154,30 @@ TEST(Bisection, SecantSearchEqualsPlainBisection) {
   }
 }
 
+// The classifier's default integrator (native DOP853, rtol 1e-12) against CVODES Adams at
+// a 10x tighter tolerance: the same boundary to within the bisection tolerance.
+TEST(Bisection, Dop853ClassifierEqualsTightCvodesAdams) {
+  const Pcr3bpCase c;
+  const EnergySection section(*c.system, c.saddle, c.plane, Pcr3bpCase::kEnergy,
+                              EnergyMode::kQuadratic);
+  const NeckClassifier fast(*c.system, c.saddle, testing::neck_options(c.half_width));
+  NeckOptions tight = testing::neck_options(c.half_width);
+  tight.flow.method = FlowMethod::kAdams;
+  tight.flow.relative_tolerance = 1e-13;
+  tight.flow.absolute_tolerance = 1e-15;
+  const NeckClassifier accurate(*c.system, c.saddle, tight);
+  BisectionOptions options;
+  options.rays = 12;
+  const BisectionBoundary a = bisection_boundary(section, fast, c.trace.ellipse, options);
+  const BisectionBoundary b = bisection_boundary(section, accurate, c.trace.ellipse, options);
+  ASSERT_EQ(a.summary.rays_ok, 12) << a.summary.BriefReport();
+  ASSERT_EQ(b.summary.rays_ok, 12) << b.summary.BriefReport();
+  const double difference = max_radius_difference(a, b);
+  EXPECT_LT(difference, 1e-9);
+  std::cout << "dop853 vs tight adams: max difference " << difference << "; "
+            << a.summary.BriefReport() << "; " << b.summary.BriefReport() << "\n";
+}
+
 // An orbit still in the neck at the time limit is classified again with a longer limit
 // instead of failing its ray; the boundary is the one found with a long limit at once.
 TEST(Bisection, UndecidedOrbitsAreRetriedWithALongerTimeLimit) {

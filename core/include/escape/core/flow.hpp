@@ -1,6 +1,7 @@
 #pragma once
 // Trajectories of a DynamicalSystem with SUNDIALS (ARKODE explicit Runge-Kutta or CVODES
-// Adams / BDF), with events mapped onto SUNDIALS root finding.
+// Adams / BDF), with events mapped onto SUNDIALS root finding, or with a native DOP853
+// (events located on its dense output).
 //
 //   FlowOptions options;                       // tolerances, method, output times
 //   FlowEvent section{"x = -0.02", [](double, const State& z) { return z[0] + 0.02; },
@@ -29,6 +30,9 @@ enum class FlowMethod {
   kAdams,           // CVODES Adams-Moulton, fixed-point iteration (default: the fewest
                     // right-hand sides for these small non-stiff systems, docs/nonlinear.md)
   kBdf,             // CVODES BDF with a dense Newton solver and the exact Jacobian (stiff)
+  kDop853,          // native DOP853 (Dormand-Prince 8(5,3), 7th-order dense output), no
+                    // SUNDIALS: ~5x less CPU per trajectory on these 4-dimensional systems
+                    // (docs/nonlinear.md "Performance"); the neck classifier's default
 };
 
 std::string to_string(FlowMethod method);
@@ -51,7 +55,7 @@ struct FlowOptions {
   // Dense output: the state is recorded at these times (in the direction of integration,
   // between t_start and t_end; others are rejected).
   std::vector<double> output_times;
-  // Re-initialize one of this thread's SUNDIALS integrators instead of creating one per
+  // CVODES methods: re-initialize one of this thread's integrators instead of creating one per
   // call (same results, bit for bit; false only to check exactly that).
   bool reuse_integrator = true;
 

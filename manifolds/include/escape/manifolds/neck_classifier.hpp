@@ -26,7 +26,11 @@ std::string to_string(NeckOutcome outcome);
 struct NeckOptions {
   double half_width = 0.0;  // w > 0, in units of the neck position coordinate
   double time_limit = 0.0;  // 0: 60 / lambda
-  FlowOptions flow;
+  // The native DOP853 by default: ~20x less CPU per classification than CVODES Adams at
+  // the same tolerance, and as accurate (docs/nonlinear.md "Performance").
+  FlowOptions flow = DefaultFlow();
+
+  static FlowOptions DefaultFlow();  // FlowOptions with method = kDop853
 
   bool IsValid(std::string* error) const;
 };
