@@ -113,6 +113,31 @@ TEST(Flow, EventsHonourDirectionAndTerminalFlag) {
   }
 }
 
+// Backward in time, "increasing" means increasing along the integration (as in SUNDIALS):
+// the native DOP853 finds the same events as CVODES.
+TEST(Flow, BackwardEventsAgreeBetweenDop853AndCvodes) {
+  const auto system = make_system(Oscillators{});
+  const FlowEvent up{"q1 = 0 increasing", [](double, const State& z) { return z[0]; },
+                     EventDirection::kIncreasing, false};
+  const FlowEvent stop{"q2 = 0.25 decreasing", [](double, const State& z) { return z[1] - 0.25; },
+                       EventDirection::kDecreasing, true};
+  FlowOptions adams;
+  FlowOptions dop853;
+  dop853.method = FlowMethod::kDop853;
+  const FlowResult a = integrate(*system, kStart, 0.0, -10.0, {up, stop}, adams);
+  const FlowResult d = integrate(*system, kStart, 0.0, -10.0, {up, stop}, dop853);
+  ASSERT_EQ(a.stop, d.stop);
+  ASSERT_EQ(a.events.size(), d.events.size());
+  ASSERT_FALSE(a.events.empty());
+  for (std::size_t k = 0; k < a.events.size(); ++k) {
+    EXPECT_EQ(a.events[k].index, d.events[k].index);
+    EXPECT_NEAR(a.events[k].t, d.events[k].t, 1e-9);
+    EXPECT_LT((a.events[k].z - exact(a.events[k].t)).norm(), 1e-8);
+    EXPECT_LT((d.events[k].z - exact(d.events[k].t)).norm(), 1e-8);
+  }
+  EXPECT_NEAR(a.t_final, d.t_final, 1e-9);
+}
+
 // integrate() re-initializes one SUNDIALS integrator per thread instead of creating one
 // per call: the results must be those of a fresh integrator, bit for bit, whatever ran on
 // it before (other methods, other event counts, variational runs, failures).
