@@ -2,14 +2,14 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <ctime>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
+
+#include "parallel_for.hpp"
 
 namespace escape {
 namespace {
@@ -279,30 +279,20 @@ BisectionBoundary bisection_boundary(const EnergySection& section, const NeckCla
   for (int k = 0; k < options.rays; ++k) {
     result.rays[static_cast<std::size_t>(k)].angle = 2.0 * std::numbers::pi * k / options.rays;
   }
-  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int threads = std::min(options.rays, options.threads > 0 ? options.threads : hardware);
-  std::atomic<int> next{0};
-  auto worker = [&] {
-    for (int k = next++; k < options.rays; k = next++) {
-      BisectionRay& ray = result.rays[static_cast<std::size_t>(k)];
-      const Eigen::Vector2d dir =
-          ctx.map * Eigen::Vector2d(std::cos(ray.angle), std::sin(ray.angle));
-      try {
-        if (options.search == BoundarySearch::kSecant) {
-          secant_ray(ctx, dir, &ray);
-        } else {
-          bisect_ray(ctx, dir, &ray);
-        }
-      } catch (const std::exception& e) {  // e.g. a ray leaving the neck: a failed ray, not a crash
-        ray.ok = false;
-        ray.failure = e.what();
+  const int threads = detail::parallel_for(options.rays, options.threads, [&](int k) {
+    BisectionRay& ray = result.rays[static_cast<std::size_t>(k)];
+    const Eigen::Vector2d dir = ctx.map * Eigen::Vector2d(std::cos(ray.angle), std::sin(ray.angle));
+    try {
+      if (options.search == BoundarySearch::kSecant) {
+        secant_ray(ctx, dir, &ray);
+      } else {
+        bisect_ray(ctx, dir, &ray);
       }
+    } catch (const std::exception& e) {  // e.g. a ray leaving the neck: a failed ray, not a crash
+      ray.ok = false;
+      ray.failure = e.what();
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  });
 
   BisectionSummary& s = result.summary;
   s.rays = options.rays;

@@ -10,9 +10,9 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #include "escape/core/transition_boundary.hpp"
+#include "parallel_for.hpp"
 
 namespace escape {
 namespace {
@@ -339,30 +339,21 @@ TransitRegion configuration_transit_region(const DynamicalSystem& system, const 
     result.rays[static_cast<std::size_t>(k)].angle = 2.0 * std::numbers::pi * k / options.rays;
   }
   std::atomic<int> redone{0};
-  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int threads = std::min(options.rays, options.threads > 0 ? options.threads : hardware);
-  std::atomic<int> next{0};
-  auto worker = [&] {
-    for (int k = next++; k < options.rays; k = next++) {
-      TransitRegionRay& ray = result.rays[static_cast<std::size_t>(k)];
-      RayRun run(ctx, &ray);
-      try {
-        run.run();
-        if (ray.ok) ray.velocity = system.vector_field(ray.state).head<2>();
-      } catch (const Undecided& u) {
-        ray.ok = false;
-        ray.failure = u.message;
-      } catch (const std::exception& e) {  // e.g. a collision: a failed ray, not a crash
-        ray.ok = false;
-        ray.failure = e.what();
-      }
-      redone += run.redone() > 0 && ray.ok ? 1 : 0;
+  const int threads = detail::parallel_for(options.rays, options.threads, [&](int k) {
+    TransitRegionRay& ray = result.rays[static_cast<std::size_t>(k)];
+    RayRun run(ctx, &ray);
+    try {
+      run.run();
+      if (ray.ok) ray.velocity = system.vector_field(ray.state).head<2>();
+    } catch (const Undecided& u) {
+      ray.ok = false;
+      ray.failure = u.message;
+    } catch (const std::exception& e) {  // e.g. a collision: a failed ray, not a crash
+      ray.ok = false;
+      ray.failure = e.what();
     }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+    redone += run.redone() > 0 && ray.ok ? 1 : 0;
+  });
 
   TransitRegionSummary& s = result.summary;
   s.rays = options.rays;

@@ -78,17 +78,6 @@ struct SystemCase {
   double expected_order = 0.0;
 };
 
-std::string number(double v) {
-  std::ostringstream out;
-  out.precision(17);
-  out << v;
-  return out.str();
-}
-
-double cpu_seconds() {
-  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
-}
-
 // The linear trace's point in the direction `angle` of its normalized coordinates (the
 // rays' parametrization, bisection_boundary.hpp).
 Eigen::Vector2d trace_point(const Ellipse2& trace, double angle) {
@@ -116,7 +105,7 @@ void run(const StudyArgs& args) {
       {"ball_stationary",
        "ball rolling on the stationary saddle surface, internal damping c_d, full energy",
        "ball",
-       {{"omega", "0"}, {"c_d", number(args["c_d"])}},
+       {{"omega", "0"}, {"c_d", format_number(args["c_d"])}},
        "saddle",
        EnergyMode::kFull,
        args["ball_h0"],
@@ -125,7 +114,7 @@ void run(const StudyArgs& args) {
       {"ball_rotating",
        "ball rolling on the surface rotating with omega, internal damping c_d, full energy",
        "ball",
-       {{"omega", number(args["omega"])}, {"c_d", number(args["c_d"])}},
+       {{"omega", format_number(args["omega"])}, {"c_d", format_number(args["c_d"])}},
        "saddle",
        EnergyMode::kFull,
        args["ball_h0"],
@@ -134,7 +123,9 @@ void run(const StudyArgs& args) {
       {"pcr3bp",
        "Sun-Jupiter PCR3BP with external drag c_h at the shifted L1, quadratic energy H2eff",
        "pcr3bp",
-       {{"mu", number(args["mu"])}, {"drag", "external"}, {"c_h", number(args["c_h"])}},
+       {{"mu", format_number(args["mu"])},
+        {"drag", "external"},
+        {"c_h", format_number(args["c_h"])}},
        "L1",
        EnergyMode::kQuadratic,
        args["pcr3bp_h0"],
@@ -176,8 +167,8 @@ void run(const StudyArgs& args) {
       const LinearTransitionBoundary linear(saddle.linearization, saddle.normal_form, row.h);
       const SectionTrace trace = linear.trace(plane, kTracePoints);
       if (trace.empty) {
-        throw std::runtime_error(c.name + ": empty linear trace at h = " + number(row.h) + ": " +
-                                 trace.reason);
+        throw std::runtime_error(c.name + ": empty linear trace at h = " + format_number(row.h) +
+                                 ": " + trace.reason);
       }
       row.major = trace.ellipse.semi_axes()[0];
       row.minor = trace.ellipse.semi_axes()[1];
@@ -195,15 +186,15 @@ void run(const StudyArgs& args) {
       const EnergySection section(*system, saddle, plane, row.h, c.mode);
 
       const auto wall0 = std::chrono::steady_clock::now();
-      const double cpu0 = cpu_seconds();
+      const double cpu0 = process_cpu_seconds();
       const BisectionBoundary boundary = bisection_boundary(section, neck, trace.ellipse, options);
-      row.cpu = cpu_seconds() - cpu0;
+      row.cpu = process_cpu_seconds() - cpu0;
       row.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
       row.summary = boundary.summary;
       if (boundary.summary.rays_failed > 0) {
         for (const BisectionRay& ray : boundary.rays) {
           if (!ray.ok) {
-            throw std::runtime_error(c.name + " at h = " + number(row.h) + ": " +
+            throw std::runtime_error(c.name + " at h = " + format_number(row.h) + ": " +
                                      std::to_string(boundary.summary.rays_failed) +
                                      " rays failed; first: " + ray.failure);
           }
@@ -299,7 +290,7 @@ void run(const StudyArgs& args) {
   meta["systems"] = systems_meta;
   meta["fits"] = fits;
   meta["total_integrations"] = total_integrations;
-  meta["cpu_seconds"] = cpu_seconds();
+  meta["cpu_seconds"] = process_cpu_seconds();
   meta["hardware_threads"] = std::thread::hardware_concurrency();
   meta["timing_note"] =
       "measured on a shared 2-core machine under load: wall times are inflated, CPU times "

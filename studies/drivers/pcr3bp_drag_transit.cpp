@@ -69,17 +69,6 @@ constexpr int kWedgeScan = 72;     // momentum directions scanned for a nonlinea
 constexpr int kWedgeSamples = 41;  // velocities drawn per wedge
 constexpr double kAngleTolerance = 1e-10;
 
-std::string number(double v) {
-  std::ostringstream out;
-  out.precision(17);
-  out << v;
-  return out.str();
-}
-
-double cpu_seconds() {
-  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
-}
-
 Eigen::Vector2d unit(double a) {
   return Eigen::Vector2d(std::cos(a), std::sin(a));
 }
@@ -222,9 +211,10 @@ void run(const StudyArgs& args) {
 
   // The model and the shifted L1.
   const ModelEntry& entry = find_model("pcr3bp");
-  const ParameterValues values = resolve_parameters(
-      entry.name, entry.parameters,
-      {{"mu", number(args["mu"])}, {"drag", "external"}, {"c_h", number(args["c_h"])}});
+  const ParameterValues values = resolve_parameters(entry.name, entry.parameters,
+                                                    {{"mu", format_number(args["mu"])},
+                                                     {"drag", "external"},
+                                                     {"c_h", format_number(args["c_h"])}});
   const auto system = entry.make_system(values);
   const Saddle saddle = analyze_saddle(*system, find_equilibrium(entry, values, "L1").guess);
   const State& eq = saddle.state();
@@ -270,17 +260,17 @@ void run(const StudyArgs& args) {
   options.rays = static_cast<int>(args["rays"]);
   options.tolerance = args["tolerance"];
   options.threads = static_cast<int>(args["threads"]);
-  const double cpu0 = cpu_seconds();
+  const double cpu0 = process_cpu_seconds();
   const TransitRegion transit = configuration_transit_region(
       *system, saddle, neck, h, EnergyMode::kQuadratic, ellipse, options);
-  const double region_cpu = cpu_seconds() - cpu0;
+  const double region_cpu = process_cpu_seconds() - cpu0;
   std::cout << transit.summary.BriefReport() << ", CPU " << region_cpu << " s\n";
   if (transit.summary.rays_failed > 0) {
     for (const auto& ray : transit.rays) {
       if (!ray.ok) {
         throw std::runtime_error(std::to_string(transit.summary.rays_failed) +
                                  " rays of the nonlinear region failed; first (angle " +
-                                 number(ray.angle) + "): " + ray.failure);
+                                 format_number(ray.angle) + "): " + ray.failure);
       }
     }
   }
@@ -536,7 +526,7 @@ void run(const StudyArgs& args) {
   meta["wedges"] = wedge_meta;
   meta["drawing_integrations"] = classifier.integrations;
   meta["lines"] = names;
-  meta["cpu_seconds"] = cpu_seconds();
+  meta["cpu_seconds"] = process_cpu_seconds();
   meta["timing_note"] =
       "shared 2-core machine under load: wall times are inflated, CPU times (all threads) are "
       "the better guide";

@@ -141,6 +141,17 @@ nlohmann::json to_json(const ParameterValues& values) {
   return out;
 }
 
+std::string format_number(double v) {
+  std::ostringstream out;
+  out.precision(17);
+  out << v;
+  return out.str();
+}
+
+double process_cpu_seconds() {
+  return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
+}
+
 std::string git_revision() {
   const std::string revision = command_output(git_command("rev-parse HEAD"));
   return revision.empty() ? "unknown" : revision;

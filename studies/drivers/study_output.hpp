@@ -79,6 +79,13 @@ class StudyOutput {
 // The resolved parameters of a model as a JSON object {name: number or choice}.
 nlohmann::json to_json(const ParameterValues& values);
 
+// v with 17 significant digits (round-trip exact), e.g. for a model parameter override.
+std::string format_number(double v);
+
+// CPU time used by the process so far, all threads [s]: a driver's cost on a loaded
+// machine, where wall time is inflated by other work.
+double process_cpu_seconds();
+
 // `git rev-parse HEAD` of the source tree this driver was built from, or "unknown" when
 // git or the repository is not available (never throws).
 std::string git_revision();
