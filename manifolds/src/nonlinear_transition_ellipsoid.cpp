@@ -5,14 +5,14 @@
 #include <Eigen/LU>
 #include <Eigen/QR>
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 #include <unsupported/Eigen/MatrixFunctions>
+
+#include "parallel_for.hpp"
 
 namespace escape {
 namespace {
@@ -21,23 +21,6 @@ constexpr double kPi = std::numbers::pi;
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-// Runs body(k) for k = 0..count-1 on `threads` threads (0: all hardware threads); returns
-// the number of threads used.
-template <class Body>
-int parallel_for(int count, int threads, const Body& body) {
-  const int hardware = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int n = std::max(1, std::min(count, threads > 0 ? threads : hardware));
-  std::atomic<int> next{0};
-  auto worker = [&] {
-    for (int k = next++; k < count; k = next++) body(k);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  return n;
 }
 
 // The periodic interpolant's kernel for n equispaced nodes: 1 at x = 0, 0 at the other
@@ -263,7 +246,7 @@ EllipsoidSurface NonlinearTransitionEllipsoid::surface(int rows, int columns) co
   s.rows = rows;
   s.columns = columns;
   s.points.resize(static_cast<std::size_t>(rows * columns));
-  s.summary.threads = parallel_for(rows * columns, options_.threads, [&](int k) {
+  s.summary.threads = detail::parallel_for(rows * columns, options_.threads, [&](int k) {
     const int i = k / columns, j = k % columns;
     s.points[static_cast<std::size_t>(k)] =
         shoot(frame_, kPi * i / (rows - 1), 2.0 * kPi * j / columns);
@@ -306,7 +289,7 @@ EllipsoidTrace NonlinearTransitionEllipsoid::trace(const SectionPlane& plane, in
 
   EllipsoidTrace t;
   t.points.resize(static_cast<std::size_t>(points));
-  t.summary.threads = parallel_for(points, options_.threads, [&](int k) {
+  t.summary.threads = detail::parallel_for(points, options_.threads, [&](int k) {
     EllipsoidTracePoint& tp = t.points[static_cast<std::size_t>(k)];
     tp.azimuth = 2.0 * kPi * k / points;
     // F(a) = z_i(P(a, b)) - z*_i - c, decreasing in a (from the pole of max z_i).
