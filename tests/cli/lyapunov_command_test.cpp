@@ -28,9 +28,9 @@ TEST(cliLyapunov, PcrtbpL1FamilyAsJson) {
   double previous = 0.0;
   for (std::size_t i = 0; i < 5; ++i) {
     const Json& o = j["orbits"][i];
-    EXPECT_NEAR(o["energy"].get<double>(), 1e-4 + 9e-4 * i / 4.0, 1e-12);
-    EXPECT_NEAR(o["hamiltonian"].get<double>() - j["equilibrium"]["hamiltonian"].get<double>(),
-                o["energy"].get<double>(), 1e-12);
+    EXPECT_NEAR(o["h"].get<double>(), 1e-4 + 9e-4 * i / 4.0, 1e-12);
+    EXPECT_NEAR(o["energy"].get<double>() - j["equilibrium"]["hamiltonian"].get<double>(),
+                o["h"].get<double>(), 1e-12);
     EXPECT_LE(o["periodicity_residual"].get<double>(), 1e-9);
     EXPECT_EQ(o["summary"]["stop"], "converged");
     ASSERT_EQ(o["state"].size(), 4u);
@@ -53,7 +53,7 @@ TEST(cliLyapunov, CsvByDefaultAndErrors) {
   const auto csv = run_escape({"lyapunov", "--model", "ball", "--set", "omega=1", "--energy-range",
                                "1e-3:4e-3", "--orbits", "3"});
   ASSERT_EQ(csv.exit_code, 0) << csv.err;
-  EXPECT_EQ(csv.out.rfind("index,energy,hamiltonian,period,", 0), 0u) << csv.out.substr(0, 80);
+  EXPECT_EQ(csv.out.rfind("index,energy,h,period,", 0), 0u) << csv.out.substr(0, 80);
   std::istringstream lines(csv.out);
   std::string line;
   int rows = 0;

@@ -52,8 +52,10 @@ Json json_orbit(const LyapunovOrbit& orbit) {
   Json multipliers = Json::array();
   for (const auto& m : orbit.multipliers) multipliers.push_back(json_complex(m));
   return Json{
-      {"energy", orbit.energy},
-      {"hamiltonian", orbit.hamiltonian},
+      // The contract: `energy` is the value of H on the orbit; `h` = H - H(saddle) is
+      // the energy above the saddle, the unit of --energy-range and of the other commands.
+      {"energy", orbit.hamiltonian},
+      {"h", orbit.energy},
       {"period", orbit.period},
       {"multipliers", multipliers},
       {"stability_index", orbit.stability_index},
@@ -133,7 +135,7 @@ int run_lyapunov(const CommandContext& context) {
                           {"wall_time", result.wall_seconds}};
     write_json(context.out, out, output.style());
   } else {
-    context.out << "index,energy,hamiltonian,period,stability_index";
+    context.out << "index,energy,h,period,stability_index";
     for (int k = 0; k < 4; ++k) {
       context.out << ",multiplier" << k << "_re,multiplier" << k << "_im";
     }
@@ -141,7 +143,7 @@ int run_lyapunov(const CommandContext& context) {
     context.out << ",periodicity_residual,iterations,residual,stop\n";
     for (std::size_t i = 0; i < result.orbits.size(); ++i) {
       const LyapunovOrbit& o = result.orbits[i];
-      context.out << i << "," << format_number(o.energy) << "," << format_number(o.hamiltonian)
+      context.out << i << "," << format_number(o.hamiltonian) << "," << format_number(o.energy)
                   << "," << format_number(o.period) << "," << format_number(o.stability_index);
       for (const auto& m : o.multipliers) {
         context.out << "," << format_number(m.real()) << "," << format_number(m.imag());
