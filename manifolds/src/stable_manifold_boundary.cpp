@@ -394,6 +394,12 @@ Eigen::Vector2d ray_predictor(const std::vector<TracePoint>& trace, double theta
 
 }  // namespace
 
+FlowOptions ManifoldBoundaryOptions::DefaultFlow() {
+  FlowOptions flow;
+  flow.method = FlowMethod::kDop853;
+  return flow;
+}
+
 bool ManifoldBoundaryOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& why) {
     if (error != nullptr) *error = why;

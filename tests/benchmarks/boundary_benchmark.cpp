@@ -6,7 +6,8 @@
 //   ship             c_1 = c_2 = 0.5, saddle+, h = 0.0025, section dX = -0.05
 //   pcr3bp           Sun-Jupiter mu = 9.537e-4, external drag c_h = 0.05, L1, quadratic
 //                    energy h = 1e-4, section dx = -0.006
-// Counters: integrations per boundary, and for the manifold runs the relative Hausdorff
+// The manifold runs once with CVODES Adams and once with DOP853 (its default) for the
+// shots. Counters: integrations per boundary, and for the manifold runs the relative Hausdorff
 // distance to the bisection boundary of the same run (the benchmarks of a case run in
 // order: bisection first). Google Benchmark reports both wall ("Time", UseRealTime) and
 // CPU time; on a loaded machine the CPU time of the single-threaded runs is the figure to
@@ -120,6 +121,7 @@ void BM_StableManifold(benchmark::State& state) {
   ManifoldBoundaryOptions options;
   options.points = kPoints;
   options.tolerance = kTolerance;
+  options.flow.method = static_cast<FlowMethod>(state.range(1));
   long integrations = 0;
   int ok = 0;
   Curve curve;
@@ -130,7 +132,7 @@ void BM_StableManifold(benchmark::State& state) {
     ok = m.summary.points_ok;
     curve = m.curve();
   }
-  state.SetLabel(cases()[index].name);
+  state.SetLabel(std::string(cases()[index].name) + " " + to_string(options.flow.method));
   state.counters["integrations"] = static_cast<double>(integrations) / state.iterations();
   state.counters["points_ok"] = ok;
   const auto reference = bisection_curves().find(index);
@@ -151,7 +153,8 @@ void register_all() {
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
     benchmark::RegisterBenchmark(("StableManifold/" + name).c_str(), BM_StableManifold)
-        ->Arg(i)
+        ->Args({i, static_cast<long>(FlowMethod::kAdams)})
+        ->Args({i, static_cast<long>(FlowMethod::kDop853)})
         ->Iterations(3)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();

@@ -10,12 +10,12 @@
 //   sigma(b, s) = z* + x + g(x) u1,   x = s exp(A tau) q(a0, b),   q(a0, b) in L(h),
 // i.e. the linear trace point of azimuth b on the ellipsoid of energy s^2 h, carried
 // forward, lifted by the quadratic term g of W^s as a graph over E^s along the unstable
-// eigenvector u1 (start_order = 2; see quadratic_graph in the source). (The scale s plays the role of the flight time of the formulation: it
-// moves the start along the slow decay and controls the energy at the section, which the
-// second angle could not: energies at the section vary only weakly across one L(h).)
-// Each sigma is integrated backward (nonlinear) until its first crossing of the section,
-// at P(b, s); the flight time is fixed by that crossing. The boundary is the solution set
-// of the single equation
+// eigenvector u1 (start_order = 2; see quadratic_graph in the source). (The scale s plays the role
+// of the flight time of the formulation: it moves the start along the slow decay and
+// controls the energy at the section, which the second angle could not: energies at the section
+// vary only weakly across one L(h).) Each sigma is integrated backward (nonlinear) until its first
+// crossing of the section, at P(b, s); the flight time is fixed by that crossing. The boundary is
+// the solution set of the single equation
 //   r1(b, s) = E(P) - h = 0                (E = H - H(z*), or H2 in quadratic mode)
 // a closed curve in the (b, s) plane, and its image P is the boundary on the section.
 // Jacobians are exact, from the variational equations (plus the event-time correction).
@@ -42,15 +42,15 @@
 //
 // Why this start surface: a sigma is off the true W^s by O(|sigma - z*|^3) (O(^2) with
 // start_order = 1), and the backward flight contracts that error by exp(-beta1 T), T the
-// flight to the first crossing, while the parametrization only slides along W^s. A tiny sphere around the saddle would need very long flights when the focus
-// is weakly damped (its points spread at the slow rate delta), and round-off grows like
-// exp(beta2 tau) along the manifold; carrying the linear ellipsoid forward keeps every
-// flight near tau. The default tau = 14 / beta1 balances the two. A test checks that the
-// curve does not change when the start surface is moved 4 times closer to the saddle
-// along the fastest direction (tau -> tau + ln 4 / beta2).
-// Limitation: with a weakly damped focus the start points stay at |x| ~ sqrt(h) however
-// large tau is, and the first crossing can come after T << tau (summary.min_flight_time):
-// on the PCR3BP (L1, c_h = 0.05, h = 1e-4) T ~ 3.7 / beta1 and the curve is off by ~1e-4.
+// flight to the first crossing, while the parametrization only slides along W^s. A tiny sphere
+// around the saddle would need very long flights when the focus is weakly damped (its points spread
+// at the slow rate delta), and round-off grows like exp(beta2 tau) along the manifold; carrying the
+// linear ellipsoid forward keeps every flight near tau. The default tau = 14 / beta1 balances the
+// two. A test checks that the curve does not change when the start surface is moved 4 times closer
+// to the saddle along the fastest direction (tau -> tau + ln 4 / beta2). Limitation: with a weakly
+// damped focus the start points stay at |x| ~ sqrt(h) however large tau is, and the first crossing
+// can come after T << tau (summary.min_flight_time): on the PCR3BP (L1, c_h = 0.05, h = 1e-4) T
+// ~ 3.7 / beta1 and the curve is off by ~1e-4.
 //
 // Valid for damped saddles (a 3-dimensional stable subspace); the conservative boundary is
 // the stable tube of the Lyapunov orbit instead.
@@ -84,7 +84,11 @@ struct ManifoldBoundaryOptions {
   // The trace turns by at most 2 pi / trace_points per step around the reference centre.
   int trace_points = 32;
   int max_trace_steps = 2000;
-  FlowOptions flow;
+  // The shots (state + 2 tangents): native DOP853 by default, 1.5-2.4x less CPU than CVODES
+  // Adams on the benchmark cases (tests/benchmarks/boundary_benchmark.cpp).
+  FlowOptions flow = DefaultFlow();
+
+  static FlowOptions DefaultFlow();
 
   bool IsValid(std::string* error) const;
 };
