@@ -6,6 +6,7 @@ escape_add_library(core
     src/ellipse.cpp
     src/equilibrium.cpp
     src/flow.cpp
+    src/format.cpp
     src/linear_classifier.cpp
     src/linearization.cpp
     src/mcgehee.cpp

@@ -6,6 +6,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "escape/core/format.hpp"
+
 namespace escape {
 namespace {
 
@@ -31,7 +33,7 @@ LinearTransitionBoundary::LinearTransitionBoundary(const Linearization& lineariz
   if (!(energy > 0.0) || !std::isfinite(energy)) {
     throw std::invalid_argument(
         "LinearTransitionBoundary: the energy above the saddle must be > 0, got " +
-        std::to_string(energy));
+        format_number(energy));
   }
   const bool conservative = normal_form.damped.type == DampedSaddleType::kSaddleCenter;
   kind_ = conservative ? BoundaryKind::kTube : BoundaryKind::kEllipsoid;
@@ -104,7 +106,7 @@ SectionTrace LinearTransitionBoundary::trace(const SectionPlane& section, int po
   }
   if (!ellipse) {
     trace.reason = "no transit through section '" + section.spec + "' at energy " +
-                   std::to_string(energy_) + " (the boundary does not reach it)";
+                   format_number(energy_) + " (the boundary does not reach it)";
     return trace;
   }
   trace.empty = false;

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "escape/core/format.hpp"
 #include "escape/core/transition_boundary.hpp"
 #include "parallel_for.hpp"
 
@@ -218,7 +219,7 @@ PositionEnergy::PositionEnergy(const DynamicalSystem& system, const Saddle& sadd
       saddle_energy_(system.hamiltonian(saddle.state())) {
   if (!(energy > 0.0) || !std::isfinite(energy)) {
     throw std::invalid_argument("PositionEnergy: the energy above the saddle must be > 0, got " +
-                                std::to_string(energy));
+                                format_number(energy));
   }
 }
 

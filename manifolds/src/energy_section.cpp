@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "escape/core/format.hpp"
 #include "escape/core/transition_boundary.hpp"
 
 namespace escape {
@@ -27,7 +28,7 @@ EnergySection::EnergySection(const DynamicalSystem& system, const Saddle& saddle
       saddle_energy_(system.hamiltonian(saddle.state())) {
   if (!(energy > 0.0) || !std::isfinite(energy)) {
     throw std::invalid_argument("EnergySection: the energy above the saddle must be > 0, got " +
-                                std::to_string(energy));
+                                format_number(energy));
   }
 }
 

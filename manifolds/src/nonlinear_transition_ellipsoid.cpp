@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "escape/core/format.hpp"
 #include "parallel_for.hpp"
 
 namespace escape {
@@ -133,7 +134,7 @@ NonlinearTransitionEllipsoid::NonlinearTransitionEllipsoid(const DynamicalSystem
   if (!(energy > 0.0) || !std::isfinite(energy)) {
     throw std::invalid_argument(
         "NonlinearTransitionEllipsoid: the energy above the saddle must be > 0, got " +
-        std::to_string(energy));
+        format_number(energy));
   }
   const DampedSpectrum& damped = saddle.normal_form.damped;
   if (damped.type != DampedSaddleType::kSaddleFocus &&

@@ -141,13 +141,6 @@ nlohmann::json to_json(const ParameterValues& values) {
   return out;
 }
 
-std::string format_number(double v) {
-  std::ostringstream out;
-  out.precision(17);
-  out << v;
-  return out.str();
-}
-
 double process_cpu_seconds() {
   return static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
 }

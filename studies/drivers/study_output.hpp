@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "escape/core/format.hpp"  // format_number, for parameter overrides
 #include "escape/core/parameters.hpp"
 
 namespace escape::studies {
@@ -78,9 +79,6 @@ class StudyOutput {
 
 // The resolved parameters of a model as a JSON object {name: number or choice}.
 nlohmann::json to_json(const ParameterValues& values);
-
-// v with 17 significant digits (round-trip exact), e.g. for a model parameter override.
-std::string format_number(double v);
 
 // CPU time used by the process so far, all threads [s]: a driver's cost on a loaded
 // machine, where wall time is inflated by other work.

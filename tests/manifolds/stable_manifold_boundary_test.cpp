@@ -65,6 +65,8 @@ constexpr EnergyMode kFull = EnergyMode::kFull;
 const std::map<std::string, std::string> kStationary = {{"omega", "0"}, {"c_d", "0.5"}};
 const std::map<std::string, std::string> kRotating = {{"omega", "1"}, {"c_d", "0.5"}};
 const std::map<std::string, std::string> kShip = {{"c_1", "0.5"}, {"c_2", "0.5"}};
+// The clamped steel arch (SI units: X, Y in m) at its saddle S1, damped.
+const std::map<std::string, std::string> kArch = {{"c_d", "0.5"}};
 
 INSTANTIATE_TEST_SUITE_P(
     Models, StableManifoldBoundary,
@@ -82,7 +84,9 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"ball_rotating_h01", "ball", kRotating, "saddle", 0, -0.02, 0.01, kFull},
         Case{"ball_rotating_h02", "ball", kRotating, "saddle", 0, -0.028, 0.02, kFull},
         Case{"ship_h0025", "ship", kShip, "saddle+", 0, -0.05, 0.0025, kFull},
-        Case{"ship_h005", "ship", kShip, "saddle+", 0, -0.07, 0.005, kFull}),
+        Case{"ship_h005", "ship", kShip, "saddle+", 0, -0.07, 0.005, kFull},
+        Case{"arch_S1_h1e6", "arch", kArch, "S1", 0, -1e-4, 1e-6, kFull},
+        Case{"arch_S1_h1e5", "arch", kArch, "S1", 0, -1e-4, 1e-5, kFull}),
     [](const ::testing::TestParamInfo<Case>& param_info) {
       return std::string(param_info.param.name);
     });

@@ -102,13 +102,4 @@ void write_json(std::ostream& out, const Json& value, JsonStyle style) {
   out << format_json(value, style) << '\n';
 }
 
-std::string format_number(double value) {
-  char buffer[64];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  if (ec != std::errc()) {
-    return std::to_string(value);
-  }
-  return std::string(buffer, end);
-}
-
 }  // namespace escape::cli

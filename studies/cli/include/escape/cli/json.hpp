@@ -13,6 +13,7 @@
 #include <string>
 
 #include "escape/core/equilibrium.hpp"
+#include "escape/core/format.hpp"
 #include "escape/core/parameters.hpp"
 #include "escape/core/types.hpp"
 
@@ -70,6 +71,6 @@ std::string format_json(const Json& value, JsonStyle style = JsonStyle::kPretty)
 void write_json(std::ostream& out, const Json& value, JsonStyle style = JsonStyle::kPretty);
 
 // Shortest text that reads back to the same double (e.g. "1.4" for 7/5), for text output.
-std::string format_number(double value);
+using escape::format_number;
 
 }  // namespace escape::cli
