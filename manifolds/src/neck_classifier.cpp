@@ -1,7 +1,10 @@
 #include "escape/manifolds/neck_classifier.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+
+#include "escape/core/format.hpp"
 
 namespace escape {
 
@@ -107,6 +110,29 @@ NeckResult NeckClassifier::classify(const State& z, double time_limit) const {
     result.outcome = result.exit_side > 0 ? NeckOutcome::kTransitRight : NeckOutcome::kTransitLeft;
   }
   return result;
+}
+
+NeckOptions neck_containing(const DynamicalSystem& system, const Saddle& saddle,
+                            const std::vector<State>& trace_states, double factor) {
+  if (trace_states.empty()) throw std::invalid_argument("neck_containing: empty trace");
+  if (!(factor > 1.0) || !std::isfinite(factor)) {
+    throw std::invalid_argument("neck_containing: factor must be a finite number > 1, got " +
+                                format_number(factor));
+  }
+  NeckOptions options;
+  options.half_width = 1.0;
+  const NeckClassifier probe(system, saddle, options);
+  double reach = 0.0;
+  for (const State& dz : trace_states) {
+    reach = std::max(reach, std::abs(probe.neck_coordinate(saddle.state() + dz)));
+  }
+  if (!(reach > 0.0)) {
+    throw std::invalid_argument(
+        "neck_containing: the trace does not leave the saddle's neck "
+        "coordinate xi = 0");
+  }
+  options.half_width = factor * reach;
+  return options;
 }
 
 }  // namespace escape

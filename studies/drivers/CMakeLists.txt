@@ -64,3 +64,7 @@ escape_add_study(transition_ellipsoid_nonlinear_rotating SOURCES transition_elli
                  LIBS escape_study_linear_ball escape::manifolds)
 escape_add_study(boundary_family SOURCES boundary_family.cpp
                  LIBS escape_study_linear_ball escape::manifolds)
+
+# Stable-manifold boundary against bisection on the damped saddles of every model.
+escape_add_study(boundary_agreement SOURCES boundary_agreement.cpp
+                 LIBS escape_study_linear_ball escape::manifolds)

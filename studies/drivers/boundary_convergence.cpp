@@ -174,14 +174,9 @@ void run(const StudyArgs& args) {
       row.minor = trace.ellipse.semi_axes()[1];
 
       // The neck: `neck_factor` times the largest |xi| the section reaches on the trace.
-      NeckOptions neck_options;
-      neck_options.half_width = 1.0;
-      const NeckClassifier probe(*system, saddle, neck_options);
-      double reach = 0.0;
-      for (const State& dz : trace.states) {
-        reach = std::max(reach, std::abs(probe.neck_coordinate(saddle.state() + dz)));
-      }
-      neck_options.half_width = row.half_width = args["neck_factor"] * reach;
+      const NeckOptions neck_options =
+          neck_containing(*system, saddle, trace.states, args["neck_factor"]);
+      row.half_width = neck_options.half_width;
       const NeckClassifier neck(*system, saddle, neck_options);
       const EnergySection section(*system, saddle, plane, row.h, c.mode);
 

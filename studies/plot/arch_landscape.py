@@ -12,7 +12,6 @@ study_arch_landscape) and writes <figure_dir>/arch_landscape.png.
 Usage: /usr/bin/python3 studies/plot/arch_landscape.py out/arch_landscape docs/figures
 """
 
-import argparse
 import pathlib
 
 import numpy as np
@@ -66,12 +65,7 @@ def render(meta, data_dir, output):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("data_dir", type=pathlib.Path, nargs="?",
-                        default=pathlib.Path("out/arch_landscape"))
-    parser.add_argument("figure_dir", type=pathlib.Path, nargs="?",
-                        default=pathlib.Path("docs/figures"))
-    args = parser.parse_args(argv)
+    args = ep.plot_arguments("arch_landscape", __doc__, argv)
     meta = ep.load_meta(args.data_dir)
     render(meta, args.data_dir, args.figure_dir / "arch_landscape.png")
 

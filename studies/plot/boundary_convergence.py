@@ -16,7 +16,6 @@ study_boundary_convergence) and writes <figure_dir>/boundary_convergence.png.
 Usage: /usr/bin/python3 studies/plot/boundary_convergence.py out/boundary_convergence docs/figures
 """
 
-import argparse
 import pathlib
 import sys
 
@@ -35,12 +34,7 @@ STYLES = {
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("data_dir", type=pathlib.Path, nargs="?",
-                        default=pathlib.Path("out/boundary_convergence"))
-    parser.add_argument("figure_dir", type=pathlib.Path, nargs="?",
-                        default=pathlib.Path("docs/figures"))
-    args = parser.parse_args(argv)
+    args = ep.plot_arguments("boundary_convergence", __doc__, argv)
     meta = ep.load_meta(args.data_dir)
     table = ep.read_csv(args.data_dir / "convergence.csv")
     curves = ep.read_csv(args.data_dir / "boundaries.csv")

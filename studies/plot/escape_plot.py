@@ -362,9 +362,9 @@ def draw_band_zoom(ax, axz, case_meta, orbits, curves):
 
 # ----------------------------------------------------------------------------- main
 
-def run_plot(study, doc, render, argv=None):
-    """Command line of a plot script: DATA_DIR FIGURE_DIR; render(data_dir, meta, case) ->
-    figure for every case in meta["cases"], saved as FIGURE_DIR/<study>_<case>.png."""
+def plot_arguments(study, doc, argv=None):
+    """The command line of a plot script: DATA_DIR (default out/<study>) and FIGURE_DIR
+    (default docs/figures), both optional."""
     import argparse
 
     parser = argparse.ArgumentParser(description=doc.splitlines()[0])
@@ -372,7 +372,13 @@ def run_plot(study, doc, render, argv=None):
                         default=pathlib.Path("out") / study)
     parser.add_argument("figure_dir", type=pathlib.Path, nargs="?",
                         default=pathlib.Path("docs/figures"))
-    args = parser.parse_args(argv)
+    return parser.parse_args(argv)
+
+
+def run_plot(study, doc, render, argv=None):
+    """Command line of a plot script: DATA_DIR FIGURE_DIR; render(data_dir, meta, case) ->
+    figure for every case in meta["cases"], saved as FIGURE_DIR/<study>_<case>.png."""
+    args = plot_arguments(study, doc, argv)
     meta = load_meta(args.data_dir)
     for case in meta["cases"]:
         fig = render(args.data_dir, meta, case)

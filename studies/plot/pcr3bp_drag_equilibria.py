@@ -15,7 +15,6 @@ Usage: /usr/bin/python3 studies/plot/pcr3bp_drag_equilibria.py \
            out/pcr3bp_drag_equilibria docs/figures
 """
 
-import argparse
 import pathlib
 
 import numpy as np
@@ -108,12 +107,7 @@ def render(meta, table, specials, output):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("data_dir", type=pathlib.Path, nargs="?",
-                        default=pathlib.Path("out/pcr3bp_drag_equilibria"))
-    parser.add_argument("figure_dir", type=pathlib.Path, nargs="?",
-                        default=pathlib.Path("docs/figures"))
-    args = parser.parse_args(argv)
+    args = ep.plot_arguments("pcr3bp_drag_equilibria", __doc__, argv)
     meta = ep.load_meta(args.data_dir)
     table = ep.read_csv(args.data_dir / "branches.csv")
     raw = ep.read_csv(args.data_dir / "special_points.csv")

@@ -18,7 +18,6 @@ written by study_pcr3bp_drag_transit) and writes <figure_dir>/pcr3bp_drag_transi
 Usage: /usr/bin/python3 studies/plot/pcr3bp_drag_transit.py out/pcr3bp_drag_transit docs/figures
 """
 
-import argparse
 import pathlib
 import sys
 
@@ -35,12 +34,7 @@ def main(argv=None):
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch, Polygon
 
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("data_dir", type=pathlib.Path, nargs="?",
-                        default=pathlib.Path("out/pcr3bp_drag_transit"))
-    parser.add_argument("figure_dir", type=pathlib.Path, nargs="?",
-                        default=pathlib.Path("docs/figures"))
-    args = parser.parse_args(argv)
+    args = ep.plot_arguments("pcr3bp_drag_transit", __doc__, argv)
     d = args.data_dir
     meta = ep.load_meta(d)
     region = ep.read_csv(d / "region.csv")

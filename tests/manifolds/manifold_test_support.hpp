@@ -88,15 +88,7 @@ inline ModelCase make_case(const Case& k) {
 
 // The neck must contain the section: 5 x the largest |xi| on the linear trace (as the CLI).
 inline NeckOptions neck_for(const ModelCase& c, const SectionTrace& trace) {
-  NeckOptions options;
-  options.half_width = 1.0;
-  const NeckClassifier probe(*c.system, c.saddle, options);
-  double reach = 0.0;
-  for (const State& dz : trace.states) {
-    reach = std::max(reach, std::abs(probe.neck_coordinate(c.saddle.state() + dz)));
-  }
-  options.half_width = 5.0 * reach;
-  return options;
+  return neck_containing(*c.system, c.saddle, trace.states);
 }
 
 }  // namespace escape::testing

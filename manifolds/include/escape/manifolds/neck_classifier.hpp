@@ -81,4 +81,11 @@ class NeckClassifier {
   std::vector<FlowEvent> events_;  // the two bounding sections
 };
 
+// Neck options whose bounding sections contain a section's linear trace: half width =
+// factor x the largest |xi| over the trace's states (displacements from the saddle), so
+// that orbits starting on the section begin inside the neck. Throws std::invalid_argument
+// for an empty trace or a factor <= 1.
+NeckOptions neck_containing(const DynamicalSystem& system, const Saddle& saddle,
+                            const std::vector<State>& trace_states, double factor = 5.0);
+
 }  // namespace escape
