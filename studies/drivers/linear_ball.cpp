@@ -59,6 +59,12 @@ nlohmann::json to_json(const Matrix4& m) {
   return rows;
 }
 
+BallCasePair make_ball_cases(const StudyArgs& args) {
+  const double omega = args.values.count("omega") != 0 ? args["omega"] : 0.0;
+  return {make_ball_case("conservative", omega, 0.0, args["h"], args["I"]),
+          make_ball_case("dissipative", omega, args["c_d"], args["h"], args["I"])};
+}
+
 nlohmann::json describe(const BallCase& ball) {
   const SaddleNormalForm& nf = ball.normal_form;
   nlohmann::json eigenvalues = nlohmann::json::array();

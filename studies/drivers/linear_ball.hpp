@@ -147,6 +147,15 @@ struct StudyArgs {
   double operator[](const std::string& name) const { return values.at(name); }
 };
 
+// A study's conservative (c_d = 0) and dissipative (c_d = args["c_d"]) ball at energy
+// args["h"] and inertia factor args["I"], on the surface rotating at args["omega"] (0 for a
+// study without an "omega" argument: the stationary surface).
+struct BallCasePair {
+  BallCase conservative;
+  BallCase dissipative;
+};
+BallCasePair make_ball_cases(const StudyArgs& args);
+
 std::optional<StudyArgs> parse_study_args(int argc, char** argv, const std::string& study,
                                           const std::string& description,
                                           const std::map<std::string, double>& defaults);

@@ -179,11 +179,7 @@ int main(int argc, char** argv) {
       "spheres n1, n2\nof R = {H2 = h, |p1 - q1| <= c}, c = c_factor sqrt(h / lambda).",
       defaults, [](const StudyArgs& args) {
         StudyOutput out(kStudy, args.directory);
-        const double omega = kRotating ? args["omega"] : 0.0;
-        const BallCase conservative =
-            make_ball_case("conservative", omega, 0.0, args["h"], args["I"]);
-        const BallCase dissipative =
-            make_ball_case("dissipative", omega, args["c_d"], args["h"], args["I"]);
+        const auto [conservative, dissipative] = make_ball_cases(args);
         auto& meta = out.meta();
         meta["description"] = "McGehee representation of the neck region R";
         meta["arguments"] = args.values;

@@ -325,11 +325,7 @@ int main(int argc, char** argv) {
       "of transition,\nwedges of velocity on the bounding lines x = -d, +d and example orbits.",
       defaults, [](const StudyArgs& args) {
         StudyOutput out(kStudy, args.directory);
-        const double omega = kRotating ? args["omega"] : 0.0;
-        const BallCase conservative =
-            make_ball_case("conservative", omega, 0.0, args["h"], args["I"]);
-        const BallCase dissipative =
-            make_ball_case("dissipative", omega, args["c_d"], args["h"], args["I"]);
+        const auto [conservative, dissipative] = make_ball_cases(args);
         auto& meta = out.meta();
         meta["description"] = "flow in the equilibrium region projected onto position space";
         meta["arguments"] = args.values;

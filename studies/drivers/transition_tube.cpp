@@ -260,11 +260,7 @@ int main(int argc, char** argv) {
       "their traces\non the section x = section_x and example orbits started there.",
       defaults, [](const StudyArgs& args) {
         StudyOutput out(kStudy, args.directory);
-        const double omega = kRotating ? args["omega"] : 0.0;
-        const BallCase conservative =
-            make_ball_case("conservative", omega, 0.0, args["h"], args["I"]);
-        const BallCase dissipative =
-            make_ball_case("dissipative", omega, args["c_d"], args["h"], args["I"]);
+        const auto [conservative, dissipative] = make_ball_cases(args);
         auto& meta = out.meta();
         meta["description"] = "transition tube and transition ellipsoid with section traces";
         meta["arguments"] = args.values;
