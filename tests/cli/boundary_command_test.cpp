@@ -16,9 +16,11 @@
 namespace escape::cli {
 namespace {
 
+using testing::lines;
 using testing::parse_output;
 using testing::ProcessResult;
 using testing::run_escape;
+using testing::run_json;
 
 constexpr int kRays = 12;
 
@@ -39,20 +41,6 @@ std::vector<std::string> boundary_args(const std::string& method, const std::str
       "boundary", c_d, {"--method", method, "--rays", std::to_string(kRays), "--tol", "1e-8"});
   args.insert(args.end(), extra.begin(), extra.end());
   return args;
-}
-
-Json run_json(const std::vector<std::string>& args) {
-  const ProcessResult result = run_escape(args);
-  EXPECT_EQ(result.exit_code, 0) << result.err;
-  EXPECT_EQ(result.err, "");
-  return parse_output(result);
-}
-
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
 }
 
 // The rows after the header as (u, v) pairs.

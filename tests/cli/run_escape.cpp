@@ -80,16 +80,27 @@ Json parse_output(const ProcessResult& result) {
   }
 }
 
+Json run_json(const std::vector<std::string>& args) {
+  const ProcessResult result = run_escape(args);
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_EQ(result.err, "");
+  return parse_output(result);
+}
+
 Json linearize_ball(const std::vector<std::string>& settings) {
   std::vector<std::string> args = {"linearize", "--model", "ball"};
   for (const auto& setting : settings) {
     args.push_back("--set");
     args.push_back(setting);
   }
-  const ProcessResult result = run_escape(args);
-  EXPECT_EQ(result.exit_code, 0) << result.err;
-  EXPECT_EQ(result.err, "");
-  return parse_output(result);
+  return run_json(args);
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
 }
 
 }  // namespace escape::cli::testing

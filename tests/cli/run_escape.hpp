@@ -20,8 +20,14 @@ ProcessResult run_escape(const std::vector<std::string>& args);
 // Parses result.out; fails the current test (and returns null) if it is not JSON.
 Json parse_output(const ProcessResult& result);
 
-// run_escape({"linearize", "--model", "ball", "--set", s...}) for each s in settings,
-// expecting success and JSON output.
+// run_escape(args), expecting success (exit code 0, nothing on standard error) and JSON
+// output; the expectations fail the current test.
+Json run_json(const std::vector<std::string>& args);
+
+// run_json({"linearize", "--model", "ball", "--set", s...}) for each s in settings.
 Json linearize_ball(const std::vector<std::string>& settings);
+
+// The lines of a text output, without their line breaks.
+std::vector<std::string> lines(const std::string& text);
 
 }  // namespace escape::cli::testing

@@ -21,9 +21,11 @@
 namespace escape::cli {
 namespace {
 
+using testing::lines;
 using testing::parse_output;
 using testing::ProcessResult;
 using testing::run_escape;
+using testing::run_json;
 
 // escape transition --model ball --set s... --energy 0.01 --section dx=-0.02 extra...
 std::vector<std::string> ball_args(const std::vector<std::string>& settings,
@@ -42,17 +44,7 @@ std::vector<std::string> ball_args(const std::vector<std::string>& settings,
 
 Json transition_ball(const std::vector<std::string>& settings,
                      const std::vector<std::string>& extra = {}) {
-  const ProcessResult result = run_escape(ball_args(settings, extra));
-  EXPECT_EQ(result.exit_code, 0) << result.err;
-  EXPECT_EQ(result.err, "");
-  return parse_output(result);
-}
-
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
+  return run_json(ball_args(settings, extra));
 }
 
 TEST(cliTransition, PrintsEveryRequiredKey) {
