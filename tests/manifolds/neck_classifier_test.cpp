@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "manifold_test_support.hpp"
@@ -73,6 +74,25 @@ TEST(NeckClassifier, RejectsBadInput) {
                std::invalid_argument);
   const NeckClassifier neck(*c.system, c.saddle, testing::neck_options(0.01));
   EXPECT_THROW(neck.classify(State(-0.02, 0.0, 0.1, 0.0)), std::invalid_argument);  // outside
+}
+
+// The neck sized to contain a section's trace: factor x the largest |xi| on it, so every
+// trace state starts inside the bounding sections; bad input is rejected.
+TEST(NeckContaining, ContainsTheTraceByTheFactor) {
+  const testing::SaddleCase c(testing::ball(1.0, 0.3), 0.01, -0.02, false);
+  const SectionTrace trace = c.linear_trace();
+  ASSERT_FALSE(trace.empty) << trace.reason;
+  const NeckOptions options = neck_containing(*c.system, c.saddle, trace.states, 3.0);
+  const NeckClassifier neck(*c.system, c.saddle, options);
+  double reach = 0.0;
+  for (const State& dz : trace.states) {
+    reach = std::max(reach, std::abs(neck.neck_coordinate(c.saddle.state() + dz)));
+  }
+  EXPECT_GT(reach, 0.0);
+  EXPECT_NEAR(options.half_width, 3.0 * reach, 1e-15 * options.half_width);
+  EXPECT_THROW(neck_containing(*c.system, c.saddle, {}, 3.0), std::invalid_argument);
+  EXPECT_THROW(neck_containing(*c.system, c.saddle, trace.states, 1.0), std::invalid_argument);
+  EXPECT_THROW(neck_containing(*c.system, c.saddle, {State::Zero()}, 3.0), std::invalid_argument);
 }
 
 }  // namespace
