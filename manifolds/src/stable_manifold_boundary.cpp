@@ -14,12 +14,16 @@
 #include <unsupported/Eigen/MatrixFunctions>
 #include <utility>
 
+#include "escape/core/format.hpp"
 #include "escape/core/transition_boundary.hpp"
 
 namespace escape {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
+// kAuto refines the ray shots when the start point's flight contracts the start surface's
+// error by less than exp(-10).
+constexpr double kAutoRefineRates = 10.0;
 
 double wrap_angle(double x) {
   return std::remainder(x, 2.0 * kPi);
@@ -72,6 +76,7 @@ struct Shot {
   Eigen::Vector2d w = Eigen::Vector2d::Zero();   // P in normalized reference coordinates
   Eigen::Matrix2d dw = Eigen::Matrix2d::Zero();  // its derivative in the unknowns
   Eigen::Matrix<double, 4, 2> dP = Eigen::Matrix<double, 4, 2>::Zero();
+  double refinement = 0.0;  // |last Newton correction of u| / |sigma - z*| (refined shots)
 };
 
 // Everything fixed during one boundary computation.
@@ -91,6 +96,8 @@ class Shooter {
     tau_ = options.forward_time > 0.0 ? options.forward_time : 14.0 / damped.beta1;
     time_limit_ = options.time_limit > 0.0 ? options.time_limit : 4.0 * tau_ + 20.0 / damped.beta2;
     flow_ = options.flow;
+    refine_step_ = 3.0 / damped.beta1;
+    refine_stages_ = std::max(1, static_cast<int>(std::ceil(options.refine_rates / 3.0)));
 
     // Orthonormal basis B of the stable subspace, H2 restricted to it, and x = sqrt(h) Q^-1/2 y.
     Eigen::Matrix<double, 4, 3> stable = damped.basis.rightCols<3>();
@@ -141,7 +148,8 @@ class Shooter {
 
   // Unknowns x = (b, s): the start point is s exp(A tau) q(a0, b), the linear trace point
   // of azimuth b on the ellipsoid of energy s^2 h carried forward.
-  Shot shoot(const Eigen::Vector2d& x, double theta, long* integrations) const {
+  Shot shoot(const Eigen::Vector2d& x, double theta, long* integrations,
+             long* refinements = nullptr) const {
     const double a = polar_, b = x[0], scale = x[1];
     const Eigen::Vector3d ring = std::cos(b) * e1_ + std::sin(b) * e2_;
     const Eigen::Vector3d y = std::cos(a) * pole_ + std::sin(a) * ring;
@@ -149,12 +157,17 @@ class Shooter {
     // The linear stable part x and, at order 2, the unstable coordinate of W^s over it.
     const State linear = scale * start_map_ * y;
     const Eigen::Vector3d c = basis_.transpose() * linear;
-    const State sigma = saddle_.state() + linear + 0.5 * c.dot(graph_ * c) * unstable_;
+    State sigma = saddle_.state() + linear + 0.5 * c.dot(graph_ * c) * unstable_;
     TangentMatrix tangents(4, 2);
     tangents.col(0) = scale * start_map_ * dy_db;
     tangents.col(1) = start_map_ * y;
     for (int k = 0; k < 2; ++k) {
       tangents.col(k) += c.dot(graph_ * (basis_.transpose() * tangents.col(k))) * unstable_;
+    }
+    Shot shot;
+    if (refinements != nullptr &&
+        !refine_onto_manifold(sigma, tangents, refinements, &shot.failure, &shot.refinement)) {
+      return shot;
     }
 
     const SectionPlane& plane = section_.plane();
@@ -172,7 +185,6 @@ class Shooter {
     ++*integrations;
     const VariationalResult r =
         integrate_variational(system_, sigma, tangents, 0.0, -time_limit_, events, flow_);
-    Shot shot;
     if (r.flow.stop != FlowStop::kTerminalEvent || r.flow.events.back().index != 0) {
       shot.failure = "the backward orbit did not reach the section: " + r.flow.message;
       return shot;
@@ -210,6 +222,61 @@ class Shooter {
     return shot;
   }
 
+  // Refinement of a start point onto W^s (see ManifoldBoundaryOptions::refine_start): sigma
+  // moves along u1 so that its forward orbit ends on the quadratic graph of W^s,
+  //   R(u) = n . dz(tf) - g(c(tf)) = 0,   dz(tf) = z(tf) - z*,  c = B^T (dz - (n . dz) u1),
+  // which contracts the graph's error by exp(-beta1 tf). An error of u grows like
+  // exp(beta1 t) forward, so tf grows in stages of 3 / beta1, one Newton step each (the
+  // deviation at the end stays ~e^3 times the remaining error: R is close to linear in u).
+  // The last stage carries the tangents too and adds du/d(unknowns) = -R_p / R_u to them.
+  bool refine_onto_manifold(State& sigma, TangentMatrix& tangents, long* integrations,
+                            std::string* failure, double* last_correction) const {
+    const State& eq = saddle_.state();
+    const State& n = saddle_.normal_form.damped.unstable_left;
+    for (int stage = 1; stage <= refine_stages_; ++stage) {
+      const bool last = stage == refine_stages_;
+      TangentMatrix v(4, last ? 3 : 1);
+      v.col(0) = unstable_;
+      if (last) v.rightCols(2) = tangents;
+      ++*integrations;
+      const VariationalResult r =
+          integrate_variational(system_, sigma, v, 0.0, stage * refine_step_, {}, flow_);
+      if (r.flow.stop != FlowStop::kReachedEnd) {
+        *failure = "the forward refinement flight failed: " + r.flow.message;
+        return false;
+      }
+      const State dz = r.flow.z_final - eq;
+      const Eigen::Vector3d c = basis_.transpose() * (dz - n.dot(dz) * unstable_);
+      const double residual = n.dot(dz) - 0.5 * c.dot(graph_ * c);
+      const Eigen::Vector3d gc = graph_ * c;
+      auto derivative = [&](const State& t) {
+        return n.dot(t) - gc.dot(basis_.transpose() * (t - n.dot(t) * unstable_));
+      };
+      const double slope = derivative(r.tangents_final.col(0));
+      if (!(std::abs(slope) > 0.0) || !std::isfinite(residual)) {
+        *failure = "the forward refinement has no slope in the unstable coordinate";
+        return false;
+      }
+      const double du = -residual / slope;
+      sigma += du * unstable_;
+      if (last) {
+        for (int k = 0; k < 2; ++k) {
+          tangents.col(k) -= derivative(r.tangents_final.col(k + 1)) / slope * unstable_;
+        }
+        *last_correction = std::abs(du) / (sigma - eq).norm();
+      }
+    }
+    return true;
+  }
+
+  // Whether the ray shots refine their start points, from the start point's flight (kAuto).
+  void decide_refinement(StartRefinement mode, double start_flight_time) {
+    const double beta1 = saddle_.normal_form.damped.beta1;
+    refine_ = mode == StartRefinement::kOn ||
+              (mode == StartRefinement::kAuto && beta1 * start_flight_time < kAutoRefineRates);
+  }
+  bool refine() const { return refine_; }
+
   Eigen::Vector2d section_point(const State& P) const {
     const State dz = P - saddle_.state();
     return {dz[section_.plane().u], dz[section_.plane().v]};
@@ -223,6 +290,9 @@ class Shooter {
   FlowOptions flow_;
   double tau_ = 0.0;
   double time_limit_ = 0.0;
+  double refine_step_ = 0.0;
+  int refine_stages_ = 0;
+  bool refine_ = false;
   double polar_ = 0.0;
   Eigen::Matrix<double, 4, 3> basis_;
   Eigen::Matrix3d to_x_, to_y_;
@@ -312,6 +382,7 @@ std::vector<TracePoint> trace_curve(const Shooter& shooter, double h,
                                     ManifoldBoundarySummary& summary) {
   const double max_turn = 2.0 * kPi / options.trace_points;
   std::vector<TracePoint> trace{trace_point(start.first, start.second, nullptr, 0.0)};
+  summary.trace_min_flight_time = start.second.flight_time;
   trace.front().phi = start.second.residual[1];
   if (!(trace.front().speed > 0.0)) {
     summary.trace_stop = "the image does not move along the curve at the start";
@@ -362,6 +433,7 @@ std::vector<TracePoint> trace_curve(const Shooter& shooter, double h,
       continue;
     }
     ++summary.trace_steps;
+    summary.trace_min_flight_time = std::min(summary.trace_min_flight_time, shot.flight_time);
     trace.push_back(trace_point(y, shot, &last.tangent, last.phi + turn));
     const TracePoint& next = trace.back();
     if (iterations <= 2) step *= 1.5;
@@ -416,6 +488,10 @@ bool ManifoldBoundaryOptions::IsValid(std::string* error) const {
   if (trace_points < 8)
     return fail("trace_points must be >= 8, got " + std::to_string(trace_points));
   if (max_trace_steps < 1) return fail("max_trace_steps must be >= 1");
+  if (!(refine_rates > 0.0) || !std::isfinite(refine_rates)) {
+    return fail("refine_rates must be > 0 (forward time in units of 1 / beta1), got " +
+                format_number(refine_rates));
+  }
   if (linear_final_step && !(tolerance < 1e-2)) {
     return fail("linear_final_step needs tolerance < 1e-2 (the step bound is 0.1 sqrt(tol))");
   }
@@ -432,6 +508,10 @@ std::string ManifoldBoundarySummary::BriefReport() const {
       << start_iterations << " shots at " << start_attempts << " azimuth(s); trace " << trace_steps
       << " steps (" << trace_rejected << " rejected): " << trace_stop << "; "
       << (closed ? "closed" : "NOT closed") << ", " << wall_seconds << " s";
+  if (refined) {
+    out << "; start points refined onto W^s (" << refinement_integrations
+        << " forward flights, last correction <= " << max_refinement << ")";
+  }
   return out.str();
 }
 
@@ -455,7 +535,7 @@ ManifoldBoundary stable_manifold_boundary(const DynamicalSystem& system, const S
   ManifoldBoundarySummary& summary = result.summary;
   summary.points = options.points;
   summary.tolerance = options.tolerance;
-  const Shooter shooter(system, saddle, section, reference, options);
+  Shooter shooter(system, saddle, section, reference, options);
   const auto start_point = find_start(shooter, h, options, summary);
   summary.forward_time = shooter.forward_time();
   summary.start_flight_time = start_point ? start_point->second.flight_time : 0.0;
@@ -467,6 +547,8 @@ ManifoldBoundary stable_manifold_boundary(const DynamicalSystem& system, const S
       start_point ? trace_curve(shooter, h, *start_point, options, summary)
                   : std::vector<TracePoint>{};
   const bool traced = summary.trace_stop == "closed";
+  shooter.decide_refinement(options.refine_start, summary.trace_min_flight_time);
+  summary.refined = shooter.refine();
 
   for (int k = 0; k < options.points; ++k) {
     ManifoldBoundaryPoint point;
@@ -479,7 +561,8 @@ ManifoldBoundary stable_manifold_boundary(const DynamicalSystem& system, const S
     Eigen::Vector2d y = ray_predictor(trace, point.angle);
     Shot shot;
     for (int iteration = 0; iteration < options.max_newton_iterations; ++iteration) {
-      shot = shooter.shoot(y, point.angle, &summary.integrations);
+      shot = shooter.shoot(y, point.angle, &summary.integrations,
+                           summary.refined ? &summary.refinement_integrations : nullptr);
       ++point.newton_iterations;
       if (!shot.ok) {
         point.failure = shot.failure;
@@ -524,6 +607,8 @@ ManifoldBoundary stable_manifold_boundary(const DynamicalSystem& system, const S
                                     ? shot.flight_time
                                     : std::min(summary.min_flight_time, shot.flight_time);
       point.energy_residual = shot.residual[0];
+      point.refinement = shot.refinement;
+      summary.max_refinement = std::max(summary.max_refinement, shot.refinement);
       point.angle_residual = shot.residual[1];
       ++summary.points_ok;
     }

@@ -67,6 +67,10 @@ const std::map<std::string, std::string> kRotating = {{"omega", "1"}, {"c_d", "0
 const std::map<std::string, std::string> kShip = {{"c_1", "0.5"}, {"c_2", "0.5"}};
 // The clamped steel arch (SI units: X, Y in m) at its saddle S1, damped.
 const std::map<std::string, std::string> kArch = {{"c_d", "0.5"}};
+// Sun-Jupiter with external drag at the shifted L1, in the paper's quadratic-energy mode.
+const std::map<std::string, std::string> kPcr3bp = {
+    {"mu", "9.537e-4"}, {"drag", "external"}, {"c_h", "0.05"}};
+constexpr EnergyMode kQuadratic = EnergyMode::kQuadratic;
 
 INSTANTIATE_TEST_SUITE_P(
     Models, StableManifoldBoundary,
@@ -86,13 +90,16 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"ship_h0025", "ship", kShip, "saddle+", 0, -0.05, 0.0025, kFull},
         Case{"ship_h005", "ship", kShip, "saddle+", 0, -0.07, 0.005, kFull},
         Case{"arch_S1_h1e6", "arch", kArch, "S1", 0, -1e-4, 1e-6, kFull},
-        Case{"arch_S1_h1e5", "arch", kArch, "S1", 0, -1e-4, 1e-5, kFull}),
+        Case{"arch_S1_h1e5", "arch", kArch, "S1", 0, -1e-4, 1e-5, kFull},
+        Case{"pcr3bp_L1_h1e4", "pcr3bp", kPcr3bp, "L1", 0, -0.006, 1e-4, kQuadratic},
+        Case{"pcr3bp_L1_h4e4", "pcr3bp", kPcr3bp, "L1", 0, -0.012, 4e-4, kQuadratic}),
     [](const ::testing::TestParamInfo<Case>& param_info) {
       return std::string(param_info.param.name);
     });
 
 // The quadratic term of W^s in the start surface matters where the nonlinearity has even
-// terms (the ship; the ball's are odd): without it the curve is off by O(eps^2).
+// terms (the ship; the ball's are odd): without it the curve is off by O(eps^2). (Without
+// the forward refinement, which would make both accurate.)
 TEST(StableManifoldBoundaryStart, QuadraticStartSurfaceIsMoreAccurateOnTheShip) {
   const ModelCase c =
       make_case(Case{"ship", "ship", kShip, "saddle+", 0, -0.05, 0.0025, EnergyMode::kFull});
@@ -109,6 +116,7 @@ TEST(StableManifoldBoundaryStart, QuadraticStartSurfaceIsMoreAccurateOnTheShip) 
     ManifoldBoundaryOptions options;
     options.points = kRays;
     options.start_order = order;
+    options.refine_start = StartRefinement::kOff;
     const ManifoldBoundary m =
         stable_manifold_boundary(*c.system, c.saddle, section, trace.ellipse, options);
     ASSERT_TRUE(m.summary.closed) << m.summary.BriefReport();
@@ -123,6 +131,56 @@ TEST(StableManifoldBoundaryStart, QuadraticStartSurfaceIsMoreAccurateOnTheShip) 
   EXPECT_GT(error[0], 1e-7);
   EXPECT_LT(error[1], 1e-6);
   EXPECT_LT(error[1], 1e-2 * error[0]);
+}
+
+// The PCR3BP's weakly damped focus brings the backward flights back to the section after
+// ~1.4 of tau = 5.3: the start surface's error is barely contracted, and only the forward
+// refinement of the start points onto W^s makes the curve agree with bisection. The refined
+// curve does not depend on the refinement's flight time.
+TEST(StableManifoldBoundaryStart, RefinementOntoTheManifoldMakesThePcr3bpAccurate) {
+  const ModelCase c =
+      make_case(Case{"pcr3bp", "pcr3bp", kPcr3bp, "L1", 0, -0.006, 1e-4, kQuadratic});
+  const EnergySection section(*c.system, c.saddle, c.plane, c.energy, c.mode);
+  const SectionTrace trace = c.linear_trace();
+  constexpr int kRays = 8;
+  const NeckClassifier neck(*c.system, c.saddle, neck_for(c, trace));
+  BisectionOptions bisection;
+  bisection.rays = kRays;
+  const Curve reference = normalize(
+      bisection_boundary(section, neck, trace.ellipse, bisection).points(), trace.ellipse);
+  auto run = [&](StartRefinement refine, double rates, bool* refined) {
+    ManifoldBoundaryOptions options;
+    options.points = kRays;
+    options.refine_start = refine;
+    options.refine_rates = rates;
+    const ManifoldBoundary m =
+        stable_manifold_boundary(*c.system, c.saddle, section, trace.ellipse, options);
+    EXPECT_TRUE(m.summary.closed) << m.summary.BriefReport();
+    *refined = m.summary.refined;
+    if (m.summary.refined) {
+      EXPECT_GT(m.summary.refinement_integrations, 0);
+    }
+    return normalize(m.curve(), trace.ellipse);
+  };
+  auto distance = [](const Curve& a, const Curve& b) {
+    double worst = b.size() == a.size() ? 0.0 : 1.0;
+    for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+      worst = std::max(worst, (a[i] - b[i]).norm());
+    }
+    return worst;
+  };
+  bool refined = false;
+  const Curve off = run(StartRefinement::kOff, 12.0, &refined);
+  EXPECT_FALSE(refined);
+  const Curve automatic = run(StartRefinement::kAuto, 12.0, &refined);
+  EXPECT_TRUE(refined);  // beta1 T ~ 3.7 < 10
+  const Curve longer = run(StartRefinement::kOn, 18.0, &refined);
+  std::cout << "pcr3bp: distance to bisection " << distance(off, reference) << " (no refinement), "
+            << distance(automatic, reference) << " (refined, 12 / beta1), "
+            << distance(longer, reference) << " (18 / beta1)\n";
+  EXPECT_GT(distance(off, reference), 1e-5);
+  EXPECT_LT(distance(automatic, reference), 1e-8);
+  EXPECT_LT(distance(longer, automatic), 1e-8);
 }
 
 // Ending a ray's Newton iteration with a linear step (no verifying shot) gives the same
@@ -148,8 +206,8 @@ TEST(StableManifoldBoundaryStart, LinearFinalStepGivesTheVerifiedPoints) {
 }
 
 // Moving the start surface 4 times closer to the saddle along the fastest direction does
-// not move the curve (to the accuracy of each: 1e-8 on the stationary ball, 1e-6 on the
-// rotating one, whose start points fly back to the section in less than tau).
+// not move the curve (to 1e-8; the rotating ball's start points fly back to the section in
+// less than tau, and are refined onto W^s).
 void expect_independent_of_the_start_surface(double omega, double tolerance) {
   const testing::SaddleCase c(testing::ball(omega, 0.5), 0.01, -0.02, false);
   const EnergySection section(*c.system, c.saddle, c.plane, 0.01, EnergyMode::kFull);
@@ -178,7 +236,7 @@ TEST(StableManifoldBoundaryStart, IndependentOfTheStartSurface) {
 }
 
 TEST(StableManifoldBoundaryStart, IndependentOfTheStartSurfaceOnTheRotatingBall) {
-  expect_independent_of_the_start_surface(1.0, 1e-6);
+  expect_independent_of_the_start_surface(1.0, 1e-8);
 }
 
 // The coupled (rotating) case on the linearized model, where the method is exact.

@@ -65,6 +65,11 @@
 
 namespace escape {
 
+// Whether the rays' start points are refined onto W^s by forward flights (see
+// refine_rates). kAuto: where the traced curve's shortest flight T has beta1 T < 10, i.e.
+// where the flight alone contracts the start surface's error by less than exp(-10).
+enum class StartRefinement { kAuto, kOff, kOn };
+
 struct ManifoldBoundaryOptions {
   int points = 256;
   // Newton stops when |r1| <= tolerance * h and |r2| <= tolerance (reference units).
@@ -76,6 +81,12 @@ struct ManifoldBoundaryOptions {
   double forward_time = 0.0;
   double time_limit = 0.0;  // backward flight limit; 0: 4 tau + 20 / beta2
   int max_newton_iterations = 15;
+  // Refinement of the ray shots' start points: each start point is moved along the unstable
+  // eigenvector until its forward orbit over tf = refine_rates / beta1 ends on the quadratic
+  // graph of W^s, which contracts the start surface's O(|x|^3) error by exp(-beta1 tf). For
+  // weakly damped foci, where the backward flights are short (the PCR3BP).
+  StartRefinement refine_start = StartRefinement::kAuto;
+  double refine_rates = 12.0;
   // A ray's Newton iteration ends without a further shot when its step in (b, s) is at
   // most 0.1 sqrt(tolerance): the residual after it is second order in the step, so the
   // point is moved along the shot's sensitivities (dP) instead. Off: every point is
@@ -105,6 +116,7 @@ struct ManifoldBoundaryPoint {
   int newton_iterations = 0;  // of the ray correction
   double energy_residual = 0.0;
   double angle_residual = 0.0;
+  double refinement = 0.0;  // last refinement correction of u, relative to |sigma - z*|
   // Ended by a linear step (the residuals above are those of the last shot, before it).
   bool linear_final_step = false;
   double final_step = 0.0;  // |step| in (b, s) of that last step
@@ -132,6 +144,12 @@ struct ManifoldBoundarySummary {
   // beta1 * min_flight_time is the accuracy's exponent.
   double start_flight_time = 0.0;
   double min_flight_time = 0.0;
+  double trace_min_flight_time = 0.0;  // over the traced curve (decides kAuto)
+  // Start-point refinement: whether the rays used it, its forward flights, and the largest
+  // last Newton correction of u (relative to |sigma - z*|) over the rays.
+  bool refined = false;
+  long refinement_integrations = 0;
+  double max_refinement = 0.0;
   // Trace: accepted and rejected pseudo-arclength steps, and why it stopped.
   int trace_steps = 0;
   int trace_rejected = 0;
