@@ -8,6 +8,7 @@ escape_add_library(manifolds
     src/nonlinear_transition_ellipsoid.cpp
     src/power_law_fit.cpp
     src/stable_manifold_boundary.cpp
+    src/manifold_boundary_family.cpp
     src/lyapunov_orbit.cpp
     src/stable_tube.cpp
   DEPENDS

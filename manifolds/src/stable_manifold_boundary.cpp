@@ -351,9 +351,13 @@ std::optional<std::pair<Eigen::Vector2d, Shot>> find_start(const Shooter& shoote
   constexpr int kAzimuths = 8;
   const double linear = shooter.linear_guess(0.0)[0];
   summary.linear_azimuth = linear;
-  for (int attempt = 0; attempt < kAzimuths; ++attempt) {
+  // The guess first (attempt -1), then the linear azimuth and 7 others at s = 1.
+  for (int attempt = options.start_guess ? -1 : 0; attempt < kAzimuths; ++attempt) {
     ++summary.start_attempts;
-    Eigen::Vector2d y(linear + 2.0 * kPi * attempt / kAzimuths, 1.0);
+    Eigen::Vector2d y = attempt < 0
+                            ? *options.start_guess
+                            : Eigen::Vector2d(linear + 2.0 * kPi * attempt / kAzimuths, 1.0);
+    if (!(y[1] > 0.0) || !y.allFinite()) continue;
     for (int iteration = 0; iteration < 2 * options.max_newton_iterations; ++iteration) {
       const Shot shot = shooter.shoot(y, 0.0, &summary.integrations);
       ++summary.start_iterations;
@@ -361,6 +365,7 @@ std::optional<std::pair<Eigen::Vector2d, Shot>> find_start(const Shooter& shoote
       if (energy_converged(shot, h, options.tolerance)) {
         summary.start_azimuth = y[0];
         summary.start_scale = y[1];
+        summary.started_from_guess = attempt < 0;
         return std::make_pair(y, shot);
       }
       const double slope = shot.jacobian(0, 1);
@@ -381,6 +386,9 @@ std::vector<TracePoint> trace_curve(const Shooter& shooter, double h,
                                     const ManifoldBoundaryOptions& options,
                                     ManifoldBoundarySummary& summary) {
   const double max_turn = 2.0 * kPi / options.trace_points;
+  // The trace only predicts the rays' Newton iterations: solving it to the rays' tolerance
+  // costs iterations, and near the integration's noise floor (|E - h| ~ 1e-12 h) stalls it.
+  const double trace_tolerance = std::max(options.tolerance, options.trace_tolerance);
   std::vector<TracePoint> trace{trace_point(start.first, start.second, nullptr, 0.0)};
   summary.trace_min_flight_time = start.second.flight_time;
   trace.front().phi = start.second.residual[1];
@@ -388,13 +396,17 @@ std::vector<TracePoint> trace_curve(const Shooter& shooter, double h,
     summary.trace_stop = "the image does not move along the curve at the start";
     return trace;
   }
-  const double phi_end = trace.front().phi + 2.0 * kPi;
+  // The curve is complete when its image has covered every angle about the reference
+  // centre: usually it turns once around, but where the start surface meets some orbits of
+  // W^s twice (strong damping with rotation) the image runs back and forth along the
+  // boundary before it has covered it.
+  double phi_min = trace.front().phi, phi_max = trace.front().phi;
   // Steps are limited both in the turn about the centre and in the image's chord (in
   // normalized coordinates, where the linear trace is the unit circle), so that the curve
   // is resolved even where it turns back in angle.
   double step = 0.5 * max_turn / trace.front().speed;
   const double min_step = 1e-9 * step;
-  while (trace.back().phi < phi_end) {
+  while (phi_max - phi_min < 2.0 * kPi) {
     if (summary.trace_steps + summary.trace_rejected >= options.max_trace_steps) {
       summary.trace_stop = "max trace steps (" + std::to_string(options.max_trace_steps) + ")";
       return trace;
@@ -408,7 +420,7 @@ std::vector<TracePoint> trace_curve(const Shooter& shooter, double h,
     for (; iterations < options.max_newton_iterations; ++iterations) {
       shot = shooter.shoot(y, 0.0, &summary.integrations);
       if (!shot.ok || !(y[1] > 0.0)) break;
-      if (energy_converged(shot, h, options.tolerance)) {
+      if (energy_converged(shot, h, trace_tolerance)) {
         ok = true;
         break;
       }
@@ -435,6 +447,8 @@ std::vector<TracePoint> trace_curve(const Shooter& shooter, double h,
     ++summary.trace_steps;
     summary.trace_min_flight_time = std::min(summary.trace_min_flight_time, shot.flight_time);
     trace.push_back(trace_point(y, shot, &last.tangent, last.phi + turn));
+    phi_min = std::min(phi_min, trace.back().phi);
+    phi_max = std::max(phi_max, trace.back().phi);
     const TracePoint& next = trace.back();
     if (iterations <= 2) step *= 1.5;
     if (iterations >= 5) step *= 0.6;
@@ -444,20 +458,26 @@ std::vector<TracePoint> trace_curve(const Shooter& shooter, double h,
   return trace;
 }
 
-// (b, s) on the ray of image angle theta, interpolated on the trace (cubic Hermite in phi).
+// (b, s) on the ray of image angle theta, interpolated on the trace (cubic Hermite in phi)
+// between the first two consecutive trace points whose image angles bracket theta (modulo
+// 2 pi; the image may run backwards along the boundary, see trace_curve).
 Eigen::Vector2d ray_predictor(const std::vector<TracePoint>& trace, double theta) {
-  const double phi0 = trace.front().phi;
-  const double phi = phi0 + std::fmod(std::fmod(theta - phi0, 2.0 * kPi) + 2.0 * kPi, 2.0 * kPi);
   std::size_t i = 0;
-  while (i + 2 < trace.size() && !(std::min(trace[i].phi, trace[i + 1].phi) <= phi &&
-                                   phi <= std::max(trace[i].phi, trace[i + 1].phi))) {
-    ++i;
+  double phi = theta;
+  for (; i + 1 < trace.size(); ++i) {
+    const double lo = std::min(trace[i].phi, trace[i + 1].phi);
+    const double hi = std::max(trace[i].phi, trace[i + 1].phi);
+    phi = theta + 2.0 * kPi * std::ceil((lo - theta) / (2.0 * kPi));  // the first >= lo
+    if (phi <= hi) break;
   }
+  if (i + 1 >= trace.size()) return trace.back().y;  // not covered (the trace is closed)
   const TracePoint& a = trace[i];
   const TracePoint& c = trace[i + 1];
   const double width = c.phi - a.phi;
+  if (width == 0.0) return a.y;
   const double u = std::clamp((phi - a.phi) / width, 0.0, 1.0);
-  if (!(a.dphi > 0.0) || !(c.dphi > 0.0)) return a.y + u * (c.y - a.y);
+  // Hermite needs d phi / d arclength of the segment's sign at both ends (no turn inside).
+  if (!(a.dphi * width > 0.0) || !(c.dphi * width > 0.0)) return a.y + u * (c.y - a.y);
   const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
   const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
   return h00 * a.y + h10 * width * a.tangent / a.dphi + h01 * c.y +
@@ -479,6 +499,9 @@ bool ManifoldBoundaryOptions::IsValid(std::string* error) const {
   };
   if (points < 3) return fail("points must be >= 3, got " + std::to_string(points));
   if (!(tolerance > 0.0)) return fail("tolerance must be > 0");
+  if (!(trace_tolerance > 0.0)) {
+    return fail("trace_tolerance must be > 0, got " + format_number(trace_tolerance));
+  }
   if (!(forward_time >= 0.0)) return fail("forward_time must be >= 0 (0: automatic)");
   if (!(time_limit >= 0.0)) return fail("time_limit must be >= 0 (0: automatic)");
   if (max_newton_iterations < 1) return fail("max_newton_iterations must be >= 1");
@@ -488,6 +511,10 @@ bool ManifoldBoundaryOptions::IsValid(std::string* error) const {
   if (trace_points < 8)
     return fail("trace_points must be >= 8, got " + std::to_string(trace_points));
   if (max_trace_steps < 1) return fail("max_trace_steps must be >= 1");
+  if (start_guess && (!start_guess->allFinite() || !((*start_guess)[1] > 0.0))) {
+    return fail("start_guess (b, s) must be finite with s > 0, got (" +
+                format_number((*start_guess)[0]) + ", " + format_number((*start_guess)[1]) + ")");
+  }
   if (!(refine_rates > 0.0) || !std::isfinite(refine_rates)) {
     return fail("refine_rates must be > 0 (forward time in units of 1 / beta1), got " +
                 format_number(refine_rates));

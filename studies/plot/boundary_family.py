@@ -2,10 +2,11 @@
 """Figure: the transit boundary on a section as a family in the energy h and the damping c_d.
 
 Ball on the rotating surface. Top: the boundaries on the section Sigma (qbar1 = section x)
-in (qbar2, pbar2) = (y, p_y / I), bisection (solid) and linear trace (dashed), for the
-energies (left, c_d fixed) and the dampings (right, h fixed). Bottom: their areas, with the
-thresholds where the transit region on Sigma vanishes (linear: the trace's emptiness;
-nonlinear: where W^s ∩ {E = h} stops reaching the section).
+in (qbar2, pbar2) = (y, p_y / I), bisection (solid), stable manifold continued in the
+parameter (dots on it) and linear trace (dashed), for the energies (left, c_d fixed) and the
+dampings (right, h fixed). Bottom: their areas, every member of the continued manifold
+families, and the thresholds where the transit region on Sigma vanishes (linear: the trace's
+emptiness; nonlinear: where W^s ∩ {E = h} stops reaching the section).
 
 Reads out/boundary_family (study_boundary_family) and writes
 <figure_dir>/boundary_family.png.
@@ -29,8 +30,9 @@ def render(data_dir, meta):
     data_dir = pathlib.Path(data_dir)
     members = ep.read_csv(data_dir / "members.csv")
     curves = ep.split(ep.read_csv(data_dir / "curves.csv"), "curve")
+    manifold = ep.read_csv(data_dir / "manifold_members.csv")
     thr = meta["thresholds"]
-    fig, axes = plt.subplots(2, 2, figsize=(10.5, 8.0))
+    fig, axes = plt.subplots(2, 2, figsize=(10.5, 7.6))
     cmap = plt.get_cmap("viridis")
     for family, (ax, key, label) in enumerate(((axes[0, 0], "h", "h"),
                                                (axes[0, 1], "c_d", "c_d"))):
@@ -49,6 +51,8 @@ def render(data_dir, meta):
                 ax.plot(100 * y, p, color=color, lw=0.9, ls="--")
             elif method == 1:
                 ax.plot(100 * y, p, color=color, lw=1.5, label=f"${label} = {value:.3g}$")
+            elif method == 3:
+                ax.plot(100 * cv["y"], cv["pbar2"], ".", color="tab:red", ms=2.0)
         ax.set_xlabel(r"$\bar q_2 = y$ [cm]")
         ax.set_ylabel(r"$\bar p_2 = p_y / I$ [m/s]")
         fixed = (rf"$c_d = {meta['arguments']['c_d_fixed']:g}$" if family == 0
@@ -57,7 +61,9 @@ def render(data_dir, meta):
                      fontsize=10)
         handles, _ = ax.get_legend_handles_labels()
         handles += [Line2D([], [], color="0.3", lw=1.5, label="bisection"),
-                    Line2D([], [], color="0.3", lw=0.9, ls="--", label="linear trace")]
+                    Line2D([], [], color="0.3", lw=0.9, ls="--", label="linear trace"),
+                    Line2D([], [], color="tab:red", marker=".", ls="none",
+                           label="stable manifold (continued)")]
         ax.legend(handles=handles, fontsize=7, loc="upper right", frameon=False)
 
     # Areas.
@@ -68,6 +74,9 @@ def render(data_dir, meta):
                 label="nonlinear (bisection)")
         ax.plot(x, members["linear_area"][mask] * 100, "s--", color="tab:blue", ms=3.5,
                 mfc="none", label="linear trace")
+        fm = manifold["family"] == family
+        ax.plot(manifold["parameter"][fm], manifold["area"][fm] * 100, "+", color="tab:red",
+                ms=6, label="stable manifold, continued family")
         if family == 0:
             t = thr["energy"]
             lin, nl = t["linear_h"], t["nonlinear_estimate"]
@@ -83,7 +92,8 @@ def render(data_dir, meta):
         ax.axvline(nl, color="k", lw=0.8, ls=":")
         ax.plot([lin], [0], "s", color="tab:blue", ms=5, mfc="none",
                 label=f"linear trace vanishes: {lin:.5g}")
-        ax.plot([nl], [0], "o", color="k", ms=5, label=f"nonlinear region vanishes: ~{nl:.4g}\n(area extrapolated)")
+        ax.plot([nl], [0], "o", color="k", ms=5,
+                label=f"nonlinear region vanishes: {nl:.6g}\n(bisection; manifold: {t['manifold_area_root']:.6g})")
         ax.set_ylabel(r"area of the transit region on $\Sigma$ [cm m/s]")
         ax.set_ylim(bottom=-0.05 * ax.get_ylim()[1])
         ax.legend(fontsize=7, frameon=False)

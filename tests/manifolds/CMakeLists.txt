@@ -9,6 +9,7 @@ escape_add_test(manifolds_tests
     nonlinear_transition_ellipsoid_test.cpp
     power_law_fit_test.cpp
     stable_manifold_boundary_test.cpp
+    manifold_boundary_family_test.cpp
     lyapunov_orbit_test.cpp
     stable_tube_test.cpp
   LIBS escape::manifolds)

@@ -55,6 +55,7 @@
 // Valid for damped saddles (a 3-dimensional stable subspace); the conservative boundary is
 // the stable tube of the Lyapunov orbit instead.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -81,6 +82,9 @@ struct ManifoldBoundaryOptions {
   double forward_time = 0.0;
   double time_limit = 0.0;  // backward flight limit; 0: 4 tau + 20 / beta2
   int max_newton_iterations = 15;
+  // (b, s) of a nearby solution, e.g. a family member's ray 0 (manifold_boundary_family.hpp):
+  // the scalar start iteration tries it before the linear azimuths.
+  std::optional<Eigen::Vector2d> start_guess;
   // Refinement of the ray shots' start points: each start point is moved along the unstable
   // eigenvector until its forward orbit over tf = refine_rates / beta1 ends on the quadratic
   // graph of W^s, which contracts the start surface's O(|x|^3) error by exp(-beta1 tf). For
@@ -94,6 +98,8 @@ struct ManifoldBoundaryOptions {
   bool linear_final_step = true;
   // The trace turns by at most 2 pi / trace_points per step around the reference centre.
   int trace_points = 32;
+  // Newton tolerance of the trace (which only predicts the rays); tolerance if that is larger.
+  double trace_tolerance = 1e-8;
   int max_trace_steps = 2000;
   // The shots (state + 2 tangents): native DOP853 by default, 1.5-2.4x less CPU than CVODES
   // Adams on the benchmark cases (tests/benchmarks/boundary_benchmark.cpp).
@@ -138,6 +144,7 @@ struct ManifoldBoundarySummary {
   double linear_azimuth = 0.0;
   int start_iterations = 0;
   int start_attempts = 0;
+  bool started_from_guess = false;  // the options' start_guess converged
   // Backward flights of the start point and the shortest of a boundary point. The start
   // surface's O(eps^2) error shrinks by exp(-beta1 T) over a flight T, and the first
   // crossing can come well before tau (a focus turns the orbit back to the section early):

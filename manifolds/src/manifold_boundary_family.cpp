@@ -1,0 +1,234 @@
+#include "escape/manifolds/manifold_boundary_family.hpp"
+
+#include <Eigen/LU>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include "escape/core/format.hpp"
+#include "escape/manifolds/boundary_comparison.hpp"
+
+namespace escape {
+namespace {
+
+struct Attempt {
+  bool ok = false;
+  std::string failure;
+  ManifoldFamilyMember member;
+};
+
+Attempt attempt_member(const ManifoldFamilyBuilder& builder, double parameter,
+                       const ManifoldFamilyOptions& options,
+                       const std::optional<Eigen::Vector2d>& guess, long* integrations) {
+  Attempt a;
+  a.member.parameter = parameter;
+  const std::string at = " at " + format_number(parameter);
+  try {
+    const ManifoldFamilyProblem problem = builder(parameter);
+    if (!problem.system) throw std::invalid_argument("the builder returned no system");
+    const SectionTrace trace = LinearTransitionBoundary(problem.saddle.linearization,
+                                                        problem.saddle.normal_form, problem.energy)
+                                   .trace(problem.plane, options.linear_trace_points);
+    if (trace.empty) {
+      a.failure = "no linear trace" + at + ": " + trace.reason;
+      return a;
+    }
+    const EnergySection section(*problem.system, problem.saddle, problem.plane, problem.energy,
+                                problem.mode);
+    ManifoldBoundaryOptions boundary_options = options.boundary;
+    boundary_options.start_guess = guess;
+    a.member.boundary = stable_manifold_boundary(*problem.system, problem.saddle, section,
+                                                 trace.ellipse, boundary_options);
+    *integrations += a.member.boundary.summary.integrations;
+    const ManifoldBoundarySummary& s = a.member.boundary.summary;
+    if (!s.closed) {
+      a.failure = "no closed boundary" + at + ": " + s.trace_stop;
+      for (const auto& p : a.member.boundary.points) {
+        if (!p.ok) {
+          a.failure += "; ray " + format_number(p.angle) + ": " + p.failure;
+          break;
+        }
+      }
+      return a;
+    }
+    a.member.reference = trace.ellipse;
+    a.member.linear_area = trace.ellipse.area();
+    // The rays are equally spaced in angle about the reference centre: the trapezoidal rule
+    // of r^2 / 2 in normalized coordinates, times the normalization's Jacobian.
+    double sum_r2 = 0.0;
+    for (const auto& w : normalize(a.member.boundary.curve(), trace.ellipse))
+      sum_r2 += w.squaredNorm();
+    a.member.area = std::numbers::pi * sum_r2 /
+                    static_cast<double>(a.member.boundary.points.size()) /
+                    std::sqrt(trace.ellipse.shape.determinant());
+    a.ok = true;
+  } catch (const std::invalid_argument& e) {
+    a.failure = "the problem" + at + " was rejected: " + e.what();
+  }
+  return a;
+}
+
+// The start point (b, s) at `parameter`, extrapolated linearly from the last two members
+// start points (found the same way, so on the same branch of the curve in (b, s)).
+std::optional<Eigen::Vector2d> predict(const std::vector<ManifoldFamilyMember>& members,
+                                       double parameter) {
+  if (members.empty()) return std::nullopt;
+  const auto start_of = [](const ManifoldFamilyMember& m) {
+    return Eigen::Vector2d(m.boundary.summary.start_azimuth, m.boundary.summary.start_scale);
+  };
+  const ManifoldFamilyMember& last = members.back();
+  const Eigen::Vector2d y1 = start_of(last);
+  if (members.size() < 2) return y1;
+  const ManifoldFamilyMember& before = members[members.size() - 2];
+  Eigen::Vector2d dy = y1 - start_of(before);
+  dy[0] = std::remainder(dy[0], 2.0 * std::numbers::pi);
+  const Eigen::Vector2d y =
+      y1 + (parameter - last.parameter) / (last.parameter - before.parameter) * dy;
+  return y[1] > 0.0 && y.allFinite() ? y : y1;
+}
+
+}  // namespace
+
+bool ManifoldFamilyOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& why) {
+    if (error != nullptr) *error = why;
+    return false;
+  };
+  if (parameters.empty()) return fail("parameters must hold at least one value");
+  for (double p : parameters) {
+    if (!std::isfinite(p)) return fail("parameters must be finite, got " + format_number(p));
+  }
+  if (parameters.size() >= 2) {
+    const bool up = parameters[1] > parameters[0];
+    for (std::size_t i = 1; i < parameters.size(); ++i) {
+      if (!(up ? parameters[i] > parameters[i - 1] : parameters[i] < parameters[i - 1])) {
+        return fail("parameters must be strictly monotone, got " +
+                    format_number(parameters[i - 1]) + " then " + format_number(parameters[i]));
+      }
+    }
+    if (std::isfinite(beyond) &&
+        (up ? !(beyond > parameters.back()) : !(beyond < parameters.back()))) {
+      return fail("beyond must lie past the last parameter, in the same direction, got " +
+                  format_number(beyond));
+    }
+  }
+  if (std::isinf(beyond)) return fail("beyond must be finite or NaN (off)");
+  if (!(min_step > 0.0)) return fail("min_step must be > 0, got " + format_number(min_step));
+  if (max_members < 1) return fail("max_members must be >= 1");
+  if (linear_trace_points < 16) {
+    return fail("linear_trace_points must be >= 16, got " + format_number(linear_trace_points));
+  }
+  return boundary.IsValid(error);
+}
+
+std::string ManifoldFamilySummary::BriefReport() const {
+  std::ostringstream out;
+  out << "manifold family: " << members << " members (" << failed_attempts << " failed attempts, "
+      << warm_starts << " warm starts), " << integrations << " variational shots, "
+      << (completed ? "completed" : "NOT completed") << "; " << stop;
+  if (std::isfinite(last_ok)) {
+    out << "; boundary exists up to " << format_number(last_ok) << ", not at "
+        << format_number(first_failed);
+  }
+  out << "; " << wall_seconds << " s";
+  return out.str();
+}
+
+ManifoldFamily continue_manifold_boundary(const ManifoldFamilyBuilder& builder,
+                                          const ManifoldFamilyOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("continue_manifold_boundary: " + error);
+  if (!builder) throw std::invalid_argument("continue_manifold_boundary: no builder");
+  const auto start = std::chrono::steady_clock::now();
+  ManifoldFamily family;
+  ManifoldFamilySummary& summary = family.summary;
+  int attempts = 0;
+  std::string last_failure;
+
+  // One attempt at p; true if accepted.
+  auto try_at = [&](double p, bool requested) {
+    ++attempts;
+    const std::optional<Eigen::Vector2d> guess = predict(family.members, p);
+    Attempt a = attempt_member(builder, p, options, guess, &summary.integrations);
+    if (!a.ok) {
+      ++summary.failed_attempts;
+      last_failure = a.failure;
+      return false;
+    }
+    a.member.requested = requested;
+    if (a.member.boundary.summary.started_from_guess) ++summary.warm_starts;
+    family.members.push_back(std::move(a.member));
+    ++summary.members;
+    return true;
+  };
+  auto finish = [&](const std::string& why) {
+    summary.stop = why;
+    summary.wall_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return family;
+  };
+  auto out_of_attempts = [&] { return attempts >= options.max_members; };
+
+  // The requested members, halving the step towards a target where a member fails.
+  for (double target : options.parameters) {
+    double p = target;
+    while (true) {
+      if (out_of_attempts())
+        return finish("max members (" + format_number(options.max_members) + ")");
+      if (try_at(p, p == target)) {
+        if (p == target) break;
+        p = target;
+        continue;
+      }
+      if (family.members.empty()) return finish("the first member failed: " + last_failure);
+      const double last = family.members.back().parameter;
+      if (std::abs(p - last) / 2.0 < options.min_step) {
+        summary.last_ok = last;
+        summary.first_failed = p;
+        summary.failure = last_failure;
+        return finish("stopped before " + format_number(target) + ": " + last_failure);
+      }
+      p = last + 0.5 * (p - last);
+    }
+  }
+  summary.completed = true;
+  if (!std::isfinite(options.beyond)) return finish("completed");
+
+  // Past the last member: growing steps until a member fails, then bisection of the bracket.
+  const double direction = options.beyond > options.parameters.back() ? 1.0 : -1.0;
+  double step =
+      options.parameters.size() >= 2
+          ? std::abs(options.parameters.back() - options.parameters[options.parameters.size() - 2])
+          : 16.0 * options.min_step;
+  while (true) {
+    if (out_of_attempts())
+      return finish("max members (" + format_number(options.max_members) + ")");
+    const double last = family.members.back().parameter;
+    double p = last + direction * step;
+    if (direction * (p - options.beyond) >= 0.0) p = options.beyond;
+    if (try_at(p, false)) {
+      if (p == options.beyond)
+        return finish("reached beyond = " + format_number(p) + " without a failure");
+      step *= 2.0;
+      continue;
+    }
+    double bad = p;
+    while (std::abs(bad - family.members.back().parameter) > options.min_step) {
+      if (out_of_attempts())
+        return finish("max members (" + format_number(options.max_members) + ")");
+      const double mid = 0.5 * (bad + family.members.back().parameter);
+      if (!try_at(mid, false)) bad = mid;
+    }
+    summary.last_ok = family.members.back().parameter;
+    summary.first_failed = bad;
+    summary.failure = last_failure;
+    return finish("the boundary stops existing past " + format_number(summary.last_ok) + ": " +
+                  summary.failure);
+  }
+}
+
+}  // namespace escape
