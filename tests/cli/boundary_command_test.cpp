@@ -223,6 +223,10 @@ TEST_F(cliBoundaryManifold, PrintsTheKeysOfTheOtherMethodsAndItsOwnSummary) {
   EXPECT_EQ(summary["trace"]["stop"], "closed");
   EXPECT_GE(summary["trace"]["steps"].get<int>(), 32);  // at most 2 pi / 32 per step
   EXPECT_GE(summary["start"]["shots"].get<int>(), 1);
+  EXPECT_TRUE(summary["refinement"]["refined"].is_boolean());
+  EXPECT_TRUE(summary["refinement"]["forward_flights"].is_number());
+  EXPECT_EQ(summary["refinement"]["refined"].get<bool>(),
+            summary["refinement"]["forward_flights"].get<long>() > 0);
   EXPECT_TRUE(j["failed_rays"].empty());
 }
 

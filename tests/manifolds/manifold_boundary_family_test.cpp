@@ -6,6 +6,7 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "escape/core/format.hpp"
 #include "escape/core/models/ball_on_surface.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
@@ -106,6 +107,58 @@ TEST(ManifoldBoundaryFamily, DampingFamilyBracketsWhereTheBoundaryEnds) {
                                   normalize(reference.points(), m.reference));
     std::cout << "c_d = " << m.parameter << ": manifold vs bisection " << d << "\n";
     EXPECT_LT(d, 1e-6) << "c_d = " << m.parameter;
+  }
+}
+
+// Continued in the external drag c_h of the PCR3BP (Sun-Jupiter, quadratic energy h = 1e-4 at
+// the shifted L1, which moves with c_h): each member agrees with bisection.
+TEST(ManifoldBoundaryFamily, Pcr3bpDragFamilyAgreesWithBisection) {
+  ManifoldFamilyOptions options;
+  options.boundary.points = 8;
+  options.parameters = {0.03, 0.04, 0.05};
+  auto build = [](double c_h) {
+    testing::ModelCase c = testing::make_case(
+        testing::Case{"pcr3bp",
+                      "pcr3bp",
+                      {{"mu", "9.537e-4"}, {"drag", "external"}, {"c_h", format_number(c_h)}},
+                      "L1",
+                      0,
+                      -0.006,
+                      1e-4,
+                      EnergyMode::kQuadratic});
+    ManifoldFamilyProblem p;
+    p.system = std::move(c.system);
+    p.saddle = c.saddle;
+    p.plane = c.plane;
+    p.energy = c.energy;
+    p.mode = c.mode;
+    return p;
+  };
+  const ManifoldFamily family = continue_manifold_boundary(build, options);
+  std::cout << family.summary.BriefReport() << "\n";
+  ASSERT_TRUE(family.summary.completed) << family.summary.BriefReport();
+  EXPECT_EQ(family.summary.warm_starts, 2);
+  double previous_x = 0.0;
+  for (const ManifoldFamilyMember& m : family.members) {
+    const ManifoldFamilyProblem p = build(m.parameter);
+    if (&m != &family.members.front()) {
+      EXPECT_GT(std::abs(p.saddle.state()[0] - previous_x), 1e-5);  // the saddle moves
+    }
+    previous_x = p.saddle.state()[0];
+    const EnergySection section(*p.system, p.saddle, p.plane, p.energy, p.mode);
+    const SectionTrace trace =
+        LinearTransitionBoundary(p.saddle.linearization, p.saddle.normal_form, p.energy)
+            .trace(p.plane, 256);
+    const NeckClassifier neck(*p.system, p.saddle,
+                              neck_containing(*p.system, p.saddle, trace.states));
+    BisectionOptions bisection;
+    bisection.rays = options.boundary.points;
+    const BisectionBoundary reference = bisection_boundary(section, neck, m.reference, bisection);
+    ASSERT_EQ(reference.summary.rays_ok, bisection.rays);
+    const double d = max_distance(normalize(m.boundary.curve(), m.reference),
+                                  normalize(reference.points(), m.reference));
+    std::cout << "c_h = " << m.parameter << ": manifold vs bisection " << d << "\n";
+    EXPECT_LT(d, 1e-6) << "c_h = " << m.parameter;
   }
 }
 

@@ -397,6 +397,9 @@ int write_manifold(const CommandContext& context, const TransitionSetup& setup,
       {"trace", Json{{"steps", summary.trace_steps},
                      {"rejected", summary.trace_rejected},
                      {"stop", summary.trace_stop}}},
+      {"refinement", Json{{"refined", summary.refined},
+                          {"forward_flights", summary.refinement_integrations},
+                          {"max_correction", summary.max_refinement}}},
   };
   Json failed_rays = Json::array();
   for (const ManifoldBoundaryPoint& point : boundary.points) {

@@ -29,8 +29,8 @@
 // Trace. Pseudo-arclength continuation of r1 = 0 in (b, s): tangent predictor, corrector
 // on [r1; t . (y - y_pred)] = 0, step adapted to the Newton iteration count and limited so
 // that the image turns by at most 2 pi / trace_points about the reference centre. The
-// curve is closed when the image has turned once around (the unwrapped polar angle of P
-// about the reference centre has advanced by 2 pi). Implemented here rather than with
+// curve is complete when the unwrapped polar angles of P about the reference centre span
+// 2 pi (usually: the image has turned once around). Implemented here rather than with
 // continue_branch: each evaluation is one variational shot giving r1, its gradient and the
 // image angle together, closure is decided on the image, and the shots are reused below.
 //
@@ -47,10 +47,15 @@
 // at the slow rate delta), and round-off grows like exp(beta2 tau) along the manifold; carrying the
 // linear ellipsoid forward keeps every flight near tau. The default tau = 14 / beta1 balances the
 // two. A test checks that the curve does not change when the start surface is moved 4 times closer
-// to the saddle along the fastest direction (tau -> tau + ln 4 / beta2). Limitation: with a weakly
-// damped focus the start points stay at |x| ~ sqrt(h) however large tau is, and the first crossing
-// can come after T << tau (summary.min_flight_time): on the PCR3BP (L1, c_h = 0.05, h = 1e-4) T
-// ~ 3.7 / beta1 and the curve is off by ~1e-4.
+// to the saddle along the fastest direction (tau -> tau + ln 4 / beta2). With a weakly damped
+// focus the start points stay at |x| ~ sqrt(h) however large tau is, and the first crossing
+// can come after T << tau (summary.min_flight_time): on the PCR3BP (L1, c_h = 0.05,
+// h = 1e-4) T ~ 3.7 / beta1 and the curve would be off by ~1e-4. There the rays' start points
+// are refined onto W^s by forward flights (refine_start; Shooter::refine_onto_manifold),
+// which brings the PCR3BP to 2e-10 of bisection.
+//
+// The image may run back and forth along the boundary before it has covered it, where the
+// start surface meets some orbits of W^s twice (the rotating ball at c_d = 2, 3).
 //
 // Valid for damped saddles (a 3-dimensional stable subspace); the conservative boundary is
 // the stable tube of the Lyapunov orbit instead.
