@@ -34,6 +34,23 @@ double max_distance(const Curve& a, const Curve& b) {
   return worst;
 }
 
+// The largest distance, ray by ray in the member's normalized coordinates, between a
+// member and the bisection boundary of its problem on the same rays (1 if bisection fails).
+double distance_to_bisection(const ManifoldFamilyProblem& p, const ManifoldFamilyMember& m) {
+  const EnergySection section(*p.system, p.saddle, p.plane, p.energy, p.mode);
+  const SectionTrace trace =
+      LinearTransitionBoundary(p.saddle.linearization, p.saddle.normal_form, p.energy)
+          .trace(p.plane, 256);
+  const NeckClassifier neck(*p.system, p.saddle,
+                            neck_containing(*p.system, p.saddle, trace.states));
+  BisectionOptions bisection;
+  bisection.rays = static_cast<int>(m.boundary.points.size());
+  const BisectionBoundary reference = bisection_boundary(section, neck, m.reference, bisection);
+  if (reference.summary.rays_ok != bisection.rays) return 1.0;
+  return max_distance(normalize(m.boundary.curve(), m.reference),
+                      normalize(reference.points(), m.reference));
+}
+
 // Continued in h, every member is warm-started from the previous ones and is the curve an
 // independent computation finds; the region grows with h.
 TEST(ManifoldBoundaryFamily, EnergyFamilyFollowsTheBoundary) {
@@ -93,18 +110,7 @@ TEST(ManifoldBoundaryFamily, DampingFamilyBracketsWhereTheBoundaryEnds) {
   for (const ManifoldFamilyMember& m : family.members) {
     if (!m.requested) continue;
     const ManifoldFamilyProblem p = rotating_ball(m.parameter, 0.01);
-    const EnergySection section(*p.system, p.saddle, p.plane, p.energy, p.mode);
-    const SectionTrace trace =
-        LinearTransitionBoundary(p.saddle.linearization, p.saddle.normal_form, p.energy)
-            .trace(p.plane, 256);
-    const NeckClassifier neck(*p.system, p.saddle,
-                              neck_containing(*p.system, p.saddle, trace.states));
-    BisectionOptions bisection;
-    bisection.rays = options.boundary.points;
-    const BisectionBoundary reference = bisection_boundary(section, neck, m.reference, bisection);
-    ASSERT_EQ(reference.summary.rays_ok, bisection.rays);
-    const double d = max_distance(normalize(m.boundary.curve(), m.reference),
-                                  normalize(reference.points(), m.reference));
+    const double d = distance_to_bisection(p, m);
     std::cout << "c_d = " << m.parameter << ": manifold vs bisection " << d << "\n";
     EXPECT_LT(d, 1e-6) << "c_d = " << m.parameter;
   }
@@ -145,18 +151,7 @@ TEST(ManifoldBoundaryFamily, Pcr3bpDragFamilyAgreesWithBisection) {
       EXPECT_GT(std::abs(p.saddle.state()[0] - previous_x), 1e-5);  // the saddle moves
     }
     previous_x = p.saddle.state()[0];
-    const EnergySection section(*p.system, p.saddle, p.plane, p.energy, p.mode);
-    const SectionTrace trace =
-        LinearTransitionBoundary(p.saddle.linearization, p.saddle.normal_form, p.energy)
-            .trace(p.plane, 256);
-    const NeckClassifier neck(*p.system, p.saddle,
-                              neck_containing(*p.system, p.saddle, trace.states));
-    BisectionOptions bisection;
-    bisection.rays = options.boundary.points;
-    const BisectionBoundary reference = bisection_boundary(section, neck, m.reference, bisection);
-    ASSERT_EQ(reference.summary.rays_ok, bisection.rays);
-    const double d = max_distance(normalize(m.boundary.curve(), m.reference),
-                                  normalize(reference.points(), m.reference));
+    const double d = distance_to_bisection(p, m);
     std::cout << "c_h = " << m.parameter << ": manifold vs bisection " << d << "\n";
     EXPECT_LT(d, 1e-6) << "c_h = " << m.parameter;
   }
