@@ -16,6 +16,7 @@
 
 #include "escape/core/format.hpp"
 #include "escape/core/transition_boundary.hpp"
+#include "parallel_for.hpp"
 
 namespace escape {
 namespace {
@@ -484,6 +485,58 @@ Eigen::Vector2d ray_predictor(const std::vector<TracePoint>& trace, double theta
          h11 * width * c.tangent / c.dphi;
 }
 
+// Newton on (r1, angle - theta) for the ray of point.angle, from the trace's predictor.
+void solve_ray(const Shooter& shooter, const std::vector<TracePoint>& trace,
+               const ManifoldBoundaryOptions& options, double h, ManifoldBoundaryPoint& point,
+               long* integrations, long* refinements) {
+  Eigen::Vector2d y = ray_predictor(trace, point.angle);
+  Shot shot;
+  for (int iteration = 0; iteration < options.max_newton_iterations; ++iteration) {
+    shot = shooter.shoot(y, point.angle, integrations, refinements);
+    ++point.newton_iterations;
+    if (!shot.ok) {
+      point.failure = shot.failure;
+      break;
+    }
+    if (converged(shot, h, options.tolerance)) {
+      point.ok = true;
+      break;
+    }
+    Eigen::Vector2d step = -shot.jacobian.fullPivLu().solve(shot.residual);
+    if (!step.allFinite()) {
+      point.failure = "singular shooting Jacobian";
+      break;
+    }
+    const double length = step.norm();
+    if (options.linear_final_step && length <= 0.1 * std::sqrt(options.tolerance)) {
+      // The residual after this step is second order in it (below the tolerance): take
+      // the step on the shot's own sensitivities instead of shooting again.
+      y += step;
+      shot.P += shot.dP * step;
+      point.ok = true;
+      point.linear_final_step = true;
+      point.final_step = length;
+      break;
+    }
+    if (length > 0.3) step *= 0.3 / length;  // stay in the Newton basin
+    y += step;
+  }
+  if (!point.ok && point.failure.empty()) {
+    point.failure = "Newton did not converge: residuals " + format_number(shot.residual[0]) + ", " +
+                    format_number(shot.residual[1]);
+  }
+  if (point.ok) {
+    point.state = shot.P;
+    point.point = shooter.section_point(shot.P);
+    point.azimuth = y[0];
+    point.scale = y[1];
+    point.flight_time = shot.flight_time;
+    point.energy_residual = shot.residual[0];
+    point.refinement = shot.refinement;
+    point.angle_residual = shot.residual[1];
+  }
+}
+
 }  // namespace
 
 FlowOptions ManifoldBoundaryOptions::DefaultFlow() {
@@ -505,6 +558,8 @@ bool ManifoldBoundaryOptions::IsValid(std::string* error) const {
   if (!(forward_time >= 0.0)) return fail("forward_time must be >= 0 (0: automatic)");
   if (!(time_limit >= 0.0)) return fail("time_limit must be >= 0 (0: automatic)");
   if (max_newton_iterations < 1) return fail("max_newton_iterations must be >= 1");
+  if (threads < 0)
+    return fail("threads must be >= 0 (0: all hardware threads), got " + format_number(threads));
   if (start_order != 1 && start_order != 2) {
     return fail("start_order must be 1 or 2, got " + std::to_string(start_order));
   }
@@ -529,12 +584,13 @@ std::string ManifoldBoundarySummary::BriefReport() const {
   std::ostringstream out;
   out << "stable manifold: " << points_ok << "/" << points << " points, " << integrations
       << " variational shots (" << newton_iterations << " Newton iterations, " << linear_final_steps
-      << " ended by a linear step), tolerance " << tolerance << ", tau " << forward_time
-      << ", flights from " << min_flight_time << " (start " << start_flight_time << "); start b "
-      << start_azimuth << " s " << start_scale << " (linear b " << linear_azimuth << " s 1) after "
-      << start_iterations << " shots at " << start_attempts << " azimuth(s); trace " << trace_steps
-      << " steps (" << trace_rejected << " rejected): " << trace_stop << "; "
-      << (closed ? "closed" : "NOT closed") << ", " << wall_seconds << " s";
+      << " ended by a linear step; rays on " << threads << " thread(s)), tolerance " << tolerance
+      << ", tau " << forward_time << ", flights from " << min_flight_time << " (start "
+      << start_flight_time << "); start b " << start_azimuth << " s " << start_scale
+      << " (linear b " << linear_azimuth << " s 1) after " << start_iterations << " shots at "
+      << start_attempts << " azimuth(s); trace " << trace_steps << " steps (" << trace_rejected
+      << " rejected): " << trace_stop << "; " << (closed ? "closed" : "NOT closed") << ", "
+      << wall_seconds << " s";
   if (refined) {
     out << "; start points refined onto W^s (" << refinement_integrations
         << " forward flights, last correction <= " << max_refinement << ")";
@@ -577,69 +633,39 @@ ManifoldBoundary stable_manifold_boundary(const DynamicalSystem& system, const S
   shooter.decide_refinement(options.refine_start, summary.trace_min_flight_time);
   summary.refined = shooter.refine();
 
-  for (int k = 0; k < options.points; ++k) {
-    ManifoldBoundaryPoint point;
+  // The rays are independent once the trace exists: in parallel, each with its own counts.
+  struct RayCounts {
+    long integrations = 0, refinements = 0;
+  };
+  result.points.resize(options.points);
+  std::vector<RayCounts> counts(options.points);
+  summary.threads = detail::parallel_for(options.points, traced ? options.threads : 1, [&](int k) {
+    ManifoldBoundaryPoint& point = result.points[k];
     point.angle = 2.0 * kPi * k / options.points;
     if (!traced) {
       point.failure = "no closed trace: " + summary.trace_stop;
-      result.points.push_back(point);
-      continue;
+      return;
     }
-    Eigen::Vector2d y = ray_predictor(trace, point.angle);
-    Shot shot;
-    for (int iteration = 0; iteration < options.max_newton_iterations; ++iteration) {
-      shot = shooter.shoot(y, point.angle, &summary.integrations,
-                           summary.refined ? &summary.refinement_integrations : nullptr);
-      ++point.newton_iterations;
-      if (!shot.ok) {
-        point.failure = shot.failure;
-        break;
-      }
-      if (converged(shot, h, options.tolerance)) {
-        point.ok = true;
-        break;
-      }
-      Eigen::Vector2d step = -shot.jacobian.fullPivLu().solve(shot.residual);
-      if (!step.allFinite()) {
-        point.failure = "singular shooting Jacobian";
-        break;
-      }
-      const double length = step.norm();
-      if (options.linear_final_step && length <= 0.1 * std::sqrt(options.tolerance)) {
-        // The residual after this step is second order in it (below the tolerance): take
-        // the step on the shot's own sensitivities instead of shooting again.
-        y += step;
-        shot.P += shot.dP * step;
-        point.ok = true;
-        point.linear_final_step = true;
-        point.final_step = length;
-        ++summary.linear_final_steps;
-        break;
-      }
-      if (length > 0.3) step *= 0.3 / length;  // stay in the Newton basin
-      y += step;
+    try {
+      solve_ray(shooter, trace, options, h, point, &counts[k].integrations,
+                summary.refined ? &counts[k].refinements : nullptr);
+    } catch (const std::exception& e) {  // pool threads must not throw
+      point.ok = false;
+      point.failure = std::string("exception: ") + e.what();
     }
-    if (!point.ok && point.failure.empty()) {
-      point.failure = "Newton did not converge: residuals " + std::to_string(shot.residual[0]) +
-                      ", " + std::to_string(shot.residual[1]);
-    }
+  });
+  for (int k = 0; k < options.points; ++k) {
+    const ManifoldBoundaryPoint& point = result.points[k];
+    summary.integrations += counts[k].integrations;
+    summary.refinement_integrations += counts[k].refinements;
     summary.newton_iterations += point.newton_iterations;
-    if (point.ok) {
-      point.state = shot.P;
-      point.point = shooter.section_point(shot.P);
-      point.azimuth = y[0];
-      point.scale = y[1];
-      point.flight_time = shot.flight_time;
-      summary.min_flight_time = summary.points_ok == 0
-                                    ? shot.flight_time
-                                    : std::min(summary.min_flight_time, shot.flight_time);
-      point.energy_residual = shot.residual[0];
-      point.refinement = shot.refinement;
-      summary.max_refinement = std::max(summary.max_refinement, shot.refinement);
-      point.angle_residual = shot.residual[1];
-      ++summary.points_ok;
-    }
-    result.points.push_back(point);
+    if (point.linear_final_step) ++summary.linear_final_steps;
+    if (!point.ok) continue;
+    summary.min_flight_time = summary.points_ok == 0
+                                  ? point.flight_time
+                                  : std::min(summary.min_flight_time, point.flight_time);
+    summary.max_refinement = std::max(summary.max_refinement, point.refinement);
+    ++summary.points_ok;
   }
   summary.closed = traced && summary.points_ok == summary.points;
   summary.wall_seconds =

@@ -100,6 +100,7 @@ void run(const StudyArgs& args) {
     ManifoldBoundaryOptions manifold_options;
     manifold_options.points = rays;
     manifold_options.tolerance = tolerance;
+    manifold_options.threads = 1;  // CPU time comparable with the single-threaded bisection
     double cpu0 = process_cpu_seconds();
     const ManifoldBoundary manifold =
         stable_manifold_boundary(*system, saddle, section, trace.ellipse, manifold_options);
@@ -109,7 +110,7 @@ void run(const StudyArgs& args) {
     BisectionOptions bisection_options;
     bisection_options.rays = rays;
     bisection_options.tolerance = tolerance;
-    bisection_options.threads = 1;  // CPU time comparable with the single-threaded manifold
+    bisection_options.threads = 1;
     cpu0 = process_cpu_seconds();
     const BisectionBoundary bisection =
         bisection_boundary(section, neck, trace.ellipse, bisection_options);

@@ -122,6 +122,7 @@ void BM_StableManifold(benchmark::State& state) {
   options.points = kPoints;
   options.tolerance = kTolerance;
   options.flow.method = static_cast<FlowMethod>(state.range(1));
+  options.threads = 1;  // one core (the goal of issue 6)
   long integrations = 0;
   int ok = 0;
   Curve curve;

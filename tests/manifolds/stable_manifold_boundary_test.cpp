@@ -183,6 +183,32 @@ TEST(StableManifoldBoundaryStart, RefinementOntoTheManifoldMakesThePcr3bpAccurat
   EXPECT_LT(distance(longer, automatic), 1e-8);
 }
 
+// The rays run in parallel once the trace exists; the points do not depend on the threads.
+TEST(StableManifoldBoundaryStart, RaysInParallelGiveTheSamePoints) {
+  const testing::SaddleCase c(testing::ball(1.0, 0.5), 0.01, -0.02, false);
+  const EnergySection section(*c.system, c.saddle, c.plane, 0.01, EnergyMode::kFull);
+  const SectionTrace trace = c.linear_trace();
+  ManifoldBoundaryOptions options;
+  options.points = 16;
+  options.threads = 1;
+  const ManifoldBoundary one =
+      stable_manifold_boundary(*c.system, c.saddle, section, trace.ellipse, options);
+  options.threads = 2;
+  const ManifoldBoundary two =
+      stable_manifold_boundary(*c.system, c.saddle, section, trace.ellipse, options);
+  ASSERT_TRUE(one.summary.closed && two.summary.closed);
+  EXPECT_EQ(one.summary.threads, 1);
+  EXPECT_EQ(two.summary.threads, 2);
+  EXPECT_EQ(one.summary.integrations, two.summary.integrations);
+  EXPECT_EQ(one.summary.refinement_integrations, two.summary.refinement_integrations);
+  for (std::size_t i = 0; i < one.points.size(); ++i) {
+    EXPECT_EQ(one.points[i].point, two.points[i].point) << i;
+  }
+  options.threads = -1;
+  EXPECT_THROW(stable_manifold_boundary(*c.system, c.saddle, section, trace.ellipse, options),
+               std::invalid_argument);
+}
+
 // Ending a ray's Newton iteration with a linear step (no verifying shot) gives the same
 // points as verifying every one to the tolerance, with fewer shots.
 TEST(StableManifoldBoundaryStart, LinearFinalStepGivesTheVerifiedPoints) {

@@ -83,8 +83,8 @@ po::options_description boundary_options(BoundaryArguments& arguments) {
       "from the centre to the trace along the ray); manifold: Newton tolerance on the energy "
       "(relative to h) and on the ray angle; TOL > 0 (default: 1e-10)");
   add("threads", po::value(&arguments.threads)->value_name("N"),
-      "threads for the bisection rays, N >= 1 (default: all hardware threads; the manifold "
-      "continuation is sequential)");
+      "threads for the rays, N >= 1 (default: all hardware threads; the manifold method's "
+      "start and trace are sequential, its rays parallel)");
   add("neck-width", po::value<double>()->value_name("W"),
       "half width w of the neck |xi| < w, in units of the neck position coordinate xi; it must "
       "contain the section (default: 5 x the largest |xi| on the linear trace)");
@@ -344,6 +344,7 @@ int write_manifold(const CommandContext& context, const TransitionSetup& setup,
   options.points = arguments.rays;
   options.tolerance = arguments.tolerance;
   options.time_limit = arguments.time_limit.value_or(0.0);  // 0: the library's default
+  options.threads = arguments.threads;
   const ManifoldBoundary boundary =
       stable_manifold_boundary(system, setup.saddle, section, trace.ellipse, options);
   const ManifoldBoundarySummary& summary = boundary.summary;
@@ -384,7 +385,7 @@ int write_manifold(const CommandContext& context, const TransitionSetup& setup,
       {"integrations", summary.integrations},
       {"undecided", 0},
       {"wall_time", summary.wall_seconds},
-      {"threads", 1},
+      {"threads", summary.threads},
       {"tolerance", summary.tolerance},
       {"newton_iterations", summary.newton_iterations},
       {"closed", summary.closed},

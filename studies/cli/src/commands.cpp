@@ -47,7 +47,7 @@ const std::vector<Command>& commands() {
        "                  trace {steps, rejected, stop} and refinement {refined,\n"
        "                  forward_flights, max_correction} (the rays' start points moved onto\n"
        "                  W^s by forward flights where the backward flights are short);\n"
-       "                  neck is absent, threads is 1.\n"
+       "                  neck is absent; threads are the rays' threads.\n"
        "\n"
        "Output. JSON is the default (--json says so explicitly), with the keys\n"
        "  method               \"bisection\", \"manifold\" or \"linear\"\n"

@@ -103,6 +103,9 @@ struct ManifoldBoundaryOptions {
   bool linear_final_step = true;
   // The trace turns by at most 2 pi / trace_points per step around the reference centre.
   int trace_points = 32;
+  // The rays (independent once the trace exists) run on this many threads; 0: all hardware
+  // threads (as bisection_boundary). The start and the trace are sequential.
+  int threads = 0;
   // Newton tolerance of the trace (which only predicts the rays); tolerance if that is larger.
   double trace_tolerance = 1e-8;
   int max_trace_steps = 2000;
@@ -167,6 +170,7 @@ struct ManifoldBoundarySummary {
   int trace_rejected = 0;
   std::string trace_stop;
   bool closed = false;  // the trace went once around and every ray converged
+  int threads = 1;      // used by the rays
   double wall_seconds = 0.0;
 
   std::string BriefReport() const;
