@@ -66,6 +66,16 @@ Eigen::Matrix3d quadratic_graph(const DynamicalSystem& system, const Saddle& sad
   return 0.5 * (out + out.transpose());
 }
 
+// The refinement of one shot, for the next shot of the same ray: the correction of u
+// beyond the quadratic graph at the unknowns y, and its gradient in them.
+struct RefineSeed {
+  Eigen::Vector2d y = Eigen::Vector2d::Zero();
+  double du = 0.0;
+  Eigen::Vector2d gradient = Eigen::Vector2d::Zero();
+};
+// A seed predicts the next correction within this distance in (b, s).
+constexpr double kSeedRadius = 1e-2;
+
 struct Shot {
   bool ok = false;
   std::string failure;
@@ -77,7 +87,8 @@ struct Shot {
   Eigen::Vector2d w = Eigen::Vector2d::Zero();   // P in normalized reference coordinates
   Eigen::Matrix2d dw = Eigen::Matrix2d::Zero();  // its derivative in the unknowns
   Eigen::Matrix<double, 4, 2> dP = Eigen::Matrix<double, 4, 2>::Zero();
-  double refinement = 0.0;  // |last Newton correction of u| / |sigma - z*| (refined shots)
+  double refinement = 0.0;         // |last Newton correction of u| / |sigma - z*| (refined shots)
+  std::optional<RefineSeed> seed;  // refined shots
 };
 
 // Everything fixed during one boundary computation.
@@ -97,6 +108,9 @@ class Shooter {
     tau_ = options.forward_time > 0.0 ? options.forward_time : 14.0 / damped.beta1;
     time_limit_ = options.time_limit > 0.0 ? options.time_limit : 4.0 * tau_ + 20.0 / damped.beta2;
     flow_ = options.flow;
+    coarse_flow_ = flow_;
+    coarse_flow_.relative_tolerance = std::max(flow_.relative_tolerance, 1e-9);
+    coarse_flow_.absolute_tolerance = std::max(flow_.absolute_tolerance, 1e-11);
     refine_step_ = 3.0 / damped.beta1;
     refine_stages_ = std::max(1, static_cast<int>(std::ceil(options.refine_rates / 3.0)));
 
@@ -150,7 +164,7 @@ class Shooter {
   // Unknowns x = (b, s): the start point is s exp(A tau) q(a0, b), the linear trace point
   // of azimuth b on the ellipsoid of energy s^2 h carried forward.
   Shot shoot(const Eigen::Vector2d& x, double theta, long* integrations,
-             long* refinements = nullptr) const {
+             long* refinements = nullptr, const RefineSeed* seed = nullptr) const {
     const double a = polar_, b = x[0], scale = x[1];
     const Eigen::Vector3d ring = std::cos(b) * e1_ + std::sin(b) * e2_;
     const Eigen::Vector3d y = std::cos(a) * pole_ + std::sin(a) * ring;
@@ -167,7 +181,7 @@ class Shooter {
     }
     Shot shot;
     if (refinements != nullptr &&
-        !refine_onto_manifold(sigma, tangents, refinements, &shot.failure, &shot.refinement)) {
+        !refine_onto_manifold(sigma, tangents, x, seed, refinements, &shot)) {
       return shot;
     }
 
@@ -230,20 +244,30 @@ class Shooter {
   // exp(beta1 t) forward, so tf grows in stages of 3 / beta1, one Newton step each (the
   // deviation at the end stays ~e^3 times the remaining error: R is close to linear in u).
   // The last stage carries the tangents too and adds du/d(unknowns) = -R_p / R_u to them.
-  bool refine_onto_manifold(State& sigma, TangentMatrix& tangents, long* integrations,
-                            std::string* failure, double* last_correction) const {
+  bool refine_onto_manifold(State& sigma, TangentMatrix& tangents, const Eigen::Vector2d& x,
+                            const RefineSeed* seed, long* integrations, Shot* shot) const {
     const State& eq = saddle_.state();
     const State& n = saddle_.normal_form.damped.unstable_left;
-    for (int stage = 1; stage <= refine_stages_; ++stage) {
+    // A seed from the ray's previous shot nearby predicts the correction to second order in
+    // the step, so only the last (longest) stage is needed.
+    double total = 0.0;
+    int first = 1;
+    if (seed != nullptr && (x - seed->y).norm() <= kSeedRadius) {
+      total = seed->du + seed->gradient.dot(x - seed->y);
+      sigma += total * unstable_;
+      first = refine_stages_;
+    }
+    for (int stage = first; stage <= refine_stages_; ++stage) {
       const bool last = stage == refine_stages_;
       TangentMatrix v(4, last ? 3 : 1);
       v.col(0) = unstable_;
       if (last) v.rightCols(2) = tangents;
       ++*integrations;
-      const VariationalResult r =
-          integrate_variational(system_, sigma, v, 0.0, stage * refine_step_, {}, flow_);
+      // The early stages only predict u for the last one: a looser tolerance does.
+      const VariationalResult r = integrate_variational(
+          system_, sigma, v, 0.0, stage * refine_step_, {}, last ? flow_ : coarse_flow_);
       if (r.flow.stop != FlowStop::kReachedEnd) {
-        *failure = "the forward refinement flight failed: " + r.flow.message;
+        shot->failure = "the forward refinement flight failed: " + r.flow.message;
         return false;
       }
       const State dz = r.flow.z_final - eq;
@@ -255,16 +279,20 @@ class Shooter {
       };
       const double slope = derivative(r.tangents_final.col(0));
       if (!(std::abs(slope) > 0.0) || !std::isfinite(residual)) {
-        *failure = "the forward refinement has no slope in the unstable coordinate";
+        shot->failure = "the forward refinement has no slope in the unstable coordinate";
         return false;
       }
       const double du = -residual / slope;
       sigma += du * unstable_;
+      total += du;
       if (last) {
+        Eigen::Vector2d gradient;
         for (int k = 0; k < 2; ++k) {
-          tangents.col(k) -= derivative(r.tangents_final.col(k + 1)) / slope * unstable_;
+          gradient[k] = -derivative(r.tangents_final.col(k + 1)) / slope;
+          tangents.col(k) += gradient[k] * unstable_;
         }
-        *last_correction = std::abs(du) / (sigma - eq).norm();
+        shot->refinement = std::abs(du) / (sigma - eq).norm();
+        shot->seed = RefineSeed{x, total, gradient};
       }
     }
     return true;
@@ -289,6 +317,7 @@ class Shooter {
   const EnergySection& section_;
   const Ellipse2& reference_;
   FlowOptions flow_;
+  FlowOptions coarse_flow_;  // the refinement's early stages
   double tau_ = 0.0;
   double time_limit_ = 0.0;
   double refine_step_ = 0.0;
@@ -492,7 +521,8 @@ void solve_ray(const Shooter& shooter, const std::vector<TracePoint>& trace,
   Eigen::Vector2d y = ray_predictor(trace, point.angle);
   Shot shot;
   for (int iteration = 0; iteration < options.max_newton_iterations; ++iteration) {
-    shot = shooter.shoot(y, point.angle, integrations, refinements);
+    const std::optional<RefineSeed> seed = shot.seed;
+    shot = shooter.shoot(y, point.angle, integrations, refinements, seed ? &*seed : nullptr);
     ++point.newton_iterations;
     if (!shot.ok) {
       point.failure = shot.failure;
