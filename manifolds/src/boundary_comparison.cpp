@@ -3,6 +3,9 @@
 // Boost.Geometry 1.74 trips GCC 12's -Wmaybe-uninitialized inside its rescale policy
 // (a false positive in library code instantiated here).
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// Boost.Geometry 1.74 still includes <boost/detail/no_exceptions_support.hpp>, which prints a
+// deprecation #pragma message on every build; the replacement is Boost's business.
+#define BOOST_ALLOW_DEPRECATED_HEADERS
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>

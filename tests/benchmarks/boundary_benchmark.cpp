@@ -123,18 +123,21 @@ void BM_StableManifold(benchmark::State& state) {
   options.tolerance = kTolerance;
   options.flow.method = static_cast<FlowMethod>(state.range(1));
   options.threads = 1;  // one core (the goal of issue 6)
-  long integrations = 0;
+  long integrations = 0, refinements = 0;
   int ok = 0;
   Curve curve;
   for (auto _ : state) {
     const ManifoldBoundary m =
         stable_manifold_boundary(*p.c.system, p.c.saddle, section, p.trace.ellipse, options);
     integrations += m.summary.integrations;
+    refinements += m.summary.refinement_integrations;
     ok = m.summary.points_ok;
     curve = m.curve();
   }
   state.SetLabel(std::string(cases()[index].name) + " " + to_string(options.flow.method));
   state.counters["integrations"] = static_cast<double>(integrations) / state.iterations();
+  // Forward flights refining the rays' start points onto W^s (where the method uses them).
+  state.counters["refinement_flights"] = static_cast<double>(refinements) / state.iterations();
   state.counters["points_ok"] = ok;
   const auto reference = bisection_curves().find(index);
   if (reference != bisection_curves().end() && !curve.empty() && !reference->second.empty()) {
