@@ -17,7 +17,9 @@ escape_add_test(core_tests
     core/configuration_region_test.cpp
     core/ellipse_test.cpp
     core/equilibrium_test.cpp
+    core/dynamical_system_test.cpp
     core/flow_test.cpp
+    core/jet_test.cpp
     core/linear_classifier_test.cpp
     core/linearization_test.cpp
     core/mcgehee_test.cpp

@@ -14,4 +14,8 @@ Matrix4 DynamicalSystem::vector_field_jacobian(const State& z) const {
   return symplectic_matrix() * hamiltonian_hessian(z) + force_jacobian(z);
 }
 
+FieldAndJacobian DynamicalSystem::vector_field_with_jacobian(const State& z) const {
+  return {vector_field(z), vector_field_jacobian(z)};
+}
+
 }  // namespace escape

@@ -36,8 +36,11 @@ struct NonlinearSolverDeleter {
   void operator()(_generic_SUNNonlinearSolver* s) const { SUNNonlinSolFree(s); }
 };
 
+Eigen::Map<State> as_state(double* v) {
+  return Eigen::Map<State>(v);
+}
 Eigen::Map<State> as_state(N_Vector v) {
-  return Eigen::Map<State>(N_VGetArrayPointer(v));
+  return as_state(N_VGetArrayPointer(v));
 }
 
 // What the C callbacks see.
@@ -67,32 +70,49 @@ void error_handler(int error_code, const char* module, const char* function, cha
   }
 }
 
+// The right-hand side for y = (z, V) with `tangents` columns V after the state: f(z) and the
+// variational equations V' = (df/dz) V. False, with the reason in *error, when the vector
+// field or its Jacobian is not finite or the model throws.
+bool evaluate_rhs(const DynamicalSystem& system, int tangents, double t, const double* y,
+                  double* ydot, std::string* error) {
+  const State z = Eigen::Map<const State>(y);
+  auto not_finite = [&] {
+    *error = "the vector field is not finite at " + describe(t, z) +
+             " (a singularity of the model, e.g. a collision)";
+    return false;
+  };
+  try {
+    if (tangents == 0) {
+      const State f = system.vector_field(z);
+      if (!z.allFinite() || !f.allFinite()) return not_finite();
+      as_state(ydot) = f;
+      return true;
+    }
+    const FieldAndJacobian fj = system.vector_field_with_jacobian(z);
+    if (!z.allFinite() || !fj.f.allFinite()) return not_finite();
+    if (!fj.jacobian.allFinite()) {
+      *error = "the Jacobian is not finite at " + describe(t, z);
+      return false;
+    }
+    as_state(ydot) = fj.f;
+    for (int c = 0; c < tangents; ++c) {
+      const double* v = y + 4 * (1 + c);
+      as_state(ydot + 4 * (1 + c)) = fj.jacobian.col(0) * v[0] + fj.jacobian.col(1) * v[1] +
+                                     fj.jacobian.col(2) * v[2] + fj.jacobian.col(3) * v[3];
+    }
+    return true;
+  } catch (const std::exception& e) {
+    *error = std::string("the model threw at ") + describe(t, z) + ": " + e.what();
+    return false;
+  }
+}
+
 int rhs_callback(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data) {
   auto* data = static_cast<CallbackData*>(user_data);
-  const State z = as_state(y);
-  try {
-    const State f = data->system->vector_field(z);
-    if (!z.allFinite() || !f.allFinite()) {
-      data->error = "the vector field is not finite at " + describe(t, z) +
-                    " (a singularity of the model, e.g. a collision)";
-      return -1;
-    }
-    as_state(ydot) = f;
-    if (data->tangents > 0) {
-      // Variational equations: V' = (df/dz) V.
-      const Matrix4 jac = data->system->vector_field_jacobian(z);
-      if (!jac.allFinite()) {
-        data->error = "the Jacobian is not finite at " + describe(t, z);
-        return -1;
-      }
-      TangentMap(N_VGetArrayPointer(ydot) + 4, 4, data->tangents) =
-          jac * TangentMap(N_VGetArrayPointer(y) + 4, 4, data->tangents);
-    }
-    return 0;
-  } catch (const std::exception& e) {
-    data->error = std::string("the model threw at ") + describe(t, z) + ": " + e.what();
-    return -1;
-  }
+  return evaluate_rhs(*data->system, data->tangents, t, N_VGetArrayPointer(y),
+                      N_VGetArrayPointer(ydot), &data->error)
+             ? 0
+             : -1;
 }
 
 int root_callback(sunrealtype t, N_Vector y, sunrealtype* gout, void* user_data) {
@@ -447,29 +467,7 @@ FlowResult run_dop853(const DynamicalSystem& system, const Vec& y0, int tangents
                       TangentMatrix* tangents_final) {
   std::string error;
   auto rhs = [&](double t, const Vec& y, Vec& f) -> bool {
-    const State z = y.template head<4>();
-    try {
-      const State fz = system.vector_field(z);
-      if (!z.allFinite() || !fz.allFinite()) {
-        error = "the vector field is not finite at " + describe(t, z) +
-                " (a singularity of the model, e.g. a collision)";
-        return false;
-      }
-      f.template head<4>() = fz;
-      if (tangents > 0) {
-        const Matrix4 jac = system.vector_field_jacobian(z);
-        if (!jac.allFinite()) {
-          error = "the Jacobian is not finite at " + describe(t, z);
-          return false;
-        }
-        TangentMap(f.data() + 4, 4, tangents) =
-            jac * TangentMap(const_cast<double*>(y.data()) + 4, 4, tangents);
-      }
-      return true;
-    } catch (const std::exception& e) {
-      error = std::string("the model threw at ") + describe(t, z) + ": " + e.what();
-      return false;
-    }
+    return evaluate_rhs(system, tangents, t, y.data(), f.data(), &error);
   };
   // Event values; false (with `error`) when one is not finite or throws.
   auto event_value = [&](std::size_t i, double t, const Vec& y, double* g) -> bool {
@@ -687,11 +685,30 @@ FlowResult run_flow(const DynamicalSystem& system, const State& z0, const Tangen
       return run_dop853<State>(system, z0, 0, t_start, t_end, events, options, outputs, nullptr,
                                tangents_final);
     }
-    Eigen::VectorXd y0(4 * (1 + data.tangents));
-    y0.head<4>() = z0;
-    TangentMap(y0.data() + 4, 4, data.tangents) = v0;
-    return run_dop853<Eigen::VectorXd>(system, y0, data.tangents, t_start, t_end, events, options,
-                                       outputs, tangents_at_events, tangents_final);
+    // y = (z, V) on the stack for up to 4 columns (a full state transition matrix), so that
+    // a step allocates nothing; a dynamic vector beyond (or when asked, to check that both
+    // give the same results).
+    auto run = [&]<class Vec>(Vec y0) {
+      y0.template head<4>() = z0;
+      TangentMap(y0.data() + 4, 4, data.tangents) = v0;
+      return run_dop853<Vec>(system, y0, data.tangents, t_start, t_end, events, options, outputs,
+                             tangents_at_events, tangents_final);
+    };
+    if (options.fixed_size_tangents) {
+      switch (data.tangents) {
+        case 1:
+          return run(Eigen::Matrix<double, 8, 1>());
+        case 2:
+          return run(Eigen::Matrix<double, 12, 1>());
+        case 3:
+          return run(Eigen::Matrix<double, 16, 1>());
+        case 4:
+          return run(Eigen::Matrix<double, 20, 1>());
+        default:
+          break;
+      }
+    }
+    return run(Eigen::VectorXd(4 * (1 + data.tangents)));
   }
   IntegratorLease stepper(options.method, 4 * (1 + data.tangents), options.reuse_integrator);
   N_Vector y = stepper->y();

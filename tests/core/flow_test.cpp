@@ -4,8 +4,12 @@
 
 #include <cmath>
 #include <iostream>
+#include <memory>
 #include <numbers>
+#include <string>
+#include <vector>
 
+#include "escape/core/models/pcr3bp.hpp"
 #include "escape/core/transition_boundary.hpp"
 #include "test_support.hpp"
 
@@ -299,6 +303,85 @@ TEST(FlowVariational, TangentsAreRecordedAtEvents) {
   ASSERT_EQ(r.tangents_at_events.size(), 1u);
   EXPECT_EQ(r.tangents_at_events[0].cols(), 2);
   EXPECT_LT((r.tangents_at_events[0] - r.tangents_final).norm(), 1e-14);
+}
+
+}  // namespace
+}  // namespace escape
+
+namespace escape {
+namespace {
+
+double relative(const TangentMatrix& a, const TangentMatrix& b) {
+  return (a - b).norm() / b.norm();
+}
+
+// The stack-allocated stepper (1 to 4 tangent columns) against the dynamic one, and the
+// default Jet right-hand side against the dual and nested-dual passes (NestedDualSystem):
+// the same trajectories, events and tangents to round-off. (Short orbits: the ball escapes
+// and the PCR3BP orbit passes close to Jupiter soon after, and from then on any change of
+// round-off grows far beyond 1e-12.)
+TEST(FlowVariational, FixedSizeDynamicAndNestedDualPathsAgree) {
+  Pcr3bpParameters drag;
+  drag.drag = Pcr3bpDrag::kExternal;
+  drag.c_h = 0.05;
+  struct Orbit {
+    std::string name;
+    std::unique_ptr<DynamicalSystem> system;
+    State z0;
+    double t_end;
+    FlowEvent event;
+  };
+  std::vector<Orbit> orbits;
+  orbits.push_back({"ball", make_system(BallOnSurface(testing::ball(1.0, 0.4))),
+                    State(-0.02, 0.004, 0.25, 0.01), 1.0,
+                    FlowEvent{"x = 0", [](double, const State& z) { return z[0]; },
+                              EventDirection::kIncreasing, false}});
+  const State l1 = Pcr3bp::lagrange_point(kSunJupiterMu, 1);
+  orbits.push_back({"pcr3bp", make_system(Pcr3bp(drag)), l1 + State(1e-3, 0.0, 0.0, 1e-3), -1.0,
+                    FlowEvent{"y = -0.005", [](double, const State& z) { return z[1] + 0.005; },
+                              EventDirection::kAny, false}});
+  for (const Orbit& o : orbits) {
+    const testing::NestedDualSystem nested(*o.system);
+    for (int k = 1; k <= 5; ++k) {
+      TangentMatrix v0 = TangentMatrix::Identity(4, k);
+      if (k == 5) v0.col(4) = State(0.3, -0.2, 0.5, 1.0);
+      FlowOptions options;
+      options.method = FlowMethod::kDop853;
+      options.output_times = {0.5 * o.t_end};
+      const VariationalResult fixed =
+          integrate_variational(*o.system, o.z0, v0, 0.0, o.t_end, {o.event}, options);
+      options.fixed_size_tangents = false;
+      const VariationalResult dynamic =
+          integrate_variational(*o.system, o.z0, v0, 0.0, o.t_end, {o.event}, options);
+      const VariationalResult reference =
+          integrate_variational(nested, o.z0, v0, 0.0, o.t_end, {o.event}, options);
+      ASSERT_EQ(fixed.flow.stop, FlowStop::kReachedEnd) << fixed.flow.message;
+      ASSERT_FALSE(fixed.flow.events.empty()) << o.name;
+      for (const VariationalResult* r : {&dynamic, &reference}) {
+        const double tolerance = r == &dynamic ? 1e-13 : 1e-12;
+        const std::string what = o.name + (r == &dynamic ? " dynamic" : " nested duals") +
+                                 ", tangents " + std::to_string(k);
+        ASSERT_EQ(r->flow.stop, FlowStop::kReachedEnd) << what;
+        // Round-off may move an accept / reject decision near t_end by a step.
+        EXPECT_LE(std::abs(r->flow.steps - fixed.flow.steps), r == &dynamic ? 0 : 1) << what;
+        EXPECT_LT((r->flow.z_final - fixed.flow.z_final).norm(),
+                  tolerance * fixed.flow.z_final.norm())
+            << what;
+        EXPECT_LT(relative(fixed.tangents_final, r->tangents_final), tolerance) << what;
+        ASSERT_EQ(r->flow.samples.size(), 1u) << what;
+        EXPECT_LT((r->flow.samples[0].z - fixed.flow.samples[0].z).norm(),
+                  tolerance * fixed.flow.samples[0].z.norm())
+            << what;
+        ASSERT_EQ(r->flow.events.size(), fixed.flow.events.size()) << what;
+        ASSERT_EQ(r->tangents_at_events.size(), fixed.tangents_at_events.size()) << what;
+        for (std::size_t e = 0; e < fixed.flow.events.size(); ++e) {
+          EXPECT_NEAR(r->flow.events[e].t, fixed.flow.events[e].t, tolerance) << what;
+          EXPECT_LT(relative(fixed.tangents_at_events[e], r->tangents_at_events[e]), tolerance)
+              << what << " event " << e;
+        }
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -41,4 +41,27 @@ inline double max_abs(const Matrix4& m) {
   return m.cwiseAbs().maxCoeff();
 }
 
+// A system that forwards everything to `inner` except vector_field_with_jacobian, which
+// keeps DynamicalSystem's default (vector_field and vector_field_jacobian, i.e. the dual and
+// nested-dual passes): the reference for the one-pass Jet of ModelSystem.
+class NestedDualSystem final : public DynamicalSystem {
+ public:
+  explicit NestedDualSystem(const DynamicalSystem& inner) : inner_(inner) {}
+  double hamiltonian(const State& z) const override { return inner_.hamiltonian(z); }
+  State hamiltonian_gradient(const State& z) const override {
+    return inner_.hamiltonian_gradient(z);
+  }
+  Matrix4 hamiltonian_hessian(const State& z) const override {
+    return inner_.hamiltonian_hessian(z);
+  }
+  Eigen::Vector2d generalized_force(const State& z) const override {
+    return inner_.generalized_force(z);
+  }
+  Matrix4 force_jacobian(const State& z) const override { return inner_.force_jacobian(z); }
+  bool is_conservative() const override { return inner_.is_conservative(); }
+
+ private:
+  const DynamicalSystem& inner_;
+};
+
 }  // namespace escape::testing

@@ -1,12 +1,14 @@
 #pragma once
 // Forward-mode automatic differentiation of functions of the state z, with Eigen's
 // AutoDiffScalar. First derivatives use a 4-component dual number; second derivatives
-// nest it. Model code is written once as a template in the scalar type and never
-// differentiated by hand.
+// nest it (Dual2), or use the second-order Jet (jet.hpp), which gives value, gradient and
+// Hessian in one cheaper pass. Model code is written once as a template in the scalar type
+// and never differentiated by hand.
 
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 
+#include "escape/core/jet.hpp"
 #include "escape/core/types.hpp"
 
 namespace escape::autodiff {

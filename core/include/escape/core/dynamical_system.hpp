@@ -13,6 +13,12 @@
 
 namespace escape {
 
+// The vector field and its Jacobian at one state.
+struct FieldAndJacobian {
+  State f = State::Zero();
+  Matrix4 jacobian = Matrix4::Zero();
+};
+
 class DynamicalSystem {
  public:
   virtual ~DynamicalSystem() = default;
@@ -29,6 +35,11 @@ class DynamicalSystem {
   State vector_field(const State& z) const;
   // df/dz = J Hess H(z) + dQ/dz.
   Matrix4 vector_field_jacobian(const State& z) const;
+  // Both at once, for the right-hand side of the variational equations: f as vector_field(z)
+  // (the same operations; bit for bit on the library's models), the Jacobian as
+  // vector_field_jacobian(z) to round-off (a ModelSystem gets grad H and Hess H from one
+  // second-order Jet pass instead of a dual and a nested-dual pass).
+  virtual FieldAndJacobian vector_field_with_jacobian(const State& z) const;
 };
 
 template <HamiltonianModel M>
@@ -53,17 +64,36 @@ class ModelSystem final : public DynamicalSystem {
   Matrix4 force_jacobian(const State& z) const override {
     Matrix4 jac = Matrix4::Zero();
     if (!model_.is_conservative()) {
-      jac.bottomRows<2>() = autodiff::jacobian<2>(
-          [this](const auto& x) {
-            using T = typename std::decay_t<decltype(x)>::Scalar;
-            return model_.generalized_force(Vector2T<T>(x.template head<2>()),
-                                            Vector2T<T>(x.template tail<2>()));
-          },
-          z);
+      jac.bottomRows<2>() = autodiff::jacobian<2>(generalized_force_of_state(), z);
     }
     return jac;
   }
   bool is_conservative() const override { return model_.is_conservative(); }
+
+  FieldAndJacobian vector_field_with_jacobian(const State& z) const override {
+    const autodiff::Jet h = hamiltonian_of_state()(autodiff::seed_jet(z));
+    FieldAndJacobian r;
+    // J grad H and J Hess H: the rows of J select (p-rows, -q-rows), exactly.
+    const auto& g = h.gradient();
+    r.f << g[2], g[3], -g[0], -g[1];
+    for (int j = 0; j < kStateDimension; ++j) {
+      r.jacobian(0, j) = h.hessian(2, j);
+      r.jacobian(1, j) = h.hessian(3, j);
+      r.jacobian(2, j) = -h.hessian(0, j);
+      r.jacobian(3, j) = -h.hessian(1, j);
+    }
+    if (model_.is_conservative()) {
+      r.f.tail<2>() += generalized_force(z);
+    } else {
+      // Q and dQ/dz from one dual pass (its values are the double evaluation's).
+      const Vector2T<autodiff::Dual> q = generalized_force_of_state()(autodiff::seed(z));
+      for (int i = 0; i < 2; ++i) {
+        r.f[2 + i] += q[i].value();
+        r.jacobian.row(2 + i) += q[i].derivatives().transpose();
+      }
+    }
+    return r;
+  }
 
  private:
   auto hamiltonian_of_state() const {
@@ -71,6 +101,14 @@ class ModelSystem final : public DynamicalSystem {
       using T = typename std::decay_t<decltype(x)>::Scalar;
       return model_.hamiltonian(Vector2T<T>(x.template head<2>()),
                                 Vector2T<T>(x.template tail<2>()));
+    };
+  }
+
+  auto generalized_force_of_state() const {
+    return [this](const auto& x) {
+      using T = typename std::decay_t<decltype(x)>::Scalar;
+      return model_.generalized_force(Vector2T<T>(x.template head<2>()),
+                                      Vector2T<T>(x.template tail<2>()));
     };
   }
 

@@ -1,0 +1,97 @@
+#include "escape/core/dynamical_system.hpp"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "escape/core/models/arch.hpp"
+#include "escape/core/models/ball_on_surface.hpp"
+#include "escape/core/models/linearized_model.hpp"
+#include "escape/core/models/pcr3bp.hpp"
+#include "escape/core/models/ship.hpp"
+#include "test_support.hpp"
+
+namespace escape {
+namespace {
+
+struct Case {
+  std::string name;
+  std::shared_ptr<const DynamicalSystem> system;
+  State center;  // states center + scale .* (pattern) are checked
+  State scale;
+};
+
+Pcr3bpParameters pcr3bp(Pcr3bpDrag drag, double c_h) {
+  Pcr3bpParameters p;
+  p.drag = drag;
+  p.c_h = c_h;
+  return p;
+}
+
+std::vector<Case> cases() {
+  std::vector<Case> list;
+  const State ball_scale(0.05, 0.05, 0.3, 0.3);
+  list.push_back({"ball rotating, internal damping",
+                  make_system(BallOnSurface(testing::ball(1.0, 0.4))), State::Zero(), ball_scale});
+  list.push_back({"ball rotating, external damping",
+                  make_system(BallOnSurface(testing::ball(0.7, 0.3, 1.0, BallDamping::kExternal))),
+                  State::Zero(), ball_scale});
+  list.push_back({"ball conservative", make_system(BallOnSurface(testing::ball(0.0, 0.0))),
+                  State::Zero(), ball_scale});
+  list.push_back({"ball linearized",
+                  make_system(LinearizedModel(testing::linearize_ball(testing::ball(1.0, 0.4)))),
+                  State::Zero(), ball_scale});
+  ShipParameters ship;
+  ship.c_1 = 0.2;
+  ship.c_2 = 0.3;
+  list.push_back({"ship damped", make_system(ShipRollPitch(ship)), State(1.0, 0.5, 0.0, 0.0),
+                  State(0.3, 0.2, 0.3, 0.3)});
+  ArchParameters arch;
+  arch.gamma_1 = 2e-4;
+  arch.c_d = 0.05;
+  list.push_back({"arch damped, imperfect", make_system(ShallowArch(arch)), State::Zero(),
+                  State(2e-3, 1e-3, 0.01, 0.01)});
+  const State l1 = Pcr3bp::lagrange_point(kSunJupiterMu, 1);
+  const State pcr3bp_scale(0.02, 0.02, 0.02, 0.02);
+  list.push_back({"pcr3bp", make_system(Pcr3bp(pcr3bp(Pcr3bpDrag::kNone, 0.0))), l1, pcr3bp_scale});
+  list.push_back({"pcr3bp internal drag", make_system(Pcr3bp(pcr3bp(Pcr3bpDrag::kInternal, 0.05))),
+                  l1, pcr3bp_scale});
+  list.push_back({"pcr3bp external drag", make_system(Pcr3bp(pcr3bp(Pcr3bpDrag::kExternal, 0.05))),
+                  l1, pcr3bp_scale});
+  return list;
+}
+
+TEST(DynamicalSystem, VectorFieldWithJacobianAgreesWithTheSeparateEvaluations) {
+  const std::vector<State> pattern = {State::Zero(), State(0.3, -0.7, 0.5, 0.2),
+                                      State(-1.0, 0.4, -0.6, 0.9), State(0.8, 0.9, -1.0, -0.4)};
+  for (const Case& c : cases()) {
+    const testing::NestedDualSystem reference(*c.system);
+    for (const State& u : pattern) {
+      const State z = c.center + c.scale.cwiseProduct(u);
+      const FieldAndJacobian fj = c.system->vector_field_with_jacobian(z);
+      const State f = c.system->vector_field(z);
+      const Matrix4 jac = c.system->vector_field_jacobian(z);
+      for (int i = 0; i < kStateDimension; ++i) EXPECT_EQ(fj.f[i], f[i]) << c.name << " " << i;
+      EXPECT_LE(testing::max_abs(fj.jacobian - jac), 1e-13 * testing::max_abs(jac))
+          << c.name << "\n"
+          << fj.jacobian << "\n\n"
+          << jac;
+      // The default of DynamicalSystem is exactly the separate evaluations.
+      const FieldAndJacobian separate = reference.vector_field_with_jacobian(z);
+      EXPECT_EQ(separate.f, f) << c.name;
+      EXPECT_EQ(separate.jacobian, jac) << c.name;
+    }
+  }
+}
+
+TEST(DynamicalSystem, VectorFieldWithJacobianReportsACollisionLikeTheVectorField) {
+  const auto system = make_system(Pcr3bp(pcr3bp(Pcr3bpDrag::kNone, 0.0)));
+  const State at_jupiter(1.0 - kSunJupiterMu, 0.0, 0.0, 1.0 - kSunJupiterMu);
+  EXPECT_THROW(system->vector_field(at_jupiter), CollisionError);
+  EXPECT_THROW(system->vector_field_with_jacobian(at_jupiter), CollisionError);
+}
+
+}  // namespace
+}  // namespace escape
