@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "escape/core/format.hpp"
+
 namespace escape {
 namespace {
 
@@ -17,8 +19,8 @@ void check_sizes(const EquilibriumBranch& family) {
   for (const PointQuantity& q : family.quantities) {
     if (q.values.size() != n) {
       throw std::invalid_argument("write_branch_csv: quantity '" + q.name + "' has " +
-                                  std::to_string(q.values.size()) + " values for " +
-                                  std::to_string(n) + " points");
+                                  format_number(q.values.size()) + " values for " +
+                                  format_number(n) + " points");
     }
   }
 }
@@ -42,8 +44,8 @@ void write_header(std::ostream& out, const std::vector<std::string>& header) {
 void write_points(const Branch& branch, const SaddleColumn* saddle,
                   const std::vector<PointQuantity>& quantities, std::ostream& out) {
   if (saddle != nullptr && saddle->size() != branch.points.size()) {
-    throw std::invalid_argument("write_branch_csv: " + std::to_string(saddle->size()) +
-                                " saddle entries for " + std::to_string(branch.points.size()) +
+    throw std::invalid_argument("write_branch_csv: " + format_number(saddle->size()) +
+                                " saddle entries for " + format_number(branch.points.size()) +
                                 " points");
   }
   const bool stability = std::any_of(branch.points.begin(), branch.points.end(),
@@ -61,8 +63,8 @@ void write_points(const Branch& branch, const SaddleColumn* saddle,
   if (stability) {
     header.push_back("unstable_count");
     for (Eigen::Index k = 0; k < eigenvalues; ++k) {
-      header.push_back("eig" + std::to_string(k) + "_re");
-      header.push_back("eig" + std::to_string(k) + "_im");
+      header.push_back("eig" + format_number(k) + "_re");
+      header.push_back("eig" + format_number(k) + "_im");
     }
   }
   if (saddle != nullptr) header.insert(header.end(), {"is_saddle", "lambda", "omega_p"});

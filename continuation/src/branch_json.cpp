@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "escape/core/format.hpp"
+
 namespace escape {
 namespace {
 
@@ -100,9 +102,9 @@ Json branch_to_json(const Branch& branch) {
 
 Json branch_to_json(const EquilibriumBranch& family) {
   if (family.saddle.size() != family.branch.points.size()) {
-    throw std::invalid_argument("branch_to_json: " + std::to_string(family.saddle.size()) +
+    throw std::invalid_argument("branch_to_json: " + format_number(family.saddle.size()) +
                                 " saddle entries for " +
-                                std::to_string(family.branch.points.size()) + " points");
+                                format_number(family.branch.points.size()) + " points");
   }
   Json out = branch_to_json(family.branch);
   for (std::size_t i = 0; i < family.saddle.size(); ++i) {
@@ -113,8 +115,8 @@ Json branch_to_json(const EquilibriumBranch& family) {
   for (const PointQuantity& q : family.quantities) {
     if (q.values.size() != family.branch.points.size()) {
       throw std::invalid_argument("branch_to_json: quantity '" + q.name + "' has " +
-                                  std::to_string(q.values.size()) + " values for " +
-                                  std::to_string(family.branch.points.size()) + " points");
+                                  format_number(q.values.size()) + " values for " +
+                                  format_number(family.branch.points.size()) + " points");
     }
     for (std::size_t i = 0; i < q.values.size(); ++i) {
       Json& point = out["points"][i];

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "escape/continuation/newton_corrector.hpp"
+#include "escape/core/format.hpp"
 #include "evaluation.hpp"
 #include "tangent.hpp"
 
@@ -347,7 +348,7 @@ Branch BranchTracer::run(const Vector& x0, double s0) {
   branch_.parameter_name = problem_.parameter_name;
   branch_.state_names = problem_.state_names;
   if (branch_.state_names.empty()) {
-    for (Eigen::Index i = 0; i < n_; ++i) branch_.state_names.push_back("x" + std::to_string(i));
+    for (Eigen::Index i = 0; i < n_; ++i) branch_.state_names.push_back("x" + format_number(i));
   }
   auto& summary = branch_.summary;
   summary.corrector = corrector_.name();
@@ -398,7 +399,7 @@ Branch BranchTracer::run(const Vector& x0, double s0) {
   double h = options_.initial_step;
   while (!stopped_) {
     if (summary.steps >= options_.max_steps) {
-      stop(ContinuationStopReason::kMaxSteps, "max_steps (" + std::to_string(options_.max_steps) +
+      stop(ContinuationStopReason::kMaxSteps, "max_steps (" + format_number(options_.max_steps) +
                                                   ") reached at " + parameter_text(current.s()));
       break;
     }
@@ -581,17 +582,17 @@ bool ContinuationOptions::IsValid(std::string* error) const {
     return fail("step_shrink (" + format(step_shrink) + ") must lie in (0, 1)");
   }
   if (fast_iterations < 0) {
-    return fail("fast_iterations (" + std::to_string(fast_iterations) + ") must be >= 0");
+    return fail("fast_iterations (" + format_number(fast_iterations) + ") must be >= 0");
   }
   if (!(max_tangent_angle > 0.0 && max_tangent_angle <= std::numbers::pi)) {
     return fail("max_tangent_angle (" + format(max_tangent_angle) + ") must lie in (0, pi]");
   }
-  if (max_steps < 1) return fail("max_steps (" + std::to_string(max_steps) + ") must be >= 1");
+  if (max_steps < 1) return fail("max_steps (" + format_number(max_steps) + ") must be >= 1");
   if (!positive(location_tolerance)) {
     return fail("location_tolerance (" + format(location_tolerance) + ") must be > 0");
   }
   if (max_location_iterations < 1) {
-    return fail("max_location_iterations (" + std::to_string(max_location_iterations) +
+    return fail("max_location_iterations (" + format_number(max_location_iterations) +
                 ") must be >= 1");
   }
   if (!(stability_tolerance >= 0.0) || !std::isfinite(stability_tolerance)) {
@@ -621,8 +622,8 @@ Branch continue_branch(const ContinuationProblem& problem, const Eigen::VectorXd
   check(std::isfinite(s0), "the start parameter s0 (" + format(s0) + ") is not finite");
   check(problem.state_names.empty() ||
             problem.state_names.size() == static_cast<std::size_t>(x0.size()),
-        std::to_string(problem.state_names.size()) + " state names for a state of size " +
-            std::to_string(x0.size()));
+        format_number(problem.state_names.size()) + " state names for a state of size " +
+            format_number(x0.size()));
   check(s0 >= options.parameter_min && s0 <= options.parameter_max,
         "the start parameter s0 (" + format(s0) +
             ") lies outside [parameter_min, parameter_max] = [" + format(options.parameter_min) +

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "escape/core/format.hpp"
+
 namespace escape {
 
 bool CorrectorOptions::IsValid(std::string* error) const {
@@ -17,7 +19,7 @@ bool CorrectorOptions::IsValid(std::string* error) const {
     return fail(out.str());
   }
   if (max_iterations < 1) {
-    return fail("corrector.max_iterations (" + std::to_string(max_iterations) + ") must be >= 1");
+    return fail("corrector.max_iterations (" + format_number(max_iterations) + ") must be >= 1");
   }
   return true;
 }

@@ -10,6 +10,7 @@
 #include "escape/continuation/ceres_corrector.hpp"
 #include "escape/continuation/newton_corrector.hpp"
 #include "escape/core/errors.hpp"
+#include "escape/core/format.hpp"
 #include "escape/core/linearization.hpp"
 
 namespace escape {
@@ -166,8 +167,8 @@ void add_point_quantities(EquilibriumBranch& family, const std::vector<std::stri
     const std::optional<std::vector<double>> values = f(State(point.state), point.parameter);
     if (values && values->size() != names.size()) {
       throw std::invalid_argument("add_point_quantities: the function returned " +
-                                  std::to_string(values->size()) + " values for " +
-                                  std::to_string(names.size()) + " names");
+                                  format_number(values->size()) + " values for " +
+                                  format_number(names.size()) + " names");
     }
     for (std::size_t k = 0; k < names.size(); ++k) {
       added[k].values.push_back(values ? std::optional<double>((*values)[k]) : std::nullopt);

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "escape/core/format.hpp"
+
 namespace escape::detail {
 
 Evaluation evaluate(const ContinuationProblem& problem, const Eigen::VectorXd& y,
@@ -16,14 +18,14 @@ Evaluation evaluate(const ContinuationProblem& problem, const Eigen::VectorXd& y
   }
   if (e.residual.size() != n) {
     throw std::invalid_argument(
-        "ContinuationProblem: F returned " + std::to_string(e.residual.size()) +
-        " residuals for a state of size " + std::to_string(n) + " (F: R^(n+1) -> R^n)");
+        "ContinuationProblem: F returned " + format_number(e.residual.size()) +
+        " residuals for a state of size " + format_number(n) + " (F: R^(n+1) -> R^n)");
   }
   if (with_jacobian && (e.jacobian.rows() != n || e.jacobian.cols() != n + 1)) {
     throw std::invalid_argument(
-        "ContinuationProblem: the Jacobian is " + std::to_string(e.jacobian.rows()) + " x " +
-        std::to_string(e.jacobian.cols()) + ", expected " + std::to_string(n) + " x " +
-        std::to_string(n + 1) + " ([dF/dx | dF/ds])");
+        "ContinuationProblem: the Jacobian is " + format_number(e.jacobian.rows()) + " x " +
+        format_number(e.jacobian.cols()) + ", expected " + format_number(n) + " x " +
+        format_number(n + 1) + " ([dF/dx | dF/ds])");
   }
   if (!e.residual.allFinite()) {
     e.failure = "F is not finite";
@@ -41,9 +43,9 @@ void check_correction_input(const Eigen::VectorXd& guess, const Eigen::VectorXd&
                             const Eigen::VectorXd& anchor, const char* who) {
   if (guess.size() < 2 || normal.size() != guess.size() || anchor.size() != guess.size()) {
     throw std::invalid_argument(std::string(who) + ": the guess (size " +
-                                std::to_string(guess.size()) + "), constraint normal (size " +
-                                std::to_string(normal.size()) + ") and anchor (size " +
-                                std::to_string(anchor.size()) + ") must all have size n + 1 >= 2");
+                                format_number(guess.size()) + "), constraint normal (size " +
+                                format_number(normal.size()) + ") and anchor (size " +
+                                format_number(anchor.size()) + ") must all have size n + 1 >= 2");
   }
 }
 

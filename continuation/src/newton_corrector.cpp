@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <sstream>
 
+#include "escape/core/format.hpp"
 #include "evaluation.hpp"
 
 namespace escape {
@@ -23,7 +24,7 @@ CorrectionResult NewtonCorrector::correct(const ContinuationProblem& problem,
   for (int k = 0;; ++k) {
     const detail::Evaluation e = detail::evaluate(problem, y, /*with_jacobian=*/true);
     if (!e.ok) {
-      result.message = e.failure + " at Newton iteration " + std::to_string(k);
+      result.message = e.failure + " at Newton iteration " + format_number(k);
       return result;
     }
     result.residual = detail::max_abs(e.residual);
@@ -45,12 +46,12 @@ CorrectionResult NewtonCorrector::correct(const ContinuationProblem& problem,
     rhs << -e.residual, -c;
     const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(bordered);
     if (qr.rank() < size) {
-      result.message = "the bordered Jacobian is singular at Newton iteration " + std::to_string(k);
+      result.message = "the bordered Jacobian is singular at Newton iteration " + format_number(k);
       return result;
     }
     const Eigen::VectorXd dy = qr.solve(rhs);
     if (!dy.allFinite()) {
-      result.message = "the Newton update is not finite at iteration " + std::to_string(k);
+      result.message = "the Newton update is not finite at iteration " + format_number(k);
       return result;
     }
     y += dy;

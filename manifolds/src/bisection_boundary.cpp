@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "escape/core/format.hpp"
 #include "parallel_for.hpp"
 
 namespace escape {
@@ -57,7 +58,7 @@ std::optional<Sample> probe(const RayContext& ctx, const Eigen::Vector2d& uv, do
     // Only an orbit still in the neck at the time limit can be decided by waiting longer.
     if (result.flow_stop != FlowStop::kReachedEnd || attempt >= ctx.options.undecided_retries) {
       ++ray->undecided;
-      ray->failure = "undecided orbit at (" + std::to_string(uv[0]) + ", " + std::to_string(uv[1]) +
+      ray->failure = "undecided orbit at (" + format_number(uv[0]) + ", " + format_number(uv[1]) +
                      "): " + result.message;
       return std::nullopt;
     }
@@ -93,7 +94,7 @@ void bisect_ray(const RayContext& ctx, const Eigen::Vector2d& dir, BisectionRay*
     lo = *s;
     r *= options.expansion;
     if (expansions + 1 > options.max_expansions) {
-      ray->failure = "no non-transit point found along the ray up to radius " + std::to_string(r);
+      ray->failure = "no non-transit point found along the ray up to radius " + format_number(r);
       return;
     }
   }
@@ -139,7 +140,7 @@ void secant_ray(const RayContext& ctx, const Eigen::Vector2d& dir, BisectionRay*
     for (int expansions = 0;; ++expansions) {
       if (expansions >= options.max_expansions) {
         ray->failure =
-            "no non-transit point found along the ray up to radius " + std::to_string(a.r);
+            "no non-transit point found along the ray up to radius " + format_number(a.r);
         return;
       }
       const double r = a.r + step;
@@ -217,17 +218,17 @@ bool BisectionOptions::IsValid(std::string* error) const {
     if (error != nullptr) *error = why;
     return false;
   };
-  if (rays < 3) return fail("rays must be >= 3, got " + std::to_string(rays));
-  if (!(tolerance > 0.0)) return fail("tolerance must be > 0, got " + std::to_string(tolerance));
+  if (rays < 3) return fail("rays must be >= 3, got " + format_number(rays));
+  if (!(tolerance > 0.0)) return fail("tolerance must be > 0, got " + format_number(tolerance));
   if (!(initial_radius > 0.0)) return fail("initial_radius must be > 0");
   if (!(expansion > 1.0)) return fail("expansion must be > 1");
   if (max_expansions < 0) return fail("max_expansions must be >= 0");
   if (threads < 0) return fail("threads must be >= 0");
   if (!(bracket_step > 0.0) || !std::isfinite(bracket_step)) {
-    return fail("bracket_step must be a finite number > 0, got " + std::to_string(bracket_step));
+    return fail("bracket_step must be a finite number > 0, got " + format_number(bracket_step));
   }
   if (undecided_retries < 0) {
-    return fail("undecided_retries must be >= 0, got " + std::to_string(undecided_retries));
+    return fail("undecided_retries must be >= 0, got " + format_number(undecided_retries));
   }
   return true;
 }
@@ -268,8 +269,8 @@ BisectionBoundary bisection_boundary(const EnergySection& section, const NeckCla
   const std::optional<Sample> centre = probe(ctx, ctx.center, 0.0, &check);
   if (!centre || !centre->transit()) {
     throw std::invalid_argument(
-        "bisection_boundary: the start point (" + std::to_string(ctx.center[0]) + ", " +
-        std::to_string(ctx.center[1]) + ") is not a transit orbit (" +
+        "bisection_boundary: the start point (" + format_number(ctx.center[0]) + ", " +
+        format_number(ctx.center[1]) + ") is not a transit orbit (" +
         (centre ? std::string("non-transit or energetically forbidden") : check.failure) + ")");
   }
   ctx.center_sample = *centre;

@@ -15,6 +15,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "escape/core/format.hpp"
+
 namespace escape {
 namespace {
 
@@ -25,7 +27,7 @@ void require_curve(const Curve& c, const char* what) {
   if (c.size() < 3) {
     throw std::invalid_argument(std::string(what) +
                                 ": a closed curve needs at least 3 points, got " +
-                                std::to_string(c.size()));
+                                format_number(c.size()));
   }
 }
 

@@ -68,11 +68,9 @@ class RayRun {
       }
       // The other exit is the rare one here (a ray near where the two parts of the
       // boundary meet): redo the ray with it.
-      ray_->failure =
-          tip.radius > 0.0
-              ? "the majority exit is missing at the tip r = " + std::to_string(tip.radius) +
-                    " for either minority side"
-              : "no minority exit along the ray for either side";
+      ray_->failure = tip.radius > 0.0 ? "the majority exit is missing at the tip r = " +
+                                             format_number(tip.radius) + " for either minority side"
+                                       : "no minority exit along the ray for either side";
       side = -side;
       psi += std::numbers::pi;
       ++redone_;
@@ -126,7 +124,7 @@ class RayRun {
         hi = lo + step;
         if (++steps > o.max_steps) {
           throw std::runtime_error("the minority exit does not end along the ray (r > " +
-                                   std::to_string(lo) + ")");
+                                   format_number(lo) + ")");
         }
       }
     } else {
@@ -256,7 +254,7 @@ std::optional<MomentumEllipse> PositionEnergy::momenta(const Eigen::Vector2d& dx
   where << "at displacement (" << dx[0] << ", " << dx[1] << ")";
   if (!(misfit <= 1e-9 * scale)) {
     throw std::domain_error("PositionEnergy: the energy is not quadratic in the momenta " +
-                            where.str() + " (misfit " + std::to_string(misfit) + ")");
+                            where.str() + " (misfit " + format_number(misfit) + ")");
   }
   const Eigen::LLT<Eigen::Matrix2d> llt(P);
   if (llt.info() != Eigen::Success || !(P.determinant() > 0.0)) {
@@ -278,17 +276,17 @@ bool TransitRegionOptions::IsValid(std::string* error) const {
     if (error != nullptr) *error = why;
     return false;
   };
-  if (rays < 3) return fail("rays must be >= 3, got " + std::to_string(rays));
+  if (rays < 3) return fail("rays must be >= 3, got " + format_number(rays));
   if (!(tolerance > 0.0) || !(tolerance < 0.1)) {
-    return fail("tolerance must be in (0, 0.1), got " + std::to_string(tolerance));
+    return fail("tolerance must be in (0, 0.1), got " + format_number(tolerance));
   }
   if (!(search_half_width > 0.0) || !(search_half_width <= std::numbers::pi)) {
-    return fail("search_half_width must be in (0, pi], got " + std::to_string(search_half_width));
+    return fail("search_half_width must be in (0, pi], got " + format_number(search_half_width));
   }
   if (max_widenings < 0) return fail("max_widenings must be >= 0");
   if (!(angle_tolerance >= 0.0)) return fail("angle_tolerance must be >= 0 (0: automatic)");
   if (max_brent_iterations < 1) return fail("max_brent_iterations must be >= 1");
-  if (!(step > 0.0)) return fail("step must be > 0, got " + std::to_string(step));
+  if (!(step > 0.0)) return fail("step must be > 0, got " + format_number(step));
   if (max_steps < 1) return fail("max_steps must be >= 1");
   if (threads < 0) return fail("threads must be >= 0");
   return true;

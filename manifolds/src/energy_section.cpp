@@ -61,7 +61,7 @@ std::optional<State> EnergySection::state(double u, double v) const {
   const double b = 0.5 * (gp - gm) / d;
   if (!(a > 0.0) || !std::isfinite(a)) {
     throw std::invalid_argument("EnergySection: H is not convex in the closed momentum at (" +
-                                std::to_string(u) + ", " + std::to_string(v) + ")");
+                                format_number(u) + ", " + format_number(v) + ")");
   }
   const double disc = b * b - 4.0 * a * g0;
   if (disc < 0.0) return std::nullopt;

@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "escape/core/format.hpp"
+
 namespace escape {
 namespace {
 
@@ -189,7 +191,7 @@ bool LyapunovOrbitOptions::IsValid(std::string* error) const {
     return fail("step_tolerance = " + format(step_tolerance) + " must be >= 0");
   }
   if (max_iterations < 1) {
-    return fail("max_iterations = " + std::to_string(max_iterations) + " must be >= 1");
+    return fail("max_iterations = " + format_number(max_iterations) + " must be >= 1");
   }
   if (!(max_period_factor > 1.0) || !std::isfinite(max_period_factor)) {
     return fail("max_period_factor = " + format(max_period_factor) + " must be > 1");
@@ -203,7 +205,7 @@ bool LyapunovOrbitOptions::IsValid(std::string* error) const {
 bool LyapunovFamilyOptions::IsValid(std::string* error) const {
   if (!orbit.IsValid(error)) return false;
   if (orbits == 1 || orbits < 0) {
-    if (error != nullptr) *error = "orbits = " + std::to_string(orbits) + " must be 0 or >= 2";
+    if (error != nullptr) *error = "orbits = " + format_number(orbits) + " must be 0 or >= 2";
     return false;
   }
   return continuation.IsValid(error);
@@ -269,7 +271,7 @@ LyapunovOrbit correct_orbit(const DynamicalSystem& system, const Saddle& saddle,
     if (s.iterations >= options.max_iterations) {
       s.stop = LyapunovStop::kMaxIterations;
       s.message =
-          "residual " + format(residual) + " after " + std::to_string(s.iterations) + " iterations";
+          "residual " + format(residual) + " after " + format_number(s.iterations) + " iterations";
       break;
     }
     Eigen::FullPivLU<Eigen::Matrix3d> lu(map.jacobian);
@@ -380,7 +382,7 @@ LyapunovOrbit lyapunov_orbit(const DynamicalSystem& system, const Saddle& saddle
       correct_orbit(system, saddle, energy, options, Eigen::Vector3d(branch.points.back().state));
   orbit.summary.integrations += integrations;
   orbit.summary.message = "continued in h from h = " + format(h0) + " (" +
-                          std::to_string(branch.summary.steps) + " steps)" +
+                          format_number(branch.summary.steps) + " steps)" +
                           (orbit.summary.message.empty() ? "" : "; " + orbit.summary.message);
   orbit.summary.wall_seconds = seconds_since(start);
   return orbit;

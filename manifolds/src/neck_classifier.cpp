@@ -34,10 +34,10 @@ bool NeckOptions::IsValid(std::string* error) const {
     return false;
   };
   if (!(half_width > 0.0) || !std::isfinite(half_width)) {
-    return fail("half_width must be a finite number > 0, got " + std::to_string(half_width));
+    return fail("half_width must be a finite number > 0, got " + format_number(half_width));
   }
   if (!(time_limit >= 0.0) || !std::isfinite(time_limit)) {
-    return fail("time_limit must be >= 0 (0: automatic), got " + std::to_string(time_limit));
+    return fail("time_limit must be >= 0 (0: automatic), got " + format_number(time_limit));
   }
   return flow.IsValid(error);
 }
@@ -80,14 +80,14 @@ double NeckClassifier::transit_indicator(const NeckResult& result) const {
 NeckResult NeckClassifier::classify(const State& z, double time_limit) const {
   if (!(time_limit > 0.0) || !std::isfinite(time_limit)) {
     throw std::invalid_argument("NeckClassifier::classify: time_limit must be > 0, got " +
-                                std::to_string(time_limit));
+                                format_number(time_limit));
   }
   if (!z.allFinite()) throw std::invalid_argument("NeckClassifier::classify: state not finite");
   const double xi = neck_coordinate(z);
   const double w = options_.half_width;
   if (std::abs(xi) >= w) {
     throw std::invalid_argument("NeckClassifier::classify: the state is outside the neck (xi = " +
-                                std::to_string(xi) + ", half width " + std::to_string(w) + ")");
+                                format_number(xi) + ", half width " + format_number(w) + ")");
   }
   const FlowResult flow = integrate(system_, z, 0.0, time_limit, events_, options_.flow);
 
@@ -98,7 +98,7 @@ NeckResult NeckClassifier::classify(const State& z, double time_limit) const {
   if (flow.stop != FlowStop::kTerminalEvent) {
     result.outcome = NeckOutcome::kUndecided;
     result.message = flow.stop == FlowStop::kReachedEnd
-                         ? "still in the neck at the time limit " + std::to_string(time_limit)
+                         ? "still in the neck at the time limit " + format_number(time_limit)
                          : to_string(flow.stop) + ": " + flow.message;
     return result;
   }

@@ -41,7 +41,7 @@ double radial_deviation(const std::vector<Eigen::Vector2d>& points,
   const int n = static_cast<int>(ray_radii.size());
   if (n < 3) {
     throw std::invalid_argument("radial_deviation: need at least 3 ray radii, got " +
-                                std::to_string(n));
+                                format_number(n));
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(reference.shape);
   double worst = 0.0;
@@ -63,18 +63,18 @@ bool NonlinearEllipsoidOptions::IsValid(std::string* error) const {
     return false;
   };
   if (!(forward_time >= 0.0) || !std::isfinite(forward_time))
-    return fail("forward_time must be >= 0 (0: automatic), got " + std::to_string(forward_time));
+    return fail("forward_time must be >= 0 (0: automatic), got " + format_number(forward_time));
   if (!(time_limit >= 0.0) || !std::isfinite(time_limit))
-    return fail("time_limit must be >= 0 (0: automatic), got " + std::to_string(time_limit));
+    return fail("time_limit must be >= 0 (0: automatic), got " + format_number(time_limit));
   if (pole_coordinate < 0 || pole_coordinate >= kStateDimension)
-    return fail("pole_coordinate must be 0..3, got " + std::to_string(pole_coordinate));
+    return fail("pole_coordinate must be 0..3, got " + format_number(pole_coordinate));
   if (!(angle_tolerance > 0.0)) return fail("angle_tolerance must be > 0");
   if (!(section_tolerance > 0.0)) return fail("section_tolerance must be > 0");
   if (!(chord_tolerance > 0.0)) return fail("chord_tolerance must be > 0");
   if (max_trace_iterations < 2) return fail("max_trace_iterations must be >= 2");
   if (!(reach_tolerance > 0.0)) return fail("reach_tolerance must be > 0");
   if (max_reach_iterations < 1) return fail("max_reach_iterations must be >= 1");
-  if (threads < 0) return fail("threads must be >= 0, got " + std::to_string(threads));
+  if (threads < 0) return fail("threads must be >= 0, got " + format_number(threads));
   return flow.IsValid(error);
 }
 
@@ -159,7 +159,7 @@ NonlinearTransitionEllipsoid::NonlinearTransitionEllipsoid(const DynamicalSystem
     throw std::invalid_argument(
         "NonlinearTransitionEllipsoid: H2 is not positive on the stable subspace (smallest "
         "eigenvalue " +
-        std::to_string(eig.eigenvalues()[0]) + "), so {H2 = h} is no ellipsoid there");
+        format_number(eig.eigenvalues()[0]) + "), so {H2 = h} is no ellipsoid there");
   }
   to_linear_ = basis * (std::sqrt(energy) * eig.operatorInverseSqrt());
   to_start_ = (saddle.linearization.A * tau_).exp() * to_linear_;
@@ -187,7 +187,7 @@ Eigen::Vector3d NonlinearTransitionEllipsoid::sphere_direction(const State& z) c
 NonlinearTransitionEllipsoid::Frame NonlinearTransitionEllipsoid::frame(int coordinate) const {
   if (coordinate < 0 || coordinate >= kStateDimension) {
     throw std::invalid_argument("NonlinearTransitionEllipsoid: coordinate must be 0..3, got " +
-                                std::to_string(coordinate));
+                                format_number(coordinate));
   }
   // z_i - z*_i = g . y on L(h): the pole g / |g| is where L(h) reaches furthest along z_i.
   const Eigen::Vector3d g = to_linear_.row(coordinate).transpose();
@@ -210,7 +210,7 @@ EllipsoidPoint NonlinearTransitionEllipsoid::shoot_direction(const Eigen::Vector
        EventDirection::kAny, true}};
   const FlowResult r = integrate(system_, p.start, 0.0, -time_limit_, events, options_.flow);
   if (r.stop != FlowStop::kTerminalEvent || r.events.empty()) {
-    p.failure = "the backward orbit did not reach E = h within " + std::to_string(time_limit_) +
+    p.failure = "the backward orbit did not reach E = h within " + format_number(time_limit_) +
                 " (" + to_string(r.stop) + (r.message.empty() ? "" : ": " + r.message) + ")";
     return p;
   }
@@ -240,7 +240,7 @@ EllipsoidSurface NonlinearTransitionEllipsoid::surface(int rows, int columns) co
     throw std::invalid_argument(
         "NonlinearTransitionEllipsoid::surface: need rows >= 3 and "
         "columns >= 3, got " +
-        std::to_string(rows) + " x " + std::to_string(columns));
+        format_number(rows) + " x " + format_number(columns));
   }
   const auto start = std::chrono::steady_clock::now();
   EllipsoidSurface s;
@@ -275,7 +275,7 @@ EllipsoidTrace NonlinearTransitionEllipsoid::trace(const SectionPlane& plane, in
     throw std::invalid_argument(
         "NonlinearTransitionEllipsoid::trace: need at least 3 points, "
         "got " +
-        std::to_string(points));
+        format_number(points));
   }
   const auto start = std::chrono::steady_clock::now();
   const Frame f = frame(plane.coordinate);
@@ -319,7 +319,7 @@ EllipsoidTrace NonlinearTransitionEllipsoid::trace(const SectionPlane& plane, in
           if (a == limit) {
             throw std::runtime_error(
                 "the surface does not reach the section on this meridian (z_i - z*_i = " +
-                std::to_string(fa + c) + " at the pole, section at " + std::to_string(c) + ")");
+                format_number(fa + c) + " at the pole, section at " + format_number(c) + ")");
           }
           b = sign > 0.0 ? std::min(a + step, kPi) : std::max(a - step, 0.0);
           fb = F(b, &pb);
@@ -334,9 +334,9 @@ EllipsoidTrace NonlinearTransitionEllipsoid::trace(const SectionPlane& plane, in
                (pa.state - pb.state).norm() > chord_tolerance) {
           if (tp.iterations >= options_.max_trace_iterations) {
             throw std::runtime_error(
-                "no convergence in " + std::to_string(options_.max_trace_iterations) +
-                " flights (bracket " + std::to_string(std::abs(b - a)) + " rad, chord " +
-                std::to_string((pa.state - pb.state).norm()) + ")");
+                "no convergence in " + format_number(options_.max_trace_iterations) +
+                " flights (bracket " + format_number(std::abs(b - a)) + " rad, chord " +
+                format_number((pa.state - pb.state).norm()) + ")");
           }
           const double m = b - wb * (b - a) / (wb - wa);
           EllipsoidPoint pm;
@@ -366,7 +366,7 @@ EllipsoidTrace NonlinearTransitionEllipsoid::trace(const SectionPlane& plane, in
           throw std::runtime_error(
               "the parametrization jumps across the section on this "
               "meridian (chord " +
-              std::to_string((pa.state - pb.state).norm()) + ")");
+              format_number((pa.state - pb.state).norm()) + ")");
         } else {
           const double w = fa / (fa - fb);
           best = pa;
@@ -426,7 +426,7 @@ EllipsoidReach NonlinearTransitionEllipsoid::reach(int coordinate, int direction
     throw std::invalid_argument(
         "NonlinearTransitionEllipsoid::reach: direction must be -1 "
         "(minimum) or +1 (maximum), got " +
-        std::to_string(direction));
+        format_number(direction));
   }
   const Frame f = frame(coordinate);
   EllipsoidReach r;
@@ -489,8 +489,8 @@ EllipsoidReach NonlinearTransitionEllipsoid::reach(int coordinate, int direction
       step = std::clamp(10.0 * r.last_step, 1e-4, 1e-3);
     }
     if (!r.converged) {
-      r.failure = "no convergence in " + std::to_string(options_.max_reach_iterations) +
-                  " Newton steps (last step " + std::to_string(r.last_step) + " rad)";
+      r.failure = "no convergence in " + format_number(options_.max_reach_iterations) +
+                  " Newton steps (last step " + format_number(r.last_step) + " rad)";
     } else {
       // The value at the final point (the step just taken is below the tolerance).
       EllipsoidPoint p;

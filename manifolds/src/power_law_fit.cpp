@@ -3,24 +3,25 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "escape/core/format.hpp"
+
 namespace escape {
 
 PowerLawFit fit_power_law(const std::vector<double>& sizes, const std::vector<double>& errors) {
   if (sizes.size() != errors.size()) {
-    throw std::invalid_argument("fit_power_law: " + std::to_string(sizes.size()) + " sizes but " +
-                                std::to_string(errors.size()) + " errors");
+    throw std::invalid_argument("fit_power_law: " + format_number(sizes.size()) + " sizes but " +
+                                format_number(errors.size()) + " errors");
   }
   const std::size_t n = sizes.size();
   if (n < 2) {
-    throw std::invalid_argument("fit_power_law: needs at least 2 points, got " + std::to_string(n));
+    throw std::invalid_argument("fit_power_law: needs at least 2 points, got " + format_number(n));
   }
   std::vector<double> x(n), y(n);
   for (std::size_t k = 0; k < n; ++k) {
     for (double v : {sizes[k], errors[k]}) {
       if (!std::isfinite(v) || !(v > 0.0)) {
-        throw std::invalid_argument(
-            "fit_power_law: point " + std::to_string(k) +
-            " has a value that is not finite and > 0: " + std::to_string(v));
+        throw std::invalid_argument("fit_power_law: point " + format_number(k) +
+                                    " has a value that is not finite and > 0: " + format_number(v));
       }
     }
     x[k] = std::log(sizes[k]);

@@ -438,7 +438,7 @@ std::vector<TracePoint> trace_curve(const Shooter& shooter, double h,
   const double min_step = 1e-9 * step;
   while (phi_max - phi_min < 2.0 * kPi) {
     if (summary.trace_steps + summary.trace_rejected >= options.max_trace_steps) {
-      summary.trace_stop = "max trace steps (" + std::to_string(options.max_trace_steps) + ")";
+      summary.trace_stop = "max trace steps (" + format_number(options.max_trace_steps) + ")";
       return trace;
     }
     const TracePoint& last = trace.back();
@@ -469,7 +469,7 @@ std::vector<TracePoint> trace_curve(const Shooter& shooter, double h,
       ++summary.trace_rejected;
       step *= 0.5;
       if (step < min_step) {
-        summary.trace_stop = "step size below minimum at image angle " + std::to_string(last.phi);
+        summary.trace_stop = "step size below minimum at image angle " + format_number(last.phi);
         return trace;
       }
       continue;
@@ -580,7 +580,7 @@ bool ManifoldBoundaryOptions::IsValid(std::string* error) const {
     if (error != nullptr) *error = why;
     return false;
   };
-  if (points < 3) return fail("points must be >= 3, got " + std::to_string(points));
+  if (points < 3) return fail("points must be >= 3, got " + format_number(points));
   if (!(tolerance > 0.0)) return fail("tolerance must be > 0");
   if (!(trace_tolerance > 0.0)) {
     return fail("trace_tolerance must be > 0, got " + format_number(trace_tolerance));
@@ -591,10 +591,10 @@ bool ManifoldBoundaryOptions::IsValid(std::string* error) const {
   if (threads < 0)
     return fail("threads must be >= 0 (0: all hardware threads), got " + format_number(threads));
   if (start_order != 1 && start_order != 2) {
-    return fail("start_order must be 1 or 2, got " + std::to_string(start_order));
+    return fail("start_order must be 1 or 2, got " + format_number(start_order));
   }
   if (trace_points < 8)
-    return fail("trace_points must be >= 8, got " + std::to_string(trace_points));
+    return fail("trace_points must be >= 8, got " + format_number(trace_points));
   if (max_trace_steps < 1) return fail("max_trace_steps must be >= 1");
   if (start_guess && (!start_guess->allFinite() || !((*start_guess)[1] > 0.0))) {
     return fail("start_guess (b, s) must be finite with s > 0, got (" +
@@ -654,7 +654,7 @@ ManifoldBoundary stable_manifold_boundary(const DynamicalSystem& system, const S
   summary.start_flight_time = start_point ? start_point->second.flight_time : 0.0;
   if (!start_point) {
     summary.trace_stop = "no start point: the scalar Newton iteration in s failed at " +
-                         std::to_string(summary.start_attempts) + " azimuths";
+                         format_number(summary.start_attempts) + " azimuths";
   }
   const std::vector<TracePoint> trace =
       start_point ? trace_curve(shooter, h, *start_point, options, summary)

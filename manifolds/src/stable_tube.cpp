@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "escape/core/format.hpp"
+
 namespace escape {
 namespace {
 
@@ -36,7 +38,7 @@ bool StableTubeOptions::IsValid(std::string* error) const {
     return fail("displacement = " + format(displacement) + " must be positive and finite");
   }
   if (orbit_points < 8) {
-    return fail("orbit_points = " + std::to_string(orbit_points) + " must be >= 8");
+    return fail("orbit_points = " + format_number(orbit_points) + " must be >= 8");
   }
   if (!(time_limit_periods > 0.0) || !std::isfinite(time_limit_periods)) {
     return fail("time_limit_periods = " + format(time_limit_periods) + " must be positive");
@@ -45,7 +47,7 @@ bool StableTubeOptions::IsValid(std::string* error) const {
     return fail("phase_tolerance = " + format(phase_tolerance) + " must be positive");
   }
   if (max_ray_iterations < 1) {
-    return fail("max_ray_iterations = " + std::to_string(max_ray_iterations) + " must be >= 1");
+    return fail("max_ray_iterations = " + format_number(max_ray_iterations) + " must be >= 1");
   }
   if (flow.method == FlowMethod::kBdf) {
     return fail("flow.method = bdf: the variational equations need another method");
@@ -199,7 +201,7 @@ StableTubeTrace StableTube::trace_on_rays(const SectionPlane& plane, const Ellip
                                           int rays,
                                           const std::optional<Eigen::Vector2d>& center) const {
   if (rays < 3) {
-    throw std::invalid_argument("StableTube::trace_on_rays: rays = " + std::to_string(rays) +
+    throw std::invalid_argument("StableTube::trace_on_rays: rays = " + format_number(rays) +
                                 " must be >= 3");
   }
   const auto start = Clock::now();
@@ -289,7 +291,7 @@ StableTubeTrace StableTube::trace_on_rays(const SectionPlane& plane, const Ellip
       } else if (static_cast<int>(iterations) >= options_.max_ray_iterations) {
         point.ok = false;
         point.failure =
-            "the phase solve did not converge in " + std::to_string(iterations) + " iterations";
+            "the phase solve did not converge in " + format_number(iterations) + " iterations";
       }
     }
     point.angle = theta;

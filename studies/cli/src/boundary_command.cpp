@@ -16,6 +16,7 @@
 #include "escape/cli/json.hpp"
 #include "escape/cli/options.hpp"
 #include "escape/cli/transition.hpp"
+#include "escape/core/format.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
 #include "escape/manifolds/energy_section.hpp"
@@ -99,21 +100,21 @@ void validate_boundary_arguments(BoundaryArguments& arguments, const po::variabl
   if (vm.count("points") != 0) {
     const int points = vm["points"].as<int>();
     if (vm.count("rays") != 0 && points != arguments.rays) {
-      throw std::invalid_argument("--points " + std::to_string(points) + " and --rays " +
-                                  std::to_string(arguments.rays) +
+      throw std::invalid_argument("--points " + format_number(points) + " and --rays " +
+                                  format_number(arguments.rays) +
                                   " disagree (they are the same option)");
     }
     arguments.rays = points;
   }
   if (arguments.rays < 3) {
     throw std::invalid_argument("--rays (--points) must be >= 3, got " +
-                                std::to_string(arguments.rays));
+                                format_number(arguments.rays));
   }
   if (!std::isfinite(arguments.tolerance) || !(arguments.tolerance > 0.0)) {
     throw std::invalid_argument("--tol must be > 0, got " + format_number(arguments.tolerance));
   }
   if (vm.count("threads") != 0 && arguments.threads < 1) {
-    throw std::invalid_argument("--threads must be >= 1, got " + std::to_string(arguments.threads));
+    throw std::invalid_argument("--threads must be >= 1, got " + format_number(arguments.threads));
   }
   if (vm.count("neck-width") != 0) {
     const double w = vm["neck-width"].as<double>();
@@ -281,9 +282,9 @@ int write_bisection(const CommandContext& context, const TransitionSetup& setup,
   const Curve points = boundary.points();
   if (points.size() < 3) {
     std::string message("bisection found only ");
-    message += std::to_string(points.size());
+    message += format_number(points.size());
     message += " of ";
-    message += std::to_string(summary.rays);
+    message += format_number(summary.rays);
     message += " boundary points";
     for (const BisectionRay& ray : boundary.rays) {
       if (!ray.ok) {
@@ -352,9 +353,9 @@ int write_manifold(const CommandContext& context, const TransitionSetup& setup,
   const int failed = summary.points - summary.points_ok;
   if (points.size() < 3) {
     std::string message("the stable-manifold continuation found only ");
-    message += std::to_string(points.size());
+    message += format_number(points.size());
     message += " of ";
-    message += std::to_string(summary.points);
+    message += format_number(summary.points);
     message += " boundary points (" + summary.trace_stop + ")";
     for (const ManifoldBoundaryPoint& point : boundary.points) {
       if (!point.ok) {

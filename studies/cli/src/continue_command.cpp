@@ -17,6 +17,7 @@
 #include "escape/continuation/branch_json.hpp"
 #include "escape/continuation/equilibrium_family.hpp"
 #include "escape/core/equilibrium.hpp"
+#include "escape/core/format.hpp"
 #include "escape/core/models/pcr3bp.hpp"
 
 namespace escape::cli {
@@ -65,7 +66,7 @@ int run_continue(const CommandContext& context) {
                                 setup.entry->name + "'; valid: " + names);
   }
   if (!std::isfinite(target) || target == start) {
-    throw std::invalid_argument("--to must differ from the start value " + std::to_string(start));
+    throw std::invalid_argument("--to must differ from the start value " + format_number(start));
   }
   if (corrector != "ceres" && corrector != "newton") {
     throw std::invalid_argument("--corrector must be ceres or newton, got '" + corrector + "'");

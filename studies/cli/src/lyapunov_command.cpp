@@ -10,6 +10,7 @@
 #include "escape/cli/command.hpp"
 #include "escape/cli/json.hpp"
 #include "escape/cli/options.hpp"
+#include "escape/core/format.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/manifolds/lyapunov_orbit.hpp"
 
@@ -90,7 +91,7 @@ int run_lyapunov(const CommandContext& context) {
   }
   const EnergyRange range = parse_energy_range(range_text);
   if (orbits == 1 || orbits < 0) {
-    throw UsageError("--orbits " + std::to_string(orbits) + ": must be 0 or at least 2");
+    throw UsageError("--orbits " + format_number(orbits) + ": must be 0 or at least 2");
   }
   const ModelSetup setup = setup_model(model);
   const DynamicalSystem& system = *setup.system;

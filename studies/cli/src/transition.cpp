@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "escape/core/format.hpp"
+
 namespace escape::cli {
 
 EnergyMode parse_energy_mode_option(std::string_view text) {
@@ -49,7 +51,7 @@ po::options_description section_options(SectionArguments& arguments, bool with_p
 
 void validate_points(int points) {
   if (points < 3) {
-    throw std::invalid_argument("--points must be >= 3, got " + std::to_string(points));
+    throw std::invalid_argument("--points must be >= 3, got " + format_number(points));
   }
 }
 
