@@ -73,8 +73,10 @@ struct RefineSeed {
   double du = 0.0;
   Eigen::Vector2d gradient = Eigen::Vector2d::Zero();
 };
-// A seed predicts the next correction within this distance in (b, s).
+// A seed predicts the next correction within this distance in (b, s), so that only the
+// last stage is flown; within kSeedSkipRadius it replaces the flight.
 constexpr double kSeedRadius = 1e-2;
+constexpr double kSeedSkipRadius = 3e-4;
 
 struct Shot {
   bool ok = false;
@@ -252,10 +254,19 @@ class Shooter {
     // the step, so only the last (longest) stage is needed.
     double total = 0.0;
     int first = 1;
-    if (seed != nullptr && (x - seed->y).norm() <= kSeedRadius) {
+    const double distance = seed != nullptr ? (x - seed->y).norm() : kSeedRadius + 1.0;
+    if (distance <= kSeedRadius) {
       total = seed->du + seed->gradient.dot(x - seed->y);
       sigma += total * unstable_;
       first = refine_stages_;
+    }
+    if (distance <= kSeedSkipRadius) {
+      // So close that the prediction's second-order error (~ du * distance^2, contracted
+      // again by the backward flight) is far below the tolerance: no flight at all.
+      for (int k = 0; k < 2; ++k) tangents.col(k) += seed->gradient[k] * unstable_;
+      shot->refinement = 0.0;
+      shot->seed = RefineSeed{x, total, seed->gradient};
+      return true;
     }
     for (int stage = first; stage <= refine_stages_; ++stage) {
       const bool last = stage == refine_stages_;
