@@ -8,11 +8,13 @@
 #define BOOST_ALLOW_DEPRECATED_HEADERS
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <algorithm>
 #include <boost/geometry.hpp>
 #include <boost/geometry/geometries/point_xy.hpp>
 #include <boost/geometry/geometries/polygon.hpp>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include "escape/core/format.hpp"
@@ -75,6 +77,14 @@ double polygon_area(const Curve& c) {
     twice += p[0] * q[1] - q[0] * p[1];
   }
   return 0.5 * std::abs(twice);
+}
+
+double ray_area(const std::vector<double>& radii, const Ellipse2& reference) {
+  if (radii.empty()) throw std::invalid_argument("ray_area: no rays");
+  double sum_r2 = 0.0;
+  for (double r : radii) sum_r2 += r * r;
+  const double jacobian = 1.0 / std::sqrt(reference.shape.determinant());  // normalized -> section
+  return jacobian * std::numbers::pi * sum_r2 / static_cast<double>(radii.size());
 }
 
 double overlap_area(const Curve& a, const Curve& b) {

@@ -1,6 +1,5 @@
 #include "escape/manifolds/manifold_boundary_family.hpp"
 
-#include <Eigen/LU>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -57,14 +56,11 @@ Attempt attempt_member(const ManifoldFamilyBuilder& builder, double parameter,
     }
     a.member.reference = trace.ellipse;
     a.member.linear_area = trace.ellipse.area();
-    // The rays are equally spaced in angle about the reference centre: the trapezoidal rule
-    // of r^2 / 2 in normalized coordinates, times the normalization's Jacobian.
-    double sum_r2 = 0.0;
-    for (const auto& w : normalize(a.member.boundary.curve(), trace.ellipse))
-      sum_r2 += w.squaredNorm();
-    a.member.area = std::numbers::pi * sum_r2 /
-                    static_cast<double>(a.member.boundary.points.size()) /
-                    std::sqrt(trace.ellipse.shape.determinant());
+    std::vector<double> radii;
+    for (const auto& w : normalize(a.member.boundary.curve(), trace.ellipse)) {
+      radii.push_back(w.norm());
+    }
+    a.member.area = ray_area(radii, trace.ellipse);
     a.ok = true;
   } catch (const std::invalid_argument& e) {
     a.failure = "the problem" + at + " was rejected: " + e.what();

@@ -309,13 +309,13 @@ class Shooter {
     return true;
   }
 
-  // Whether the ray shots refine their start points, from the start point's flight (kAuto).
-  void decide_refinement(StartRefinement mode, double start_flight_time) {
+  // Whether the ray shots refine their start points: kAuto decides on the shortest flight
+  // of the traced curve.
+  bool refines(StartRefinement mode, double min_flight_time) const {
     const double beta1 = saddle_.normal_form.damped.beta1;
-    refine_ = mode == StartRefinement::kOn ||
-              (mode == StartRefinement::kAuto && beta1 * start_flight_time < kAutoRefineRates);
+    return mode == StartRefinement::kOn ||
+           (mode == StartRefinement::kAuto && beta1 * min_flight_time < kAutoRefineRates);
   }
-  bool refine() const { return refine_; }
 
   Eigen::Vector2d section_point(const State& P) const {
     const State dz = P - saddle_.state();
@@ -333,7 +333,6 @@ class Shooter {
   double time_limit_ = 0.0;
   double refine_step_ = 0.0;
   int refine_stages_ = 0;
-  bool refine_ = false;
   double polar_ = 0.0;
   Eigen::Matrix<double, 4, 3> basis_;
   Eigen::Matrix3d to_x_, to_y_;
@@ -659,7 +658,7 @@ ManifoldBoundary stable_manifold_boundary(const DynamicalSystem& system, const S
   ManifoldBoundarySummary& summary = result.summary;
   summary.points = options.points;
   summary.tolerance = options.tolerance;
-  Shooter shooter(system, saddle, section, reference, options);
+  const Shooter shooter(system, saddle, section, reference, options);
   const auto start_point = find_start(shooter, h, options, summary);
   summary.forward_time = shooter.forward_time();
   summary.start_flight_time = start_point ? start_point->second.flight_time : 0.0;
@@ -671,8 +670,7 @@ ManifoldBoundary stable_manifold_boundary(const DynamicalSystem& system, const S
       start_point ? trace_curve(shooter, h, *start_point, options, summary)
                   : std::vector<TracePoint>{};
   const bool traced = summary.trace_stop == "closed";
-  shooter.decide_refinement(options.refine_start, summary.trace_min_flight_time);
-  summary.refined = shooter.refine();
+  summary.refined = shooter.refines(options.refine_start, summary.trace_min_flight_time);
 
   // The rays are independent once the trace exists: in parallel, each with its own counts.
   struct RayCounts {

@@ -57,6 +57,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "escape/core/models/ball_on_surface.hpp"
@@ -76,7 +77,6 @@ using namespace escape;
 using namespace escape::studies;
 
 const std::string kStudy = "boundary_family";
-constexpr double kPi = std::numbers::pi;
 constexpr double kNeckWidthFactor = 5.0;  // neck half width / the section's reach in xi
 const std::vector<std::string> kNames = {"x", "y", "px", "py"};
 
@@ -142,6 +142,21 @@ std::optional<double> bisection_area(const StudyArgs& args, double h, double c_d
 // bisection boundary exists (bisected between `inside` and `outside` to `resolution`), then
 // the areas at 100 and 200 resolutions inside it extrapolated linearly to zero (the area of a
 // plane's cut through a convex surface vanishes linearly at tangency).
+// Bisection on a monotone predicate empty(x), false at `full` and true at `empty` (either
+// may be the larger): the bracket [last full, first empty] narrowed to `tolerance`.
+std::pair<double, double> bisect_emptiness(const std::function<bool(double)>& empty, double full,
+                                           double empty_end, double tolerance) {
+  while (std::abs(empty_end - full) > tolerance) {
+    const double mid = 0.5 * (full + empty_end);
+    (empty(mid) ? empty_end : full) = mid;
+  }
+  return {full, empty_end};
+}
+
+double bracket_middle(const std::pair<double, double>& bracket) {
+  return 0.5 * (bracket.first + bracket.second);
+}
+
 struct NonlinearThreshold {
   double exists_up_to = 0.0;
   double estimate = 0.0;
@@ -151,10 +166,8 @@ struct NonlinearThreshold {
 
 NonlinearThreshold nonlinear_threshold(const std::function<std::optional<double>(double)>& area,
                                        double inside, double outside, double resolution) {
-  while (std::abs(outside - inside) > resolution) {
-    const double mid = 0.5 * (inside + outside);
-    (area(mid) ? inside : outside) = mid;
-  }
+  std::tie(inside, outside) =
+      bisect_emptiness([&](double x) { return !area(x); }, inside, outside, resolution);
   NonlinearThreshold t;
   t.exists_up_to = inside;
   const double step = inside - 100.0 * resolution * (outside > inside ? 1.0 : -1.0);
@@ -212,10 +225,9 @@ Member run_member(int family, int index, const StudyArgs& args, double h, double
   }
   write_curve(1, bisection.points());
   const Ellipse2& ref = linear.ellipse;
-  const double jacobian = 1.0 / std::sqrt(ref.shape.determinant());  // normalized -> (y, p_y)
-  double sum_r2 = 0.0;
-  for (const auto& r : bisection.rays) sum_r2 += r.radius * r.radius;
-  const double bisection_area = jacobian * kPi * sum_r2 / rays;
+  std::vector<double> radii;
+  for (const auto& r : bisection.rays) radii.push_back(r.radius);
+  const double bisection_area = ray_area(radii, ref);
   const double polygon = polygon_area(bisection.points());
   const BoundaryComparison vs_linear = compare_boundaries(linear.points, bisection.points(), ref);
 
@@ -231,8 +243,6 @@ Member run_member(int family, int index, const StudyArgs& args, double h, double
     if (trace.summary.points_ok >= 3) {
       nonlinear_integrations = trace.summary.integrations;
       write_curve(2, trace.ordered_curve(ref));
-      std::vector<double> radii;
-      for (const auto& r : bisection.rays) radii.push_back(r.radius);
       ray_deviation = radial_deviation(trace.curve(), radii, ref);
       nonlinear_area = polygon_area(trace.ordered_curve(ref));
     } else {
@@ -355,16 +365,6 @@ double area_root(const ManifoldFamily& family) {
   return ms[n - 1].parameter + best;
 }
 
-// Bisection on a monotone predicate empty(x) (false at lo, true at hi).
-double bisect_emptiness(const std::function<bool(double)>& empty, double lo, double hi,
-                        double tolerance) {
-  while (hi - lo > tolerance) {
-    const double mid = 0.5 * (lo + hi);
-    (empty(mid) ? hi : lo) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -457,10 +457,10 @@ int main(int argc, char** argv) {
           if (c_hi > 1e3)
             throw std::runtime_error("the linear trace does not vanish for c_d <= 1e3");
         }
-        const double c_linear =
-            bisect_emptiness([&](double c) { return linear_empty(c, h_fixed); }, 0.0, c_hi, 1e-10);
-        const double h_linear = bisect_emptiness(
-            [&](double h) { return !linear_empty(c_fixed, h); }, 1e-8, args["h_max"], 1e-14);
+        const double c_linear = bracket_middle(
+            bisect_emptiness([&](double c) { return linear_empty(c, h_fixed); }, 0.0, c_hi, 1e-10));
+        const double h_linear = bracket_middle(bisect_emptiness(
+            [&](double h) { return !linear_empty(c_fixed, h); }, 1e-8, args["h_max"], 1e-14));
         // Nonlinear: where the bisection boundary stops existing, between the last member and
         // the linear threshold's far side, and the area extrapolated to zero just inside it.
         const NonlinearThreshold c_threshold =

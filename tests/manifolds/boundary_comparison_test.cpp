@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <numbers>
+#include <stdexcept>
+#include <vector>
 
 namespace escape {
 namespace {
@@ -25,6 +27,20 @@ TEST(BoundaryComparison, CirclesHaveKnownDistancesAndAreas) {
   // Two unit circles a distance d = 1 apart overlap in 2 acos(d/2) - d/2 sqrt(4 - d^2).
   const Curve c = circle(1.0, Eigen::Vector2d(1.0, 0.0));
   EXPECT_NEAR(overlap_area(a, c), 2 * std::acos(0.5) - 0.5 * std::sqrt(3.0), 1e-5);
+}
+
+// r(theta) = 1 + 0.3 cos(3 theta) in normalized coordinates of an ellipse with semi-axes 2
+// and 1 (Jacobian 2): area 2 pi (1 + 0.3^2 / 2), exact with 16 rays (a trigonometric
+// polynomial of degree 6).
+TEST(BoundaryComparison, RayAreaIsTheTrapezoidalRuleTimesTheJacobian) {
+  Ellipse2 reference;
+  reference.center = Eigen::Vector2d(3.0, -1.0);
+  reference.shape = Eigen::Vector2d(0.25, 1.0).asDiagonal();
+  std::vector<double> radii;
+  for (int k = 0; k < 16; ++k)
+    radii.push_back(1.0 + 0.3 * std::cos(3.0 * 2.0 * std::numbers::pi * k / 16));
+  EXPECT_NEAR(ray_area(radii, reference), 2.0 * std::numbers::pi * (1.0 + 0.045), 1e-13);
+  EXPECT_THROW(ray_area({}, reference), std::invalid_argument);
 }
 
 TEST(BoundaryComparison, RelativeMeasuresAreInReferenceUnits) {

@@ -21,6 +21,12 @@ double hausdorff_distance(const Curve& a, const Curve& b);
 // Area enclosed by a closed polyline (absolute value of the shoelace formula).
 double polygon_area(const Curve& curve);
 
+// Area inside a boundary given by its radii on N rays equally spaced in angle about the
+// reference centre, in the reference's normalized coordinates (as bisection_boundary and
+// stable_manifold_boundary return it): the trapezoidal rule of r^2 / 2, spectrally accurate
+// for a smooth star-shaped curve, times the normalization's Jacobian (section coordinates).
+double ray_area(const std::vector<double>& radii, const Ellipse2& reference);
+
 // Area of the intersection of the two regions (Boost.Geometry; non-convex allowed).
 double overlap_area(const Curve& a, const Curve& b);
 
