@@ -733,6 +733,17 @@ def load_grid(path):
     return {k: v.reshape(ni, nj) for k, v in table.items()}
 
 
+def style_phase_axes(ax, zlabel=r"$\bar p_2$ [m/s]", labelpad=(2, 2, 6)):
+    """The 3-D (x, y, p_bar2) axes of the tube and ellipsoid figures: labels, 4 ticks per
+    axis and translucent panes."""
+    ax.set_xlabel(r"$\bar q_1 = x$ [cm]", labelpad=labelpad[0])
+    ax.set_ylabel(r"$\bar q_2 = y$ [cm]", labelpad=labelpad[1])
+    ax.set_zlabel(zlabel, labelpad=labelpad[2])
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+        axis.set_major_locator(matplotlib.ticker.MaxNLocator(4))
+        axis.pane.set_alpha(0.3)
+
+
 def render_transition_tube(data_dir, meta, case, elev=20, azim=-62):
     from matplotlib.colors import to_rgba
     from matplotlib.lines import Line2D
@@ -825,12 +836,7 @@ def render_transition_tube(data_dir, meta, case, elev=20, azim=-62):
     ax3.set_zlim(-p_lim, p_lim)
     ax3.set_box_aspect((2.0, 1.0, 1.0), zoom=1.0)
     ax3.view_init(elev=elev, azim=azim)
-    ax3.set_xlabel(r"$\bar q_1 = x$ [cm]", labelpad=4)
-    ax3.set_ylabel(r"$\bar q_2 = y$ [cm]", labelpad=4)
-    ax3.set_zlabel(r"$\bar p_2 = p_y / I$ [m/s]", labelpad=9)
-    for axis in (ax3.xaxis, ax3.yaxis, ax3.zaxis):
-        axis.set_major_locator(matplotlib.ticker.MaxNLocator(4))
-        axis.pane.set_alpha(0.3)
+    style_phase_axes(ax3, r"$\bar p_2 = p_y / I$ [m/s]", labelpad=(4, 4, 9))
     ax3.set_title(("transition tube" if conservative else "transition ellipsoid")
                   + " $\\partial\\mathcal{T}_h$, " + ("rotating" if rotating else "stationary")
                   + " surface", fontsize=10, y=0.95)

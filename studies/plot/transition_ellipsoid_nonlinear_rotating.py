@@ -110,12 +110,7 @@ def render(data_dir, meta):
         ax3.set_zlim(*lims[2])
         ax3.set_box_aspect((1.6, 1.0, 1.0))
         ax3.view_init(elev=20, azim=-62)
-        ax3.set_xlabel(r"$\bar q_1 = x$ [cm]", labelpad=2)
-        ax3.set_ylabel(r"$\bar q_2 = y$ [cm]", labelpad=2)
-        ax3.set_zlabel(r"$\bar p_2$ [m/s]", labelpad=6)
-        for axis in (ax3.xaxis, ax3.yaxis, ax3.zaxis):
-            axis.set_major_locator(ep.matplotlib.ticker.MaxNLocator(4))
-            axis.pane.set_alpha(0.3)
+        ep.style_phase_axes(ax3)
         ax3.set_title(title, fontsize=10, y=0.97)
 
     for ax3, grid, trace, title in ((axl, lin, lt, r"linear: $E^s \cap \{H_2 = h\}$"),

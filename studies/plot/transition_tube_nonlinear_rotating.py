@@ -47,12 +47,7 @@ def draw_tube_3d(ax, lines_or_surface, orbit, trace, xs, title, box_x, surface=F
     ax.set_zlim(-p_lim, p_lim)
     ax.set_box_aspect((2.0, 1.0, 1.0))
     ax.view_init(elev=elev, azim=azim)
-    ax.set_xlabel(r"$\bar q_1 = x$ [cm]", labelpad=2)
-    ax.set_ylabel(r"$\bar q_2 = y$ [cm]", labelpad=2)
-    ax.set_zlabel(r"$\bar p_2$ [m/s]", labelpad=6)
-    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
-        axis.set_major_locator(ep.matplotlib.ticker.MaxNLocator(4))
-        axis.pane.set_alpha(0.3)
+    ep.style_phase_axes(ax)
     ax.set_title(title, fontsize=10, y=0.98)
 
 
