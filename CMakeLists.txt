@@ -15,6 +15,9 @@ include(GNUInstallDirs)
 include(cmake/EscapeDependencies.cmake)
 include(cmake/EscapeWarnings.cmake)
 include(cmake/EscapeLibrary.cmake)
+# Model plugins (escape_add_model), in the tree as in the installed package.
+set(ESCAPE_MODEL_PLUGIN_ENTRY ${CMAKE_CURRENT_SOURCE_DIR}/core/plugin/model_plugin_entry.cpp)
+include(cmake/EscapeModel.cmake)
 
 add_subdirectory(core)
 # continuation/ and manifolds/ become libraries as their code lands (see DESIGN in docs/).

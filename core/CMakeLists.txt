@@ -1,6 +1,23 @@
+# The built-in models, in catalogue order: one header each under
+# include/escape/core/models/, ending with its ESCAPE_REGISTER_MODEL line. A new model is its
+# header plus one line here.
+set(ESCAPE_BUILTIN_MODELS
+  models/ball_on_surface.hpp
+  models/arch.hpp
+  models/ship.hpp
+  models/pcr3bp.hpp)
+
+set(ESCAPE_BUILTIN_MODEL_INCLUDES "")
+foreach(header IN LISTS ESCAPE_BUILTIN_MODELS)
+  string(APPEND ESCAPE_BUILTIN_MODEL_INCLUDES "#include \"escape/core/${header}\"\n")
+endforeach()
+configure_file(src/builtin_models.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_models.cpp @ONLY)
+configure_file(src/version.hpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/include/escape/core/version.hpp @ONLY)
+
 escape_add_library(core
   SOURCES
-    src/ball_on_surface.cpp
+    ${CMAKE_CURRENT_BINARY_DIR}/builtin_models.cpp
     src/configuration_region.cpp
     src/dynamical_system.cpp
     src/ellipse.cpp
@@ -10,20 +27,25 @@ escape_add_library(core
     src/linear_classifier.cpp
     src/linearization.cpp
     src/mcgehee.cpp
+    src/model_plugin.cpp
     src/model_registry.cpp
     src/normal_form.cpp
     src/parameters.cpp
     src/saddle.cpp
     src/section.cpp
     src/transition_boundary.cpp
-    src/arch.cpp
     src/critical_points.cpp
-    src/pcr3bp.cpp
-    src/ship.cpp
   DEPENDS
     Eigen3::Eigen
     Ceres::ceres
     Boost::headers
     SUNDIALS::cvodes
     SUNDIALS::arkode
-    SUNDIALS::nvecserial)
+    SUNDIALS::nvecserial
+    ${CMAKE_DL_LIBS})
+target_include_directories(escape_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/escape/core/version.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/escape/core)
+# The entry point compiled into every model plugin (cmake/EscapeModel.cmake).
+install(FILES plugin/model_plugin_entry.cpp DESTINATION ${CMAKE_INSTALL_DATADIR}/escape)

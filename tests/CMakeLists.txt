@@ -10,6 +10,8 @@ function(escape_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+add_subdirectory(plugins)
+
 escape_add_test(core_tests
   SOURCES
     core/autodiff_test.cpp
@@ -23,12 +25,18 @@ escape_add_test(core_tests
     core/linear_classifier_test.cpp
     core/linearization_test.cpp
     core/mcgehee_test.cpp
+    core/model_conformance_test.cpp
+    core/model_plugin_test.cpp
     core/model_registry_test.cpp
     core/normal_form_test.cpp
+    core/parameter_table_test.cpp
     core/parameters_test.cpp
     core/section_test.cpp
+    core/structural_test.cpp
     core/transition_boundary_test.cpp
   LIBS escape::core)
+target_compile_definitions(core_tests PRIVATE ${ESCAPE_TEST_PLUGIN_DEFINITIONS})
+add_dependencies(core_tests test_plugins)
 
 # Test folders that mirror other source folders register themselves when present.
 foreach(folder core/models continuation manifolds benchmarks)

@@ -8,6 +8,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "escape/core/format.hpp"
+
 namespace escape {
 namespace {
 
@@ -80,7 +82,7 @@ ConfigurationRegion configuration_region(const LinearTransitionBoundary& boundar
     throw std::invalid_argument(
         "configuration_region: the projection is bounded by a hyperbola "
         "(eigenvalues " +
-        std::to_string(small) + ", " + std::to_string(big) + ")");
+        format_number(small) + ", " + format_number(big) + ")");
   }
   return region;
 }
@@ -123,8 +125,8 @@ VelocityWedges velocity_wedges(const LinearTransitionBoundary& boundary, const E
   const double R =
       h - 0.5 * x.dot(s.qq * x) + 0.5 * result.momentum_center.dot(s.pp * result.momentum_center);
   if (!(R > 0.0)) {
-    throw std::invalid_argument("velocity_wedges: position (" + std::to_string(x[0]) + ", " +
-                                std::to_string(x[1]) +
+    throw std::invalid_argument("velocity_wedges: position (" + format_number(x[0]) + ", " +
+                                format_number(x[1]) +
                                 ") is outside the energetically allowed region at this energy");
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(s.pp);

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "escape/core/errors.hpp"
+#include "escape/core/format.hpp"
 #include "escape/core/linearization.hpp"
 
 namespace escape {
@@ -215,7 +216,7 @@ bool CriticalPointOptions::IsValid(std::string* error) const {
     if (error != nullptr) *error = why;
     return false;
   };
-  if (grid_points < 1) return fail("grid_points must be >= 1, got " + std::to_string(grid_points));
+  if (grid_points < 1) return fail("grid_points must be >= 1, got " + format_number(grid_points));
   if (momentum_iterations < 1) return fail("momentum_iterations must be >= 1");
   if (!(duplicate_tolerance > 0.0 && duplicate_tolerance < 1.0)) {
     return fail("duplicate_tolerance must be in (0, 1)");

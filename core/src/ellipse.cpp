@@ -6,6 +6,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "escape/core/format.hpp"
+
 namespace escape {
 
 Eigen::Vector2d Ellipse2::semi_axes() const {
@@ -62,8 +64,8 @@ std::optional<Ellipse2> ellipse_from_quadratic(const Eigen::Matrix2d& Q, const E
   const double scale = eig.eigenvalues().cwiseAbs().maxCoeff();
   if (!(eig.eigenvalues()[0] > 1e-12 * scale)) {
     throw std::domain_error("the quadratic curve is not an ellipse (eigenvalues of its matrix " +
-                            std::to_string(eig.eigenvalues()[0]) + ", " +
-                            std::to_string(eig.eigenvalues()[1]) + ")");
+                            format_number(eig.eigenvalues()[0]) + ", " +
+                            format_number(eig.eigenvalues()[1]) + ")");
   }
   // x^T Q x / 2 + b.x + c0 = (x - xc)^T Q (x - xc) / 2 + c0 - xc^T Q xc / 2, xc = -Q^-1 b.
   const Eigen::Vector2d xc = -Q.ldlt().solve(b);

@@ -1,127 +1,14 @@
 #include "escape/core/model_registry.hpp"
 
 #include <algorithm>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
-#include "escape/core/models/arch.hpp"
-#include "escape/core/models/ball_on_surface.hpp"
-#include "escape/core/models/pcr3bp.hpp"
-#include "escape/core/models/ship.hpp"
+#include "escape/core/format.hpp"
 
 namespace escape {
 namespace {
-
-ModelEntry ball_entry() {
-  ModelEntry entry;
-  entry.name = "ball";
-  entry.summary =
-      "ball or particle on the saddle surface z = (k1 x^2 + k2 y^2)/2, stationary or rotating "
-      "with angular velocity omega, with internal or external linear damping";
-  entry.coordinate_names = {"x", "y", "px", "py"};
-  entry.parameters = BallParameters::specs();
-  entry.equilibria = [](const ParameterValues&) {
-    return std::vector<NamedEquilibrium>{
-        {"saddle", "the saddle point of the surface at the origin", State::Zero()}};
-  };
-  entry.make_system = [](const ParameterValues& values) {
-    return make_system(BallOnSurface(BallParameters::from(values)));
-  };
-  return entry;
-}
-
-ModelEntry arch_entry() {
-  ModelEntry entry;
-  entry.name = "arch";
-  entry.summary =
-      "snap-through of a shallow arch: two-mode Galerkin model (symmetric and antisymmetric "
-      "buckling modes) with axial thermal load N_T, imperfections gamma_1, gamma_2 and linear "
-      "viscous damping, clamped or simply supported ends";
-  entry.coordinate_names = {"X", "Y", "pX", "pY"};
-  entry.parameters = ArchParameters::specs();
-  entry.equilibria = [](const ParameterValues& values) {
-    std::vector<NamedEquilibrium> out;
-    for (const ArchEquilibrium& e : arch_equilibria(ArchParameters::from(values))) {
-      out.push_back({e.name, e.description, e.state});
-    }
-    return out;
-  };
-  entry.make_system = [](const ParameterValues& values) {
-    return make_system(ShallowArch(ArchParameters::from(values)));
-  };
-  return entry;
-}
-
-ModelEntry ship_entry() {
-  ModelEntry entry;
-  entry.name = "ship";
-  entry.summary =
-      "coupled roll-pitch ship motion (non-dimensional, frequency ratio R) with linear roll and "
-      "pitch damping c_1, c_2; capsize across the saddles at (X, Y) = (+-1, 1/2)";
-  entry.coordinate_names = {"X", "Y", "pX", "pY"};
-  entry.parameters = ShipParameters::specs();
-  entry.equilibria = [](const ParameterValues&) {
-    auto at = [](double x, double y) {
-      State z = State::Zero();
-      z[0] = x;
-      z[1] = y;
-      return z;
-    };
-    return std::vector<NamedEquilibrium>{
-        {"saddle+", "index-1 saddle at (X, Y) = (1, 1/2): capsize to positive roll", at(1.0, 0.5)},
-        {"saddle-", "index-1 saddle at (X, Y) = (-1, 1/2): capsize to negative roll",
-         at(-1.0, 0.5)},
-        {"upright", "the upright ship at the origin (center x center)", at(0.0, 0.0)}};
-  };
-  entry.make_system = [](const ParameterValues& values) {
-    return make_system(ShipRollPitch(ShipParameters::from(values)));
-  };
-  return entry;
-}
-
-ModelEntry pcr3bp_entry() {
-  ModelEntry entry;
-  entry.name = "pcr3bp";
-  entry.summary =
-      "planar circular restricted three-body problem in the rotating frame (mass parameter mu) "
-      "with optional internal or external linear drag c_h";
-  entry.coordinate_names = {"x", "y", "px", "py"};
-  entry.parameters = Pcr3bpParameters::specs();
-  entry.equilibria = [](const ParameterValues& values) {
-    const Pcr3bpParameters p = Pcr3bpParameters::from(values);
-    const bool external = p.drag == Pcr3bpDrag::kExternal && p.c_h > 0.0;
-    const char* shift =
-        external ? "; the guess is the undamped location, external drag moves the equilibrium" : "";
-    // Under external drag L3 and L4 move towards each other along the unit circle and
-    // vanish in a fold (c_h ~ 6.9e-4 for Sun-Jupiter, 8.8e-3 for Earth-Moon).
-    auto fold_with = [&](int other) {
-      return external ? "; it merges with L" + std::to_string(other) +
-                            " and disappears above a small c_h (docs/models/pcr3bp.md)"
-                      : std::string();
-    };
-    std::vector<NamedEquilibrium> out;
-    const char* where[] = {"between the primaries", "beyond the smaller primary m2",
-                           "beyond the larger primary m1"};
-    for (int i = 1; i <= 3; ++i) {
-      out.push_back({"L" + std::to_string(i),
-                     std::string("collinear Lagrange point ") + where[i - 1] + " (index-1 saddle)" +
-                         shift + (i == 3 ? fold_with(4) : ""),
-                     Pcr3bp::lagrange_point(p.mu, i)});
-    }
-    for (int i = 4; i <= 5; ++i) {
-      out.push_back({"L" + std::to_string(i),
-                     std::string("equilateral Lagrange point, y ") + (i == 4 ? "> 0" : "< 0") +
-                         " (center x center for mu below Routh's 0.0385)" + shift +
-                         (i == 4 ? fold_with(3) : ""),
-                     Pcr3bp::lagrange_point(p.mu, i)});
-    }
-    return out;
-  };
-  entry.make_system = [](const ParameterValues& values) {
-    return make_system(Pcr3bp(Pcr3bpParameters::from(values)));
-  };
-  return entry;
-}
 
 template <class Items, class Name>
 std::string list_names(const Items& items, Name name_of) {
@@ -132,21 +19,93 @@ std::string list_names(const Items& items, Name name_of) {
   return out;
 }
 
+void check_entry(const ModelEntry& entry) {
+  if (entry.name.empty()) throw std::invalid_argument("a model needs a name");
+  const std::size_t n = entry.coordinate_names.size();
+  if (entry.degrees_of_freedom < 1 || n != 2 * static_cast<std::size_t>(entry.degrees_of_freedom)) {
+    throw std::invalid_argument("model '" + entry.name + "' has " +
+                                format_number(entry.degrees_of_freedom) +
+                                " degrees of freedom but " + format_number(n) +
+                                " coordinate names; expected q1..qN, p1..pN");
+  }
+  if (entry.degrees_of_freedom != kDegreesOfFreedom) {
+    throw std::invalid_argument("model '" + entry.name + "' has " +
+                                format_number(entry.degrees_of_freedom) +
+                                " degrees of freedom; this version of escape integrates " +
+                                format_number(kDegreesOfFreedom) + "-degree-of-freedom models");
+  }
+  if (!entry.equilibria || !entry.make_system) {
+    throw std::invalid_argument("model '" + entry.name + "' does not say how to build its system");
+  }
+}
+
+struct Registry {
+  std::mutex mutex;
+  std::deque<ModelEntry> entries;
+
+  Registry() {
+    for (ModelEntry& entry : detail::builtin_model_entries()) add(std::move(entry));
+  }
+
+  void add(ModelEntry entry) {
+    check_entry(entry);
+    check_unique(entry, entries);
+    entries.push_back(std::move(entry));
+  }
+
+  // All or none.
+  void add(std::vector<ModelEntry> batch) {
+    std::deque<ModelEntry> checked;
+    for (const ModelEntry& entry : batch) {
+      check_entry(entry);
+      check_unique(entry, entries);
+      check_unique(entry, checked);
+      checked.push_back(entry);
+    }
+    for (ModelEntry& entry : batch) entries.push_back(std::move(entry));
+  }
+
+  static void check_unique(const ModelEntry& entry, const std::deque<ModelEntry>& existing) {
+    const auto it = std::find_if(existing.begin(), existing.end(),
+                                 [&](const ModelEntry& e) { return e.name == entry.name; });
+    if (it != existing.end()) {
+      throw DuplicateModelError("model '" + entry.name + "' (" + entry.origin +
+                                ") is already defined (" + it->origin +
+                                "); model names must be unique");
+    }
+  }
+};
+
+Registry& registry() {
+  static Registry instance;
+  return instance;
+}
+
 }  // namespace
 
-const std::vector<ModelEntry>& model_registry() {
-  static const std::vector<ModelEntry> registry = {ball_entry(), arch_entry(), ship_entry(),
-                                                   pcr3bp_entry()};
-  return registry;
+const std::deque<ModelEntry>& model_registry() {
+  return registry().entries;
+}
+
+void register_model(ModelEntry entry) {
+  Registry& r = registry();
+  const std::lock_guard<std::mutex> lock(r.mutex);
+  r.add(std::move(entry));
+}
+
+void register_models(std::vector<ModelEntry> entries) {
+  Registry& r = registry();
+  const std::lock_guard<std::mutex> lock(r.mutex);
+  r.add(std::move(entries));
 }
 
 const ModelEntry& find_model(std::string_view name) {
-  const auto& registry = model_registry();
-  const auto it = std::find_if(registry.begin(), registry.end(),
+  const auto& entries = model_registry();
+  const auto it = std::find_if(entries.begin(), entries.end(),
                                [&](const ModelEntry& e) { return e.name == name; });
-  if (it == registry.end()) {
+  if (it == entries.end()) {
     throw std::invalid_argument("unknown model '" + std::string(name) + "'; valid models: " +
-                                list_names(registry, [](const ModelEntry& e) { return e.name; }));
+                                list_names(entries, [](const ModelEntry& e) { return e.name; }));
   }
   return *it;
 }
@@ -161,6 +120,10 @@ NamedEquilibrium find_equilibrium(const ModelEntry& model, const ParameterValues
         "unknown equilibrium '" + std::string(name) + "' for model '" + model.name +
         "'; valid equilibria: " +
         list_names(equilibria, [](const NamedEquilibrium& e) { return e.name; }));
+  }
+  if (!it->exists) {
+    throw std::invalid_argument("equilibrium '" + it->name + "' of model '" + model.name +
+                                "' does not exist for these parameters: " + it->absent_reason);
   }
   return *it;
 }

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "escape/core/format.hpp"
+
 namespace escape {
 namespace {
 
@@ -18,7 +20,7 @@ SectionPlane make_section(int coordinate, double displacement,
   if (coordinate != 0 && coordinate != 1) {
     throw std::invalid_argument(
         "make_section: the fixed coordinate must be a position (0 or 1), got " +
-        std::to_string(coordinate));
+        format_number(coordinate));
   }
   if (coordinate_names.size() != 4) {
     throw std::invalid_argument("make_section: expected 4 coordinate names");
@@ -33,7 +35,7 @@ SectionPlane make_section(int coordinate, double displacement,
   s.v = 2 + (1 - coordinate);
   s.solved = 2 + coordinate;
   s.free_names = {"d" + coordinate_names[s.u], "d" + coordinate_names[s.v]};
-  s.spec = "d" + coordinate_names[coordinate] + "=" + std::to_string(displacement);
+  s.spec = "d" + coordinate_names[coordinate] + "=" + format_number(displacement);
   return s;
 }
 

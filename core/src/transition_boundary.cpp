@@ -56,7 +56,7 @@ LinearTransitionBoundary::LinearTransitionBoundary(const Linearization& lineariz
     throw std::invalid_argument(
         "LinearTransitionBoundary: H2 is not positive on the stable subspace (smallest "
         "eigenvalue " +
-        std::to_string(eig.eigenvalues()[0]) + "), so {H2 = h} is no ellipsoid");
+        format_number(eig.eigenvalues()[0]) + "), so {H2 = h} is no ellipsoid");
   }
   ellipsoid_map_ = basis * eig.eigenvectors() *
                    (energy / eig.eigenvalues().array()).sqrt().matrix().asDiagonal();

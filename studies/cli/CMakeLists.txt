@@ -18,7 +18,6 @@ target_include_directories(escape_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(escape_cli PUBLIC escape::core escape::manifolds escape::continuation
                                         Boost::program_options
                                         nlohmann_json::nlohmann_json)
-target_compile_definitions(escape_cli PRIVATE ESCAPE_VERSION="${PROJECT_VERSION}")
 escape_set_warnings(escape_cli)
 
 add_executable(escape src/main.cpp)

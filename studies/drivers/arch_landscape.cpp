@@ -28,6 +28,7 @@
 
 #include "escape/core/critical_points.hpp"
 #include "escape/core/equilibrium.hpp"
+#include "escape/core/format.hpp"
 #include "escape/core/linearization.hpp"
 #include "escape/core/models/arch.hpp"
 #include "linear_ball.hpp"
@@ -74,7 +75,7 @@ nlohmann::json run_case(StudyOutput& out, CsvWriter& equilibria, int index, cons
   const double x_max = args["X_max"], y_max = args["Y_max"];
   if (nx < 2 || ny < 2 || !(x_max > 0) || !(y_max > 0)) {
     throw std::invalid_argument("arch_landscape: need nx, ny >= 2 and X_max, Y_max > 0, got nx = " +
-                                std::to_string(nx) + ", ny = " + std::to_string(ny));
+                                format_number(nx) + ", ny = " + format_number(ny));
   }
   auto grid = out.csv(name + "_potential.csv", {"X", "Y", "U"});
   for (int i = 0; i < nx; ++i) {

@@ -47,6 +47,7 @@
 #include <thread>
 #include <vector>
 
+#include "escape/core/format.hpp"
 #include "escape/core/model_registry.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/core/section.hpp"
@@ -190,7 +191,7 @@ void run(const StudyArgs& args) {
         for (const BisectionRay& ray : boundary.rays) {
           if (!ray.ok) {
             throw std::runtime_error(c.name + " at h = " + format_number(row.h) + ": " +
-                                     std::to_string(boundary.summary.rays_failed) +
+                                     format_number(boundary.summary.rays_failed) +
                                      " rays failed; first: " + ray.failure);
           }
         }

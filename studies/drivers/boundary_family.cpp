@@ -60,6 +60,7 @@
 #include <tuple>
 #include <vector>
 
+#include "escape/core/format.hpp"
 #include "escape/core/models/ball_on_surface.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/core/section.hpp"
@@ -91,7 +92,7 @@ Ball make_ball(double omega, double c_d, double inertia) {
   b.parameters.omega = omega;
   b.parameters.c_d = c_d;
   b.parameters.I = inertia;
-  b.parameters.validate();
+  validate_parameters<BallOnSurface>(b.parameters);
   b.system = make_system(BallOnSurface(b.parameters));
   b.saddle = analyze_saddle(*b.system, State::Zero());
   return b;
@@ -206,7 +207,7 @@ Member run_member(int family, int index, const StudyArgs& args, double h, double
   m.json = {
       {"family", family == 0 ? "energy" : "damping"}, {"h", h}, {"c_d", c_d}, {"c_h", c_d / I}};
   if (linear.empty) {
-    throw std::runtime_error("member h = " + std::to_string(h) + ", c_d = " + std::to_string(c_d) +
+    throw std::runtime_error("member h = " + format_number(h) + ", c_d = " + format_number(c_d) +
                              ": the linear trace is empty (" + linear.reason +
                              "); choose members inside the thresholds");
   }

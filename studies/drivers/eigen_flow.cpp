@@ -37,6 +37,7 @@
 #include <string>
 #include <vector>
 
+#include "escape/core/format.hpp"
 #include "escape/core/mcgehee.hpp"
 #include "linear_ball.hpp"
 
@@ -88,7 +89,7 @@ nlohmann::json run_case(StudyOutput& out, const BallCase& ball, double c_factor)
     }
   }
   for (const McGeheeSphere& sphere : spheres) {
-    const std::string n = "_n" + std::to_string(sphere.index);
+    const std::string n = "_n" + format_number(sphere.index);
     curves.push_back({"a_plus" + n, sphere_states(sphere, nf, sphere.a_plus)});
     curves.push_back({"a_minus" + n, sphere_states(sphere, nf, sphere.a_minus)});
   }

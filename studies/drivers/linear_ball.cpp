@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "escape/core/dynamical_system.hpp"
+#include "escape/core/format.hpp"
 #include "escape/core/mcgehee.hpp"
 
 namespace escape::studies {
@@ -29,7 +30,7 @@ BallCase make_ball_case(std::string name, double omega, double c_d, double energ
   ball.parameters.c_d = c_d;
   ball.parameters.I = inertia;
   ball.parameters.damping = BallDamping::kInternal;
-  ball.parameters.validate();
+  validate_parameters<BallOnSurface>(ball.parameters);
   const auto system = make_system(BallOnSurface(ball.parameters));
   ball.linearization = linearize(*system, State::Zero());
   ball.normal_form = compute_normal_form(ball.linearization);
@@ -95,8 +96,8 @@ State normal_state(const BallCase& ball, double q1, double p1, double angle) {
   const double rest = ball.energy - nf.lambda * q1 * p1;
   if (rest < -1e-15 * ball.energy) {
     throw std::invalid_argument(
-        "normal_state: lambda q1 p1 = " + std::to_string(nf.lambda * q1 * p1) +
-        " exceeds h = " + std::to_string(ball.energy));
+        "normal_state: lambda q1 p1 = " + format_number(nf.lambda * q1 * p1) +
+        " exceeds h = " + format_number(ball.energy));
   }
   const double r = std::sqrt(2.0 * std::max(rest, 0.0) / nf.omega_p);
   return nf.from_normal(State(q1, r * std::cos(angle), p1, r * std::sin(angle)));
@@ -226,7 +227,7 @@ std::vector<Orbit> neck_orbits(const BallCase& ball, double c, int steps) {
     const auto& a = sphere.a_plus;
     const State dz = sphere.state_of(a[a.size() / 8], nf);
     add(sample_orbit(ball, "A", dz, 1.6, steps, {},
-                     "stable asymptotic, from a+ on n" + std::to_string(sphere.index)),
+                     "stable asymptotic, from a+ on n" + format_number(sphere.index)),
         LinearOutcome::kAsymptotic);
   }
   // Unstable asymptotic orbits, leaving the saddle (the periodic orbit without damping).

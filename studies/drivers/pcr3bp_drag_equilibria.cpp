@@ -34,6 +34,7 @@
 
 #include "escape/continuation/equilibrium_family.hpp"
 #include "escape/core/equilibrium.hpp"
+#include "escape/core/format.hpp"
 #include "escape/core/models/pcr3bp.hpp"
 #include "linear_ball.hpp"
 
@@ -144,7 +145,7 @@ void run(const StudyArgs& args) {
       if (c_h <= c_h_max) quoted.push_back(quoted_point(mu, family, c_h));
     }
     const ContinuationSummary& s = branch.summary;
-    meta_branches.push_back({{"name", "L" + std::to_string(which)},
+    meta_branches.push_back({{"name", "L" + format_number(which)},
                              {"stop_reason", to_string(s.stop_reason)},
                              {"message", s.message},
                              {"steps", s.steps},

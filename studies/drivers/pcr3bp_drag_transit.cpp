@@ -48,6 +48,7 @@
 
 #include "escape/core/configuration_region.hpp"
 #include "escape/core/flow.hpp"
+#include "escape/core/format.hpp"
 #include "escape/core/model_registry.hpp"
 #include "escape/core/normal_form.hpp"
 #include "escape/core/saddle.hpp"
@@ -268,7 +269,7 @@ void run(const StudyArgs& args) {
   if (transit.summary.rays_failed > 0) {
     for (const auto& ray : transit.rays) {
       if (!ray.ok) {
-        throw std::runtime_error(std::to_string(transit.summary.rays_failed) +
+        throw std::runtime_error(format_number(transit.summary.rays_failed) +
                                  " rays of the nonlinear region failed; first (angle " +
                                  format_number(ray.angle) + "): " + ray.failure);
       }

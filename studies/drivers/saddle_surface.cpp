@@ -70,7 +70,7 @@ int run(int argc, char** argv) {
   const escape::ModelEntry& entry = escape::find_model("ball");
   const escape::ParameterValues values =
       escape::resolve_parameters(entry.name, entry.parameters, overrides);
-  const escape::BallOnSurface model(escape::BallParameters::from(values));
+  const escape::BallOnSurface model(escape::parameters_from<escape::BallOnSurface>(values));
 
   escape::studies::StudyOutput out("saddle_surface", directory);
   auto csv = out.csv("surface.csv", {"x", "y", "z"});

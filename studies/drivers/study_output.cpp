@@ -10,6 +10,8 @@
 #include <utility>
 #include <variant>
 
+#include "escape/core/format.hpp"
+
 namespace escape::studies {
 namespace {
 
@@ -76,9 +78,9 @@ CsvWriter::CsvWriter(const std::filesystem::path& path, std::vector<std::string>
 template <class It>
 void CsvWriter::write_row(It begin, It end, std::size_t count) {
   if (count != header_.size()) {
-    throw std::invalid_argument("CsvWriter: row " + std::to_string(rows_ + 1) + " of " +
-                                path_.string() + " has " + std::to_string(count) +
-                                " values, the header has " + std::to_string(header_.size()));
+    throw std::invalid_argument("CsvWriter: row " + format_number(rows_ + 1) + " of " +
+                                path_.string() + " has " + format_number(count) +
+                                " values, the header has " + format_number(header_.size()));
   }
   bool first = true;
   for (It it = begin; it != end; ++it) {

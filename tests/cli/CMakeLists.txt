@@ -12,7 +12,9 @@ escape_add_test(cli_tests
     linearize_command_test.cpp
     lyapunov_command_test.cpp
     models_command_test.cpp
+    plugin_test.cpp
     transition_command_test.cpp
   LIBS escape_cli escape::core)
-target_compile_definitions(cli_tests PRIVATE ESCAPE_EXE="$<TARGET_FILE:escape>")
-add_dependencies(cli_tests escape)
+target_compile_definitions(cli_tests PRIVATE ESCAPE_EXE="$<TARGET_FILE:escape>"
+                                             ${ESCAPE_TEST_PLUGIN_DEFINITIONS})
+add_dependencies(cli_tests escape test_plugins)

@@ -25,15 +25,10 @@ struct TiltedWell {
   };
   explicit TiltedWell(double tilt) : parameters_{tilt} {}
   Parameters parameters() const { return parameters_; }
-  bool is_conservative() const { return true; }
   template <class T>
   T hamiltonian(const Vector2T<T>& q, const Vector2T<T>& p) const {
     return 0.5 * p.dot(p) - 0.5 * q[0] * q[0] + 0.25 * q[0] * q[0] * q[0] * q[0] +
            parameters_.tilt * q[0] + 0.5 * q[1] * q[1];
-  }
-  template <class T>
-  Vector2T<T> generalized_force(const Vector2T<T>&, const Vector2T<T>&) const {
-    return Vector2T<T>(T(0.0), T(0.0));
   }
 
  private:

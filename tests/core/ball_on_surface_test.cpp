@@ -100,8 +100,8 @@ TEST(BallOnSurface, VectorFieldReproducesTheLagrangeEquations) {
 }
 
 TEST(BallOnSurface, ConservativeExactlyWhenUndamped) {
-  EXPECT_TRUE(BallOnSurface(ball(1.0, 0.0)).is_conservative());
-  EXPECT_FALSE(BallOnSurface(ball(1.0, 0.1)).is_conservative());
+  EXPECT_TRUE(make_system(BallOnSurface(ball(1.0, 0.0)))->is_conservative());
+  EXPECT_FALSE(make_system(BallOnSurface(ball(1.0, 0.1)))->is_conservative());
 }
 
 TEST(BallOnSurface, BadParametersAreRejectedNamingTheValue) {

@@ -10,16 +10,9 @@ namespace {
 
 // A particle pushed by a constant force: H = |p|^2 / 2 + x. It has no equilibrium.
 struct ConstantForce {
-  struct Parameters {};
-  Parameters parameters() const { return {}; }
-  bool is_conservative() const { return true; }
   template <class T>
   T hamiltonian(const Vector2T<T>& q, const Vector2T<T>& p) const {
     return 0.5 * p.dot(p) + q[0];
-  }
-  template <class T>
-  Vector2T<T> generalized_force(const Vector2T<T>&, const Vector2T<T>&) const {
-    return Vector2T<T>(T(0.0), T(0.0));
   }
 };
 

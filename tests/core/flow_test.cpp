@@ -18,32 +18,18 @@ namespace {
 
 // Two uncoupled oscillators of frequencies 1 and 2: q1 = cos t, q2 = 0.5 cos 2t.
 struct Oscillators {
-  struct Parameters {};
-  Parameters parameters() const { return {}; }
-  bool is_conservative() const { return true; }
   template <class T>
   T hamiltonian(const Vector2T<T>& q, const Vector2T<T>& p) const {
     return 0.5 * p.dot(p) + 0.5 * q[0] * q[0] + 2.0 * q[1] * q[1];
-  }
-  template <class T>
-  Vector2T<T> generalized_force(const Vector2T<T>&, const Vector2T<T>&) const {
-    return Vector2T<T>(T(0.0), T(0.0));
   }
 };
 
 // Kepler attraction towards the origin: a radial orbit falls into the singularity.
 struct Kepler {
-  struct Parameters {};
-  Parameters parameters() const { return {}; }
-  bool is_conservative() const { return true; }
   template <class T>
   T hamiltonian(const Vector2T<T>& q, const Vector2T<T>& p) const {
     using std::sqrt;
     return 0.5 * p.dot(p) - 1.0 / sqrt(q.dot(q));
-  }
-  template <class T>
-  Vector2T<T> generalized_force(const Vector2T<T>&, const Vector2T<T>&) const {
-    return Vector2T<T>(T(0.0), T(0.0));
   }
 };
 

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "escape/core/equilibrium.hpp"
+#include "escape/core/models/arch.hpp"
+#include "escape/core/register_model.hpp"
 
 namespace escape {
 namespace {
@@ -37,8 +39,71 @@ TEST(ModelRegistry, UnknownNamesListTheValidOnes) {
 
 TEST(ModelRegistry, InvalidParametersAreRejectedWhenBuilding) {
   const ModelEntry& ball = find_model("ball");
-  const auto values = resolve_parameters(ball.name, ball.parameters, {{"I", "0"}});
-  EXPECT_THROW(ball.make_system(values), std::invalid_argument);
+  EXPECT_THROW(resolve_parameters(ball.name, ball.parameters, {{"I", "0"}}), std::invalid_argument);
+  ParameterValues values = ball.resolve();
+  std::vector<std::pair<std::string, ParameterValue>> entries = values.entries();
+  for (auto& [name, value] : entries) {
+    if (name == "I") value = 0.0;
+  }
+  EXPECT_THROW(ball.make_system(ParameterValues(entries)), std::invalid_argument);
+}
+
+// A model compiled into the program, registered from user code.
+struct TestWell {
+  struct Parameters {
+    double k = 2.0;
+  };
+  static constexpr int degrees_of_freedom = 2;
+  Parameters parameters;
+  template <class T>
+  T hamiltonian(const Vector2T<T>& q, const Vector2T<T>& p) const {
+    return 0.5 * p.dot(p) + 0.5 * parameters.k * (q[1] * q[1] - q[0] * q[0]);
+  }
+  static ModelDescription<TestWell> describe() {
+    ModelDescription<TestWell> d("test_well", "a quadratic saddle");
+    d.coordinates = {"u", "v", "pu", "pv"};
+    d.parameters.real("k", &Parameters::k, "1", "curvature").greater_than(0.0);
+    d.equilibrium("origin", "the saddle", State::Zero());
+    return d;
+  }
+};
+
+TEST(ModelRegistry, UserCodeRegistersAModelOnceAndOnlyOnce) {
+  register_model<TestWell>();
+  const ModelEntry& well = find_model("test_well");
+  EXPECT_EQ(well.origin, "built-in");
+  EXPECT_EQ(well.degrees_of_freedom, 2);
+  EXPECT_TRUE(well.make_system(well.resolve())->is_conservative());
+  EXPECT_THROW(well.resolve({{"k", "-1"}}), std::invalid_argument);
+  try {
+    register_model<TestWell>();
+    FAIL() << "a second model named test_well was accepted";
+  } catch (const DuplicateModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("'test_well'"), std::string::npos) << e.what();
+  }
+  ModelEntry malformed = make_model_entry<TestWell>();
+  malformed.name = "malformed";
+  malformed.coordinate_names.pop_back();
+  EXPECT_THROW(register_model(malformed), std::invalid_argument);
+}
+
+TEST(ModelRegistry, KnownEquilibriaThatDoNotExistSayWhy) {
+  const ModelEntry& arch = find_model("arch");
+  const auto low = arch.resolve({{"N_T", "100"}});
+  const auto equilibria = arch.equilibria(low);
+  ASSERT_EQ(equilibria.size(), 5u) << "every named equilibrium is listed";
+  try {
+    find_equilibrium(arch, low, "S1");
+    FAIL() << "S1 exists at N_T = 100?";
+  } catch (const std::invalid_argument& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("equilibrium 'S1' of model 'arch' does not exist for these parameters"),
+              std::string::npos)
+        << message;
+    EXPECT_NE(message.find("N_T = 100 N"), std::string::npos) << message;
+    EXPECT_EQ(message.find("unknown"), std::string::npos) << message;
+  }
+  EXPECT_NO_THROW(find_equilibrium(arch, low, "W1"));
 }
 
 }  // namespace

@@ -1,29 +1,45 @@
 # Package and end-to-end tests (plain CTest, no GoogleTest):
 #   package.install_consumer      install the project into a fresh prefix, then build and run
 #                                 the out-of-tree consumer in consumer/ (the README example)
-#   package.readme_example        the README shows consumer/ verbatim
+#   package.install_user_model    install the project into a fresh prefix, build the model
+#                                 plugin of examples/user_model/ against it, and run the
+#                                 installed escape's linearize, transition and boundary on it
+#   package.readme_example        the README shows consumer/ and the user model verbatim
 #   study.<study>.run             each study driver writes its CSV + meta.json (scratch dir)
 #   study.<study>.files           meta.json and every file it lists exist and are non-empty
 #   study.<study>.plot            the plot script renders the figure(s) from those files
 
-add_test(NAME package.install_consumer
-  COMMAND ${CMAKE_COMMAND}
-    -DESCAPE_BINARY_DIR=${PROJECT_BINARY_DIR}
-    -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
-    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-work
-    -DCONFIG=$<CONFIG>
-    -DGENERATOR=${CMAKE_GENERATOR}
-    -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}
-    -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
-    -DCXX_FLAGS=${CMAKE_CXX_FLAGS}
-    -DEXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
-set_tests_properties(package.install_consumer PROPERTIES TIMEOUT 600 LABELS package)
+# escape_add_install_test(<name> <project dir> <check script>): install the project into a
+# fresh prefix, build <project dir> against it and run <check script> (run_consumer.cmake).
+function(escape_add_install_test name project check)
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND}
+      -DESCAPE_BINARY_DIR=${PROJECT_BINARY_DIR}
+      -DCONSUMER_SOURCE_DIR=${project}
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/${name}-work
+      -DCONFIG=$<CONFIG>
+      -DGENERATOR=${CMAKE_GENERATOR}
+      -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}
+      -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+      -DCXX_FLAGS=${CMAKE_CXX_FLAGS}
+      -DEXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}
+      -DCHECK=${check}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
+  # Each installs into its own prefix; one at a time keeps the load down.
+  set_tests_properties(${name} PROPERTIES TIMEOUT 600 LABELS package RUN_SERIAL TRUE)
+endfunction()
+
+escape_add_install_test(package.install_consumer ${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                        ${CMAKE_CURRENT_SOURCE_DIR}/check_saddle_example.cmake)
+if(ESCAPE_BUILD_STUDIES)  # the check runs the installed escape
+  escape_add_install_test(package.install_user_model ${PROJECT_SOURCE_DIR}/examples/user_model
+                          ${CMAKE_CURRENT_SOURCE_DIR}/check_user_model.cmake)
+endif()
 
 add_test(NAME package.readme_example
   COMMAND ${CMAKE_COMMAND}
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-    "-DFILES=tests/package/consumer/CMakeLists.txt$<SEMICOLON>tests/package/consumer/main.cpp"
+    "-DFILES=tests/package/consumer/CMakeLists.txt$<SEMICOLON>tests/package/consumer/main.cpp$<SEMICOLON>examples/user_model/quartic_saddle.cpp$<SEMICOLON>examples/user_model/CMakeLists.txt"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_readme_example.cmake)
 set_tests_properties(package.readme_example PROPERTIES LABELS package)
 

@@ -4,10 +4,13 @@
 #
 #   cmake -DESCAPE_BINARY_DIR=... -DCONSUMER_SOURCE_DIR=... -DWORK_DIR=... -DCONFIG=...
 #         -DGENERATOR=... [-DMAKE_PROGRAM=...] -DCXX_COMPILER=... [-DCXX_FLAGS=...]
-#         [-DEXE_LINKER_FLAGS=...] -P run_consumer.cmake
+#         [-DEXE_LINKER_FLAGS=...] -DCHECK=<script> -P run_consumer.cmake
+#
+# CHECK is included after the build, with `prefix`, `build` and run_step() defined, and
+# checks what the project built.
 cmake_minimum_required(VERSION 3.22)
 
-foreach(var ESCAPE_BINARY_DIR CONSUMER_SOURCE_DIR WORK_DIR CONFIG GENERATOR CXX_COMPILER)
+foreach(var ESCAPE_BINARY_DIR CONSUMER_SOURCE_DIR WORK_DIR CONFIG GENERATOR CXX_COMPILER CHECK)
   if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
     message(FATAL_ERROR "run_consumer.cmake: -D${var}=... is required")
   endif()
@@ -60,12 +63,4 @@ message(STATUS "escape_DIR = ${escape_dir}")
 message(STATUS "building the consumer project")
 run_step(build "${CMAKE_COMMAND}" --build "${build}" --config "${CONFIG}")
 
-set(exe "${build}/saddle_example")
-if(NOT EXISTS "${exe}" AND EXISTS "${build}/${CONFIG}/saddle_example")
-  set(exe "${build}/${CONFIG}/saddle_example")  # multi-config generators
-endif()
-run_step(run "${exe}")
-message(STATUS "saddle_example says:\n${step_output}")
-if(NOT step_output MATCHES "lambda = [0-9.eE+-]+, omega_p = [0-9.eE+-]+")
-  message(FATAL_ERROR "package test: unexpected output of saddle_example:\n${step_output}")
-endif()
+include("${CHECK}")

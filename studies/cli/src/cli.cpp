@@ -5,20 +5,22 @@
 #include <string_view>
 
 #include "escape/cli/command.hpp"
-
-#ifndef ESCAPE_VERSION
-#define ESCAPE_VERSION "unknown"
-#endif
+#include "escape/core/model_plugin.hpp"
+#include "escape/core/version.hpp"
 
 namespace escape::cli {
 namespace {
 
 void print_usage(std::ostream& out) {
-  out << "usage: escape <command> [options]\n"
+  out << "usage: escape [--plugin FILE]... <command> [options]\n"
          "       escape <command> --help\n"
          "       escape --help | --version\n"
          "\n"
          "Escape and transition dynamics across index-1 saddles (Zhong & Ross).\n"
+         "\n"
+         "  --plugin FILE  load the models of a model plugin (a shared library built with the\n"
+         "                 CMake function escape_add_model) before running the command;\n"
+         "                 repeatable\n"
          "\n"
          "Commands:\n";
   std::size_t width = 0;
@@ -38,27 +40,55 @@ void report(std::ostream& err, std::string_view message) {
   err << "escape: error: " << message << "\n";
 }
 
+// Loads the plugins of the leading `--plugin FILE` / `--plugin=FILE` arguments and returns
+// the index of the first argument after them. A missing file is a usage error; a file that
+// is refused is a failure (PluginError).
+std::size_t load_plugins(const std::vector<std::string>& args) {
+  std::size_t i = 0;
+  while (i < args.size()) {
+    std::string path;
+    if (args[i] == "--plugin") {
+      if (i + 1 >= args.size()) throw UsageError("--plugin needs a file");
+      path = args[i + 1];
+      i += 2;
+    } else if (args[i].rfind("--plugin=", 0) == 0) {
+      path = args[i].substr(9);
+      i += 1;
+    } else {
+      break;
+    }
+    try {
+      load_model_plugin(path);
+    } catch (const PluginError& e) {
+      if (e.failure() == PluginFailure::kNotFound) throw UsageError(e.what());
+      throw;
+    }
+  }
+  return i;
+}
+
 }  // namespace
 
 int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   std::string command_name;  // set once the command is known, for the usage hint
   try {
-    if (args.empty()) {
+    const std::size_t start = load_plugins(args);
+    if (start == args.size()) {
       report(err, "no command given");
       print_usage(err);
       return kExitUsage;
     }
-    const std::string& first = args.front();
-    if (first == "--help" || first == "-h" || (first == "help" && args.size() == 1)) {
+    const std::string& first = args[start];
+    if (first == "--help" || first == "-h" || (first == "help" && args.size() == start + 1)) {
       print_usage(out);
       return kExitSuccess;
     }
     if (first == "--version") {
-      out << "escape " << ESCAPE_VERSION << "\n";
+      out << "escape " << kVersion << "\n";
       return kExitSuccess;
     }
     if (first == "help") {  // escape help <command> == escape <command> --help
-      const Command& command = find_command(args[1]);
+      const Command& command = find_command(args[start + 1]);
       command_name = command.name;
       const std::vector<std::string> help = {"--help"};
       return command.run(CommandContext{command, help, out, err});
@@ -68,7 +98,14 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     }
     const Command& command = find_command(first);
     command_name = command.name;
-    const std::vector<std::string> rest(args.begin() + 1, args.end());
+    const std::vector<std::string> rest(args.begin() + static_cast<std::ptrdiff_t>(start) + 1,
+                                        args.end());
+    for (const std::string& arg : rest) {
+      if (arg == "--plugin" || arg.rfind("--plugin=", 0) == 0) {
+        throw UsageError("--plugin goes before the command: escape --plugin FILE " +
+                         std::string(command.name) + " ...");
+      }
+    }
     return command.run(CommandContext{command, rest, out, err});
   } catch (const UsageError& e) {
     report(err, e.what());

@@ -1,7 +1,8 @@
 // escape continue: follow a named equilibrium of a model in one of its real parameters by
 // pseudo-arclength continuation, printing the branch (CSV, or JSON with --json). Every point
-// has the saddle's lambda, omega_p (empty / null where it is no index-1 saddle); for the
-// PCR3BP also b1, b2, b3 of the effective quadratic Hamiltonian.
+// has the saddle's lambda, omega_p (empty / null where it is no index-1 saddle) and the
+// model's named quantities of an equilibrium (for the PCR3BP b1, b2, b3 of the effective
+// quadratic Hamiltonian).
 
 #include <algorithm>
 #include <cmath>
@@ -18,9 +19,44 @@
 #include "escape/continuation/equilibrium_family.hpp"
 #include "escape/core/equilibrium.hpp"
 #include "escape/core/format.hpp"
-#include "escape/core/models/pcr3bp.hpp"
 
 namespace escape::cli {
+
+namespace {
+
+// The parameter can be varied from `start` towards `target` at all: no preset fixes it, the
+// target is in its range, and the model accepts a value just off the start (it does not,
+// e.g., for the PCR3BP's c_h with drag = none). Otherwise the model's own reason is the
+// error, instead of a branch that stops at its first point.
+void check_continuable(const ModelEntry& entry, const ParameterValues& values,
+                       const std::string& parameter, double start, double target) {
+  if (const auto preset = preset_setting(entry.parameters, values, parameter)) {
+    throw std::invalid_argument("--param " + parameter + ": " + parameter + " is set by " +
+                                *preset + "; choose a preset that leaves it free to vary it");
+  }
+  const ParameterSpec& spec =
+      *std::find_if(entry.parameters.begin(), entry.parameters.end(),
+                    [&](const ParameterSpec& p) { return p.name == parameter; });
+  try {
+    check_parameter(entry.name, spec, target);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("--to " + format_number(target) + " is outside the range of " +
+                                parameter + ": " + e.what());
+  }
+  const double nearby = start + 1e-6 * (target - start);
+  std::vector<std::pair<std::string, ParameterValue>> moved = values.entries();
+  for (auto& [name, value] : moved) {
+    if (name == parameter) value = nearby;
+  }
+  try {
+    entry.make_system(ParameterValues(std::move(moved)));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("--param " + parameter + " cannot be varied from " +
+                                format_number(start) + ": " + e.what());
+  }
+}
+
+}  // namespace
 
 int run_continue(const CommandContext& context) {
   ModelArguments model;
@@ -73,6 +109,7 @@ int run_continue(const CommandContext& context) {
   }
   auto settings = parse_settings(model.settings);
   const ModelEntry& entry = *setup.entry;
+  check_continuable(entry, setup.values, parameter, start, target);
   const auto parameters_at = [&entry, settings, parameter](double s) {
     auto values = settings;
     std::ostringstream text;
@@ -98,13 +135,12 @@ int run_continue(const CommandContext& context) {
   options.continuation.parameter_max = upper;
   EquilibriumBranch family = continue_equilibrium(system_at, first.state, start, target, options);
   family.branch.state_names = entry.coordinate_names;
-  if (entry.name == "pcr3bp") {
-    // The effective quadratic Hamiltonian's coefficients along the branch (appendix A.4).
-    add_point_quantities(family, {"b1", "b2", "b3"}, [&parameters_at](const State& z, double s) {
-      const double mu = Pcr3bpParameters::from(parameters_at(s)).mu;
-      const auto b = Pcr3bp::quadratic_coefficients(mu, z[0], z[1]);
-      return std::optional<std::vector<double>>(std::vector<double>{b.b1, b.b2, b.b3});
-    });
+  if (entry.quantities) {
+    // The model's named quantities of an equilibrium (the PCR3BP's b1, b2, b3), per point.
+    add_point_quantities(
+        family, entry.quantity_names, [&entry, &parameters_at](const State& z, double s) {
+          return std::optional<std::vector<double>>(entry.quantities(parameters_at(s), z));
+        });
   }
   if (json) {
     Json out = Json::object();

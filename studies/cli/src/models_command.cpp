@@ -30,7 +30,16 @@ std::string value_text(const ParameterValue& value) {
 }
 
 ParameterValues default_values(const ModelEntry& entry) {
-  return resolve_parameters(entry.name, entry.parameters, std::map<std::string, std::string>{});
+  return entry.resolve();
+}
+
+// The values a preset choice sets, e.g. "mu = 0.01215"; "" for none.
+std::string preset_text(const ParameterPreset& preset) {
+  std::string out;
+  for (const auto& [name, value] : preset.values) {
+    out += (out.empty() ? "" : ", ") + name + " = " + format_number(value);
+  }
+  return out;
 }
 
 Json model_json(const ModelEntry& entry) {
@@ -45,19 +54,36 @@ Json model_json(const ModelEntry& entry) {
     if (spec.is_choice()) {
       item["choices"] = spec.choices;
     }
+    if (spec.range.bounded()) {
+      item["range"] = spec.range.text();
+    }
+    if (spec.is_preset()) {
+      Json presets = Json::object();
+      for (const ParameterPreset& preset : spec.presets) {
+        Json values = Json::object();
+        for (const auto& [name, value] : preset.values) values[name] = value;
+        presets[preset.choice] = std::move(values);
+      }
+      item["presets"] = std::move(presets);
+    }
     parameters.push_back(std::move(item));
   }
   Json equilibria = Json::array();
   for (const NamedEquilibrium& equilibrium : entry.equilibria(default_values(entry))) {
-    equilibria.push_back(Json{
-        {"name", equilibrium.name},
-        {"description", equilibrium.description},
-        {"guess", json_matrix(equilibrium.guess)},
-    });
+    Json item{{"name", equilibrium.name}, {"description", equilibrium.description}};
+    if (equilibrium.exists) {
+      item["guess"] = json_matrix(equilibrium.guess);
+    } else {
+      item["guess"] = nullptr;
+      item["absent"] = equilibrium.absent_reason;
+    }
+    equilibria.push_back(std::move(item));
   }
   return Json{
       {"name", entry.name},
       {"summary", entry.summary},
+      {"origin", entry.origin},
+      {"degrees_of_freedom", entry.degrees_of_freedom},
       {"coordinates", entry.coordinate_names},
       {"parameters", std::move(parameters)},
       {"equilibria", std::move(equilibria)},
@@ -66,15 +92,21 @@ Json model_json(const ModelEntry& entry) {
 
 void write_model_text(std::ostream& out, const ModelEntry& entry) {
   out << entry.name << ": " << entry.summary << "\n";
+  if (entry.origin != "built-in") out << "  from: " << entry.origin << "\n";
   out << "  coordinates: " << join(entry.coordinate_names, ", ") << "\n";
-  out << "  parameters (name = default [unit] or {choices}):\n";
+  out << "  parameters (name = default [unit] or {choices}, allowed range):\n";
   std::vector<std::array<std::string, 4>> rows;  // name, default, unit, description
   for (const ParameterSpec& spec : entry.parameters) {
     // (Appending, not "{" + text + "}": GCC 12 warns falsely about the latter, -Wrestrict.)
     std::string kind(spec.is_choice() ? "{" : "[");
     kind += spec.is_choice() ? join(spec.choices, ", ") : spec.unit;
     kind += spec.is_choice() ? "}" : "]";
-    rows.push_back({spec.name, value_text(spec.default_value), kind, spec.description});
+    std::string description = spec.description;
+    if (spec.range.bounded()) description = spec.range.text() + "; " + description;
+    for (const ParameterPreset& preset : spec.presets) {
+      if (!preset.values.empty()) description += "; " + preset.choice + ": " + preset_text(preset);
+    }
+    rows.push_back({spec.name, value_text(spec.default_value), kind, description});
   }
   std::array<std::size_t, 3> width{};
   for (const auto& row : rows) {
@@ -91,7 +123,10 @@ void write_model_text(std::ostream& out, const ModelEntry& entry) {
   }
   out << "  equilibria:\n";
   for (const NamedEquilibrium& equilibrium : entry.equilibria(default_values(entry))) {
-    out << "    " << equilibrium.name << ": " << equilibrium.description << "\n";
+    out << "    " << equilibrium.name << ": " << equilibrium.description
+        << (equilibrium.exists ? ""
+                               : " (absent at the defaults: " + equilibrium.absent_reason + ")")
+        << "\n";
   }
 }
 

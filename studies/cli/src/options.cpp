@@ -137,15 +137,14 @@ ModelSetup setup_model(const ModelArguments& arguments) {
   ModelSetup setup;
   setup.entry = &find_model(arguments.model);
   const ModelEntry& entry = *setup.entry;
-  setup.values =
-      resolve_parameters(entry.name, entry.parameters, parse_settings(arguments.settings));
+  setup.values = entry.resolve(parse_settings(arguments.settings));
   setup.system = entry.make_system(setup.values);
   if (arguments.equilibrium.empty()) {
     const auto equilibria = entry.equilibria(setup.values);
     if (equilibria.empty()) {
       throw std::invalid_argument("model '" + entry.name + "' has no named equilibria");
     }
-    setup.equilibrium = equilibria.front();
+    setup.equilibrium = find_equilibrium(entry, setup.values, equilibria.front().name);
   } else {
     setup.equilibrium = find_equilibrium(entry, setup.values, arguments.equilibrium);
   }

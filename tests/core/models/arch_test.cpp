@@ -431,11 +431,14 @@ TEST(ArchModel, RegistryEntryBuildsTheModel) {
   const Equilibrium eq = solve_equilibrium(*system, s2.guess);
   EXPECT_LT((eq.state - s2.guess).norm(), 1e-12);
   const auto ss = resolve_parameters(arch.name, arch.parameters, {{"ends", "simply-supported"}});
-  EXPECT_EQ(ArchParameters::from(ss).ends, ArchEnds::kSimplySupported);
+  EXPECT_EQ(parameters_from<ShallowArch>(ss).ends, ArchEnds::kSimplySupported);
   EXPECT_EQ(arch.equilibria(ss).size(), 5u);
   // Below the second Euler load there are no saddles: W1, W2, H remain.
   const auto low = resolve_parameters(arch.name, arch.parameters, {{"N_T", "100"}});
-  EXPECT_EQ(arch.equilibria(low).size(), 3u);
+  int existing = 0;
+  for (const NamedEquilibrium& e : arch.equilibria(low)) existing += e.exists ? 1 : 0;
+  EXPECT_EQ(existing, 3);
+  EXPECT_EQ(arch_equilibria(parameters_from<ShallowArch>(low)).size(), 3u);
 }
 
 TEST(ArchModel, BadParametersAreRejectedNamingTheValue) {

@@ -74,7 +74,7 @@ TEST(CriticalPoints, ArchHasTwoWellsTwoSaddlesAndAHilltop) {
   for (const Case& c : cases) {
     const ParameterValues values = values_of(arch, c.overrides);
     SCOPED_TRACE(testing::PrintToString(c.overrides));
-    const PositionBox b = arch_box(ArchParameters::from(values));
+    const PositionBox b = arch_box(parameters_from<ShallowArch>(values));
     const CriticalPointsResult r = critical_points(arch, values, b);
     expect_arch_landscape(r, c.damped);
     // The same points from the bare system (no names).
@@ -125,7 +125,7 @@ TEST(CriticalPoints, Pcr3bpHasFiveLagrangePoints) {
     for (const char* name : {"L4", "L5"}) {
       EXPECT_EQ(r.named(name).type, CriticalPointType::kCenterCenter) << name;
     }
-    const double mu = Pcr3bpParameters::from(values).mu;
+    const double mu = parameters_from<Pcr3bp>(values).mu;
     EXPECT_NEAR(r.named("L4").state[0], 0.5 - mu, 1e-12);
     EXPECT_NEAR(r.named("L4").state[1], std::sqrt(3.0) / 2, 1e-12);
     EXPECT_EQ(r.points.front().name, "L3");

@@ -361,7 +361,7 @@ TEST(Pcr3bpModel, ParametersPresetsAndValidation) {
   const ModelEntry& entry = find_model("pcr3bp");
   EXPECT_EQ(entry.coordinate_names, (std::vector<std::string>{"x", "y", "px", "py"}));
   auto params = [&](std::map<std::string, std::string> overrides) {
-    return Pcr3bpParameters::from(resolve_parameters(entry.name, entry.parameters, overrides));
+    return parameters_from<Pcr3bp>(resolve_parameters(entry.name, entry.parameters, overrides));
   };
   EXPECT_EQ(params({}).mu, kSunJupiterMu);
   EXPECT_EQ(params({{"preset", "earth-moon"}}).mu, kEarthMoonMu);
@@ -379,13 +379,13 @@ TEST(Pcr3bpModel, ParametersPresetsAndValidation) {
     }
     return std::string();
   };
-  EXPECT_NE(message(pcr3bp(0.0)).find("mu must be in (0, 1/2]"), std::string::npos);
+  EXPECT_NE(message(pcr3bp(0.0)).find("mu must be in (0, 0.5]"), std::string::npos);
   EXPECT_NE(message(pcr3bp(0.6)).find("0.6"), std::string::npos);
   EXPECT_EQ(message(pcr3bp(0.5)), "");
   EXPECT_NE(message(pcr3bp(0.01, Pcr3bpDrag::kExternal, -0.1)).find("c_h"), std::string::npos);
   EXPECT_NE(message(pcr3bp(0.01, Pcr3bpDrag::kNone, 0.1)).find("drag = none"), std::string::npos);
-  EXPECT_TRUE(Pcr3bp(pcr3bp(0.01, Pcr3bpDrag::kExternal, 0.0)).is_conservative());
-  EXPECT_FALSE(Pcr3bp(pcr3bp(0.01, Pcr3bpDrag::kInternal, 0.1)).is_conservative());
+  EXPECT_TRUE(make_system(Pcr3bp(pcr3bp(0.01, Pcr3bpDrag::kExternal, 0.0)))->is_conservative());
+  EXPECT_FALSE(make_system(Pcr3bp(pcr3bp(0.01, Pcr3bpDrag::kInternal, 0.1)))->is_conservative());
 
   // Named equilibria: L1..L5, the collinear ones moved by the solver under external drag.
   const auto values =

@@ -223,8 +223,8 @@ TEST(ShipModel, BadParametersAreRejectedNamingTheValue) {
   EXPECT_NE(message(ship(1.0, 0.1, -1.0)).find("c_2 must be >= 0, got -1"), std::string::npos)
       << message(ship(1.0, 0.1, -1.0));
   EXPECT_NE(message(ship(std::nan(""))).find("R"), std::string::npos);
-  EXPECT_TRUE(ShipRollPitch(ship(1.0)).is_conservative());
-  EXPECT_FALSE(ShipRollPitch(ship(1.0, 0.0, 0.1)).is_conservative());
+  EXPECT_TRUE(make_system(ShipRollPitch(ship(1.0)))->is_conservative());
+  EXPECT_FALSE(make_system(ShipRollPitch(ship(1.0, 0.0, 0.1)))->is_conservative());
 }
 
 }  // namespace

@@ -11,8 +11,7 @@
 int main() {
   const escape::ModelEntry& ball = escape::find_model("ball");
   const std::map<std::string, std::string> overrides = {{"omega", "1"}};
-  const escape::ParameterValues values =
-      escape::resolve_parameters(ball.name, ball.parameters, overrides);
+  const escape::ParameterValues values = ball.resolve(overrides);
   const auto system = ball.make_system(values);
 
   const escape::State guess = escape::find_equilibrium(ball, values, "saddle").guess;

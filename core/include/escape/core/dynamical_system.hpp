@@ -29,6 +29,8 @@ class DynamicalSystem {
   virtual Eigen::Vector2d generalized_force(const State& z) const = 0;
   // d(0, Q)/dz: the 4x4 Jacobian of the non-conservative part of the vector field.
   virtual Matrix4 force_jacobian(const State& z) const = 0;
+  // Q vanishes identically for this system's parameters (derived from the model's Q, see
+  // ModelSystem), so the flow conserves H.
   virtual bool is_conservative() const = 0;
 
   // f(z) = J grad H(z) + (0, Q(z)).
@@ -42,10 +44,33 @@ class DynamicalSystem {
   virtual FieldAndJacobian vector_field_with_jacobian(const State& z) const;
 };
 
+// Whether Q(q, p) vanishes identically for the model's parameters: no force declared, or
+// the force evaluated with the state as unknowns (autodiff::Structural) is exactly zero.
+// A force that branches on the state, or divides by it, counts as present.
+template <HamiltonianModel M>
+bool force_vanishes(const M& model) {
+  if constexpr (!DeclaresGeneralizedForce<M>) {
+    return true;
+  } else {
+    static_assert(GenericGeneralizedForce<M>,
+                  "generalized_force must be a template in the scalar type T (it is evaluated "
+                  "with double, autodiff::Dual and autodiff::Structural)");
+    using S = autodiff::Structural;
+    const Vector2T<S> q(S::unknown(), S::unknown());
+    const Vector2T<S> p(S::unknown(), S::unknown());
+    try {
+      const Vector2T<S> force = model.generalized_force(q, p);
+      return force[0].is_zero() && force[1].is_zero();
+    } catch (const autodiff::UndecidableComparison&) {
+      return false;
+    }
+  }
+}
+
 template <HamiltonianModel M>
 class ModelSystem final : public DynamicalSystem {
  public:
-  explicit ModelSystem(M model) : model_(std::move(model)) {}
+  explicit ModelSystem(M model) : model_(std::move(model)), conservative_(force_vanishes(model_)) {}
 
   const M& model() const { return model_; }
 
@@ -59,16 +84,23 @@ class ModelSystem final : public DynamicalSystem {
     return autodiff::hessian(hamiltonian_of_state(), z);
   }
   Eigen::Vector2d generalized_force(const State& z) const override {
-    return model_.generalized_force(Vector2T<double>(z.head<2>()), Vector2T<double>(z.tail<2>()));
+    if constexpr (DeclaresGeneralizedForce<M>) {
+      return model_.generalized_force(Vector2T<double>(z.head<2>()), Vector2T<double>(z.tail<2>()));
+    } else {
+      return Eigen::Vector2d::Zero();
+    }
   }
   Matrix4 force_jacobian(const State& z) const override {
     Matrix4 jac = Matrix4::Zero();
-    if (!model_.is_conservative()) {
-      jac.bottomRows<2>() = autodiff::jacobian<2>(generalized_force_of_state(), z);
+    if constexpr (DeclaresGeneralizedForce<M>) {
+      // Skipping it is exact: conservative_ means Q is identically zero.
+      if (!conservative_) {
+        jac.bottomRows<2>() = autodiff::jacobian<2>(generalized_force_of_state(), z);
+      }
     }
     return jac;
   }
-  bool is_conservative() const override { return model_.is_conservative(); }
+  bool is_conservative() const override { return conservative_; }
 
   FieldAndJacobian vector_field_with_jacobian(const State& z) const override {
     const autodiff::Jet h = hamiltonian_of_state()(autodiff::seed_jet(z));
@@ -82,14 +114,16 @@ class ModelSystem final : public DynamicalSystem {
       r.jacobian(2, j) = -h.hessian(0, j);
       r.jacobian(3, j) = -h.hessian(1, j);
     }
-    if (model_.is_conservative()) {
-      r.f.tail<2>() += generalized_force(z);
-    } else {
-      // Q and dQ/dz from one dual pass (its values are the double evaluation's).
-      const Vector2T<autodiff::Dual> q = generalized_force_of_state()(autodiff::seed(z));
-      for (int i = 0; i < 2; ++i) {
-        r.f[2 + i] += q[i].value();
-        r.jacobian.row(2 + i) += q[i].derivatives().transpose();
+    if constexpr (DeclaresGeneralizedForce<M>) {
+      if (conservative_) {
+        r.f.tail<2>() += generalized_force(z);
+      } else {
+        // Q and dQ/dz from one dual pass (its values are the double evaluation's).
+        const Vector2T<autodiff::Dual> q = generalized_force_of_state()(autodiff::seed(z));
+        for (int i = 0; i < 2; ++i) {
+          r.f[2 + i] += q[i].value();
+          r.jacobian.row(2 + i) += q[i].derivatives().transpose();
+        }
       }
     }
     return r;
@@ -113,6 +147,7 @@ class ModelSystem final : public DynamicalSystem {
   }
 
   M model_;
+  bool conservative_;
 };
 
 template <HamiltonianModel M>

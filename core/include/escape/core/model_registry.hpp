@@ -1,15 +1,25 @@
 #pragma once
-// The catalogue of built-in models, as the command-line tool and the studies see them:
-// each entry names the model, documents its parameters and canonical coordinates, lists
-// its named equilibria (with a starting guess for the solver) and builds the system.
+// The catalogue of models, as the command-line tool and the studies see them: each entry
+// names a model, documents its parameters and canonical coordinates, lists its named
+// equilibria (with a starting guess for the solver) and builds its system. It holds the
+// built-in models (core/include/escape/core/models/) and every model registered since:
+//
+//   escape::register_model<QuarticSaddle>();            // a model compiled into the program
+//   escape::load_model_plugin("libquartic_saddle.so");  // model_plugin.hpp
+//
+// Register models before starting threads that read the catalogue; entries are never
+// removed, and references to them stay valid.
 
+#include <deque>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "escape/core/dynamical_system.hpp"
+#include "escape/core/model_description.hpp"
 #include "escape/core/parameters.hpp"
 #include "escape/core/types.hpp"
 
@@ -18,26 +28,104 @@ namespace escape {
 struct NamedEquilibrium {
   std::string name;
   std::string description;
-  State guess;  // starting point for the equilibrium solver
+  State guess = State::Zero();  // starting point for the equilibrium solver
+  bool exists = true;           // false: not for these parameters
+  std::string absent_reason;    // why it does not exist
 };
 
 struct ModelEntry {
   std::string name;
   std::string summary;
-  std::vector<std::string> coordinate_names;  // canonical (q1, q2, p1, p2)
+  int degrees_of_freedom = kDegreesOfFreedom;
+  std::vector<std::string> coordinate_names;  // canonical (q1, .., qN, p1, .., pN)
   std::vector<ParameterSpec> parameters;
   std::function<std::vector<NamedEquilibrium>(const ParameterValues&)> equilibria;
   // Validates the parameters (std::invalid_argument) and builds the system.
   std::function<std::unique_ptr<DynamicalSystem>(const ParameterValues&)> make_system;
+  // Named quantities of an equilibrium state (none for most models).
+  std::vector<std::string> quantity_names;
+  std::function<std::vector<double>(const ParameterValues&, const State&)> quantities;
+  std::string origin = "built-in";  // or the path of the plugin that defined it
+
+  // The defaults with the overrides applied (resolve_parameters with this model's specs).
+  ParameterValues resolve(const std::map<std::string, std::string>& overrides = {}) const {
+    return resolve_parameters(name, parameters, overrides);
+  }
 };
 
-const std::vector<ModelEntry>& model_registry();
+const std::deque<ModelEntry>& model_registry();
+
+// A model name that is already in the catalogue.
+class DuplicateModelError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+// Adds an entry; throws DuplicateModelError if its name is taken (naming who has it) and
+// std::invalid_argument if the entry is malformed (no name, coordinates that are not 2N
+// names).
+void register_model(ModelEntry entry);
+// The same for several entries, all or none.
+void register_models(std::vector<ModelEntry> entries);
 
 // Throws std::invalid_argument listing the valid model names.
 const ModelEntry& find_model(std::string_view name);
 
-// Throws std::invalid_argument listing the model's equilibrium names.
+// Throws std::invalid_argument listing the model's equilibrium names when `name` is not
+// one of them, and saying why when it is one that does not exist for these values.
 NamedEquilibrium find_equilibrium(const ModelEntry& model, const ParameterValues& values,
                                   std::string_view name);
+
+// The catalogue entry of a DescribedModel (model_description.hpp).
+template <DescribedModel M>
+ModelEntry make_model_entry() {
+  const ModelDescription<M>& d = description_of<M>();
+  ModelEntry entry;
+  entry.name = d.name;
+  entry.summary = d.summary;
+  entry.degrees_of_freedom = M::degrees_of_freedom;
+  entry.coordinate_names = d.coordinates;
+  entry.parameters = d.parameters.specs();
+  const auto model_at = [&d](const ParameterValues& values) {
+    return M{d.parameters.from(d.name, values)};
+  };
+  entry.equilibria = [&d, model_at](const ParameterValues& values) {
+    const M model = model_at(values);
+    std::vector<NamedEquilibrium> out;
+    for (const auto& e : d.equilibria) {
+      const EquilibriumGuess guess = e.guess(model);
+      if (!guess.state) {
+        out.push_back({e.name, e.description, State::Zero(), false, guess.note});
+        continue;
+      }
+      out.push_back({e.name,
+                     guess.note.empty() ? e.description : e.description + "; " + guess.note,
+                     *guess.state,
+                     true,
+                     {}});
+    }
+    return out;
+  };
+  entry.make_system = [model_at](const ParameterValues& values) {
+    return std::unique_ptr<DynamicalSystem>(std::make_unique<ModelSystem<M>>(model_at(values)));
+  };
+  entry.quantity_names = d.quantity_names;
+  if (d.quantities) {
+    entry.quantities = [&d, model_at](const ParameterValues& values, const State& z) {
+      return d.quantities(model_at(values), z);
+    };
+  }
+  return entry;
+}
+
+template <DescribedModel M>
+void register_model() {
+  register_model(make_model_entry<M>());
+}
+
+namespace detail {
+// The built-in models in catalogue order (generated from core/CMakeLists.txt's model list).
+std::vector<ModelEntry> builtin_model_entries();
+}  // namespace detail
 
 }  // namespace escape

@@ -13,11 +13,7 @@
 //   internal (relative to the surface): Q = -c_d G v,
 //   external (relative to the inertial frame): Q = -c_d (G v + a).
 
-#include <string>
-#include <vector>
-
-#include "escape/core/parameters.hpp"
-#include "escape/core/types.hpp"
+#include "escape/core/register_model.hpp"
 
 namespace escape {
 
@@ -31,22 +27,21 @@ struct BallParameters {
   double omega = 0.0;    // angular velocity of the surface [rad/s]
   double c_d = 0.0;      // damping coefficient per unit mass [1/s]
   BallDamping damping = BallDamping::kInternal;
-
-  // Throws std::invalid_argument naming the bad value.
-  void validate() const;
-
-  static std::vector<ParameterSpec> specs();
-  static BallParameters from(const ParameterValues& values);
 };
 
 class BallOnSurface {
  public:
   using Parameters = BallParameters;
+  static constexpr int degrees_of_freedom = 2;
 
-  explicit BallOnSurface(const BallParameters& parameters = {});
+  // Throws std::invalid_argument naming the bad value.
+  explicit BallOnSurface(const BallParameters& parameters = {}) : parameters_(parameters) {
+    validate_parameters<BallOnSurface>(parameters_);
+  }
+
+  static ModelDescription<BallOnSurface> describe();
 
   const BallParameters& parameters() const { return parameters_; }
-  bool is_conservative() const { return parameters_.c_d == 0.0; }
 
   template <class T>
   T hamiltonian(const Vector2T<T>& q, const Vector2T<T>& p) const {
@@ -95,4 +90,39 @@ class BallOnSurface {
   BallParameters parameters_;
 };
 
+inline ModelDescription<BallOnSurface> BallOnSurface::describe() {
+  ModelDescription<BallOnSurface> d(
+      "ball",
+      "ball or particle on the saddle surface z = (k1 x^2 + k2 y^2)/2, stationary or rotating "
+      "with angular velocity omega, with internal or external linear damping");
+  d.coordinates = {"x", "y", "px", "py"};
+  const char* saddle = "the surface has no saddle with its neck along x unless k1 < 0 < k2";
+  d.parameters
+      .real("k1", &Parameters::k1, "1/m", "surface curvature along x (k1 < 0: the neck axis)")
+      .less_than(0.0)
+      .because(saddle);
+  d.parameters.real("k2", &Parameters::k2, "1/m", "surface curvature along y (k2 > 0)")
+      .greater_than(0.0)
+      .because(saddle);
+  d.parameters.real("g", &Parameters::g, "m/s^2", "gravitational acceleration").greater_than(0.0);
+  d.parameters
+      .real("I", &Parameters::I, "1",
+            "inertia factor: 1 for a sliding particle, 7/5 for a rolling ball")
+      .greater_than(0.0)
+      .because("1 for a particle, 7/5 for a rolling ball");
+  d.parameters.real("omega", &Parameters::omega, "rad/s",
+                    "angular velocity of the surface about the vertical");
+  d.parameters
+      .real("c_d", &Parameters::c_d, "1/s", "linear viscous damping coefficient (per unit mass)")
+      .at_least(0.0);
+  d.parameters.choice("damping", &Parameters::damping,
+                      {{"internal", BallDamping::kInternal}, {"external", BallDamping::kExternal}},
+                      "internal: proportional to the velocity relative to the surface; external: "
+                      "to the inertial velocity");
+  d.equilibrium("saddle", "the saddle point of the surface at the origin", State::Zero());
+  return d;
+}
+
 }  // namespace escape
+
+ESCAPE_REGISTER_MODEL(escape::BallOnSurface);

@@ -18,7 +18,6 @@ class LinearizedModel {
   explicit LinearizedModel(const Linearization& linearization) : parameters_{linearization} {}
 
   const Parameters& parameters() const { return parameters_; }
-  bool is_conservative() const { return parameters_.linearization.D.isZero(0.0); }
 
   template <class T>
   T hamiltonian(const Vector2T<T>& q, const Vector2T<T>& p) const {

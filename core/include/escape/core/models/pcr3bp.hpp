@@ -18,14 +18,15 @@
 // kCollisionDistance to a primary throws escape::CollisionError (a std::domain_error)
 // naming the primary and the state, rather than returning inf or NaN.
 
+#include <boost/math/tools/roots.hpp>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
 
-#include "escape/core/parameters.hpp"
-#include "escape/core/types.hpp"
+#include "escape/core/format.hpp"
+#include "escape/core/register_model.hpp"
 
 namespace escape {
 
@@ -37,7 +38,17 @@ class CollisionError : public std::domain_error {
 
 enum class Pcr3bpDrag { kNone, kInternal, kExternal };
 
-std::string to_string(Pcr3bpDrag drag);
+inline std::string to_string(Pcr3bpDrag drag) {
+  switch (drag) {
+    case Pcr3bpDrag::kNone:
+      return "none";
+    case Pcr3bpDrag::kInternal:
+      return "internal";
+    case Pcr3bpDrag::kExternal:
+      return "external";
+  }
+  return "unknown";
+}
 
 // Mass parameters of the two systems the paper uses.
 inline constexpr double kSunJupiterMu = 9.537e-4;
@@ -47,15 +58,6 @@ struct Pcr3bpParameters {
   double mu = kSunJupiterMu;  // mass parameter m2 / (m1 + m2), 0 < mu <= 1/2
   Pcr3bpDrag drag = Pcr3bpDrag::kNone;
   double c_h = 0.0;  // non-dimensional linear drag coefficient
-
-  // Throws std::invalid_argument naming the bad value (mu outside (0, 1/2], c_h < 0, or
-  // c_h > 0 with drag = none).
-  void validate() const;
-
-  // The specs include `preset = custom | sun-jupiter | earth-moon`: a named preset sets mu
-  // (and rejects a conflicting explicit mu); custom takes mu as given.
-  static std::vector<ParameterSpec> specs();
-  static Pcr3bpParameters from(const ParameterValues& values);
 };
 
 namespace pcr3bp_detail {
@@ -67,7 +69,6 @@ double value_of(const T& x) {
     return value_of(x.value());
   }
 }
-[[noreturn]] void throw_collision(int primary, double x, double y, double distance);
 }  // namespace pcr3bp_detail
 
 // Coefficients of the effective quadratic Hamiltonian at an equilibrium (x_e, y_e)
@@ -83,17 +84,28 @@ struct Pcr3bpQuadraticCoefficients {
 class Pcr3bp {
  public:
   using Parameters = Pcr3bpParameters;
+  static constexpr int degrees_of_freedom = 2;
 
   // States closer than this to a primary (in units of the primaries' separation) are
   // collisions: 1/r and its first two derivatives stay finite well beyond it.
   static constexpr double kCollisionDistance = 1e-12;
 
-  explicit Pcr3bp(const Pcr3bpParameters& parameters = {});
+  // Throws std::invalid_argument naming the bad value (mu outside (0, 1/2], c_h < 0, or
+  // c_h > 0 with drag = none).
+  explicit Pcr3bp(const Pcr3bpParameters& parameters = {}) : parameters_(parameters) {
+    validate_parameters<Pcr3bp>(parameters_);
+    if (parameters_.drag == Pcr3bpDrag::kNone && parameters_.c_h != 0.0) {
+      throw std::invalid_argument(
+          "pcr3bp: c_h = " + format_number(parameters_.c_h) +
+          " was given with drag = none; choose drag = internal or external");
+    }
+  }
+
+  // The parameters include `preset = custom | sun-jupiter | earth-moon`: a named preset sets
+  // mu (and rejects a conflicting explicit mu); custom takes mu as given.
+  static ModelDescription<Pcr3bp> describe();
 
   const Pcr3bpParameters& parameters() const { return parameters_; }
-  bool is_conservative() const {
-    return parameters_.drag == Pcr3bpDrag::kNone || parameters_.c_h == 0.0;
-  }
 
   template <class T>
   T hamiltonian(const Vector2T<T>& q, const Vector2T<T>& p) const {
@@ -140,7 +152,10 @@ class Pcr3bp {
   // The undamped equilibrium state (x_e, y_e, -y_e, x_e) of L1..L5 (which = 1..5).
   static State lagrange_point(double mu, int which);
   // mu_bar = mu |x_e - 1 + mu|^-3 + (1 - mu) |x_e + mu|^-3 at a collinear point x_e.
-  static double mu_bar(double mu, double x_e);
+  static double mu_bar(double mu, double x_e) {
+    return mu * std::pow(std::abs(x_e - 1.0 + mu), -3) +
+           (1.0 - mu) * std::pow(std::abs(x_e + mu), -3);
+  }
   // b1, b2, b3 at the position (x_e, y_e) of an equilibrium, from the closed-form second
   // derivatives of U. Defined at any position off the primaries (the caller passes an
   // equilibrium); throws CollisionError within kCollisionDistance of a primary and
@@ -148,13 +163,163 @@ class Pcr3bp {
   static Pcr3bpQuadraticCoefficients quadratic_coefficients(double mu, double x_e, double y_e);
 
  private:
+  static void check_mu(double mu) {
+    if (!(mu > 0.0 && mu <= 0.5)) {
+      throw std::invalid_argument("pcr3bp: mass parameter mu must be in (0, 1/2], got " +
+                                  format_number(mu));
+    }
+  }
   static void check_collision(int primary, double x, double y, double r_squared) {
     if (!(r_squared >= kCollisionDistance * kCollisionDistance)) {
-      pcr3bp_detail::throw_collision(primary, x, y, std::sqrt(r_squared));
+      throw_collision(primary, x, y, std::sqrt(r_squared));
     }
+  }
+  [[noreturn]] static void throw_collision(int primary, double x, double y, double distance) {
+    throw CollisionError("pcr3bp: collision with primary m" + format_number(primary) +
+                         " at (x, y) = (" + format_number(x) + ", " + format_number(y) +
+                         "): distance " + format_number(distance) + " < " +
+                         format_number(kCollisionDistance) + "; the Hamiltonian is singular there");
   }
 
   Pcr3bpParameters parameters_;
 };
 
+inline double Pcr3bp::collinear_point(double mu, int which) {
+  check_mu(mu);
+  // On the x-axis, -dU/dx = x - (1 - mu)(x + mu)/r1^3 - mu (x - 1 + mu)/r2^3 has the
+  // derivative 1 + 2 (1 - mu)/r1^3 + 2 mu/r2^3 > 0 and runs from -inf to +inf on each of
+  // the three intervals separated by the primaries: exactly one root in each.
+  const double gap = 1e-9;
+  double lo = 0.0, hi = 0.0;
+  switch (which) {
+    case 1:
+      lo = -mu + gap;
+      hi = 1.0 - mu - gap;
+      break;
+    case 2:
+      lo = 1.0 - mu + gap;
+      hi = 2.0;
+      break;
+    case 3:
+      lo = -2.0;
+      hi = -mu - gap;
+      break;
+    default:
+      throw std::invalid_argument("pcr3bp: collinear points are L1, L2, L3 (1..3), got " +
+                                  format_number(which));
+  }
+  // dU/dx on the x-axis.
+  const auto axis_force = [mu](double x) {
+    const double d1 = x + mu, d2 = x - 1.0 + mu;
+    return -x + (1.0 - mu) * d1 / std::pow(std::abs(d1), 3) + mu * d2 / std::pow(std::abs(d2), 3);
+  };
+  auto f = [&axis_force](double x) { return -axis_force(x); };
+  boost::math::tools::eps_tolerance<double> tolerance(52);
+  std::uintmax_t iterations = 200;
+  const auto bracket = boost::math::tools::toms748_solve(f, lo, hi, tolerance, iterations);
+  return 0.5 * (bracket.first + bracket.second);
+}
+
+inline State Pcr3bp::lagrange_point(double mu, int which) {
+  double x = 0.0, y = 0.0;
+  if (which >= 1 && which <= 3) {
+    x = collinear_point(mu, which);
+  } else if (which == 4 || which == 5) {
+    x = 0.5 - mu;
+    y = (which == 4 ? 1.0 : -1.0) * std::sqrt(3.0) / 2.0;
+  } else {
+    throw std::invalid_argument("pcr3bp: Lagrange points are L1..L5, got L" + format_number(which));
+  }
+  State z;
+  z << x, y, -y, x;
+  return z;
+}
+
+inline Pcr3bpQuadraticCoefficients Pcr3bp::quadratic_coefficients(double mu, double x_e,
+                                                                  double y_e) {
+  check_mu(mu);
+  if (!std::isfinite(x_e) || !std::isfinite(y_e)) {
+    throw std::invalid_argument("pcr3bp: quadratic_coefficients needs a finite position, got (" +
+                                format_number(x_e) + ", " + format_number(y_e) + ")");
+  }
+  const double d1 = x_e + mu, d2 = x_e - 1.0 + mu;
+  const double r1_squared = d1 * d1 + y_e * y_e, r2_squared = d2 * d2 + y_e * y_e;
+  check_collision(1, x_e, y_e, r1_squared);
+  check_collision(2, x_e, y_e, r2_squared);
+  // U = -(x^2 + y^2)/2 - m1/r1 - m2/r2: U_ij = -delta_ij + sum_k m_k (delta_ij / r_k^3
+  // - 3 d_ki d_kj / r_k^5), with d_k the offsets from primary k.
+  const double r1 = std::sqrt(r1_squared), r2 = std::sqrt(r2_squared);
+  const double a3 = (1.0 - mu) / (r1_squared * r1), b3 = mu / (r2_squared * r2);
+  const double a5 = 3.0 * a3 / r1_squared, b5 = 3.0 * b3 / r2_squared;
+  const double u_xx = -1.0 + a3 + b3 - a5 * d1 * d1 - b5 * d2 * d2;
+  const double u_xy = -(a5 * d1 + b5 * d2) * y_e;
+  const double u_yy = -1.0 + a3 + b3 - (a5 + b5) * y_e * y_e;
+  return {-u_xx - 1.0, -u_xy, -u_yy - 1.0};
+}
+
+inline ModelDescription<Pcr3bp> Pcr3bp::describe() {
+  ModelDescription<Pcr3bp> d(
+      "pcr3bp",
+      "planar circular restricted three-body problem in the rotating frame (mass parameter mu) "
+      "with optional internal or external linear drag c_h");
+  d.coordinates = {"x", "y", "px", "py"};
+  auto& t = d.parameters;
+  t.real("mu", &Parameters::mu, "1",
+         "mass parameter m2 / (m1 + m2), 0 < mu <= 1/2 (default Sun-Jupiter 9.537e-4)")
+      .greater_than(0.0)
+      .at_most(0.5);
+  t.preset("preset",
+           "custom: use mu as given; sun-jupiter (mu = 9.537e-4) or earth-moon (mu = 0.01215) set "
+           "mu (an explicit different mu is rejected)",
+           {{"custom", {}},
+            {"sun-jupiter", {{"mu", kSunJupiterMu}}},
+            {"earth-moon", {{"mu", kEarthMoonMu}}}});
+  t.choice(
+      "drag", &Parameters::drag,
+      {{"none", Pcr3bpDrag::kNone},
+       {"internal", Pcr3bpDrag::kInternal},
+       {"external", Pcr3bpDrag::kExternal}},
+      "none; internal: -c_h times the velocity in the rotating frame; external: -c_h times the "
+      "inertial velocity (moves L1, L2, L3)");
+  t.real("c_h", &Parameters::c_h, "1", "non-dimensional linear drag coefficient").at_least(0.0);
+
+  const char* where[] = {"between the primaries", "beyond the smaller primary m2",
+                         "beyond the larger primary m1"};
+  // The undamped location, with what external drag does to it: it moves L1..L3, and L3 and
+  // L4 move towards each other along the unit circle and vanish in a fold (c_h ~ 6.9e-4 for
+  // Sun-Jupiter, 8.8e-3 for Earth-Moon).
+  const auto guess = [](int which) {
+    return [which](const Pcr3bp& model) {
+      const Pcr3bpParameters& p = model.parameters();
+      std::string note;
+      if (p.drag == Pcr3bpDrag::kExternal && p.c_h > 0.0) {
+        note = "the guess is the undamped location, external drag moves the equilibrium";
+        if (which == 3 || which == 4) {
+          note += "; it merges with L" + format_number(which == 3 ? 4 : 3) +
+                  " and disappears above a small c_h (docs/models/pcr3bp.md)";
+        }
+      }
+      return EquilibriumGuess::at(lagrange_point(p.mu, which), note);
+    };
+  };
+  for (int i = 1; i <= 3; ++i) {
+    d.equilibrium("L" + format_number(i),
+                  std::string("collinear Lagrange point ") + where[i - 1] + " (index-1 saddle)",
+                  guess(i));
+  }
+  for (int i = 4; i <= 5; ++i) {
+    d.equilibrium("L" + format_number(i),
+                  std::string("equilateral Lagrange point, y ") + (i == 4 ? "> 0" : "< 0") +
+                      " (center x center for mu below Routh's 0.0385)",
+                  guess(i));
+  }
+  d.equilibrium_quantities({"b1", "b2", "b3"}, [](const Pcr3bp& model, const State& z) {
+    const auto b = quadratic_coefficients(model.parameters().mu, z[0], z[1]);
+    return std::vector<double>{b.b1, b.b2, b.b3};
+  });
+  return d;
+}
+
 }  // namespace escape
+
+ESCAPE_REGISTER_MODEL(escape::Pcr3bp);

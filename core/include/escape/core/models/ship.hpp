@@ -13,10 +13,7 @@
 // Equilibria: the upright ship (0, 0) (center x center) and the two index-1 saddles
 // (+-1, 1/2) where the ship capsizes to either side.
 
-#include <vector>
-
-#include "escape/core/parameters.hpp"
-#include "escape/core/types.hpp"
+#include "escape/core/register_model.hpp"
 
 namespace escape {
 
@@ -24,22 +21,21 @@ struct ShipParameters {
   double R = 1.81;   // pitch / roll natural frequency ratio omega_theta / omega_phi [1]
   double c_1 = 0.0;  // roll damping c1 / (I_xx omega_phi) [1]
   double c_2 = 0.0;  // pitch damping c2 / (I_yy omega_phi) [1]
-
-  // Throws std::invalid_argument naming the bad value.
-  void validate() const;
-
-  static std::vector<ParameterSpec> specs();
-  static ShipParameters from(const ParameterValues& values);
 };
 
 class ShipRollPitch {
  public:
   using Parameters = ShipParameters;
+  static constexpr int degrees_of_freedom = 2;
 
-  explicit ShipRollPitch(const ShipParameters& parameters = {});
+  // Throws std::invalid_argument naming the bad value.
+  explicit ShipRollPitch(const ShipParameters& parameters = {}) : parameters_(parameters) {
+    validate_parameters<ShipRollPitch>(parameters_);
+  }
+
+  static ModelDescription<ShipRollPitch> describe();
 
   const ShipParameters& parameters() const { return parameters_; }
-  bool is_conservative() const { return parameters_.c_1 == 0.0 && parameters_.c_2 == 0.0; }
 
   template <class T>
   T hamiltonian(const Vector2T<T>& q, const Vector2T<T>& p) const {
@@ -61,4 +57,32 @@ class ShipRollPitch {
   ShipParameters parameters_;
 };
 
+inline ModelDescription<ShipRollPitch> ShipRollPitch::describe() {
+  ModelDescription<ShipRollPitch> d(
+      "ship",
+      "coupled roll-pitch ship motion (non-dimensional, frequency ratio R) with linear roll and "
+      "pitch damping c_1, c_2; capsize across the saddles at (X, Y) = (+-1, 1/2)");
+  d.coordinates = {"X", "Y", "pX", "pY"};
+  d.parameters
+      .real("R", &Parameters::R, "1",
+            "ratio of the natural pitch to roll frequencies, omega_theta / omega_phi")
+      .greater_than(0.0);
+  d.parameters
+      .real("c_1", &Parameters::c_1, "1", "roll damping c1 / (I_xx omega_phi) (torque -c1 phidot)")
+      .at_least(0.0);
+  d.parameters
+      .real("c_2", &Parameters::c_2, "1",
+            "pitch damping c2 / (I_yy omega_phi) (torque -c2 thetadot)")
+      .at_least(0.0);
+  const auto at = [](double x, double y) { return State(x, y, 0.0, 0.0); };
+  d.equilibrium("saddle+", "index-1 saddle at (X, Y) = (1, 1/2): capsize to positive roll",
+                at(1.0, 0.5));
+  d.equilibrium("saddle-", "index-1 saddle at (X, Y) = (-1, 1/2): capsize to negative roll",
+                at(-1.0, 0.5));
+  d.equilibrium("upright", "the upright ship at the origin (center x center)", at(0.0, 0.0));
+  return d;
+}
+
 }  // namespace escape
+
+ESCAPE_REGISTER_MODEL(escape::ShipRollPitch);

@@ -1,0 +1,115 @@
+#pragma once
+// ModelDescription<M>: everything about a model that is not its equations, declared once in
+// the model's own file by `static ModelDescription<M> describe()`: the name and a summary,
+// the canonical coordinates (q1..qN, p1..pN), the parameter table, the named equilibria with
+// their starting guesses, and optionally named quantities of an equilibrium (the PCR3BP's
+// b1, b2, b3) that `escape continue` prints along a branch.
+//
+//   static escape::ModelDescription<QuarticSaddle> describe() {
+//     escape::ModelDescription<QuarticSaddle> d("quartic_saddle", "coupled quartic saddle");
+//     d.coordinates = {"x", "y", "px", "py"};
+//     d.parameters.real("c", &Parameters::c, "1", "linear damping").at_least(0);
+//     d.equilibrium("saddle", "the saddle at the origin", escape::State::Zero());
+//     return d;
+//   }
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "escape/core/model.hpp"
+#include "escape/core/parameter_table.hpp"
+#include "escape/core/types.hpp"
+
+namespace escape {
+
+// Where the equilibrium solver starts, or why the equilibrium does not exist for the given
+// parameters (it is known, but absent: "S1 needs N_T > P_2 = 149.6 N").
+struct EquilibriumGuess {
+  std::optional<State> state;
+  std::string note;  // appended to the equilibrium's description, or why it is absent
+
+  static EquilibriumGuess at(const State& state, std::string note = {}) {
+    return {state, std::move(note)};
+  }
+  static EquilibriumGuess absent(std::string reason) { return {std::nullopt, std::move(reason)}; }
+};
+
+template <class M>
+struct ModelDescription {
+  using Parameters = typename M::Parameters;
+  using Guess = std::function<EquilibriumGuess(const M& model)>;
+  using Quantities = std::function<std::vector<double>(const M& model, const State& z)>;
+
+  struct Equilibrium {
+    std::string name;
+    std::string description;
+    Guess guess;
+  };
+
+  ModelDescription(std::string model_name, std::string model_summary)
+      : name(std::move(model_name)), summary(std::move(model_summary)) {}
+
+  void equilibrium(std::string equilibrium_name, std::string description, const State& guess) {
+    equilibria.push_back({std::move(equilibrium_name), std::move(description),
+                          [guess](const M&) { return EquilibriumGuess::at(guess); }});
+  }
+  void equilibrium(std::string equilibrium_name, std::string description, Guess guess) {
+    equilibria.push_back({std::move(equilibrium_name), std::move(description), std::move(guess)});
+  }
+  void equilibrium_quantities(std::vector<std::string> names, Quantities function) {
+    quantity_names = std::move(names);
+    quantities = std::move(function);
+  }
+
+  std::string name;
+  std::string summary;
+  std::vector<std::string> coordinates;  // q1..qN, p1..pN
+  ParameterTable<Parameters> parameters;
+  std::vector<Equilibrium> equilibria;
+  std::vector<std::string> quantity_names;
+  Quantities quantities;
+};
+
+template <class M>
+concept DescribedModel = HamiltonianModel<M> && requires {
+  typename M::Parameters;
+  { M::degrees_of_freedom } -> std::convertible_to<int>;
+  { M::describe() } -> std::convertible_to<ModelDescription<M>>;
+};
+
+// The model's description, built once.
+template <DescribedModel M>
+const ModelDescription<M>& description_of() {
+  static const ModelDescription<M> description = M::describe();
+  return description;
+}
+
+// Throws std::invalid_argument naming the first parameter of p out of its range.
+template <DescribedModel M>
+void validate_parameters(const typename M::Parameters& p) {
+  const ModelDescription<M>& d = description_of<M>();
+  d.parameters.validate(d.name, p);
+}
+
+template <DescribedModel M>
+const std::vector<ParameterSpec>& parameter_specs() {
+  return description_of<M>().parameters.specs();
+}
+
+// The typed parameters from resolved values (see resolve_parameters), range-checked.
+template <DescribedModel M>
+typename M::Parameters parameters_from(const ParameterValues& values) {
+  const ModelDescription<M>& d = description_of<M>();
+  return d.parameters.from(d.name, values);
+}
+
+// The values of p by name, in table order: what a study writes to its meta.json.
+template <DescribedModel M>
+ParameterValues parameter_values(const typename M::Parameters& p) {
+  return description_of<M>().parameters.values(p);
+}
+
+}  // namespace escape
