@@ -34,8 +34,11 @@ TEST(Section, RejectsBadSpecsNamingTheValidCoordinates) {
   }
   try {
     parse_section("z=1", kNames, State::Zero());
+    FAIL() << "z=1 was accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("dx, dy"), std::string::npos) << e.what();
+    const std::string message = e.what();
+    EXPECT_NE(message.find("unknown coordinate 'z'"), std::string::npos) << message;
+    EXPECT_NE(message.find("x, y (or dx, dy)"), std::string::npos) << message;
   }
 }
 
