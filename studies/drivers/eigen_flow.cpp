@@ -31,6 +31,7 @@
 //
 // Usage: study_eigen_flow_{stationary,rotating} [OUTPUT_DIR] [NAME=VALUE ...]
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <numbers>
@@ -109,6 +110,23 @@ nlohmann::json run_case(StudyOutput& out, const BallCase& ball, double c_factor)
   meta["orbit_steps"] = steps;
   meta["orbit_t_exit_cap"] = 3.0;
   meta["mcgehee_circle_points"] = options.circle_points;
+  // The captions' numbers: the q1-range of the stable asymptotic initial conditions a+ on n1
+  // in units of c (a band when the planes are coupled) and, for uncoupled planes, the slope
+  // k_p of the stable line q1 = k_p p1 through them.
+  for (const McGeheeSphere& sphere : spheres) {
+    if (sphere.index != 1 || sphere.a_plus.empty()) continue;
+    double lo = INFINITY, hi = -INFINITY;
+    for (const State& dz : sphere_states(sphere, nf, sphere.a_plus)) {
+      const State z = nf.to_normal(dz);
+      lo = std::min(lo, z[0] / c);
+      hi = std::max(hi, z[0] / c);
+    }
+    meta["a_plus_n1_q1_over_c_range"] = {lo, hi};
+    if (!nf.coupled) {
+      const State z = nf.to_normal(sphere.state_of(sphere.a_plus.front(), nf));
+      meta["stable_line_k_p"] = z[0] / z[2];
+    }
+  }
   return meta;
 }
 

@@ -5,6 +5,20 @@
 #   study.<study>.run             each study driver writes its CSV + meta.json (scratch dir)
 #   study.<study>.files           meta.json and every file it lists exist and are non-empty
 #   study.<study>.plot            the plot script renders the figure(s) from those files
+#   study.<study>.answers         the study's key numbers (the ones its caption in
+#                                 docs/figures.md quotes) match answers/<study>.json
+#   package.check_study_answers   the answer checker fails on a wrong or missing number
+#
+# Answer files. answers/<study>.json lists, for each key number, where the study writes it
+# (a meta.json path, or a CSV file, column, optional row filter "where" and a row index or
+# min / max / count), the value the current sources produce and a tolerance with its reason;
+# the format is described in check_study_answers.py. A study listed in studies/STUDIES
+# without an answer file fails its answers test. When a change of a study's results is
+# intended, rerun the driver and rewrite the expected values from its output, then review
+# the diff and say why the numbers moved in the commit message:
+#   build/release/studies/drivers/study_<study> out/<study>
+#   /usr/bin/python3 tests/package/check_study_answers.py --update \
+#       tests/package/answers/<study>.json out/<study>
 
 add_test(NAME package.install_consumer
   COMMAND ${CMAKE_COMMAND}
@@ -48,12 +62,18 @@ if(TARGET study_saddle_surface)
     add_test(NAME study.${study}.files
       COMMAND ${CMAKE_COMMAND} -DDIR=${study_dir}/out -DSTUDY=${study}
               -P ${CMAKE_CURRENT_SOURCE_DIR}/check_study_output.cmake)
+    add_test(NAME study.${study}.answers
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_study_answers.py
+              ${CMAKE_CURRENT_SOURCE_DIR}/answers/${study}.json ${study_dir}/out)
     add_test(NAME study.${study}.plot
       COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/studies/plot/${study}.py
               ${study_dir}/out ${study_dir}/figures)
     set_tests_properties(study.${study}.run PROPERTIES
       FIXTURES_SETUP ${study}_data LABELS studies)
-    set_tests_properties(study.${study}.files study.${study}.plot PROPERTIES
-      FIXTURES_REQUIRED ${study}_data LABELS studies)
+    set_tests_properties(study.${study}.files study.${study}.answers study.${study}.plot
+      PROPERTIES FIXTURES_REQUIRED ${study}_data LABELS studies)
   endforeach()
+  add_test(NAME package.check_study_answers
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_study_answers_test.py)
+  set_tests_properties(package.check_study_answers PROPERTIES LABELS "package;studies")
 endif()
