@@ -55,8 +55,22 @@ double wrap(double phi) {
 }  // namespace
 
 ConfigurationRegion configuration_region(const LinearTransitionBoundary& boundary) {
-  const LineOnEnergy r = line_on_energy(boundary);
   ConfigurationRegion region;
+  if (boundary.kind() == BoundaryKind::kEllipsoid) {
+    // A bounded ellipsoid projects onto a bounded ellipse, however thin (strong damping
+    // flattens it): its shape is the inverse of the projected covariance, which avoids the
+    // cancellation in the discriminant below.
+    const Eigen::Matrix<double, 2, 3> positions = boundary.ellipsoid_map().topRows<2>();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> covariance(positions *
+                                                                    positions.transpose());
+    region.W = covariance.eigenvectors() * covariance.eigenvalues().cwiseInverse().asDiagonal() *
+               covariance.eigenvectors().transpose();
+    region.shape = RegionShape::kEllipse;
+    region.ellipse.center.setZero();
+    region.ellipse.shape = region.W;
+    return region;
+  }
+  const LineOnEnergy r = line_on_energy(boundary);
   const Eigen::Matrix2d W =
       (2.0 * r.alpha * r.Gamma - r.beta * r.beta.transpose()) / (4.0 * r.alpha * boundary.energy());
   region.W = 0.5 * (W + W.transpose());

@@ -4,6 +4,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -85,6 +86,23 @@ SpectrumCounts classify(const Eigen::Matrix<Complex, 4, 1>& ev, double tol) {
                       "; eigenvalues of M = J Hess H: " + format_eigenvalues(ev));
 }
 
+// Safety factor over the first-order round-off bound of an eigenvalue.
+constexpr double kEigenvalueRoundoffFactor = 1e3;
+
+// Size below which the computed real eigenvalue lam of A is indistinguishable from zero: a
+// multiple of its round-off bound eps ||A|| kappa, kappa = 1 / |w . u| for the unit right and
+// left eigenvectors u, w (the eigenvalue's condition number). Under strong damping the
+// unstable rate beta1 ~ lambda^2 / c is many orders of magnitude below the largest |eig| ~ c
+// and still well resolved, so a tolerance relative to max |eig| would call it zero.
+double real_eigenvalue_resolution(const Matrix4& A, double lam) {
+  const Matrix4 shifted = A - lam * Matrix4::Identity();
+  const double overlap =
+      std::abs(null_vector(Matrix4(shifted.transpose())).dot(null_vector(shifted)));
+  const double roundoff = std::numeric_limits<double>::epsilon() * A.operatorNorm();
+  return overlap > 0.0 ? kEigenvalueRoundoffFactor * roundoff / overlap
+                       : std::numeric_limits<double>::infinity();
+}
+
 DampedSpectrum damped_spectrum(const Linearization& lin, int a, int b, double tol_rel,
                                const SaddleNormalForm& nf) {
   DampedSpectrum s;
@@ -93,12 +111,15 @@ DampedSpectrum damped_spectrum(const Linearization& lin, int a, int b, double to
   const Eigen::Matrix<Complex, 4, 1> ev = solver.eigenvalues();
   const double tol = tol_rel * ev.cwiseAbs().maxCoeff();
 
+  // Real or complex by the spectrum tolerance; the sign of a real eigenvalue against its own
+  // round-off (real_eigenvalue_resolution), that of a complex pair by the tolerance.
   std::vector<int> unstable_real, stable_real, stable_complex, other;
   for (int i = 0; i < 4; ++i) {
     const bool real = std::abs(ev[i].imag()) <= tol;
-    if (real && ev[i].real() > tol) {
+    const double zero = real ? real_eigenvalue_resolution(A, ev[i].real()) : tol;
+    if (real && ev[i].real() > zero) {
       unstable_real.push_back(i);
-    } else if (real && ev[i].real() < -tol) {
+    } else if (real && ev[i].real() < -zero) {
       stable_real.push_back(i);
     } else if (!real && ev[i].real() < -tol) {
       stable_complex.push_back(i);

@@ -242,6 +242,22 @@ TEST(cliLinearize, BadValuesNameTheParameter) {
                  {"damping", "internal", "external"});
 }
 
+TEST(cliLinearize, StronglyDampedSaddleIsAnOverdampedSaddle) {
+  // c_d = 1e6: the unstable rate of A (about 5.8e-5) is ten orders below |eig| ~ c_h, and the
+  // focus pair has become two real negative eigenvalues.
+  for (const char* c_d : {"c_d=1e5", "c_d=1e6"}) {
+    const Json j = testing::linearize_ball({c_d});
+    const Json& damped = j["damped"];
+    EXPECT_EQ(damped["type"], "saddle x node (over-damped)") << c_d;
+    EXPECT_GT(damped["beta1"].get<double>(), 0.0) << c_d;
+    EXPECT_NEAR(damped["beta1"].get<double>(), j["eigenvalues_A"][0][0].get<double>(),
+                1e-9 * damped["beta1"].get<double>());
+    double norm = 0.0;
+    for (const auto& x : damped["unstable_left"]) norm += std::abs(x.get<double>());
+    EXPECT_GT(norm, 0.5) << c_d;
+  }
+}
+
 TEST(cliLinearize, NonSaddleIsAFailureNotACrash) {
   // A fast rotation turns the saddle into a complex saddle (quartet).
   expect_failure({"linearize", "--model", "ball", "--set", "omega=10"}, {"saddle"});

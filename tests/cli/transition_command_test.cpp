@@ -167,6 +167,31 @@ TEST(cliTransition, LargeDampingGivesAnEmptyTraceNotAnError) {
   EXPECT_EQ(j["configuration"]["shape"], "ellipse");
 }
 
+TEST(cliTransition, OverdampedSaddleHasAThinTransitionEllipsoid) {
+  // c_d = 1e6: a saddle x node. The ellipsoid {n . dz = 0, H2 = h} is flattened onto
+  // dx = -1e-6 dpx, so its trace reaches only sections very close to the saddle and its
+  // position-space projection is a thin ellipse (not a strip).
+  const Json j = run_json({"transition", "--model", "ball", "--set", "c_d=1e6", "--energy", "0.01",
+                           "--section", "dx=-1e-7"});
+  EXPECT_EQ(j["kind"], "ellipsoid");
+  EXPECT_EQ(j["trace"]["empty"], false);
+  EXPECT_GT(j["trace"]["area"].get<double>(), 0.0);
+  const Json& region = j["configuration"];
+  ASSERT_EQ(region["shape"], "ellipse");
+  const double major = region["semi_axes"][0].get<double>();
+  const double minor = region["semi_axes"][1].get<double>();
+  EXPECT_GT(minor, 1e-7);
+  EXPECT_LT(minor, 1e-6);
+  EXPECT_GT(major, 1e-2);
+  const Json far = run_json({"transition", "--model", "ball", "--set", "c_d=1e6", "--energy",
+                             "0.01", "--section", "dx=-0.02"});
+  EXPECT_EQ(far["trace"]["empty"], true);
+  const Json linear =
+      run_json({"boundary", "--method", "linear", "--model", "ball", "--set", "c_d=1e6", "--energy",
+                "0.01", "--section", "dx=-1e-7", "--rays", "16"});
+  EXPECT_EQ(linear["points"].size(), 16u);
+}
+
 TEST(cliTransition, CsvHasTheFreeCoordinatesAndOneRowPerPoint) {
   const ProcessResult result =
       run_escape(ball_args({"omega=1", "c_d=0.5"}, {"--csv", "--points", "17"}));

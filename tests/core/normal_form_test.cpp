@@ -194,6 +194,28 @@ TEST(NormalForm, OverdampedFocusIsReportedNotThrown) {
   EXPECT_LT(nf.damped.eigenvalues[3].real(), 0.0);
 }
 
+TEST(NormalForm, StronglyOverdampedSaddleKeepsItsSlowUnstableRate) {
+  // Under strong damping the unstable rate beta1 ~ cx / c_h is far below the largest
+  // |eigenvalue| ~ c_h, yet resolved: the stationary ball's planes decouple, so beta1 and the
+  // slow node rate are the roots of l^2 + c_h l - cx = 0 and l^2 + c_h l - cy = 0.
+  for (double c_d : {1e5, 1e6}) {
+    const BallParameters p = ball(0.0, c_d, 1.4);
+    const SaddleNormalForm nf = ball_normal_form(p);
+    const double cx = cx_of(p), cy = cy_of(p), c_h = c_d / p.I;
+    ASSERT_EQ(nf.damped.type, DampedSaddleType::kOverdamped) << nf.damped.description;
+    const double beta1 = 2.0 * cx / (c_h + std::sqrt(c_h * c_h + 4.0 * cx));
+    const double slow = 2.0 * cy / (c_h + std::sqrt(c_h * c_h + 4.0 * cy));
+    EXPECT_NEAR(nf.damped.beta1, beta1, 1e-6 * beta1) << "c_d " << c_d;
+    EXPECT_NEAR(nf.damped.eigenvalues[3].real(), slow, 1e-6 * std::abs(slow)) << "c_d " << c_d;
+    EXPECT_GT(nf.damped.beta2, 0.9 * c_h);
+    // n is the left eigenvector of beta1, scaled so that n . u1 = 1.
+    const Linearization lin = testing::linearize_ball(p);
+    const State& n = nf.damped.unstable_left;
+    EXPECT_LT((lin.A.transpose() * n - nf.damped.beta1 * n).norm(), 1e-6 * nf.damped.beta1);
+    EXPECT_NEAR(n.dot(nf.damped.basis.col(0)), 1.0, 1e-12);
+  }
+}
+
 std::string spectrum_error(const BallParameters& p) {
   try {
     ball_normal_form(p);

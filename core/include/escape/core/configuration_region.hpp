@@ -13,6 +13,8 @@
 // points solve l_q . x + l_p . p = 0 and H2(x, p) = h, a line meeting an ellipse. They
 // exist iff the discriminant is >= 0, i.e. x^T W x <= 1: an ellipse when W is positive
 // definite, a strip when W has rank one. The two intersection momenta bound the wedge.
+// The ellipse of transition is the ellipsoid's own projection (the same W, without the
+// discriminant's cancellation, so that a very thin ellipse under strong damping stays one).
 
 #include <array>
 #include <string>

@@ -29,7 +29,9 @@ struct NormalFormOptions {
   // Position coordinate (0: q1, 1: q2) along which the saddle's neck runs; transit to the
   // right means escaping towards increasing values of this coordinate.
   int neck_coordinate = 0;
-  // An eigenvalue counts as real (imaginary) when |Im| (|Re|) <= tolerance * max |eig|.
+  // An eigenvalue counts as real (imaginary) when |Im| (|Re|) <= tolerance * max |eig|. The
+  // sign of a real eigenvalue of A is judged against its own round-off instead (strong
+  // damping makes beta1 tiny beside max |eig|; see docs/theory.md).
   double spectrum_tolerance = 1e-8;
   // Coupled when max |Delta_ij| over saddle-center pairs > tolerance * max |Delta|.
   double coupling_tolerance = 1e-10;

@@ -57,6 +57,9 @@ class LinearTransitionBoundary {
   const SaddleNormalForm& normal_form() const { return normal_form_; }
 
   double quadratic_energy(const State& dz) const { return linearization_.quadratic_energy(dz); }
+  // Ellipsoid: the map from the unit ball onto it, {ellipsoid_map() y : |y| <= 1} (zero for a
+  // tube).
+  const Eigen::Matrix<double, 4, 3>& ellipsoid_map() const { return ellipsoid_map_; }
 
   // Points of the surface. Tube: a = position along the tube (the normal-form p1, or q1
   // for the unstable tube), b = angle around it. Ellipsoid: a in [0, pi] polar angle,
