@@ -104,6 +104,32 @@ TEST(cliContinue, ShipAndArchBranches) {
   EXPECT_NE(bad.err.find("max_step"), std::string::npos) << bad.err;
 }
 
+// A branch that stops short of --to is printed, explained on stderr and exits 1.
+TEST(cliContinue, BranchShortOfTheTargetIsIncomplete) {
+  const auto steps = run_escape({"continue", "--model", "pcr3bp", "--set", "drag=external",
+                                 "--from", "L1", "--param", "c_h", "--to", "1e6"});
+  EXPECT_EQ(steps.exit_code, 1) << steps.err;
+  EXPECT_EQ(steps.out.rfind("index,c_h,", 0), 0u) << steps.out.substr(0, 80);
+  EXPECT_EQ(testing::lines(steps.out).size(), 502u);  // the header and 501 points
+  for (const char* word : {"INCOMPLETE", "short of --to 1e+06", "max steps", "c_h = "}) {
+    EXPECT_NE(steps.err.find(word), std::string::npos) << word << " not in: " << steps.err;
+  }
+  const auto step_size = run_escape(
+      {"continue", "--model", "pcr3bp", "--from", "L1", "--param", "mu", "--to", "0.9", "--json"});
+  EXPECT_EQ(step_size.exit_code, 1) << step_size.err;
+  const Json j = parse_output(step_size);
+  EXPECT_EQ(j["summary"]["stop_reason"], "step size below minimum");
+  EXPECT_LT(j["points"].back()["mu"].get<double>(), 0.9);
+  EXPECT_NE(step_size.err.find("short of --to 0.9 (step size below minimum)"), std::string::npos)
+      << step_size.err;
+  const auto ball =
+      run_escape({"continue", "--model", "ball", "--param", "k1", "--to", "1", "--json"});
+  EXPECT_EQ(ball.exit_code, 1) << ball.err;
+  EXPECT_FALSE(parse_output(ball)["points"].empty());
+  const auto help = run_escape({"continue", "--help"});
+  EXPECT_NE(help.out.find("Exit status 1 if the branch stops short of --to"), std::string::npos);
+}
+
 TEST(cliContinue, CsvAndErrors) {
   const auto csv = run_escape({"continue", "--model", "pcr3bp", "--set", "drag=external", "--from",
                                "L1", "--param", "c_h", "--to", "0.05"});

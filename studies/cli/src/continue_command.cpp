@@ -21,6 +21,17 @@
 #include "escape/core/models/pcr3bp.hpp"
 
 namespace escape::cli {
+namespace {
+
+// The branch was followed as far as it goes within the limits asked for: to --to, to --min /
+// --max, or around a closed loop. A step limit or a failing corrector leaves it short.
+bool branch_complete(ContinuationStopReason reason) {
+  return reason == ContinuationStopReason::kTargetReached ||
+         reason == ContinuationStopReason::kParameterLeftBounds ||
+         reason == ContinuationStopReason::kClosedLoop;
+}
+
+}  // namespace
 
 int run_continue(const CommandContext& context) {
   ModelArguments model;
@@ -120,7 +131,18 @@ int run_continue(const CommandContext& context) {
   } else {
     write_branch_csv(family, context.out);
   }
-  context.err << family.branch.summary.BriefReport() << "\n";
+  const ContinuationSummary& summary = family.branch.summary;
+  context.err << summary.BriefReport() << "\n";
+  if (!branch_complete(summary.stop_reason)) {
+    const auto& points = family.branch.points;
+    context.err << "continue: INCOMPLETE: the branch stopped "
+                << (points.empty()
+                        ? "at its start"
+                        : "at " + parameter + " = " + format_number(points.back().parameter))
+                << ", short of --to " << format_number(target) << " ("
+                << to_string(summary.stop_reason) << ")\n";
+    return kExitFailure;
+  }
   return kExitSuccess;
 }
 
