@@ -60,11 +60,13 @@ ConfigurationRegion configuration_region(const LinearTransitionBoundary& boundar
     // A bounded ellipsoid projects onto a bounded ellipse, however thin (strong damping
     // flattens it): its shape is the inverse of the projected covariance, which avoids the
     // cancellation in the discriminant below.
-    const Eigen::Matrix<double, 2, 3> positions = boundary.ellipsoid_map().topRows<2>();
+    // Scaled to unit energy (the map grows like sqrt(h)), so that a huge h cannot overflow.
+    const Eigen::Matrix<double, 2, 3> positions =
+        boundary.ellipsoid_map().topRows<2>() / std::sqrt(boundary.energy());
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> covariance(positions *
                                                                     positions.transpose());
     region.W = covariance.eigenvectors() * covariance.eigenvalues().cwiseInverse().asDiagonal() *
-               covariance.eigenvectors().transpose();
+               covariance.eigenvectors().transpose() / boundary.energy();
     region.shape = RegionShape::kEllipse;
     region.ellipse.center.setZero();
     region.ellipse.shape = region.W;
@@ -72,7 +74,7 @@ ConfigurationRegion configuration_region(const LinearTransitionBoundary& boundar
   }
   const LineOnEnergy r = line_on_energy(boundary);
   const Eigen::Matrix2d W =
-      (2.0 * r.alpha * r.Gamma - r.beta * r.beta.transpose()) / (4.0 * r.alpha * boundary.energy());
+      (2.0 * r.alpha * r.Gamma - r.beta * r.beta.transpose()) / (4.0 * r.alpha) / boundary.energy();
   region.W = 0.5 * (W + W.transpose());
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(region.W);
   const double big = eig.eigenvalues()[1];

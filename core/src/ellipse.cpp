@@ -24,7 +24,10 @@ double Ellipse2::angle() const {
 }
 
 double Ellipse2::area() const {
-  return std::numbers::pi / std::sqrt(shape.determinant());
+  // pi a b from the semi-axes, not pi / sqrt(det shape): the determinant under- or
+  // overflows long before the area does (semi-axes of 1e100 give det = 1e-400).
+  const Eigen::Vector2d axes = semi_axes();
+  return std::numbers::pi * axes[0] * axes[1];
 }
 
 double Ellipse2::level(const Eigen::Vector2d& x) const {

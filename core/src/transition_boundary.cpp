@@ -67,7 +67,7 @@ State LinearTransitionBoundary::surface_point(double a, double b) const {
     return ellipsoid_map_ *
            Eigen::Vector3d(std::sin(a) * std::cos(b), std::sin(a) * std::sin(b), std::cos(a));
   }
-  const double r = std::sqrt(2.0 * energy_ / normal_form_.omega_p);
+  const double r = std::sqrt(2.0 / normal_form_.omega_p) * std::sqrt(energy_);
   State z(0.0, r * std::cos(b), 0.0, r * std::sin(b));
   z[branch_ == TubeBranch::kStable ? 2 : 0] = a;
   return normal_form_.from_normal(z);
@@ -127,7 +127,7 @@ std::vector<State> LinearTransitionBoundary::critical_circle(int points) const {
   if (points < 3) throw std::invalid_argument("critical_circle: need at least 3 points");
   std::vector<State> circle;
   if (kind_ == BoundaryKind::kTube) {
-    const double r = std::sqrt(2.0 * energy_ / normal_form_.omega_p);
+    const double r = std::sqrt(2.0 / normal_form_.omega_p) * std::sqrt(energy_);
     for (int k = 0; k < points; ++k) {
       const double t = 2.0 * std::numbers::pi * k / points;
       circle.push_back(normal_form_.from_normal(State(0.0, r * std::cos(t), 0.0, r * std::sin(t))));

@@ -323,6 +323,35 @@ TEST(cliTransition, NonPositiveEnergyNamesTheValue) {
               kExitFailure, {"--energy", "inf"});
 }
 
+// The linear geometry grows like sqrt(h): areas like h, up to where a double overflows.
+TEST(cliTransition, HugeEnergiesGiveFiniteAreasOrAClearError) {
+  for (const std::vector<std::string>& settings :
+       {std::vector<std::string>{}, std::vector<std::string>{"--set", "c_d=0.5"}}) {
+    auto at = [&settings](const std::string& energy) {
+      std::vector<std::string> args = {"transition", "--model",   "ball",    "--energy",
+                                       energy,       "--section", "dx=-0.02"};
+      args.insert(args.end(), settings.begin(), settings.end());
+      return args;
+    };
+    const Json small = run_json(at("1e100"));
+    const Json huge = run_json(at("1e200"));
+    for (const char* key : {"trace", "configuration"}) {
+      if (!small[key].contains("area")) continue;  // the tube's strip has no area
+      ASSERT_TRUE(huge[key]["area"].is_number()) << key << ": " << huge[key].dump();
+      EXPECT_NEAR(huge[key]["area"].get<double>() / small[key]["area"].get<double>(), 1e100, 1e88)
+          << key;
+    }
+    std::vector<std::string> boundary = at("1e200");
+    boundary[0] = "boundary";
+    boundary.insert(boundary.end(), {"--method", "linear"});
+    const Json linear = run_json(boundary);
+    EXPECT_DOUBLE_EQ(linear["linear_trace"]["area"].get<double>(),
+                     huge["trace"]["area"].get<double>());
+    expect_exit(at("1.7e308"), kExitFailure,
+                {"--energy 1.7e+308", "trace.area is not a finite number", "too large"});
+  }
+}
+
 TEST(cliTransition, MissingOrMalformedOptionsAreUsageErrors) {
   expect_exit({"transition", "--model", "ball", "--section", "dx=-0.02"}, kExitUsage, {"--energy"});
   expect_exit({"transition", "--model", "ball", "--energy", "0.01"}, kExitUsage, {"--section"});

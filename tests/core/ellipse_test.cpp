@@ -26,6 +26,16 @@ TEST(Ellipse, FromQuadraticRecoversARotatedEllipse) {
   for (const auto& p : e->sample(16)) EXPECT_NEAR(e->level(p), 1.0, 1e-13);
 }
 
+TEST(Ellipse, AreaOfAHugeOrTinyEllipseIsFinite) {
+  // Semi-axes 2e100 and 1e100 (det shape = 2.5e-401 underflows), and 2e-100, 1e-100.
+  for (const double scale : {1e100, 1e-100}) {
+    Ellipse2 e;
+    e.shape = Eigen::Vector2d(0.25, 1.0).asDiagonal();
+    e.shape /= scale * scale;
+    EXPECT_NEAR(e.area() / (2.0 * std::numbers::pi * scale * scale), 1.0, 1e-14) << scale;
+  }
+}
+
 TEST(Ellipse, EmptyRegionAndNonEllipses) {
   EXPECT_FALSE(ellipse_from_quadratic(Eigen::Matrix2d::Identity(), Eigen::Vector2d::Zero(), 1.0));
   Eigen::Matrix2d hyperbola;

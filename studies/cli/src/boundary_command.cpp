@@ -218,6 +218,7 @@ int write_linear(const CommandContext& context, const TransitionSetup& setup,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (format == TraceFormat::kCsv) {
     if (trace.empty) context.err << "escape: note: empty trace: " << trace.reason << "\n";
+    require_finite_output(json_points(trace.points), setup.energy);
     write_points_csv(context.out, setup.section, trace.points);
     return kExitSuccess;
   }
@@ -231,6 +232,7 @@ int write_linear(const CommandContext& context, const TransitionSetup& setup,
   };
   out["failed_rays"] = Json::array();
   out["linear_trace"] = json_linear_trace(trace);
+  require_finite_output(out, setup.energy);
   write_json(context.out, out, style);
   return kExitSuccess;
 }
@@ -302,6 +304,7 @@ int write_bisection(const CommandContext& context, const TransitionSetup& setup,
                 << (format == TraceFormat::kJson ? " (see failed_rays)" : "") << "\n";
   }
   if (format == TraceFormat::kCsv) {
+    require_finite_output(json_points(points), setup.energy);
     write_points_csv(context.out, setup.section, points);
     return kExitSuccess;
   }
@@ -327,6 +330,7 @@ int write_bisection(const CommandContext& context, const TransitionSetup& setup,
   out["failed_rays"] = std::move(failed);
   out["linear_trace"] = json_linear_trace(trace);
   out["comparison"] = json_comparison_with_linear(points, trace.ellipse);
+  require_finite_output(out, setup.energy);
   write_json(context.out, out, style);
   return kExitSuccess;
 }
@@ -372,6 +376,7 @@ int write_manifold(const CommandContext& context, const TransitionSetup& setup,
                 << (format == TraceFormat::kJson ? " (see failed_rays)" : "") << "\n";
   }
   if (format == TraceFormat::kCsv) {
+    require_finite_output(json_points(points), setup.energy);
     write_points_csv(context.out, setup.section, points);
     return kExitSuccess;
   }
@@ -410,6 +415,7 @@ int write_manifold(const CommandContext& context, const TransitionSetup& setup,
   out["failed_rays"] = std::move(failed_rays);
   out["linear_trace"] = json_linear_trace(trace);
   out["comparison"] = json_comparison_with_linear(points, trace.ellipse);
+  require_finite_output(out, setup.energy);
   write_json(context.out, out, style);
   return kExitSuccess;
 }

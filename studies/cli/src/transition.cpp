@@ -1,7 +1,9 @@
 #include "escape/cli/transition.hpp"
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "escape/core/format.hpp"
@@ -173,6 +175,41 @@ Json json_configuration(const TransitionSetup& setup, int points) {
     out["periodic_orbit"] = json_points(periodic_orbit_projection(boundary, points));
   }
   return out;
+}
+
+namespace {
+
+// The path ("trace.area", "points[3][0]") of the first non-finite number in `value`.
+std::optional<std::string> first_non_finite(const Json& value, const std::string& path) {
+  if (value.is_number_float()) {
+    if (std::isfinite(value.get<double>())) return std::nullopt;
+    return path;
+  }
+  if (value.is_object()) {
+    for (auto it = value.begin(); it != value.end(); ++it) {
+      if (auto found =
+              first_non_finite(it.value(), path.empty() ? it.key() : path + "." + it.key())) {
+        return found;
+      }
+    }
+  } else if (value.is_array()) {
+    for (std::size_t i = 0; i < value.size(); ++i) {
+      if (auto found = first_non_finite(value[i], path + "[" + std::to_string(i) + "]")) {
+        return found;
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+void require_finite_output(const Json& out, double energy) {
+  if (const auto path = first_non_finite(out, "")) {
+    throw std::invalid_argument("--energy " + format_number(energy) + ": " + *path +
+                                " is not a finite number (the energy is too large or too small "
+                                "for the model's scale)");
+  }
 }
 
 void write_points_csv(std::ostream& out, const SectionPlane& section,

@@ -27,6 +27,7 @@ int run_transition(const CommandContext& context) {
     if (trace.empty) {
       context.err << "escape: note: empty trace: " << trace.reason << "\n";
     }
+    require_finite_output(json_points(trace.points), setup.energy);
     write_trace_csv(context.out, setup.section, trace);
     return kExitSuccess;
   }
@@ -36,6 +37,7 @@ int run_transition(const CommandContext& context) {
   out["lambda"] = setup.saddle.normal_form.lambda;
   out["omega_p"] = setup.saddle.normal_form.omega_p;
   out["coupled"] = setup.saddle.normal_form.coupled;
+  require_finite_output(out, setup.energy);
   write_json(context.out, out, output.style());
   return kExitSuccess;
 }

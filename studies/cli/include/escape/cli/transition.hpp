@@ -117,6 +117,11 @@ Json json_region(const ConfigurationRegion& region);
 // the critical circle).
 Json json_configuration(const TransitionSetup& setup, int points);
 
+// Throws std::invalid_argument naming the first number of `out` that is not finite (JSON
+// would print it as null) and the energy, whose scale sets every length, area and
+// measure of the geometry: call it on the whole output before anything is written.
+void require_finite_output(const Json& out, double energy);
+
 // Header "u,v" (the section's free coordinate names), then one row per point, numbers in
 // round-trip precision. No points give the header alone.
 void write_points_csv(std::ostream& out, const SectionPlane& section,
