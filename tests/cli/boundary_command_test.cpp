@@ -34,11 +34,13 @@ std::vector<std::string> ball_args(const std::string& command, const std::string
   return args;
 }
 
-// escape boundary --method M on the ball with kRays rays at tolerance 1e-8, plus extra.
+// escape boundary --method M on the ball with kRays rays at tolerance 1e-8 (none for the
+// linear trace, which takes no tolerance), plus extra.
 std::vector<std::string> boundary_args(const std::string& method, const std::string& c_d,
                                        const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> args = ball_args(
-      "boundary", c_d, {"--method", method, "--rays", std::to_string(kRays), "--tol", "1e-8"});
+  std::vector<std::string> args =
+      ball_args("boundary", c_d, {"--method", method, "--rays", std::to_string(kRays)});
+  if (method != "linear") args.insert(args.end(), {"--tol", "1e-8"});
   args.insert(args.end(), extra.begin(), extra.end());
   return args;
 }
@@ -392,6 +394,29 @@ TEST(cliBoundary, ManifoldNeedsDampingAndRejectsTheNeckWidth) {
   expect_exit(boundary_args("manifold", "0"), kExitFailure, {"damped saddle", "Lyapunov"});
   expect_exit(boundary_args("manifold", "0.5", {"--neck-width", "0.5"}), kExitFailure,
               {"--neck-width", "bisection only"});
+}
+
+TEST(cliBoundary, OptionsTheMethodDoesNotUseAreRejected) {
+  for (const char* option : {"--tol", "--threads", "--time-limit", "--neck-width"}) {
+    expect_exit(
+        boundary_args("linear", "0.5", {option, "2"}), kExitFailure,
+        {option, option == std::string("--neck-width") ? "bisection only"
+                                                       : "does not apply to --method linear"});
+  }
+  expect_exit(boundary_args("linear", "0.5", {"--csv", "--compact"}), kExitFailure,
+              {"--compact", "--csv"});
+  expect_exit(ball_args("transition", "0.5", {"--csv", "--compact"}), kExitFailure,
+              {"--compact", "--csv"});
+  expect_exit({"continue", "--model", "ball", "--param", "k1", "--to", "-5", "--compact"},
+              kExitFailure, {"--compact", "--json"});
+  expect_exit({"lyapunov", "--model", "ball", "--energy-range", "1e-3:2e-3", "--compact"},
+              kExitFailure, {"--compact", "--json"});
+  // Where they apply they are accepted.
+  const ProcessResult csv = run_escape(boundary_args("linear", "0.5", {"--csv"}));
+  EXPECT_EQ(csv.exit_code, 0) << csv.err;
+  const ProcessResult compact = run_escape(boundary_args("linear", "0.5", {"--compact"}));
+  EXPECT_EQ(compact.exit_code, 0) << compact.err;
+  EXPECT_EQ(lines(compact.out).size(), 1u);
 }
 
 TEST(cliBoundary, NeckMustContainTheSection) {

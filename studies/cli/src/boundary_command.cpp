@@ -96,6 +96,33 @@ po::options_description boundary_options(BoundaryArguments& arguments) {
   return options;
 }
 
+// An option given for a method that does not use it is an error, not ignored.
+void reject_unused_options(BoundaryMethod method, const po::variables_map& vm) {
+  struct Unused {
+    const char* option;
+    bool applies;
+    const char* why;
+  };
+  const bool linear = method == BoundaryMethod::kLinear;
+  const Unused options[] = {
+      {"tol", !linear, "the linear trace is closed-form: nothing is iterated"},
+      {"threads", !linear, "the linear trace is closed-form: no rays are solved"},
+      {"time-limit", !linear, "the linear trace integrates no orbits"},
+      {"neck-width", method == BoundaryMethod::kBisection,
+       linear ? "the linear trace classifies no orbits"
+              : "the manifold method classifies no orbits"},
+  };
+  for (const Unused& option : options) {
+    if (!option.applies && vm.count(option.option) != 0) {
+      const std::string name = option.option;
+      throw std::invalid_argument("--" + name +
+                                  (name == "neck-width" ? " applies to --method bisection only ("
+                                                        : " does not apply to --method linear (") +
+                                  option.why + ")");
+    }
+  }
+}
+
 void validate_boundary_arguments(BoundaryArguments& arguments, const po::variables_map& vm) {
   if (vm.count("points") != 0) {
     const int points = vm["points"].as<int>();
@@ -337,11 +364,6 @@ int write_bisection(const CommandContext& context, const TransitionSetup& setup,
 
 int write_manifold(const CommandContext& context, const TransitionSetup& setup,
                    const BoundaryArguments& arguments, TraceFormat format, JsonStyle style) {
-  if (arguments.neck_width) {
-    throw std::invalid_argument(
-        "--neck-width applies to --method bisection only (the manifold method classifies no "
-        "orbits)");
-  }
   const SectionTrace trace = nonempty_trace(setup, arguments, BoundaryMethod::kManifold);
   const DynamicalSystem& system = *setup.model.system;
   const EnergySection section(system, setup.saddle, setup.section, setup.energy, setup.energy_mode);
@@ -434,6 +456,7 @@ int run_boundary(const CommandContext& context) {
   if (!vm) return kExitSuccess;  // --help printed
   const TraceFormat format = output.format();
   const BoundaryMethod method = parse_method(boundary.method);
+  reject_unused_options(method, *vm);
   validate_boundary_arguments(boundary, *vm);
 
   const TransitionSetup setup = setup_transition(model, energy, section);

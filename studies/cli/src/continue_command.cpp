@@ -64,6 +64,9 @@ int run_continue(const CommandContext& context) {
   if (!parse_command_line(context, {model_options(model), branch, output_options(output)})) {
     return kExitSuccess;
   }
+  if (output.compact && !json) {
+    throw std::invalid_argument("--compact applies to --json only (the output is CSV without it)");
+  }
   const ModelSetup setup = setup_model(model);
   double start = 0.0;
   try {

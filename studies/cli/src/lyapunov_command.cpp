@@ -89,6 +89,9 @@ int run_lyapunov(const CommandContext& context) {
   if (!parse_command_line(context, {model_options(model), family, output_options(output)})) {
     return kExitSuccess;
   }
+  if (output.compact && !json) {
+    throw std::invalid_argument("--compact applies to --json only (the output is CSV without it)");
+  }
   const EnergyRange range = parse_energy_range(range_text);
   if (orbits == 1 || orbits < 0) {
     throw UsageError("--orbits " + format_number(orbits) + ": must be 0 or at least 2");

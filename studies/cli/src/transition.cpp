@@ -59,6 +59,9 @@ void validate_points(int points) {
 
 TraceFormat TraceOutputArguments::format() const {
   if (json && csv) throw UsageError("--json and --csv are mutually exclusive");
+  if (csv && compact) {
+    throw std::invalid_argument("--compact does not apply to --csv (it sets the JSON layout)");
+  }
   return csv ? TraceFormat::kCsv : TraceFormat::kJson;
 }
 

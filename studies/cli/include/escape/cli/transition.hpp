@@ -66,7 +66,8 @@ struct TraceOutputArguments {
   bool csv = false;
   bool compact = false;
 
-  // Throws UsageError if both --json and --csv were given.
+  // Throws UsageError if both --json and --csv were given, std::invalid_argument for
+  // --compact with --csv (it does not apply to CSV).
   TraceFormat format() const;
   JsonStyle style() const { return compact ? JsonStyle::kCompact : JsonStyle::kPretty; }
 };
