@@ -130,6 +130,28 @@ TEST(cliContinue, BranchShortOfTheTargetIsIncomplete) {
   EXPECT_NE(help.out.find("Exit status 1 if the branch stops short of --to"), std::string::npos);
 }
 
+// --from is --equilibrium under another name: two different names are a usage error.
+TEST(cliContinue, FromAndEquilibriumMustAgree) {
+  for (const char* command : {"continue", "lyapunov"}) {
+    std::vector<std::string> args = {command, "--model",       "pcr3bp", "--from",
+                                     "L1",    "--equilibrium", "L2"};
+    if (args[0] == "continue") {
+      args.insert(args.end(), {"--param", "mu", "--to", "0.02"});
+    } else {
+      args.insert(args.end(), {"--energy-range", "1e-4:2e-4"});
+    }
+    const auto conflict = run_escape(args);
+    EXPECT_EQ(conflict.exit_code, 2) << command;
+    EXPECT_EQ(conflict.out, "");
+    for (const char* word : {"--from L1", "--equilibrium L2", "different equilibria"}) {
+      EXPECT_NE(conflict.err.find(word), std::string::npos) << word << " not in: " << conflict.err;
+    }
+    args[6] = "L1";  // the same name twice
+    const auto same = run_escape(args);
+    EXPECT_EQ(same.exit_code, 0) << command << ": " << same.err;
+  }
+}
+
 TEST(cliContinue, CsvAndErrors) {
   const auto csv = run_escape({"continue", "--model", "pcr3bp", "--set", "drag=external", "--from",
                                "L1", "--param", "c_h", "--to", "0.05"});

@@ -36,6 +36,7 @@ bool branch_complete(ContinuationStopReason reason) {
 int run_continue(const CommandContext& context) {
   ModelArguments model;
   OutputArguments output;
+  std::string from;
   std::string parameter;
   double target = 0.0;
   int max_steps = 500;
@@ -46,7 +47,7 @@ int run_continue(const CommandContext& context) {
   std::string corrector = "ceres";
   bool json = false;
   po::options_description branch("Continuation options");
-  branch.add_options()("from", po::value<std::string>(&model.equilibrium),
+  branch.add_options()("from", po::value<std::string>(&from),
                        "named equilibrium to start from (same as --equilibrium)")(
       "param", po::value<std::string>(&parameter)->required(), "real parameter to continue in")(
       "to", po::value<double>(&target)->required(), "target value of the parameter")(
@@ -64,6 +65,7 @@ int run_continue(const CommandContext& context) {
   if (!parse_command_line(context, {model_options(model), branch, output_options(output)})) {
     return kExitSuccess;
   }
+  merge_from_option(from, model);
   if (output.compact && !json) {
     throw std::invalid_argument("--compact applies to --json only (the output is CSV without it)");
   }

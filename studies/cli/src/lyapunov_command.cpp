@@ -75,11 +75,12 @@ Json json_orbit(const LyapunovOrbit& orbit) {
 int run_lyapunov(const CommandContext& context) {
   ModelArguments model;
   OutputArguments output;
+  std::string from;
   std::string range_text;
   int orbits = 0;
   bool json = false;
   po::options_description family("Family options");
-  family.add_options()("from", po::value<std::string>(&model.equilibrium),
+  family.add_options()("from", po::value<std::string>(&from),
                        "named saddle to start from (same as --equilibrium)")(
       "energy-range", po::value<std::string>(&range_text)->required(),
       "a:b, energies above the saddle (H - H(saddle)); the family starts at a")(
@@ -89,6 +90,7 @@ int run_lyapunov(const CommandContext& context) {
   if (!parse_command_line(context, {model_options(model), family, output_options(output)})) {
     return kExitSuccess;
   }
+  merge_from_option(from, model);
   if (output.compact && !json) {
     throw std::invalid_argument("--compact applies to --json only (the output is CSV without it)");
   }

@@ -121,6 +121,15 @@ po::options_description model_options(ModelArguments& arguments) {
   return options;
 }
 
+void merge_from_option(const std::string& from, ModelArguments& arguments) {
+  if (from.empty()) return;
+  if (!arguments.equilibrium.empty() && arguments.equilibrium != from) {
+    throw UsageError("--from " + from + " and --equilibrium " + arguments.equilibrium +
+                     " name different equilibria (--from is the same option as --equilibrium)");
+  }
+  arguments.equilibrium = from;
+}
+
 std::map<std::string, std::string> parse_settings(const std::vector<std::string>& settings) {
   std::map<std::string, std::string> overrides;
   for (const std::string& item : settings) {

@@ -41,6 +41,10 @@ struct ModelArguments {
 
 po::options_description model_options(ModelArguments& arguments);
 
+// A command's --from NAME, another name for --equilibrium: sets arguments.equilibrium.
+// Throws UsageError when both are given with different names (the same name twice is fine).
+void merge_from_option(const std::string& from, ModelArguments& arguments);
+
 // "k=v" assignments to a name -> text map. The text after the first '=' is the value; a
 // repeated name keeps its last value. Throws UsageError for an item without '=' or with
 // an empty name.
