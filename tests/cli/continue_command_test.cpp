@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "run_escape.hpp"
 
@@ -149,6 +152,30 @@ TEST(cliContinue, FromAndEquilibriumMustAgree) {
     args[6] = "L1";  // the same name twice
     const auto same = run_escape(args);
     EXPECT_EQ(same.exit_code, 0) << command << ": " << same.err;
+  }
+}
+
+TEST(cliContinue, NonFiniteNumbersAreNamed) {
+  auto ball = [](std::vector<std::string> extra) {
+    std::vector<std::string> args = {"continue", "--model", "ball", "--param", "k1"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run_escape(args);
+  };
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--to", "nan"}, "--to must be a finite number, got nan"},
+      {{"--to", "inf"}, "--to must be a finite number, got inf"},
+      {{"--to", "1", "--initial-step", "nan"}, "--initial-step must be a finite number, got nan"},
+      {{"--to", "1", "--max-step", "inf"}, "--max-step must be a finite number, got inf"},
+      {{"--to", "1", "--min", "nan"}, "--min must be a number"},
+      {{"--to", "1", "--max", "nan"}, "--max must be a number"},
+      {{"--to", "1", "--max-steps", "0"}, "--max-steps must be >= 1, got 0"},
+      {{"--to", "-5.91"}, "--to must differ from the start value -5.91"},
+  };
+  for (const auto& [extra, message] : cases) {
+    const auto r = ball(extra);
+    EXPECT_EQ(r.exit_code, 1) << message;
+    EXPECT_EQ(r.out, "");
+    EXPECT_NE(r.err.find(message), std::string::npos) << message << " not in: " << r.err;
   }
 }
 

@@ -8,6 +8,8 @@
 #include <limits>
 #include <optional>
 #include <sstream>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "escape/cli/command.hpp"
@@ -69,6 +71,22 @@ int run_continue(const CommandContext& context) {
   if (output.compact && !json) {
     throw std::invalid_argument("--compact applies to --json only (the output is CSV without it)");
   }
+  for (const auto& [option, value] :
+       {std::pair{"--to", target}, {"--initial-step", initial_step}, {"--max-step", max_step}}) {
+    if (!std::isfinite(value)) {
+      throw std::invalid_argument(std::string(option) + " must be a finite number, got " +
+                                  format_number(value));
+    }
+  }
+  for (const auto& [option, value] : {std::pair{"--min", lower}, {"--max", upper}}) {
+    if (std::isnan(value)) {
+      throw std::invalid_argument(std::string(option) +
+                                  " must be a number (or -inf / inf for no bound), got nan");
+    }
+  }
+  if (max_steps < 1) {
+    throw std::invalid_argument("--max-steps must be >= 1, got " + format_number(max_steps));
+  }
   const ModelSetup setup = setup_model(model);
   double start = 0.0;
   try {
@@ -81,7 +99,7 @@ int run_continue(const CommandContext& context) {
     throw std::invalid_argument("--param '" + parameter + "' is not a real parameter of model '" +
                                 setup.entry->name + "'; valid: " + names);
   }
-  if (!std::isfinite(target) || target == start) {
+  if (target == start) {
     throw std::invalid_argument("--to must differ from the start value " + format_number(start));
   }
   if (corrector != "ceres" && corrector != "newton") {
