@@ -31,6 +31,10 @@ std::string format(double value) {
 constexpr std::array<int, 3> kUnknowns = {0, 2, 3};
 constexpr int kSectionIndex = 1;
 
+// Below this fraction of max(1, |H(z*)|) the energy above the saddle is integrated instead of
+// differenced (the difference would keep less than 11 digits of it, energy_tolerance 1e-9).
+constexpr double kDirectEnergyFraction = 1e-4;
+
 // One return to Sigma = {q2 = 0} from the start point with section coordinates y: the
 // residual F(y; h), its Jacobian dF/dy and what the orbit needs afterwards.
 struct ReturnMap {
@@ -57,6 +61,29 @@ class ReturnProblem {
         time_limit_(options.max_period_factor * linear_period_) {}
 
   double saddle_energy() const { return saddle_energy_; }
+
+  // h(z) = H(z) - H(z*), without the cancellation of the difference for small h.
+  double energy_above(const State& z) const {
+    const double direct = system_.hamiltonian(z) - saddle_energy_;
+    if (std::abs(direct) > kDirectEnergyFraction * std::max(1.0, std::abs(saddle_energy_))) {
+      return direct;
+    }
+    // h = integral over t in [0, 1] of grad H(z* + t dz) . dz (8-point Gauss-Legendre: the
+    // segment is short against the distance to any singularity of H here).
+    static constexpr std::array<double, 4> kNodes = {0.1834346424956498, 0.5255324099163290,
+                                                     0.7966664774136267, 0.9602898564975363};
+    static constexpr std::array<double, 4> kWeights = {0.3626837833783620, 0.3137066458778873,
+                                                       0.2223810344533745, 0.1012285362903763};
+    const State& z_star = saddle_.state();
+    const State dz = z - z_star;
+    double sum = 0.0;
+    for (std::size_t k = 0; k < kNodes.size(); ++k) {
+      for (const double t : {0.5 * (1.0 - kNodes[k]), 0.5 * (1.0 + kNodes[k])}) {
+        sum += kWeights[k] * system_.hamiltonian_gradient(z_star + t * dz).dot(dz);
+      }
+    }
+    return 0.5 * sum;
+  }
 
   // Return-map evaluations so far (each one integration of the variational equations over
   // a revolution).
@@ -113,7 +140,7 @@ class ReturnProblem {
     const State w1 = saddle_.normal_form.to_normal(r.z_return - z_star);
     const State grad_h = system_.hamiltonian_gradient(r.z0);
     const Eigen::RowVector4d energy_row = grad_h.transpose() * saddle_.normal_form.C;
-    r.residual << w1[0] - w0[0], w1[2] - w0[2], system_.hamiltonian(r.z0) - saddle_energy_ - energy;
+    r.residual << w1[0] - w0[0], w1[2] - w0[2], energy_above(r.z0) - energy;
     for (int j = 0; j < 3; ++j) {
       const int c = kUnknowns[static_cast<std::size_t>(j)];
       r.jacobian(0, j) = d_normal(0, c) - (c == 0 ? 1.0 : 0.0);
@@ -136,12 +163,12 @@ class ReturnProblem {
   mutable long evaluations_ = 0;
 };
 
-void fill_orbit(const DynamicalSystem& system, const ReturnMap& map, const Eigen::Vector3d& y,
-                double saddle_energy, LyapunovOrbit* orbit) {
+void fill_orbit(const DynamicalSystem& system, const ReturnProblem& problem, const ReturnMap& map,
+                const Eigen::Vector3d& y, LyapunovOrbit* orbit) {
   orbit->initial_state = map.z0;
   orbit->section_coordinates = y;
   orbit->hamiltonian = system.hamiltonian(map.z0);
-  orbit->energy = orbit->hamiltonian - saddle_energy;
+  orbit->energy = problem.energy_above(map.z0);
   orbit->period = map.period;
   orbit->monodromy = map.monodromy;
   orbit->periodicity_residual = (map.z_return - map.z0).cwiseAbs().maxCoeff();
@@ -187,6 +214,9 @@ bool LyapunovOrbitOptions::IsValid(std::string* error) const {
   if (!(residual_tolerance > 0.0)) {
     return fail("residual_tolerance = " + format(residual_tolerance) + " must be positive");
   }
+  if (!(energy_tolerance > 0.0) || !std::isfinite(energy_tolerance)) {
+    return fail("energy_tolerance = " + format(energy_tolerance) + " must be positive");
+  }
   if (!(step_tolerance >= 0.0)) {
     return fail("step_tolerance = " + format(step_tolerance) + " must be >= 0");
   }
@@ -229,7 +259,8 @@ std::string LyapunovSummary::BriefReport() const {
   std::ostringstream out;
   out << "lyapunov orbit: " << to_string(stop) << ", " << iterations << " iterations, "
       << integrations << " integrations, residual " << residual << " (tolerance " << tolerance
-      << "), " << wall_seconds << " s";
+      << "), energy error " << energy_error << " of h (tolerance " << energy_tolerance << "), "
+      << wall_seconds << " s";
   if (!message.empty()) out << ": " << message;
   return out.str();
 }
@@ -246,6 +277,27 @@ Eigen::Vector3d linear_guess(const Saddle& saddle, double energy) {
   return Eigen::Vector3d(0.0, 0.0, -std::sqrt(2.0 * energy / saddle.normal_form.omega_p));
 }
 
+// How far a return map is from convergence at energy h: max |F| over the rows (the
+// summary's residual), and the merit max(max |F_periodicity| / residual_tolerance,
+// |F_energy| / energy_scale) that Newton drives below 1, energy_scale = min(residual_tolerance,
+// energy_tolerance h).
+struct Distance {
+  double residual = INFINITY;
+  double merit = INFINITY;
+  double energy_error = INFINITY;  // |F_energy| / h
+};
+
+Distance distance(const ReturnMap& map, double energy, const LyapunovOrbitOptions& options) {
+  if (!map.ok) return {};
+  const Eigen::Vector3d& f = map.residual;
+  const double energy_scale =
+      std::min(options.residual_tolerance, options.energy_tolerance * std::abs(energy));
+  return {f.cwiseAbs().maxCoeff(),
+          std::max(std::max(std::abs(f[0]), std::abs(f[1])) / options.residual_tolerance,
+                   std::abs(f[2]) / energy_scale),
+          std::abs(f[2]) / std::abs(energy)};
+}
+
 // Newton on F(y; h) = 0 from y (no fallback).
 LyapunovOrbit correct_orbit(const DynamicalSystem& system, const Saddle& saddle, double energy,
                             const LyapunovOrbitOptions& options, Eigen::Vector3d y) {
@@ -255,64 +307,71 @@ LyapunovOrbit correct_orbit(const DynamicalSystem& system, const Saddle& saddle,
   LyapunovOrbit orbit;
   LyapunovSummary& s = orbit.summary;
   s.tolerance = options.residual_tolerance;
+  s.energy_tolerance = options.energy_tolerance;
   ReturnMap map = problem.evaluate(y, energy);
   s.integrations = 1;
-  double residual = map.ok ? map.residual.cwiseAbs().maxCoeff() : INFINITY;
+  Distance current = distance(map, energy, options);
   while (true) {
     if (!map.ok) {
       s.stop = LyapunovStop::kNoReturn;
       s.message = map.failure;
       break;
     }
-    if (residual <= options.residual_tolerance) {
+    if (current.merit <= 1.0) {
       s.stop = LyapunovStop::kConverged;
       break;
     }
     if (s.iterations >= options.max_iterations) {
       s.stop = LyapunovStop::kMaxIterations;
-      s.message =
-          "residual " + format(residual) + " after " + format_number(s.iterations) + " iterations";
+      s.message = "residual " + format(current.residual) + ", energy error " +
+                  format(current.energy_error) + " of h after " + format_number(s.iterations) +
+                  " iterations";
       break;
     }
     Eigen::FullPivLU<Eigen::Matrix3d> lu(map.jacobian);
     if (!lu.isInvertible()) {
       s.stop = LyapunovStop::kSingularJacobian;
-      s.message = "the Newton matrix is singular at residual " + format(residual);
+      s.message = "the Newton matrix is singular at residual " + format(current.residual);
       break;
     }
     const Eigen::Vector3d step = -lu.solve(map.residual);
     ++s.iterations;
 
-    // Backtracking: halve the step while the residual grows (or the orbit is lost).
+    // Backtracking: halve the step while the merit grows (or the orbit is lost).
     double factor = 1.0;
     ReturnMap trial;
-    double trial_residual = INFINITY;
+    Distance next;
     for (int halving = 0; halving < 6; ++halving, factor *= 0.5) {
       trial = problem.evaluate(y + factor * step, energy);
       ++s.integrations;
-      trial_residual = trial.ok ? trial.residual.cwiseAbs().maxCoeff() : INFINITY;
-      if (trial_residual < residual || trial_residual <= options.residual_tolerance) break;
+      next = distance(trial, energy, options);
+      if (next.merit < current.merit || next.merit <= 1.0) break;
     }
     const bool small_step =
         factor * step.cwiseAbs().maxCoeff() <= options.step_tolerance * std::max(1.0, y.norm());
-    if (!(trial_residual < residual) && !small_step) {
+    if (!(next.merit < current.merit) && !small_step) {
       s.stop = LyapunovStop::kMaxIterations;
-      s.message = "no decrease of the residual " + format(residual) + " along the Newton step";
+      s.message = "no decrease of the residual " + format(current.residual) + " (energy error " +
+                  format(current.energy_error) + " of h) along the Newton step";
       break;
     }
     if (trial.ok) {
       y += factor * step;
       map = trial;
-      residual = trial_residual;
+      current = next;
     }
-    if (small_step && residual <= 100.0 * options.residual_tolerance) {
+    // A step at round-off: accept a periodicity residual up to 100 residual_tolerance, never
+    // an energy outside energy_tolerance.
+    if (small_step && current.residual <= 100.0 * options.residual_tolerance &&
+        current.energy_error <= options.energy_tolerance) {
       s.stop = LyapunovStop::kConverged;
       s.message = "step below step_tolerance";
       break;
     }
   }
-  s.residual = residual;
-  if (map.ok) fill_orbit(system, map, y, problem.saddle_energy(), &orbit);
+  s.residual = current.residual;
+  s.energy_error = current.energy_error;
+  if (map.ok) fill_orbit(system, problem, map, y, &orbit);
   s.wall_seconds = seconds_since(start);
   return orbit;
 }
@@ -415,23 +474,23 @@ LyapunovFamily lyapunov_family(const DynamicalSystem& system, const Saddle& sadd
   bool all_converged = true;
 
   if (options.orbits == 0) {
+    // Each point at its own energy, to the branch's tolerance and the orbit's relative
+    // energy tolerance: a point within both is taken as it is (one integration).
+    LyapunovOrbitOptions point_options = options.orbit;
+    point_options.residual_tolerance = continuation.corrector.residual_tolerance;
     for (const BranchPoint& p : points) {
-      const Eigen::Vector3d y(p.state);
-      const ReturnMap map = returns.evaluate(y, p.parameter);
-      LyapunovOrbit orbit;
-      orbit.summary.iterations = p.newton_iterations;
-      orbit.summary.integrations = 1;
-      orbit.summary.tolerance = continuation.corrector.residual_tolerance;
-      if (map.ok) {
-        fill_orbit(system, map, y, returns.saddle_energy(), &orbit);
-        orbit.summary.residual = map.residual.cwiseAbs().maxCoeff();
-        orbit.summary.stop = LyapunovStop::kConverged;
-        orbit.summary.message = "point of the continuation branch";
-      } else {
-        orbit.summary.message = map.failure;
-        all_converged = false;
+      LyapunovOrbit orbit =
+          correct_orbit(system, saddle, p.parameter, point_options, Eigen::Vector3d(p.state));
+      const int polish = orbit.summary.iterations;
+      orbit.summary.iterations += p.newton_iterations;
+      if (orbit.summary.converged()) {
+        orbit.summary.message = polish == 0 ? "point of the continuation branch"
+                                            : "point of the continuation branch, corrected to "
+                                              "its energy in " +
+                                                  format_number(polish) + " iterations";
       }
-      family.orbits.push_back(orbit);
+      all_converged = all_converged && orbit.summary.converged();
+      family.orbits.push_back(std::move(orbit));
     }
   } else {
     for (int k = 0; k < options.orbits; ++k) {

@@ -4,6 +4,8 @@
 #include <complex>
 #include <numbers>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "run_escape.hpp"
 
@@ -47,6 +49,48 @@ TEST(cliLyapunov, PcrtbpL1FamilyAsJson) {
     EXPECT_GT(period, previous);
     previous = period;
   }
+}
+
+// Tiny energies (H(L1) ~ -1.52 leaves h = 1e-14 two digits in a plain difference): every
+// orbit has the energy asked for to its stated relative tolerance.
+TEST(cliLyapunov, TinyEnergiesAreMet) {
+  const auto r = run_escape({"lyapunov", "--model", "pcr3bp", "--from", "L1", "--energy-range",
+                             "1e-14:1e-13", "--orbits", "4", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json j = parse_output(r);
+  ASSERT_EQ(j["orbits"].size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    const Json& o = j["orbits"][i];
+    const double asked = 1e-14 + 9e-14 * i / 3.0;
+    const double tolerance = o["summary"]["energy_tolerance"].get<double>();
+    EXPECT_EQ(o["summary"]["stop"], "converged");
+    EXPECT_LE(tolerance, 1e-9);
+    EXPECT_LE(std::abs(o["h"].get<double>() - asked), tolerance * asked) << i;
+    EXPECT_LE(o["summary"]["energy_error"].get<double>(), tolerance);
+  }
+}
+
+TEST(cliLyapunov, MaxStepsLimitsTheContinuation) {
+  const std::vector<std::string> args = {"lyapunov", "--model",        "pcr3bp",    "--from",
+                                         "L1",       "--energy-range", "1e-4:1e-3", "--json"};
+  auto with = [&args](const std::string& steps) {
+    std::vector<std::string> a = args;
+    a.insert(a.end(), {"--max-steps", steps});
+    return run_escape(a);
+  };
+  const auto short_run = with("2");
+  EXPECT_EQ(short_run.exit_code, 1) << short_run.err;
+  const Json j = parse_output(short_run);
+  EXPECT_EQ(j["summary"]["continuation"]["stop_reason"], "max steps");
+  EXPECT_EQ(j["summary"]["continuation"]["steps"], 2);
+  EXPECT_FALSE(j["summary"]["complete"].get<bool>());
+  EXPECT_EQ(j["orbits"].size(), 3u);
+  const auto enough = with("1000");
+  EXPECT_EQ(enough.exit_code, 0) << enough.err;
+  const auto zero = with("0");
+  EXPECT_EQ(zero.exit_code, 2);
+  EXPECT_NE(zero.err.find("--max-steps 0"), std::string::npos) << zero.err;
+  EXPECT_NE(run_escape({"lyapunov", "--help"}).out.find("--max-steps"), std::string::npos);
 }
 
 TEST(cliLyapunov, CsvByDefaultAndErrors) {

@@ -116,6 +116,47 @@ TEST(LyapunovFamily, RotatingBallFromSmallToLargeEnergy) {
   EXPECT_NEAR(resampled.orbits[1].energy, 0.5 * (1e-4 + 0.02), 1e-12);
 }
 
+// At h = 1e-14 the difference H(z0) - H(L1) (H ~ -1.52) keeps only two digits; every orbit
+// must still have the energy asked for, to energy_tolerance relative to h. The quadratic
+// energy H2(dz), exact up to O(|dz|^3) ~ 1e-7 h here, checks it independently.
+TEST(LyapunovFamily, TinyEnergiesAreMetToTheRelativeTolerance) {
+  const System s = pcr3bp_l1();
+  const double h_start = 1e-14, h_end = 1e-13;
+  for (const int orbits : {0, 4}) {
+    LyapunovFamilyOptions options;
+    options.orbits = orbits;
+    const LyapunovFamily family = lyapunov_family(*s.system, s.saddle, h_start, h_end, options);
+    ASSERT_TRUE(family.complete) << family.message;
+    ASSERT_GE(family.orbits.size(), 2u);
+    for (std::size_t i = 0; i < family.orbits.size(); ++i) {
+      const LyapunovOrbit& o = family.orbits[i];
+      const double asked = orbits == 0 ? family.branch.points[i].parameter
+                                       : h_start + (h_end - h_start) * i / (orbits - 1);
+      ASSERT_TRUE(o.summary.converged()) << o.summary.BriefReport();
+      EXPECT_LE(std::abs(o.energy - asked), options.orbit.energy_tolerance * asked)
+          << "orbits " << orbits << " #" << i << ": h " << o.energy << " asked " << asked;
+      EXPECT_LE(o.summary.energy_error, options.orbit.energy_tolerance);
+      const double quadratic =
+          s.saddle.linearization.quadratic_energy(o.initial_state - s.saddle.state());
+      EXPECT_NEAR(quadratic, asked, 1e-6 * asked) << "orbits " << orbits << " #" << i;
+    }
+  }
+}
+
+// An energy tolerance below what round-off allows is reported, not met by accident.
+TEST(LyapunovOrbit, UnreachableEnergyToleranceIsNotConverged) {
+  const System s = pcr3bp_l1();
+  LyapunovOrbitOptions options;
+  options.energy_tolerance = 1e-15;
+  options.max_iterations = 3;
+  const double h = 1e-14;
+  const Eigen::Vector3d linear(0.0, 0.0, -std::sqrt(2.0 * h / s.saddle.normal_form.omega_p));
+  const LyapunovOrbit orbit = lyapunov_orbit(*s.system, s.saddle, h, options, linear);
+  EXPECT_FALSE(orbit.summary.converged()) << orbit.summary.BriefReport();
+  EXPECT_GT(orbit.summary.energy_error, options.energy_tolerance);
+  EXPECT_NE(orbit.summary.BriefReport().find("energy error"), std::string::npos);
+}
+
 TEST(LyapunovOrbit, RejectsBadInput) {
   const System s = ball_system(0.0);
   EXPECT_THROW(lyapunov_orbit(*s.system, s.saddle, 0.0), std::invalid_argument);
@@ -124,6 +165,10 @@ TEST(LyapunovOrbit, RejectsBadInput) {
   LyapunovOrbitOptions bad;
   bad.max_iterations = 0;
   EXPECT_THROW(lyapunov_orbit(*s.system, s.saddle, 0.01, bad), std::invalid_argument);
+  LyapunovOrbitOptions no_energy_tolerance;
+  no_energy_tolerance.energy_tolerance = 0.0;
+  EXPECT_THROW(lyapunov_orbit(*s.system, s.saddle, 0.01, no_energy_tolerance),
+               std::invalid_argument);
   const auto damped = make_system(BallOnSurface(testing::ball(0.0, 0.5)));
   const Saddle saddle = analyze_saddle(*damped, State::Zero());
   try {

@@ -66,7 +66,9 @@ Json json_orbit(const LyapunovOrbit& orbit) {
        {{"stop", to_string(orbit.summary.stop)},
         {"iterations", orbit.summary.iterations},
         {"residual", orbit.summary.residual},
-        {"tolerance", orbit.summary.tolerance}}},
+        {"tolerance", orbit.summary.tolerance},
+        {"energy_error", orbit.summary.energy_error},
+        {"energy_tolerance", orbit.summary.energy_tolerance}}},
   };
 }
 
@@ -78,6 +80,7 @@ int run_lyapunov(const CommandContext& context) {
   std::string from;
   std::string range_text;
   int orbits = 0;
+  int max_steps = LyapunovFamilyOptions::default_continuation().max_steps;
   bool json = false;
   po::options_description family("Family options");
   family.add_options()("from", po::value<std::string>(&from),
@@ -86,7 +89,9 @@ int run_lyapunov(const CommandContext& context) {
       "a:b, energies above the saddle (H - H(saddle)); the family starts at a")(
       "orbits", po::value<int>(&orbits)->default_value(0),
       "N >= 2: N orbits at evenly spaced energies; 0: every point of the continuation")(
-      "json", po::bool_switch(&json), "JSON instead of CSV");
+      "max-steps", po::value<int>(&max_steps)->default_value(max_steps),
+      "step limit of the continuation in h, N >= 1")("json", po::bool_switch(&json),
+                                                     "JSON instead of CSV");
   if (!parse_command_line(context, {model_options(model), family, output_options(output)})) {
     return kExitSuccess;
   }
@@ -98,6 +103,9 @@ int run_lyapunov(const CommandContext& context) {
   if (orbits == 1 || orbits < 0) {
     throw UsageError("--orbits " + format_number(orbits) + ": must be 0 or at least 2");
   }
+  if (max_steps < 1) {
+    throw UsageError("--max-steps " + format_number(max_steps) + ": must be at least 1");
+  }
   const ModelSetup setup = setup_model(model);
   const DynamicalSystem& system = *setup.system;
   if (!system.is_conservative()) {
@@ -108,6 +116,7 @@ int run_lyapunov(const CommandContext& context) {
   const Saddle saddle = analyze_saddle(system, setup.equilibrium.guess);
   LyapunovFamilyOptions options;
   options.orbits = orbits;
+  options.continuation.max_steps = max_steps;
   const LyapunovFamily result = lyapunov_family(system, saddle, range.start, range.end, options);
   if (result.orbits.empty()) {
     throw std::runtime_error("escape lyapunov: " + result.message);

@@ -17,7 +17,9 @@
 // with the return-time correction dP/dz0 = (I - f(P) grad(q2)^T / (grad(q2) . f(P))) Phi(T).
 //
 // Energies are h = H(z) - H(z*), above the saddle (the full Hamiltonian, as
-// EnergySection's full mode).
+// EnergySection's full mode). For small h the difference would cancel (H(z*) ~ 1.5 for the
+// PCR3BP carries a round-off of 3e-16, 3 % of h = 1e-14), so there it is computed as the
+// integral of grad H . dz along the segment from z* (Gauss-Legendre), accurate relative to h.
 //
 //   const Saddle saddle = analyze_saddle(system, guess);
 //   LyapunovOrbit orbit = lyapunov_orbit(system, saddle, 0.01);
@@ -47,6 +49,10 @@ struct LyapunovOrbitOptions {
   // rows, energy units for the last row), or when the Newton step is below step_tolerance
   // (relative to max(1, |y|)) with max |F| <= 100 residual_tolerance.
   double residual_tolerance = 1e-11;
+  // Converged also needs the energy to this tolerance relative to h: |h(z0) - h| <=
+  // energy_tolerance * h (the absolute residual_tolerance alone would accept any energy
+  // below it, e.g. h = 1e-14).
+  double energy_tolerance = 1e-9;
   double step_tolerance = 1e-13;
   int max_iterations = 25;
   // A return to Sigma later than this many linear periods 2 pi / omega_p is a failure.
@@ -83,6 +89,9 @@ struct LyapunovSummary {
   int integrations = 0;    // variational integrations (one per residual evaluation)
   double residual = 0.0;   // max |F| at the returned orbit
   double tolerance = 0.0;  // residual_tolerance used
+  // |h(z0) - h| / h at the returned orbit, and energy_tolerance used.
+  double energy_error = 0.0;
+  double energy_tolerance = 0.0;
   double wall_seconds = 0.0;
 
   bool converged() const { return stop == LyapunovStop::kConverged; }
@@ -127,8 +136,10 @@ struct LyapunovFamilyOptions {
   // Pseudo-arclength settings; target_parameter is set to the end energy by
   // lyapunov_family. Steps are measured in (y, h), both in normal-form units.
   ContinuationOptions continuation = default_continuation();
-  // 0: report every point of the branch; N >= 2: report N orbits at energies evenly spaced
-  // in [h_start, h_end], each corrected at its energy from the branch (interpolated guess).
+  // 0: report every point of the branch, each corrected at its own energy from the point
+  // (the branch's corrector tolerance is absolute); N >= 2: report N orbits at energies
+  // evenly spaced in [h_start, h_end], each corrected at its energy from the branch
+  // (interpolated guess).
   int orbits = 0;
 
   bool IsValid(std::string* error) const;
