@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "run_escape.hpp"
 
@@ -102,6 +105,78 @@ TEST(cliContinue, ShipAndArchBranches) {
                                "--to", "1e-4", "--max-step", "-1"});
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.err.find("max_step"), std::string::npos) << bad.err;
+}
+
+// A branch that stops short of --to is printed, explained on stderr and exits 1.
+TEST(cliContinue, BranchShortOfTheTargetIsIncomplete) {
+  const auto steps = run_escape({"continue", "--model", "pcr3bp", "--set", "drag=external",
+                                 "--from", "L1", "--param", "c_h", "--to", "1e6"});
+  EXPECT_EQ(steps.exit_code, 1) << steps.err;
+  EXPECT_EQ(steps.out.rfind("index,c_h,", 0), 0u) << steps.out.substr(0, 80);
+  EXPECT_EQ(testing::lines(steps.out).size(), 502u);  // the header and 501 points
+  for (const char* word : {"INCOMPLETE", "short of --to 1e+06", "max steps", "c_h = "}) {
+    EXPECT_NE(steps.err.find(word), std::string::npos) << word << " not in: " << steps.err;
+  }
+  const auto step_size = run_escape(
+      {"continue", "--model", "pcr3bp", "--from", "L1", "--param", "mu", "--to", "0.9", "--json"});
+  EXPECT_EQ(step_size.exit_code, 1) << step_size.err;
+  const Json j = parse_output(step_size);
+  EXPECT_EQ(j["summary"]["stop_reason"], "step size below minimum");
+  EXPECT_LT(j["points"].back()["mu"].get<double>(), 0.9);
+  EXPECT_NE(step_size.err.find("short of --to 0.9 (step size below minimum)"), std::string::npos)
+      << step_size.err;
+  const auto ball =
+      run_escape({"continue", "--model", "ball", "--param", "k1", "--to", "1", "--json"});
+  EXPECT_EQ(ball.exit_code, 1) << ball.err;
+  EXPECT_FALSE(parse_output(ball)["points"].empty());
+  const auto help = run_escape({"continue", "--help"});
+  EXPECT_NE(help.out.find("Exit status 1 if the branch stops short of --to"), std::string::npos);
+}
+
+// --from is --equilibrium under another name: two different names are a usage error.
+TEST(cliContinue, FromAndEquilibriumMustAgree) {
+  for (const char* command : {"continue", "lyapunov"}) {
+    std::vector<std::string> args = {command, "--model",       "pcr3bp", "--from",
+                                     "L1",    "--equilibrium", "L2"};
+    if (args[0] == "continue") {
+      args.insert(args.end(), {"--param", "mu", "--to", "0.02"});
+    } else {
+      args.insert(args.end(), {"--energy-range", "1e-4:2e-4"});
+    }
+    const auto conflict = run_escape(args);
+    EXPECT_EQ(conflict.exit_code, 2) << command;
+    EXPECT_EQ(conflict.out, "");
+    for (const char* word : {"--from L1", "--equilibrium L2", "different equilibria"}) {
+      EXPECT_NE(conflict.err.find(word), std::string::npos) << word << " not in: " << conflict.err;
+    }
+    args[6] = "L1";  // the same name twice
+    const auto same = run_escape(args);
+    EXPECT_EQ(same.exit_code, 0) << command << ": " << same.err;
+  }
+}
+
+TEST(cliContinue, NonFiniteNumbersAreNamed) {
+  auto ball = [](std::vector<std::string> extra) {
+    std::vector<std::string> args = {"continue", "--model", "ball", "--param", "k1"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run_escape(args);
+  };
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--to", "nan"}, "--to must be a finite number, got nan"},
+      {{"--to", "inf"}, "--to must be a finite number, got inf"},
+      {{"--to", "1", "--initial-step", "nan"}, "--initial-step must be a finite number, got nan"},
+      {{"--to", "1", "--max-step", "inf"}, "--max-step must be a finite number, got inf"},
+      {{"--to", "1", "--min", "nan"}, "--min must be a number"},
+      {{"--to", "1", "--max", "nan"}, "--max must be a number"},
+      {{"--to", "1", "--max-steps", "0"}, "--max-steps must be >= 1, got 0"},
+      {{"--to", "-5.91"}, "--to must differ from the start value -5.91"},
+  };
+  for (const auto& [extra, message] : cases) {
+    const auto r = ball(extra);
+    EXPECT_EQ(r.exit_code, 1) << message;
+    EXPECT_EQ(r.out, "");
+    EXPECT_NE(r.err.find(message), std::string::npos) << message << " not in: " << r.err;
+  }
 }
 
 TEST(cliContinue, CsvAndErrors) {

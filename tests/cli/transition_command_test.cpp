@@ -167,6 +167,31 @@ TEST(cliTransition, LargeDampingGivesAnEmptyTraceNotAnError) {
   EXPECT_EQ(j["configuration"]["shape"], "ellipse");
 }
 
+TEST(cliTransition, OverdampedSaddleHasAThinTransitionEllipsoid) {
+  // c_d = 1e6: a saddle x node. The ellipsoid {n . dz = 0, H2 = h} is flattened onto
+  // dx = -1e-6 dpx, so its trace reaches only sections very close to the saddle and its
+  // position-space projection is a thin ellipse (not a strip).
+  const Json j = run_json({"transition", "--model", "ball", "--set", "c_d=1e6", "--energy", "0.01",
+                           "--section", "dx=-1e-7"});
+  EXPECT_EQ(j["kind"], "ellipsoid");
+  EXPECT_EQ(j["trace"]["empty"], false);
+  EXPECT_GT(j["trace"]["area"].get<double>(), 0.0);
+  const Json& region = j["configuration"];
+  ASSERT_EQ(region["shape"], "ellipse");
+  const double major = region["semi_axes"][0].get<double>();
+  const double minor = region["semi_axes"][1].get<double>();
+  EXPECT_GT(minor, 1e-7);
+  EXPECT_LT(minor, 1e-6);
+  EXPECT_GT(major, 1e-2);
+  const Json far = run_json({"transition", "--model", "ball", "--set", "c_d=1e6", "--energy",
+                             "0.01", "--section", "dx=-0.02"});
+  EXPECT_EQ(far["trace"]["empty"], true);
+  const Json linear =
+      run_json({"boundary", "--method", "linear", "--model", "ball", "--set", "c_d=1e6", "--energy",
+                "0.01", "--section", "dx=-1e-7", "--rays", "16"});
+  EXPECT_EQ(linear["points"].size(), 16u);
+}
+
 TEST(cliTransition, CsvHasTheFreeCoordinatesAndOneRowPerPoint) {
   const ProcessResult result =
       run_escape(ball_args({"omega=1", "c_d=0.5"}, {"--csv", "--points", "17"}));
@@ -296,6 +321,35 @@ TEST(cliTransition, NonPositiveEnergyNamesTheValue) {
   }
   expect_exit({"transition", "--model", "ball", "--energy", "inf", "--section", "dx=-0.02"},
               kExitFailure, {"--energy", "inf"});
+}
+
+// The linear geometry grows like sqrt(h): areas like h, up to where a double overflows.
+TEST(cliTransition, HugeEnergiesGiveFiniteAreasOrAClearError) {
+  for (const std::vector<std::string>& settings :
+       {std::vector<std::string>{}, std::vector<std::string>{"--set", "c_d=0.5"}}) {
+    auto at = [&settings](const std::string& energy) {
+      std::vector<std::string> args = {"transition", "--model",   "ball",    "--energy",
+                                       energy,       "--section", "dx=-0.02"};
+      args.insert(args.end(), settings.begin(), settings.end());
+      return args;
+    };
+    const Json small = run_json(at("1e100"));
+    const Json huge = run_json(at("1e200"));
+    for (const char* key : {"trace", "configuration"}) {
+      if (!small[key].contains("area")) continue;  // the tube's strip has no area
+      ASSERT_TRUE(huge[key]["area"].is_number()) << key << ": " << huge[key].dump();
+      EXPECT_NEAR(huge[key]["area"].get<double>() / small[key]["area"].get<double>(), 1e100, 1e88)
+          << key;
+    }
+    std::vector<std::string> boundary = at("1e200");
+    boundary[0] = "boundary";
+    boundary.insert(boundary.end(), {"--method", "linear"});
+    const Json linear = run_json(boundary);
+    EXPECT_DOUBLE_EQ(linear["linear_trace"]["area"].get<double>(),
+                     huge["trace"]["area"].get<double>());
+    expect_exit(at("1.7e308"), kExitFailure,
+                {"--energy 1.7e+308", "trace.area is not a finite number", "too large"});
+  }
 }
 
 TEST(cliTransition, MissingOrMalformedOptionsAreUsageErrors) {

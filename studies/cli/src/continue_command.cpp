@@ -9,6 +9,8 @@
 #include <limits>
 #include <optional>
 #include <sstream>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "escape/cli/command.hpp"
@@ -21,6 +23,17 @@
 #include "escape/core/format.hpp"
 
 namespace escape::cli {
+namespace {
+
+// The branch was followed as far as it goes within the limits asked for: to --to, to --min /
+// --max, or around a closed loop. A step limit or a failing corrector leaves it short.
+bool branch_complete(ContinuationStopReason reason) {
+  return reason == ContinuationStopReason::kTargetReached ||
+         reason == ContinuationStopReason::kParameterLeftBounds ||
+         reason == ContinuationStopReason::kClosedLoop;
+}
+
+}  // namespace
 
 namespace {
 
@@ -61,6 +74,7 @@ void check_continuable(const ModelEntry& entry, const ParameterValues& values,
 int run_continue(const CommandContext& context) {
   ModelArguments model;
   OutputArguments output;
+  std::string from;
   std::string parameter;
   double target = 0.0;
   int max_steps = 500;
@@ -71,7 +85,7 @@ int run_continue(const CommandContext& context) {
   std::string corrector = "ceres";
   bool json = false;
   po::options_description branch("Continuation options");
-  branch.add_options()("from", po::value<std::string>(&model.equilibrium),
+  branch.add_options()("from", po::value<std::string>(&from),
                        "named equilibrium to start from (same as --equilibrium)")(
       "param", po::value<std::string>(&parameter)->required(), "real parameter to continue in")(
       "to", po::value<double>(&target)->required(), "target value of the parameter")(
@@ -89,6 +103,26 @@ int run_continue(const CommandContext& context) {
   if (!parse_command_line(context, {model_options(model), branch, output_options(output)})) {
     return kExitSuccess;
   }
+  merge_from_option(from, model);
+  if (output.compact && !json) {
+    throw std::invalid_argument("--compact applies to --json only (the output is CSV without it)");
+  }
+  for (const auto& [option, value] :
+       {std::pair{"--to", target}, {"--initial-step", initial_step}, {"--max-step", max_step}}) {
+    if (!std::isfinite(value)) {
+      throw std::invalid_argument(std::string(option) + " must be a finite number, got " +
+                                  format_number(value));
+    }
+  }
+  for (const auto& [option, value] : {std::pair{"--min", lower}, {"--max", upper}}) {
+    if (std::isnan(value)) {
+      throw std::invalid_argument(std::string(option) +
+                                  " must be a number (or -inf / inf for no bound), got nan");
+    }
+  }
+  if (max_steps < 1) {
+    throw std::invalid_argument("--max-steps must be >= 1, got " + format_number(max_steps));
+  }
   const ModelSetup setup = setup_model(model);
   double start = 0.0;
   try {
@@ -101,7 +135,7 @@ int run_continue(const CommandContext& context) {
     throw std::invalid_argument("--param '" + parameter + "' is not a real parameter of model '" +
                                 setup.entry->name + "'; valid: " + names);
   }
-  if (!std::isfinite(target) || target == start) {
+  if (target == start) {
     throw std::invalid_argument("--to must differ from the start value " + format_number(start));
   }
   if (corrector != "ceres" && corrector != "newton") {
@@ -156,7 +190,18 @@ int run_continue(const CommandContext& context) {
   } else {
     write_branch_csv(family, context.out);
   }
-  context.err << family.branch.summary.BriefReport() << "\n";
+  const ContinuationSummary& summary = family.branch.summary;
+  context.err << summary.BriefReport() << "\n";
+  if (!branch_complete(summary.stop_reason)) {
+    const auto& points = family.branch.points;
+    context.err << "continue: INCOMPLETE: the branch stopped "
+                << (points.empty()
+                        ? "at its start"
+                        : "at " + parameter + " = " + format_number(points.back().parameter))
+                << ", short of --to " << format_number(target) << " ("
+                << to_string(summary.stop_reason) << ")\n";
+    return kExitFailure;
+  }
   return kExitSuccess;
 }
 
