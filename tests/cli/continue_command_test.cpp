@@ -117,20 +117,47 @@ TEST(cliContinue, BranchShortOfTheTargetIsIncomplete) {
   for (const char* word : {"INCOMPLETE", "short of --to 1e+06", "max steps", "c_h = "}) {
     EXPECT_NE(steps.err.find(word), std::string::npos) << word << " not in: " << steps.err;
   }
+  // mu = 1/2 is the end of mu's range, where L1 cannot be followed to.
   const auto step_size = run_escape(
-      {"continue", "--model", "pcr3bp", "--from", "L1", "--param", "mu", "--to", "0.9", "--json"});
+      {"continue", "--model", "pcr3bp", "--from", "L1", "--param", "mu", "--to", "0.5", "--json"});
   EXPECT_EQ(step_size.exit_code, 1) << step_size.err;
   const Json j = parse_output(step_size);
   EXPECT_EQ(j["summary"]["stop_reason"], "step size below minimum");
-  EXPECT_LT(j["points"].back()["mu"].get<double>(), 0.9);
-  EXPECT_NE(step_size.err.find("short of --to 0.9 (step size below minimum)"), std::string::npos)
+  EXPECT_LT(j["points"].back()["mu"].get<double>(), 0.5);
+  EXPECT_NE(step_size.err.find("short of --to 0.5 (step size below minimum)"), std::string::npos)
       << step_size.err;
   const auto ball =
-      run_escape({"continue", "--model", "ball", "--param", "k1", "--to", "1", "--json"});
+      run_escape({"continue", "--model", "ball", "--param", "k1", "--to", "-1e-12", "--json"});
   EXPECT_EQ(ball.exit_code, 1) << ball.err;
   EXPECT_FALSE(parse_output(ball)["points"].empty());
   const auto help = run_escape({"continue", "--help"});
   EXPECT_NE(help.out.find("Exit status 1 if the branch stops short of --to"), std::string::npos);
+}
+
+// A parameter that cannot be varied from its value towards --to is named with the model's
+// reason before anything is computed.
+TEST(cliContinue, ParametersThatCannotBeVariedSayWhy) {
+  const std::vector<std::pair<std::vector<std::string>, std::vector<std::string>>> cases = {
+      {{"--model", "pcr3bp", "--from", "L1", "--param", "c_h", "--to", "0.2"},
+       {"--param c_h cannot be varied from 0", "c_h = ", "drag = none"}},
+      {{"--model", "pcr3bp", "--set", "preset=sun-jupiter", "--from", "L1", "--param", "mu", "--to",
+        "0.01"},
+       {"mu is set by preset = sun-jupiter"}},
+      {{"--model", "pcr3bp", "--from", "L1", "--param", "mu", "--to", "0.9"},
+       {"--to 0.9 is outside the range of mu", "mu must be in (0, 0.5], got 0.9"}},
+      {{"--model", "ball", "--param", "k1", "--to", "1"},
+       {"--to 1 is outside the range of k1", "no saddle"}},
+  };
+  for (const auto& [options, words] : cases) {
+    std::vector<std::string> args = {"continue"};
+    args.insert(args.end(), options.begin(), options.end());
+    const auto r = run_escape(args);
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_EQ(r.out, "");
+    for (const std::string& word : words) {
+      EXPECT_NE(r.err.find(word), std::string::npos) << word << " not in: " << r.err;
+    }
+  }
 }
 
 // --from is --equilibrium under another name: two different names are a usage error.

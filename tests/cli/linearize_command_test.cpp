@@ -263,5 +263,14 @@ TEST(cliLinearize, NonSaddleIsAFailureNotACrash) {
   expect_failure({"linearize", "--model", "ball", "--set", "omega=10"}, {"saddle"});
 }
 
+// S1 is a known equilibrium of the arch; below the second Euler load it does not exist.
+TEST(cliLinearize, AnEquilibriumThatDoesNotExistAtTheseParametersSaysWhy) {
+  expect_failure({"linearize", "--model", "arch", "--equilibrium", "S1", "--set", "N_T=100"},
+                 {"equilibrium 'S1' of model 'arch' does not exist for these parameters",
+                  "second Euler load", "N_T = 100 N"});
+  const auto r = run_escape({"linearize", "--model", "arch", "--equilibrium", "S9"});
+  EXPECT_NE(r.err.find("unknown equilibrium 'S9'"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace escape::cli
