@@ -6,6 +6,8 @@ escape_add_library(core
     src/ellipse.cpp
     src/equilibrium.cpp
     src/flow.cpp
+    src/flow_dop853.cpp
+    src/flow_sundials.cpp
     src/format.cpp
     src/linear_classifier.cpp
     src/linearization.cpp

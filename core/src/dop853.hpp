@@ -1,5 +1,5 @@
 #pragma once
-// Internal to flow.cpp: the explicit Runge-Kutta method DOP853 of Hairer, Norsett & Wanner
+// Internal to flow_dop853.cpp: the explicit Runge-Kutta method DOP853 of Hairer, Norsett & Wanner
 // (Dormand-Prince 8(5,3), 12 stages, 7th-order dense output), on Eigen vectors of fixed or
 // dynamic size, without SUNDIALS. For the 4-dimensional systems of this library the
 // N_Vector operations of SUNDIALS cost far more than the vector field (80 % of a neck

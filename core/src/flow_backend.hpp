@@ -1,0 +1,91 @@
+#pragma once
+// Internal to the flow: what the front end (flow.cpp: option validation, dispatch) hands to
+// the two backends, the native DOP853 (flow_dop853.cpp) and SUNDIALS (flow_sundials.cpp),
+// and the pieces both use. Every backend keeps the contract of flow.hpp: the stop reasons,
+// events with direction and terminal flag, dense output and the messages.
+
+#include <Eigen/Core>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "escape/core/flow.hpp"
+
+namespace escape::detail {
+
+// A validated call: y = (z, V) with V the tangent columns (none for a plain flow).
+struct FlowProblem {
+  const DynamicalSystem& system;
+  const State& z0;
+  const TangentMatrix& v0;
+  double t_start = 0.0;
+  double t_end = 0.0;
+  const std::vector<FlowEvent>& events;
+  const FlowOptions& options;
+  std::vector<double> outputs;  // options.output_times, sorted in the direction of integration
+
+  int tangents() const { return static_cast<int>(v0.cols()); }
+  double direction() const { return t_end > t_start ? 1.0 : -1.0; }
+};
+
+// Where a backend puts the tangents (both null for a plain flow).
+struct TangentOutputs {
+  std::vector<TangentMatrix>* at_events = nullptr;
+  TangentMatrix* at_end = nullptr;
+};
+
+FlowResult integrate_dop853(const FlowProblem& problem, const TangentOutputs& tangents);
+FlowResult integrate_sundials(const FlowProblem& problem, const TangentOutputs& tangents);
+
+using TangentMap = Eigen::Map<Eigen::Matrix<double, 4, Eigen::Dynamic>>;
+
+inline Eigen::Map<State> as_state(double* v) {
+  return Eigen::Map<State>(v);
+}
+
+// "t = ..., z = (...)" at full precision, for messages.
+std::string describe(double t, const State& z);
+
+// The right-hand side for y = (z, V) with `tangents` columns V after the state: f(z) and the
+// variational equations V' = (df/dz) V. False, with the reason in *error, when the vector
+// field or its Jacobian is not finite or the model throws. Inline: it is the inner loop of
+// the DOP853 stepper.
+inline bool evaluate_rhs(const DynamicalSystem& system, int tangents, double t, const double* y,
+                         double* ydot, std::string* error) {
+  const State z = Eigen::Map<const State>(y);
+  auto not_finite = [&] {
+    *error = "the vector field is not finite at " + describe(t, z) +
+             " (a singularity of the model, e.g. a collision)";
+    return false;
+  };
+  try {
+    if (tangents == 0) {
+      const State f = system.vector_field(z);
+      if (!z.allFinite() || !f.allFinite()) return not_finite();
+      as_state(ydot) = f;
+      return true;
+    }
+    const FieldAndJacobian fj = system.vector_field_with_jacobian(z);
+    if (!z.allFinite() || !fj.f.allFinite()) return not_finite();
+    if (!fj.jacobian.allFinite()) {
+      *error = "the Jacobian is not finite at " + describe(t, z);
+      return false;
+    }
+    as_state(ydot) = fj.f;
+    for (int c = 0; c < tangents; ++c) {
+      const double* v = y + 4 * (1 + c);
+      as_state(ydot + 4 * (1 + c)) = fj.jacobian.col(0) * v[0] + fj.jacobian.col(1) * v[1] +
+                                     fj.jacobian.col(2) * v[2] + fj.jacobian.col(3) * v[3];
+    }
+    return true;
+  } catch (const std::exception& e) {
+    *error = std::string("the model threw at ") + describe(t, z) + ": " + e.what();
+    return false;
+  }
+}
+
+// The value of an event function; false, with the reason in *error, when it is not finite
+// or throws.
+bool event_value(const FlowEvent& event, double t, const State& z, double* g, std::string* error);
+
+}  // namespace escape::detail
