@@ -29,6 +29,9 @@ escape_add_test(core_tests
     core/section_test.cpp
     core/transition_boundary_test.cpp
   LIBS escape::core)
+# The flow's internal switches (core/src/flow_backend.hpp), for the tests that check that
+# the choices give the same results.
+target_include_directories(core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../core/src)
 
 # Test folders that mirror other source folders register themselves when present.
 foreach(folder core/models continuation manifolds benchmarks)

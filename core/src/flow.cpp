@@ -90,7 +90,8 @@ namespace {
 // for a plain flow).
 FlowResult run_flow(const DynamicalSystem& system, const State& z0, const TangentMatrix& v0,
                     double t_start, double t_end, const std::vector<FlowEvent>& events,
-                    const FlowOptions& options, const detail::TangentOutputs& tangents) {
+                    const FlowOptions& options, const detail::FlowSwitches& switches,
+                    const detail::TangentOutputs& tangents) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("integrate: " + error);
   if (!z0.allFinite()) throw std::invalid_argument("integrate: the initial state is not finite");
@@ -118,30 +119,47 @@ FlowResult run_flow(const DynamicalSystem& system, const State& z0, const Tangen
         "integrate_variational: use an explicit or the Adams method, not BDF");
   }
   if (!v0.allFinite()) throw std::invalid_argument("integrate_variational: tangents not finite");
-  const detail::FlowProblem problem{system, z0,     v0,      t_start,
-                                    t_end,  events, options, std::move(targets)};
+  const detail::FlowProblem problem{
+      system, z0, v0, t_start, t_end, events, options, std::move(targets), switches};
   return options.method == FlowMethod::kDop853 ? detail::integrate_dop853(problem, tangents)
                                                : detail::integrate_sundials(problem, tangents);
 }
 
 }  // namespace
 
+namespace detail {
+
+FlowResult integrate(const DynamicalSystem& system, const State& z0, double t_start, double t_end,
+                     const std::vector<FlowEvent>& events, const FlowOptions& options,
+                     const FlowSwitches& switches) {
+  return run_flow(system, z0, TangentMatrix(4, 0), t_start, t_end, events, options, switches, {});
+}
+
+VariationalResult integrate_variational(const DynamicalSystem& system, const State& z0,
+                                        const TangentMatrix& tangents, double t_start, double t_end,
+                                        const std::vector<FlowEvent>& events,
+                                        const FlowOptions& options, const FlowSwitches& switches) {
+  if (tangents.cols() < 1) {
+    throw std::invalid_argument("integrate_variational: give at least one tangent column");
+  }
+  VariationalResult result;
+  result.flow = run_flow(system, z0, tangents, t_start, t_end, events, options, switches,
+                         {&result.tangents_at_events, &result.tangents_final});
+  return result;
+}
+
+}  // namespace detail
+
 FlowResult integrate(const DynamicalSystem& system, const State& z0, double t_start, double t_end,
                      const std::vector<FlowEvent>& events, const FlowOptions& options) {
-  return run_flow(system, z0, TangentMatrix(4, 0), t_start, t_end, events, options, {});
+  return detail::integrate(system, z0, t_start, t_end, events, options, {});
 }
 
 VariationalResult integrate_variational(const DynamicalSystem& system, const State& z0,
                                         const TangentMatrix& tangents, double t_start, double t_end,
                                         const std::vector<FlowEvent>& events,
                                         const FlowOptions& options) {
-  if (tangents.cols() < 1) {
-    throw std::invalid_argument("integrate_variational: give at least one tangent column");
-  }
-  VariationalResult result;
-  result.flow = run_flow(system, z0, tangents, t_start, t_end, events, options,
-                         {&result.tangents_at_events, &result.tangents_final});
-  return result;
+  return detail::integrate_variational(system, z0, tangents, t_start, t_end, events, options, {});
 }
 
 }  // namespace escape

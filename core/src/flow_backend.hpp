@@ -13,6 +13,27 @@
 
 namespace escape::detail {
 
+// How the backends work inside, for the tests that check that the choices give the same
+// results; integrate() and integrate_variational() use the defaults.
+struct FlowSwitches {
+  // CVODES methods: re-initialize one of this thread's integrators instead of creating one
+  // per call (same results, bit for bit).
+  bool reuse_integrator = true;
+  // kDop853 with 1 to 4 tangent columns: the stepper works on fixed-size vectors on the
+  // stack instead of heap-allocated dynamic ones (same results to round-off: the error norm
+  // sums in another order).
+  bool fixed_size_tangents = true;
+};
+
+// integrate() and integrate_variational() with the switches given.
+FlowResult integrate(const DynamicalSystem& system, const State& z0, double t_start, double t_end,
+                     const std::vector<FlowEvent>& events, const FlowOptions& options,
+                     const FlowSwitches& switches);
+VariationalResult integrate_variational(const DynamicalSystem& system, const State& z0,
+                                        const TangentMatrix& tangents, double t_start, double t_end,
+                                        const std::vector<FlowEvent>& events,
+                                        const FlowOptions& options, const FlowSwitches& switches);
+
 // A validated call: y = (z, V) with V the tangent columns (none for a plain flow).
 struct FlowProblem {
   const DynamicalSystem& system;
@@ -23,6 +44,7 @@ struct FlowProblem {
   const std::vector<FlowEvent>& events;
   const FlowOptions& options;
   std::vector<double> outputs;  // options.output_times, sorted in the direction of integration
+  FlowSwitches switches;
 
   int tangents() const { return static_cast<int>(v0.cols()); }
   double direction() const { return t_end > t_start ? 1.0 : -1.0; }

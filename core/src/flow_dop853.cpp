@@ -201,7 +201,7 @@ FlowResult integrate_dop853(const FlowProblem& problem, const TangentOutputs& ta
     TangentMap(y0.data() + 4, 4, columns) = problem.v0;
     return run<Vec>(problem, y0, tangents);
   };
-  if (problem.options.fixed_size_tangents) {
+  if (problem.switches.fixed_size_tangents) {
     switch (columns) {
       case 1:
         return start(Eigen::Matrix<double, 8, 1>());

@@ -354,7 +354,8 @@ FlowResult integrate_sundials(const FlowProblem& problem, const TangentOutputs& 
   data.events = &events;
   data.tangents = problem.tangents();
 
-  IntegratorLease stepper(options.method, 4 * (1 + data.tangents), options.reuse_integrator);
+  IntegratorLease stepper(options.method, 4 * (1 + data.tangents),
+                          problem.switches.reuse_integrator);
   N_Vector y = stepper->y();
   as_state(y) = problem.z0;
   auto tangents = [&] { return TangentMap(N_VGetArrayPointer(y) + 4, 4, data.tangents); };

@@ -11,6 +11,7 @@
 
 #include "escape/core/models/pcr3bp.hpp"
 #include "escape/core/transition_boundary.hpp"
+#include "flow_backend.hpp"
 #include "test_support.hpp"
 
 namespace escape {
@@ -154,12 +155,14 @@ TEST(Flow, ReusedIntegratorGivesTheResultsOfAFreshOne) {
                        EventDirection::kDecreasing, true};
   for (FlowMethod method : {FlowMethod::kFehlberg8, FlowMethod::kVerner6,
                             FlowMethod::kDormandPrince5, FlowMethod::kAdams, FlowMethod::kBdf}) {
-    FlowOptions fresh;
-    fresh.method = method;
-    fresh.output_times = {0.05, 0.2};
+    FlowOptions options;
+    options.method = method;
+    options.output_times = {0.05, 0.2};
+    detail::FlowSwitches fresh;
     fresh.reuse_integrator = false;
-    const FlowResult reference = integrate(*system, z0, 0.0, 3.0, {cross, back}, fresh);
-    FlowOptions reused = fresh;
+    const FlowResult reference =
+        detail::integrate(*system, z0, 0.0, 3.0, {cross, back}, options, fresh);
+    detail::FlowSwitches reused;
     reused.reuse_integrator = true;
     for (int round = 0; round < 3; ++round) {
       // Leave the thread's integrators in other states in between.
@@ -172,7 +175,7 @@ TEST(Flow, ReusedIntegratorGivesTheResultsOfAFreshOne) {
       other.max_steps = 3;
       integrate(*system, z0, 0.0, 1.0, {}, other);
 
-      const FlowResult r = integrate(*system, z0, 0.0, 3.0, {cross, back}, reused);
+      const FlowResult r = detail::integrate(*system, z0, 0.0, 3.0, {cross, back}, options, reused);
       SCOPED_TRACE(to_string(method) + " round " + std::to_string(round));
       EXPECT_EQ(r.stop, reference.stop);
       EXPECT_EQ(r.t_final, reference.t_final);
@@ -350,11 +353,12 @@ TEST(FlowVariational, FixedSizeDynamicAndNestedDualPathsAgree) {
       options.output_times = {0.5 * o.t_end};
       const VariationalResult fixed =
           integrate_variational(*o.system, o.z0, v0, 0.0, o.t_end, {o.event}, options);
-      options.fixed_size_tangents = false;
-      const VariationalResult dynamic =
-          integrate_variational(*o.system, o.z0, v0, 0.0, o.t_end, {o.event}, options);
-      const VariationalResult reference =
-          integrate_variational(nested, o.z0, v0, 0.0, o.t_end, {o.event}, options);
+      detail::FlowSwitches dynamic_size;
+      dynamic_size.fixed_size_tangents = false;
+      const VariationalResult dynamic = detail::integrate_variational(
+          *o.system, o.z0, v0, 0.0, o.t_end, {o.event}, options, dynamic_size);
+      const VariationalResult reference = detail::integrate_variational(
+          nested, o.z0, v0, 0.0, o.t_end, {o.event}, options, dynamic_size);
       ASSERT_EQ(fixed.flow.stop, FlowStop::kReachedEnd) << fixed.flow.message;
       ASSERT_FALSE(fixed.flow.events.empty()) << o.name;
       for (const VariationalResult* r : {&dynamic, &reference}) {

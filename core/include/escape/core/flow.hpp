@@ -55,13 +55,6 @@ struct FlowOptions {
   // Dense output: the state is recorded at these times (in the direction of integration,
   // between t_start and t_end; others are rejected).
   std::vector<double> output_times;
-  // CVODES methods: re-initialize one of this thread's integrators instead of creating one per
-  // call (same results, bit for bit; false only to check exactly that).
-  bool reuse_integrator = true;
-  // kDop853 with 1 to 4 tangent columns: the stepper works on fixed-size vectors on the stack
-  // instead of heap-allocated dynamic ones (same results to round-off: the error norm sums in
-  // another order; false only to check exactly that).
-  bool fixed_size_tangents = true;
 
   bool IsValid(std::string* error) const;
 };
