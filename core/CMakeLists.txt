@@ -15,6 +15,7 @@ escape_add_library(core
     src/model_registry.cpp
     src/normal_form.cpp
     src/parameters.cpp
+    src/root_finding.cpp
     src/saddle.cpp
     src/section.cpp
     src/transition_boundary.cpp

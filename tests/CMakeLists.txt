@@ -26,6 +26,7 @@ escape_add_test(core_tests
     core/model_registry_test.cpp
     core/normal_form_test.cpp
     core/parameters_test.cpp
+    core/root_finding_test.cpp
     core/section_test.cpp
     core/transition_boundary_test.cpp
   LIBS escape::core)

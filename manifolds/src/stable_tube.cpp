@@ -1,14 +1,15 @@
 #include "escape/manifolds/stable_tube.hpp"
 
 #include <Eigen/Eigenvalues>
-#include <boost/math/tools/toms748_solve.hpp>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
 
 #include "escape/core/format.hpp"
+#include "escape/core/root_finding.hpp"
 
 namespace escape {
 namespace {
@@ -257,15 +258,13 @@ StableTubeTrace StableTube::trace_on_rays(const SectionPlane& plane, const Ellip
       out.points.push_back(point);
       continue;
     }
-    int evaluations = 0;
     std::string failure;
     auto f = [&](double phase) {
       const TubePoint p = point_at_phase(phase, plane);
-      ++evaluations;
       out.summary.integrations += p.integrations;
       if (!p.ok) {
         failure = p.failure;
-        return 0.0;  // stops the solver; the failure is reported below
+        return std::numeric_limits<double>::quiet_NaN();  // stops the solver
       }
       point = p;
       return std::remainder(angle_of(p.point) - shifted, kTwoPi);
@@ -278,20 +277,21 @@ StableTubeTrace StableTube::trace_on_rays(const SectionPlane& plane, const Ellip
       point = point_at_phase(fa == 0.0 ? a : b, plane);
       out.summary.integrations += point.integrations;
     } else {
-      std::uintmax_t iterations = static_cast<std::uintmax_t>(options_.max_ray_iterations);
-      const double tol = options_.phase_tolerance * period;
-      const auto bracket = boost::math::tools::toms748_solve(
-          f, a, b, fa, fb, [tol](double lo, double hi) { return std::abs(hi - lo) <= tol; },
-          iterations);
+      RootOptions phase;
+      phase.absolute_tolerance = options_.phase_tolerance * period;
+      phase.relative_tolerance = 0.0;
+      phase.max_iterations = options_.max_ray_iterations;
+      const RootSummary root = find_root(f, a, b, fa, fb, phase);
       // The last evaluation is not always the best end of the bracket: evaluate its middle.
-      if (failure.empty()) f(0.5 * (bracket.first + bracket.second));
-      if (!failure.empty()) {
+      const bool failed = root.stop == RootStop::kNonFiniteValue ||
+                          std::isnan(f(0.5 * (root.bracket.lower + root.bracket.upper)));
+      if (failed) {
         point = TubePoint();
         point.failure = failure;
-      } else if (static_cast<int>(iterations) >= options_.max_ray_iterations) {
+      } else if (root.stop == RootStop::kMaxIterations) {
         point.ok = false;
         point.failure =
-            "the phase solve did not converge in " + format_number(iterations) + " iterations";
+            "the phase solve did not converge in " + format_number(root.iterations) + " iterations";
       }
     }
     point.angle = theta;

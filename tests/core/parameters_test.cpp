@@ -3,18 +3,12 @@
 #include <gtest/gtest.h>
 
 #include "escape/core/models/ball_on_surface.hpp"
+#include "test_support.hpp"
 
 namespace escape {
 namespace {
 
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::message_of;
 
 TEST(Parameters, DefaultsAreResolvedInSpecOrder) {
   const auto values =

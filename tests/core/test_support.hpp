@@ -1,7 +1,10 @@
 #pragma once
 // Helpers shared by the core tests.
 
+#include <functional>
 #include <memory>
+#include <stdexcept>
+#include <string>
 
 #include "escape/core/dynamical_system.hpp"
 #include "escape/core/linearization.hpp"
@@ -9,6 +12,16 @@
 #include "escape/core/normal_form.hpp"
 
 namespace escape::testing {
+
+// The message of the std::invalid_argument that f throws ("" if it throws none).
+inline std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
 
 inline BallParameters ball(double omega, double c_d, double inertia = 7.0 / 5.0,
                            BallDamping damping = BallDamping::kInternal) {
