@@ -3,19 +3,45 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dop853.hpp"
+#include "escape/core/root_finding.hpp"
 #include "flow_backend.hpp"
 
 namespace escape::detail {
 namespace {
 
+// Where an event function g crosses zero on a step [t_old, t_new]: g(t_old) = g_old (not 0)
+// and g(t_new) = g_new of the other sign (or 0). The root finder on the step's 7th-order
+// interpolant, to a few ulps of t; the time returned is the end of the final bracket at
+// which g has left the sign of g_old, so that the event has happened at the state reported.
+// value(t, &g) evaluates g on the interpolant; false when that fails (then no time).
+template <class Value>
+std::optional<double> locate_event(double t_old, double t_new, double g_old, double g_new,
+                                   Value&& value) {
+  RootOptions options;
+  options.absolute_tolerance =
+      4.0 * std::numeric_limits<double>::epsilon() * std::max(std::abs(t_old), std::abs(t_new));
+  options.relative_tolerance = 0.0;
+  const RootSummary root = find_root(
+      [&](double t) {
+        double g = 0.0;
+        return value(t, &g) ? g : std::numeric_limits<double>::quiet_NaN();
+      },
+      t_old, t_new, g_old, g_new, options);
+  // Converged, or out of iterations on a bracket that still holds the sign change.
+  if (root.stop == RootStop::kNonFiniteValue) return std::nullopt;
+  const RootBracket& b = root.bracket;
+  const bool lower_crossed = b.f_lower == 0.0 || (b.f_lower < 0.0) != (g_old < 0.0);
+  return lower_crossed ? b.lower : b.upper;
+}
+
 // The same contract as the SUNDIALS backend (stop reasons, events with direction and
 // terminal flag, dense output, messages), on the native DOP853 stepper. Events are found
-// from the sign of each event function at the ends of every step and located on the step's
-// 7th-order interpolant by Illinois-modified regula falsi; the time reported is the end of
-// the final bracket on which the event function has changed sign.
+// from the sign of each event function at the ends of every step and located by
+// locate_event.
 template <class Vec>
 FlowResult run(const FlowProblem& problem, const Vec& y0, const TangentOutputs& out) {
   const DynamicalSystem& system = problem.system;
@@ -110,32 +136,20 @@ FlowResult run(const FlowProblem& problem, const Vec& y0, const TangentOutputs& 
             (down && d != EventDirection::kIncreasing))) {
         continue;
       }
-      // Illinois on the interpolant: [lo, hi] with g(lo) of the old sign, g(hi) of the new.
-      double lo = t_old, hi = t_new, g_lo = a, g_hi = b;
-      int side = 0;
-      const double resolution =
-          4.0 * std::numeric_limits<double>::epsilon() * std::max(std::abs(t_old), std::abs(t_new));
-      for (int iteration = 0; iteration < 100 && std::abs(hi - lo) > resolution && g_hi != 0.0;
-           ++iteration) {
-        double t = hi - g_hi * (hi - lo) / (g_hi - g_lo);
-        if (!(direction * (t - lo) > 0.0 && direction * (hi - t) > 0.0)) t = 0.5 * (lo + hi);
-        const std::optional<Vec> y = dense(t);
-        double g = 0.0;
-        if (!y) return fail(FlowStop::kNonFiniteState, error, t_old, stepper.y());
-        if (!event_at(i, t, *y, &g)) return fail(FlowStop::kNonFiniteState, error, t, *y);
-        if ((g < 0.0) == (a < 0.0) && g != 0.0) {
-          lo = t;
-          g_lo = g;
-          if (side == -1) g_hi *= 0.5;
-          side = -1;
-        } else {
-          hi = t;
-          g_hi = g;
-          if (side == 1) g_lo *= 0.5;
-          side = 1;
-        }
+      // Where the dense output or the event function failed during the location.
+      std::optional<std::pair<double, Vec>> failed;
+      const std::optional<double> t = locate_event(t_old, t_new, a, b, [&](double s, double* g) {
+        const std::optional<Vec> y = dense(s);
+        if (!y) return false;
+        if (event_at(i, s, *y, g)) return true;
+        failed.emplace(s, *y);
+        return false;
+      });
+      if (!t) {
+        return failed ? fail(FlowStop::kNonFiniteState, error, failed->first, failed->second)
+                      : fail(FlowStop::kNonFiniteState, error, t_old, stepper.y());
       }
-      crossings.push_back({hi, i});
+      crossings.push_back({*t, i});
     }
     std::sort(crossings.begin(), crossings.end(), [&](const Crossing& x, const Crossing& y) {
       return direction * x.t < direction * y.t;

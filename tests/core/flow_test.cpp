@@ -143,6 +143,34 @@ TEST(Flow, BackwardEventsAgreeBetweenDop853AndCvodes) {
   EXPECT_NEAR(a.t_final, d.t_final, 1e-9);
 }
 
+// DOP853 locates an event on the step's interpolant to a few ulps of t, and reports the end
+// of the final bracket on which the event function has left its old sign: the state given
+// for the event is past the crossing, forward and backward in time.
+TEST(Flow, Dop853EventsAreLocatedToAFewUlpsOnTheirFarSide) {
+  const auto system = make_system(Oscillators{});
+  FlowOptions options;
+  options.method = FlowMethod::kDop853;
+  const FlowEvent down{"q1 = 0 decreasing", [](double, const State& z) { return z[0]; },
+                       EventDirection::kDecreasing, false};
+  const FlowEvent up{"q1 = 0 increasing", [](double, const State& z) { return z[0]; },
+                     EventDirection::kIncreasing, false};
+  for (const double t_end : {4 * std::numbers::pi, -4 * std::numbers::pi}) {
+    SCOPED_TRACE("t_end " + std::to_string(t_end));
+    const FlowResult r = integrate(*system, kStart, 0.0, t_end, {down, up}, options);
+    ASSERT_EQ(r.stop, FlowStop::kReachedEnd) << r.message;
+    ASSERT_EQ(r.events.size(), 4u);
+    for (const EventHit& e : r.events) {
+      // q1 on the interpolant at the time reported; its slope is 1 there, so this is the
+      // resolution in t (4 ulps of t ~ 1e-14).
+      EXPECT_LT(std::abs(e.z[0]), 1e-13) << e.t;
+      // Increasing and decreasing are along the integration (backward too): past the
+      // crossing q1 >= 0 for the first, <= 0 for the second.
+      const double sign = e.index == 1 ? 1.0 : -1.0;
+      EXPECT_GE(sign * e.z[0], 0.0) << e.name << " at " << e.t;
+    }
+  }
+}
+
 // integrate() re-initializes one SUNDIALS integrator per thread instead of creating one
 // per call: the results must be those of a fresh integrator, bit for bit, whatever ran on
 // it before (other methods, other event counts, variational runs, failures).
