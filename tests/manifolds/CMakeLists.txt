@@ -7,6 +7,7 @@ escape_add_test(manifolds_tests
     energy_section_test.cpp
     neck_classifier_test.cpp
     nonlinear_transition_ellipsoid_test.cpp
+    parallel_for_test.cpp
     power_law_fit_test.cpp
     stable_manifold_boundary_test.cpp
     manifold_boundary_family_test.cpp
@@ -14,3 +15,5 @@ escape_add_test(manifolds_tests
     stable_tube_test.cpp
   LIBS escape::manifolds)
 target_include_directories(manifolds_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../core)
+# The library's private parallel_for.hpp (manifolds/src), for its own test.
+target_include_directories(manifolds_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../manifolds/src)
