@@ -23,6 +23,8 @@ escape_add_library(core
     src/ellipse.cpp
     src/equilibrium.cpp
     src/flow.cpp
+    src/flow_dop853.cpp
+    src/flow_sundials.cpp
     src/format.cpp
     src/linear_classifier.cpp
     src/linearization.cpp
@@ -31,6 +33,7 @@ escape_add_library(core
     src/model_registry.cpp
     src/normal_form.cpp
     src/parameters.cpp
+    src/root_finding.cpp
     src/saddle.cpp
     src/section.cpp
     src/transition_boundary.cpp

@@ -31,12 +31,16 @@ escape_add_test(core_tests
     core/normal_form_test.cpp
     core/parameter_table_test.cpp
     core/parameters_test.cpp
+    core/root_finding_test.cpp
     core/section_test.cpp
     core/structural_test.cpp
     core/transition_boundary_test.cpp
   LIBS escape::core)
 target_compile_definitions(core_tests PRIVATE ${ESCAPE_TEST_PLUGIN_DEFINITIONS})
 add_dependencies(core_tests test_plugins)
+# The flow's internal switches (core/src/flow_backend.hpp), for the tests that check that
+# the choices give the same results.
+target_include_directories(core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../core/src)
 
 # Test folders that mirror other source folders register themselves when present.
 foreach(folder core/models continuation manifolds benchmarks)

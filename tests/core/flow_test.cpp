@@ -11,6 +11,7 @@
 
 #include "escape/core/models/pcr3bp.hpp"
 #include "escape/core/transition_boundary.hpp"
+#include "flow_backend.hpp"
 #include "test_support.hpp"
 
 namespace escape {
@@ -128,6 +129,34 @@ TEST(Flow, BackwardEventsAgreeBetweenDop853AndCvodes) {
   EXPECT_NEAR(a.t_final, d.t_final, 1e-9);
 }
 
+// DOP853 locates an event on the step's interpolant to a few ulps of t, and reports the end
+// of the final bracket on which the event function has left its old sign: the state given
+// for the event is past the crossing, forward and backward in time.
+TEST(Flow, Dop853EventsAreLocatedToAFewUlpsOnTheirFarSide) {
+  const auto system = make_system(Oscillators{});
+  FlowOptions options;
+  options.method = FlowMethod::kDop853;
+  const FlowEvent down{"q1 = 0 decreasing", [](double, const State& z) { return z[0]; },
+                       EventDirection::kDecreasing, false};
+  const FlowEvent up{"q1 = 0 increasing", [](double, const State& z) { return z[0]; },
+                     EventDirection::kIncreasing, false};
+  for (const double t_end : {4 * std::numbers::pi, -4 * std::numbers::pi}) {
+    SCOPED_TRACE("t_end " + std::to_string(t_end));
+    const FlowResult r = integrate(*system, kStart, 0.0, t_end, {down, up}, options);
+    ASSERT_EQ(r.stop, FlowStop::kReachedEnd) << r.message;
+    ASSERT_EQ(r.events.size(), 4u);
+    for (const EventHit& e : r.events) {
+      // q1 on the interpolant at the time reported; its slope is 1 there, so this is the
+      // resolution in t (4 ulps of t ~ 1e-14).
+      EXPECT_LT(std::abs(e.z[0]), 1e-13) << e.t;
+      // Increasing and decreasing are along the integration (backward too): past the
+      // crossing q1 >= 0 for the first, <= 0 for the second.
+      const double sign = e.index == 1 ? 1.0 : -1.0;
+      EXPECT_GE(sign * e.z[0], 0.0) << e.name << " at " << e.t;
+    }
+  }
+}
+
 // integrate() re-initializes one SUNDIALS integrator per thread instead of creating one
 // per call: the results must be those of a fresh integrator, bit for bit, whatever ran on
 // it before (other methods, other event counts, variational runs, failures).
@@ -140,12 +169,14 @@ TEST(Flow, ReusedIntegratorGivesTheResultsOfAFreshOne) {
                        EventDirection::kDecreasing, true};
   for (FlowMethod method : {FlowMethod::kFehlberg8, FlowMethod::kVerner6,
                             FlowMethod::kDormandPrince5, FlowMethod::kAdams, FlowMethod::kBdf}) {
-    FlowOptions fresh;
-    fresh.method = method;
-    fresh.output_times = {0.05, 0.2};
+    FlowOptions options;
+    options.method = method;
+    options.output_times = {0.05, 0.2};
+    detail::FlowSwitches fresh;
     fresh.reuse_integrator = false;
-    const FlowResult reference = integrate(*system, z0, 0.0, 3.0, {cross, back}, fresh);
-    FlowOptions reused = fresh;
+    const FlowResult reference =
+        detail::integrate(*system, z0, 0.0, 3.0, {cross, back}, options, fresh);
+    detail::FlowSwitches reused;
     reused.reuse_integrator = true;
     for (int round = 0; round < 3; ++round) {
       // Leave the thread's integrators in other states in between.
@@ -158,7 +189,7 @@ TEST(Flow, ReusedIntegratorGivesTheResultsOfAFreshOne) {
       other.max_steps = 3;
       integrate(*system, z0, 0.0, 1.0, {}, other);
 
-      const FlowResult r = integrate(*system, z0, 0.0, 3.0, {cross, back}, reused);
+      const FlowResult r = detail::integrate(*system, z0, 0.0, 3.0, {cross, back}, options, reused);
       SCOPED_TRACE(to_string(method) + " round " + std::to_string(round));
       EXPECT_EQ(r.stop, reference.stop);
       EXPECT_EQ(r.t_final, reference.t_final);
@@ -336,11 +367,12 @@ TEST(FlowVariational, FixedSizeDynamicAndNestedDualPathsAgree) {
       options.output_times = {0.5 * o.t_end};
       const VariationalResult fixed =
           integrate_variational(*o.system, o.z0, v0, 0.0, o.t_end, {o.event}, options);
-      options.fixed_size_tangents = false;
-      const VariationalResult dynamic =
-          integrate_variational(*o.system, o.z0, v0, 0.0, o.t_end, {o.event}, options);
-      const VariationalResult reference =
-          integrate_variational(nested, o.z0, v0, 0.0, o.t_end, {o.event}, options);
+      detail::FlowSwitches dynamic_size;
+      dynamic_size.fixed_size_tangents = false;
+      const VariationalResult dynamic = detail::integrate_variational(
+          *o.system, o.z0, v0, 0.0, o.t_end, {o.event}, options, dynamic_size);
+      const VariationalResult reference = detail::integrate_variational(
+          nested, o.z0, v0, 0.0, o.t_end, {o.event}, options, dynamic_size);
       ASSERT_EQ(fixed.flow.stop, FlowStop::kReachedEnd) << fixed.flow.message;
       ASSERT_FALSE(fixed.flow.events.empty()) << o.name;
       for (const VariationalResult* r : {&dynamic, &reference}) {
