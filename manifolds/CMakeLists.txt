@@ -5,9 +5,13 @@ escape_add_library(manifolds
     src/configuration_transit_region.cpp
     src/energy_section.cpp
     src/neck_classifier.cpp
+    src/neck_coordinate.cpp
     src/nonlinear_transition_ellipsoid.cpp
     src/power_law_fit.cpp
     src/stable_manifold_boundary.cpp
+    src/stable_subspace_chart.cpp
+    src/transit_boundary.cpp
+    src/transit_problem.cpp
     src/manifold_boundary_family.cpp
     src/lyapunov_orbit.cpp
     src/stable_tube.cpp

@@ -15,6 +15,20 @@
 namespace escape {
 namespace {
 
+// A ray as it is searched: its point and what it cost.
+struct RaySearch {
+  double angle = 0.0;
+  bool ok = false;
+  std::string failure;
+  Eigen::Vector2d point = Eigen::Vector2d::Zero();
+  State state = State::Zero();
+  double radius = 0.0;
+  double bracket = 0.0;
+  int integrations = 0;
+  int undecided = 0;
+  int retries = 0;
+};
+
 // One classified point of a ray: g > 0 transit, g < 0 outside (non-transit or forbidden).
 struct Sample {
   double r = 0.0;
@@ -37,7 +51,7 @@ struct RayContext {
 // Classifies the point at radius r of the ray with direction `dir`; nothing if the orbit
 // stays undecided after the retries with longer time limits (the ray then fails).
 std::optional<Sample> probe(const RayContext& ctx, const Eigen::Vector2d& uv, double r,
-                            BisectionRay* ray) {
+                            RaySearch* ray) {
   Sample s;
   s.r = r;
   const std::optional<State> z = ctx.section.state(uv[0], uv[1]);
@@ -68,7 +82,7 @@ std::optional<Sample> probe(const RayContext& ctx, const Eigen::Vector2d& uv, do
 }
 
 void finish_ray(const RayContext& ctx, const Eigen::Vector2d& dir, const Sample& inside,
-                const Sample& outside, BisectionRay* ray) {
+                const Sample& outside, RaySearch* ray) {
   ray->ok = true;
   ray->failure.clear();
   ray->radius = inside.r;
@@ -78,7 +92,7 @@ void finish_ray(const RayContext& ctx, const Eigen::Vector2d& dir, const Sample&
 }
 
 // The paper's method: grow the bracket from initial_radius by `expansion`, then bisect.
-void bisect_ray(const RayContext& ctx, const Eigen::Vector2d& dir, BisectionRay* ray) {
+void bisect_ray(const RayContext& ctx, const Eigen::Vector2d& dir, RaySearch* ray) {
   const BisectionOptions& options = ctx.options;
   auto at = [&](double r) { return Eigen::Vector2d(ctx.center + r * dir); };
   Sample lo = ctx.center_sample;
@@ -119,7 +133,7 @@ std::optional<double> one_sided_secant(const std::vector<Sample>& side) {
 }
 
 // Bracket near initial_radius, then narrow it with the one-sided secant (see the header).
-void secant_ray(const RayContext& ctx, const Eigen::Vector2d& dir, BisectionRay* ray) {
+void secant_ray(const RayContext& ctx, const Eigen::Vector2d& dir, RaySearch* ray) {
   const BisectionOptions& options = ctx.options;
   const double tol = options.tolerance;
   auto at = [&](double r) { return Eigen::Vector2d(ctx.center + r * dir); };
@@ -243,20 +257,27 @@ std::string BisectionSummary::BriefReport() const {
   return out.str();
 }
 
-std::vector<Eigen::Vector2d> BisectionBoundary::points() const {
-  std::vector<Eigen::Vector2d> out;
-  for (const auto& r : rays) {
-    if (r.ok) out.push_back(r.point);
-  }
-  return out;
-}
-
-BisectionBoundary bisection_boundary(const EnergySection& section, const NeckClassifier& neck,
-                                     const Ellipse2& reference, const BisectionOptions& options) {
+TransitBoundary bisection_boundary(const TransitProblem& problem, const BisectionOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("bisection_boundary: " + error);
   const auto start = std::chrono::steady_clock::now();
   const std::clock_t cpu_start = std::clock();
+  if (!problem.reaches_section()) {
+    throw std::invalid_argument("bisection_boundary needs a transit start point, but " +
+                                problem.linear_trace(8).reason);
+  }
+  const Ellipse2& reference = problem.reference();
+  const EnergySection& section = problem.energy_section();
+  NeckOptions neck_options = options.neck;
+  if (neck_options.half_width == 0.0) {
+    neck_options.half_width = problem.neck(options.neck_factor).half_width;
+  } else if (!(neck_options.half_width > problem.neck_reach().extent())) {
+    throw std::invalid_argument(
+        "bisection_boundary: the neck half width " + format_number(neck_options.half_width) +
+        " does not contain the section: the neck coordinate reaches |xi| = " +
+        format_number(problem.neck_reach().extent()) + " on the linear trace");
+  }
+  const NeckClassifier neck(problem.system(), problem.saddle(), neck_options);
 
   // Rays in the reference's normalized coordinates w = shape^(1/2) (uv - centre), the same
   // ones boundary_comparison.hpp and the manifold method use, so results share angles.
@@ -265,7 +286,7 @@ BisectionBoundary bisection_boundary(const EnergySection& section, const NeckCla
       section, neck, options, options.center.value_or(reference.center), eig.operatorInverseSqrt(),
       Sample{}};
 
-  BisectionRay check;
+  RaySearch check;
   const std::optional<Sample> centre = probe(ctx, ctx.center, 0.0, &check);
   if (!centre || !centre->transit()) {
     throw std::invalid_argument(
@@ -275,13 +296,12 @@ BisectionBoundary bisection_boundary(const EnergySection& section, const NeckCla
   }
   ctx.center_sample = *centre;
 
-  BisectionBoundary result;
-  result.rays.resize(static_cast<std::size_t>(options.rays));
+  std::vector<RaySearch> rays(static_cast<std::size_t>(options.rays));
   for (int k = 0; k < options.rays; ++k) {
-    result.rays[static_cast<std::size_t>(k)].angle = 2.0 * std::numbers::pi * k / options.rays;
+    rays[static_cast<std::size_t>(k)].angle = 2.0 * std::numbers::pi * k / options.rays;
   }
   const int threads = detail::parallel_for(options.rays, options.threads, [&](int k) {
-    BisectionRay& ray = result.rays[static_cast<std::size_t>(k)];
+    RaySearch& ray = rays[static_cast<std::size_t>(k)];
     const Eigen::Vector2d dir = ctx.map * Eigen::Vector2d(std::cos(ray.angle), std::sin(ray.angle));
     try {
       if (options.search == BoundarySearch::kSecant) {
@@ -295,21 +315,43 @@ BisectionBoundary bisection_boundary(const EnergySection& section, const NeckCla
     }
   });
 
-  BisectionSummary& s = result.summary;
+  auto details = std::make_shared<BisectionDetails>();
+  details->neck_half_width = neck.half_width();
+  details->time_limit = neck.time_limit();
+  BisectionSummary& s = details->summary;
   s.rays = options.rays;
   s.threads = threads;
   s.tolerance = options.tolerance;
   s.search = options.search;
   s.integrations = check.integrations;
   s.retries = check.retries;
-  for (const auto& r : result.rays) {
+  TransitBoundary result;
+  result.method = BoundaryMethod::kBisection;
+  result.tolerance = options.tolerance;
+  result.reference = reference;
+  for (const RaySearch& r : rays) {
     s.integrations += r.integrations;
     s.undecided += r.undecided;
     s.retries += r.retries;
     (r.ok ? s.rays_ok : s.rays_failed) += 1;
+    BoundaryPoint p;
+    p.ok = r.ok;
+    p.failure = r.failure;
+    p.direction = Eigen::Vector2d(std::cos(r.angle), std::sin(r.angle));
+    p.angle = r.angle;
+    p.point = r.point;
+    p.state = r.state;
+    p.radius = r.radius;
+    p.integrations = r.integrations;
+    result.points.push_back(std::move(p));
+    details->rays.push_back({r.bracket, r.undecided, r.retries});
   }
   s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   s.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  result.stop = s.rays_failed == 0 ? BoundaryStop::kComplete : BoundaryStop::kPartial;
+  result.message = s.BriefReport();
+  result.cost = {s.integrations, 0, s.wall_seconds, s.cpu_seconds, s.threads};
+  result.bisection = std::move(details);
   return result;
 }
 

@@ -27,25 +27,18 @@ Attempt attempt_member(const ManifoldFamilyBuilder& builder, double parameter,
   a.member.parameter = parameter;
   const std::string at = " at " + format_number(parameter);
   try {
-    const ManifoldFamilyProblem problem = builder(parameter);
-    if (!problem.system) throw std::invalid_argument("the builder returned no system");
-    const SectionTrace trace = LinearTransitionBoundary(problem.saddle.linearization,
-                                                        problem.saddle.normal_form, problem.energy)
-                                   .trace(problem.plane, options.linear_trace_points);
-    if (trace.empty) {
-      a.failure = "no linear trace" + at + ": " + trace.reason;
+    const TransitProblem problem = builder(parameter);
+    if (!problem.reaches_section()) {
+      a.failure = "no linear trace" + at + ": " + problem.linear_trace(8).reason;
       return a;
     }
-    const EnergySection section(*problem.system, problem.saddle, problem.plane, problem.energy,
-                                problem.mode);
     ManifoldBoundaryOptions boundary_options = options.boundary;
     boundary_options.start_guess = guess;
-    a.member.boundary = stable_manifold_boundary(*problem.system, problem.saddle, section,
-                                                 trace.ellipse, boundary_options);
-    *integrations += a.member.boundary.summary.integrations;
-    const ManifoldBoundarySummary& s = a.member.boundary.summary;
+    a.member.boundary = stable_manifold_boundary(problem, boundary_options);
+    const ManifoldBoundarySummary& s = a.member.boundary.manifold->summary;
+    *integrations += s.integrations;
     if (!s.closed) {
-      a.failure = "no closed boundary" + at + ": " + s.trace_stop;
+      a.failure = "no closed boundary" + at + ": " + s.trace_message;
       for (const auto& p : a.member.boundary.points) {
         if (!p.ok) {
           a.failure += "; ray " + format_number(p.angle) + ": " + p.failure;
@@ -54,13 +47,14 @@ Attempt attempt_member(const ManifoldFamilyBuilder& builder, double parameter,
       }
       return a;
     }
-    a.member.reference = trace.ellipse;
-    a.member.linear_area = trace.ellipse.area();
+    const Ellipse2& reference = problem.reference();
+    a.member.reference = reference;
+    a.member.linear_area = reference.area();
     std::vector<double> radii;
-    for (const auto& w : normalize(a.member.boundary.curve(), trace.ellipse)) {
+    for (const auto& w : normalize(a.member.boundary.curve(), reference)) {
       radii.push_back(w.norm());
     }
-    a.member.area = ray_area(radii, trace.ellipse);
+    a.member.area = ray_area(radii, reference);
     a.ok = true;
   } catch (const std::invalid_argument& e) {
     a.failure = "the problem" + at + " was rejected: " + e.what();
@@ -74,7 +68,8 @@ std::optional<Eigen::Vector2d> predict(const std::vector<ManifoldFamilyMember>& 
                                        double parameter) {
   if (members.empty()) return std::nullopt;
   const auto start_of = [](const ManifoldFamilyMember& m) {
-    return Eigen::Vector2d(m.boundary.summary.start_azimuth, m.boundary.summary.start_scale);
+    const ManifoldBoundarySummary& s = m.boundary.manifold->summary;
+    return Eigen::Vector2d(s.start_azimuth, s.start_scale);
   };
   const ManifoldFamilyMember& last = members.back();
   const Eigen::Vector2d y1 = start_of(last);
@@ -115,9 +110,6 @@ bool ManifoldFamilyOptions::IsValid(std::string* error) const {
   if (std::isinf(beyond)) return fail("beyond must be finite or NaN (off)");
   if (!(min_step > 0.0)) return fail("min_step must be > 0, got " + format_number(min_step));
   if (max_members < 1) return fail("max_members must be >= 1");
-  if (linear_trace_points < 16) {
-    return fail("linear_trace_points must be >= 16, got " + format_number(linear_trace_points));
-  }
   return boundary.IsValid(error);
 }
 
@@ -125,13 +117,31 @@ std::string ManifoldFamilySummary::BriefReport() const {
   std::ostringstream out;
   out << "manifold family: " << members << " members (" << failed_attempts << " failed attempts, "
       << warm_starts << " warm starts), " << integrations << " variational shots, "
-      << (completed ? "completed" : "NOT completed") << "; " << stop;
+      << (completed ? "completed" : "NOT completed") << "; " << message;
   if (std::isfinite(last_ok)) {
     out << "; boundary exists up to " << format_number(last_ok) << ", not at "
         << format_number(first_failed);
   }
   out << "; " << wall_seconds << " s";
   return out.str();
+}
+
+std::string to_string(ManifoldFamilyStop stop) {
+  switch (stop) {
+    case ManifoldFamilyStop::kCompleted:
+      return "completed";
+    case ManifoldFamilyStop::kReachedBeyond:
+      return "reached beyond";
+    case ManifoldFamilyStop::kBoundaryEnds:
+      return "the boundary ends";
+    case ManifoldFamilyStop::kStoppedShort:
+      return "stopped short";
+    case ManifoldFamilyStop::kFirstMemberFailed:
+      return "the first member failed";
+    case ManifoldFamilyStop::kMaxMembers:
+      return "max members";
+  }
+  return "unknown";
 }
 
 ManifoldFamily continue_manifold_boundary(const ManifoldFamilyBuilder& builder,
@@ -156,13 +166,14 @@ ManifoldFamily continue_manifold_boundary(const ManifoldFamilyBuilder& builder,
       return false;
     }
     a.member.requested = requested;
-    if (a.member.boundary.summary.started_from_guess) ++summary.warm_starts;
+    if (a.member.boundary.manifold->summary.started_from_guess) ++summary.warm_starts;
     family.members.push_back(std::move(a.member));
     ++summary.members;
     return true;
   };
-  auto finish = [&](const std::string& why) {
-    summary.stop = why;
+  auto finish = [&](ManifoldFamilyStop stop, const std::string& why) {
+    summary.stop = stop;
+    summary.message = why;
     summary.wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return family;
@@ -174,25 +185,30 @@ ManifoldFamily continue_manifold_boundary(const ManifoldFamilyBuilder& builder,
     double p = target;
     while (true) {
       if (out_of_attempts())
-        return finish("max members (" + format_number(options.max_members) + ")");
+        return finish(ManifoldFamilyStop::kMaxMembers,
+                      "max members (" + format_number(options.max_members) + ")");
       if (try_at(p, p == target)) {
         if (p == target) break;
         p = target;
         continue;
       }
-      if (family.members.empty()) return finish("the first member failed: " + last_failure);
+      if (family.members.empty()) {
+        return finish(ManifoldFamilyStop::kFirstMemberFailed,
+                      "the first member failed: " + last_failure);
+      }
       const double last = family.members.back().parameter;
       if (std::abs(p - last) / 2.0 < options.min_step) {
         summary.last_ok = last;
         summary.first_failed = p;
         summary.failure = last_failure;
-        return finish("stopped before " + format_number(target) + ": " + last_failure);
+        return finish(ManifoldFamilyStop::kStoppedShort,
+                      "stopped before " + format_number(target) + ": " + last_failure);
       }
       p = last + 0.5 * (p - last);
     }
   }
   summary.completed = true;
-  if (!std::isfinite(options.beyond)) return finish("completed");
+  if (!std::isfinite(options.beyond)) return finish(ManifoldFamilyStop::kCompleted, "completed");
 
   // Past the last member: growing steps until a member fails, then bisection of the bracket.
   const double direction = options.beyond > options.parameters.back() ? 1.0 : -1.0;
@@ -202,28 +218,32 @@ ManifoldFamily continue_manifold_boundary(const ManifoldFamilyBuilder& builder,
           : 16.0 * options.min_step;
   while (true) {
     if (out_of_attempts())
-      return finish("max members (" + format_number(options.max_members) + ")");
+      return finish(ManifoldFamilyStop::kMaxMembers,
+                    "max members (" + format_number(options.max_members) + ")");
     const double last = family.members.back().parameter;
     double p = last + direction * step;
     if (direction * (p - options.beyond) >= 0.0) p = options.beyond;
     if (try_at(p, false)) {
       if (p == options.beyond)
-        return finish("reached beyond = " + format_number(p) + " without a failure");
+        return finish(ManifoldFamilyStop::kReachedBeyond,
+                      "reached beyond = " + format_number(p) + " without a failure");
       step *= 2.0;
       continue;
     }
     double bad = p;
     while (std::abs(bad - family.members.back().parameter) > options.min_step) {
       if (out_of_attempts())
-        return finish("max members (" + format_number(options.max_members) + ")");
+        return finish(ManifoldFamilyStop::kMaxMembers,
+                      "max members (" + format_number(options.max_members) + ")");
       const double mid = 0.5 * (bad + family.members.back().parameter);
       if (!try_at(mid, false)) bad = mid;
     }
     summary.last_ok = family.members.back().parameter;
     summary.first_failed = bad;
     summary.failure = last_failure;
-    return finish("the boundary stops existing past " + format_number(summary.last_ok) + ": " +
-                  summary.failure);
+    return finish(ManifoldFamilyStop::kBoundaryEnds, "the boundary stops existing past " +
+                                                         format_number(summary.last_ok) + ": " +
+                                                         summary.failure);
   }
 }
 

@@ -44,19 +44,12 @@ bool NeckOptions::IsValid(std::string* error) const {
 
 NeckClassifier::NeckClassifier(const DynamicalSystem& system, const Saddle& saddle,
                                const NeckOptions& options)
-    : system_(system), equilibrium_(saddle.state()), options_(options) {
+    : system_(system), xi_(saddle), options_(options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("NeckClassifier: " + error);
-  const Matrix4& ci = saddle.normal_form.C_inverse;
-  const State l = (ci.row(0) - ci.row(2)).transpose();
-  const int a = 0;  // the normal form's neck coordinate (NormalFormOptions default)
-  if (std::abs(l[a]) < 1e-14 * l.norm()) {
-    throw std::invalid_argument("NeckClassifier: the neck coordinate does not involve q_neck");
-  }
-  functional_ = l / l[a];
   lambda_ = saddle.normal_form.lambda;
-  const State f = functional_;
-  const State eq = equilibrium_;
+  const State f = xi_.functional();
+  const State eq = xi_.equilibrium();
   const double w = options.half_width;
   events_ = {
       {"right bounding section", [f, eq, w](double, const State& s) { return f.dot(s - eq) - w; },
@@ -112,20 +105,17 @@ NeckResult NeckClassifier::classify(const State& z, double time_limit) const {
   return result;
 }
 
-NeckOptions neck_containing(const DynamicalSystem& system, const Saddle& saddle,
-                            const std::vector<State>& trace_states, double factor) {
+NeckOptions neck_containing(const Saddle& saddle, const std::vector<State>& trace_states,
+                            double factor) {
   if (trace_states.empty()) throw std::invalid_argument("neck_containing: empty trace");
   if (!(factor > 1.0) || !std::isfinite(factor)) {
     throw std::invalid_argument("neck_containing: factor must be a finite number > 1, got " +
                                 format_number(factor));
   }
+  std::vector<State> states;
+  for (const State& dz : trace_states) states.push_back(saddle.state() + dz);
+  const double reach = neck_reach(NeckCoordinate(saddle), states).extent();
   NeckOptions options;
-  options.half_width = 1.0;
-  const NeckClassifier probe(system, saddle, options);
-  double reach = 0.0;
-  for (const State& dz : trace_states) {
-    reach = std::max(reach, std::abs(probe.neck_coordinate(saddle.state() + dz)));
-  }
   if (!(reach > 0.0)) {
     throw std::invalid_argument(
         "neck_containing: the trace does not leave the saddle's neck "

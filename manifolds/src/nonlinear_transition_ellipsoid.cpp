@@ -99,75 +99,39 @@ std::string EllipsoidTraceSummary::BriefReport() const {
   return out.str();
 }
 
-std::vector<Eigen::Vector2d> EllipsoidTrace::curve() const {
-  std::vector<Eigen::Vector2d> out;
-  for (const auto& p : points) {
-    if (p.ok) out.push_back(p.point);
-  }
-  return out;
-}
+namespace {
 
-std::vector<Eigen::Vector2d> EllipsoidTrace::ordered_curve(const Ellipse2& reference) const {
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(reference.shape);
-  const Eigen::Matrix2d normalize = eig.operatorSqrt();
-  std::vector<std::pair<double, Eigen::Vector2d>> keyed;
-  for (const auto& p : points) {
-    if (!p.ok) continue;
-    const Eigen::Vector2d w = normalize * (p.point - reference.center);
-    keyed.emplace_back(std::atan2(w[1], w[0]), p.point);
-  }
-  std::sort(keyed.begin(), keyed.end(),
-            [](const auto& l, const auto& r) { return l.first < r.first; });
-  std::vector<Eigen::Vector2d> out;
-  for (const auto& k : keyed) out.push_back(k.second);
-  return out;
-}
-
-NonlinearTransitionEllipsoid::NonlinearTransitionEllipsoid(const DynamicalSystem& system,
-                                                           const Saddle& saddle, double energy,
-                                                           const NonlinearEllipsoidOptions& options)
-    : system_(system), saddle_(saddle), energy_(energy), options_(options) {
+// The chart of E^s at energy h with the options' forward time (default 14 / beta1), the
+// options checked first.
+StableSubspaceChart ellipsoid_chart(const Saddle& saddle, double energy,
+                                    const NonlinearEllipsoidOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) {
     throw std::invalid_argument("NonlinearTransitionEllipsoid: " + error);
   }
-  if (!(energy > 0.0) || !std::isfinite(energy)) {
-    throw std::invalid_argument(
-        "NonlinearTransitionEllipsoid: the energy above the saddle must be > 0, got " +
-        format_number(energy));
+  const double beta1 = saddle.normal_form.damped.beta1;
+  try {
+    return StableSubspaceChart(saddle, energy,
+                               options.forward_time > 0.0 ? options.forward_time : 14.0 / beta1);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("NonlinearTransitionEllipsoid: ") + e.what());
   }
-  const DampedSpectrum& damped = saddle.normal_form.damped;
-  if (damped.type != DampedSaddleType::kSaddleFocus &&
-      damped.type != DampedSaddleType::kOverdamped) {
-    throw std::invalid_argument(
-        "NonlinearTransitionEllipsoid: needs a damped saddle (" + damped.description +
-        "); without damping the stable set of energy h is the tube of the Lyapunov orbit");
-  }
-  saddle_energy_ = system.hamiltonian(saddle.state());
-  tau_ = options.forward_time > 0.0 ? options.forward_time : 14.0 / damped.beta1;
-  time_limit_ = options.time_limit > 0.0 ? options.time_limit : 4.0 * tau_ + 20.0 / damped.beta2;
+}
 
-  // Orthonormal basis B of E^s and H2 on it: q = B Q^(-1/2) sqrt(h) y maps the unit sphere
-  // onto L(h).
-  const Eigen::Matrix<double, 4, 3> stable = damped.basis.rightCols<3>();
-  Eigen::HouseholderQR<Eigen::Matrix<double, 4, 3>> qr(stable);
-  const Eigen::Matrix<double, 4, 3> basis =
-      qr.householderQ() * Eigen::Matrix<double, 4, 3>::Identity();
-  const Eigen::Matrix3d q = 0.5 * basis.transpose() * saddle.linearization.hessian * basis;
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(q);
-  if (!(eig.eigenvalues()[0] > 0.0)) {
-    throw std::invalid_argument(
-        "NonlinearTransitionEllipsoid: H2 is not positive on the stable subspace (smallest "
-        "eigenvalue " +
-        format_number(eig.eigenvalues()[0]) + "), so {H2 = h} is no ellipsoid there");
-  }
-  to_linear_ = basis * (std::sqrt(energy) * eig.operatorInverseSqrt());
-  to_start_ = (saddle.linearization.A * tau_).exp() * to_linear_;
-  // y from dz: drop the unstable component (n . dz) u1, then invert q = to_linear_ y.
-  const Matrix4 drop_unstable =
-      Matrix4::Identity() - damped.basis.col(0) * damped.unstable_left.transpose();
-  from_linear_ =
-      (to_linear_.transpose() * to_linear_).inverse() * to_linear_.transpose() * drop_unstable;
+}  // namespace
+
+NonlinearTransitionEllipsoid::NonlinearTransitionEllipsoid(const DynamicalSystem& system,
+                                                           const Saddle& saddle, double energy,
+                                                           const NonlinearEllipsoidOptions& options)
+    : system_(system),
+      saddle_(saddle),
+      energy_(energy),
+      options_(options),
+      chart_(ellipsoid_chart(saddle, energy, options)) {
+  saddle_energy_ = system.hamiltonian(saddle.state());
+  tau_ = chart_.forward_time();
+  time_limit_ = options.time_limit > 0.0 ? options.time_limit
+                                         : 4.0 * tau_ + 20.0 / saddle.normal_form.damped.beta2;
   frame_ = frame(options.pole_coordinate);
 }
 
@@ -179,31 +143,16 @@ double NonlinearTransitionEllipsoid::energy_of(const State& z) const {
 }
 
 Eigen::Vector3d NonlinearTransitionEllipsoid::sphere_direction(const State& z) const {
-  const Eigen::Vector3d y = from_linear_ * (z - saddle_.state());
+  const Eigen::Vector3d y = chart_.sphere_coordinates(z - saddle_.state());
   // Frame coordinates: (e1, e2, pole) components, so that the pole is the third axis.
   return Eigen::Vector3d(y.dot(frame_.e1), y.dot(frame_.e2), y.dot(frame_.pole)).normalized();
-}
-
-NonlinearTransitionEllipsoid::Frame NonlinearTransitionEllipsoid::frame(int coordinate) const {
-  if (coordinate < 0 || coordinate >= kStateDimension) {
-    throw std::invalid_argument("NonlinearTransitionEllipsoid: coordinate must be 0..3, got " +
-                                format_number(coordinate));
-  }
-  // z_i - z*_i = g . y on L(h): the pole g / |g| is where L(h) reaches furthest along z_i.
-  const Eigen::Vector3d g = to_linear_.row(coordinate).transpose();
-  Frame f;
-  f.pole_extent = g.norm();
-  f.pole = g / f.pole_extent;
-  f.e1 = f.pole.unitOrthogonal();
-  f.e2 = f.pole.cross(f.e1);
-  return f;
 }
 
 EllipsoidPoint NonlinearTransitionEllipsoid::shoot_direction(const Eigen::Vector3d& y) const {
   EllipsoidPoint p;
   const State& eq = saddle_.state();
-  p.linear = eq + to_linear_ * y;
-  p.start = eq + to_start_ * y;
+  p.linear = eq + chart_.to_linear() * y;
+  p.start = eq + chart_.to_start() * y;
   const double h = energy_;
   const std::vector<FlowEvent> events = {
       {"E = h", [this, h](double, const State& z) { return energy_of(z) - h; },
@@ -270,7 +219,7 @@ EllipsoidSurface NonlinearTransitionEllipsoid::surface(int rows, int columns) co
   return s;
 }
 
-EllipsoidTrace NonlinearTransitionEllipsoid::trace(const SectionPlane& plane, int points) const {
+TransitBoundary NonlinearTransitionEllipsoid::trace(const SectionPlane& plane, int points) const {
   if (points < 3) {
     throw std::invalid_argument(
         "NonlinearTransitionEllipsoid::trace: need at least 3 points, "
@@ -288,10 +237,19 @@ EllipsoidTrace NonlinearTransitionEllipsoid::trace(const SectionPlane& plane, in
   const double a0 = std::acos(std::clamp(c / f.pole_extent, -1.0, 1.0));
   const double toward = plane.displacement > 0.0 ? -1.0 : 1.0;
 
-  EllipsoidTrace t;
-  t.points.resize(static_cast<std::size_t>(points));
-  t.summary.threads = detail::parallel_for(points, options_.threads, [&](int k) {
-    EllipsoidTracePoint& tp = t.points[static_cast<std::size_t>(k)];
+  // One meridian as it is solved: its point and its details.
+  struct Meridian {
+    bool ok = false;
+    std::string failure;
+    Eigen::Vector2d point = Eigen::Vector2d::Zero();
+    State state = State::Zero();
+    EllipsoidMeridian details;
+  };
+  std::vector<Meridian> meridians(static_cast<std::size_t>(points));
+  auto details = std::make_shared<EllipsoidDetails>();
+  details->summary.threads = detail::parallel_for(points, options_.threads, [&](int k) {
+    Meridian& meridian = meridians[static_cast<std::size_t>(k)];
+    EllipsoidMeridian& tp = meridian.details;
     tp.azimuth = 2.0 * kPi * k / points;
     // F(a) = z_i(P(a, b)) - z*_i - c, decreasing in a (from the pole of max z_i).
     EllipsoidPoint best;
@@ -376,49 +334,75 @@ EllipsoidTrace NonlinearTransitionEllipsoid::trace(const SectionPlane& plane, in
           best.energy_residual = energy_of(best.state) - energy_;
         }
       }
-      tp.ok = true;
+      meridian.ok = true;
       tp.polar = best.polar;
-      tp.state = best.state;
+      meridian.state = best.state;
       tp.flight_time = best.flight_time;
       tp.energy_residual = best.energy_residual;
       const State dz = best.state - saddle_.state();
       tp.section_residual = dz[i] - c;
-      tp.point = Eigen::Vector2d(dz[plane.u], dz[plane.v]);
+      meridian.point = Eigen::Vector2d(dz[plane.u], dz[plane.v]);
       tp.toward_saddle = toward * system_.vector_field(best.state)[i] > 0.0;
     } catch (const std::exception& e) {
-      tp.ok = false;
-      tp.failure = e.what();
+      meridian.ok = false;
+      meridian.failure = e.what();
     }
   });
 
-  EllipsoidTraceSummary& sum = t.summary;
+  TransitBoundary t;
+  t.method = BoundaryMethod::kEllipsoid;
+  t.tolerance = options_.chord_tolerance;
+  t.reference.center = Eigen::Vector2d::Zero();
+  EllipsoidTraceSummary& sum = details->summary;
   sum.points = points;
   int toward_count = 0;
-  for (const auto& p : t.points) {
+  for (const Meridian& m : meridians) {
+    const EllipsoidMeridian& p = m.details;
     sum.integrations += p.iterations;
-    if (!p.ok) continue;
-    ++sum.points_ok;
-    toward_count += p.toward_saddle ? 1 : 0;
-    sum.max_section_residual = std::max(sum.max_section_residual, std::abs(p.section_residual));
-    sum.max_energy_residual = std::max(sum.max_energy_residual, std::abs(p.energy_residual));
+    BoundaryPoint point;
+    point.ok = m.ok;
+    point.failure = m.failure;
+    point.point = m.point;
+    point.state = m.state;
+    point.integrations = p.iterations;
+    if (m.ok) {
+      place_on_ray(t.reference, &point);
+      ++sum.points_ok;
+      toward_count += p.toward_saddle ? 1 : 0;
+      sum.max_section_residual = std::max(sum.max_section_residual, std::abs(p.section_residual));
+      sum.max_energy_residual = std::max(sum.max_energy_residual, std::abs(p.energy_residual));
+    }
+    t.points.push_back(std::move(point));
+    details->meridians.push_back(p);
   }
   sum.closed = sum.points_ok == points;
   sum.toward_saddle_fraction =
       sum.points_ok > 0 ? static_cast<double>(toward_count) / sum.points_ok : 0.0;
-  t.empty = sum.points_ok == 0;
-  if (t.empty) {
-    t.reason =
-        "W^s ∩ {E = h} does not reach the section " + plane.spec + ": " + t.points.front().failure;
+  if (sum.points_ok == 0) {
+    t.stop = BoundaryStop::kEmpty;
+    t.message =
+        "W^s ∩ {E = h} does not reach the section " + plane.spec + ": " + meridians.front().failure;
   } else if (!sum.closed) {
-    for (const auto& p : t.points) {
-      if (!p.ok) {
-        t.reason = "some meridians do not reach the section (first: " + p.failure + ")";
-        break;
-      }
-    }
+    t.stop = BoundaryStop::kPartial;
+    t.message = "some meridians do not reach the section (first: " + t.first_failure() + ")";
+  } else {
+    t.stop = BoundaryStop::kComplete;
+    t.message = sum.BriefReport();
   }
   sum.wall_seconds = seconds_since(start);
+  t.cost = {sum.integrations, 0, sum.wall_seconds, 0.0, sum.threads};
+  t.ellipsoid = std::move(details);
   return t;
+}
+
+TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblem& problem, int points,
+                                             NonlinearEllipsoidOptions options) {
+  options.mode = problem.energy_mode();
+  const NonlinearTransitionEllipsoid ellipsoid(problem.system(), problem.saddle(), problem.energy(),
+                                               options);
+  TransitBoundary boundary = ellipsoid.trace(problem.section(), points);
+  if (problem.reaches_section()) place_on_rays(&boundary, problem.reference());
+  return boundary;
 }
 
 EllipsoidReach NonlinearTransitionEllipsoid::reach(int coordinate, int direction) const {

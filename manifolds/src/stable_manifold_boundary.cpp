@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <numbers>
 #include <optional>
 #include <sstream>
@@ -16,6 +17,7 @@
 
 #include "escape/core/format.hpp"
 #include "escape/core/transition_boundary.hpp"
+#include "escape/manifolds/stable_subspace_chart.hpp"
 #include "parallel_for.hpp"
 
 namespace escape {
@@ -28,42 +30,6 @@ constexpr double kAutoRefineRates = 10.0;
 
 double wrap_angle(double x) {
   return std::remainder(x, 2.0 * kPi);
-}
-
-// The quadratic term of W^s as a graph over the stable subspace. With dz = B c + g(c) u1
-// (B an orthonormal basis of E^s, u1 the unstable eigenvector, n its left eigenvector,
-// n . u1 = 1) and f(z* + dz) = A dz + F2(dz, dz) / 2 + ..., invariance of g(c) = c^T G c / 2
-// at second order is the Sylvester equation
-//   A_s^T G + G A_s - beta1 G = Q,   A_s = B^T A B,   Q_ij = n . F2(b_i, b_j),
-// solvable because every lambda_i + lambda_j - beta1 (stable lambdas) has a negative real
-// part. Q comes from central differences of the exact Jacobian of the vector field.
-Eigen::Matrix3d quadratic_graph(const DynamicalSystem& system, const Saddle& saddle,
-                                const Eigen::Matrix<double, 4, 3>& basis) {
-  const State& eq = saddle.state();
-  const State& n = saddle.normal_form.damped.unstable_left;
-  const double beta1 = saddle.normal_form.damped.beta1;
-  const double step = 1e-5 * (1.0 + eq.norm());
-  Eigen::Matrix3d q;
-  for (int j = 0; j < 3; ++j) {
-    const Matrix4 dj = (system.vector_field_jacobian(eq + step * basis.col(j)) -
-                        system.vector_field_jacobian(eq - step * basis.col(j))) /
-                       (2.0 * step);
-    for (int i = 0; i < 3; ++i) q(i, j) = n.dot(dj * basis.col(i));
-  }
-  q = (0.5 * (q + q.transpose())).eval();
-  const Eigen::Matrix3d as = basis.transpose() * saddle.linearization.A * basis;
-  // vec(A_s^T G + G A_s) = (I (x) A_s^T + A_s^T (x) I) vec(G), column-major vec.
-  Eigen::Matrix<double, 9, 9> k = -beta1 * Eigen::Matrix<double, 9, 9>::Identity();
-  for (int a = 0; a < 3; ++a) {
-    for (int b = 0; b < 3; ++b) {
-      k.block<3, 3>(3 * a, 3 * b) += as(b, a) * Eigen::Matrix3d::Identity();
-      if (a == b) k.block<3, 3>(3 * a, 3 * b) += as.transpose();
-    }
-  }
-  const Eigen::Matrix<double, 9, 1> g =
-      k.fullPivLu().solve(Eigen::Map<const Eigen::Matrix<double, 9, 1>>(q.data()));
-  Eigen::Matrix3d out = Eigen::Map<const Eigen::Matrix3d>(g.data());
-  return 0.5 * (out + out.transpose());
 }
 
 // The refinement of one shot, for the next shot of the same ray: the correction of u
@@ -96,18 +62,14 @@ struct Shot {
 // Everything fixed during one boundary computation.
 class Shooter {
  public:
-  Shooter(const DynamicalSystem& system, const Saddle& saddle, const EnergySection& section,
-          const Ellipse2& reference, const ManifoldBoundaryOptions& options)
-      : system_(system), saddle_(saddle), section_(section), reference_(reference) {
-    const DampedSpectrum& damped = saddle.normal_form.damped;
-    if (damped.type != DampedSaddleType::kSaddleFocus &&
-        damped.type != DampedSaddleType::kOverdamped) {
-      throw std::invalid_argument(
-          "stable_manifold_boundary: needs a damped saddle (" + damped.description +
-          "); for a conservative saddle the boundary is the stable tube of the Lyapunov orbit");
-    }
-    const double h = section.energy();
-    tau_ = options.forward_time > 0.0 ? options.forward_time : 14.0 / damped.beta1;
+  Shooter(const TransitProblem& problem, const ManifoldBoundaryOptions& options)
+      : system_(problem.system()),
+        saddle_(problem.saddle()),
+        section_(problem.energy_section()),
+        reference_(problem.reference()),
+        chart_(chart(problem, options)) {
+    const DampedSpectrum& damped = saddle_.normal_form.damped;
+    tau_ = chart_.forward_time();
     time_limit_ = options.time_limit > 0.0 ? options.time_limit : 4.0 * tau_ + 20.0 / damped.beta2;
     flow_ = options.flow;
     coarse_flow_ = flow_;
@@ -116,35 +78,22 @@ class Shooter {
     refine_step_ = 3.0 / damped.beta1;
     refine_stages_ = std::max(1, static_cast<int>(std::ceil(options.refine_rates / 3.0)));
 
-    // Orthonormal basis B of the stable subspace, H2 restricted to it, and x = sqrt(h) Q^-1/2 y.
-    Eigen::Matrix<double, 4, 3> stable = damped.basis.rightCols<3>();
-    Eigen::HouseholderQR<Eigen::Matrix<double, 4, 3>> qr(stable);
-    basis_ = qr.householderQ() * Eigen::Matrix<double, 4, 3>::Identity();
-    const Eigen::Matrix3d q = 0.5 * basis_.transpose() * saddle.linearization.hessian * basis_;
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(q);
-    if (!(eig.eigenvalues()[0] > 0.0)) {
-      throw std::invalid_argument("stable_manifold_boundary: H2 is not positive on E^s");
-    }
-    to_x_ = std::sqrt(h) * eig.operatorInverseSqrt();
-    to_y_ = eig.operatorSqrt() / std::sqrt(h);
-    start_map_ = (saddle.linearization.A * tau_).exp() * basis_ * to_x_;
-    unstable_ = damped.basis.col(0);
-    if (options.start_order == 2) graph_ = quadratic_graph(system, saddle, basis_);
+    if (options.start_order == 2) graph_ = chart_.quadratic_graph(system_);
 
     // The section within y-space: g . y = c.
-    const SectionPlane& plane = section.plane();
-    const Eigen::Vector3d g = to_x_ * basis_.row(plane.coordinate).transpose();
-    const double offset = plane.displacement / g.norm();
+    const SectionPlane& plane = section_.plane();
+    const StableSubspaceChart::Frame frame = chart_.frame(plane.coordinate);
+    const double offset = plane.displacement / frame.pole_extent;
     if (!(std::abs(offset) < 1.0)) {
       throw std::invalid_argument(
           "stable_manifold_boundary: the linear ellipsoid does not reach "
           "the section (no linear trace to start from)");
     }
-    pole_ = g / g.norm();
+    pole_ = frame.pole;
     polar_ = std::acos(offset);  // the linear trace is the latitude a = polar_
-    e1_ = pole_.unitOrthogonal();
-    e2_ = pole_.cross(e1_);
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> shape(reference.shape);
+    e1_ = frame.e1;
+    e2_ = frame.e2;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> shape(reference_.shape);
     normalize_ = shape.operatorSqrt();
     unnormalize_ = shape.operatorInverseSqrt();
   }
@@ -159,7 +108,7 @@ class Shooter {
                                         section_.energy());
     if (!dz)
       throw std::invalid_argument("stable_manifold_boundary: the reference is not reachable");
-    const Eigen::Vector3d y = (to_y_ * basis_.transpose() * *dz).normalized();
+    const Eigen::Vector3d y = (chart_.unscaling() * chart_.basis().transpose() * *dz).normalized();
     return {std::atan2(y.dot(e2_), y.dot(e1_)), 1.0};
   }
 
@@ -172,14 +121,15 @@ class Shooter {
     const Eigen::Vector3d y = std::cos(a) * pole_ + std::sin(a) * ring;
     const Eigen::Vector3d dy_db = std::sin(a) * (-std::sin(b) * e1_ + std::cos(b) * e2_);
     // The linear stable part x and, at order 2, the unstable coordinate of W^s over it.
-    const State linear = scale * start_map_ * y;
-    const Eigen::Vector3d c = basis_.transpose() * linear;
-    State sigma = saddle_.state() + linear + 0.5 * c.dot(graph_ * c) * unstable_;
+    const State linear = scale * chart_.to_start() * y;
+    const Eigen::Vector3d c = chart_.basis().transpose() * linear;
+    State sigma = saddle_.state() + linear + 0.5 * c.dot(graph_ * c) * chart_.unstable();
     TangentMatrix tangents(4, 2);
-    tangents.col(0) = scale * start_map_ * dy_db;
-    tangents.col(1) = start_map_ * y;
+    tangents.col(0) = scale * chart_.to_start() * dy_db;
+    tangents.col(1) = chart_.to_start() * y;
     for (int k = 0; k < 2; ++k) {
-      tangents.col(k) += c.dot(graph_ * (basis_.transpose() * tangents.col(k))) * unstable_;
+      tangents.col(k) +=
+          c.dot(graph_ * (chart_.basis().transpose() * tangents.col(k))) * chart_.unstable();
     }
     Shot shot;
     if (refinements != nullptr &&
@@ -257,13 +207,13 @@ class Shooter {
     const double distance = seed != nullptr ? (x - seed->y).norm() : kSeedRadius + 1.0;
     if (distance <= kSeedRadius) {
       total = seed->du + seed->gradient.dot(x - seed->y);
-      sigma += total * unstable_;
+      sigma += total * chart_.unstable();
       first = refine_stages_;
     }
     if (distance <= kSeedSkipRadius) {
       // So close that the prediction's second-order error (~ du * distance^2, contracted
       // again by the backward flight) is far below the tolerance: no flight at all.
-      for (int k = 0; k < 2; ++k) tangents.col(k) += seed->gradient[k] * unstable_;
+      for (int k = 0; k < 2; ++k) tangents.col(k) += seed->gradient[k] * chart_.unstable();
       shot->refinement = 0.0;
       shot->seed = RefineSeed{x, total, seed->gradient};
       return true;
@@ -271,7 +221,7 @@ class Shooter {
     for (int stage = first; stage <= refine_stages_; ++stage) {
       const bool last = stage == refine_stages_;
       TangentMatrix v(4, last ? 3 : 1);
-      v.col(0) = unstable_;
+      v.col(0) = chart_.unstable();
       if (last) v.rightCols(2) = tangents;
       ++*integrations;
       // The early stages only predict u for the last one: a looser tolerance does.
@@ -282,11 +232,11 @@ class Shooter {
         return false;
       }
       const State dz = r.flow.z_final - eq;
-      const Eigen::Vector3d c = basis_.transpose() * (dz - n.dot(dz) * unstable_);
+      const Eigen::Vector3d c = chart_.basis().transpose() * (dz - n.dot(dz) * chart_.unstable());
       const double residual = n.dot(dz) - 0.5 * c.dot(graph_ * c);
       const Eigen::Vector3d gc = graph_ * c;
       auto derivative = [&](const State& t) {
-        return n.dot(t) - gc.dot(basis_.transpose() * (t - n.dot(t) * unstable_));
+        return n.dot(t) - gc.dot(chart_.basis().transpose() * (t - n.dot(t) * chart_.unstable()));
       };
       const double slope = derivative(r.tangents_final.col(0));
       if (!(std::abs(slope) > 0.0) || !std::isfinite(residual)) {
@@ -294,13 +244,13 @@ class Shooter {
         return false;
       }
       const double du = -residual / slope;
-      sigma += du * unstable_;
+      sigma += du * chart_.unstable();
       total += du;
       if (last) {
         Eigen::Vector2d gradient;
         for (int k = 0; k < 2; ++k) {
           gradient[k] = -derivative(r.tangents_final.col(k + 1)) / slope;
-          tangents.col(k) += gradient[k] * unstable_;
+          tangents.col(k) += gradient[k] * chart_.unstable();
         }
         shot->refinement = std::abs(du) / (sigma - eq).norm();
         shot->seed = RefineSeed{x, total, gradient};
@@ -323,10 +273,23 @@ class Shooter {
   }
 
  private:
+  // The chart of E^s at energy h with the forward time of the options (default 14 / beta1).
+  static StableSubspaceChart chart(const TransitProblem& problem,
+                                   const ManifoldBoundaryOptions& options) {
+    const DampedSpectrum& damped = problem.saddle().normal_form.damped;
+    const double tau = options.forward_time > 0.0 ? options.forward_time : 14.0 / damped.beta1;
+    try {
+      return StableSubspaceChart(problem.saddle(), problem.energy(), tau);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("stable_manifold_boundary: ") + e.what());
+    }
+  }
+
   const DynamicalSystem& system_;
   const Saddle& saddle_;
   const EnergySection& section_;
   const Ellipse2& reference_;
+  StableSubspaceChart chart_;
   FlowOptions flow_;
   FlowOptions coarse_flow_;  // the refinement's early stages
   double tau_ = 0.0;
@@ -334,10 +297,6 @@ class Shooter {
   double refine_step_ = 0.0;
   int refine_stages_ = 0;
   double polar_ = 0.0;
-  Eigen::Matrix<double, 4, 3> basis_;
-  Eigen::Matrix3d to_x_, to_y_;
-  Eigen::Matrix<double, 4, 3> start_map_;
-  State unstable_ = State::Zero();
   Eigen::Matrix3d graph_ = Eigen::Matrix3d::Zero();  // G: n . dz = c^T G c / 2 on W^s
   Eigen::Vector3d pole_, e1_, e2_;
   Eigen::Matrix2d normalize_, unnormalize_;
@@ -420,7 +379,7 @@ std::optional<std::pair<Eigen::Vector2d, Shot>> find_start(const Shooter& shoote
 
 // Pseudo-arclength continuation of r1 = 0 from `start` until the image has turned once
 // around the reference centre. Returns the trace points; summary.trace_stop says why it
-// ended ("closed" when it went around).
+// ended (kClosed when it went around).
 std::vector<TracePoint> trace_curve(const Shooter& shooter, double h,
                                     const std::pair<Eigen::Vector2d, Shot>& start,
                                     const ManifoldBoundaryOptions& options,
@@ -433,7 +392,8 @@ std::vector<TracePoint> trace_curve(const Shooter& shooter, double h,
   summary.trace_min_flight_time = start.second.flight_time;
   trace.front().phi = start.second.residual[1];
   if (!(trace.front().speed > 0.0)) {
-    summary.trace_stop = "the image does not move along the curve at the start";
+    summary.trace_stop = ManifoldTraceStop::kImageStands;
+    summary.trace_message = "the image does not move along the curve at the start";
     return trace;
   }
   // The curve is complete when its image has covered every angle about the reference
@@ -448,7 +408,8 @@ std::vector<TracePoint> trace_curve(const Shooter& shooter, double h,
   const double min_step = 1e-9 * step;
   while (phi_max - phi_min < 2.0 * kPi) {
     if (summary.trace_steps + summary.trace_rejected >= options.max_trace_steps) {
-      summary.trace_stop = "max trace steps (" + format_number(options.max_trace_steps) + ")";
+      summary.trace_stop = ManifoldTraceStop::kMaxSteps;
+      summary.trace_message = "max trace steps (" + format_number(options.max_trace_steps) + ")";
       return trace;
     }
     const TracePoint& last = trace.back();
@@ -479,7 +440,8 @@ std::vector<TracePoint> trace_curve(const Shooter& shooter, double h,
       ++summary.trace_rejected;
       step *= 0.5;
       if (step < min_step) {
-        summary.trace_stop = "step size below minimum at image angle " + format_number(last.phi);
+        summary.trace_stop = ManifoldTraceStop::kStepTooSmall;
+        summary.trace_message = "step size below minimum at image angle " + format_number(last.phi);
         return trace;
       }
       continue;
@@ -494,7 +456,8 @@ std::vector<TracePoint> trace_curve(const Shooter& shooter, double h,
     if (iterations >= 5) step *= 0.6;
     step = std::min(step, max_turn / std::max(std::abs(next.dphi), next.speed));
   }
-  summary.trace_stop = "closed";
+  summary.trace_stop = ManifoldTraceStop::kClosed;
+  summary.trace_message = "closed";
   return trace;
 }
 
@@ -524,16 +487,28 @@ Eigen::Vector2d ray_predictor(const std::vector<TracePoint>& trace, double theta
          h11 * width * c.tangent / c.dphi;
 }
 
-// Newton on (r1, angle - theta) for the ray of point.angle, from the trace's predictor.
+// One ray as it is solved: its boundary point and its details.
+struct RaySolve {
+  double angle = 0.0;
+  bool ok = false;
+  std::string failure;
+  Eigen::Vector2d point = Eigen::Vector2d::Zero();
+  State state = State::Zero();
+  ManifoldRay details;
+};
+
+// Newton on (r1, angle - theta) for the ray of ray.angle, from the trace's predictor.
 void solve_ray(const Shooter& shooter, const std::vector<TracePoint>& trace,
-               const ManifoldBoundaryOptions& options, double h, ManifoldBoundaryPoint& point,
-               long* integrations, long* refinements) {
+               const ManifoldBoundaryOptions& options, double h, RaySolve& ray, long* integrations,
+               long* refinements) {
+  RaySolve& point = ray;
+  ManifoldRay& d = ray.details;
   Eigen::Vector2d y = ray_predictor(trace, point.angle);
   Shot shot;
   for (int iteration = 0; iteration < options.max_newton_iterations; ++iteration) {
     const std::optional<RefineSeed> seed = shot.seed;
     shot = shooter.shoot(y, point.angle, integrations, refinements, seed ? &*seed : nullptr);
-    ++point.newton_iterations;
+    ++d.newton_iterations;
     if (!shot.ok) {
       point.failure = shot.failure;
       break;
@@ -554,8 +529,8 @@ void solve_ray(const Shooter& shooter, const std::vector<TracePoint>& trace,
       y += step;
       shot.P += shot.dP * step;
       point.ok = true;
-      point.linear_final_step = true;
-      point.final_step = length;
+      d.linear_final_step = true;
+      d.final_step = length;
       break;
     }
     if (length > 0.3) step *= 0.3 / length;  // stay in the Newton basin
@@ -568,12 +543,12 @@ void solve_ray(const Shooter& shooter, const std::vector<TracePoint>& trace,
   if (point.ok) {
     point.state = shot.P;
     point.point = shooter.section_point(shot.P);
-    point.azimuth = y[0];
-    point.scale = y[1];
-    point.flight_time = shot.flight_time;
-    point.energy_residual = shot.residual[0];
-    point.refinement = shot.refinement;
-    point.angle_residual = shot.residual[1];
+    d.azimuth = y[0];
+    d.scale = y[1];
+    d.flight_time = shot.flight_time;
+    d.energy_residual = shot.residual[0];
+    d.refinement = shot.refinement;
+    d.angle_residual = shot.residual[1];
   }
 }
 
@@ -629,7 +604,7 @@ std::string ManifoldBoundarySummary::BriefReport() const {
       << start_flight_time << "); start b " << start_azimuth << " s " << start_scale
       << " (linear b " << linear_azimuth << " s 1) after " << start_iterations << " shots at "
       << start_attempts << " azimuth(s); trace " << trace_steps << " steps (" << trace_rejected
-      << " rejected): " << trace_stop << "; " << (closed ? "closed" : "NOT closed") << ", "
+      << " rejected): " << trace_message << "; " << (closed ? "closed" : "NOT closed") << ", "
       << wall_seconds << " s";
   if (refined) {
     out << "; start points refined onto W^s (" << refinement_integrations
@@ -638,77 +613,122 @@ std::string ManifoldBoundarySummary::BriefReport() const {
   return out.str();
 }
 
-std::vector<Eigen::Vector2d> ManifoldBoundary::curve() const {
-  std::vector<Eigen::Vector2d> out;
-  for (const auto& p : points) {
-    if (p.ok) out.push_back(p.point);
+std::string to_string(ManifoldTraceStop stop) {
+  switch (stop) {
+    case ManifoldTraceStop::kClosed:
+      return "closed";
+    case ManifoldTraceStop::kNoStart:
+      return "no start point";
+    case ManifoldTraceStop::kImageStands:
+      return "image does not move";
+    case ManifoldTraceStop::kMaxSteps:
+      return "max trace steps";
+    case ManifoldTraceStop::kStepTooSmall:
+      return "step size below minimum";
   }
-  return out;
+  return "unknown";
 }
 
-ManifoldBoundary stable_manifold_boundary(const DynamicalSystem& system, const Saddle& saddle,
-                                          const EnergySection& section, const Ellipse2& reference,
-                                          const ManifoldBoundaryOptions& options) {
+TransitBoundary stable_manifold_boundary(const TransitProblem& problem,
+                                         const ManifoldBoundaryOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("stable_manifold_boundary: " + error);
+  if (!problem.reaches_section()) {
+    throw std::invalid_argument(
+        "stable_manifold_boundary needs the linear trace to start from, "
+        "but " +
+        problem.linear_trace(8).reason);
+  }
   const auto start = std::chrono::steady_clock::now();
-  const double h = section.energy();
+  const std::clock_t cpu_start = std::clock();
+  const double h = problem.energy();
 
-  ManifoldBoundary result;
-  ManifoldBoundarySummary& summary = result.summary;
+  auto details = std::make_shared<ManifoldDetails>();
+  ManifoldBoundarySummary& summary = details->summary;
   summary.points = options.points;
   summary.tolerance = options.tolerance;
-  const Shooter shooter(system, saddle, section, reference, options);
+  const Shooter shooter(problem, options);
   const auto start_point = find_start(shooter, h, options, summary);
   summary.forward_time = shooter.forward_time();
   summary.start_flight_time = start_point ? start_point->second.flight_time : 0.0;
   if (!start_point) {
-    summary.trace_stop = "no start point: the scalar Newton iteration in s failed at " +
-                         format_number(summary.start_attempts) + " azimuths";
+    summary.trace_stop = ManifoldTraceStop::kNoStart;
+    summary.trace_message = "no start point: the scalar Newton iteration in s failed at " +
+                            format_number(summary.start_attempts) + " azimuths";
   }
   const std::vector<TracePoint> trace =
       start_point ? trace_curve(shooter, h, *start_point, options, summary)
                   : std::vector<TracePoint>{};
-  const bool traced = summary.trace_stop == "closed";
+  const bool traced = summary.trace_stop == ManifoldTraceStop::kClosed;
   summary.refined = shooter.refines(options.refine_start, summary.trace_min_flight_time);
 
   // The rays are independent once the trace exists: in parallel, each with its own counts.
   struct RayCounts {
     long integrations = 0, refinements = 0;
   };
-  result.points.resize(options.points);
+  std::vector<RaySolve> rays(options.points);
   std::vector<RayCounts> counts(options.points);
   summary.threads = detail::parallel_for(options.points, traced ? options.threads : 1, [&](int k) {
-    ManifoldBoundaryPoint& point = result.points[k];
-    point.angle = 2.0 * kPi * k / options.points;
+    RaySolve& ray = rays[k];
+    ray.angle = 2.0 * kPi * k / options.points;
     if (!traced) {
-      point.failure = "no closed trace: " + summary.trace_stop;
+      ray.failure = "no closed trace: " + summary.trace_message;
       return;
     }
     try {
-      solve_ray(shooter, trace, options, h, point, &counts[k].integrations,
+      solve_ray(shooter, trace, options, h, ray, &counts[k].integrations,
                 summary.refined ? &counts[k].refinements : nullptr);
-    } catch (const std::exception& e) {  // pool threads must not throw
-      point.ok = false;
-      point.failure = std::string("exception: ") + e.what();
+    } catch (const std::exception& e) {  // e.g. a collision: a failed ray, not a failed boundary
+      ray.ok = false;
+      ray.failure = std::string("exception: ") + e.what();
     }
   });
+
+  TransitBoundary result;
+  result.method = BoundaryMethod::kManifold;
+  result.tolerance = options.tolerance;
+  result.reference = problem.reference();
   for (int k = 0; k < options.points; ++k) {
-    const ManifoldBoundaryPoint& point = result.points[k];
+    const RaySolve& ray = rays[k];
     summary.integrations += counts[k].integrations;
     summary.refinement_integrations += counts[k].refinements;
-    summary.newton_iterations += point.newton_iterations;
-    if (point.linear_final_step) ++summary.linear_final_steps;
-    if (!point.ok) continue;
-    summary.min_flight_time = summary.points_ok == 0
-                                  ? point.flight_time
-                                  : std::min(summary.min_flight_time, point.flight_time);
-    summary.max_refinement = std::max(summary.max_refinement, point.refinement);
-    ++summary.points_ok;
+    summary.newton_iterations += ray.details.newton_iterations;
+    if (ray.details.linear_final_step) ++summary.linear_final_steps;
+    BoundaryPoint p;
+    p.ok = ray.ok;
+    p.failure = ray.failure;
+    p.direction = Eigen::Vector2d(std::cos(ray.angle), std::sin(ray.angle));
+    p.angle = ray.angle;
+    p.integrations = counts[k].integrations + counts[k].refinements;
+    if (ray.ok) {
+      p.point = ray.point;
+      p.state = ray.state;
+      place_on_ray(result.reference, &p);
+      p.angle = ray.angle;  // the ray's own angle, which the point meets to the tolerance
+      p.direction = Eigen::Vector2d(std::cos(ray.angle), std::sin(ray.angle));
+      summary.min_flight_time = summary.points_ok == 0
+                                    ? ray.details.flight_time
+                                    : std::min(summary.min_flight_time, ray.details.flight_time);
+      summary.max_refinement = std::max(summary.max_refinement, ray.details.refinement);
+      ++summary.points_ok;
+    } else {
+      p.point = Eigen::Vector2d::Zero();
+    }
+    result.points.push_back(std::move(p));
+    details->points.push_back(ray.details);
   }
   summary.closed = traced && summary.points_ok == summary.points;
   summary.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.stop = !start_point     ? BoundaryStop::kNoStart
+                : !traced        ? BoundaryStop::kTraceIncomplete
+                : summary.closed ? BoundaryStop::kComplete
+                                 : BoundaryStop::kPartial;
+  result.message = summary.BriefReport();
+  result.cost = {summary.integrations + summary.refinement_integrations, summary.newton_iterations,
+                 summary.wall_seconds,
+                 static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC, summary.threads};
+  result.manifold = std::move(details);
   return result;
 }
 

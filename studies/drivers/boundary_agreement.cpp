@@ -28,6 +28,7 @@
 #include "escape/manifolds/boundary_comparison.hpp"
 #include "escape/manifolds/neck_classifier.hpp"
 #include "escape/manifolds/stable_manifold_boundary.hpp"
+#include "escape/manifolds/transit_problem.hpp"
 #include "linear_ball.hpp"
 #include "study_output.hpp"
 
@@ -87,45 +88,40 @@ void run(const StudyArgs& args) {
   for (std::size_t i = 0; i < cases().size(); ++i) {
     const AgreementCase k = cases()[i];
     const ModelEntry& entry = find_model(k.model);
-    const ParameterValues values = resolve_parameters(k.model, entry.parameters, k.overrides);
-    const auto system = entry.make_system(values);
+    const ParameterValues values = entry.resolve(k.overrides);
+    const std::shared_ptr<const DynamicalSystem> system = entry.make_system(values);
     const Saddle saddle =
         analyze_saddle(*system, find_equilibrium(entry, values, k.equilibrium).guess);
-    const SectionPlane plane = make_section(k.coordinate, k.displacement, entry.coordinate_names);
-    const SectionTrace trace =
-        LinearTransitionBoundary(saddle.linearization, saddle.normal_form, k.h).trace(plane, 256);
-    if (trace.empty) throw std::runtime_error(k.name + ": empty linear trace: " + trace.reason);
-    const EnergySection section(*system, saddle, plane, k.h, k.mode);
+    const TransitProblem problem(system, saddle,
+                                 make_section(k.coordinate, k.displacement, entry.coordinate_names),
+                                 k.h, k.mode);
+    const SectionPlane& plane = problem.section();
+    const Ellipse2& reference = problem.reference();
 
     ManifoldBoundaryOptions manifold_options;
     manifold_options.points = rays;
     manifold_options.tolerance = tolerance;
     manifold_options.threads = 1;  // CPU time comparable with the single-threaded bisection
     double cpu0 = process_cpu_seconds();
-    const ManifoldBoundary manifold =
-        stable_manifold_boundary(*system, saddle, section, trace.ellipse, manifold_options);
+    const TransitBoundary manifold = stable_manifold_boundary(problem, manifold_options);
     const double manifold_cpu = process_cpu_seconds() - cpu0;
 
-    const NeckClassifier neck(*system, saddle, neck_containing(*system, saddle, trace.states));
     BisectionOptions bisection_options;
     bisection_options.rays = rays;
     bisection_options.tolerance = tolerance;
     bisection_options.threads = 1;
     cpu0 = process_cpu_seconds();
-    const BisectionBoundary bisection =
-        bisection_boundary(section, neck, trace.ellipse, bisection_options);
+    const TransitBoundary bisection = bisection_boundary(problem, bisection_options);
     const double bisection_cpu = process_cpu_seconds() - cpu0;
-    if (bisection.summary.rays_ok != rays) {
-      throw std::runtime_error(k.name + ": " + bisection.summary.BriefReport());
-    }
+    if (!bisection.closed()) throw std::runtime_error(k.name + ": " + bisection.message);
 
-    const bool closed = manifold.summary.closed && manifold.summary.points_ok == rays;
+    const bool closed = manifold.closed();
     double hausdorff = kNaN, ray_distance = kNaN;
     if (closed) {
-      hausdorff = compare_boundaries(manifold.curve(), bisection.points(), trace.ellipse)
-                      .relative_hausdorff;
-      const Curve a = normalize(manifold.curve(), trace.ellipse);
-      const Curve b = normalize(bisection.points(), trace.ellipse);
+      hausdorff =
+          compare_boundaries(manifold.curve(), bisection.curve(), reference).relative_hausdorff;
+      const Curve a = normalize(manifold.curve(), reference);
+      const Curve b = normalize(bisection.curve(), reference);
       ray_distance = 0.0;
       for (std::size_t r = 0; r < a.size(); ++r) {
         ray_distance = std::max(ray_distance, (a[r] - b[r]).norm());
@@ -133,9 +129,9 @@ void run(const StudyArgs& args) {
       worst_ok = std::max(worst_ok, hausdorff);
     }
     table.row({static_cast<double>(i), k.h, closed ? 1.0 : 0.0,
-               static_cast<double>(manifold.summary.points_ok), hausdorff, ray_distance,
-               static_cast<double>(manifold.summary.integrations), manifold_cpu,
-               static_cast<double>(bisection.summary.integrations), bisection_cpu});
+               static_cast<double>(manifold.points_ok()), hausdorff, ray_distance,
+               static_cast<double>(manifold.manifold->summary.integrations), manifold_cpu,
+               static_cast<double>(bisection.cost.integrations), bisection_cpu});
     listed.push_back({{"index", i},
                       {"name", k.name},
                       {"model", k.model},
@@ -144,8 +140,8 @@ void run(const StudyArgs& args) {
                       {"section", plane.spec},
                       {"h", k.h},
                       {"energy_mode", to_string(k.mode)},
-                      {"manifold", manifold.summary.BriefReport()},
-                      {"bisection", bisection.summary.BriefReport()}});
+                      {"manifold", manifold.message},
+                      {"bisection", bisection.message}});
   }
   out.meta()["rays"] = rays;
   out.meta()["tolerance"] = tolerance;

@@ -57,6 +57,7 @@
 #include "escape/manifolds/energy_section.hpp"
 #include "escape/manifolds/neck_classifier.hpp"
 #include "escape/manifolds/power_law_fit.hpp"
+#include "escape/manifolds/transit_problem.hpp"
 #include "linear_ball.hpp"
 
 namespace {
@@ -65,7 +66,6 @@ using namespace escape;
 using namespace escape::studies;
 
 const std::string kStudy = "boundary_convergence";
-constexpr int kTracePoints = 720;  // samples of the linear trace for the neck's reach
 
 struct SystemCase {
   std::string name;
@@ -153,10 +153,10 @@ void run(const StudyArgs& args) {
   for (std::size_t s = 0; s < systems.size(); ++s) {
     const SystemCase& c = systems[s];
     const ModelEntry& entry = find_model(c.model);
-    const ParameterValues values = resolve_parameters(entry.name, entry.parameters, c.overrides);
-    const auto system = entry.make_system(values);
-    const NamedEquilibrium guess = find_equilibrium(entry, values, c.equilibrium);
-    const Saddle saddle = analyze_saddle(*system, guess.guess);
+    const ParameterValues values = entry.resolve(c.overrides);
+    const std::shared_ptr<const DynamicalSystem> system = entry.make_system(values);
+    const Saddle saddle =
+        analyze_saddle(*system, find_equilibrium(entry, values, c.equilibrium).guess);
 
     std::vector<Row> rows;
     nlohmann::json per_energy = nlohmann::json::array();
@@ -164,48 +164,40 @@ void run(const StudyArgs& args) {
       Row row;
       row.h = c.h0 * std::pow(10.0, -decades * k / (energies - 1));
       row.offset = c.d0 * std::sqrt(row.h / c.h0);
-      const SectionPlane plane = make_section(0, row.offset, entry.coordinate_names);
-      const LinearTransitionBoundary linear(saddle.linearization, saddle.normal_form, row.h);
-      const SectionTrace trace = linear.trace(plane, kTracePoints);
-      if (trace.empty) {
+      const TransitProblem problem(
+          system, saddle, make_section(0, row.offset, entry.coordinate_names), row.h, c.mode);
+      if (!problem.reaches_section()) {
         throw std::runtime_error(c.name + ": empty linear trace at h = " + format_number(row.h) +
-                                 ": " + trace.reason);
+                                 ": " + problem.linear_trace(8).reason);
       }
-      row.major = trace.ellipse.semi_axes()[0];
-      row.minor = trace.ellipse.semi_axes()[1];
+      const Ellipse2& reference = problem.reference();
+      row.major = reference.semi_axes()[0];
+      row.minor = reference.semi_axes()[1];
 
       // The neck: `neck_factor` times the largest |xi| the section reaches on the trace.
-      const NeckOptions neck_options =
-          neck_containing(*system, saddle, trace.states, args["neck_factor"]);
-      row.half_width = neck_options.half_width;
-      const NeckClassifier neck(*system, saddle, neck_options);
-      const EnergySection section(*system, saddle, plane, row.h, c.mode);
-
+      options.neck_factor = args["neck_factor"];
       const auto wall0 = std::chrono::steady_clock::now();
       const double cpu0 = process_cpu_seconds();
-      const BisectionBoundary boundary = bisection_boundary(section, neck, trace.ellipse, options);
+      const TransitBoundary boundary = bisection_boundary(problem, options);
       row.cpu = process_cpu_seconds() - cpu0;
       row.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-      row.summary = boundary.summary;
-      if (boundary.summary.rays_failed > 0) {
-        for (const BisectionRay& ray : boundary.rays) {
-          if (!ray.ok) {
-            throw std::runtime_error(c.name + " at h = " + format_number(row.h) + ": " +
-                                     format_number(boundary.summary.rays_failed) +
-                                     " rays failed; first: " + ray.failure);
-          }
-        }
+      row.summary = boundary.bisection->summary;
+      row.half_width = boundary.bisection->neck_half_width;
+      if (!boundary.closed()) {
+        throw std::runtime_error(c.name + " at h = " + format_number(row.h) + ": " +
+                                 format_number(row.summary.rays_failed) +
+                                 " rays failed; first: " + boundary.first_failure());
       }
       // Both polygons at the rays' angles, so they are compared vertex for vertex.
       Curve nonlinear, linear_points;
-      for (const BisectionRay& ray : boundary.rays) {
-        const Eigen::Vector2d lp = trace_point(trace.ellipse, ray.angle);
-        nonlinear.push_back(ray.point);
+      for (const BoundaryPoint& ray : boundary.points) {
+        const Eigen::Vector2d lp = trace_point(reference, ray.angle);
+        nonlinear.emplace_back(ray.point[0], ray.point[1]);
         linear_points.push_back(lp);
         curves.row({static_cast<double>(s), static_cast<double>(k), ray.angle, ray.point[0],
                     ray.point[1], lp[0], lp[1], ray.radius});
       }
-      row.comparison = compare_boundaries(nonlinear, linear_points, trace.ellipse);
+      row.comparison = compare_boundaries(nonlinear, linear_points, reference);
       const BoundaryComparison& m = row.comparison;
       row.area_error = std::abs(m.area_first / m.area_second - 1.0);
       row.symmetric_difference =

@@ -70,6 +70,7 @@
 #include "escape/manifolds/manifold_boundary_family.hpp"
 #include "escape/manifolds/neck_classifier.hpp"
 #include "escape/manifolds/nonlinear_transition_ellipsoid.hpp"
+#include "escape/manifolds/transit_problem.hpp"
 #include "linear_ball.hpp"
 
 namespace {
@@ -78,62 +79,42 @@ using namespace escape;
 using namespace escape::studies;
 
 const std::string kStudy = "boundary_family";
-constexpr double kNeckWidthFactor = 5.0;  // neck half width / the section's reach in xi
 const std::vector<std::string> kNames = {"x", "y", "px", "py"};
 
-struct Ball {
-  BallParameters parameters;
-  std::unique_ptr<DynamicalSystem> system;
-  Saddle saddle;
-};
-
-Ball make_ball(double omega, double c_d, double inertia) {
-  Ball b;
-  b.parameters.omega = omega;
-  b.parameters.c_d = c_d;
-  b.parameters.I = inertia;
-  validate_parameters<BallOnSurface>(b.parameters);
-  b.system = make_system(BallOnSurface(b.parameters));
-  b.saddle = analyze_saddle(*b.system, State::Zero());
-  return b;
+BallParameters ball_parameters(const StudyArgs& args, double c_d) {
+  BallParameters p;
+  p.omega = args["omega"];
+  p.c_d = c_d;
+  p.I = args["I"];
+  validate_parameters<BallOnSurface>(p);
+  return p;
 }
 
-SectionTrace linear_trace(const Ball& b, const SectionPlane& plane, double h, int points) {
-  return LinearTransitionBoundary(b.saddle.linearization, b.saddle.normal_form, h)
-      .trace(plane, points);
+// The transit problem of one member: the ball at (h, c_d) on the section x = section_x.
+TransitProblem ball_problem(const StudyArgs& args, double h, double c_d) {
+  const std::shared_ptr<const DynamicalSystem> system =
+      make_system(BallOnSurface(ball_parameters(args, c_d)));
+  return TransitProblem(system, analyze_saddle(*system, State::Zero()),
+                        make_section(0, args["section_x"], kNames), h, EnergyMode::kFull);
 }
 
-// The bisection boundary of one member (the neck 5x the linear trace's reach in xi) and the
-// neck's half width.
-std::pair<BisectionBoundary, double> bisect(const Ball& b, const SectionPlane& plane, double h,
-                                            const SectionTrace& linear, const StudyArgs& args) {
-  const EnergySection section(*b.system, b.saddle, plane, h, EnergyMode::kFull);
-  NeckOptions neck_options;
-  neck_options.half_width = 1.0;  // only to read the neck coordinate
-  const NeckClassifier probe(*b.system, b.saddle, neck_options);
-  double reach = 0.0;
-  for (const State& dz : linear.states) {
-    reach = std::max(reach, std::abs(probe.neck_coordinate(b.saddle.state() + dz)));
-  }
-  neck_options.half_width = kNeckWidthFactor * reach;
-  const NeckClassifier neck(*b.system, b.saddle, neck_options);
+// The bisection boundary of one member (the neck 5x the linear trace's reach in xi).
+TransitBoundary bisect(const TransitProblem& problem, const StudyArgs& args) {
   BisectionOptions options;
   options.rays = static_cast<int>(args["rays"]);
   options.tolerance = args["bisection_tolerance"];
-  return {bisection_boundary(section, neck, linear.ellipse, options), neck.half_width()};
+  return bisection_boundary(problem, options);
 }
 
 // The area of the bisection region at (h, c_d), or nothing where there is none to bisect
 // (no linear trace, or its centre is not a transit orbit: the region has left it).
 std::optional<double> bisection_area(const StudyArgs& args, double h, double c_d) {
-  const Ball b = make_ball(args["omega"], c_d, args["I"]);
-  const SectionPlane plane = make_section(0, args["section_x"], kNames);
-  const SectionTrace linear = linear_trace(b, plane, h, static_cast<int>(args["rays"]));
-  if (linear.empty) return std::nullopt;
+  const TransitProblem problem = ball_problem(args, h, c_d);
+  if (!problem.reaches_section()) return std::nullopt;
   try {
-    const BisectionBoundary bisection = bisect(b, plane, h, linear, args).first;
-    if (bisection.summary.rays_ok != bisection.summary.rays) return std::nullopt;
-    return std::abs(polygon_area(bisection.points()));
+    const TransitBoundary bisection = bisect(problem, args);
+    if (!bisection.closed()) return std::nullopt;
+    return std::abs(polygon_area(bisection.curve()));
   } catch (const std::invalid_argument&) {
     return std::nullopt;
   }
@@ -199,11 +180,10 @@ Member run_member(int family, int index, const StudyArgs& args, double h, double
   m.index = index;
   m.h = h;
   m.c_d = c_d;
-  const Ball b = make_ball(args["omega"], c_d, args["I"]);
-  const double I = b.parameters.I;
-  const SectionPlane plane = make_section(0, args["section_x"], kNames);
+  const double I = args["I"];
+  const TransitProblem problem = ball_problem(args, h, c_d);
   const int rays = static_cast<int>(args["rays"]);
-  const SectionTrace linear = linear_trace(b, plane, h, rays);
+  const SectionTrace linear = problem.linear_trace(rays);
   m.json = {
       {"family", family == 0 ? "energy" : "damping"}, {"h", h}, {"c_d", c_d}, {"c_h", c_d / I}};
   if (linear.empty) {
@@ -220,34 +200,34 @@ Member run_member(int family, int index, const StudyArgs& args, double h, double
   };
   write_curve(0, linear.points);
 
-  const auto [bisection, neck_half_width] = bisect(b, plane, h, linear, args);
-  if (bisection.summary.rays_ok != rays) {
-    throw std::runtime_error("bisection failed on some rays: " + bisection.summary.BriefReport());
+  const TransitBoundary bisection = bisect(problem, args);
+  if (!bisection.closed()) {
+    throw std::runtime_error("bisection failed on some rays: " + bisection.message);
   }
-  write_curve(1, bisection.points());
-  const Ellipse2& ref = linear.ellipse;
-  std::vector<double> radii;
-  for (const auto& r : bisection.rays) radii.push_back(r.radius);
+  const Curve bisection_points = bisection.curve();
+  write_curve(1, bisection_points);
+  const Ellipse2& ref = problem.reference();
+  const std::vector<double> radii = bisection.radii();
   const double bisection_area = ray_area(radii, ref);
-  const double polygon = polygon_area(bisection.points());
-  const BoundaryComparison vs_linear = compare_boundaries(linear.points, bisection.points(), ref);
+  const double polygon = polygon_area(bisection_points);
+  const BoundaryComparison vs_linear = compare_boundaries(linear.points, bisection_points, ref);
 
   // The nonlinear ellipsoid's trace, ray by ray against bisection.
   double nonlinear_area = -1.0, ray_deviation = -1.0;
   long nonlinear_integrations = 0;
   if (c_d > 0.0) {
-    const NonlinearTransitionEllipsoid ellipsoid(*b.system, b.saddle, h);
-    const EllipsoidTrace trace = ellipsoid.trace(plane, static_cast<int>(args["trace_points"]));
+    const TransitBoundary trace =
+        nonlinear_ellipsoid_boundary(problem, static_cast<int>(args["trace_points"]));
     // Meridians where the scrambled parametrization jumps are skipped (reported); the
     // points found are exact. With too few, the comparison is not available (-1).
-    m.json["nonlinear_trace_points"] = {trace.summary.points_ok, trace.summary.points};
-    if (trace.summary.points_ok >= 3) {
-      nonlinear_integrations = trace.summary.integrations;
-      write_curve(2, trace.ordered_curve(ref));
+    m.json["nonlinear_trace_points"] = {trace.points_ok(), trace.points.size()};
+    if (trace.points_ok() >= 3) {
+      nonlinear_integrations = trace.cost.integrations;
+      write_curve(2, trace.ordered_curve());
       ray_deviation = radial_deviation(trace.curve(), radii, ref);
-      nonlinear_area = polygon_area(trace.ordered_curve(ref));
+      nonlinear_area = polygon_area(trace.ordered_curve());
     } else {
-      m.json["nonlinear_trace_failure"] = trace.reason;
+      m.json["nonlinear_trace_failure"] = trace.message;
     }
   }
   // The manifold family's member at this parameter (continued, see main), ray by ray.
@@ -256,13 +236,13 @@ Member run_member(int family, int index, const StudyArgs& args, double h, double
     write_curve(3, manifold->boundary.curve());
     manifold_area = manifold->area;
     const Curve a = normalize(manifold->boundary.curve(), ref);
-    const Curve r = normalize(bisection.points(), ref);
+    const Curve r = normalize(bisection_points, ref);
     if (a.size() != r.size()) throw std::runtime_error("manifold member with missing rays");
     manifold_distance = 0.0;
     for (std::size_t i = 0; i < a.size(); ++i) {
       manifold_distance = std::max(manifold_distance, (a[i] - r[i]).norm());
     }
-    m.json["manifold"] = manifold->boundary.summary.BriefReport();
+    m.json["manifold"] = manifold->boundary.message;
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -275,10 +255,10 @@ Member run_member(int family, int index, const StudyArgs& args, double h, double
   m.json["relative_area"] = bisection_area / ref.area();
   m.json["linear_vs_bisection_hausdorff"] = vs_linear.relative_hausdorff;
   m.json["nonlinear_vs_bisection_ray_by_ray"] = ray_deviation;
-  m.json["bisection"] = bisection.summary.BriefReport();
-  m.json["bisection_integrations"] = bisection.summary.integrations;
+  m.json["bisection"] = bisection.message;
+  m.json["bisection_integrations"] = bisection.cost.integrations;
   m.json["nonlinear_integrations"] = nonlinear_integrations;
-  m.json["neck_half_width"] = neck_half_width;
+  m.json["neck_half_width"] = bisection.bisection->neck_half_width;
   m.json["wall_seconds"] = wall;
   m.row = {static_cast<double>(family),
            static_cast<double>(index),
@@ -292,7 +272,7 @@ Member run_member(int family, int index, const StudyArgs& args, double h, double
            bisection_area / ref.area(),
            vs_linear.relative_hausdorff,
            ray_deviation,
-           static_cast<double>(bisection.summary.integrations),
+           static_cast<double>(bisection.cost.integrations),
            static_cast<double>(nonlinear_integrations),
            manifold_area,
            manifold_distance};
@@ -312,17 +292,10 @@ ManifoldFamily manifold_family(int family, const StudyArgs& args,
   options.parameters = parameters;
   options.beyond = beyond;
   options.min_step = family == 0 ? 1e-5 : 1e-3;
-  const double omega = args["omega"], inertia = args["I"], section_x = args["section_x"];
   const double c_fixed = args["c_d_fixed"], h_fixed = args["h_fixed"];
   return continue_manifold_boundary(
-      [=](double p) {
-        Ball b = make_ball(omega, family == 0 ? c_fixed : p, inertia);
-        ManifoldFamilyProblem problem;
-        problem.system = std::move(b.system);
-        problem.saddle = b.saddle;
-        problem.plane = make_section(0, section_x, kNames);
-        problem.energy = family == 0 ? p : h_fixed;
-        return problem;
+      [=, &args](double p) {
+        return family == 0 ? ball_problem(args, p, c_fixed) : ball_problem(args, h_fixed, p);
       },
       options);
 }
@@ -422,7 +395,7 @@ int main(int argc, char** argv) {
                                      "shots", "start_shots", "started_from_guess"});
         for (int f = 0; f < 2; ++f) {
           for (const auto& m : (f == 0 ? energy_manifold : damping_manifold).members) {
-            const ManifoldBoundarySummary& b = m.boundary.summary;
+            const ManifoldBoundarySummary& b = m.boundary.manifold->summary;
             manifold_csv.row({static_cast<double>(f), m.parameter, m.requested ? 1.0 : 0.0, m.area,
                               m.linear_area, static_cast<double>(b.integrations),
                               static_cast<double>(b.start_iterations),
@@ -449,8 +422,7 @@ int main(int argc, char** argv) {
         // Thresholds. Linear: emptiness of the linear trace.
         const double h_fixed = args["h_fixed"], c_fixed = args["c_d_fixed"];
         auto linear_empty = [&](double c_d, double h) {
-          const Ball b = make_ball(args["omega"], c_d, I);
-          return linear_trace(b, plane, h, 16).empty;
+          return !ball_problem(args, h, c_d).reaches_section();
         };
         double c_hi = std::max(args["c_d_max"], 1.0);
         while (!linear_empty(c_hi, h_fixed)) {
@@ -492,7 +464,7 @@ int main(int argc, char** argv) {
             "transit boundary on a section as a family in the energy and in the damping";
         meta["arguments"] = args.values;
         meta["model"] = {{"name", "ball on a rotating saddle surface"},
-                         {"parameters", to_json(make_ball(args["omega"], c_fixed, I).parameters)},
+                         {"parameters", to_json(ball_parameters(args, c_fixed))},
                          {"damping", "internal, c_h = c_d / I"}};
         meta["section"] = {{"spec", plane.spec},
                            {"x", section_x},

@@ -56,6 +56,7 @@
 #include "escape/manifolds/boundary_comparison.hpp"
 #include "escape/manifolds/configuration_transit_region.hpp"
 #include "escape/manifolds/neck_classifier.hpp"
+#include "escape/manifolds/neck_coordinate.hpp"
 #include "linear_ball.hpp"
 
 namespace {
@@ -238,21 +239,18 @@ void run(const StudyArgs& args) {
 
   // The neck: the bounding sections beyond every state of energy h over the linear ellipse.
   const PositionEnergy energy(*system, saddle, h, EnergyMode::kQuadratic);
-  NeckOptions neck_options;
-  neck_options.half_width = 1.0;
   double reach = 0.0;
   {
-    const NeckClassifier probe(*system, saddle, neck_options);
+    const NeckCoordinate xi(saddle);
     for (const Eigen::Vector2d& x : ellipse.sample(72)) {
       const auto m = energy.momenta(x);
       if (!m) continue;
       for (int k = 0; k < 16; ++k) {
-        reach = std::max(
-            reach,
-            std::abs(probe.neck_coordinate(energy.state(x, m->momentum(2.0 * kPi * k / 16)))));
+        reach = std::max(reach, std::abs(xi(energy.state(x, m->momentum(2.0 * kPi * k / 16)))));
       }
     }
   }
+  NeckOptions neck_options;
   neck_options.half_width = args["neck_factor"] * reach;
   const NeckClassifier neck(*system, saddle, neck_options);
 

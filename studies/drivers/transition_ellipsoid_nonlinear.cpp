@@ -48,6 +48,7 @@
 #include "escape/manifolds/energy_section.hpp"
 #include "escape/manifolds/neck_classifier.hpp"
 #include "escape/manifolds/nonlinear_transition_ellipsoid.hpp"
+#include "escape/manifolds/transit_problem.hpp"
 #include "linear_ball.hpp"
 
 namespace {
@@ -56,7 +57,6 @@ using namespace escape;
 using namespace escape::studies;
 
 const std::string kStudy = "transition_ellipsoid_nonlinear_rotating";
-constexpr double kNeckWidthFactor = 5.0;  // neck half width / the section's reach in xi
 
 std::vector<double> grid_row(int i, int j, double side, const BallCase& ball, const State& dz) {
   std::vector<double> row = {static_cast<double>(i), static_cast<double>(j), side};
@@ -89,12 +89,16 @@ int main(int argc, char** argv) {
         const double h = args["h"];
         const BallCase ball =
             make_ball_case("dissipative", args["omega"], args["c_d"], h, args["I"]);
-        const auto system = make_system(BallOnSurface(ball.parameters));
+        const std::shared_ptr<const DynamicalSystem> system =
+            make_system(BallOnSurface(ball.parameters));
         const Saddle saddle = analyze_saddle(*system, State::Zero());
-        const SectionPlane plane = make_section(0, args["section_x"], {"x", "y", "px", "py"});
-        const LinearTransitionBoundary linear = ball.boundary();
+        const TransitProblem problem(system, saddle,
+                                     make_section(0, args["section_x"], {"x", "y", "px", "py"}), h,
+                                     EnergyMode::kFull);
+        const SectionPlane& plane = problem.section();
+        const LinearTransitionBoundary& linear = problem.linear();
         const int trace_points = static_cast<int>(args["trace_points"]);
-        const SectionTrace linear_trace = linear.trace(plane, trace_points);
+        const SectionTrace linear_trace = problem.linear_trace(trace_points);
         if (linear_trace.empty) {
           throw std::runtime_error("the linear trace is empty: " + linear_trace.reason);
         }
@@ -107,40 +111,32 @@ int main(int argc, char** argv) {
         if (surface.summary.points_ok != surface.summary.points) {
           throw std::runtime_error(surface.summary.BriefReport());
         }
-        const EllipsoidTrace trace = ellipsoid.trace(plane, trace_points);
-        if (!trace.summary.closed) throw std::runtime_error(trace.reason);
-        std::cout << surface.summary.BriefReport() << "\n" << trace.summary.BriefReport() << "\n";
+        TransitBoundary trace = ellipsoid.trace(plane, trace_points);
+        if (!trace.closed()) throw std::runtime_error(trace.message);
+        const Ellipse2& reference = problem.reference();
+        place_on_rays(&trace, reference);
+        std::cout << surface.summary.BriefReport() << "\n" << trace.message << "\n";
 
         // Bisection on the same section, neck wide enough to contain it.
-        const EnergySection section(*system, saddle, plane, h, EnergyMode::kFull);
-        NeckOptions neck_options;
-        neck_options.half_width = 1.0;  // only to read the neck coordinate
-        double reach = 0.0;
-        for (const State& dz : linear_trace.states) {
-          reach = std::max(reach, std::abs(NeckClassifier(*system, saddle, neck_options)
-                                               .neck_coordinate(saddle.state() + dz)));
-        }
-        neck_options.half_width = kNeckWidthFactor * reach;
-        const NeckClassifier neck(*system, saddle, neck_options);
         BisectionOptions bisection_options;
         bisection_options.rays = static_cast<int>(args["bisection_rays"]);
         bisection_options.tolerance = args["bisection_tolerance"];
-        const BisectionBoundary bisection =
-            bisection_boundary(section, neck, linear_trace.ellipse, bisection_options);
-        std::cout << bisection.summary.BriefReport() << "\n";
-        if (bisection.summary.rays_ok != bisection.summary.rays) {
-          throw std::runtime_error("bisection failed on some rays: " +
-                                   bisection.summary.BriefReport());
+        const TransitBoundary bisection = bisection_boundary(problem, bisection_options);
+        std::cout << bisection.message << "\n";
+        if (!bisection.closed()) {
+          throw std::runtime_error("bisection failed on some rays: " + bisection.message);
         }
 
         // Each trace point bracketed by classified orbits along its ray from the linear
         // trace's centre: inside (1 - d) transits, outside (1 + d) does not.
-        const Ellipse2& reference = linear_trace.ellipse;
+        const EnergySection& section = problem.energy_section();
+        const NeckClassifier neck(*system, saddle, problem.neck());
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(reference.shape);
         const double d = args["bracket_check"];
         int bracketed = 0;
-        for (const EllipsoidTracePoint& p : trace.points) {
-          const Eigen::Vector2d w = eig.operatorSqrt() * (p.point - reference.center);
+        for (const BoundaryPoint& p : trace.points) {
+          const Eigen::Vector2d w =
+              eig.operatorSqrt() * (Eigen::Vector2d(p.point[0], p.point[1]) - reference.center);
           auto at = [&](double factor) {
             const Eigen::Vector2d uv = reference.center + eig.operatorInverseSqrt() * (factor * w);
             const auto z = section.state(uv[0], uv[1]);
@@ -151,14 +147,13 @@ int main(int argc, char** argv) {
             ++bracketed;
           }
         }
-        const std::vector<Eigen::Vector2d> ordered = trace.ordered_curve(reference);
-        std::vector<double> ray_radii;
-        for (const BisectionRay& r : bisection.rays) ray_radii.push_back(r.radius);
+        const Curve ordered = trace.ordered_curve();
+        const std::vector<double> ray_radii = bisection.radii();
         const double radial = radial_deviation(trace.curve(), ray_radii, reference);
         const BoundaryComparison polyline =
-            compare_boundaries(ordered, bisection.points(), reference);
+            compare_boundaries(ordered, bisection.curve(), reference);
         const BoundaryComparison against_linear =
-            compare_boundaries(linear_trace.points, bisection.points(), reference);
+            compare_boundaries(linear_trace.points, bisection.curve(), reference);
         double sum_r2 = 0.0;
         for (double r : ray_radii) sum_r2 += r * r;
         // Trapezoidal (1/2) r^2 over the equally spaced rays, times the normalization's
@@ -229,9 +224,9 @@ int main(int argc, char** argv) {
             slices_csv.row(row);
             continue;
           }
-          const EllipsoidTrace slice =
+          const TransitBoundary slice =
               slicer.trace(make_section(0, level, {"x", "y", "px", "py"}), slice_points);
-          slice_flights += slice.summary.integrations;
+          slice_flights += slice.cost.integrations;
           for (const auto& p : slice.points) {
             if (!p.ok) continue;
             std::vector<double> row = {static_cast<double>(k), level};
@@ -244,14 +239,13 @@ int main(int argc, char** argv) {
           // In the order of ordered_curve: by angle around the linear trace's centre.
           std::vector<std::pair<double, State>> keyed;
           for (const auto& p : trace.points) {
-            const Eigen::Vector2d w = eig.operatorSqrt() * (p.point - reference.center);
-            keyed.emplace_back(std::atan2(w[1], w[0]), p.state - saddle.state());
+            if (p.ok) keyed.emplace_back(p.angle, p.state - saddle.state());
           }
-          std::sort(keyed.begin(), keyed.end(),
-                    [](const auto& l, const auto& r) { return l.first < r.first; });
+          std::stable_sort(keyed.begin(), keyed.end(),
+                           [](const auto& l, const auto& r) { return l.first < r.first; });
           for (const auto& k : keyed) nonlinear_states.push_back(k.second);
         }
-        for (const auto& r : bisection.rays) {
+        for (const auto& r : bisection.points) {
           if (r.ok) bisection_states.push_back(r.state - saddle.state());
         }
         const nlohmann::json trace_names =
@@ -294,7 +288,7 @@ int main(int argc, char** argv) {
             {"max_energy_residual", ss.max_energy_residual},
             {"threads", ss.threads},
             {"wall_seconds", ss.wall_seconds}};
-        const EllipsoidTraceSummary& ts = trace.summary;
+        const EllipsoidTraceSummary& ts = trace.ellipsoid->summary;
         meta["nonlinear_trace"] = {{"points", ts.points},
                                    {"points_ok", ts.points_ok},
                                    {"integrations", ts.integrations},
@@ -304,7 +298,7 @@ int main(int argc, char** argv) {
                                    {"toward_saddle_fraction", ts.toward_saddle_fraction},
                                    {"threads", ts.threads},
                                    {"wall_seconds", ts.wall_seconds}};
-        const BisectionSummary& bs = bisection.summary;
+        const BisectionSummary& bs = bisection.bisection->summary;
         meta["bisection"] = {{"rays", bs.rays},
                              {"rays_ok", bs.rays_ok},
                              {"integrations", bs.integrations},

@@ -48,6 +48,7 @@
 #include "escape/manifolds/lyapunov_orbit.hpp"
 #include "escape/manifolds/neck_classifier.hpp"
 #include "escape/manifolds/stable_tube.hpp"
+#include "escape/manifolds/transit_problem.hpp"
 #include "linear_ball.hpp"
 
 namespace {
@@ -98,7 +99,7 @@ void run(const StudyArgs& args) {
   StudyOutput out(kStudy, args.directory);
   const double h = args["h"];
   const BallCase ball = make_ball_case("conservative", args["omega"], 0.0, h, args["I"]);
-  const auto system = make_system(BallOnSurface(ball.parameters));
+  const std::shared_ptr<const DynamicalSystem> system = make_system(BallOnSurface(ball.parameters));
   const Saddle saddle = analyze_saddle(*system, State::Zero());
   const SectionPlane plane = make_section(0, args["section_x"], {"x", "y", "px", "py"});
   auto& meta = out.meta();
@@ -156,28 +157,23 @@ void run(const StudyArgs& args) {
 
   // Bisection on rays of the same section (full H = h): the check of the tube.
   const int rays = static_cast<int>(args["check_rays"]);
-  const NeckClassifier neck(*system, saddle, [] {
-    NeckOptions o;
-    o.half_width = 0.2;
-    return o;
-  }());
-  const EnergySection section(*system, saddle, plane, h, EnergyMode::kFull);
   BisectionOptions bisection_options;
   bisection_options.rays = rays;
   bisection_options.tolerance = 1e-10;
-  const BisectionBoundary bisection =
-      bisection_boundary(section, neck, linear.ellipse, bisection_options);
+  bisection_options.neck.half_width = 0.2;
+  const TransitBoundary bisection = bisection_boundary(
+      TransitProblem(system, saddle, plane, h, EnergyMode::kFull), bisection_options);
   const StableTubeTrace on_rays = tube.trace_on_rays(plane, linear.ellipse, rays);
   double pointwise = 0.0;
   {
     const Curve a = normalize(on_rays.curve(), linear.ellipse);
-    const Curve b = normalize(bisection.points(), linear.ellipse);
+    const Curve b = normalize(bisection.curve(), linear.ellipse);
     if (a.size() != b.size()) throw std::runtime_error("tube and bisection: ray counts differ");
     for (std::size_t i = 0; i < a.size(); ++i)
       pointwise = std::max(pointwise, (a[i] - b[i]).norm());
   }
   const BoundaryComparison tube_vs_bisection =
-      compare_boundaries(on_rays.curve(), bisection.points(), linear.ellipse);
+      compare_boundaries(on_rays.curve(), bisection.curve(), linear.ellipse);
   const BoundaryComparison tube_vs_linear =
       compare_boundaries(trace.curve(), linear.points, linear.ellipse);
   meta["comparison"] = {
@@ -186,7 +182,7 @@ void run(const StudyArgs& args) {
       {"tube_vs_bisection_max_pointwise", pointwise},
       {"tube_vs_linear_relative_hausdorff", tube_vs_linear.relative_hausdorff},
       {"tube_area_over_linear", tube_vs_linear.area_first / tube_vs_linear.area_second},
-      {"bisection", bisection.summary.BriefReport()},
+      {"bisection", bisection.message},
       {"tube_on_rays", on_rays.summary.BriefReport()}};
   meta["tube"] = {{"displacement", tube_options.displacement},
                   {"orbit_points", tube_options.orbit_points},
@@ -197,7 +193,7 @@ void run(const StudyArgs& args) {
     auto csv = out.csv("traces.csv", header("curve"));
     for (const auto& p : trace.points) csv.row(state_row(ball, p.crossing - z_star, 0));
     for (const State& dz : linear.states) csv.row(state_row(ball, dz, 1));
-    for (const auto& r : bisection.rays) csv.row(state_row(ball, r.state - z_star, 2));
+    for (const auto& r : bisection.points) csv.row(state_row(ball, r.state - z_star, 2));
   }
   meta["traces"] = {"stable_tube", "linear", "bisection"};
   {

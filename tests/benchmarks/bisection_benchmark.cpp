@@ -25,64 +25,44 @@
 
 #include "escape/core/models/pcr3bp.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
+#include "escape/manifolds/transit_problem.hpp"
 #include "manifold_test_support.hpp"
 
 namespace escape {
 namespace {
 
 struct BoundaryCase {
-  std::unique_ptr<DynamicalSystem> system;
-  Saddle saddle;
-  SectionPlane plane;
-  SectionTrace trace;
-  std::unique_ptr<EnergySection> section;
-  std::unique_ptr<NeckClassifier> neck;
+  TransitProblem problem;
+  NeckOptions neck;
 };
 
+// Sun-Jupiter, external drag c_h = 0.05 at the shifted L1, quadratic energy 1e-4, the neck
+// 5x the section's reach in xi.
 const BoundaryCase& pcr3bp_case() {
   static const BoundaryCase c = [] {
-    BoundaryCase k;
     Pcr3bpParameters p;
     p.drag = Pcr3bpDrag::kExternal;
     p.c_h = 0.05;
-    const double h = 1e-4;
-    k.system = make_system(Pcr3bp(p));
-    k.saddle = analyze_saddle(*k.system, Pcr3bp::lagrange_point(p.mu, 1));
-    k.plane = make_section(0, -0.003, {"x", "y", "px", "py"});
-    k.trace = LinearTransitionBoundary(k.saddle.linearization, k.saddle.normal_form, h)
-                  .trace(k.plane, 720);
-    const NeckClassifier probe(*k.system, k.saddle, testing::neck_options(1.0));
-    double reach = 0.0;
-    for (const State& dz : k.trace.states) {
-      reach = std::max(reach, std::abs(probe.neck_coordinate(k.saddle.state() + dz)));
-    }
-    k.section =
-        std::make_unique<EnergySection>(*k.system, k.saddle, k.plane, h, EnergyMode::kQuadratic);
-    k.neck =
-        std::make_unique<NeckClassifier>(*k.system, k.saddle, testing::neck_options(5.0 * reach));
-    return k;
+    const std::shared_ptr<const DynamicalSystem> system = make_system(Pcr3bp(p));
+    const TransitProblem problem(system, analyze_saddle(*system, Pcr3bp::lagrange_point(p.mu, 1)),
+                                 make_section(0, -0.003, {"x", "y", "px", "py"}), 1e-4,
+                                 EnergyMode::kQuadratic);
+    return BoundaryCase{problem, problem.neck()};
   }();
   return c;
 }
 
 const BoundaryCase& ball_case() {
   static const BoundaryCase c = [] {
-    BoundaryCase k;
-    testing::SaddleCase ball(testing::ball(0.0, 0.5), 0.01, -0.02, false);
-    k.trace = ball.linear_trace();
-    k.system = std::move(ball.system);
-    k.saddle = ball.saddle;
-    k.plane = ball.plane;
-    k.section =
-        std::make_unique<EnergySection>(*k.system, k.saddle, k.plane, 0.01, EnergyMode::kFull);
-    k.neck = std::make_unique<NeckClassifier>(*k.system, k.saddle, testing::neck_options(0.2));
-    return k;
+    const testing::SaddleCase ball(testing::ball(0.0, 0.5), 0.01, -0.02, false);
+    return BoundaryCase{ball.problem(), testing::neck_options(0.2)};
   }();
   return c;
 }
 
 void run(benchmark::State& state, const BoundaryCase& c) {
   BisectionOptions options;
+  options.neck = c.neck;
   options.rays = static_cast<int>(state.range(0));
   options.threads = static_cast<int>(state.range(1));
   options.search = state.range(2) == 0 ? BoundarySearch::kSecant : BoundarySearch::kBisection;
@@ -92,11 +72,11 @@ void run(benchmark::State& state, const BoundaryCase& c) {
   int threads = 0;
   for (auto _ : state) {
     const std::clock_t start = std::clock();
-    const BisectionBoundary b = bisection_boundary(*c.section, *c.neck, c.trace.ellipse, options);
+    const TransitBoundary b = bisection_boundary(c.problem, options);
     cpu += static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
-    integrations += b.summary.integrations;
-    failed += b.summary.rays_failed;
-    threads = b.summary.threads;
+    integrations += b.cost.integrations;
+    failed += static_cast<int>(b.points.size()) - b.points_ok();
+    threads = b.cost.threads;
   }
   const double points = static_cast<double>(state.iterations()) * options.rays;
   state.counters["integrations_per_point"] = static_cast<double>(integrations) / points;

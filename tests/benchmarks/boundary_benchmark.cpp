@@ -95,19 +95,19 @@ std::map<int, Curve>& bisection_curves() {
 void BM_Bisection(benchmark::State& state) {
   const int index = static_cast<int>(state.range(0));
   const Prepared& p = prepared(index);
-  const EnergySection section(*p.c.system, p.c.saddle, p.c.plane, p.c.energy, p.c.mode);
-  const NeckClassifier neck(*p.c.system, p.c.saddle, testing::neck_for(p.c, p.trace));
+  const TransitProblem problem = p.c.problem();
   BisectionOptions options;
   options.rays = kPoints;
   options.tolerance = kTolerance;
   options.threads = static_cast<int>(state.range(1));
+  options.neck = testing::neck_for(p.c, p.trace);
   long integrations = 0;
   int ok = 0;
   for (auto _ : state) {
-    const BisectionBoundary b = bisection_boundary(section, neck, p.trace.ellipse, options);
-    integrations += b.summary.integrations;
-    ok = b.summary.rays_ok;
-    bisection_curves()[index] = b.points();
+    const TransitBoundary b = bisection_boundary(problem, options);
+    integrations += b.cost.integrations;
+    ok = b.points_ok();
+    bisection_curves()[index] = b.curve();
   }
   state.SetLabel(cases()[index].name);
   state.counters["integrations"] = static_cast<double>(integrations) / state.iterations();
@@ -117,21 +117,20 @@ void BM_Bisection(benchmark::State& state) {
 void BM_StableManifold(benchmark::State& state) {
   const int index = static_cast<int>(state.range(0));
   const Prepared& p = prepared(index);
-  const EnergySection section(*p.c.system, p.c.saddle, p.c.plane, p.c.energy, p.c.mode);
+  const TransitProblem problem = p.c.problem();
   ManifoldBoundaryOptions options;
   options.points = kPoints;
   options.tolerance = kTolerance;
   options.flow.method = static_cast<FlowMethod>(state.range(1));
-  options.threads = 1;  // one core (the goal of issue 6)
+  options.threads = 1;  // one core
   long integrations = 0, refinements = 0;
   int ok = 0;
   Curve curve;
   for (auto _ : state) {
-    const ManifoldBoundary m =
-        stable_manifold_boundary(*p.c.system, p.c.saddle, section, p.trace.ellipse, options);
-    integrations += m.summary.integrations;
-    refinements += m.summary.refinement_integrations;
-    ok = m.summary.points_ok;
+    const TransitBoundary m = stable_manifold_boundary(problem, options);
+    integrations += m.manifold->summary.integrations;
+    refinements += m.manifold->summary.refinement_integrations;
+    ok = m.points_ok();
     curve = m.curve();
   }
   state.SetLabel(std::string(cases()[index].name) + " " + to_string(options.flow.method));

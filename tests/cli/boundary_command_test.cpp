@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -11,6 +12,8 @@
 #include <vector>
 
 #include "escape/cli/cli.hpp"
+#include "escape/core/ellipse.hpp"
+#include "escape/manifolds/nonlinear_transition_ellipsoid.hpp"
 #include "run_escape.hpp"
 
 namespace escape::cli {
@@ -364,11 +367,49 @@ void expect_exit(const std::vector<std::string>& args, int code,
   }
 }
 
-TEST(cliBoundary, MethodMustBeBisectionManifoldOrLinear) {
+// The nonlinear transition ellipsoid cut by the section, meridian by meridian: its points
+// lie on the boundary that bisection finds along rays (interpolated between the rays), on
+// the strongly damped rotating ball where the ellipsoid's parametrization is regular.
+TEST(cliBoundary, EllipsoidMethodLiesOnTheBisectionBoundary) {
+  const Json e = run_json(ball_args("boundary", "2", {"--method", "ellipsoid", "--rays", "16"}));
+  EXPECT_EQ(e["method"], "ellipsoid");
+  EXPECT_EQ(e["summary"]["rays_ok"], 16);
+  EXPECT_EQ(e["summary"]["stop"], "complete");
+  EXPECT_TRUE(e["summary"]["tolerance"].is_null());
+  EXPECT_LE(e["summary"]["max_energy_residual"].get<double>(), 1e-10);
+  const Json b = run_json(
+      ball_args("boundary", "2", {"--method", "bisection", "--rays", "32", "--tol", "1e-10"}));
+  const Json& trace = b["linear_trace"];
+  const double a = trace["semi_axes"][0].get<double>(), c = trace["semi_axes"][1].get<double>();
+  const double angle = trace["angle"].get<double>();
+  Ellipse2 reference;
+  reference.center = {trace["center"][0].get<double>(), trace["center"][1].get<double>()};
+  const Eigen::Matrix2d rotation = Eigen::Rotation2Dd(angle).toRotationMatrix();
+  reference.shape =
+      rotation * Eigen::Vector2d(1.0 / (a * a), 1.0 / (c * c)).asDiagonal() * rotation.transpose();
+  std::vector<double> radii;
+  for (const Json& p : b["points"]) {
+    const Eigen::Vector2d d(p[0].get<double>() - reference.center[0],
+                            p[1].get<double>() - reference.center[1]);
+    radii.push_back(std::sqrt(d.dot(reference.shape * d)));
+  }
+  std::vector<Eigen::Vector2d> points;
+  for (const Json& p : e["points"]) points.emplace_back(p[0].get<double>(), p[1].get<double>());
+  EXPECT_LT(radial_deviation(points, radii, reference), 1e-6);
+  // Not the linear trace: the comparison has something to measure.
+  EXPECT_GT(e["comparison"]["relative_hausdorff"].get<double>(), 1e-4);
+  // Its meridians are solved to their own tolerances, and it classifies no orbits.
+  expect_exit(ball_args("boundary", "2", {"--method", "ellipsoid", "--tol", "1e-8"}), kExitFailure,
+              {"--tol does not apply to --method ellipsoid"});
+  expect_exit(ball_args("boundary", "2", {"--method", "ellipsoid", "--neck-width", "0.2"}),
+              kExitFailure, {"--neck-width applies to --method bisection only"});
+}
+
+TEST(cliBoundary, MethodMustBeOneOfTheKnownOnes) {
   expect_exit(boundary_args("newton", "0.5"), kExitUsage,
-              {"--method", "bisection, manifold, linear", "newton"});
+              {"--method", "bisection, manifold, ellipsoid, linear", "newton"});
   expect_exit(ball_args("boundary", "0.5"), kExitUsage,
-              {"--method", "bisection, manifold, linear"});
+              {"--method", "bisection, manifold, ellipsoid, linear"});
 }
 
 TEST(cliBoundary, BadOptionValuesAreReported) {

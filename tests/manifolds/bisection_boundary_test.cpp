@@ -23,20 +23,20 @@ class BisectionOnTheLinearizedModel : public ::testing::TestWithParam<Case> {};
 TEST_P(BisectionOnTheLinearizedModel, EqualsTheLinearTrace) {
   const Case k = GetParam();
   const testing::SaddleCase c(testing::ball(k.omega, k.c_d), 0.01, -0.02, true);
-  const NeckClassifier neck(*c.system, c.saddle, testing::neck_options(0.1));
-  const EnergySection section(*c.system, c.saddle, c.plane, 0.01, EnergyMode::kFull);
   const SectionTrace trace = c.linear_trace();
   ASSERT_FALSE(trace.empty);
   BisectionOptions options;
   options.rays = 24;
   options.tolerance = 1e-10;
-  const BisectionBoundary boundary = bisection_boundary(section, neck, trace.ellipse, options);
-  EXPECT_EQ(boundary.summary.rays_ok, 24) << boundary.summary.BriefReport();
-  EXPECT_EQ(boundary.summary.undecided, 0);
-  for (const auto& p : normalize(boundary.points(), trace.ellipse)) {
+  options.neck = testing::neck_options(0.1);
+  const TransitBoundary boundary = bisection_boundary(c.problem(), options);
+  EXPECT_EQ(boundary.points_ok(), 24) << boundary.message;
+  EXPECT_EQ(boundary.bisection->summary.undecided, 0);
+  EXPECT_EQ(boundary.stop, BoundaryStop::kComplete);
+  for (const auto& p : normalize(boundary.curve(), trace.ellipse)) {
     EXPECT_NEAR(p.norm(), 1.0, 1e-8) << k.name;  // on the linear trace, relative to its size
   }
-  RecordProperty("integrations", static_cast<int>(boundary.summary.integrations));
+  RecordProperty("integrations", static_cast<int>(boundary.cost.integrations));
 }
 
 INSTANTIATE_TEST_SUITE_P(Ball, BisectionOnTheLinearizedModel,
@@ -55,15 +55,14 @@ TEST(Bisection, NonlinearBoundaryConvergesToTheLinearTrace) {
   for (double h : {0.04, 0.01, 0.0025}) {
     const double dx = -0.02 * std::sqrt(h / 0.01);
     const testing::SaddleCase c(testing::ball(1.0, 0.5), h, dx, false);
-    const NeckClassifier neck(*c.system, c.saddle, testing::neck_options(10 * std::abs(dx)));
-    const EnergySection section(*c.system, c.saddle, c.plane, h, EnergyMode::kFull);
     const SectionTrace trace = c.linear_trace(512);
     BisectionOptions options;
     options.rays = 16;
     options.tolerance = 1e-8;
-    const BisectionBoundary boundary = bisection_boundary(section, neck, trace.ellipse, options);
-    ASSERT_EQ(boundary.summary.rays_ok, 16) << boundary.summary.BriefReport();
-    const double d = hausdorff_distance(normalize(boundary.points(), trace.ellipse),
+    options.neck = testing::neck_options(10 * std::abs(dx));
+    const TransitBoundary boundary = bisection_boundary(c.problem(), options);
+    ASSERT_EQ(boundary.points_ok(), 16) << boundary.message;
+    const double d = hausdorff_distance(normalize(boundary.curve(), trace.ellipse),
                                         normalize(trace.points, trace.ellipse));
     EXPECT_LT(d, previous) << "h " << h;
     EXPECT_LT(d, 0.2);
@@ -75,7 +74,7 @@ TEST(Bisection, NonlinearBoundaryConvergesToTheLinearTrace) {
 // h = 1e-4 on the section dx = -0.003, neck half width 5x the section's reach along xi
 // (the paper's section 5.3 case, as in the benchmark and the convergence study).
 struct Pcr3bpCase {
-  std::unique_ptr<DynamicalSystem> system;
+  std::shared_ptr<DynamicalSystem> system;
   Saddle saddle;
   SectionPlane plane;
   SectionTrace trace;
@@ -91,19 +90,20 @@ struct Pcr3bpCase {
     plane = make_section(0, -0.003, {"x", "y", "px", "py"});
     trace = LinearTransitionBoundary(saddle.linearization, saddle.normal_form, kEnergy)
                 .trace(plane, 360);
-    const NeckClassifier probe(*system, saddle, testing::neck_options(1.0));
-    for (const State& dz : trace.states) {
-      half_width = std::max(half_width, 5.0 * std::abs(probe.neck_coordinate(saddle.state() + dz)));
-    }
+    half_width = neck_containing(saddle, trace.states).half_width;
+  }
+
+  TransitProblem problem() const {
+    return TransitProblem(system, saddle, plane, kEnergy, EnergyMode::kQuadratic);
   }
 };
 
 // Largest difference between the boundary radii of two runs, ray by ray: relative to the
 // reference ellipse, since the rays are in its normalized coordinates.
-double max_radius_difference(const BisectionBoundary& a, const BisectionBoundary& b) {
+double max_radius_difference(const TransitBoundary& a, const TransitBoundary& b) {
   double worst = 0.0;
-  for (std::size_t k = 0; k < a.rays.size(); ++k) {
-    worst = std::max(worst, std::abs(a.rays[k].radius - b.rays[k].radius));
+  for (std::size_t k = 0; k < a.points.size(); ++k) {
+    worst = std::max(worst, std::abs(a.points[k].radius - b.points[k].radius));
   }
   return worst;
 }
@@ -113,44 +113,33 @@ double max_radius_difference(const BisectionBoundary& a, const BisectionBoundary
 TEST(Bisection, SecantSearchEqualsPlainBisection) {
   struct Run {
     const char* name;
-    const EnergySection* section;
-    const NeckClassifier* neck;
-    const Ellipse2* reference;
+    TransitProblem problem;
+    double half_width;
   };
   const testing::SaddleCase ball(testing::ball(1.0, 0.5), 0.01, -0.02, false);
-  const NeckClassifier ball_neck(*ball.system, ball.saddle, testing::neck_options(0.2));
-  const EnergySection ball_section(*ball.system, ball.saddle, ball.plane, 0.01, EnergyMode::kFull);
-  const SectionTrace ball_trace = ball.linear_trace();
   const Pcr3bpCase pcr3bp;
-  const NeckClassifier pcr3bp_neck(*pcr3bp.system, pcr3bp.saddle,
-                                   testing::neck_options(pcr3bp.half_width));
-  const EnergySection pcr3bp_section(*pcr3bp.system, pcr3bp.saddle, pcr3bp.plane,
-                                     Pcr3bpCase::kEnergy, EnergyMode::kQuadratic);
-  for (const Run& run :
-       {Run{"rotating damped ball", &ball_section, &ball_neck, &ball_trace.ellipse},
-        Run{"pcr3bp external drag", &pcr3bp_section, &pcr3bp_neck, &pcr3bp.trace.ellipse}}) {
+  for (const Run& run : {Run{"rotating damped ball", ball.problem(), 0.2},
+                         Run{"pcr3bp external drag", pcr3bp.problem(), pcr3bp.half_width}}) {
     BisectionOptions options;
     options.rays = 12;
     options.tolerance = 1e-10;
+    options.neck = testing::neck_options(run.half_width);
     options.search = BoundarySearch::kBisection;
-    const BisectionBoundary plain =
-        bisection_boundary(*run.section, *run.neck, *run.reference, options);
+    const TransitBoundary plain = bisection_boundary(run.problem, options);
     options.search = BoundarySearch::kSecant;
-    const BisectionBoundary secant =
-        bisection_boundary(*run.section, *run.neck, *run.reference, options);
-    ASSERT_EQ(plain.summary.rays_ok, 12) << run.name << ": " << plain.summary.BriefReport();
-    ASSERT_EQ(secant.summary.rays_ok, 12) << run.name << ": " << secant.summary.BriefReport();
-    for (const BisectionRay& ray : secant.rays) {
+    const TransitBoundary secant = bisection_boundary(run.problem, options);
+    ASSERT_EQ(plain.points_ok(), 12) << run.name << ": " << plain.message;
+    ASSERT_EQ(secant.points_ok(), 12) << run.name << ": " << secant.message;
+    for (const BisectionRay& ray : secant.bisection->rays) {
       EXPECT_LE(ray.bracket, options.tolerance) << run.name;
       EXPECT_GT(ray.bracket, 0.0) << run.name;
     }
     const double difference = max_radius_difference(plain, secant);
     EXPECT_LT(difference, 1e-9) << run.name;
-    EXPECT_LT(2 * secant.summary.integrations, plain.summary.integrations)
-        << run.name << ": " << secant.summary.BriefReport() << " vs "
-        << plain.summary.BriefReport();
+    EXPECT_LT(2 * secant.cost.integrations, plain.cost.integrations)
+        << run.name << ": " << secant.message << " vs " << plain.message;
     std::cout << run.name << ": max difference " << difference << " (reference units); "
-              << secant.summary.BriefReport() << "; " << plain.summary.BriefReport() << "\n";
+              << secant.message << "; " << plain.message << "\n";
   }
 }
 
@@ -158,53 +147,49 @@ TEST(Bisection, SecantSearchEqualsPlainBisection) {
 // a 10x tighter tolerance: the same boundary to within the bisection tolerance.
 TEST(Bisection, Dop853ClassifierEqualsTightCvodesAdams) {
   const Pcr3bpCase c;
-  const EnergySection section(*c.system, c.saddle, c.plane, Pcr3bpCase::kEnergy,
-                              EnergyMode::kQuadratic);
-  const NeckClassifier fast(*c.system, c.saddle, testing::neck_options(c.half_width));
   NeckOptions tight = testing::neck_options(c.half_width);
   tight.flow.method = FlowMethod::kAdams;
   tight.flow.relative_tolerance = 1e-13;
   tight.flow.absolute_tolerance = 1e-15;
-  const NeckClassifier accurate(*c.system, c.saddle, tight);
   BisectionOptions options;
   options.rays = 12;
-  const BisectionBoundary a = bisection_boundary(section, fast, c.trace.ellipse, options);
-  const BisectionBoundary b = bisection_boundary(section, accurate, c.trace.ellipse, options);
-  ASSERT_EQ(a.summary.rays_ok, 12) << a.summary.BriefReport();
-  ASSERT_EQ(b.summary.rays_ok, 12) << b.summary.BriefReport();
+  options.neck = testing::neck_options(c.half_width);
+  const TransitBoundary a = bisection_boundary(c.problem(), options);
+  options.neck = tight;
+  const TransitBoundary b = bisection_boundary(c.problem(), options);
+  ASSERT_EQ(a.points_ok(), 12) << a.message;
+  ASSERT_EQ(b.points_ok(), 12) << b.message;
   const double difference = max_radius_difference(a, b);
   EXPECT_LT(difference, 1e-9);
-  std::cout << "dop853 vs tight adams: max difference " << difference << "; "
-            << a.summary.BriefReport() << "; " << b.summary.BriefReport() << "\n";
+  std::cout << "dop853 vs tight adams: max difference " << difference << "; " << a.message << "; "
+            << b.message << "\n";
 }
 
 // An orbit still in the neck at the time limit is classified again with a longer limit
 // instead of failing its ray; the boundary is the one found with a long limit at once.
 TEST(Bisection, UndecidedOrbitsAreRetriedWithALongerTimeLimit) {
   const testing::SaddleCase c(testing::ball(1.0, 0.5), 0.01, -0.02, false);
-  const EnergySection section(*c.system, c.saddle, c.plane, 0.01, EnergyMode::kFull);
-  const SectionTrace trace = c.linear_trace();
-  const NeckClassifier patient(*c.system, c.saddle, testing::neck_options(0.2));
   // Exit times near the boundary exceed a few 1 / lambda.
   NeckOptions short_limit = testing::neck_options(0.2);
   short_limit.time_limit = 4.0 / c.saddle.normal_form.lambda;
-  const NeckClassifier hasty(*c.system, c.saddle, short_limit);
   BisectionOptions options;
   options.rays = 6;
   options.tolerance = 1e-9;
   options.undecided_retries = 2;
-  const BisectionBoundary reference = bisection_boundary(section, patient, trace.ellipse, options);
-  const BisectionBoundary retried = bisection_boundary(section, hasty, trace.ellipse, options);
-  ASSERT_EQ(reference.summary.rays_ok, 6) << reference.summary.BriefReport();
-  ASSERT_EQ(retried.summary.rays_ok, 6) << retried.summary.BriefReport();
-  EXPECT_GT(retried.summary.retries, 0);
-  EXPECT_EQ(retried.summary.undecided, 0);
-  EXPECT_EQ(reference.summary.retries, 0);
+  options.neck = testing::neck_options(0.2);
+  const TransitBoundary reference = bisection_boundary(c.problem(), options);
+  options.neck = short_limit;
+  const TransitBoundary retried = bisection_boundary(c.problem(), options);
+  ASSERT_EQ(reference.points_ok(), 6) << reference.message;
+  ASSERT_EQ(retried.points_ok(), 6) << retried.message;
+  EXPECT_GT(retried.bisection->summary.retries, 0);
+  EXPECT_EQ(retried.bisection->summary.undecided, 0);
+  EXPECT_EQ(reference.bisection->summary.retries, 0);
   EXPECT_LT(max_radius_difference(reference, retried), 2e-9);
   // Without retries even the start point (its exit time exceeds 4 / lambda) is undecided.
   options.undecided_retries = 0;
   try {
-    bisection_boundary(section, hasty, trace.ellipse, options);
+    bisection_boundary(c.problem(), options);
     ADD_FAILURE() << "the undecided start point was not reported";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("time limit"), std::string::npos) << e.what();
@@ -213,21 +198,29 @@ TEST(Bisection, UndecidedOrbitsAreRetriedWithALongerTimeLimit) {
 
 TEST(Bisection, StartMustBeATransit) {
   const testing::SaddleCase c(testing::ball(0.0, 0.0), 0.01, -0.02, true);
-  const NeckClassifier neck(*c.system, c.saddle, testing::neck_options(0.1));
-  const EnergySection section(*c.system, c.saddle, c.plane, 0.01, EnergyMode::kFull);
+  const TransitProblem problem = c.problem();
   const SectionTrace trace = c.linear_trace();
   BisectionOptions options;
+  options.neck = testing::neck_options(0.1);
   options.center = trace.ellipse.center + 3.0 * (trace.ellipse.point(0.0) - trace.ellipse.center);
-  EXPECT_THROW(bisection_boundary(section, neck, trace.ellipse, options), std::invalid_argument);
+  EXPECT_THROW(bisection_boundary(problem, options), std::invalid_argument);
   options = BisectionOptions();
   options.rays = 2;
-  EXPECT_THROW(bisection_boundary(section, neck, trace.ellipse, options), std::invalid_argument);
+  EXPECT_THROW(bisection_boundary(problem, options), std::invalid_argument);
   options = BisectionOptions();
   options.bracket_step = 0.0;
-  EXPECT_THROW(bisection_boundary(section, neck, trace.ellipse, options), std::invalid_argument);
+  EXPECT_THROW(bisection_boundary(problem, options), std::invalid_argument);
   options = BisectionOptions();
   options.undecided_retries = -1;
-  EXPECT_THROW(bisection_boundary(section, neck, trace.ellipse, options), std::invalid_argument);
+  EXPECT_THROW(bisection_boundary(problem, options), std::invalid_argument);
+  // A neck that does not contain the section.
+  options = BisectionOptions();
+  options.neck = testing::neck_options(1e-6);
+  EXPECT_THROW(bisection_boundary(problem, options), std::invalid_argument);
+  // No linear trace to start from: the section beyond the (damped) ellipsoid's reach.
+  const testing::SaddleCase far(testing::ball(0.0, 0.5), 0.01, -5.0, true);
+  EXPECT_FALSE(far.problem().reaches_section());
+  EXPECT_THROW(bisection_boundary(far.problem()), std::invalid_argument);
 }
 
 }  // namespace

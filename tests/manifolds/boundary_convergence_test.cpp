@@ -9,13 +9,14 @@
 #include <cmath>
 #include <memory>
 
+#include "escape/core/format.hpp"
 #include "escape/core/model_registry.hpp"
 #include "escape/core/transition_boundary.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
 #include "escape/manifolds/energy_section.hpp"
-#include "escape/manifolds/neck_classifier.hpp"
 #include "escape/manifolds/power_law_fit.hpp"
+#include "escape/manifolds/transit_problem.hpp"
 
 namespace escape {
 namespace {
@@ -33,39 +34,27 @@ struct ConvergenceCase {
 // d_rel at h, the section at d0 sqrt(h / h0); 16 rays at tolerance 1e-8.
 double relative_distance(const ConvergenceCase& c, double h, double* size) {
   const ModelEntry& entry = find_model(c.model);
-  const ParameterValues values = resolve_parameters(entry.name, entry.parameters, c.overrides);
-  const auto system = entry.make_system(values);
-  const Saddle saddle =
-      analyze_saddle(*system, find_equilibrium(entry, values, c.equilibrium).guess);
-  const SectionPlane plane = make_section(0, c.d0 * std::sqrt(h / c.h0), entry.coordinate_names);
-  const SectionTrace trace =
-      LinearTransitionBoundary(saddle.linearization, saddle.normal_form, h).trace(plane, 256);
-  EXPECT_FALSE(trace.empty);
-  NeckOptions neck_options;
-  neck_options.half_width = 1.0;
-  double reach = 0.0;
-  const NeckClassifier probe(*system, saddle, neck_options);
-  for (const State& dz : trace.states) {
-    reach = std::max(reach, std::abs(probe.neck_coordinate(saddle.state() + dz)));
-  }
-  neck_options.half_width = 5.0 * reach;
-  const NeckClassifier neck(*system, saddle, neck_options);
-  const EnergySection section(*system, saddle, plane, h, c.mode);
+  const ParameterValues values = entry.resolve(c.overrides);
+  const std::string section = "dx=" + format_number(c.d0 * std::sqrt(h / c.h0));
+  const TransitProblem problem =
+      make_transit_problem(entry, values, c.equilibrium, section, h, c.mode);
+  EXPECT_TRUE(problem.reaches_section());
+  const Ellipse2& reference = problem.reference();
   BisectionOptions options;
   options.rays = 16;
   options.tolerance = 1e-8;
-  const BisectionBoundary boundary = bisection_boundary(section, neck, trace.ellipse, options);
-  EXPECT_EQ(boundary.summary.rays_ok, 16) << boundary.summary.BriefReport();
+  const TransitBoundary boundary = bisection_boundary(problem, options);
+  EXPECT_EQ(boundary.points_ok(), 16) << boundary.message;
   // The linear trace at the rays' angles (vertex for vertex).
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(trace.ellipse.shape);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(reference.shape);
   Curve linear;
-  for (const BisectionRay& ray : boundary.rays) {
-    linear.push_back(trace.ellipse.center +
+  for (const BoundaryPoint& ray : boundary.points) {
+    linear.push_back(reference.center +
                      eig.operatorInverseSqrt() *
                          Eigen::Vector2d(std::cos(ray.angle), std::sin(ray.angle)));
   }
-  *size = trace.ellipse.semi_axes()[0];
-  return compare_boundaries(boundary.points(), linear, trace.ellipse).relative_hausdorff;
+  *size = reference.semi_axes()[0];
+  return compare_boundaries(boundary.curve(), linear, reference).relative_hausdorff;
 }
 
 class BoundaryConvergence : public ::testing::TestWithParam<ConvergenceCase> {};
@@ -84,7 +73,7 @@ TEST_P(BoundaryConvergence, OrderInTheTraceSize) {
   EXPECT_LT(distances[2], distances[1]);
   const PowerLawFit fit = fit_power_law(sizes, distances);
   EXPECT_NEAR(fit.order, c.expected_order, 0.15) << c.name;
-  RecordProperty("order", std::to_string(fit.order));
+  RecordProperty("order", format_number(fit.order));
 }
 
 INSTANTIATE_TEST_SUITE_P(Systems, BoundaryConvergence,

@@ -17,13 +17,11 @@ namespace escape {
 namespace {
 
 // The ball on the rotating surface (omega = 1), section x = -0.02, full energy.
-ManifoldFamilyProblem rotating_ball(double c_d, double h) {
-  ManifoldFamilyProblem p;
-  p.system = make_system(BallOnSurface(testing::ball(1.0, c_d)));
-  p.saddle = analyze_saddle(*p.system, State::Zero());
-  p.plane = make_section(0, -0.02, {"x", "y", "px", "py"});
-  p.energy = h;
-  return p;
+TransitProblem rotating_ball(double c_d, double h) {
+  const std::shared_ptr<const DynamicalSystem> system =
+      make_system(BallOnSurface(testing::ball(1.0, c_d)));
+  return TransitProblem(system, analyze_saddle(*system, State::Zero()),
+                        make_section(0, -0.02, {"x", "y", "px", "py"}), h);
 }
 
 double max_distance(const Curve& a, const Curve& b) {
@@ -36,19 +34,13 @@ double max_distance(const Curve& a, const Curve& b) {
 
 // The largest distance, ray by ray in the member's normalized coordinates, between a
 // member and the bisection boundary of its problem on the same rays (1 if bisection fails).
-double distance_to_bisection(const ManifoldFamilyProblem& p, const ManifoldFamilyMember& m) {
-  const EnergySection section(*p.system, p.saddle, p.plane, p.energy, p.mode);
-  const SectionTrace trace =
-      LinearTransitionBoundary(p.saddle.linearization, p.saddle.normal_form, p.energy)
-          .trace(p.plane, 256);
-  const NeckClassifier neck(*p.system, p.saddle,
-                            neck_containing(*p.system, p.saddle, trace.states));
+double distance_to_bisection(const TransitProblem& p, const ManifoldFamilyMember& m) {
   BisectionOptions bisection;
   bisection.rays = static_cast<int>(m.boundary.points.size());
-  const BisectionBoundary reference = bisection_boundary(section, neck, m.reference, bisection);
-  if (reference.summary.rays_ok != bisection.rays) return 1.0;
+  const TransitBoundary reference = bisection_boundary(p, bisection);
+  if (reference.points_ok() != bisection.rays) return 1.0;
   return max_distance(normalize(m.boundary.curve(), m.reference),
-                      normalize(reference.points(), m.reference));
+                      normalize(reference.curve(), m.reference));
 }
 
 // Continued in h, every member is warm-started from the previous ones and is the curve an
@@ -65,17 +57,15 @@ TEST(ManifoldBoundaryFamily, EnergyFamilyFollowsTheBoundary) {
   EXPECT_EQ(family.summary.warm_starts, 3) << family.summary.BriefReport();
   for (std::size_t i = 0; i < family.members.size(); ++i) {
     const ManifoldFamilyMember& m = family.members[i];
-    std::cout << "  h = " << m.parameter << ": " << m.boundary.summary.BriefReport() << "\n";
+    std::cout << "  h = " << m.parameter << ": " << m.boundary.message << "\n";
     EXPECT_TRUE(m.requested);
     EXPECT_EQ(m.parameter, options.parameters[i]);
     if (i > 0) {
       EXPECT_GT(m.area, family.members[i - 1].area);
     }
-    const ManifoldFamilyProblem p = rotating_ball(0.5, m.parameter);
-    const EnergySection section(*p.system, p.saddle, p.plane, p.energy, p.mode);
-    const ManifoldBoundary direct =
-        stable_manifold_boundary(*p.system, p.saddle, section, m.reference, options.boundary);
-    ASSERT_TRUE(direct.summary.closed);
+    const TransitProblem p = rotating_ball(0.5, m.parameter);
+    const TransitBoundary direct = stable_manifold_boundary(p, options.boundary);
+    ASSERT_TRUE(direct.closed());
     EXPECT_LT(max_distance(normalize(direct.curve(), m.reference),
                            normalize(m.boundary.curve(), m.reference)),
               1e-8)  // both solved to 1e-10 from different predictors
@@ -109,7 +99,7 @@ TEST(ManifoldBoundaryFamily, DampingFamilyBracketsWhereTheBoundaryEnds) {
   // The requested members are the boundary bisection finds.
   for (const ManifoldFamilyMember& m : family.members) {
     if (!m.requested) continue;
-    const ManifoldFamilyProblem p = rotating_ball(m.parameter, 0.01);
+    const TransitProblem p = rotating_ball(m.parameter, 0.01);
     const double d = distance_to_bisection(p, m);
     std::cout << "c_d = " << m.parameter << ": manifold vs bisection " << d << "\n";
     EXPECT_LT(d, 1e-6) << "c_d = " << m.parameter;
@@ -132,13 +122,7 @@ TEST(ManifoldBoundaryFamily, Pcr3bpDragFamilyAgreesWithBisection) {
                       -0.006,
                       1e-4,
                       EnergyMode::kQuadratic});
-    ManifoldFamilyProblem p;
-    p.system = std::move(c.system);
-    p.saddle = c.saddle;
-    p.plane = c.plane;
-    p.energy = c.energy;
-    p.mode = c.mode;
-    return p;
+    return c.problem();
   };
   const ManifoldFamily family = continue_manifold_boundary(build, options);
   std::cout << family.summary.BriefReport() << "\n";
@@ -146,11 +130,11 @@ TEST(ManifoldBoundaryFamily, Pcr3bpDragFamilyAgreesWithBisection) {
   EXPECT_EQ(family.summary.warm_starts, 2);
   double previous_x = 0.0;
   for (const ManifoldFamilyMember& m : family.members) {
-    const ManifoldFamilyProblem p = build(m.parameter);
+    const TransitProblem p = build(m.parameter);
     if (&m != &family.members.front()) {
-      EXPECT_GT(std::abs(p.saddle.state()[0] - previous_x), 1e-5);  // the saddle moves
+      EXPECT_GT(std::abs(p.saddle().state()[0] - previous_x), 1e-5);  // the saddle moves
     }
-    previous_x = p.saddle.state()[0];
+    previous_x = p.saddle().state()[0];
     const double d = distance_to_bisection(p, m);
     std::cout << "c_h = " << m.parameter << ": manifold vs bisection " << d << "\n";
     EXPECT_LT(d, 1e-6) << "c_h = " << m.parameter;
@@ -184,8 +168,9 @@ TEST(ManifoldBoundaryFamily, FailingFirstMemberIsReported) {
       continue_manifold_boundary([](double c_d) { return rotating_ball(c_d, 0.01); }, options);
   EXPECT_FALSE(family.summary.completed);
   EXPECT_TRUE(family.members.empty());
-  EXPECT_NE(family.summary.stop.find("first member failed"), std::string::npos)
-      << family.summary.stop;
+  EXPECT_EQ(family.summary.stop, ManifoldFamilyStop::kFirstMemberFailed);
+  EXPECT_NE(family.summary.message.find("first member failed"), std::string::npos)
+      << family.summary.message;
 }
 
 }  // namespace

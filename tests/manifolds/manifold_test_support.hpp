@@ -13,12 +13,13 @@
 #include "escape/core/transition_boundary.hpp"
 #include "escape/manifolds/energy_section.hpp"
 #include "escape/manifolds/neck_classifier.hpp"
+#include "escape/manifolds/transit_problem.hpp"
 #include "test_support.hpp"
 
 namespace escape::testing {
 
 struct SaddleCase {
-  std::unique_ptr<DynamicalSystem> system;
+  std::shared_ptr<DynamicalSystem> system;
   Saddle saddle;
   SectionPlane plane;
   double energy;
@@ -39,6 +40,10 @@ struct SaddleCase {
     return LinearTransitionBoundary(saddle.linearization, saddle.normal_form, energy)
         .trace(plane, points);
   }
+
+  TransitProblem problem(EnergyMode mode = EnergyMode::kFull) const {
+    return TransitProblem(system, saddle, plane, energy, mode);
+  }
 };
 
 inline NeckOptions neck_options(double half_width) {
@@ -49,7 +54,7 @@ inline NeckOptions neck_options(double half_width) {
 
 // A saddle of a registry model, its section and the linear trace at energy h.
 struct ModelCase {
-  std::unique_ptr<DynamicalSystem> system;
+  std::shared_ptr<DynamicalSystem> system;
   Saddle saddle;
   SectionPlane plane;
   double energy = 0.0;
@@ -59,6 +64,8 @@ struct ModelCase {
     return LinearTransitionBoundary(saddle.linearization, saddle.normal_form, energy)
         .trace(plane, 256);
   }
+
+  TransitProblem problem() const { return TransitProblem(system, saddle, plane, energy, mode); }
 };
 
 // A registry model's saddle, section and energy, by name (for tables of cases).
@@ -86,9 +93,9 @@ inline ModelCase make_case(const Case& k) {
   return c;
 }
 
-// The neck must contain the section: 5 x the largest |xi| on the linear trace (as the CLI).
+// The neck must contain the section: 5 x the largest |xi| on the linear trace.
 inline NeckOptions neck_for(const ModelCase& c, const SectionTrace& trace) {
-  return neck_containing(*c.system, c.saddle, trace.states);
+  return neck_containing(c.saddle, trace.states);
 }
 
 }  // namespace escape::testing

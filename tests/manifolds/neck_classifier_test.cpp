@@ -82,7 +82,7 @@ TEST(NeckContaining, ContainsTheTraceByTheFactor) {
   const testing::SaddleCase c(testing::ball(1.0, 0.3), 0.01, -0.02, false);
   const SectionTrace trace = c.linear_trace();
   ASSERT_FALSE(trace.empty) << trace.reason;
-  const NeckOptions options = neck_containing(*c.system, c.saddle, trace.states, 3.0);
+  const NeckOptions options = neck_containing(c.saddle, trace.states, 3.0);
   const NeckClassifier neck(*c.system, c.saddle, options);
   double reach = 0.0;
   for (const State& dz : trace.states) {
@@ -90,9 +90,9 @@ TEST(NeckContaining, ContainsTheTraceByTheFactor) {
   }
   EXPECT_GT(reach, 0.0);
   EXPECT_NEAR(options.half_width, 3.0 * reach, 1e-15 * options.half_width);
-  EXPECT_THROW(neck_containing(*c.system, c.saddle, {}, 3.0), std::invalid_argument);
-  EXPECT_THROW(neck_containing(*c.system, c.saddle, trace.states, 1.0), std::invalid_argument);
-  EXPECT_THROW(neck_containing(*c.system, c.saddle, {State::Zero()}, 3.0), std::invalid_argument);
+  EXPECT_THROW(neck_containing(c.saddle, {}, 3.0), std::invalid_argument);
+  EXPECT_THROW(neck_containing(c.saddle, trace.states, 1.0), std::invalid_argument);
+  EXPECT_THROW(neck_containing(c.saddle, {State::Zero()}, 3.0), std::invalid_argument);
 }
 
 }  // namespace

@@ -7,7 +7,9 @@
 #include <iostream>
 #include <numbers>
 
+#include "escape/core/format.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
+#include "escape/manifolds/neck_coordinate.hpp"
 #include "manifold_test_support.hpp"
 
 namespace escape {
@@ -33,14 +35,19 @@ TEST(NonlinearTransitionEllipsoid, ReproducesTheLinearEllipsoidOnTheLinearizedMo
     slide = std::max(slide, (p.state - p.linear).norm() / dz.norm());
   }
   EXPECT_LT(slide, 1e-2);
-  RecordProperty("max_relative_slide_along_the_ellipsoid", std::to_string(slide));
+  RecordProperty("max_relative_slide_along_the_ellipsoid", format_number(slide));
   std::cout << "linearized ball: points slide along the ellipsoid by up to " << slide
             << " (relative)\n";
   const SectionTrace linear = c.linear_trace();
-  const EllipsoidTrace trace = ellipsoid.trace(c.plane, 16);
-  ASSERT_TRUE(trace.summary.closed) << trace.reason;
+  const TransitBoundary trace = ellipsoid.trace(c.plane, 16);
+  ASSERT_TRUE(trace.closed()) << trace.message;
   for (const auto& p : normalize(trace.curve(), linear.ellipse)) EXPECT_NEAR(p.norm(), 1.0, 1e-10);
-  EXPECT_EQ(trace.summary.toward_saddle_fraction, 1.0);
+  EXPECT_EQ(trace.ellipsoid->summary.toward_saddle_fraction, 1.0);
+  // The same through the transit problem, on the rays of its reference (the linear trace).
+  const TransitBoundary boundary = nonlinear_ellipsoid_boundary(c.problem(), 16);
+  ASSERT_TRUE(boundary.closed()) << boundary.message;
+  EXPECT_EQ(boundary.method, BoundaryMethod::kEllipsoid);
+  for (const BoundaryPoint& p : boundary.points) EXPECT_NEAR(p.radius, 1.0, 1e-10);
 }
 
 // Every point of the nonlinear ball's surface has E = h and lies on W^s: forward in time
@@ -58,11 +65,8 @@ TEST(NonlinearTransitionEllipsoid, SurfacePointsHaveEnergyHAndLieOnTheStableMani
   const State u1 = damped.basis.col(0).normalized();
   const State& n = damped.unstable_left;
   double max_xi = 0.0;
-  for (const EllipsoidPoint& p : surface.points) {
-    NeckOptions o = testing::neck_options(1.0);
-    max_xi =
-        std::max(max_xi, std::abs(NeckClassifier(*c.system, c.saddle, o).neck_coordinate(p.state)));
-  }
+  const NeckCoordinate xi(c.saddle);
+  for (const EllipsoidPoint& p : surface.points) max_xi = std::max(max_xi, std::abs(xi(p.state)));
   const NeckClassifier neck(*c.system, c.saddle, testing::neck_options(5.0 * max_xi));
   double worst_return = 0.0;
   for (const EllipsoidPoint& p : surface.points) {
@@ -86,7 +90,7 @@ TEST(NonlinearTransitionEllipsoid, SurfacePointsHaveEnergyHAndLieOnTheStableMani
     EXPECT_EQ(plus.exit_side, 1) << p.polar << " " << p.azimuth;
     EXPECT_EQ(minus.exit_side, -1) << p.polar << " " << p.azimuth;
   }
-  RecordProperty("max_relative_return_distance", std::to_string(worst_return));
+  RecordProperty("max_relative_return_distance", format_number(worst_return));
   std::cout << surface.summary.BriefReport() << "; forward return to the start within "
             << worst_return << " (relative)\n";
 }
@@ -98,10 +102,10 @@ TEST(NonlinearTransitionEllipsoid, SurfacePointsHaveEnergyHAndLieOnTheStableMani
 TEST(NonlinearTransitionEllipsoid, TraceIsTheBisectionBoundary) {
   const testing::SaddleCase c(testing::ball(1.0, 2.0), kH, -0.02, false);
   const NonlinearTransitionEllipsoid ellipsoid(*c.system, c.saddle, kH);
-  const EllipsoidTrace trace = ellipsoid.trace(c.plane, 24);
-  ASSERT_TRUE(trace.summary.closed) << trace.reason;
-  EXPECT_EQ(trace.summary.toward_saddle_fraction, 1.0);
-  for (const EllipsoidTracePoint& p : trace.points) {
+  const TransitBoundary trace = ellipsoid.trace(c.plane, 24);
+  ASSERT_TRUE(trace.closed()) << trace.message;
+  EXPECT_EQ(trace.ellipsoid->summary.toward_saddle_fraction, 1.0);
+  for (const EllipsoidMeridian& p : trace.ellipsoid->meridians) {
     EXPECT_LE(std::abs(p.energy_residual), 1e-10);
     EXPECT_LE(std::abs(p.section_residual), 1e-15);
   }
@@ -111,15 +115,16 @@ TEST(NonlinearTransitionEllipsoid, TraceIsTheBisectionBoundary) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(linear.ellipse.shape);
   const Eigen::Vector2d& centre = linear.ellipse.center;
   constexpr double kDelta = 1e-9;
-  for (const EllipsoidTracePoint& p : trace.points) {
-    const Eigen::Vector2d w = eig.operatorSqrt() * (p.point - centre);
+  for (const BoundaryPoint& p : trace.points) {
+    const Eigen::Vector2d w =
+        eig.operatorSqrt() * (Eigen::Vector2d(p.point[0], p.point[1]) - centre);
     auto at = [&](double factor) {
       const Eigen::Vector2d uv = centre + eig.operatorInverseSqrt() * (factor * w);
       const auto z = section.state(uv[0], uv[1]);
       return z ? neck.classify(*z).outcome : NeckOutcome::kNonTransit;
     };
-    EXPECT_EQ(at(1.0 - kDelta / w.norm()), NeckOutcome::kTransitRight) << p.azimuth;
-    EXPECT_EQ(at(1.0 + kDelta / w.norm()), NeckOutcome::kNonTransit) << p.azimuth;
+    EXPECT_EQ(at(1.0 - kDelta / w.norm()), NeckOutcome::kTransitRight) << p.angle;
+    EXPECT_EQ(at(1.0 + kDelta / w.norm()), NeckOutcome::kNonTransit) << p.angle;
   }
   // The nonlinear boundary is a different curve from the linear trace at this energy.
   double off_linear = 0.0;
@@ -127,8 +132,8 @@ TEST(NonlinearTransitionEllipsoid, TraceIsTheBisectionBoundary) {
     off_linear = std::max(off_linear, std::abs(w.norm() - 1.0));
   }
   EXPECT_GT(off_linear, 1e-3);
-  std::cout << trace.summary.BriefReport() << "; largest radial offset from the linear trace "
-            << off_linear << "\n";
+  std::cout << trace.message << "; largest radial offset from the linear trace " << off_linear
+            << "\n";
 }
 
 // The section {x = c} is cut exactly when c lies beyond the surface's reach in x.
@@ -141,10 +146,10 @@ TEST(NonlinearTransitionEllipsoid, ReachDecidesWhetherTheSectionIsCut) {
   EXPECT_LT(reach.value, 0.0);
   EXPECT_NEAR(reach.value, reach.state[0] - c.saddle.state()[0], 1e-15);
   const std::vector<std::string> names = {"x", "y", "px", "py"};
-  const EllipsoidTrace inside = ellipsoid.trace(make_section(0, 0.999 * reach.value, names), 8);
-  EXPECT_TRUE(inside.summary.closed) << inside.reason;
-  const EllipsoidTrace beyond = ellipsoid.trace(make_section(0, 1.001 * reach.value, names), 8);
-  EXPECT_TRUE(beyond.empty) << beyond.summary.BriefReport();
+  const TransitBoundary inside = ellipsoid.trace(make_section(0, 0.999 * reach.value, names), 8);
+  EXPECT_TRUE(inside.closed()) << inside.message;
+  const TransitBoundary beyond = ellipsoid.trace(make_section(0, 1.001 * reach.value, names), 8);
+  EXPECT_EQ(beyond.stop, BoundaryStop::kEmpty) << beyond.message;
   std::cout << "reach in x: " << reach.value << " (linear " << reach.linear_value << "), "
             << reach.iterations << " Newton steps, " << reach.integrations << " flights\n";
 }

@@ -28,7 +28,6 @@ class StableManifoldBoundary : public ::testing::TestWithParam<Case> {};
 TEST_P(StableManifoldBoundary, AgreesWithBisection) {
   const Case k = GetParam();
   const ModelCase c = make_case(k);
-  const EnergySection section(*c.system, c.saddle, c.plane, k.h, k.mode);
   const SectionTrace trace = c.linear_trace();
   ASSERT_FALSE(trace.empty) << trace.reason;
 
@@ -36,29 +35,28 @@ TEST_P(StableManifoldBoundary, AgreesWithBisection) {
   ManifoldBoundaryOptions options;
   options.points = kRays;
   options.forward_time = k.forward_rates / c.saddle.normal_form.damped.beta1;
-  const ManifoldBoundary manifold =
-      stable_manifold_boundary(*c.system, c.saddle, section, trace.ellipse, options);
-  ASSERT_TRUE(manifold.summary.closed)
-      << manifold.summary.BriefReport() << " " << manifold.points[0].failure;
+  const TransitBoundary manifold = stable_manifold_boundary(c.problem(), options);
+  ASSERT_TRUE(manifold.manifold->summary.closed)
+      << manifold.message << " " << manifold.points[0].failure;
 
-  const NeckClassifier neck(*c.system, c.saddle, neck_for(c, trace));
   BisectionOptions bisection;
   bisection.rays = kRays;
-  const BisectionBoundary reference = bisection_boundary(section, neck, trace.ellipse, bisection);
-  ASSERT_EQ(reference.summary.rays_ok, kRays);
+  bisection.neck = neck_for(c, trace);
+  const TransitBoundary reference = bisection_boundary(c.problem(), bisection);
+  ASSERT_EQ(reference.points_ok(), kRays);
   const Curve a = normalize(manifold.curve(), trace.ellipse);
-  const Curve b = normalize(reference.points(), trace.ellipse);
+  const Curve b = normalize(reference.curve(), trace.ellipse);
   double worst = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) worst = std::max(worst, (a[i] - b[i]).norm());
   const double hausdorff =
-      compare_boundaries(manifold.curve(), reference.points(), trace.ellipse).relative_hausdorff;
-  EXPECT_LT(worst, 1e-6) << k.name << ": " << manifold.summary.BriefReport();
+      compare_boundaries(manifold.curve(), reference.curve(), trace.ellipse).relative_hausdorff;
+  EXPECT_LT(worst, 1e-6) << k.name << ": " << manifold.message;
   EXPECT_LT(hausdorff, 1e-6);
   RecordProperty("max_relative_distance", std::to_string(worst));
   RecordProperty("relative_hausdorff", std::to_string(hausdorff));
   std::cout << k.name << ": relative Hausdorff manifold-bisection " << hausdorff
-            << " (max ray distance " << worst << "); " << manifold.summary.BriefReport() << "; "
-            << reference.summary.BriefReport() << "\n";
+            << " (max ray distance " << worst << "); " << manifold.message << "; "
+            << reference.message << "\n";
 }
 
 constexpr EnergyMode kFull = EnergyMode::kFull;
@@ -103,23 +101,21 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(StableManifoldBoundaryStart, QuadraticStartSurfaceIsMoreAccurateOnTheShip) {
   const ModelCase c =
       make_case(Case{"ship", "ship", kShip, "saddle+", 0, -0.05, 0.0025, EnergyMode::kFull});
-  const EnergySection section(*c.system, c.saddle, c.plane, c.energy, c.mode);
   const SectionTrace trace = c.linear_trace();
   constexpr int kRays = 8;
-  const NeckClassifier neck(*c.system, c.saddle, neck_for(c, trace));
   BisectionOptions bisection;
   bisection.rays = kRays;
-  const Curve reference = normalize(
-      bisection_boundary(section, neck, trace.ellipse, bisection).points(), trace.ellipse);
+  bisection.neck = neck_for(c, trace);
+  const Curve reference =
+      normalize(bisection_boundary(c.problem(), bisection).curve(), trace.ellipse);
   double error[2] = {0.0, 0.0};
   for (int order = 1; order <= 2; ++order) {
     ManifoldBoundaryOptions options;
     options.points = kRays;
     options.start_order = order;
     options.refine_start = StartRefinement::kOff;
-    const ManifoldBoundary m =
-        stable_manifold_boundary(*c.system, c.saddle, section, trace.ellipse, options);
-    ASSERT_TRUE(m.summary.closed) << m.summary.BriefReport();
+    const TransitBoundary m = stable_manifold_boundary(c.problem(), options);
+    ASSERT_TRUE(m.manifold->summary.closed) << m.message;
     const Curve a = normalize(m.curve(), trace.ellipse);
     ASSERT_EQ(a.size(), reference.size());
     for (std::size_t i = 0; i < a.size(); ++i) {
@@ -140,25 +136,23 @@ TEST(StableManifoldBoundaryStart, QuadraticStartSurfaceIsMoreAccurateOnTheShip) 
 TEST(StableManifoldBoundaryStart, RefinementOntoTheManifoldMakesThePcr3bpAccurate) {
   const ModelCase c =
       make_case(Case{"pcr3bp", "pcr3bp", kPcr3bp, "L1", 0, -0.006, 1e-4, kQuadratic});
-  const EnergySection section(*c.system, c.saddle, c.plane, c.energy, c.mode);
   const SectionTrace trace = c.linear_trace();
   constexpr int kRays = 8;
-  const NeckClassifier neck(*c.system, c.saddle, neck_for(c, trace));
   BisectionOptions bisection;
   bisection.rays = kRays;
-  const Curve reference = normalize(
-      bisection_boundary(section, neck, trace.ellipse, bisection).points(), trace.ellipse);
+  bisection.neck = neck_for(c, trace);
+  const Curve reference =
+      normalize(bisection_boundary(c.problem(), bisection).curve(), trace.ellipse);
   auto run = [&](StartRefinement refine, double rates, bool* refined) {
     ManifoldBoundaryOptions options;
     options.points = kRays;
     options.refine_start = refine;
     options.refine_rates = rates;
-    const ManifoldBoundary m =
-        stable_manifold_boundary(*c.system, c.saddle, section, trace.ellipse, options);
-    EXPECT_TRUE(m.summary.closed) << m.summary.BriefReport();
-    *refined = m.summary.refined;
-    if (m.summary.refined) {
-      EXPECT_GT(m.summary.refinement_integrations, 0);
+    const TransitBoundary m = stable_manifold_boundary(c.problem(), options);
+    EXPECT_TRUE(m.manifold->summary.closed) << m.message;
+    *refined = m.manifold->summary.refined;
+    if (m.manifold->summary.refined) {
+      EXPECT_GT(m.manifold->summary.refinement_integrations, 0);
     }
     return normalize(m.curve(), trace.ellipse);
   };
@@ -186,46 +180,40 @@ TEST(StableManifoldBoundaryStart, RefinementOntoTheManifoldMakesThePcr3bpAccurat
 // The rays run in parallel once the trace exists; the points do not depend on the threads.
 TEST(StableManifoldBoundaryStart, RaysInParallelGiveTheSamePoints) {
   const testing::SaddleCase c(testing::ball(1.0, 0.5), 0.01, -0.02, false);
-  const EnergySection section(*c.system, c.saddle, c.plane, 0.01, EnergyMode::kFull);
   const SectionTrace trace = c.linear_trace();
   ManifoldBoundaryOptions options;
   options.points = 16;
   options.threads = 1;
-  const ManifoldBoundary one =
-      stable_manifold_boundary(*c.system, c.saddle, section, trace.ellipse, options);
+  const TransitBoundary one = stable_manifold_boundary(c.problem(), options);
   options.threads = 2;
-  const ManifoldBoundary two =
-      stable_manifold_boundary(*c.system, c.saddle, section, trace.ellipse, options);
-  ASSERT_TRUE(one.summary.closed && two.summary.closed);
-  EXPECT_EQ(one.summary.threads, 1);
-  EXPECT_EQ(two.summary.threads, 2);
-  EXPECT_EQ(one.summary.integrations, two.summary.integrations);
-  EXPECT_EQ(one.summary.refinement_integrations, two.summary.refinement_integrations);
+  const TransitBoundary two = stable_manifold_boundary(c.problem(), options);
+  ASSERT_TRUE(one.manifold->summary.closed && two.manifold->summary.closed);
+  EXPECT_EQ(one.manifold->summary.threads, 1);
+  EXPECT_EQ(two.manifold->summary.threads, 2);
+  EXPECT_EQ(one.manifold->summary.integrations, two.manifold->summary.integrations);
+  EXPECT_EQ(one.manifold->summary.refinement_integrations,
+            two.manifold->summary.refinement_integrations);
   for (std::size_t i = 0; i < one.points.size(); ++i) {
     EXPECT_EQ(one.points[i].point, two.points[i].point) << i;
   }
   options.threads = -1;
-  EXPECT_THROW(stable_manifold_boundary(*c.system, c.saddle, section, trace.ellipse, options),
-               std::invalid_argument);
+  EXPECT_THROW(stable_manifold_boundary(c.problem(), options), std::invalid_argument);
 }
 
 // Ending a ray's Newton iteration with a linear step (no verifying shot) gives the same
 // points as verifying every one to the tolerance, with fewer shots.
 TEST(StableManifoldBoundaryStart, LinearFinalStepGivesTheVerifiedPoints) {
   const testing::SaddleCase c(testing::ball(1.0, 0.5), 0.01, -0.02, false);
-  const EnergySection section(*c.system, c.saddle, c.plane, 0.01, EnergyMode::kFull);
   const SectionTrace trace = c.linear_trace();
   ManifoldBoundaryOptions options;
   options.points = 16;
-  const ManifoldBoundary fast =
-      stable_manifold_boundary(*c.system, c.saddle, section, trace.ellipse, options);
+  const TransitBoundary fast = stable_manifold_boundary(c.problem(), options);
   options.linear_final_step = false;
-  const ManifoldBoundary verified =
-      stable_manifold_boundary(*c.system, c.saddle, section, trace.ellipse, options);
-  ASSERT_TRUE(fast.summary.closed && verified.summary.closed);
-  EXPECT_GT(fast.summary.linear_final_steps, 0);
-  EXPECT_EQ(verified.summary.linear_final_steps, 0);
-  EXPECT_LT(fast.summary.integrations, verified.summary.integrations);
+  const TransitBoundary verified = stable_manifold_boundary(c.problem(), options);
+  ASSERT_TRUE(fast.manifold->summary.closed && verified.manifold->summary.closed);
+  EXPECT_GT(fast.manifold->summary.linear_final_steps, 0);
+  EXPECT_EQ(verified.manifold->summary.linear_final_steps, 0);
+  EXPECT_LT(fast.manifold->summary.integrations, verified.manifold->summary.integrations);
   const Curve a = normalize(fast.curve(), trace.ellipse);
   const Curve b = normalize(verified.curve(), trace.ellipse);
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_LT((a[i] - b[i]).norm(), 1e-9) << i;
@@ -236,18 +224,15 @@ TEST(StableManifoldBoundaryStart, LinearFinalStepGivesTheVerifiedPoints) {
 // less than tau, and are refined onto W^s).
 void expect_independent_of_the_start_surface(double omega, double tolerance) {
   const testing::SaddleCase c(testing::ball(omega, 0.5), 0.01, -0.02, false);
-  const EnergySection section(*c.system, c.saddle, c.plane, 0.01, EnergyMode::kFull);
   const SectionTrace trace = c.linear_trace();
   ManifoldBoundaryOptions options;
   options.points = 8;
-  const ManifoldBoundary near =
-      stable_manifold_boundary(*c.system, c.saddle, section, trace.ellipse, options);
+  const TransitBoundary near = stable_manifold_boundary(c.problem(), options);
   options.forward_time =
-      near.summary.forward_time + std::log(4.0) / c.saddle.normal_form.damped.beta2;
-  const ManifoldBoundary nearer =
-      stable_manifold_boundary(*c.system, c.saddle, section, trace.ellipse, options);
-  ASSERT_TRUE(near.summary.closed && nearer.summary.closed)
-      << near.summary.BriefReport() << "; " << nearer.summary.BriefReport();
+      near.manifold->summary.forward_time + std::log(4.0) / c.saddle.normal_form.damped.beta2;
+  const TransitBoundary nearer = stable_manifold_boundary(c.problem(), options);
+  ASSERT_TRUE(near.manifold->summary.closed && nearer.manifold->summary.closed)
+      << near.message << "; " << nearer.message;
   const Curve a = normalize(near.curve(), trace.ellipse);
   const Curve b = normalize(nearer.curve(), trace.ellipse);
   double worst = 0.0;
@@ -268,21 +253,17 @@ TEST(StableManifoldBoundaryStart, IndependentOfTheStartSurfaceOnTheRotatingBall)
 // The coupled (rotating) case on the linearized model, where the method is exact.
 TEST(StableManifoldBoundaryStart, ReproducesTheLinearTraceOnTheLinearizedRotatingBall) {
   const testing::SaddleCase c(testing::ball(1.0, 0.5), 0.01, -0.02, true);
-  const EnergySection section(*c.system, c.saddle, c.plane, 0.01, EnergyMode::kFull);
   const SectionTrace trace = c.linear_trace();
   ManifoldBoundaryOptions options;
   options.points = 16;
-  const ManifoldBoundary m =
-      stable_manifold_boundary(*c.system, c.saddle, section, trace.ellipse, options);
-  ASSERT_TRUE(m.summary.closed) << m.summary.BriefReport();
+  const TransitBoundary m = stable_manifold_boundary(c.problem(), options);
+  ASSERT_TRUE(m.manifold->summary.closed) << m.message;
   for (const auto& p : normalize(m.curve(), trace.ellipse)) EXPECT_NEAR(p.norm(), 1.0, 1e-9);
 }
 
 TEST(StableManifoldBoundaryStart, ConservativeSaddleIsRejected) {
   const testing::SaddleCase c(testing::ball(1.0, 0.0), 0.01, -0.02, false);
-  const EnergySection section(*c.system, c.saddle, c.plane, 0.01, EnergyMode::kFull);
-  EXPECT_THROW(stable_manifold_boundary(*c.system, c.saddle, section, c.linear_trace().ellipse),
-               std::invalid_argument);
+  EXPECT_THROW(stable_manifold_boundary(c.problem()), std::invalid_argument);
 }
 
 }  // namespace

@@ -56,18 +56,16 @@ TEST_P(StableTubeCase, AgreesWithBisection) {
   // The phase solve lands on the ray up to the noise of the backward flights.
   EXPECT_LT(on_rays.summary.max_angle_error, 1e-8);
 
-  const NeckClassifier neck(*c.ball.system, c.ball.saddle, testing::neck_options(0.2));
-  const EnergySection section(*c.ball.system, c.ball.saddle, c.ball.plane, k.energy,
-                              EnergyMode::kFull);
   BisectionOptions options;
   options.rays = kRays;
   options.tolerance = 1e-10;
-  const BisectionBoundary bisection = bisection_boundary(section, neck, c.linear.ellipse, options);
-  ASSERT_EQ(bisection.summary.rays_ok, kRays) << bisection.summary.BriefReport();
+  options.neck = testing::neck_options(0.2);
+  const TransitBoundary bisection = bisection_boundary(c.ball.problem(), options);
+  ASSERT_EQ(bisection.points_ok(), kRays) << bisection.message;
 
-  const double pointwise = max_pointwise(on_rays.points, bisection.points(), c.linear.ellipse);
+  const double pointwise = max_pointwise(on_rays.points, bisection.curve(), c.linear.ellipse);
   const double hausdorff =
-      compare_boundaries(on_rays.curve(), bisection.points(), c.linear.ellipse).relative_hausdorff;
+      compare_boundaries(on_rays.curve(), bisection.curve(), c.linear.ellipse).relative_hausdorff;
   EXPECT_LE(hausdorff, 1e-6) << k.name;
   EXPECT_LE(pointwise, 1e-6) << k.name;
   // The nonlinear boundary is not the linear trace (the unit circle in these coordinates):
@@ -82,7 +80,7 @@ TEST_P(StableTubeCase, AgreesWithBisection) {
   RecordProperty("from_linear", std::to_string(from_linear));
   std::cout << k.name << ": tube vs bisection relative Hausdorff " << hausdorff << ", pointwise "
             << pointwise << ", tube vs linear (radial) " << from_linear << "; "
-            << on_rays.summary.BriefReport() << "; " << bisection.summary.BriefReport() << "\n";
+            << on_rays.summary.BriefReport() << "; " << bisection.message << "\n";
 }
 
 INSTANTIATE_TEST_SUITE_P(Ball, StableTubeCase,
@@ -99,7 +97,7 @@ INSTANTIATE_TEST_SUITE_P(Ball, StableTubeCase,
 TEST(StableTube, Pcr3bpL1AgreesWithBisection) {
   Pcr3bpParameters parameters;
   parameters.mu = kSunJupiterMu;
-  const auto system = make_system(Pcr3bp(parameters));
+  const std::shared_ptr<const DynamicalSystem> system = make_system(Pcr3bp(parameters));
   const Saddle saddle = analyze_saddle(*system, Pcr3bp::lagrange_point(parameters.mu, 1));
   const double h = 1e-4;
   const SectionPlane plane = make_section(0, -0.005, {"x", "y", "px", "py"});
@@ -111,17 +109,17 @@ TEST(StableTube, Pcr3bpL1AgreesWithBisection) {
   const StableTube tube(*system, saddle, orbit);
   const StableTubeTrace on_rays = tube.trace_on_rays(plane, linear.ellipse, kRays);
   ASSERT_EQ(on_rays.summary.points_ok, kRays) << on_rays.summary.BriefReport();
-  const NeckClassifier neck(*system, saddle, testing::neck_options(0.02));
-  const EnergySection section(*system, saddle, plane, h, EnergyMode::kFull);
   BisectionOptions options;
   options.rays = kRays;
   options.tolerance = 1e-10;
-  const BisectionBoundary bisection = bisection_boundary(section, neck, linear.ellipse, options);
-  ASSERT_EQ(bisection.summary.rays_ok, kRays) << bisection.summary.BriefReport();
-  const double pointwise = max_pointwise(on_rays.points, bisection.points(), linear.ellipse);
+  options.neck = testing::neck_options(0.02);
+  const TransitBoundary bisection =
+      bisection_boundary(TransitProblem(system, saddle, plane, h), options);
+  ASSERT_EQ(bisection.points_ok(), kRays) << bisection.message;
+  const double pointwise = max_pointwise(on_rays.points, bisection.curve(), linear.ellipse);
   EXPECT_LE(pointwise, 1e-6);
   std::cout << "pcr3bp L1 h 1e-4: tube vs bisection max pointwise " << pointwise << "; "
-            << on_rays.summary.BriefReport() << "; " << bisection.summary.BriefReport() << "\n";
+            << on_rays.summary.BriefReport() << "; " << bisection.message << "\n";
   RecordProperty("pointwise", std::to_string(pointwise));
 }
 

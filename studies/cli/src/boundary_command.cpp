@@ -21,41 +21,25 @@
 #include "escape/manifolds/boundary_comparison.hpp"
 #include "escape/manifolds/energy_section.hpp"
 #include "escape/manifolds/neck_classifier.hpp"
+#include "escape/manifolds/nonlinear_transition_ellipsoid.hpp"
 #include "escape/manifolds/stable_manifold_boundary.hpp"
+#include "escape/manifolds/transit_boundary.hpp"
+#include "escape/manifolds/transit_problem.hpp"
 
 namespace escape::cli {
 namespace {
 
-enum class BoundaryMethod { kBisection, kManifold, kLinear };
-
-constexpr const char* kMethodNames = "bisection, manifold, linear";
-
-// Default neck half width, in multiples of the largest |xi| on the linear trace.
-constexpr double kNeckWidthFactor = 5.0;
-
-// Samples of the linear trace used to measure how far the section reaches along the neck.
-constexpr int kNeckSamples = 360;
+constexpr const char* kMethodNames = "bisection, manifold, ellipsoid, linear";
 
 BoundaryMethod parse_method(const std::string& text) {
-  if (text == "bisection") return BoundaryMethod::kBisection;
-  if (text == "manifold") return BoundaryMethod::kManifold;
-  if (text == "linear") return BoundaryMethod::kLinear;
-  std::string message("--method must be one of: ");
-  message += kMethodNames;
-  message += text.empty() ? std::string(" (required)") : "; got '" + text + "'";
-  throw UsageError(message);
-}
-
-std::string to_string(BoundaryMethod method) {
-  switch (method) {
-    case BoundaryMethod::kBisection:
-      return "bisection";
-    case BoundaryMethod::kManifold:
-      return "manifold";
-    case BoundaryMethod::kLinear:
-      return "linear";
+  try {
+    return parse_boundary_method(text);
+  } catch (const std::invalid_argument&) {
+    std::string message("--method must be one of: ");
+    message += kMethodNames;
+    message += text.empty() ? std::string(" (required)") : "; got '" + text + "'";
+    throw UsageError(message);
   }
-  return "?";
 }
 
 struct BoundaryArguments {
@@ -74,10 +58,13 @@ po::options_description boundary_options(BoundaryArguments& arguments) {
   add("method", po::value(&arguments.method)->value_name("M"),
       "'bisection' (the nonlinear boundary: bisection along rays on the full flow), 'manifold' "
       "(the nonlinear boundary as the saddle's stable manifold cut by the energy and the "
-      "section: shooting and pseudo-arclength continuation; damped saddles only) or 'linear' "
-      "(the linear trace, as `escape transition` gives it) (required)");
+      "section: shooting and pseudo-arclength continuation; damped saddles only), 'ellipsoid' "
+      "(the nonlinear transition ellipsoid W^s ∩ {E = h} cut by the section meridian by "
+      "meridian; damped saddles only) or 'linear' (the linear trace, as `escape transition` "
+      "gives it) (required)");
   add("rays", po::value(&arguments.rays)->value_name("N"),
-      "number of rays (bisection, manifold) or of trace points (linear), N >= 3 (default: 128)");
+      "number of rays (bisection, manifold), meridians (ellipsoid) or trace points (linear), "
+      "N >= 3 (default: 128)");
   add("points", po::value<int>()->value_name("N"), "the same as --rays");
   add("tol", po::value(&arguments.tolerance)->value_name("TOL"),
       "bisection: tolerance along each ray, relative to the linear trace's size (the distance "
@@ -91,8 +78,8 @@ po::options_description boundary_options(BoundaryArguments& arguments) {
       "contain the section (default: 5 x the largest |xi| on the linear trace)");
   add("time-limit", po::value<double>()->value_name("T"),
       "bisection: integration time after which an orbit still in the neck is undecided; "
-      "manifold: limit of each backward flight to the section; T > 0 (default: 60 / lambda; "
-      "manifold: 4 tau + 20 / beta2)");
+      "manifold, ellipsoid: limit of each backward flight; T > 0 (default: 60 / lambda; "
+      "manifold, ellipsoid: 4 tau + 20 / beta2)");
   return options;
 }
 
@@ -101,24 +88,29 @@ void reject_unused_options(BoundaryMethod method, const po::variables_map& vm) {
   struct Unused {
     const char* option;
     bool applies;
-    const char* why;
+    std::string why;
   };
   const bool linear = method == BoundaryMethod::kLinear;
+  const bool ellipsoid = method == BoundaryMethod::kEllipsoid;
   const Unused options[] = {
-      {"tol", !linear, "the linear trace is closed-form: nothing is iterated"},
+      {"tol", !linear && !ellipsoid,
+       linear ? "the linear trace is closed-form: nothing is iterated"
+              : "the ellipsoid's meridians are solved to their own angle, section and chord "
+                "tolerances"},
       {"threads", !linear, "the linear trace is closed-form: no rays are solved"},
       {"time-limit", !linear, "the linear trace integrates no orbits"},
       {"neck-width", method == BoundaryMethod::kBisection,
        linear ? "the linear trace classifies no orbits"
-              : "the manifold method classifies no orbits"},
+              : "the " + to_string(method) + " method classifies no orbits"},
   };
   for (const Unused& option : options) {
     if (!option.applies && vm.count(option.option) != 0) {
       const std::string name = option.option;
-      throw std::invalid_argument("--" + name +
-                                  (name == "neck-width" ? " applies to --method bisection only ("
-                                                        : " does not apply to --method linear (") +
-                                  option.why + ")");
+      throw std::invalid_argument(
+          "--" + name +
+          (name == "neck-width" ? std::string(" applies to --method bisection only (")
+                                : " does not apply to --method " + to_string(method) + " (") +
+          option.why + ")");
     }
   }
 }
@@ -161,39 +153,15 @@ void validate_boundary_arguments(BoundaryArguments& arguments, const po::variabl
 
 // The linear trace's ellipse, with `empty` (and `reason` when empty; then the ellipse
 // fields are null).
-Json json_linear_trace(const SectionTrace& trace) {
-  Json out = Json{{"empty", trace.empty}};
-  if (trace.empty) {
-    out["reason"] = trace.reason;
+Json json_linear_trace(const TransitProblem& problem) {
+  Json out = Json{{"empty", !problem.reaches_section()}};
+  if (!problem.reaches_section()) {
+    out["reason"] = problem.linear_trace(8).reason;
     for (const char* key : {"center", "semi_axes", "angle", "area"}) out[key] = nullptr;
     return out;
   }
-  out.update(json_ellipse(trace.ellipse));
+  out.update(json_ellipse(problem.reference()));
   return out;
-}
-
-// The range of the neck coordinate xi over the part of the section the bisection starts
-// from: the linear trace and its centre.
-struct NeckReach {
-  double min = 0.0;
-  double max = 0.0;
-
-  double extent() const { return std::max(std::abs(min), std::abs(max)); }
-};
-
-NeckReach section_neck_reach(const TransitionSetup& setup, const EnergySection& section,
-                             const NeckClassifier& probe) {
-  const SectionTrace dense = setup.boundary->trace(setup.section, kNeckSamples);
-  std::vector<double> xi;
-  for (const State& dz : dense.states) {
-    xi.push_back(probe.neck_coordinate(setup.saddle.state() + dz));
-  }
-  const Eigen::Vector2d c = dense.ellipse.center;
-  if (const std::optional<State> z = section.state(c[0], c[1])) {
-    xi.push_back(probe.neck_coordinate(*z));
-  }
-  const auto [lo, hi] = std::minmax_element(xi.begin(), xi.end());
-  return NeckReach{*lo, *hi};
 }
 
 // The linear trace at the rays' directions from the centre: the point of the reference
@@ -223,221 +191,163 @@ Json json_comparison_with_linear(const Curve& points, const Ellipse2& reference)
   };
 }
 
-// A nonlinear method needs the linear trace (its start and reference).
-SectionTrace nonempty_trace(const TransitionSetup& setup, const BoundaryArguments& arguments,
-                            BoundaryMethod method) {
-  SectionTrace trace = setup.boundary->trace(setup.section, arguments.rays);
-  if (trace.empty) {
-    std::string message(to_string(method));
-    message += " needs a transit start point, but the linear trace is empty (";
-    message += trace.reason;
-    message += "); `escape boundary --method linear` reports the empty trace as a result";
-    throw std::invalid_argument(message);
-  }
-  return trace;
-}
-
-int write_linear(const CommandContext& context, const TransitionSetup& setup,
-                 const BoundaryArguments& arguments, TraceFormat format, JsonStyle style) {
-  const auto start = std::chrono::steady_clock::now();
-  const SectionTrace trace = setup.boundary->trace(setup.section, arguments.rays);
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (format == TraceFormat::kCsv) {
-    if (trace.empty) context.err << "escape: note: empty trace: " << trace.reason << "\n";
-    require_finite_output(json_points(trace.points), setup.energy);
-    write_points_csv(context.out, setup.section, trace.points);
-    return kExitSuccess;
-  }
-  Json out = Json{{"method", to_string(BoundaryMethod::kLinear)}};
-  out.update(transition_header_json(setup));
-  out["points"] = json_points(trace.points);
-  const int count = trace.empty ? 0 : static_cast<int>(trace.points.size());
-  out["summary"] = Json{
-      {"rays", arguments.rays}, {"rays_ok", count},  {"rays_failed", 0}, {"integrations", 0},
-      {"undecided", 0},         {"wall_time", wall}, {"threads", 1},     {"tolerance", nullptr},
+// The summary keys every method has, then the method's own. `rays` as asked for (an empty
+// linear trace has no points, and no failed rays either).
+Json json_summary(const TransitBoundary& b, int rays) {
+  const bool linear = b.method == BoundaryMethod::kLinear;
+  Json out = Json{
+      {"rays", rays},
+      {"rays_ok", b.points_ok()},
+      {"rays_failed", linear ? 0 : rays - b.points_ok()},
+      {"integrations", b.cost.integrations},
+      {"undecided", b.bisection ? b.bisection->summary.undecided : 0},
+      {"wall_time", b.cost.wall_seconds},
+      {"threads", b.cost.threads},
+      {"tolerance", b.method == BoundaryMethod::kBisection || b.method == BoundaryMethod::kManifold
+                        ? Json(b.tolerance)
+                        : Json(nullptr)},
+      {"stop", to_string(b.stop)},
   };
-  out["failed_rays"] = Json::array();
-  out["linear_trace"] = json_linear_trace(trace);
-  require_finite_output(out, setup.energy);
-  write_json(context.out, out, style);
-  return kExitSuccess;
+  if (b.manifold) {
+    const ManifoldBoundarySummary& s = b.manifold->summary;
+    out["integrations"] = s.integrations;  // the variational shots (refinements below)
+    out["newton_iterations"] = s.newton_iterations;
+    out["closed"] = s.closed;
+    out["forward_time"] = s.forward_time;
+    out["start"] = Json{{"azimuth", s.start_azimuth},
+                        {"scale", s.start_scale},
+                        {"linear_azimuth", s.linear_azimuth},
+                        {"shots", s.start_iterations},
+                        {"azimuths_tried", s.start_attempts}};
+    out["trace"] =
+        Json{{"steps", s.trace_steps}, {"rejected", s.trace_rejected}, {"stop", s.trace_message}};
+    out["refinement"] = Json{{"refined", s.refined},
+                             {"forward_flights", s.refinement_integrations},
+                             {"max_correction", s.max_refinement}};
+  }
+  if (b.ellipsoid) {
+    const EllipsoidTraceSummary& s = b.ellipsoid->summary;
+    out["closed"] = s.closed;
+    out["max_section_residual"] = s.max_section_residual;
+    out["max_energy_residual"] = s.max_energy_residual;
+    out["toward_saddle_fraction"] = s.toward_saddle_fraction;
+  }
+  return out;
 }
 
-int write_bisection(const CommandContext& context, const TransitionSetup& setup,
-                    const BoundaryArguments& arguments, TraceFormat format, JsonStyle style) {
-  const SectionTrace trace = nonempty_trace(setup, arguments, BoundaryMethod::kBisection);
-  const DynamicalSystem& system = *setup.model.system;
-  const EnergySection section(system, setup.saddle, setup.section, setup.energy, setup.energy_mode);
-
-  // The neck must contain the section: measure how far the section reaches along xi.
-  NeckOptions neck_options;
-  neck_options.half_width = 1.0;  // only to read the neck coordinate
-  const NeckReach xi =
-      section_neck_reach(setup, section, NeckClassifier(system, setup.saddle, neck_options));
-  const double reach = xi.extent();
-  if (xi.min < 0.0 && xi.max > 0.0) {
-    context.err << "escape: warning: the section crosses the saddle's dividing surface xi = 0 "
-                   "(xi from "
-                << format_number(xi.min) << " to " << format_number(xi.max)
-                << " on the linear trace): its orbits start on both sides of the neck and a "
-                   "transit either way counts\n";
-  }
-  if (arguments.neck_width) {
-    if (!(*arguments.neck_width > reach)) {
-      throw std::invalid_argument(
-          "--neck-width " + format_number(*arguments.neck_width) +
-          " does not contain the section: the neck coordinate reaches |xi| = " +
-          format_number(reach) + " on the linear trace (the default half width is " +
-          format_number(kNeckWidthFactor * reach) + ")");
+// A nonlinear boundary with too few points to be a curve is a failure, with the first
+// reason; a partial one is a warning.
+void check_points(const CommandContext& context, const TransitBoundary& b, TraceFormat format) {
+  const int ok = b.points_ok();
+  const int count = static_cast<int>(b.points.size());
+  if (ok < 3) {
+    std::string message = to_string(b.method) + " found only " + format_number(ok) + " of " +
+                          format_number(count) + " boundary points";
+    if (b.stop != BoundaryStop::kComplete && b.stop != BoundaryStop::kPartial) {
+      message += " (" + (b.manifold ? b.manifold->summary.trace_message : b.message) + ")";
     }
-    neck_options.half_width = *arguments.neck_width;
-  } else {
-    if (!(reach > 0.0)) {
+    for (const BoundaryPoint& p : b.points) {
+      if (!p.ok) {
+        message += "; first failure (ray at angle " + format_number(p.angle) + "): " + p.failure;
+        break;
+      }
+    }
+    throw std::runtime_error(message);
+  }
+  if (ok < count) {
+    context.err << "escape: warning: " << count - ok << " of " << count << " rays failed";
+    if (b.bisection) context.err << " (" << b.bisection->summary.undecided << " undecided orbits)";
+    context.err << "; their points are left out"
+                << (format == TraceFormat::kJson ? " (see failed_rays)" : "") << "\n";
+  }
+}
+
+// One boundary of the problem by `method`, with the command's options.
+TransitBoundary compute(const CommandContext& context, const TransitionSetup& setup,
+                        BoundaryMethod method, const BoundaryArguments& arguments) {
+  const TransitProblem& problem = setup.problem;
+  if (method == BoundaryMethod::kLinear) return linear_boundary(problem, arguments.rays);
+  if (!problem.reaches_section()) {
+    throw std::invalid_argument(
+        to_string(method) + " needs a transit start point, but the linear trace is empty (" +
+        problem.linear_trace(8).reason +
+        "); `escape boundary --method linear` reports the empty trace as a result");
+  }
+  if (method == BoundaryMethod::kBisection) {
+    const NeckReach xi = problem.neck_reach();
+    if (xi.crosses()) {
+      context.err << "escape: warning: the section crosses the saddle's dividing surface xi = 0 "
+                     "(xi from "
+                  << format_number(xi.min) << " to " << format_number(xi.max)
+                  << " on the linear trace): its orbits start on both sides of the neck and a "
+                     "transit either way counts\n";
+    }
+    BisectionOptions options;
+    options.rays = arguments.rays;
+    options.tolerance = arguments.tolerance;
+    options.threads = arguments.threads;
+    options.neck.time_limit = arguments.time_limit.value_or(0.0);  // 0: the library's default
+    if (arguments.neck_width) {
+      if (!(*arguments.neck_width > xi.extent())) {
+        throw std::invalid_argument(
+            "--neck-width " + format_number(*arguments.neck_width) +
+            " does not contain the section: the neck coordinate reaches |xi| = " +
+            format_number(xi.extent()) + " on the linear trace (the default half width is " +
+            format_number(TransitProblem::kNeckWidthFactor * xi.extent()) + ")");
+      }
+      options.neck.half_width = *arguments.neck_width;
+    } else if (!(xi.extent() > 0.0)) {
       throw std::invalid_argument(
           "the section lies on the saddle's dividing surface xi = 0; give --neck-width");
     }
-    neck_options.half_width = kNeckWidthFactor * reach;
+    return bisection_boundary(problem, options);
   }
-  neck_options.time_limit = arguments.time_limit.value_or(0.0);  // 0: the library's default
-  const NeckClassifier neck(system, setup.saddle, neck_options);
-
-  BisectionOptions options;
-  options.rays = arguments.rays;
-  options.tolerance = arguments.tolerance;
+  if (method == BoundaryMethod::kManifold) {
+    ManifoldBoundaryOptions options;
+    options.points = arguments.rays;
+    options.tolerance = arguments.tolerance;
+    options.time_limit = arguments.time_limit.value_or(0.0);  // 0: the library's default
+    options.threads = arguments.threads;
+    return stable_manifold_boundary(problem, options);
+  }
+  NonlinearEllipsoidOptions options;
+  options.time_limit = arguments.time_limit.value_or(0.0);
   options.threads = arguments.threads;
-  const BisectionBoundary boundary = bisection_boundary(section, neck, trace.ellipse, options);
-  const BisectionSummary& summary = boundary.summary;
-  const Curve points = boundary.points();
-  if (points.size() < 3) {
-    std::string message("bisection found only ");
-    message += format_number(points.size());
-    message += " of ";
-    message += format_number(summary.rays);
-    message += " boundary points";
-    for (const BisectionRay& ray : boundary.rays) {
-      if (!ray.ok) {
-        message += "; first failure (ray at angle " + format_number(ray.angle) + "): ";
-        message += ray.failure;
-        break;
-      }
-    }
-    throw std::runtime_error(message);
-  }
-  if (summary.rays_failed > 0) {
-    context.err << "escape: warning: " << summary.rays_failed << " of " << summary.rays
-                << " rays failed (" << summary.undecided
-                << " undecided orbits); their points are left out"
-                << (format == TraceFormat::kJson ? " (see failed_rays)" : "") << "\n";
-  }
-  if (format == TraceFormat::kCsv) {
-    require_finite_output(json_points(points), setup.energy);
-    write_points_csv(context.out, setup.section, points);
-    return kExitSuccess;
-  }
-
-  Json out = Json{{"method", to_string(BoundaryMethod::kBisection)}};
-  out.update(transition_header_json(setup));
-  out["neck"] = Json{{"half_width", neck.half_width()}, {"time_limit", neck.time_limit()}};
-  out["points"] = json_points(points);
-  out["summary"] = Json{
-      {"rays", summary.rays},
-      {"rays_ok", summary.rays_ok},
-      {"rays_failed", summary.rays_failed},
-      {"integrations", summary.integrations},
-      {"undecided", summary.undecided},
-      {"wall_time", summary.wall_seconds},
-      {"threads", summary.threads},
-      {"tolerance", summary.tolerance},
-  };
-  Json failed = Json::array();
-  for (const BisectionRay& ray : boundary.rays) {
-    if (!ray.ok) failed.push_back(Json{{"angle", ray.angle}, {"reason", ray.failure}});
-  }
-  out["failed_rays"] = std::move(failed);
-  out["linear_trace"] = json_linear_trace(trace);
-  out["comparison"] = json_comparison_with_linear(points, trace.ellipse);
-  require_finite_output(out, setup.energy);
-  write_json(context.out, out, style);
-  return kExitSuccess;
+  return nonlinear_ellipsoid_boundary(problem, arguments.rays, options);
 }
 
-int write_manifold(const CommandContext& context, const TransitionSetup& setup,
-                   const BoundaryArguments& arguments, TraceFormat format, JsonStyle style) {
-  const SectionTrace trace = nonempty_trace(setup, arguments, BoundaryMethod::kManifold);
-  const DynamicalSystem& system = *setup.model.system;
-  const EnergySection section(system, setup.saddle, setup.section, setup.energy, setup.energy_mode);
-  ManifoldBoundaryOptions options;
-  options.points = arguments.rays;
-  options.tolerance = arguments.tolerance;
-  options.time_limit = arguments.time_limit.value_or(0.0);  // 0: the library's default
-  options.threads = arguments.threads;
-  const ManifoldBoundary boundary =
-      stable_manifold_boundary(system, setup.saddle, section, trace.ellipse, options);
-  const ManifoldBoundarySummary& summary = boundary.summary;
-  const Curve points = boundary.curve();
-  const int failed = summary.points - summary.points_ok;
-  if (points.size() < 3) {
-    std::string message("the stable-manifold continuation found only ");
-    message += format_number(points.size());
-    message += " of ";
-    message += format_number(summary.points);
-    message += " boundary points (" + summary.trace_stop + ")";
-    for (const ManifoldBoundaryPoint& point : boundary.points) {
-      if (!point.ok) {
-        message += "; first failure (ray at angle " + format_number(point.angle) + "): ";
-        message += point.failure;
-        break;
-      }
-    }
-    throw std::runtime_error(message);
-  }
-  if (failed > 0) {
-    context.err << "escape: warning: " << failed << " of " << summary.points
-                << " rays failed; their points are left out"
-                << (format == TraceFormat::kJson ? " (see failed_rays)" : "") << "\n";
-  }
+int write_boundary(const CommandContext& context, const TransitionSetup& setup,
+                   BoundaryMethod method, const BoundaryArguments& arguments, TraceFormat format,
+                   JsonStyle style) {
+  const TransitBoundary b = compute(context, setup, method, arguments);
+  const bool linear = method == BoundaryMethod::kLinear;
+  if (!linear) check_points(context, b, format);
+  // The ellipsoid's meridians are not rays: its curve is its points by angle.
+  const Curve points = method == BoundaryMethod::kEllipsoid ? b.ordered_curve() : b.curve();
   if (format == TraceFormat::kCsv) {
-    require_finite_output(json_points(points), setup.energy);
-    write_points_csv(context.out, setup.section, points);
+    if (linear && b.stop == BoundaryStop::kEmpty) {
+      context.err << "escape: note: empty trace: " << b.message << "\n";
+    }
+    require_finite_output(json_points(points), setup.energy());
+    write_points_csv(context.out, setup.section(), points);
     return kExitSuccess;
   }
-
-  Json out = Json{{"method", to_string(BoundaryMethod::kManifold)}};
+  Json out = Json{{"method", to_string(method)}};
   out.update(transition_header_json(setup));
-  out["points"] = json_points(points);
-  out["summary"] = Json{
-      {"rays", summary.points},
-      {"rays_ok", summary.points_ok},
-      {"rays_failed", failed},
-      {"integrations", summary.integrations},
-      {"undecided", 0},
-      {"wall_time", summary.wall_seconds},
-      {"threads", summary.threads},
-      {"tolerance", summary.tolerance},
-      {"newton_iterations", summary.newton_iterations},
-      {"closed", summary.closed},
-      {"forward_time", summary.forward_time},
-      {"start", Json{{"azimuth", summary.start_azimuth},
-                     {"scale", summary.start_scale},
-                     {"linear_azimuth", summary.linear_azimuth},
-                     {"shots", summary.start_iterations},
-                     {"azimuths_tried", summary.start_attempts}}},
-      {"trace", Json{{"steps", summary.trace_steps},
-                     {"rejected", summary.trace_rejected},
-                     {"stop", summary.trace_stop}}},
-      {"refinement", Json{{"refined", summary.refined},
-                          {"forward_flights", summary.refinement_integrations},
-                          {"max_correction", summary.max_refinement}}},
-  };
-  Json failed_rays = Json::array();
-  for (const ManifoldBoundaryPoint& point : boundary.points) {
-    if (!point.ok) failed_rays.push_back(Json{{"angle", point.angle}, {"reason", point.failure}});
+  if (b.bisection) {
+    out["neck"] =
+        Json{{"half_width", b.bisection->neck_half_width}, {"time_limit", b.bisection->time_limit}};
   }
-  out["failed_rays"] = std::move(failed_rays);
-  out["linear_trace"] = json_linear_trace(trace);
-  out["comparison"] = json_comparison_with_linear(points, trace.ellipse);
-  require_finite_output(out, setup.energy);
+  out["points"] = json_points(points);
+  out["summary"] = json_summary(b, arguments.rays);
+  Json failed = Json::array();
+  for (const BoundaryPoint& p : b.points) {
+    if (!p.ok) failed.push_back(Json{{"angle", p.angle}, {"reason", p.failure}});
+  }
+  out["failed_rays"] = std::move(failed);
+  out["linear_trace"] = json_linear_trace(setup.problem);
+  if (!linear) out["comparison"] = json_comparison_with_linear(points, setup.problem.reference());
+  require_finite_output(out, setup.energy());
   write_json(context.out, out, style);
   return kExitSuccess;
 }
@@ -460,13 +370,7 @@ int run_boundary(const CommandContext& context) {
   validate_boundary_arguments(boundary, *vm);
 
   const TransitionSetup setup = setup_transition(model, energy, section);
-  if (method == BoundaryMethod::kLinear) {
-    return write_linear(context, setup, boundary, format, output.style());
-  }
-  if (method == BoundaryMethod::kManifold) {
-    return write_manifold(context, setup, boundary, format, output.style());
-  }
-  return write_bisection(context, setup, boundary, format, output.style());
+  return write_boundary(context, setup, method, boundary, format, output.style());
 }
 
 }  // namespace escape::cli

@@ -78,18 +78,13 @@ po::options_description trace_output_options(TraceOutputArguments& arguments) {
 
 TransitionSetup setup_transition(const ModelArguments& model, const EnergyArguments& energy,
                                  const SectionArguments& section) {
-  TransitionSetup setup;
-  setup.energy_mode = parse_energy_mode_option(energy.mode);
+  const EnergyMode mode = parse_energy_mode_option(energy.mode);
   validate_energy(energy.energy);
-  setup.energy = energy.energy;
-  setup.model = setup_model(model);
-  const DynamicalSystem& system = *setup.model.system;
-  setup.saddle = analyze_saddle(system, setup.model.equilibrium.guess);
-  setup.saddle_hamiltonian = system.hamiltonian(setup.saddle.state());
-  setup.section =
-      parse_section(section.section, setup.model.entry->coordinate_names, setup.saddle.state());
-  setup.boundary.emplace(setup.saddle.linearization, setup.saddle.normal_form, setup.energy);
-  return setup;
+  ModelSetup selected = setup_model(model);
+  TransitProblem problem =
+      make_transit_problem(std::move(selected.system), *selected.entry, selected.equilibrium.guess,
+                           section.section, energy.energy, mode);
+  return TransitionSetup{std::move(selected), std::move(problem)};
 }
 
 Json json_ellipse(const Ellipse2& ellipse) {
@@ -111,23 +106,23 @@ Json json_points(const std::vector<Eigen::Vector2d>& points) {
 
 Json transition_header_json(const TransitionSetup& setup) {
   const ModelEntry& entry = *setup.model.entry;
-  const SectionPlane& section = setup.section;
+  const SectionPlane& section = setup.section();
   Json out = Json::object();
   out["model"] = entry.name;
   out["parameters"] = json_parameters(setup.model.values);
   out["equilibrium"] = Json{
       {"name", setup.model.equilibrium.name},
       {"coordinates", entry.coordinate_names},
-      {"state", json_matrix(setup.saddle.state())},
+      {"state", json_matrix(setup.saddle().state())},
   };
-  out["energy"] = setup.energy;
-  out["energy_mode"] = to_string(setup.energy_mode);
-  out["kind"] = to_string(setup.boundary->kind());
+  out["energy"] = setup.energy();
+  out["energy_mode"] = to_string(setup.problem.energy_mode());
+  out["kind"] = to_string(setup.problem.linear().kind());
   const auto coordinate = static_cast<std::size_t>(section.coordinate);
   out["section"] = Json{
       {"spec", section.spec},
       {"coordinate", entry.coordinate_names.at(coordinate)},
-      {"value", setup.saddle.state()[section.coordinate] + section.displacement},
+      {"value", setup.saddle().state()[section.coordinate] + section.displacement},
       {"displacement", section.displacement},
       {"free_coordinates", section.free_names},
   };
@@ -167,13 +162,14 @@ Json json_region(const ConfigurationRegion& region) {
 }
 
 Json json_configuration(const TransitionSetup& setup, int points) {
-  const LinearTransitionBoundary& boundary = *setup.boundary;
+  const LinearTransitionBoundary& boundary = setup.problem.linear();
   const std::vector<std::string>& names = setup.model.entry->coordinate_names;
   Json out = Json{{"coordinates", Json::array({"d" + names.at(0), "d" + names.at(1)})}};
   out.update(json_region(configuration_region(boundary)));
   if (boundary.kind() == BoundaryKind::kTube) {
-    const LinearTransitionBoundary unstable(setup.saddle.linearization, setup.saddle.normal_form,
-                                            setup.energy, TubeBranch::kUnstable);
+    const LinearTransitionBoundary unstable(setup.saddle().linearization,
+                                            setup.saddle().normal_form, setup.energy(),
+                                            TubeBranch::kUnstable);
     out["unstable_strip"] = json_region(configuration_region(unstable));
     out["periodic_orbit"] = json_points(periodic_orbit_projection(boundary, points));
   }
@@ -197,7 +193,7 @@ std::optional<std::string> first_non_finite(const Json& value, const std::string
     }
   } else if (value.is_array()) {
     for (std::size_t i = 0; i < value.size(); ++i) {
-      if (auto found = first_non_finite(value[i], path + "[" + std::to_string(i) + "]")) {
+      if (auto found = first_non_finite(value[i], path + "[" + format_number(i) + "]")) {
         return found;
       }
     }

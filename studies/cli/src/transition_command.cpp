@@ -21,23 +21,23 @@ int run_transition(const CommandContext& context) {
   validate_points(section.points);
 
   const TransitionSetup setup = setup_transition(model, energy, section);
-  const SectionTrace trace = setup.boundary->trace(setup.section, section.points);
+  const SectionTrace trace = setup.problem.linear_trace(section.points);
 
   if (format == TraceFormat::kCsv) {
     if (trace.empty) {
       context.err << "escape: note: empty trace: " << trace.reason << "\n";
     }
-    require_finite_output(json_points(trace.points), setup.energy);
-    write_trace_csv(context.out, setup.section, trace);
+    require_finite_output(json_points(trace.points), setup.energy());
+    write_trace_csv(context.out, setup.section(), trace);
     return kExitSuccess;
   }
   Json out = transition_header_json(setup);
   out["trace"] = json_trace(trace);
   out["configuration"] = json_configuration(setup, section.points);
-  out["lambda"] = setup.saddle.normal_form.lambda;
-  out["omega_p"] = setup.saddle.normal_form.omega_p;
-  out["coupled"] = setup.saddle.normal_form.coupled;
-  require_finite_output(out, setup.energy);
+  out["lambda"] = setup.saddle().normal_form.lambda;
+  out["omega_p"] = setup.saddle().normal_form.omega_p;
+  out["coupled"] = setup.saddle().normal_form.coupled;
+  require_finite_output(out, setup.energy());
   write_json(context.out, out, output.style());
   return kExitSuccess;
 }

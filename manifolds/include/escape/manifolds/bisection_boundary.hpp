@@ -2,7 +2,7 @@
 // The nonlinear boundary of transit orbits on a section at fixed initial energy, by
 // bisection along rays (Zhong & Ross, section 4.3; Zhong, Virgin & Ross 2018).
 //
-// Rays leave a transit point (by default the centre of a reference ellipse, normally the
+// Rays leave a transit point (by default the centre of the problem's reference ellipse, its
 // linear trace) in the reference ellipse's normalized coordinates, where the linear trace
 // is the unit circle: point(theta, r) = centre + shape^(-1/2) (r cos theta, r sin theta)
 // (see boundary_comparison.hpp). Along each ray a transit / non-transit bracket is found
@@ -24,15 +24,18 @@
 // `undecided_retries` > 0: then it is classified again with the time limit multiplied by 4,
 // up to that many times. Off by default: with the default limit 60 / lambda an orbit is
 // undecided only within ~exp(-60) of the boundary, and a shorter limit is the caller's
-// explicit choice (e.g. `escape boundary --time-limit`).
+// explicit choice (e.g. `escape boundary --time-limit`). Orbits are classified by a neck
+// classifier whose bounding sections contain the section (TransitProblem::neck), unless the
+// options give the neck.
 
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "escape/core/ellipse.hpp"
-#include "escape/manifolds/energy_section.hpp"
 #include "escape/manifolds/neck_classifier.hpp"
+#include "escape/manifolds/transit_boundary.hpp"
+#include "escape/manifolds/transit_problem.hpp"
 
 namespace escape {
 
@@ -54,21 +57,12 @@ struct BisectionOptions {
   int undecided_retries = 0;  // re-classifications with a 4x longer time limit
   // Transit point to start from; default the reference ellipse's centre.
   std::optional<Eigen::Vector2d> center;
+  // The neck: neck.half_width > 0 sets it; 0, neck_factor x the largest |xi| on the linear
+  // trace (TransitProblem::neck). neck.time_limit 0: 60 / lambda.
+  NeckOptions neck = NeckOptions{0.0, 0.0, NeckOptions::DefaultFlow()};
+  double neck_factor = TransitProblem::kNeckWidthFactor;
 
   bool IsValid(std::string* error) const;
-};
-
-struct BisectionRay {
-  double angle = 0.0;
-  bool ok = false;
-  std::string failure;                              // why the ray has no boundary point
-  Eigen::Vector2d point = Eigen::Vector2d::Zero();  // (u, v) on the boundary (transit side)
-  State state = State::Zero();                      // the boundary state on the transit side
-  double radius = 0.0;                              // in reference units
-  double bracket = 0.0;                             // final bracket width in reference units
-  int integrations = 0;
-  int undecided = 0;  // orbits still undecided after all retries (then the ray failed)
-  int retries = 0;    // re-classifications of undecided orbits with a longer time limit
 };
 
 struct BisectionSummary {
@@ -87,18 +81,25 @@ struct BisectionSummary {
   std::string BriefReport() const;
 };
 
-struct BisectionBoundary {
-  std::vector<BisectionRay> rays;
-  BisectionSummary summary;
-
-  // The boundary points of the successful rays, in ray order.
-  std::vector<Eigen::Vector2d> points() const;
+// Per ray, beside its BoundaryPoint: the final bracket width (reference units) and the
+// orbits that stayed undecided or were retried.
+struct BisectionRay {
+  double bracket = 0.0;
+  int undecided = 0;  // orbits still undecided after all retries (then the ray failed)
+  int retries = 0;    // re-classifications of undecided orbits with a longer time limit
 };
 
-// Throws std::invalid_argument for invalid options or when the start point is not a
-// transit (the message says what it is instead).
-BisectionBoundary bisection_boundary(const EnergySection& section, const NeckClassifier& neck,
-                                     const Ellipse2& reference,
-                                     const BisectionOptions& options = {});
+struct BisectionDetails {
+  BisectionSummary summary;
+  std::vector<BisectionRay> rays;  // one per point of the boundary
+  double neck_half_width = 0.0;
+  double time_limit = 0.0;
+};
+
+// The boundary (method kBisection, details in `bisection`). Throws std::invalid_argument for
+// invalid options, an empty linear trace (no reference), a neck that does not contain the
+// section, or a start point that is not a transit (the message says what it is instead).
+TransitBoundary bisection_boundary(const TransitProblem& problem,
+                                   const BisectionOptions& options = {});
 
 }  // namespace escape

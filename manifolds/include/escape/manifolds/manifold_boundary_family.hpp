@@ -15,8 +15,8 @@
 //     parameter at which the boundary on the section stops existing (for the method: the
 //     transit region vanishes, or its linear reference does first; the reason says which).
 //
-// The builder makes the problem (system, saddle, section, energy) of one parameter value;
-// the reference of each member's rays is its own linear trace.
+// The builder makes the transit problem of one parameter value; the reference of each
+// member's rays is its own linear trace.
 
 #include <functional>
 #include <limits>
@@ -24,26 +24,15 @@
 #include <string>
 #include <vector>
 
-#include "escape/core/dynamical_system.hpp"
-#include "escape/core/saddle.hpp"
-#include "escape/core/section.hpp"
-#include "escape/core/transition_boundary.hpp"
-#include "escape/manifolds/energy_section.hpp"
 #include "escape/manifolds/stable_manifold_boundary.hpp"
+#include "escape/manifolds/transit_boundary.hpp"
+#include "escape/manifolds/transit_problem.hpp"
 
 namespace escape {
 
-struct ManifoldFamilyProblem {
-  std::unique_ptr<DynamicalSystem> system;
-  Saddle saddle;
-  SectionPlane plane;
-  double energy = 0.0;  // h
-  EnergyMode mode = EnergyMode::kFull;
-};
-
 // Builds the problem at one parameter value; may throw std::invalid_argument (reported as
 // that member's failure).
-using ManifoldFamilyBuilder = std::function<ManifoldFamilyProblem(double parameter)>;
+using ManifoldFamilyBuilder = std::function<TransitProblem(double parameter)>;
 
 struct ManifoldFamilyOptions {
   ManifoldBoundaryOptions boundary;
@@ -52,7 +41,6 @@ struct ManifoldFamilyOptions {
   double beyond = std::numeric_limits<double>::quiet_NaN();
   double min_step = 1e-4;  // absolute, in the parameter
   int max_members = 400;   // accepted and failed attempts together
-  int linear_trace_points = 256;
 
   bool IsValid(std::string* error) const;
 };
@@ -65,15 +53,28 @@ struct ManifoldFamilyMember {
   // Area inside the boundary, in section coordinates: the trapezoidal rule of r^2 / 2 over
   // the equally spaced rays (spectrally accurate for a smooth star-shaped curve).
   double area = 0.0;
-  ManifoldBoundary boundary;
+  TransitBoundary boundary;  // method kManifold
 };
+
+// Why the family ended.
+enum class ManifoldFamilyStop {
+  kCompleted,          // every requested member, and no `beyond`
+  kReachedBeyond,      // continued to `beyond` without a failure
+  kBoundaryEnds,       // past the requested members, a failure bracketed to min_step
+  kStoppedShort,       // a requested member could not be reached (bracketed to min_step)
+  kFirstMemberFailed,  // nothing to continue from
+  kMaxMembers,         // max_members attempts
+};
+
+std::string to_string(ManifoldFamilyStop stop);
 
 struct ManifoldFamilySummary {
   int members = 0;          // accepted
   int failed_attempts = 0;  // members that failed (steps halved)
   int warm_starts = 0;      // members whose start came from the previous members
   bool completed = false;   // every requested parameter has a member
-  std::string stop;         // why the continuation ended
+  ManifoldFamilyStop stop = ManifoldFamilyStop::kFirstMemberFailed;
+  std::string message;  // why the continuation ended, in words
   // With `beyond`: the last parameter with a boundary and the first without (bracket of
   // width <= min_step), and that failure's reason.
   double last_ok = std::numeric_limits<double>::quiet_NaN();

@@ -2,10 +2,8 @@
 // Nonlinear transit through the neck of a saddle, decided by where the orbit leaves it.
 //
 // The neck is bounded by two sections {xi = -w} (left) and {xi = +w} (right) of the
-// saddle's own neck coordinate xi(z) = l . (z - z*), where l = (row q1 - row p1) of C^-1
-// scaled so that d xi / d q_neck = 1: xi is the paper's q1 - p1 (proportional to qbar1 for
-// the stationary ball) and follows a tilted neck (rotating frames, shifted equilibria,
-// imperfect arches). An orbit started inside the neck on the left (xi < 0) transits to the
+// saddle's own neck coordinate xi (neck_coordinate.hpp). An orbit started inside the neck on
+// the left (xi < 0) transits to the
 // right if, integrated forward, it leaves through the right section; it does not transit
 // if it comes back through the left one. Orbits that do neither within the time limit, or
 // whose integration fails, are undecided — counted and reported, never guessed.
@@ -16,6 +14,7 @@
 #include "escape/core/dynamical_system.hpp"
 #include "escape/core/flow.hpp"
 #include "escape/core/saddle.hpp"
+#include "escape/manifolds/neck_coordinate.hpp"
 
 namespace escape {
 
@@ -50,7 +49,7 @@ class NeckClassifier {
   // Throws std::invalid_argument for invalid options.
   NeckClassifier(const DynamicalSystem& system, const Saddle& saddle, const NeckOptions& options);
 
-  double neck_coordinate(const State& z) const { return functional_.dot(z - equilibrium_); }
+  double neck_coordinate(const State& z) const { return xi_(z); }
   double half_width() const { return options_.half_width; }
   double time_limit() const { return time_limit_; }
   // The saddle's real eigenvalue lambda: near the boundary an orbit leaves the neck
@@ -73,8 +72,7 @@ class NeckClassifier {
 
  private:
   const DynamicalSystem& system_;
-  State equilibrium_;
-  State functional_;
+  NeckCoordinate xi_;
   NeckOptions options_;
   double time_limit_;
   double lambda_;
@@ -84,8 +82,8 @@ class NeckClassifier {
 // Neck options whose bounding sections contain a section's linear trace: half width =
 // factor x the largest |xi| over the trace's states (displacements from the saddle), so
 // that orbits starting on the section begin inside the neck. Throws std::invalid_argument
-// for an empty trace or a factor <= 1.
-NeckOptions neck_containing(const DynamicalSystem& system, const Saddle& saddle,
-                            const std::vector<State>& trace_states, double factor = 5.0);
+// for an empty trace, a trace on xi = 0 or a factor <= 1.
+NeckOptions neck_containing(const Saddle& saddle, const std::vector<State>& trace_states,
+                            double factor = 5.0);
 
 }  // namespace escape

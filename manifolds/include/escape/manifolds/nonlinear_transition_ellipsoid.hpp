@@ -34,11 +34,15 @@
 // trace() needs no parametrization: on each meridian it cuts the section between two
 // bracketing orbits, with the chord between their (exact) surface points.
 //
+// The start surface is the chart of the stable subspace (stable_subspace_chart.hpp), as for
+// the stable-manifold boundary.
+//
 //   NonlinearTransitionEllipsoid ellipsoid(system, saddle, /*energy=*/0.01);
 //   EllipsoidSurface s = ellipsoid.surface(25, 48);       // W^s ∩ {E = h} on a grid
-//   EllipsoidTrace t = ellipsoid.trace(plane, 128);       // its cut by the section
+//   TransitBoundary t = ellipsoid.trace(plane, 128);      // its cut by the section
 //   EllipsoidReach r = ellipsoid.reach(0, -1);            // min of x on it: the section
 //                                                         // {x = c} is cut iff c > r.value
+//   TransitBoundary b = nonlinear_ellipsoid_boundary(problem, 128);  // the same, one call
 
 #include <Eigen/Core>
 #include <optional>
@@ -51,6 +55,9 @@
 #include "escape/core/saddle.hpp"
 #include "escape/core/section.hpp"
 #include "escape/manifolds/energy_section.hpp"
+#include "escape/manifolds/stable_subspace_chart.hpp"
+#include "escape/manifolds/transit_boundary.hpp"
+#include "escape/manifolds/transit_problem.hpp"
 
 namespace escape {
 
@@ -119,13 +126,10 @@ struct EllipsoidSurface {
   }
 };
 
-struct EllipsoidTracePoint {
+// Per meridian, beside its BoundaryPoint: where on the meridian the section was cut.
+struct EllipsoidMeridian {
   double azimuth = 0.0;  // b, in the frame whose pole is normal to the section
   double polar = 0.0;    // the latitude a found on this meridian
-  bool ok = false;
-  std::string failure;
-  Eigen::Vector2d point = Eigen::Vector2d::Zero();  // (u, v) on the section
-  State state = State::Zero();                      // P(a, b) on the section
   double flight_time = 0.0;
   int iterations = 0;             // backward flights on this meridian
   double section_residual = 0.0;  // z_i(P) - c
@@ -147,17 +151,9 @@ struct EllipsoidTraceSummary {
   std::string BriefReport() const;
 };
 
-struct EllipsoidTrace {
-  // No meridian reaches the section: no transit orbit of energy h crosses it.
-  bool empty = true;
-  std::string reason;
-  std::vector<EllipsoidTracePoint> points;  // at azimuths 2 pi k / points
+struct EllipsoidDetails {
   EllipsoidTraceSummary summary;
-
-  std::vector<Eigen::Vector2d> curve() const;  // (u, v) of the points found, meridian order
-  // The points found, ordered by their angle around the reference's centre in its
-  // normalized coordinates (those of bisection_boundary.hpp's rays): the closed curve.
-  std::vector<Eigen::Vector2d> ordered_curve(const Ellipse2& reference) const;
+  std::vector<EllipsoidMeridian> meridians;  // one per point of the boundary
 };
 
 // The largest distance, in the reference's normalized coordinates, from `points` (u, v) to
@@ -204,9 +200,12 @@ class NonlinearTransitionEllipsoid {
   EllipsoidPoint point(double polar, double azimuth) const;
   // Throws std::invalid_argument unless rows >= 3 and columns >= 3.
   EllipsoidSurface surface(int rows, int columns) const;
-  // The trace on the section (`points` meridians). Throws std::invalid_argument if
-  // points < 3.
-  EllipsoidTrace trace(const SectionPlane& plane, int points) const;
+  // The trace on the section (`points` meridians at azimuths 2 pi k / points; method
+  // kEllipsoid, details in `ellipsoid`; kEmpty where no meridian reaches the section). Its
+  // points' directions are taken about the origin of the section's free coordinates (the
+  // saddle); place_on_rays puts them on the rays of a reference. Throws
+  // std::invalid_argument if points < 3.
+  TransitBoundary trace(const SectionPlane& plane, int points) const;
   // The extreme of z_i (i a position or momentum index 0..3) over W^s ∩ {E = h}, by Newton
   // with finite-difference derivatives on a chart around the linear extreme. Reliable only
   // where the parametrization is not scrambled near that point: otherwise Newton can stop
@@ -216,11 +215,8 @@ class NonlinearTransitionEllipsoid {
   EllipsoidReach reach(int coordinate, int direction) const;
 
  private:
-  struct Frame {
-    Eigen::Vector3d pole, e1, e2;
-    double pole_extent = 0.0;  // max of z_i - z*_i on L(h): at the pole
-  };
-  Frame frame(int coordinate) const;
+  using Frame = StableSubspaceChart::Frame;
+  Frame frame(int coordinate) const { return chart_.frame(coordinate); }
   EllipsoidPoint shoot(const Frame& f, double polar, double azimuth) const;
   EllipsoidPoint shoot_direction(const Eigen::Vector3d& y) const;
 
@@ -231,10 +227,13 @@ class NonlinearTransitionEllipsoid {
   double saddle_energy_ = 0.0;
   double tau_ = 0.0;
   double time_limit_ = 0.0;
-  Eigen::Matrix<double, 4, 3> to_linear_;    // unit sphere y -> q on L(h)
-  Eigen::Matrix<double, 4, 3> to_start_;     // unit sphere y -> exp(A tau) q
-  Eigen::Matrix<double, 3, 4> from_linear_;  // E^s component of dz -> y
+  StableSubspaceChart chart_;
   Frame frame_;
 };
+
+// The nonlinear transition ellipsoid of the problem (its energy and energy mode) cut by the
+// problem's section in `points` meridians, on the rays of the problem's reference.
+TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblem& problem, int points,
+                                             NonlinearEllipsoidOptions options = {});
 
 }  // namespace escape

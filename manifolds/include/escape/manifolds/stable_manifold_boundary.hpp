@@ -40,6 +40,9 @@
 // then Newton on
 //   r1 = E(P) - h,  r2 = angle(w(P)) - theta_k   (w: normalized reference coordinates).
 //
+// The start surface is the chart of the stable subspace (stable_subspace_chart.hpp) that the
+// nonlinear transition ellipsoid uses too.
+//
 // Why this start surface: a sigma is off the true W^s by O(|sigma - z*|^3) (O(^2) with
 // start_order = 1), and the backward flight contracts that error by exp(-beta1 T), T the
 // flight to the first crossing, while the parametrization only slides along W^s. A tiny sphere
@@ -67,7 +70,8 @@
 #include "escape/core/ellipse.hpp"
 #include "escape/core/flow.hpp"
 #include "escape/core/saddle.hpp"
-#include "escape/manifolds/energy_section.hpp"
+#include "escape/manifolds/transit_boundary.hpp"
+#include "escape/manifolds/transit_problem.hpp"
 
 namespace escape {
 
@@ -118,15 +122,22 @@ struct ManifoldBoundaryOptions {
   bool IsValid(std::string* error) const;
 };
 
-struct ManifoldBoundaryPoint {
-  double angle = 0.0;  // theta, of the ray from the linear trace's centre
-  bool ok = false;
-  std::string failure;
-  Eigen::Vector2d point = Eigen::Vector2d::Zero();  // (u, v) on the section
-  State state = State::Zero();
+// Why the trace of r1 = 0 stopped.
+enum class ManifoldTraceStop {
+  kClosed,        // its image covered every angle about the reference centre
+  kNoStart,       // the scalar Newton iteration in s found no start point
+  kImageStands,   // the image does not move along the curve at the start
+  kMaxSteps,      // max_trace_steps reached
+  kStepTooSmall,  // the step fell below its minimum
+};
+
+std::string to_string(ManifoldTraceStop stop);
+
+// Per ray, beside its BoundaryPoint: the unknowns and residuals of its Newton iteration.
+struct ManifoldRay {
   double azimuth = 0.0;       // b
   double scale = 1.0;         // s
-  double flight_time = 0.0;   // backward, from the sphere to the section
+  double flight_time = 0.0;   // backward, from the start surface to the section
   int newton_iterations = 0;  // of the ray correction
   double energy_residual = 0.0;
   double angle_residual = 0.0;
@@ -168,24 +179,23 @@ struct ManifoldBoundarySummary {
   // Trace: accepted and rejected pseudo-arclength steps, and why it stopped.
   int trace_steps = 0;
   int trace_rejected = 0;
-  std::string trace_stop;
-  bool closed = false;  // the trace went once around and every ray converged
-  int threads = 1;      // used by the rays
+  ManifoldTraceStop trace_stop = ManifoldTraceStop::kNoStart;
+  std::string trace_message;  // the stop in words, with its numbers
+  bool closed = false;        // the trace went once around and every ray converged
+  int threads = 1;            // used by the rays
   double wall_seconds = 0.0;
 
   std::string BriefReport() const;
 };
 
-struct ManifoldBoundary {
-  std::vector<ManifoldBoundaryPoint> points;
+struct ManifoldDetails {
   ManifoldBoundarySummary summary;
-
-  std::vector<Eigen::Vector2d> curve() const;
+  std::vector<ManifoldRay> points;  // one per point of the boundary
 };
 
-// Throws std::invalid_argument for invalid options or a saddle without damping.
-ManifoldBoundary stable_manifold_boundary(const DynamicalSystem& system, const Saddle& saddle,
-                                          const EnergySection& section, const Ellipse2& reference,
-                                          const ManifoldBoundaryOptions& options = {});
+// The boundary (method kManifold, details in `manifold`). Throws std::invalid_argument for
+// invalid options, a saddle without damping, or an empty linear trace (no reference).
+TransitBoundary stable_manifold_boundary(const TransitProblem& problem,
+                                         const ManifoldBoundaryOptions& options = {});
 
 }  // namespace escape

@@ -24,6 +24,7 @@
 #include "escape/core/section.hpp"
 #include "escape/core/transition_boundary.hpp"
 #include "escape/manifolds/energy_section.hpp"  // EnergyMode, to_string(EnergyMode)
+#include "escape/manifolds/transit_problem.hpp"
 
 namespace escape::cli {
 
@@ -74,16 +75,16 @@ struct TraceOutputArguments {
 
 po::options_description trace_output_options(TraceOutputArguments& arguments);
 
-// Everything between the command line and a trace. The boundary is the stable one
+// Everything between the command line and a trace: the model as selected (its system moved
+// into the problem) and the transit problem, whose linear boundary is the stable one
 // (transition tube or ellipsoid) at H2 = energy.
 struct TransitionSetup {
   ModelSetup model;
-  Saddle saddle;  // equilibrium, linearization, normal form
-  double energy = 0.0;
-  EnergyMode energy_mode = EnergyMode::kFull;
-  double saddle_hamiltonian = 0.0;  // H(z_saddle), the reference of EnergyMode::kFull
-  SectionPlane section;
-  std::optional<LinearTransitionBoundary> boundary;  // always set by setup_transition
+  TransitProblem problem;
+
+  const Saddle& saddle() const { return problem.saddle(); }
+  const SectionPlane& section() const { return problem.section(); }
+  double energy() const { return problem.energy(); }
 };
 
 // Validates the energy and its mode first (before any solve), then solves, linearizes,
