@@ -76,6 +76,7 @@ CorrectionResult CeresCorrector::correct(const ContinuationProblem& problem,
   // Evaluated here first so that a problem returning the wrong sizes throws outside Ceres.
   const detail::Evaluation first = detail::evaluate(problem, guess, /*with_jacobian=*/true);
   if (!first.ok) {
+    result.stop = CorrectionStop::kEvaluationFailed;
     result.message = first.failure + " at the guess";
     return result;
   }
@@ -109,6 +110,7 @@ CorrectionResult CeresCorrector::correct(const ContinuationProblem& problem,
 
   const detail::Evaluation last = detail::evaluate(problem, result.solution, false);
   if (!last.ok) {
+    result.stop = CorrectionStop::kEvaluationFailed;
     result.message = last.failure + " after Ceres (" + summary.message + ")";
     return result;
   }
@@ -116,8 +118,10 @@ CorrectionResult CeresCorrector::correct(const ContinuationProblem& problem,
   const double c = std::abs(constraint.normal.dot(result.solution - constraint.anchor));
   const double constraint_tolerance =
       options.residual_tolerance * std::max(1.0, detail::max_abs(constraint.anchor));
-  result.converged = result.residual <= options.residual_tolerance && c <= constraint_tolerance;
-  if (!result.converged) {
+  result.stop = result.residual <= options.residual_tolerance && c <= constraint_tolerance
+                    ? CorrectionStop::kConverged
+                    : CorrectionStop::kMaxIterations;
+  if (!result.converged()) {
     std::ostringstream out;
     out << "Ceres did not converge in " << result.iterations
         << " iterations (max |F| = " << result.residual << ", tolerance "

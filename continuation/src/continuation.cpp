@@ -141,7 +141,7 @@ bool BranchTracer::add_stability(Node& node) const {
 
 Trial BranchTracer::complete(const CorrectionResult& correction, const Node& from) {
   Trial trial;
-  if (!correction.converged) {
+  if (!correction.converged()) {
     trial.failure = correction.message;
     return trial;
   }
@@ -200,12 +200,12 @@ Trial BranchTracer::at_parameter(const Node& from, const Node& to, double s) {
   Vector guess = from.y + alpha * (to.y - from.y);
   guess(n_) = s;
   CorrectionResult correction = correct(guess, parameter_constraint(guess));
-  if (correction.converged) {
+  if (correction.converged()) {
     correction.solution(n_) = s;
     const detail::Evaluation e = detail::evaluate(problem_, correction.solution, false);
     correction.residual = e.ok ? detail::max_abs(e.residual) : correction.residual;
     if (!e.ok || correction.residual > options_.corrector.residual_tolerance) {
-      correction.converged = false;
+      correction.stop = e.ok ? CorrectionStop::kMaxIterations : CorrectionStop::kEvaluationFailed;
       correction.message =
           "the residual at " + parameter_text(s) + " exactly is " + format(correction.residual);
     }
@@ -359,7 +359,7 @@ Branch BranchTracer::run(const Vector& x0, double s0) {
   {
     CorrectionResult correction = correct(y0, parameter_constraint(y0));
     Trial trial;
-    if (correction.converged) {
+    if (correction.converged()) {
       correction.solution(n_) = s0;
       const detail::Evaluation e = detail::evaluate(problem_, correction.solution, true);
       if (e.ok && detail::max_abs(e.residual) <= options_.corrector.residual_tolerance) {

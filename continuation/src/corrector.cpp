@@ -24,4 +24,20 @@ bool CorrectorOptions::IsValid(std::string* error) const {
   return true;
 }
 
+std::string to_string(CorrectionStop stop) {
+  switch (stop) {
+    case CorrectionStop::kConverged:
+      return "converged";
+    case CorrectionStop::kEvaluationFailed:
+      return "evaluation failed";
+    case CorrectionStop::kSingular:
+      return "singular";
+    case CorrectionStop::kNotFinite:
+      return "not finite";
+    case CorrectionStop::kMaxIterations:
+      return "max iterations";
+  }
+  return "unknown";
+}
+
 }  // namespace escape

@@ -27,12 +27,13 @@ void check(bool valid, const std::string& what) {
   if (!valid) throw std::invalid_argument("continue_equilibrium: " + what);
 }
 
-// F(z, s) = f(z; s) with [df/dz | df/ds]; any exception of the model (a parameter out of
-// its range) makes the evaluation fail instead of ending the run.
+// F(z, s) = f(z; s) with [df/dz | df/ds]; an exception of the model (a parameter out of
+// its range) makes the evaluation fail, with its message as the reason, instead of ending
+// the run.
 ProblemFunction equilibrium_function(const SystemAtParameter& system_at, double relative_step) {
   return [&system_at, relative_step](const Eigen::VectorXd& x, double s, Eigen::VectorXd* residual,
                                      Eigen::MatrixXd* jacobian) {
-    try {
+    {
       const State z = x;
       const std::unique_ptr<DynamicalSystem> system = system_at(s);
       if (!system) return false;
@@ -66,8 +67,6 @@ ProblemFunction equilibrium_function(const SystemAtParameter& system_at, double 
             (plus->vector_field(z) - minus->vector_field(z)) / (s_plus - s_minus);
       }
       return true;
-    } catch (const std::exception&) {
-      return false;
     }
   };
 }

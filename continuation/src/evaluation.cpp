@@ -12,8 +12,13 @@ Evaluation evaluate(const ContinuationProblem& problem, const Eigen::VectorXd& y
   const Eigen::Index n = y.size() - 1;
   const Eigen::VectorXd x = y.head(n);
   const double s = y(n);
-  if (!problem.function(x, s, &e.residual, with_jacobian ? &e.jacobian : nullptr)) {
-    e.failure = "F could not be evaluated";
+  try {
+    if (!problem.function(x, s, &e.residual, with_jacobian ? &e.jacobian : nullptr)) {
+      e.failure = "F could not be evaluated";
+      return e;
+    }
+  } catch (const std::exception& error) {
+    e.failure = std::string("F could not be evaluated (") + error.what() + ")";
     return e;
   }
   if (e.residual.size() != n) {

@@ -24,19 +24,21 @@ CorrectionResult NewtonCorrector::correct(const ContinuationProblem& problem,
   for (int k = 0;; ++k) {
     const detail::Evaluation e = detail::evaluate(problem, y, /*with_jacobian=*/true);
     if (!e.ok) {
+      result.stop = CorrectionStop::kEvaluationFailed;
       result.message = e.failure + " at Newton iteration " + format_number(k);
       return result;
     }
     result.residual = detail::max_abs(e.residual);
     const double c = constraint.normal.dot(y - constraint.anchor);
     if (result.residual <= options.residual_tolerance && std::abs(c) <= constraint_tolerance) {
-      result.converged = true;
+      result.stop = CorrectionStop::kConverged;
       return result;
     }
     if (k == options.max_iterations) {
       std::ostringstream out;
       out << "Newton did not converge in " << k << " iterations (max |F| = " << result.residual
           << ", tolerance " << options.residual_tolerance << ")";
+      result.stop = CorrectionStop::kMaxIterations;
       result.message = out.str();
       return result;
     }
@@ -46,11 +48,13 @@ CorrectionResult NewtonCorrector::correct(const ContinuationProblem& problem,
     rhs << -e.residual, -c;
     const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(bordered);
     if (qr.rank() < size) {
+      result.stop = CorrectionStop::kSingular;
       result.message = "the bordered Jacobian is singular at Newton iteration " + format_number(k);
       return result;
     }
     const Eigen::VectorXd dy = qr.solve(rhs);
     if (!dy.allFinite()) {
+      result.stop = CorrectionStop::kNotFinite;
       result.message = "the Newton update is not finite at iteration " + format_number(k);
       return result;
     }

@@ -117,7 +117,7 @@ LoadedPlugin load_model_plugin(const std::string& path) {
   LoadedPlugin result{path, {}, false};
   for (std::size_t i = 0; i < count; ++i) {
     ModelEntry entry = static_cast<const ModelEntry*>(models)[i];
-    entry.origin = "plugin " + path;
+    entry.plugin = path;
     result.models.push_back(entry.name);
     entries.push_back(std::move(entry));
   }

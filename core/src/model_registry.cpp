@@ -69,8 +69,8 @@ struct Registry {
     const auto it = std::find_if(existing.begin(), existing.end(),
                                  [&](const ModelEntry& e) { return e.name == entry.name; });
     if (it != existing.end()) {
-      throw DuplicateModelError("model '" + entry.name + "' (" + entry.origin +
-                                ") is already defined (" + it->origin +
+      throw DuplicateModelError("model '" + entry.name + "' (" + entry.origin() +
+                                ") is already defined (" + it->origin() +
                                 "); model names must be unique");
     }
   }

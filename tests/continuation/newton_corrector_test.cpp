@@ -17,13 +17,14 @@ TEST(continuationNewtonCorrector, SolvesTheBorderedSystemQuadratically) {
   const HyperplaneConstraint constraint{Eigen::Vector2d(1.0, -1.0), Eigen::Vector2d(0.0, 0.0)};
   const CorrectionResult result =
       NewtonCorrector().correct(problem, Eigen::Vector2d(0.9, 0.6), constraint, {});
-  ASSERT_TRUE(result.converged) << result.message;
+  ASSERT_TRUE(result.converged()) << result.message;
   EXPECT_NEAR(result.solution(0), 1.0 / std::sqrt(2.0), 1e-14);
   EXPECT_NEAR(result.solution(1), 1.0 / std::sqrt(2.0), 1e-14);
   EXPECT_LE(result.residual, 1e-12);
   EXPECT_GE(result.iterations, 3);
   EXPECT_LE(result.iterations, 6);
   EXPECT_TRUE(result.message.empty());
+  EXPECT_EQ(result.stop, CorrectionStop::kConverged);
 }
 
 TEST(continuationNewtonCorrector, ReportsNonConvergence) {
@@ -33,7 +34,8 @@ TEST(continuationNewtonCorrector, ReportsNonConvergence) {
   options.max_iterations = 7;
   const CorrectionResult result = NewtonCorrector().correct(
       testing::circle_problem(), Eigen::Vector2d(0.5, 2.0), constraint, options);
-  EXPECT_FALSE(result.converged);
+  EXPECT_FALSE(result.converged());
+  EXPECT_EQ(result.stop, CorrectionStop::kMaxIterations);
   EXPECT_EQ(result.iterations, 7);
   EXPECT_NE(result.message.find("did not converge in 7 iterations"), std::string::npos)
       << result.message;
@@ -44,7 +46,8 @@ TEST(continuationNewtonCorrector, ReportsASingularSystem) {
   const HyperplaneConstraint constraint{Eigen::Vector2d(0.0, 1.0), Eigen::Vector2d(0.0, 0.0)};
   const CorrectionResult result = NewtonCorrector().correct(
       testing::circle_problem(), Eigen::Vector2d(0.0, 0.0), constraint, {});
-  EXPECT_FALSE(result.converged);
+  EXPECT_FALSE(result.converged());
+  EXPECT_EQ(result.stop, CorrectionStop::kSingular);
   EXPECT_NE(result.message.find("singular"), std::string::npos) << result.message;
 }
 

@@ -30,7 +30,7 @@ TEST(ModelPlugin, TheExampleModelJoinsTheCatalogueAndRuns) {
   const LoadedPlugin plugin = load_model_plugin(ESCAPE_QUARTIC_PLUGIN);
   EXPECT_EQ(plugin.models, (std::vector<std::string>{"quartic_saddle"}));
   const ModelEntry& entry = find_model("quartic_saddle");
-  expect_contains(entry.origin, "quartic_saddle");
+  expect_contains(entry.origin(), "quartic_saddle");
   EXPECT_EQ(entry.coordinate_names, (std::vector<std::string>{"x", "y", "px", "py"}));
 
   // The saddle: lambda = sqrt(alpha), omega_p = omega; the wells at x = +-sqrt(alpha/beta).
@@ -76,7 +76,7 @@ TEST(ModelPlugin, RefusalsNameTheFileAndTheReason) {
   expect_contains(duplicate.what(), "model 'ball'");
   expect_contains(duplicate.what(), "already defined (built-in)");
   EXPECT_EQ(model_registry().size(), models) << "a refused plugin adds nothing";
-  EXPECT_EQ(find_model("ball").origin, "built-in");
+  EXPECT_EQ(find_model("ball").origin(), "built-in");
 }
 
 }  // namespace

@@ -71,7 +71,7 @@ struct TestWell {
 TEST(ModelRegistry, UserCodeRegistersAModelOnceAndOnlyOnce) {
   register_model<TestWell>();
   const ModelEntry& well = find_model("test_well");
-  EXPECT_EQ(well.origin, "built-in");
+  EXPECT_EQ(well.origin(), "built-in");
   EXPECT_EQ(well.degrees_of_freedom, 2);
   EXPECT_TRUE(well.make_system(well.resolve())->is_conservative());
   EXPECT_THROW(well.resolve({{"k", "-1"}}), std::invalid_argument);

@@ -82,7 +82,7 @@ Json model_json(const ModelEntry& entry) {
   return Json{
       {"name", entry.name},
       {"summary", entry.summary},
-      {"origin", entry.origin},
+      {"origin", entry.origin()},
       {"degrees_of_freedom", entry.degrees_of_freedom},
       {"coordinates", entry.coordinate_names},
       {"parameters", std::move(parameters)},
@@ -92,7 +92,7 @@ Json model_json(const ModelEntry& entry) {
 
 void write_model_text(std::ostream& out, const ModelEntry& entry) {
   out << entry.name << ": " << entry.summary << "\n";
-  if (entry.origin != "built-in") out << "  from: " << entry.origin << "\n";
+  if (!entry.plugin.empty()) out << "  from: " << entry.origin() << "\n";
   out << "  coordinates: " << join(entry.coordinate_names, ", ") << "\n";
   out << "  parameters (name = default [unit] or {choices}, allowed range):\n";
   std::vector<std::array<std::string, 4>> rows;  // name, default, unit, description

@@ -34,8 +34,20 @@ struct HyperplaneConstraint {
   Eigen::VectorXd anchor;
 };
 
+// How a correction stopped.
+enum class CorrectionStop {
+  kConverged,         // residual and constraint within the tolerance
+  kEvaluationFailed,  // F could not be evaluated (the message has the reason)
+  kSingular,          // the bordered Jacobian is singular
+  kNotFinite,         // the update is not finite
+  kMaxIterations,     // not within the tolerance after max_iterations
+};
+
+std::string to_string(CorrectionStop stop);
+
 struct CorrectionResult {
-  bool converged = false;
+  CorrectionStop stop = CorrectionStop::kMaxIterations;
+  bool converged() const { return stop == CorrectionStop::kConverged; }
   Eigen::VectorXd solution;                                   // y = (x, s) at the last iterate
   int iterations = 0;                                         // Newton steps (or Ceres iterations)
   double residual = std::numeric_limits<double>::infinity();  // max |F| at `solution`

@@ -11,8 +11,9 @@
 namespace escape {
 
 // Evaluates F(x, s) into *residual (size n) and, when jacobian != nullptr, the full
-// Jacobian [dF/dx | dF/ds] (n x (n+1)) into *jacobian. Returns false when F cannot be
-// evaluated at (x, s) (the corrector then treats the point as a failed step), like a Ceres
+// Jacobian [dF/dx | dF/ds] (n x (n+1)) into *jacobian. Returns false, or throws a
+// std::exception whose message says why, when F cannot be evaluated at (x, s) (the
+// corrector then treats the point as a failed step and keeps the reason), like a Ceres
 // cost function. The engine never differentiates F itself: the caller supplies the
 // Jacobian, or wraps a residual with with_central_difference_jacobian.
 using ProblemFunction = std::function<bool(const Eigen::VectorXd& x, double s,

@@ -45,7 +45,10 @@ struct ModelEntry {
   // Named quantities of an equilibrium state (none for most models).
   std::vector<std::string> quantity_names;
   std::function<std::vector<double>(const ParameterValues&, const State&)> quantities;
-  std::string origin = "built-in";  // or the path of the plugin that defined it
+  std::string plugin;  // the file of the plugin that defined it; empty: compiled in
+
+  // "built-in" or "plugin <file>", for messages and listings.
+  std::string origin() const { return plugin.empty() ? "built-in" : "plugin " + plugin; }
 
   // The defaults with the overrides applied (resolve_parameters with this model's specs).
   ParameterValues resolve(const std::map<std::string, std::string>& overrides = {}) const {
