@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <sstream>
@@ -15,6 +16,7 @@
 
 #include "escape/continuation/newton_corrector.hpp"
 #include "escape/core/format.hpp"
+#include "escape/core/root_finding.hpp"
 #include "evaluation.hpp"
 #include "tangent.hpp"
 
@@ -241,46 +243,30 @@ SpecialPoint make_special(SpecialPointType type, const Node& node, int step, Eig
   return point;
 }
 
-// ds/d(arclength) changes sign between `from` and `to`: find its zero along the arclength by
-// the Illinois variant of regula falsi (superlinear, and the bracket always holds the root).
+// ds/d(arclength) changes sign between `from` and `to` (or vanishes at `to`): find its zero
+// along the arclength with the bracketing root finder. A correction that fails inside the
+// bracket ends the location (not located) at the best point so far.
 void BranchTracer::locate_fold(const Node& from, const Node& to,
                                std::vector<std::pair<double, SpecialPoint>>* found) {
-  double a = 0.0, fa = from.ds();
-  double b = to.step, fb = to.ds();
-  Node best = std::abs(fa) < std::abs(fb) ? from : to;
-  double best_sigma = std::abs(fa) < std::abs(fb) ? a : b;
-  const double tol = options_.location_tolerance;
-  bool located = false;
-  for (int iteration = 0; iteration < options_.max_location_iterations; ++iteration) {
-    if (std::abs(b - a) <= tol || fb == 0.0) {
-      located = true;
-      break;
-    }
-    double c = b - fb * (b - a) / (fb - fa);
-    // Keep the trial inside the bracket and tol/2 off its ends, so the bracket shrinks.
-    const double lo = std::min(a, b) + 0.5 * tol;
-    const double hi = std::max(a, b) - 0.5 * tol;
-    if (!(c >= lo && c <= hi)) c = 0.5 * (a + b);
-    c = std::clamp(c, lo, hi);
-    const Trial trial = inside_bracket(from, a, b, &c);
-    if (!trial.node) break;
-    const double fc = trial.node->ds();
-    if (fc * fb < 0.0) {
-      a = b;
-      fa = fb;
-    } else {
-      fa *= 0.5;
-    }
-    b = c;
-    fb = fc;
-    best = *trial.node;
-    best_sigma = c;
-  }
-  SpecialPoint point =
-      make_special(SpecialPointType::kFold, best, static_cast<int>(branch_.points.size()), n_);
-  point.located = located;
-  point.arclength_bracket = std::abs(b - a);
-  found->emplace_back(best_sigma, std::move(point));
+  std::vector<std::pair<double, Node>> nodes = {{0.0, from}, {to.step, to}};  // by arclength
+  auto ds_at = [&](double sigma) {
+    const Trial trial = at_arclength(from, sigma);
+    if (!trial.node) return std::numeric_limits<double>::quiet_NaN();
+    nodes.emplace_back(sigma, *trial.node);
+    return trial.node->ds();
+  };
+  RootOptions location;
+  location.absolute_tolerance = options_.location_tolerance;
+  location.relative_tolerance = 0.0;
+  location.max_iterations = options_.max_location_iterations;
+  const RootSummary root = find_root(ds_at, 0.0, to.step, from.ds(), to.ds(), location);
+  const auto at_root = std::find_if(nodes.begin(), nodes.end(),
+                                    [&](const auto& node) { return node.first == root.root; });
+  SpecialPoint point = make_special(SpecialPointType::kFold, at_root->second,
+                                    static_cast<int>(branch_.points.size()), n_);
+  point.located = root.converged();
+  point.arclength_bracket = root.bracket.width();
+  found->emplace_back(root.root, std::move(point));
 }
 
 // The unstable count differs between `from` and `to`: bisect on the count along the
