@@ -8,6 +8,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "escape/core/format.hpp"
+
 namespace escape {
 namespace {
 
@@ -55,10 +57,26 @@ double wrap(double phi) {
 }  // namespace
 
 ConfigurationRegion configuration_region(const LinearTransitionBoundary& boundary) {
-  const LineOnEnergy r = line_on_energy(boundary);
   ConfigurationRegion region;
+  if (boundary.kind() == BoundaryKind::kEllipsoid) {
+    // A bounded ellipsoid projects onto a bounded ellipse, however thin (strong damping
+    // flattens it): its shape is the inverse of the projected covariance, which avoids the
+    // cancellation in the discriminant below.
+    // Scaled to unit energy (the map grows like sqrt(h)), so that a huge h cannot overflow.
+    const Eigen::Matrix<double, 2, 3> positions =
+        boundary.ellipsoid_map().topRows<2>() / std::sqrt(boundary.energy());
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> covariance(positions *
+                                                                    positions.transpose());
+    region.W = covariance.eigenvectors() * covariance.eigenvalues().cwiseInverse().asDiagonal() *
+               covariance.eigenvectors().transpose() / boundary.energy();
+    region.shape = RegionShape::kEllipse;
+    region.ellipse.center.setZero();
+    region.ellipse.shape = region.W;
+    return region;
+  }
+  const LineOnEnergy r = line_on_energy(boundary);
   const Eigen::Matrix2d W =
-      (2.0 * r.alpha * r.Gamma - r.beta * r.beta.transpose()) / (4.0 * r.alpha * boundary.energy());
+      (2.0 * r.alpha * r.Gamma - r.beta * r.beta.transpose()) / (4.0 * r.alpha) / boundary.energy();
   region.W = 0.5 * (W + W.transpose());
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(region.W);
   const double big = eig.eigenvalues()[1];
@@ -80,7 +98,7 @@ ConfigurationRegion configuration_region(const LinearTransitionBoundary& boundar
     throw std::invalid_argument(
         "configuration_region: the projection is bounded by a hyperbola "
         "(eigenvalues " +
-        std::to_string(small) + ", " + std::to_string(big) + ")");
+        format_number(small) + ", " + format_number(big) + ")");
   }
   return region;
 }
@@ -123,8 +141,8 @@ VelocityWedges velocity_wedges(const LinearTransitionBoundary& boundary, const E
   const double R =
       h - 0.5 * x.dot(s.qq * x) + 0.5 * result.momentum_center.dot(s.pp * result.momentum_center);
   if (!(R > 0.0)) {
-    throw std::invalid_argument("velocity_wedges: position (" + std::to_string(x[0]) + ", " +
-                                std::to_string(x[1]) +
+    throw std::invalid_argument("velocity_wedges: position (" + format_number(x[0]) + ", " +
+                                format_number(x[1]) +
                                 ") is outside the energetically allowed region at this energy");
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(s.pp);

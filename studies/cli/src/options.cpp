@@ -121,6 +121,15 @@ po::options_description model_options(ModelArguments& arguments) {
   return options;
 }
 
+void merge_from_option(const std::string& from, ModelArguments& arguments) {
+  if (from.empty()) return;
+  if (!arguments.equilibrium.empty() && arguments.equilibrium != from) {
+    throw UsageError("--from " + from + " and --equilibrium " + arguments.equilibrium +
+                     " name different equilibria (--from is the same option as --equilibrium)");
+  }
+  arguments.equilibrium = from;
+}
+
 std::map<std::string, std::string> parse_settings(const std::vector<std::string>& settings) {
   std::map<std::string, std::string> overrides;
   for (const std::string& item : settings) {
@@ -137,15 +146,14 @@ ModelSetup setup_model(const ModelArguments& arguments) {
   ModelSetup setup;
   setup.entry = &find_model(arguments.model);
   const ModelEntry& entry = *setup.entry;
-  setup.values =
-      resolve_parameters(entry.name, entry.parameters, parse_settings(arguments.settings));
+  setup.values = entry.resolve(parse_settings(arguments.settings));
   setup.system = entry.make_system(setup.values);
   if (arguments.equilibrium.empty()) {
     const auto equilibria = entry.equilibria(setup.values);
     if (equilibria.empty()) {
       throw std::invalid_argument("model '" + entry.name + "' has no named equilibria");
     }
-    setup.equilibrium = equilibria.front();
+    setup.equilibrium = find_equilibrium(entry, setup.values, equilibria.front().name);
   } else {
     setup.equilibrium = find_equilibrium(entry, setup.values, arguments.equilibrium);
   }

@@ -66,7 +66,8 @@ struct TraceOutputArguments {
   bool csv = false;
   bool compact = false;
 
-  // Throws UsageError if both --json and --csv were given.
+  // Throws UsageError if both --json and --csv were given, std::invalid_argument for
+  // --compact with --csv (it does not apply to CSV).
   TraceFormat format() const;
   JsonStyle style() const { return compact ? JsonStyle::kCompact : JsonStyle::kPretty; }
 };
@@ -116,6 +117,11 @@ Json json_region(const ConfigurationRegion& region);
 // unstable_strip (the unstable tube's region) and periodic_orbit (`points` positions of
 // the critical circle).
 Json json_configuration(const TransitionSetup& setup, int points);
+
+// Throws std::invalid_argument naming the first number of `out` that is not finite (JSON
+// would print it as null) and the energy, whose scale sets every length, area and
+// measure of the geometry: call it on the whole output before anything is written.
+void require_finite_output(const Json& out, double energy);
 
 // Header "u,v" (the section's free coordinate names), then one row per point, numbers in
 // round-trip precision. No points give the header alone.
