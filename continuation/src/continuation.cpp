@@ -60,6 +60,14 @@ struct Trial {
   std::string failure;
 };
 
+// A special point met on a step, with the final bracket of its location along the
+// pseudo-arclength from the step's first point.
+struct Located {
+  double lower = 0.0;
+  double upper = 0.0;
+  SpecialPoint point;
+};
+
 class BranchTracer {
  public:
   BranchTracer(const ContinuationProblem& problem, const ContinuationOptions& options,
@@ -81,9 +89,8 @@ class BranchTracer {
   bool add_stability(Node& node) const;
 
   std::optional<Node> closure(const Node& from, const Node& to);
-  void locate_fold(const Node& from, const Node& to, std::vector<std::pair<double, SpecialPoint>>*);
-  void locate_stability_change(const Node& from, const Node& to,
-                               std::vector<std::pair<double, SpecialPoint>>*);
+  void locate_fold(const Node& from, const Node& to, std::vector<Located>* found);
+  void locate_stability_change(const Node& from, const Node& to, std::vector<Located>* found);
 
   void record(const Node& node);
   void stop(ContinuationStopReason reason, std::string message);
@@ -244,10 +251,10 @@ SpecialPoint make_special(SpecialPointType type, const Node& node, int step, Eig
 }
 
 // ds/d(arclength) changes sign between `from` and `to` (or vanishes at `to`): find its zero
-// along the arclength with the bracketing root finder. A correction that fails inside the
-// bracket ends the location (not located) at the best point so far.
-void BranchTracer::locate_fold(const Node& from, const Node& to,
-                               std::vector<std::pair<double, SpecialPoint>>* found) {
+// along the arclength with the bracketing root finder. An exact zero of ds is the fold
+// itself: the bracket collapses onto it (width 0). A correction that fails inside the
+// bracket ends the location (not located) at the better end of the last bracket.
+void BranchTracer::locate_fold(const Node& from, const Node& to, std::vector<Located>* found) {
   std::vector<std::pair<double, Node>> nodes = {{0.0, from}, {to.step, to}};  // by arclength
   auto ds_at = [&](double sigma) {
     const Trial trial = at_arclength(from, sigma);
@@ -262,17 +269,18 @@ void BranchTracer::locate_fold(const Node& from, const Node& to,
   const RootSummary root = find_root(ds_at, 0.0, to.step, from.ds(), to.ds(), location);
   const auto at_root = std::find_if(nodes.begin(), nodes.end(),
                                     [&](const auto& node) { return node.first == root.root; });
-  SpecialPoint point = make_special(SpecialPointType::kFold, at_root->second,
-                                    static_cast<int>(branch_.points.size()), n_);
-  point.located = root.converged();
-  point.arclength_bracket = root.bracket.width();
-  found->emplace_back(root.root, std::move(point));
+  Located fold{root.bracket.lower, root.bracket.upper,
+               make_special(SpecialPointType::kFold, at_root->second,
+                            static_cast<int>(branch_.points.size()), n_)};
+  fold.point.located = root.converged();
+  fold.point.arclength_bracket = root.bracket.width();
+  found->push_back(std::move(fold));
 }
 
 // The unstable count differs between `from` and `to`: bisect on the count along the
 // arclength, then name the change from the counts on the two sides of the final bracket.
 void BranchTracer::locate_stability_change(const Node& from, const Node& to,
-                                           std::vector<std::pair<double, SpecialPoint>>* found) {
+                                           std::vector<Located>* found) {
   Node before = from, after = to;
   double a = 0.0, b = to.step;
   bool located = false;
@@ -300,13 +308,23 @@ void BranchTracer::locate_stability_change(const Node& from, const Node& to,
   } else if (real_change == 0 && std::abs(complex_change) == 2) {
     type = SpecialPointType::kHopf;
   }
-  SpecialPoint point = make_special(type, after, static_cast<int>(branch_.points.size()), n_);
-  point.located = located;
-  point.arclength_bracket = std::abs(b - a);
-  point.unstable_before = before.counts->unstable;
-  point.unstable_after = after.counts->unstable;
-  point.eigenvalues = after.eigenvalues;
-  found->emplace_back(b, std::move(point));
+  Located change{a, b, make_special(type, after, static_cast<int>(branch_.points.size()), n_)};
+  change.point.located = located;
+  change.point.arclength_bracket = b - a;
+  change.point.unstable_before = before.counts->unstable;
+  change.point.unstable_after = after.counts->unstable;
+  change.point.eigenvalues = after.eigenvalues;
+  found->push_back(std::move(change));
+}
+
+// The order of two special points met on one step: by their brackets. A fold and a
+// stability change whose brackets overlap are one event to the resolution of the location
+// (at a saddle-node the real eigenvalue through zero is what turns the branch back), listed
+// stability change first, whichever path each location took inside its bracket.
+bool comes_before(const Located& a, const Located& b) {
+  if (a.upper < b.lower) return true;
+  if (b.upper < a.lower) return false;
+  return a.point.type != SpecialPointType::kFold && b.point.type == SpecialPointType::kFold;
 }
 
 void BranchTracer::record(const Node& node) {
@@ -501,9 +519,10 @@ Branch BranchTracer::run(const Vector& x0, double s0) {
       continue;
     }
 
-    // Accept: special points between the two points first, in the order met.
+    // Accept: special points between the two points first (at most a fold and a
+    // stability change), in the order met.
     const Node& next = *trial.node;
-    std::vector<std::pair<double, SpecialPoint>> found;
+    std::vector<Located> found;
     if (options_.detect_folds && current.ds() != 0.0 && current.ds() * next.ds() <= 0.0) {
       locate_fold(current, next, &found);
     }
@@ -511,9 +530,8 @@ Branch BranchTracer::run(const Vector& x0, double s0) {
         current.counts->unstable != next.counts->unstable) {
       locate_stability_change(current, next, &found);
     }
-    std::stable_sort(found.begin(), found.end(),
-                     [](const auto& a, const auto& b) { return a.first < b.first; });
-    for (auto& entry : found) branch_.special_points.push_back(std::move(entry.second));
+    if (found.size() == 2 && comes_before(found[1], found[0])) std::swap(found[0], found[1]);
+    for (Located& entry : found) branch_.special_points.push_back(std::move(entry.point));
 
     record(next);
     ++summary.steps;

@@ -173,6 +173,28 @@ TEST(continuationCircle, DecreasingDirectionMeetsTheLowerFoldFirst) {
   EXPECT_LT(branch.points[1].parameter, 0.0);
 }
 
+// The circle's lower fold is met at the arclength -ds of the point before it, and there
+// the corrected tangent has ds = 0 exactly: the fold is then located on the nose, its
+// bracket collapsed (width 0); otherwise the bracket has shrunk to the location tolerance.
+TEST(continuationCircle, FoldBracketIsZeroExactlyWhereDsVanishes) {
+  ContinuationOptions options;
+  const Branch branch =
+      continue_branch(testing::circle_problem(), Eigen::VectorXd::Constant(1, 1.0), 0.0, options);
+  ASSERT_EQ(branch.summary.stop_reason, ContinuationStopReason::kClosedLoop);
+  const auto folds = of_type(branch, SpecialPointType::kFold);
+  ASSERT_EQ(folds.size(), 2u);
+  int exact = 0;
+  for (const SpecialPoint* fold : folds) {
+    const double ds = fold->tangent(fold->tangent.size() - 1);
+    EXPECT_TRUE(fold->located);
+    EXPECT_LE(fold->arclength_bracket, options.location_tolerance);
+    EXPECT_EQ(fold->arclength_bracket == 0.0, ds == 0.0)
+        << "s = " << fold->parameter << ": bracket " << fold->arclength_bracket << ", ds " << ds;
+    exact += ds == 0.0 ? 1 : 0;
+  }
+  std::cout << exact << " of the circle's 2 folds met with ds = 0 exactly\n";
+}
+
 // F(x, s) = A(s) x with A(s) = [[s, -1], [1, s]]: the trivial branch x = 0, whose
 // eigenvalues s +- i cross the imaginary axis at s = 0.
 TEST(continuationStability, ComplexPairCrossingIsAHopfPoint) {
@@ -245,6 +267,49 @@ TEST(continuationStability, RealEigenvalueCrossingIsABranchSaddleNodePoint) {
   EXPECT_TRUE(branch.special_points[0].located);
   EXPECT_EQ(branch.special_points[0].unstable_before, 0);
   EXPECT_EQ(branch.special_points[0].unstable_after, 1);
+}
+
+// s - x^2 = 0 from (x, s) = (-1, 1) with decreasing s: a saddle-node at the origin, where
+// the branch turns back. The eigenvalue of dF/dx, -2x, is shifted by the stability tolerance
+// so that the unstable count changes exactly there too: one event, located twice (fold and
+// count change), with overlapping brackets; it is listed stability change first, whichever
+// of the two locations happens to end nearer the start.
+TEST(continuationStability, SaddleNodeFoldIsListedAfterItsStabilityChange) {
+  ContinuationProblem problem;
+  problem.function = [](const Eigen::VectorXd& x, double s, Eigen::VectorXd* f,
+                        Eigen::MatrixXd* jacobian) {
+    *f = Eigen::VectorXd::Constant(1, s - x(0) * x(0));
+    if (jacobian != nullptr) {
+      jacobian->resize(1, 2);
+      *jacobian << -2.0 * x(0), 1.0;
+    }
+    return true;
+  };
+  ContinuationOptions options;
+  options.direction = ContinuationDirection::kDecreasingParameter;
+  options.parameter_max = 1.5;
+  const double bound = options.stability_tolerance;  // eigenvalues below 1 in modulus
+  problem.stability = [bound](const Eigen::VectorXd& x, double) {
+    return Eigen::VectorXcd::Constant(1, bound - 2.0 * x(0));
+  };
+  const Branch branch = continue_branch(problem, Eigen::VectorXd::Constant(1, -1.0), 1.0, options);
+  ASSERT_EQ(branch.summary.stop_reason, ContinuationStopReason::kParameterLeftBounds)
+      << branch.summary.BriefReport();
+  ASSERT_EQ(branch.special_points.size(), 2u);
+  const SpecialPoint& change = branch.special_points[0];
+  const SpecialPoint& fold = branch.special_points[1];
+  EXPECT_EQ(change.type, SpecialPointType::kBranchSaddleNode);
+  EXPECT_EQ(fold.type, SpecialPointType::kFold);
+  EXPECT_EQ(change.step, fold.step);
+  EXPECT_EQ(change.unstable_before, 1);
+  EXPECT_EQ(change.unstable_after, 0);
+  for (const SpecialPoint* point : {&change, &fold}) {
+    EXPECT_TRUE(point->located);
+    EXPECT_LE(point->arclength_bracket, options.location_tolerance);
+    EXPECT_NEAR(point->state(0), 0.0, 1e-9);
+    EXPECT_NEAR(point->parameter, 0.0, 1e-12);
+  }
+  EXPECT_EQ(branch.points.back().parameter, 1.5);
 }
 
 TEST(continuationStop, ParameterBoundStopsOnTheBound) {
