@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <sstream>
@@ -15,6 +16,7 @@
 
 #include "escape/continuation/newton_corrector.hpp"
 #include "escape/core/format.hpp"
+#include "escape/core/root_finding.hpp"
 #include "evaluation.hpp"
 #include "tangent.hpp"
 
@@ -58,6 +60,14 @@ struct Trial {
   std::string failure;
 };
 
+// A special point met on a step, with the final bracket of its location along the
+// pseudo-arclength from the step's first point.
+struct Located {
+  double lower = 0.0;
+  double upper = 0.0;
+  SpecialPoint point;
+};
+
 class BranchTracer {
  public:
   BranchTracer(const ContinuationProblem& problem, const ContinuationOptions& options,
@@ -79,9 +89,8 @@ class BranchTracer {
   bool add_stability(Node& node) const;
 
   std::optional<Node> closure(const Node& from, const Node& to);
-  void locate_fold(const Node& from, const Node& to, std::vector<std::pair<double, SpecialPoint>>*);
-  void locate_stability_change(const Node& from, const Node& to,
-                               std::vector<std::pair<double, SpecialPoint>>*);
+  void locate_fold(const Node& from, const Node& to, std::vector<Located>* found);
+  void locate_stability_change(const Node& from, const Node& to, std::vector<Located>* found);
 
   void record(const Node& node);
   void stop(ContinuationStopReason reason, std::string message);
@@ -241,52 +250,37 @@ SpecialPoint make_special(SpecialPointType type, const Node& node, int step, Eig
   return point;
 }
 
-// ds/d(arclength) changes sign between `from` and `to`: find its zero along the arclength by
-// the Illinois variant of regula falsi (superlinear, and the bracket always holds the root).
-void BranchTracer::locate_fold(const Node& from, const Node& to,
-                               std::vector<std::pair<double, SpecialPoint>>* found) {
-  double a = 0.0, fa = from.ds();
-  double b = to.step, fb = to.ds();
-  Node best = std::abs(fa) < std::abs(fb) ? from : to;
-  double best_sigma = std::abs(fa) < std::abs(fb) ? a : b;
-  const double tol = options_.location_tolerance;
-  bool located = false;
-  for (int iteration = 0; iteration < options_.max_location_iterations; ++iteration) {
-    if (std::abs(b - a) <= tol || fb == 0.0) {
-      located = true;
-      break;
-    }
-    double c = b - fb * (b - a) / (fb - fa);
-    // Keep the trial inside the bracket and tol/2 off its ends, so the bracket shrinks.
-    const double lo = std::min(a, b) + 0.5 * tol;
-    const double hi = std::max(a, b) - 0.5 * tol;
-    if (!(c >= lo && c <= hi)) c = 0.5 * (a + b);
-    c = std::clamp(c, lo, hi);
-    const Trial trial = inside_bracket(from, a, b, &c);
-    if (!trial.node) break;
-    const double fc = trial.node->ds();
-    if (fc * fb < 0.0) {
-      a = b;
-      fa = fb;
-    } else {
-      fa *= 0.5;
-    }
-    b = c;
-    fb = fc;
-    best = *trial.node;
-    best_sigma = c;
-  }
-  SpecialPoint point =
-      make_special(SpecialPointType::kFold, best, static_cast<int>(branch_.points.size()), n_);
-  point.located = located;
-  point.arclength_bracket = std::abs(b - a);
-  found->emplace_back(best_sigma, std::move(point));
+// ds/d(arclength) changes sign between `from` and `to` (or vanishes at `to`): find its zero
+// along the arclength with the bracketing root finder. An exact zero of ds is the fold
+// itself: the bracket collapses onto it (width 0). A correction that fails inside the
+// bracket ends the location (not located) at the better end of the last bracket.
+void BranchTracer::locate_fold(const Node& from, const Node& to, std::vector<Located>* found) {
+  std::vector<std::pair<double, Node>> nodes = {{0.0, from}, {to.step, to}};  // by arclength
+  auto ds_at = [&](double sigma) {
+    const Trial trial = at_arclength(from, sigma);
+    if (!trial.node) return std::numeric_limits<double>::quiet_NaN();
+    nodes.emplace_back(sigma, *trial.node);
+    return trial.node->ds();
+  };
+  RootOptions location;
+  location.absolute_tolerance = options_.location_tolerance;
+  location.relative_tolerance = 0.0;
+  location.max_iterations = options_.max_location_iterations;
+  const RootSummary root = find_root(ds_at, 0.0, to.step, from.ds(), to.ds(), location);
+  const auto at_root = std::find_if(nodes.begin(), nodes.end(),
+                                    [&](const auto& node) { return node.first == root.root; });
+  Located fold{root.bracket.lower, root.bracket.upper,
+               make_special(SpecialPointType::kFold, at_root->second,
+                            static_cast<int>(branch_.points.size()), n_)};
+  fold.point.located = root.converged();
+  fold.point.arclength_bracket = root.bracket.width();
+  found->push_back(std::move(fold));
 }
 
 // The unstable count differs between `from` and `to`: bisect on the count along the
 // arclength, then name the change from the counts on the two sides of the final bracket.
 void BranchTracer::locate_stability_change(const Node& from, const Node& to,
-                                           std::vector<std::pair<double, SpecialPoint>>* found) {
+                                           std::vector<Located>* found) {
   Node before = from, after = to;
   double a = 0.0, b = to.step;
   bool located = false;
@@ -314,13 +308,23 @@ void BranchTracer::locate_stability_change(const Node& from, const Node& to,
   } else if (real_change == 0 && std::abs(complex_change) == 2) {
     type = SpecialPointType::kHopf;
   }
-  SpecialPoint point = make_special(type, after, static_cast<int>(branch_.points.size()), n_);
-  point.located = located;
-  point.arclength_bracket = std::abs(b - a);
-  point.unstable_before = before.counts->unstable;
-  point.unstable_after = after.counts->unstable;
-  point.eigenvalues = after.eigenvalues;
-  found->emplace_back(b, std::move(point));
+  Located change{a, b, make_special(type, after, static_cast<int>(branch_.points.size()), n_)};
+  change.point.located = located;
+  change.point.arclength_bracket = b - a;
+  change.point.unstable_before = before.counts->unstable;
+  change.point.unstable_after = after.counts->unstable;
+  change.point.eigenvalues = after.eigenvalues;
+  found->push_back(std::move(change));
+}
+
+// The order of two special points met on one step: by their brackets. A fold and a
+// stability change whose brackets overlap are one event to the resolution of the location
+// (at a saddle-node the real eigenvalue through zero is what turns the branch back), listed
+// stability change first, whichever path each location took inside its bracket.
+bool comes_before(const Located& a, const Located& b) {
+  if (a.upper < b.lower) return true;
+  if (b.upper < a.lower) return false;
+  return a.point.type != SpecialPointType::kFold && b.point.type == SpecialPointType::kFold;
 }
 
 void BranchTracer::record(const Node& node) {
@@ -515,9 +519,10 @@ Branch BranchTracer::run(const Vector& x0, double s0) {
       continue;
     }
 
-    // Accept: special points between the two points first, in the order met.
+    // Accept: special points between the two points first (at most a fold and a
+    // stability change), in the order met.
     const Node& next = *trial.node;
-    std::vector<std::pair<double, SpecialPoint>> found;
+    std::vector<Located> found;
     if (options_.detect_folds && current.ds() != 0.0 && current.ds() * next.ds() <= 0.0) {
       locate_fold(current, next, &found);
     }
@@ -525,9 +530,8 @@ Branch BranchTracer::run(const Vector& x0, double s0) {
         current.counts->unstable != next.counts->unstable) {
       locate_stability_change(current, next, &found);
     }
-    std::stable_sort(found.begin(), found.end(),
-                     [](const auto& a, const auto& b) { return a.first < b.first; });
-    for (auto& entry : found) branch_.special_points.push_back(std::move(entry.second));
+    if (found.size() == 2 && comes_before(found[1], found[0])) std::swap(found[0], found[1]);
+    for (Located& entry : found) branch_.special_points.push_back(std::move(entry.point));
 
     record(next);
     ++summary.steps;
