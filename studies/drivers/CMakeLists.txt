@@ -68,3 +68,7 @@ escape_add_study(boundary_family SOURCES boundary_family.cpp
 # Stable-manifold boundary against bisection on the damped saddles of every model.
 escape_add_study(boundary_agreement SOURCES boundary_agreement.cpp
                  LIBS escape_study_linear_ball escape::manifolds)
+
+# Every model and damping variant of the catalogue through one transit computation.
+escape_add_study(catalogue_boundaries SOURCES catalogue_boundaries.cpp
+                 LIBS escape_study_linear_ball escape::manifolds)
