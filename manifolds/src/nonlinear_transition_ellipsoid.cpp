@@ -11,8 +11,11 @@
 #include <sstream>
 #include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
+#include <utility>
+#include <vector>
 
 #include "escape/core/format.hpp"
+#include "escape/core/root_finding.hpp"
 #include "parallel_for.hpp"
 
 namespace escape {
@@ -283,33 +286,70 @@ TransitBoundary NonlinearTransitionEllipsoid::trace(const SectionPlane& plane, i
           fb = F(b, &pb);
           step *= 2.0;
         }
-        // Illinois (regula falsi halving the weight of a retained end) on the bracket
-        // [a, b]; fa, fb are the true residuals, wa, wb the weighted ones.
-        double wa = fa, wb = fb;
+        // Where a -> P swings fast (see the header), [a, b] can hold several crossings of
+        // the section, far apart on the trace, and which one an interpolating root finder
+        // lands on depends on its path. The trace point is the one bisection converges to:
+        // [a, b] is halved until the chord between its two orbits is below the jump test's
+        // scale (below), where it holds that crossing alone, and the root finder finishes.
         const double chord_tolerance = options_.chord_tolerance * f.pole_extent;
-        while (std::abs(b - a) > options_.angle_tolerance &&
-               std::min(std::abs(fa), std::abs(fb)) > section_tolerance &&
-               (pa.state - pb.state).norm() > chord_tolerance) {
+        const double resolved_chord = 1e3 * chord_tolerance;
+        while ((pa.state - pb.state).norm() > resolved_chord &&
+               std::abs(b - a) > options_.angle_tolerance &&
+               std::min(std::abs(fa), std::abs(fb)) > section_tolerance) {
           if (tp.iterations >= options_.max_trace_iterations) {
             throw std::runtime_error(
                 "no convergence in " + format_number(options_.max_trace_iterations) +
-                " flights (bracket " + format_number(std::abs(b - a)) + " rad, chord " +
+                " flights (bisecting: bracket " + format_number(std::abs(b - a)) + " rad, chord " +
                 format_number((pa.state - pb.state).norm()) + ")");
           }
-          const double m = b - wb * (b - a) / (wb - wa);
+          const double m = 0.5 * (a + b);
           EllipsoidPoint pm;
           const double fm = F(m, &pm);
-          if (fm * fb < 0.0) {
-            a = b;
-            fa = fb;
-            wa = wb;
-            pa = pb;
+          if ((fm > 0.0) == (fa > 0.0)) {
+            a = m;
+            fa = fm;
+            pa = pm;
           } else {
-            wa *= 0.5;
+            b = m;
+            fb = fm;
+            pb = pm;
           }
-          b = m;
-          fb = wb = fm;
-          pb = pm;
+        }
+        // The latitude by the bracketing root finder on [a, b]; every flight is kept, for
+        // the chord between the orbits at the ends of the bracket.
+        std::vector<std::pair<double, EllipsoidPoint>> flights = {{a, pa}, {b, pb}};
+        auto flight_at = [&](double x) -> const EllipsoidPoint& {
+          return std::find_if(flights.begin(), flights.end(),
+                              [&](const auto& flight) { return flight.first == x; })
+              ->second;
+        };
+        RootOptions latitude;
+        latitude.absolute_tolerance = options_.angle_tolerance;
+        latitude.relative_tolerance = 0.0;
+        latitude.function_tolerance = section_tolerance;
+        latitude.max_iterations = std::max(1, options_.max_trace_iterations - tp.iterations);
+        latitude.bracket_converged = [&](const RootBracket& r) {
+          return (flight_at(r.lower).state - flight_at(r.upper).state).norm() <= chord_tolerance;
+        };
+        const RootSummary root = find_root(
+            [&](double x) {
+              EllipsoidPoint p;
+              const double residual = F(x, &p);
+              flights.emplace_back(x, p);
+              return residual;
+            },
+            a, b, fa, fb, latitude);
+        a = root.bracket.lower;
+        b = root.bracket.upper;
+        fa = root.bracket.f_lower;
+        fb = root.bracket.f_upper;
+        pa = flight_at(a);
+        pb = flight_at(b);
+        if (!root.converged()) {
+          throw std::runtime_error(
+              "no convergence in " + format_number(options_.max_trace_iterations) + " flights (" +
+              to_string(root.stop) + ", bracket " + format_number(std::abs(b - a)) +
+              " rad, chord " + format_number((pa.state - pb.state).norm()) + ")");
         }
         // The chord between the two orbits of the bracket, cut by the section: the
         // parametrization a -> P is noisy along W^s (start errors in the fast stable
@@ -318,7 +358,7 @@ TransitBoundary NonlinearTransitionEllipsoid::trace(const SectionPlane& plane, i
         // sagitta.
         if (std::abs(fa) <= section_tolerance || std::abs(fb) <= section_tolerance) {
           best = std::abs(fa) < std::abs(fb) ? pa : pb;
-        } else if ((pa.state - pb.state).norm() > 1e3 * chord_tolerance) {
+        } else if ((pa.state - pb.state).norm() > resolved_chord) {
           // The bracket closed in a but not on the surface: the map a -> P jumps here (a
           // chord slightly above the tolerance is the parametrization's jitter).
           throw std::runtime_error(
