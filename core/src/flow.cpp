@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "escape/core/format.hpp"
 #include "flow_backend.hpp"
 
 namespace escape {
@@ -50,10 +51,10 @@ bool FlowOptions::IsValid(std::string* error) const {
     return false;
   };
   if (!(relative_tolerance > 0.0) || !(absolute_tolerance > 0.0)) {
-    return fail("tolerances must be > 0 (relative " + std::to_string(relative_tolerance) +
-                ", absolute " + std::to_string(absolute_tolerance) + ")");
+    return fail("tolerances must be > 0 (relative " + format_number(relative_tolerance) +
+                ", absolute " + format_number(absolute_tolerance) + ")");
   }
-  if (max_steps < 1) return fail("max_steps must be >= 1, got " + std::to_string(max_steps));
+  if (max_steps < 1) return fail("max_steps must be >= 1, got " + format_number(max_steps));
   if (!(max_step_size >= 0.0)) return fail("max_step_size must be >= 0");
   return true;
 }
@@ -97,7 +98,7 @@ FlowResult run_flow(const DynamicalSystem& system, const State& z0, const Tangen
   if (!z0.allFinite()) throw std::invalid_argument("integrate: the initial state is not finite");
   if (!std::isfinite(t_start) || !std::isfinite(t_end) || t_start == t_end) {
     throw std::invalid_argument("integrate: need finite t_start != t_end, got " +
-                                std::to_string(t_start) + ", " + std::to_string(t_end));
+                                format_number(t_start) + ", " + format_number(t_end));
   }
   for (const auto& e : events) {
     if (!e.function)
@@ -107,7 +108,7 @@ FlowResult run_flow(const DynamicalSystem& system, const State& z0, const Tangen
   std::vector<double> targets;
   for (double t : options.output_times) {
     if (!std::isfinite(t) || direction * (t - t_start) < 0.0 || direction * (t - t_end) > 0.0) {
-      throw std::invalid_argument("integrate: output time " + std::to_string(t) +
+      throw std::invalid_argument("integrate: output time " + format_number(t) +
                                   " is outside [t_start, t_end]");
     }
     targets.push_back(t);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "dop853.hpp"
+#include "escape/core/format.hpp"
 #include "escape/core/root_finding.hpp"
 #include "flow_backend.hpp"
 
@@ -101,7 +102,7 @@ FlowResult run(const FlowProblem& problem, const Vec& y0, const TangentOutputs& 
   while (true) {
     if (result.steps >= options.max_steps) {
       return fail(FlowStop::kMaxSteps,
-                  "max_steps = " + std::to_string(options.max_steps) + " reached at " +
+                  "max_steps = " + format_number(options.max_steps) + " reached at " +
                       describe(stepper.t(), stepper.y().template head<4>()),
                   stepper.t(), stepper.y());
     }
@@ -181,7 +182,7 @@ FlowResult run(const FlowProblem& problem, const Vec& y0, const TangentOutputs& 
       if (k + 1 == recorded && terminal) {
         result.stop = FlowStop::kTerminalEvent;
         result.message =
-            "terminal event '" + events[c.index].name + "' at t = " + std::to_string(c.t);
+            "terminal event '" + events[c.index].name + "' at t = " + format_number(c.t);
         result.t_final = c.t;
         result.z_final = y->template head<4>();
         result.rhs_evaluations = stepper.evaluations();
@@ -192,7 +193,7 @@ FlowResult run(const FlowProblem& problem, const Vec& y0, const TangentOutputs& 
     g_old = g_new;
     if (t_new == t_end) {
       result.stop = FlowStop::kReachedEnd;
-      result.message = "reached t_end = " + std::to_string(t_end);
+      result.message = "reached t_end = " + format_number(t_end);
       result.t_final = t_new;
       result.z_final = stepper.y().template head<4>();
       result.rhs_evaluations = stepper.evaluations();

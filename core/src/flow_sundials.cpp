@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "escape/core/format.hpp"
 #include "flow_backend.hpp"
 
 namespace escape::detail {
@@ -167,7 +168,7 @@ const PackageApi kCvodesApi{
 
 void check(int flag, const char* what) {
   if (flag < 0) {
-    throw std::runtime_error(std::string(what) + " failed with flag " + std::to_string(flag));
+    throw std::runtime_error(std::string(what) + " failed with flag " + format_number(flag));
   }
 }
 
@@ -371,7 +372,7 @@ FlowResult integrate_sundials(const FlowProblem& problem, const TangentOutputs& 
       const long remaining = options.max_steps - stepper->steps();
       if (remaining <= 0) {
         result.stop = FlowStop::kMaxSteps;
-        result.message = "max_steps = " + std::to_string(options.max_steps) + " reached at " +
+        result.message = "max_steps = " + format_number(options.max_steps) + " reached at " +
                          describe(t, as_state(y));
         finished = true;
         break;
@@ -395,7 +396,7 @@ FlowResult integrate_sundials(const FlowProblem& problem, const TangentOutputs& 
         if (terminal) {
           result.stop = FlowStop::kTerminalEvent;
           result.message =
-              "terminal event '" + result.events.back().name + "' at t = " + std::to_string(t);
+              "terminal event '" + result.events.back().name + "' at t = " + format_number(t);
           finished = true;
           break;
         }
@@ -405,7 +406,7 @@ FlowResult integrate_sundials(const FlowProblem& problem, const TangentOutputs& 
       if (status == SolveStatus::kTooMuchWork) {
         result.stop = FlowStop::kMaxSteps;
         result.message =
-            "max_steps = " + std::to_string(options.max_steps) + " reached (" + flag + ")";
+            "max_steps = " + format_number(options.max_steps) + " reached (" + flag + ")";
       } else if (status == SolveStatus::kCallbackFailure) {
         result.stop = FlowStop::kNonFiniteState;
         result.message = data.error.empty() ? flag : data.error;
@@ -418,7 +419,7 @@ FlowResult integrate_sundials(const FlowProblem& problem, const TangentOutputs& 
   }
   if (!finished) {
     result.stop = FlowStop::kReachedEnd;
-    result.message = "reached t_end = " + std::to_string(problem.t_end);
+    result.message = "reached t_end = " + format_number(problem.t_end);
   }
   result.t_final = t;
   result.z_final = as_state(y);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "escape/core/errors.hpp"
+#include "escape/core/format.hpp"
 
 namespace escape {
 namespace {
@@ -225,7 +226,7 @@ bool NormalFormOptions::IsValid(std::string* error) const {
     return false;
   };
   if (neck_coordinate != 0 && neck_coordinate != 1) {
-    return fail("neck_coordinate must be 0 or 1, got " + std::to_string(neck_coordinate));
+    return fail("neck_coordinate must be 0 or 1, got " + format_number(neck_coordinate));
   }
   if (!(spectrum_tolerance > 0.0 && spectrum_tolerance < 1.0)) {
     return fail("spectrum_tolerance must be in (0, 1)");
@@ -282,7 +283,7 @@ SaddleNormalForm compute_normal_form(const Linearization& lin, const NormalFormO
     throw std::invalid_argument(
         "compute_normal_form: the unstable eigenvector has no component along the neck "
         "coordinate " +
-        std::to_string(a) + "; choose the other neck_coordinate");
+        format_number(a) + "; choose the other neck_coordinate");
   }
   if (u_plus[a] < 0) u_plus = -u_plus;
   State u_minus = null_vector(Matrix4(M + nf.lambda * identity));
@@ -299,12 +300,12 @@ SaddleNormalForm compute_normal_form(const Linearization& lin, const NormalFormO
   const State v = w.imag();
   const double d_omega = symplectic_product(u, v);
   if (!(d_lambda > 1e-14) || !(std::abs(d_omega) > 1e-14 * v.squaredNorm())) {
-    reject("degenerate eigenvectors (u+^T J u- = " + std::to_string(d_lambda) +
-               ", u^T J v = " + std::to_string(d_omega) + ")",
+    reject("degenerate eigenvectors (u+^T J u- = " + format_number(d_lambda) +
+               ", u^T J v = " + format_number(d_omega) + ")",
            ev);
   }
   if (d_omega < 0) {
-    reject("the center has negative Krein signature (u^T J v = " + std::to_string(d_omega) +
+    reject("the center has negative Krein signature (u^T J v = " + format_number(d_omega) +
                " < 0), so H2 is not lambda q1 p1 + omega_p (q2^2 + p2^2)/2",
            ev);
   }

@@ -47,7 +47,7 @@ escape_add_study(arch_landscape SOURCES arch_landscape.cpp LIBS escape_study_lin
 escape_add_study(pcr3bp_drag_equilibria SOURCES pcr3bp_drag_equilibria.cpp
                  LIBS escape_study_linear_ball escape::continuation)
 
-# Validation of the nonlinear transit boundary (issue 5): bisection vs linear trace as
+# Validation of the nonlinear transit boundary: bisection vs linear trace as
 # h -> 0, and the PCR3BP-with-drag position-space figure (paper section 5.3).
 escape_add_study(boundary_convergence SOURCES boundary_convergence.cpp
                  LIBS escape_study_linear_ball escape::manifolds)

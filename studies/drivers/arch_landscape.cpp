@@ -54,19 +54,6 @@ double type_code(CriticalPointType type) {
   }
 }
 
-nlohmann::json arch_json(const ArchParameters& p) {
-  return {{"ends", to_string(p.ends)},
-          {"E", p.E},
-          {"rho", p.rho},
-          {"L", p.L},
-          {"b", p.b},
-          {"d", p.d},
-          {"N_T", p.N_T},
-          {"gamma_1", p.gamma_1},
-          {"gamma_2", p.gamma_2},
-          {"c_d", p.c_d}};
-}
-
 nlohmann::json run_case(StudyOutput& out, CsvWriter& equilibria, int index, const std::string& name,
                         const ArchParameters& parameters, const StudyArgs& args) {
   const ShallowArch arch(parameters);
@@ -101,7 +88,8 @@ nlohmann::json run_case(StudyOutput& out, CsvWriter& equilibria, int index, cons
                       {"type", to_string(type)},
                       {"residual", eq.summary.final_residual}};
   }
-  return {{"parameters", arch_json(parameters)}, {"equilibria", points}};
+  return {{"parameters", to_json(parameter_values<ShallowArch>(parameters))},
+          {"equilibria", points}};
 }
 
 void run(const StudyArgs& args) {

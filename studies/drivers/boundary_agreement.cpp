@@ -1,5 +1,5 @@
 // Study boundary_agreement: the stable-manifold boundary against the bisection boundary
-// (issue 6: "the study covers all" systems), on the damped saddles of every model: the
+// on the damped saddles of every model: the
 // ball on the stationary and on the rotating surface, the ship, the arch (S1) and the
 // PCR3BP with external drag (Sun-Jupiter, shifted L1, quadratic energy), two energies each.
 // Both boundaries on the same `rays` rays of the linear trace, to `tolerance`; the table

@@ -1,5 +1,5 @@
 // Study: convergence of the nonlinear transit boundary to the linear trace as h -> 0
-// (validation of issue 5; Zhong & Ross, sections 3.1.4, 4.1.4 and 5.3).
+// (a validation; Zhong & Ross, sections 3.1.4, 4.1.4 and 5.3).
 //
 // Problem. For a saddle and an energy h above it, the boundary of transit orbits on a
 // Poincare section at fixed initial energy is computed twice: by bisection along rays on

@@ -40,14 +40,9 @@ BallCase make_ball_case(std::string name, double omega, double c_d, double energ
 }
 
 nlohmann::json to_json(const BallParameters& p) {
-  return {{"k1", p.k1},
-          {"k2", p.k2},
-          {"g", p.g},
-          {"I", p.I},
-          {"omega", p.omega},
-          {"c_d", p.c_d},
-          {"c_h", p.c_d / p.I},
-          {"damping", p.damping == BallDamping::kInternal ? "internal" : "external"}};
+  nlohmann::json out = to_json(parameter_values<BallOnSurface>(p));
+  out["c_h"] = p.c_d / p.I;  // the paper's damping per unit inertia
+  return out;
 }
 
 nlohmann::json to_json(const State& z) {

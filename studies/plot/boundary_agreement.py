@@ -2,7 +2,7 @@
 
 One bar per case (model, energy): the relative Hausdorff distance between the two
 boundaries on the same rays (units of the linear trace), log scale, with the 1e-6
-agreement target of issue 6; beside it the CPU time of each method. Cases where the
+agreement target; beside it the CPU time of each method. Cases where the
 manifold method did not solve every ray are marked.
 
 Reads only the study's output (agreement.csv, meta.json written by

@@ -99,9 +99,11 @@ void place_on_ray(const Ellipse2& reference, BoundaryPoint* point);
 // The same for every found point of a boundary, which then has `reference` as its own.
 void place_on_rays(TransitBoundary* boundary, const Ellipse2& reference);
 
-// The linear trace as a boundary: `points` points at equally spaced directions from the
-// reference centre (kEmpty with the reason when the section is not reached). Throws
-// std::invalid_argument for points < 3.
+// The linear trace as a boundary: the `points` samples of the trace (LinearTransitionBoundary
+// ::trace, as `escape transition` prints them), equally spaced in angle about the reference
+// centre from its major axis, so not on the rays 2 pi k / points of the other methods
+// (kEmpty with the reason when the section is not reached). Throws std::invalid_argument
+// for points < 3.
 TransitBoundary linear_boundary(const TransitProblem& problem, int points);
 
 }  // namespace escape

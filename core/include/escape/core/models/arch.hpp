@@ -22,7 +22,6 @@
 // (wells W1, W2, saddles S1, S2, hilltop H) and where the default values come from.
 
 #include <boost/math/quadrature/gauss_kronrod.hpp>
-#include <boost/math/tools/roots.hpp>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -33,6 +32,7 @@
 #include "escape/core/errors.hpp"
 #include "escape/core/format.hpp"
 #include "escape/core/register_model.hpp"
+#include "escape/core/root_finding.hpp"
 
 namespace escape {
 
@@ -79,17 +79,17 @@ struct ArchCoefficients {
   double P2() const { return K2 / G2; }
 };
 
-// beta = 4.4934...: the first positive root of tan(beta) = beta, found once with Boost's
-// bracketing root finder. The clamped-clamped phi_2 has wavenumber k = 2 beta / L.
+// beta = 4.4934...: the first positive root of tan(beta) = beta, found once with the
+// bracketing root finder (root_finding.hpp). The clamped-clamped phi_2 has wavenumber k = 2 beta /
+// L.
 inline double clamped_antisymmetric_root() {
   static const double root = [] {
     // tan(beta) = beta  <=>  sin(beta) - beta cos(beta) = 0, bracketed in (pi, 3 pi / 2).
-    auto f = [](double beta) { return std::sin(beta) - beta * std::cos(beta); };
-    boost::math::tools::eps_tolerance<double> tolerance(52);
-    std::uintmax_t iterations = 100;
-    const auto bracket = boost::math::tools::toms748_solve(
-        f, std::numbers::pi + 0.1, 1.5 * std::numbers::pi - 1e-3, tolerance, iterations);
-    return 0.5 * (bracket.first + bracket.second);
+    const RootSummary s =
+        find_root([](double beta) { return std::sin(beta) - beta * std::cos(beta); },
+                  std::numbers::pi + 0.1, 1.5 * std::numbers::pi - 1e-3);
+    if (!s.converged()) throw std::logic_error("arch: tan(beta) = beta: " + to_string(s.stop));
+    return 0.5 * (s.bracket.lower + s.bracket.upper);
   }();
   return root;
 }

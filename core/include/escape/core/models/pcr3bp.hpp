@@ -18,7 +18,6 @@
 // kCollisionDistance to a primary throws escape::CollisionError (a std::domain_error)
 // naming the primary and the state, rather than returning inf or NaN.
 
-#include <boost/math/tools/roots.hpp>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -27,6 +26,7 @@
 
 #include "escape/core/format.hpp"
 #include "escape/core/register_model.hpp"
+#include "escape/core/root_finding.hpp"
 
 namespace escape {
 
@@ -147,7 +147,7 @@ class Pcr3bp {
 
   // x-coordinate of the collinear Lagrange point L1 (between the primaries), L2 (beyond
   // m2) or L3 (beyond m1) of the undamped problem: the root of dU/dx (x, 0) = 0 in its
-  // interval, found with Boost's bracketing TOMS 748 solver. which = 1, 2 or 3.
+  // interval, found with the bracketing root finder (root_finding.hpp). which = 1, 2 or 3.
   static double collinear_point(double mu, int which);
   // The undamped equilibrium state (x_e, y_e, -y_e, x_e) of L1..L5 (which = 1..5).
   static State lagrange_point(double mu, int which);
@@ -213,11 +213,14 @@ inline double Pcr3bp::collinear_point(double mu, int which) {
     const double d1 = x + mu, d2 = x - 1.0 + mu;
     return -x + (1.0 - mu) * d1 / std::pow(std::abs(d1), 3) + mu * d2 / std::pow(std::abs(d2), 3);
   };
-  auto f = [&axis_force](double x) { return -axis_force(x); };
-  boost::math::tools::eps_tolerance<double> tolerance(52);
-  std::uintmax_t iterations = 200;
-  const auto bracket = boost::math::tools::toms748_solve(f, lo, hi, tolerance, iterations);
-  return 0.5 * (bracket.first + bracket.second);
+  RootOptions options;
+  options.max_iterations = 200;
+  const RootSummary s =
+      find_root([&axis_force](double x) { return -axis_force(x); }, lo, hi, options);
+  if (!s.converged()) {
+    throw std::logic_error("pcr3bp: L" + format_number(which) + ": " + to_string(s.stop));
+  }
+  return 0.5 * (s.bracket.lower + s.bracket.upper);
 }
 
 inline State Pcr3bp::lagrange_point(double mu, int which) {
