@@ -55,12 +55,15 @@ struct Registry {
 
   // All or none.
   void add(std::vector<ModelEntry> batch) {
-    std::deque<ModelEntry> checked;
-    for (const ModelEntry& entry : batch) {
-      check_entry(entry);
-      check_unique(entry, entries);
-      check_unique(entry, checked);
-      checked.push_back(entry);
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+      check_entry(batch[i]);
+      check_unique(batch[i], entries);
+      for (std::size_t j = 0; j < i; ++j) {
+        if (batch[j].name == batch[i].name) {
+          throw DuplicateModelError("model '" + batch[i].name + "' is defined twice (" +
+                                    batch[i].origin() + ")");
+        }
+      }
     }
     for (ModelEntry& entry : batch) entries.push_back(std::move(entry));
   }

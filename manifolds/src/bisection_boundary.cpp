@@ -271,11 +271,12 @@ TransitBoundary bisection_boundary(const TransitProblem& problem, const Bisectio
   NeckOptions neck_options = options.neck;
   if (neck_options.half_width == 0.0) {
     neck_options.half_width = problem.neck(options.neck_factor).half_width;
-  } else if (!(neck_options.half_width > problem.neck_reach().extent())) {
+  } else if (const double reach = problem.neck_reach().extent();
+             !(neck_options.half_width > reach)) {
     throw std::invalid_argument(
         "bisection_boundary: the neck half width " + format_number(neck_options.half_width) +
         " does not contain the section: the neck coordinate reaches |xi| = " +
-        format_number(problem.neck_reach().extent()) + " on the linear trace");
+        format_number(reach) + " on the linear trace");
   }
   const NeckClassifier neck(problem.system(), problem.saddle(), neck_options);
 
