@@ -15,8 +15,14 @@ escape_add_library(manifolds
     src/manifold_boundary_family.cpp
     src/lyapunov_orbit.cpp
     src/stable_tube.cpp
+    src/escape_classifier.cpp
+    src/kick_problem.cpp
+    src/minimum_escape_speed.cpp
+    src/momentum_from_velocity.cpp
+    src/threshold_speed.cpp
   DEPENDS
     escape::core
     escape::continuation
     Boost::headers
+    NLopt::nlopt
     Threads::Threads)

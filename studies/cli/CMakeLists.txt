@@ -9,6 +9,7 @@ add_library(escape_cli STATIC
   src/transition.cpp
   src/boundary_command.cpp
   src/continue_command.cpp
+  src/impulse_command.cpp
   src/linearize_command.cpp
   src/lyapunov_command.cpp
   src/models_command.cpp

@@ -13,6 +13,8 @@ escape_add_test(manifolds_tests
     manifold_boundary_family_test.cpp
     lyapunov_orbit_test.cpp
     stable_tube_test.cpp
+    kick_problem_test.cpp
+    minimum_escape_speed_test.cpp
   LIBS escape::manifolds)
 target_include_directories(manifolds_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../core)
 # The library's private parallel_for.hpp (manifolds/src), for its own test.

@@ -47,6 +47,7 @@ const Command& find_command(std::string_view name);
 
 int run_boundary(const CommandContext& context);
 int run_continue(const CommandContext& context);
+int run_impulse(const CommandContext& context);
 int run_linearize(const CommandContext& context);
 int run_lyapunov(const CommandContext& context);
 int run_models(const CommandContext& context);

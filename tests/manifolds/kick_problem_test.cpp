@@ -1,0 +1,163 @@
+// The kick problem and its parts: the momentum of a velocity, the side and far section of a
+// configuration, the energetic bound, the escape classifier's decisions, and the errors of
+// bad input (each naming the value).
+
+#include "escape/manifolds/kick_problem.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "escape/core/saddle.hpp"
+#include "escape/manifolds/momentum_from_velocity.hpp"
+#include "kick_test_support.hpp"
+
+namespace escape {
+namespace {
+
+using testing::KickCase;
+using testing::vec;
+
+template <class F>
+std::string invalid_argument_message(F&& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "no std::invalid_argument";
+}
+
+// The rotating ball has gyroscopic terms (p = I (v + a)): one Newton step is exact.
+TEST(MomentumFromVelocity, ReproducesTheVelocity) {
+  const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
+  const Eigen::VectorXd q = vec(-0.02, 0.01);
+  const Eigen::VectorXd v = vec(0.13, -0.04);
+  const MomentumSummary m = momentum_from_velocity(*c.system, q, v);
+  ASSERT_TRUE(m.converged()) << to_string(m.stop);
+  EXPECT_LE(m.iterations, 2);
+  EXPECT_EQ(m.state.head<2>(), Eigen::Vector2d(q));
+  EXPECT_LT((c.system->hamiltonian_gradient(m.state).tail<2>() - Eigen::Vector2d(v)).norm(), 1e-14);
+  EXPECT_EQ(m.momentum, Eigen::VectorXd(m.state.tail<2>()));
+}
+
+TEST(MomentumFromVelocity, RejectsBadVectors) {
+  const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
+  EXPECT_NE(invalid_argument_message([&] {
+              (void)momentum_from_velocity(*c.system, Eigen::VectorXd::Zero(3), vec(0, 0));
+            }).find("q has 3 entries, expected 2"),
+            std::string::npos);
+  EXPECT_NE(invalid_argument_message([&] {
+              (void)momentum_from_velocity(*c.system, vec(0, 0), vec(std::nan(""), 1.0));
+            }).find("the velocity (nan, 1) is not finite"),
+            std::string::npos);
+}
+
+TEST(KickProblem, SideAndFarSectionFromTheConfiguration) {
+  const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
+  const KickProblem problem(c.system, c.saddle, vec(-0.02, 0.0));
+  EXPECT_EQ(problem.degrees_of_freedom(), 2);
+  EXPECT_LT(problem.rest_xi(), 0.0);
+  EXPECT_EQ(problem.target_side(), 1);  // escape to the right, away from q0's side
+  EXPECT_EQ(problem.half_width(), std::abs(problem.rest_xi()));
+  EXPECT_LT(problem.rest_energy(), 0.0);
+  // The rest state has zero velocity.
+  EXPECT_LT(c.system->hamiltonian_gradient(problem.rest_state()).tail<2>().norm(), 1e-15);
+  // Energetic bound: H - H(z*) = 0 there.
+  const Eigen::VectorXd d = vec(0.6, 0.8);
+  const double v_e = problem.energetic_bound(d);
+  EXPECT_GT(v_e, 0.0);
+  EXPECT_NEAR(problem.energy(v_e * d), 0.0, 1e-14);
+}
+
+TEST(KickProblem, ClassifiesKicks) {
+  const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
+  const KickProblem problem(c.system, c.saddle, vec(-0.02, 0.0));
+  // At rest: below the saddle's energy on q0's side.
+  const EscapeResult rest = problem.classify(vec(0.0, 0.0));
+  EXPECT_EQ(rest.outcome, EscapeOutcome::kCaptured);
+  EXPECT_EQ(rest.reason, EscapeReason::kBelowSaddleEnergy);
+  EXPECT_LT(problem.classifier().indicator(rest), 0.0);
+  // A strong kick towards the saddle crosses it.
+  const EscapeResult strong = problem.classify(vec(0.3, 0.0));
+  EXPECT_TRUE(strong.escaped()) << to_string(strong.reason);
+  EXPECT_GT(strong.transit_time, 0.0);
+  EXPECT_LE(strong.transit_time, strong.time);
+  EXPECT_GT(problem.classifier().indicator(strong), 0.0);
+  // The same speed away from it does not.
+  const EscapeResult away = problem.classify(vec(-0.3, 0.0));
+  EXPECT_EQ(away.outcome, EscapeOutcome::kCaptured);
+}
+
+TEST(KickProblem, RejectsBadInput) {
+  const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
+  EXPECT_NE(invalid_argument_message([&] {
+              (void)KickProblem(c.system, c.saddle,
+                                vec(std::numeric_limits<double>::infinity(), 0));
+            }).find("the configuration (inf, 0) is not finite"),
+            std::string::npos);
+  EXPECT_NE(invalid_argument_message([&] {
+              (void)KickProblem(c.system, c.saddle, Eigen::VectorXd::Zero(1));
+            }).find("the configuration has 1 entries, expected 2"),
+            std::string::npos);
+  // On the dividing surface there is no side.
+  EXPECT_NE(invalid_argument_message([&] {
+              (void)KickProblem(c.system, c.saddle, vec(0.0, 0.0));
+            }).find("lies on the saddle's dividing surface"),
+            std::string::npos);
+  KickOptions bad;
+  bad.half_width = -1.0;
+  EXPECT_NE(invalid_argument_message([&] {
+              (void)KickProblem(c.system, c.saddle, vec(-0.02, 0.0), bad);
+            }).find("half_width must be >= 0 (0: automatic), got -1"),
+            std::string::npos);
+  EXPECT_NE(invalid_argument_message([&] {
+              (void)KickProblem(nullptr, c.saddle, vec(-0.02, 0.0));
+            }).find("no system"),
+            std::string::npos);
+  const KickProblem problem(c.system, c.saddle, vec(-0.02, 0.0));
+  EXPECT_NE(invalid_argument_message([&] {
+              (void)problem.classify(Eigen::VectorXd::Zero(3));
+            }).find("the velocity has 3 entries, expected 2"),
+            std::string::npos);
+  EXPECT_NE(invalid_argument_message([&] {
+              (void)problem.energetic_bound(vec(0.0, 0.0));
+            }).find("the direction (0, 0) is zero"),
+            std::string::npos);
+}
+
+// Without damping the energy never captures an orbit above the saddle's: the default
+// criterion cannot decide and is refused; first passage is accepted.
+TEST(KickProblem, ConservativeModelNeedsFirstPassage) {
+  const KickCase c = testing::make_kick_case("ball", {{"omega", "1"}}, "saddle");
+  ASSERT_TRUE(c.system->is_conservative());
+  EXPECT_NE(invalid_argument_message([&] {
+              (void)KickProblem(c.system, c.saddle, vec(-0.02, 0.0));
+            }).find("the system is conservative"),
+            std::string::npos);
+  KickOptions first_passage;
+  first_passage.escape.criterion = EscapeCriterion::kFirstPassage;
+  const KickProblem problem(c.system, c.saddle, vec(-0.02, 0.0), first_passage);
+  EXPECT_TRUE(problem.classify(vec(0.3, 0.0)).escaped());
+  const EscapeResult back = problem.classify(vec(-0.3, 0.0));
+  EXPECT_EQ(back.reason, EscapeReason::kReturned);
+}
+
+TEST(EscapeClassifier, RejectsAStartBeyondTheFarSection) {
+  const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
+  const KickProblem problem(c.system, c.saddle, vec(-0.02, 0.0));
+  State beyond = State::Zero();
+  beyond[0] = 0.05;
+  EXPECT_NE(invalid_argument_message([&] {
+              (void)problem.classifier().classify(beyond);
+            }).find("starts beyond the far section"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace escape
