@@ -7,6 +7,7 @@ escape_add_test(cli_tests
     run_escape.cpp
     boundary_command_test.cpp
     continue_command_test.cpp
+    impulse_command_test.cpp
     cli_test.cpp
     json_test.cpp
     linearize_command_test.cpp

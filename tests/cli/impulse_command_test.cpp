@@ -1,0 +1,172 @@
+// escape impulse: output keys and their consistency, agreement with the library, the text
+// report, a plugin model, and the errors (usage: exit 2; library: exit 1), each naming the
+// value at fault.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "escape/cli/command.hpp"
+#include "escape/core/model_registry.hpp"
+#include "escape/core/saddle.hpp"
+#include "escape/manifolds/minimum_escape_speed.hpp"
+#include "run_escape.hpp"
+
+namespace escape::cli {
+namespace {
+
+using testing::parse_output;
+using testing::ProcessResult;
+using testing::run_escape;
+using testing::run_json;
+
+// escape impulse on the rotating damped ball (omega = 1, c_d = 0.5), plus extra.
+std::vector<std::string> ball_args(const std::vector<std::string>& extra) {
+  std::vector<std::string> args = {"impulse", "--model", "ball",          "--set", "omega=1",
+                                   "--set",   "c_d=0.5", "--equilibrium", "saddle"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
+}
+
+std::vector<double> numbers(const Json& array) {
+  std::vector<double> out;
+  for (const Json& x : array) out.push_back(x.get<double>());
+  return out;
+}
+
+TEST(cliImpulse, JsonHasEveryKeyAndAgreesWithTheLibrary) {
+  const Json j = run_json(ball_args({"--at", "x=-0.02,y=0", "--json"}));
+  const double speed = j["speed"].get<double>();
+  const std::vector<double> velocity = numbers(j["velocity"]);
+  const std::vector<double> direction = numbers(j["direction"]);
+  const std::vector<double> state = numbers(j["state"]);
+  ASSERT_EQ(velocity.size(), 2u);
+  ASSERT_EQ(direction.size(), 2u);
+  ASSERT_EQ(state.size(), 4u);
+  EXPECT_NEAR(std::hypot(velocity[0], velocity[1]), speed, 1e-15 * speed);
+  EXPECT_NEAR(std::hypot(direction[0], direction[1]), 1.0, 1e-15);
+  EXPECT_NEAR(velocity[0], speed * direction[0], 1e-15);
+  EXPECT_EQ(state[0], -0.02);
+  EXPECT_EQ(state[1], 0.0);
+  EXPECT_GT(j["transit_time"].get<double>(), 0.0);
+  const Json& optimizer = j["optimizer"];
+  EXPECT_EQ(optimizer["algorithm"], "GN_DIRECT_L + LN_BOBYQA");
+  EXPECT_GT(optimizer["evaluations"].get<int>(), 48);
+  EXPECT_TRUE(optimizer["stop"] == "XTOL_REACHED" || optimizer["stop"] == "FTOL_REACHED")
+      << optimizer["stop"];
+  EXPECT_EQ(j["stop"], "converged");
+  EXPECT_EQ(j["equilibrium"]["name"], "saddle");
+
+  // The library on the same problem gives the same kick, bit for bit.
+  const ModelEntry& entry = find_model("ball");
+  const ParameterValues values = entry.resolve({{"omega", "1"}, {"c_d", "0.5"}});
+  const std::shared_ptr<const DynamicalSystem> system = entry.make_system(values);
+  const Saddle saddle = analyze_saddle(*system, find_equilibrium(entry, values, "saddle").guess);
+  const MinimumEscapeSpeed m =
+      minimum_escape_speed(KickProblem(system, saddle, Eigen::Vector2d(-0.02, 0.0)));
+  ASSERT_TRUE(m.converged()) << m.message;
+  EXPECT_EQ(speed, m.speed);
+  EXPECT_EQ(velocity[1], m.velocity[1]);
+  EXPECT_EQ(state[2], m.state[2]);
+  EXPECT_EQ(j["transit_time"].get<double>(), m.transit_time);
+  EXPECT_EQ(optimizer["evaluations"].get<int>(), m.evaluations);
+}
+
+// --tol is relative to the speed: the final bracket is that narrow.
+TEST(cliImpulse, TolIsRelativeToTheSpeed) {
+  const Json j = run_json(ball_args({"--at", "x=-0.02,y=0", "--json", "--tol", "1e-6"}));
+  const double speed = j["speed"].get<double>();
+  const std::vector<double> bracket = numbers(j["bracket"]);
+  ASSERT_EQ(bracket.size(), 2u);
+  EXPECT_EQ(bracket[1], speed);
+  EXPECT_LT(bracket[0], speed);
+  EXPECT_LE(speed - bracket[0], 1e-6 * speed);
+  EXPECT_EQ(j["tolerance"].get<double>(), 1e-6);
+}
+
+TEST(cliImpulse, TextReport) {
+  const ProcessResult r = run_escape(ball_args({"--at", "y=0,x=-0.02"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_NE(r.out.find("smallest escaping speed 0.1345361"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("from q0 = (-0.02, 0)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("GN_DIRECT_L"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("LN_BOBYQA"), std::string::npos) << r.out;
+}
+
+// The quartic saddle of examples/user_model with damping c and no coupling (epsilon = 0):
+// the y motion only wastes energy, so the kick from the well W- at (-1, 0) is along +x,
+// above the energetic bound sqrt(2 dE) with dE = alpha^2 / (4 beta) = 1/4.
+TEST(cliImpulse, WorksOnAPluginModel) {
+  const Json j =
+      run_json({"--plugin", ESCAPE_QUARTIC_PLUGIN, "impulse", "--model", "quartic_saddle", "--set",
+                "c=0.2", "--equilibrium", "saddle", "--at", "x=-1,y=0", "--json"});
+  const std::vector<double> direction = numbers(j["direction"]);
+  ASSERT_EQ(direction.size(), 2u);
+  EXPECT_NEAR(direction[0], 1.0, 1e-6);
+  EXPECT_NEAR(direction[1], 0.0, 2e-3);
+  EXPECT_GT(j["speed"].get<double>(), std::sqrt(0.5));
+  EXPECT_LT(j["speed"].get<double>(), 1.5 * std::sqrt(0.5));
+}
+
+void expect_error(const std::vector<std::string>& args, int code, const std::string& text) {
+  const ProcessResult r = run_escape(args);
+  EXPECT_EQ(r.exit_code, code) << r.err;
+  EXPECT_NE(r.err.find(text), std::string::npos) << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
+TEST(cliImpulse, UsageErrorsNameTheValue) {
+  expect_error(ball_args({"--at", "x=-0.02"}), kExitUsage,
+               "the position coordinate 'y' is missing");
+  expect_error(ball_args({"--at", "x=-0.02,z=1"}), kExitUsage, "unknown coordinate 'z'");
+  expect_error(ball_args({"--at", "x=-0.02,y=0,px=1"}), kExitUsage,
+               "'px' is a momentum, not a position coordinate");
+  expect_error(ball_args({"--at", "x=-0.02,x=0,y=0"}), kExitUsage, "'x' is given twice");
+  expect_error(ball_args({"--at", "x=nan,y=0"}), kExitUsage, "x = nan is not finite");
+  expect_error(ball_args({"--at", "x=abc,y=0"}), kExitUsage, "'abc' is not a number");
+  expect_error(ball_args({"--at", "x=-0.02,y=0", "--tol", "0"}), kExitUsage, "--tol 0: expected");
+  expect_error(ball_args({"--at", "x=-0.02,y=0", "--tol", "-1e-8"}), kExitUsage,
+               "--tol -1e-08: expected");
+  expect_error(ball_args({"--at", "x=-0.02,y=0", "--bound", "1"}), kExitUsage,
+               "--bound 1: expected a finite number > 1");
+  expect_error(ball_args({}), kExitUsage, "--at");
+  expect_error({"impulse", "--model", "ship", "--set", "c_1=0.1", "--at", "X=0"}, kExitUsage,
+               "the position coordinate 'Y' is missing");
+}
+
+TEST(cliImpulse, LibraryErrorsExitOne) {
+  // No escape up to a bound of 1.02 x the energetic bound (the threshold is ~1.04 x it).
+  expect_error(ball_args({"--at", "x=-0.02,y=0", "--bound", "1.02"}), kExitFailure,
+               "no escape up to the bound: no direction escapes up to the scan's bound (1.02");
+  // A centre is not a saddle.
+  expect_error({"impulse", "--model", "ship", "--set", "c_1=0.1", "--set", "c_2=0.1",
+                "--equilibrium", "upright", "--at", "X=0.1,Y=0"},
+               kExitFailure,
+               "--equilibrium upright of model ship: the equilibrium is not an "
+               "index-1 saddle");
+  // Without damping the energy cannot decide.
+  expect_error({"impulse", "--model", "ball", "--at", "x=-0.02,y=0"}, kExitFailure,
+               "model ball is conservative for these parameters");
+  // External damping in the rotating frame gains energy: undecided.
+  expect_error(ball_args({"--set", "damping=external", "--at", "x=-0.02,y=0"}), kExitFailure,
+               "undecided");
+  // On the dividing surface there is no side.
+  expect_error(ball_args({"--at", "x=0,y=0"}), kExitFailure,
+               "lies on the saddle's dividing surface");
+}
+
+// Without damping the first passage decides.
+TEST(cliImpulse, ConservativeModelWithFirstPassage) {
+  const Json j = run_json({"impulse", "--model", "ball", "--set", "omega=1", "--at", "x=-0.02,y=0",
+                           "--criterion", "first-passage", "--json"});
+  EXPECT_EQ(j["stop"], "converged");
+  EXPECT_EQ(j["neck"]["criterion"], "first passage");
+  EXPECT_GT(j["speed"].get<double>(), j["energetic_bound"].get<double>());
+}
+
+}  // namespace
+}  // namespace escape::cli
