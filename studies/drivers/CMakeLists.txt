@@ -72,3 +72,12 @@ escape_add_study(boundary_agreement SOURCES boundary_agreement.cpp
 # Every model and damping variant of the catalogue through one transit computation.
 escape_add_study(catalogue_boundaries SOURCES catalogue_boundaries.cpp
                  LIBS escape_study_linear_ball escape::manifolds)
+
+# The smallest kick that escapes (NLopt over directions, checked against a dense scan): the
+# arch at its well, the upright ship, the ball before the neck of the rotating surface.
+add_library(escape_study_kick STATIC kick_study.cpp)
+target_link_libraries(escape_study_kick PUBLIC escape_study_linear_ball escape::manifolds)
+escape_set_warnings(escape_study_kick)
+foreach(system arch ship ball)
+  escape_add_study(minimum_kick_${system} SOURCES minimum_kick_${system}.cpp LIBS escape_study_kick)
+endforeach()

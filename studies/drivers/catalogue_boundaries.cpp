@@ -29,16 +29,11 @@
 //
 //   build/release/studies/drivers/study_catalogue_boundaries out/catalogue_boundaries
 
-#include <time.h>
-
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <limits>
 #include <map>
-#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -130,13 +125,6 @@ std::vector<CatalogueCase> cases() {
        {{"preset", "sun-jupiter"}, {"drag", "internal"}, {"c_h", "0.05"}},
        pcr3bp_internal},
   };
-}
-
-// CPU time of the calling thread [s]: each case runs on one thread, beside the others.
-double thread_cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 struct CaseResult {
@@ -249,28 +237,9 @@ CaseResult run_case(const CatalogueCase& k, int rays, double tolerance, double a
 std::vector<CaseResult> run_cases(const std::vector<CatalogueCase>& list, int threads, int rays,
                                   double tolerance, double agreement) {
   std::vector<std::optional<CaseResult>> results(list.size());
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  const auto work = [&] {
-    for (std::size_t i = next++; i < list.size(); i = next++) {
-      {
-        const std::lock_guard<std::mutex> lock(failure_mutex);
-        if (failure) return;
-      }
-      try {
-        results[i] = run_case(list[i], rays, tolerance, agreement);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  run_in_parallel(list.size(), threads, [&](std::size_t i) {
+    results[i] = run_case(list[i], rays, tolerance, agreement);
+  });
   std::vector<CaseResult> out;
   for (std::optional<CaseResult>& r : results) out.push_back(std::move(*r));
   return out;

@@ -17,6 +17,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -83,6 +84,13 @@ nlohmann::json to_json(const ParameterValues& values);
 // CPU time used by the process so far, all threads [s]: a driver's cost on a loaded
 // machine, where wall time is inflated by other work.
 double process_cpu_seconds();
+// CPU time of the calling thread [s]: the cost of a case that runs on one thread, beside
+// others.
+double thread_cpu_seconds();
+
+// body(k) for every k in [0, count) on `threads` threads (0: all hardware threads), each
+// index once. After the first exception no new index starts; it is rethrown to the caller.
+void run_in_parallel(std::size_t count, int threads, const std::function<void(std::size_t)>& body);
 
 // `git rev-parse HEAD` of the source tree this driver was built from, or "unknown" when
 // git or the repository is not available (never throws).
