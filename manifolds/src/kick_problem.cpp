@@ -153,7 +153,18 @@ double KickProblem::energy(const Eigen::VectorXd& velocity) const {
 }
 
 EscapeResult KickProblem::classify(const Eigen::VectorXd& velocity) const {
-  return classifier_.classify(state(velocity));
+  const State z = state(velocity);
+  const double xi = classifier_.neck_coordinate(z);
+  if (target_side() * xi >= half_width()) {
+    // Where xi depends on the momentum (gyroscopic terms), a kick can move it past the far
+    // section although q0 stays put.
+    throw std::invalid_argument(
+        "KickProblem: the kick " + format_vector(velocity) +
+        " at q0 = " + format_vector(configuration_) + " starts beyond the far section (xi = " +
+        format_number(xi) + ", far section at xi = " + format_number(target_side() * half_width()) +
+        "; xi depends on the momentum here): give a larger half width of the far section");
+  }
+  return classifier_.classify(z);
 }
 
 double KickProblem::energetic_bound(const Eigen::VectorXd& direction) const {

@@ -360,9 +360,13 @@ MinimumEscapeSpeed minimum_escape_speed(const KickProblem& problem,
   if (failed(global)) return finish();
   if (!global.best) {
     out.stop = MinimumStop::kNoEscapeUpToBound;
+    const std::string reference =
+        problem.rest_energy() < 0.0
+            ? "the energetic bound of each direction"
+            : "the neck's speed scale beta1 w = " + format_number(problem.speed_scale()) +
+                  ", q0 at rest being at or above the saddle's energy";
     out.message = "no direction escapes up to the scan's bound (" +
-                  format_number(options.threshold.bound_factor) +
-                  " x the energetic bound of each direction) in " +
+                  format_number(options.threshold.bound_factor) + " x " + reference + ") in " +
                   format_number(global.evaluations) + " directions";
     return finish();
   }

@@ -72,6 +72,12 @@ MomentumSummary momentum_from_velocity(const DynamicalSystem& system, const Eige
   };
   Eigen::VectorXd r = velocity_error();
   s.scale = std::max(velocity.norm(), (r + velocity).norm());
+  if (s.state.tail(n).norm() > 0.0) {
+    // The velocity a start momentum stands for, so that a start already at the answer
+    // (r ~ 0, as for the rest state of a gyroscopic model) is judged on its own scale.
+    const double mass = system.hamiltonian_hessian(s.state).bottomRightCorner(n, n).norm();
+    if (std::isfinite(mass)) s.scale = std::max(s.scale, mass * s.state.tail(n).norm());
+  }
   for (;;) {
     if (!r.allFinite()) {
       s.stop = MomentumStop::kNonFinite;

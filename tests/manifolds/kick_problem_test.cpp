@@ -15,6 +15,7 @@
 
 #include "escape/core/saddle.hpp"
 #include "escape/manifolds/momentum_from_velocity.hpp"
+#include "escape/manifolds/neck_coordinate.hpp"
 #include "kick_test_support.hpp"
 
 namespace escape {
@@ -146,6 +147,20 @@ TEST(KickProblem, ConservativeModelNeedsFirstPassage) {
   EXPECT_TRUE(problem.classify(vec(0.3, 0.0)).escaped());
   const EscapeResult back = problem.classify(vec(-0.3, 0.0));
   EXPECT_EQ(back.reason, EscapeReason::kReturned);
+}
+
+// In the rotating frame xi depends on the momentum: a kick along the momentum part of xi's
+// functional moves the start past a narrow far section, which is named, not integrated.
+TEST(KickProblem, NamesAKickThatStartsBeyondTheFarSection) {
+  const KickCase c = testing::make_kick_case("ball", {{"omega", "1"}, {"c_d", "0.1"}}, "saddle");
+  KickOptions narrow;
+  narrow.half_width = 0.001;
+  const KickProblem problem(c.system, c.saddle, vec(-0.0005, 0.0), narrow);
+  const Eigen::VectorXd along = NeckCoordinate(c.saddle).functional().tail<2>().normalized();
+  EXPECT_NE(invalid_argument_message([&] {
+              (void)problem.classify(1.0 * along);
+            }).find("starts beyond the far section"),
+            std::string::npos);
 }
 
 TEST(EscapeClassifier, RejectsAStartBeyondTheFarSection) {

@@ -18,6 +18,7 @@
 #include "escape/core/models/ball_on_surface.hpp"
 #include "escape/core/models/linearized_model.hpp"
 #include "escape/core/saddle.hpp"
+#include "escape/manifolds/neck_coordinate.hpp"
 #include "kick_test_support.hpp"
 
 namespace escape {
@@ -182,6 +183,36 @@ TEST(MinimumEscapeSpeed, LinearDampedSaddleMatchesTheClosedForm) {
   const LinearCase c(0.5, q0);
   ASSERT_FALSE(c.system->is_conservative());
   check_closed_form(c, q0, {});  // before capture, the defaults
+}
+
+// The conservative linear saddle escapes from rest where q1 > 0 at rest although xi < 0
+// (xi ~ q1 - p1): speed 0, no kick, reported as such.
+TEST(MinimumEscapeSpeed, EscapeFromRestIsSpeedZero) {
+  const LinearCase probe(0.0, Eigen::Vector2d(-0.02, 0.0));
+  const NeckCoordinate xi(probe.saddle);
+  const Matrix4& S = probe.saddle.linearization.hessian;
+  const Eigen::Matrix2d mass = S.bottomRightCorner<2, 2>();
+  int found = 0;
+  for (int k = 0; k < 360 && found == 0; ++k) {
+    const double a = 2.0 * std::numbers::pi * k / 360.0;
+    const Eigen::Vector2d q0 = 0.02 * Eigen::Vector2d(std::cos(a), std::sin(a));
+    State rest;
+    rest << q0, -mass.inverse() * S.bottomLeftCorner<2, 2>() * q0;
+    const double q1 = probe.saddle.normal_form.C_inverse.row(0).dot(rest);
+    if (!(xi(rest) < -1e-3 && q1 > 1e-3)) continue;
+    ++found;
+    KickOptions kick;
+    kick.escape.criterion = EscapeCriterion::kFirstPassage;
+    const KickProblem problem(probe.system, probe.saddle, q0, kick);
+    const MinimumEscapeSpeed m = minimum_escape_speed(problem);
+    EXPECT_EQ(m.stop, MinimumStop::kEscapesAtRest) << m.message;
+    EXPECT_TRUE(m.converged());
+    EXPECT_EQ(m.speed, 0.0);
+    EXPECT_EQ(m.velocity, Eigen::VectorXd::Zero(2));
+    EXPECT_EQ(m.state, problem.rest_state());
+    EXPECT_GE(problem.rest_energy(), 0.0);
+  }
+  EXPECT_EQ(found, 1);
 }
 
 // A start from which nothing escapes up to the scan's bound is a stop with a message, not

@@ -68,6 +68,9 @@ class KickProblem {
   // exception of the model passes through.
   State state(const Eigen::VectorXd& velocity) const;
   double energy(const Eigen::VectorXd& velocity) const;  // H - H(z*) of state(velocity)
+  // The orbit of state(velocity). Throws std::invalid_argument naming the kick if it starts
+  // beyond the far section (xi depends on the momentum where the model has gyroscopic terms:
+  // a larger half_width is needed).
   EscapeResult classify(const Eigen::VectorXd& velocity) const;
 
   // The energetic lower bound v_E(d) along a unit direction d: the speed at which

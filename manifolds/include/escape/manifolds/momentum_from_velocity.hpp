@@ -28,7 +28,8 @@ enum class MomentumStop {
 std::string to_string(MomentumStop stop);
 
 struct MomentumOptions {
-  // Converged when |dH/dp(q, p) - qdot| <= tolerance * max(|qdot|, |dH/dp(q, p_start)|).
+  // Converged when |dH/dp(q, p) - qdot| <= tolerance * scale, with the velocity scale
+  // max(|qdot|, |dH/dp(q, p_start)|, |d2H/dp2(q, p_start)| |p_start|).
   double tolerance = 1e-13;
   int max_iterations = 20;
 
