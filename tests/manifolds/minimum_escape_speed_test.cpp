@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "escape/core/model_registry.hpp"
 #include "escape/core/models/ball_on_surface.hpp"
 #include "escape/core/models/linearized_model.hpp"
 #include "escape/core/saddle.hpp"
@@ -70,6 +71,17 @@ TEST(MinimumEscapeSpeed, DampedBallAgreesWithADenseScan) {
 TEST(MinimumEscapeSpeed, DampedShipAgreesWithADenseScan) {
   const KickCase c = testing::make_kick_case("ship", kShip, "saddle+");
   check_against_scan(KickProblem(c.system, c.saddle, vec(0.0, 0.0)));
+}
+
+// The damped arch kicked at the bottom of its well W1, across the saddle S1.
+TEST(MinimumEscapeSpeed, DampedArchAgreesWithADenseScan) {
+  const testing::Settings settings = {{"c_d", "5"}};
+  const KickCase c = testing::make_kick_case("arch", settings, "S1");
+  const ModelEntry& entry = find_model("arch");
+  const ParameterValues values = entry.resolve(settings);
+  const Equilibrium well =
+      solve_equilibrium(*c.system, find_equilibrium(entry, values, "W1").guess);
+  check_against_scan(KickProblem(c.system, c.saddle, Eigen::VectorXd(well.state.head<2>())));
 }
 
 // The scan's resolution: with a 5x finer scan step the thresholds along 72 directions are

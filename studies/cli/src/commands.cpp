@@ -136,7 +136,7 @@ const std::vector<Command>& commands() {
        "  speed                the smallest escaping speed (the final bracket's escaping end)\n"
        "  velocity             qdot, one value per position coordinate\n"
        "  state                (q0, p) of the minimizing initial condition, model coordinates\n"
-       "  direction            the unit velocity\n"
+       "  direction            the unit velocity (empty when q0 escapes from rest)\n"
        "  transit_time         when that orbit crosses the dividing surface xi = 0 (the last\n"
        "                       time before its decision; it lingers near the saddle for\n"
        "                       ~ -log(tol) / beta1 first)\n"

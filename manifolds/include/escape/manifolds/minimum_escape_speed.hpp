@@ -103,7 +103,7 @@ struct MinimumEscapeSpeed {
   std::string message;
   double speed = 0.0;           // |qdot| of the minimizing kick
   Eigen::VectorXd velocity;     // qdot = speed x direction, one entry per degree of freedom
-  Eigen::VectorXd direction;    // unit
+  Eigen::VectorXd direction;    // unit; empty when q0 escapes from rest
   std::vector<double> angles;   // of the direction (angles_of)
   State state = State::Zero();  // (q0, p(velocity)): the minimizing initial state
   double transit_time = 0.0;    // when that orbit crosses the neck (EscapeResult::transit_time)
@@ -127,7 +127,8 @@ Eigen::VectorXd direction_from_angles(const std::vector<double>& angles);
 // or a zero vector.
 std::vector<double> angles_of(const Eigen::VectorXd& direction);
 
-// Throws std::invalid_argument for invalid options.
+// Throws std::invalid_argument for invalid options. An exception inside the search (a kick
+// that starts beyond the far section, a model's error) ends it as kFailed with its message.
 MinimumEscapeSpeed minimum_escape_speed(const KickProblem& problem,
                                         const MinimumEscapeOptions& options = {});
 
