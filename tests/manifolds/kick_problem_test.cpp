@@ -121,6 +121,13 @@ TEST(KickProblem, RejectsBadInput) {
               (void)KickProblem(nullptr, c.saddle, vec(-0.02, 0.0));
             }).find("no system"),
             std::string::npos);
+  Saddle not_a_saddle = c.saddle;
+  not_a_saddle.normal_form.damped.type = DampedSaddleType::kNotSaddle;
+  not_a_saddle.normal_form.damped.description = "two unstable eigenvalues";
+  EXPECT_NE(invalid_argument_message([&] {
+              (void)KickProblem(c.system, not_a_saddle, vec(-0.02, 0.0));
+            }).find("the damped linearization is not a saddle: two unstable eigenvalues"),
+            std::string::npos);
   const KickProblem problem(c.system, c.saddle, vec(-0.02, 0.0));
   EXPECT_NE(invalid_argument_message([&] {
               (void)problem.classify(Eigen::VectorXd::Zero(3));

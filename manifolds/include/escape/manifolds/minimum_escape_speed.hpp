@@ -6,8 +6,8 @@
 // The directions are unit vectors of S^(N-1), charted by N - 1 hyperspherical angles
 // (direction_from_angles; one angle in 2 DOF). The threshold speed is a function of them with
 // kinks (where the first escape window changes) and jumps (where one closes), so the search is
-// derivative-free, with NLopt in two stages, each in a frame turned so that the centre of its
-// box of angles points at the stage's centre direction (away from the chart's poles):
+// derivative-free, with NLopt in two stages, each in an orthogonal frame that maps the centre
+// of its box of angles to the stage's centre direction (away from the chart's poles):
 //   1. global: GN_DIRECT_L (default; deterministic) or GN_CRS2_LM (random, seeded) over the
 //      whole sphere, centred on the direction from q0 towards the saddle, for
 //      global_evaluations threshold speeds at global_tolerance;
