@@ -4,6 +4,7 @@ escape_add_library(manifolds
     src/boundary_comparison.cpp
     src/configuration_transit_region.cpp
     src/energy_section.cpp
+    src/linear_error.cpp
     src/neck_classifier.cpp
     src/neck_coordinate.cpp
     src/nonlinear_transition_ellipsoid.cpp
@@ -19,4 +20,5 @@ escape_add_library(manifolds
     escape::core
     escape::continuation
     Boost::headers
+    NLopt::nlopt
     Threads::Threads)

@@ -257,17 +257,30 @@ std::string BisectionSummary::BriefReport() const {
   return out.str();
 }
 
-TransitBoundary bisection_boundary(const TransitProblem& problem, const BisectionOptions& options) {
+// The ray search, set up once: the neck classifier, the options and the start point's
+// classification; ctx refers to the members before it (Impl is never moved).
+struct BisectionRaySearch::Impl {
+  BisectionOptions options;
+  NeckClassifier neck;
+  RayContext ctx;
+  RaySearch check;  // the start point's classification
+
+  Impl(const TransitProblem& problem, const BisectionOptions& given, NeckOptions neck_options)
+      : options(given),
+        neck(problem.system(), problem.saddle(), neck_options),
+        ctx{problem.energy_section(),    neck,    options, Eigen::Vector2d::Zero(),
+            Eigen::Matrix2d::Identity(), Sample{}} {}
+};
+
+namespace {
+
+NeckOptions neck_for(const TransitProblem& problem, const BisectionOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("bisection_boundary: " + error);
-  const auto start = std::chrono::steady_clock::now();
-  const std::clock_t cpu_start = std::clock();
   if (!problem.reaches_section()) {
     throw std::invalid_argument("bisection_boundary needs a transit start point, but " +
                                 problem.linear_trace(8).reason);
   }
-  const Ellipse2& reference = problem.reference();
-  const EnergySection& section = problem.energy_section();
   NeckOptions neck_options = options.neck;
   if (neck_options.half_width == 0.0) {
     neck_options.half_width = problem.neck(options.neck_factor).half_width;
@@ -278,16 +291,22 @@ TransitBoundary bisection_boundary(const TransitProblem& problem, const Bisectio
         " does not contain the section: the neck coordinate reaches |xi| = " +
         format_number(reach) + " on the linear trace");
   }
-  const NeckClassifier neck(problem.system(), problem.saddle(), neck_options);
+  return neck_options;
+}
 
+}  // namespace
+
+BisectionRaySearch::BisectionRaySearch(const TransitProblem& problem,
+                                       const BisectionOptions& options)
+    : impl_(std::make_unique<Impl>(problem, options, neck_for(problem, options))) {
+  const Ellipse2& reference = problem.reference();
+  RayContext& ctx = impl_->ctx;
   // Rays in the reference's normalized coordinates w = shape^(1/2) (uv - centre), the same
   // ones boundary_comparison.hpp and the manifold method use, so results share angles.
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(reference.shape);
-  RayContext ctx{
-      section, neck, options, options.center.value_or(reference.center), eig.operatorInverseSqrt(),
-      Sample{}};
-
-  RaySearch check;
+  ctx.center = options.center.value_or(reference.center);
+  ctx.map = eig.operatorInverseSqrt();
+  RaySearch& check = impl_->check;
   const std::optional<Sample> centre = probe(ctx, ctx.center, 0.0, &check);
   if (!centre || !centre->transit()) {
     throw std::invalid_argument(
@@ -296,56 +315,97 @@ TransitBoundary bisection_boundary(const TransitProblem& problem, const Bisectio
         (centre ? std::string("non-transit or energetically forbidden") : check.failure) + ")");
   }
   ctx.center_sample = *centre;
+}
 
-  std::vector<RaySearch> rays(static_cast<std::size_t>(options.rays));
-  for (int k = 0; k < options.rays; ++k) {
-    rays[static_cast<std::size_t>(k)].angle = 2.0 * std::numbers::pi * k / options.rays;
+BisectionRaySearch::~BisectionRaySearch() = default;
+BisectionRaySearch::BisectionRaySearch(BisectionRaySearch&&) noexcept = default;
+BisectionRaySearch& BisectionRaySearch::operator=(BisectionRaySearch&&) noexcept = default;
+
+BisectionRayPoint BisectionRaySearch::solve(double angle) const {
+  if (!std::isfinite(angle)) {
+    throw std::invalid_argument("bisection ray: the angle must be finite, got " +
+                                format_number(angle));
   }
-  const int threads = detail::parallel_for(options.rays, options.threads, [&](int k) {
-    RaySearch& ray = rays[static_cast<std::size_t>(k)];
-    const Eigen::Vector2d dir = ctx.map * Eigen::Vector2d(std::cos(ray.angle), std::sin(ray.angle));
-    try {
-      if (options.search == BoundarySearch::kSecant) {
-        secant_ray(ctx, dir, &ray);
-      } else {
-        bisect_ray(ctx, dir, &ray);
-      }
-    } catch (const std::exception& e) {  // e.g. a ray leaving the neck: a failed ray, not a crash
-      ray.ok = false;
-      ray.failure = e.what();
+  const RayContext& ctx = impl_->ctx;
+  RaySearch ray;
+  ray.angle = angle;
+  const Eigen::Vector2d dir = ctx.map * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+  try {
+    if (ctx.options.search == BoundarySearch::kSecant) {
+      secant_ray(ctx, dir, &ray);
+    } else {
+      bisect_ray(ctx, dir, &ray);
     }
+  } catch (const std::exception& e) {  // e.g. a ray leaving the neck: a failed ray, not a crash
+    ray.ok = false;
+    ray.failure = e.what();
+  }
+  BisectionRayPoint out;
+  BoundaryPoint& p = out.point;
+  p.ok = ray.ok;
+  p.failure = ray.failure;
+  p.direction = Eigen::Vector2d(std::cos(angle), std::sin(angle));
+  p.angle = angle;
+  p.point = ray.point;
+  p.state = ray.state;
+  p.radius = ray.radius;
+  p.integrations = ray.integrations;
+  out.ray = {ray.bracket, ray.undecided, ray.retries};
+  return out;
+}
+
+const BisectionOptions& BisectionRaySearch::options() const {
+  return impl_->options;
+}
+double BisectionRaySearch::neck_half_width() const {
+  return impl_->neck.half_width();
+}
+double BisectionRaySearch::time_limit() const {
+  return impl_->neck.time_limit();
+}
+int BisectionRaySearch::start_integrations() const {
+  return impl_->check.integrations;
+}
+int BisectionRaySearch::start_retries() const {
+  return impl_->check.retries;
+}
+
+BisectionRayPoint bisection_ray(const TransitProblem& problem, double angle,
+                                const BisectionOptions& options) {
+  return BisectionRaySearch(problem, options).solve(angle);
+}
+
+TransitBoundary bisection_boundary(const TransitProblem& problem, const BisectionOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
+  const BisectionRaySearch search(problem, options);
+
+  std::vector<BisectionRayPoint> rays(static_cast<std::size_t>(options.rays));
+  const int threads = detail::parallel_for(options.rays, options.threads, [&](int k) {
+    rays[static_cast<std::size_t>(k)] = search.solve(2.0 * std::numbers::pi * k / options.rays);
   });
 
   auto details = std::make_shared<BisectionDetails>();
-  details->neck_half_width = neck.half_width();
-  details->time_limit = neck.time_limit();
+  details->neck_half_width = search.neck_half_width();
+  details->time_limit = search.time_limit();
   BisectionSummary& s = details->summary;
   s.rays = options.rays;
   s.threads = threads;
   s.tolerance = options.tolerance;
   s.search = options.search;
-  s.integrations = check.integrations;
-  s.retries = check.retries;
+  s.integrations = search.start_integrations();
+  s.retries = search.start_retries();
   TransitBoundary result;
   result.method = BoundaryMethod::kBisection;
   result.tolerance = options.tolerance;
-  result.reference = reference;
-  for (const RaySearch& r : rays) {
-    s.integrations += r.integrations;
-    s.undecided += r.undecided;
-    s.retries += r.retries;
-    (r.ok ? s.rays_ok : s.rays_failed) += 1;
-    BoundaryPoint p;
-    p.ok = r.ok;
-    p.failure = r.failure;
-    p.direction = Eigen::Vector2d(std::cos(r.angle), std::sin(r.angle));
-    p.angle = r.angle;
-    p.point = r.point;
-    p.state = r.state;
-    p.radius = r.radius;
-    p.integrations = r.integrations;
-    result.points.push_back(std::move(p));
-    details->rays.push_back({r.bracket, r.undecided, r.retries});
+  result.reference = problem.reference();
+  for (BisectionRayPoint& r : rays) {
+    s.integrations += r.point.integrations;
+    s.undecided += r.ray.undecided;
+    s.retries += r.ray.retries;
+    (r.point.ok ? s.rays_ok : s.rays_failed) += 1;
+    result.points.push_back(std::move(r.point));
+    details->rays.push_back(r.ray);
   }
   s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   s.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;

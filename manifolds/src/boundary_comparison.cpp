@@ -87,6 +87,65 @@ double ray_area(const std::vector<double>& radii, const Ellipse2& reference) {
   return jacobian * std::numbers::pi * sum_r2 / static_cast<double>(radii.size());
 }
 
+double max_radial_distance(const std::vector<double>& radii) {
+  if (radii.empty()) throw std::invalid_argument("max_radial_distance: no rays");
+  double worst = 0.0;
+  for (double r : radii) worst = std::max(worst, std::abs(r - 1.0));
+  return worst;
+}
+
+double distance_to_ellipse(const Ellipse2& ellipse, const Eigen::Vector2d& x) {
+  // In the principal frame, semi-axes e0 >= e1, the point reflected into the first quadrant
+  // (y0, y1) >= 0 (D. Eberly, Distance from a point to an ellipse, an ellipsoid, or a
+  // hyperellipsoid, 2013).
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(ellipse.shape);
+  const Eigen::Vector2d axes = ellipse.semi_axes();
+  const double e0 = axes[0], e1 = axes[1];
+  const Eigen::Vector2d d = x - ellipse.center;
+  const double y0 = std::abs(eig.eigenvectors().col(0).dot(d));
+  const double y1 = std::abs(eig.eigenvectors().col(1).dot(d));
+  if (y1 > 0.0) {
+    if (y0 == 0.0) return std::abs(y1 - e1);
+    const double z0 = y0 / e0, z1 = y1 / e1;
+    double g = z0 * z0 + z1 * z1 - 1.0;
+    if (g == 0.0) return 0.0;
+    // The nearest point is (r0 y0 / (s + r0), y1 / (s + 1)) for the root s of the
+    // decreasing G(s) = (r0 z0 / (s + r0))^2 + (z1 / (s + 1))^2 - 1 in [z1 - 1, s1]:
+    // bisection until the midpoint is an end (at most ~1100 halvings of a double).
+    const double r0 = (e0 / e1) * (e0 / e1);
+    const double n0 = r0 * z0;
+    double s0 = z1 - 1.0;
+    double s1 = g < 0.0 ? 0.0 : std::hypot(n0, z1) - 1.0;
+    double s = 0.0;
+    for (int i = 0; i < 1100; ++i) {
+      s = 0.5 * (s0 + s1);
+      if (s == s0 || s == s1) break;
+      const double q0 = n0 / (s + r0), q1 = z1 / (s + 1.0);
+      g = q0 * q0 + q1 * q1 - 1.0;
+      if (g > 0.0) {
+        s0 = s;
+      } else if (g < 0.0) {
+        s1 = s;
+      } else {
+        break;
+      }
+    }
+    const double x0 = r0 * y0 / (s + r0);
+    // Near the major axis inside, s + 1 is a difference of nearly equal numbers: the nearest
+    // point's ordinate then comes from the ellipse's equation instead.
+    const double x1 = s + 1.0 >= 0.5 ? y1 / (s + 1.0)
+                                     : e1 * std::sqrt(std::max(0.0, 1.0 - (x0 / e0) * (x0 / e0)));
+    return std::hypot(x0 - y0, x1 - y1);
+  }
+  // On the major axis: inside the evolute's cusp the nearest point is off the axis.
+  const double numerator = e0 * y0, denominator = e0 * e0 - e1 * e1;
+  if (numerator < denominator) {
+    const double t = numerator / denominator;
+    return std::hypot(e0 * t - y0, e1 * std::sqrt(1.0 - t * t));
+  }
+  return std::abs(y0 - e0);
+}
+
 double overlap_area(const Curve& a, const Curve& b) {
   require_curve(a, "overlap_area");
   require_curve(b, "overlap_area");

@@ -11,7 +11,10 @@
 //   d_rel = Hausdorff(bisection, linear) / trace size ~ size^p,  size ~ sqrt(h),
 // p = 1 when the vector field has quadratic terms (the PCR3BP: cubic terms of the
 // potential), p = 2 when its lowest nonlinear terms are cubic (the ball: H is even in z).
-// Also compared: the areas of the two regions and of their overlap.
+// Also compared: the areas of the two regions and of their overlap, and the worst case of
+// the linear picture located between the rays (escape::locate_linear_error: the largest
+// |r(theta) - 1| by bisection rays and NLopt in the angle, seeded by the 64 rays), which
+// the rays' relative Hausdorff distance only bounds from below.
 //
 // Systems (damped saddles, as bisection on the transition ellipsoid's trace needs):
 //   ball_stationary  ball on the stationary surface, internal damping c_d (default 2, as in
@@ -31,7 +34,9 @@
 //   boundaries.csv   system, energy index, ray angle, bisection (u, v), linear (u, v) at the
 //                    same angle, radius of the bisection point in trace units
 //   meta.json        parameters, systems, fitted orders (least squares in log-log), per
-//                    energy integrations and wall / CPU times
+//                    energy integrations and wall / CPU times and the located worst case
+//                    (worst_case: max_distance_linear, its angle and signed r - 1, the
+//                    rays' largest |r - 1|, ray solves, stop), fitted too
 //
 // Usage: study_boundary_convergence [OUTPUT_DIR] [NAME=VALUE ...]
 
@@ -55,6 +60,7 @@
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
 #include "escape/manifolds/energy_section.hpp"
+#include "escape/manifolds/linear_error.hpp"
 #include "escape/manifolds/neck_classifier.hpp"
 #include "escape/manifolds/power_law_fit.hpp"
 #include "escape/manifolds/transit_problem.hpp"
@@ -93,6 +99,7 @@ struct Row {
   BoundaryComparison comparison;
   double area_error = 0.0, symmetric_difference = 0.0, half_width = 0.0;
   double wall = 0.0, cpu = 0.0;
+  LinearErrorSummary worst;
 };
 
 void run(const StudyArgs& args) {
@@ -198,6 +205,9 @@ void run(const StudyArgs& args) {
                     ray.point[1], lp[0], lp[1], ray.radius});
       }
       row.comparison = compare_boundaries(nonlinear, linear_points, reference);
+      LinearErrorOptions worst_options;
+      worst_options.bisection = options;
+      row.worst = locate_linear_error(problem, boundary, worst_options);
       const BoundaryComparison& m = row.comparison;
       row.area_error = std::abs(m.area_first / m.area_second - 1.0);
       row.symmetric_difference =
@@ -218,16 +228,30 @@ void run(const StudyArgs& args) {
            {"relative_hausdorff", m.relative_hausdorff},
            {"wall_seconds", row.wall},
            {"cpu_seconds", row.cpu},
-           {"threads", row.summary.threads}});
+           {"threads", row.summary.threads},
+           {"worst_case",
+            {{"max_distance_linear", row.worst.farthest.distance},
+             {"angle", row.worst.farthest.point.angle},
+             {"signed", row.worst.farthest.signed_distance},
+             {"max_distance_rays", max_radial_distance(boundary.radii())},
+             {"min_distance_linear", row.worst.nearest.distance},
+             {"evaluations", row.worst.evaluations},
+             {"integrations", row.worst.integrations},
+             {"converged", row.worst.converged()},
+             {"stop", to_string(row.worst.stop())},
+             {"cpu_seconds", row.worst.cpu_seconds}}}});
       std::cout << c.name << " h = " << row.h << " d = " << row.offset
-                << ": d_rel = " << m.relative_hausdorff << ", " << row.summary.BriefReport()
-                << ", CPU " << row.cpu << " s\n";
+                << ": d_rel = " << m.relative_hausdorff
+                << ", located max |r - 1| = " << row.worst.farthest.distance << " ("
+                << row.worst.evaluations << " ray solves, " << to_string(row.worst.stop()) << "), "
+                << row.summary.BriefReport() << ", CPU " << row.cpu << " s\n";
       rows.push_back(row);
     }
 
-    std::vector<double> size, hausdorff, area, symmetric;
+    std::vector<double> size, hausdorff, area, symmetric, worst;
     for (const Row& r : rows) {
       size.push_back(r.major);
+      worst.push_back(r.worst.farthest.distance);
       hausdorff.push_back(r.comparison.relative_hausdorff);
       area.push_back(r.area_error);
       symmetric.push_back(r.symmetric_difference);
@@ -242,6 +266,7 @@ void run(const StudyArgs& args) {
     fits[c.name] = {{"relative_hausdorff", fit_json(fit)},
                     {"area_error", fit_json(fit_power_law(size, area))},
                     {"symmetric_difference", fit_json(fit_power_law(size, symmetric))},
+                    {"max_distance_linear", fit_json(fit_power_law(size, worst))},
                     {"expected_order", c.expected_order}};
     const DampedSpectrum& spectrum = saddle.normal_form.damped;
     systems_meta.push_back({{"name", c.name},

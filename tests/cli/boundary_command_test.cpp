@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -58,6 +59,76 @@ std::vector<std::vector<double>> csv_rows(const std::vector<std::string>& rows) 
     out.push_back({std::stod(rows[i].substr(0, comma)), std::stod(rows[i].substr(comma + 1))});
   }
   return out;
+}
+
+void expect_exit(const std::vector<std::string>& args, int code,
+                 const std::vector<std::string>& words);
+
+// The linear trace's ellipse from the JSON's linear_trace (center, semi_axes, angle).
+Ellipse2 reference_of(const Json& trace) {
+  const double a = trace["semi_axes"][0].get<double>(), c = trace["semi_axes"][1].get<double>();
+  Ellipse2 reference;
+  reference.center = {trace["center"][0].get<double>(), trace["center"][1].get<double>()};
+  const Eigen::Matrix2d rotation =
+      Eigen::Rotation2Dd(trace["angle"].get<double>()).toRotationMatrix();
+  reference.shape =
+      rotation * Eigen::Vector2d(1.0 / (a * a), 1.0 / (c * c)).asDiagonal() * rotation.transpose();
+  return reference;
+}
+
+// | |w| - 1 | of each printed point: its distance from the linear trace in the trace's own
+// coordinates w (the trace is the unit circle there).
+std::vector<double> distances_from_trace(const Json& j) {
+  const Ellipse2 reference = reference_of(j["linear_trace"]);
+  std::vector<double> out;
+  for (const Json& p : j["points"]) {
+    const Eigen::Vector2d x(p[0].get<double>(), p[1].get<double>());
+    out.push_back(std::abs(std::sqrt(reference.level(x)) - 1.0));
+  }
+  return out;
+}
+
+// The worst case's keys, and its values consistent with its points and with the printed
+// boundary: no printed point is farther from the trace than the farthest point (to the
+// rays' tolerance), none nearer than the nearest.
+void expect_worst_case(const Json& j, double tolerance) {
+  ASSERT_TRUE(j["worst_case"].is_object()) << j["worst_case"];
+  const Json& w = j["worst_case"];
+  const Ellipse2 reference = reference_of(j["linear_trace"]);
+  for (const char* which : {"farthest", "nearest"}) {
+    const Json& e = w[which];
+    for (const char* key : {"angle", "radius", "distance", "signed", "section_distance",
+                            "sampled_distance", "evaluations", "candidates"}) {
+      EXPECT_TRUE(e[key].is_number()) << which << "." << key;
+    }
+    EXPECT_EQ(e["found"], true) << which;
+    EXPECT_TRUE(e["stop"].is_string()) << which;
+    EXPECT_EQ(e["point"].size(), 2u) << which;
+    EXPECT_EQ(e["state"].size(), 4u) << which;
+    EXPECT_EQ(e["distance"].get<double>(), std::abs(e["signed"].get<double>())) << which;
+    EXPECT_EQ(e["signed"].get<double>(), e["radius"].get<double>() - 1.0) << which;
+    const Eigen::Vector2d x(e["point"][0].get<double>(), e["point"][1].get<double>());
+    EXPECT_NEAR(std::sqrt(reference.level(x)), e["radius"].get<double>(), 1e-12) << which;
+    EXPECT_EQ(e["state"][0].get<double>(), -0.02) << which;  // on the section x = -0.02
+    EXPECT_GE(e["section_distance"].get<double>(), 0.0) << which;
+  }
+  const std::vector<double> d = distances_from_trace(j);
+  const double sampled_max = *std::max_element(d.begin(), d.end());
+  const double sampled_min = *std::min_element(d.begin(), d.end());
+  EXPECT_GE(w["farthest"]["distance"].get<double>(), sampled_max - tolerance);
+  EXPECT_LE(w["nearest"]["distance"].get<double>(), sampled_min + tolerance);
+  EXPECT_LE(w["nearest"]["distance"].get<double>(), w["farthest"]["distance"].get<double>());
+  EXPECT_EQ(j["comparison"]["max_distance_linear"], w["farthest"]["distance"]);
+  const Json& optimizer = w["optimizer"];
+  EXPECT_EQ(optimizer["algorithm"], "LN_BOBYQA");
+  EXPECT_EQ(optimizer["samples"].get<std::size_t>(), j["points"].size());
+  EXPECT_EQ(optimizer["evaluations"].get<int>(), optimizer["filled"].get<int>() +
+                                                     w["farthest"]["evaluations"].get<int>() +
+                                                     w["nearest"]["evaluations"].get<int>());
+  EXPECT_GT(optimizer["integrations"].get<long>(), optimizer["evaluations"].get<long>());
+  EXPECT_EQ(optimizer["converged"], true) << optimizer;
+  EXPECT_TRUE(optimizer["stop"].is_string());
+  EXPECT_EQ(optimizer["angle_tolerance"], 1e-6);
 }
 
 // The damped ball of the paper's figures: omega = 1, c_d = 0.5, h = 0.01, dx = -0.02.
@@ -117,6 +188,38 @@ TEST_F(cliBoundaryBisection, PrintsEveryRequiredKey) {
   }
   EXPECT_GT(j["neck"]["half_width"].get<double>(), 0.02);  // contains the section
   EXPECT_GT(j["neck"]["time_limit"].get<double>(), 0.0);
+  EXPECT_TRUE(j["comparison"]["max_distance_linear"].is_number());
+  EXPECT_TRUE(j.contains("worst_case"));
+}
+
+TEST_F(cliBoundaryBisection, WorstCaseIsBeyondEveryPrintedPoint) {
+  const Json& j = result();
+  expect_worst_case(j, 1e-8);
+  // The printed points, with a ray in each of their gaps (12 rays are more than 2 pi / 32
+  // apart), are where the search began.
+  const std::vector<double> d = distances_from_trace(j);
+  EXPECT_GE(j["worst_case"]["farthest"]["sampled_distance"].get<double>(),
+            *std::max_element(d.begin(), d.end()) - 1e-12);
+  EXPECT_EQ(j["worst_case"]["optimizer"]["filled"], 2 * kRays);
+  EXPECT_EQ(j["worst_case"]["optimizer"]["radius_tolerance"], 1e-8);
+  // Twelve rays miss the largest distance (0.00463 of the trace's size, between the rays)
+  // by more than the tolerance; the Hausdorff distance of the polygons measures another thing.
+  EXPECT_GT(j["worst_case"]["farthest"]["distance"].get<double>(),
+            *std::max_element(d.begin(), d.end()) + 1e-6);
+  EXPECT_NEAR(j["worst_case"]["farthest"]["distance"].get<double>(), 0.00463024, 1e-7);
+}
+
+TEST_F(cliBoundaryBisection, NoWorstCaseLeavesEverythingElseAsItWas) {
+  const Json j = run_json(boundary_args("bisection", "0.5", {"--no-worst-case"}));
+  EXPECT_TRUE(j["worst_case"].is_null());
+  EXPECT_TRUE(j["comparison"]["max_distance_linear"].is_null());
+  EXPECT_EQ(j["points"], result()["points"]);
+  for (const char* key : {"relative_hausdorff", "relative_area_linear", "relative_area_boundary",
+                          "relative_area_overlap"}) {
+    EXPECT_EQ(j["comparison"][key], result()["comparison"][key]) << key;
+  }
+  expect_exit(boundary_args("linear", "0.5", {"--no-worst-case"}), kExitFailure,
+              {"--no-worst-case does not apply to --method linear"});
 }
 
 TEST_F(cliBoundaryBisection, AllRaysSucceedNearTheLinearTraceInFewIntegrations) {
@@ -251,6 +354,17 @@ TEST_F(cliBoundaryManifold, AgreesWithBisectionRayByRay) {
               result()["comparison"]["relative_hausdorff"].get<double>(), 1e-6);
 }
 
+// The manifold's worst case is located by bisection rays too: the same point as the
+// bisection boundary's, to the two runs' ray tolerances (1e-10 and 1e-8).
+TEST_F(cliBoundaryManifold, WorstCaseIsTheBisectionsToo) {
+  expect_worst_case(manifold(), 1e-8);
+  EXPECT_EQ(manifold()["worst_case"]["optimizer"]["radius_tolerance"], 1e-10);
+  EXPECT_NEAR(manifold()["worst_case"]["farthest"]["distance"].get<double>(),
+              result()["worst_case"]["farthest"]["distance"].get<double>(), 2e-8);
+  EXPECT_NEAR(manifold()["worst_case"]["farthest"]["angle"].get<double>(),
+              result()["worst_case"]["farthest"]["angle"].get<double>(), 1e-3);
+}
+
 TEST_F(cliBoundaryManifold, CsvIsTheJsonPoints) {
   const ProcessResult csv = run_escape(ball_args(
       "boundary", "0.5",
@@ -379,14 +493,7 @@ TEST(cliBoundary, EllipsoidMethodLiesOnTheBisectionBoundary) {
   EXPECT_LE(e["summary"]["max_energy_residual"].get<double>(), 1e-10);
   const Json b = run_json(
       ball_args("boundary", "2", {"--method", "bisection", "--rays", "32", "--tol", "1e-10"}));
-  const Json& trace = b["linear_trace"];
-  const double a = trace["semi_axes"][0].get<double>(), c = trace["semi_axes"][1].get<double>();
-  const double angle = trace["angle"].get<double>();
-  Ellipse2 reference;
-  reference.center = {trace["center"][0].get<double>(), trace["center"][1].get<double>()};
-  const Eigen::Matrix2d rotation = Eigen::Rotation2Dd(angle).toRotationMatrix();
-  reference.shape =
-      rotation * Eigen::Vector2d(1.0 / (a * a), 1.0 / (c * c)).asDiagonal() * rotation.transpose();
+  const Ellipse2 reference = reference_of(b["linear_trace"]);
   std::vector<double> radii;
   for (const Json& p : b["points"]) {
     const Eigen::Vector2d d(p[0].get<double>() - reference.center[0],
@@ -398,6 +505,11 @@ TEST(cliBoundary, EllipsoidMethodLiesOnTheBisectionBoundary) {
   EXPECT_LT(radial_deviation(points, radii, reference), 1e-6);
   // Not the linear trace: the comparison has something to measure.
   EXPECT_GT(e["comparison"]["relative_hausdorff"].get<double>(), 1e-4);
+  // Its worst case, by bisection rays seeded from the meridians, is bisection's (both at
+  // the ray tolerance 1e-10), and beyond its own points, which lie off the rays' angles.
+  expect_worst_case(e, 1e-6);  // the meridians agree with bisection to 1e-6 (above)
+  EXPECT_NEAR(e["worst_case"]["farthest"]["distance"].get<double>(),
+              b["worst_case"]["farthest"]["distance"].get<double>(), 1e-9);
   // Its meridians are solved to their own tolerances, and it classifies no orbits.
   expect_exit(ball_args("boundary", "2", {"--method", "ellipsoid", "--tol", "1e-8"}), kExitFailure,
               {"--tol does not apply to --method ellipsoid"});
@@ -472,9 +584,11 @@ TEST(cliBoundary, HelpDescribesTheOptionsAndTheOutput) {
   EXPECT_EQ(result.err, "");
   EXPECT_NE(result.out.find("usage: escape boundary"), std::string::npos) << result.out;
   for (const char* word :
-       {"--method", "--model", "--set", "--equilibrium", "--energy", "--energy-mode", "--section",
-        "--rays", "--tol", "--threads", "--neck-width", "--time-limit", "--json", "--csv",
-        "--compact", "relative_hausdorff", "failed_rays", "Examples:"}) {
+       {"--method",           "--model",      "--set",     "--equilibrium", "--energy",
+        "--energy-mode",      "--section",    "--rays",    "--tol",         "--threads",
+        "--neck-width",       "--time-limit", "--json",    "--csv",         "--compact",
+        "relative_hausdorff", "failed_rays",  "Examples:", "worst_case",    "max_distance_linear",
+        "--no-worst-case",    "LN_BOBYQA"}) {
     EXPECT_NE(result.out.find(word), std::string::npos) << word;
   }
   EXPECT_NE(result.out.find("--points"), std::string::npos);

@@ -5,6 +5,7 @@ escape_add_test(manifolds_tests
     boundary_comparison_test.cpp
     configuration_transit_region_test.cpp
     energy_section_test.cpp
+    linear_error_test.cpp
     neck_classifier_test.cpp
     nonlinear_transition_ellipsoid_test.cpp
     parallel_for_test.cpp

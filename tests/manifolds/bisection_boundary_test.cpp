@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <iostream>
+#include <numbers>
 
 #include "escape/core/models/pcr3bp.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
@@ -221,6 +223,50 @@ TEST(Bisection, StartMustBeATransit) {
   const testing::SaddleCase far(testing::ball(0.0, 0.5), 0.01, -5.0, true);
   EXPECT_FALSE(far.problem().reaches_section());
   EXPECT_THROW(bisection_boundary(far.problem()), std::invalid_argument);
+}
+
+// One ray by bisection_ray is the boundary's ray at the same angle, bit for bit; a ray that
+// fails is reported in its point, and a non-finite angle is refused.
+TEST(BisectionRay, IsTheBoundarysRayAtThatAngle) {
+  const testing::SaddleCase c(testing::ball(1.0, 0.5), 0.01, -0.02, false);
+  const TransitProblem problem = c.problem();
+  BisectionOptions options;
+  options.rays = 8;
+  options.tolerance = 1e-10;
+  const TransitBoundary boundary = bisection_boundary(problem, options);
+  ASSERT_TRUE(boundary.closed()) << boundary.message;
+  const BisectionRaySearch search(problem, options);
+  EXPECT_EQ(search.neck_half_width(), boundary.bisection->neck_half_width);
+  EXPECT_EQ(search.time_limit(), boundary.bisection->time_limit);
+  for (int k : {0, 3, 5}) {
+    const double angle = 2.0 * std::numbers::pi * k / options.rays;
+    const BisectionRayPoint ray =
+        k == 3 ? bisection_ray(problem, angle, options) : search.solve(angle);
+    const BoundaryPoint& expected = boundary.points[static_cast<std::size_t>(k)];
+    ASSERT_TRUE(ray.point.ok) << ray.point.failure;
+    EXPECT_EQ(ray.point.angle, expected.angle);
+    EXPECT_EQ(ray.point.radius, expected.radius) << "ray " << k;
+    EXPECT_EQ(ray.point.point, expected.point);
+    EXPECT_EQ(ray.point.state, expected.state);
+    EXPECT_EQ(ray.point.integrations, expected.integrations);
+    EXPECT_EQ(ray.ray.bracket, boundary.bisection->rays[static_cast<std::size_t>(k)].bracket);
+    EXPECT_LE(ray.ray.bracket, options.tolerance);
+  }
+  // Between the rays: on the boundary too (within the distance the rays' radii differ).
+  const BisectionRayPoint between = search.solve(0.5 * 2.0 * std::numbers::pi / options.rays);
+  ASSERT_TRUE(between.point.ok) << between.point.failure;
+  EXPECT_GT(between.point.radius, 0.9);
+  EXPECT_LT(between.point.radius, 1.1);
+  EXPECT_THROW(search.solve(std::nan("")), std::invalid_argument);
+  EXPECT_THROW(search.solve(INFINITY), std::invalid_argument);
+
+  // Orbits near the boundary linger in the neck longer than a time limit of 1: the start
+  // point transits quickly, the ray fails with the reason.
+  options.neck.time_limit = 1.0;
+  const BisectionRayPoint failed = bisection_ray(problem, 0.0, options);
+  EXPECT_FALSE(failed.point.ok);
+  EXPECT_NE(failed.point.failure.find("time limit"), std::string::npos) << failed.point.failure;
+  EXPECT_GT(failed.ray.undecided, 0);
 }
 
 }  // namespace

@@ -1,7 +1,9 @@
 // escape boundary: the boundary of transit orbits on a section at energy h: the nonlinear
 // one by bisection along rays (manifolds/bisection_boundary.hpp) or as the stable manifold
 // of the saddle cut by the energy and the section (manifolds/stable_manifold_boundary.hpp),
-// or the linear trace; as JSON (default) or the boundary points as CSV.
+// or the linear trace; as JSON (default) or the boundary points as CSV. The JSON of the
+// nonlinear methods adds the worst case of the linear picture: the boundary points farthest
+// from and nearest to the linear trace, located between the rays (manifolds/linear_error.hpp).
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -20,6 +22,7 @@
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
 #include "escape/manifolds/energy_section.hpp"
+#include "escape/manifolds/linear_error.hpp"
 #include "escape/manifolds/neck_classifier.hpp"
 #include "escape/manifolds/nonlinear_transition_ellipsoid.hpp"
 #include "escape/manifolds/stable_manifold_boundary.hpp"
@@ -50,6 +53,7 @@ struct BoundaryArguments {
   int threads = 0;  // 0: all hardware threads
   std::optional<double> neck_width;
   std::optional<double> time_limit;
+  bool no_worst_case = false;
 };
 
 po::options_description boundary_options(BoundaryArguments& arguments) {
@@ -80,6 +84,9 @@ po::options_description boundary_options(BoundaryArguments& arguments) {
       "bisection: integration time after which an orbit still in the neck is undecided; "
       "manifold, ellipsoid: limit of each backward flight; T > 0 (default: 60 / lambda; "
       "manifold, ellipsoid: 4 tau + 20 / beta2)");
+  add("no-worst-case", po::bool_switch(&arguments.no_worst_case),
+      "JSON of the nonlinear methods: do not locate the worst case of the linear picture "
+      "(worst_case and comparison.max_distance_linear are then null)");
   return options;
 }
 
@@ -102,9 +109,11 @@ void reject_unused_options(BoundaryMethod method, const po::variables_map& vm) {
       {"neck-width", method == BoundaryMethod::kBisection,
        linear ? "the linear trace classifies no orbits"
               : "the " + to_string(method) + " method classifies no orbits"},
+      {"no-worst-case", !linear, "the linear trace has no distance from itself to locate"},
   };
   for (const Unused& option : options) {
-    if (!option.applies && vm.count(option.option) != 0) {
+    // A switch is in vm unless given too, as its default.
+    if (!option.applies && vm.count(option.option) != 0 && !vm[option.option].defaulted()) {
       const std::string name = option.option;
       throw std::invalid_argument(
           "--" + name +
@@ -262,6 +271,34 @@ void check_points(const CommandContext& context, const TransitBoundary& b, Trace
   }
 }
 
+// The options of the bisection rays: the boundary's own for --method bisection (with the
+// checks of --neck-width), otherwise the refinement's of the worst case: --tol and
+// --threads only (--time-limit and --neck-width are the other methods' own or rejected).
+BisectionOptions bisection_options(const TransitProblem& problem, BoundaryMethod method,
+                                   const BoundaryArguments& arguments) {
+  BisectionOptions options;
+  options.rays = arguments.rays;
+  options.tolerance = arguments.tolerance;
+  options.threads = arguments.threads;
+  if (method != BoundaryMethod::kBisection) return options;
+  const NeckReach xi = problem.neck_reach();
+  options.neck.time_limit = arguments.time_limit.value_or(0.0);  // 0: the library's default
+  if (arguments.neck_width) {
+    if (!(*arguments.neck_width > xi.extent())) {
+      throw std::invalid_argument(
+          "--neck-width " + format_number(*arguments.neck_width) +
+          " does not contain the section: the neck coordinate reaches |xi| = " +
+          format_number(xi.extent()) + " on the linear trace (the default half width is " +
+          format_number(TransitProblem::kNeckWidthFactor * xi.extent()) + ")");
+    }
+    options.neck.half_width = *arguments.neck_width;
+  } else if (!(xi.extent() > 0.0)) {
+    throw std::invalid_argument(
+        "the section lies on the saddle's dividing surface xi = 0; give --neck-width");
+  }
+  return options;
+}
+
 // One boundary of the problem by `method`, with the command's options.
 TransitBoundary compute(const CommandContext& context, const TransitionSetup& setup,
                         BoundaryMethod method, const BoundaryArguments& arguments) {
@@ -282,25 +319,7 @@ TransitBoundary compute(const CommandContext& context, const TransitionSetup& se
                   << " on the linear trace): its orbits start on both sides of the neck and a "
                      "transit either way counts\n";
     }
-    BisectionOptions options;
-    options.rays = arguments.rays;
-    options.tolerance = arguments.tolerance;
-    options.threads = arguments.threads;
-    options.neck.time_limit = arguments.time_limit.value_or(0.0);  // 0: the library's default
-    if (arguments.neck_width) {
-      if (!(*arguments.neck_width > xi.extent())) {
-        throw std::invalid_argument(
-            "--neck-width " + format_number(*arguments.neck_width) +
-            " does not contain the section: the neck coordinate reaches |xi| = " +
-            format_number(xi.extent()) + " on the linear trace (the default half width is " +
-            format_number(TransitProblem::kNeckWidthFactor * xi.extent()) + ")");
-      }
-      options.neck.half_width = *arguments.neck_width;
-    } else if (!(xi.extent() > 0.0)) {
-      throw std::invalid_argument(
-          "the section lies on the saddle's dividing surface xi = 0; give --neck-width");
-    }
-    return bisection_boundary(problem, options);
+    return bisection_boundary(problem, bisection_options(problem, method, arguments));
   }
   if (method == BoundaryMethod::kManifold) {
     ManifoldBoundaryOptions options;
@@ -314,6 +333,65 @@ TransitBoundary compute(const CommandContext& context, const TransitionSetup& se
   options.time_limit = arguments.time_limit.value_or(0.0);
   options.threads = arguments.threads;
   return nonlinear_ellipsoid_boundary(problem, arguments.rays, options);
+}
+
+Json json_extremum(const LinearErrorExtremum& e) {
+  Json out = Json{{"found", e.found}};
+  if (e.found) {
+    out["angle"] = e.point.angle;
+    out["radius"] = e.point.radius;
+    out["distance"] = e.distance;
+    out["signed"] = e.signed_distance;
+    out["section_distance"] = e.section_distance;
+    out["point"] = json_matrix(e.point.point);
+    out["state"] = json_matrix(e.point.state);
+  } else {
+    for (const char* key :
+         {"angle", "radius", "distance", "signed", "section_distance", "point", "state"}) {
+      out[key] = nullptr;
+    }
+  }
+  out["sampled_distance"] = e.sampled_distance;
+  out["bracket"] = Json::array({e.lower, e.upper});
+  out["candidates"] = e.candidates;
+  out["evaluations"] = e.evaluations;
+  out["stop"] = to_string(e.stop);
+  if (!e.converged()) out["reason"] = e.message;
+  return out;
+}
+
+Json json_worst_case(const LinearErrorSummary& s) {
+  return Json{{"farthest", json_extremum(s.farthest)},
+              {"nearest", json_extremum(s.nearest)},
+              {"optimizer", Json{{"algorithm", s.algorithm},
+                                 {"samples", s.samples},
+                                 {"filled", s.filled},
+                                 {"evaluations", s.evaluations},
+                                 {"integrations", s.integrations},
+                                 {"angle_tolerance", s.angle_tolerance},
+                                 {"radius_tolerance", s.radius_tolerance},
+                                 {"converged", s.converged()},
+                                 {"stop", to_string(s.stop())},
+                                 {"wall_time", s.wall_seconds}}}};
+}
+
+// The worst case of the linear picture from the boundary's rays, each ray solved by
+// bisection (the nonlinear truth, whichever method made the boundary); nothing, with a
+// warning, where the bisection cannot start (its start point, the trace's centre, does not
+// transit).
+std::optional<LinearErrorSummary> worst_case(const CommandContext& context,
+                                             const TransitionSetup& setup, BoundaryMethod method,
+                                             const BoundaryArguments& arguments,
+                                             const TransitBoundary& b) {
+  LinearErrorOptions options;
+  options.bisection = bisection_options(setup.problem, method, arguments);
+  try {
+    return locate_linear_error(setup.problem, b, options);
+  } catch (const std::invalid_argument& e) {
+    context.err << "escape: warning: the worst case of the linear picture was not located: "
+                << e.what() << "\n";
+    return std::nullopt;
+  }
 }
 
 int write_boundary(const CommandContext& context, const TransitionSetup& setup,
@@ -346,7 +424,17 @@ int write_boundary(const CommandContext& context, const TransitionSetup& setup,
   }
   out["failed_rays"] = std::move(failed);
   out["linear_trace"] = json_linear_trace(setup.problem);
-  if (!linear) out["comparison"] = json_comparison_with_linear(points, setup.problem.reference());
+  if (!linear) {
+    std::optional<LinearErrorSummary> worst;
+    if (!arguments.no_worst_case) worst = worst_case(context, setup, method, arguments, b);
+    Json comparison = json_comparison_with_linear(points, setup.problem.reference());
+    const bool located = worst && worst->farthest.found;
+    if (comparison.is_object()) {
+      comparison["max_distance_linear"] = located ? Json(worst->farthest.distance) : Json(nullptr);
+    }
+    out["comparison"] = std::move(comparison);
+    out["worst_case"] = worst ? json_worst_case(*worst) : Json(nullptr);
+  }
   require_finite_output(out, setup.energy());
   write_json(context.out, out, style);
   return kExitSuccess;

@@ -28,6 +28,7 @@
 // classifier whose bounding sections contain the section (TransitProblem::neck), unless the
 // options give the neck.
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -95,6 +96,48 @@ struct BisectionDetails {
   double neck_half_width = 0.0;
   double time_limit = 0.0;
 };
+
+// One ray of the boundary: its point (ok = false with the reason where the ray failed) and
+// its bracket, undecided orbits and retries.
+struct BisectionRayPoint {
+  BoundaryPoint point;
+  BisectionRay ray;
+};
+
+// The search along one ray at any angle, set up once for a problem (the neck classifier and
+// the classification of the start point): what bisection_boundary runs on its rays, for
+// callers that need the boundary in directions of their own (e.g. linear_error.hpp).
+// `options.rays` is checked but not used. The problem must outlive the search. solve() may be
+// called from several threads at once.
+class BisectionRaySearch {
+ public:
+  // Throws as bisection_boundary does.
+  explicit BisectionRaySearch(const TransitProblem& problem, const BisectionOptions& options = {});
+  ~BisectionRaySearch();
+  BisectionRaySearch(BisectionRaySearch&&) noexcept;
+  BisectionRaySearch& operator=(BisectionRaySearch&&) noexcept;
+
+  // The boundary point on the ray at `angle` (radians, in the reference's normalized
+  // coordinates, from options.center or the reference centre). A ray that fails (an
+  // undecided orbit, no non-transit point) is reported in the point, not thrown; a
+  // non-finite angle throws std::invalid_argument.
+  BisectionRayPoint solve(double angle) const;
+
+  const BisectionOptions& options() const;
+  double neck_half_width() const;
+  double time_limit() const;
+  // What classifying the start point cost (integrations, retries of undecided orbits).
+  int start_integrations() const;
+  int start_retries() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// One ray: BisectionRaySearch(problem, options).solve(angle).
+BisectionRayPoint bisection_ray(const TransitProblem& problem, double angle,
+                                const BisectionOptions& options = {});
 
 // The boundary (method kBisection, details in `bisection`). Throws std::invalid_argument for
 // invalid options, an empty linear trace (no reference), a neck that does not contain the

@@ -4,7 +4,8 @@
 // Section coordinates mix positions and momenta, so the relative measures are taken in the
 // normalized coordinates of a reference ellipse (normally the linear trace), where it is
 // the unit circle: a relative Hausdorff distance of 1e-3 means 0.1 % of the trace's size
-// in every direction.
+// in every direction. A sampled boundary's distance from the linear trace is read off its
+// rays; the located worst case between the rays is linear_error.hpp's.
 
 #include <Eigen/Core>
 #include <vector>
@@ -26,6 +27,15 @@ double polygon_area(const Curve& curve);
 // stable_manifold_boundary return it): the trapezoidal rule of r^2 / 2, spectrally accurate
 // for a smooth star-shaped curve, times the normalization's Jacobian (section coordinates).
 double ray_area(const std::vector<double>& radii, const Ellipse2& reference);
+
+// The largest |r - 1| over radii in the reference's normalized coordinates: a sampled
+// boundary's largest distance from the linear trace (the unit circle there), in units of the
+// trace's size.
+double max_radial_distance(const std::vector<double>& radii);
+
+// The Euclidean distance from x to the ellipse curve (inside or outside), exact to rounding
+// (Eberly's bisection on the nearest point's Lagrange parameter, run to the last bit).
+double distance_to_ellipse(const Ellipse2& ellipse, const Eigen::Vector2d& x);
 
 // Area of the intersection of the two regions (Boost.Geometry; non-convex allowed).
 double overlap_area(const Curve& a, const Curve& b);

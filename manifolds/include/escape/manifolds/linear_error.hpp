@@ -1,0 +1,129 @@
+#pragma once
+// The worst-case error of the linear picture on a section: the points of the nonlinear
+// transit boundary farthest from and nearest to the linear trace, located between the rays.
+//
+// In the reference ellipse's normalized coordinates w = shape^(1/2) (uv - centre) the linear
+// trace is the unit circle, and the boundary point on the ray at angle theta lies at radius
+// r(theta), so its distance from the trace is |r(theta) - 1| (the nearest point of a circle
+// is on the same ray). The largest of these is the directed Hausdorff distance from the
+// boundary to the trace; a sampled boundary only bounds it from below, by its rays.
+//
+// r(theta) at any angle is one ray of the bisection search (BisectionRaySearch,
+// bisection_boundary.hpp): the nonlinear truth, to its tolerance in r, whatever method made
+// the samples (bisection, the stable manifold, the nonlinear ellipsoid).
+//
+// Global, then local. The samples (the boundary's own rays, already paid for) are the
+// global phase, with bisection rays added where two neighbours are more than max_spacing
+// apart (failed rays, the uneven meridians of the nonlinear ellipsoid, a coarse boundary):
+// their local extrema of |r - 1| within `margin` of the best one are the candidates, margin = 2 x
+// (the largest second difference of r - 1 over the samples) / 8, twice the interpolation bound M
+// h^2 / 8 by which a smooth curve can exceed its samples between two rays. Each candidate is
+// polished by NLopt's LN_BOBYQA (a bound-constrained quadratic model, derivative-free) on the
+// angle, inside the bracket of its two neighbour rays, from the sample:
+//   farthest  maximize |r - 1| until the step in the angle is below angle_tolerance;
+//   nearest   where r - 1 changes sign between two rays the boundary crosses the trace:
+//             minimize (r - 1)^2 (smooth at the crossing, where |r - 1| has a kink) in that
+//             bracket, from the secant estimate, until |r - 1| <= the ray tolerance (or the
+//             angle tolerance); without a crossing, minimize |r - 1| as above.
+// At a smooth maximum an error d in the angle changes r by |r''| d^2 / 2 only, so r is
+// found to the ray tolerance long before the angle is; at a crossing the angle is found to
+// (ray tolerance) / |r'|. Each objective evaluation is one ray solve (about 10 flights).
+
+#include <Eigen/Core>
+#include <numbers>
+#include <string>
+
+#include "escape/manifolds/bisection_boundary.hpp"
+#include "escape/manifolds/transit_boundary.hpp"
+#include "escape/manifolds/transit_problem.hpp"
+
+namespace escape {
+
+// How the search for one extremum stopped.
+enum class ExtremumStop {
+  kAngleTolerance,    // NLopt: the step in the angle fell below angle_tolerance
+  kOnTheTrace,        // nearest: |r - 1| <= the ray tolerance, the boundary meets the trace
+  kConverged,         // NLopt's generic success
+  kBracketResolved,   // the samples' bracket is already narrower than angle_tolerance
+  kMaxEvaluations,    // max_evaluations ray solves without converging
+  kRoundoffLimited,   // NLopt: round-off (here: the rays' noise) stopped the progress
+  kRayFailed,         // a ray solve failed (the message gives its reason); best point kept
+  kOptimizerFailure,  // NLopt failed otherwise (the message says how)
+};
+
+// "angle tolerance", "on the trace", "converged", "bracket resolved",
+// "max evaluations", "roundoff limited", "ray failed", "optimizer failure".
+std::string to_string(ExtremumStop stop);
+// The stops that locate the extremum to the stated tolerances.
+bool converged(ExtremumStop stop);
+
+struct LinearErrorOptions {
+  // The ray search: its tolerance is the tolerance in r, its neck and time limit those of
+  // the rays; `threads` run the local searches in parallel (0: all hardware threads).
+  // `rays` is not used; `center` must be unset (the distance is measured from the trace
+  // along rays from its own centre).
+  BisectionOptions bisection;
+  double angle_tolerance = 1e-6;  // radians, NLopt's xtol_abs
+  // The widest gap between the rays of the global phase (radians): wider gaps between the
+  // samples get equally spaced bisection rays. 2 pi: the samples alone.
+  double max_spacing = 2.0 * std::numbers::pi / 32.0;
+  int max_evaluations = 40;  // ray solves per local search
+  int max_candidates = 3;    // brackets searched per extremum, the best samples first
+
+  bool IsValid(std::string* error) const;
+};
+
+struct LinearErrorExtremum {
+  bool found = false;  // some ray of the search succeeded (point, distances below are set)
+  // The boundary point: angle, radius r (normalized), section coordinates and state, from
+  // the bisection ray at that angle.
+  BoundaryPoint point;
+  double distance = 0.0;          // |r - 1|: from the linear trace, in units of its size
+  double signed_distance = 0.0;   // r - 1: > 0 outside the linear trace, < 0 inside
+  double section_distance = 0.0;  // from the trace's ellipse, in section coordinates
+  double sampled_distance = 0.0;  // |r - 1| of the global phase's best ray (search start)
+  double sampled_angle = 0.0;
+  // The bracket of the winning search, by angle (unwrapped: lower may be < 0).
+  double lower = 0.0;
+  double upper = 0.0;
+  int candidates = 0;   // brackets searched
+  int evaluations = 0;  // ray solves, all candidates
+  long integrations = 0;
+  ExtremumStop stop = ExtremumStop::kRayFailed;
+  std::string message;  // the stop in words; a failed search's reason
+
+  bool converged() const { return escape::converged(stop); }
+};
+
+struct LinearErrorSummary {
+  LinearErrorExtremum farthest;
+  LinearErrorExtremum nearest;
+  std::string algorithm;          // the local optimizer, e.g. "LN_BOBYQA"
+  int samples = 0;                // points of the given boundary used as the global phase
+  int filled = 0;                 // bisection rays solved to fill its gaps wider than max_spacing
+  double margin = 0.0;            // of |r - 1| below the best sample that still makes a candidate
+  double radius_tolerance = 0.0;  // the rays' tolerance in r
+  double angle_tolerance = 0.0;
+  int evaluations = 0;  // ray solves: the gaps' and both extrema's
+  long integrations = 0;
+  double wall_seconds = 0.0;
+  double cpu_seconds = 0.0;  // of the whole process during the call (all threads)
+  int threads = 1;
+
+  bool converged() const { return farthest.converged() && nearest.converged(); }
+  // The farthest point's stop, or the nearest's when only that one did not converge.
+  ExtremumStop stop() const;
+  std::string BriefReport() const;
+};
+
+// Locates the farthest and nearest points of the problem's nonlinear boundary from its
+// linear trace, seeded by the found points of `samples` (any method's boundary of this
+// problem, e.g. bisection_boundary(problem)): their angles and radii are taken from their
+// section coordinates against problem.reference(). Throws std::invalid_argument for invalid
+// options, fewer than 3 found points, or a problem whose bisection cannot start (as
+// BisectionRaySearch).
+LinearErrorSummary locate_linear_error(const TransitProblem& problem,
+                                       const TransitBoundary& samples,
+                                       const LinearErrorOptions& options = {});
+
+}  // namespace escape

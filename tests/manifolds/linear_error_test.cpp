@@ -1,0 +1,304 @@
+#include "escape/manifolds/linear_error.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "escape/manifolds/bisection_boundary.hpp"
+#include "escape/manifolds/boundary_comparison.hpp"
+#include "escape/manifolds/stable_manifold_boundary.hpp"
+#include "manifold_test_support.hpp"
+
+namespace escape {
+namespace {
+
+constexpr double kTolerance = 1e-10;
+
+double max_sampled_distance(const TransitBoundary& b) {
+  double worst = 0.0;
+  for (const BoundaryPoint& p : b.points) {
+    if (p.ok) worst = std::max(worst, std::abs(p.radius - 1.0));
+  }
+  return worst;
+}
+
+// An extremum's numbers agree with its point: distance = |signed| = |r - 1|, the point on
+// its ray at radius r in the reference's normalized coordinates.
+void expect_consistent(const LinearErrorExtremum& e, const Ellipse2& reference) {
+  ASSERT_TRUE(e.found) << e.message;
+  EXPECT_EQ(e.signed_distance, e.point.radius - 1.0);
+  EXPECT_EQ(e.distance, std::abs(e.signed_distance));
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(reference.shape);
+  const Eigen::Vector2d w = eig.operatorSqrt() * (e.point.point - reference.center);
+  EXPECT_NEAR(w.norm(), e.point.radius, 1e-12);
+  EXPECT_NEAR(std::atan2(w[1], w[0]), std::remainder(e.point.angle, 2 * std::numbers::pi), 1e-9);
+  EXPECT_GE(e.point.angle, 0.0);
+  EXPECT_LT(e.point.angle, 2 * std::numbers::pi);
+  EXPECT_EQ(e.section_distance, distance_to_ellipse(reference, e.point.point));
+  EXPECT_GT(e.evaluations, 0);
+  EXPECT_GE(e.candidates, 1);
+}
+
+// The linearization run as a nonlinear model: its boundary is the linear trace, so the
+// error is zero to the rays' tolerance everywhere (the bisection tests' bound, 1e-8).
+TEST(LinearError, IsZeroOnTheLinearizedModel) {
+  for (const double c_d : {0.0, 1.0}) {
+    const testing::SaddleCase c(testing::ball(1.0, c_d), 0.01, -0.02, true);
+    const TransitProblem problem = c.problem();
+    LinearErrorOptions options;
+    options.bisection.rays = 24;
+    options.bisection.tolerance = kTolerance;
+    options.bisection.neck = testing::neck_options(0.1);
+    const TransitBoundary samples = bisection_boundary(problem, options.bisection);
+    ASSERT_TRUE(samples.closed()) << samples.message;
+    const LinearErrorSummary error = locate_linear_error(problem, samples, options);
+    expect_consistent(error.farthest, problem.reference());
+    expect_consistent(error.nearest, problem.reference());
+    EXPECT_TRUE(error.converged()) << error.BriefReport();
+    EXPECT_LE(error.farthest.distance, 1e-8) << error.BriefReport();
+    EXPECT_GE(error.farthest.distance, max_sampled_distance(samples) - kTolerance);
+    EXPECT_LE(error.nearest.distance, error.farthest.distance);
+    const double size = problem.reference().semi_axes()[0];
+    EXPECT_LE(error.farthest.section_distance, 1e-8 * size);
+    EXPECT_EQ(error.algorithm, "LN_BOBYQA");
+    EXPECT_EQ(error.samples, 24);
+    EXPECT_EQ(error.filled, 24);  // 24 rays are 0.26 apart: one more in every gap
+    EXPECT_EQ(error.evaluations,
+              error.filled + error.farthest.evaluations + error.nearest.evaluations);
+    std::cout << "linearized, c_d = " << c_d << ": " << error.BriefReport() << "\n";
+  }
+}
+
+// The damped rotating ball of the paper's figures (omega = 1, c_d = 0.5, h = 0.01,
+// dx = -0.02): the worst case from 32 sampled rays against a dense scan of 2048 rays.
+class LinearErrorOnTheRotatingBall : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    case_ = new testing::SaddleCase(testing::ball(1.0, 0.5), 0.01, -0.02, false);
+    problem_ = new TransitProblem(case_->problem());
+    BisectionOptions options;
+    options.tolerance = kTolerance;
+    options.rays = 32;
+    samples_ = new TransitBoundary(bisection_boundary(*problem_, options));
+    options.rays = 2048;
+    dense_ = new TransitBoundary(bisection_boundary(*problem_, options));
+  }
+  static void TearDownTestSuite() {
+    delete dense_;
+    delete samples_;
+    delete problem_;
+    delete case_;
+  }
+  static LinearErrorOptions options() {
+    LinearErrorOptions o;
+    o.bisection.tolerance = kTolerance;
+    return o;
+  }
+
+  static testing::SaddleCase* case_;
+  static TransitProblem* problem_;
+  static TransitBoundary* samples_;
+  static TransitBoundary* dense_;
+};
+
+testing::SaddleCase* LinearErrorOnTheRotatingBall::case_ = nullptr;
+TransitProblem* LinearErrorOnTheRotatingBall::problem_ = nullptr;
+TransitBoundary* LinearErrorOnTheRotatingBall::samples_ = nullptr;
+TransitBoundary* LinearErrorOnTheRotatingBall::dense_ = nullptr;
+
+// The located farthest point is at least as far as every sampled ray and every ray of the
+// dense scan, and beyond the dense scan by no more than the scan's resolution: the bound
+// |r''| h^2 / 8 of a curve between rays h = 2 pi / 2048 apart, |r''| h^2 from the scan's
+// own second differences. Its angle is within one dense ray of the dense maximum.
+TEST_F(LinearErrorOnTheRotatingBall, FarthestBoundsTheSamplesAndAgreesWithADenseScan) {
+  ASSERT_TRUE(samples_->closed()) << samples_->message;
+  ASSERT_TRUE(dense_->closed()) << dense_->message;
+  const LinearErrorSummary error = locate_linear_error(*problem_, *samples_, options());
+  std::cout << error.BriefReport() << "\n";
+  expect_consistent(error.farthest, problem_->reference());
+  EXPECT_TRUE(error.farthest.converged()) << to_string(error.farthest.stop);
+  EXPECT_GE(error.farthest.distance, max_sampled_distance(*samples_) - kTolerance);
+  EXPECT_NEAR(error.farthest.sampled_distance, max_sampled_distance(*samples_), 1e-13);
+
+  const int n = static_cast<int>(dense_->points.size());
+  double dense_max = 0.0, dense_angle = 0.0, second = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const double f = dense_->points[static_cast<std::size_t>(k)].radius - 1.0;
+    const double f0 = dense_->points[static_cast<std::size_t>((k + n - 1) % n)].radius - 1.0;
+    const double f2 = dense_->points[static_cast<std::size_t>((k + 1) % n)].radius - 1.0;
+    second = std::max(second, std::abs(f0 - 2.0 * f + f2));
+    if (std::abs(f) > dense_max) {
+      dense_max = std::abs(f);
+      dense_angle = dense_->points[static_cast<std::size_t>(k)].angle;
+    }
+  }
+  const double resolution = second / 8.0 + 2.0 * kTolerance;
+  EXPECT_GE(error.farthest.distance, dense_max - kTolerance);
+  EXPECT_LE(error.farthest.distance - dense_max, resolution);
+  EXPECT_LE(std::abs(error.farthest.point.angle - dense_angle), 2 * std::numbers::pi / n);
+  EXPECT_GT(error.farthest.signed_distance, 0.0);  // here the boundary bulges outwards
+  // In the bracket of the best sample's neighbours.
+  EXPECT_GE(error.farthest.point.angle, error.farthest.lower);
+  EXPECT_LE(error.farthest.point.angle, error.farthest.upper);
+  std::cout << "dense scan: max |r - 1| = " << dense_max << " at " << dense_angle << ", resolution "
+            << resolution << "; located - dense = " << error.farthest.distance - dense_max << "\n";
+
+  // Cheaper than the 32 sampled rays themselves.
+  EXPECT_LT(error.integrations, samples_->cost.integrations) << error.BriefReport();
+}
+
+// The boundary crosses the trace (r - 1 changes sign between rays): the nearest point is
+// on the trace to the rays' tolerance, and no dense ray is nearer than it.
+TEST_F(LinearErrorOnTheRotatingBall, NearestIsACrossingOfTheTrace) {
+  const LinearErrorSummary error = locate_linear_error(*problem_, *samples_, options());
+  expect_consistent(error.nearest, problem_->reference());
+  EXPECT_TRUE(error.nearest.converged()) << to_string(error.nearest.stop);
+  EXPECT_LE(error.nearest.distance, kTolerance) << error.BriefReport();
+  EXPECT_EQ(error.nearest.candidates, 1);  // one crossing is enough
+  double dense_min = INFINITY;
+  for (const BoundaryPoint& p : dense_->points)
+    dense_min = std::min(dense_min, std::abs(p.radius - 1.0));
+  EXPECT_LE(error.nearest.distance, dense_min + kTolerance);
+  EXPECT_LE(error.nearest.section_distance, 1e-8 * problem_->reference().semi_axes()[0]);
+}
+
+// Coarse samples (8 rays, alone or with the gaps filled to 32 rays) and the boundary of
+// another method (the stable manifold, 16 points) seed searches that end at the same
+// farthest point: the truth is the bisection's.
+TEST_F(LinearErrorOnTheRotatingBall, OtherSamplesFindTheSameFarthestPoint) {
+  const LinearErrorSummary reference = locate_linear_error(*problem_, *samples_, options());
+  EXPECT_EQ(reference.filled, 0);  // 32 rays are max_spacing apart
+  BisectionOptions coarse;
+  coarse.rays = 8;
+  coarse.tolerance = kTolerance;
+  const TransitBoundary coarse_boundary = bisection_boundary(*problem_, coarse);
+  LinearErrorOptions alone = options();
+  alone.max_spacing = 2 * std::numbers::pi;
+  const LinearErrorSummary from_coarse = locate_linear_error(*problem_, coarse_boundary, alone);
+  EXPECT_EQ(from_coarse.filled, 0);
+  const LinearErrorSummary from_filled = locate_linear_error(*problem_, coarse_boundary, options());
+  EXPECT_EQ(from_filled.filled, 24);
+  ManifoldBoundaryOptions manifold;
+  manifold.points = 16;
+  const TransitBoundary manifold_boundary = stable_manifold_boundary(*problem_, manifold);
+  ASSERT_TRUE(manifold_boundary.closed()) << manifold_boundary.message;
+  const LinearErrorSummary from_manifold =
+      locate_linear_error(*problem_, manifold_boundary, options());
+  for (const LinearErrorSummary* e : {&from_coarse, &from_filled, &from_manifold}) {
+    EXPECT_TRUE(e->farthest.converged()) << e->BriefReport();
+    EXPECT_NEAR(e->farthest.distance, reference.farthest.distance, kTolerance) << e->BriefReport();
+    EXPECT_NEAR(e->farthest.point.angle, reference.farthest.point.angle, 1e-4);
+  }
+  // Eight rays leave several sampled maxima within the margin: each is searched.
+  EXPECT_GT(from_coarse.farthest.candidates, 1) << from_coarse.BriefReport();
+  EXPECT_GT(from_coarse.margin, reference.margin);
+}
+
+// A gap in the samples over the farthest point (here rays that failed): the gap's own rays
+// find it again, the samples alone cannot.
+TEST_F(LinearErrorOnTheRotatingBall, GapsInTheSamplesAreFilled) {
+  const LinearErrorSummary reference = locate_linear_error(*problem_, *samples_, options());
+  TransitBoundary gap = *samples_;
+  for (BoundaryPoint& p : gap.points) {
+    if (p.angle > 2.5 && p.angle < 4.5) p.ok = false;  // the farthest point is at 3.78
+  }
+  const LinearErrorSummary filled = locate_linear_error(*problem_, gap, options());
+  EXPECT_EQ(filled.samples, 22);
+  EXPECT_EQ(filled.filled, 10);  // 2.16 rad between the rays left, 11 gaps of max_spacing
+  EXPECT_NEAR(filled.farthest.distance, reference.farthest.distance, kTolerance)
+      << filled.BriefReport();
+  LinearErrorOptions alone = options();
+  alone.max_spacing = 2 * std::numbers::pi;
+  const LinearErrorSummary missed = locate_linear_error(*problem_, gap, alone);
+  EXPECT_LT(missed.farthest.distance, reference.farthest.distance - 1e-4) << missed.BriefReport();
+}
+
+// A search cut short reports it: max_evaluations = 2 cannot converge.
+TEST_F(LinearErrorOnTheRotatingBall, ASearchCutShortSaysSo) {
+  LinearErrorOptions o = options();
+  o.max_evaluations = 2;
+  const LinearErrorSummary error = locate_linear_error(*problem_, *samples_, o);
+  EXPECT_EQ(error.farthest.stop, ExtremumStop::kMaxEvaluations) << error.BriefReport();
+  EXPECT_FALSE(error.converged());
+  EXPECT_EQ(error.stop(), ExtremumStop::kMaxEvaluations);
+  EXPECT_EQ(error.farthest.evaluations, 2 * error.farthest.candidates);
+  EXPECT_TRUE(error.farthest.found);
+  EXPECT_GE(error.farthest.distance, max_sampled_distance(*samples_) - kTolerance);
+}
+
+// A ray that fails ends its search with the ray's reason: with a time limit of 1 every
+// orbit near the boundary is still in the neck (the start point transits quickly).
+TEST_F(LinearErrorOnTheRotatingBall, AFailedRayEndsTheSearchWithItsReason) {
+  LinearErrorOptions o = options();
+  o.bisection.neck.time_limit = 1.0;
+  const LinearErrorSummary error = locate_linear_error(*problem_, *samples_, o);
+  EXPECT_FALSE(error.farthest.found);
+  EXPECT_EQ(error.farthest.stop, ExtremumStop::kRayFailed);
+  EXPECT_NE(error.farthest.message.find("time limit"), std::string::npos) << error.farthest.message;
+  EXPECT_FALSE(error.converged());
+}
+
+TEST(LinearError, RejectsBadInput) {
+  const testing::SaddleCase c(testing::ball(1.0, 0.5), 0.01, -0.02, false);
+  const TransitProblem problem = c.problem();
+  BisectionOptions few;
+  few.rays = 6;
+  few.tolerance = 1e-6;
+  const TransitBoundary samples = bisection_boundary(problem, few);
+  auto message = [&](const LinearErrorOptions& o, const TransitBoundary& b) {
+    return testing::message_of([&] { locate_linear_error(problem, b, o); });
+  };
+  LinearErrorOptions o;
+  o.angle_tolerance = 0.0;
+  EXPECT_NE(message(o, samples).find("angle_tolerance must be a finite number > 0, got 0"),
+            std::string::npos);
+  o = {};
+  o.angle_tolerance = NAN;
+  EXPECT_NE(message(o, samples).find("angle_tolerance"), std::string::npos);
+  o = {};
+  o.max_evaluations = 1;
+  EXPECT_NE(message(o, samples).find("max_evaluations must be >= 2, got 1"), std::string::npos);
+  o = {};
+  o.max_spacing = 0.0;
+  EXPECT_NE(message(o, samples).find("max_spacing must be a finite number > 0, got 0"),
+            std::string::npos);
+  o = {};
+  o.max_candidates = 0;
+  EXPECT_NE(message(o, samples).find("max_candidates must be >= 1, got 0"), std::string::npos);
+  o = {};
+  o.bisection.tolerance = -1.0;
+  EXPECT_NE(message(o, samples).find("tolerance must be > 0, got -1"), std::string::npos);
+  o = {};
+  o.bisection.center = problem.reference().center;
+  EXPECT_NE(message(o, samples).find("center must be unset"), std::string::npos);
+  // Too few points to bracket anything.
+  TransitBoundary two = samples;
+  for (std::size_t k = 2; k < two.points.size(); ++k) two.points[k].ok = false;
+  EXPECT_NE(message({}, two).find("at least 3 found boundary points"), std::string::npos);
+  // No linear trace: the section beyond the damped ellipsoid's reach.
+  const testing::SaddleCase far(testing::ball(0.0, 0.5), 0.01, -5.0, false);
+  EXPECT_NE(testing::message_of([&] {
+              locate_linear_error(far.problem(), samples);
+            }).find("needs the linear trace"),
+            std::string::npos);
+}
+
+TEST(LinearError, StopsHaveNames) {
+  EXPECT_EQ(to_string(ExtremumStop::kAngleTolerance), "angle tolerance");
+  EXPECT_EQ(to_string(ExtremumStop::kOnTheTrace), "on the trace");
+  EXPECT_EQ(to_string(ExtremumStop::kMaxEvaluations), "max evaluations");
+  EXPECT_EQ(to_string(ExtremumStop::kRayFailed), "ray failed");
+  EXPECT_TRUE(converged(ExtremumStop::kBracketResolved));
+  EXPECT_FALSE(converged(ExtremumStop::kRoundoffLimited));
+  EXPECT_FALSE(converged(ExtremumStop::kOptimizerFailure));
+}
+
+}  // namespace
+}  // namespace escape
