@@ -119,6 +119,9 @@ void expect_worst_case(const Json& j, double tolerance) {
   EXPECT_LE(w["nearest"]["distance"].get<double>(), sampled_min + tolerance);
   EXPECT_LE(w["nearest"]["distance"].get<double>(), w["farthest"]["distance"].get<double>());
   EXPECT_EQ(j["comparison"]["max_distance_linear"], w["farthest"]["distance"]);
+  EXPECT_NEAR(j["comparison"]["max_distance_rays"].get<double>(), sampled_max, 1e-12);
+  EXPECT_GE(j["comparison"]["max_distance_linear"].get<double>(),
+            j["comparison"]["max_distance_rays"].get<double>() - tolerance);
   const Json& optimizer = w["optimizer"];
   EXPECT_EQ(optimizer["algorithm"], "LN_BOBYQA");
   EXPECT_EQ(optimizer["samples"].get<std::size_t>(), j["points"].size());
@@ -189,6 +192,7 @@ TEST_F(cliBoundaryBisection, PrintsEveryRequiredKey) {
   EXPECT_GT(j["neck"]["half_width"].get<double>(), 0.02);  // contains the section
   EXPECT_GT(j["neck"]["time_limit"].get<double>(), 0.0);
   EXPECT_TRUE(j["comparison"]["max_distance_linear"].is_number());
+  EXPECT_TRUE(j["comparison"]["max_distance_rays"].is_number());
   EXPECT_TRUE(j.contains("worst_case"));
 }
 
@@ -213,6 +217,7 @@ TEST_F(cliBoundaryBisection, NoWorstCaseLeavesEverythingElseAsItWas) {
   const Json j = run_json(boundary_args("bisection", "0.5", {"--no-worst-case"}));
   EXPECT_TRUE(j["worst_case"].is_null());
   EXPECT_TRUE(j["comparison"]["max_distance_linear"].is_null());
+  EXPECT_EQ(j["comparison"]["max_distance_rays"], result()["comparison"]["max_distance_rays"]);
   EXPECT_EQ(j["points"], result()["points"]);
   for (const char* key : {"relative_hausdorff", "relative_area_linear", "relative_area_boundary",
                           "relative_area_overlap"}) {

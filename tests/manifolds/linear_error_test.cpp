@@ -29,6 +29,47 @@ double max_sampled_distance(const TransitBoundary& b) {
   return worst;
 }
 
+// A dense scan of rays equally spaced in angle: its largest and smallest |r - 1|, their
+// angles, and the resolution by which the curve may pass beyond them between the rays:
+// |r''| h^2 / 8 with |r''| h^2 from the scan's own second differences, plus the rays' noise.
+struct DenseScan {
+  double max = 0.0, max_angle = 0.0;
+  double min = INFINITY, min_angle = 0.0;
+  double resolution = 0.0;
+  double spacing = 0.0;
+};
+
+DenseScan scan(const TransitBoundary& dense) {
+  DenseScan out;
+  const int n = static_cast<int>(dense.points.size());
+  auto f = [&](int k) { return dense.points[static_cast<std::size_t>((k + n) % n)].radius - 1.0; };
+  double second = 0.0;
+  for (int k = 0; k < n; ++k) {
+    second = std::max(second, std::abs(f(k - 1) - 2.0 * f(k) + f(k + 1)));
+    const double d = std::abs(f(k));
+    const double angle = dense.points[static_cast<std::size_t>(k)].angle;
+    if (d > out.max) {
+      out.max = d;
+      out.max_angle = angle;
+    }
+    if (d < out.min) {
+      out.min = d;
+      out.min_angle = angle;
+    }
+  }
+  out.resolution = second / 8.0 + 2.0 * kTolerance;
+  out.spacing = 2 * std::numbers::pi / n;
+  return out;
+}
+
+double min_sampled_distance(const TransitBoundary& b) {
+  double best = INFINITY;
+  for (const BoundaryPoint& p : b.points) {
+    if (p.ok) best = std::min(best, std::abs(p.radius - 1.0));
+  }
+  return best;
+}
+
 // An extremum's numbers agree with its point: distance = |signed| = |r - 1|, the point on
 // its ray at radius r in the reference's normalized coordinates.
 void expect_consistent(const LinearErrorExtremum& e, const Ellipse2& reference) {
@@ -127,28 +168,33 @@ TEST_F(LinearErrorOnTheRotatingBall, FarthestBoundsTheSamplesAndAgreesWithADense
   EXPECT_GE(error.farthest.distance, max_sampled_distance(*samples_) - kTolerance);
   EXPECT_NEAR(error.farthest.sampled_distance, max_sampled_distance(*samples_), 1e-13);
 
-  const int n = static_cast<int>(dense_->points.size());
-  double dense_max = 0.0, dense_angle = 0.0, second = 0.0;
-  for (int k = 0; k < n; ++k) {
-    const double f = dense_->points[static_cast<std::size_t>(k)].radius - 1.0;
-    const double f0 = dense_->points[static_cast<std::size_t>((k + n - 1) % n)].radius - 1.0;
-    const double f2 = dense_->points[static_cast<std::size_t>((k + 1) % n)].radius - 1.0;
-    second = std::max(second, std::abs(f0 - 2.0 * f + f2));
-    if (std::abs(f) > dense_max) {
-      dense_max = std::abs(f);
-      dense_angle = dense_->points[static_cast<std::size_t>(k)].angle;
-    }
-  }
-  const double resolution = second / 8.0 + 2.0 * kTolerance;
-  EXPECT_GE(error.farthest.distance, dense_max - kTolerance);
-  EXPECT_LE(error.farthest.distance - dense_max, resolution);
-  EXPECT_LE(std::abs(error.farthest.point.angle - dense_angle), 2 * std::numbers::pi / n);
+  const DenseScan dense = scan(*dense_);
+  EXPECT_GE(error.farthest.distance, dense.max - kTolerance);
+  EXPECT_LE(error.farthest.distance - dense.max, dense.resolution);
+  EXPECT_LE(std::abs(error.farthest.point.angle - dense.max_angle), dense.spacing);
   EXPECT_GT(error.farthest.signed_distance, 0.0);  // here the boundary bulges outwards
   // In the bracket of the best sample's neighbours.
   EXPECT_GE(error.farthest.point.angle, error.farthest.lower);
   EXPECT_LE(error.farthest.point.angle, error.farthest.upper);
-  std::cout << "dense scan: max |r - 1| = " << dense_max << " at " << dense_angle << ", resolution "
-            << resolution << "; located - dense = " << error.farthest.distance - dense_max << "\n";
+  std::cout << "dense scan: max |r - 1| = " << dense.max << " at " << dense.max_angle
+            << ", resolution " << dense.resolution
+            << "; located - dense = " << error.farthest.distance - dense.max << "\n";
+
+  // A fine scan about the located angle (41 rays over two dense spacings) finds nothing
+  // farther, to the rays' noise: the maximum is located to the ray tolerance, finer than
+  // the dense scan resolves it.
+  BisectionOptions fine;
+  fine.tolerance = kTolerance;
+  const BisectionRaySearch rays(*problem_, fine);
+  double fine_max = 0.0;
+  for (int k = -20; k <= 20; ++k) {
+    const BisectionRayPoint ray = rays.solve(error.farthest.point.angle + dense.spacing * k / 20.0);
+    ASSERT_TRUE(ray.point.ok) << ray.point.failure;
+    fine_max = std::max(fine_max, std::abs(ray.point.radius - 1.0));
+  }
+  EXPECT_LE(fine_max, error.farthest.distance + 2.0 * kTolerance);
+  EXPECT_GE(fine_max, error.farthest.distance - 2.0 * kTolerance);  // k = 0: the same ray
+  std::cout << "fine scan: max |r - 1| - located = " << fine_max - error.farthest.distance << "\n";
 
   // Cheaper than the 32 sampled rays themselves.
   EXPECT_LT(error.integrations, samples_->cost.integrations) << error.BriefReport();
@@ -162,11 +208,48 @@ TEST_F(LinearErrorOnTheRotatingBall, NearestIsACrossingOfTheTrace) {
   EXPECT_TRUE(error.nearest.converged()) << to_string(error.nearest.stop);
   EXPECT_LE(error.nearest.distance, kTolerance) << error.BriefReport();
   EXPECT_EQ(error.nearest.candidates, 1);  // one crossing is enough
-  double dense_min = INFINITY;
-  for (const BoundaryPoint& p : dense_->points)
-    dense_min = std::min(dense_min, std::abs(p.radius - 1.0));
-  EXPECT_LE(error.nearest.distance, dense_min + kTolerance);
+  EXPECT_LE(error.nearest.distance, scan(*dense_).min + kTolerance);
   EXPECT_LE(error.nearest.section_distance, 1e-8 * problem_->reference().semi_axes()[0]);
+}
+
+// With the energy measured by H2 (the quadratic mode) the boundary of the rotating ball lies
+// inside the linear trace all round: the nearest point is a smooth minimum of |r - 1|, not
+// a crossing, and both extrema agree with a dense scan of 2048 rays to its resolution.
+TEST(LinearError, NearestWithoutACrossingAgreesWithADenseScan) {
+  const testing::SaddleCase c(testing::ball(1.0, 0.5), 0.01, -0.02, false);
+  const TransitProblem problem = c.problem(EnergyMode::kQuadratic);
+  BisectionOptions options;
+  options.tolerance = kTolerance;
+  options.rays = 32;
+  const TransitBoundary samples = bisection_boundary(problem, options);
+  options.rays = 2048;
+  const TransitBoundary dense_boundary = bisection_boundary(problem, options);
+  ASSERT_TRUE(samples.closed()) << samples.message;
+  ASSERT_TRUE(dense_boundary.closed()) << dense_boundary.message;
+  const DenseScan dense = scan(dense_boundary);
+  for (const BoundaryPoint& p : dense_boundary.points) ASSERT_LT(p.radius, 1.0) << p.angle;
+
+  LinearErrorOptions o;
+  o.bisection.tolerance = kTolerance;
+  const LinearErrorSummary error = locate_linear_error(problem, samples, o);
+  std::cout << error.BriefReport() << "\n";
+  EXPECT_TRUE(error.converged()) << error.BriefReport();
+  expect_consistent(error.nearest, problem.reference());
+  expect_consistent(error.farthest, problem.reference());
+  EXPECT_LT(error.nearest.signed_distance, 0.0);
+  EXPECT_GT(error.nearest.distance, 1e-4);  // not on the trace
+  EXPECT_LE(error.nearest.distance, min_sampled_distance(samples) + kTolerance);
+  EXPECT_LE(error.nearest.distance, dense.min + kTolerance);
+  EXPECT_LE(dense.min - error.nearest.distance, dense.resolution);
+  EXPECT_LE(std::abs(error.nearest.point.angle - dense.min_angle), dense.spacing);
+  EXPECT_GE(error.farthest.distance, max_sampled_distance(samples) - kTolerance);
+  EXPECT_GE(error.farthest.distance, dense.max - kTolerance);
+  EXPECT_LE(error.farthest.distance - dense.max, dense.resolution);
+  EXPECT_LE(std::abs(error.farthest.point.angle - dense.max_angle), dense.spacing);
+  std::cout << "dense scan: min |r - 1| = " << dense.min << " at " << dense.min_angle << ", max "
+            << dense.max << " at " << dense.max_angle << ", resolution " << dense.resolution
+            << "; located - dense: nearest " << error.nearest.distance - dense.min << ", farthest "
+            << error.farthest.distance - dense.max << "\n";
 }
 
 // Coarse samples (8 rays, alone or with the gaps filled to 32 rays) and the boundary of

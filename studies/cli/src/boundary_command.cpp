@@ -430,6 +430,8 @@ int write_boundary(const CommandContext& context, const TransitionSetup& setup,
     Json comparison = json_comparison_with_linear(points, setup.problem.reference());
     const bool located = worst && worst->farthest.found;
     if (comparison.is_object()) {
+      // The largest |r - 1| read off the points, and located between them.
+      comparison["max_distance_rays"] = max_radial_distance(b.radii());
       comparison["max_distance_linear"] = located ? Json(worst->farthest.distance) : Json(nullptr);
     }
     out["comparison"] = std::move(comparison);
