@@ -16,12 +16,13 @@
 // global phase, with bisection rays added where two neighbours are more than max_spacing
 // apart (failed rays, the uneven meridians of the nonlinear ellipsoid, a coarse boundary).
 // Between two rays h apart a curve with |r''| <= M exceeds the larger of its two samples by
-// at most M h^2 / 8, so a sampled local maximum of |r - 1| lower than the best sample by
-// more than that cannot hide the global one. The candidates are the local extrema of
-// |r - 1| within `margin` of the best one, margin = 2 max(M h^2 / 8) over the samples (M
-// from their second divided differences, hence the factor 2). Each candidate is polished
-// by NLopt's LN_BOBYQA (a bound-constrained quadratic model, derivative-free: a ray gives
-// r, not r') on the angle, inside the bracket of its two neighbour rays, from the sample:
+// at most M h^2 / 8, so the bracket of a sampled local maximum of |r - 1| lower than the
+// best sample by more than that cannot hold the global one. The candidates are the local
+// extrema of |r - 1| within `margin` of the best one, margin = 2 max(M h^2 / 8) over the
+// samples (M from their second divided differences, hence the factor 2). Each candidate is
+// polished by NLopt's LN_BOBYQA (a bound-constrained quadratic model, derivative-free: a
+// ray gives r, not r') on the angle, inside the bracket of its two neighbour rays, from the
+// sample:
 //   farthest  maximize |r - 1| until the step in the angle is below angle_tolerance;
 //   nearest   where r - 1 changes sign between two rays the boundary crosses the trace:
 //             minimize (r - 1)^2 (smooth at the crossing, where |r - 1| has a kink) in that
