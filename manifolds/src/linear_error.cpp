@@ -72,8 +72,6 @@ ExtremumStop stop_of(nlopt::result result) {
       return ExtremumStop::kMaxEvaluations;
     case nlopt::ROUNDOFF_LIMITED:
       return ExtremumStop::kRoundoffLimited;
-    case nlopt::FORCED_STOP:
-      return ExtremumStop::kRayFailed;
     default:
       return ExtremumStop::kOptimizerFailure;
   }
@@ -118,9 +116,13 @@ Search polish(const BisectionRaySearch& rays, const Bracket& bracket,
     return out;
   }
 
+  bool ray_failed = false;
   const Objective objective = [&](double angle) {
     const std::optional<double> f = evaluate(angle);
-    if (!f) throw nlopt::forced_stop();
+    if (!f) {
+      ray_failed = true;
+      throw nlopt::forced_stop();
+    }
     if (bracket.goal == Goal::kNearest && bracket.crossing) return *f * *f;
     return std::abs(*f);
   };
@@ -148,7 +150,10 @@ Search polish(const BisectionRaySearch& rays, const Bracket& bracket,
   } catch (const std::exception& e) {
     thrown = e.what();
   }
-  out.stop = stop_of(opt.last_optimize_result());
+  // Anything else thrown (by NLopt or the objective) is a failure of the optimizer.
+  out.stop = ray_failed       ? ExtremumStop::kRayFailed
+             : thrown.empty() ? stop_of(opt.last_optimize_result())
+                              : ExtremumStop::kOptimizerFailure;
   if (out.stop == ExtremumStop::kOptimizerFailure) {
     out.message =
         "NLopt: " +
