@@ -128,14 +128,23 @@ class LinearErrorOnTheRotatingBall : public ::testing::Test {
     options.tolerance = kTolerance;
     options.rays = 32;
     samples_ = new TransitBoundary(bisection_boundary(*problem_, options));
-    options.rays = 2048;
-    dense_ = new TransitBoundary(bisection_boundary(*problem_, options));
   }
   static void TearDownTestSuite() {
     delete dense_;
+    dense_ = nullptr;
     delete samples_;
     delete problem_;
     delete case_;
+  }
+  // The 2048 rays, solved by the tests that use them only (each test may run alone).
+  static const TransitBoundary& dense_rays() {
+    if (dense_ == nullptr) {
+      BisectionOptions options;
+      options.tolerance = kTolerance;
+      options.rays = 2048;
+      dense_ = new TransitBoundary(bisection_boundary(*problem_, options));
+    }
+    return *dense_;
   }
   static LinearErrorOptions options() {
     LinearErrorOptions o;
@@ -160,7 +169,7 @@ TransitBoundary* LinearErrorOnTheRotatingBall::dense_ = nullptr;
 // own second differences. Its angle is within one dense ray of the dense maximum.
 TEST_F(LinearErrorOnTheRotatingBall, FarthestBoundsTheSamplesAndAgreesWithADenseScan) {
   ASSERT_TRUE(samples_->closed()) << samples_->message;
-  ASSERT_TRUE(dense_->closed()) << dense_->message;
+  ASSERT_TRUE(dense_rays().closed()) << dense_rays().message;
   const LinearErrorSummary error = locate_linear_error(*problem_, *samples_, options());
   std::cout << error.BriefReport() << "\n";
   expect_consistent(error.farthest, problem_->reference());
@@ -168,7 +177,7 @@ TEST_F(LinearErrorOnTheRotatingBall, FarthestBoundsTheSamplesAndAgreesWithADense
   EXPECT_GE(error.farthest.distance, max_sampled_distance(*samples_) - kTolerance);
   EXPECT_NEAR(error.farthest.sampled_distance, max_sampled_distance(*samples_), 1e-13);
 
-  const DenseScan dense = scan(*dense_);
+  const DenseScan dense = scan(dense_rays());
   EXPECT_GE(error.farthest.distance, dense.max - kTolerance);
   EXPECT_LE(error.farthest.distance - dense.max, dense.resolution);
   EXPECT_LE(std::abs(error.farthest.point.angle - dense.max_angle), dense.spacing);
@@ -208,7 +217,7 @@ TEST_F(LinearErrorOnTheRotatingBall, NearestIsACrossingOfTheTrace) {
   EXPECT_TRUE(error.nearest.converged()) << to_string(error.nearest.stop);
   EXPECT_LE(error.nearest.distance, kTolerance) << error.BriefReport();
   EXPECT_EQ(error.nearest.candidates, 1);  // one crossing is enough
-  EXPECT_LE(error.nearest.distance, scan(*dense_).min + kTolerance);
+  EXPECT_LE(error.nearest.distance, scan(dense_rays()).min + kTolerance);
   EXPECT_LE(error.nearest.section_distance, 1e-8 * problem_->reference().semi_axes()[0]);
 }
 
