@@ -4,6 +4,7 @@ escape_add_library(manifolds
     src/boundary_comparison.cpp
     src/configuration_transit_region.cpp
     src/energy_section.cpp
+    src/linear_error.cpp
     src/neck_classifier.cpp
     src/neck_coordinate.cpp
     src/nonlinear_transition_ellipsoid.cpp
