@@ -15,6 +15,7 @@
 
 #include "escape/core/saddle.hpp"
 #include "escape/manifolds/momentum_from_velocity.hpp"
+#include "escape/manifolds/neck_coordinate.hpp"
 #include "kick_test_support.hpp"
 
 namespace escape {
@@ -120,6 +121,13 @@ TEST(KickProblem, RejectsBadInput) {
               (void)KickProblem(nullptr, c.saddle, vec(-0.02, 0.0));
             }).find("no system"),
             std::string::npos);
+  Saddle not_a_saddle = c.saddle;
+  not_a_saddle.normal_form.damped.type = DampedSaddleType::kNotSaddle;
+  not_a_saddle.normal_form.damped.description = "two unstable eigenvalues";
+  EXPECT_NE(invalid_argument_message([&] {
+              (void)KickProblem(c.system, not_a_saddle, vec(-0.02, 0.0));
+            }).find("the damped linearization is not a saddle: two unstable eigenvalues"),
+            std::string::npos);
   const KickProblem problem(c.system, c.saddle, vec(-0.02, 0.0));
   EXPECT_NE(invalid_argument_message([&] {
               (void)problem.classify(Eigen::VectorXd::Zero(3));
@@ -146,6 +154,20 @@ TEST(KickProblem, ConservativeModelNeedsFirstPassage) {
   EXPECT_TRUE(problem.classify(vec(0.3, 0.0)).escaped());
   const EscapeResult back = problem.classify(vec(-0.3, 0.0));
   EXPECT_EQ(back.reason, EscapeReason::kReturned);
+}
+
+// In the rotating frame xi depends on the momentum: a kick along the momentum part of xi's
+// functional moves the start past a narrow far section, which is named, not integrated.
+TEST(KickProblem, NamesAKickThatStartsBeyondTheFarSection) {
+  const KickCase c = testing::make_kick_case("ball", {{"omega", "1"}, {"c_d", "0.1"}}, "saddle");
+  KickOptions narrow;
+  narrow.half_width = 0.001;
+  const KickProblem problem(c.system, c.saddle, vec(-0.0005, 0.0), narrow);
+  const Eigen::VectorXd along = NeckCoordinate(c.saddle).functional().tail<2>().normalized();
+  EXPECT_NE(invalid_argument_message([&] {
+              (void)problem.classify(1.0 * along);
+            }).find("starts beyond the far section"),
+            std::string::npos);
 }
 
 TEST(EscapeClassifier, RejectsAStartBeyondTheFarSection) {
