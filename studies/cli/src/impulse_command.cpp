@@ -150,7 +150,8 @@ int run_impulse(const CommandContext& context) {
     throw UsageError("--global-evaluations " + format_number(options.global_evaluations) +
                      ": expected an integer >= 3");
   }
-  options.global_tolerance = std::max(options.global_tolerance, tol);
+  // The global stage at 1e-6 (or --tol if looser), below the scan step.
+  options.global_tolerance = std::max(tol, std::min(options.global_tolerance, 0.5 * step));
   KickOptions kick_options;
   kick_options.target_side = parse_side(side);
   kick_options.half_width = half_width;
