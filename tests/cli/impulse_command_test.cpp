@@ -142,6 +142,10 @@ TEST(cliImpulse, LibraryErrorsExitOne) {
   // No escape up to a bound of 1.02 x the energetic bound (the threshold is ~1.04 x it).
   expect_error(ball_args({"--at", "x=-0.02,y=0", "--bound", "1.02"}), kExitFailure,
                "no escape up to the bound: no direction escapes up to the scan's bound (1.02");
+  // A step finer than the global stage's default tolerance is valid (the stage follows it).
+  expect_error(
+      ball_args({"--at", "x=-0.02,y=0", "--step", "1e-7", "--tol", "1e-9", "--bound", "1.0001"}),
+      kExitFailure, "no escape up to the bound");
   // A centre is not a saddle.
   expect_error({"impulse", "--model", "ship", "--set", "c_1=0.1", "--set", "c_2=0.1",
                 "--equilibrium", "upright", "--at", "X=0.1,Y=0"},
