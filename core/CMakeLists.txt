@@ -32,6 +32,7 @@ escape_add_library(core
     src/model_plugin.cpp
     src/model_registry.cpp
     src/normal_form.cpp
+    src/symplectic_normal_form.cpp
     src/parameters.cpp
     src/root_finding.cpp
     src/saddle.cpp
