@@ -33,6 +33,8 @@ escape_add_library(core
     src/model_registry.cpp
     src/normal_form.cpp
     src/symplectic_normal_form.cpp
+    src/hyper_ellipsoid.cpp
+    src/linear_section_trace.cpp
     src/parameters.cpp
     src/root_finding.cpp
     src/saddle.cpp

@@ -1,0 +1,67 @@
+#pragma once
+// The linear transition boundary of an N-DOF index-1 saddle traced on a section: the set
+//   {l . dz = 0} intersected with {H2(dz) = h} and {dz_f = d}
+// (l the transit functional: the normal-form q1 of a conservative saddle, the tube; the left
+// eigenvector n of A = M + D for beta1 of a damped one, the ellipsoid), a (2N-3)-dimensional
+// ellipsoid in the 2N-2 free coordinates of the section: the other positions and their
+// momenta (the fixed position's momentum is closed by the energy). For N = 2 it is the ellipse
+// of LinearTransitionBoundary::trace.
+//
+// On the section and on {l . dz = 0} the closed momentum is affine in the free coordinates,
+// dz = offset + map x, and H2 = h becomes x^T Q x / 2 + b . x + c0 = 0 with Q = map^T Hess
+// map: an ellipsoid when Q is positive definite (hyper_ellipsoid.hpp). Inside it (level < 1)
+// the states of energy h moving towards the saddle transit; outside they do not.
+//
+//   const SymplecticNormalForm nf = symplectic_normal_form(M, D);
+//   const SectionTraceN t = linear_section_trace(hessian, M + D, transit_functional(nf),
+//                                                /*fixed=*/0, /*displacement=*/-0.02, h);
+//   t.ellipsoid.center, t.ellipsoid.semi_axes, t.ellipsoid.axes, t.ellipsoid.volume()
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "escape/core/hyper_ellipsoid.hpp"
+#include "escape/core/symplectic_normal_form.hpp"
+
+namespace escape {
+
+struct SectionTraceN {
+  bool empty = true;       // no transit through the section at this energy
+  std::string reason;      // why, when empty
+  int fixed = 0;           // the fixed position coordinate f
+  int closed = 0;          // its momentum, N + f, closed by the energy
+  std::vector<int> free;   // the free coordinates (indices of dz): positions, then momenta
+  Eigen::VectorXd offset;  // dz = offset + map x on the section and {l . dz = 0}
+  Eigen::MatrixXd map;
+  HyperEllipsoid ellipsoid;  // in the free coordinates (valid when !empty)
+  // Fraction of `samples` surface points whose velocity A dz crosses the section towards the
+  // saddle (1 for a transverse section on the approach side).
+  double toward_saddle_fraction = 0.0;
+
+  Eigen::VectorXd displacement(const Eigen::VectorXd& x) const { return offset + map * x; }
+};
+
+// The transit functional l of a saddle: the normal-form q1 (row 0 of C^-1) without damping,
+// the left eigenvector n of beta1 with it.
+Eigen::VectorXd transit_functional(const SymplecticNormalForm& normal_form);
+
+// Throws std::invalid_argument for sizes that disagree, a fixed coordinate outside
+// [0, N), h <= 0 or not finite, a functional with no component along the closed momentum, or
+// an H2 that is not positive definite on the trace's hyperplane.
+SectionTraceN linear_section_trace(const Eigen::MatrixXd& hessian, const Eigen::MatrixXd& A,
+                                   const Eigen::VectorXd& functional, int fixed,
+                                   double displacement, double energy, int samples = 256);
+
+// The displacement on the section with free coordinates x (ordered as SectionTraceN::free)
+// whose closed momentum solves H2 = h on the branch moving towards the saddle (for a section
+// through the saddle: towards increasing values of the fixed coordinate); nothing where no
+// real root moves that way. Throws std::invalid_argument when H2 is not convex in the closed
+// momentum or the sizes disagree.
+std::optional<Eigen::VectorXd> close_linear_energy(const Eigen::MatrixXd& hessian,
+                                                   const Eigen::MatrixXd& A, int fixed,
+                                                   double displacement, const Eigen::VectorXd& x,
+                                                   double energy);
+
+}  // namespace escape

@@ -1,0 +1,157 @@
+#include "escape/core/linear_section_trace.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "escape/core/format.hpp"
+
+namespace escape {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+// Sign of the velocity across the section that points towards the saddle.
+double toward_saddle_sign(double displacement) {
+  return displacement > 0.0 ? -1.0 : 1.0;
+}
+
+int degrees_of_freedom_of(const MatrixXd& hessian, const MatrixXd& A, const char* who) {
+  if (hessian.rows() != hessian.cols() || hessian.rows() % 2 != 0 || hessian.rows() < 4 ||
+      A.rows() != hessian.rows() || A.cols() != hessian.cols()) {
+    throw std::invalid_argument(std::string(who) +
+                                ": the Hessian and A must be square of one even size >= 4, got " +
+                                format_number(static_cast<double>(hessian.rows())) + " and " +
+                                format_number(static_cast<double>(A.rows())));
+  }
+  return static_cast<int>(hessian.rows() / 2);
+}
+
+std::vector<int> free_coordinates(int dof, int fixed) {
+  std::vector<int> free;
+  for (int j = 0; j < dof; ++j) {
+    if (j != fixed) free.push_back(j);
+  }
+  for (int j = 0; j < dof; ++j) {
+    if (j != fixed) free.push_back(dof + j);
+  }
+  return free;
+}
+
+void check_fixed(int dof, int fixed, const char* who) {
+  if (fixed < 0 || fixed >= dof) {
+    throw std::invalid_argument(std::string(who) + ": the fixed coordinate must be in [0, " +
+                                format_number(dof) + "), got " + format_number(fixed));
+  }
+}
+
+}  // namespace
+
+VectorXd transit_functional(const SymplecticNormalForm& nf) {
+  if (nf.damped.damped) return nf.damped.unstable_left;
+  return nf.C_inverse.row(0).transpose();
+}
+
+SectionTraceN linear_section_trace(const MatrixXd& hessian, const MatrixXd& A,
+                                   const VectorXd& functional, int fixed, double displacement,
+                                   double energy, int samples) {
+  const char* who = "linear_section_trace";
+  const int dof = degrees_of_freedom_of(hessian, A, who);
+  check_fixed(dof, fixed, who);
+  if (functional.size() != 2 * dof) {
+    throw std::invalid_argument(std::string(who) + ": the functional must have " +
+                                format_number(2 * dof) + " entries, got " +
+                                format_number(static_cast<double>(functional.size())));
+  }
+  if (!(energy > 0.0) || !std::isfinite(energy)) {
+    throw std::invalid_argument(std::string(who) + ": the energy h must be > 0 and finite, got " +
+                                format_number(energy));
+  }
+  if (!std::isfinite(displacement)) {
+    throw std::invalid_argument(std::string(who) + ": the displacement must be finite, got " +
+                                format_number(displacement));
+  }
+  if (samples < 3) {
+    throw std::invalid_argument(std::string(who) + ": samples must be >= 3, got " +
+                                format_number(samples));
+  }
+  SectionTraceN t;
+  t.fixed = fixed;
+  t.closed = dof + fixed;
+  t.free = free_coordinates(dof, fixed);
+  const VectorXd& l = functional;
+  const int j = t.closed;
+  if (std::abs(l[j]) < 1e-14 * l.norm()) {
+    throw std::invalid_argument(std::string(who) +
+                                ": the boundary does not constrain the closed momentum " +
+                                format_number(j) + " (its functional has no component along it)");
+  }
+  const int n = 2 * dof, m = n - 2;
+  t.offset = VectorXd::Zero(n);
+  t.offset[fixed] = displacement;
+  t.offset[j] = -l[fixed] * displacement / l[j];
+  t.map = MatrixXd::Zero(n, m);
+  for (int k = 0; k < m; ++k) {
+    t.map(t.free[k], k) = 1.0;
+    t.map(j, k) = -l[t.free[k]] / l[j];
+  }
+  const MatrixXd Q = t.map.transpose() * hessian * t.map;
+  const VectorXd b = t.map.transpose() * hessian * t.offset;
+  const double c0 = 0.5 * t.offset.dot(hessian * t.offset) - energy;
+  std::optional<HyperEllipsoid> e;
+  try {
+    e = hyper_ellipsoid_from_quadratic(Q, b, c0);
+  } catch (const std::domain_error& error) {
+    throw std::invalid_argument(std::string(who) + ": " + error.what());
+  }
+  if (!e) {
+    t.reason = "no transit through the section at energy " + format_number(energy) +
+               " (the boundary does not reach it)";
+    return t;
+  }
+  t.empty = false;
+  t.ellipsoid = *e;
+  int toward = 0;
+  const double sign = toward_saddle_sign(displacement);
+  for (const VectorXd& x : t.ellipsoid.sample(samples)) {
+    if (sign * (A * t.displacement(x))[fixed] > 0.0) ++toward;
+  }
+  t.toward_saddle_fraction = static_cast<double>(toward) / samples;
+  return t;
+}
+
+std::optional<VectorXd> close_linear_energy(const MatrixXd& hessian, const MatrixXd& A, int fixed,
+                                            double displacement, const VectorXd& x, double energy) {
+  const char* who = "close_linear_energy";
+  const int dof = degrees_of_freedom_of(hessian, A, who);
+  check_fixed(dof, fixed, who);
+  const std::vector<int> free = free_coordinates(dof, fixed);
+  if (x.size() != static_cast<Eigen::Index>(free.size())) {
+    throw std::invalid_argument(
+        std::string(who) + ": expected " + format_number(static_cast<double>(free.size())) +
+        " free coordinates, got " + format_number(static_cast<double>(x.size())));
+  }
+  VectorXd d = VectorXd::Zero(2 * dof);
+  d[fixed] = displacement;
+  for (std::size_t k = 0; k < free.size(); ++k) d[free[k]] = x[static_cast<Eigen::Index>(k)];
+  // H2(d + s e_j) = a s^2 + b s + c.
+  const int j = dof + fixed;
+  const double a = 0.5 * hessian(j, j);
+  const double b = (hessian * d)[j];
+  const double c = 0.5 * d.dot(hessian * d) - energy;
+  if (!(a > 0.0)) {
+    throw std::invalid_argument(std::string(who) + ": H2 is not convex in the closed momentum");
+  }
+  const double disc = b * b - 4.0 * a * c;
+  if (disc < 0.0) return std::nullopt;
+  const double root = std::sqrt(disc);
+  const double sign = toward_saddle_sign(displacement);
+  for (const double s : {(-b + root) / (2.0 * a), (-b - root) / (2.0 * a)}) {
+    VectorXd dz = d;
+    dz[j] = s;
+    if (sign * (A * dz)[fixed] > 0.0) return dz;
+  }
+  return std::nullopt;
+}
+
+}  // namespace escape

@@ -1,0 +1,164 @@
+// The N-DOF linear trace on a section: for N = 2 the ellipse of LinearTransitionBoundary; in
+// 3 and 4 DOF (tube and ellipsoid) a Monte Carlo check of 10^5 initial conditions of energy h
+// on the section, classified by the trace (inside: transit) and by the exact linear flow
+// (matrix exponential): no disagreement farther than 1e-9 from the boundary; bad input.
+
+#include "escape/core/linear_section_trace.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <map>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <unsupported/Eigen/MatrixFunctions>
+#include <vector>
+
+#include "escape/core/model_registry.hpp"
+#include "escape/core/saddle.hpp"
+#include "escape/core/section.hpp"
+#include "escape/core/transition_boundary.hpp"
+
+namespace escape {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+// A mechanical saddle H = |p|^2 / 2 + q^T K q / 2, K = R diag(-lambda^2, omega_k^2) R^T with
+// R a rotation near the identity (position 0 stays the neck's direction), and damping
+// Q = -diag(c_i) p unequal across the coordinates (so that it couples the saddle plane to
+// the centre planes; c = 0: conservative).
+struct System {
+  MatrixXd hessian, M, D;
+};
+
+System hidden_system(int n, double c, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-0.2, 0.2);
+  MatrixXd generator = MatrixXd::Zero(n, n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      generator(i, j) = u(rng);
+      generator(j, i) = -generator(i, j);
+    }
+  }
+  const MatrixXd R = generator.exp();  // a rotation
+  VectorXd k(n);
+  k[0] = -1.2 * 1.2;
+  for (int i = 1; i < n; ++i) k[i] = std::pow(0.9 + 0.6 * (i - 1), 2);
+  System s;
+  s.hessian = MatrixXd::Zero(2 * n, 2 * n);
+  s.hessian.topLeftCorner(n, n) = R * k.asDiagonal() * R.transpose();
+  s.hessian.bottomRightCorner(n, n) = MatrixXd::Identity(n, n);
+  s.M = symplectic_matrix(n) * s.hessian;
+  s.D = MatrixXd::Zero(2 * n, 2 * n);
+  for (int i = 0; i < n; ++i) s.D(n + i, n + i) = -c * (1.0 + 0.5 * i);
+  return s;
+}
+
+// Where the exact linear flow takes dz0: the sign of the neck coordinate after a long time
+// (+1: escaped to the right, -1: to the left).
+int linear_fate(const MatrixXd& propagator, const VectorXd& dz0) {
+  return (propagator * dz0)[0] > 0.0 ? 1 : -1;
+}
+
+void monte_carlo(int n, double c, unsigned seed) {
+  const System s = hidden_system(n, c, seed);
+  const SymplecticNormalForm nf = symplectic_normal_form(s.M, s.D);
+  const double h = 0.01, d = -0.05;
+  const SectionTraceN t =
+      linear_section_trace(s.hessian, s.M + s.D, transit_functional(nf), 0, d, h);
+  ASSERT_FALSE(t.empty) << t.reason;
+  EXPECT_EQ(t.toward_saddle_fraction, 1.0);
+  EXPECT_EQ(t.ellipsoid.dimension(), 2 * n - 2);
+  const double rate = nf.damped.damped ? nf.damped.beta1 : nf.lambda;
+  const MatrixXd propagator = (MatrixXd(s.M + s.D) * (40.0 / rate)).exp();
+
+  // Uniform in the box around the trace, 1.3 x its extent along each free coordinate, until
+  // 10^5 of them have a state of energy h moving towards the saddle.
+  const MatrixXd inverse_shape = t.ellipsoid.shape.inverse();
+  std::mt19937 rng(seed + 1000u);
+  std::uniform_real_distribution<double> unit(-1.3, 1.3);
+  int classified = 0, inside = 0, disagreements = 0, near = 0;
+  for (long tries = 0; classified < 100000 && tries < 5000000; ++tries) {
+    VectorXd x(2 * n - 2);
+    for (int i = 0; i < x.size(); ++i) {
+      x[i] = t.ellipsoid.center[i] + unit(rng) * std::sqrt(inverse_shape(i, i));
+    }
+    const std::optional<VectorXd> dz = close_linear_energy(s.hessian, s.M + s.D, 0, d, x, h);
+    if (!dz) continue;  // no state of energy h there moves towards the saddle
+    ++classified;
+    const double level = t.ellipsoid.level(x);
+    const bool transit = level < 1.0;
+    inside += transit ? 1 : 0;
+    if (std::abs(level - 1.0) <= 1e-9) {
+      ++near;
+      continue;
+    }
+    if (transit != (linear_fate(propagator, *dz) > 0)) ++disagreements;
+  }
+  EXPECT_EQ(disagreements, 0) << "N = " << n << ", c = " << c;
+  EXPECT_EQ(classified, 100000);
+  EXPECT_GT(inside, 2000);  // both outcomes are well sampled
+  EXPECT_GT(classified - inside, 2000);
+  EXPECT_LT(near, 10);
+}
+
+TEST(LinearSectionTrace, MonteCarloAgreesWithTheExactLinearFlowInThreeAndFourDof) {
+  monte_carlo(3, 0.0, 1u);  // conservative: the tube
+  monte_carlo(3, 0.2, 2u);  // damped: the ellipsoid
+  monte_carlo(4, 0.15, 3u);
+}
+
+TEST(LinearSectionTrace, InTwoDofIsTheEllipseOfTheLinearBoundary) {
+  for (const std::map<std::string, std::string>& settings :
+       {std::map<std::string, std::string>{{"omega", "1"}, {"c_d", "0.5"}},
+        std::map<std::string, std::string>{{"omega", "1"}, {"c_d", "0"}}}) {
+    const ModelEntry& entry = find_model("ball");
+    const ParameterValues values = entry.resolve(settings);
+    const auto system = entry.make_system(values);
+    const Saddle saddle = analyze_saddle(*system, find_equilibrium(entry, values, "saddle").guess);
+    const double h = 0.01;
+    const LinearTransitionBoundary boundary(saddle.linearization, saddle.normal_form, h);
+    const SectionPlane section = parse_section("dx=-0.02", {"x", "y", "px", "py"}, saddle.state());
+    const SectionTrace two = boundary.trace(section);
+    ASSERT_FALSE(two.empty);
+
+    const Linearization& lin = saddle.linearization;
+    const SymplecticNormalForm nf = symplectic_normal_form(lin.M, lin.D);
+    const SectionTraceN n = linear_section_trace(lin.hessian, lin.A, transit_functional(nf), 0,
+                                                 section.displacement, h);
+    ASSERT_FALSE(n.empty);
+    ASSERT_EQ(n.free, (std::vector<int>{1, 3}));  // y, py: the section's u, v
+    EXPECT_LT((n.ellipsoid.center - two.ellipse.center).norm(), 1e-12);
+    EXPECT_NEAR(n.ellipsoid.semi_axes[0], two.ellipse.semi_axes()[0], 1e-12);
+    EXPECT_NEAR(n.ellipsoid.semi_axes[1], two.ellipse.semi_axes()[1], 1e-12);
+    EXPECT_NEAR(n.ellipsoid.volume(), two.ellipse.area(), 1e-12 * two.ellipse.area());
+    EXPECT_EQ(n.toward_saddle_fraction, two.toward_saddle_fraction);
+  }
+}
+
+TEST(LinearSectionTrace, SaysWhenTheBoundaryDoesNotReachTheSectionAndRefusesBadInput) {
+  const System s = hidden_system(3, 0.2, 4u);
+  const SymplecticNormalForm nf = symplectic_normal_form(s.M, s.D);
+  const VectorXd l = transit_functional(nf);
+  const MatrixXd A = s.M + s.D;
+  const SectionTraceN far = linear_section_trace(s.hessian, A, l, 0, -10.0, 0.01);
+  EXPECT_TRUE(far.empty);
+  EXPECT_NE(far.reason.find("does not reach"), std::string::npos);
+  EXPECT_THROW(linear_section_trace(s.hessian, A, l, 3, -0.03, 0.01), std::invalid_argument);
+  EXPECT_THROW(linear_section_trace(s.hessian, A, l, 0, -0.03, 0.0), std::invalid_argument);
+  EXPECT_THROW(linear_section_trace(s.hessian, A, l, 0, -0.03, std::nan("")),
+               std::invalid_argument);
+  EXPECT_THROW(linear_section_trace(s.hessian, A, VectorXd::Zero(4), 0, -0.03, 0.01),
+               std::invalid_argument);
+  EXPECT_THROW(linear_section_trace(s.hessian, MatrixXd::Zero(4, 4), l, 0, -0.03, 0.01),
+               std::invalid_argument);
+  EXPECT_THROW(close_linear_energy(s.hessian, A, 0, -0.03, VectorXd::Zero(3), 0.01),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace escape
