@@ -35,6 +35,8 @@ escape_add_library(core
     src/symplectic_normal_form.cpp
     src/hyper_ellipsoid.cpp
     src/linear_section_trace.cpp
+    src/linear_classifier_n.cpp
+    src/configuration_region_n.cpp
     src/parameters.cpp
     src/root_finding.cpp
     src/saddle.cpp

@@ -157,6 +157,11 @@ DampedSpectrumN damped_spectrum(const MatrixXd& M, const MatrixXd& D, int neck, 
     if (s.unstable[neck] < 0) s.unstable = -s.unstable;
     const VectorXd n = null_vector(MatrixXd((A - s.beta1 * I).transpose()));
     s.unstable_left = n / n.dot(s.unstable);
+    s.beta2 = -s.stable_real.front();
+    s.stable = null_vector(A + s.beta2 * I);
+    if (s.stable[neck] > 0) s.stable = -s.stable;
+    const VectorXd m = null_vector(MatrixXd((A + s.beta2 * I).transpose()));
+    s.stable_left = m / m.dot(s.stable);
   }
   return s;
 }
@@ -376,6 +381,10 @@ SymplecticNormalForm symplectic_normal_form(const MatrixXd& M, const MatrixXd& D
     nf.damped.beta1 = nf.lambda;
     nf.damped.unstable = nf.C.col(0).normalized();
     nf.damped.unstable_left = (J * nf.C.col(dof)) * nf.C.col(0).norm();  // n . u1 = 1
+    // p1 = (C^-1 dz)_N = -(J C e_0) . dz: the coefficient of C e_N, scaled to its unit vector.
+    nf.damped.beta2 = nf.lambda;
+    nf.damped.stable = nf.C.col(dof).normalized();
+    nf.damped.stable_left = -(J * nf.C.col(0)) * nf.C.col(dof).norm();
   }
   return nf;
 }

@@ -19,44 +19,13 @@
 #include "escape/core/saddle.hpp"
 #include "escape/core/section.hpp"
 #include "escape/core/transition_boundary.hpp"
+#include "mechanical_saddle.hpp"
 
 namespace escape {
 namespace {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
-
-// A mechanical saddle H = |p|^2 / 2 + q^T K q / 2, K = R diag(-lambda^2, omega_k^2) R^T with
-// R a rotation near the identity (position 0 stays the neck's direction), and damping
-// Q = -diag(c_i) p unequal across the coordinates (so that it couples the saddle plane to
-// the centre planes; c = 0: conservative).
-struct System {
-  MatrixXd hessian, M, D;
-};
-
-System hidden_system(int n, double c, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-0.2, 0.2);
-  MatrixXd generator = MatrixXd::Zero(n, n);
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      generator(i, j) = u(rng);
-      generator(j, i) = -generator(i, j);
-    }
-  }
-  const MatrixXd R = generator.exp();  // a rotation
-  VectorXd k(n);
-  k[0] = -1.2 * 1.2;
-  for (int i = 1; i < n; ++i) k[i] = std::pow(0.9 + 0.6 * (i - 1), 2);
-  System s;
-  s.hessian = MatrixXd::Zero(2 * n, 2 * n);
-  s.hessian.topLeftCorner(n, n) = R * k.asDiagonal() * R.transpose();
-  s.hessian.bottomRightCorner(n, n) = MatrixXd::Identity(n, n);
-  s.M = symplectic_matrix(n) * s.hessian;
-  s.D = MatrixXd::Zero(2 * n, 2 * n);
-  for (int i = 0; i < n; ++i) s.D(n + i, n + i) = -c * (1.0 + 0.5 * i);
-  return s;
-}
 
 // Where the exact linear flow takes dz0: the sign of the neck coordinate after a long time
 // (+1: escaped to the right, -1: to the left).
@@ -65,7 +34,7 @@ int linear_fate(const MatrixXd& propagator, const VectorXd& dz0) {
 }
 
 void monte_carlo(int n, double c, unsigned seed) {
-  const System s = hidden_system(n, c, seed);
+  const testing::MechanicalSaddle s = testing::mechanical_saddle(n, c, seed);
   const SymplecticNormalForm nf = symplectic_normal_form(s.M, s.D);
   const double h = 0.01, d = -0.05;
   const SectionTraceN t =
@@ -141,7 +110,7 @@ TEST(LinearSectionTrace, InTwoDofIsTheEllipseOfTheLinearBoundary) {
 }
 
 TEST(LinearSectionTrace, SaysWhenTheBoundaryDoesNotReachTheSectionAndRefusesBadInput) {
-  const System s = hidden_system(3, 0.2, 4u);
+  const testing::MechanicalSaddle s = testing::mechanical_saddle(3, 0.2, 4u);
   const SymplecticNormalForm nf = symplectic_normal_form(s.M, s.D);
   const VectorXd l = transit_functional(nf);
   const MatrixXd A = s.M + s.D;

@@ -67,6 +67,12 @@ struct DampedSpectrumN {
   // positive along the neck coordinate): {n . dz = 0} is the stable subspace.
   Eigen::VectorXd unstable_left;
   Eigen::VectorXd unstable;  // u1
+  // The fastest stable real eigenvalue -beta2 (the damped -lambda), its unit eigenvector u2
+  // (negative along the neck coordinate, as u- of the conservative case) and left
+  // eigenvector m with m . u2 = 1: k2 = m . dz is the coefficient of u2.
+  double beta2 = 0.0;
+  Eigen::VectorXd stable;
+  Eigen::VectorXd stable_left;
   // "saddle x center^2" (undamped), "saddle x focus^2", "saddle x node x focus" (a node:
   // two real stable directions in place of a focus), or "not a saddle ..." with the
   // eigenvalues.
