@@ -11,6 +11,7 @@ escape_add_library(continuation
     src/equilibrium_family.cpp
     src/evaluation.cpp
     src/newton_corrector.cpp
+    src/periodic_orbit_family.cpp
     src/problem.cpp
     src/tangent.cpp
   DEPENDS

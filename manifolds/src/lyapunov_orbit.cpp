@@ -163,16 +163,10 @@ class ReturnProblem {
   mutable long evaluations_ = 0;
 };
 
-void fill_orbit(const DynamicalSystem& system, const ReturnProblem& problem, const ReturnMap& map,
-                const Eigen::Vector3d& y, LyapunovOrbit* orbit) {
-  orbit->initial_state = map.z0;
-  orbit->section_coordinates = y;
-  orbit->hamiltonian = system.hamiltonian(map.z0);
-  orbit->energy = problem.energy_above(map.z0);
-  orbit->period = map.period;
-  orbit->monodromy = map.monodromy;
-  orbit->periodicity_residual = (map.z_return - map.z0).cwiseAbs().maxCoeff();
-  Eigen::EigenSolver<Matrix4> eig(map.monodromy, false);
+// Multipliers and stability index from the monodromy matrix.
+void set_multipliers(const Matrix4& monodromy, LyapunovOrbit* orbit) {
+  orbit->monodromy = monodromy;
+  Eigen::EigenSolver<Matrix4> eig(monodromy, false);
   std::array<std::complex<double>, 4> values;
   for (int i = 0; i < 4; ++i) values[static_cast<std::size_t>(i)] = eig.eigenvalues()[i];
   // lambda_u first, 1 / lambda_u last, the trivial pair (closest to 1) in between.
@@ -183,6 +177,17 @@ void fill_orbit(const DynamicalSystem& system, const ReturnProblem& problem, con
   }
   orbit->multipliers = values;
   orbit->stability_index = 0.5 * (values[0].real() + values[3].real());
+}
+
+void fill_orbit(const DynamicalSystem& system, const ReturnProblem& problem, const ReturnMap& map,
+                const Eigen::Vector3d& y, LyapunovOrbit* orbit) {
+  orbit->initial_state = map.z0;
+  orbit->section_coordinates = y;
+  orbit->hamiltonian = system.hamiltonian(map.z0);
+  orbit->energy = problem.energy_above(map.z0);
+  orbit->period = map.period;
+  orbit->periodicity_residual = (map.z_return - map.z0).cwiseAbs().maxCoeff();
+  set_multipliers(map.monodromy, orbit);
 }
 
 void check_input(const DynamicalSystem& system, const Saddle& saddle, double energy,
@@ -238,7 +243,7 @@ bool LyapunovFamilyOptions::IsValid(std::string* error) const {
     if (error != nullptr) *error = "orbits = " + format_number(orbits) + " must be 0 or >= 2";
     return false;
   }
-  return continuation.IsValid(error);
+  return continuation.IsValid(error) && periodicity_flow.IsValid(error);
 }
 
 std::string to_string(LyapunovStop stop) {
@@ -272,10 +277,6 @@ State lyapunov_section_state(const Saddle& saddle, const Eigen::Vector3d& y) {
 }
 
 namespace {
-
-Eigen::Vector3d linear_guess(const Saddle& saddle, double energy) {
-  return Eigen::Vector3d(0.0, 0.0, -std::sqrt(2.0 * energy / saddle.normal_form.omega_p));
-}
 
 // How far a return map is from convergence at energy h: max |F| over the rows (the
 // summary's residual), and the merit max(max |F_periodicity| / residual_tolerance,
@@ -376,27 +377,153 @@ LyapunovOrbit correct_orbit(const DynamicalSystem& system, const Saddle& saddle,
   return orbit;
 }
 
-// Pseudo-arclength branch of F(y; h) = 0 from the corrected (y0, h0) to h_end.
-Branch trace_branch(const ReturnProblem& returns, const Eigen::Vector3d& y0, double h0,
-                    double h_end, const ContinuationOptions& base) {
-  ContinuationProblem problem;
-  problem.parameter_name = "energy";
-  problem.state_names = {"q1", "p1", "p2"};
-  problem.function = [&returns](const Eigen::VectorXd& x, double s, Eigen::VectorXd* residual,
-                                Eigen::MatrixXd* jacobian) {
-    const ReturnMap map = returns.evaluate(Eigen::Vector3d(x), s);
-    if (!map.ok) return false;
-    *residual = map.residual;
+// The saddle's periodic-orbit problem in normal-form coordinates w = C^-1 (z - z*): the
+// orbit's size is its amplitude (sqrt(2 h / omega_p) for small h) whatever the model's units,
+// and the section q2 = 0 is a coordinate plane.
+PeriodicOrbitProblem normal_form_problem(const DynamicalSystem& system, const Saddle& saddle,
+                                         const ReturnProblem& returns) {
+  const Matrix4 c = saddle.normal_form.C;
+  const Matrix4 c_inverse = saddle.normal_form.C_inverse;
+  const State z_star = saddle.state();
+  PeriodicOrbitProblem p;
+  p.dimension = kStateDimension;
+  p.field = [&system, c, c_inverse, z_star](const Eigen::VectorXd& w, Eigen::VectorXd* f,
+                                            Eigen::MatrixXd* jacobian) {
+    const State z = z_star + c * State(w);
     if (jacobian != nullptr) {
-      jacobian->setZero(3, 4);
-      jacobian->leftCols<3>() = map.jacobian;
-      (*jacobian)(2, 3) = -1.0;
+      const FieldAndJacobian fj = system.vector_field_with_jacobian(z);
+      *f = c_inverse * fj.f;
+      *jacobian = c_inverse * fj.jacobian * c;
+    } else {
+      *f = c_inverse * system.vector_field(z);
     }
     return true;
   };
-  ContinuationOptions continuation = base;
-  continuation.target_parameter = h_end;
-  return continue_branch(problem, Eigen::VectorXd(y0), h0, continuation);
+  p.integral = [&system, &returns, c, z_star](const Eigen::VectorXd& w, Eigen::VectorXd* gradient) {
+    const State z = z_star + c * State(w);
+    if (gradient != nullptr) *gradient = c.transpose() * system.hamiltonian_gradient(z);
+    return returns.energy_above(z);
+  };
+  p.section_normal = Eigen::VectorXd::Unit(kStateDimension, kSectionIndex);
+  return p;
+}
+
+// The linear orbit of energy h on tau in [0, 1], starting on Sigma with q2 decreasing.
+std::function<Eigen::VectorXd(double)> linear_orbit(const Saddle& saddle, double energy) {
+  const double r = std::sqrt(2.0 * energy / saddle.normal_form.omega_p);
+  return [r](double tau) {
+    const double phase = 2.0 * std::numbers::pi * tau;
+    Eigen::VectorXd w = Eigen::VectorXd::Zero(kStateDimension);
+    w[1] = -r * std::sin(phase);
+    w[3] = -r * std::cos(phase);
+    return w;
+  };
+}
+
+// The orbit of energy h by collocation: from the linear orbit at h or, when that fails, at
+// h / 4, h / 16, ... and continued from there to h.
+struct CollocatedOrbit {
+  std::optional<PeriodicOrbitSolution> orbit;
+  std::optional<PeriodicOrbitSolution> start;  // the first orbit that converged
+  int iterations = 0;
+  int steps = 0;
+  std::string message;
+};
+
+CollocatedOrbit collocated_orbit(const PeriodicOrbitProblem& problem, const Saddle& saddle,
+                                 double energy, const PeriodicFamilyOptions& family) {
+  CollocatedOrbit r;
+  const double linear_period = 2.0 * std::numbers::pi / saddle.normal_form.omega_p;
+  double h0 = energy;
+  for (int quarter = 0; quarter < 40; ++quarter, h0 *= 0.25) {
+    PeriodicOrbitCorrection c = correct_periodic_orbit(problem, linear_orbit(saddle, h0),
+                                                       linear_period, h0, family.collocation);
+    r.iterations += c.orbit.newton_iterations;
+    if (c.converged()) {
+      r.start = c.orbit;
+      break;
+    }
+    r.message =
+        "from the linear orbit at h = " + format(h0) + ": " + to_string(c.stop) + ", " + c.message;
+  }
+  if (!r.start) {
+    r.message =
+        "no energy down to h / 4^40 converged from the linear orbit (last " + r.message + ")";
+    return r;
+  }
+  r.message.clear();
+  if (h0 == energy) {
+    r.orbit = r.start;
+    return r;
+  }
+  PeriodicFamilyOptions options = family;
+  options.target = energy;
+  options.report_parameters.clear();
+  const PeriodicFamily f = continue_periodic_family(problem, *r.start, options);
+  r.iterations += f.summary.newton_iterations;
+  r.steps = f.summary.steps;
+  if (f.summary.stop == PeriodicFamilyStop::kTargetReached) {
+    r.orbit = f.orbits.back();
+    r.message = "continued by collocation from h = " + format(h0) + " (" +
+                format_number(f.summary.steps) + " steps)";
+  } else {
+    r.message = "continuation from h = " + format(h0) + " stopped: " + f.summary.BriefReport();
+  }
+  return r;
+}
+
+// A LyapunovOrbit from a collocation solution: the initial state, period and multipliers of
+// the collocation, the periodicity residual from integrating the initial state over T.
+LyapunovOrbit collocation_orbit(const DynamicalSystem& system, const Saddle& saddle,
+                                const ReturnProblem& returns, const PeriodicOrbitProblem& problem,
+                                const PeriodicOrbitSolution& solution,
+                                const LyapunovFamilyOptions& options) {
+  const auto start = Clock::now();
+  LyapunovOrbit orbit;
+  const State w0 = State(solution.initial_state());
+  orbit.initial_state = saddle.state() + saddle.normal_form.from_normal(w0);
+  orbit.section_coordinates = Eigen::Vector3d(w0[0], w0[2], w0[3]);
+  orbit.hamiltonian = system.hamiltonian(orbit.initial_state);
+  orbit.energy = returns.energy_above(orbit.initial_state);
+  orbit.period = solution.period;
+  const Matrix4 monodromy_w = collocation_monodromy(problem, solution);
+  set_multipliers(saddle.normal_form.C * monodromy_w * saddle.normal_form.C_inverse, &orbit);
+  LyapunovSummary& s = orbit.summary;
+  s.iterations = solution.newton_iterations;
+  s.residual = solution.residual;
+  s.tolerance = options.continuation.collocation.residual_tolerance;
+  s.energy_tolerance = options.orbit.energy_tolerance;
+  s.energy_error = std::abs(orbit.energy - solution.parameter) / std::abs(solution.parameter);
+  const FlowResult flow =
+      integrate(system, orbit.initial_state, 0.0, orbit.period, {}, options.periodicity_flow);
+  s.integrations = 1;
+  if (!flow.ok()) {
+    s.stop = LyapunovStop::kNoReturn;
+    s.message = "the check integration over the period failed: " + flow.message;
+    orbit.periodicity_residual = INFINITY;
+  } else {
+    orbit.periodicity_residual = (flow.z_final - orbit.initial_state).cwiseAbs().maxCoeff();
+    s.stop = s.energy_error <= s.energy_tolerance ? LyapunovStop::kConverged
+                                                  : LyapunovStop::kMaxIterations;
+    s.message = "collocation orbit (mesh " + format_number(solution.intervals()) + " x " +
+                format_number(solution.degree) + ")";
+  }
+  s.wall_seconds = seconds_since(start);
+  return orbit;
+}
+
+ContinuationStopReason branch_stop(PeriodicFamilyStop stop) {
+  switch (stop) {
+    case PeriodicFamilyStop::kTargetReached:
+      return ContinuationStopReason::kTargetReached;
+    case PeriodicFamilyStop::kMaxSteps:
+      return ContinuationStopReason::kMaxSteps;
+    case PeriodicFamilyStop::kStepSizeBelowMinimum:
+      return ContinuationStopReason::kStepSizeBelowMinimum;
+    case PeriodicFamilyStop::kStartFailed:
+      return ContinuationStopReason::kCorrectorFailed;
+  }
+  return ContinuationStopReason::kCorrectorFailed;
 }
 
 }  // namespace
@@ -410,38 +537,27 @@ LyapunovOrbit lyapunov_orbit(const DynamicalSystem& system, const Saddle& saddle
     return correct_orbit(system, saddle, energy, options, *guess);
   }
   const auto start = Clock::now();
-  LyapunovOrbit direct =
-      correct_orbit(system, saddle, energy, options, linear_guess(saddle, energy));
-  if (direct.summary.converged()) return direct;
-  // Too far from the linear orbit for single shooting over a period (an error delta in q1
-  // grows like exp(lambda T)): find an energy where the linear guess converges and continue
-  // the family from there.
-  int integrations = direct.summary.integrations;
-  double h0 = energy;
-  LyapunovOrbit small;
-  for (int halving = 0; halving < 40 && !small.summary.converged(); ++halving) {
-    h0 *= 0.25;
-    small = correct_orbit(system, saddle, h0, options, linear_guess(saddle, h0));
-    integrations += small.summary.integrations;
-  }
-  if (!small.summary.converged()) {
-    direct.summary.message += "; no energy below h converged from the linear guess either";
-    return direct;
-  }
   const ReturnProblem returns(system, saddle, options);
-  const Branch branch = trace_branch(returns, small.section_coordinates, h0, energy,
-                                     LyapunovFamilyOptions::default_continuation());
-  integrations += static_cast<int>(returns.evaluations());
-  if (branch.summary.stop_reason != ContinuationStopReason::kTargetReached) {
-    direct.summary.message +=
-        "; continuation from h = " + format(h0) + " stopped: " + branch.summary.BriefReport();
-    return direct;
+  const PeriodicOrbitProblem problem = normal_form_problem(system, saddle, returns);
+  const CollocatedOrbit c =
+      collocated_orbit(problem, saddle, energy, LyapunovFamilyOptions::default_continuation());
+  if (!c.orbit) {
+    LyapunovOrbit failed;
+    failed.summary.stop = LyapunovStop::kMaxIterations;
+    failed.summary.message = "collocation: " + c.message;
+    failed.summary.iterations = c.iterations;
+    failed.summary.tolerance = options.residual_tolerance;
+    failed.summary.energy_tolerance = options.energy_tolerance;
+    failed.summary.wall_seconds = seconds_since(start);
+    return failed;
   }
+  const State w0 = State(c.orbit->initial_state());
   LyapunovOrbit orbit =
-      correct_orbit(system, saddle, energy, options, Eigen::Vector3d(branch.points.back().state));
-  orbit.summary.integrations += integrations;
-  orbit.summary.message = "continued in h from h = " + format(h0) + " (" +
-                          format_number(branch.summary.steps) + " steps)" +
+      correct_orbit(system, saddle, energy, options, Eigen::Vector3d(w0[0], w0[2], w0[3]));
+  orbit.summary.iterations += c.iterations;
+  std::string how = "collocation";
+  if (!c.message.empty()) how += " " + c.message;
+  orbit.summary.message = how + ", finished by differential correction" +
                           (orbit.summary.message.empty() ? "" : "; " + orbit.summary.message);
   orbit.summary.wall_seconds = seconds_since(start);
   return orbit;
@@ -458,69 +574,88 @@ LyapunovFamily lyapunov_family(const DynamicalSystem& system, const Saddle& sadd
   }
   const auto start = Clock::now();
   LyapunovFamily family;
-  const LyapunovOrbit first = lyapunov_orbit(system, saddle, h_start, options.orbit);
-  if (!first.summary.converged()) {
-    family.message = "the first orbit (h = " + format(h_start) +
-                     ") did not converge: " + first.summary.BriefReport();
+  const ReturnProblem returns(system, saddle, options.orbit);
+  const PeriodicOrbitProblem problem = normal_form_problem(system, saddle, returns);
+  const CollocatedOrbit first = collocated_orbit(problem, saddle, h_start, options.continuation);
+  family.branch.parameter_name = "energy";
+  family.branch.state_names = {"q1", "p1", "p2"};
+  if (!first.orbit) {
+    family.message =
+        "the first orbit (h = " + format(h_start) + ") did not converge: " + first.message;
+    family.continuation.message = family.message;
+    family.branch.summary.message = family.message;
     family.wall_seconds = seconds_since(start);
     return family;
   }
-
-  const ReturnProblem returns(system, saddle, options.orbit);
-  family.branch =
-      trace_branch(returns, first.section_coordinates, h_start, h_end, options.continuation);
-  ContinuationOptions continuation = options.continuation;
-  const auto& points = family.branch.points;
-  bool all_converged = true;
-
-  if (options.orbits == 0) {
-    // Each point at its own energy, to the branch's tolerance and the orbit's relative
-    // energy tolerance: a point within both is taken as it is (one integration).
-    LyapunovOrbitOptions point_options = options.orbit;
-    point_options.residual_tolerance = continuation.corrector.residual_tolerance;
-    for (const BranchPoint& p : points) {
-      LyapunovOrbit orbit =
-          correct_orbit(system, saddle, p.parameter, point_options, Eigen::Vector3d(p.state));
-      const int polish = orbit.summary.iterations;
-      orbit.summary.iterations += p.newton_iterations;
-      if (orbit.summary.converged()) {
-        orbit.summary.message = polish == 0 ? "point of the continuation branch"
-                                            : "point of the continuation branch, corrected to "
-                                              "its energy in " +
-                                                  format_number(polish) + " iterations";
-      }
-      all_converged = all_converged && orbit.summary.converged();
-      family.orbits.push_back(std::move(orbit));
-    }
-  } else {
+  PeriodicFamilyOptions continuation = options.continuation;
+  continuation.target = h_end;
+  if (options.orbits >= 2) {
     for (int k = 0; k < options.orbits; ++k) {
-      const double h = h_start + (h_end - h_start) * k / (options.orbits - 1);
-      // Guess: linear interpolation between the branch points around h (nearest otherwise).
-      Eigen::Vector3d guess = first.section_coordinates;
-      double best = INFINITY;
-      for (std::size_t i = 0; i < points.size(); ++i) {
-        const double d = std::abs(points[i].parameter - h);
-        if (d < best) {
-          best = d;
-          guess = Eigen::Vector3d(points[i].state);
-        }
-        if (i + 1 < points.size()) {
-          const double a = points[i].parameter, b = points[i + 1].parameter;
-          if ((a - h) * (b - h) <= 0.0 && a != b) {
-            const double t = (h - a) / (b - a);
-            guess = Eigen::Vector3d((1.0 - t) * points[i].state + t * points[i + 1].state);
-            best = 0.0;
-          }
-        }
-      }
-      LyapunovOrbit orbit = lyapunov_orbit(system, saddle, h, options.orbit, guess);
-      all_converged = all_converged && orbit.summary.converged();
-      family.orbits.push_back(std::move(orbit));
+      continuation.report_parameters.push_back(
+          k + 1 == options.orbits ? h_end : h_start + (h_end - h_start) * k / (options.orbits - 1));
     }
   }
-  const bool reached = family.branch.summary.stop_reason == ContinuationStopReason::kTargetReached;
+  const PeriodicFamily f = continue_periodic_family(problem, *first.orbit, continuation);
+  family.continuation = f.summary;
+  family.continuation.newton_iterations += first.iterations;
+
+  std::vector<const PeriodicOrbitSolution*> reported;
+  bool all_found = true;
+  if (options.orbits == 0) {
+    for (const auto& o : f.orbits) reported.push_back(&o);
+  } else {
+    for (const double h : continuation.report_parameters) {
+      const auto it =
+          std::find_if(f.reported.begin(), f.reported.end(),
+                       [h](const PeriodicOrbitSolution& o) { return o.parameter == h; });
+      if (it != f.reported.end()) {
+        reported.push_back(&*it);
+      } else {
+        all_found = false;
+      }
+    }
+  }
+  bool all_converged = all_found;
+  for (const PeriodicOrbitSolution* o : reported) {
+    LyapunovOrbit orbit = collocation_orbit(system, saddle, returns, problem, *o, options);
+    all_converged = all_converged && orbit.summary.converged();
+    family.orbits.push_back(std::move(orbit));
+  }
+  // The continuation as a branch in (y, h).
+  for (std::size_t i = 0; i < f.orbits.size(); ++i) {
+    const PeriodicOrbitSolution& o = f.orbits[i];
+    BranchPoint p;
+    p.parameter = o.parameter;
+    const Eigen::VectorXd w0 = o.initial_state();
+    p.state = Eigen::Vector3d(w0[0], w0[2], w0[3]);
+    p.residual = o.residual;
+    p.newton_iterations = o.newton_iterations;
+    family.branch.points.push_back(std::move(p));
+  }
+  for (const int i : f.folds) {
+    SpecialPoint fold;
+    fold.type = SpecialPointType::kFold;
+    fold.step = i;
+    fold.parameter = f.orbits[static_cast<std::size_t>(i)].parameter;
+    fold.state = family.branch.points[static_cast<std::size_t>(i)].state;
+    family.branch.special_points.push_back(std::move(fold));
+  }
+  ContinuationSummary& bs = family.branch.summary;
+  bs.stop_reason = branch_stop(f.summary.stop);
+  bs.message = f.summary.message;
+  bs.corrector = "collocation";
+  bs.steps = f.summary.steps;
+  bs.rejected_steps = f.summary.rejected_steps;
+  bs.newton_iterations = family.continuation.newton_iterations;
+  bs.special_points = static_cast<int>(f.folds.size());
+  bs.max_residual = f.summary.max_residual;
+  bs.arclength = f.summary.arclength;
+  bs.wall_time_seconds = f.summary.wall_seconds;
+
+  const bool reached = f.summary.stop == PeriodicFamilyStop::kTargetReached;
   family.complete = reached && all_converged;
-  family.message = family.branch.summary.BriefReport();
+  family.message = family.continuation.BriefReport();
+  if (!all_found) family.message += "; some requested energies were not reached";
   if (!all_converged) family.message += "; some orbits did not converge";
   family.wall_seconds = seconds_since(start);
   return family;

@@ -2,19 +2,30 @@
 // Lyapunov periodic orbits of a conservative index-1 saddle (Zhong & Ross, section 2: the
 // periodic orbit S^1_h of the linear system, continued into the nonlinear one).
 //
-// Method (generic: no symmetry of the model is used, so it works for the stationary and the
-// rotating ball and for the PCR3BP alike). In the saddle's normal-form coordinates
+// Generic: no symmetry of the model is used, so it works for every saddle x centre of the
+// library's models (ball, arch, ship, PCR3BP). In the saddle's normal-form coordinates
 // w = C^-1 (z - z*) = (q1, q2, p1, p2) the linear periodic orbit of energy h is
 // q1 = p1 = 0, q2 + i p2 = r e^(-i omega_p t), r = sqrt(2 h / omega_p). The section
-// Sigma = {q2 = 0} is crossed twice per revolution; start points are taken on it with
-// q2 decreasing (p2 < 0), so y = (q1, p1, p2) are the unknowns. The first return to Sigma in
-// the same direction after a full revolution is P(y) (time T(y)). Differential correction is
-// Newton on the square system
+// Sigma = {q2 = 0} is crossed twice per revolution; the orbit's initial state is taken on it
+// with q2 decreasing (p2 < 0), and y = (q1, p1, p2) are its section coordinates.
+//
+// The family (lyapunov_family) is computed by orthogonal collocation and pseudo-arclength
+// continuation in the normal-form coordinates (continuation/periodic_orbit_family.hpp): the
+// boundary-value problem of the whole orbit, with the unfolding parameter that a conservative
+// system needs, the phase condition q2(0) = 0 and the energy condition h(w(0)) = h. A
+// collocation mesh keeps the Newton matrix well conditioned whatever the unstable multiplier
+// (~2000 for the PCR3BP L1), so the family is followed with long steps; the multipliers come
+// from the collocation's transfer matrices, the periodicity residual from one integration of
+// the initial state over the period (the check on the true flow).
+//
+// A single orbit (lyapunov_orbit) is found on that family and finished by differential
+// correction (single shooting): Newton on the square system
 //   q1(P) - q1 = 0,  p1(P) - p1 = 0,  H(z0) - H(z*) - h = 0,
+// P(y) the first return to Sigma in the same direction after a full revolution (time T(y)),
 // the p2 component of the periodicity being implied by the other two and energy
-// conservation (H is monotone in p2 where the orbit crosses Sigma). The Jacobian is exact:
-// the state transition matrix Phi(T) from the variational equations, projected onto Sigma
-// with the return-time correction dP/dz0 = (I - f(P) grad(q2)^T / (grad(q2) . f(P))) Phi(T).
+// conservation. Its Jacobian is exact: the state transition matrix Phi(T) from the
+// variational equations, projected onto Sigma with the return-time correction
+// dP/dz0 = (I - f(P) grad(q2)^T / (grad(q2) . f(P))) Phi(T).
 //
 // Energies are h = H(z) - H(z*), above the saddle (the full Hamiltonian, as
 // EnergySection's full mode). For small h the difference would cancel (H(z*) ~ 1.5 for the
@@ -24,11 +35,6 @@
 //   const Saddle saddle = analyze_saddle(system, guess);
 //   LyapunovOrbit orbit = lyapunov_orbit(system, saddle, 0.01);
 //   if (orbit.summary.converged()) use(orbit.period, orbit.multipliers);
-//
-// The family in energy (lyapunov_family) is traced with the pseudo-arclength engine
-// (continuation/continuation.hpp) on the same equations with s = h: the family is a smooth
-// curve in (y, h) that the engine follows through a fold in h, should one occur, with its
-// own step control and stop report.
 
 #include <array>
 #include <complex>
@@ -37,7 +43,7 @@
 #include <vector>
 
 #include "escape/continuation/branch.hpp"
-#include "escape/continuation/continuation.hpp"
+#include "escape/continuation/periodic_orbit_family.hpp"
 #include "escape/core/dynamical_system.hpp"
 #include "escape/core/flow.hpp"
 #include "escape/core/saddle.hpp"
@@ -115,13 +121,12 @@ struct LyapunovOrbit {
   LyapunovSummary summary;
 };
 
-// Differential correction of the Lyapunov orbit of energy h > 0 from `guess` (section
-// coordinates y, e.g. of a nearby orbit of the family) or, without one, from the linear
-// orbit (0, 0, -sqrt(2 h / omega_p)). Single shooting over a period amplifies an error in q1
-// by exp(lambda T) (~2000 for the ball and the PCR3BP L1), so without a guess, when the
-// linear orbit is too far, h is quartered until the linear guess converges and the family is
-// continued from there to h (the summary's message says from where; its integrations count
-// all of it). Throws std::invalid_argument for h <= 0 or not finite,
+// The Lyapunov orbit of energy h > 0. With `guess` (section coordinates y, e.g. of a nearby
+// orbit of the family): differential correction from it, nothing else. Without one: the
+// orbit is found on the family by collocation (from the linear orbit at h, or at a quarter
+// of h, a sixteenth, ... when the linear orbit is too far, continued from there to h) and
+// finished by differential correction (the summary's message says how; its iterations and
+// integrations count all of it). Throws std::invalid_argument for h <= 0 or not finite,
 // invalid options, or a system that is not conservative. Numerical failure is reported in
 // the summary.
 LyapunovOrbit lyapunov_orbit(const DynamicalSystem& system, const Saddle& saddle, double energy,
@@ -133,33 +138,46 @@ State lyapunov_section_state(const Saddle& saddle, const Eigen::Vector3d& y);
 
 struct LyapunovFamilyOptions {
   LyapunovOrbitOptions orbit;
-  // Pseudo-arclength settings; target_parameter is set to the end energy by
-  // lyapunov_family. Steps are measured in (y, h), both in normal-form units.
-  ContinuationOptions continuation = default_continuation();
-  // 0: report every point of the branch, each corrected at its own energy from the point
-  // (the branch's corrector tolerance is absolute); N >= 2: report N orbits at energies
-  // evenly spaced in [h_start, h_end], each corrected at its energy from the branch
-  // (interpolated guess).
+  // Collocation and pseudo-arclength settings in the normal-form coordinates; target and
+  // report_parameters are set by lyapunov_family.
+  PeriodicFamilyOptions continuation = default_continuation();
+  // 0: report every orbit of the continuation (each converged at its own energy); N >= 2:
+  // report N orbits at energies evenly spaced in [h_start, h_end], each corrected at its
+  // energy from the neighbouring orbits of the family.
   int orbits = 0;
+  // The check of each reported orbit on the true flow: its initial state integrated over the
+  // period (periodicity_residual = max |z(T) - z(0)|).
+  FlowOptions periodicity_flow = default_periodicity_flow();
 
   bool IsValid(std::string* error) const;
 
-  static ContinuationOptions default_continuation() {
-    ContinuationOptions c;
+  static FlowOptions default_periodicity_flow() {
+    FlowOptions f;
+    f.method = FlowMethod::kDop853;
+    f.relative_tolerance = 1e-13;
+    f.absolute_tolerance = 1e-15;
+    return f;
+  }
+
+  static PeriodicFamilyOptions default_continuation() {
+    PeriodicFamilyOptions c;
     c.initial_step = 1e-3;
-    c.max_step = 2e-2;
+    c.max_step = 0.1;
     c.min_step = 1e-10;
-    c.corrector.residual_tolerance = 1e-10;
-    c.corrector.max_iterations = 8;
-    c.detect_closure = false;
     c.max_steps = 400;
+    // Normal-form units: round-off in f near the saddle is ~1e-16 absolute, so orbits of
+    // amplitude below 1e-4 are converged to absolute tolerances (1e-15).
+    c.collocation.scale_floor = 1e-4;
     return c;
   }
 };
 
 struct LyapunovFamily {
   std::vector<LyapunovOrbit> orbits;  // in order of the branch (or of the energies)
-  Branch branch;                      // the pseudo-arclength branch in (y, h)
+  // The continuation's orbits as a branch in (y, h), y the section coordinates; its summary
+  // is the continuation's (steps, rejected steps, Newton iterations, max residual).
+  Branch branch;
+  PeriodicFamilySummary continuation;
   // True when the branch reached h_end and every reported orbit converged.
   bool complete = false;
   std::string message;

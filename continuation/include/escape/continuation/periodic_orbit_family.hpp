@@ -1,0 +1,185 @@
+#pragma once
+// Families of periodic orbits of an autonomous ODE x' = f(x), x in R^n (any n >= 2), that
+// conserves a first integral I(x) (an energy): orthogonal collocation for each orbit and
+// pseudo-arclength continuation along the family, parameterized by s = I(x(0)).
+//
+// Formulation. On the unit interval tau = t / T the orbit solves
+//   x'(tau) = T (f(x) + eps g(x)),   x(1) = x(0),   n . x(0) = c,   I(x(0)) = s,
+// with g = grad I. The unfolding parameter eps makes the boundary-value problem regular: a
+// conservative system has a whole family of orbits at fixed parameters, and the energy
+// condition would otherwise duplicate the periodicity condition. Integrating dI/dt =
+// eps |grad I|^2 over a period gives eps = 0 at every solution, so it is reported (round-off
+// size) as a check. The phase condition puts x(0) on the hyperplane n . x = c (a Poincare
+// section crossed transversally by the family), so x(0) is a mesh point of the solution:
+// the most accurate value of the collocation polynomial.
+//
+// Collocation. The period is cut into N mesh intervals; on each, x is a polynomial of degree
+// m given by its values at m + 1 equally spaced nodes (the last node shared with the next
+// interval, cyclically), and the ODE holds at the m Gauss-Legendre points. The mesh values are
+// superconvergent, O(delta^(2m)), delta the interval length. After each accepted step the mesh
+// is adapted: the m-th derivative of the collocation polynomial, differenced between intervals,
+// estimates |x^(m+1)|, and the new mesh equidistributes delta |x^(m+1)|^(1/(m+1)) (the local
+// error's m+1-th root). The Newton matrix is sparse (each collocation row couples one interval
+// and the three scalars T, eps, s; three border rows) and factored by a sparse LU.
+//
+// Multipliers. Condensing each interval's linearized collocation equations gives its transfer
+// matrix; their product is the monodromy matrix of x(0), with the mesh values' accuracy, with
+// no integration of variational equations (which over a period loses as many digits as the
+// unstable multiplier has).
+//
+// Continuation. The step is measured in the norm |x|_L2^2 + eps^2 + s^2 over the orbit (the
+// period is left out, as its scale differs); the tangent solves the Newton matrix bordered by
+// the previous tangent. The step grows by step_growth after a correction in at most
+// fast_iterations Newton iterations, shrinks after a slow one, is halved after a failure or a
+// tangent turning by more than max_tangent_angle. Orbits at requested values of s are
+// corrected there from the interpolated neighbouring points of the family.
+
+#include <Eigen/Core>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace escape {
+
+struct PeriodicOrbitProblem {
+  int dimension = 0;
+  // f(x) into *f and, when jacobian != nullptr, df/dx (n x n) into *jacobian. False when f
+  // cannot be evaluated at x (the Newton step then fails).
+  std::function<bool(const Eigen::VectorXd& x, Eigen::VectorXd* f, Eigen::MatrixXd* jacobian)>
+      field;
+  // s = I(x), the family's parameter, and grad I into *gradient (size n).
+  std::function<double(const Eigen::VectorXd& x, Eigen::VectorXd* gradient)> integral;
+  // Phase condition: section_normal . x(0) = section_offset.
+  Eigen::VectorXd section_normal;
+  double section_offset = 0.0;
+
+  bool IsValid(std::string* error) const;
+};
+
+struct CollocationOptions {
+  int intervals = 40;  // N
+  int degree = 6;      // m, Gauss-Legendre points per interval
+  bool adapt_mesh = true;
+  // Newton converged when the step is below step_tolerance and the residual below
+  // residual_tolerance, both relative to the orbit's size max |x| over the nodes (the period's
+  // step relative to T).
+  double step_tolerance = 1e-11;
+  double residual_tolerance = 1e-10;
+  // The orbit's size is taken as at least this (absolute, in x's units): below it the
+  // tolerances are absolute, tolerance * scale_floor, as round-off in f near an
+  // equilibrium is absolute and no tiny orbit gets below it relative to its own size.
+  double scale_floor = 0.0;
+  int max_iterations = 8;
+
+  bool IsValid(std::string* error) const;
+};
+
+// One orbit on its mesh.
+struct PeriodicOrbitSolution {
+  Eigen::VectorXd mesh;  // N + 1 points in [0, 1], mesh(0) = 0, mesh(N) = 1
+  Eigen::MatrixXd
+      values;  // n x (N m): node values, interval j's nodes in columns j m ... j m + m - 1
+  int degree = 0;
+  double period = 0.0;
+  double unfolding = 0.0;  // eps (0 at an exact solution)
+  double parameter = 0.0;  // s
+  double residual = 0.0;   // max |F| relative to the orbit's size
+  int newton_iterations = 0;
+
+  int intervals() const { return static_cast<int>(mesh.size()) - 1; }
+  Eigen::VectorXd initial_state() const { return values.col(0); }
+  // x(tau) of the collocation polynomial, tau in [0, 1] (taken modulo 1).
+  Eigen::VectorXd at(double tau) const;
+};
+
+// Monodromy matrix of the orbit at x(0) (n x n) from the collocation's transfer matrices.
+// Throws std::invalid_argument for a solution of another dimension than the problem's.
+Eigen::MatrixXd collocation_monodromy(const PeriodicOrbitProblem& problem,
+                                      const PeriodicOrbitSolution& orbit);
+
+enum class PeriodicOrbitStop {
+  kConverged,
+  kMaxIterations,     // Newton did not converge within max_iterations
+  kDiverged,          // the Newton step grew, or the residual became non-finite
+  kEvaluationFailed,  // the field could not be evaluated
+  kSingularJacobian,  // the sparse LU failed
+};
+std::string to_string(PeriodicOrbitStop stop);
+
+struct PeriodicOrbitCorrection {
+  PeriodicOrbitSolution orbit;
+  PeriodicOrbitStop stop = PeriodicOrbitStop::kDiverged;
+  std::string message;
+  bool converged() const { return stop == PeriodicOrbitStop::kConverged; }
+};
+
+// Newton at fixed s = parameter from a guess x(tau), tau in [0, 1], of period `period`,
+// sampled on a uniform mesh. Throws std::invalid_argument for an invalid problem or options.
+PeriodicOrbitCorrection correct_periodic_orbit(const PeriodicOrbitProblem& problem,
+                                               const std::function<Eigen::VectorXd(double)>& guess,
+                                               double period, double parameter,
+                                               const CollocationOptions& options = {});
+
+// The same from an orbit of the family (on its own mesh).
+PeriodicOrbitCorrection correct_periodic_orbit(const PeriodicOrbitProblem& problem,
+                                               const PeriodicOrbitSolution& guess, double parameter,
+                                               const CollocationOptions& options = {});
+
+struct PeriodicFamilyOptions {
+  CollocationOptions collocation;
+  // Follow the family from the start towards s = target (stops exactly there).
+  double target = 0.0;
+  // Orbits corrected at these values of s on the way (they need not be sorted; those the
+  // family does not pass are left out).
+  std::vector<double> report_parameters;
+  double initial_step = 1e-3;
+  double min_step = 1e-9;
+  double max_step = 0.1;
+  double step_growth = 2.0;  // after at most fast_iterations Newton iterations
+  int fast_iterations = 4;
+  double step_shrink = 0.5;        // after a failure
+  double max_tangent_angle = 0.3;  // radians
+  int max_steps = 400;
+
+  bool IsValid(std::string* error) const;
+};
+
+enum class PeriodicFamilyStop {
+  kTargetReached,         // the last orbit is at s = target
+  kMaxSteps,              // max_steps accepted steps
+  kStepSizeBelowMinimum,  // the corrector kept failing while the step was halved
+  kStartFailed,           // the start orbit could not be corrected
+};
+// "target reached", "max steps", "step size below minimum", "start failed".
+std::string to_string(PeriodicFamilyStop stop);
+
+struct PeriodicFamilySummary {
+  PeriodicFamilyStop stop = PeriodicFamilyStop::kStartFailed;
+  std::string message;
+  int steps = 0;              // accepted steps
+  int rejected_steps = 0;     // failed corrections and tangent jumps, retried with a shorter step
+  int newton_iterations = 0;  // all of them, reported orbits included
+  double max_residual = 0.0;
+  double arclength = 0.0;
+  double wall_seconds = 0.0;
+  std::string BriefReport() const;
+};
+
+struct PeriodicFamily {
+  std::vector<PeriodicOrbitSolution> orbits;    // the start and every accepted step
+  std::vector<PeriodicOrbitSolution> reported;  // at report_parameters, in the order passed
+  // Folds: s turned back between orbits[i - 1] and orbits[i], for each i listed (the family
+  // is followed through them).
+  std::vector<int> folds;
+  PeriodicFamilySummary summary;
+};
+
+// Continues the family from `start` (an orbit converged at its s) to options.target, through
+// folds in s.
+// Throws std::invalid_argument for invalid options or a target equal to the start's s.
+PeriodicFamily continue_periodic_family(const PeriodicOrbitProblem& problem,
+                                        const PeriodicOrbitSolution& start,
+                                        const PeriodicFamilyOptions& options);
+
+}  // namespace escape
