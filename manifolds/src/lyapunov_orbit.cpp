@@ -61,6 +61,8 @@ class ReturnProblem {
         time_limit_(options.max_period_factor * linear_period_) {}
 
   double saddle_energy() const { return saddle_energy_; }
+  // The period the returns should have (0: the second crossing of Sigma is the return).
+  void expect_period(double period) { expected_period_ = period; }
 
   // h(z) = H(z) - H(z*), without the cancellation of the difference for small h.
   double energy_above(const State& z) const {
@@ -101,16 +103,26 @@ class ReturnProblem {
     // Sigma can never count as the return.
     const FlowEvent half{"q2 = 0 increasing", g, EventDirection::kIncreasing, true};
     const FlowEvent full{"q2 = 0 decreasing", g, EventDirection::kDecreasing, true};
-    const VariationalResult first = integrate_variational(system_, r.z0, Matrix4::Identity(), 0.0,
-                                                          time_limit_, {half}, options_.flow);
-    if (first.flow.stop != FlowStop::kTerminalEvent) {
+    // With an expected period (a large orbit may cross Sigma more than twice per revolution),
+    // the first stage runs to 0.9 of it and the return is the next crossing.
+    const VariationalResult first =
+        expected_period_ > 0.0 ? integrate_variational(system_, r.z0, Matrix4::Identity(), 0.0,
+                                                       0.98 * expected_period_, {}, options_.flow)
+                               : integrate_variational(system_, r.z0, Matrix4::Identity(), 0.0,
+                                                       time_limit_, {half}, options_.flow);
+    if (first.flow.stop !=
+        (expected_period_ > 0.0 ? FlowStop::kReachedEnd : FlowStop::kTerminalEvent)) {
       r.failure = "no half-way crossing of q2 = 0 within t = " + format(time_limit_) + " (" +
                   first.flow.message + ")";
       return r;
     }
+    // With an expected period the start may cross Sigma either way (far along a family the
+    // crossing at tau = 0 of the collocation orbit need not stay decreasing).
+    const FlowEvent any{"q2 = 0", g, EventDirection::kAny, true};
     const VariationalResult second =
         integrate_variational(system_, first.flow.z_final, first.tangents_final, first.flow.t_final,
-                              time_limit_, {full}, options_.flow);
+                              std::max(time_limit_, 1.5 * expected_period_),
+                              {expected_period_ > 0.0 ? any : full}, options_.flow);
     if (second.flow.stop != FlowStop::kTerminalEvent) {
       r.failure = "no return to q2 = 0 within t = " + format(time_limit_) + " (" +
                   second.flow.message + ")";
@@ -160,6 +172,7 @@ class ReturnProblem {
   double saddle_energy_;
   double linear_period_;
   double time_limit_;
+  double expected_period_ = 0.0;
   mutable long evaluations_ = 0;
 };
 
@@ -243,6 +256,17 @@ bool LyapunovFamilyOptions::IsValid(std::string* error) const {
     if (error != nullptr) *error = "orbits = " + format_number(orbits) + " must be 0 or >= 2";
     return false;
   }
+  if (!energies.empty() && orbits != 0) {
+    if (error != nullptr)
+      *error = "energies and orbits = " + format_number(orbits) + " exclude each other";
+    return false;
+  }
+  for (const double h : energies) {
+    if (!(h > 0.0) || !std::isfinite(h)) {
+      if (error != nullptr) *error = "energies: h = " + format(h) + " must be positive and finite";
+      return false;
+    }
+  }
   return continuation.IsValid(error) && periodicity_flow.IsValid(error);
 }
 
@@ -301,9 +325,11 @@ Distance distance(const ReturnMap& map, double energy, const LyapunovOrbitOption
 
 // Newton on F(y; h) = 0 from y (no fallback).
 LyapunovOrbit correct_orbit(const DynamicalSystem& system, const Saddle& saddle, double energy,
-                            const LyapunovOrbitOptions& options, Eigen::Vector3d y) {
+                            const LyapunovOrbitOptions& options, Eigen::Vector3d y,
+                            double expected_period = 0.0) {
   const auto start = Clock::now();
-  const ReturnProblem problem(system, saddle, options);
+  ReturnProblem problem(system, saddle, options);
+  problem.expect_period(expected_period);
 
   LyapunovOrbit orbit;
   LyapunovSummary& s = orbit.summary;
@@ -439,10 +465,17 @@ CollocatedOrbit collocated_orbit(const PeriodicOrbitProblem& problem, const Sadd
     PeriodicOrbitCorrection c = correct_periodic_orbit(problem, linear_orbit(saddle, h0),
                                                        linear_period, h0, family.collocation);
     r.iterations += c.orbit.newton_iterations;
-    if (c.converged()) {
+    // Far from the linear orbit collocation may converge to another periodic orbit: the start
+    // must stay close to the linear one (period within 5 %, amplitude within 20 %).
+    const double amplitude = c.orbit.values.cwiseAbs().maxCoeff();
+    const double r_linear = std::sqrt(2.0 * h0 / saddle.normal_form.omega_p);
+    if (c.converged() && std::abs(c.orbit.period - linear_period) <= 0.05 * linear_period &&
+        std::abs(amplitude - r_linear) <= 0.2 * r_linear) {
       r.start = c.orbit;
       break;
     }
+    if (c.converged())
+      c.message = "converged far from the linear orbit (period " + format(c.orbit.period) + ")";
     r.message =
         "from the linear orbit at h = " + format(h0) + ": " + to_string(c.stop) + ", " + c.message;
   }
@@ -552,13 +585,26 @@ LyapunovOrbit lyapunov_orbit(const DynamicalSystem& system, const Saddle& saddle
     return failed;
   }
   const State w0 = State(c.orbit->initial_state());
-  LyapunovOrbit orbit =
-      correct_orbit(system, saddle, energy, options, Eigen::Vector3d(w0[0], w0[2], w0[3]));
-  orbit.summary.iterations += c.iterations;
+  LyapunovOrbit orbit = correct_orbit(system, saddle, energy, options,
+                                      Eigen::Vector3d(w0[0], w0[2], w0[3]), c.orbit->period);
   std::string how = "collocation";
   if (!c.message.empty()) how += " " + c.message;
-  orbit.summary.message = how + ", finished by differential correction" +
-                          (orbit.summary.message.empty() ? "" : "; " + orbit.summary.message);
+  // The differential correction finishes the orbit where single shooting converges from the
+  // collocation orbit to the same orbit; otherwise (strongly unstable large orbits) the
+  // collocation orbit is the answer.
+  const bool same = std::abs(orbit.period - c.orbit->period) <= 1e-6 * c.orbit->period;
+  if (!orbit.summary.converged() || !same) {
+    LyapunovFamilyOptions family;
+    family.orbit = options;
+    const std::string shooting = orbit.summary.BriefReport();
+    orbit = collocation_orbit(system, saddle, returns, problem, *c.orbit, family);
+    orbit.summary.message =
+        how + "; the differential correction did not improve it (" + shooting + ")";
+  } else {
+    orbit.summary.message = how + ", finished by differential correction" +
+                            (orbit.summary.message.empty() ? "" : "; " + orbit.summary.message);
+  }
+  orbit.summary.iterations += c.iterations;
   orbit.summary.wall_seconds = seconds_since(start);
   return orbit;
 }
@@ -589,6 +635,7 @@ LyapunovFamily lyapunov_family(const DynamicalSystem& system, const Saddle& sadd
   }
   PeriodicFamilyOptions continuation = options.continuation;
   continuation.target = h_end;
+  continuation.report_parameters = options.energies;
   if (options.orbits >= 2) {
     for (int k = 0; k < options.orbits; ++k) {
       continuation.report_parameters.push_back(
@@ -601,7 +648,7 @@ LyapunovFamily lyapunov_family(const DynamicalSystem& system, const Saddle& sadd
 
   std::vector<const PeriodicOrbitSolution*> reported;
   bool all_found = true;
-  if (options.orbits == 0) {
+  if (options.orbits == 0 && options.energies.empty()) {
     for (const auto& o : f.orbits) reported.push_back(&o);
   } else {
     for (const double h : continuation.report_parameters) {

@@ -14,3 +14,13 @@ target_link_libraries(bisection_benchmark PRIVATE escape::manifolds benchmark::b
 target_include_directories(bisection_benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../core
                                                        ${CMAKE_CURRENT_SOURCE_DIR}/../manifolds)
 escape_set_warnings(bisection_benchmark)
+
+# The Sun-Jupiter L1 Lyapunov family, its cost and its periods against AUTO-07p's
+# (tests/benchmarks/data/auto07p_sj_l1_lyapunov.csv, docs/continuation.md):
+#   build/release/tests/benchmarks/lyapunov_benchmark --benchmark_counters_tabular=true
+add_executable(lyapunov_benchmark lyapunov_benchmark.cpp)
+target_link_libraries(lyapunov_benchmark PRIVATE escape::manifolds benchmark::benchmark)
+target_compile_definitions(
+  lyapunov_benchmark
+  PRIVATE ESCAPE_AUTO_TABLE="${CMAKE_CURRENT_SOURCE_DIR}/data/auto07p_sj_l1_lyapunov.csv")
+escape_set_warnings(lyapunov_benchmark)

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -67,6 +68,43 @@ TEST(cliLyapunov, TinyEnergiesAreMet) {
     EXPECT_LE(tolerance, 1e-9);
     EXPECT_LE(std::abs(o["h"].get<double>() - asked), tolerance * asked) << i;
     EXPECT_LE(o["summary"]["energy_error"].get<double>(), tolerance);
+  }
+}
+
+// The same engine on the other saddles of the library: the ship's capsize saddle and the
+// arch's snap-through saddle (dimensional units: periods of milliseconds, energies of
+// microjoules). Small orbits have the linear period and lambda_u = exp(lambda T); every
+// orbit is periodic on the true flow and has the multipliers of a Hamiltonian orbit.
+TEST(cliLyapunov, ShipAndArchSaddles) {
+  struct Case {
+    const char* model;
+    const char* saddle;
+    const char* range;
+  };
+  for (const Case c : {Case{"ship", "saddle+", "1e-4:0.05"}, Case{"arch", "S1", "1e-7:1e-5"}}) {
+    const auto r = run_escape({"lyapunov", "--model", c.model, "--from", c.saddle, "--energy-range",
+                               c.range, "--orbits", "3", "--json"});
+    ASSERT_EQ(r.exit_code, 0) << c.model << ": " << r.err;
+    const Json j = parse_output(r);
+    EXPECT_TRUE(j["summary"]["complete"].get<bool>()) << c.model;
+    ASSERT_EQ(j["orbits"].size(), 3u) << c.model;
+    const double linear = j["linear_period"].get<double>();
+    const double lambda = j["lambda"].get<double>();
+    const Json& first = j["orbits"][0];
+    EXPECT_NEAR(first["period"].get<double>(), linear, 1e-3 * linear) << c.model;
+    EXPECT_NEAR(first["multipliers"][0][0].get<double>(),
+                std::exp(lambda * first["period"].get<double>()), 1e-2 * std::exp(lambda * linear))
+        << c.model;
+    for (const Json& o : j["orbits"]) {
+      EXPECT_EQ(o["summary"]["stop"], "converged") << c.model;
+      double size = 0.0;
+      for (const auto& v : o["state"]) size = std::max(size, std::abs(v.get<double>()));
+      EXPECT_LE(o["periodicity_residual"].get<double>(), 1e-9 * size) << c.model;
+      const double u = o["multipliers"][0][0].get<double>();
+      const double s = o["multipliers"][3][0].get<double>();
+      EXPECT_GT(u, 10.0) << c.model;
+      EXPECT_NEAR(u * s, 1.0, 1e-8) << c.model;
+    }
   }
 }
 

@@ -145,6 +145,9 @@ struct LyapunovFamilyOptions {
   // report N orbits at energies evenly spaced in [h_start, h_end], each corrected at its
   // energy from the neighbouring orbits of the family.
   int orbits = 0;
+  // Non-empty: report the orbits at exactly these energies instead (each within the range
+  // [h_start, h_end]; orbits must then be 0).
+  std::vector<double> energies;
   // The check of each reported orbit on the true flow: its initial state integrated over the
   // period (periodicity_residual = max |z(T) - z(0)|).
   FlowOptions periodicity_flow = default_periodicity_flow();

@@ -1,0 +1,233 @@
+// The Sun-Jupiter (mu = 9.537e-4) L1 Lyapunov family by collocation and pseudo-arclength
+// continuation (lyapunov_family), against AUTO-07p on the same family.
+//
+// Cases:
+//   BM_SunJupiterL1Family/0: h = 1e-4 to 0.0199 (AUTO's range, its E = -1.5), every orbit
+//                            reported, as `escape lyapunov --energy-range 1e-4:0.0199`;
+//   BM_SunJupiterL1Family/1: h = 1e-4 to 0.4469 (AUTO's last converged orbit: the family
+//                            goes on smoothly in h, its period peaks near 8 and falls again).
+// Counters: orbits, steps, rejected steps, Newton iterations, cpu (process CPU time per
+// family, the better guide on a loaded machine), max periodicity residual (the initial
+// state integrated over the period: the check on the true flow).
+//
+//   BM_AutoComparison: the orbits corrected at exactly AUTO's energies (the table
+//   tests/benchmarks/data/auto07p_sj_l1_lyapunov.csv), the max relative period difference
+//   to AUTO's NTST = 100 and NTST = 50 runs, AUTO's NTST 50 against its NTST 100 (cubic
+//   interpolation in E), our self-convergence (the default mesh, 40 intervals of degree 6,
+//   against 80 intervals of degree 7 at the same energies) and the unstable multiplier
+//   against AUTO's (printed with 6 digits by AUTO). It prints the table of orbits.
+//
+//   build/release/tests/benchmarks/lyapunov_benchmark --benchmark_counters_tabular=true
+//
+// The AUTO table and how to regenerate it: docs/continuation.md, "Periodic orbits".
+// AUTO's energy E = |v|^2 / 2 - (x^2 + y^2) / 2 - (1 - mu) / r1 - mu / r2 - mu (1 - mu) / 2
+// (demos/r3b); h = E - E(L1), the same energy above the saddle as ours.
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "escape/core/models/pcr3bp.hpp"
+#include "escape/manifolds/lyapunov_orbit.hpp"
+
+namespace escape {
+namespace {
+
+struct Setup {
+  std::unique_ptr<DynamicalSystem> system;
+  Saddle saddle;
+  double auto_energy_l1 = 0.0;  // AUTO's E at L1
+};
+
+const Setup& sun_jupiter() {
+  static const Setup s = [] {
+    Pcr3bpParameters p;
+    p.mu = kSunJupiterMu;
+    Setup r;
+    r.system = make_system(Pcr3bp(p));
+    r.saddle = analyze_saddle(*r.system, Pcr3bp::lagrange_point(p.mu, 1));
+    const double x = r.saddle.state()[0], mu = p.mu;
+    r.auto_energy_l1 =
+        -(0.5 * x * x + (1.0 - mu) / std::abs(x + mu) + mu / std::abs(x - 1.0 + mu)) -
+        0.5 * mu * (1.0 - mu);
+    return r;
+  }();
+  return s;
+}
+
+struct AutoPoint {
+  std::string run;
+  int ntst = 0;
+  double energy = 0.0;  // AUTO's E
+  double period = 0.0;
+  double multiplier_u = 0.0;
+};
+
+std::vector<AutoPoint> auto_table() {
+  std::ifstream in(ESCAPE_AUTO_TABLE);
+  if (!in) throw std::runtime_error(std::string("cannot read ") + ESCAPE_AUTO_TABLE);
+  std::vector<AutoPoint> points;
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::stringstream fields(line);
+    std::string f[7];
+    for (auto& v : f) std::getline(fields, v, ',');
+    points.push_back({f[0], std::stoi(f[1]), std::stod(f[3]), std::stod(f[4]), std::stod(f[5])});
+  }
+  return points;
+}
+
+std::vector<AutoPoint> select(const std::vector<AutoPoint>& all, const std::string& run, int ntst) {
+  std::vector<AutoPoint> r;
+  for (const auto& p : all) {
+    if (p.run == run && p.ntst == ntst) r.push_back(p);
+  }
+  return r;
+}
+
+// Cubic (4-point Lagrange) interpolation of the period in E.
+double interpolate(const std::vector<AutoPoint>& table, double energy) {
+  std::size_t i = 1;
+  while (i + 2 < table.size() && table[i].energy < energy) ++i;
+  const std::size_t a = std::min(i - 1, table.size() - 4);
+  double sum = 0.0;
+  for (std::size_t k = a; k < a + 4; ++k) {
+    double w = 1.0;
+    for (std::size_t l = a; l < a + 4; ++l) {
+      if (l != k) w *= (energy - table[l].energy) / (table[k].energy - table[l].energy);
+    }
+    sum += w * table[k].period;
+  }
+  return sum;
+}
+
+void BM_SunJupiterL1Family(benchmark::State& state) {
+  const Setup& s = sun_jupiter();
+  const double h_end = state.range(0) == 0 ? 0.0199 : 0.4469;
+  LyapunovFamily family;
+  double cpu = 0.0;
+  for (auto _ : state) {
+    const std::clock_t start = std::clock();
+    family = lyapunov_family(*s.system, s.saddle, 1e-4, h_end);
+    cpu += static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
+  }
+  double residual = 0.0;
+  for (const auto& o : family.orbits) residual = std::max(residual, o.periodicity_residual);
+  const auto& c = family.continuation;
+  state.counters["complete"] = family.complete ? 1 : 0;
+  state.counters["orbits"] = static_cast<double>(family.orbits.size());
+  state.counters["steps"] = c.steps;
+  state.counters["rejected"] = c.rejected_steps;
+  state.counters["newton"] = c.newton_iterations;
+  state.counters["cpu"] = cpu / static_cast<double>(state.iterations());
+  state.counters["max_periodicity_residual"] = residual;
+  state.counters["final_period"] = family.orbits.empty() ? 0.0 : family.orbits.back().period;
+  state.SetLabel(family.message.substr(0, 60));
+}
+
+void BM_AutoComparison(benchmark::State& state) {
+  const Setup& s = sun_jupiter();
+  const std::vector<AutoPoint> all = auto_table();
+  const auto auto100 = select(all, "dsmax0.01", 100);
+  const auto auto50 = select(all, "dsmax0.01", 50);
+  const auto far = select(all, "far", 50);
+  std::vector<AutoPoint> targets = auto100;
+  for (const auto& p : far) {
+    if (p.energy > auto100.back().energy) targets.push_back(p);
+  }
+  std::vector<double> energies;
+  for (const auto& p : targets) energies.push_back(p.energy - s.auto_energy_l1);
+  auto run = [&](int intervals, int degree) {
+    LyapunovFamilyOptions options;
+    options.energies = energies;
+    options.continuation.collocation.intervals = intervals;
+    options.continuation.collocation.degree = degree;
+    return lyapunov_family(*s.system, s.saddle, 1e-4, energies.back(), options);
+  };
+  LyapunovFamily ours, fine;
+  for (auto _ : state) {
+    ours = run(40, 6);
+    fine = run(80, 7);
+  }
+  double vs100 = 0.0, vs100_far = 0.0, self = 0.0, self_far = 0.0, multiplier = 0.0;
+  std::printf("%-6s %-4s %-14s %-18s %-18s %-10s %-12s %-12s\n", "run", "pt", "h", "period",
+              "period AUTO", "rel diff", "lambda_u", "AUTO lambda_u");
+  const bool matched = ours.orbits.size() == targets.size() && fine.orbits.size() == targets.size();
+  for (std::size_t i = 0; matched && i < targets.size(); ++i) {
+    const LyapunovOrbit& o = ours.orbits[i];
+    const double d = std::abs(o.period - targets[i].period) / targets[i].period;
+    const double d_self = std::abs(o.period - fine.orbits[i].period) / fine.orbits[i].period;
+    const bool near = targets[i].run == "dsmax0.01";
+    (near ? vs100 : vs100_far) = std::max(near ? vs100 : vs100_far, d);
+    (near ? self : self_far) = std::max(near ? self : self_far, d_self);
+    multiplier = std::max(multiplier, std::abs(std::abs(o.multipliers[0].real()) -
+                                               std::abs(targets[i].multiplier_u)) /
+                                          std::abs(targets[i].multiplier_u));
+    std::printf("%-6s %-4zu %-14.8g %-18.12f %-18.12f %-10.2e %-12.6g %-12.6g\n",
+                targets[i].run.substr(0, 6).c_str(), i, energies[i], o.period, targets[i].period, d,
+                o.multipliers[0].real(), targets[i].multiplier_u);
+  }
+  double auto_self = 0.0;
+  for (const auto& p : auto50) {
+    if (p.energy < auto100[1].energy || p.energy > auto100[auto100.size() - 2].energy) continue;
+    auto_self = std::max(auto_self, std::abs(p.period - interpolate(auto100, p.energy)) /
+                                        interpolate(auto100, p.energy));
+  }
+  state.counters["matched"] = matched ? 1 : 0;
+  state.counters["orbits"] = static_cast<double>(ours.orbits.size());
+  state.counters["vs_auto100"] = vs100;
+  state.counters["vs_auto50_far"] = vs100_far;
+  state.counters["self_convergence"] = self;
+  state.counters["self_convergence_far"] = self_far;
+  state.counters["auto50_vs_auto100"] = auto_self;
+  state.counters["multiplier_vs_auto"] = multiplier;
+}
+
+// Far along the family: the collocation orbits against single orbits found by
+// lyapunov_orbit (finished by differential correction: period and monodromy from one
+// integration of the variational equations).
+void BM_ShootingCheck(benchmark::State& state) {
+  const Setup& s = sun_jupiter();
+  const std::vector<double> energies = {0.0199, 0.05, 0.1, 0.2, 0.3, 0.4};
+  LyapunovFamilyOptions options;
+  options.energies = energies;
+  LyapunovFamily family;
+  std::vector<LyapunovOrbit> single;
+  for (auto _ : state) {
+    family = lyapunov_family(*s.system, s.saddle, 1e-4, energies.back(), options);
+    single.clear();
+    for (const double h : energies) single.push_back(lyapunov_orbit(*s.system, s.saddle, h));
+  }
+  std::printf("%-8s %-18s %-18s %-10s %-12s %-12s %-10s %s\n", "h", "period (colloc)",
+              "period (shooting)", "rel diff", "lambda_u", "(shooting)", "residual", "stop");
+  double period = 0.0;
+  for (std::size_t i = 0; i < single.size() && i < family.orbits.size(); ++i) {
+    const LyapunovOrbit& a = family.orbits[i];
+    const LyapunovOrbit& b = single[i];
+    const double d = std::abs(a.period - b.period) / b.period;
+    period = std::max(period, d);
+    std::printf("%-8.4g %-18.12f %-18.12f %-10.2e %-12.6g %-12.6g %-10.2e %s\n", energies[i],
+                a.period, b.period, d, a.multipliers[0].real(), b.multipliers[0].real(),
+                b.periodicity_residual, to_string(b.summary.stop).c_str());
+  }
+  state.counters["period_vs_shooting"] = period;
+}
+
+BENCHMARK(BM_SunJupiterL1Family)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_AutoComparison)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ShootingCheck)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace escape
+
+BENCHMARK_MAIN();
