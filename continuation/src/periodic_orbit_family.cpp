@@ -103,6 +103,8 @@ class Collocation {
         size_(points_ * n_ + 3) {}
 
   int size() const { return size_; }
+  // A mesh of the same size: the Newton matrix keeps its pattern (and its analysis).
+  void set_mesh(VectorXd mesh) { mesh_ = std::move(mesh); }
   int t_index() const { return points_ * n_; }
   int eps_index() const { return points_ * n_ + 1; }
   int s_index() const { return points_ * n_ + 2; }
@@ -789,7 +791,6 @@ PeriodicFamily continue_periodic_family(const PeriodicOrbitProblem& problem,
       if (const std::optional<VectorXd> mesh = adapted_mesh(orbit)) {
         PeriodicOrbitSolution tangent_orbit = collocation->unpack(tangent);
         tangent_orbit.mesh = orbit.mesh;
-        auto moved = std::make_unique<Collocation>(problem, options.collocation, *mesh);
         PeriodicOrbitSolution o = orbit, t = tangent_orbit;
         o.mesh = *mesh;
         o.values = resample([&orbit](double tau) { return orbit.at(tau); }, problem.dimension,
@@ -797,7 +798,7 @@ PeriodicFamily continue_periodic_family(const PeriodicOrbitProblem& problem,
         t.mesh = *mesh;
         t.values = resample([&tangent_orbit](double tau) { return tangent_orbit.at(tau); },
                             problem.dimension, *mesh, orbit.degree);
-        collocation = std::move(moved);
+        collocation->set_mesh(*mesh);
         x = collocation->pack(o);
         tangent = collocation->pack(t);
         weights = collocation->weights();

@@ -70,7 +70,7 @@ struct CollocationOptions {
   // tolerances are absolute, tolerance * scale_floor, as round-off in f near an
   // equilibrium is absolute and no tiny orbit gets below it relative to its own size.
   double scale_floor = 0.0;
-  int max_iterations = 8;
+  int max_iterations = 10;
 
   bool IsValid(std::string* error) const;
 };
@@ -137,7 +137,7 @@ struct PeriodicFamilyOptions {
   double min_step = 1e-9;
   double max_step = 0.1;
   double step_growth = 2.0;  // after at most fast_iterations Newton iterations
-  int fast_iterations = 4;
+  int fast_iterations = 5;
   double step_shrink = 0.5;        // after a failure
   double max_tangent_angle = 0.3;  // radians
   int max_steps = 400;
