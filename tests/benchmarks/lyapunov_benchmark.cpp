@@ -2,6 +2,7 @@
 // continuation (lyapunov_family), against AUTO-07p on the same family.
 //
 // Cases:
+// Arguments: range (0, 1 below), mesh intervals (40 is the default, degree 6).
 //   BM_SunJupiterL1Family/0: h = 1e-4 to 0.0199 (AUTO's range, its E = -1.5), every orbit
 //                            reported, as `escape lyapunov --energy-range 1e-4:0.0199`;
 //   BM_SunJupiterL1Family/1: h = 1e-4 to 0.4469 (AUTO's last converged orbit: the family
@@ -114,11 +115,13 @@ double interpolate(const std::vector<AutoPoint>& table, double energy) {
 void BM_SunJupiterL1Family(benchmark::State& state) {
   const Setup& s = sun_jupiter();
   const double h_end = state.range(0) == 0 ? 0.0199 : 0.4469;
+  LyapunovFamilyOptions options;
+  options.continuation.collocation.intervals = static_cast<int>(state.range(1));
   LyapunovFamily family;
   double cpu = 0.0;
   for (auto _ : state) {
     const std::clock_t start = std::clock();
-    family = lyapunov_family(*s.system, s.saddle, 1e-4, h_end);
+    family = lyapunov_family(*s.system, s.saddle, 1e-4, h_end, options);
     cpu += static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
   }
   double residual = 0.0;
@@ -223,7 +226,13 @@ void BM_ShootingCheck(benchmark::State& state) {
   state.counters["period_vs_shooting"] = period;
 }
 
-BENCHMARK(BM_SunJupiterL1Family)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SunJupiterL1Family)
+    ->Args({0, 40})
+    ->Args({1, 40})
+    ->Args({1, 80})
+    ->Args({1, 160})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_AutoComparison)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ShootingCheck)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 

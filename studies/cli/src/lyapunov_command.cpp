@@ -1,6 +1,7 @@
 // escape lyapunov: the family of Lyapunov periodic orbits of a conservative saddle over a
-// range of energies (differential correction + pseudo-arclength continuation in h), printed
-// as CSV or, with --json, as an `orbits` array with the run's summary.
+// range of energies (orthogonal collocation + pseudo-arclength continuation,
+// escape/manifolds/lyapunov_orbit.hpp), printed as CSV or, with --json, as an `orbits` array
+// with the run's summary.
 
 #include <cmath>
 #include <cstddef>
