@@ -17,6 +17,8 @@
 //   interpolation in E), our self-convergence (the default mesh, 40 intervals of degree 6,
 //   against 80 intervals of degree 7 at the same energies) and the unstable multiplier
 //   against AUTO's (printed with 6 digits by AUTO). It prints the table of orbits.
+//   BM_MultiplierCheck: the collocation's unstable multiplier against the monodromy matrix of
+//   the variational equations integrated along the orbit (80 intervals, h up to 0.4).
 //
 //   build/release/tests/benchmarks/lyapunov_benchmark --benchmark_counters_tabular=true
 //
@@ -26,6 +28,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -37,6 +40,7 @@
 #include <string>
 #include <vector>
 
+#include "escape/core/flow.hpp"
 #include "escape/core/models/pcr3bp.hpp"
 #include "escape/manifolds/lyapunov_orbit.hpp"
 
@@ -163,6 +167,7 @@ void BM_AutoComparison(benchmark::State& state) {
     fine = run(80, 7);
   }
   double vs100 = 0.0, vs100_far = 0.0, self = 0.0, self_far = 0.0, multiplier = 0.0;
+  double fine_vs_far = 0.0;
   std::printf("%-6s %-4s %-14s %-18s %-18s %-10s %-12s %-12s\n", "run", "pt", "h", "period",
               "period AUTO", "rel diff", "lambda_u", "AUTO lambda_u");
   const bool matched = ours.orbits.size() == targets.size() && fine.orbits.size() == targets.size();
@@ -173,6 +178,10 @@ void BM_AutoComparison(benchmark::State& state) {
     const bool near = targets[i].run == "dsmax0.01";
     (near ? vs100 : vs100_far) = std::max(near ? vs100 : vs100_far, d);
     (near ? self : self_far) = std::max(near ? self : self_far, d_self);
+    if (!near) {
+      fine_vs_far = std::max(
+          fine_vs_far, std::abs(fine.orbits[i].period - targets[i].period) / targets[i].period);
+    }
     multiplier = std::max(multiplier, std::abs(std::abs(o.multipliers[0].real()) -
                                                std::abs(targets[i].multiplier_u)) /
                                           std::abs(targets[i].multiplier_u));
@@ -190,40 +199,45 @@ void BM_AutoComparison(benchmark::State& state) {
   state.counters["orbits"] = static_cast<double>(ours.orbits.size());
   state.counters["vs_auto100"] = vs100;
   state.counters["vs_auto50_far"] = vs100_far;
+  state.counters["fine_vs_auto50_far"] = fine_vs_far;
   state.counters["self_convergence"] = self;
   state.counters["self_convergence_far"] = self_far;
   state.counters["auto50_vs_auto100"] = auto_self;
   state.counters["multiplier_vs_auto"] = multiplier;
 }
 
-// Far along the family: the collocation orbits against single orbits found by
-// lyapunov_orbit (finished by differential correction: period and monodromy from one
-// integration of the variational equations).
-void BM_ShootingCheck(benchmark::State& state) {
+// Far along the family (80 intervals): the collocation's unstable multiplier against the
+// monodromy matrix from the variational equations integrated along the orbit (DOP853, 1e-13)
+// from its initial state over its period, and the single orbits of lyapunov_orbit.
+void BM_MultiplierCheck(benchmark::State& state) {
   const Setup& s = sun_jupiter();
-  const std::vector<double> energies = {0.0199, 0.05, 0.1, 0.2, 0.3, 0.4};
+  const std::vector<double> energies = {0.0199, 0.0204, 0.05, 0.1, 0.2, 0.3, 0.4};
   LyapunovFamilyOptions options;
   options.energies = energies;
+  options.continuation.collocation.intervals = 80;
   LyapunovFamily family;
-  std::vector<LyapunovOrbit> single;
   for (auto _ : state) {
     family = lyapunov_family(*s.system, s.saddle, 1e-4, energies.back(), options);
-    single.clear();
-    for (const double h : energies) single.push_back(lyapunov_orbit(*s.system, s.saddle, h));
   }
-  std::printf("%-8s %-18s %-18s %-10s %-12s %-12s %-10s %s\n", "h", "period (colloc)",
-              "period (shooting)", "rel diff", "lambda_u", "(shooting)", "residual", "stop");
-  double period = 0.0;
-  for (std::size_t i = 0; i < single.size() && i < family.orbits.size(); ++i) {
-    const LyapunovOrbit& a = family.orbits[i];
-    const LyapunovOrbit& b = single[i];
-    const double d = std::abs(a.period - b.period) / b.period;
-    period = std::max(period, d);
-    std::printf("%-8.4g %-18.12f %-18.12f %-10.2e %-12.6g %-12.6g %-10.2e %s\n", energies[i],
-                a.period, b.period, d, a.multipliers[0].real(), b.multipliers[0].real(),
-                b.periodicity_residual, to_string(b.summary.stop).c_str());
+  std::printf("%-8s %-18s %-14s %-14s %-10s %s\n", "h", "period", "lambda_u", "(variational)",
+              "rel diff", "periodicity residual");
+  double worst = 0.0;
+  FlowOptions flow = LyapunovFamilyOptions::default_periodicity_flow();
+  for (std::size_t i = 0; i < family.orbits.size(); ++i) {
+    const LyapunovOrbit& o = family.orbits[i];
+    const VariationalResult v = integrate_variational(*s.system, o.initial_state,
+                                                      Matrix4::Identity(), 0.0, o.period, {}, flow);
+    Eigen::EigenSolver<Matrix4> eig(Matrix4(v.tangents_final), false);
+    double largest = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      if (std::abs(eig.eigenvalues()[k]) > std::abs(largest)) largest = eig.eigenvalues()[k].real();
+    }
+    const double d = std::abs(o.multipliers[0].real() - largest) / std::abs(largest);
+    worst = std::max(worst, d);
+    std::printf("%-8.4g %-18.12f %-14.8g %-14.8g %-10.2e %.2e\n", energies[i], o.period,
+                o.multipliers[0].real(), largest, d, o.periodicity_residual);
   }
-  state.counters["period_vs_shooting"] = period;
+  state.counters["multiplier_vs_variational"] = worst;
 }
 
 BENCHMARK(BM_SunJupiterL1Family)
@@ -234,7 +248,7 @@ BENCHMARK(BM_SunJupiterL1Family)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_AutoComparison)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_ShootingCheck)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_MultiplierCheck)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace escape
