@@ -9,6 +9,7 @@ escape_add_test(continuation_tests
     golden_test.cpp
     model_families_test.cpp
     newton_corrector_test.cpp
+    periodic_orbit_family_test.cpp
     problem_test.cpp
   LIBS escape::continuation escape::core)
 # Golden files live in the source tree; ESCAPE_UPDATE_GOLDEN=1 rewrites them there.

@@ -116,6 +116,37 @@ TEST(LyapunovFamily, RotatingBallFromSmallToLargeEnergy) {
   EXPECT_NEAR(resampled.orbits[1].energy, 0.5 * (1e-4 + 0.02), 1e-12);
 }
 
+// The Sun-Jupiter L1 family over AUTO-07p's range (to its E = -1.5, h = 0.01985) in a few
+// dozen steps, with AUTO's NTST = 100 periods (tests/benchmarks/data/
+// auto07p_sj_l1_lyapunov.csv; AUTO's NTST 50 and 100 differ by 4e-9) at its energies
+// E = |v|^2 / 2 - (x^2 + y^2) / 2 - (1 - mu) / r1 - mu / r2 - mu (1 - mu) / 2, and every
+// orbit periodic on the true flow.
+TEST(LyapunovFamily, SunJupiterL1MatchesAuto07p) {
+  const System s = pcr3bp_l1();
+  const double mu = kSunJupiterMu, x = s.saddle.state()[0];
+  const double energy_l1 =
+      -(0.5 * x * x + (1.0 - mu) / std::abs(x + mu) + mu / std::abs(x - 1.0 + mu)) -
+      0.5 * mu * (1.0 - mu);
+  struct Point {
+    double energy, period;
+  };
+  const Point points[] = {
+      {-1.5183057778, 2.9395544537}, {-1.5114704849, 3.2930811489}, {-1.4999999214, 5.1229567974}};
+  LyapunovFamilyOptions options;
+  for (const Point& p : points) options.energies.push_back(p.energy - energy_l1);
+  const LyapunovFamily family =
+      lyapunov_family(*s.system, s.saddle, 1e-4, options.energies.back(), options);
+  ASSERT_TRUE(family.complete) << family.message;
+  EXPECT_LE(family.continuation.steps, 30) << family.message;
+  ASSERT_EQ(family.orbits.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const LyapunovOrbit& o = family.orbits[i];
+    EXPECT_NEAR(o.period, points[i].period, 1e-8 * points[i].period) << i;
+    EXPECT_NEAR(o.energy, options.energies[i], 1e-12) << i;
+    EXPECT_LE(o.periodicity_residual, 1e-9) << i;
+  }
+}
+
 // At h = 1e-14 the difference H(z0) - H(L1) (H ~ -1.52) keeps only two digits; every orbit
 // must still have the energy asked for, to energy_tolerance relative to h. The quadratic
 // energy H2(dz), exact up to O(|dz|^3) ~ 1e-7 h here, checks it independently.
