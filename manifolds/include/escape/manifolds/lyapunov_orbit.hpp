@@ -104,11 +104,16 @@ struct LyapunovSummary {
   std::string BriefReport() const;
 };
 
+// From lyapunov_family (collocation), summary.residual is the collocation residual relative
+// to the orbit's size in normal-form units and summary.tolerance the collocation's
+// residual_tolerance; from the differential correction, the shooting residual.
 struct LyapunovOrbit {
   double energy = 0.0;       // h = H(z0) - H(z*) (the value reached, not the target)
   double hamiltonian = 0.0;  // H(z0), the model's own value
   double period = 0.0;
-  State initial_state = State::Zero();  // z0 on Sigma (not a displacement)
+  // z0 on Sigma (not a displacement); q2 decreasing there near the saddle (far along a
+  // family the collocation's start stays on Sigma, its direction may turn).
+  State initial_state = State::Zero();
   Eigen::Vector3d section_coordinates = Eigen::Vector3d::Zero();  // y = (q1, p1, p2)
   Matrix4 monodromy = Matrix4::Identity();                        // Phi(T) at z0
   // Eigenvalues of the monodromy: lambda_u (largest modulus), the trivial pair (the two
@@ -154,11 +159,10 @@ struct LyapunovFamilyOptions {
 
   bool IsValid(std::string* error) const;
 
+  // The orbit's tolerances with the native DOP853 (no variational equations here).
   static FlowOptions default_periodicity_flow() {
-    FlowOptions f;
+    FlowOptions f = LyapunovOrbitOptions::default_flow();
     f.method = FlowMethod::kDop853;
-    f.relative_tolerance = 1e-13;
-    f.absolute_tolerance = 1e-15;
     return f;
   }
 
