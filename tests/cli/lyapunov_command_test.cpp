@@ -129,6 +129,26 @@ TEST(cliLyapunov, MaxStepsLimitsTheContinuation) {
   EXPECT_EQ(zero.exit_code, 2);
   EXPECT_NE(zero.err.find("--max-steps 0"), std::string::npos) << zero.err;
   EXPECT_NE(run_escape({"lyapunov", "--help"}).out.find("--max-steps"), std::string::npos);
+  std::vector<std::string> bad_mesh = args;
+  bad_mesh.insert(bad_mesh.end(), {"--mesh-intervals", "2"});
+  const auto bad = run_escape(bad_mesh);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--mesh-intervals 2"), std::string::npos) << bad.err;
+  // Self-convergence: half the mesh gives the same periods to 1e-10.
+  auto periods = [&args](const std::string& intervals) {
+    std::vector<std::string> a = args;
+    a.insert(a.end(), {"--orbits", "3", "--mesh-intervals", intervals});
+    const auto r = run_escape(a);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const Json out = parse_output(r);
+    std::vector<double> t;
+    for (const Json& o : out["orbits"]) t.push_back(o["period"].get<double>());
+    return t;
+  };
+  const std::vector<double> coarse = periods("20"), fine = periods("40");
+  ASSERT_EQ(coarse.size(), 3u);
+  ASSERT_EQ(fine.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(coarse[i], fine[i], 1e-10 * fine[i]) << i;
 }
 
 TEST(cliLyapunov, CsvByDefaultAndErrors) {

@@ -82,6 +82,7 @@ int run_lyapunov(const CommandContext& context) {
   std::string range_text;
   int orbits = 0;
   int max_steps = LyapunovFamilyOptions::default_continuation().max_steps;
+  int intervals = LyapunovFamilyOptions::default_continuation().collocation.intervals;
   bool json = false;
   po::options_description family("Family options");
   family.add_options()("from", po::value<std::string>(&from),
@@ -91,8 +92,10 @@ int run_lyapunov(const CommandContext& context) {
       "orbits", po::value<int>(&orbits)->default_value(0),
       "N >= 2: N orbits at evenly spaced energies; 0: every point of the continuation")(
       "max-steps", po::value<int>(&max_steps)->default_value(max_steps),
-      "step limit of the continuation in h, N >= 1")("json", po::bool_switch(&json),
-                                                     "JSON instead of CSV");
+      "step limit of the continuation in h, N >= 1")(
+      "mesh-intervals", po::value<int>(&intervals)->default_value(intervals),
+      "collocation mesh intervals per orbit, N >= 3 (more for large, strongly unstable orbits)")(
+      "json", po::bool_switch(&json), "JSON instead of CSV");
   if (!parse_command_line(context, {model_options(model), family, output_options(output)})) {
     return kExitSuccess;
   }
@@ -107,6 +110,9 @@ int run_lyapunov(const CommandContext& context) {
   if (max_steps < 1) {
     throw UsageError("--max-steps " + format_number(max_steps) + ": must be at least 1");
   }
+  if (intervals < 3) {
+    throw UsageError("--mesh-intervals " + format_number(intervals) + ": must be at least 3");
+  }
   const ModelSetup setup = setup_model(model);
   const DynamicalSystem& system = *setup.system;
   if (!system.is_conservative()) {
@@ -118,6 +124,7 @@ int run_lyapunov(const CommandContext& context) {
   LyapunovFamilyOptions options;
   options.orbits = orbits;
   options.continuation.max_steps = max_steps;
+  options.continuation.collocation.intervals = intervals;
   const LyapunovFamily result = lyapunov_family(system, saddle, range.start, range.end, options);
   if (result.orbits.empty()) {
     throw std::runtime_error("escape lyapunov: " + result.message);
