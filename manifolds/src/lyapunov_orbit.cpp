@@ -267,6 +267,14 @@ bool LyapunovFamilyOptions::IsValid(std::string* error) const {
       return false;
     }
   }
+  if (!(periodicity_tolerance > 0.0) || max_mesh_doublings < 0) {
+    if (error != nullptr) {
+      *error = "periodicity_tolerance = " + format_number(periodicity_tolerance) +
+               " must be positive and max_mesh_doublings = " + format_number(max_mesh_doublings) +
+               " >= 0";
+    }
+    return false;
+  }
   return continuation.IsValid(error) && periodicity_flow.IsValid(error);
 }
 
@@ -280,6 +288,8 @@ std::string to_string(LyapunovStop stop) {
       return "no return to the section";
     case LyapunovStop::kSingularJacobian:
       return "singular jacobian";
+    case LyapunovStop::kNotPeriodic:
+      return "not periodic on the flow";
   }
   return "unknown";
 }
@@ -536,10 +546,20 @@ LyapunovOrbit collocation_orbit(const DynamicalSystem& system, const Saddle& sad
     orbit.periodicity_residual = INFINITY;
   } else {
     orbit.periodicity_residual = (flow.z_final - orbit.initial_state).cwiseAbs().maxCoeff();
-    s.stop = s.energy_error <= s.energy_tolerance ? LyapunovStop::kConverged
-                                                  : LyapunovStop::kMaxIterations;
+    const double size = std::max(orbit.initial_state.cwiseAbs().maxCoeff(),
+                                 (orbit.initial_state - saddle.state()).cwiseAbs().maxCoeff());
     s.message = "collocation orbit (mesh " + format_number(solution.intervals()) + " x " +
                 format_number(solution.degree) + ")";
+    if (s.energy_error > s.energy_tolerance) {
+      s.stop = LyapunovStop::kMaxIterations;
+    } else if (!(orbit.periodicity_residual <= options.periodicity_tolerance * size)) {
+      s.stop = LyapunovStop::kNotPeriodic;
+      s.message += ": periodicity residual " + format_number(orbit.periodicity_residual) +
+                   " above " + format_number(options.periodicity_tolerance) + " x " +
+                   format_number(size);
+    } else {
+      s.stop = LyapunovStop::kConverged;
+    }
   }
   s.wall_seconds = seconds_since(start);
   return orbit;
@@ -609,15 +629,10 @@ LyapunovOrbit lyapunov_orbit(const DynamicalSystem& system, const Saddle& saddle
   return orbit;
 }
 
-LyapunovFamily lyapunov_family(const DynamicalSystem& system, const Saddle& saddle, double h_start,
-                               double h_end, const LyapunovFamilyOptions& options) {
-  std::string error;
-  if (!options.IsValid(&error)) throw std::invalid_argument("lyapunov_family: " + error);
-  check_input(system, saddle, h_start, options.orbit);
-  check_input(system, saddle, h_end, options.orbit);
-  if (h_start == h_end) {
-    throw std::invalid_argument("lyapunov_family: h_start = h_end = " + format(h_start));
-  }
+namespace {
+
+LyapunovFamily family_on_mesh(const DynamicalSystem& system, const Saddle& saddle, double h_start,
+                              double h_end, const LyapunovFamilyOptions& options) {
   const auto start = Clock::now();
   LyapunovFamily family;
   const ReturnProblem returns(system, saddle, options.orbit);
@@ -704,6 +719,37 @@ LyapunovFamily lyapunov_family(const DynamicalSystem& system, const Saddle& sadd
   family.message = family.continuation.BriefReport();
   if (!all_found) family.message += "; some requested energies were not reached";
   if (!all_converged) family.message += "; some orbits did not converge";
+  family.wall_seconds = seconds_since(start);
+  return family;
+}
+
+}  // namespace
+
+LyapunovFamily lyapunov_family(const DynamicalSystem& system, const Saddle& saddle, double h_start,
+                               double h_end, const LyapunovFamilyOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("lyapunov_family: " + error);
+  check_input(system, saddle, h_start, options.orbit);
+  check_input(system, saddle, h_end, options.orbit);
+  if (h_start == h_end) {
+    throw std::invalid_argument("lyapunov_family: h_start = h_end = " + format(h_start));
+  }
+  const auto start = Clock::now();
+  LyapunovFamilyOptions current = options;
+  LyapunovFamily family;
+  for (int doubling = 0;; ++doubling) {
+    family = family_on_mesh(system, saddle, h_start, h_end, current);
+    const bool periodic = std::none_of(
+        family.orbits.begin(), family.orbits.end(),
+        [](const LyapunovOrbit& o) { return o.summary.stop == LyapunovStop::kNotPeriodic; });
+    if (periodic || doubling == options.max_mesh_doublings) break;
+    current.continuation.collocation.intervals *= 2;
+  }
+  if (current.continuation.collocation.intervals != options.continuation.collocation.intervals) {
+    family.message += "; mesh doubled to " +
+                      format_number(current.continuation.collocation.intervals) +
+                      " intervals (periodicity check on the flow)";
+  }
   family.wall_seconds = seconds_since(start);
   return family;
 }

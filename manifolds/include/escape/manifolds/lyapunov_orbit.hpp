@@ -83,9 +83,12 @@ enum class LyapunovStop {
   kMaxIterations,     // Newton did not converge within max_iterations
   kNoReturn,          // the orbit did not come back to Sigma (integration failure, too long)
   kSingularJacobian,  // the Newton matrix could not be inverted
+  kNotPeriodic,       // converged by collocation, but the initial state integrated over the
+                      // period misses itself by more than the family's periodicity_tolerance
 };
 
-// "converged", "max iterations", "no return to the section", "singular jacobian".
+// "converged", "max iterations", "no return to the section", "singular jacobian", "not
+// periodic on the flow".
 std::string to_string(LyapunovStop stop);
 
 struct LyapunovSummary {
@@ -156,6 +159,12 @@ struct LyapunovFamilyOptions {
   // The check of each reported orbit on the true flow: its initial state integrated over the
   // period (periodicity_residual = max |z(T) - z(0)|).
   FlowOptions periodicity_flow = default_periodicity_flow();
+  // An orbit is converged only when that residual is at most periodicity_tolerance times the
+  // size of its state (max |z0|, max |z0 - z*|). When an orbit fails it, the family is
+  // computed again on a mesh twice as fine, up to max_mesh_doublings times (large orbits
+  // with multipliers ~1e4 need it; the message says which mesh was used).
+  double periodicity_tolerance = 1e-6;
+  int max_mesh_doublings = 2;
 
   bool IsValid(std::string* error) const;
 
