@@ -2,7 +2,8 @@
 // continuation (lyapunov_family), against AUTO-07p on the same family.
 //
 // Cases:
-// Arguments: range (0, 1 below), mesh intervals (40 is the default, degree 6).
+// Arguments: range (0, 1 below), first mesh intervals (40 is the default, degree 6; doubled
+// while an orbit fails the periodicity check on the flow).
 //   BM_SunJupiterL1Family/0: h = 1e-4 to 0.0199 (AUTO's range, its E = -1.5), every orbit
 //                            reported, as `escape lyapunov --energy-range 1e-4:0.0199`;
 //   BM_SunJupiterL1Family/1: h = 1e-4 to 0.4469 (AUTO's last converged orbit: the family

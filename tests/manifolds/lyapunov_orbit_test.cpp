@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -144,6 +145,32 @@ TEST(LyapunovFamily, SunJupiterL1MatchesAuto07p) {
     EXPECT_NEAR(o.period, points[i].period, 1e-8 * points[i].period) << i;
     EXPECT_NEAR(o.energy, options.energies[i], 1e-12) << i;
     EXPECT_LE(o.periodicity_residual, 1e-9) << i;
+  }
+}
+
+// Far along the Sun-Jupiter L1 family (multipliers ~2000-4000, close approaches to Jupiter)
+// 40 intervals miss the true flow: without doublings the family says so (not complete, the
+// orbits "not periodic on the flow"); with them it is recomputed on 80 intervals and every
+// orbit passes the check.
+TEST(LyapunovFamily, MeshIsDoubledUntilTheOrbitsArePeriodicOnTheFlow) {
+  const System s = pcr3bp_l1();
+  LyapunovFamilyOptions options;
+  options.orbits = 3;
+  options.max_mesh_doublings = 0;
+  const LyapunovFamily coarse = lyapunov_family(*s.system, s.saddle, 0.05, 0.15, options);
+  EXPECT_FALSE(coarse.complete) << coarse.message;
+  EXPECT_TRUE(std::any_of(coarse.orbits.begin(), coarse.orbits.end(), [](const LyapunovOrbit& o) {
+    return o.summary.stop == LyapunovStop::kNotPeriodic;
+  }));
+  options.max_mesh_doublings = 2;
+  const LyapunovFamily fine = lyapunov_family(*s.system, s.saddle, 0.05, 0.15, options);
+  ASSERT_TRUE(fine.complete) << fine.message;
+  EXPECT_NE(fine.message.find("mesh doubled"), std::string::npos) << fine.message;
+  ASSERT_EQ(fine.orbits.size(), 3u);
+  for (const LyapunovOrbit& o : fine.orbits) {
+    EXPECT_EQ(o.summary.stop, LyapunovStop::kConverged) << o.summary.BriefReport();
+    EXPECT_LE(o.periodicity_residual, 1e-6 * o.initial_state.cwiseAbs().maxCoeff());
+    EXPECT_GT(o.multipliers[0].real(), 500.0);
   }
 }
 
