@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -70,6 +71,43 @@ TEST(cliLyapunov, TinyEnergiesAreMet) {
   }
 }
 
+// The same engine on the other saddles of the library: the ship's capsize saddle and the
+// arch's snap-through saddle (dimensional units: periods of milliseconds, energies of
+// microjoules). Small orbits have the linear period and lambda_u = exp(lambda T); every
+// orbit is periodic on the true flow and has the multipliers of a Hamiltonian orbit.
+TEST(cliLyapunov, ShipAndArchSaddles) {
+  struct Case {
+    const char* model;
+    const char* saddle;
+    const char* range;
+  };
+  for (const Case c : {Case{"ship", "saddle+", "1e-4:0.05"}, Case{"arch", "S1", "1e-7:1e-5"}}) {
+    const auto r = run_escape({"lyapunov", "--model", c.model, "--from", c.saddle, "--energy-range",
+                               c.range, "--orbits", "3", "--json"});
+    ASSERT_EQ(r.exit_code, 0) << c.model << ": " << r.err;
+    const Json j = parse_output(r);
+    EXPECT_TRUE(j["summary"]["complete"].get<bool>()) << c.model;
+    ASSERT_EQ(j["orbits"].size(), 3u) << c.model;
+    const double linear = j["linear_period"].get<double>();
+    const double lambda = j["lambda"].get<double>();
+    const Json& first = j["orbits"][0];
+    EXPECT_NEAR(first["period"].get<double>(), linear, 1e-3 * linear) << c.model;
+    EXPECT_NEAR(first["multipliers"][0][0].get<double>(),
+                std::exp(lambda * first["period"].get<double>()), 1e-2 * std::exp(lambda * linear))
+        << c.model;
+    for (const Json& o : j["orbits"]) {
+      EXPECT_EQ(o["summary"]["stop"], "converged") << c.model;
+      double size = 0.0;
+      for (const auto& v : o["state"]) size = std::max(size, std::abs(v.get<double>()));
+      EXPECT_LE(o["periodicity_residual"].get<double>(), 1e-9 * size) << c.model;
+      const double u = o["multipliers"][0][0].get<double>();
+      const double s = o["multipliers"][3][0].get<double>();
+      EXPECT_GT(u, 10.0) << c.model;
+      EXPECT_NEAR(u * s, 1.0, 1e-8) << c.model;
+    }
+  }
+}
+
 TEST(cliLyapunov, MaxStepsLimitsTheContinuation) {
   const std::vector<std::string> args = {"lyapunov", "--model",        "pcr3bp",    "--from",
                                          "L1",       "--energy-range", "1e-4:1e-3", "--json"};
@@ -91,6 +129,26 @@ TEST(cliLyapunov, MaxStepsLimitsTheContinuation) {
   EXPECT_EQ(zero.exit_code, 2);
   EXPECT_NE(zero.err.find("--max-steps 0"), std::string::npos) << zero.err;
   EXPECT_NE(run_escape({"lyapunov", "--help"}).out.find("--max-steps"), std::string::npos);
+  std::vector<std::string> bad_mesh = args;
+  bad_mesh.insert(bad_mesh.end(), {"--mesh-intervals", "2"});
+  const auto bad = run_escape(bad_mesh);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--mesh-intervals 2"), std::string::npos) << bad.err;
+  // Self-convergence: half the mesh gives the same periods to 1e-10.
+  auto periods = [&args](const std::string& intervals) {
+    std::vector<std::string> a = args;
+    a.insert(a.end(), {"--orbits", "3", "--mesh-intervals", intervals});
+    const auto r = run_escape(a);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const Json out = parse_output(r);
+    std::vector<double> t;
+    for (const Json& o : out["orbits"]) t.push_back(o["period"].get<double>());
+    return t;
+  };
+  const std::vector<double> coarse = periods("20"), fine = periods("40");
+  ASSERT_EQ(coarse.size(), 3u);
+  ASSERT_EQ(fine.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(coarse[i], fine[i], 1e-10 * fine[i]) << i;
 }
 
 TEST(cliLyapunov, CsvByDefaultAndErrors) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -114,6 +115,63 @@ TEST(LyapunovFamily, RotatingBallFromSmallToLargeEnergy) {
   EXPECT_NEAR(resampled.orbits[2].period, direct.period, 1e-10);
   EXPECT_LE((resampled.orbits[2].initial_state - direct.initial_state).norm(), 1e-9);
   EXPECT_NEAR(resampled.orbits[1].energy, 0.5 * (1e-4 + 0.02), 1e-12);
+}
+
+// The Sun-Jupiter L1 family over AUTO-07p's range (to its E = -1.5, h = 0.01985) in a few
+// dozen steps, with AUTO's NTST = 100 periods (tests/benchmarks/data/
+// auto07p_sj_l1_lyapunov.csv; AUTO's NTST 50 and 100 differ by 4e-9) at its energies
+// E = |v|^2 / 2 - (x^2 + y^2) / 2 - (1 - mu) / r1 - mu / r2 - mu (1 - mu) / 2, and every
+// orbit periodic on the true flow.
+TEST(LyapunovFamily, SunJupiterL1MatchesAuto07p) {
+  const System s = pcr3bp_l1();
+  const double mu = kSunJupiterMu, x = s.saddle.state()[0];
+  const double energy_l1 =
+      -(0.5 * x * x + (1.0 - mu) / std::abs(x + mu) + mu / std::abs(x - 1.0 + mu)) -
+      0.5 * mu * (1.0 - mu);
+  struct Point {
+    double energy, period;
+  };
+  const Point points[] = {
+      {-1.5183057778, 2.9395544537}, {-1.5114704849, 3.2930811489}, {-1.4999999214, 5.1229567974}};
+  LyapunovFamilyOptions options;
+  for (const Point& p : points) options.energies.push_back(p.energy - energy_l1);
+  const LyapunovFamily family =
+      lyapunov_family(*s.system, s.saddle, 1e-4, options.energies.back(), options);
+  ASSERT_TRUE(family.complete) << family.message;
+  EXPECT_LE(family.continuation.steps, 30) << family.message;
+  ASSERT_EQ(family.orbits.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const LyapunovOrbit& o = family.orbits[i];
+    EXPECT_NEAR(o.period, points[i].period, 1e-8 * points[i].period) << i;
+    EXPECT_NEAR(o.energy, options.energies[i], 1e-12) << i;
+    EXPECT_LE(o.periodicity_residual, 1e-9) << i;
+  }
+}
+
+// Far along the Sun-Jupiter L1 family (multipliers ~2000-4000, close approaches to Jupiter)
+// 40 intervals miss the true flow: without doublings the family says so (not complete, the
+// orbits "not periodic on the flow"); with them it is recomputed on 80 intervals and every
+// orbit passes the check.
+TEST(LyapunovFamily, MeshIsDoubledUntilTheOrbitsArePeriodicOnTheFlow) {
+  const System s = pcr3bp_l1();
+  LyapunovFamilyOptions options;
+  options.orbits = 3;
+  options.max_mesh_doublings = 0;
+  const LyapunovFamily coarse = lyapunov_family(*s.system, s.saddle, 0.05, 0.15, options);
+  EXPECT_FALSE(coarse.complete) << coarse.message;
+  EXPECT_TRUE(std::any_of(coarse.orbits.begin(), coarse.orbits.end(), [](const LyapunovOrbit& o) {
+    return o.summary.stop == LyapunovStop::kNotPeriodic;
+  }));
+  options.max_mesh_doublings = 2;
+  const LyapunovFamily fine = lyapunov_family(*s.system, s.saddle, 0.05, 0.15, options);
+  ASSERT_TRUE(fine.complete) << fine.message;
+  EXPECT_NE(fine.message.find("mesh doubled"), std::string::npos) << fine.message;
+  ASSERT_EQ(fine.orbits.size(), 3u);
+  for (const LyapunovOrbit& o : fine.orbits) {
+    EXPECT_EQ(o.summary.stop, LyapunovStop::kConverged) << o.summary.BriefReport();
+    EXPECT_LE(o.periodicity_residual, 1e-6 * o.initial_state.cwiseAbs().maxCoeff());
+    EXPECT_GT(o.multipliers[0].real(), 500.0);
+  }
 }
 
 // At h = 1e-14 the difference H(z0) - H(L1) (H ~ -1.52) keeps only two digits; every orbit
