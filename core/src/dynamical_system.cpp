@@ -18,4 +18,8 @@ FieldAndJacobian DynamicalSystem::vector_field_with_jacobian(const State& z) con
   return {vector_field(z), vector_field_jacobian(z)};
 }
 
+std::optional<autodiff::VectorFieldTape> DynamicalSystem::vector_field_tape(const State&) const {
+  return std::nullopt;
+}
+
 }  // namespace escape

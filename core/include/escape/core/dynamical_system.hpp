@@ -4,12 +4,14 @@
 // differentiation, so algorithms never depend on a particular model type.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 
 #include "escape/core/autodiff.hpp"
 #include "escape/core/model.hpp"
 #include "escape/core/types.hpp"
+#include "escape/core/vector_field_tape.hpp"
 
 namespace escape {
 
@@ -42,7 +44,20 @@ class DynamicalSystem {
   // vector_field_jacobian(z) to round-off (a ModelSystem gets grad H and Hess H from one
   // second-order Jet pass instead of a dual and a nested-dual pass).
   virtual FieldAndJacobian vector_field_with_jacobian(const State& z) const;
+  // The vector field recorded at z as a tape of elementary operations, for Taylor arithmetic
+  // (vector_field_tape.hpp); std::nullopt where the system cannot be recorded.
+  virtual std::optional<autodiff::VectorFieldTape> vector_field_tape(const State& z) const;
 };
+
+// The model's templates accept the recording scalars (vector_field_tape.hpp).
+template <class M>
+concept RecordableModel = requires(const M& model, const Vector2T<autodiff::TapeDual>& qd,
+                                   const Vector2T<autodiff::TapeVar>& qv) {
+  { model.hamiltonian(qd, qd) } -> std::convertible_to<autodiff::TapeDual>;
+}
+&&(!DeclaresGeneralizedForce<M> || requires(const M& model, const Vector2T<autodiff::TapeVar>& qv) {
+  { model.generalized_force(qv, qv) } -> std::convertible_to<Vector2T<autodiff::TapeVar>>;
+});
 
 // Whether Q(q, p) vanishes identically for the model's parameters: no force declared, or
 // the force evaluated with the state as unknowns (autodiff::Structural) is exactly zero.
@@ -127,6 +142,22 @@ class ModelSystem final : public DynamicalSystem {
       }
     }
     return r;
+  }
+
+  std::optional<autodiff::VectorFieldTape> vector_field_tape(const State& z) const override {
+    if constexpr (RecordableModel<M>) {
+      const auto force = [this](const StateT<autodiff::TapeVar>& x) {
+        if constexpr (DeclaresGeneralizedForce<M>) {
+          return model_.generalized_force(Vector2T<autodiff::TapeVar>(x.template head<2>()),
+                                          Vector2T<autodiff::TapeVar>(x.template tail<2>()));
+        } else {
+          return Vector2T<autodiff::TapeVar>(autodiff::TapeVar(0.0), autodiff::TapeVar(0.0));
+        }
+      };
+      return autodiff::record_vector_field(z, hamiltonian_of_state(), force, !conservative_);
+    } else {
+      return std::nullopt;
+    }
   }
 
  private:
