@@ -34,6 +34,8 @@ Attempt attempt_member(const ManifoldFamilyBuilder& builder, double parameter,
     }
     ManifoldBoundaryOptions boundary_options = options.boundary;
     boundary_options.start_guess = guess;
+    // The warm start is the flights' start point (b, s): the members fly from the graph.
+    boundary_options.start_surface = StartSurface::kQuadraticGraph;
     a.member.boundary = stable_manifold_boundary(problem, boundary_options);
     const ManifoldBoundarySummary& s = a.member.boundary.manifold->summary;
     *integrations += s.integrations;

@@ -17,6 +17,7 @@
 
 #include "escape/core/format.hpp"
 #include "escape/core/transition_boundary.hpp"
+#include "escape/manifolds/stable_manifold_parameterization.hpp"
 #include "escape/manifolds/stable_subspace_chart.hpp"
 #include "parallel_for.hpp"
 
@@ -30,6 +31,43 @@ constexpr double kAutoRefineRates = 10.0;
 
 double wrap_angle(double x) {
   return std::remainder(x, 2.0 * kPi);
+}
+
+// The energy and angle residuals of a point P of the section and their derivatives along
+// the columns of dP: r1 = E(P) - h, r2 = angle(w(P)) - theta (wrapped), w the normalized
+// reference coordinates. The angle residual is the polar angle of w minus theta: unlike a
+// cross product it has no spurious root on the opposite ray and stays informative far away.
+template <int Columns>
+struct SectionResiduals {
+  Eigen::Vector2d residual;
+  Eigen::Matrix<double, 2, Columns> jacobian;
+  Eigen::Vector2d w;
+  Eigen::Matrix<double, 2, Columns> dw;
+};
+
+template <int Columns>
+SectionResiduals<Columns> section_residuals(const TransitProblem& problem,
+                                            const Eigen::Matrix2d& normalize, const State& P,
+                                            const Eigen::Matrix<double, 4, Columns>& dP,
+                                            double theta) {
+  const EnergySection& section = problem.energy_section();
+  const Saddle& saddle = problem.saddle();
+  const SectionPlane& plane = section.plane();
+  const State dz = P - saddle.state();
+  const State gradient = section.mode() == EnergyMode::kQuadratic
+                             ? State(saddle.linearization.hessian * dz)
+                             : problem.system().hamiltonian_gradient(P);
+  SectionResiduals<Columns> out;
+  out.w = normalize * (Eigen::Vector2d(dz[plane.u], dz[plane.v]) - problem.reference().center);
+  out.dw.row(0) = dP.row(plane.u);
+  out.dw.row(1) = dP.row(plane.v);
+  out.dw = normalize * out.dw;
+  const Eigen::Vector2d& w = out.w;
+  out.residual[0] = section.energy_of(P) - section.energy();
+  out.residual[1] = wrap_angle(std::atan2(w[1], w[0]) - theta);
+  out.jacobian.row(0) = gradient.transpose() * dP;
+  out.jacobian.row(1) = (w[0] * out.dw.row(1) - w[1] * out.dw.row(0)) / w.squaredNorm();
+  return out;
 }
 
 // The refinement of one shot, for the next shot of the same ray: the correction of u
@@ -62,8 +100,10 @@ struct Shot {
 // Everything fixed during one boundary computation.
 class Shooter {
  public:
-  Shooter(const TransitProblem& problem, const ManifoldBoundaryOptions& options)
-      : system_(problem.system()),
+  Shooter(const TransitProblem& problem, const ManifoldBoundaryOptions& options,
+          const StableManifoldParameterization* parameterization = nullptr)
+      : problem_(problem),
+        system_(problem.system()),
         saddle_(problem.saddle()),
         section_(problem.energy_section()),
         reference_(problem.reference()),
@@ -79,7 +119,6 @@ class Shooter {
     refine_stages_ = std::max(1, static_cast<int>(std::ceil(options.refine_rates / 3.0)));
 
     if (options.start_order == 2) graph_ = chart_.quadratic_graph(system_);
-
     // The section within y-space: g . y = c.
     const SectionPlane& plane = section_.plane();
     const StableSubspaceChart::Frame frame = chart_.frame(plane.coordinate);
@@ -96,7 +135,17 @@ class Shooter {
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> shape(reference_.shape);
     normalize_ = shape.operatorSqrt();
     unnormalize_ = shape.operatorInverseSqrt();
+    start_on_parameterization(problem, options, parameterization);
   }
+
+  // The distance to W^s the parameterization's error estimate must stay below.
+  static double trust_distance(const TransitProblem& problem,
+                               const ManifoldBoundaryOptions& options) {
+    return options.parameterization_trust * options.tolerance *
+           std::abs(problem.energy_section().plane().displacement);
+  }
+
+  bool on_parameterization() const { return parameterization_ != nullptr; }
 
   double forward_time() const { return tau_; }
 
@@ -131,8 +180,16 @@ class Shooter {
       tangents.col(k) +=
           c.dot(graph_ * (chart_.basis().transpose() * tangents.col(k))) * chart_.unstable();
     }
+    if (parameterization_ != nullptr) {
+      // On K: the start point lies on W^s to the parameterization's error.
+      Eigen::Matrix<double, kStateDimension, 3> dk;
+      sigma = parameterization_->point(parameterization_->linear_coordinates(linear), &dk);
+      tangents.col(0) =
+          dk * parameterization_->linear_coordinates(State(scale * chart_.to_start() * dy_db));
+      tangents.col(1) = dk * parameterization_->linear_coordinates(State(chart_.to_start() * y));
+    }
     Shot shot;
-    if (refinements != nullptr &&
+    if (refinements != nullptr && parameterization_ == nullptr &&
         !refine_onto_manifold(sigma, tangents, x, seed, refinements, &shot)) {
       return shot;
     }
@@ -165,26 +222,12 @@ class Shooter {
     dP += f * (-v.row(i) / f[i]);
     shot.dP = dP;
 
-    const State gradient = section_.mode() == EnergyMode::kQuadratic
-                               ? State(saddle_.linearization.hessian * (shot.P - saddle_.state()))
-                               : system_.hamiltonian_gradient(shot.P);
-    const State dz = shot.P - saddle_.state();
-    const Eigen::Vector2d w =
-        normalize_ * (Eigen::Vector2d(dz[plane.u], dz[plane.v]) - reference_.center);
-    Eigen::Matrix<double, 2, 2> dw;
-    dw.row(0) = dP.row(plane.u);
-    dw.row(1) = dP.row(plane.v);
-    dw = normalize_ * dw;
-    // The angle residual is the polar angle of w minus theta (wrapped): unlike a cross
-    // product it has no spurious root on the opposite ray and stays informative far away.
-    const double r2 = w.squaredNorm();
-    shot.residual[0] = section_.energy_of(shot.P) - section_.energy();
-    shot.residual[1] = wrap_angle(std::atan2(w[1], w[0]) - theta);
-    shot.jacobian.row(0) = gradient.transpose() * dP;
-    shot.jacobian.row(1) = (w[0] * dw.row(1) - w[1] * dw.row(0)) / r2;
-    shot.along_ray = std::sqrt(r2);
-    shot.w = w;
-    shot.dw = dw;
+    const SectionResiduals<2> r2 = section_residuals(problem_, normalize_, shot.P, dP, theta);
+    shot.residual = r2.residual;
+    shot.jacobian = r2.jacobian;
+    shot.along_ray = r2.w.norm();
+    shot.w = r2.w;
+    shot.dw = r2.dw;
     shot.ok = true;
     return shot;
   }
@@ -263,6 +306,7 @@ class Shooter {
   // of the traced curve.
   bool refines(StartRefinement mode, double min_flight_time) const {
     const double beta1 = saddle_.normal_form.damped.beta1;
+    if (parameterization_ != nullptr) return false;  // the start points are on W^s already
     return mode == StartRefinement::kOn ||
            (mode == StartRefinement::kAuto && beta1 * min_flight_time < kAutoRefineRates);
   }
@@ -273,6 +317,30 @@ class Shooter {
   }
 
  private:
+  // K replaces the quadratic graph (and the refinement) where it is trusted on the whole
+  // start surface (scales up to 2).
+  void start_on_parameterization(const TransitProblem& problem,
+                                 const ManifoldBoundaryOptions& options,
+                                 const StableManifoldParameterization* parameterization) {
+    if (parameterization == nullptr) return;
+    double fast = 0.0, focus = 0.0;
+    for (int k = 0; k < 64; ++k) {
+      const double b = 2.0 * kPi * k / 64.0;
+      for (double a : {0.0, 0.5 * kPi, kPi, polar_}) {
+        const Eigen::Vector3d y =
+            std::cos(a) * pole_ + std::sin(a) * (std::cos(b) * e1_ + std::sin(b) * e2_);
+        const Eigen::Vector3d c =
+            parameterization->linear_coordinates(State(2.0 * chart_.to_start() * y));
+        fast = std::max(fast, std::abs(c[0]));
+        focus = std::max(focus, c.tail<2>().norm());
+      }
+    }
+    if (parameterization->cylinder_error_bound(system_, fast, focus) <=
+        trust_distance(problem, options)) {
+      parameterization_ = parameterization;
+    }
+  }
+
   // The chart of E^s at energy h with the forward time of the options (default 14 / beta1).
   static StableSubspaceChart chart(const TransitProblem& problem,
                                    const ManifoldBoundaryOptions& options) {
@@ -285,6 +353,7 @@ class Shooter {
     }
   }
 
+  const TransitProblem& problem_;
   const DynamicalSystem& system_;
   const Saddle& saddle_;
   const EnergySection& section_;
@@ -300,6 +369,174 @@ class Shooter {
   Eigen::Matrix3d graph_ = Eigen::Matrix3d::Zero();  // G: n . dz = c^T G c / 2 on W^s
   Eigen::Vector3d pole_, e1_, e2_;
   Eigen::Matrix2d normalize_, unnormalize_;
+  const StableManifoldParameterization* parameterization_ = nullptr;  // the start surface, if
+};
+
+// The boundary solved on K without flights: a point K(s) of the section with E = h on the
+// ray theta, by Newton in s in R^3 on
+//   (K_i(s) - target) / |d| = 0,   (E(K(s)) - h) / h = 0,   angle(w(K(s))) - theta = 0,
+// with DK exact. The orbit of K(s) is K(phi_R^t(s)), so "the backward flight's first
+// crossing" (the point's forward orbit does not come back to the section) is checked on
+// phi_R, and the start is the first backward crossing of the orbit of the linear trace
+// point of ray 0, carried forward until it can no longer reach the section.
+class ChartSolver {
+ public:
+  struct Solution {
+    bool ok = false;
+    std::string failure;
+    Eigen::Vector3d s = Eigen::Vector3d::Zero();
+    State P = State::Zero();
+    int iterations = 0;
+    Eigen::Vector3d residual = Eigen::Vector3d::Zero();
+  };
+
+  ChartSolver(const TransitProblem& problem, const StableManifoldParameterization& k,
+              const ManifoldBoundaryOptions& options)
+      : problem_(problem),
+        system_(problem.system()),
+        saddle_(problem.saddle()),
+        section_(problem.energy_section()),
+        reference_(problem.reference()),
+        k_(k),
+        tolerance_(options.tolerance),
+        max_iterations_(2 * options.max_newton_iterations) {
+    const SectionPlane& plane = section_.plane();
+    i_ = plane.coordinate;
+    d_ = plane.displacement;
+    target_ = saddle_.state()[i_] + d_;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> shape(reference_.shape);
+    normalize_ = shape.operatorSqrt();
+    unnormalize_ = shape.operatorInverseSqrt();
+    // The section's linear reach over |s1| <= a, |(s2, s3)| <= b is reach_ . (a, b).
+    const auto& b = k_.linear_part();
+    reach_ = Eigen::Vector2d(std::abs(b(i_, 0)), Eigen::Vector2d(b(i_, 1), b(i_, 2)).norm());
+    const Eigen::Matrix3d& lambda = k_.linear_dynamics();
+    const double omega = std::abs(lambda(1, 2));
+    const double fastest = std::max({-lambda(0, 0), -lambda(1, 1), -lambda(2, 2)});
+    step_ = 0.5 / fastest;
+    if (omega > 0.0) step_ = std::min(step_, 2.0 * kPi / omega / 24.0);
+    forward_ = k_.linear_flow(step_);
+  }
+
+  // s of the linear trace point on the ray theta.
+  std::optional<Eigen::Vector3d> linear_guess(double theta) const {
+    const Eigen::Vector2d uv =
+        reference_.center + unnormalize_ * Eigen::Vector2d(std::cos(theta), std::sin(theta));
+    const auto dz = close_linear_energy(saddle_.linearization, section_.plane(), uv[0], uv[1],
+                                        section_.energy());
+    if (!dz) return std::nullopt;
+    return k_.linear_coordinates(*dz);
+  }
+
+  double image_angle(const State& P) const {
+    return section_residuals<1>(problem_, normalize_, P, Eigen::Matrix<double, 4, 1>::Zero(), 0.0)
+        .residual[1];
+  }
+
+  // Newton in s from `guess` for the ray theta.
+  Solution solve(double theta, const Eigen::Vector3d& guess) const {
+    Solution out;
+    out.s = guess;
+    const double h = section_.energy();
+    for (; out.iterations < max_iterations_; ++out.iterations) {
+      Eigen::Matrix<double, kStateDimension, 3> dk;
+      const State z = k_.point(out.s, &dk);
+      const SectionResiduals<3> r = section_residuals(problem_, normalize_, z, dk, theta);
+      out.residual =
+          Eigen::Vector3d((z[i_] - target_) / std::abs(d_), r.residual[0] / h, r.residual[1]);
+      Eigen::Matrix3d jacobian;
+      jacobian.row(0) = dk.row(i_) / std::abs(d_);
+      jacobian.row(1) = r.jacobian.row(0) / h;
+      jacobian.row(2) = r.jacobian.row(1);
+      const double r2 = r.w.squaredNorm();
+      Eigen::Vector3d step = -jacobian.fullPivLu().solve(out.residual);
+      if (!step.allFinite() || !(r2 > 0.0)) {
+        out.failure = "singular Jacobian on the parameterization";
+        return out;
+      }
+      if (out.residual.cwiseAbs().maxCoeff() <= tolerance_) {
+        // The residual after this step is second order in it: take it without checking.
+        out.s += step;
+        out.P = k_.point(out.s);
+        out.ok = true;
+        ++out.iterations;
+        return out;
+      }
+      const double length = step.norm();
+      if (length > 0.2) step *= 0.2 / length;  // stay in the Newton basin
+      out.s += step;
+    }
+    out.failure = "Newton on the parameterization did not converge: residuals " +
+                  format_number(out.residual[0]) + ", " + format_number(out.residual[1]) + ", " +
+                  format_number(out.residual[2]);
+    return out;
+  }
+
+  // Whether K(s) is the last crossing of its orbit: the orbit moves to the saddle's side
+  // and stays there as long as it can reach the section (the orbit of R by its linear
+  // part; the resonant terms only bend it by the small coefficients they carry).
+  bool last_crossing(const Eigen::Vector3d& s, const State& P) const {
+    const double side = d_ < 0.0 ? 1.0 : -1.0;  // sign of z_i - target on the saddle's side
+    if (!(side * system_.vector_field(P)[i_] > 0.0)) return false;
+    Eigen::Vector3d x = s;
+    for (int k = 0; k < kMaxSamples && can_reach(x); ++k) {
+      x = forward_ * x;
+      if (!(side * (k_.point(x)[i_] - target_) > 0.0)) return false;
+    }
+    return true;
+  }
+
+  // The start: the linear trace point of ray 0, carried forward along phi_R until it can no
+  // longer reach the section; its orbit's last crossing (or itself).
+  std::optional<Eigen::Vector3d> last_crossing_of_orbit(const Eigen::Vector3d& s) const {
+    const double side = d_ < 0.0 ? 1.0 : -1.0;
+    Eigen::Vector3d x = s, before = s;
+    bool crossed = false;
+    for (int k = 0; k < kMaxSamples && can_reach(x); ++k) {
+      const Eigen::Vector3d next = forward_ * x;
+      const double a = side * (k_.point(x)[i_] - target_);
+      const double b = side * (k_.point(next)[i_] - target_);
+      if (a <= 0.0 && b > 0.0) {
+        before = x;
+        crossed = true;
+      }
+      x = next;
+    }
+    if (!crossed) return s;
+    // Bisection in time on the step that crosses onto the saddle's side.
+    double lo = 0.0, hi = step_;
+    for (int k = 0; k < 60; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      const double g =
+          side * (k_.point(Eigen::Vector3d(k_.linear_flow(mid) * before))[i_] - target_);
+      (g > 0.0 ? hi : lo) = mid;
+    }
+    return Eigen::Vector3d(k_.linear_flow(hi) * before);
+  }
+
+ private:
+  static constexpr int kMaxSamples = 4000;
+
+  // Whether the linear part of K can still reach the section from the cylinder of x (with a
+  // margin of 2 for the nonlinear terms).
+  bool can_reach(const Eigen::Vector3d& x) const {
+    return 2.0 * reach_.dot(Eigen::Vector2d(std::abs(x[0]), x.tail<2>().norm())) >= std::abs(d_);
+  }
+
+  const TransitProblem& problem_;
+  const DynamicalSystem& system_;
+  const Saddle& saddle_;
+  const EnergySection& section_;
+  const Ellipse2& reference_;
+  const StableManifoldParameterization& k_;
+  double tolerance_;
+  int max_iterations_;
+  int i_ = 0;
+  double d_ = 0.0, target_ = 0.0;
+  Eigen::Matrix2d normalize_, unnormalize_;
+  Eigen::Vector2d reach_;
+  double step_ = 0.0;
+  Eigen::Matrix3d forward_;
 };
 
 bool converged(const Shot& s, double h, double tolerance) {
@@ -552,6 +789,89 @@ void solve_ray(const Shooter& shooter, const std::vector<TracePoint>& trace,
   }
 }
 
+// The rays solved on K (ChartSolver) in order around the boundary from the one nearest the
+// start, each from its predecessors' solutions; those it solves within the part of K that
+// the error estimate trusts are done (pending = 0), the rest are left to the flights.
+void solve_on_chart(const TransitProblem& problem, const StableManifoldParameterization& k,
+                    const ManifoldBoundaryOptions& options, std::vector<RaySolve>& rays,
+                    std::vector<char>& pending, ManifoldBoundarySummary& summary) {
+  const ChartSolver chart(problem, k, options);
+  const int n = options.points;
+  const std::optional<Eigen::Vector3d> linear = chart.linear_guess(0.0);
+  if (!linear) return;
+  const std::optional<Eigen::Vector3d> start = chart.last_crossing_of_orbit(*linear);
+  if (!start) return;
+  const double a0 = chart.image_angle(k.point(*start));
+  const int k0 = ((static_cast<int>(std::lround(a0 / (2.0 * kPi) * n)) % n) + n) % n;
+  std::vector<ChartSolver::Solution> solutions(static_cast<std::size_t>(n));
+  Eigen::Vector3d previous = *start, before = *start;
+  int solved = 0;
+  for (int j = 0; j < n; ++j) {
+    const int r = (k0 + j) % n;
+    const double theta = rays[static_cast<std::size_t>(r)].angle;
+    auto attempt = [&](const Eigen::Vector3d& guess) {
+      ChartSolver::Solution x = chart.solve(theta, guess);
+      summary.chart_newton_iterations += x.iterations;
+      if (x.ok && !chart.last_crossing(x.s, x.P)) {
+        x.ok = false;
+        x.failure = "the point on the parameterization is not its orbit's last crossing";
+      }
+      return x;
+    };
+    ChartSolver::Solution x =
+        attempt(solved >= 2 ? Eigen::Vector3d(2.0 * previous - before) : previous);
+    if (!x.ok && solved >= 2) x = attempt(previous);
+    if (x.ok) {
+      before = solved >= 1 ? previous : x.s;
+      previous = x.s;
+      ++solved;
+    }
+    solutions[static_cast<std::size_t>(r)] = x;
+  }
+  if (solved == 0) return;
+  // Trust: the error estimate over cylinders |s1| <= a, |(s2, s3)| <= b covering the
+  // solutions, the largest first, then those of the solutions with smaller |s1|.
+  std::vector<std::pair<double, double>> extents;
+  for (const auto& x : solutions) {
+    if (x.ok) extents.emplace_back(std::abs(x.s[0]), x.s.tail<2>().norm());
+  }
+  std::sort(extents.begin(), extents.end());
+  const double trust = options.parameterization_trust * options.tolerance *
+                       std::abs(problem.energy_section().plane().displacement);
+  double fast_limit = -1.0;
+  constexpr int kLevels = 4;
+  for (int level = 0; level < kLevels; ++level) {
+    const std::size_t count = extents.size() * static_cast<std::size_t>(kLevels - level) / kLevels;
+    if (count == 0) break;
+    const double a = extents[count - 1].first;
+    double b = 0.0;
+    for (std::size_t q = 0; q < count; ++q) b = std::max(b, extents[q].second);
+    const double bound = k.cylinder_error_bound(problem.system(), a, b);
+    if (level == 0 || bound <= trust) summary.chart_error = bound;
+    if (bound <= trust) {
+      fast_limit = a;
+      break;
+    }
+  }
+  for (int r = 0; r < n; ++r) {
+    const ChartSolver::Solution& x = solutions[static_cast<std::size_t>(r)];
+    if (!x.ok || !(std::abs(x.s[0]) <= fast_limit)) continue;
+    RaySolve& ray = rays[static_cast<std::size_t>(r)];
+    ray.ok = true;
+    ray.state = x.P;
+    const State dz = x.P - problem.saddle().state();
+    ray.point = Eigen::Vector2d(dz[problem.energy_section().plane().u],
+                                dz[problem.energy_section().plane().v]);
+    ray.details.on_chart = true;
+    ray.details.chart_point = x.s;
+    ray.details.newton_iterations = x.iterations;
+    ray.details.energy_residual = x.residual[1] * problem.energy();
+    ray.details.angle_residual = x.residual[2];
+    pending[static_cast<std::size_t>(r)] = 0;
+    ++summary.chart_points;
+  }
+}
+
 }  // namespace
 
 FlowOptions ManifoldBoundaryOptions::DefaultFlow() {
@@ -577,6 +897,13 @@ bool ManifoldBoundaryOptions::IsValid(std::string* error) const {
     return fail("threads must be >= 0 (0: all hardware threads), got " + format_number(threads));
   if (start_order != 1 && start_order != 2) {
     return fail("start_order must be 1 or 2, got " + format_number(start_order));
+  }
+  if (parameterization_order < 1 || parameterization_order > 60) {
+    return fail("parameterization_order must be 1..60, got " +
+                format_number(parameterization_order));
+  }
+  if (!(parameterization_trust > 0.0) || !std::isfinite(parameterization_trust)) {
+    return fail("parameterization_trust must be > 0, got " + format_number(parameterization_trust));
   }
   if (trace_points < 8)
     return fail("trace_points must be >= 8, got " + format_number(trace_points));
@@ -606,6 +933,15 @@ std::string ManifoldBoundarySummary::BriefReport() const {
       << start_attempts << " azimuth(s); trace " << trace_steps << " steps (" << trace_rejected
       << " rejected): " << trace_message << "; " << (closed ? "closed" : "NOT closed") << ", "
       << wall_seconds << " s";
+  if (parameterization_order > 0) {
+    out << "; parameterization of order " << parameterization_order << " ("
+        << parameterization_seconds << " s): " << chart_points
+        << " points solved on it without flights (" << chart_newton_iterations
+        << " Newton iterations, error estimate " << chart_error << ")";
+    if (start_on_parameterization) out << ", the others flown from it";
+  } else if (!parameterization_message.empty()) {
+    out << "; no parameterization: " << parameterization_message;
+  }
   if (refined) {
     out << "; start points refined onto W^s (" << refinement_integrations
         << " forward flights, last correction <= " << max_refinement << ")";
@@ -647,51 +983,88 @@ TransitBoundary stable_manifold_boundary(const TransitProblem& problem,
   ManifoldBoundarySummary& summary = details->summary;
   summary.points = options.points;
   summary.tolerance = options.tolerance;
-  const Shooter shooter(problem, options);
-  const auto start_point = find_start(shooter, h, options, summary);
-  summary.forward_time = shooter.forward_time();
-  summary.start_flight_time = start_point ? start_point->second.flight_time : 0.0;
-  if (!start_point) {
-    summary.trace_stop = ManifoldTraceStop::kNoStart;
-    summary.trace_message = "no start point: the scalar Newton iteration in s failed at " +
-                            format_number(summary.start_attempts) + " azimuths";
+  std::vector<RaySolve> rays(static_cast<std::size_t>(options.points));
+  for (int k = 0; k < options.points; ++k)
+    rays[static_cast<std::size_t>(k)].angle = 2.0 * kPi * k / options.points;
+  std::vector<char> pending(static_cast<std::size_t>(options.points), 1);
+  std::optional<StableManifoldParameterization> parameterization;
+  if (options.start_surface == StartSurface::kParameterization) {
+    ParameterizationOptions po;
+    po.order = options.parameterization_order;
+    po.sample_spheres = false;
+    try {
+      parameterization.emplace(problem.system(), problem.saddle(), h, po);
+      summary.parameterization_order = po.order;
+      summary.parameterization_seconds = parameterization->summary().seconds;
+      solve_on_chart(problem, *parameterization, options, rays, pending, summary);
+    } catch (const std::invalid_argument& e) {
+      summary.parameterization_message = e.what();  // e.g. a model that cannot be recorded
+      parameterization.reset();
+    }
   }
-  const std::vector<TracePoint> trace =
-      start_point ? trace_curve(shooter, h, *start_point, options, summary)
-                  : std::vector<TracePoint>{};
-  const bool traced = summary.trace_stop == ManifoldTraceStop::kClosed;
-  summary.refined = shooter.refines(options.refine_start, summary.trace_min_flight_time);
+  const int remaining = static_cast<int>(std::count(pending.begin(), pending.end(), 1));
 
-  // The rays are independent once the trace exists: in parallel, each with its own counts.
+  // The rays the parameterization did not solve: flights from the start surface.
+  std::optional<std::pair<Eigen::Vector2d, Shot>> start_point;
+  std::vector<TracePoint> trace;
+  bool traced = true;
   struct RayCounts {
     long integrations = 0, refinements = 0;
   };
-  std::vector<RaySolve> rays(options.points);
-  std::vector<RayCounts> counts(options.points);
-  summary.threads = detail::parallel_for(options.points, traced ? options.threads : 1, [&](int k) {
-    RaySolve& ray = rays[k];
-    ray.angle = 2.0 * kPi * k / options.points;
-    if (!traced) {
-      ray.failure = "no closed trace: " + summary.trace_message;
-      return;
+  std::vector<RayCounts> counts(static_cast<std::size_t>(options.points));
+  summary.threads = 1;
+  if (remaining > 0) {
+    const Shooter shooter(problem, options, parameterization ? &*parameterization : nullptr);
+    summary.start_on_parameterization = shooter.on_parameterization();
+    start_point = find_start(shooter, h, options, summary);
+    summary.forward_time = shooter.forward_time();
+    summary.start_flight_time = start_point ? start_point->second.flight_time : 0.0;
+    if (!start_point) {
+      summary.trace_stop = ManifoldTraceStop::kNoStart;
+      summary.trace_message = "no start point: the scalar Newton iteration in s failed at " +
+                              format_number(summary.start_attempts) + " azimuths";
     }
-    try {
-      solve_ray(shooter, trace, options, h, ray, &counts[k].integrations,
-                summary.refined ? &counts[k].refinements : nullptr);
-    } catch (const std::exception& e) {  // e.g. a collision: a failed ray, not a failed boundary
-      ray.ok = false;
-      ray.failure = std::string("exception: ") + e.what();
+    if (start_point) trace = trace_curve(shooter, h, *start_point, options, summary);
+    traced = summary.trace_stop == ManifoldTraceStop::kClosed;
+    summary.refined = shooter.refines(options.refine_start, summary.trace_min_flight_time);
+
+    // The rays are independent once the trace exists: in parallel, each with its own counts.
+    std::vector<int> todo;
+    for (int k = 0; k < options.points; ++k) {
+      if (pending[static_cast<std::size_t>(k)]) todo.push_back(k);
     }
-  });
+    summary.threads = detail::parallel_for(
+        static_cast<int>(todo.size()), traced ? options.threads : 1, [&](int q) {
+          const int k = todo[static_cast<std::size_t>(q)];
+          RaySolve& ray = rays[static_cast<std::size_t>(k)];
+          if (!traced) {
+            ray.failure = "no closed trace: " + summary.trace_message;
+            return;
+          }
+          try {
+            solve_ray(shooter, trace, options, h, ray,
+                      &counts[static_cast<std::size_t>(k)].integrations,
+                      summary.refined ? &counts[static_cast<std::size_t>(k)].refinements : nullptr);
+          } catch (
+              const std::exception& e) {  // e.g. a collision: a failed ray, not a failed boundary
+            ray.ok = false;
+            ray.failure = std::string("exception: ") + e.what();
+          }
+        });
+  } else {
+    summary.trace_stop = ManifoldTraceStop::kClosed;
+    summary.trace_message = "not needed: every ray solved on the parameterization";
+  }
 
   TransitBoundary result;
   result.method = BoundaryMethod::kManifold;
   result.tolerance = options.tolerance;
   result.reference = problem.reference();
+  int flown = 0;
   for (int k = 0; k < options.points; ++k) {
-    const RaySolve& ray = rays[k];
-    summary.integrations += counts[k].integrations;
-    summary.refinement_integrations += counts[k].refinements;
+    const RaySolve& ray = rays[static_cast<std::size_t>(k)];
+    summary.integrations += counts[static_cast<std::size_t>(k)].integrations;
+    summary.refinement_integrations += counts[static_cast<std::size_t>(k)].refinements;
     summary.newton_iterations += ray.details.newton_iterations;
     if (ray.details.linear_final_step) ++summary.linear_final_steps;
     BoundaryPoint p;
@@ -699,16 +1072,20 @@ TransitBoundary stable_manifold_boundary(const TransitProblem& problem,
     p.failure = ray.failure;
     p.direction = Eigen::Vector2d(std::cos(ray.angle), std::sin(ray.angle));
     p.angle = ray.angle;
-    p.integrations = counts[k].integrations + counts[k].refinements;
+    p.integrations = counts[static_cast<std::size_t>(k)].integrations +
+                     counts[static_cast<std::size_t>(k)].refinements;
     if (ray.ok) {
       p.point = ray.point;
       p.state = ray.state;
       place_on_ray(result.reference, &p);
       p.angle = ray.angle;  // the ray's own angle, which the point meets to the tolerance
       p.direction = Eigen::Vector2d(std::cos(ray.angle), std::sin(ray.angle));
-      summary.min_flight_time = summary.points_ok == 0
-                                    ? ray.details.flight_time
-                                    : std::min(summary.min_flight_time, ray.details.flight_time);
+      if (!ray.details.on_chart) {
+        summary.min_flight_time = flown == 0
+                                      ? ray.details.flight_time
+                                      : std::min(summary.min_flight_time, ray.details.flight_time);
+        ++flown;
+      }
       summary.max_refinement = std::max(summary.max_refinement, ray.details.refinement);
       ++summary.points_ok;
     } else {
@@ -717,13 +1094,13 @@ TransitBoundary stable_manifold_boundary(const TransitProblem& problem,
     result.points.push_back(std::move(p));
     details->points.push_back(ray.details);
   }
-  summary.closed = traced && summary.points_ok == summary.points;
+  summary.closed = summary.points_ok == summary.points;
   summary.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  result.stop = !start_point     ? BoundaryStop::kNoStart
-                : !traced        ? BoundaryStop::kTraceIncomplete
-                : summary.closed ? BoundaryStop::kComplete
-                                 : BoundaryStop::kPartial;
+  result.stop = summary.closed                  ? BoundaryStop::kComplete
+                : remaining > 0 && !start_point ? BoundaryStop::kNoStart
+                : remaining > 0 && !traced      ? BoundaryStop::kTraceIncomplete
+                                                : BoundaryStop::kPartial;
   result.message = summary.BriefReport();
   result.cost = {summary.integrations + summary.refinement_integrations, summary.newton_iterations,
                  summary.wall_seconds,

@@ -112,6 +112,7 @@ TEST(StableManifoldBoundaryStart, QuadraticStartSurfaceIsMoreAccurateOnTheShip) 
   for (int order = 1; order <= 2; ++order) {
     ManifoldBoundaryOptions options;
     options.points = kRays;
+    options.start_surface = StartSurface::kQuadraticGraph;
     options.start_order = order;
     options.refine_start = StartRefinement::kOff;
     const TransitBoundary m = stable_manifold_boundary(c.problem(), options);
@@ -146,6 +147,7 @@ TEST(StableManifoldBoundaryStart, RefinementOntoTheManifoldMakesThePcr3bpAccurat
   auto run = [&](StartRefinement refine, double rates, bool* refined) {
     ManifoldBoundaryOptions options;
     options.points = kRays;
+    options.start_surface = StartSurface::kQuadraticGraph;
     options.refine_start = refine;
     options.refine_rates = rates;
     const TransitBoundary m = stable_manifold_boundary(c.problem(), options);
@@ -183,6 +185,7 @@ TEST(StableManifoldBoundaryStart, RaysInParallelGiveTheSamePoints) {
   const SectionTrace trace = c.linear_trace();
   ManifoldBoundaryOptions options;
   options.points = 16;
+  options.start_surface = StartSurface::kQuadraticGraph;  // the flights run in parallel
   options.threads = 1;
   const TransitBoundary one = stable_manifold_boundary(c.problem(), options);
   options.threads = 2;
@@ -207,6 +210,7 @@ TEST(StableManifoldBoundaryStart, LinearFinalStepGivesTheVerifiedPoints) {
   const SectionTrace trace = c.linear_trace();
   ManifoldBoundaryOptions options;
   options.points = 16;
+  options.start_surface = StartSurface::kQuadraticGraph;  // the flights' Newton iteration
   const TransitBoundary fast = stable_manifold_boundary(c.problem(), options);
   options.linear_final_step = false;
   const TransitBoundary verified = stable_manifold_boundary(c.problem(), options);
@@ -227,6 +231,7 @@ void expect_independent_of_the_start_surface(double omega, double tolerance) {
   const SectionTrace trace = c.linear_trace();
   ManifoldBoundaryOptions options;
   options.points = 8;
+  options.start_surface = StartSurface::kQuadraticGraph;  // the flights' start surface
   const TransitBoundary near = stable_manifold_boundary(c.problem(), options);
   options.forward_time =
       near.manifold->summary.forward_time + std::log(4.0) / c.saddle.normal_form.damped.beta2;

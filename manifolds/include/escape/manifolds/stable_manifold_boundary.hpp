@@ -80,6 +80,14 @@ namespace escape {
 // where the flight alone contracts the start surface's error by less than exp(-10).
 enum class StartRefinement { kAuto, kOff, kOn };
 
+// Where the boundary's points come from. kParameterization: solved on the parameterization
+// K of W^s (stable_manifold_parameterization.hpp) without flights where its error estimate
+// trusts it, and the remaining rays flown from K as the start surface (where K is trusted
+// there; else from the quadratic graph). kQuadraticGraph: flights from the quadratic graph
+// (start_order) with the refinement (refine_start) for every ray. A system whose vector
+// field cannot be recorded as a tape falls back to kQuadraticGraph.
+enum class StartSurface { kParameterization, kQuadraticGraph };
+
 struct ManifoldBoundaryOptions {
   int points = 256;
   // Newton stops when |r1| <= tolerance * h and |r2| <= tolerance (reference units).
@@ -87,6 +95,11 @@ struct ManifoldBoundaryOptions {
   // Start surface: 1, the linear stable subspace; 2, with the quadratic term of W^s as a
   // graph over it (the start error drops from O(eps^2) to O(eps^3)).
   int start_order = 2;
+  StartSurface start_surface = StartSurface::kParameterization;
+  int parameterization_order = 20;  // N, the degree of K
+  // K is trusted where its estimated distance to W^s is at most parameterization_trust x
+  // tolerance x |section displacement|.
+  double parameterization_trust = 0.1;
   // Linear forward time tau of the start surface; 0: 14 / beta1.
   double forward_time = 0.0;
   double time_limit = 0.0;  // backward flight limit; 0: 4 tau + 20 / beta2
@@ -145,6 +158,10 @@ struct ManifoldRay {
   // Ended by a linear step (the residuals above are those of the last shot, before it).
   bool linear_final_step = false;
   double final_step = 0.0;  // |step| in (b, s) of that last step
+  // Solved on the parameterization at s = chart_point (no flight; b, s and the flight time
+  // are then unused, newton_iterations those in s).
+  bool on_chart = false;
+  Eigen::Vector3d chart_point = Eigen::Vector3d::Zero();
 };
 
 struct ManifoldBoundarySummary {
@@ -183,6 +200,17 @@ struct ManifoldBoundarySummary {
   std::string trace_message;  // the stop in words, with its numbers
   bool closed = false;        // the trace went once around and every ray converged
   int threads = 1;            // used by the rays
+  // The parameterization (start_surface kParameterization): its order (0: not built, see
+  // parameterization_message), the time to build it, the rays solved on it without flights,
+  // their Newton iterations in s, and the error estimate over the trusted cylinder (the
+  // distance to W^s, state units). Whether the flown rays started from K.
+  int parameterization_order = 0;
+  double parameterization_seconds = 0.0;
+  std::string parameterization_message;
+  int chart_points = 0;
+  long chart_newton_iterations = 0;
+  double chart_error = 0.0;
+  bool start_on_parameterization = false;
   double wall_seconds = 0.0;
 
   std::string BriefReport() const;
