@@ -70,6 +70,13 @@ SectionResiduals<Columns> section_residuals(const TransitProblem& problem,
   return out;
 }
 
+// The distance to W^s that the parameterization's error estimate must stay below: the
+// tolerance relative to the reference's minor semi-axis (the scale of the rays' residuals).
+double parameterization_trust_distance(const TransitProblem& problem,
+                                       const ManifoldBoundaryOptions& options) {
+  return options.parameterization_trust * options.tolerance * problem.reference().semi_axes()[1];
+}
+
 // The refinement of one shot, for the next shot of the same ray: the correction of u
 // beyond the quadratic graph at the unknowns y, and its gradient in them.
 struct RefineSeed {
@@ -139,11 +146,6 @@ class Shooter {
   }
 
   // The distance to W^s the parameterization's error estimate must stay below.
-  static double trust_distance(const TransitProblem& problem,
-                               const ManifoldBoundaryOptions& options) {
-    return options.parameterization_trust * options.tolerance *
-           std::abs(problem.energy_section().plane().displacement);
-  }
 
   bool on_parameterization() const { return parameterization_ != nullptr; }
 
@@ -336,7 +338,7 @@ class Shooter {
       }
     }
     if (parameterization->cylinder_error_bound(system_, fast, focus) <=
-        trust_distance(problem, options)) {
+        parameterization_trust_distance(problem, options)) {
       parameterization_ = parameterization;
     }
   }
@@ -438,9 +440,11 @@ class ChartSolver {
     Solution out;
     out.s = guess;
     const double h = section_.energy();
+    // The first steps on K truncated at a low degree (cheaper), the last ones on all of K.
+    int degree = std::min(kLowDegree, k_.order());
     for (; out.iterations < max_iterations_; ++out.iterations) {
       Eigen::Matrix<double, kStateDimension, 3> dk;
-      const State z = k_.point(out.s, &dk);
+      const State z = k_.point(out.s, &dk, degree);
       const SectionResiduals<3> r = section_residuals(problem_, normalize_, z, dk, theta);
       out.residual =
           Eigen::Vector3d((z[i_] - target_) / std::abs(d_), r.residual[0] / h, r.residual[1]);
@@ -454,7 +458,13 @@ class ChartSolver {
         out.failure = "singular Jacobian on the parameterization";
         return out;
       }
-      if (out.residual.cwiseAbs().maxCoeff() <= tolerance_) {
+      const double largest = out.residual.cwiseAbs().maxCoeff();
+      if (degree < k_.order() && largest <= kSwitchResidual) {
+        out.s += step;
+        degree = k_.order();
+        continue;
+      }
+      if (degree == k_.order() && largest <= tolerance_) {
         // The residual after this step is second order in it: take it without checking.
         out.s += step;
         out.P = k_.point(out.s);
@@ -481,7 +491,7 @@ class ChartSolver {
     Eigen::Vector3d x = s;
     for (int k = 0; k < kMaxSamples && can_reach(x); ++k) {
       x = forward_ * x;
-      if (!(side * (k_.point(x)[i_] - target_) > 0.0)) return false;
+      if (!(side * (k_.component(x, i_, kLowDegree) - target_) > 0.0)) return false;
     }
     return true;
   }
@@ -494,8 +504,8 @@ class ChartSolver {
     bool crossed = false;
     for (int k = 0; k < kMaxSamples && can_reach(x); ++k) {
       const Eigen::Vector3d next = forward_ * x;
-      const double a = side * (k_.point(x)[i_] - target_);
-      const double b = side * (k_.point(next)[i_] - target_);
+      const double a = side * (k_.component(x, i_, kLowDegree) - target_);
+      const double b = side * (k_.component(next, i_, kLowDegree) - target_);
       if (a <= 0.0 && b > 0.0) {
         before = x;
         crossed = true;
@@ -508,7 +518,7 @@ class ChartSolver {
     for (int k = 0; k < 60; ++k) {
       const double mid = 0.5 * (lo + hi);
       const double g =
-          side * (k_.point(Eigen::Vector3d(k_.linear_flow(mid) * before))[i_] - target_);
+          side * (k_.component(k_.linear_flow(mid) * before, i_, k_.order()) - target_);
       (g > 0.0 ? hi : lo) = mid;
     }
     return Eigen::Vector3d(k_.linear_flow(hi) * before);
@@ -516,6 +526,10 @@ class ChartSolver {
 
  private:
   static constexpr int kMaxSamples = 4000;
+  // Newton's first steps, and the side of the section along an orbit, on K truncated at
+  // this degree; Newton moves to all of K below kSwitchResidual.
+  static constexpr int kLowDegree = 10;
+  static constexpr double kSwitchResidual = 1e-5;
 
   // Whether the linear part of K can still reach the section from the cylinder of x (with a
   // margin of 2 for the nonlinear terms).
@@ -836,8 +850,7 @@ void solve_on_chart(const TransitProblem& problem, const StableManifoldParameter
     if (x.ok) extents.emplace_back(std::abs(x.s[0]), x.s.tail<2>().norm());
   }
   std::sort(extents.begin(), extents.end());
-  const double trust = options.parameterization_trust * options.tolerance *
-                       std::abs(problem.energy_section().plane().displacement);
+  const double trust = parameterization_trust_distance(problem, options);
   double fast_limit = -1.0;
   constexpr int kLevels = 4;
   for (int level = 0; level < kLevels; ++level) {

@@ -684,12 +684,12 @@ void StableManifoldParameterization::build(const DynamicalSystem& system,
   }
 }
 
-void StableManifoldParameterization::fill_monomials(const Eigen::Vector3d& s,
+void StableManifoldParameterization::fill_monomials(const Eigen::Vector3d& s, int degree,
                                                     Eigen::VectorXd& mono) const {
   // s1^a s2^b s3^c from degree n - 1: times s1 where a > 0, else times s2 (b > 0), else s3.
-  mono.resize(degree_offset(order_ + 1));
+  mono.resize(degree_offset(degree + 1));
   mono[0] = 1.0;
-  for (int n = 1; n <= order_; ++n) {
+  for (int n = 1; n <= degree; ++n) {
     const int off = degree_offset(n), prev = degree_offset(n - 1);
     const int below = degree_size(n - 1);
     for (int q = 0; q < below; ++q) mono[off + q] = mono[prev + q] * s[0];
@@ -726,27 +726,43 @@ void StableManifoldParameterization::build_tables() {
 }
 
 State StableManifoldParameterization::point(const Eigen::Vector3d& s) const {
-  thread_local Eigen::VectorXd mono;
-  fill_monomials(s, mono);
-  return equilibrium_ + table_.topRows<kStateDimension>() * mono;
+  return point(s, nullptr, order_);
 }
 
 State StableManifoldParameterization::point(
     const Eigen::Vector3d& s, Eigen::Matrix<double, kStateDimension, 3>* jacobian) const {
-  if (jacobian == nullptr) return point(s);
+  return point(s, jacobian, order_);
+}
+
+State StableManifoldParameterization::point(const Eigen::Vector3d& s,
+                                            Eigen::Matrix<double, kStateDimension, 3>* jacobian,
+                                            int degree) const {
+  degree = std::clamp(degree, 1, order_);
   thread_local Eigen::VectorXd mono;
-  fill_monomials(s, mono);
-  const Eigen::Matrix<double, kTableRows, 1> v = table_ * mono;
+  fill_monomials(s, degree, mono);
+  const int columns = degree_offset(degree + 1);
+  if (jacobian == nullptr) {
+    return equilibrium_ + table_.topLeftCorner(kStateDimension, columns) * mono;
+  }
+  const Eigen::Matrix<double, kTableRows, 1> v = table_.leftCols(columns) * mono;
   for (int j = 0; j < 3; ++j) {
     jacobian->col(j) = v.segment<kStateDimension>(kStateDimension + kStateDimension * j);
   }
   return equilibrium_ + v.head<kStateDimension>();
 }
 
+double StableManifoldParameterization::component(const Eigen::Vector3d& s, int i,
+                                                 int degree) const {
+  degree = std::clamp(degree, 1, order_);
+  thread_local Eigen::VectorXd mono;
+  fill_monomials(s, degree, mono);
+  return equilibrium_[i] + table_.row(i).head(degree_offset(degree + 1)).dot(mono);
+}
+
 Eigen::Vector3d StableManifoldParameterization::dynamics(const Eigen::Vector3d& s) const {
   if (r_linear_) return lambda_ * s;
   thread_local Eigen::VectorXd mono;
-  fill_monomials(s, mono);
+  fill_monomials(s, order_, mono);
   return r_table_ * mono;
 }
 
@@ -814,18 +830,20 @@ double StableManifoldParameterization::cylinder_error_bound(const DynamicalSyste
                                                             double focus_radius) const {
   // Under the linear part of R, |s1| and |(s2, s3)| both decrease: the forward orbit of a
   // point of the cylinder stays in it. Sampled on its rims at 4 heights and 4 radii.
+  // The rims |s1| = a with |(s2, s3)| = b (where the majorant of the defect, sum |c_alpha|
+  // |s1|^a1 |s_focus|^(a2 + a3), peaks), and with either radius 0.
   constexpr int kAngles = 12;
   double worst = 0.0;
-  for (int ih = 0; ih <= 4; ++ih) {
-    for (int ir = 0; ir <= 4; ++ir) {
-      if (ih < 4 && ir < 4) continue;  // the outer rims only: the defect grows outwards
-      const double height = fast_radius * ih / 4.0, radius = focus_radius * ir / 4.0;
-      for (int sign = -1; sign <= 1; sign += 2) {
-        for (int k = 0; k < kAngles; ++k) {
-          const double phi = 2.0 * std::numbers::pi * (k + 0.5 * (sign > 0)) / kAngles;
-          const Eigen::Vector3d s(sign * height, radius * std::cos(phi), radius * std::sin(phi));
-          worst = std::max(worst, std::abs(unstable_left_.dot(defect(system, s))));
-        }
+  const std::array<std::pair<double, double>, 3> rims = {std::pair{fast_radius, focus_radius},
+                                                         std::pair{fast_radius, 0.0},
+                                                         std::pair{0.0, focus_radius}};
+  for (const auto& [height, radius] : rims) {
+    for (int sign = -1; sign <= 1; sign += 2) {
+      const int angles = radius > 0.0 ? kAngles : 1;
+      for (int k = 0; k < angles; ++k) {
+        const double phi = 2.0 * std::numbers::pi * (k + 0.5 * (sign > 0)) / kAngles;
+        const Eigen::Vector3d s(sign * height, radius * std::cos(phi), radius * std::sin(phi));
+        worst = std::max(worst, std::abs(unstable_left_.dot(defect(system, s))));
       }
     }
   }

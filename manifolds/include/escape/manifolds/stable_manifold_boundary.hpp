@@ -98,8 +98,8 @@ struct ManifoldBoundaryOptions {
   StartSurface start_surface = StartSurface::kParameterization;
   int parameterization_order = 20;  // N, the degree of K
   // K is trusted where its estimated distance to W^s is at most parameterization_trust x
-  // tolerance x |section displacement|.
-  double parameterization_trust = 0.1;
+  // tolerance x the reference's minor semi-axis.
+  double parameterization_trust = 1.0;
   // Linear forward time tau of the start surface; 0: 14 / beta1.
   double forward_time = 0.0;
   double time_limit = 0.0;  // backward flight limit; 0: 4 tau + 20 / beta2

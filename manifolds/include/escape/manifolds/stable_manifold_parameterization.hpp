@@ -97,6 +97,11 @@ class StableManifoldParameterization {
   // K(s) and DK(s).
   State point(const Eigen::Vector3d& s) const;
   State point(const Eigen::Vector3d& s, Eigen::Matrix<double, kStateDimension, 3>* jacobian) const;
+  // K and DK truncated at `degree` (clamped to 1..order): cheaper, for Newton's first steps.
+  State point(const Eigen::Vector3d& s, Eigen::Matrix<double, kStateDimension, 3>* jacobian,
+              int degree) const;
+  // Component i of K truncated at `degree`.
+  double component(const Eigen::Vector3d& s, int i, int degree) const;
   // R(s), the conjugate dynamics.
   Eigen::Vector3d dynamics(const Eigen::Vector3d& s) const;
   // The invariance defect f(K(s)) - DK(s) R(s).
@@ -124,7 +129,7 @@ class StableManifoldParameterization {
   void build(const DynamicalSystem& system, const ParameterizationOptions& options);
   void sample_error(const DynamicalSystem& system, const ParameterizationOptions& options);
   void build_tables();
-  void fill_monomials(const Eigen::Vector3d& s, Eigen::VectorXd& mono) const;
+  void fill_monomials(const Eigen::Vector3d& s, int degree, Eigen::VectorXd& mono) const;
 
   // K and DK evaluated as one product with the monomials: rows 0..3 K, 4 + 4 j + i the
   // derivative of K_i in s_j; R likewise.
