@@ -70,13 +70,6 @@ SectionResiduals<Columns> section_residuals(const TransitProblem& problem,
   return out;
 }
 
-// The distance to W^s that the parameterization's error estimate must stay below: the
-// tolerance relative to the reference's minor semi-axis (the scale of the rays' residuals).
-double parameterization_trust_distance(const TransitProblem& problem,
-                                       const ManifoldBoundaryOptions& options) {
-  return options.parameterization_trust * options.tolerance * problem.reference().semi_axes()[1];
-}
-
 // The refinement of one shot, for the next shot of the same ray: the correction of u
 // beyond the quadratic graph at the unknowns y, and its gradient in them.
 struct RefineSeed {
@@ -886,6 +879,11 @@ void solve_on_chart(const TransitProblem& problem, const StableManifoldParameter
 }
 
 }  // namespace
+
+double parameterization_trust_distance(const TransitProblem& problem,
+                                       const ManifoldBoundaryOptions& options) {
+  return options.parameterization_trust * options.tolerance * problem.reference().semi_axes()[1];
+}
 
 FlowOptions ManifoldBoundaryOptions::DefaultFlow() {
   FlowOptions flow;

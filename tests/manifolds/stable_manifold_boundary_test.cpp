@@ -273,3 +273,97 @@ TEST(StableManifoldBoundaryStart, ConservativeSaddleIsRejected) {
 
 }  // namespace
 }  // namespace escape
+
+namespace escape {
+namespace {
+
+double max_distance(const Curve& a, const Curve& b) {
+  double worst = a.size() == b.size() ? 0.0 : 1.0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+    worst = std::max(worst, (a[i] - b[i]).norm());
+  }
+  return worst;
+}
+
+// The boundary solved on the parameterization of W^s (no flights where its error estimate
+// trusts it, which covers the whole section on these cases) is the flights' boundary.
+TEST(StableManifoldBoundaryParameterization, SolvesTheBenchmarkCasesWithoutFlights) {
+  const std::vector<Case> cases = {
+      {"ball_stationary", "ball", kStationary, "saddle", 0, -0.02, 0.01, kFull},
+      {"ball_rotating", "ball", kRotating, "saddle", 0, -0.02, 0.01, kFull},
+      {"ship", "ship", kShip, "saddle+", 0, -0.05, 0.0025, kFull},
+      {"pcr3bp", "pcr3bp", kPcr3bp, "L1", 0, -0.006, 1e-4, kQuadratic}};
+  for (const Case& k : cases) {
+    const ModelCase c = make_case(k);
+    const SectionTrace trace = c.linear_trace();
+    ManifoldBoundaryOptions options;
+    options.points = 32;
+    const TransitBoundary chart = stable_manifold_boundary(c.problem(), options);
+    options.start_surface = StartSurface::kQuadraticGraph;
+    const TransitBoundary flights = stable_manifold_boundary(c.problem(), options);
+    ASSERT_TRUE(chart.manifold->summary.closed) << chart.message;
+    ASSERT_TRUE(flights.manifold->summary.closed) << flights.message;
+    const ManifoldBoundarySummary& s = chart.manifold->summary;
+    EXPECT_EQ(s.chart_points, options.points) << k.name << ": " << chart.message;
+    EXPECT_EQ(s.integrations + s.refinement_integrations, 0) << k.name;
+    EXPECT_EQ(flights.manifold->summary.chart_points, 0);
+    BisectionOptions bisection;
+    bisection.rays = options.points;
+    bisection.neck = neck_for(c, trace);
+    const TransitBoundary reference = bisection_boundary(c.problem(), bisection);
+    ASSERT_EQ(reference.points_ok(), options.points);
+    const Curve a = normalize(chart.curve(), trace.ellipse);
+    const double to_flights = max_distance(a, normalize(flights.curve(), trace.ellipse));
+    const double to_bisection = max_distance(a, normalize(reference.curve(), trace.ellipse));
+    const double flights_to_bisection = max_distance(normalize(flights.curve(), trace.ellipse),
+                                                     normalize(reference.curve(), trace.ellipse));
+    std::cout << k.name << ": parameterization - bisection " << to_bisection << ", - flights "
+              << to_flights << " (flights - bisection " << flights_to_bisection << "); "
+              << chart.message << "\n";
+    // Within the bisection's tolerance of it (1e-10 of the reference); the flights' own
+    // error (the quadratic graph's, contracted) is up to 5e-10 on the rotating ball.
+    EXPECT_LT(to_bisection, 1e-10) << k.name;
+    EXPECT_LT(to_flights, 1e-9) << k.name;
+  }
+}
+
+// Where K is not trusted on the section (the stationary ball at h = 0.04, order 20), the
+// rays are flown from K as the start surface, without the refinement flights, and agree
+// with bisection as the chart's points do elsewhere.
+TEST(StableManifoldBoundaryParameterization, FliesFromKWhereItIsNotTrustedOnTheSection) {
+  const ModelCase c =
+      make_case({"ball_stationary_h04", "ball", kStationary, "saddle", 0, -0.04, 0.04, kFull});
+  const SectionTrace trace = c.linear_trace();
+  ManifoldBoundaryOptions options;
+  options.points = 16;
+  const TransitBoundary m = stable_manifold_boundary(c.problem(), options);
+  ASSERT_TRUE(m.manifold->summary.closed) << m.message << " " << m.points[0].failure;
+  const ManifoldBoundarySummary& s = m.manifold->summary;
+  EXPECT_LT(s.chart_points, options.points) << m.message;
+  EXPECT_GT(s.chart_error, parameterization_trust_distance(c.problem(), options));
+  EXPECT_TRUE(s.start_on_parameterization) << m.message;
+  EXPECT_FALSE(s.refined);
+  EXPECT_EQ(s.refinement_integrations, 0);
+  EXPECT_GT(s.integrations, 0);
+  BisectionOptions bisection;
+  bisection.rays = options.points;
+  bisection.neck = neck_for(c, trace);
+  const TransitBoundary reference = bisection_boundary(c.problem(), bisection);
+  const double distance = max_distance(normalize(m.curve(), trace.ellipse),
+                                       normalize(reference.curve(), trace.ellipse));
+  std::cout << "flown from K - bisection " << distance << "; " << m.message << "\n";
+  EXPECT_LT(distance, 1e-10);
+}
+
+TEST(StableManifoldBoundaryParameterization, InvalidOptionsAreRejected) {
+  const testing::SaddleCase c(testing::ball(1.0, 0.5), 0.01, -0.02, false);
+  ManifoldBoundaryOptions options;
+  options.parameterization_order = 0;
+  EXPECT_THROW(stable_manifold_boundary(c.problem(), options), std::invalid_argument);
+  options.parameterization_order = 20;
+  options.parameterization_trust = 0.0;
+  EXPECT_THROW(stable_manifold_boundary(c.problem(), options), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace escape

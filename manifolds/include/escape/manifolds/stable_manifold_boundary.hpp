@@ -221,6 +221,12 @@ struct ManifoldDetails {
   std::vector<ManifoldRay> points;  // one per point of the boundary
 };
 
+// The distance to W^s below which the parameterization's error estimate trusts K:
+// parameterization_trust x tolerance x the reference's minor semi-axis (the scale of the
+// rays' residuals).
+double parameterization_trust_distance(const TransitProblem& problem,
+                                       const ManifoldBoundaryOptions& options);
+
 // The boundary (method kManifold, details in `manifold`). Throws std::invalid_argument for
 // invalid options, a saddle without damping, or an empty linear trace (no reference).
 TransitBoundary stable_manifold_boundary(const TransitProblem& problem,
