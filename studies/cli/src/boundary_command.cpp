@@ -308,6 +308,8 @@ TransitBoundary compute(const CommandContext& context, const TransitionSetup& se
     options.tolerance = arguments.tolerance;
     options.time_limit = arguments.time_limit.value_or(0.0);  // 0: the library's default
     options.threads = arguments.threads;
+    // The flights' boundary, whose start and trace the summary reports.
+    options.start_surface = StartSurface::kQuadraticGraph;
     return stable_manifold_boundary(problem, options);
   }
   NonlinearEllipsoidOptions options;

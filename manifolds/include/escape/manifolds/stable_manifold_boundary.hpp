@@ -3,6 +3,22 @@
 // manifold W^s of the damped saddle cut by {H = h} and the section (the paper's closing
 // suggestion: "the stable manifold of the saddle point, as foliated by energy").
 //
+// On the parameterization (start_surface kParameterization, the default). K: R^3 -> R^4,
+// the parameterization of W^s to order N with its conjugate dynamics R
+// (stable_manifold_parameterization.hpp), covers the section's part of W^s where the section
+// is near the saddle. There a ray needs no flight: Newton in s in R^3 on
+//   K_i(s) = target (the section),  E(K(s)) = h,  angle(w(K(s))) = theta
+// with DK exact, continued around the rays from the one nearest the start. The start is the
+// last section crossing of the orbit K(phi_R^t(s0)) of the linear trace point s0 of ray 0
+// (the flights' "first backward crossing"), and every solution is checked to be its orbit's
+// last crossing (the orbit of R by its linear part, the side of the section on K truncated
+// at degree 10). A solution is kept where the a-posteriori estimate of the distance of K to
+// W^s over a cylinder |s1| <= a, |(s2, s3)| <= b containing it (the forward orbits stay in
+// it) is below parameterization_trust x tolerance x the reference's minor semi-axis; the
+// other rays are flown as below, from K as the start surface where K is trusted on it (then
+// without the refinement), else from the quadratic graph. A system whose vector field cannot
+// be recorded as a tape falls back to the flights (summary.parameterization_message).
+//
 // Shooting. Starting points near the saddle are taken on the linear transition ellipsoid
 // L(h) = E^s ∩ {H2 = h} carried forward by the linear flow for a time tau. On L, sphere
 // angles (a, b) with the pole normal to the section make the linear trace the latitude
