@@ -2,7 +2,8 @@
 // A model's vector field f(z) = J grad H(z) + (0, Q(z)) recorded once as a tape of
 // elementary operations (a straight-line program from the 4 state variables to the 4
 // components of f), so that it can be re-evaluated in other arithmetic: truncated Taylor
-// series for the parameterization of invariant manifolds (taylor_tape.hpp in manifolds).
+// series for the parameterization of invariant manifolds (its TaylorTape, in
+// manifolds/src/stable_manifold_parameterization.cpp).
 //
 // Recording evaluates the model templates with two scalars: TapeVar (a node of the tape,
 // or a constant folded at once) for Q, and TapeDual (a TapeVar value with its 4 partial
