@@ -482,11 +482,12 @@ class ChartSolver {
     const double side = d_ < 0.0 ? 1.0 : -1.0;  // sign of z_i - target on the saddle's side
     if (!(side * system_.vector_field(P)[i_] > 0.0)) return false;
     Eigen::Vector3d x = s;
-    for (int k = 0; k < kMaxSamples && can_reach(x); ++k) {
+    for (int k = 0; k < kMaxSamples; ++k) {
+      if (!can_reach(x)) return true;
       x = forward_ * x;
       if (!(side * (k_.component(x, i_, kLowDegree) - target_) > 0.0)) return false;
     }
-    return true;
+    return false;  // not decided within the samples: left to the flights
   }
 
   // The start: the linear trace point of ray 0, carried forward along phi_R until it can no
@@ -937,13 +938,15 @@ std::string ManifoldBoundarySummary::BriefReport() const {
   std::ostringstream out;
   out << "stable manifold: " << points_ok << "/" << points << " points, " << integrations
       << " variational shots (" << newton_iterations << " Newton iterations, " << linear_final_steps
-      << " ended by a linear step; rays on " << threads << " thread(s)), tolerance " << tolerance
-      << ", tau " << forward_time << ", flights from " << min_flight_time << " (start "
-      << start_flight_time << "); start b " << start_azimuth << " s " << start_scale
-      << " (linear b " << linear_azimuth << " s 1) after " << start_iterations << " shots at "
-      << start_attempts << " azimuth(s); trace " << trace_steps << " steps (" << trace_rejected
-      << " rejected): " << trace_message << "; " << (closed ? "closed" : "NOT closed") << ", "
-      << wall_seconds << " s";
+      << " ended by a linear step; rays on " << threads << " thread(s)), tolerance " << tolerance;
+  if (chart_points < points) {  // the flights' start and trace
+    out << ", tau " << forward_time << ", flights from " << min_flight_time << " (start "
+        << start_flight_time << "); start b " << start_azimuth << " s " << start_scale
+        << " (linear b " << linear_azimuth << " s 1) after " << start_iterations << " shots at "
+        << start_attempts << " azimuth(s); trace " << trace_steps << " steps (" << trace_rejected
+        << " rejected): " << trace_message;
+  }
+  out << "; " << (closed ? "closed" : "NOT closed") << ", " << wall_seconds << " s";
   if (parameterization_order > 0) {
     out << "; parameterization of order " << parameterization_order << " ("
         << parameterization_seconds << " s): " << chart_points
