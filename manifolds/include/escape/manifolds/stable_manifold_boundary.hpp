@@ -3,6 +3,22 @@
 // manifold W^s of the damped saddle cut by {H = h} and the section (the paper's closing
 // suggestion: "the stable manifold of the saddle point, as foliated by energy").
 //
+// On the parameterization (start_surface kParameterization, the default). K: R^3 -> R^4,
+// the parameterization of W^s to order N with its conjugate dynamics R
+// (stable_manifold_parameterization.hpp), covers the section's part of W^s where the section
+// is near the saddle. There a ray needs no flight: Newton in s in R^3 on
+//   K_i(s) = target (the section),  E(K(s)) = h,  angle(w(K(s))) = theta
+// with DK exact, continued around the rays from the one nearest the start. The start is the
+// last section crossing of the orbit K(phi_R^t(s0)) of the linear trace point s0 of ray 0
+// (the flights' "first backward crossing"), and every solution is checked to be its orbit's
+// last crossing (the orbit of R by its linear part, the side of the section on K truncated
+// at degree 10). A solution is kept where the a-posteriori estimate of the distance of K to
+// W^s over a cylinder |s1| <= a, |(s2, s3)| <= b containing it (the forward orbits stay in
+// it) is below parameterization_trust x tolerance x the reference's minor semi-axis; the
+// other rays are flown as below, from K as the start surface where K is trusted on it (then
+// without the refinement), else from the quadratic graph. A system whose vector field cannot
+// be recorded as a tape falls back to the flights (summary.parameterization_message).
+//
 // Shooting. Starting points near the saddle are taken on the linear transition ellipsoid
 // L(h) = E^s ∩ {H2 = h} carried forward by the linear flow for a time tau. On L, sphere
 // angles (a, b) with the pole normal to the section make the linear trace the latitude
@@ -80,6 +96,14 @@ namespace escape {
 // where the flight alone contracts the start surface's error by less than exp(-10).
 enum class StartRefinement { kAuto, kOff, kOn };
 
+// Where the boundary's points come from. kParameterization: solved on the parameterization
+// K of W^s (stable_manifold_parameterization.hpp) without flights where its error estimate
+// trusts it, and the remaining rays flown from K as the start surface (where K is trusted
+// there; else from the quadratic graph). kQuadraticGraph: flights from the quadratic graph
+// (start_order) with the refinement (refine_start) for every ray. A system whose vector
+// field cannot be recorded as a tape falls back to kQuadraticGraph.
+enum class StartSurface { kParameterization, kQuadraticGraph };
+
 struct ManifoldBoundaryOptions {
   int points = 256;
   // Newton stops when |r1| <= tolerance * h and |r2| <= tolerance (reference units).
@@ -87,6 +111,11 @@ struct ManifoldBoundaryOptions {
   // Start surface: 1, the linear stable subspace; 2, with the quadratic term of W^s as a
   // graph over it (the start error drops from O(eps^2) to O(eps^3)).
   int start_order = 2;
+  StartSurface start_surface = StartSurface::kParameterization;
+  int parameterization_order = 20;  // N, the degree of K
+  // K is trusted where its estimated distance to W^s is at most parameterization_trust x
+  // tolerance x the reference's minor semi-axis.
+  double parameterization_trust = 1.0;
   // Linear forward time tau of the start surface; 0: 14 / beta1.
   double forward_time = 0.0;
   double time_limit = 0.0;  // backward flight limit; 0: 4 tau + 20 / beta2
@@ -145,6 +174,10 @@ struct ManifoldRay {
   // Ended by a linear step (the residuals above are those of the last shot, before it).
   bool linear_final_step = false;
   double final_step = 0.0;  // |step| in (b, s) of that last step
+  // Solved on the parameterization at s = chart_point (no flight; b, s and the flight time
+  // are then unused, newton_iterations those in s).
+  bool on_chart = false;
+  Eigen::Vector3d chart_point = Eigen::Vector3d::Zero();
 };
 
 struct ManifoldBoundarySummary {
@@ -183,6 +216,17 @@ struct ManifoldBoundarySummary {
   std::string trace_message;  // the stop in words, with its numbers
   bool closed = false;        // the trace went once around and every ray converged
   int threads = 1;            // used by the rays
+  // The parameterization (start_surface kParameterization): its order (0: not built, see
+  // parameterization_message), the time to build it, the rays solved on it without flights,
+  // their Newton iterations in s, and the error estimate over the trusted cylinder (the
+  // distance to W^s, state units). Whether the flown rays started from K.
+  int parameterization_order = 0;
+  double parameterization_seconds = 0.0;
+  std::string parameterization_message;
+  int chart_points = 0;
+  long chart_newton_iterations = 0;
+  double chart_error = 0.0;
+  bool start_on_parameterization = false;
   double wall_seconds = 0.0;
 
   std::string BriefReport() const;
@@ -192,6 +236,12 @@ struct ManifoldDetails {
   ManifoldBoundarySummary summary;
   std::vector<ManifoldRay> points;  // one per point of the boundary
 };
+
+// The distance to W^s below which the parameterization's error estimate trusts K:
+// parameterization_trust x tolerance x the reference's minor semi-axis (the scale of the
+// rays' residuals).
+double parameterization_trust_distance(const TransitProblem& problem,
+                                       const ManifoldBoundaryOptions& options);
 
 // The boundary (method kManifold, details in `manifold`). Throws std::invalid_argument for
 // invalid options, a saddle without damping, or an empty linear trace (no reference).
