@@ -54,7 +54,7 @@ Json json_orbit(const LyapunovOrbit& orbit) {
   Json multipliers = Json::array();
   for (const auto& m : orbit.multipliers) multipliers.push_back(json_complex(m));
   return Json{
-      // The contract: `energy` is the value of H on the orbit; `h` = H - H(saddle) is
+      // The JSON contract: `energy` is the value of H on the orbit; `h` = H - H(saddle) is
       // the energy above the saddle, the unit of --energy-range and of the other commands.
       {"energy", orbit.hamiltonian},
       {"h", orbit.energy},

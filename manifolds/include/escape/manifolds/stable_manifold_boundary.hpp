@@ -27,11 +27,11 @@
 // i.e. the linear trace point of azimuth b on the ellipsoid of energy s^2 h, carried
 // forward, lifted by the quadratic term g of W^s as a graph over E^s along the unstable
 // eigenvector u1 (start_order = 2; see quadratic_graph in the source). (The scale s plays the role
-// of the flight time of the formulation: it moves the start along the slow decay and
-// controls the energy at the section, which the second angle could not: energies at the section
-// vary only weakly across one L(h).) Each sigma is integrated backward (nonlinear) until its first
-// crossing of the section, at P(b, s); the flight time is fixed by that crossing. The boundary is
-// the solution set of the single equation
+// of the flight time in a formulation by angles and flight time: it moves the start along the slow
+// decay and controls the energy at the section, which the second angle could not: energies at the
+// section vary only weakly across one L(h).) Each sigma is integrated backward (nonlinear) until
+// its first crossing of the section, at P(b, s); the flight time is fixed by that crossing. The
+// boundary is the solution set of the single equation
 //   r1(b, s) = E(P) - h = 0                (E = H - H(z*), or H2 in quadratic mode)
 // a closed curve in the (b, s) plane, and its image P is the boundary on the section.
 // Jacobians are exact, from the variational equations (plus the event-time correction).
