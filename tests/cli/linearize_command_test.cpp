@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "escape/cli/cli.hpp"
@@ -133,6 +134,23 @@ TEST(cliLinearize, CouplingDependsOnTheRotation) {
   EXPECT_EQ(rotating["coupled"], true);
   EXPECT_GT(rotating["coupling_size"].get<double>(), 0.0);
   EXPECT_LT(rotating["symplectic_error"].get<double>(), 1e-12);
+}
+
+TEST(cliLinearize, TheKeysOfAnyNumberOfDegreesOfFreedomAgreeWithTheTwoDofOnes) {
+  for (const bool rotating : {false, true}) {
+    const Json j = linearize_ball({rotating ? "omega=1" : "omega=0", "c_d=0.1"});
+    ASSERT_EQ(j["omegas"].size(), 1u);
+    EXPECT_NEAR(j["omegas"][0].get<double>(), j["omega_p"].get<double>(),
+                1e-12 * j["omega_p"].get<double>());
+    EXPECT_EQ(j["krein_signs"], Json::array({1}));
+    ASSERT_EQ(j["coupling_blocks"].size(), 1u);
+    const Json& block = j["coupling_blocks"][0];
+    EXPECT_EQ(block["center"], 2);
+    EXPECT_EQ(block["coupled"], j["coupled"]);
+    EXPECT_NEAR(block["size"].get<double>(), j["coupling_size"].get<double>(),
+                1e-9 * std::max(1.0, j["coupling_size"].get<double>()));
+    EXPECT_EQ(block["coupled"].get<bool>(), rotating);
+  }
 }
 
 TEST(cliLinearize, NumbersRoundTripExactly) {

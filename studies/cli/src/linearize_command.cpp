@@ -1,11 +1,14 @@
 // escape linearize: equilibrium -> linearization -> symplectic normal form, as JSON.
 
+#include <algorithm>
+
 #include "escape/cli/command.hpp"
 #include "escape/cli/json.hpp"
 #include "escape/cli/options.hpp"
 #include "escape/core/equilibrium.hpp"
 #include "escape/core/linearization.hpp"
 #include "escape/core/normal_form.hpp"
+#include "escape/core/symplectic_normal_form.hpp"
 
 namespace escape::cli {
 namespace {
@@ -22,6 +25,24 @@ Json damped_json(const DampedSpectrum& damped) {
       {"stable_left", json_matrix(damped.stable_left)},
       {"basis", json_matrix(damped.basis)},
   };
+}
+
+// The keys that hold in any number of degrees of freedom, from the N-DOF normal form: all
+// centre frequencies, their Krein signatures and the damping's coupling of the saddle plane
+// to each centre plane (centre k = 2 .. N, the mode of omega_k).
+void add_n_dof_keys(Json& out, const SymplecticNormalForm& n) {
+  out["omegas"] = n.omegas;
+  out["krein_signs"] = n.krein_signs;
+  Json blocks = Json::array();
+  for (int k = 1; k < n.degrees_of_freedom; ++k) {
+    const bool coupled =
+        std::find(n.coupled_centers.begin(), n.coupled_centers.end(), k) != n.coupled_centers.end();
+    blocks.push_back({{"center", k + 1},
+                      {"omega", n.omegas[k - 1]},
+                      {"size", n.coupling[k]},
+                      {"coupled", coupled}});
+  }
+  out["coupling_blocks"] = blocks;
 }
 
 Json linearize_json(const ModelSetup& setup, const Equilibrium& equilibrium,
@@ -55,6 +76,7 @@ Json linearize_json(const ModelSetup& setup, const Equilibrium& equilibrium,
   out["symplectic_error"] = nf.symplectic_error;
   out["normal_form_error"] = nf.normal_form_error;
   out["damped"] = damped_json(nf.damped);
+  add_n_dof_keys(out, symplectic_normal_form(lin.M, lin.D));
   return out;
 }
 
