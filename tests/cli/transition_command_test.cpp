@@ -114,6 +114,14 @@ TEST(cliTransition, DampedBallTraceIsTheEllipseItReports) {
   EXPECT_NEAR(area, 0.011045, 1e-6);
   // The section dx = -0.02 is transverse on the approach side.
   EXPECT_EQ(trace["toward_saddle_fraction"], 1.0);
+  // The keys of any number of degrees of freedom: the volume is the area, the first
+  // principal axis is the major axis at `angle` (up to its sign), the second orthogonal.
+  EXPECT_NEAR(trace["volume"].get<double>(), area, 1e-12 * area);
+  ASSERT_EQ(trace["axes"].size(), 2u);
+  const double ax = trace["axes"][0][0], ay = trace["axes"][0][1];
+  EXPECT_NEAR(std::abs(ax * std::cos(angle) + ay * std::sin(angle)), 1.0, 1e-9);
+  const double bx = trace["axes"][1][0], by = trace["axes"][1][1];
+  EXPECT_NEAR(ax * bx + ay * by, 0.0, 1e-12);
 }
 
 TEST(cliTransition, ConservativeBallHasATubeAndStrips) {
@@ -159,7 +167,8 @@ TEST(cliTransition, LargeDampingGivesAnEmptyTraceNotAnError) {
   EXPECT_NE(trace["reason"].get<std::string>().find("dx=-0.02"), std::string::npos);
   EXPECT_TRUE(trace["points"].is_array());
   EXPECT_TRUE(trace["points"].empty());
-  for (const char* key : {"center", "semi_axes", "angle", "area", "toward_saddle_fraction"}) {
+  for (const char* key :
+       {"center", "semi_axes", "angle", "area", "toward_saddle_fraction", "axes", "volume"}) {
     EXPECT_TRUE(trace.contains(key)) << key;  // the keys stay, as null
     EXPECT_TRUE(trace[key].is_null()) << key;
   }
