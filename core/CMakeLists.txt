@@ -37,6 +37,7 @@ escape_add_library(core
     src/linear_section_trace.cpp
     src/linear_classifier_n.cpp
     src/configuration_region_n.cpp
+    src/critical_sphere_n.cpp
     src/parameters.cpp
     src/root_finding.cpp
     src/saddle.cpp

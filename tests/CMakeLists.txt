@@ -40,6 +40,7 @@ escape_add_test(core_tests
     core/configuration_region_n_test.cpp
     core/rotating_saddle_normal_form_test.cpp
     core/spatial_cr3bp_normal_form_test.cpp
+    core/critical_sphere_n_test.cpp
     core/transition_boundary_test.cpp
   LIBS escape::core)
 target_compile_definitions(core_tests PRIVATE ${ESCAPE_TEST_PLUGIN_DEFINITIONS})
