@@ -312,6 +312,34 @@ class cliBoundaryManifold : public cliBoundaryBisection {
 
 Json* cliBoundaryManifold::manifold_ = nullptr;
 
+TEST_F(cliBoundaryManifold, TheParameterizationGivesTheSamePointsWithoutFlights) {
+  const Json fast =
+      run_json(ball_args("boundary", "0.5",
+                         {"--method", "manifold", "--points", std::to_string(kRays), "--tol",
+                          "1e-10", "--start-surface", "parameterization", "--no-worst-case"}));
+  const Json& p = fast["summary"]["parameterization"];
+  ASSERT_TRUE(p.is_object());
+  EXPECT_GE(p["order"].get<int>(), 10);
+  EXPECT_EQ(p["points_on_it"], kRays);  // every ray solved on K: no flights
+  EXPECT_EQ(fast["summary"]["rays_ok"], kRays);
+  EXPECT_TRUE(manifold()["summary"]["parameterization"].is_null());  // the flights' run
+  // The same boundary as the flights', ray by ray, to the tolerances (trace units ~1e-1).
+  ASSERT_EQ(fast["points"].size(), manifold()["points"].size());
+  double largest = 0.0;
+  for (std::size_t k = 0; k < fast["points"].size(); ++k) {
+    const Json& a = fast["points"][k];
+    const Json& b = manifold()["points"][k];
+    largest = std::max({largest, std::abs(a[0].get<double>() - b[0].get<double>()),
+                        std::abs(a[1].get<double>() - b[1].get<double>())});
+  }
+  EXPECT_LT(largest, 1e-9);
+  expect_exit(ball_args("boundary", "0.5", {"--method", "manifold", "--start-surface", "graph"}),
+              kExitUsage, {"--start-surface", "flights", "parameterization"});
+  expect_exit(ball_args("boundary", "0.5",
+                        {"--method", "bisection", "--start-surface", "parameterization"}),
+              kExitFailure, {"--start-surface does not apply to --method bisection"});
+}
+
 TEST_F(cliBoundaryManifold, PrintsTheKeysOfTheOtherMethodsAndItsOwnSummary) {
   const Json& j = manifold();
   for (const char* key :

@@ -54,6 +54,7 @@ struct BoundaryArguments {
   std::optional<double> neck_width;
   std::optional<double> time_limit;
   bool no_worst_case = false;
+  std::string start_surface = "flights";
 };
 
 po::options_description boundary_options(BoundaryArguments& arguments) {
@@ -84,6 +85,12 @@ po::options_description boundary_options(BoundaryArguments& arguments) {
       "bisection: integration time after which an orbit still in the neck is undecided; "
       "manifold, ellipsoid: limit of each backward flight; T > 0 (default: 60 / lambda; "
       "manifold, ellipsoid: 4 tau + 20 / beta2)");
+  add("start-surface", po::value(&arguments.start_surface)->value_name("S"),
+      "manifold: 'flights' (backward flights from the quadratic graph of W^s, start points "
+      "refined onto it; the summary reports their start and trace) or 'parameterization' "
+      "(rays solved on a high-order parameterization of W^s without flights where its error "
+      "estimate trusts it, the others flown from it: much faster; the summary's "
+      "parameterization object reports it) (default: flights)");
   add("no-worst-case", po::bool_switch(&arguments.no_worst_case),
       "JSON of the nonlinear methods: do not locate the worst case of the linear picture "
       "(worst_case and comparison.max_distance_linear are then null)");
@@ -110,6 +117,8 @@ void reject_unused_options(BoundaryMethod method, const po::variables_map& vm) {
        linear ? "the linear trace classifies no orbits"
               : "the " + to_string(method) + " method classifies no orbits"},
       {"no-worst-case", !linear, "the linear trace has no distance from itself to locate"},
+      {"start-surface", method == BoundaryMethod::kManifold,
+       "only the manifold method starts its flights on a surface of W^s"},
   };
   for (const Unused& option : options) {
     // A switch is in vm unless given too, as its default.
@@ -233,6 +242,15 @@ Json json_summary(const TransitBoundary& b, int rays) {
     out["refinement"] = Json{{"refined", s.refined},
                              {"forward_flights", s.refinement_integrations},
                              {"max_correction", s.max_refinement}};
+    out["parameterization"] = s.parameterization_order == 0 && s.parameterization_message.empty()
+                                  ? Json(nullptr)
+                                  : Json{{"order", s.parameterization_order},
+                                         {"build_time", s.parameterization_seconds},
+                                         {"points_on_it", s.chart_points},
+                                         {"newton_iterations", s.chart_newton_iterations},
+                                         {"error_estimate", s.chart_error},
+                                         {"flights_start_on_it", s.start_on_parameterization},
+                                         {"message", s.parameterization_message}};
   }
   if (b.ellipsoid) {
     const EllipsoidTraceSummary& s = b.ellipsoid->summary;
@@ -327,8 +345,14 @@ TransitBoundary compute(const CommandContext& context, const TransitionSetup& se
     options.tolerance = arguments.tolerance;
     options.time_limit = arguments.time_limit.value_or(0.0);  // 0: the library's default
     options.threads = arguments.threads;
-    // The flights' boundary, whose start and trace the summary reports.
-    options.start_surface = StartSurface::kQuadraticGraph;
+    if (arguments.start_surface == "flights") {
+      options.start_surface = StartSurface::kQuadraticGraph;
+    } else if (arguments.start_surface == "parameterization") {
+      options.start_surface = StartSurface::kParameterization;
+    } else {
+      throw UsageError("--start-surface must be 'flights' or 'parameterization', got '" +
+                       arguments.start_surface + "'");
+    }
     return stable_manifold_boundary(problem, options);
   }
   NonlinearEllipsoidOptions options;
