@@ -11,6 +11,7 @@
 
 #include "escape/core/errors.hpp"
 #include "escape/core/format.hpp"
+#include "spectral_helpers.hpp"
 
 namespace escape {
 namespace {
@@ -29,17 +30,8 @@ std::string format_eigenvalues(const Eigen::Matrix<Complex, 4, 1>& ev) {
   return out.str();
 }
 
-// Unit null vector of a (numerically) singular real matrix: the right singular vector
-// of the smallest singular value.
-State null_vector(const Matrix4& m) {
-  Eigen::JacobiSVD<Matrix4> svd(m, Eigen::ComputeFullV);
-  return svd.matrixV().col(3);
-}
-
-ComplexState null_vector(const ComplexMatrix4& m) {
-  Eigen::JacobiSVD<ComplexMatrix4> svd(m, Eigen::ComputeFullV);
-  return svd.matrixV().col(3);
-}
+using spectral::null_vector;
+using spectral::real_eigenvalue_resolution;
 
 // Phase convention for the eigenvector w of a complex eigenvalue: its component along the
 // transverse position coordinate b is made real and positive; if that component vanishes,
@@ -85,23 +77,6 @@ SpectrumCounts classify(const Eigen::Matrix<Complex, 4, 1>& ev, double tol) {
 [[noreturn]] void reject(const std::string& what, const Eigen::Matrix<Complex, 4, 1>& ev) {
   throw SpectrumError("the equilibrium is not an index-1 saddle (saddle x center): " + what +
                       "; eigenvalues of M = J Hess H: " + format_eigenvalues(ev));
-}
-
-// Safety factor over the first-order round-off bound of an eigenvalue.
-constexpr double kEigenvalueRoundoffFactor = 1e3;
-
-// Size below which the computed real eigenvalue lam of A is indistinguishable from zero: a
-// multiple of its round-off bound eps ||A|| kappa, kappa = 1 / |w . u| for the unit right and
-// left eigenvectors u, w (the eigenvalue's condition number). Under strong damping the
-// unstable rate beta1 ~ lambda^2 / c is many orders of magnitude below the largest |eig| ~ c
-// and still well resolved, so a tolerance relative to max |eig| would call it zero.
-double real_eigenvalue_resolution(const Matrix4& A, double lam) {
-  const Matrix4 shifted = A - lam * Matrix4::Identity();
-  const double overlap =
-      std::abs(null_vector(Matrix4(shifted.transpose())).dot(null_vector(shifted)));
-  const double roundoff = std::numeric_limits<double>::epsilon() * A.operatorNorm();
-  return overlap > 0.0 ? kEigenvalueRoundoffFactor * roundoff / overlap
-                       : std::numeric_limits<double>::infinity();
 }
 
 DampedSpectrum damped_spectrum(const Linearization& lin, int a, int b, double tol_rel,

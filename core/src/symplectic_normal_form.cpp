@@ -12,6 +12,7 @@
 
 #include "escape/core/errors.hpp"
 #include "escape/core/format.hpp"
+#include "spectral_helpers.hpp"
 
 namespace escape {
 namespace {
@@ -39,12 +40,8 @@ std::string format_eigenvalues(const VectorXcd& ev) {
                       "; eigenvalues of M = J Hess H: " + format_eigenvalues(ev));
 }
 
-// Unit right singular vector of the smallest singular value: the null vector of a
-// (numerically) singular matrix.
-VectorXd null_vector(const MatrixXd& m) {
-  Eigen::JacobiSVD<MatrixXd> svd(m, Eigen::ComputeFullV);
-  return svd.matrixV().col(m.cols() - 1);
-}
+using spectral::null_vector;
+using spectral::real_eigenvalue_resolution;
 
 // An orthonormal basis of the invariant subspace of M for the m eigenvalues nearest to
 // `shift`: the m smallest right singular vectors of M - shift, refined by block inverse
@@ -89,16 +86,6 @@ VectorXcd fix_phase(VectorXcd w, int dof, int neck) {
     w *= Complex(0.0, 1.0) * std::conj(w[dof + momentum]) / std::abs(w[dof + momentum]);
   }
   return w;
-}
-
-// Size below which the real eigenvalue lam of A is indistinguishable from zero: a multiple
-// of its round-off bound eps ||A|| / |w . u| (u, w its unit right and left eigenvectors).
-double real_eigenvalue_resolution(const MatrixXd& A, double lam) {
-  const MatrixXd shifted = A - lam * MatrixXd::Identity(A.rows(), A.cols());
-  const double overlap =
-      std::abs(null_vector(MatrixXd(shifted.transpose())).dot(null_vector(shifted)));
-  const double roundoff = std::numeric_limits<double>::epsilon() * A.operatorNorm();
-  return overlap > 0.0 ? 1e3 * roundoff / overlap : std::numeric_limits<double>::infinity();
 }
 
 // " x name" or " x name^count" (nothing for count 0).
