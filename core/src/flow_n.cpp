@@ -43,18 +43,61 @@ struct NDofHooks {
   void on_end(const VectorXd&) {}
 };
 
-}  // namespace
+// The N-DOF flow with `columns` tangents after the state in y = (z, vec V).
+struct NDofVariationalHooks {
+  const DynamicalSystemN& system;
+  int columns;
+  const std::vector<FlowEventN>& events;
+  std::vector<Eigen::MatrixXd>* at_events;
+  Eigen::MatrixXd* at_end;
+  std::string error;
 
-FlowOptions dop853_flow_options() {
-  FlowOptions options;
-  options.method = FlowMethod::kDop853;
-  return options;
-}
+  int dimension() const { return system.state_dimension(); }
+  bool rhs(double t, const VectorXd& y, VectorXd& f) {
+    const int d = dimension();
+    try {
+      const VectorXd z = y.head(d);
+      const VectorXd field = system.vector_field(z);
+      if (!y.allFinite() || !field.allFinite()) {
+        error = "the vector field is not finite at " + detail::describe(t, z) +
+                " (a singularity of the model, e.g. a collision)";
+        return false;
+      }
+      const Eigen::MatrixXd jacobian = system.vector_field_jacobian(z);
+      if (!jacobian.allFinite()) {
+        error = "the Jacobian is not finite at " + detail::describe(t, z);
+        return false;
+      }
+      f.resize(y.size());
+      f.head(d) = field;
+      Eigen::Map<Eigen::MatrixXd>(f.data() + d, d, columns).noalias() =
+          jacobian * Eigen::Map<const Eigen::MatrixXd>(y.data() + d, d, columns);
+    } catch (const std::exception& e) {
+      error = std::string("the model threw at ") + detail::describe(t, VectorXd(y.head(d))) + ": " +
+              e.what();
+      return false;
+    }
+    return true;
+  }
+  bool event(std::size_t i, double t, const VectorXd& y, double* g) {
+    return detail::event_value_of(events[i], t, VectorXd(y.head(dimension())), g, &error);
+  }
+  VectorXd state(const VectorXd& y) const { return y.head(dimension()); }
+  std::string describe(double t, const VectorXd& y) const {
+    return detail::describe(t, VectorXd(y.head(dimension())));
+  }
+  Eigen::MatrixXd tangents_of(const VectorXd& y) const {
+    return Eigen::Map<const Eigen::MatrixXd>(y.data() + dimension(), dimension(), columns);
+  }
+  void on_event(const VectorXd& y) { at_events->push_back(tangents_of(y)); }
+  void on_end(const VectorXd& y) { *at_end = tangents_of(y); }
+};
 
-FlowResultN integrate(const DynamicalSystemN& system, const VectorXd& z0, double t_start,
-                      double t_end, const std::vector<FlowEventN>& events,
-                      const FlowOptions& options) {
-  const char* who = "integrate (N DOF): ";
+// The checks both N-DOF flows make before integrating; the targets sorted along the flow.
+std::vector<double> checked_output_times(const DynamicalSystemN& system, const VectorXd& z0,
+                                         double t_start, double t_end,
+                                         const std::vector<FlowEventN>& events,
+                                         const FlowOptions& options, const char* who) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(who + error);
   if (options.method != FlowMethod::kDop853) {
@@ -89,8 +132,49 @@ FlowResultN integrate(const DynamicalSystemN& system, const VectorXd& z0, double
   }
   std::sort(targets.begin(), targets.end(),
             [&](double a, double b) { return direction * a < direction * b; });
+  return targets;
+}
+
+}  // namespace
+
+FlowOptions dop853_flow_options() {
+  FlowOptions options;
+  options.method = FlowMethod::kDop853;
+  return options;
+}
+
+FlowResultN integrate(const DynamicalSystemN& system, const VectorXd& z0, double t_start,
+                      double t_end, const std::vector<FlowEventN>& events,
+                      const FlowOptions& options) {
+  const std::vector<double> targets =
+      checked_output_times(system, z0, t_start, t_end, events, options, "integrate (N DOF): ");
   NDofHooks hooks{system, events, {}};
   return detail::run_dop853<FlowResultN>(hooks, z0, t_start, t_end, events, options, targets);
+}
+
+VariationalResultN integrate_variational(const DynamicalSystemN& system, const VectorXd& z0,
+                                         const Eigen::MatrixXd& tangents, double t_start,
+                                         double t_end, const std::vector<FlowEventN>& events,
+                                         const FlowOptions& options) {
+  const char* who = "integrate_variational (N DOF): ";
+  const std::vector<double> targets =
+      checked_output_times(system, z0, t_start, t_end, events, options, who);
+  const int d = system.state_dimension();
+  if (tangents.rows() != d || !tangents.allFinite()) {
+    throw std::invalid_argument(std::string(who) + "the tangents must be finite with " +
+                                format_number(d) + " rows, got " +
+                                format_number(static_cast<double>(tangents.rows())));
+  }
+  const int columns = static_cast<int>(tangents.cols());
+  VectorXd y0(d * (1 + columns));
+  y0.head(d) = z0;
+  Eigen::Map<Eigen::MatrixXd>(y0.data() + d, d, columns) = tangents;
+  VariationalResultN result;
+  NDofVariationalHooks hooks{
+      system, columns, events, &result.tangents_at_events, &result.tangents_final, {}};
+  result.flow =
+      detail::run_dop853<FlowResultN>(hooks, y0, t_start, t_end, events, options, targets);
+  return result;
 }
 
 }  // namespace escape

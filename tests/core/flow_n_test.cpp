@@ -161,5 +161,59 @@ TEST(FlowN, ReportsANonFiniteVectorField) {
   EXPECT_NE(r.message.find("collision"), std::string::npos) << r.message;
 }
 
+// The N-DOF variational equations: on the planar problem they give the 2-DOF tangents (also
+// at an event), and on the spatial one they agree with central differences of the flow.
+TEST(FlowN, VariationalTangentsAgreeWithThe2DofOnesAndWithDifferences) {
+  const ModelEntry& planar = find_model("pcr3bp");
+  const ParameterValues pv = planar.resolve({{"drag", "external"}, {"c_h", "0.01"}});
+  const auto system2 = planar.make_system(pv);
+  const auto system2n = planar.make_system_n(pv);
+  const State z0 = State(l1_of(planar, pv)) + State(-0.01, 0.002, 0.003, -0.004);
+  TangentMatrix v2(4, 2);
+  v2 << 1.0, 0.0, 0.0, 1.0, 0.5, 0.0, 0.0, -0.25;
+  const std::vector<FlowEvent> events2{
+      {"y = 0.01", [](double, const State& z) { return z[1] - 0.01; }, EventDirection::kAny, true}};
+  const std::vector<FlowEventN> eventsn{{"y = 0.01",
+                                         [](double, const VectorXd& z) { return z[1] - 0.01; },
+                                         EventDirection::kAny, true}};
+  const FlowOptions options = dop853_flow_options();
+  const VariationalResult r2 = integrate_variational(*system2, z0, v2, 0.0, 5.0, events2, options);
+  const VariationalResultN rn = integrate_variational(*system2n, VectorXd(z0), Eigen::MatrixXd(v2),
+                                                      0.0, 5.0, eventsn, options);
+  ASSERT_EQ(r2.flow.stop, FlowStop::kTerminalEvent) << r2.flow.message;
+  ASSERT_EQ(rn.flow.stop, FlowStop::kTerminalEvent) << rn.flow.message;
+  EXPECT_EQ(rn.flow.steps, r2.flow.steps);
+  EXPECT_NEAR(rn.flow.events.back().t, r2.flow.events.back().t, 1e-13);
+  ASSERT_EQ(rn.tangents_at_events.size(), 1u);
+  EXPECT_LT((rn.tangents_at_events[0] - Eigen::MatrixXd(r2.tangents_at_events[0])).norm(),
+            1e-10 * Eigen::MatrixXd(r2.tangents_at_events[0]).norm());
+  EXPECT_LT((rn.tangents_final - Eigen::MatrixXd(r2.tangents_final)).norm(),
+            1e-10 * Eigen::MatrixXd(r2.tangents_final).norm());
+
+  const ModelEntry& spatial = find_model("cr3bp");
+  const ParameterValues sv = spatial.resolve({{"drag", "internal"}, {"c_h", "0.01"}});
+  const auto system3 = spatial.make_system_n(sv);
+  VectorXd z3 = l1_of(spatial, sv);
+  z3 += VectorXd{{-0.01, 0.002, 0.004, 0.003, -0.004, 0.002}};
+  FlowOptions tight = dop853_flow_options();
+  tight.relative_tolerance = 1e-13;
+  tight.absolute_tolerance = 1e-15;
+  const Eigen::MatrixXd identity = Eigen::MatrixXd::Identity(6, 6);
+  const VariationalResultN r3 = integrate_variational(*system3, z3, identity, 0.0, 2.0, {}, tight);
+  ASSERT_EQ(r3.flow.stop, FlowStop::kReachedEnd) << r3.flow.message;
+  const double step = 1e-6;
+  for (int j = 0; j < 6; ++j) {
+    const FlowResultN plus =
+        integrate(*system3, VectorXd(z3 + step * identity.col(j)), 0.0, 2.0, {}, tight);
+    const FlowResultN minus =
+        integrate(*system3, VectorXd(z3 - step * identity.col(j)), 0.0, 2.0, {}, tight);
+    const VectorXd difference = (plus.z_final - minus.z_final) / (2.0 * step);
+    EXPECT_LT((difference - r3.tangents_final.col(j)).norm(), 1e-6 * difference.norm())
+        << "column " << j;
+  }
+  EXPECT_THROW(integrate_variational(*system3, z3, Eigen::MatrixXd::Identity(4, 4), 0.0, 1.0),
+               std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace escape

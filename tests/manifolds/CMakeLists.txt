@@ -15,6 +15,7 @@ escape_add_test(manifolds_tests
     parallel_for_test.cpp
     power_law_fit_test.cpp
     stable_manifold_boundary_test.cpp
+    stable_manifold_boundary_n_test.cpp
     stable_manifold_parameterization_test.cpp
     manifold_boundary_family_test.cpp
     lyapunov_orbit_test.cpp

@@ -9,8 +9,7 @@
 //                      EventDirection::kIncreasing, /*terminal=*/true};
 //   FlowResultN r = integrate(system_n, z0, 0.0, 10.0, {section}, dop853_flow_options());
 //
-// Only FlowMethod::kDop853 is implemented in N DOF (SUNDIALS and the variational equations
-// stay 2-DOF).
+// Only FlowMethod::kDop853 is implemented in N DOF (SUNDIALS stays 2-DOF).
 
 #include <Eigen/Core>
 #include <functional>
@@ -64,5 +63,20 @@ FlowOptions dop853_flow_options();
 FlowResultN integrate(const DynamicalSystemN& system, const Eigen::VectorXd& z0, double t_start,
                       double t_end, const std::vector<FlowEventN>& events = {},
                       const FlowOptions& options = dop853_flow_options());
+
+// Tangent vectors carried along an N-DOF trajectory, as the 2-DOF integrate_variational:
+// V(t) = Phi(t, t_start) V(t_start) from V' = (df/dz) V, with the step size control on the
+// state and the tangents together.
+struct VariationalResultN {
+  FlowResultN flow;
+  std::vector<Eigen::MatrixXd> tangents_at_events;  // one per entry of flow.events
+  Eigen::MatrixXd tangents_final;                   // at flow.t_final
+};
+
+// Throws as integrate() does, and for tangents that do not have 2N rows or are not finite.
+VariationalResultN integrate_variational(const DynamicalSystemN& system, const Eigen::VectorXd& z0,
+                                         const Eigen::MatrixXd& tangents, double t_start,
+                                         double t_end, const std::vector<FlowEventN>& events = {},
+                                         const FlowOptions& options = dop853_flow_options());
 
 }  // namespace escape

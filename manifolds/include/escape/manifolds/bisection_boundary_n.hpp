@@ -13,39 +13,11 @@
 // counterpart share u. Each ray is searched as in 2 DOF (BisectionOptions: secant or
 // bisection, tolerance in r, undecided retries, threads), on the N-DOF neck classifier.
 
-#include <Eigen/Core>
-#include <string>
-#include <vector>
-
 #include "escape/manifolds/bisection_boundary.hpp"
-#include "escape/manifolds/transit_boundary.hpp"
+#include "escape/manifolds/transit_boundary_n.hpp"
 #include "escape/manifolds/transit_problem_n.hpp"
 
 namespace escape {
-
-struct BoundaryPointN {
-  bool ok = false;
-  std::string failure;        // why the ray failed
-  Eigen::VectorXd direction;  // u on S^(n-1), in the trace's normalized coordinates
-  Eigen::VectorXd point;      // the free coordinates x (displacements from the saddle)
-  Eigen::VectorXd state;      // the full state z on the section (the last transit point)
-  double radius = 0.0;        // r of the boundary (the linear trace: 1)
-  int integrations = 0;
-  BisectionRay ray;  // bracket, undecided orbits, retries
-};
-
-struct TransitBoundaryN {
-  BoundaryStop stop = BoundaryStop::kEmpty;
-  std::string message;
-  std::vector<BoundaryPointN> points;  // one per direction, in the order of the directions
-  HyperEllipsoid reference;            // the linear trace's ellipsoid
-  BisectionSummary summary;
-  double neck_half_width = 0.0;
-  double time_limit = 0.0;
-
-  // The linear trace's point of direction u: c + E u.
-  Eigen::VectorXd linear_point(const Eigen::VectorXd& direction) const;
-};
 
 // Throws std::invalid_argument for invalid options (options.center is 2-DOF only and must be
 // unset), an empty linear trace, a neck that does not contain the section, or a centre that

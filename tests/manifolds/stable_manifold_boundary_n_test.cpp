@@ -1,0 +1,221 @@
+#include "escape/manifolds/stable_manifold_boundary_n.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+#include <string>
+
+#include "escape/core/format.hpp"
+#include "escape/core/model_registry.hpp"
+#include "escape/manifolds/bisection_boundary_n.hpp"
+#include "escape/manifolds/boundary_comparison_n.hpp"
+
+namespace escape {
+namespace {
+
+struct Case {
+  const char* name;
+  const char* model;
+  const char* equilibrium;
+  std::map<std::string, std::string> settings;
+  double energy;
+  double displacement;
+};
+
+TransitProblemN problem_of(const Case& k) {
+  const ModelEntry& entry = find_model(k.model);
+  return make_transit_problem_n(entry, entry.resolve(k.settings), k.equilibrium, 0, k.displacement,
+                                k.energy);
+}
+
+class ManifoldNAgreesWithBisection : public ::testing::TestWithParam<Case> {};
+
+// The stable manifold and the bisection answer the same question on the same rays: their
+// radii agree to 1e-6 relative on every damped N-DOF case.
+TEST_P(ManifoldNAgreesWithBisection, OnEveryRay) {
+  const Case& k = GetParam();
+  const TransitProblemN problem = problem_of(k);
+  ASSERT_TRUE(problem.reaches_section()) << problem.linear_trace().reason;
+  constexpr int kRays = 24;
+  BisectionOptions bo;
+  bo.rays = kRays;
+  bo.tolerance = 1e-10;
+  const TransitBoundaryN bisection = bisection_boundary(problem, bo);
+  ASSERT_EQ(bisection.stop, BoundaryStop::kComplete) << bisection.message;
+  ManifoldBoundaryNOptions mo;
+  mo.rays = kRays;
+  mo.chunks = 4;
+  const TransitBoundaryN manifold = stable_manifold_boundary(problem, mo);
+  ASSERT_EQ(manifold.method, BoundaryMethod::kManifold);
+  ASSERT_TRUE(manifold.manifold);
+  EXPECT_EQ(manifold.stop, BoundaryStop::kComplete) << manifold.message;
+  double worst = 0.0;
+  for (int i = 0; i < kRays; ++i) {
+    const BoundaryPointN& m = manifold.points[static_cast<std::size_t>(i)];
+    const BoundaryPointN& b = bisection.points[static_cast<std::size_t>(i)];
+    ASSERT_TRUE(m.ok) << "ray " << i << ": " << m.failure;
+    EXPECT_LT((m.direction - b.direction).norm(), 1e-15);
+    worst = std::max(worst, std::abs(m.radius - b.radius) / b.radius);
+    EXPECT_NEAR(m.radius, b.radius, 1e-6 * b.radius) << "ray " << i;
+    EXPECT_NEAR(m.state[0], problem.saddle().state()[0] + k.displacement, 1e-12);
+    // On the section, at the energy, and on the ray.
+    EXPECT_NEAR(problem.energy_section().energy_of(m.state), k.energy, 1.01e-10 * k.energy);
+    const Eigen::VectorXd off_ray =
+        m.point - (manifold.reference.center + manifold.reference.axes *
+                                                   manifold.reference.semi_axes.asDiagonal() *
+                                                   (m.radius * m.direction));
+    EXPECT_LT(off_ray.norm(), 1e-9 * manifold.reference.semi_axes[0]) << "ray " << i;
+    const ManifoldRayN& d = manifold.manifold->rays[static_cast<std::size_t>(i)];
+    EXPECT_LE(std::abs(d.energy_residual), 1e-10);
+    EXPECT_LE(d.ray_residual, 1e-10);
+    EXPECT_TRUE(d.refined);
+    EXPECT_GE(d.shots, 1);
+  }
+  const ManifoldBoundarySummaryN& s = manifold.manifold->summary;
+  EXPECT_EQ(s.rays_ok, kRays);
+  EXPECT_EQ(s.refined_rays, kRays);
+  EXPECT_GE(s.shots, kRays);
+  EXPECT_GT(s.refinement_integrations, s.shots);
+  EXPECT_GT(s.min_flight_time, 0.0);
+  EXPECT_EQ(manifold.summary.rays_ok, kRays);
+  EXPECT_EQ(manifold.summary.integrations, s.shots + s.refinement_integrations);
+  // Where the boundary leaves the linear trace, the two methods see the same nonlinearity.
+  EXPECT_NEAR(compare_with_linear(manifold).max_relative_error,
+              compare_with_linear(bisection).max_relative_error, 1e-6);
+  RecordProperty("worst_relative_difference", format_number(worst));
+  RecordProperty("shots_per_direction", std::to_string(static_cast<double>(s.shots) / kRays));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    DampedSaddles, ManifoldNAgreesWithBisection,
+    ::testing::Values(Case{"rotating_saddle_quadratic_internal",
+                           "rotating_saddle",
+                           "saddle",
+                           {{"a", "0"}, {"c", "0.1"}},
+                           0.01,
+                           -0.2},
+                      Case{"rotating_saddle_quadratic_external",
+                           "rotating_saddle",
+                           "saddle",
+                           {{"a", "0"}, {"c", "0.1"}, {"damping", "external"}},
+                           0.01,
+                           -0.2},
+                      Case{"rotating_saddle_quartic_internal",
+                           "rotating_saddle",
+                           "saddle",
+                           {{"a", "1"}, {"c", "0.1"}},
+                           0.01,
+                           -0.2},
+                      Case{"rotating_saddle_quartic_higher_energy",
+                           "rotating_saddle",
+                           "saddle",
+                           {{"a", "1"}, {"c", "0.1"}},
+                           0.05,
+                           -0.2},
+                      Case{"rotating_saddle_quartic_external",
+                           "rotating_saddle",
+                           "saddle",
+                           {{"a", "1"}, {"c", "0.3"}, {"damping", "external"}},
+                           0.02,
+                           -0.1},
+                      Case{"cr3bp_sun_jupiter_internal",
+                           "cr3bp",
+                           "L1",
+                           {{"preset", "sun-jupiter"}, {"drag", "internal"}, {"c_h", "1e-3"}},
+                           1e-4,
+                           -0.01},
+                      Case{"cr3bp_sun_jupiter_external",
+                           "cr3bp",
+                           "L1",
+                           {{"preset", "sun-jupiter"}, {"drag", "external"}, {"c_h", "1e-3"}},
+                           1e-4,
+                           -0.005},
+                      Case{"cr3bp_earth_moon_internal",
+                           "cr3bp",
+                           "L1",
+                           {{"drag", "internal"}, {"c_h", "0.01"}},
+                           1e-4,
+                           -0.01}),
+    [](const ::testing::TestParamInfo<Case>& param_info) {
+      return std::string(param_info.param.name);
+    });
+
+// The exactly quadratic model: W^s is E^s, so the boundary is the linear ellipsoid's trace.
+TEST(ManifoldN, EqualsTheLinearTraceOnAQuadraticModel) {
+  const TransitProblemN problem = problem_of(
+      {"quadratic", "rotating_saddle", "saddle", {{"a", "0"}, {"c", "0.1"}}, 0.01, -0.2});
+  ManifoldBoundaryNOptions options;
+  options.rays = 32;
+  const TransitBoundaryN b = stable_manifold_boundary(problem, options);
+  ASSERT_EQ(b.stop, BoundaryStop::kComplete) << b.message;
+  for (const BoundaryPointN& p : b.points) {
+    EXPECT_NEAR(p.radius, 1.0, 1e-9);
+    EXPECT_NEAR(problem.linear_trace().ellipsoid.level(p.point), 1.0, 2e-9);
+  }
+  const BoundaryComparisonN c = compare_with_linear(b);
+  EXPECT_LT(c.max_relative_error, 1e-9);
+  EXPECT_NEAR(c.volume_ratio, 1.0, 1e-8);
+}
+
+// The pieces of the directions' tour do not depend on the threads: the points are the same
+// bit for bit on one thread and on two.
+TEST(ManifoldN, OneAndTwoThreadsGiveTheSamePoints) {
+  const TransitProblemN problem =
+      problem_of({"cr3bp",
+                  "cr3bp",
+                  "L1",
+                  {{"preset", "sun-jupiter"}, {"drag", "internal"}, {"c_h", "1e-3"}},
+                  1e-4,
+                  -0.01});
+  ManifoldBoundaryNOptions options;
+  options.rays = 16;
+  options.chunks = 4;
+  options.threads = 1;
+  const TransitBoundaryN one = stable_manifold_boundary(problem, options);
+  options.threads = 2;
+  const TransitBoundaryN two = stable_manifold_boundary(problem, options);
+  ASSERT_EQ(one.stop, BoundaryStop::kComplete) << one.message;
+  ASSERT_EQ(two.stop, BoundaryStop::kComplete) << two.message;
+  EXPECT_EQ(one.manifold->summary.threads, 1);
+  EXPECT_EQ(two.manifold->summary.threads, 2);
+  for (std::size_t k = 0; k < one.points.size(); ++k) {
+    EXPECT_EQ(one.points[k].radius, two.points[k].radius);
+    EXPECT_EQ(one.points[k].state, two.points[k].state);
+    EXPECT_EQ(one.manifold->rays[k].neighbour, two.manifold->rays[k].neighbour);
+  }
+  EXPECT_EQ(one.manifold->summary.shots, two.manifold->summary.shots);
+}
+
+TEST(ManifoldN, RefusesAConservativeSaddleAndBadOptions) {
+  const TransitProblemN conservative =
+      problem_of({"conservative", "rotating_saddle", "saddle", {{"a", "1"}}, 0.01, -0.2});
+  try {
+    stable_manifold_boundary(conservative);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("needs a damped saddle"), std::string::npos) << e.what();
+  }
+  const TransitProblemN damped =
+      problem_of({"damped", "rotating_saddle", "saddle", {{"a", "1"}, {"c", "0.1"}}, 0.01, -0.2});
+  auto rejects = [&](auto change, const char* text) {
+    ManifoldBoundaryNOptions options;
+    change(options);
+    try {
+      stable_manifold_boundary(damped, options);
+      ADD_FAILURE() << "no exception for " << text;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+    }
+  };
+  rejects([](ManifoldBoundaryNOptions& o) { o.rays = 0; }, "rays must be >= 1, got 0");
+  rejects([](ManifoldBoundaryNOptions& o) { o.tolerance = 0.0; }, "tolerance must be in");
+  rejects([](ManifoldBoundaryNOptions& o) { o.chunks = 0; }, "chunks must be >= 1");
+  rejects([](ManifoldBoundaryNOptions& o) { o.forward_time = -1.0; }, "forward_time");
+  rejects([](ManifoldBoundaryNOptions& o) { o.flow.method = FlowMethod::kVerner6; }, "dop853");
+}
+
+}  // namespace
+}  // namespace escape
