@@ -24,4 +24,8 @@ Eigen::MatrixXd DynamicalSystemN::vector_field_jacobian(const Eigen::VectorXd& z
   return symplectic_matrix(degrees_of_freedom()) * hamiltonian_hessian(z) + force_jacobian(z);
 }
 
+FieldAndJacobianN DynamicalSystemN::vector_field_with_jacobian(const Eigen::VectorXd& z) const {
+  return {vector_field(z), vector_field_jacobian(z)};
+}
+
 }  // namespace escape

@@ -57,13 +57,14 @@ struct NDofVariationalHooks {
     const int d = dimension();
     try {
       const VectorXd z = y.head(d);
-      const VectorXd field = system.vector_field(z);
+      const FieldAndJacobianN fj = system.vector_field_with_jacobian(z);
+      const VectorXd& field = fj.f;
+      const Eigen::MatrixXd& jacobian = fj.jacobian;
       if (!y.allFinite() || !field.allFinite()) {
         error = "the vector field is not finite at " + detail::describe(t, z) +
                 " (a singularity of the model, e.g. a collision)";
         return false;
       }
-      const Eigen::MatrixXd jacobian = system.vector_field_jacobian(z);
       if (!jacobian.allFinite()) {
         error = "the Jacobian is not finite at " + detail::describe(t, z);
         return false;

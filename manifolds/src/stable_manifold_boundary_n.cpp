@@ -53,6 +53,7 @@ struct RefineSeed {
   Unknowns at;
   double du = 0.0;
   VectorXd gradient;
+  double correction = 0.0;  // the last flown Newton correction, relative to |sigma - z*|
 };
 
 struct Shot {
@@ -272,8 +273,8 @@ class ShooterN {
       // The prediction's second-order error (~ du distance^2, contracted again by the
       // backward flight) is far below the tolerance: no flight at all.
       tangents += unstable_ * (*seed)->gradient.transpose();
-      shot->refinement = 0.0;
-      *seed = RefineSeed{x, total, (*seed)->gradient};
+      shot->refinement = (*seed)->correction;
+      *seed = RefineSeed{x, total, (*seed)->gradient, (*seed)->correction};
       return true;
     }
     for (int stage = first; stage <= refine_stages_; ++stage) {
@@ -310,7 +311,7 @@ class ShooterN {
         }
         tangents += unstable_ * g;
         shot->refinement = std::abs(du) / (sigma - eq_).norm();
-        *seed = RefineSeed{x, total, g.transpose()};
+        *seed = RefineSeed{x, total, g.transpose(), shot->refinement};
       }
     }
     return true;

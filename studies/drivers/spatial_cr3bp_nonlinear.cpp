@@ -1,11 +1,14 @@
 // Study: the nonlinear transit boundary of the spatial Sun-Jupiter CR3BP at L1 on a section,
-// by bisection over S^3, against the linear trace (the transition ellipsoid's).
+// by bisection over S^3 and as the stable manifold of the damped saddle, against the linear
+// trace (the transition ellipsoid's).
 //
 // Problem. Spatial CR3BP (cr3bp, preset sun-jupiter) at L1 with internal drag c_h, energy h
 // above the saddle (full energy), section {dx = d} with d < 0 (the Sun's side). On the
 // section the linear trace is a 3-ellipsoid in the free coordinates (dy, dz, dpy, dpz); the
 // nonlinear boundary is found on rays x = c + r E u from its centre c (E = axes
 // diag(semi_axes), r = 1 on the linear trace; bisection_boundary_n.hpp). Shown:
+//   - at h = args["h"], d = args["dx"]: the boundary also as the stable manifold on the same
+//     rays (stable_manifold_boundary_n.hpp), its radii against the bisection's;
 //   - at h = args["h"], d = args["dx"]: slices of both boundaries in the planes (dy, dpy) and
 //     (dz, dpz) through c. The rays' directions u are the library's quasi-uniform set on S^3
 //     (BisectionOptions takes no directions of its own), so a slice draws the rays whose image
@@ -20,12 +23,14 @@
 // Output (directory = first argument, default out/spatial_cr3bp_nonlinear):
 //   points.csv   ray, ok, radius, the direction's off-plane fractions for (dy, dpy) and
 //                (dz, dpz), the nonlinear point (dy, dz, dpy, dpz) and the linear one
-//                (ldy, ldz, ldpy, ldpz): every ray at the figure's energy
+//                (ldy, ldz, ldpy, ldpz), the stable manifold's radius_manifold and point
+//                (mdy, mdz, mdpy, mdpz): every ray at the figure's energy
 //   slices.csv   plane (0: (dy, dpy), 1: (dz, dpz)), u, v: the linear slices' outlines
 //   sweep.csv    h, dx, rays, rays_ok, volume_ratio, max_relative_error, rms_relative_error,
 //                max_radial_error, hausdorff, integrations, cpu_seconds
 //   meta.json    parameters, the figure's boundary (comparison, summary, band counts), the
-//                sweep's fits, timing
+//                stable manifold's (difference from the bisection, cost), the sweep's fits,
+//                timing
 //
 // Usage: study_spatial_cr3bp_nonlinear [OUTPUT_DIR] [NAME=VALUE ...]
 
@@ -44,6 +49,7 @@
 #include "escape/manifolds/bisection_boundary_n.hpp"
 #include "escape/manifolds/boundary_comparison_n.hpp"
 #include "escape/manifolds/power_law_fit.hpp"
+#include "escape/manifolds/stable_manifold_boundary_n.hpp"
 #include "escape/manifolds/transit_problem_n.hpp"
 #include "linear_ball.hpp"
 
@@ -134,10 +140,30 @@ void run(const StudyArgs& args) {
     throw std::runtime_error("the boundary at h = " + format_number(h) + ": " + boundary.message);
   }
   const BoundaryComparisonN comparison = compare_with_linear(boundary);
+  // The same boundary as the damped saddle's stable manifold, on the same rays: the two
+  // methods answer one question, so their radii must agree.
+  ManifoldBoundaryNOptions manifold_options;
+  manifold_options.rays = rays;
+  manifold_options.threads = static_cast<int>(args["threads"]);
+  const double manifold_cpu0 = process_cpu_seconds();
+  const TransitBoundaryN manifold = stable_manifold_boundary(problem, manifold_options);
+  const double manifold_cpu = process_cpu_seconds() - manifold_cpu0;
+  if (manifold.stop != BoundaryStop::kComplete) {
+    throw std::runtime_error("the stable manifold at h = " + format_number(h) + ": " +
+                             manifold.message);
+  }
+  double max_difference = 0.0, sum_squares = 0.0;
+  for (std::size_t k = 0; k < boundary.points.size(); ++k) {
+    const double difference =
+        std::abs(manifold.points[k].radius - boundary.points[k].radius) / boundary.points[k].radius;
+    max_difference = std::max(max_difference, difference);
+    sum_squares += difference * difference;
+  }
   const HyperEllipsoid& e = boundary.reference;
   const MatrixXd map = e.axes * e.semi_axes.asDiagonal();
   auto points_csv = out.csv("points.csv", {"ray", "ok", "radius", "off_plane_0", "off_plane_1",
-                                           "dy", "dz", "dpy", "dpz", "ldy", "ldz", "ldpy", "ldpz"});
+                                           "dy", "dz", "dpy", "dpz", "ldy", "ldz", "ldpy", "ldpz",
+                                           "radius_manifold", "mdy", "mdz", "mdpy", "mdpz"});
   std::array<int, 2> in_band{0, 0};
   std::array<double, 2> band_max_error{0.0, 0.0};
   for (std::size_t k = 0; k < boundary.points.size(); ++k) {
@@ -152,8 +178,10 @@ void run(const StudyArgs& args) {
       }
     }
     const VectorXd x = p.ok ? p.point : VectorXd::Constant(4, NAN);
+    const BoundaryPointN& m = manifold.points[k];
     points_csv.row({static_cast<double>(k), p.ok ? 1.0 : 0.0, p.ok ? p.radius : NAN, off[0], off[1],
-                    x[0], x[1], x[2], x[3], linear[0], linear[1], linear[2], linear[3]});
+                    x[0], x[1], x[2], x[3], linear[0], linear[1], linear[2], linear[3], m.radius,
+                    m.point[0], m.point[1], m.point[2], m.point[3]});
   }
   // The linear slices through c: {c + y : y_J = 0, y_I^T S_II y_I <= 1}.
   auto slices_csv = out.csv("slices.csv", {"plane", "u", "v"});
@@ -243,6 +271,19 @@ void run(const StudyArgs& args) {
   meta["boundary"]["rays_failed"] = boundary.summary.rays_failed;
   meta["boundary"]["integrations"] = boundary.summary.integrations;
   meta["boundary"]["summary"] = boundary.summary.BriefReport();
+  const ManifoldBoundarySummaryN& ms = manifold.manifold->summary;
+  meta["manifold"] = {
+      {"rays", ms.rays},
+      {"rays_failed", ms.rays - ms.rays_ok},
+      {"tolerance", ms.tolerance},
+      {"max_relative_difference", max_difference},
+      {"rms_relative_difference", std::sqrt(sum_squares / static_cast<double>(rays))},
+      {"volume_ratio", compare_with_linear(manifold).volume_ratio},
+      {"shots_per_ray", static_cast<double>(ms.shots) / rays},
+      {"forward_flights_per_ray", static_cast<double>(ms.refinement_integrations) / rays},
+      {"cpu_seconds", manifold_cpu},
+      {"wall_seconds", ms.wall_seconds},
+      {"summary", ms.BriefReport()}};
   meta["slices"] = slices;
   meta["sweep"] = sweep;
   meta["fits"] = {{"max_relative_error", fit_json(error_fit)},
@@ -250,7 +291,8 @@ void run(const StudyArgs& args) {
   meta["cpu_seconds"] = cpu;
   std::cout << "h = " << format_number(h) << ": volume ratio "
             << format_number(comparison.volume_ratio) << ", max relative error "
-            << format_number(comparison.max_relative_error) << "; orders: error "
+            << format_number(comparison.max_relative_error) << "; stable manifold within "
+            << format_number(max_difference) << " of the bisection; orders: error "
             << format_number(error_fit.order) << ", volume " << format_number(volume_fit.order)
             << "; CPU " << format_number(cpu) << " s\n";
   out.write_meta();

@@ -5,8 +5,9 @@ drag) on the section x = x_L1 + dx, by bisection over S^3, against the linear tr
 Left and middle: slices in (dy, dpy) and (dz, dpz) through the trace's centre. The rays'
 directions are the library's quasi-uniform set on S^3; drawn are the rays whose image E u lies
 in a band around the plane (its off-plane part at most `band` of |E u|): the nonlinear
-boundary points (filled, coloured by r - 1), the linear trace's points of the same rays
-(hollow) and the linear trace's slice through the centre (black). Right: the max relative
+boundary points (filled, coloured by r - 1), the stable manifold's points of the same rays
+(crosses), the linear trace's points of the same rays (hollow) and the linear trace's slice
+through the centre (black). Right: the max relative
 radial error |r - 1| and |V_nonlinear / V_linear - 1| against h (the section offset scaled
 like sqrt(h)), with the fitted power laws.
 
@@ -60,6 +61,8 @@ def main(argv=None):
         sc = ax.scatter(SCALE * points[u][m], SCALE * points[v][m], c=err[m], s=10,
                         cmap="coolwarm", vmin=-lim, vmax=lim, lw=0, zorder=3,
                         label="nonlinear boundary (bisection)")
+        ax.scatter(SCALE * points["m" + u][m], SCALE * points["m" + v][m], marker="x", s=7,
+                   color="black", lw=0.4, zorder=4, label="stable manifold, same rays")
         c = meta["trace"]["center"]
         ax.plot(SCALE * c[info["u"]], SCALE * c[info["v"]], marker="+", color="black", ms=7)
         ax.set_xlabel(LABELS[u] + r" [$10^{-3}$]")
@@ -69,7 +72,7 @@ def main(argv=None):
         ax.set_aspect("equal", adjustable="datalim")
         ax.tick_params(labelsize=8)
         if q == 0:
-            fig.legend(*ax.get_legend_handles_labels(), loc="lower left", ncol=3, fontsize=8,
+            fig.legend(*ax.get_legend_handles_labels(), loc="lower left", ncol=4, fontsize=8,
                        frameon=False, bbox_to_anchor=(0.04, 0.0))
     cb = fig.colorbar(sc, ax=axes[:2], shrink=0.8, pad=0.02, aspect=30)
     cb.set_label(r"$r - 1$ (nonlinear radius / linear, along the ray)", fontsize=8)

@@ -25,9 +25,9 @@ target_compile_definitions(
   PRIVATE ESCAPE_AUTO_TABLE="${CMAKE_CURRENT_SOURCE_DIR}/data/auto07p_sj_l1_lyapunov.csv")
 escape_set_warnings(lyapunov_benchmark)
 
-# The N-DOF bisection boundary over S^3 (spatial CR3BP, 1024 directions), points per second on
-# one thread and on all (docs/nonlinear.md "N degrees of freedom"):
-#   build/release/tests/benchmarks/bisection_n_benchmark --benchmark_counters_tabular=true
-add_executable(bisection_n_benchmark bisection_n_benchmark.cpp)
-target_link_libraries(bisection_n_benchmark PRIVATE escape::manifolds benchmark::benchmark)
-escape_set_warnings(bisection_n_benchmark)
+# The N-DOF boundaries over S^3 (spatial CR3BP, 1024 directions), bisection and stable manifold,
+# points per second on one thread and on all (docs/nonlinear.md "N degrees of freedom"):
+#   build/release/tests/benchmarks/boundary_n_benchmark --benchmark_counters_tabular=true
+add_executable(boundary_n_benchmark boundary_n_benchmark.cpp)
+target_link_libraries(boundary_n_benchmark PRIVATE escape::manifolds benchmark::benchmark)
+escape_set_warnings(boundary_n_benchmark)

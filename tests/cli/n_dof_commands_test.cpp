@@ -18,6 +18,7 @@
 #include "escape/core/saddle.hpp"
 #include "escape/manifolds/bisection_boundary_n.hpp"
 #include "escape/manifolds/boundary_comparison_n.hpp"
+#include "escape/manifolds/stable_manifold_boundary_n.hpp"
 #include "escape/manifolds/transit_problem_n.hpp"
 #include "run_escape.hpp"
 
@@ -272,17 +273,70 @@ TEST(cliBoundaryN, LinearMethodAndCsv) {
   EXPECT_EQ(std::count(rows[1].begin(), rows[1].end(), ','), 3);
 }
 
+// The stable manifold over S^3: the library's points, the bisection's radii to 1e-6 relative,
+// the manifold's own summary, and no neck (it classifies no orbits).
+TEST(cliBoundaryN, ManifoldOverTheSphereOfDirections) {
+  const std::vector<std::string> args =
+      with({"boundary"}, kSunJupiterInternal,
+           {"--energy", "1e-4", "--section", "dx=-0.01", "--method", "manifold", "--rays", "12"});
+  const Json j = run_json(args);
+  EXPECT_EQ(j["method"], "manifold");
+  EXPECT_EQ(j["summary"]["rays_ok"], 12);
+  EXPECT_EQ(j["summary"]["stop"], "complete");
+  EXPECT_EQ(j["summary"]["tolerance"], 1e-10);
+  EXPECT_FALSE(j.contains("neck"));
+  const Json& m = j["manifold"];
+  EXPECT_GE(m["shots"].get<int>(), 12);
+  EXPECT_EQ(m["refinement"]["refined_rays"], 12);
+  EXPECT_GT(m["refinement"]["forward_flights"].get<int>(), m["shots"].get<int>());
+  EXPECT_GT(m["forward_time"].get<double>(), 0.0);
+  EXPECT_EQ(j["summary"]["integrations"].get<long>(),
+            m["shots"].get<long>() + m["refinement"]["forward_flights"].get<long>());
+
+  const ModelEntry& entry = find_model("cr3bp");
+  const ParameterValues values =
+      entry.resolve({{"preset", "sun-jupiter"}, {"drag", "internal"}, {"c_h", "1e-3"}});
+  const TransitProblemN problem = make_transit_problem_n(entry, values, "L1", 0, -0.01, 1e-4);
+  ManifoldBoundaryNOptions options;
+  options.rays = 12;
+  const TransitBoundaryN library = stable_manifold_boundary(problem, options);
+  BisectionOptions bo;
+  bo.rays = 12;
+  const TransitBoundaryN bisection = bisection_boundary(problem, bo);
+  ASSERT_EQ(j["points"].size(), 12u);
+  for (std::size_t k = 0; k < 12; ++k) {
+    const Json& p = j["points"][k];
+    EXPECT_NEAR(p["radius"].get<double>(), library.points[k].radius, 1e-14);
+    EXPECT_LT((vector_of(p["state"]) - library.points[k].state).norm(), 1e-14);
+    EXPECT_NEAR(p["radius"].get<double>(), bisection.points[k].radius,
+                1e-6 * bisection.points[k].radius);
+  }
+  EXPECT_NEAR(j["comparison"]["max_relative_error"].get<double>(),
+              compare_with_linear(library).max_relative_error, 1e-14);
+}
+
 TEST(cliBoundaryN, RefusesTheTwoDofMethodsByName) {
   const std::vector<std::string> base =
       with({"boundary"}, kSunJupiterInternal, {"--energy", "1e-4", "--section", "dx=-0.01"});
-  for (const char* method : {"manifold", "ellipsoid"}) {
-    const ProcessResult r = run_escape(with(base, {"--method", method}));
-    EXPECT_EQ(r.exit_code, 1) << method;
-    EXPECT_NE(r.err.find(std::string("--method ") + method +
-                         " is implemented for 2 degrees of freedom so far; model 'cr3bp' has 3"),
-              std::string::npos)
-        << r.err;
-  }
+  const ProcessResult r = run_escape(with(base, {"--method", "ellipsoid"}));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("--method ellipsoid is implemented for 2 degrees of freedom so far; model "
+                       "'cr3bp' has 3"),
+            std::string::npos)
+      << r.err;
+  const ProcessResult chart =
+      run_escape(with(base, {"--method", "manifold", "--start-surface", "parameterization"}));
+  EXPECT_EQ(chart.exit_code, 1);
+  EXPECT_NE(chart.err.find("--start-surface parameterization is implemented for 2 degrees of "
+                           "freedom only"),
+            std::string::npos)
+      << chart.err;
+  // Without damping the saddle's stable manifold bounds no transit region.
+  const ProcessResult conservative =
+      run_escape({"boundary", "--model", "cr3bp", "--equilibrium", "L1", "--energy", "1e-4",
+                  "--section", "dx=-0.01", "--method", "manifold", "--rays", "8"});
+  EXPECT_EQ(conservative.exit_code, 1);
+  EXPECT_NE(conservative.err.find("needs a damped saddle"), std::string::npos) << conservative.err;
   const ProcessResult worst = run_escape(with(base, {"--method", "bisection", "--no-worst-case"}));
   EXPECT_EQ(worst.exit_code, 1);
   EXPECT_NE(worst.err.find("--no-worst-case applies to 2-DOF models only"), std::string::npos)

@@ -121,11 +121,40 @@ TEST(ModelConformance, TwoDofModelsAgreeBitForBitThroughBothLayers) {
         EXPECT_EQ(VectorXd(fixed->generalized_force(z)), dynamic->generalized_force(zn));
         EXPECT_EQ(MatrixXd(fixed->force_jacobian(z)), dynamic->force_jacobian(zn));
         EXPECT_EQ(VectorXd(fixed->vector_field(z)), dynamic->vector_field(zn));
+        const FieldAndJacobian fj = fixed->vector_field_with_jacobian(z);
+        const FieldAndJacobianN fjn = dynamic->vector_field_with_jacobian(zn);
+        EXPECT_EQ(VectorXd(fj.f), fjn.f);
+        EXPECT_EQ(MatrixXd(fj.jacobian), fjn.jacobian);
         ++checked;
       }
     }
   }
   EXPECT_GE(checked, 15);
+}
+
+// The one-pass field and Jacobian (second-order Jet) of the N-DOF layer agree with the
+// separate dual-number evaluations, with and without damping.
+TEST(ModelConformance, TheNDofFieldAndJacobianAgreeWithTheSeparateEvaluations) {
+  const std::vector<std::pair<std::string, std::map<std::string, std::string>>> cases = {
+      {"cr3bp", {}},
+      {"cr3bp", {{"drag", "internal"}, {"c_h", "0.01"}}},
+      {"cr3bp", {{"drag", "external"}, {"c_h", "0.01"}}},
+      {"rotating_saddle", {{"c", "0.1"}}},
+      {"rotating_saddle", {{"c", "0.1"}, {"damping", "external"}}},
+      {"pcr3bp", {{"drag", "external"}, {"c_h", "0.01"}}}};
+  for (const auto& [name, overrides] : cases) {
+    const ModelEntry& entry = find_model(name);
+    const ParameterValues values = entry.resolve(overrides);
+    const auto system = entry.make_system_n(values);
+    const NamedEquilibrium e = entry.equilibria(values).front();
+    VectorXd z = e.guess;
+    for (Eigen::Index i = 0; i < z.size(); ++i) z[i] += 0.01 * static_cast<double>(i + 1);
+    const FieldAndJacobianN fj = system->vector_field_with_jacobian(z);
+    const VectorXd f = system->vector_field(z);
+    const MatrixXd jacobian = system->vector_field_jacobian(z);
+    EXPECT_LT((fj.f - f).norm(), 1e-14 * f.norm()) << name;
+    EXPECT_LT((fj.jacobian - jacobian).norm(), 1e-13 * jacobian.norm()) << name;
+  }
 }
 
 TEST(ModelConformance, TheNDofLayerRefusesStatesOfAnotherSize) {

@@ -31,6 +31,7 @@
 #include "escape/manifolds/neck_classifier.hpp"
 #include "escape/manifolds/nonlinear_transition_ellipsoid.hpp"
 #include "escape/manifolds/stable_manifold_boundary.hpp"
+#include "escape/manifolds/stable_manifold_boundary_n.hpp"
 #include "escape/manifolds/transit_boundary.hpp"
 #include "escape/manifolds/transit_problem.hpp"
 #include "escape/manifolds/transit_problem_n.hpp"
@@ -80,7 +81,7 @@ po::options_description boundary_options(BoundaryArguments& arguments) {
   add("rays", po::value(&arguments.rays)->value_name("N"),
       "number of rays (bisection, manifold), meridians (ellipsoid) or trace points (linear), "
       "N >= 3; for models of N != 2 degrees of freedom the number of directions of the rays "
-      "on the sphere S^(2N-3) (bisection) or of trace points (linear) (default: 128)");
+      "on the sphere S^(2N-3) (bisection, manifold) or of trace points (linear) (default: 128)");
   add("points", po::value<int>()->value_name("N"), "the same as --rays");
   add("tol", po::value(&arguments.tolerance)->value_name("TOL"),
       "bisection: tolerance along each ray, relative to the linear trace's size (the distance "
@@ -494,17 +495,25 @@ int write_boundary(const CommandContext& context, const TransitionSetup& setup,
   return kExitSuccess;
 }
 
-// --- N degrees of freedom: bisection over the sphere S^(2N-3) of directions, or the linear
-// trace at the same directions (manifolds/bisection_boundary_n.hpp).
+// --- N degrees of freedom: bisection or the stable manifold over the sphere S^(2N-3) of
+// directions, or the linear trace at the same directions (manifolds/bisection_boundary_n.hpp,
+// manifolds/stable_manifold_boundary_n.hpp).
 
 // The methods of the N-DOF layer; the others are refused by name.
 void require_n_dof_method(BoundaryMethod method, const ModelEntry& entry,
-                          const po::variables_map& vm) {
-  if (method != BoundaryMethod::kBisection && method != BoundaryMethod::kLinear) {
+                          const po::variables_map& vm, const BoundaryArguments& arguments) {
+  if (method == BoundaryMethod::kEllipsoid) {
     throw std::invalid_argument("--method " + to_string(method) +
                                 " is implemented for 2 degrees of freedom so far; model '" +
                                 entry.name + "' has " + format_number(entry.degrees_of_freedom) +
-                                " (use --method bisection or linear)");
+                                " (use --method bisection, manifold or linear)");
+  }
+  if (method == BoundaryMethod::kManifold && arguments.start_surface != "flights") {
+    throw std::invalid_argument("--start-surface " + arguments.start_surface +
+                                " is implemented for 2 degrees of freedom only; model '" +
+                                entry.name + "' has " + format_number(entry.degrees_of_freedom) +
+                                " (the N-DOF manifold method flies from the refined start "
+                                "surface: --start-surface flights)");
   }
   if (vm.count("no-worst-case") != 0 && !vm["no-worst-case"].defaulted()) {
     throw std::invalid_argument(
@@ -566,9 +575,27 @@ TransitBoundaryN compute_n(const CommandContext& context, const TransitProblemN&
   if (method == BoundaryMethod::kLinear) return linear_boundary_n(problem, arguments.rays);
   if (!problem.reaches_section()) {
     throw std::invalid_argument(
-        "bisection needs a transit start point, but the linear trace is empty (" +
+        to_string(method) + " needs the linear trace to start from, but it is empty (" +
         problem.linear_trace().reason +
         "); `escape boundary --method linear` reports the empty trace as a result");
+  }
+  if (problem.linear_trace().toward_saddle_fraction < 1.0) {
+    context.err << "escape: warning: the section is not transverse on the whole linear trace ("
+                << format_number(problem.linear_trace().toward_saddle_fraction)
+                << " of its points move towards the saddle): where the branch towards the saddle "
+                   "ends, the boundary follows its edge, not the trace\n";
+  }
+  ProgressReporter progress(context.err, progress_mode(context, arguments.quiet), "boundary rays");
+  if (method == BoundaryMethod::kManifold) {
+    ManifoldBoundaryNOptions options;
+    options.rays = arguments.rays;
+    options.tolerance = arguments.tolerance;
+    options.threads = arguments.threads;
+    options.time_limit = arguments.time_limit.value_or(0.0);  // 0: the library's default
+    options.progress = progress.callback();
+    TransitBoundaryN b = stable_manifold_boundary(problem, options);
+    progress.finish();
+    return b;
   }
   BisectionOptions options;
   options.rays = arguments.rays;
@@ -583,13 +610,6 @@ TransitBoundaryN compute_n(const CommandContext& context, const TransitProblemN&
         "the section lies on the saddle's dividing surface xi = 0; give --neck-width");
   }
   warn_if_section_crosses_neck(context, xi);
-  if (problem.linear_trace().toward_saddle_fraction < 1.0) {
-    context.err << "escape: warning: the section is not transverse on the whole linear trace ("
-                << format_number(problem.linear_trace().toward_saddle_fraction)
-                << " of its points move towards the saddle): where the branch towards the saddle "
-                   "ends, the boundary follows its edge, not the trace\n";
-  }
-  ProgressReporter progress(context.err, progress_mode(context, arguments.quiet), "boundary rays");
   options.progress = progress.callback();
   TransitBoundaryN b = bisection_boundary(problem, options);
   progress.finish();
@@ -609,17 +629,19 @@ int write_boundary_n(const CommandContext& context, const BoundarySetupN& setup,
   const TransitProblemN& problem = setup.problem;
   const TransitBoundaryN b = compute_n(context, problem, method, arguments);
   const bool linear = method == BoundaryMethod::kLinear;
+  const bool bisection = method == BoundaryMethod::kBisection;
   const int ok = b.summary.rays_ok;
   if (!linear && ok < 1) {
-    std::string message =
-        "bisection found none of the " + format_number(arguments.rays) + " boundary points";
+    std::string message = to_string(method) + " found none of the " +
+                          format_number(arguments.rays) + " boundary points";
     if (!b.points.empty()) message += "; first failure: " + b.points.front().failure;
     throw std::runtime_error(message);
   }
   if (!linear && ok < b.summary.rays) {
     context.err << "escape: warning: " << b.summary.rays_failed << " of " << b.summary.rays
-                << " rays failed (" << b.summary.undecided
-                << " undecided orbits); their points are left out"
+                << " rays failed";
+    if (bisection) context.err << " (" << b.summary.undecided << " undecided orbits)";
+    context.err << "; their points are left out"
                 << (format == TraceFormat::kJson ? " (see failed_rays)" : "") << "\n";
   }
   if (format == TraceFormat::kCsv) {
@@ -668,7 +690,7 @@ int write_boundary_n(const CommandContext& context, const BoundarySetupN& setup,
            {"construction",
             "sphere_directions: Halton points through the inverse normal distribution, "
             "normalized; rays x = center + r axes diag(semi_axes) u, r = 1 on the linear trace"}};
-  if (!linear) {
+  if (bisection) {
     out["neck"] = Json{{"half_width", b.neck_half_width}, {"time_limit", b.time_limit}};
   }
   Json points = Json::array(), failed = Json::array();
@@ -691,6 +713,23 @@ int write_boundary_n(const CommandContext& context, const BoundarySetupN& setup,
                         {"threads", s.threads},
                         {"tolerance", linear ? Json(nullptr) : Json(s.tolerance)},
                         {"stop", to_string(b.stop)}};
+  if (b.manifold) {
+    const ManifoldBoundarySummaryN& m = b.manifold->summary;
+    out["summary"]["cpu_time"] = m.cpu_seconds;
+    out["summary"]["time_limit"] = b.time_limit;
+    out["manifold"] = Json{{"shots", m.shots},
+                           {"newton_iterations", m.newton_iterations},
+                           {"midpoints", m.halvings},
+                           {"forward_time", m.forward_time},
+                           {"min_flight_time", m.min_flight_time},
+                           {"start", Json{{"rho", m.start_scale},
+                                          {"shots", m.start_shots},
+                                          {"flight_time", m.start_flight_time}}},
+                           {"refinement", Json{{"refined_rays", m.refined_rays},
+                                               {"forward_flights", m.refinement_integrations},
+                                               {"max_correction", m.max_refinement}}},
+                           {"pieces", m.chunks}};
+  }
   out["failed_rays"] = std::move(failed);
   const SectionTraceN& trace = problem.linear_trace();
   Json linear_trace = Json{{"empty", trace.empty}};
@@ -748,7 +787,7 @@ int run_boundary(const CommandContext& context) {
   validate_boundary_arguments(boundary, *vm);
   const ModelEntry& entry = find_model(model.model);
   if (entry.degrees_of_freedom != kDegreesOfFreedom) {
-    require_n_dof_method(method, entry, *vm);
+    require_n_dof_method(method, entry, *vm, boundary);
     const BoundarySetupN setup = setup_boundary_n(model, energy, section);
     return write_boundary_n(context, setup, method, boundary, format, output.style());
   }

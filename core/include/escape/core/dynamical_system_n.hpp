@@ -16,11 +16,18 @@
 #include "escape/core/autodiff.hpp"
 #include "escape/core/dynamical_system.hpp"
 #include "escape/core/format.hpp"
+#include "escape/core/jet.hpp"
 #include "escape/core/model.hpp"
 #include "escape/core/symplectic_normal_form.hpp"
 #include "escape/core/types.hpp"
 
 namespace escape {
+
+// f(z) and df/dz together (the variational equations need both at every step).
+struct FieldAndJacobianN {
+  Eigen::VectorXd f;
+  Eigen::MatrixXd jacobian;
+};
 
 class DynamicalSystemN {
  public:
@@ -43,6 +50,8 @@ class DynamicalSystemN {
   Eigen::VectorXd vector_field(const Eigen::VectorXd& z) const;
   // df/dz = J Hess H(z) + dQ/dz.
   Eigen::MatrixXd vector_field_jacobian(const Eigen::VectorXd& z) const;
+  // Both at once; ModelSystemN evaluates H once in the second-order Jet for it.
+  virtual FieldAndJacobianN vector_field_with_jacobian(const Eigen::VectorXd& z) const;
 
  protected:
   // Throws std::invalid_argument naming `what` unless z has 2N components.
@@ -96,6 +105,44 @@ class ModelSystemN final : public DynamicalSystemN {
     return jac;
   }
   bool is_conservative() const override { return conservative_; }
+
+  FieldAndJacobianN vector_field_with_jacobian(const Eigen::VectorXd& z) const override {
+    using JetD = autodiff::JetOf<kDim>;
+    if constexpr (requires(const CoordinatesT<JetD, kDof>& qj) {
+                    { model_.hamiltonian(qj, qj) } -> std::convertible_to<JetD>;
+                  }) {
+      check_size(z, "vector_field_with_jacobian");
+      const FixedState x(z);
+      const JetD h = hamiltonian_of_state()(autodiff::seed_jet<kDim>(x));
+      FieldAndJacobianN r{Eigen::VectorXd(kDim), Eigen::MatrixXd(kDim, kDim)};
+      // J grad H and J Hess H: the rows of J select (p-rows, -q-rows), exactly.
+      const auto& g = h.gradient();
+      for (int i = 0; i < kDof; ++i) {
+        r.f[i] = g[static_cast<std::size_t>(kDof + i)];
+        r.f[kDof + i] = -g[static_cast<std::size_t>(i)];
+      }
+      for (int j = 0; j < kDim; ++j) {
+        for (int i = 0; i < kDof; ++i) {
+          r.jacobian(i, j) = h.hessian(kDof + i, j);
+          r.jacobian(kDof + i, j) = -h.hessian(i, j);
+        }
+      }
+      if constexpr (DeclaresGeneralizedForce<M>) {
+        if (!conservative_) {
+          // Q and dQ/dz from one dual pass (its values are the double evaluation's).
+          const CoordinatesT<autodiff::DualOf<kDim>, kDof> q =
+              generalized_force_of_state()(autodiff::seed<kDim>(x));
+          for (int i = 0; i < kDof; ++i) {
+            r.f[kDof + i] += q[i].value();
+            r.jacobian.row(kDof + i) += q[i].derivatives().transpose();
+          }
+        }
+      }
+      return r;
+    } else {
+      return DynamicalSystemN::vector_field_with_jacobian(z);
+    }
+  }
 
  private:
   auto hamiltonian_of_state() const {

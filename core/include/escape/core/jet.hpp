@@ -1,6 +1,7 @@
 #pragma once
-// autodiff::Jet: a second-order forward-mode scalar in the 4 state variables, carrying a
-// value, its gradient and its (symmetric) Hessian. One evaluation of a model template with
+// autodiff::JetOf<D>: a second-order forward-mode scalar in D state variables, carrying a
+// value, its gradient and its (symmetric) Hessian; autodiff::Jet is the 2-DOF one (D = 4),
+// the N-DOF layer uses D = 2N. One evaluation of a model template with
 // Jet gives H, grad H and Hess H together: what the variational equations need at every
 // right-hand side. It replaces nesting Eigen's AutoDiffScalar (Dual2) there, whose 4 x 5
 // dual components and expression templates cost several times more
@@ -19,14 +20,17 @@
 
 namespace escape::autodiff {
 
-class Jet {
+template <int D>
+class JetOf {
+  using Jet = JetOf;
+
  public:
-  static constexpr int kVariables = kStateDimension;
-  // The upper triangle of the Hessian, row by row: (0,0) (0,1) .. (0,3) (1,1) .. (3,3).
+  static constexpr int kVariables = D;
+  // The upper triangle of the Hessian, row by row: (0,0) (0,1) .. (0,D-1) (1,1) .. (D-1,D-1).
   static constexpr int kHessianEntries = kVariables * (kVariables + 1) / 2;
 
-  Jet() = default;
-  Jet(double value) : value_(value) {}  // NOLINT(google-explicit-constructor): a constant
+  JetOf() = default;
+  JetOf(double value) : value_(value) {}  // NOLINT(google-explicit-constructor): a constant
 
   // The independent variable `index` at `value`.
   static Jet variable(double value, int index) {
@@ -167,33 +171,42 @@ class Jet {
   std::array<double, kHessianEntries> hessian_{};
 };
 
+using Jet = JetOf<kStateDimension>;
+
 // The elementary functions, with Eigen's first derivatives (autodiff::Dual) for each.
-inline Jet sqrt(const Jet& a) {
+template <int D>
+JetOf<D> sqrt(const JetOf<D>& a) {
   const double s = std::sqrt(a.value());
   const double first = 0.5 / s;
-  return Jet::chain(a, s, first, -0.5 * first / a.value());
+  return JetOf<D>::chain(a, s, first, -0.5 * first / a.value());
 }
-inline Jet exp(const Jet& a) {
+template <int D>
+JetOf<D> exp(const JetOf<D>& a) {
   const double e = std::exp(a.value());
-  return Jet::chain(a, e, e, e);
+  return JetOf<D>::chain(a, e, e, e);
 }
-inline Jet log(const Jet& a) {
+template <int D>
+JetOf<D> log(const JetOf<D>& a) {
   const double first = 1.0 / a.value();
-  return Jet::chain(a, std::log(a.value()), first, -first * first);
+  return JetOf<D>::chain(a, std::log(a.value()), first, -first * first);
 }
-inline Jet sin(const Jet& a) {
+template <int D>
+JetOf<D> sin(const JetOf<D>& a) {
   const double s = std::sin(a.value());
-  return Jet::chain(a, s, std::cos(a.value()), -s);
+  return JetOf<D>::chain(a, s, std::cos(a.value()), -s);
 }
-inline Jet cos(const Jet& a) {
+template <int D>
+JetOf<D> cos(const JetOf<D>& a) {
   const double c = std::cos(a.value());
-  return Jet::chain(a, c, -std::sin(a.value()), -c);
+  return JetOf<D>::chain(a, c, -std::sin(a.value()), -c);
 }
-inline Jet pow(const Jet& a, double y) {
-  return Jet::chain(a, std::pow(a.value(), y), y * std::pow(a.value(), y - 1),
-                    y * (y - 1) * std::pow(a.value(), y - 2));
+template <int D>
+JetOf<D> pow(const JetOf<D>& a, double y) {
+  return JetOf<D>::chain(a, std::pow(a.value(), y), y * std::pow(a.value(), y - 1),
+                         y * (y - 1) * std::pow(a.value(), y - 2));
 }
-inline Jet abs(const Jet& a) {
+template <int D>
+JetOf<D> abs(const JetOf<D>& a) {
   return a.value() < 0 ? -a : a;
 }
 
@@ -201,11 +214,11 @@ inline Jet abs(const Jet& a) {
 
 namespace Eigen {
 
-template <>
-struct NumTraits<escape::autodiff::Jet> : NumTraits<double> {
-  using Real = escape::autodiff::Jet;
-  using NonInteger = escape::autodiff::Jet;
-  using Nested = escape::autodiff::Jet;
+template <int D>
+struct NumTraits<escape::autodiff::JetOf<D>> : NumTraits<double> {
+  using Real = escape::autodiff::JetOf<D>;
+  using NonInteger = escape::autodiff::JetOf<D>;
+  using Nested = escape::autodiff::JetOf<D>;
   using Literal = double;
   enum {
     IsComplex = 0,
@@ -218,13 +231,13 @@ struct NumTraits<escape::autodiff::Jet> : NumTraits<double> {
   };
 };
 
-template <class BinaryOp>
-struct ScalarBinaryOpTraits<escape::autodiff::Jet, double, BinaryOp> {
-  using ReturnType = escape::autodiff::Jet;
+template <int D, class BinaryOp>
+struct ScalarBinaryOpTraits<escape::autodiff::JetOf<D>, double, BinaryOp> {
+  using ReturnType = escape::autodiff::JetOf<D>;
 };
-template <class BinaryOp>
-struct ScalarBinaryOpTraits<double, escape::autodiff::Jet, BinaryOp> {
-  using ReturnType = escape::autodiff::Jet;
+template <int D, class BinaryOp>
+struct ScalarBinaryOpTraits<double, escape::autodiff::JetOf<D>, BinaryOp> {
+  using ReturnType = escape::autodiff::JetOf<D>;
 };
 
 }  // namespace Eigen
@@ -232,9 +245,10 @@ struct ScalarBinaryOpTraits<double, escape::autodiff::Jet, BinaryOp> {
 namespace escape::autodiff {
 
 // The state seeded as independent variables.
-inline StateT<Jet> seed_jet(const State& z) {
-  StateT<Jet> x;
-  for (int i = 0; i < kStateDimension; ++i) x[i] = Jet::variable(z[i], i);
+template <int D>
+Eigen::Matrix<JetOf<D>, D, 1> seed_jet(const Eigen::Matrix<double, D, 1>& z) {
+  Eigen::Matrix<JetOf<D>, D, 1> x;
+  for (int i = 0; i < D; ++i) x[i] = JetOf<D>::variable(z[i], i);
   return x;
 }
 
