@@ -109,7 +109,10 @@ def main(argv=None):
              f"{b['rays']} rays, none failed ({b['rays_failed']}); volume ratio "
              f"{b['volume_ratio']:.5f}, max |r - 1| = {b['max_relative_error']:.4f}, "
              f"rms {b['rms_relative_error']:.4f}, max radial error "
-             f"{b['max_radial_error']:.3g}", ha="center", fontsize=8, color="0.3")
+             f"{b['max_radial_error']:.3g}; the stable manifold's radii within "
+             f"{meta['manifold']['max_relative_difference']:.1e} of the bisection's "
+             f"({meta['manifold']['rays_failed']} rays failed)", ha="center", fontsize=8,
+             color="0.3")
     ep.save(fig, args.figure_dir / "spatial_cr3bp_nonlinear.png")
 
 
