@@ -18,6 +18,7 @@
 #include "escape/core/flow_n.hpp"
 #include "escape/core/format.hpp"
 #include "parallel_for.hpp"
+#include "quadratic_graph.hpp"
 
 namespace escape {
 namespace {
@@ -217,33 +218,10 @@ class ShooterN {
   VectorXd free_coordinates(const Shot& shot) const { return center_ + unnormalize_ * shot.w; }
 
  private:
-  // G of the quadratic graph of W^s over E^s, from the Sylvester equation
-  //   A_s^T G + G A_s - beta1 G = F,  A_s = B^T A B,  F_ij = n . F2(b_i, b_j),
-  // F2 by central differences of the exact Jacobian; solvable since every sum of two stable
-  // eigenvalues minus beta1 has a negative real part.
+  // G of the quadratic graph of W^s over E^s (quadratic_graph.hpp).
   MatrixXd quadratic_graph() const {
-    const Eigen::Index m = basis_.cols();
-    const double step = 1e-5 * (1.0 + eq_.norm());
-    MatrixXd f(m, m);
-    for (Eigen::Index j = 0; j < m; ++j) {
-      const MatrixXd dj = (system_.vector_field_jacobian(eq_ + step * basis_.col(j)) -
-                           system_.vector_field_jacobian(eq_ - step * basis_.col(j))) /
-                          (2.0 * step);
-      for (Eigen::Index i = 0; i < m; ++i) f(i, j) = left_.dot(dj * basis_.col(i));
-    }
-    f = (0.5 * (f + f.transpose())).eval();
     const MatrixXd as = basis_.transpose() * a_ * basis_;
-    // vec(A_s^T G + G A_s) = (I (x) A_s^T + A_s^T (x) I) vec(G), column-major vec.
-    MatrixXd k = -beta1_ * MatrixXd::Identity(m * m, m * m);
-    for (Eigen::Index a = 0; a < m; ++a) {
-      for (Eigen::Index b = 0; b < m; ++b) {
-        k.block(m * a, m * b, m, m) += as(b, a) * MatrixXd::Identity(m, m);
-        if (a == b) k.block(m * a, m * b, m, m) += as.transpose();
-      }
-    }
-    const VectorXd g = k.fullPivLu().solve(Eigen::Map<const VectorXd>(f.data(), m * m));
-    const MatrixXd out = Eigen::Map<const MatrixXd>(g.data(), m, m);
-    return 0.5 * (out + out.transpose());
+    return detail::quadratic_graph<Eigen::Dynamic>(system_, eq_, basis_, left_, as, beta1_);
   }
 
   // Refinement of a start point onto W^s: sigma moves along u1 so that its forward orbit ends

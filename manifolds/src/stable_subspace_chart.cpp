@@ -9,6 +9,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "escape/core/format.hpp"
+#include "quadratic_graph.hpp"
 
 namespace escape {
 
@@ -76,31 +77,8 @@ StableSubspaceChart::Frame StableSubspaceChart::frame(int coordinate) const {
 }
 
 Eigen::Matrix3d StableSubspaceChart::quadratic_graph(const DynamicalSystem& system) const {
-  const State& eq = equilibrium_;
-  const double beta1 = beta1_;
-  const double step = 1e-5 * (1.0 + eq.norm());
-  Eigen::Matrix3d f;
-  for (int j = 0; j < 3; ++j) {
-    const Matrix4 dj = (system.vector_field_jacobian(eq + step * basis_.col(j)) -
-                        system.vector_field_jacobian(eq - step * basis_.col(j))) /
-                       (2.0 * step);
-    for (int i = 0; i < 3; ++i) f(i, j) = unstable_left_.dot(dj * basis_.col(i));
-  }
-  f = (0.5 * (f + f.transpose())).eval();
   const Eigen::Matrix3d as = basis_.transpose() * a_ * basis_;
-  // vec(A_s^T G + G A_s) = (I (x) A_s^T + A_s^T (x) I) vec(G), column-major vec. Solvable:
-  // every lambda_i + lambda_j - beta1 (stable lambdas) has a negative real part.
-  Eigen::Matrix<double, 9, 9> k = -beta1 * Eigen::Matrix<double, 9, 9>::Identity();
-  for (int a = 0; a < 3; ++a) {
-    for (int b = 0; b < 3; ++b) {
-      k.block<3, 3>(3 * a, 3 * b) += as(b, a) * Eigen::Matrix3d::Identity();
-      if (a == b) k.block<3, 3>(3 * a, 3 * b) += as.transpose();
-    }
-  }
-  const Eigen::Matrix<double, 9, 1> g =
-      k.fullPivLu().solve(Eigen::Map<const Eigen::Matrix<double, 9, 1>>(f.data()));
-  Eigen::Matrix3d out = Eigen::Map<const Eigen::Matrix3d>(g.data());
-  return 0.5 * (out + out.transpose());
+  return detail::quadratic_graph<3>(system, equilibrium_, basis_, unstable_left_, as, beta1_);
 }
 
 }  // namespace escape

@@ -17,6 +17,7 @@
 #include <limits>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include "escape/core/model_registry.hpp"
 #include "escape/manifolds/bisection_boundary_n.hpp"
@@ -110,18 +111,17 @@ void BM_ManifoldN(benchmark::State& state) {
 
 void register_all() {
   const long threads = static_cast<long>(std::max(1u, std::thread::hardware_concurrency()));
-  benchmark::RegisterBenchmark("BisectionN/cr3bp_l1", BM_BisectionN)
-      ->Arg(1)
-      ->Arg(threads)
-      ->Iterations(3)
-      ->Unit(benchmark::kMillisecond)
-      ->UseRealTime();
-  benchmark::RegisterBenchmark("ManifoldN/cr3bp_l1", BM_ManifoldN)
-      ->Arg(1)
-      ->Arg(threads)
-      ->Iterations(3)
-      ->Unit(benchmark::kMillisecond)
-      ->UseRealTime();
+  using Function = void (*)(benchmark::State&);
+  const std::pair<const char*, Function> methods[] = {{"BisectionN/cr3bp_l1", BM_BisectionN},
+                                                      {"ManifoldN/cr3bp_l1", BM_ManifoldN}};
+  for (const auto& [name, function] : methods) {
+    benchmark::RegisterBenchmark(name, function)
+        ->Arg(1)
+        ->Arg(threads)
+        ->Iterations(3)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+  }
 }
 
 }  // namespace
