@@ -41,6 +41,14 @@ std::vector<std::string> with(std::vector<std::string> head, const std::vector<s
   return head;
 }
 
+// The library's problem of the boundary tests' command lines.
+TransitProblemN sun_jupiter_problem() {
+  const ModelEntry& entry = find_model("cr3bp");
+  const ParameterValues values =
+      entry.resolve({{"preset", "sun-jupiter"}, {"drag", "internal"}, {"c_h", "1e-3"}});
+  return make_transit_problem_n(entry, values, "L1", 0, -0.01, 1e-4);
+}
+
 Eigen::VectorXd vector_of(const Json& j) {
   Eigen::VectorXd v(static_cast<Eigen::Index>(j.size()));
   for (std::size_t i = 0; i < j.size(); ++i) v[static_cast<Eigen::Index>(i)] = j[i].get<double>();
@@ -208,10 +216,7 @@ TEST(cliBoundaryN, BisectionOverTheSphereOfDirections) {
   EXPECT_TRUE(j["failed_rays"].empty());
 
   // The library's boundary of the same problem, point for point.
-  const ModelEntry& entry = find_model("cr3bp");
-  const ParameterValues values =
-      entry.resolve({{"preset", "sun-jupiter"}, {"drag", "internal"}, {"c_h", "1e-3"}});
-  const TransitProblemN problem = make_transit_problem_n(entry, values, "L1", 0, -0.01, 1e-4);
+  const TransitProblemN problem = sun_jupiter_problem();
   BisectionOptions options;
   options.rays = 12;
   const TransitBoundaryN library = bisection_boundary(problem, options);
@@ -293,10 +298,7 @@ TEST(cliBoundaryN, ManifoldOverTheSphereOfDirections) {
   EXPECT_EQ(j["summary"]["integrations"].get<long>(),
             m["shots"].get<long>() + m["refinement"]["forward_flights"].get<long>());
 
-  const ModelEntry& entry = find_model("cr3bp");
-  const ParameterValues values =
-      entry.resolve({{"preset", "sun-jupiter"}, {"drag", "internal"}, {"c_h", "1e-3"}});
-  const TransitProblemN problem = make_transit_problem_n(entry, values, "L1", 0, -0.01, 1e-4);
+  const TransitProblemN problem = sun_jupiter_problem();
   ManifoldBoundaryNOptions options;
   options.rays = 12;
   const TransitBoundaryN library = stable_manifold_boundary(problem, options);
