@@ -11,7 +11,9 @@
 #include "escape/core/format.hpp"
 #include "escape/core/model_registry.hpp"
 #include "escape/manifolds/bisection_boundary_n.hpp"
+#include "escape/manifolds/boundary_comparison.hpp"
 #include "escape/manifolds/boundary_comparison_n.hpp"
+#include "escape/manifolds/transit_problem.hpp"
 
 namespace escape {
 namespace {
@@ -154,6 +156,51 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<Case>& param_info) {
       return std::string(param_info.param.name);
     });
+
+// Two independent implementations: the N-DOF stable manifold on a 2-DOF model (through the
+// N-DOF layer) encloses the area of the 2-DOF method's boundary (stable_manifold_boundary.hpp),
+// both from radii on equally spaced directions (spectrally accurate means of r^2).
+TEST(ManifoldN, OnTwoDofModelsGivesTheAreaOfTheTwoDofMethod) {
+  struct TwoDof {
+    const char* model;
+    const char* equilibrium;
+    std::map<std::string, std::string> settings;
+    double displacement;
+    double energy;
+    EnergyMode mode;
+  };
+  for (const TwoDof& k : {TwoDof{"ball", "saddle", {{"omega", "1"}, {"c_d", "0.5"}}, -0.02, 0.01,
+                                 EnergyMode::kFull},
+                          TwoDof{"pcr3bp",
+                                 "L1",
+                                 {{"mu", "9.537e-4"}, {"drag", "external"}, {"c_h", "0.05"}},
+                                 -0.006,
+                                 1e-4,
+                                 EnergyMode::kQuadratic}}) {
+    SCOPED_TRACE(k.model);
+    const ModelEntry& entry = find_model(k.model);
+    const ParameterValues values = entry.resolve(k.settings);
+    constexpr int kRays = 64;
+    const TransitProblem two = make_transit_problem(
+        entry, values, k.equilibrium, "dx=" + format_number(k.displacement), k.energy, k.mode);
+    ManifoldBoundaryOptions options2;
+    options2.points = kRays;
+    const TransitBoundary b2 = stable_manifold_boundary(two, options2);
+    ASSERT_EQ(b2.stop, BoundaryStop::kComplete) << b2.message;
+    const TransitProblemN n = make_transit_problem_n(entry, values, k.equilibrium, 0,
+                                                     k.displacement, k.energy, k.mode);
+    ManifoldBoundaryNOptions options;
+    options.rays = kRays;
+    const TransitBoundaryN bn = stable_manifold_boundary(n, options);
+    ASSERT_EQ(bn.stop, BoundaryStop::kComplete) << bn.message;
+    const double area2 = ray_area(b2.radii(), b2.reference);
+    const double arean = compare_with_linear(bn).volume_nonlinear;
+    EXPECT_NEAR(arean, area2, 1e-8 * area2);
+    EXPECT_NEAR(bn.reference.volume(), b2.reference.area(), 1e-12 * area2);
+    RecordProperty(std::string(k.model) + "_relative_area_difference",
+                   format_number(std::abs(arean - area2) / area2));
+  }
+}
 
 // The exactly quadratic model: W^s is E^s, so the boundary is the linear ellipsoid's trace.
 TEST(ManifoldN, EqualsTheLinearTraceOnAQuadraticModel) {

@@ -47,7 +47,7 @@ class DynamicalSystemN {
   virtual bool is_conservative() const = 0;
 
   // f(z) = J grad H(z) + (0, Q(z)).
-  Eigen::VectorXd vector_field(const Eigen::VectorXd& z) const;
+  virtual Eigen::VectorXd vector_field(const Eigen::VectorXd& z) const;
   // df/dz = J Hess H(z) + dQ/dz.
   Eigen::MatrixXd vector_field_jacobian(const Eigen::VectorXd& z) const;
   // Both at once; ModelSystemN evaluates H once in the second-order Jet for it.
@@ -105,6 +105,23 @@ class ModelSystemN final : public DynamicalSystemN {
     return jac;
   }
   bool is_conservative() const override { return conservative_; }
+
+  // The base class's formula on fixed-size vectors: one heap allocation (the result) instead
+  // of one per term.
+  Eigen::VectorXd vector_field(const Eigen::VectorXd& z) const override {
+    check_size(z, "vector_field");
+    const FixedState x(z);
+    const FixedState g = autodiff::gradient(hamiltonian_of_state(), x);
+    Eigen::VectorXd f(kDim);
+    f.head(kDof) = g.tail(kDof);
+    if constexpr (DeclaresGeneralizedForce<M>) {
+      f.tail(kDof) =
+          -g.head(kDof) + Eigen::Matrix<double, kDof, 1>(generalized_force_of_state()(x));
+    } else {
+      f.tail(kDof) = -g.head(kDof) + Eigen::Matrix<double, kDof, 1>::Zero();
+    }
+    return f;
+  }
 
   FieldAndJacobianN vector_field_with_jacobian(const Eigen::VectorXd& z) const override {
     using JetD = autodiff::JetOf<kDim>;
