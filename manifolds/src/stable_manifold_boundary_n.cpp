@@ -1,6 +1,5 @@
 #include "escape/manifolds/stable_manifold_boundary_n.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/QR>
 #include <algorithm>
@@ -66,8 +65,7 @@ struct Shot {
   VectorXd w;           // P in the trace's normalized coordinates
   MatrixXd dw;          // dw / dzeta
   Eigen::RowVectorXd de;
-  double refinement = 0.0;
-  std::optional<RefineSeed> seed;
+  double refinement = 0.0;  // the refinement's last correction along u1, relative
 };
 
 // The residuals and Jacobian of the ray u's equations at a shot.
@@ -129,14 +127,6 @@ class ShooterN {
     // E^s = {n . dz = 0}: the complement of n (the left eigenvector is orthogonal to every
     // stable right eigenvector).
     basis_ = complement(left_.normalized());
-    const MatrixXd q = 0.5 * basis_.transpose() * hessian_ * basis_;
-    const Eigen::SelfAdjointEigenSolver<MatrixXd> eig(q);
-    if (!(eig.eigenvalues()[0] > 0.0)) {
-      throw std::invalid_argument(
-          "stable_manifold_boundary (N DOF): H2 is not positive on the stable subspace "
-          "(smallest eigenvalue " +
-          format_number(eig.eigenvalues()[0]) + "), so {H2 = h} is no ellipsoid there");
-    }
     graph_ = quadratic_graph();
     // The linear section piece E^s ∩ {dz_f = d}: dz = offset + map x (the trace's affine
     // closure), x = c + E zeta, carried forward by exp(A tau).

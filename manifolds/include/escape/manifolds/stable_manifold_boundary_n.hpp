@@ -73,6 +73,8 @@ struct ManifoldBoundaryNOptions {
   int chunks = 16;
   // kAuto refines the start points when beta1 tau < 10 (always with the default tau): the
   // backward flight alone then contracts the start surface's error by less than exp(-10).
+  // kOff relies on the flight alone, so it wants a long forward_time (and a flight that is
+  // not cut short by an early crossing).
   StartRefinement refine_start = StartRefinement::kAuto;
   double refine_rates = 12.0;
   int threads = 0;            // 0: all hardware threads
