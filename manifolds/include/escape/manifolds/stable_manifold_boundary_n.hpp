@@ -23,7 +23,7 @@
 // flight turns the centre modes by their nonlinear frequency shift times the flight time, and
 // over 14 / beta1 (the 2-DOF default) that twist makes the map zeta -> w(P) so far from the
 // identity that Newton needs many halved steps (the rotating saddle with its quartic term);
-// over 3 / beta1 it converges in about 5 iterations per direction from the neighbour's
+// over 3 / beta1 it converges in 3 to 5 iterations per direction from the neighbour's
 // solution, and the refinement keeps the accuracy.
 //
 // Equations of a direction u (unit, in the trace's normalized coordinates w = E^-1 (x - c),
