@@ -169,6 +169,20 @@ struct PeriodicFamilyOptions {
   ProgressCallback progress;
 
   bool IsValid(std::string* error) const;
+
+  // For a family that grows from a saddle's centre at tiny amplitude (the Lyapunov families,
+  // planar and spatial), in normal-form units: min_step 1e-10, and round-off in f near the
+  // saddle is ~1e-16 absolute, so orbits of amplitude below 1e-4 are converged to absolute
+  // tolerances (collocation.scale_floor = 1e-4).
+  static PeriodicFamilyOptions from_a_saddle_centre() {
+    PeriodicFamilyOptions c;
+    c.initial_step = 1e-3;
+    c.max_step = 0.1;
+    c.min_step = 1e-10;
+    c.max_steps = 400;
+    c.collocation.scale_floor = 1e-4;
+    return c;
+  }
 };
 
 enum class PeriodicFamilyStop {

@@ -54,13 +54,7 @@ struct CentreModeFamilyOptions {
   FloquetBifurcationOptions bifurcations;
 
   static PeriodicFamilyOptions default_continuation() {
-    PeriodicFamilyOptions c;
-    c.initial_step = 1e-3;
-    c.max_step = 0.1;
-    c.min_step = 1e-10;
-    c.max_steps = 400;
-    c.collocation.scale_floor = 1e-4;
-    return c;
+    return PeriodicFamilyOptions::from_a_saddle_centre();
   }
 };
 

@@ -176,15 +176,7 @@ struct LyapunovFamilyOptions {
   }
 
   static PeriodicFamilyOptions default_continuation() {
-    PeriodicFamilyOptions c;
-    c.initial_step = 1e-3;
-    c.max_step = 0.1;
-    c.min_step = 1e-10;
-    c.max_steps = 400;
-    // Normal-form units: round-off in f near the saddle is ~1e-16 absolute, so orbits of
-    // amplitude below 1e-4 are converged to absolute tolerances (1e-15).
-    c.collocation.scale_floor = 1e-4;
-    return c;
+    return PeriodicFamilyOptions::from_a_saddle_centre();
   }
 };
 
