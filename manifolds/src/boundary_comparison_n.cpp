@@ -48,4 +48,16 @@ BoundaryComparisonN compare_with_linear(const TransitBoundaryN& boundary) {
   return c;
 }
 
+nlohmann::ordered_json comparison_to_json(const BoundaryComparisonN& c) {
+  return {{"points", c.points},
+          {"max_radial_error", c.max_radial_error},
+          {"rms_radial_error", c.rms_radial_error},
+          {"max_relative_error", c.max_relative_error},
+          {"rms_relative_error", c.rms_relative_error},
+          {"hausdorff", c.hausdorff},
+          {"volume_nonlinear", c.volume_nonlinear},
+          {"volume_linear", c.volume_linear},
+          {"volume_ratio", c.volume_ratio}};
+}
+
 }  // namespace escape

@@ -9,6 +9,7 @@
 #include <ctime>
 #include <limits>
 #include <optional>
+#include <ranges>
 #include <sstream>
 #include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
@@ -319,6 +320,14 @@ struct RaySolution {
   long refinements = 0;  // forward flights (details.shots counts the backward ones)
 };
 
+// Adds what `other` cost (flights, Newton iterations, midpoints) to `to`.
+void add_cost(RaySolution& to, const RaySolution& other) {
+  to.details.shots += other.details.shots;
+  to.details.newton_iterations += other.details.newton_iterations;
+  to.details.halvings += other.details.halvings;
+  to.refinements += other.refinements;
+}
+
 class DirectionSolver {
  public:
   DirectionSolver(const ShooterN& shooter, const ManifoldBoundaryNOptions& options, double h)
@@ -337,13 +346,12 @@ class DirectionSolver {
 
   // Newton on the equations of direction u from x0.
   RaySolution solve(const VectorXd& u, const Unknowns& x0, std::optional<RefineSeed> seed) const {
-    const bool refine = refine_;
     RaySolution out;
-    out.details.refined = refine;
+    out.details.refined = refine_;
     const MatrixXd tu = complement(u);
     long shots = 0;
     auto shoot = [&](const Unknowns& x, std::optional<RefineSeed>* s) {
-      return shooter_.shoot(x, refine, s, &shots, &out.refinements);
+      return shooter_.shoot(x, refine_, s, &shots, &out.refinements);
     };
     auto finish = [&](bool ok, std::string failure) {
       out.ok = ok;
@@ -427,16 +435,13 @@ class DirectionSolver {
     const VectorXd mid = sum.normalized();
     RaySolution half = continue_to(from, from_u, mid, depth + 1);
     if (!half.ok) {
-      direct.details.shots += half.details.shots;
-      direct.refinements += half.refinements;
+      add_cost(direct, half);
       return direct;
     }
     RaySolution out = continue_to(half, mid, u, depth + 1);
-    out.details.halvings += half.details.halvings + 1;
-    out.details.shots += direct.details.shots + half.details.shots;
-    out.details.newton_iterations +=
-        direct.details.newton_iterations + half.details.newton_iterations;
-    out.refinements += direct.refinements + half.refinements;
+    add_cost(out, direct);
+    add_cost(out, half);
+    ++out.details.halvings;
     return out;
   }
 
@@ -447,37 +452,15 @@ class DirectionSolver {
   bool refine_;
 };
 
-// A nearest-neighbour tour of the directions from `first`.
-std::vector<int> nearest_neighbour_tour(const std::vector<VectorXd>& directions, int first) {
-  const int n = static_cast<int>(directions.size());
-  std::vector<int> tour{first};
-  std::vector<char> visited(static_cast<std::size_t>(n), 0);
-  visited[static_cast<std::size_t>(first)] = 1;
-  for (int step = 1; step < n; ++step) {
-    const VectorXd& last = directions[static_cast<std::size_t>(tour.back())];
-    int best = -1;
-    double closest = -2.0;
-    for (int k = 0; k < n; ++k) {
-      if (visited[static_cast<std::size_t>(k)]) continue;
-      const double c = last.dot(directions[static_cast<std::size_t>(k)]);
-      if (c > closest) {
-        closest = c;
-        best = k;
-      }
-    }
-    visited[static_cast<std::size_t>(best)] = 1;
-    tour.push_back(best);
-  }
-  return tour;
-}
-
-// The candidate (an index into directions, solved) nearest to u; -1 when none is solved.
-int nearest_solved(const std::vector<VectorXd>& directions, const std::vector<RaySolution>& solved,
-                   const std::vector<int>& candidates, const VectorXd& u) {
+// The index among `candidates` that `usable` accepts whose direction is nearest u (the
+// largest dot product, the first of equals); -1 when none is.
+template <class Candidates, class Usable>
+int nearest_direction(const std::vector<VectorXd>& directions, const VectorXd& u,
+                      const Candidates& candidates, Usable usable) {
   int best = -1;
   double closest = -2.0;
   for (const int k : candidates) {
-    if (!solved[static_cast<std::size_t>(k)].ok) continue;
+    if (!usable(k)) continue;
     const double c = u.dot(directions[static_cast<std::size_t>(k)]);
     if (c > closest) {
       closest = c;
@@ -485,6 +468,29 @@ int nearest_solved(const std::vector<VectorXd>& directions, const std::vector<Ra
     }
   }
   return best;
+}
+
+// A nearest-neighbour tour of the directions from `first`.
+std::vector<int> nearest_neighbour_tour(const std::vector<VectorXd>& directions, int first) {
+  const int n = static_cast<int>(directions.size());
+  std::vector<int> tour{first};
+  std::vector<char> visited(static_cast<std::size_t>(n), 0);
+  visited[static_cast<std::size_t>(first)] = 1;
+  for (int step = 1; step < n; ++step) {
+    const int next = nearest_direction(
+        directions, directions[static_cast<std::size_t>(tour.back())], std::views::iota(0, n),
+        [&](int k) { return !visited[static_cast<std::size_t>(k)]; });
+    visited[static_cast<std::size_t>(next)] = 1;
+    tour.push_back(next);
+  }
+  return tour;
+}
+
+// The solved candidate nearest to u; -1 when none is solved.
+int nearest_solved(const std::vector<VectorXd>& directions, const std::vector<RaySolution>& solved,
+                   const std::vector<int>& candidates, const VectorXd& u) {
+  return nearest_direction(directions, u, candidates,
+                           [&](int k) { return solved[static_cast<std::size_t>(k)].ok; });
 }
 
 void check_problem(const TransitProblemN& problem, const ManifoldBoundaryNOptions& options) {
@@ -582,7 +588,7 @@ TransitBoundaryN stable_manifold_boundary(const TransitProblemN& problem,
   const VectorXd& u_first = directions.front();
   double rho = 1.0;
   Unknowns x = u_first;
-  std::optional<RefineSeed> no_seed;
+  std::optional<RefineSeed> start_seed;  // the refinement's, between the start's shots
   long start_shots = 0, start_refinements = 0;
   const bool refine_first = solver.refines();
   Shot shot;
@@ -590,7 +596,7 @@ TransitBoundaryN stable_manifold_boundary(const TransitProblemN& problem,
   std::string start_failure = "no shot";
   for (int iteration = 0; iteration < 2 * options.max_newton_iterations; ++iteration) {
     x = rho * u_first;
-    shot = shooter.shoot(x, refine_first, &no_seed, &start_shots, &start_refinements);
+    shot = shooter.shoot(x, refine_first, &start_seed, &start_shots, &start_refinements);
     if (!shot.ok) {
       start_failure = shot.failure;
       break;
@@ -624,13 +630,8 @@ TransitBoundaryN stable_manifold_boundary(const TransitProblemN& problem,
   start.shot = shot;
   const VectorXd start_u = shot.w.normalized();
 
-  int first = 0;
-  for (int k = 1; k < options.rays; ++k) {
-    if (directions[static_cast<std::size_t>(k)].dot(start_u) >
-        directions[static_cast<std::size_t>(first)].dot(start_u)) {
-      first = k;
-    }
-  }
+  const int first = nearest_direction(directions, start_u, std::views::iota(0, options.rays),
+                                      [](int) { return true; });
   const std::vector<int> tour = nearest_neighbour_tour(directions, first);
   const int chunks = std::min(options.chunks, options.rays);
   summary.chunks = chunks;

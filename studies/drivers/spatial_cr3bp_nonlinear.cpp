@@ -92,18 +92,6 @@ double off_plane(const VectorXd& image, int plane) {
   return std::hypot(image[o[0]], image[o[1]]) / image.norm();
 }
 
-nlohmann::json comparison_json(const BoundaryComparisonN& c) {
-  return {{"points", c.points},
-          {"max_radial_error", c.max_radial_error},
-          {"rms_radial_error", c.rms_radial_error},
-          {"max_relative_error", c.max_relative_error},
-          {"rms_relative_error", c.rms_relative_error},
-          {"hausdorff", c.hausdorff},
-          {"volume_nonlinear", c.volume_nonlinear},
-          {"volume_linear", c.volume_linear},
-          {"volume_ratio", c.volume_ratio}};
-}
-
 nlohmann::json fit_json(const PowerLawFit& f) {
   return {{"order", f.order},
           {"prefactor", f.prefactor},
@@ -237,7 +225,7 @@ void run(const StudyArgs& args) {
                    static_cast<double>(bk.summary.integrations), cpu});
     errors.push_back(ck.max_relative_error);
     volume_errors.push_back(std::abs(ck.volume_ratio - 1.0));
-    nlohmann::json row = comparison_json(ck);
+    nlohmann::json row = comparison_to_json(ck);
     row["h"] = hs[k];
     row["dx"] = ds[k];
     row["rays_failed"] = bk.summary.rays_failed;
@@ -266,7 +254,7 @@ void run(const StudyArgs& args) {
   meta["trace"] = {{"center", std::vector<double>(e.center.data(), e.center.data() + 4)},
                    {"semi_axes", std::vector<double>(e.semi_axes.data(), e.semi_axes.data() + 4)},
                    {"volume", e.volume()}};
-  meta["boundary"] = comparison_json(comparison);
+  meta["boundary"] = comparison_to_json(comparison);
   meta["boundary"]["rays"] = boundary.summary.rays;
   meta["boundary"]["rays_failed"] = boundary.summary.rays_failed;
   meta["boundary"]["integrations"] = boundary.summary.integrations;

@@ -753,16 +753,7 @@ int write_boundary_n(const CommandContext& context, const BoundarySetupN& setup,
   if (linear) {
     out["comparison"] = nullptr;
   } else {
-    const BoundaryComparisonN c = compare_with_linear(b);
-    out["comparison"] = Json{{"points", c.points},
-                             {"max_radial_error", c.max_radial_error},
-                             {"rms_radial_error", c.rms_radial_error},
-                             {"max_relative_error", c.max_relative_error},
-                             {"rms_relative_error", c.rms_relative_error},
-                             {"hausdorff", c.hausdorff},
-                             {"volume_nonlinear", c.volume_nonlinear},
-                             {"volume_linear", c.volume_linear},
-                             {"volume_ratio", c.volume_ratio}};
+    out["comparison"] = comparison_to_json(compare_with_linear(b));
   }
   require_finite_output(out, problem.energy());
   write_json(context.out, out, style);

@@ -118,6 +118,7 @@ class ModelSystemN final : public DynamicalSystemN {
       f.tail(kDof) =
           -g.head(kDof) + Eigen::Matrix<double, kDof, 1>(generalized_force_of_state()(x));
     } else {
+      // + Q = 0 as in the base formula: -0 becomes +0, so both agree bit for bit.
       f.tail(kDof) = -g.head(kDof) + Eigen::Matrix<double, kDof, 1>::Zero();
     }
     return f;

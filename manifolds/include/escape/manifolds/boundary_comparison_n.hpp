@@ -11,7 +11,9 @@
 //     multiplies volumes by det E, so V = V_linear mean_u r(u)^n, against the linear
 //     ellipsoid's V_linear (r = 1).
 
-#include "escape/manifolds/bisection_boundary_n.hpp"
+#include <nlohmann/json.hpp>
+
+#include "escape/manifolds/transit_boundary_n.hpp"
 
 namespace escape {
 
@@ -29,5 +31,9 @@ struct BoundaryComparisonN {
 
 // Throws std::invalid_argument when no ray succeeded.
 BoundaryComparisonN compare_with_linear(const TransitBoundaryN& boundary);
+
+// The fields above under their own names, in this order (the command-line tool's JSON and
+// the studies' meta.json).
+nlohmann::ordered_json comparison_to_json(const BoundaryComparisonN& comparison);
 
 }  // namespace escape
