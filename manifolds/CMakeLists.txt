@@ -3,6 +3,7 @@ escape_add_library(manifolds
     src/bisection_boundary.cpp
     src/bisection_boundary_n.cpp
     src/boundary_comparison_n.cpp
+    src/boundary_limits.cpp
     src/energy_section_n.cpp
     src/neck_classifier_n.cpp
     src/transit_problem_n.cpp
@@ -12,6 +13,7 @@ escape_add_library(manifolds
     src/linear_error.cpp
     src/neck_classifier.cpp
     src/neck_coordinate.cpp
+    src/neck_width.cpp
     src/nonlinear_transition_ellipsoid.cpp
     src/power_law_fit.cpp
     src/stable_manifold_boundary.cpp

@@ -32,6 +32,7 @@ std::string format_eigenvalues(const Eigen::Matrix<Complex, 4, 1>& ev) {
 
 using spectral::null_vector;
 using spectral::real_eigenvalue_resolution;
+using spectral::real_part_from_damping;
 
 // Phase convention for the eigenvector w of a complex eigenvalue: its component along the
 // transverse position coordinate b is made real and positive; if that component vanishes,
@@ -84,20 +85,34 @@ DampedSpectrum damped_spectrum(const Linearization& lin, int a, int b, double to
   DampedSpectrum s;
   const Matrix4& A = lin.A;
   Eigen::EigenSolver<Matrix4> solver(A, false);
-  const Eigen::Matrix<Complex, 4, 1> ev = solver.eigenvalues();
-  const double tol = tol_rel * ev.cwiseAbs().maxCoeff();
+  const double tol = tol_rel * solver.eigenvalues().cwiseAbs().maxCoeff();
 
   // Real or complex by the spectrum tolerance; the sign of a real eigenvalue against its own
-  // round-off (real_eigenvalue_resolution), that of a complex pair by the tolerance.
+  // round-off (real_eigenvalue_resolution), that of a complex pair by the tolerance, unless
+  // its real part is below it: then (a lightly damped centre) the real part is taken from
+  // the damping itself (real_part_from_damping), so the type is continuous in the damping.
+  Eigen::Matrix<Complex, 4, 1> ev = solver.eigenvalues();
   std::vector<int> unstable_real, stable_real, stable_complex, other;
   for (int i = 0; i < 4; ++i) {
     const bool real = std::abs(ev[i].imag()) <= tol;
-    const double zero = real ? real_eigenvalue_resolution(A, ev[i].real()) : tol;
-    if (real && ev[i].real() > zero) {
-      unstable_real.push_back(i);
-    } else if (real && ev[i].real() < -zero) {
-      stable_real.push_back(i);
-    } else if (!real && ev[i].real() < -tol) {
+    if (real) {
+      const double zero = real_eigenvalue_resolution(A, ev[i].real());
+      if (ev[i].real() > zero) {
+        unstable_real.push_back(i);
+      } else if (ev[i].real() < -zero) {
+        stable_real.push_back(i);
+      } else {
+        other.push_back(i);
+      }
+      continue;
+    }
+    double zero = tol;
+    if (std::abs(ev[i].real()) <= tol) {
+      const spectral::DampedRealPart re = real_part_from_damping(A, lin.hessian, lin.D, ev[i]);
+      ev[i].real(re.value);
+      zero = re.resolution;
+    }
+    if (ev[i].real() < -zero) {
       stable_complex.push_back(i);
     } else {
       other.push_back(i);

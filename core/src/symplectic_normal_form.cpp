@@ -42,6 +42,7 @@ std::string format_eigenvalues(const VectorXcd& ev) {
 
 using spectral::null_vector;
 using spectral::real_eigenvalue_resolution;
+using spectral::real_part_from_damping;
 
 // An orthonormal basis of the invariant subspace of M for the m eigenvalues nearest to
 // `shift`: the m smallest right singular vectors of M - shift, refined by block inverse
@@ -100,24 +101,33 @@ DampedSpectrumN damped_spectrum(const MatrixXd& M, const MatrixXd& D, int neck, 
   DampedSpectrumN s;
   s.damped = D.cwiseAbs().maxCoeff() > 0.0;
   const MatrixXd A = M + D;
-  const VectorXcd ev = Eigen::EigenSolver<MatrixXd>(A, false).eigenvalues();
+  VectorXcd ev = Eigen::EigenSolver<MatrixXd>(A, false).eigenvalues();
   const double tol = tol_rel * ev.cwiseAbs().maxCoeff();
+  const int dof = static_cast<int>(M.rows() / 2);
+  // Real or complex by the tolerance; the sign of a real eigenvalue against its own round-off,
+  // that of a complex one by the tolerance, unless its real part is below it: then (a lightly
+  // damped centre) the real part comes from the damping itself, with Hess H = -J M.
+  const MatrixXd hessian = -symplectic_matrix(dof) * M;
   std::vector<double> unstable;
   int other = 0;
   for (Index i = 0; i < ev.size(); ++i) {
     const bool real = std::abs(ev[i].imag()) <= tol;
-    const double zero = real ? real_eigenvalue_resolution(A, ev[i].real()) : tol;
+    double zero = real ? real_eigenvalue_resolution(A, ev[i].real()) : tol;
+    if (!real && s.damped && std::abs(ev[i].real()) <= tol) {
+      const spectral::DampedRealPart re = real_part_from_damping(A, hessian, D, ev[i]);
+      ev[i].real(re.value);
+      zero = re.resolution;
+    }
     if (real && ev[i].real() > zero) {
       unstable.push_back(ev[i].real());
     } else if (real && ev[i].real() < -zero) {
       s.stable_real.push_back(ev[i].real());
-    } else if (!real && ev[i].real() < -tol) {
+    } else if (!real && ev[i].real() < -zero) {
       if (ev[i].imag() > 0.0) s.foci.push_back(ev[i]);
     } else {
       ++other;
     }
   }
-  const int dof = static_cast<int>(M.rows() / 2);
   if (!s.damped) {
     s.saddle = true;
     s.description = "saddle" + power("center", dof - 1);

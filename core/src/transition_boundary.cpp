@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -52,14 +53,21 @@ LinearTransitionBoundary::LinearTransitionBoundary(const Linearization& lineariz
   const Eigen::Matrix<double, 4, 3> basis = svd.matrixV().rightCols<3>();
   const Eigen::Matrix3d q = 0.5 * basis.transpose() * linearization.hessian * basis;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(q);
-  if (!(eig.eigenvalues()[0] > 1e-12 * eig.eigenvalues().cwiseAbs().maxCoeff())) {
+  // Damping that dissipates makes H2 positive on the stable subspace; as it vanishes, the
+  // smallest eigenvalue goes to 0 with it (the ellipsoid stretches along the stable
+  // direction into the tube). Below round-off it is held at round-off: an ellipsoid too long
+  // to tell from the tube. Only a clearly negative eigenvalue (a force that feeds energy in)
+  // leaves no ellipsoid.
+  const double roundoff =
+      1e3 * std::numeric_limits<double>::epsilon() * eig.eigenvalues().cwiseAbs().maxCoeff();
+  if (!(eig.eigenvalues()[0] > -roundoff)) {
     throw std::invalid_argument(
         "LinearTransitionBoundary: H2 is not positive on the stable subspace (smallest "
         "eigenvalue " +
         format_number(eig.eigenvalues()[0]) + "), so {H2 = h} is no ellipsoid");
   }
-  ellipsoid_map_ = basis * eig.eigenvectors() *
-                   (energy / eig.eigenvalues().array()).sqrt().matrix().asDiagonal();
+  const Eigen::Array3d curvatures = eig.eigenvalues().array().max(roundoff);
+  ellipsoid_map_ = basis * eig.eigenvectors() * (energy / curvatures).sqrt().matrix().asDiagonal();
 }
 
 State LinearTransitionBoundary::surface_point(double a, double b) const {

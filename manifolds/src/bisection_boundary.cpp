@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "escape/core/format.hpp"
+#include "escape/manifolds/boundary_limits.hpp"
 #include "parallel_for.hpp"
 #include "ray_bracket.hpp"
 
@@ -111,8 +112,10 @@ bool BisectionOptions::IsValid(std::string* error) const {
     if (error != nullptr) *error = why;
     return false;
   };
-  if (rays < 3) return fail("rays must be >= 3, got " + format_number(rays));
-  if (!(tolerance > 0.0)) return fail("tolerance must be > 0, got " + format_number(tolerance));
+  if (const std::string e = boundary_points_error(rays, 3, "rays"); !e.empty()) return fail(e);
+  if (const std::string e = boundary_tolerance_error(tolerance, "tolerance"); !e.empty()) {
+    return fail(e);
+  }
   if (!(initial_radius > 0.0)) return fail("initial_radius must be > 0");
   if (!(expansion > 1.0)) return fail("expansion must be > 1");
   if (max_expansions < 0) return fail("max_expansions must be >= 0");
@@ -191,7 +194,8 @@ BisectionRaySearch::BisectionRaySearch(const TransitProblem& problem,
     throw std::invalid_argument(
         "bisection_boundary: the start point (" + format_number(ctx.center[0]) + ", " +
         format_number(ctx.center[1]) + ") is not a transit orbit (" +
-        (centre ? std::string("non-transit or energetically forbidden") : check.failure) + ")");
+        (centre ? std::string("non-transit or energetically forbidden") : check.failure) + ")" +
+        (centre ? std::string() : detail::undecided_hint(ctx.neck.half_width())));
   }
   ctx.center_sample = *centre;
 }

@@ -143,7 +143,8 @@ TransitBoundaryN bisection_boundary(const TransitProblemN& problem,
     throw std::invalid_argument(
         "bisection_boundary (N DOF): the start point " + format_vector(ctx.center) +
         " is not a transit orbit (" +
-        (centre ? std::string("non-transit or energetically forbidden") : check.failure) + ")");
+        (centre ? std::string("non-transit or energetically forbidden") : check.failure) + ")" +
+        (centre ? std::string() : detail::undecided_hint(ctx.neck.half_width())));
   }
 
   const std::vector<VectorXd> directions = sphere_directions(reference.dimension(), options.rays);

@@ -168,6 +168,13 @@ EscapeResult EscapeClassifier::classify(const State& z) const {
     result.retries = retry;
   }
   result.steps = steps;
+  if (result.retries > 0 && result.reason == EscapeReason::kTimeLimit) {
+    // Say that the limit in the message is not the one asked for.
+    result.message += " (after " + format_number(result.retries) +
+                      (result.retries == 1 ? " retry" : " retries") +
+                      ", each with a 4x longer time limit than the last, from " +
+                      format_number(time_limit_) + ")";
+  }
   return result;
 }
 

@@ -386,6 +386,13 @@ TransitBoundary NonlinearTransitionEllipsoid::trace(const SectionPlane& plane, i
     } catch (const std::exception& e) {
       meridian.ok = false;
       meridian.failure = e.what();
+      // Where the linear ellipsoid cuts the section on this meridian: its direction says
+      // where the curve is missing.
+      const Eigen::Vector3d y =
+          std::cos(a0) * f.pole +
+          std::sin(a0) * (std::cos(tp.azimuth) * f.e1 + std::sin(tp.azimuth) * f.e2);
+      const State dz = chart_.to_linear() * y;
+      meridian.point = Eigen::Vector2d(dz[plane.u], dz[plane.v]);
     }
   });
 
@@ -441,7 +448,19 @@ TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblem& problem, int 
   const NonlinearTransitionEllipsoid ellipsoid(problem.system(), problem.saddle(), problem.energy(),
                                                options);
   TransitBoundary boundary = ellipsoid.trace(problem.section(), points);
-  if (problem.reaches_section()) place_on_rays(&boundary, problem.reference());
+  if (problem.reaches_section()) {
+    place_on_rays(&boundary, problem.reference());
+    // A failed meridian's direction and angle are those of its linear estimate (trace()
+    // leaves it in `point`); it has no point of its own.
+    for (BoundaryPoint& p : boundary.points) {
+      if (p.ok) continue;
+      BoundaryPoint estimate = p;
+      place_on_ray(problem.reference(), &estimate);
+      p.angle = estimate.angle;
+      p.direction = estimate.direction;
+      p.point = Eigen::VectorXd();
+    }
+  }
   return boundary;
 }
 

@@ -36,11 +36,23 @@ std::optional<double> classify_with_retries(const Neck& neck, const Z& z, int un
     if (result.flow_stop != FlowStop::kReachedEnd || attempt >= undecided_retries) {
       ++*undecided;
       *message = result.message;
+      if (attempt > 0) {
+        *message += " (after " + format_number(attempt) + (attempt == 1 ? " retry" : " retries") +
+                    ", each with a 4x longer time limit than the last, from " +
+                    format_number(neck.time_limit()) + ")";
+      }
       return std::nullopt;
     }
     ++*retries;
     time_limit *= 4.0;
   }
+}
+
+// What to change when an orbit stays undecided (appended to the message).
+inline std::string undecided_hint(double half_width) {
+  return "; an orbit still in the neck at the time limit: raise the time limit (escape "
+         "boundary --time-limit), or narrow the neck (--neck-width, now " +
+         format_number(half_width) + ") if the orbits are captured in a well inside it";
 }
 
 // The paper's method: grow the bracket from initial_radius by `expansion`, then bisect.

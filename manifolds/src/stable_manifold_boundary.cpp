@@ -18,6 +18,7 @@
 
 #include "escape/core/format.hpp"
 #include "escape/core/transition_boundary.hpp"
+#include "escape/manifolds/boundary_limits.hpp"
 #include "escape/manifolds/stable_manifold_parameterization.hpp"
 #include "escape/manifolds/stable_subspace_chart.hpp"
 #include "parallel_for.hpp"
@@ -898,8 +899,10 @@ bool ManifoldBoundaryOptions::IsValid(std::string* error) const {
     if (error != nullptr) *error = why;
     return false;
   };
-  if (points < 3) return fail("points must be >= 3, got " + format_number(points));
-  if (!(tolerance > 0.0)) return fail("tolerance must be > 0");
+  if (const std::string e = boundary_points_error(points, 3, "points"); !e.empty()) return fail(e);
+  if (const std::string e = boundary_tolerance_error(tolerance, "tolerance"); !e.empty()) {
+    return fail(e);
+  }
   if (!(trace_tolerance > 0.0)) {
     return fail("trace_tolerance must be > 0, got " + format_number(trace_tolerance));
   }
@@ -928,9 +931,6 @@ bool ManifoldBoundaryOptions::IsValid(std::string* error) const {
   if (!(refine_rates > 0.0) || !std::isfinite(refine_rates)) {
     return fail("refine_rates must be > 0 (forward time in units of 1 / beta1), got " +
                 format_number(refine_rates));
-  }
-  if (linear_final_step && !(tolerance < 1e-2)) {
-    return fail("linear_final_step needs tolerance < 1e-2 (the step bound is 0.1 sqrt(tol))");
   }
   return flow.IsValid(error);
 }

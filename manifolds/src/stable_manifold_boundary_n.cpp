@@ -17,6 +17,7 @@
 
 #include "escape/core/flow_n.hpp"
 #include "escape/core/format.hpp"
+#include "escape/manifolds/boundary_limits.hpp"
 #include "parallel_for.hpp"
 #include "quadratic_graph.hpp"
 
@@ -522,9 +523,9 @@ bool ManifoldBoundaryNOptions::IsValid(std::string* error) const {
     if (error != nullptr) *error = why;
     return false;
   };
-  if (rays < 1) return fail("rays must be >= 1, got " + format_number(rays));
-  if (!(tolerance > 0.0) || !(tolerance < 1e-2)) {
-    return fail("tolerance must be in (0, 1e-2), got " + format_number(tolerance));
+  if (const std::string e = boundary_points_error(rays, 1, "rays"); !e.empty()) return fail(e);
+  if (const std::string e = boundary_tolerance_error(tolerance, "tolerance"); !e.empty()) {
+    return fail(e);
   }
   if (!(forward_time >= 0.0) || !std::isfinite(forward_time)) {
     return fail("forward_time must be >= 0 (0: 14 / beta1), got " + format_number(forward_time));

@@ -5,6 +5,7 @@
 #include <Eigen/LU>
 #include <Eigen/QR>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
 
@@ -39,6 +40,19 @@ StableSubspaceChart::StableSubspaceChart(const Saddle& saddle, double energy, do
   basis_ = qr.householderQ() * Basis::Identity();
   const Eigen::Matrix3d q = 0.5 * basis_.transpose() * saddle.linearization.hessian * basis_;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(q);
+  // As the damping vanishes, the smallest eigenvalue goes to 0 with it: the ellipsoid
+  // stretches into the tube, and W^s ∩ {E = h} is no longer resolved by the flights that
+  // follow the energy's decay.
+  const double roundoff =
+      1e3 * std::numeric_limits<double>::epsilon() * eig.eigenvalues().cwiseAbs().maxCoeff();
+  if (std::abs(eig.eigenvalues()[0]) <= roundoff) {
+    throw std::invalid_argument(
+        "the damping is too weak for this method (" + damped.description +
+        "): H2 on the stable subspace vanishes to round-off (smallest eigenvalue " +
+        format_number(eig.eigenvalues()[0]) +
+        "), so the transition ellipsoid cannot be told from the tube; the bisection method "
+        "needs no damping");
+  }
   if (!(eig.eigenvalues()[0] > 0.0)) {
     throw std::invalid_argument("H2 is not positive on the stable subspace (smallest eigenvalue " +
                                 format_number(eig.eigenvalues()[0]) +

@@ -50,7 +50,7 @@ NeckReach TransitProblem::neck_reach() const {
   return escape::neck_reach(neck_coordinate_, states);
 }
 
-NeckOptions TransitProblem::neck(double factor) const {
+NeckWidth TransitProblem::neck_width(double factor) const {
   if (!(factor > 1.0) || !std::isfinite(factor)) {
     throw std::invalid_argument("the neck factor must be a finite number > 1, got " +
                                 format_number(factor));
@@ -60,8 +60,12 @@ NeckOptions TransitProblem::neck(double factor) const {
     throw std::invalid_argument("the section '" + section_.spec +
                                 "' lies on the saddle's dividing surface xi = 0");
   }
+  return default_neck_width(*system_, saddle_, neck_coordinate_, reach, factor);
+}
+
+NeckOptions TransitProblem::neck(double factor) const {
   NeckOptions options;
-  options.half_width = factor * reach;
+  options.half_width = neck_width(factor).half_width;
   return options;
 }
 

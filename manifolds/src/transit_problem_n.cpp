@@ -42,7 +42,7 @@ NeckReach TransitProblemN::neck_reach() const {
   return escape::neck_reach(neck_coordinate_, states);
 }
 
-NeckOptions TransitProblemN::neck(double factor) const {
+NeckWidth TransitProblemN::neck_width(double factor) const {
   if (!(factor > 1.0) || !std::isfinite(factor)) {
     throw std::invalid_argument("TransitProblemN::neck: factor must be a finite number > 1, got " +
                                 format_number(factor));
@@ -52,8 +52,12 @@ NeckOptions TransitProblemN::neck(double factor) const {
     throw std::invalid_argument(
         "TransitProblemN::neck: the section does not leave the saddle's neck coordinate xi = 0");
   }
+  return default_neck_width(*system_, saddle_, neck_coordinate_, reach, factor);
+}
+
+NeckOptions TransitProblemN::neck(double factor) const {
   NeckOptions options;
-  options.half_width = factor * reach;
+  options.half_width = neck_width(factor).half_width;
   return options;
 }
 

@@ -16,6 +16,7 @@ escape_add_test(cli_tests
     plugin_test.cpp
     transition_command_test.cpp
     n_dof_commands_test.cpp
+    output_file_test.cpp
     progress_reporter_test.cpp
     sweep_command_test.cpp
   LIBS escape_cli escape::core)

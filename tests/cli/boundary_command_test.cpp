@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -466,9 +467,10 @@ TEST(cliBoundary, EmptyTraceIsAResultForLinearAndAnErrorForBisection) {
 TEST(cliBoundary, UndecidedRaysAreReportedNotGuessed) {
   // Orbits started near the boundary linger in the neck for ~ln(1/tol) / lambda ~ 3; a
   // time limit of 3.7 leaves some rays undecided.
+  // A boundary with failed rays is incomplete: its points are printed, the exit code is 1.
   const ProcessResult result =
       run_escape(boundary_args("bisection", "0.5", {"--time-limit", "3.7", "--compact"}));
-  ASSERT_EQ(result.exit_code, 0) << result.err;
+  ASSERT_EQ(result.exit_code, kExitFailure) << result.err;
   const Json j = parse_output(result);
   const Json& summary = j["summary"];
   const int failed = summary["rays_failed"];
@@ -481,14 +483,55 @@ TEST(cliBoundary, UndecidedRaysAreReportedNotGuessed) {
     EXPECT_TRUE(ray["angle"].is_number());
     EXPECT_NE(ray["reason"].get<std::string>().find("time limit"), std::string::npos) << ray;
   }
-  EXPECT_NE(result.err.find("warning"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("INCOMPLETE boundary"), std::string::npos) << result.err;
   EXPECT_NE(result.err.find("rays failed"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("--time-limit"), std::string::npos) << result.err;
 
   // A time limit too short for any boundary point is an error.
   const ProcessResult none = run_escape(boundary_args("bisection", "0.5", {"--time-limit", "1"}));
   EXPECT_EQ(none.exit_code, kExitFailure);
   EXPECT_EQ(none.out, "");
   EXPECT_NE(none.err.find("time limit"), std::string::npos) << none.err;
+}
+
+TEST(cliBoundary, TheDefaultNeckEndsBeforeTheWellsOfAPluginModel) {
+  // The coupled quartic double well (wells at x = +-1) with the section 0.3 from the saddle:
+  // 5 x the section's reach would contain the wells, where captured orbits stay undecided.
+  const ProcessResult result =
+      run_escape({"--plugin", ESCAPE_QUARTIC_PLUGIN, "boundary", "--method", "bisection", "--model",
+                  "quartic_saddle", "--set", "c=0.2", "--energy", "0.01", "--section", "dx=-0.3",
+                  "--rays", "16", "--no-worst-case", "--compact", "--quiet"});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const Json j = parse_output(result);
+  EXPECT_EQ(j["summary"]["rays_ok"], 16);
+  const double half_width = j["neck"]["half_width"];
+  EXPECT_LT(half_width, 1.0);  // inside the wells
+  EXPECT_GT(half_width, 0.3);  // around the section
+}
+
+TEST(cliBoundary, FailedMeridiansOfTheEllipsoidHaveTheirOwnAngles) {
+  // On this section most meridians of the nonlinear ellipsoid do not reach it: each failed
+  // one is reported at its own angle (where the linear ellipsoid cuts the section on it),
+  // and the boundary is incomplete (exit 1, with the points found).
+  const ProcessResult result = run_escape(
+      {"boundary",      "--method",      "ellipsoid", "--model",  "pcr3bp", "--set",
+       "drag=internal", "--set",         "c_h=0.01",  "--energy", "1e-4",   "--section",
+       "dx=-0.01",      "--energy-mode", "quadratic", "--rays",   "16",     "--no-worst-case",
+       "--compact",     "--quiet"});
+  ASSERT_EQ(result.exit_code, kExitFailure) << result.err;
+  EXPECT_NE(result.err.find("INCOMPLETE boundary"), std::string::npos) << result.err;
+  const Json j = parse_output(result);
+  const Json& failed = j["failed_rays"];
+  ASSERT_GE(failed.size(), 2u);
+  EXPECT_EQ(j["summary"]["stop"], "partial");
+  std::set<double> angles;
+  for (const Json& ray : failed) {
+    const double angle = ray["angle"];
+    EXPECT_GE(angle, 0.0);
+    EXPECT_LT(angle, 2.0 * std::numbers::pi);
+    angles.insert(angle);
+  }
+  EXPECT_EQ(angles.size(), failed.size()) << failed;  // no two meridians at one angle
 }
 
 TEST(cliBoundary, SectionAcrossTheDividingSurfaceIsWarnedAbout) {
@@ -569,7 +612,20 @@ TEST(cliBoundary, BadOptionValuesAreReported) {
   expect_exit(bisection({"--neck-width", "-1"}), kExitFailure, {"--neck-width", "-1"});
   expect_exit(bisection({"--time-limit", "0"}), kExitFailure, {"--time-limit", "> 0"});
   expect_exit(bisection({"--rays", "many"}), kExitUsage, {"--rays"});
-  expect_exit(bisection({"--points", "2"}), kExitFailure, {"--rays (--points)", "2"});
+  expect_exit(bisection({"--points", "2"}), kExitFailure, {"--points must be >= 3, got 2"});
+  // One rule for the tolerance of every method: small against the trace, above round-off.
+  for (const char* method : {"bisection", "manifold"}) {
+    for (const char* tol : {"10", "1", "0.01", "1e-300"}) {
+      expect_exit(ball_args("boundary", "0.5", {"--method", method, "--tol", tol}), kExitFailure,
+                  {"--tol " + std::string(tol == std::string("1e-300") ? "1e-300" : tol),
+                   "must be in [1e-14, 0.01)"});
+    }
+  }
+  // Counts are capped before anything is allocated.
+  expect_exit(bisection({"--rays", "100000000"}), kExitFailure,
+              {"--rays 100000000 is above the maximum 1000000"});
+  expect_exit(ball_args("boundary", "0.5", {"--method", "manifold", "--points", "2000000000"}),
+              kExitFailure, {"--points 2000000000 is above the maximum 1000000"});
   expect_exit(bisection({"--points", "12", "--rays", "16"}), kExitFailure,
               {"--points 12", "--rays 16", "disagree"});
   expect_exit(bisection({"--json", "--csv"}), kExitUsage, {"--json", "--csv"});

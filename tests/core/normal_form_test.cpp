@@ -97,6 +97,44 @@ TEST(NormalForm, StationaryBallDampedSpectrum) {
   }
 }
 
+TEST(NormalForm, LightDampingIsASaddleFocusContinuousInTheDamping) {
+  // The focus decays at delta = c_d / (2 I) (exactly, for the stationary ball), down to
+  // damping far below the round-off of the eigenvalues of A; the type stays saddle x focus
+  // and the saddle's rates tend to lambda.
+  for (BallDamping kind : {BallDamping::kInternal, BallDamping::kExternal}) {
+    for (double omega : {0.0, 1.0}) {
+      const SaddleNormalForm conservative = ball_normal_form(ball(omega, 0.0, 1.4, kind));
+      const double reference = ball_normal_form(ball(omega, 1e-6, 1.4, kind)).damped.delta / 1e-6;
+      for (double c_d : {1e-8, 1e-10, 1e-12, 1e-20, 1e-100, 1e-300}) {
+        const SaddleNormalForm nf = ball_normal_form(ball(omega, c_d, 1.4, kind));
+        ASSERT_EQ(nf.damped.type, DampedSaddleType::kSaddleFocus)
+            << "omega " << omega << " c_d " << c_d << ": " << nf.damped.description;
+        EXPECT_GT(nf.damped.delta, 0.0);
+        EXPECT_NEAR(nf.damped.delta / c_d, reference, 1e-6 * reference) << c_d;
+        if (omega == 0.0) {
+          EXPECT_NEAR(nf.damped.delta, c_d / (2 * 1.4), 1e-12 * c_d) << c_d;
+        }
+        EXPECT_NEAR(nf.damped.beta1, conservative.lambda, 1e-6 * conservative.lambda + c_d);
+        EXPECT_NEAR(nf.damped.omega_d, conservative.omega_p, 1e-9 * conservative.omega_p);
+        EXPECT_TRUE(nf.damped.unstable_left.allFinite());
+        EXPECT_NEAR(nf.damped.unstable_left.dot(nf.damped.basis.col(0)), 1.0, 1e-12);
+      }
+    }
+  }
+}
+
+TEST(NormalForm, AntiDampingOfTheCentreIsNoSaddleHoweverSmall) {
+  // Energy fed into the centre (the damping's sign reversed): an unstable focus, not a
+  // damped saddle.
+  for (double c_d : {1e-3, 1e-12, 1e-300}) {
+    Linearization lin = testing::linearize_ball(ball(0.0, c_d, 1.4));
+    lin.D = -lin.D;
+    lin.A = lin.M + lin.D;
+    const SaddleNormalForm nf = compute_normal_form(lin);
+    EXPECT_EQ(nf.damped.type, DampedSaddleType::kNotSaddle) << c_d << ": " << nf.damped.description;
+  }
+}
+
 TEST(NormalForm, RotatingBallEigenvaluesMatchAlphaFormula) {
   for (double omega : {0.5, 1.0, 2.0, 4.0}) {
     const BallParameters p = ball(omega, 0.0, 1.4);

@@ -248,6 +248,33 @@ TEST(SymplecticNormalForm, ClassifiesTheDampedSpectrumInNDegreesOfFreedom) {
   EXPECT_NE(bad.damped.description.find("not a saddle"), std::string::npos);
 }
 
+TEST(SymplecticNormalForm, LightDampingIsADampedSaddleContinuousInTheDamping) {
+  const std::vector<double> omegas = {0.8, 1.5};
+  const std::vector<int> signs = {1, 1};
+  const Hidden h = hide(1.0, omegas, signs, 51u);
+  const auto damping = [&h](double c) {
+    MatrixXd delta = MatrixXd::Zero(6, 6);
+    delta(3, 3) = -c;
+    delta(4, 4) = -2.0 * c;
+    delta(5, 5) = -3.0 * c;
+    return MatrixXd(h.S * delta * h.S.inverse());
+  };
+  const SymplecticNormalForm reference = symplectic_normal_form(h.M, damping(1e-6));
+  ASSERT_EQ(reference.damped.foci.size(), 2u);
+  for (double c : {1e-10, 1e-12, 1e-50, 1e-300}) {
+    const SymplecticNormalForm nf = symplectic_normal_form(h.M, damping(c));
+    ASSERT_TRUE(nf.damped.saddle) << c << ": " << nf.damped.description;
+    EXPECT_EQ(nf.damped.description, "saddle x focus^2") << c;
+    ASSERT_EQ(nf.damped.foci.size(), 2u);
+    for (std::size_t k = 0; k < 2; ++k) {
+      const double rate = nf.damped.foci[k].real() / c;
+      const double expected = reference.damped.foci[k].real() / 1e-6;
+      EXPECT_NEAR(rate, expected, 1e-5 * std::abs(expected)) << c;
+      EXPECT_NEAR(nf.damped.foci[k].imag(), reference.damped.foci[k].imag(), 1e-6);
+    }
+  }
+}
+
 TEST(SymplecticNormalForm, RefusesOtherSpectraAndBadInput) {
   const MatrixXd zero6 = MatrixXd::Zero(6, 6);
   // Centre x centre x centre: no real pair.

@@ -162,6 +162,26 @@ TEST(TransitionBoundary, CriticalCircleIsThePeriodicOrbitOfEnergyH) {
   }
 }
 
+TEST(TransitionBoundary, LightDampingTendsToTheTube) {
+  // As the damping vanishes the transition ellipsoid stretches into the tube: its trace on
+  // a section tends to the tube's, however small the damping (no refusal below round-off).
+  const SectionPlane section = parse_section("dx=-0.02", {"x", "y", "px", "py"}, State::Zero());
+  const auto area = [&section](double c_d) {
+    const BallParameters p = ball(1.0, c_d);
+    const Linearization lin = testing::linearize_ball(p);
+    const SaddleNormalForm nf = compute_normal_form(lin);
+    const LinearTransitionBoundary boundary(lin, nf, 0.01);
+    const SectionTrace trace = boundary.trace(section, 64);
+    EXPECT_FALSE(trace.empty) << c_d;
+    return trace.ellipse.area();
+  };
+  const double tube = area(0.0);
+  for (double c_d : {1e-6, 1e-9, 1e-12, 1e-300}) {
+    EXPECT_NEAR(area(c_d), tube, 1e-4 * tube + 10.0 * c_d) << c_d;
+  }
+  EXPECT_NEAR(area(1e-300), tube, 1e-12 * tube);
+}
+
 TEST(TransitionBoundary, RejectsBadInput) {
   const Ball b(ball(1.0, 0.3));
   EXPECT_THROW(LinearTransitionBoundary(b.lin, b.nf, 0.0), std::invalid_argument);

@@ -10,6 +10,7 @@ escape_add_test(manifolds_tests
     energy_section_n_test.cpp
     linear_error_test.cpp
     neck_classifier_test.cpp
+    neck_width_test.cpp
     neck_classifier_n_test.cpp
     nonlinear_transition_ellipsoid_test.cpp
     parallel_for_test.cpp

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <numbers>
 
+#include "escape/core/format.hpp"
 #include "escape/core/models/pcr3bp.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
 #include "manifold_test_support.hpp"
@@ -195,6 +196,22 @@ TEST(Bisection, UndecidedOrbitsAreRetriedWithALongerTimeLimit) {
     ADD_FAILURE() << "the undecided start point was not reported";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("time limit"), std::string::npos) << e.what();
+    // ... with what to change.
+    EXPECT_NE(std::string(e.what()).find("raise the time limit"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--neck-width, now 0.2"), std::string::npos) << e.what();
+  }
+  // A retried orbit that stays undecided says from which time limit the retries grew.
+  options.undecided_retries = 1;
+  options.neck.time_limit = 0.5 / c.saddle.normal_form.lambda;
+  try {
+    bisection_boundary(c.problem(), options);
+    ADD_FAILURE() << "the undecided start point was not reported";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("after 1 retry, each with a 4x longer time limit than "
+                                         "the last, from " +
+                                         format_number(options.neck.time_limit)),
+              std::string::npos)
+        << e.what();
   }
 }
 

@@ -366,7 +366,8 @@ TEST(LinearError, RejectsBadInput) {
   EXPECT_NE(message(o, samples).find("max_candidates must be >= 1, got 0"), std::string::npos);
   o = {};
   o.bisection.tolerance = -1.0;
-  EXPECT_NE(message(o, samples).find("tolerance must be > 0, got -1"), std::string::npos);
+  EXPECT_NE(message(o, samples).find("tolerance -1 is not a usable boundary tolerance"),
+            std::string::npos);
   o = {};
   o.bisection.center = problem.reference().center;
   EXPECT_NE(message(o, samples).find("center must be unset"), std::string::npos);

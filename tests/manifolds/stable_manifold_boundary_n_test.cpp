@@ -169,14 +169,14 @@ TEST(ManifoldN, OnTwoDofModelsGivesTheAreaOfTheTwoDofMethod) {
     double energy;
     EnergyMode mode;
   };
-  for (const TwoDof& k : {TwoDof{"ball", "saddle", {{"omega", "1"}, {"c_d", "0.5"}}, -0.02, 0.01,
-                                 EnergyMode::kFull},
-                          TwoDof{"pcr3bp",
-                                 "L1",
-                                 {{"mu", "9.537e-4"}, {"drag", "external"}, {"c_h", "0.05"}},
-                                 -0.006,
-                                 1e-4,
-                                 EnergyMode::kQuadratic}}) {
+  for (const TwoDof& k :
+       {TwoDof{"ball", "saddle", {{"omega", "1"}, {"c_d", "0.5"}}, -0.02, 0.01, EnergyMode::kFull},
+        TwoDof{"pcr3bp",
+               "L1",
+               {{"mu", "9.537e-4"}, {"drag", "external"}, {"c_h", "0.05"}},
+               -0.006,
+               1e-4,
+               EnergyMode::kQuadratic}}) {
     SCOPED_TRACE(k.model);
     const ModelEntry& entry = find_model(k.model);
     const ParameterValues values = entry.resolve(k.settings);
@@ -187,8 +187,8 @@ TEST(ManifoldN, OnTwoDofModelsGivesTheAreaOfTheTwoDofMethod) {
     options2.points = kRays;
     const TransitBoundary b2 = stable_manifold_boundary(two, options2);
     ASSERT_EQ(b2.stop, BoundaryStop::kComplete) << b2.message;
-    const TransitProblemN n = make_transit_problem_n(entry, values, k.equilibrium, 0,
-                                                     k.displacement, k.energy, k.mode);
+    const TransitProblemN n =
+        make_transit_problem_n(entry, values, k.equilibrium, 0, k.displacement, k.energy, k.mode);
     ManifoldBoundaryNOptions options;
     options.rays = kRays;
     const TransitBoundaryN bn = stable_manifold_boundary(n, options);
@@ -270,7 +270,8 @@ TEST(ManifoldN, RefusesAConservativeSaddleAndBadOptions) {
     }
   };
   rejects([](ManifoldBoundaryNOptions& o) { o.rays = 0; }, "rays must be >= 1, got 0");
-  rejects([](ManifoldBoundaryNOptions& o) { o.tolerance = 0.0; }, "tolerance must be in");
+  rejects([](ManifoldBoundaryNOptions& o) { o.tolerance = 0.0; }, "must be in [1e-14, 0.01)");
+  rejects([](ManifoldBoundaryNOptions& o) { o.rays = 2000000; }, "above the maximum 1000000");
   rejects([](ManifoldBoundaryNOptions& o) { o.chunks = 0; }, "chunks must be >= 1");
   rejects([](ManifoldBoundaryNOptions& o) { o.forward_time = -1.0; }, "forward_time");
   rejects([](ManifoldBoundaryNOptions& o) { o.flow.method = FlowMethod::kVerner6; }, "dop853");

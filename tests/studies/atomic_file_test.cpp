@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -35,6 +36,17 @@ std::string read(const fs::path& path) {
   return text.str();
 }
 
+// The files in dir other than `names` (a temporary file left behind would be one).
+int others(const fs::path& dir, std::initializer_list<const char*> names) {
+  int count = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    bool listed = false;
+    for (const char* name : names) listed = listed || entry.path().filename() == name;
+    count += listed ? 0 : 1;
+  }
+  return count;
+}
+
 TEST(AtomicFile, AppearsCompleteOnlyWhenCommitted) {
   const fs::path path = scratch("a.txt");
   {
@@ -45,7 +57,38 @@ TEST(AtomicFile, AppearsCompleteOnlyWhenCommitted) {
     file.stream() << "second\n";
   }
   EXPECT_EQ(read(path), "first\nsecond\n");
-  EXPECT_FALSE(fs::exists(fs::path(path.string() + ".partial")));
+  EXPECT_EQ(others(path.parent_path(), {"a.txt"}), 0);
+}
+
+TEST(AtomicFile, TwoWritersOfOnePathNeverShareATemporaryFile) {
+  const fs::path path = scratch("shared.txt");
+  AtomicFile first(path);
+  AtomicFile second(path);
+  EXPECT_NE(first.partial_path(), second.partial_path());
+  EXPECT_EQ(first.partial_path().parent_path(), path.parent_path());
+  first.stream() << "first\n";
+  second.stream() << "second\n";
+  first.commit();
+  EXPECT_EQ(read(path), "first\n");
+  second.commit();
+  EXPECT_EQ(read(path), "second\n");  // each commit is whole; the last one wins
+}
+
+TEST(AtomicFile, ADeviceIsWrittenInPlace) {
+  AtomicFile null("/dev/null");
+  EXPECT_TRUE(null.in_place());
+  EXPECT_EQ(null.partial_path(), fs::path("/dev/null"));
+  null.stream() << "gone\n";
+  null.commit();
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  AtomicFile full("/dev/full");
+  full.stream() << "no room\n";
+  try {
+    full.commit();
+    ADD_FAILURE() << "a write to /dev/full must fail";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("No space left on device"), std::string::npos) << e.what();
+  }
 }
 
 TEST(AtomicFile, AnExceptionLeavesThePreviousFileAndNoPartialOne) {
@@ -107,7 +150,7 @@ TEST(AtomicFile, CtrlCRemovesTheFilesBeingWrittenAndKeepsTheCompleteOnes) {
   EXPECT_EQ(WTERMSIG(status), SIGINT);  // ended as the signal would end it
   EXPECT_EQ(read(dir / "done.csv"), "x\n1\n");
   EXPECT_FALSE(fs::exists(dir / "open.csv"));
-  EXPECT_FALSE(fs::exists(dir / "open.csv.partial"));
+  EXPECT_EQ(others(dir, {"done.csv"}), 0);  // no temporary file left
 }
 
 }  // namespace

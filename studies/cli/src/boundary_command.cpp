@@ -26,6 +26,7 @@
 #include "escape/manifolds/bisection_boundary_n.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
 #include "escape/manifolds/boundary_comparison_n.hpp"
+#include "escape/manifolds/boundary_limits.hpp"
 #include "escape/manifolds/energy_section.hpp"
 #include "escape/manifolds/linear_error.hpp"
 #include "escape/manifolds/neck_classifier.hpp"
@@ -80,13 +81,14 @@ po::options_description boundary_options(BoundaryArguments& arguments) {
       "summary of the rays when they are done)");
   add("rays", po::value(&arguments.rays)->value_name("N"),
       "number of rays (bisection, manifold), meridians (ellipsoid) or trace points (linear), "
-      "N >= 3; for models of N != 2 degrees of freedom the number of directions of the rays "
+      "3 <= N <= 1000000; for models of N != 2 degrees of freedom the number of directions of the "
+      "rays "
       "on the sphere S^(2N-3) (bisection, manifold) or of trace points (linear) (default: 128)");
   add("points", po::value<int>()->value_name("N"), "the same as --rays");
   add("tol", po::value(&arguments.tolerance)->value_name("TOL"),
       "bisection: tolerance along each ray, relative to the linear trace's size (the distance "
       "from the centre to the trace along the ray); manifold: Newton tolerance on the energy "
-      "(relative to h) and on the ray angle; TOL > 0 (default: 1e-10)");
+      "(relative to h) and on the ray angle; 1e-14 <= TOL < 1e-2 (default: 1e-10)");
   add("threads", po::value(&arguments.threads)->value_name("N"),
       "threads for the rays, N >= 1 (default: all hardware threads; the manifold method's "
       "start and trace are sequential, its rays parallel)");
@@ -155,12 +157,14 @@ void validate_boundary_arguments(BoundaryArguments& arguments, const po::variabl
     }
     arguments.rays = points;
   }
-  if (arguments.rays < 3) {
-    throw std::invalid_argument("--rays (--points) must be >= 3, got " +
-                                format_number(arguments.rays));
+  const std::string rays_name = vm.count("points") != 0 ? "--points" : "--rays";
+  if (const std::string error = boundary_points_error(arguments.rays, 3, rays_name);
+      !error.empty()) {
+    throw std::invalid_argument(error);
   }
-  if (!std::isfinite(arguments.tolerance) || !(arguments.tolerance > 0.0)) {
-    throw std::invalid_argument("--tol must be > 0, got " + format_number(arguments.tolerance));
+  if (const std::string error = boundary_tolerance_error(arguments.tolerance, "--tol");
+      !error.empty()) {
+    throw std::invalid_argument(error);
   }
   if (vm.count("threads") != 0 && arguments.threads < 1) {
     throw std::invalid_argument("--threads must be >= 1, got " + format_number(arguments.threads));
@@ -275,30 +279,40 @@ Json json_summary(const TransitBoundary& b, int rays) {
 }
 
 // A nonlinear boundary with too few points to be a curve is a failure, with the first
-// reason; a partial one is a warning.
-void check_points(const CommandContext& context, const TransitBoundary& b, TraceFormat format) {
+// reason.
+void require_a_curve(const TransitBoundary& b) {
   const int ok = b.points_ok();
   const int count = static_cast<int>(b.points.size());
-  if (ok < 3) {
-    std::string message = to_string(b.method) + " found only " + format_number(ok) + " of " +
-                          format_number(count) + " boundary points";
-    if (b.stop != BoundaryStop::kComplete && b.stop != BoundaryStop::kPartial) {
-      message += " (" + (b.manifold ? b.manifold->summary.trace_message : b.message) + ")";
-    }
-    for (const BoundaryPoint& p : b.points) {
-      if (!p.ok) {
-        message += "; first failure (ray at angle " + format_number(p.angle) + "): " + p.failure;
-        break;
-      }
-    }
-    throw std::runtime_error(message);
+  if (ok >= 3) return;
+  std::string message = to_string(b.method) + " found only " + format_number(ok) + " of " +
+                        format_number(count) + " boundary points";
+  if (b.stop != BoundaryStop::kComplete && b.stop != BoundaryStop::kPartial) {
+    message += " (" + (b.manifold ? b.manifold->summary.trace_message : b.message) + ")";
   }
-  if (ok < count) {
-    context.err << "escape: warning: " << count - ok << " of " << count << " rays failed";
-    if (b.bisection) context.err << " (" << b.bisection->summary.undecided << " undecided orbits)";
-    context.err << "; their points are left out"
-                << (format == TraceFormat::kJson ? " (see failed_rays)" : "") << "\n";
+  for (const BoundaryPoint& p : b.points) {
+    if (!p.ok) {
+      message += "; first failure (ray at angle " + format_number(p.angle) + "): " + p.failure;
+      break;
+    }
   }
+  throw std::runtime_error(message);
+}
+
+// A boundary with failed rays is incomplete: its points are printed, then this reports the
+// failure and the command exits 1 (as `escape lyapunov` does for a family that stops short).
+int report_incomplete(const CommandContext& context, int failed, int rays, int undecided,
+                      bool bisection, TraceFormat format) {
+  if (failed == 0) return kExitSuccess;
+  context.err << "escape: error: INCOMPLETE boundary: " << failed << " of " << rays
+              << " rays failed";
+  if (bisection) {
+    context.err << " (" << undecided << " undecided orbits: raise --time-limit, or narrow "
+                << "--neck-width if the orbits wander into another well)";
+  }
+  context.err << "; the points found are printed"
+              << (format == TraceFormat::kJson ? ", the failed rays listed in failed_rays" : "")
+              << "\n";
+  return kExitFailure;
 }
 
 // The options of the bisection rays: the boundary's own for --method bisection (with the
@@ -452,7 +466,13 @@ int write_boundary(const CommandContext& context, const TransitionSetup& setup,
                    JsonStyle style) {
   const TransitBoundary b = compute(context, setup, method, arguments);
   const bool linear = method == BoundaryMethod::kLinear;
-  if (!linear) check_points(context, b, format);
+  if (!linear) require_a_curve(b);
+  const int failed_rays = linear ? 0 : static_cast<int>(b.points.size()) - b.points_ok();
+  const auto finish = [&] {
+    return report_incomplete(context, failed_rays, static_cast<int>(b.points.size()),
+                             b.bisection ? b.bisection->summary.undecided : 0,
+                             b.bisection != nullptr, format);
+  };
   // The ellipsoid's meridians are not rays: its curve is its points by angle.
   const Curve points = method == BoundaryMethod::kEllipsoid ? b.ordered_curve() : b.curve();
   if (format == TraceFormat::kCsv) {
@@ -461,7 +481,7 @@ int write_boundary(const CommandContext& context, const TransitionSetup& setup,
     }
     require_finite_output(json_points(points), setup.energy());
     write_points_csv(context.out, setup.section(), points);
-    return kExitSuccess;
+    return finish();
   }
   Json out = Json{{"method", to_string(method)}};
   out.update(transition_header_json(setup));
@@ -492,7 +512,7 @@ int write_boundary(const CommandContext& context, const TransitionSetup& setup,
   }
   require_finite_output(out, setup.energy());
   write_json(context.out, out, style);
-  return kExitSuccess;
+  return finish();
 }
 
 // --- N degrees of freedom: bisection or the stable manifold over the sphere S^(2N-3) of
@@ -637,13 +657,10 @@ int write_boundary_n(const CommandContext& context, const BoundarySetupN& setup,
     if (!b.points.empty()) message += "; first failure: " + b.points.front().failure;
     throw std::runtime_error(message);
   }
-  if (!linear && ok < b.summary.rays) {
-    context.err << "escape: warning: " << b.summary.rays_failed << " of " << b.summary.rays
-                << " rays failed";
-    if (bisection) context.err << " (" << b.summary.undecided << " undecided orbits)";
-    context.err << "; their points are left out"
-                << (format == TraceFormat::kJson ? " (see failed_rays)" : "") << "\n";
-  }
+  const auto finish = [&] {
+    return report_incomplete(context, linear ? 0 : b.summary.rays_failed, b.summary.rays,
+                             b.summary.undecided, bisection, format);
+  };
   if (format == TraceFormat::kCsv) {
     if (linear && b.stop == BoundaryStop::kEmpty) {
       context.err << "escape: note: empty trace: " << b.message << "\n";
@@ -664,7 +681,7 @@ int write_boundary_n(const CommandContext& context, const BoundarySetupN& setup,
       }
       context.out << '\n';
     }
-    return kExitSuccess;
+    return finish();
   }
   const ModelEntry& entry = *setup.model.entry;
   const SaddleN& saddle = problem.saddle();
@@ -757,7 +774,7 @@ int write_boundary_n(const CommandContext& context, const BoundarySetupN& setup,
   }
   require_finite_output(out, problem.energy());
   write_json(context.out, out, style);
-  return kExitSuccess;
+  return finish();
 }
 
 }  // namespace

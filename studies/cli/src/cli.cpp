@@ -1,6 +1,8 @@
 #include "escape/cli/cli.hpp"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <exception>
 #include <sstream>
 #include <string_view>
@@ -54,8 +56,13 @@ std::size_t load_plugins(const std::vector<std::string>& args, std::string* outp
     std::string path;
     if (args[i] == "--output" || args[i].rfind("--output=", 0) == 0) {
       if (args[i] == "--output" && i + 1 >= args.size()) throw UsageError("--output needs a file");
-      *output = args[i] == "--output" ? args[i + 1] : args[i].substr(9);
-      if (output->empty()) throw UsageError("--output needs a file");
+      const std::string file = args[i] == "--output" ? args[i + 1] : args[i].substr(9);
+      if (file.empty()) throw UsageError("--output needs a file");
+      if (!output->empty()) {
+        throw UsageError("--output given twice ('" + *output + "' and '" + file +
+                         "'): a command writes one file");
+      }
+      *output = file;
       i += args[i] == "--output" ? 2 : 1;
       continue;
     }
@@ -107,12 +114,25 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   try {
     std::string output;
     const std::size_t start = load_plugins(args, &output);
-    if (output.empty()) return run_command(args, start, out, err, command_name);
-    // The output goes to the file in one piece when the command is done.
+    if (output.empty()) {
+      const int code = run_command(args, start, out, err, command_name);
+      errno = 0;
+      out.flush();
+      if (out.fail()) {
+        report(err, "cannot write standard output" +
+                        (errno != 0 ? ": " + std::string(std::strerror(errno)) : std::string()));
+        return kExitFailure;
+      }
+      return code;
+    }
+    // The output goes to the file in one piece when the command is done. The file is opened
+    // first, so an unwritable path is refused before any work.
+    AtomicFile file(output);
     std::ostringstream buffer;
     const int code = run_command(args, start, buffer, err, command_name);
-    if (!buffer.str().empty()) {
-      AtomicFile file(output);
+    if (buffer.str().empty()) {
+      file.discard();  // nothing printed: the file stays as it was
+    } else {
       file.stream() << buffer.str();
       file.commit();
     }

@@ -203,8 +203,10 @@ class NonlinearTransitionEllipsoid {
   // The trace on the section (`points` meridians at azimuths 2 pi k / points; method
   // kEllipsoid, details in `ellipsoid`; kEmpty where no meridian reaches the section). Its
   // points' directions are taken about the origin of the section's free coordinates (the
-  // saddle); place_on_rays puts them on the rays of a reference. Throws
-  // std::invalid_argument if points < 3.
+  // saddle); place_on_rays puts them on the rays of a reference. A failed meridian's `point`
+  // is where the linear ellipsoid cuts the section on it (nonlinear_ellipsoid_boundary turns
+  // it into the failed point's direction and angle). Throws std::invalid_argument if
+  // points < 3.
   TransitBoundary trace(const SectionPlane& plane, int points) const;
   // The extreme of z_i (i a position or momentum index 0..3) over W^s ∩ {E = h}, by Newton
   // with finite-difference derivatives on a chart around the linear extreme. Reliable only

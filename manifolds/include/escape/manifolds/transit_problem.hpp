@@ -24,6 +24,7 @@
 #include "escape/manifolds/energy_section.hpp"
 #include "escape/manifolds/neck_classifier.hpp"
 #include "escape/manifolds/neck_coordinate.hpp"
+#include "escape/manifolds/neck_width.hpp"
 
 namespace escape {
 
@@ -62,9 +63,12 @@ class TransitProblem {
   // Throws std::invalid_argument when the trace is empty.
   NeckReach neck_reach() const;
   // Neck options whose bounding sections contain the section: half width = factor x the
-  // largest |xi| on the trace and its centre. Throws std::invalid_argument when the section
-  // lies on the dividing surface xi = 0 or factor <= 1.
+  // largest |xi| on the trace and its centre, but not past half the way to the nearest well
+  // or singularity along the reaction line (neck_width.hpp). Throws std::invalid_argument
+  // when the section lies on the dividing surface xi = 0 or factor <= 1.
   NeckOptions neck(double factor = kNeckWidthFactor) const;
+  // The same half width with what set it.
+  NeckWidth neck_width(double factor = kNeckWidthFactor) const;
 
  private:
   std::shared_ptr<const DynamicalSystem> system_;

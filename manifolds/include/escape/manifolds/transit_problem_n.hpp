@@ -14,6 +14,7 @@
 #include "escape/core/saddle.hpp"
 #include "escape/manifolds/energy_section_n.hpp"
 #include "escape/manifolds/neck_classifier_n.hpp"
+#include "escape/manifolds/neck_width.hpp"
 
 namespace escape {
 
@@ -41,8 +42,13 @@ class TransitProblemN {
   const NeckCoordinateN& neck_coordinate() const { return neck_coordinate_; }
   // xi over the trace's sampled states and its centre; throws for an empty trace.
   NeckReach neck_reach() const;
-  // Half width = factor x neck_reach().extent(); throws for factor <= 1 or a trace on xi = 0.
+  // Neck options whose bounding sections contain the section: half width = factor x the
+  // largest |xi| on the trace and its centre, but not past half the way to the nearest well
+  // or singularity along the reaction line (neck_width.hpp). Throws std::invalid_argument
+  // when the section lies on the dividing surface xi = 0 or factor <= 1.
   NeckOptions neck(double factor = kNeckWidthFactor) const;
+  // The same half width with what set it.
+  NeckWidth neck_width(double factor = kNeckWidthFactor) const;
 
  private:
   std::shared_ptr<const DynamicalSystemN> system_;
