@@ -25,6 +25,7 @@ escape_add_library(core
     src/dynamical_system_n.cpp
     src/progress.cpp
     src/atomic_file.cpp
+    src/cancellation.cpp
     src/ellipse.cpp
     src/equilibrium.cpp
     src/flow.cpp
@@ -41,6 +42,7 @@ escape_add_library(core
     src/symplectic_normal_form.cpp
     src/hyper_ellipsoid.cpp
     src/linear_section_trace.cpp
+    src/linear_geometry_inputs.cpp
     src/linear_classifier_n.cpp
     src/configuration_region_n.cpp
     src/critical_sphere_n.cpp

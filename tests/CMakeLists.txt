@@ -16,6 +16,7 @@ escape_add_test(core_tests
   SOURCES
     core/autodiff_test.cpp
     core/ball_on_surface_test.cpp
+    core/cancellation_test.cpp
     core/configuration_region_test.cpp
     core/ellipse_test.cpp
     core/equilibrium_test.cpp

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "escape/continuation/newton_corrector.hpp"
+#include "escape/core/cancellation.hpp"
 #include "escape/core/format.hpp"
 #include "escape/core/root_finding.hpp"
 #include "evaluation.hpp"
@@ -402,6 +403,7 @@ Branch BranchTracer::run(const Vector& x0, double s0) {
   Node current = start_;
   double h = options_.initial_step;
   while (!stopped_) {
+    throw_if_cancelled();
     if (summary.steps >= options_.max_steps) {
       stop(ContinuationStopReason::kMaxSteps, "max_steps (" + format_number(options_.max_steps) +
                                                   ") reached at " + parameter_text(current.s()));

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "escape/core/cancellation.hpp"
 #include "escape/core/format.hpp"
 
 namespace escape {
@@ -797,6 +798,7 @@ PeriodicFamily continue_periodic_family(const PeriodicOrbitProblem& problem,
   };
 
   while (summary.steps < options.max_steps) {
+    throw_if_cancelled();
     const VectorXd predicted = x + step * tangent;
     Border border;
     border.coefficients = weights.cwiseProduct(tangent);

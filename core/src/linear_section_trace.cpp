@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "escape/core/format.hpp"
+#include "escape/core/linear_geometry_inputs.hpp"
 
 namespace escape {
 namespace {
@@ -63,18 +64,12 @@ SectionTraceN linear_section_trace(const MatrixXd& hessian, const MatrixXd& A,
                                 format_number(2 * dof) + " entries, got " +
                                 format_number(static_cast<double>(functional.size())));
   }
-  if (!(energy > 0.0) || !std::isfinite(energy)) {
-    throw std::invalid_argument(std::string(who) + ": the energy h must be > 0 and finite, got " +
-                                format_number(energy));
-  }
+  require_energy_above_saddle(energy);
   if (!std::isfinite(displacement)) {
     throw std::invalid_argument(std::string(who) + ": the displacement must be finite, got " +
                                 format_number(displacement));
   }
-  if (samples < 3) {
-    throw std::invalid_argument(std::string(who) + ": samples must be >= 3, got " +
-                                format_number(samples));
-  }
+  require_sample_count(samples, "linear_section_trace: samples");
   SectionTraceN t;
   t.fixed = fixed;
   t.closed = dof + fixed;
@@ -111,13 +106,26 @@ SectionTraceN linear_section_trace(const MatrixXd& hessian, const MatrixXd& A,
   }
   t.empty = false;
   t.ellipsoid = *e;
+  // Everything the trace holds is finite, or the energy is out of the model's scale.
+  require_finite_at_energy(t.ellipsoid.center, "the trace's center", energy);
+  require_finite_at_energy(t.ellipsoid.semi_axes, "the trace's semi_axes", energy);
+  require_finite_at_energy(t.ellipsoid.axes, "the trace's axes", energy);
+  require_finite_at_energy(t.ellipsoid.shape, "the trace's shape", energy);
+  require_finite_at_energy(t.ellipsoid.volume(), "the trace's volume", energy);
   int toward = 0;
   const double sign = toward_saddle_sign(displacement);
   for (const VectorXd& x : t.ellipsoid.sample(samples)) {
+    require_finite_at_energy(x, "a point of the trace", energy);
     if (sign * (A * t.displacement(x))[fixed] > 0.0) ++toward;
   }
   t.toward_saddle_fraction = static_cast<double>(toward) / samples;
   return t;
+}
+
+std::vector<VectorXd> trace_points(const SectionTraceN& trace, int count) {
+  require_sample_count(count, "points");
+  if (trace.empty) return {};
+  return trace.ellipsoid.sample(count);
 }
 
 std::optional<VectorXd> close_linear_energy(const MatrixXd& hessian, const MatrixXd& A, int fixed,

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "escape/core/format.hpp"
+#include "escape/core/linear_geometry_inputs.hpp"
 
 namespace escape {
 namespace {
@@ -30,11 +31,7 @@ LinearTransitionBoundary::LinearTransitionBoundary(const Linearization& lineariz
       classifier_(normal_form),
       energy_(energy),
       branch_(branch) {
-  if (!(energy > 0.0) || !std::isfinite(energy)) {
-    throw std::invalid_argument(
-        "LinearTransitionBoundary: the energy above the saddle must be > 0, got " +
-        format_number(energy));
-  }
+  require_energy_above_saddle(energy);
   const bool conservative = normal_form.damped.type == DampedSaddleType::kSaddleCenter;
   kind_ = conservative ? BoundaryKind::kTube : BoundaryKind::kEllipsoid;
   if (branch == TubeBranch::kUnstable && !conservative) {
@@ -60,6 +57,7 @@ LinearTransitionBoundary::LinearTransitionBoundary(const Linearization& lineariz
   }
   ellipsoid_map_ = basis * eig.eigenvectors() *
                    (energy / eig.eigenvalues().array()).sqrt().matrix().asDiagonal();
+  require_finite_at_energy(ellipsoid_map_, "the transition ellipsoid's semi-axes", energy);
 }
 
 State LinearTransitionBoundary::surface_point(double a, double b) const {
@@ -74,7 +72,7 @@ State LinearTransitionBoundary::surface_point(double a, double b) const {
 }
 
 SectionTrace LinearTransitionBoundary::trace(const SectionPlane& section, int points) const {
-  if (points < 3) throw std::invalid_argument("trace: need at least 3 points");
+  require_sample_count(points);
   const State& l = functional_;
   const int i = section.coordinate, j = section.solved;
   if (std::abs(l[j]) < 1e-14 * l.norm()) {
@@ -111,11 +109,17 @@ SectionTrace LinearTransitionBoundary::trace(const SectionPlane& section, int po
   }
   trace.empty = false;
   trace.ellipse = *ellipse;
+  // Everything the trace holds is finite, or the energy is out of the model's scale.
+  require_finite_at_energy(ellipse->center, "the trace's center", energy_);
+  require_finite_at_energy(ellipse->shape, "the trace's shape", energy_);
+  require_finite_at_energy(ellipse->semi_axes(), "the trace's semi_axes", energy_);
+  require_finite_at_energy(ellipse->area(), "the trace's area", energy_);
   trace.points = ellipse->sample(points);
   int toward = 0;
   const double sign = toward_saddle_sign(section);
   for (const auto& w : trace.points) {
     const State dz = d0 + G * w;
+    require_finite_at_energy(dz, "a state of the trace", energy_);
     trace.states.push_back(dz);
     if (sign * (linearization_.A * dz)[i] > 0.0) ++toward;
   }

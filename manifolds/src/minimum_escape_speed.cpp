@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "escape/core/cancellation.hpp"
 #include "escape/core/format.hpp"
 #include "escape/manifolds/format_vector.hpp"
 
@@ -243,6 +244,7 @@ struct Objective {
     ++evaluations;
     ThresholdSpeed t;
     try {
+      throw_if_cancelled();
       t = threshold_speed(*problem, frame * direction_from_angles(angles), options);
     } catch (...) {
       exception = std::current_exception();

@@ -16,6 +16,8 @@
 #include <thread>
 #include <vector>
 
+#include "escape/core/cancellation.hpp"
+
 namespace escape::detail {
 
 template <class Body>
@@ -36,6 +38,7 @@ int parallel_for(int count, int threads, Body&& body) {
       const int k = next++;
       if (k >= count) return;
       try {
+        escape::throw_if_cancelled();
         body(k);
       } catch (...) {
         fail(std::current_exception());

@@ -16,6 +16,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 #include <utility>
 
+#include "escape/core/cancellation.hpp"
 #include "escape/core/format.hpp"
 #include "escape/core/transition_boundary.hpp"
 #include "escape/manifolds/stable_manifold_parameterization.hpp"
@@ -598,6 +599,7 @@ std::optional<std::pair<Eigen::Vector2d, Shot>> find_start(const Shooter& shoote
   summary.linear_azimuth = linear;
   // The guess first (attempt -1), then the linear azimuth and 7 others at s = 1.
   for (int attempt = options.start_guess ? -1 : 0; attempt < kAzimuths; ++attempt) {
+    throw_if_cancelled();
     ++summary.start_attempts;
     Eigen::Vector2d y = attempt < 0
                             ? *options.start_guess
@@ -653,6 +655,7 @@ std::vector<TracePoint> trace_curve(const Shooter& shooter, double h,
   double step = 0.5 * max_turn / trace.front().speed;
   const double min_step = 1e-9 * step;
   while (phi_max - phi_min < 2.0 * kPi) {
+    throw_if_cancelled();
     if (summary.trace_steps + summary.trace_rejected >= options.max_trace_steps) {
       summary.trace_stop = ManifoldTraceStop::kMaxSteps;
       summary.trace_message = "max trace steps (" + format_number(options.max_trace_steps) + ")";

@@ -15,6 +15,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 #include <utility>
 
+#include "escape/core/cancellation.hpp"
 #include "escape/core/flow_n.hpp"
 #include "escape/core/format.hpp"
 #include "parallel_for.hpp"
@@ -645,6 +646,7 @@ TransitBoundaryN stable_manifold_boundary(const TransitProblemN& problem,
     if (options.progress) options.progress(++done, options.rays);
   };
   auto solve_from = [&](int k, int neighbour, const RaySolution& from, const VectorXd& from_u) {
+    throw_if_cancelled();
     const VectorXd& u = directions[static_cast<std::size_t>(k)];
     RaySolution s;
     try {

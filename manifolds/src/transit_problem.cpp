@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "escape/core/format.hpp"
+#include "escape/core/linear_geometry_inputs.hpp"
 
 namespace escape {
 namespace {
@@ -68,6 +69,7 @@ NeckOptions TransitProblem::neck(double factor) const {
 TransitProblem make_transit_problem(const ModelEntry& model, const ParameterValues& values,
                                     std::string_view equilibrium, std::string_view section,
                                     double energy, EnergyMode mode) {
+  require_energy_above_saddle(energy);
   const State guess = find_equilibrium(model, values, equilibrium).guess;
   return make_transit_problem(model.make_system(values), model, guess, section, energy, mode);
 }
@@ -76,6 +78,7 @@ TransitProblem make_transit_problem(std::shared_ptr<const DynamicalSystem> syste
                                     const ModelEntry& model, const State& guess,
                                     std::string_view section, double energy, EnergyMode mode) {
   if (!system) throw std::invalid_argument("make_transit_problem: no system");
+  require_energy_above_saddle(energy);  // before the solve: a bad energy fails at once
   const Saddle saddle = analyze_saddle(*system, guess);
   const SectionPlane plane = parse_section(section, model.coordinate_names, saddle.state());
   return TransitProblem(std::move(system), saddle, plane, energy, mode);

@@ -1,15 +1,25 @@
 // The Python module escape._escape: the library's catalogue and its linear and nonlinear
-// transition computations on numpy arrays and plain dicts, and the command-line tool
-// in-process (escape/__init__.py builds on both). Library errors arrive in Python as the
-// standard exceptions pybind11 maps them to (std::invalid_argument -> ValueError,
-// std::runtime_error -> RuntimeError) with the library's message; long computations run
-// with the GIL released.
+// transition computations on numpy arrays and plain dicts, and the commands of the
+// command-line tool in-process (escape/__init__.py builds on both, checks the argument types
+// and documents the calls).
+//
+// Errors: the library checks its inputs (linear_geometry_inputs.hpp and each method's
+// options) and its exceptions arrive as pybind11 maps them: std::invalid_argument ->
+// ValueError (bad input, the message names the value), other std::runtime_error ->
+// RuntimeError (a computation that failed: EquilibriumError, SpectrumError, too few boundary
+// points), escape::cli::UsageError -> escape.UsageError (a ValueError: a malformed command).
+//
+// Long computations run with the GIL released, and Ctrl-C stops them: for the call's
+// duration SIGINT raises the library's cancellation flag (cancellation.hpp), which the
+// library polls between rays, steps, orbits and evaluations, and the call ends in
+// KeyboardInterrupt.
 
 #include <pybind11/complex.h>
 #include <pybind11/eigen.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <csignal>
 #include <map>
 #include <sstream>
 #include <string>
@@ -18,6 +28,10 @@
 #include <vector>
 
 #include "escape/cli/cli.hpp"
+#include "escape/cli/command.hpp"
+#include "escape/core/cancellation.hpp"
+#include "escape/core/format.hpp"
+#include "escape/core/linear_geometry_inputs.hpp"
 #include "escape/core/linear_section_trace.hpp"
 #include "escape/core/model_plugin.hpp"
 #include "escape/core/model_registry.hpp"
@@ -25,6 +39,7 @@
 #include "escape/core/section.hpp"
 #include "escape/core/version.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
+#include "escape/manifolds/nonlinear_transition_ellipsoid.hpp"
 #include "escape/manifolds/stable_manifold_boundary.hpp"
 #include "escape/manifolds/transit_boundary.hpp"
 #include "escape/manifolds/transit_problem.hpp"
@@ -33,9 +48,90 @@ namespace py = pybind11;
 
 namespace {
 
+// --- Ctrl-C ---------------------------------------------------------------------------------
+
+// Python's SIGINT handler only notes the signal for the interpreter loop, which does not run
+// while a call holds no GIL; so for the call's duration SIGINT raises the cancellation flag
+// instead. Installed on Python's main thread only (where Python handles signals) and only
+// over a handler of Python's own (not over SIG_IGN or SIG_DFL); the previous handler comes
+// back when the call ends. Construct and destroy with the GIL held.
+class SigintCancels {
+ public:
+  SigintCancels() {
+    const py::module_ threading = py::module_::import("threading");
+    main_thread_ = threading.attr("current_thread")().is(threading.attr("main_thread")());
+    if (!main_thread_) return;
+    escape::clear_cancellation();
+    struct sigaction current {};
+    if (sigaction(SIGINT, nullptr, &current) != 0) return;
+    if (!(current.sa_flags & SA_SIGINFO) &&
+        (current.sa_handler == SIG_IGN || current.sa_handler == SIG_DFL)) {
+      return;
+    }
+    struct sigaction cancel {};
+    cancel.sa_handler = [](int) { escape::request_cancellation(); };
+    sigemptyset(&cancel.sa_mask);
+    installed_ = sigaction(SIGINT, &cancel, &previous_) == 0;
+  }
+  SigintCancels(const SigintCancels&) = delete;
+  SigintCancels& operator=(const SigintCancels&) = delete;
+  ~SigintCancels() { restore(); }
+
+  void restore() {
+    if (installed_) sigaction(SIGINT, &previous_, nullptr);
+    installed_ = false;
+  }
+  bool main_thread() const { return main_thread_; }
+
+ private:
+  bool main_thread_ = false;
+  bool installed_ = false;
+  struct sigaction previous_ {};
+};
+
+// The interrupt of a cancelled call, in Python: on the main thread it is handed to Python's
+// SIGINT handler (KeyboardInterrupt, or what the program installed with signal.signal); on
+// another thread (cancelled by the main thread's interrupt) KeyboardInterrupt.
+[[noreturn]] void raise_interrupt(SigintCancels& sigint) {
+  sigint.restore();
+  if (sigint.main_thread()) {
+    escape::clear_cancellation();
+#if PY_VERSION_HEX >= 0x030A0000
+    PyErr_SetInterruptEx(SIGINT);
+#else
+    PyErr_SetInterrupt();
+#endif
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  }
+  PyErr_SetNone(PyExc_KeyboardInterrupt);
+  throw py::error_already_set();
+}
+
+// work() with the GIL released and Ctrl-C turned into KeyboardInterrupt. An interrupt that
+// arrives after the library's last poll still interrupts; any exception of a call that was
+// interrupted is the interrupt (a library loop may have wrapped the Cancelled it threw).
+template <class Work>
+auto interruptible(Work&& work) -> decltype(work()) {
+  SigintCancels sigint;
+  try {
+    py::gil_scoped_release release;
+    auto result = work();
+    escape::throw_if_cancelled();
+    return result;
+  } catch (const py::error_already_set&) {
+    throw;
+  } catch (...) {
+    if (escape::cancellation_requested()) raise_interrupt(sigint);
+    throw;
+  }
+}
+
+// --- arguments ------------------------------------------------------------------------------
+
 using Overrides = std::map<std::string, std::string>;
 
-// Parameter values given in Python (numbers or strings) as the catalogue's text overrides.
+// Parameter values given in Python (numbers or strings) as the catalogue's text overrides
+// (escape/__init__.py has checked the types).
 Overrides overrides_of(const py::dict& parameters) {
   Overrides out;
   for (const auto& [key, value] : parameters) {
@@ -75,6 +171,8 @@ Selection select(const std::string& model, const py::dict& parameters,
   escape::NamedEquilibrium e = escape::find_equilibrium(entry, values, name);
   return {&entry, std::move(values), std::move(e)};
 }
+
+// --- the native functions -------------------------------------------------------------------
 
 py::list models() {
   py::list out;
@@ -125,11 +223,8 @@ py::dict linearize(const std::string& model, const py::dict& parameters,
                    const std::string& equilibrium) {
   const Selection s = select(model, parameters, equilibrium);
   const auto system = s.entry->make_system_n(s.values);
-  escape::SaddleN saddle;
-  {
-    py::gil_scoped_release release;
-    saddle = escape::analyze_saddle(*system, s.equilibrium.guess);
-  }
+  const escape::SaddleN saddle =
+      interruptible([&] { return escape::analyze_saddle(*system, s.equilibrium.guess); });
   const escape::SymplecticNormalForm& nf = saddle.normal_form;
   py::dict out;
   out["model"] = model;
@@ -160,13 +255,17 @@ py::dict linearize(const std::string& model, const py::dict& parameters,
 }
 
 // The linear trace of the transition tube / ellipsoid on a section, in any number of degrees
-// of freedom: a (2N-3)-ellipsoid in the 2N-2 free coordinates.
+// of freedom: a (2N-3)-ellipsoid in the 2N-2 free coordinates. The library checks the
+// energy (first, as `escape transition` does), the point count and the trace's finiteness.
 py::dict transition(const std::string& model, const py::dict& parameters,
                     const std::string& equilibrium, double energy, const std::string& section,
                     int points) {
+  escape::require_energy_above_saddle(energy);
+  escape::require_sample_count(points);
   const Selection s = select(model, parameters, equilibrium);
   const auto system = s.entry->make_system_n(s.values);
-  const escape::SaddleN saddle = escape::analyze_saddle(*system, s.equilibrium.guess);
+  const escape::SaddleN saddle =
+      interruptible([&] { return escape::analyze_saddle(*system, s.equilibrium.guess); });
   const escape::SectionChoice choice =
       escape::parse_section_choice(section, s.entry->coordinate_names, saddle.state());
   const escape::SectionTraceN trace =
@@ -190,7 +289,7 @@ py::dict transition(const std::string& model, const py::dict& parameters,
   out["axes"] = trace.ellipsoid.axes;
   out["shape"] = trace.ellipsoid.shape;
   out["volume"] = trace.ellipsoid.volume();
-  const std::vector<Eigen::VectorXd> sample = trace.ellipsoid.sample(points);
+  const std::vector<Eigen::VectorXd> sample = escape::trace_points(trace, points);
   Eigen::MatrixXd sampled(static_cast<Eigen::Index>(sample.size()), trace.ellipsoid.dimension());
   for (std::size_t k = 0; k < sample.size(); ++k) {
     sampled.row(static_cast<Eigen::Index>(k)) = sample[k].transpose();
@@ -199,35 +298,64 @@ py::dict transition(const std::string& model, const py::dict& parameters,
   return out;
 }
 
-// The nonlinear (or linear) boundary of transit orbits on a section of a 2-DOF model.
-py::dict boundary(const std::string& model, const py::dict& parameters,
-                  const std::string& equilibrium, double energy, const std::string& section,
-                  const std::string& method, int rays, int threads) {
-  const Selection s = select(model, parameters, equilibrium);
-  const escape::BoundaryMethod which = escape::parse_boundary_method(method);
-  escape::TransitBoundary b;
-  {
-    py::gil_scoped_release release;
-    const escape::TransitProblem problem =
-        escape::make_transit_problem(*s.entry, s.values, s.equilibrium.name, section, energy);
-    if (which == escape::BoundaryMethod::kBisection) {
-      escape::BisectionOptions options;
-      options.rays = rays;
-      options.threads = threads;
-      b = escape::bisection_boundary(problem, options);
-    } else if (which == escape::BoundaryMethod::kManifold) {
-      escape::ManifoldBoundaryOptions options;
-      options.points = rays;
-      options.threads = threads;
-      b = escape::stable_manifold_boundary(problem, options);
-    } else if (which == escape::BoundaryMethod::kLinear) {
-      b = escape::linear_boundary(problem, rays);
-    } else {
-      throw std::invalid_argument("boundary: method '" + method +
-                                  "' is not available from Python; use linear, bisection or "
-                                  "manifold");
+// A nonlinear boundary with too few points to be a curve is a failure (RuntimeError, as
+// `escape boundary` exits 1), with the first reason.
+void require_a_curve(const escape::TransitBoundary& b) {
+  const int ok = b.points_ok();
+  if (ok >= 3) return;
+  std::string message = escape::to_string(b.method) + " found only " + escape::format_number(ok) +
+                        " of " + escape::format_number(b.points.size()) + " boundary points";
+  if (b.stop != escape::BoundaryStop::kComplete && b.stop != escape::BoundaryStop::kPartial) {
+    message += " (" + (b.manifold ? b.manifold->summary.trace_message : b.message) + ")";
+  }
+  for (const escape::BoundaryPoint& p : b.points) {
+    if (!p.ok) {
+      message +=
+          "; first failure (ray at angle " + escape::format_number(p.angle) + "): " + p.failure;
+      break;
     }
   }
+  throw std::runtime_error(message);
+}
+
+// The nonlinear (or linear) boundary of transit orbits on a section of a 2-DOF model, with
+// the options of `escape boundary` (rays 128, tol 1e-10, threads 0 = all hardware threads).
+py::dict boundary(const std::string& model, const py::dict& parameters,
+                  const std::string& equilibrium, double energy, const std::string& section,
+                  const std::string& method, int rays, int threads, double tol) {
+  escape::require_energy_above_saddle(energy);
+  escape::require_sample_count(rays, "rays");  // a million rays at most, as trace points
+  const Selection s = select(model, parameters, equilibrium);
+  const escape::BoundaryMethod which = escape::parse_boundary_method(method);
+  const escape::TransitBoundary b = interruptible([&] {
+    const escape::TransitProblem problem =
+        escape::make_transit_problem(*s.entry, s.values, s.equilibrium.name, section, energy);
+    switch (which) {
+      case escape::BoundaryMethod::kLinear:
+        return escape::linear_boundary(problem, rays);
+      case escape::BoundaryMethod::kBisection: {
+        escape::BisectionOptions options;
+        options.rays = rays;
+        options.tolerance = tol;
+        options.threads = threads;
+        return escape::bisection_boundary(problem, options);
+      }
+      case escape::BoundaryMethod::kManifold: {
+        escape::ManifoldBoundaryOptions options;
+        options.points = rays;
+        options.tolerance = tol;
+        options.threads = threads;
+        return escape::stable_manifold_boundary(problem, options);
+      }
+      case escape::BoundaryMethod::kEllipsoid: {
+        escape::NonlinearEllipsoidOptions options;
+        options.threads = threads;
+        return escape::nonlinear_ellipsoid_boundary(problem, rays, options);
+      }
+    }
+    throw std::logic_error("boundary: unhandled method '" + method + "'");
+  });
+  if (which != escape::BoundaryMethod::kLinear) require_a_curve(b);
   Eigen::MatrixXd points(b.points_ok(), 2), states(b.points_ok(), 4);
   Eigen::VectorXd angles(b.points_ok()), radii(b.points_ok());
   Eigen::Index row = 0;
@@ -248,21 +376,38 @@ py::dict boundary(const std::string& model, const py::dict& parameters,
   out["states"] = states;
   out["angles"] = angles;
   out["radii"] = radii;
-  out["failed"] = static_cast<int>(b.points.size()) - b.points_ok();
+  out["failed"] = which == escape::BoundaryMethod::kLinear
+                      ? 0
+                      : static_cast<int>(b.points.size()) - b.points_ok();
+  out["rays"] = rays;
+  out["tolerance"] =
+      which == escape::BoundaryMethod::kBisection || which == escape::BoundaryMethod::kManifold
+          ? py::object(py::float_(b.tolerance))
+          : py::object(py::none());
   out["integrations"] = b.cost.integrations;
   out["wall_seconds"] = b.cost.wall_seconds;
   out["threads"] = b.cost.threads;
   return out;
 }
 
-// The command-line tool in-process: (exit code, standard output, standard error).
+// One command of the tool in-process: (exit code, standard output, standard error). Its
+// exceptions reach Python (UsageError, ValueError, RuntimeError, KeyboardInterrupt) instead
+// of becoming exit codes; exit code 1 without an exception is a result that is incomplete.
+std::tuple<int, std::string, std::string> run_command(const std::string& name,
+                                                      const std::vector<std::string>& args) {
+  const escape::cli::Command& command = escape::cli::find_command(name);
+  std::ostringstream out, err;
+  const int code = interruptible([&] {
+    return command.run(escape::cli::CommandContext{command, args, out, err});
+  });
+  return {code, out.str(), err.str()};
+}
+
+// The whole command line in-process, as the tool runs it (--plugin, --output, help):
+// (exit code, standard output, standard error); errors are exit codes, as in a shell.
 std::tuple<int, std::string, std::string> run_cli(const std::vector<std::string>& args) {
   std::ostringstream out, err;
-  int code = 0;
-  {
-    py::gil_scoped_release release;
-    code = escape::cli::run(args, out, err);
-  }
+  const int code = interruptible([&] { return escape::cli::run(args, out, err); });
   return {code, out.str(), err.str()};
 }
 
@@ -270,22 +415,24 @@ std::tuple<int, std::string, std::string> run_cli(const std::vector<std::string>
 
 PYBIND11_MODULE(_escape, m) {
   m.doc() = "escape: transition and escape across index-1 saddles (C++ core)";
+  py::register_exception<escape::cli::UsageError>(m, "UsageError", PyExc_ValueError).doc() =
+      "A malformed command for escape.command (the tool's exit code 2).";
   m.def("models", &models, "The model catalogue (built-in and loaded plugins) as dicts.");
   m.def("load_plugin", &load_plugin, py::arg("path"),
         "Loads a model plugin (escape_add_model); returns the names of the models it added.");
-  m.def("equilibria", &equilibria, py::arg("model"), py::arg("parameters") = py::dict(),
+  m.def("equilibria", &equilibria, py::arg("model"), py::arg("parameters"),
         "The model's named equilibria with their guesses.");
-  m.def("linearize", &linearize, py::arg("model"), py::arg("parameters") = py::dict(),
-        py::arg("equilibrium") = "",
+  m.def("linearize", &linearize, py::arg("model"), py::arg("parameters"), py::arg("equilibrium"),
         "Equilibrium, linearization and N-DOF symplectic normal form of a saddle.");
-  m.def("transition", &transition, py::arg("model"), py::arg("parameters") = py::dict(),
-        py::arg("equilibrium") = "", py::arg("energy"), py::arg("section"), py::arg("points") = 64,
+  m.def("transition", &transition, py::arg("model"), py::arg("parameters"), py::arg("equilibrium"),
+        py::arg("energy"), py::arg("section"), py::arg("points"),
         "The linear transition tube / ellipsoid's trace on a section (any N).");
-  m.def("boundary", &boundary, py::arg("model"), py::arg("parameters") = py::dict(),
-        py::arg("equilibrium") = "", py::arg("energy"), py::arg("section"),
-        py::arg("method") = "bisection", py::arg("rays") = 64, py::arg("threads") = 0,
-        "The boundary of transit orbits on a section of a 2-DOF model: linear, bisection or "
-        "manifold.");
+  m.def("boundary", &boundary, py::arg("model"), py::arg("parameters"), py::arg("equilibrium"),
+        py::arg("energy"), py::arg("section"), py::arg("method"), py::arg("rays"),
+        py::arg("threads"), py::arg("tol"),
+        "The boundary of transit orbits on a section of a 2-DOF model.");
+  m.def("run_command", &run_command, py::arg("name"), py::arg("args"),
+        "Runs one command of the escape tool in-process: (exit code, stdout, stderr).");
   m.def("run_cli", &run_cli, py::arg("args"),
         "Runs the escape command line in-process: (exit code, stdout, stderr).");
   m.attr("version") = ESCAPE_VERSION_STRING;

@@ -356,9 +356,40 @@ TEST(cliTransition, HugeEnergiesGiveFiniteAreasOrAClearError) {
     const Json linear = run_json(boundary);
     EXPECT_DOUBLE_EQ(linear["linear_trace"]["area"].get<double>(),
                      huge["trace"]["area"].get<double>());
+    // The library's check, naming the energy, where the trace is made.
     expect_exit(at("1.7e308"), kExitFailure,
-                {"--energy 1.7e+308", "trace.area is not a finite number", "too large"});
+                {"energy 1.7e+308", "is not a finite number", "too large"});
   }
+}
+
+// A tiny energy whose trace does not reach the section is an empty trace, as the library
+// (and the Python module) gives it; the position-space region at that energy is tiny but
+// finite (its semi-axes ~ sqrt(h)).
+TEST(cliTransition, TinyEnergiesGiveTheEmptyTraceAndAFiniteRegion) {
+  const Json tiny = run_json({"transition", "--model", "ball", "--set", "c_d=0.5", "--energy",
+                              "1e-320", "--section", "dx=-0.02"});
+  EXPECT_EQ(tiny["trace"]["empty"], true);
+  EXPECT_TRUE(tiny["trace"]["volume"].is_null());
+  const Json unit = run_json({"transition", "--model", "ball", "--set", "c_d=0.5", "--energy", "1",
+                              "--section", "dx=-0.02"});
+  const Json& region = tiny["configuration"];
+  ASSERT_EQ(region["shape"], "ellipse");
+  const double scale = std::sqrt(1e-320);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_NEAR(region["semi_axes"][k].get<double>(),
+                scale * unit["configuration"]["semi_axes"][k].get<double>(), 1e-12 * scale);
+  }
+  EXPECT_EQ(region["angle"], unit["configuration"]["angle"]);
+  // The tube still reaches the section at 1e-320, with a finite trace.
+  const Json tube =
+      run_json({"transition", "--model", "ball", "--energy", "1e-320", "--section", "dx=-0.02"});
+  EXPECT_EQ(tube["trace"]["empty"], false);
+  EXPECT_GT(tube["trace"]["area"].get<double>(), 0.0);
+  // Through the saddle the trace at 1e-320 has an infinite shape ~ 1 / h: refused, naming
+  // the energy.
+  expect_exit({"transition", "--model", "ball", "--set", "c_d=0.5", "--energy", "1e-320",
+               "--section", "dx=0"},
+              kExitFailure, {"energy 1e-320", "is not a finite number"});
 }
 
 TEST(cliTransition, MissingOrMalformedOptionsAreUsageErrors) {
@@ -377,6 +408,9 @@ TEST(cliTransition, BadOptionValuesAreReported) {
   expect_exit(plus({"--energy-mode", "linear"}), kExitUsage, {"linear", "full", "quadratic"});
   expect_exit(plus({"--json", "--csv"}), kExitUsage, {"--json", "--csv"});
   expect_exit(plus({"--points", "2"}), kExitFailure, {"--points", "2"});
+  expect_exit(plus({"--points", "-1"}), kExitFailure, {"--points must be >= 3", "-1"});
+  expect_exit(plus({"--points", "1000000000"}), kExitFailure,
+              {"--points must be <= 1000000", "got 1000000000"});
   expect_exit(plus({"--points", "many"}), kExitUsage, {"--points"});
   expect_exit({"transition", "--model", "ball", "--energy", "abc", "--section", "dx=-0.02"},
               kExitUsage, {"abc", "--energy"});

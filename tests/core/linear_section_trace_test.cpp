@@ -15,6 +15,8 @@
 #include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
+#include "escape/core/format.hpp"
+#include "escape/core/linear_geometry_inputs.hpp"
 #include "escape/core/model_registry.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/core/section.hpp"
@@ -127,6 +129,45 @@ TEST(LinearSectionTrace, SaysWhenTheBoundaryDoesNotReachTheSectionAndRefusesBadI
                std::invalid_argument);
   EXPECT_THROW(close_linear_energy(s.hessian, A, 0, -0.03, VectorXd::Zero(3), 0.01),
                std::invalid_argument);
+}
+
+// The trace refuses an energy whose geometry a double cannot hold (lengths ~ sqrt(h), volumes
+// ~ h^(n/2), shapes ~ 1 / h), naming the energy, and a point count outside 3 .. 10^6; a tiny
+// energy whose trace is empty is that result, not an error.
+TEST(LinearSectionTrace, RefusesAnEnergyOutOfTheModelsScaleAndBadPointCounts) {
+  const testing::MechanicalSaddle s = testing::mechanical_saddle(3, 0.2, 4u);
+  const VectorXd l = transit_functional(symplectic_normal_form(s.M, s.D));
+  const MatrixXd A = s.M + s.D;
+  for (const double h : {1e308, 1.7e308}) {
+    try {
+      linear_section_trace(s.hessian, A, l, 0, -0.03, h);
+      ADD_FAILURE() << "energy " << h << " accepted";
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("energy " + format_number(h) + ": the trace's"), std::string::npos)
+          << what;
+      EXPECT_NE(what.find("is not a finite number"), std::string::npos) << what;
+    }
+  }
+  // Through the saddle a tiny energy still reaches the section, and the shape ~ 1 / h is inf.
+  EXPECT_THROW(linear_section_trace(s.hessian, A, l, 0, 0.0, 1e-320), std::invalid_argument);
+  const SectionTraceN tiny = linear_section_trace(s.hessian, A, l, 0, -0.03, 1e-320);
+  EXPECT_TRUE(tiny.empty);
+  EXPECT_TRUE(trace_points(tiny, 5).empty());
+  const SectionTraceN t = linear_section_trace(s.hessian, A, l, 0, -0.03, 0.01);
+  EXPECT_EQ(trace_points(t, 3).size(), 3u);
+  EXPECT_EQ(trace_points(t, kMaxSamplePoints).size(), static_cast<std::size_t>(kMaxSamplePoints));
+  for (const int count : {2, 0, -1, kMaxSamplePoints + 1}) {
+    try {
+      trace_points(t, count);
+      ADD_FAILURE() << "points " << count << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("points must be"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("got " + format_number(count)), std::string::npos);
+    }
+  }
+  EXPECT_THROW(trace_points(tiny, 2), std::invalid_argument);  // checked even when empty
+  EXPECT_THROW(linear_section_trace(s.hessian, A, l, 0, -0.03, 0.01, 2), std::invalid_argument);
 }
 
 }  // namespace

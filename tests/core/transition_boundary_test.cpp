@@ -5,9 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <numbers>
+#include <string>
 #include <unsupported/Eigen/MatrixFunctions>
+#include <utility>
 
+#include "escape/core/linear_geometry_inputs.hpp"
 #include "test_support.hpp"
 
 namespace escape {
@@ -167,6 +171,37 @@ TEST(TransitionBoundary, RejectsBadInput) {
   EXPECT_THROW(LinearTransitionBoundary(b.lin, b.nf, 0.0), std::invalid_argument);
   EXPECT_THROW(LinearTransitionBoundary(b.lin, b.nf, -1.0), std::invalid_argument);
   EXPECT_THROW(LinearTransitionBoundary(b.lin, b.nf, 0.01, TubeBranch::kUnstable),
+               std::invalid_argument);
+}
+
+// An energy out of the model's scale is refused where the trace would hold inf or NaN (its
+// area overflows at 1.7e308, its shape ~ 1 / h at 1e-320 through the saddle), naming it; a
+// tiny energy whose trace is empty is that result; the point count is 3 .. 10^6.
+TEST(TransitionBoundary, RefusesAnEnergyOutOfTheModelsScaleAndBadPointCounts) {
+  const SectionPlane section = make_section(0, -0.02, kNames);
+  // The tube's trace area overflows; the damped ellipsoid's semi-axes already do.
+  for (const auto& [c_d, what] :
+       {std::pair{0.0, "the trace's area"}, std::pair{0.5, "the transition ellipsoid's"}}) {
+    const Ball b(ball(1.0, c_d));
+    try {
+      LinearTransitionBoundary(b.lin, b.nf, 1.7e308).trace(section);
+      ADD_FAILURE() << "energy 1.7e308 accepted, c_d " << c_d;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("energy 1.7e+308: " + std::string(what), 0), 0u)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find("is not a finite number"), std::string::npos);
+    }
+  }
+  const Ball b(ball(1.0, 0.5));
+  EXPECT_THROW(LinearTransitionBoundary(b.lin, b.nf, 1e-320).trace(make_section(0, 0.0, kNames)),
+               std::invalid_argument);
+  EXPECT_TRUE(LinearTransitionBoundary(b.lin, b.nf, 1e-320).trace(section).empty);
+  const LinearTransitionBoundary boundary(b.lin, b.nf, 0.01);
+  EXPECT_EQ(boundary.trace(section, 3).points.size(), 3u);
+  for (const int points : {2, -1, kMaxSamplePoints + 1}) {
+    EXPECT_THROW(boundary.trace(section, points), std::invalid_argument) << points;
+  }
+  EXPECT_THROW(LinearTransitionBoundary(b.lin, b.nf, std::numeric_limits<double>::infinity()),
                std::invalid_argument);
 }
 

@@ -10,6 +10,8 @@
 #include <thread>
 #include <vector>
 
+#include "escape/core/cancellation.hpp"
+
 namespace escape {
 namespace {
 
@@ -105,6 +107,27 @@ TEST(ParallelFor, CarriesExceptionsOfAnyType) {
                                       if (k == 3) throw 42;
                                     }),
                int);
+}
+
+// A cancellation request stops the loop between pieces: no index is handed out after it,
+// Cancelled reaches the caller, and with the flag lowered the next loop runs in full.
+TEST(ParallelFor, StopsBetweenPiecesWhenCancellationIsRequested) {
+  clear_cancellation();
+  const int count = 100000;
+  for (int threads : {1, kSeveralThreads}) {
+    std::atomic<int> ran{0};
+    EXPECT_THROW(detail::parallel_for(count, threads,
+                                      [&](int k) {
+                                        if (k == 10) request_cancellation();
+                                        ++ran;
+                                      }),
+                 Cancelled);
+    EXPECT_LT(ran.load(), 10 + 2 * kSeveralThreads) << threads;
+    clear_cancellation();
+    ran = 0;
+    detail::parallel_for(count, threads, [&](int) { ++ran; });
+    EXPECT_EQ(ran.load(), count);
+  }
 }
 
 }  // namespace

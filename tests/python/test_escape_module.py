@@ -1,16 +1,20 @@
 """The Python module escape: the catalogue, the computations against the command-line tool,
-the errors, the GIL, and the worked example against the study it redraws.
+the checks they share, the errors, Ctrl-C, the GIL, and the worked example against the study
+it redraws.
 
     PYTHONPATH=<build>/python ESCAPE_SOURCE_DIR=<source> python3 -m unittest test_escape_module
 """
 
 import json
 import os
+import math
 import pathlib
+import signal
 import subprocess
 import sys
 import tempfile
 import threading
+import time
 import unittest
 
 import numpy as np
@@ -99,6 +103,258 @@ class Errors(unittest.TestCase):
         with self.assertRaises(ValueError) as raised:
             escape.command("continue", model="rotating_saddle", param="c", to=1)
         self.assertIn("has 3 degrees of freedom", str(raised.exception))
+
+
+def cli_transition(energy, section="dx=-0.02", **options):
+    return escape.command("transition", model="ball", set=BALL, energy=energy, section=section,
+                          **options)
+
+
+class TheToolsChecks(unittest.TestCase):
+    """Both front ends get the library's checks and answer the same."""
+
+    def test_an_energy_out_of_the_models_scale_is_refused_naming_it(self):
+        for energy in (1e308, 1.7e308):
+            for run in (lambda: escape.transition("ball", BALL, energy=energy, section="dx=-0.02"),
+                        lambda: cli_transition(energy)):
+                with self.assertRaises(ValueError) as raised:
+                    run()
+                message = str(raised.exception)
+                self.assertIn(f"energy {energy:g}: ", message)
+                self.assertIn("is not a finite number", message)
+
+    def test_a_tiny_energy_gives_the_empty_trace_in_both(self):
+        py = escape.transition("ball", BALL, energy=1e-320, section="dx=-0.02")
+        cli = cli_transition(1e-320)
+        self.assertTrue(py["empty"])
+        self.assertTrue(cli["trace"]["empty"])
+        for reason in (py["reason"], cli["trace"]["reason"]):
+            self.assertIn("no transit through", reason)
+            self.assertIn("1e-320", reason)
+        self.assertTrue(all(math.isfinite(a) and a > 0 for a in cli["configuration"]["semi_axes"]))
+        # Through the saddle the trace would have an infinite shape: refused by both.
+        for run in (lambda: escape.transition("ball", BALL, energy=1e-320, section="dx=0"),
+                    lambda: cli_transition(1e-320, section="dx=0")):
+            with self.assertRaisesRegex(ValueError, "energy 1e-320: .* is not a finite number"):
+                run()
+
+    def test_bad_energies_points_and_sections_are_refused_alike(self):
+        cases = [dict(energy=e) for e in (0, -1, float("nan"), float("inf"))]
+        cases += [dict(energy=0.01, points=p) for p in (2, 0, -1, 10**9)]
+        cases += [dict(energy=0.01, section=s) for s in ("dz=0.1", "q=1", "dx", "dx=abc",
+                                                         "dpx=0.1", "")]
+        for case in cases:
+            with self.subTest(**case):
+                arguments = dict(energy=0.01, section="dx=-0.02", points=64) | case
+                with self.assertRaises(ValueError) as py:
+                    escape.transition("ball", BALL, **arguments)
+                with self.assertRaises(ValueError) as cli:
+                    escape.command("transition", model="ball", set=BALL, **arguments)
+                for raised, name in ((py, ""), (cli, "--")):
+                    message = str(raised.exception)
+                    if "energy" in case and case["energy"] != 0.01:
+                        self.assertIn(name + "energy must be a finite number > 0", message)
+                        self.assertIn(f"got {case['energy']:g}", message)
+                    elif "points" in case:
+                        self.assertIn(name + "points must be", message)
+                        self.assertIn(f"got {case['points']}", message)
+                    else:
+                        self.assertTrue(message, message)
+                self.assertNotIsInstance(cli.exception, escape.UsageError)
+
+    def test_the_defaults_are_the_tools(self):
+        arguments = dict(energy=0.01, section="dx=-0.02")
+        py = escape.boundary("ball", BALL, method="linear", **arguments)
+        cli = escape.command("boundary", model="ball", set=BALL, method="linear", **arguments)
+        self.assertEqual(py["points"].shape, (128, 2))
+        self.assertEqual(cli["summary"]["rays"], 128)
+        np.testing.assert_allclose(py["points"], cli["points"], rtol=0, atol=1e-15)
+        py = escape.boundary("ball", BALL, method="bisection", rays=8, **arguments)
+        cli = escape.command("boundary", model="ball", set=BALL, method="bisection", rays=8,
+                             **arguments)
+        self.assertEqual(py["tolerance"], cli["summary"]["tolerance"])
+        self.assertEqual(py["tolerance"], 1e-10)
+        np.testing.assert_allclose(py["points"], cli["points"], rtol=0, atol=1e-14)
+        t = escape.transition("ball", BALL, **arguments)
+        self.assertEqual(t["points"].shape, (64, 2))
+        self.assertEqual(len(cli_transition(0.01)["trace"]["points"]), 64)
+
+
+class Misuse(unittest.TestCase):
+    """Every misuse gets the documented exception, naming the argument."""
+
+    def assert_raises_naming(self, exception, words, call, *args, **kwargs):
+        with self.assertRaises(exception) as raised:
+            call(*args, **kwargs)
+        for word in words:
+            self.assertIn(word, str(raised.exception))
+        return raised.exception
+
+    def test_wrong_types_are_type_errors_naming_the_argument(self):
+        section = dict(section="dx=-0.02")
+        T = TypeError
+        self.assert_raises_naming(T, ["energy", "bool"], escape.transition, "ball", BALL,
+                                  energy=True, **section)
+        self.assert_raises_naming(T, ["energy", "str"], escape.transition, "ball", BALL,
+                                  energy="0.01", **section)
+        self.assert_raises_naming(T, ["energy", "required"], escape.transition, "ball", BALL,
+                                  **section)
+        self.assert_raises_naming(T, ["section", "required"], escape.transition, "ball", BALL,
+                                  energy=0.01)
+        self.assert_raises_naming(T, ["points", "int", "float"], escape.transition, "ball",
+                                  BALL, energy=0.01, points=64.0, **section)
+        self.assert_raises_naming(T, ["points", "bool"], escape.transition, "ball", BALL,
+                                  energy=0.01, points=True, **section)
+        self.assert_raises_naming(T, ["rays", "NoneType"], escape.boundary, "ball", BALL,
+                                  energy=0.01, rays=None, **section)
+        self.assert_raises_naming(T, ["threads", "float"], escape.boundary, "ball", BALL,
+                                  energy=0.01, threads=1.5, **section)
+        self.assert_raises_naming(T, ["model", "NoneType"], escape.linearize, None)
+        self.assert_raises_naming(T, ["parameters", "dict", "str"], escape.linearize, "ball",
+                                  "c_d=0.5")
+        self.assert_raises_naming(T, ["parameters['c_d']", "bool"], escape.equilibria, "ball",
+                                  {"c_d": True})
+        self.assert_raises_naming(T, ["parameters['c_d']", "NoneType"], escape.linearize,
+                                  "ball", {"c_d": None})
+        self.assert_raises_naming(T, ["rays_per_ray"], escape.boundary, "ball", BALL,
+                                  energy=0.01, rays_per_ray=3, **section)
+        self.assert_raises_naming(T, ["set", "dict", "c_d=0.5"], escape.command, "transition",
+                                  model="ball", set="c_d=0.5", energy=0.01, **section)
+        self.assert_raises_naming(T, ["energy", "list"], escape.command, "transition",
+                                  model="ball", energy=[0.01], **section)
+        self.assert_raises_naming(T, ["energy_range", "float"], escape.lyapunov, "pcr3bp", {},
+                                  "L1", 1e-4)
+        self.assert_raises_naming(T, ["energy_range[1]", "str"], escape.lyapunov, "pcr3bp", {},
+                                  "L1", (1e-4, "1e-3"))
+        self.assert_raises_naming(T, ["to", "str"], escape.continue_equilibrium, "pcr3bp", {},
+                                  "L1", "c_h", "0.2")
+        self.assert_raises_naming(T, ["path"], escape.load_plugin, None)
+        self.assert_raises_naming(T, ["name", "int"], escape.command, 3)
+
+    def test_bad_values_are_value_errors_naming_the_argument(self):
+        section = dict(section="dx=-0.02")
+        V = ValueError
+        for n in (2, 0, -1):
+            self.assert_raises_naming(V, ["rays must be >= 3", f"got {n}"], escape.boundary,
+                                      "ball", BALL, energy=0.01, rays=n, **section)
+        self.assert_raises_naming(V, ["rays", "out of range"], escape.boundary, "ball", BALL,
+                                  energy=0.01, rays=10**12, **section)
+        for method in ("linear", "bisection"):
+            self.assert_raises_naming(V, ["rays must be <= 1000000", "got 1000000000"],
+                                      escape.boundary, "ball", BALL, method=method,
+                                      energy=0.01, rays=10**9, **section)
+        self.assert_raises_naming(V, ["threads must be >= 0"], escape.boundary,
+                                  "ball", BALL, energy=0.01, threads=-1, **section)
+        self.assert_raises_naming(V, ["tolerance must be > 0", "got -1"], escape.boundary,
+                                  "ball", BALL, energy=0.01, tol=-1, **section)
+        self.assert_raises_naming(V, ["tol", "linear"], escape.boundary, "ball", BALL,
+                                  method="linear", energy=0.01, tol=1e-8, **section)
+        self.assert_raises_naming(V, ["energy must be a finite number > 0", "got -1"],
+                                  escape.boundary, "ball", BALL, energy=-1, **section)
+        self.assert_raises_naming(V, ["boundary method", "nope"], escape.boundary, "ball", BALL,
+                                  method="nope", energy=0.01, **section)
+        for energy_range in ((1e-4,), (1e-4, 2e-4, 3e-4), ()):
+            self.assert_raises_naming(V, ["energy_range must be a pair", str(len(energy_range))],
+                                      escape.lyapunov, "pcr3bp", {}, "L1", energy_range)
+
+    def test_a_failed_computation_is_a_runtime_error_in_both_front_ends(self):
+        arguments = dict(energy=0.01, section="dx=-0.02")
+        not_a_saddle = {"omega": 10}
+        with self.assertRaises(RuntimeError) as native:
+            escape.boundary("ball", not_a_saddle, method="linear", **arguments)
+        with self.assertRaises(RuntimeError) as tool:
+            escape.command("boundary", model="ball", set=not_a_saddle, method="linear",
+                           **arguments)
+        self.assertNotIsInstance(tool.exception, escape.Incomplete)
+        self.assertEqual(str(native.exception), str(tool.exception))
+
+    def test_usage_errors_are_value_errors_of_their_own(self):
+        for options in (dict(no_such_option=1), dict(rays=True), dict()):
+            with self.subTest(**options):
+                with self.assertRaises(escape.UsageError):
+                    escape.command("boundary", model="ball", energy=0.01, section="dx=-0.02",
+                                   method="linear" if options else None, **options)
+        with self.assertRaises(escape.UsageError) as raised:
+            escape.command("no_such_command")
+        self.assertIn("transition", str(raised.exception))  # lists the commands
+        self.assertTrue(issubclass(escape.UsageError, ValueError))
+
+    def test_text_outputs_are_returned_as_text(self):
+        catalogue = escape.command("models")
+        self.assertIsInstance(catalogue, dict)
+        self.assertEqual([m["name"] for m in catalogue["models"]],
+                         [m["name"] for m in escape.models()])
+        text = escape.command("models", json=False)
+        self.assertIsInstance(text, str)
+        self.assertIn("ball", text)
+        csv = cli_transition(0.01, csv=True, points=5)
+        self.assertIsInstance(csv, str)
+        self.assertEqual(csv.splitlines()[0], "dy,dpy")
+        self.assertEqual(len(csv.splitlines()), 6)
+        for name in ("boundary", "transition", "continue", "models"):
+            help_text = escape.command(name, help=True)
+            self.assertIsInstance(help_text, str)
+            self.assertIn(f"usage: escape {name}", help_text)
+        branch = escape.command("continue", model="pcr3bp", set={"drag": "external"},
+                                **{"from": "L1"}, param="c_h", to=0.01, json=False)
+        self.assertIsInstance(branch, str)
+
+
+class CtrlC(unittest.TestCase):
+    """SIGINT 0.5 s into a long call raises KeyboardInterrupt promptly; the next call works."""
+
+    def interrupt_after(self, seconds):
+        timer = threading.Timer(seconds, os.kill, (os.getpid(), signal.SIGINT))
+        timer.start()
+        return timer
+
+    def assert_interrupted_promptly(self, call):
+        start = time.monotonic()
+        timer = self.interrupt_after(0.5)
+        try:
+            with self.assertRaises(KeyboardInterrupt):
+                call()
+        finally:
+            timer.cancel()
+        elapsed = time.monotonic() - start
+        self.assertLess(elapsed, 2.5, f"KeyboardInterrupt {elapsed - 0.5:.2f} s after SIGINT")
+        self.assertIs(signal.getsignal(signal.SIGINT), signal.default_int_handler)
+
+    def test_a_long_boundary_stops_on_ctrl_c(self):
+        arguments = dict(energy=0.01, section="dx=-0.02", method="bisection")
+        self.assert_interrupted_promptly(lambda: escape.boundary("ball", BALL, rays=20000,
+                                                                 **arguments))
+        after = escape.boundary("ball", BALL, rays=8, **arguments)  # the flag is cleared
+        self.assertTrue(after["closed"])
+        self.assertEqual(after["points"].shape, (8, 2))
+
+    def test_a_long_command_stops_on_ctrl_c(self):
+        arguments = dict(model="ball", set=BALL, energy=0.01, section="dx=-0.02",
+                         method="bisection")
+        self.assert_interrupted_promptly(
+            lambda: escape.command("boundary", rays=20000, no_worst_case=True, **arguments))
+        after = escape.command("boundary", rays=8, **arguments)
+        self.assertEqual(after["summary"]["rays_ok"], 8)
+
+    def test_a_handler_of_the_programs_own_is_called(self):
+        calls = []
+
+        def handler(number, frame):
+            calls.append(number)
+            raise TimeoutError("stopped by the program's handler")
+
+        previous = signal.signal(signal.SIGINT, handler)
+        try:
+            start = time.monotonic()
+            timer = self.interrupt_after(0.5)
+            with self.assertRaises(TimeoutError):
+                escape.boundary("ball", BALL, energy=0.01, section="dx=-0.02", rays=20000)
+            timer.cancel()
+            self.assertLess(time.monotonic() - start, 2.5)
+            self.assertEqual(calls, [signal.SIGINT])
+            self.assertIs(signal.getsignal(signal.SIGINT), handler)
+        finally:
+            signal.signal(signal.SIGINT, previous)
 
 
 class Threads(unittest.TestCase):

@@ -21,6 +21,7 @@
 #include "escape/cli/json.hpp"
 #include "escape/cli/options.hpp"
 #include "escape/cli/progress_reporter.hpp"
+#include "escape/core/cancellation.hpp"
 #include "escape/core/format.hpp"
 
 #ifdef ESCAPE_HAVE_MPI
@@ -297,6 +298,7 @@ Json run_shard(const Sweep& sweep, const Shard& shard, std::ostream& err,
       static_cast<int>((sweep.points - static_cast<std::size_t>(shard.index) + count - 1) / count);
   ProgressReporter progress(err, progress_mode, "sweep points");
   for (std::size_t k = static_cast<std::size_t>(shard.index); k < sweep.points; k += count) {
+    throw_if_cancelled();
     Json result = run_point(sweep, k);
     progress.update(static_cast<int>(results.size()) + 1, total);
     if (failed(result)) {

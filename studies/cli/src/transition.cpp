@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "escape/core/format.hpp"
+#include "escape/core/linear_geometry_inputs.hpp"
 
 namespace escape::cli {
 
@@ -32,10 +33,7 @@ po::options_description energy_options(EnergyArguments& arguments) {
 }
 
 void validate_energy(double energy) {
-  if (!std::isfinite(energy) || !(energy > 0.0)) {
-    throw std::invalid_argument("--energy must be > 0 (the energy above the saddle), got " +
-                                format_number(energy));
-  }
+  require_energy_above_saddle(energy, "--energy");
 }
 
 po::options_description section_options(SectionArguments& arguments, bool with_points) {
@@ -52,9 +50,7 @@ po::options_description section_options(SectionArguments& arguments, bool with_p
 }
 
 void validate_points(int points) {
-  if (points < 3) {
-    throw std::invalid_argument("--points must be >= 3, got " + format_number(points));
-  }
+  require_sample_count(points, "--points");
 }
 
 TraceFormat TraceOutputArguments::format() const {
@@ -148,30 +144,39 @@ Json json_trace(const SectionTrace& trace) {
   return out;
 }
 
-Json json_region(const ConfigurationRegion& region) {
-  if (region.shape == RegionShape::kEllipse) {
-    Json out = Json{{"shape", "ellipse"}};
-    out.update(json_ellipse(region.ellipse));
-    return out;
+Json json_region(const ConfigurationRegion& unit_region, double energy) {
+  const double length = std::sqrt(energy);
+  if (unit_region.shape == RegionShape::kEllipse) {
+    const Ellipse2& e = unit_region.ellipse;
+    return Json{
+        {"shape", "ellipse"},
+        {"center", json_matrix(Eigen::Vector2d(length * e.center))},
+        {"semi_axes", json_matrix(Eigen::Vector2d(length * e.semi_axes()))},
+        {"angle", e.angle()},
+        {"area", energy * e.area()},
+    };
   }
   return Json{
       {"shape", "strip"},
-      {"direction", json_matrix(region.strip_direction)},
-      {"normal", json_matrix(region.strip_normal)},
-      {"half_width", region.strip_half_width},
+      {"direction", json_matrix(unit_region.strip_direction)},
+      {"normal", json_matrix(unit_region.strip_normal)},
+      {"half_width", length * unit_region.strip_half_width},
   };
 }
 
 Json json_configuration(const TransitionSetup& setup, int points) {
   const LinearTransitionBoundary& boundary = setup.problem.linear();
+  const Linearization& lin = setup.saddle().linearization;
+  const SaddleNormalForm& nf = setup.saddle().normal_form;
   const std::vector<std::string>& names = setup.model.entry->coordinate_names;
   Json out = Json{{"coordinates", Json::array({"d" + names.at(0), "d" + names.at(1)})}};
-  out.update(json_region(configuration_region(boundary)));
+  // The regions at unit energy, scaled to h: their shape at h (~ 1 / h) overflows for an h
+  // tiny on the model's scale, where the region itself is still a finite answer.
+  const LinearTransitionBoundary unit(lin, nf, 1.0);
+  out.update(json_region(configuration_region(unit), setup.energy()));
   if (boundary.kind() == BoundaryKind::kTube) {
-    const LinearTransitionBoundary unstable(setup.saddle().linearization,
-                                            setup.saddle().normal_form, setup.energy(),
-                                            TubeBranch::kUnstable);
-    out["unstable_strip"] = json_region(configuration_region(unstable));
+    const LinearTransitionBoundary unstable(lin, nf, 1.0, TubeBranch::kUnstable);
+    out["unstable_strip"] = json_region(configuration_region(unstable), setup.energy());
     out["periodic_orbit"] = json_points(periodic_orbit_projection(boundary, points));
   }
   return out;

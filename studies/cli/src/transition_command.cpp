@@ -84,10 +84,6 @@ Json json_hyper_ellipsoid(const HyperEllipsoid& e) {
               {"volume", e.volume()}};
 }
 
-std::vector<Eigen::VectorXd> trace_points(const SectionTraceN& trace, int count) {
-  return trace.empty ? std::vector<Eigen::VectorXd>{} : trace.ellipsoid.sample(count);
-}
-
 Json json_transition_n(const TransitionN& t, int points) {
   const ModelEntry& entry = *t.model.entry;
   const SymplecticNormalForm& nf = t.saddle.normal_form;

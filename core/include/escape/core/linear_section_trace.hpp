@@ -48,11 +48,17 @@ struct SectionTraceN {
 Eigen::VectorXd transit_functional(const SymplecticNormalForm& normal_form);
 
 // Throws std::invalid_argument for sizes that disagree, a fixed coordinate outside
-// [0, N), h <= 0 or not finite, a functional with no component along the closed momentum, or
-// an H2 that is not positive definite on the trace's hyperplane.
+// [0, N), an energy that is not a finite number > 0, samples outside 3 .. kMaxSamplePoints,
+// a functional with no component along the closed momentum, an H2 that is not positive
+// definite on the trace's hyperplane, or a trace with a number that is not finite (an energy
+// too large or too small for the model's scale; linear_geometry_inputs.hpp), naming the energy.
 SectionTraceN linear_section_trace(const Eigen::MatrixXd& hessian, const Eigen::MatrixXd& A,
                                    const Eigen::VectorXd& functional, int fixed,
                                    double displacement, double energy, int samples = 256);
+
+// `count` points on the trace (HyperEllipsoid::sample), none when it is empty. Throws
+// std::invalid_argument "points must be >= 3, got N" unless 3 <= count <= kMaxSamplePoints.
+std::vector<Eigen::VectorXd> trace_points(const SectionTraceN& trace, int count);
 
 // The displacement on the section with free coordinates x (ordered as SectionTraceN::free)
 // whose closed momentum solves H2 = h on the branch moving towards the saddle (for a section

@@ -43,8 +43,10 @@ struct SectionTrace {
 
 class LinearTransitionBoundary {
  public:
-  // `energy` is h > 0, the value of H2 on the boundary. Throws std::invalid_argument for
-  // h <= 0, a non-saddle A, or an unstable branch asked of a dissipative system.
+  // `energy` is h > 0, the value of H2 on the boundary. Throws std::invalid_argument for an
+  // h that is not a finite number > 0 (or so large that the ellipsoid overflows;
+  // linear_geometry_inputs.hpp), a non-saddle A, or an unstable branch asked of a
+  // dissipative system.
   LinearTransitionBoundary(const Linearization& linearization, const SaddleNormalForm& normal_form,
                            double energy, TubeBranch branch = TubeBranch::kStable);
 
@@ -66,7 +68,10 @@ class LinearTransitionBoundary {
   // b azimuth, of a sphere mapped onto the ellipsoid.
   State surface_point(double a, double b) const;
 
-  // The boundary's trace on a section (`points` samples of the closed curve).
+  // The boundary's trace on a section (`points` samples of the closed curve). Throws
+  // std::invalid_argument unless 3 <= points <= kMaxSamplePoints, and, naming the energy,
+  // when a number of the trace is not finite (an energy too large or too small for the
+  // model's scale).
   SectionTrace trace(const SectionPlane& section, int points = 256) const;
 
   // The critical circle S^1_h: the periodic orbit {q1 = p1 = 0, H2 = h} of energy h

@@ -32,8 +32,10 @@ class TransitProblem {
   // The default half width of the neck, in multiples of the largest |xi| on the linear trace.
   static constexpr double kNeckWidthFactor = 5.0;
 
-  // Throws std::invalid_argument for no system, an energy that is not > 0, or a saddle that
-  // has no linear transition geometry (see LinearTransitionBoundary).
+  // Throws std::invalid_argument for no system, an energy that is not a finite number > 0,
+  // an energy whose linear trace is not finite (too large or too small for the model's
+  // scale: linear_geometry_inputs.hpp), or a saddle that has no linear transition geometry
+  // (see LinearTransitionBoundary); the messages name the energy.
   TransitProblem(std::shared_ptr<const DynamicalSystem> system, const Saddle& saddle,
                  const SectionPlane& section, double energy, EnergyMode mode = EnergyMode::kFull);
 
@@ -81,7 +83,8 @@ class TransitProblem {
 // The transit problem of a catalogue model: the system built from `values`, the named
 // equilibrium solved from its guess and analyzed, the section parsed from `section`
 // ("x=-0.02": absolute, "dx=-0.02": displacement from the saddle). Throws as those steps
-// do (std::invalid_argument naming the bad name or value, EquilibriumError, SpectrumError).
+// do (std::invalid_argument naming the bad name or value, EquilibriumError, SpectrumError);
+// the energy is checked first, before any solve.
 TransitProblem make_transit_problem(const ModelEntry& model, const ParameterValues& values,
                                     std::string_view equilibrium, std::string_view section,
                                     double energy, EnergyMode mode = EnergyMode::kFull);

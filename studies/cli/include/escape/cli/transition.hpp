@@ -45,7 +45,7 @@ struct EnergyArguments {
 
 po::options_description energy_options(EnergyArguments& arguments);
 
-// Throws std::invalid_argument naming the value unless h is finite and > 0.
+// --energy h: require_energy_above_saddle (linear_geometry_inputs.hpp) naming --energy.
 void validate_energy(double energy);
 
 // --section SPEC (required), --points N (only if with_points).
@@ -56,7 +56,7 @@ struct SectionArguments {
 
 po::options_description section_options(SectionArguments& arguments, bool with_points = true);
 
-// Throws std::invalid_argument naming the value unless points >= 3.
+// --points N: require_sample_count (3 .. kMaxSamplePoints) naming --points.
 void validate_points(int points);
 
 enum class TraceFormat { kJson, kCsv };
@@ -88,9 +88,9 @@ struct TransitionSetup {
 };
 
 // Validates the energy and its mode first (before any solve), then solves, linearizes,
-// parses the section and builds the boundary. The point count is the command's to
-// validate (validate_points for --points). Library errors propagate
-// (std::invalid_argument, SpectrumError, EquilibriumError, ...).
+// parses the section and builds the boundary (which refuses an energy whose trace is not
+// finite). The point count is the command's to validate (validate_points for --points).
+// Library errors propagate (std::invalid_argument, SpectrumError, EquilibriumError, ...).
 TransitionSetup setup_transition(const ModelArguments& model, const EnergyArguments& energy,
                                  const SectionArguments& section);
 
@@ -109,9 +109,10 @@ Json transition_header_json(const TransitionSetup& setup);
 // toward_saddle_fraction}; the ellipse fields and the fraction are null when empty.
 Json json_trace(const SectionTrace& trace);
 
-// A position-space region: {shape: "ellipse", center, semi_axes, angle, area} or
-// {shape: "strip", direction, normal, half_width}.
-Json json_region(const ConfigurationRegion& region);
+// A position-space region at energy h from the region at unit energy (the linear geometry
+// is homogeneous: lengths scale like sqrt(h), areas like h): {shape: "ellipse", center,
+// semi_axes, angle, area} or {shape: "strip", direction, normal, half_width}.
+Json json_region(const ConfigurationRegion& unit_region, double energy);
 
 // The projection of the boundary onto positions (displacements from the equilibrium):
 // coordinates (names, e.g. ["dx", "dy"]), the region's keys, and for a tube also
