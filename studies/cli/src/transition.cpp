@@ -44,7 +44,7 @@ po::options_description section_options(SectionArguments& arguments, bool with_p
       "dCOORD=VALUE (a displacement from the equilibrium), e.g. dx=-0.02 (required)");
   if (!with_points) return options;
   add("points", po::value(&arguments.points)->value_name("N"),
-      "number of points sampled on the trace (and on the periodic orbit), N >= 3 "
+      "number of points sampled on the trace (and on the periodic orbit), 3 <= N <= 1000000 "
       "(default: 64)");
   return options;
 }
