@@ -32,6 +32,8 @@ std::string to_string(ContinuationStopReason reason) {
       return "corrector failed";
     case ContinuationStopReason::kParameterLeftBounds:
       return "parameter left bounds";
+    case ContinuationStopReason::kParameterRangeEnd:
+      return "parameter range end";
   }
   return "unknown";
 }

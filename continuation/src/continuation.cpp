@@ -68,11 +68,29 @@ struct Located {
   SpecialPoint point;
 };
 
+// One end of the values the branch may take: parameter_min / max or the end of the
+// parameter range, whichever is tighter.
+struct ParameterEnd {
+  double value = 0.0;  // +-inf: no end
+  // Landed on exactly when the branch gets there; false for an excluded end of the range,
+  // which is only approached.
+  bool landing = true;
+  ContinuationStopReason reason = ContinuationStopReason::kParameterLeftBounds;
+  std::string name;  // "parameter_min = 0", "the lower bound 0 of c_h (its range: >= 0)"
+
+  bool finite() const { return std::isfinite(value); }
+};
+
 class BranchTracer {
  public:
   BranchTracer(const ContinuationProblem& problem, const ContinuationOptions& options,
                const Corrector& corrector, Eigen::Index dimension)
-      : problem_(problem), options_(options), corrector_(corrector), n_(dimension) {}
+      : problem_(problem),
+        options_(options),
+        corrector_(corrector),
+        n_(dimension),
+        lower_(end_of(false)),
+        upper_(end_of(true)) {}
 
   Branch run(const Vector& x0, double s0);
 
@@ -92,6 +110,17 @@ class BranchTracer {
   void locate_fold(const Node& from, const Node& to, std::vector<Located>* found);
   void locate_stability_change(const Node& from, const Node& to, std::vector<Located>* found);
 
+  ParameterEnd end_of(bool upper) const;
+  // Beyond `end` (on it too for an excluded one)?
+  static bool beyond(const ParameterEnd& end, bool upper, double s) {
+    const double past = upper ? s - end.value : end.value - s;
+    return past > 0.0 || (!end.landing && past == 0.0);
+  }
+  std::string reached(const ParameterEnd& end) const;
+  // Shortens *h so that the predictor goes at most halfway to an excluded end the branch
+  // is heading for; false (and the branch stops) once it is within min_step of that end.
+  bool approach_excluded_ends(const Node& current, double* h);
+
   void record(const Node& node);
   void stop(ContinuationStopReason reason, std::string message);
   HyperplaneConstraint parameter_constraint(const Vector& anchor) const;
@@ -101,6 +130,8 @@ class BranchTracer {
   const ContinuationOptions& options_;
   const Corrector& corrector_;
   const Eigen::Index n_;
+  const ParameterEnd lower_;
+  const ParameterEnd upper_;
   Branch branch_;
   Node start_;
   bool stopped_ = false;
@@ -327,6 +358,54 @@ bool comes_before(const Located& a, const Located& b) {
   return a.point.type != SpecialPointType::kFold && b.point.type == SpecialPointType::kFold;
 }
 
+ParameterEnd BranchTracer::end_of(bool upper) const {
+  const ParameterRange& range = options_.parameter_range;
+  const std::optional<double>& bound = upper ? range.upper : range.lower;
+  const bool included = upper ? range.upper_inclusive : range.lower_inclusive;
+  const double user = upper ? options_.parameter_max : options_.parameter_min;
+  ParameterEnd end;
+  // The range's end where it is tighter than the user's bound, or as tight and excluded
+  // (the user's bound could not be landed on then).
+  if (bound && ((upper ? *bound < user : *bound > user) || (*bound == user && !included))) {
+    end.value = *bound;
+    end.landing = included;
+    end.reason = ContinuationStopReason::kParameterRangeEnd;
+    end.name = std::string(included ? "the " : "the excluded ") + (upper ? "upper" : "lower") +
+               " bound " + format(*bound) + " of " + problem_.parameter_name +
+               " (its range: " + range.text() + ")";
+    return end;
+  }
+  end.value = user;
+  end.name = (upper ? "parameter_max = " : "parameter_min = ") + format(user);
+  return end;
+}
+
+std::string BranchTracer::reached(const ParameterEnd& end) const {
+  return end.reason == ContinuationStopReason::kParameterRangeEnd
+             ? "reached " + end.name
+             : problem_.parameter_name + " reached " + end.name;
+}
+
+bool BranchTracer::approach_excluded_ends(const Node& current, double* h) {
+  for (const bool upper : {false, true}) {
+    const ParameterEnd& end = upper ? upper_ : lower_;
+    if (end.landing || !end.finite()) continue;
+    const double gap = std::abs(end.value - current.s());
+    const double rate = upper ? current.ds() : -current.ds();  // of approach, per arclength
+    if (!(rate > 0.0) || *h * rate <= 0.5 * gap) continue;
+    // A target between the point and the end is landed on first, however close to the end.
+    const auto& target = options_.target_parameter;
+    const bool target_ahead = target && (upper ? *target > current.s() : *target < current.s());
+    if (gap <= options_.min_step && !target_ahead) {
+      stop(end.reason, "approached " + end.name + " to within min_step " +
+                           format(options_.min_step) + ": " + parameter_text(current.s()));
+      return false;
+    }
+    *h = 0.5 * gap / rate;
+  }
+  return true;
+}
+
 void BranchTracer::record(const Node& node) {
   BranchPoint point;
   point.parameter = node.s();
@@ -407,6 +486,7 @@ Branch BranchTracer::run(const Vector& x0, double s0) {
                                                   ") reached at " + parameter_text(current.s()));
       break;
     }
+    if (!approach_excluded_ends(current, &h)) break;
     // Predict and correct; a failure halves the step.
     std::string failure;
     Trial trial = at_arclength(current, h);
@@ -423,19 +503,19 @@ Branch BranchTracer::run(const Vector& x0, double s0) {
     // A predictor beyond a parameter bound may not be evaluable at all (a model rejects the
     // parameter value, e.g. a negative drag coefficient), which halving alone would only
     // approach: then solve on the bound itself, between the point and the predictor.
-    bool reached_bound = false;
+    const ParameterEnd* reached_end = nullptr;
     if (!trial.node) {
       const double s_predicted = current.s() + h * current.ds();
-      const double bound = s_predicted < options_.parameter_min   ? options_.parameter_min
-                           : s_predicted > options_.parameter_max ? options_.parameter_max
-                                                                  : current.s();
-      if (bound != current.s()) {
+      const ParameterEnd* end = lower_.landing && beyond(lower_, false, s_predicted)  ? &lower_
+                                : upper_.landing && beyond(upper_, true, s_predicted) ? &upper_
+                                                                                      : nullptr;
+      if (end != nullptr && end->value != current.s()) {
         Node predicted = current;
         predicted.y = current.y + h * current.tangent;
-        Trial last = at_parameter(current, predicted, bound);
+        Trial last = at_parameter(current, predicted, end->value);
         if (last.node) {
           trial = std::move(last);
-          reached_bound = true;
+          reached_end = end;
         } else {
           failure += "; the natural-parameter solve on the bound failed too: " + last.failure;
         }
@@ -448,13 +528,15 @@ Branch BranchTracer::run(const Vector& x0, double s0) {
     bool ends = false;
     ContinuationStopReason end_reason = ContinuationStopReason::kMaxSteps;
     std::string end_message;
-    if (reached_bound) {
+    if (reached_end != nullptr) {
       ends = true;
-      end_reason = ContinuationStopReason::kParameterLeftBounds;
-      end_message =
-          problem_.parameter_name + " reached " +
-          (trial.node->s() == options_.parameter_min ? "parameter_min = " : "parameter_max = ") +
-          format(trial.node->s());
+      if (options_.target_parameter == reached_end->value) {
+        end_reason = ContinuationStopReason::kTargetReached;
+        end_message = "reached " + parameter_text(reached_end->value);
+      } else {
+        end_reason = reached_end->reason;
+        end_message = reached(*reached_end);
+      }
     } else if (trial.node) {
       const double s_from = current.s();
       const double s_to = trial.node->s();
@@ -476,16 +558,12 @@ Branch BranchTracer::run(const Vector& x0, double s0) {
         consider(*target, ContinuationStopReason::kTargetReached,
                  "reached " + parameter_text(*target));
       }
-      if (s_to < options_.parameter_min) {
-        consider(
-            options_.parameter_min, ContinuationStopReason::kParameterLeftBounds,
-            problem_.parameter_name + " reached parameter_min = " + format(options_.parameter_min));
+      for (const bool upper : {false, true}) {
+        const ParameterEnd& end = upper ? upper_ : lower_;
+        if (end.landing && beyond(end, upper, s_to)) consider(end.value, end.reason, reached(end));
       }
-      if (s_to > options_.parameter_max) {
-        consider(
-            options_.parameter_max, ContinuationStopReason::kParameterLeftBounds,
-            problem_.parameter_name + " reached parameter_max = " + format(options_.parameter_max));
-      }
+      const bool outside = (!lower_.landing && beyond(lower_, false, s_to)) ||
+                           (!upper_.landing && beyond(upper_, true, s_to));
       if (ends) {
         Trial last = at_parameter(current, *trial.node, end_value);
         if (last.node) {
@@ -496,6 +574,11 @@ Branch BranchTracer::run(const Vector& x0, double s0) {
           trial.node.reset();
           ends = false;
         }
+      } else if (outside) {
+        // The corrector moved the point past an excluded end that the predictor stayed short of.
+        failure = "the corrected point at " + parameter_text(s_to) + " lies outside the range " +
+                  options_.parameter_range.text();
+        trial.node.reset();
       } else if (options_.detect_closure && summary.steps >= 2) {
         if (std::optional<Node> closed = closure(current, *trial.node)) {
           end_reason = ContinuationStopReason::kClosedLoop;
@@ -535,6 +618,7 @@ Branch BranchTracer::run(const Vector& x0, double s0) {
 
     record(next);
     ++summary.steps;
+    if (options_.progress) options_.progress(summary.steps, options_.max_steps);
     const int iterations = next.iterations;
     current = next;
     if (ends) {
@@ -569,6 +653,17 @@ bool ContinuationOptions::IsValid(std::string* error) const {
     return fail("parameter_min (" + format(parameter_min) + ") must be < parameter_max (" +
                 format(parameter_max) + ")");
   }
+  const ParameterRange& range = parameter_range;
+  if ((range.lower && !std::isfinite(*range.lower)) ||
+      (range.upper && !std::isfinite(*range.upper)) ||
+      (range.lower && range.upper && !(*range.lower < *range.upper))) {
+    return fail("parameter_range (" + range.text() +
+                ") must have finite ends, the lower below the upper");
+  }
+  if (target_parameter && !range.contains(*target_parameter)) {
+    return fail("target_parameter (" + format(*target_parameter) +
+                ") lies outside parameter_range (" + range.text() + ")");
+  }
   if (!positive(min_step)) return fail("min_step (" + format(min_step) + ") must be > 0");
   if (!positive(max_step)) return fail("max_step (" + format(max_step) + ") must be > 0");
   if (min_step > max_step) {
@@ -591,13 +686,16 @@ bool ContinuationOptions::IsValid(std::string* error) const {
   if (!(max_tangent_angle > 0.0 && max_tangent_angle <= std::numbers::pi)) {
     return fail("max_tangent_angle (" + format(max_tangent_angle) + ") must lie in (0, pi]");
   }
-  if (max_steps < 1) return fail("max_steps (" + format_number(max_steps) + ") must be >= 1");
+  if (max_steps < 1 || max_steps > kMaxStepsLimit) {
+    return fail("max_steps (" + format_number(max_steps) + ") must lie in [1, " +
+                format_number(kMaxStepsLimit) + "]");
+  }
   if (!positive(location_tolerance)) {
     return fail("location_tolerance (" + format(location_tolerance) + ") must be > 0");
   }
-  if (max_location_iterations < 1) {
+  if (max_location_iterations < 1 || max_location_iterations > kMaxLocationIterationsLimit) {
     return fail("max_location_iterations (" + format_number(max_location_iterations) +
-                ") must be >= 1");
+                ") must lie in [1, " + format_number(kMaxLocationIterationsLimit) + "]");
   }
   if (!(stability_tolerance >= 0.0) || !std::isfinite(stability_tolerance)) {
     return fail("stability_tolerance (" + format(stability_tolerance) + ") must be >= 0");
@@ -606,6 +704,10 @@ bool ContinuationOptions::IsValid(std::string* error) const {
     return fail("closure_tolerance (" + format(closure_tolerance) + ") must be > 0");
   }
   return corrector.IsValid(error);
+}
+
+double step_resolution(const Eigen::VectorXd& x0, double s0) {
+  return 16.0 * std::numeric_limits<double>::epsilon() * std::hypot(x0.norm(), s0);
 }
 
 Branch continue_branch(const ContinuationProblem& problem, const Eigen::VectorXd& x0, double s0,
@@ -632,6 +734,13 @@ Branch continue_branch(const ContinuationProblem& problem, const Eigen::VectorXd
         "the start parameter s0 (" + format(s0) +
             ") lies outside [parameter_min, parameter_max] = [" + format(options.parameter_min) +
             ", " + format(options.parameter_max) + "]");
+  check(options.parameter_range.contains(s0), "the start parameter s0 (" + format(s0) +
+                                                  ") lies outside parameter_range (" +
+                                                  options.parameter_range.text() + ")");
+  const double resolution = step_resolution(x0, s0);
+  check(options.min_step >= resolution, "min_step (" + format(options.min_step) +
+                                            ") is below the resolution " + format(resolution) +
+                                            " of the start point (16 eps |(x0, s0)|)");
   check(!options.target_parameter || *options.target_parameter != s0,
         "target_parameter (" + format(options.target_parameter.value_or(0.0)) +
             ") equals the start parameter s0: there is nothing to continue");

@@ -128,8 +128,18 @@ bool RootOptions::IsValid(std::string* error) const {
       return fail(std::string(name) + " must be finite and >= 0, got " + format_number(value));
     }
   }
+  if (relative_tolerance > 0.0 && relative_tolerance < kMinRelativeTolerance) {
+    return fail("relative_tolerance " + format_number(relative_tolerance) +
+                " cannot be met in double precision: use 0 or at least " +
+                format_number(kMinRelativeTolerance) +
+                " (4 eps; adjacent doubles are up to eps apart relative to them)");
+  }
   if (max_iterations < 1) {
     return fail("max_iterations must be >= 1, got " + format_number(max_iterations));
+  }
+  if (max_iterations > kMaxIterationsLimit) {
+    return fail("max_iterations must be at most " + format_number(kMaxIterationsLimit) + ", got " +
+                format_number(max_iterations));
   }
   return true;
 }

@@ -117,6 +117,15 @@ bool KickOptions::IsValid(std::string* error) const {
   if (!(half_width >= 0.0) || !std::isfinite(half_width)) {
     return fail("half_width must be >= 0 (0: automatic), got " + format_number(half_width));
   }
+  if (escape.undecided_retries > kMaxUndecidedRetries) {
+    return fail("escape.undecided_retries must be at most " + format_number(kMaxUndecidedRetries) +
+                " (each integrates 4x longer than the last), got " +
+                format_number(escape.undecided_retries));
+  }
+  if (momentum.max_iterations > kMaxMomentumIterations) {
+    return fail("momentum.max_iterations must be at most " + format_number(kMaxMomentumIterations) +
+                ", got " + format_number(momentum.max_iterations));
+  }
   EscapeClassifierOptions escape_checked = escape;
   escape_checked.target_side = 1;
   escape_checked.half_width = 1.0;

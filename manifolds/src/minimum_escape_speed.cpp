@@ -84,6 +84,10 @@ bool MinimumEscapeOptions::IsValid(std::string* error) const {
   if (global_evaluations < 3) {
     return fail("global_evaluations must be >= 3, got " + format_number(global_evaluations));
   }
+  if (global_evaluations > kMaxEvaluationsLimit) {
+    return fail("global_evaluations must be at most " + format_number(kMaxEvaluationsLimit) +
+                ", got " + format_number(global_evaluations));
+  }
   if (!(global_tolerance >= threshold.tolerance) || !(global_tolerance < threshold.relative_step)) {
     return fail(
         "global_tolerance must lie in [threshold.tolerance, threshold.relative_step), got " +
@@ -91,6 +95,10 @@ bool MinimumEscapeOptions::IsValid(std::string* error) const {
   }
   if (local != LocalSearch::kNone && local_evaluations < 2) {
     return fail("local_evaluations must be >= 2, got " + format_number(local_evaluations));
+  }
+  if (local != LocalSearch::kNone && local_evaluations > kMaxEvaluationsLimit) {
+    return fail("local_evaluations must be at most " + format_number(kMaxEvaluationsLimit) +
+                ", got " + format_number(local_evaluations));
   }
   if (!(local_radius >= 0.0) || !(local_radius <= std::numbers::pi)) {
     return fail("local_radius must lie in [0, pi] (0: automatic), got " +
@@ -233,6 +241,10 @@ struct Objective {
   const KickProblem* problem = nullptr;
   ThresholdOptions options;
   Eigen::MatrixXd frame;
+  // Shared by the stages: the threshold speeds computed before this stage, and the reports.
+  int evaluations_before = 0;
+  int evaluations_total = 0;
+  const ProgressCallback* progress = nullptr;
   int evaluations = 0;
   long integrations = 0;
   std::optional<ThresholdSpeed> best;  // the lowest converged threshold
@@ -249,6 +261,9 @@ struct Objective {
       throw nlopt::forced_stop();
     }
     integrations += t.integrations;
+    if (progress != nullptr && *progress) {
+      (*progress)(evaluations_before + evaluations, evaluations_total);
+    }
     if (t.stop == ThresholdStop::kConverged) {
       if (!best || t.speed < best->speed) best = t;
       return t.speed;
@@ -293,6 +308,10 @@ MinimumEscapeSpeed minimum_escape_speed(const KickProblem& problem,
                                         const MinimumEscapeOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("minimum_escape_speed: " + error);
+  // Every direction's scan starts from rest where q0 is at or above the saddle's energy.
+  if (problem.rest_energy() >= 0.0 && !options.threshold.IsValid(&error, true)) {
+    throw std::invalid_argument("minimum_escape_speed: threshold: " + error);
+  }
   const auto start = std::chrono::steady_clock::now();
   const int n = problem.degrees_of_freedom();
   const int angles = n - 1;
@@ -319,6 +338,9 @@ MinimumEscapeSpeed minimum_escape_speed(const KickProblem& problem,
     }
   }
 
+  const int total = options.global_evaluations +
+                    (options.local != LocalSearch::kNone ? options.local_evaluations : 1);
+
   Eigen::VectorXd toward = problem.saddle().state().head(n) - problem.configuration();
   if (!(toward.norm() > 0.0)) toward = Eigen::VectorXd::Unit(n, 0);
   const double pi = std::numbers::pi;
@@ -329,6 +351,8 @@ MinimumEscapeSpeed minimum_escape_speed(const KickProblem& problem,
   global.options = options.threshold;
   global.options.tolerance = options.global_tolerance;
   global.frame = frame_towards(toward);
+  global.evaluations_total = total;
+  global.progress = &options.progress;
   nlopt::opt global_opt(to_nlopt(options.global), static_cast<unsigned>(angles));
   set_box(global_opt, angles, pi);
   global_opt.set_maxeval(options.global_evaluations);
@@ -376,6 +400,9 @@ MinimumEscapeSpeed minimum_escape_speed(const KickProblem& problem,
   local.problem = &problem;
   local.options = options.threshold;
   local.frame = frame_towards(global.best->direction);
+  local.evaluations_before = global.evaluations;
+  local.evaluations_total = total;
+  local.progress = &options.progress;
   if (options.local != LocalSearch::kNone) {
     const double radius =
         options.local_radius > 0.0 ? options.local_radius : 4.0 * pi / options.global_evaluations;

@@ -28,7 +28,28 @@ std::string to_string(ThresholdStop stop) {
   return "unknown";
 }
 
-bool ThresholdOptions::IsValid(std::string* error) const {
+namespace {
+
+double scan_points(double relative_step, double bound_factor, bool from_rest) {
+  return 1.0 + (from_rest ? std::ceil(1.0 / relative_step) : 0.0) +
+         std::ceil(std::log(bound_factor) / std::log1p(relative_step));
+}
+
+// Empty, or why the scan has too many speeds.
+std::string scan_too_long(const ThresholdOptions& options, bool from_rest) {
+  const double points = options.max_scan_points(from_rest);
+  if (points <= ThresholdOptions::kMaxScanPointsLimit) return "";
+  return "relative_step " + format_number(options.relative_step) + " with bound_factor " +
+         format_number(options.bound_factor) + " makes up to " + format_number(points) +
+         " scan speeds along a direction" + (from_rest ? " from rest" : "") + ", more than " +
+         format_number(ThresholdOptions::kMaxScanPointsLimit) +
+         "; relative_step must be at least " +
+         format_number(smallest_relative_step(options.bound_factor, from_rest));
+}
+
+}  // namespace
+
+bool ThresholdOptions::IsValid(std::string* error, bool from_rest) const {
   auto fail = [&](const std::string& why) {
     if (error != nullptr) *error = why;
     return false;
@@ -39,13 +60,44 @@ bool ThresholdOptions::IsValid(std::string* error) const {
   if (!(bound_factor > 1.0) || !std::isfinite(bound_factor)) {
     return fail("bound_factor must be a finite number > 1, got " + format_number(bound_factor));
   }
+  if (std::string why = scan_too_long(*this, from_rest); !why.empty()) return fail(why);
   if (!(tolerance > 0.0) || !(tolerance < relative_step)) {
     return fail("tolerance must be > 0 and below relative_step, got " + format_number(tolerance));
   }
-  if (max_root_iterations < 1) {
-    return fail("max_root_iterations must be >= 1, got " + format_number(max_root_iterations));
+  if (tolerance < RootOptions::kMinRelativeTolerance) {
+    return fail("tolerance " + format_number(tolerance) +
+                " cannot be met in double precision: it must be at least " +
+                format_number(RootOptions::kMinRelativeTolerance) + " (4 eps)");
+  }
+  if (max_root_iterations < 1 || max_root_iterations > RootOptions::kMaxIterationsLimit) {
+    return fail("max_root_iterations must lie in [1, " +
+                format_number(RootOptions::kMaxIterationsLimit) + "], got " +
+                format_number(max_root_iterations));
   }
   return true;
+}
+
+double ThresholdOptions::max_scan_points(bool from_rest) const {
+  return scan_points(relative_step, bound_factor, from_rest);
+}
+
+double smallest_relative_step(double bound_factor, bool from_rest) {
+  if (!(bound_factor > 1.0) || !std::isfinite(bound_factor)) {
+    throw std::invalid_argument(
+        "smallest_relative_step: bound_factor must be a finite number > 1, got " +
+        format_number(bound_factor));
+  }
+  const auto too_many = [&](double step) {
+    return scan_points(step, bound_factor, from_rest) > ThresholdOptions::kMaxScanPointsLimit;
+  };
+  // The count falls as the step grows (to 2, or 3 from rest): bisect in log(step).
+  double fine = 1e-300;
+  double coarse = 1e300;
+  for (int i = 0; i < 200 && coarse > fine * (1.0 + 1e-12); ++i) {
+    const double middle = std::sqrt(fine * coarse);
+    (too_many(middle) ? fine : coarse) = middle;
+  }
+  return coarse;
 }
 
 namespace {
@@ -66,7 +118,9 @@ std::string undecided_message(double speed, const EscapeResult& r) {
 ThresholdSpeed threshold_speed(const KickProblem& problem, const Eigen::VectorXd& direction,
                                const ThresholdOptions& options) {
   std::string error;
-  if (!options.IsValid(&error)) throw std::invalid_argument("threshold_speed: " + error);
+  if (!options.IsValid(&error, problem.rest_energy() >= 0.0)) {
+    throw std::invalid_argument("threshold_speed: " + error);
+  }
   if (direction.size() != problem.degrees_of_freedom() || !direction.allFinite() ||
       !(direction.norm() > 0.0)) {
     throw std::invalid_argument("threshold_speed: the direction " + format_vector(direction) +
@@ -99,6 +153,7 @@ ThresholdSpeed threshold_speed(const KickProblem& problem, const Eigen::VectorXd
     if (!r.decided()) {
       out.stop = ThresholdStop::kUndecided;
       out.message = undecided_message(v, r);
+      out.escape = r;
       return out;
     }
     if (r.escaped()) break;
@@ -139,6 +194,7 @@ ThresholdSpeed threshold_speed(const KickProblem& problem, const Eigen::VectorXd
   } catch (const Undecided& u) {
     out.stop = ThresholdStop::kUndecided;
     out.message = undecided_message(u.speed, u.result);
+    out.escape = u.result;
     return out;
   }
   out.root_iterations = root.iterations;
@@ -148,8 +204,13 @@ ThresholdSpeed threshold_speed(const KickProblem& problem, const Eigen::VectorXd
   out.lower = upper_escapes ? root.bracket.lower : root.bracket.upper;
   if (!root.converged()) {
     out.stop = ThresholdStop::kRootFailed;
-    out.message = "find_root: " + to_string(root.stop) + " in [" + format_number(previous) + ", " +
-                  format_number(v) + "]";
+    out.message = "find_root: " + to_string(root.stop) + " after " +
+                  format_number(root.iterations) + " evaluations (max_root_iterations " +
+                  format_number(options.max_root_iterations) + ") in [" + format_number(previous) +
+                  ", " + format_number(v) + "]: the bracket [" + format_number(root.bracket.lower) +
+                  ", " + format_number(root.bracket.upper) +
+                  "] is still wider than the tolerance " + format_number(options.tolerance) +
+                  " relative to the speed";
     return out;
   }
   out.stop = ThresholdStop::kConverged;

@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "escape/cli/cli.hpp"
 #include "run_escape.hpp"
 
 namespace escape::cli {
@@ -104,7 +105,7 @@ TEST(cliContinue, ShipAndArchBranches) {
   const auto bad = run_escape({"continue", "--model", "arch", "--from", "S1", "--param", "gamma_1",
                                "--to", "1e-4", "--max-step", "-1"});
   EXPECT_EQ(bad.exit_code, 1);
-  EXPECT_NE(bad.err.find("max_step"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("--max-step must be > 0, got -1"), std::string::npos) << bad.err;
 }
 
 // A branch that stops short of --to is printed, explained on stderr and exits 1.
@@ -117,21 +118,36 @@ TEST(cliContinue, BranchShortOfTheTargetIsIncomplete) {
   for (const char* word : {"INCOMPLETE", "short of --to 1e+06", "max steps", "c_h = "}) {
     EXPECT_NE(steps.err.find(word), std::string::npos) << word << " not in: " << steps.err;
   }
-  // mu = 1/2 is the end of mu's range, where L1 cannot be followed to.
-  const auto step_size = run_escape(
-      {"continue", "--model", "pcr3bp", "--from", "L1", "--param", "mu", "--to", "0.5", "--json"});
-  EXPECT_EQ(step_size.exit_code, 1) << step_size.err;
-  const Json j = parse_output(step_size);
-  EXPECT_EQ(j["summary"]["stop_reason"], "step size below minimum");
-  EXPECT_LT(j["points"].back()["mu"].get<double>(), 0.5);
-  EXPECT_NE(step_size.err.find("short of --to 0.5 (step size below minimum)"), std::string::npos)
-      << step_size.err;
-  const auto ball =
-      run_escape({"continue", "--model", "ball", "--param", "k1", "--to", "-1e-12", "--json"});
-  EXPECT_EQ(ball.exit_code, 1) << ball.err;
-  EXPECT_FALSE(parse_output(ball)["points"].empty());
+  // mu -> 0 is a singular limit (L1 runs into the planet): the corrector keeps failing near it.
+  const auto singular = run_escape({"continue", "--model", "pcr3bp", "--from", "L1", "--param",
+                                    "mu", "--to", "1e-12", "--json"});
+  EXPECT_EQ(singular.exit_code, 1) << singular.err;
+  EXPECT_FALSE(parse_output(singular)["points"].empty());
+  EXPECT_NE(singular.err.find("short of --to 1e-12"), std::string::npos) << singular.err;
   const auto help = run_escape({"continue", "--help"});
   EXPECT_NE(help.out.find("Exit status 1 if the branch stops short of --to"), std::string::npos);
+}
+
+// A target on the end of the parameter's range, or just inside an excluded end, is reached
+// exactly: the model's range is known, so the predictor beyond it is solved on the end (or
+// kept short of it) instead of halving the step against the model's refusal. Before: "step
+// size below minimum" for both.
+TEST(cliContinue, TargetsAtTheEdgeOfTheRangeAreReached) {
+  const auto half = run_escape(
+      {"continue", "--model", "pcr3bp", "--from", "L1", "--param", "mu", "--to", "0.5", "--json"});
+  ASSERT_EQ(half.exit_code, 0) << half.err;
+  const Json h = parse_output(half);
+  EXPECT_EQ(h["summary"]["stop_reason"], "target reached");
+  EXPECT_EQ(h["points"].back()["mu"].get<double>(), 0.5);
+  // Equal masses: L1 is the midpoint between them.
+  EXPECT_NEAR(h["points"].back()["state"][0].get<double>(), 0.0, 1e-12);
+  const auto ball =
+      run_escape({"continue", "--model", "ball", "--param", "k1", "--to", "-1e-12", "--json"});
+  ASSERT_EQ(ball.exit_code, 0) << ball.err;
+  const Json b = parse_output(ball);
+  EXPECT_EQ(b["summary"]["stop_reason"], "target reached");
+  EXPECT_EQ(b["points"].back()["k1"].get<double>(), -1e-12);
+  EXPECT_EQ(b["summary"]["rejected_steps"], 0);
 }
 
 // A parameter that cannot be varied from its value towards --to is named with the model's
@@ -204,6 +220,125 @@ TEST(cliContinue, NonFiniteNumbersAreNamed) {
     EXPECT_EQ(r.out, "");
     EXPECT_NE(r.err.find(message), std::string::npos) << message << " not in: " << r.err;
   }
+}
+
+std::vector<std::string> l1_with_drag(const std::vector<std::string>& extra) {
+  std::vector<std::string> args = {"continue", "--model", "pcr3bp",  "--set", "drag=external",
+                                   "--from",   "L1",      "--param", "c_h"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
+}
+
+// Each command line fails with `code`, nothing on stdout and the message on stderr, which
+// names no library field (min_step is derived, never typed) nor library function.
+void expect_errors(const std::vector<std::pair<std::vector<std::string>, std::string>>& cases,
+                   int code) {
+  for (const auto& [args, message] : cases) {
+    const auto r = run_escape(args);
+    EXPECT_EQ(r.exit_code, code) << message << ": " << r.err;
+    EXPECT_EQ(r.out, "");
+    EXPECT_NE(r.err.find(message), std::string::npos) << message << " not in: " << r.err;
+    for (const char* internal : {"min_step", "max_step", "continue_equilibrium"}) {
+      EXPECT_EQ(r.err.find(internal), std::string::npos) << internal << " in: " << r.err;
+    }
+  }
+}
+
+// --to, --min and --max that contradict each other or the start value are a usage error
+// naming the options (before, --to 0.2 --max 0.1 stopped at 0.1 with exit 0, saying nothing of
+// --to).
+TEST(cliContinue, ConflictingBoundsAreAUsageErrorNamingBoth) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {l1_with_drag({"--to", "0.2", "--max", "0.1"}),
+       "--to 0.2 lies above --max 0.1: the branch would stop on --max before reaching it"},
+      {l1_with_drag({"--to", "0.2", "--min", "0.3", "--max", "0.25"}),
+       "--min 0.3 must be below --max 0.25"},
+      {l1_with_drag({"--to", "0.2", "--min", "0.1", "--max", "0.1"}),
+       "--min 0.1 must be below --max 0.1"},
+      {l1_with_drag({"--to", "0.2", "--min", "0.05"}),
+       "--min 0.05 lies above the start value c_h = 0"},
+      {l1_with_drag({"--to", "0.2", "--max", "-1"}), "--max -1 lies below the start value c_h = 0"},
+      {{"continue", "--model", "pcr3bp", "--from", "L1", "--param", "mu", "--to", "1e-4", "--min",
+        "5e-4"},
+       "--to 1e-04 lies below --min 5e-04: the branch would stop on --min before reaching it"},
+      {l1_with_drag({"--to", "0.2", "--initial-step", "0.01", "--max-step", "1e-3"}),
+       "--initial-step 0.01 must not exceed --max-step 0.001"},
+  };
+  expect_errors(cases, kExitUsage);
+}
+
+// Each option is named as typed, with its value; min_step (derived from --initial-step) never
+// appears as if the user had given it. Counts have an upper bound.
+TEST(cliContinue, StepOptionsAreNamedAsTyped) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {l1_with_drag({"--to", "0.2", "--initial-step", "0"}), "--initial-step must be > 0, got 0"},
+      {l1_with_drag({"--to", "0.2", "--initial-step", "-1"}), "--initial-step must be > 0, got -1"},
+      {l1_with_drag({"--to", "0.2", "--max-step", "0"}), "--max-step must be > 0, got 0"},
+      {l1_with_drag({"--to", "0.2", "--max-steps", "2000000000"}),
+       "--max-steps must be at most 100000 (the points are kept in memory), got 2000000000"},
+      {l1_with_drag({"--to", "0.2", "--initial-step", "1e-300", "--max-step", "1e-6"}),
+       "--initial-step 1e-300 is too small for the start point: the smallest step, 1e-3 x "
+       "--initial-step, would be below"},
+      // Without --initial-step the first step is --max-step where that is smaller: named as such.
+      {l1_with_drag({"--to", "0.2", "--max-step", "1e-300"}),
+       "--max-step 1e-300 is too small for the start point: the smallest step, 1e-3 x the first "
+       "step (--max-step, below the default --initial-step), would be below"},
+  };
+  expect_errors(cases, kExitFailure);
+  const auto help = run_escape({"continue", "--help"});
+  EXPECT_NE(help.out.find("step limit (at most 100000)"), std::string::npos) << help.out;
+}
+
+// Without --min the L2 branch returns to c_h = 0, the end of c_h's range: it stops there,
+// named, as with --min 0 (before: "step size below minimum" after 36 rejected steps, 30 of
+// them against the edge), and the run is complete.
+TEST(cliContinue, BranchReachingTheEndOfTheRangeIsComplete) {
+  const auto r =
+      run_escape({"continue", "--model", "pcr3bp", "--set", "mu=9.537e-4", "--set", "drag=external",
+                  "--from", "L2", "--param", "c_h", "--to", "0.2", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json j = parse_output(r);
+  EXPECT_EQ(j["summary"]["stop_reason"], "parameter range end");
+  EXPECT_EQ(j["points"].back()["c_h"].get<double>(), 0.0);
+  // The branch --min 0 gives, point for point, with its rejected steps (near the fold).
+  const auto bounded =
+      run_escape({"continue", "--model", "pcr3bp", "--set", "mu=9.537e-4", "--set", "drag=external",
+                  "--from", "L2", "--param", "c_h", "--to", "0.2", "--min", "0", "--json"});
+  ASSERT_EQ(bounded.exit_code, 0) << bounded.err;
+  const Json b = parse_output(bounded);
+  EXPECT_EQ(j["points"], b["points"]);
+  EXPECT_EQ(j["summary"]["rejected_steps"], b["summary"]["rejected_steps"]);
+  EXPECT_LT(j["summary"]["rejected_steps"].get<int>(), 10);
+  for (const char* word :
+       {"reached the lower bound 0 of c_h (its range: >= 0)",
+        "on the edge of the range of c_h (>= 0; the model is not defined beyond it), short of "
+        "--to 0.2: complete"}) {
+    EXPECT_NE(r.err.find(word), std::string::npos) << word << " not in: " << r.err;
+  }
+  EXPECT_EQ(r.err.find("INCOMPLETE"), std::string::npos) << r.err;
+}
+
+// The steps are reported on stderr like the other commands' work (a one-line summary when
+// stderr is not a terminal); --quiet silences it.
+TEST(cliContinue, ReportsProgressUnlessQuiet) {
+  const auto r = run_escape(l1_with_drag({"--to", "0.05"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(r.progress.size(), 1u) << r.err;
+  EXPECT_EQ(r.progress[0].rfind("continuation steps: ", 0), 0u) << r.progress[0];
+  EXPECT_NE(r.progress[0].find("/500 in "), std::string::npos) << r.progress[0];
+  const auto quiet = run_escape(l1_with_drag({"--to", "0.05", "--quiet"}));
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.err;
+  EXPECT_TRUE(quiet.progress.empty());
+  EXPECT_EQ(quiet.out, r.out);
+}
+
+TEST(cliContinue, ThreeDegreesOfFreedomAreNamed) {
+  const auto r =
+      run_escape({"continue", "--model", "cr3bp", "--from", "L1", "--param", "mu", "--to", "0.02"});
+  EXPECT_EQ(r.exit_code, kExitFailure) << r.err;
+  EXPECT_NE(r.err.find("escape continue: model 'cr3bp' has 3 degrees of freedom"),
+            std::string::npos)
+      << r.err;
 }
 
 TEST(cliContinue, CsvAndErrors) {

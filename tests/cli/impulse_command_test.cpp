@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "escape/cli/command.hpp"
@@ -91,6 +92,10 @@ TEST(cliImpulse, TextReport) {
   const ProcessResult r = run_escape(ball_args({"--at", "y=0,x=-0.02"}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "");
+  // The threshold speeds computed, out of the most the stages may compute (48 + 60).
+  ASSERT_EQ(r.progress.size(), 1u);
+  EXPECT_EQ(r.progress[0].rfind("threshold speeds: ", 0), 0u) << r.progress[0];
+  EXPECT_NE(r.progress[0].find("/108 in "), std::string::npos) << r.progress[0];
   EXPECT_NE(r.out.find("smallest escaping speed 0.1345361"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("from q0 = (-0.02, 0)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("GN_DIRECT_L"), std::string::npos) << r.out;
@@ -136,6 +141,56 @@ TEST(cliImpulse, UsageErrorsNameTheValue) {
   expect_error(ball_args({}), kExitUsage, "--at");
   expect_error({"impulse", "--model", "ship", "--set", "c_1=0.1", "--at", "X=0"}, kExitUsage,
                "the position coordinate 'Y' is missing");
+}
+
+// Every option's bad values are named with the option and what is expected: a tolerance that
+// double precision cannot meet (before: "find_root: max iterations"), a step or bound whose
+// scan would have more speeds than the limit, counts above their bound (before: these ran
+// without end or progress).
+TEST(cliImpulse, ValuesThatCannotWorkAreRefusedUpFront) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--tol", "1e-300"},
+       "--tol 1e-300: expected at least 8.881784197001252e-16, the smallest relative tolerance "
+       "double precision can meet"},
+      {{"--tol", "nan"}, "--tol nan: expected a number > 0 and below --step 0.05"},
+      {{"--tol", "inf"}, "--tol inf: expected a number > 0 and below --step 0.05"},
+      {{"--step", "1e-9"},
+       "--step 1e-09 with --bound 4 makes up to 1386294363 scan speeds per direction, more than "
+       "10000; expected --step >= 0.000139"},
+      {{"--step", "1e-300"}, "--step 1e-300 with --bound 4 makes up to"},
+      {{"--bound", "1e300"}, "--step 0.05 with --bound 1e+300 makes up to 14160 scan speeds"},
+      {{"--bound", "nan"}, "--bound nan: expected a finite number > 1"},
+      {{"--global-evaluations", "2000000000"},
+       "--global-evaluations 2000000000: expected an integer in [3, 100000]"},
+      {{"--global-evaluations", "2"}, "--global-evaluations 2: expected an integer in [3, 100000]"},
+      {{"--half-width", "inf"}, "--half-width inf: expected a finite number >= 0"},
+      {{"--time-limit", "-1"}, "--time-limit -1: expected a finite number >= 0"},
+  };
+  for (const auto& [extra, message] : cases) {
+    std::vector<std::string> args = {"--at", "x=-0.02,y=0"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    expect_error(ball_args(args), kExitUsage, message);
+  }
+  // The limits are in --help, and the defaults are shown as typed.
+  const ProcessResult help = run_escape({"impulse", "--help"});
+  for (const char* word :
+       {"--step arg (=0.05)", "--tol arg (=1e-10)", "least 8.881784197001252e-16",
+        "at most 10000 speeds per direction", "3 .. 100000", "--quiet"}) {
+    EXPECT_NE(help.out.find(word), std::string::npos) << word << " not in: " << help.out;
+  }
+}
+
+// An orbit undecided at the time limit names --time-limit (the classifier retries at 4x it).
+TEST(cliImpulse, UndecidedAtTheTimeLimitNamesTheOption) {
+  expect_error(ball_args({"--at", "x=-0.02,y=0", "--time-limit", "1e-3"}), kExitFailure,
+               "--time-limit 0.001 decides it neither way (the classifier retries at 4x it)");
+}
+
+TEST(cliImpulse, QuietHasNoProgress) {
+  const ProcessResult r = run_escape(ball_args({"--at", "x=-0.02,y=0", "--quiet"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.progress.empty());
+  EXPECT_EQ(r.err, "");
 }
 
 TEST(cliImpulse, LibraryErrorsExitOne) {

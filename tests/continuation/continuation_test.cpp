@@ -6,11 +6,17 @@
 #include <iomanip>
 #include <iostream>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "escape/continuation/ceres_corrector.hpp"
+#include "escape/continuation/equilibrium_family.hpp"
 #include "escape/continuation/newton_corrector.hpp"
+#include "escape/core/equilibrium.hpp"
+#include "escape/core/model_registry.hpp"
 #include "test_support.hpp"
 
 namespace escape {
@@ -356,6 +362,179 @@ TEST(continuationStop, ParameterBoundReachedWhenBeyondItCannotBeEvaluated) {
   EXPECT_NE(branch.summary.message.find("parameter_max = 2"), std::string::npos);
 }
 
+// The circle x^2 + s^2 = 1 where F is defined only for s >= 0 (s > 0 when excluded), like a
+// model that rejects c_h < 0: from (1, 0) up through the fold at s = 1 and back down to
+// s = 0 at x = -1, the end of the range.
+ContinuationProblem half_circle(bool exclude_zero, int* beyond) {
+  ContinuationProblem problem = testing::circle_problem();
+  const ProblemFunction circle = problem.function;
+  problem.function = [circle, exclude_zero, beyond](const Eigen::VectorXd& x, double s,
+                                                    Eigen::VectorXd* f, Eigen::MatrixXd* jacobian) {
+    if (s < 0.0 || (exclude_zero && s == 0.0)) {
+      ++*beyond;
+      return false;
+    }
+    return circle(x, s, f, jacobian);
+  };
+  return problem;
+}
+
+TEST(continuationStop, ParameterRangeEndIsItsOwnStopWithoutRejectedSteps) {
+  int beyond = 0;
+  const ContinuationProblem problem = half_circle(false, &beyond);
+  const Eigen::VectorXd x0 = Eigen::VectorXd::Constant(1, 1.0);
+  // Without the range the step is halved against the edge until it is below min_step.
+  const Branch blind = continue_branch(problem, x0, 0.0);
+  EXPECT_EQ(blind.summary.stop_reason, ContinuationStopReason::kStepSizeBelowMinimum);
+  EXPECT_GT(blind.summary.rejected_steps, 20);
+
+  ContinuationOptions options;
+  options.parameter_range.lower = 0.0;
+  beyond = 0;
+  const Branch branch = continue_branch(problem, x0, 0.0, options);
+  const ContinuationSummary& summary = branch.summary;
+  ASSERT_EQ(summary.stop_reason, ContinuationStopReason::kParameterRangeEnd)
+      << summary.BriefReport();
+  EXPECT_EQ(to_string(summary.stop_reason), "parameter range end");
+  EXPECT_EQ(summary.rejected_steps, 0) << summary.BriefReport();
+  EXPECT_GT(beyond, 0);  // the predictor did leave the range: found from there, not by halving
+  EXPECT_EQ(branch.points.back().parameter, 0.0);
+  EXPECT_NEAR(branch.points.back().state(0), -1.0, 1e-12);
+  EXPECT_LE(branch.points.back().residual, 1e-12);
+  EXPECT_NE(summary.message.find("reached the lower bound 0 of s (its range: >= 0)"),
+            std::string::npos)
+      << summary.message;
+  const auto folds = of_type(branch, SpecialPointType::kFold);
+  ASSERT_EQ(folds.size(), 1u);
+  EXPECT_NEAR(folds[0]->parameter, 1.0, 1e-12);
+}
+
+// An upper end, with the predictor crossing it while F is still defined beyond.
+TEST(continuationStop, ParameterRangeUpperEndOfTheCubic) {
+  ContinuationOptions options;
+  options.parameter_range.upper = 2.0;
+  const Branch branch =
+      continue_branch(cubic_problem(), Eigen::VectorXd::Constant(1, -1.5), -1.0, options);
+  ASSERT_EQ(branch.summary.stop_reason, ContinuationStopReason::kParameterRangeEnd)
+      << branch.summary.BriefReport();
+  EXPECT_EQ(branch.points.back().parameter, 2.0);
+  EXPECT_NE(branch.summary.message.find("reached the upper bound 2 of p (its range: <= 2)"),
+            std::string::npos)
+      << branch.summary.message;
+  EXPECT_EQ(branch.special_points.size(), 2u);
+}
+
+// An excluded end cannot be landed on: the branch goes at most halfway there per step and
+// stops within min_step of it, without a rejected step.
+TEST(continuationStop, ExcludedRangeEndIsApproachedToMinStep) {
+  int beyond = 0;
+  const ContinuationProblem problem = half_circle(true, &beyond);
+  ContinuationOptions options;
+  options.parameter_range.lower = 0.0;
+  options.parameter_range.lower_inclusive = false;
+  const Branch branch =
+      continue_branch(problem, Eigen::VectorXd::Constant(1, std::sqrt(0.75)), 0.5, options);
+  const ContinuationSummary& summary = branch.summary;
+  ASSERT_EQ(summary.stop_reason, ContinuationStopReason::kParameterRangeEnd)
+      << summary.BriefReport();
+  EXPECT_EQ(summary.rejected_steps, 0);
+  EXPECT_EQ(beyond, 0);  // never evaluated at or beyond the excluded end
+  const double s = branch.points.back().parameter;
+  EXPECT_GT(s, 0.0);
+  EXPECT_LE(s, options.min_step);
+  EXPECT_NEAR(branch.points.back().state(0), -1.0, 1e-12);
+  EXPECT_NE(summary.message.find("approached the excluded lower bound 0 of s (its range: > 0) to "
+                                 "within min_step 1e-08"),
+            std::string::npos)
+      << summary.message;
+  // Halving the distance each step: about log2(1 / min_step) steps near the end, not more.
+  EXPECT_LT(summary.steps, 100);
+}
+
+// parameter_min / max at least as tight as the range: the user's bound, as before.
+TEST(continuationStop, UserBoundAsTightAsTheRangeIsTheUsersBound) {
+  int beyond = 0;
+  const ContinuationProblem problem = half_circle(false, &beyond);
+  for (const double lower : {0.0, 0.25}) {
+    ContinuationOptions options;
+    options.parameter_range.lower = 0.0;
+    options.parameter_min = lower;
+    const Branch branch =
+        continue_branch(problem, Eigen::VectorXd::Constant(1, std::sqrt(0.75)), 0.5, options);
+    ASSERT_EQ(branch.summary.stop_reason, ContinuationStopReason::kParameterLeftBounds)
+        << branch.summary.BriefReport();
+    EXPECT_EQ(branch.points.back().parameter, lower);
+    EXPECT_NE(branch.summary.message.find("s reached parameter_min = "), std::string::npos);
+  }
+}
+
+// The L2 branch of the Sun-Jupiter PCR3BP with external drag turns back at its fold
+// c_h* = 0.1756081433 and returns to c_h = 0, the end of the model's range of c_h: there it
+// stops on the end, named, instead of halving its step against a model that rejects c_h < 0.
+TEST(continuationStop, Pcr3bpL2BranchStopsOnTheEndOfTheRangeOfCh) {
+  const ModelEntry& entry = find_model("pcr3bp");
+  const auto values_at = [&entry](double c_h) {
+    std::ostringstream text;
+    text.precision(17);
+    text << c_h;
+    return entry.resolve({{"mu", "9.537e-4"}, {"drag", "external"}, {"c_h", text.str()}});
+  };
+  const SystemAtParameter system_at = [&entry, values_at](double c_h) {
+    return entry.make_system(values_at(c_h));
+  };
+  const Equilibrium l2 =
+      solve_equilibrium(*system_at(0.0), find_equilibrium(entry, values_at(0.0), "L2").guess);
+  const auto spec = std::find_if(entry.parameters.begin(), entry.parameters.end(),
+                                 [](const ParameterSpec& p) { return p.name == "c_h"; });
+  ASSERT_NE(spec, entry.parameters.end());
+  EquilibriumContinuationOptions options;
+  options.parameter_name = "c_h";
+  options.continuation.corrector.residual_tolerance = 1e-12;
+  options.continuation.parameter_range = spec->range;
+  const EquilibriumBranch family = continue_equilibrium(system_at, l2.state, 0.0, 0.2, options);
+  const ContinuationSummary& summary = family.branch.summary;
+  ASSERT_EQ(summary.stop_reason, ContinuationStopReason::kParameterRangeEnd)
+      << summary.BriefReport();
+  // The same branch as with parameter_min = 0 (whose rejected steps are on the way, near the
+  // fold), and none of the cascade the model's range alone caused before.
+  EquilibriumContinuationOptions with_min = options;
+  with_min.continuation.parameter_range = ParameterRange();
+  with_min.continuation.parameter_min = 0.0;
+  const EquilibriumBranch bounded = continue_equilibrium(system_at, l2.state, 0.0, 0.2, with_min);
+  ASSERT_EQ(bounded.branch.summary.stop_reason, ContinuationStopReason::kParameterLeftBounds);
+  EXPECT_EQ(summary.rejected_steps, bounded.branch.summary.rejected_steps);
+  ASSERT_EQ(family.branch.points.size(), bounded.branch.points.size());
+  EXPECT_EQ(family.branch.points.back().state, bounded.branch.points.back().state);
+  with_min.continuation.parameter_min = -std::numeric_limits<double>::infinity();
+  const EquilibriumBranch blind = continue_equilibrium(system_at, l2.state, 0.0, 0.2, with_min);
+  EXPECT_EQ(blind.branch.summary.stop_reason, ContinuationStopReason::kStepSizeBelowMinimum);
+  EXPECT_GE(blind.branch.summary.rejected_steps, summary.rejected_steps + 20);
+  EXPECT_EQ(family.branch.points.back().parameter, 0.0);
+  EXPECT_LE(family.branch.points.back().residual, 1e-12);
+  EXPECT_NE(summary.message.find("reached the lower bound 0 of c_h (its range: >= 0)"),
+            std::string::npos)
+      << summary.message;
+  const auto folds = of_type(family.branch, SpecialPointType::kFold);
+  ASSERT_EQ(folds.size(), 1u);
+  EXPECT_NEAR(folds[0]->parameter, 0.1756081433, 1e-9);
+  // Back at c_h = 0 on the other equilibrium: not L2.
+  EXPECT_GT((family.branch.points.back().state - family.branch.points.front().state).norm(), 1e-3);
+}
+
+TEST(continuationProgress, ReportsEveryAcceptedStepOfMaxSteps) {
+  ContinuationOptions options;
+  options.target_parameter = 3.0;
+  std::vector<std::pair<int, int>> reports;
+  options.progress = [&reports](int done, int total) { reports.emplace_back(done, total); };
+  const Branch branch =
+      continue_branch(cubic_problem(), Eigen::VectorXd::Constant(1, -1.5), -1.0, options);
+  ASSERT_EQ(reports.size(), static_cast<std::size_t>(branch.summary.steps));
+  for (std::size_t i = 0; i < reports.size(); ++i) {
+    EXPECT_EQ(reports[i].first, static_cast<int>(i) + 1);
+    EXPECT_EQ(reports[i].second, options.max_steps);
+  }
+}
+
 TEST(continuationStop, MaxSteps) {
   ContinuationOptions options;
   options.target_parameter = 3.0;
@@ -447,6 +626,32 @@ TEST(continuationOptions, BadInputThrowsNamingTheValue) {
   ContinuationOptions tolerance;
   tolerance.corrector.residual_tolerance = 0.0;
   expect_invalid(run(tolerance, x0, -1.0), "corrector.residual_tolerance (0)");
+
+  ContinuationOptions range;
+  range.parameter_range.lower = 0.0;
+  expect_invalid(run(range, x0, -1.0), "s0 (-1) lies outside parameter_range (>= 0)");
+  range.target_parameter = -2.0;
+  expect_invalid(run(range, x0, 1.0), "target_parameter (-2) lies outside parameter_range (>= 0)");
+  range.target_parameter.reset();
+  range.parameter_range.upper = 0.0;
+  expect_invalid(run(range, x0, 0.0), "parameter_range (in [0, 0]) must have finite ends");
+
+  // Counts have an upper bound, checked before anything runs.
+  ContinuationOptions many;
+  many.max_steps = 2000000000;
+  expect_invalid(run(many, x0, -1.0), "max_steps (2000000000) must lie in [1, 100000]");
+  many = ContinuationOptions();
+  many.max_location_iterations = 2000000000;
+  expect_invalid(run(many, x0, -1.0),
+                 "max_location_iterations (2000000000) must lie in [1, 10000]");
+
+  // A smallest step the start point cannot resolve moves the predictor nowhere.
+  ContinuationOptions fine;
+  fine.min_step = 1e-300;
+  fine.initial_step = 1e-300;
+  expect_invalid(run(fine, x0, -1.0), "min_step (1e-300) is below the resolution");
+  EXPECT_DOUBLE_EQ(step_resolution(x0, -1.0),
+                   16.0 * std::numeric_limits<double>::epsilon() * std::hypot(1.5, 1.0));
 
   ContinuationOptions shrink;
   shrink.step_shrink = 1.0;

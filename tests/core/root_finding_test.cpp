@@ -211,6 +211,40 @@ TEST(RootFinding, RejectsBadInputNamingTheValues) {
   EXPECT_NE(iterations.find("max_iterations must be >= 1, got 0"), std::string::npos) << iterations;
 }
 
+// A relative tolerance below 4 eps cannot be met by a bracket of doubles (adjacent doubles are
+// up to eps apart relative to them): refused up front, naming the smallest meaningful value,
+// rather than run to max_iterations. 0 (no relative test) stays valid.
+TEST(RootFinding, UnreachableRelativeToleranceIsRefused) {
+  const auto f = [](double x) { return x * x - 2.0; };
+  RootOptions options;
+  options.relative_tolerance = 1e-300;
+  std::string error;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("relative_tolerance 1e-300 cannot be met in double precision"),
+            std::string::npos)
+      << error;
+  EXPECT_NE(error.find("at least 8.881784197001252e-16"), std::string::npos) << error;
+  EXPECT_THROW(find_root(f, 1.0, 2.0, options), std::invalid_argument);
+  options.relative_tolerance = 4.0 * std::numeric_limits<double>::epsilon();
+  const RootSummary tight = find_root(f, 1.0, 2.0, options);
+  EXPECT_TRUE(tight.converged()) << to_string(tight.stop);
+  EXPECT_NEAR(tight.root, std::sqrt(2.0), 4e-16);
+  options.relative_tolerance = 0.0;
+  options.absolute_tolerance = 1e-12;
+  EXPECT_TRUE(options.IsValid(&error)) << error;
+}
+
+TEST(RootFinding, IterationCountHasAnUpperBound) {
+  RootOptions options;
+  options.max_iterations = 100000;
+  std::string error;
+  EXPECT_TRUE(options.IsValid(&error)) << error;
+  options.max_iterations = 2000000000;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("max_iterations must be at most 100000, got 2000000000"), std::string::npos)
+      << error;
+}
+
 TEST(RootFinding, StopReasonsHaveNames) {
   EXPECT_EQ(to_string(RootStop::kConverged), "converged");
   EXPECT_EQ(to_string(RootStop::kMaxIterations), "max iterations");

@@ -139,6 +139,29 @@ TEST(KickProblem, RejectsBadInput) {
             std::string::npos);
 }
 
+// The counts of work per kick have upper bounds: retries of an undecided orbit (each 4x
+// longer than the last) and Newton iterations of the momentum.
+TEST(KickProblem, CountsHaveUpperBounds) {
+  const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
+  KickOptions retries;
+  retries.escape.undecided_retries = 2000000000;
+  EXPECT_NE(invalid_argument_message([&] {
+              (void)KickProblem(c.system, c.saddle, vec(-0.02, 0.0), retries);
+            }).find("escape.undecided_retries must be at most 10"),
+            std::string::npos);
+  KickOptions newton;
+  newton.momentum.max_iterations = 2000000000;
+  EXPECT_NE(invalid_argument_message([&] {
+              (void)KickProblem(c.system, c.saddle, vec(-0.02, 0.0), newton);
+            }).find("momentum.max_iterations must be at most 1000, got 2000000000"),
+            std::string::npos);
+  KickOptions limits;
+  limits.escape.undecided_retries = KickOptions::kMaxUndecidedRetries;
+  limits.momentum.max_iterations = KickOptions::kMaxMomentumIterations;
+  std::string error;
+  EXPECT_TRUE(limits.IsValid(&error)) << error;
+}
+
 // Without damping the energy never captures an orbit above the saddle's: the default
 // criterion cannot decide and is refused; first passage is accepted.
 TEST(KickProblem, ConservativeModelNeedsFirstPassage) {

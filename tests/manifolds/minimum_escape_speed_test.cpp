@@ -14,6 +14,8 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "escape/core/model_registry.hpp"
 #include "escape/core/models/ball_on_surface.hpp"
@@ -254,16 +256,22 @@ TEST(MinimumEscapeSpeed, UndecidedOrbitStopsTheSearch) {
   EXPECT_NE(m.message.find("along ("), std::string::npos) << m.message;
 }
 
+// The message of the std::invalid_argument that minimum_escape_speed throws for `options`.
+std::string invalid_options_message(const KickProblem& problem,
+                                    const MinimumEscapeOptions& options) {
+  try {
+    (void)minimum_escape_speed(problem, options);
+  } catch (const std::invalid_argument& e) {
+    return std::string(e.what());
+  }
+  return std::string("no exception");
+}
+
 TEST(MinimumEscapeSpeed, RejectsInvalidOptions) {
   const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
   const KickProblem problem(c.system, c.saddle, vec(-0.02, 0.0));
   auto message = [&](const MinimumEscapeOptions& options) {
-    try {
-      (void)minimum_escape_speed(problem, options);
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("no exception");
+    return invalid_options_message(problem, options);
   };
   MinimumEscapeOptions o;
   o.threshold.tolerance = 0.0;
@@ -279,6 +287,90 @@ TEST(MinimumEscapeSpeed, RejectsInvalidOptions) {
   o = {};
   o.threshold.bound_factor = 1.0;
   EXPECT_NE(message(o).find("bound_factor must be a finite number > 1, got 1"), std::string::npos);
+}
+
+// Every count has an upper bound, checked before any orbit is integrated: the stages'
+// evaluations, the root finder's iterations, and the scan's speeds per direction that a fine
+// step (or a far bound) implies; a tolerance below 4 eps cannot be met by any bracket.
+TEST(MinimumEscapeSpeed, CountsAndTolerancesThatCannotBeMetAreRefused) {
+  const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
+  const KickProblem problem(c.system, c.saddle, vec(-0.02, 0.0));
+  auto message = [&](const MinimumEscapeOptions& options) {
+    return invalid_options_message(problem, options);
+  };
+  MinimumEscapeOptions o;
+  o.global_evaluations = 2000000000;
+  EXPECT_NE(message(o).find("global_evaluations must be at most 100000, got 2000000000"),
+            std::string::npos)
+      << message(o);
+  o = {};
+  o.local_evaluations = 2000000000;
+  EXPECT_NE(message(o).find("local_evaluations must be at most 100000, got 2000000000"),
+            std::string::npos)
+      << message(o);
+  o = {};
+  o.threshold.max_root_iterations = 2000000000;
+  EXPECT_NE(message(o).find("max_root_iterations must lie in [1, 100000], got 2000000000"),
+            std::string::npos)
+      << message(o);
+  o = {};
+  o.threshold.relative_step = 1e-9;
+  o.threshold.tolerance = 1e-12;
+  o.global_tolerance = 1e-12;
+  const std::string fine = message(o);
+  EXPECT_NE(fine.find("relative_step 1e-09 with bound_factor 4 makes up to 1386294363 scan "
+                      "speeds along a direction, more than 10000; relative_step must be at least "
+                      "0.000138652"),
+            std::string::npos)
+      << fine;
+  o = {};
+  o.threshold.bound_factor = 1e300;
+  EXPECT_NE(message(o).find("makes up to 14160 scan speeds"), std::string::npos) << message(o);
+  o = {};
+  o.threshold.tolerance = 1e-300;
+  o.global_tolerance = 1e-6;
+  EXPECT_NE(message(o).find("tolerance 1e-300 cannot be met in double precision: it must be at "
+                            "least 8.881784197001252e-16"),
+            std::string::npos)
+      << message(o);
+  // At the limit the options are valid.
+  ThresholdOptions limit;
+  limit.relative_step = smallest_relative_step(limit.bound_factor, false);
+  std::string error;
+  EXPECT_TRUE(limit.IsValid(&error)) << error;
+  EXPECT_LE(limit.max_scan_points(false), ThresholdOptions::kMaxScanPointsLimit);
+  limit.relative_step *= 1.0 - 1e-9;
+  EXPECT_FALSE(limit.IsValid(&error));
+}
+
+// From rest (q0 at or above the saddle's energy) the scan first walks up to the neck's speed
+// scale in linear steps: a step that is fine away from rest can be too fine there.
+TEST(MinimumEscapeSpeed, ScanFromRestHasItsOwnLength) {
+  ThresholdOptions options;
+  options.relative_step = 2e-4;
+  std::string error;
+  EXPECT_TRUE(options.IsValid(&error)) << error;
+  EXPECT_EQ(options.max_scan_points(false), 1.0 + std::ceil(std::log(4.0) / std::log1p(2e-4)));
+  EXPECT_EQ(options.max_scan_points(true), options.max_scan_points(false) + 5000.0);
+  EXPECT_FALSE(options.IsValid(&error, true));
+  EXPECT_NE(error.find("scan speeds along a direction from rest"), std::string::npos) << error;
+  EXPECT_GT(smallest_relative_step(4.0, true), smallest_relative_step(4.0, false));
+}
+
+// The search reports each threshold speed it computes, out of the most it may compute.
+TEST(MinimumEscapeSpeed, ReportsProgressPerThresholdSpeed) {
+  const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
+  const KickProblem problem(c.system, c.saddle, vec(-0.02, 0.0));
+  MinimumEscapeOptions options;
+  std::vector<std::pair<int, int>> reports;
+  options.progress = [&reports](int done, int total) { reports.emplace_back(done, total); };
+  const MinimumEscapeSpeed m = minimum_escape_speed(problem, options);
+  ASSERT_TRUE(m.converged()) << m.message;
+  ASSERT_EQ(reports.size(), static_cast<std::size_t>(m.evaluations));
+  for (std::size_t i = 0; i < reports.size(); ++i) {
+    EXPECT_EQ(reports[i].first, static_cast<int>(i) + 1);
+    EXPECT_EQ(reports[i].second, options.global_evaluations + options.local_evaluations);
+  }
 }
 
 TEST(DirectionFromAngles, IsTheHypersphericalChartInAnyDimension) {

@@ -13,7 +13,9 @@
 #include "escape/cli/command.hpp"
 #include "escape/cli/json.hpp"
 #include "escape/cli/options.hpp"
+#include "escape/cli/progress_reporter.hpp"
 #include "escape/core/format.hpp"
+#include "escape/core/root_finding.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/manifolds/format_vector.hpp"
 #include "escape/manifolds/minimum_escape_speed.hpp"
@@ -86,6 +88,47 @@ EscapeCriterion parse_criterion(const std::string& text) {
   throw UsageError("--criterion '" + text + "': expected before-capture or first-passage");
 }
 
+// x rounded up to 3 significant digits, as text: a smallest valid value that stays valid.
+std::string rounded_up(double x) {
+  const double unit = std::pow(10.0, std::floor(std::log10(x)) - 2.0);
+  std::ostringstream text;
+  text.precision(3);
+  text << std::ceil(x / unit) * unit;
+  return text.str();
+}
+
+// The scan of --step to --bound must stay within the library's limit of speeds per direction
+// (from rest, where q0 is at or above the saddle's energy, it is longer).
+void check_scan_length(const ThresholdOptions& threshold, bool from_rest) {
+  const double points = threshold.max_scan_points(from_rest);
+  if (points <= ThresholdOptions::kMaxScanPointsLimit) return;
+  throw UsageError(
+      "--step " + format_number(threshold.relative_step) + " with --bound " +
+      format_number(threshold.bound_factor) + " makes up to " + format_number(points) +
+      " scan speeds per direction" +
+      (from_rest ? " (q0 is at or above the saddle's energy: the scan starts at 0)" : "") +
+      ", more than " + format_number(ThresholdOptions::kMaxScanPointsLimit) +
+      "; expected --step >= " +
+      rounded_up(smallest_relative_step(threshold.bound_factor, from_rest)));
+}
+
+// Why the search failed, in terms of the options that decide it.
+std::string failure_hint(const MinimumEscapeSpeed& m, double tol, double time_limit) {
+  const ThresholdSpeed& threshold = m.threshold;
+  if (m.stop == MinimumStop::kFailed && threshold.stop == ThresholdStop::kRootFailed) {
+    return "; the bracket of the speed did not narrow to --tol " + format_number(tol) +
+           " within the root finder's " + format_number(threshold.root_iterations) +
+           " evaluations: a larger --tol converges sooner";
+  }
+  if (m.stop == MinimumStop::kUndecided && threshold.escape.reason == EscapeReason::kTimeLimit) {
+    return "; --time-limit " +
+           (time_limit > 0.0 ? format_number(time_limit) : std::string("0 (automatic)")) +
+           " decides it neither way (the classifier retries at 4x it): a longer --time-limit may";
+  }
+  if (m.stop == MinimumStop::kNoEscapeUpToBound) return "; a larger --bound scans further";
+  return "";
+}
+
 Json json_stage(const OptimizerStage& s) {
   return Json{{"algorithm", s.algorithm},
               {"evaluations", s.evaluations},
@@ -105,27 +148,42 @@ int run_impulse(const CommandContext& context) {
   double half_width = 0.0;
   double time_limit = 0.0;
   bool json = false;
+  bool quiet = false;
+  const double min_tol = RootOptions::kMinRelativeTolerance;
+  const std::string tol_help = "tolerance of the speed, relative to it: at least " +
+                               format_number(min_tol) +
+                               " (4 x machine epsilon: no bracket of doubles is narrower) and "
+                               "below --step";
+  const std::string step_help =
+      "relative step of the scan upward from the energetic bound (its resolution); the scan "
+      "makes at most " +
+      format_number(ThresholdOptions::kMaxScanPointsLimit) + " speeds per direction (--step >= " +
+      rounded_up(smallest_relative_step(options.threshold.bound_factor, false)) + " for --bound 4)";
+  const std::string evaluations_help = "directions tried by the global stage (GN_DIRECT_L), 3 .. " +
+                                       format_number(MinimumEscapeOptions::kMaxEvaluationsLimit);
   po::options_description kick("Kick options");
   kick.add_options()("at", po::value<std::string>(&at)->required()->value_name("COORD=V,..."),
                      "the configuration q0, every position coordinate (e.g. X=0,Y=0)")(
-      "tol", po::value<double>(&options.threshold.tolerance)->default_value(1e-10),
-      "tolerance of the speed, relative to it")(
-      "step", po::value<double>(&options.threshold.relative_step)->default_value(0.05),
-      "relative step of the scan upward from the energetic bound (its resolution)")(
-      "bound", po::value<double>(&options.threshold.bound_factor)->default_value(4.0),
+      "tol", po::value<double>(&options.threshold.tolerance)->default_value(1e-10, "1e-10"),
+      tol_help.c_str())(
+      "step", po::value<double>(&options.threshold.relative_step)->default_value(0.05, "0.05"),
+      step_help.c_str())(
+      "bound", po::value<double>(&options.threshold.bound_factor)->default_value(4.0, "4"),
       "the scan ends at this multiple of the energetic bound")(
       "side", po::value<std::string>(&side)->default_value(side),
       "the side to escape to: auto (opposite to q0's), right or left")(
-      "half-width", po::value<double>(&half_width)->default_value(0.0),
+      "half-width", po::value<double>(&half_width)->default_value(0.0, "0"),
       "half width w of the far section xi = +-w; 0: |xi| of q0 at rest")(
       "criterion", po::value<std::string>(&criterion)->default_value(criterion),
       "before-capture (damped systems) or first-passage")(
-      "time-limit", po::value<double>(&time_limit)->default_value(0.0),
-      "time limit of one orbit; 0: 60 / beta1 + 10 / delta")(
+      "time-limit", po::value<double>(&time_limit)->default_value(0.0, "0"),
+      "time limit of one orbit (retried once at 4x it); 0: 60 / beta1 + 10 / delta")(
       "global-evaluations",
       po::value<int>(&options.global_evaluations)->default_value(options.global_evaluations),
-      "directions tried by the global stage (GN_DIRECT_L)")("json", po::bool_switch(&json),
-                                                            "JSON instead of the text report");
+      evaluations_help.c_str())("json", po::bool_switch(&json), "JSON instead of the text report")(
+      "quiet", po::bool_switch(&quiet),
+      "no progress on standard error (by default: a live line on a terminal, else a one-line "
+      "summary)");
   if (!parse_command_line(context, {model_options(model), kick, output_options(output)})) {
     return kExitSuccess;
   }
@@ -135,20 +193,27 @@ int run_impulse(const CommandContext& context) {
   const double tol = options.threshold.tolerance;
   const double step = options.threshold.relative_step;
   const double bound = options.threshold.bound_factor;
-  auto require = [](bool ok, const std::string& option, double value, const char* expected) {
+  auto require = [](bool ok, const std::string& option, double value, const std::string& expected) {
     if (!ok) throw UsageError(option + " " + format_number(value) + ": expected " + expected);
   };
   require(step > 0.0 && std::isfinite(step), "--step", step, "a finite number > 0");
-  require(tol > 0.0 && tol < step, "--tol", tol,
-          ("a number > 0 and below --step " + format_number(step)).c_str());
   require(bound > 1.0 && std::isfinite(bound), "--bound", bound, "a finite number > 1");
+  check_scan_length(options.threshold, false);
+  require(tol > 0.0 && tol < step, "--tol", tol,
+          "a number > 0 and below --step " + format_number(step));
+  require(tol >= min_tol, "--tol", tol,
+          "at least " + format_number(min_tol) +
+              ", the smallest relative tolerance double precision can meet (4 x machine "
+              "epsilon: no bracket of doubles is narrower)");
   require(half_width >= 0.0 && std::isfinite(half_width), "--half-width", half_width,
           "a finite number >= 0 (0: automatic)");
   require(time_limit >= 0.0 && std::isfinite(time_limit), "--time-limit", time_limit,
           "a finite number >= 0 (0: automatic)");
-  if (options.global_evaluations < 3) {
+  if (options.global_evaluations < 3 ||
+      options.global_evaluations > MinimumEscapeOptions::kMaxEvaluationsLimit) {
     throw UsageError("--global-evaluations " + format_number(options.global_evaluations) +
-                     ": expected an integer >= 3");
+                     ": expected an integer in [3, " +
+                     format_number(MinimumEscapeOptions::kMaxEvaluationsLimit) + "]");
   }
   // The global stage at 1e-6 (or --tol if looser), below the scan step.
   options.global_tolerance = std::max(tol, std::min(options.global_tolerance, 0.5 * step));
@@ -180,9 +245,15 @@ int run_impulse(const CommandContext& context) {
                              setup.entry->name + ": " + e.what());
   }
   const KickProblem problem(system, saddle, q0, kick_options);
+  if (problem.rest_energy() >= 0.0) check_scan_length(options.threshold, true);
+  ProgressReporter progress(context.err, progress_mode(context, quiet), "threshold speeds");
+  options.progress = progress.callback();
   const MinimumEscapeSpeed m = minimum_escape_speed(problem, options);
-  if (!m.converged())
-    throw std::runtime_error("escape impulse: " + to_string(m.stop) + ": " + m.message);
+  progress.finish();
+  if (!m.converged()) {
+    throw std::runtime_error("escape impulse: " + to_string(m.stop) + ": " + m.message +
+                             failure_hint(m, tol, time_limit));
+  }
 
   const ThresholdSpeed& t = m.threshold;
   std::string algorithm;

@@ -67,10 +67,14 @@ enum class ContinuationStopReason {
   kStepSizeBelowMinimum,  // the corrector kept failing while the step was halved
   kCorrectorFailed,       // the start point itself could not be corrected
   kParameterLeftBounds,   // the last point is on parameter_min or parameter_max
+  // The branch reached an end of the problem's parameter_range (where F is defined, e.g. a
+  // model's c_h >= 0): the last point is on an included end, or within min_step of an
+  // excluded one.
+  kParameterRangeEnd,
 };
 
 // "target reached", "closed loop", "max steps", "step size below minimum",
-// "corrector failed", "parameter left bounds".
+// "corrector failed", "parameter left bounds", "parameter range end".
 std::string to_string(ContinuationStopReason reason);
 
 struct ContinuationSummary {

@@ -32,7 +32,9 @@ namespace escape {
 
 // The system at parameter value s. It may throw (e.g. std::invalid_argument from a
 // model's validation) where s is out of the model's range: that point then counts as a
-// failed evaluation, so the step is retried shorter.
+// failed evaluation, so the step is retried shorter. Give that range as
+// options.continuation.parameter_range (a model's ParameterSpec::range) and the branch stops
+// on its end instead (ContinuationStopReason::kParameterRangeEnd).
 using SystemAtParameter = std::function<std::unique_ptr<DynamicalSystem>(double s)>;
 
 enum class EquilibriumCorrector { kCeres, kNewton };

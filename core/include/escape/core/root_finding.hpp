@@ -31,13 +31,19 @@ struct RootBracket {
 };
 
 struct RootOptions {
+  // The smallest relative_tolerance but 0: adjacent doubles are up to eps apart relative to
+  // them, so no bracket can be narrower, and Boost's eps_tolerance keeps 4 eps of room.
+  static constexpr double kMinRelativeTolerance = 4.0 * std::numeric_limits<double>::epsilon();
+  static constexpr int kMaxIterationsLimit = 100000;
+
   // Converged when upper - lower <= absolute_tolerance + relative_tolerance *
   // min(|lower|, |upper|) (the default is Boost's eps_tolerance for a double), when
   // |f| <= function_tolerance at an evaluated point, or when bracket_converged says so.
+  // relative_tolerance is 0 or at least kMinRelativeTolerance.
   double absolute_tolerance = 0.0;
-  double relative_tolerance = 4.0 * std::numeric_limits<double>::epsilon();
+  double relative_tolerance = kMinRelativeTolerance;
   double function_tolerance = 0.0;
-  int max_iterations = 100;  // evaluations of f inside the bracket
+  int max_iterations = 100;  // evaluations of f inside the bracket, 1 .. kMaxIterationsLimit
   // Optional further test on the bracket, for criteria a tolerance in x or f cannot state
   // (e.g. the distance between the states that the two ends stand for).
   std::function<bool(const RootBracket&)> bracket_converged;

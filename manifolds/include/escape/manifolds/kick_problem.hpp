@@ -31,13 +31,18 @@
 namespace escape {
 
 struct KickOptions {
+  // Counts of work per kick: each retry of an undecided orbit integrates 4x longer again;
+  // each Newton iteration of the momentum is one solve.
+  static constexpr int kMaxUndecidedRetries = 10;
+  static constexpr int kMaxMomentumIterations = 1000;
+
   int target_side = 0;      // +1 or -1; 0: the side opposite to q0's
   double half_width = 0.0;  // w of the far section; 0: |xi(q0, p(0))|
   // The escape decision; its target_side and half_width are replaced by the two above. With
   // kFirstPassage a near_half_width of 0 means |xi(q0, p(0))| + w: the near section lies
-  // behind q0 by the far section's width.
+  // behind q0 by the far section's width. undecided_retries at most kMaxUndecidedRetries.
   EscapeClassifierOptions escape;
-  MomentumOptions momentum;
+  MomentumOptions momentum;  // max_iterations at most kMaxMomentumIterations
 
   bool IsValid(std::string* error) const;
 };

@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "escape/core/progress.hpp"
 #include "escape/core/types.hpp"
 #include "escape/manifolds/kick_problem.hpp"
 #include "escape/manifolds/threshold_speed.hpp"
@@ -73,16 +74,22 @@ struct OptimizerStage {
 };
 
 struct MinimumEscapeOptions {
+  // The most threshold speeds a stage may compute (each is a scan of orbits).
+  static constexpr int kMaxEvaluationsLimit = 100000;
+
   ThresholdOptions threshold;  // the local stage's threshold speeds (and the final one)
   GlobalSearch global = GlobalSearch::kDirectL;
-  int global_evaluations = 48;
+  int global_evaluations = 48;     // 3 .. kMaxEvaluationsLimit
   double global_tolerance = 1e-6;  // the threshold's relative tolerance in the global stage
   LocalSearch local = LocalSearch::kBobyqa;
-  int local_evaluations = 60;
+  int local_evaluations = 60;      // 2 .. kMaxEvaluationsLimit (unless local is kNone)
   double local_radius = 0.0;       // [rad]; 0: 4 pi / global_evaluations
   double angle_tolerance = 1e-7;   // [rad]
   double speed_tolerance = 1e-11;  // relative change of the best speed
   unsigned seed = 1;               // GN_CRS2_LM's random numbers
+  // Called after each threshold speed with (computed, at most global_evaluations +
+  // local_evaluations, or + 1 without a local stage); empty: no reports.
+  ProgressCallback progress;
 
   bool IsValid(std::string* error) const;
 };
@@ -127,8 +134,10 @@ Eigen::VectorXd direction_from_angles(const std::vector<double>& angles);
 // or a zero vector.
 std::vector<double> angles_of(const Eigen::VectorXd& direction);
 
-// Throws std::invalid_argument for invalid options. An exception inside the search (a kick
-// that starts beyond the far section, a model's error) ends it as kFailed with its message.
+// Throws std::invalid_argument for invalid options, the scan from rest included where q0 is
+// at or above the saddle's energy (ThresholdOptions::IsValid). An exception inside the
+// search (a kick that starts beyond the far section, a model's error) ends it as kFailed
+// with its message.
 MinimumEscapeSpeed minimum_escape_speed(const KickProblem& problem,
                                         const MinimumEscapeOptions& options = {});
 

@@ -27,13 +27,32 @@
 namespace escape {
 
 struct ThresholdOptions {
-  double relative_step = 0.05;  // the scan's resolution, relative to the speed
-  double bound_factor = 4.0;    // the scan ends at bound_factor x v_ref
-  double tolerance = 1e-10;     // width of the final bracket, relative to the speed
-  int max_root_iterations = 100;
+  // The scan's resolution, relative to the speed (bound_factor - 1 or more: the scan is v_0
+  // and the bound), coarse enough for at most kMaxScanPointsLimit speeds (max_scan_points).
+  double relative_step = 0.05;
+  double bound_factor = 4.0;  // the scan ends at bound_factor x v_ref; > 1
+  // Width of the final bracket, relative to the speed: below relative_step and at least
+  // RootOptions::kMinRelativeTolerance (4 eps; no bracket of doubles is narrower).
+  double tolerance = 1e-10;
+  int max_root_iterations = 100;  // 1 .. RootOptions::kMaxIterationsLimit
 
-  bool IsValid(std::string* error) const;
+  static constexpr double kMaxScanPointsLimit = 10000;
+
+  // The most speeds the scan classifies along one direction: v_0, log(bound_factor) /
+  // log(1 + relative_step) geometric steps from v_ref and, for a scan from rest (v_E = 0,
+  // q0 at or above the saddle's energy), 1 / relative_step linear ones up to v_ref first,
+  // each rounded up.
+  double max_scan_points(bool from_rest) const;
+
+  // With from_rest, the scan from rest is checked too (threshold_speed and
+  // minimum_escape_speed do so where q0 is at or above the saddle's energy).
+  bool IsValid(std::string* error, bool from_rest = false) const;
 };
+
+// The smallest relative_step whose scan to bound_factor (> 1) stays within
+// ThresholdOptions::kMaxScanPointsLimit speeds (to 1e-12 relative). Throws
+// std::invalid_argument for a bound_factor that is not a finite number > 1.
+double smallest_relative_step(double bound_factor, bool from_rest);
 
 enum class ThresholdStop {
   kConverged,          // a bracket of width <= tolerance: lower does not escape, speed does
@@ -60,15 +79,16 @@ struct ThresholdSpeed {
   int scan_points = 0;           // speeds classified by the scan (v_E included)
   int root_iterations = 0;       // evaluations inside the bracket
   int integrations = 0;          // orbits classified in all
-  EscapeResult escape;           // the orbit at `speed` (its time: the transit time)
+  EscapeResult escape;  // the orbit at `speed` (its time: the transit time); kUndecided: that orbit
 
   bool converged() const {
     return stop == ThresholdStop::kConverged || stop == ThresholdStop::kEscapesAtRest;
   }
 };
 
-// Throws std::invalid_argument for invalid options or a direction of the wrong size, not
-// finite or zero (it is normalized otherwise).
+// Throws std::invalid_argument for invalid options (a scan from rest with more than
+// kMaxScanPointsLimit speeds included) or a direction of the wrong size, not finite or
+// zero (it is normalized otherwise).
 ThresholdSpeed threshold_speed(const KickProblem& problem, const Eigen::VectorXd& direction,
                                const ThresholdOptions& options = {});
 
