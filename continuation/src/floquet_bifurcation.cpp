@@ -51,9 +51,12 @@ std::string to_string(FloquetPointType type) {
   return "unknown";
 }
 
-FloquetMultipliers floquet_multipliers(const PeriodicOrbitProblem& problem,
-                                       const PeriodicOrbitSolution& orbit,
-                                       const MatrixXd& monodromy) {
+namespace {
+
+// The multipliers of the monodromy `monodromy` at x (on the orbit), reduced on the section
+// normal . dx = 0 at fixed energy.
+FloquetMultipliers multipliers_at(const PeriodicOrbitProblem& problem, const VectorXd& x0,
+                                  const VectorXd& normal, const MatrixXd& monodromy) {
   const int n = problem.dimension;
   if (monodromy.rows() != n || monodromy.cols() != n) {
     throw std::invalid_argument("floquet_multipliers: the monodromy is " +
@@ -67,11 +70,9 @@ FloquetMultipliers floquet_multipliers(const PeriodicOrbitProblem& problem,
   std::sort(out.all.begin(), out.all.end(),
             [](const auto& a, const auto& b) { return std::abs(a) > std::abs(b); });
 
-  const VectorXd x0 = orbit.initial_state();
   VectorXd f(n), grad(n);
   problem.field(x0, &f, nullptr);
   problem.integral(x0, &grad);
-  const VectorXd& normal = problem.section_normal;
   const double crossing = normal.dot(f);
   if (!(std::abs(crossing) > 0.0) || !std::isfinite(crossing)) {
     throw std::invalid_argument("floquet_multipliers: the orbit crosses the section with n . f = " +
@@ -105,7 +106,38 @@ FloquetMultipliers floquet_multipliers(const PeriodicOrbitProblem& problem,
     return (a.first + a.second).real() > (b.first + b.second).real();
   });
   for (const auto& [a, b] : out.pairs) out.traces.push_back((a + b).real());
+  // The trivial pair: the multiplier of the flow direction (first order in the monodromy's
+  // error, where the Jordan block's eigenvalues split by its square root), and the one that
+  // the determinant leaves.
+  std::complex<double> product = 1.0;
+  for (const auto& [a, b] : out.pairs) product *= a * b;
+  const double along_flow = f.dot(monodromy * f) / f.squaredNorm();
+  out.trivial = {along_flow, (monodromy.determinant() / (along_flow * product)).real()};
+  out.error = std::max(std::abs(out.trivial.first - 1.0), std::abs(out.trivial.second - 1.0));
+  for (const auto& [a, b] : out.pairs) out.error = std::max(out.error, std::abs(a * b - 1.0));
+  if (!std::isfinite(out.error)) out.error = INFINITY;
   return out;
+}
+
+}  // namespace
+
+FloquetMultipliers floquet_multipliers(const PeriodicOrbitProblem& problem,
+                                       const PeriodicOrbitSolution& orbit,
+                                       const MatrixXd& monodromy) {
+  return multipliers_at(problem, orbit.initial_state(), problem.section_normal, monodromy);
+}
+
+FloquetMultipliers floquet_multipliers(const PeriodicOrbitProblem& problem,
+                                       const OrbitMonodromy& monodromy) {
+  if (monodromy.state.size() != problem.dimension) {
+    throw std::invalid_argument("floquet_multipliers: the base point has size " +
+                                format_number(static_cast<int>(monodromy.state.size())) +
+                                ", the problem's dimension " + format_number(problem.dimension));
+  }
+  // The section through the base point perpendicular to the flow (transversal wherever f != 0).
+  VectorXd f(problem.dimension);
+  problem.field(monodromy.state, &f, nullptr);
+  return multipliers_at(problem, monodromy.state, f, monodromy.matrix);
 }
 
 bool FloquetBifurcationOptions::IsValid(std::string* error) const {
@@ -124,18 +156,38 @@ bool FloquetBifurcationOptions::IsValid(std::string* error) const {
   return true;
 }
 
+std::vector<FloquetMultipliers> orbit_multipliers(const PeriodicOrbitProblem& problem,
+                                                  const std::vector<PeriodicOrbitSolution>& orbits) {
+  std::vector<FloquetMultipliers> multipliers;
+  multipliers.reserve(orbits.size());
+  for (const PeriodicOrbitSolution& o : orbits) {
+    multipliers.push_back(floquet_multipliers(problem, orbit_monodromy(problem, o)));
+  }
+  return multipliers;
+}
+
 std::vector<FloquetSpecialPoint> floquet_special_points(const PeriodicOrbitProblem& problem,
                                                         const PeriodicFamily& family,
                                                         const FloquetBifurcationOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("floquet_special_points: " + error);
-  std::vector<FloquetSpecialPoint> points;
+  return floquet_special_points(problem, family, orbit_multipliers(problem, family.orbits),
+                                options);
+}
+
+std::vector<FloquetSpecialPoint> floquet_special_points(
+    const PeriodicOrbitProblem& problem, const PeriodicFamily& family,
+    const std::vector<FloquetMultipliers>& multipliers, const FloquetBifurcationOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("floquet_special_points: " + error);
   const std::vector<PeriodicOrbitSolution>& orbits = family.orbits;
-  std::vector<FloquetMultipliers> multipliers;
-  multipliers.reserve(orbits.size());
-  for (const PeriodicOrbitSolution& o : orbits) {
-    multipliers.push_back(floquet_multipliers(problem, o, collocation_monodromy(problem, o)));
+  if (multipliers.size() != orbits.size()) {
+    throw std::invalid_argument("floquet_special_points: " +
+                                format_number(static_cast<int>(multipliers.size())) +
+                                " multipliers for " +
+                                format_number(static_cast<int>(orbits.size())) + " orbits");
   }
+  std::vector<FloquetSpecialPoint> points;
   for (std::size_t i = 1; i < orbits.size(); ++i) {
     const PeriodicOrbitSolution& a = orbits[i - 1];
     const PeriodicOrbitSolution& b = orbits[i];
@@ -178,8 +230,9 @@ std::vector<FloquetSpecialPoint> floquet_special_points(const PeriodicOrbitProbl
           }
           Trial t;
           t.orbit = c.orbit;
-          t.monodromy = collocation_monodromy(problem, c.orbit);
-          t.multipliers = floquet_multipliers(problem, c.orbit, t.monodromy);
+          const OrbitMonodromy m = orbit_monodromy(problem, c.orbit);
+          t.monodromy = m.matrix;
+          t.multipliers = floquet_multipliers(problem, m);
           t.value = test_function(type, t.multipliers, k);
           if (!best || std::abs(t.value) < std::abs(best->value)) best = t;
           return t.value;
@@ -194,7 +247,7 @@ std::vector<FloquetSpecialPoint> floquet_special_points(const PeriodicOrbitProbl
           // No trial orbit: the end with the smaller |test|.
           const bool first = std::abs(fa) < std::abs(fb);
           p.orbit = first ? a : b;
-          p.monodromy = collocation_monodromy(problem, p.orbit);
+          p.monodromy = orbit_monodromy(problem, p.orbit).matrix;
           p.multipliers = first ? multipliers[i - 1] : multipliers[i];
           p.test_value = first ? fa : fb;
         } else {
@@ -216,7 +269,7 @@ std::vector<FloquetSpecialPoint> floquet_special_points(const PeriodicOrbitProbl
       p.type = FloquetPointType::kFold;
       p.index = static_cast<int>(i);
       p.orbit = b;
-      p.monodromy = collocation_monodromy(problem, b);
+      p.monodromy = orbit_monodromy(problem, b).matrix;
       p.multipliers = multipliers[i];
       p.message = "s turned back at s = " + format_number(b.parameter);
       here.push_back(std::move(p));

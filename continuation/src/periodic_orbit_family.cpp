@@ -451,7 +451,10 @@ bool CollocationOptions::IsValid(std::string* error) const {
     if (error != nullptr) *error = text;
     return false;
   };
-  if (intervals < 3) return fail("intervals = " + format_number(intervals) + " must be >= 3");
+  if (intervals < 3 || intervals > kMaxIntervals) {
+    return fail("intervals = " + format_number(intervals) + " must be in [3, " +
+                format_number(kMaxIntervals) + "]");
+  }
   if (degree < 1 || degree > 12) {
     return fail("degree = " + format_number(degree) + " must be in [1, 12]");
   }
@@ -484,7 +487,10 @@ bool PeriodicFamilyOptions::IsValid(std::string* error) const {
     return fail("step_growth must be >= 1 and step_shrink in (0, 1)");
   }
   if (!(max_tangent_angle > 0.0)) return fail("max_tangent_angle must be positive");
-  if (max_steps < 1) return fail("max_steps = " + format_number(max_steps) + " must be >= 1");
+  if (max_steps < 1 || max_steps > kMaxSteps) {
+    return fail("max_steps = " + format_number(max_steps) + " must be in [1, " +
+                format_number(kMaxSteps) + "]");
+  }
   if (fast_iterations < 1) return fail("fast_iterations must be >= 1");
   return true;
 }
@@ -598,6 +604,56 @@ MatrixXd collocation_monodromy(const PeriodicOrbitProblem& problem,
     monodromy = transfer.bottomRows(n) * monodromy;
   }
   return monodromy;
+}
+
+OrbitMonodromy orbit_monodromy(const PeriodicOrbitProblem& problem,
+                               const PeriodicOrbitSolution& orbit) {
+  const int n = problem.dimension, m = orbit.degree;
+  const std::vector<MatrixXd> transfers = transfer_matrices(problem, orbit, "orbit_monodromy");
+  const int intervals = static_cast<int>(transfers.size());
+  // The monodromy at mesh point j is Phi(tau_j, 0) Phi(1, tau_j): prefix times suffix product,
+  // accurate enough to compare sizes (O(N n^3) for all of them).
+  std::vector<MatrixXd> suffix(static_cast<std::size_t>(intervals + 1));
+  suffix[static_cast<std::size_t>(intervals)] = MatrixXd::Identity(n, n);
+  for (int j = intervals - 1; j >= 0; --j) {
+    suffix[static_cast<std::size_t>(j)] =
+        suffix[static_cast<std::size_t>(j + 1)] * transfers[static_cast<std::size_t>(j)].bottomRows(n);
+  }
+  MatrixXd prefix = MatrixXd::Identity(n, n);
+  OrbitMonodromy out;
+  double smallest = INFINITY;
+  for (int j = 0; j < intervals; ++j) {
+    const MatrixXd at = prefix * suffix[static_cast<std::size_t>(j)];
+    const double size = at.cwiseAbs().maxCoeff();
+    if (size < smallest || j == 0) {
+      smallest = size;
+      out.mesh_point = j;
+    }
+    prefix = transfers[static_cast<std::size_t>(j)].bottomRows(n) * prefix;
+  }
+  out.tau = orbit.mesh[out.mesh_point];
+  out.state = orbit.values.col(out.mesh_point * m);
+  if (problem.transition) {
+    MatrixXd transition;
+    std::string failure;
+    if (problem.transition(out.state, orbit.period, &transition, &failure) &&
+        transition.rows() == n && transition.cols() == n && transition.allFinite()) {
+      out.matrix = std::move(transition);
+      out.from_flow = true;
+      return out;
+    }
+    out.message = "the flow's variational equations failed (" +
+                  (failure.empty() ? std::string("no finite n x n matrix") : failure) +
+                  "), the collocation's transfer matrices were used";
+  }
+  // The cyclic product from the base point.
+  out.matrix = MatrixXd::Identity(n, n);
+  for (int k = 0; k < intervals; ++k) {
+    out.matrix =
+        transfers[static_cast<std::size_t>((out.mesh_point + k) % intervals)].bottomRows(n) *
+        out.matrix;
+  }
+  return out;
 }
 
 MatrixXd collocation_variation(const PeriodicOrbitProblem& problem,

@@ -4,6 +4,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "escape/core/flow_n.hpp"
 #include "escape/core/format.hpp"
 
 namespace escape {
@@ -45,10 +46,33 @@ CentreModeFamily finish(const PeriodicOrbitProblem& problem, PeriodicFamily fami
                         const CentreModeFamilyOptions& options) {
   CentreModeFamily out;
   out.family = std::move(family);
-  out.complete = out.family.summary.stop == PeriodicFamilyStop::kTargetReached;
+  const bool reached = out.family.summary.stop == PeriodicFamilyStop::kTargetReached;
   out.message = out.family.summary.BriefReport();
+  out.multipliers = orbit_multipliers(problem, out.family.orbits);
+  out.reported_multipliers = orbit_multipliers(problem, out.family.reported);
+  int inaccurate = 0;
+  double worst_h = 0.0;
+  for (const auto* list : {&out.multipliers, &out.reported_multipliers}) {
+    const auto& orbits = list == &out.multipliers ? out.family.orbits : out.family.reported;
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      const double e = (*list)[i].error;
+      if (!(e <= options.multiplier_tolerance)) ++inaccurate;
+      if (!(e <= out.max_multiplier_error)) {
+        out.max_multiplier_error = e;
+        worst_h = orbits[i].parameter;
+      }
+    }
+  }
+  out.complete = reached && inaccurate == 0;
+  if (inaccurate > 0) {
+    out.message += "; multipliers inaccurate on " + format_number(inaccurate) +
+                   " orbits (largest error " + format_number(out.max_multiplier_error) +
+                   " at h = " + format_number(worst_h) + ", above " +
+                   format_number(options.multiplier_tolerance) + ")";
+  }
   if (!out.family.orbits.empty()) {
-    out.special_points = floquet_special_points(problem, out.family, options.bifurcations);
+    out.special_points =
+        floquet_special_points(problem, out.family, out.multipliers, options.bifurcations);
   }
   return out;
 }
@@ -76,13 +100,26 @@ VectorXd coordinate_reflection(int degrees_of_freedom, int coordinate) {
   return r;
 }
 
+FlowOptions centre_mode_monodromy_flow() {
+  FlowOptions f = dop853_flow_options();
+  f.relative_tolerance = 1e-13;
+  f.absolute_tolerance = 1e-15;
+  return f;
+}
+
 PeriodicOrbitProblem centre_mode_problem(const DynamicalSystemN& system, const SaddleN& saddle,
-                                         int mode) {
+                                         int mode, const FlowOptions& monodromy_flow) {
   check_mode(saddle, mode);
   if (!system.is_conservative()) {
     throw std::invalid_argument(
         "centre_mode_problem: the system is not conservative (periodic-orbit families need "
         "zero damping / drag)");
+  }
+  std::string flow_error;
+  if (!monodromy_flow.IsValid(&flow_error) || monodromy_flow.method != FlowMethod::kDop853) {
+    throw std::invalid_argument("centre_mode_problem: monodromy_flow: " +
+                                (flow_error.empty() ? "the N-DOF flow needs method dop853"
+                                                    : flow_error));
   }
   PeriodicOrbitProblem p;
   p.dimension = system.state_dimension();
@@ -101,13 +138,26 @@ PeriodicOrbitProblem centre_mode_problem(const DynamicalSystemN& system, const S
   };
   p.section_normal = saddle.normal_form.C_inverse.row(mode).transpose();
   p.section_offset = 0.0;
+  p.transition = [&system, &z_star, monodromy_flow](const VectorXd& x, double duration,
+                                                     MatrixXd* transition, std::string* failure) {
+    const int n = static_cast<int>(x.size());
+    const VariationalResultN r = integrate_variational(
+        system, z_star + x, MatrixXd::Identity(n, n), 0.0, duration, {}, monodromy_flow);
+    if (r.flow.stop != FlowStop::kReachedEnd) {
+      *failure = r.flow.message;
+      return false;
+    }
+    *transition = r.tangents_final;
+    return true;
+  };
   return p;
 }
 
 CentreModeFamily centre_mode_family(const DynamicalSystemN& system, const SaddleN& saddle, int mode,
                                     double h_start, double h_end,
                                     const CentreModeFamilyOptions& options) {
-  const PeriodicOrbitProblem problem = centre_mode_problem(system, saddle, mode);
+  const PeriodicOrbitProblem problem =
+      centre_mode_problem(system, saddle, mode, options.monodromy_flow);
   const double omega = saddle.normal_form.omegas[static_cast<std::size_t>(mode - 1)];
   const double sign = saddle.normal_form.krein_signs[static_cast<std::size_t>(mode - 1)];
   if (!(h_start * sign > 0.0) || !(h_end * sign > 0.0) || !std::isfinite(h_start) ||
@@ -143,7 +193,8 @@ CentreModeFamily switched_centre_mode_family(const DynamicalSystemN& system, con
                                              int mode, const FloquetSpecialPoint& branch_point,
                                              const VectorXd& reflection, double amplitude,
                                              double h_end, const CentreModeFamilyOptions& options) {
-  const PeriodicOrbitProblem problem = centre_mode_problem(system, saddle, mode);
+  const PeriodicOrbitProblem problem =
+      centre_mode_problem(system, saddle, mode, options.monodromy_flow);
   if (branch_point.type != FloquetPointType::kBranchPoint || !branch_point.located()) {
     throw std::invalid_argument("switched_centre_mode_family: the point (" + branch_point.message +
                                 ") is not a located branch point");

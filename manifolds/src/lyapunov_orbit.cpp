@@ -176,20 +176,40 @@ class ReturnProblem {
   mutable long evaluations_ = 0;
 };
 
-// Multipliers and stability index from the monodromy matrix.
-void set_multipliers(const Matrix4& monodromy, LyapunovOrbit* orbit) {
-  orbit->monodromy = monodromy;
+// Multipliers, their error and the stability index from the monodromy matrix at z (the
+// field f there): lambda_u and lambda_s the eigenvalues of largest and smallest modulus, the
+// trivial pair the multiplier of the flow direction and the one det(M) leaves (the Jordan
+// block's eigenvalues split by the square root of M's error).
+void set_multipliers(const Matrix4& monodromy, const State& z, const State& f,
+                     LyapunovOrbit* orbit) {
   Eigen::EigenSolver<Matrix4> eig(monodromy, false);
   std::array<std::complex<double>, 4> values;
   for (int i = 0; i < 4; ++i) values[static_cast<std::size_t>(i)] = eig.eigenvalues()[i];
-  // lambda_u first, 1 / lambda_u last, the trivial pair (closest to 1) in between.
   std::sort(values.begin(), values.end(),
             [](const auto& a, const auto& b) { return std::abs(a) > std::abs(b); });
-  if (values[1].real() < values[2].real()) {
-    std::swap(values[1], values[2]);
+  const std::complex<double> lambda_u = values[0], lambda_s = values[3];
+  const double along_flow = f.dot(monodromy * f) / f.squaredNorm();
+  const double other = (monodromy.determinant() / (along_flow * lambda_u * lambda_s)).real();
+  orbit->multipliers = {lambda_u, std::max(along_flow, other), std::min(along_flow, other),
+                        lambda_s};
+  orbit->multiplier_state = z;
+  orbit->stability_index = 0.5 * (lambda_u.real() + lambda_s.real());
+  double error = std::max({std::abs(lambda_u * lambda_s - 1.0), std::abs(along_flow - 1.0),
+                           std::abs(other - 1.0)});
+  if (!std::isfinite(error)) error = INFINITY;
+  orbit->summary.multiplier_error = error;
+}
+
+// After every other check passed: converged, or not for the multipliers.
+void check_multipliers(const LyapunovOrbitOptions& options, LyapunovOrbit* orbit) {
+  LyapunovSummary& s = orbit->summary;
+  s.multiplier_tolerance = options.multiplier_tolerance;
+  if (s.stop == LyapunovStop::kConverged && !(s.multiplier_error <= options.multiplier_tolerance)) {
+    s.stop = LyapunovStop::kInaccurateMultipliers;
+    s.message += std::string(s.message.empty() ? "" : "; ") + "multiplier error " +
+                 format_number(s.multiplier_error) + " above " +
+                 format_number(options.multiplier_tolerance);
   }
-  orbit->multipliers = values;
-  orbit->stability_index = 0.5 * (values[0].real() + values[3].real());
 }
 
 void fill_orbit(const DynamicalSystem& system, const ReturnProblem& problem, const ReturnMap& map,
@@ -200,7 +220,8 @@ void fill_orbit(const DynamicalSystem& system, const ReturnProblem& problem, con
   orbit->energy = problem.energy_above(map.z0);
   orbit->period = map.period;
   orbit->periodicity_residual = (map.z_return - map.z0).cwiseAbs().maxCoeff();
-  set_multipliers(map.monodromy, orbit);
+  orbit->monodromy = map.monodromy;
+  set_multipliers(map.monodromy, map.z0, system.vector_field(map.z0), orbit);
 }
 
 void check_input(const DynamicalSystem& system, const Saddle& saddle, double energy,
@@ -241,6 +262,9 @@ bool LyapunovOrbitOptions::IsValid(std::string* error) const {
   if (max_iterations < 1) {
     return fail("max_iterations = " + format_number(max_iterations) + " must be >= 1");
   }
+  if (!(multiplier_tolerance > 0.0)) {
+    return fail("multiplier_tolerance = " + format(multiplier_tolerance) + " must be positive");
+  }
   if (!(max_period_factor > 1.0) || !std::isfinite(max_period_factor)) {
     return fail("max_period_factor = " + format(max_period_factor) + " must be > 1");
   }
@@ -252,8 +276,11 @@ bool LyapunovOrbitOptions::IsValid(std::string* error) const {
 
 bool LyapunovFamilyOptions::IsValid(std::string* error) const {
   if (!orbit.IsValid(error)) return false;
-  if (orbits == 1 || orbits < 0) {
-    if (error != nullptr) *error = "orbits = " + format_number(orbits) + " must be 0 or >= 2";
+  if (orbits == 1 || orbits < 0 || orbits > kMaxOrbits) {
+    if (error != nullptr) {
+      *error = "orbits = " + format_number(orbits) + " must be 0 or in [2, " +
+               format_number(kMaxOrbits) + "]";
+    }
     return false;
   }
   if (!energies.empty() && orbits != 0) {
@@ -267,15 +294,20 @@ bool LyapunovFamilyOptions::IsValid(std::string* error) const {
       return false;
     }
   }
-  if (!(periodicity_tolerance > 0.0) || max_mesh_doublings < 0) {
+  if (!(periodicity_tolerance > 0.0) || max_mesh_doublings < 0 || max_mesh_doublings > 10) {
     if (error != nullptr) {
       *error = "periodicity_tolerance = " + format_number(periodicity_tolerance) +
                " must be positive and max_mesh_doublings = " + format_number(max_mesh_doublings) +
-               " >= 0";
+               " in [0, 10]";
     }
     return false;
   }
-  return continuation.IsValid(error) && periodicity_flow.IsValid(error);
+  if (monodromy_flow.method == FlowMethod::kBdf) {
+    if (error != nullptr) *error = "monodromy_flow.method = bdf: the variational equations need another method";
+    return false;
+  }
+  return continuation.IsValid(error) && periodicity_flow.IsValid(error) &&
+         monodromy_flow.IsValid(error);
 }
 
 std::string to_string(LyapunovStop stop) {
@@ -290,6 +322,8 @@ std::string to_string(LyapunovStop stop) {
       return "singular jacobian";
     case LyapunovStop::kNotPeriodic:
       return "not periodic on the flow";
+    case LyapunovStop::kInaccurateMultipliers:
+      return "multipliers inaccurate";
   }
   return "unknown";
 }
@@ -298,8 +332,9 @@ std::string LyapunovSummary::BriefReport() const {
   std::ostringstream out;
   out << "lyapunov orbit: " << to_string(stop) << ", " << iterations << " iterations, "
       << integrations << " integrations, residual " << residual << " (tolerance " << tolerance
-      << "), energy error " << energy_error << " of h (tolerance " << energy_tolerance << "), "
-      << wall_seconds << " s";
+      << "), energy error " << energy_error << " of h (tolerance " << energy_tolerance
+      << "), multiplier error " << multiplier_error << " (tolerance " << multiplier_tolerance
+      << "), " << wall_seconds << " s";
   if (!message.empty()) out << ": " << message;
   return out.str();
 }
@@ -409,6 +444,7 @@ LyapunovOrbit correct_orbit(const DynamicalSystem& system, const Saddle& saddle,
   s.residual = current.residual;
   s.energy_error = current.energy_error;
   if (map.ok) fill_orbit(system, problem, map, y, &orbit);
+  check_multipliers(options, &orbit);
   s.wall_seconds = seconds_since(start);
   return orbit;
 }
@@ -417,7 +453,8 @@ LyapunovOrbit correct_orbit(const DynamicalSystem& system, const Saddle& saddle,
 // orbit's size is its amplitude (sqrt(2 h / omega_p) for small h) whatever the model's units,
 // and the section q2 = 0 is a coordinate plane.
 PeriodicOrbitProblem normal_form_problem(const DynamicalSystem& system, const Saddle& saddle,
-                                         const ReturnProblem& returns) {
+                                         const ReturnProblem& returns,
+                                         const FlowOptions& monodromy_flow) {
   const Matrix4 c = saddle.normal_form.C;
   const Matrix4 c_inverse = saddle.normal_form.C_inverse;
   const State z_star = saddle.state();
@@ -441,6 +478,19 @@ PeriodicOrbitProblem normal_form_problem(const DynamicalSystem& system, const Sa
     return returns.energy_above(z);
   };
   p.section_normal = Eigen::VectorXd::Unit(kStateDimension, kSectionIndex);
+  p.transition = [&system, c, c_inverse, z_star, monodromy_flow](
+                     const Eigen::VectorXd& w, double duration, Eigen::MatrixXd* transition,
+                     std::string* failure) {
+    const VariationalResult r = integrate_variational(system, z_star + c * State(w),
+                                                      Matrix4::Identity(), 0.0, duration, {},
+                                                      monodromy_flow);
+    if (r.flow.stop != FlowStop::kReachedEnd) {
+      *failure = r.flow.message;
+      return false;
+    }
+    *transition = c_inverse * Matrix4(r.tangents_final) * c;
+    return true;
+  };
   return p;
 }
 
@@ -529,8 +579,27 @@ LyapunovOrbit collocation_orbit(const DynamicalSystem& system, const Saddle& sad
   orbit.hamiltonian = system.hamiltonian(orbit.initial_state);
   orbit.energy = returns.energy_above(orbit.initial_state);
   orbit.period = solution.period;
-  const Matrix4 monodromy_w = collocation_monodromy(problem, solution);
-  set_multipliers(saddle.normal_form.C * monodromy_w * saddle.normal_form.C_inverse, &orbit);
+  const Matrix4& c = saddle.normal_form.C;
+  const Matrix4& c_inverse = saddle.normal_form.C_inverse;
+  const OrbitMonodromy base = orbit_monodromy(problem, solution);
+  const State z_base = saddle.state() + c * State(base.state);
+  const Matrix4 monodromy_base = c * Matrix4(base.matrix) * c_inverse;
+  set_multipliers(monodromy_base, z_base, system.vector_field(z_base), &orbit);
+  // The monodromy at z0 itself (the stable tube's eigenvector is taken there).
+  orbit.monodromy = monodromy_base;
+  std::string monodromy_note = base.message;
+  if (base.mesh_point != 0 || !base.from_flow) {
+    const VariationalResult at_start = integrate_variational(
+        system, orbit.initial_state, Matrix4::Identity(), 0.0, orbit.period, {},
+        options.monodromy_flow);
+    if (at_start.flow.stop == FlowStop::kReachedEnd) {
+      orbit.monodromy = at_start.tangents_final;
+    } else {
+      orbit.monodromy = c * Matrix4(collocation_monodromy(problem, solution)) * c_inverse;
+      monodromy_note += std::string(monodromy_note.empty() ? "" : "; ") +
+                        "the monodromy at z0 is the collocation's (" + at_start.flow.message + ")";
+    }
+  }
   LyapunovSummary& s = orbit.summary;
   s.iterations = solution.newton_iterations;
   s.residual = solution.residual;
@@ -550,6 +619,7 @@ LyapunovOrbit collocation_orbit(const DynamicalSystem& system, const Saddle& sad
                                  (orbit.initial_state - saddle.state()).cwiseAbs().maxCoeff());
     s.message = "collocation orbit (mesh " + format_number(solution.intervals()) + " x " +
                 format_number(solution.degree) + ")";
+    if (!monodromy_note.empty()) s.message += "; " + monodromy_note;
     if (s.energy_error > s.energy_tolerance) {
       s.stop = LyapunovStop::kMaxIterations;
     } else if (!(orbit.periodicity_residual <= options.periodicity_tolerance * size)) {
@@ -561,6 +631,7 @@ LyapunovOrbit collocation_orbit(const DynamicalSystem& system, const Saddle& sad
       s.stop = LyapunovStop::kConverged;
     }
   }
+  check_multipliers(options.orbit, &orbit);
   s.wall_seconds = seconds_since(start);
   return orbit;
 }
@@ -591,9 +662,10 @@ LyapunovOrbit lyapunov_orbit(const DynamicalSystem& system, const Saddle& saddle
   }
   const auto start = Clock::now();
   const ReturnProblem returns(system, saddle, options);
-  const PeriodicOrbitProblem problem = normal_form_problem(system, saddle, returns);
-  const CollocatedOrbit c =
-      collocated_orbit(problem, saddle, energy, LyapunovFamilyOptions::default_continuation());
+  const LyapunovFamilyOptions defaults;
+  const PeriodicOrbitProblem problem =
+      normal_form_problem(system, saddle, returns, defaults.monodromy_flow);
+  const CollocatedOrbit c = collocated_orbit(problem, saddle, energy, defaults.continuation);
   if (!c.orbit) {
     LyapunovOrbit failed;
     failed.summary.stop = LyapunovStop::kMaxIterations;
@@ -601,6 +673,7 @@ LyapunovOrbit lyapunov_orbit(const DynamicalSystem& system, const Saddle& saddle
     failed.summary.iterations = c.iterations;
     failed.summary.tolerance = options.residual_tolerance;
     failed.summary.energy_tolerance = options.energy_tolerance;
+    failed.summary.multiplier_tolerance = options.multiplier_tolerance;
     failed.summary.wall_seconds = seconds_since(start);
     return failed;
   }
@@ -636,7 +709,8 @@ LyapunovFamily family_on_mesh(const DynamicalSystem& system, const Saddle& saddl
   const auto start = Clock::now();
   LyapunovFamily family;
   const ReturnProblem returns(system, saddle, options.orbit);
-  const PeriodicOrbitProblem problem = normal_form_problem(system, saddle, returns);
+  const PeriodicOrbitProblem problem =
+      normal_form_problem(system, saddle, returns, options.monodromy_flow);
   const CollocatedOrbit first = collocated_orbit(problem, saddle, h_start, options.continuation);
   family.branch.parameter_name = "energy";
   family.branch.state_names = {"q1", "p1", "p2"};
@@ -742,7 +816,10 @@ LyapunovFamily lyapunov_family(const DynamicalSystem& system, const Saddle& sadd
     const bool periodic = std::none_of(
         family.orbits.begin(), family.orbits.end(),
         [](const LyapunovOrbit& o) { return o.summary.stop == LyapunovStop::kNotPeriodic; });
-    if (periodic || doubling == options.max_mesh_doublings) break;
+    if (periodic || doubling == options.max_mesh_doublings ||
+        current.continuation.collocation.intervals > CollocationOptions::kMaxIntervals / 2) {
+      break;
+    }
     current.continuation.collocation.intervals *= 2;
   }
   if (current.continuation.collocation.intervals != options.continuation.collocation.intervals) {

@@ -216,9 +216,7 @@ void run(const StudyArgs& args) {
     std::vector<std::vector<double>> traces(orbits.size());
     std::vector<std::array<double, 2>> x_range(orbits.size());
     run_in_parallel(orbits.size(), static_cast<int>(args["threads"]), [&](std::size_t k) {
-      traces[k] = floquet_multipliers(*shown[f].problem, orbits[k],
-                                      collocation_monodromy(*shown[f].problem, orbits[k]))
-                      .traces;
+      traces[k] = fam.multipliers[k].traces;  // the family's, as its special points
       double lo = std::numeric_limits<double>::infinity(), hi = -lo;
       for (int i = 0; i < samples; ++i) {
         const double x = orbits[k].at(static_cast<double>(i) / samples)[0];

@@ -77,7 +77,9 @@ Json json_orbit(const LyapunovOrbit& orbit) {
         {"residual", orbit.summary.residual},
         {"tolerance", orbit.summary.tolerance},
         {"energy_error", orbit.summary.energy_error},
-        {"energy_tolerance", orbit.summary.energy_tolerance}}},
+        {"energy_tolerance", orbit.summary.energy_tolerance},
+        {"multiplier_error", orbit.summary.multiplier_error},
+        {"multiplier_tolerance", orbit.summary.multiplier_tolerance}}},
   };
 }
 
@@ -156,26 +158,29 @@ std::vector<std::string> special_point_labels(const std::vector<FloquetSpecialPo
 }
 
 // What the output needs of one orbit of a centre-mode family: the state z* + R x(0) (R the
-// mirror for the south branch, else the identity), energies and multipliers.
+// mirror for the south branch, else the identity), energies and multipliers (the family's,
+// from the flow's variational equations).
 struct SpatialOrbitRow {
   double energy = 0.0;
   double h = 0.0;
   double period = 0.0;
   Eigen::VectorXd state;
   FloquetMultipliers multipliers;
+  bool multipliers_accurate = true;
   double residual = 0.0;
   double unfolding = 0.0;
 };
 
-SpatialOrbitRow spatial_row(const PeriodicOrbitProblem& problem, const PeriodicOrbitSolution& o,
-                            const Eigen::VectorXd& z_star, double h_star,
-                            const Eigen::VectorXd& mirror) {
+SpatialOrbitRow spatial_row(const PeriodicOrbitSolution& o, const FloquetMultipliers& multipliers,
+                            double multiplier_tolerance, const Eigen::VectorXd& z_star,
+                            double h_star, const Eigen::VectorXd& mirror) {
   SpatialOrbitRow r;
   r.h = o.parameter;
   r.energy = h_star + o.parameter;
   r.period = o.period;
   r.state = z_star + mirror.asDiagonal() * o.initial_state();
-  r.multipliers = floquet_multipliers(problem, o, collocation_monodromy(problem, o));
+  r.multipliers = multipliers;
+  r.multipliers_accurate = multipliers.error <= multiplier_tolerance;
   r.residual = o.residual;
   r.unfolding = o.unfolding;
   return r;
@@ -190,10 +195,18 @@ Json json_multipliers(const FloquetMultipliers& m) {
 Json json_spatial_orbit(const SpatialOrbitRow& r) {
   Json traces = Json::array();
   for (const double t : r.multipliers.traces) traces.push_back(t);
-  return Json{{"energy", r.energy},     {"h", r.h},
-              {"period", r.period},     {"multipliers", json_multipliers(r.multipliers)},
-              {"pair_traces", traces},  {"state", json_matrix(r.state)},
-              {"residual", r.residual}, {"unfolding", r.unfolding}};
+  return Json{{"energy", r.energy},
+              {"h", r.h},
+              {"period", r.period},
+              {"multipliers", json_multipliers(r.multipliers)},
+              {"trivial_multipliers", Json::array({r.multipliers.trivial.first,
+                                                   r.multipliers.trivial.second})},
+              {"pair_traces", traces},
+              {"multiplier_error", r.multipliers.error},
+              {"stop", r.multipliers_accurate ? "converged" : "multipliers inaccurate"},
+              {"state", json_matrix(r.state)},
+              {"residual", r.residual},
+              {"unfolding", r.unfolding}};
 }
 
 Json json_special_point(const FloquetSpecialPoint& p, const std::string& label,
@@ -205,6 +218,7 @@ Json json_special_point(const FloquetSpecialPoint& p, const std::string& label,
               {"period", r.period},
               {"state", json_matrix(r.state)},
               {"multipliers", json_multipliers(p.multipliers)},
+              {"multiplier_error", p.multipliers.error},
               {"pair", p.pair},
               {"test_value", p.test_value},
               {"located", p.located()},
@@ -247,7 +261,6 @@ int run_centre_mode_family(const CommandContext& context, const ModelSetup& setu
       centre_mode_family(system, saddle, mode, range.start, range.end, family_options);
   progress.finish();
   if (family.family.orbits.empty()) throw std::runtime_error("escape lyapunov: " + family.message);
-  const PeriodicOrbitProblem problem = centre_mode_problem(system, saddle, mode);
   const Eigen::VectorXd identity = Eigen::VectorXd::Ones(2 * n);
 
   const CentreModeFamily* shown = &family;
@@ -297,7 +310,8 @@ int run_centre_mode_family(const CommandContext& context, const ModelSetup& setu
     const bool computed_north = last.maxCoeff() > -last.minCoeff();
     if (computed_north != (spatial.branch == "north")) mirror = reflection;
     shown = &branch;
-    const SpatialOrbitRow at = spatial_row(problem, bp.orbit, saddle.state(), h_star, identity);
+    const SpatialOrbitRow at = spatial_row(bp.orbit, bp.multipliers, options.multiplier_tolerance,
+                                           saddle.state(), h_star, identity);
     switched = Json{{"at", spatial.switch_at},
                     {"branch", spatial.branch},
                     {"from_family", spatial.family},
@@ -305,15 +319,15 @@ int run_centre_mode_family(const CommandContext& context, const ModelSetup& setu
                     {"point", json_special_point(bp, spatial.switch_at, at)}};
   }
 
-  std::vector<const PeriodicOrbitSolution*> list;
-  if (orbits >= 2) {
-    for (const auto& o : shown->family.reported) list.push_back(&o);
-  } else {
-    for (const auto& o : shown->family.orbits) list.push_back(&o);
-  }
+  const bool reported = orbits >= 2;
+  const std::vector<PeriodicOrbitSolution>& list =
+      reported ? shown->family.reported : shown->family.orbits;
+  const std::vector<FloquetMultipliers>& list_multipliers =
+      reported ? shown->reported_multipliers : shown->multipliers;
   std::vector<SpatialOrbitRow> rows;
-  for (const PeriodicOrbitSolution* o : list) {
-    rows.push_back(spatial_row(problem, *o, saddle.state(), h_star, mirror));
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    rows.push_back(spatial_row(list[i], list_multipliers[i], options.multiplier_tolerance,
+                               saddle.state(), h_star, mirror));
   }
   const std::vector<std::string> labels = special_point_labels(shown->special_points);
   const bool complete = shown->complete && (orbits < 2 || static_cast<int>(rows.size()) == orbits);
@@ -335,7 +349,9 @@ int run_centre_mode_family(const CommandContext& context, const ModelSetup& setu
     for (std::size_t i = 0; i < shown->special_points.size(); ++i) {
       const FloquetSpecialPoint& p = shown->special_points[i];
       special.push_back(json_special_point(
-          p, labels[i], spatial_row(problem, p.orbit, saddle.state(), h_star, mirror)));
+          p, labels[i],
+          spatial_row(p.orbit, p.multipliers, options.multiplier_tolerance, saddle.state(),
+                      h_star, mirror)));
     }
     out["special_points"] = special;
     out["summary"] = json_run_summary(complete, shown->message, rows.size(),
@@ -343,14 +359,16 @@ int run_centre_mode_family(const CommandContext& context, const ModelSetup& setu
                                            {"steps", cs.steps},
                                            {"rejected_steps", cs.rejected_steps},
                                            {"newton_iterations", cs.newton_iterations},
-                                           {"max_residual", cs.max_residual}},
+                                           {"max_residual", cs.max_residual},
+                                           {"max_multiplier_error", shown->max_multiplier_error},
+                                           {"multiplier_tolerance", options.multiplier_tolerance}},
                                       cs.wall_seconds);
     write_json(context.out, out, output.style());
   } else {
     context.out << "index,energy,h,period";
     write_multiplier_columns(context.out, 2 * n);
     for (const auto& name : names) context.out << "," << name;
-    context.out << ",residual\n";
+    context.out << ",residual,multiplier_error,stop\n";
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const SpatialOrbitRow& r = rows[i];
       context.out << i << "," << format_number(r.energy) << "," << format_number(r.h) << ","
@@ -361,7 +379,9 @@ int run_centre_mode_family(const CommandContext& context, const ModelSetup& setu
       for (Eigen::Index k = 0; k < r.state.size(); ++k) {
         context.out << "," << format_number(r.state[k]);
       }
-      context.out << "," << format_number(r.residual) << "\n";
+      context.out << "," << format_number(r.residual) << ","
+                  << format_number(r.multipliers.error) << ","
+                  << (r.multipliers_accurate ? "converged" : "multipliers inaccurate") << "\n";
     }
   }
   context.err << "lyapunov: " << rows.size() << " orbits, " << shown->special_points.size()
@@ -394,12 +414,18 @@ int run_lyapunov(const CommandContext& context) {
       "energy-range", po::value<std::string>(&range_text)->required(),
       "a:b, energies above the saddle (H - H(saddle)); the family starts at a")(
       "orbits", po::value<int>(&orbits)->default_value(0),
-      "N >= 2: N orbits at evenly spaced energies (with --switch-at: from the branch point, "
-      "excluded, to --branch-end); 0: every point of the continuation")(
-      "max-steps", po::value<int>(&max_steps)->default_value(max_steps),
-      "step limit of the continuation in h, N >= 1")(
+      ("N in [2, " + std::to_string(LyapunovFamilyOptions::kMaxOrbits) +
+       "]: N orbits at evenly spaced energies (with --switch-at: from the branch point, "
+       "excluded, to --branch-end); 0: every point of the continuation")
+          .c_str())("max-steps", po::value<int>(&max_steps)->default_value(max_steps),
+                    ("step limit of the continuation in h, N in [1, " +
+                     std::to_string(PeriodicFamilyOptions::kMaxSteps) + "]")
+                        .c_str())(
       "mesh-intervals", po::value<int>(&intervals)->default_value(intervals),
-      "collocation mesh intervals per orbit, N >= 3 (more for large, strongly unstable orbits)")(
+      ("collocation mesh intervals per orbit, N in [3, " +
+       std::to_string(CollocationOptions::kMaxIntervals) +
+       "] (more for large, strongly unstable orbits)")
+          .c_str())(
       "json", po::bool_switch(&json), "JSON instead of CSV")(
       "quiet", po::bool_switch(&quiet),
       "no progress of the --orbits on standard error (by default: a live line on a terminal, "
@@ -426,11 +452,24 @@ int run_lyapunov(const CommandContext& context) {
   if (orbits == 1 || orbits < 0) {
     throw UsageError("--orbits " + format_number(orbits) + ": must be 0 or at least 2");
   }
+  const auto above = [](const char* option, int value, int maximum) {
+    return UsageError(std::string(option) + " " + std::to_string(value) +
+                      " is above the maximum " + std::to_string(maximum));
+  };
+  if (orbits > LyapunovFamilyOptions::kMaxOrbits) {
+    throw above("--orbits", orbits, LyapunovFamilyOptions::kMaxOrbits);
+  }
   if (max_steps < 1) {
     throw UsageError("--max-steps " + format_number(max_steps) + ": must be at least 1");
   }
+  if (max_steps > PeriodicFamilyOptions::kMaxSteps) {
+    throw above("--max-steps", max_steps, PeriodicFamilyOptions::kMaxSteps);
+  }
   if (intervals < 3) {
     throw UsageError("--mesh-intervals " + format_number(intervals) + ": must be at least 3");
+  }
+  if (intervals > CollocationOptions::kMaxIntervals) {
+    throw above("--mesh-intervals", intervals, CollocationOptions::kMaxIntervals);
   }
   if (!spatial.switch_at.empty()) {
     if (spatial.family.empty()) throw UsageError("--switch-at needs --family");

@@ -10,7 +10,9 @@
 // 2N - 2, whose eigenvalues are the non-trivial multipliers. They are grouped into pairs
 // (lambda, 1 / lambda), the largest modulus first with the one closest to its inverse; each
 // pair's trace t = Re(lambda + lambda') is 2 cos(theta) on the unit circle, beyond +-2 on the
-// real axis. The traces are listed in decreasing order.
+// real axis. The traces are listed in decreasing order. Along a family M is orbit_monodromy's:
+// at the orbit's best-conditioned mesh point, from the flow's variational equations when the
+// problem has them; `error` says how well the result keeps the Hamiltonian structure.
 //
 // Test functions. Pair k of the ordered list passes through +1 where t_k - 2 changes sign (a
 // branch point: a new family of the same period crosses this one) and through -1 where
@@ -43,14 +45,26 @@ struct FloquetMultipliers {
   // The non-trivial pairs (lambda, lambda'), lambda' ~ 1 / lambda, in the order of traces.
   std::vector<std::pair<std::complex<double>, std::complex<double>>> pairs;
   std::vector<double> traces;  // Re(lambda + lambda') of each pair, decreasing
+  // The trivial pair, both 1 for an exact monodromy: the multiplier of the flow direction,
+  // f . M f / |f|^2, and det(M) over it and the pairs' product. (The two eigenvalues of M
+  // closest to 1 are a Jordan block's: an error e of M splits them by ~sqrt(e).)
+  std::pair<double, double> trivial{1.0, 1.0};
+  // How far the multipliers are from the structure of a Hamiltonian orbit: the largest of
+  // |lambda lambda' - 1| over the pairs and |t - 1| over the trivial pair.
+  double error = 0.0;
 };
 
-// The multipliers of `orbit` from its monodromy (collocation_monodromy of the same problem).
-// Throws std::invalid_argument for a monodromy of another size than the problem's, or an
-// orbit whose initial state lies on the section tangentially (n . f(x0) = 0).
+// The multipliers of `orbit` from its monodromy at x(0) (e.g. collocation_monodromy of the same
+// problem). Throws std::invalid_argument for a monodromy of another size than the problem's, or
+// an orbit whose initial state lies on the section tangentially (n . f(x0) = 0).
 FloquetMultipliers floquet_multipliers(const PeriodicOrbitProblem& problem,
                                        const PeriodicOrbitSolution& orbit,
                                        const Eigen::MatrixXd& monodromy);
+
+// The same from orbit_monodromy (at its base point, on the section there perpendicular to f):
+// what floquet_special_points uses. Throws std::invalid_argument for a size mismatch.
+FloquetMultipliers floquet_multipliers(const PeriodicOrbitProblem& problem,
+                                       const OrbitMonodromy& monodromy);
 
 enum class FloquetPointType {
   kBranchPoint,     // a pair through +1
@@ -67,7 +81,7 @@ struct FloquetSpecialPoint {
   int index = 0;
   int pair = -1;                // the pair (in the order of traces) that crossed; -1 for a fold
   PeriodicOrbitSolution orbit;  // at the located crossing
-  Eigen::MatrixXd monodromy;
+  Eigen::MatrixXd monodromy;    // orbit_monodromy's, at its base point
   FloquetMultipliers multipliers;
   double test_value = 0.0;  // t - 2 (branch point) or t + 2 (period doubling) at `orbit`
   // How the location stopped (kConverged for a fold, which is not located further).
@@ -96,6 +110,17 @@ struct FloquetBifurcationOptions {
 // options.
 std::vector<FloquetSpecialPoint> floquet_special_points(
     const PeriodicOrbitProblem& problem, const PeriodicFamily& family,
+    const FloquetBifurcationOptions& options = {});
+
+// The multipliers of each orbit (floquet_multipliers of orbit_monodromy).
+std::vector<FloquetMultipliers> orbit_multipliers(const PeriodicOrbitProblem& problem,
+                                                  const std::vector<PeriodicOrbitSolution>& orbits);
+
+// The same with the multipliers of family.orbits computed already (orbit_multipliers); throws
+// std::invalid_argument also when there are not as many as orbits.
+std::vector<FloquetSpecialPoint> floquet_special_points(
+    const PeriodicOrbitProblem& problem, const PeriodicFamily& family,
+    const std::vector<FloquetMultipliers>& multipliers,
     const FloquetBifurcationOptions& options = {});
 
 // The symmetry-breaking direction at a branch point of a family in the fixed set of the

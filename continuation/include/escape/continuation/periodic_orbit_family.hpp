@@ -23,9 +23,14 @@
 // and the three scalars T, eps, s; three border rows) and factored by a sparse LU.
 //
 // Multipliers. Condensing each interval's linearized collocation equations gives its transfer
-// matrix; their product is the monodromy matrix of x(0), with the mesh values' accuracy, with
-// no integration of variational equations (which over a period loses as many digits as the
-// unstable multiplier has).
+// matrix; their product is the collocation's monodromy matrix of x(0). Its eigenvalue problem
+// can be hopeless at x(0): an orbit that passes close to a primary has there a monodromy with
+// entries ~1e8 for multipliers ~1e3 (the Kepler shear of the flyby), so every error of it,
+// discretization or round-off, moves the small multipliers by O(1). orbit_monodromy therefore
+// takes the monodromy at the mesh point where it is smallest (the most normal one, found from
+// the collocation's prefix and suffix products), and from the problem's true flow (its
+// variational equations) when the problem provides one: there the multipliers keep the
+// symplectic structure to ~1e-9 where x(0)'s give lambda_u lambda_s = -3.6.
 //
 // Continuation. The step is measured in the norm |x|_L2^2 + eps^2 + s^2 over the orbit (the
 // period is left out, as its scale differs); the tangent solves the Newton matrix bordered by
@@ -55,12 +60,21 @@ struct PeriodicOrbitProblem {
   // Phase condition: section_normal . x(0) = section_offset.
   Eigen::VectorXd section_normal;
   double section_offset = 0.0;
+  // Optional: the state transition matrix of the true flow over `duration` from x (n x n, the
+  // variational equations of x' = f(x)) into *transition; false with the reason in *failure
+  // when the integration fails. orbit_monodromy uses it when it is set.
+  std::function<bool(const Eigen::VectorXd& x, double duration, Eigen::MatrixXd* transition,
+                     std::string* failure)>
+      transition;
 
   bool IsValid(std::string* error) const;
 };
 
 struct CollocationOptions {
-  int intervals = 40;  // N
+  // Above this many intervals the Newton matrix (N m n rows) and its LU no longer fit in a few
+  // GB; the mesh never needs as many (the Lyapunov family to its collision orbit: 80).
+  static constexpr int kMaxIntervals = 5000;
+  int intervals = 40;  // N, 3 .. kMaxIntervals
   int degree = 6;      // m, Gauss-Legendre points per interval
   bool adapt_mesh = true;
   // Newton converged when the step is below step_tolerance and the residual below
@@ -99,6 +113,21 @@ struct PeriodicOrbitSolution {
 // Throws std::invalid_argument for a solution of another dimension than the problem's.
 Eigen::MatrixXd collocation_monodromy(const PeriodicOrbitProblem& problem,
                                       const PeriodicOrbitSolution& orbit);
+
+// The monodromy matrix of the orbit at its best-conditioned point (see the header comment).
+struct OrbitMonodromy {
+  Eigen::MatrixXd matrix;  // Phi(T) at `state`
+  Eigen::VectorXd state;   // the base point x(tau), a mesh value of the orbit
+  double tau = 0.0;        // its phase, orbit.mesh[mesh_point]
+  int mesh_point = 0;
+  // True: from problem.transition (the flow's variational equations); false: the
+  // collocation's transfer matrices (no transition, or its integration failed: `message`).
+  bool from_flow = false;
+  std::string message;
+};
+// Throws std::invalid_argument for a solution of another dimension than the problem's.
+OrbitMonodromy orbit_monodromy(const PeriodicOrbitProblem& problem,
+                               const PeriodicOrbitSolution& orbit);
 
 // The solution of the orbit's linearized equations v' = T df/dx(x) v from v(0) = v0, at the
 // collocation nodes (the same transfer matrices as the monodromy): n x (N m), laid out as
@@ -163,7 +192,10 @@ struct PeriodicFamilyOptions {
   int fast_iterations = 5;
   double step_shrink = 0.5;        // after a failure
   double max_tangent_angle = 0.3;  // radians
-  int max_steps = 400;
+  // Each accepted step keeps its orbit (N m n values): more steps than this would not fit in
+  // memory on a fine mesh, and no family needs them (the Lyapunov family to its end: 111).
+  static constexpr int kMaxSteps = 10000;
+  int max_steps = 400;  // 1 .. kMaxSteps
   // Called each time the family passes orbits of report_parameters, with how many of them
   // are corrected (progress.hpp).
   ProgressCallback progress;

@@ -16,6 +16,11 @@
 //   r = sqrt(2 h / omega_k)
 // (q_k = 0 and decreasing at tau = 0, as for the 2-DOF Lyapunov orbits).
 //
+// Multipliers: the problem carries the flow's variational equations (flow_n.hpp, DOP853), so
+// every orbit's monodromy is integrated along the true flow from its best-conditioned mesh
+// point (orbit_monodromy); an orbit whose multipliers miss the Hamiltonian structure by more
+// than multiplier_tolerance (FloquetMultipliers::error) makes the family incomplete.
+//
 //   const SaddleN saddle = analyze_saddle(*system, guess);
 //   const int planar = centre_mode_in_plane(saddle, 2);      // cr3bp: z is coordinate 2
 //   CentreModeFamily f = centre_mode_family(*system, saddle, planar, 1e-4, 0.01);
@@ -28,6 +33,7 @@
 #include "escape/continuation/floquet_bifurcation.hpp"
 #include "escape/continuation/periodic_orbit_family.hpp"
 #include "escape/core/dynamical_system_n.hpp"
+#include "escape/core/flow.hpp"
 #include "escape/core/saddle.hpp"
 
 namespace escape {
@@ -43,15 +49,24 @@ int centre_mode_out_of_plane(const SaddleN& saddle, int coordinate);
 // the plane q_c = p_c = 0 (for the CR3BP, coordinate 2: z -> -z).
 Eigen::VectorXd coordinate_reflection(int degrees_of_freedom, int coordinate);
 
-// The problem of mode k's family in the displacement from the saddle (see above). It keeps
-// references to system and saddle: they must outlive it. Throws std::invalid_argument for a
-// mode outside 1 .. N-1 or a system that is not conservative.
+// The variational equations' integration for the monodromies: DOP853 at 1e-13 relative,
+// 1e-15 absolute.
+FlowOptions centre_mode_monodromy_flow();
+
+// The problem of mode k's family in the displacement from the saddle (see above), with its
+// transition from `monodromy_flow` (DOP853 only: the N-DOF flow). It keeps references to system
+// and saddle: they must outlive it. Throws std::invalid_argument for a mode outside 1 .. N-1, a
+// system that is not conservative or invalid flow options.
 PeriodicOrbitProblem centre_mode_problem(const DynamicalSystemN& system, const SaddleN& saddle,
-                                         int mode);
+                                         int mode,
+                                         const FlowOptions& monodromy_flow = centre_mode_monodromy_flow());
 
 struct CentreModeFamilyOptions {
   PeriodicFamilyOptions continuation = default_continuation();
   FloquetBifurcationOptions bifurcations;
+  FlowOptions monodromy_flow = centre_mode_monodromy_flow();
+  // The largest FloquetMultipliers::error of a complete family's orbits.
+  double multiplier_tolerance = 1e-6;
 
   static PeriodicFamilyOptions default_continuation() {
     return PeriodicFamilyOptions::from_a_saddle_centre();
@@ -63,7 +78,12 @@ struct CentreModeFamily {
   // summary, and the special points along it.
   PeriodicFamily family;
   std::vector<FloquetSpecialPoint> special_points;
-  // True when the family reached h_end.
+  // Of family.orbits and family.reported, in their order.
+  std::vector<FloquetMultipliers> multipliers;
+  std::vector<FloquetMultipliers> reported_multipliers;
+  double max_multiplier_error = 0.0;  // over all of them
+  // True when the family reached h_end and every orbit's multiplier error is within
+  // multiplier_tolerance.
   bool complete = false;
   std::string message;
 };

@@ -14,9 +14,17 @@
 // boundary-value problem of the whole orbit, with the unfolding parameter that a conservative
 // system needs, the phase condition q2(0) = 0 and the energy condition h(w(0)) = h. A
 // collocation mesh keeps the Newton matrix well conditioned whatever the unstable multiplier
-// (~2000 for the PCR3BP L1), so the family is followed with long steps; the multipliers come
-// from the collocation's transfer matrices, the periodicity residual from one integration of
-// the initial state over the period (the check on the true flow).
+// (~2000 for the PCR3BP L1), so the family is followed with long steps; the periodicity
+// residual comes from one integration of the initial state over the period (the check on the
+// true flow). The multipliers come from the variational equations integrated over the period
+// from the orbit's best-conditioned point (orbit_monodromy in periodic_orbit_family.hpp): far
+// along the PCR3BP family z0 is the close approach to the planet, where the monodromy has
+// entries ~1e8 for lambda_u ~ 5e3 and no computation of it keeps lambda_u lambda_s = 1 (the
+// collocation's product gave -3.6). The trivial pair is the multiplier of the flow direction,
+// f . M f / |f|^2, and the one det(M) leaves: the two eigenvalues of M closest to 1 are a
+// Jordan block's, split by the square root of M's error. multiplier_error =
+// max(|lambda_u lambda_s - 1|, |trivial - 1|); an orbit above multiplier_tolerance is not
+// converged ("multipliers inaccurate").
 //
 // A single orbit (lyapunov_orbit) is found on that family and finished by differential
 // correction (single shooting): Newton on the square system
@@ -63,6 +71,9 @@ struct LyapunovOrbitOptions {
   int max_iterations = 25;
   // A return to Sigma later than this many linear periods 2 pi / omega_p is a failure.
   double max_period_factor = 4.0;
+  // Converged also needs the multipliers' error (LyapunovSummary::multiplier_error) at most
+  // this.
+  double multiplier_tolerance = 1e-6;
   // Integration of the orbit and its variational equations (Fehlberg 8 by default: the
   // 20-dimensional variational system is where an explicit high-order method pays off).
   FlowOptions flow = default_flow();
@@ -85,10 +96,12 @@ enum class LyapunovStop {
   kSingularJacobian,  // the Newton matrix could not be inverted
   kNotPeriodic,       // converged by collocation, but the initial state integrated over the
                       // period misses itself by more than the family's periodicity_tolerance
+  kInaccurateMultipliers,  // the orbit converged, its multipliers miss the Hamiltonian
+                           // structure by more than multiplier_tolerance
 };
 
 // "converged", "max iterations", "no return to the section", "singular jacobian", "not
-// periodic on the flow".
+// periodic on the flow", "multipliers inaccurate".
 std::string to_string(LyapunovStop stop);
 
 struct LyapunovSummary {
@@ -101,6 +114,9 @@ struct LyapunovSummary {
   // |h(z0) - h| / h at the returned orbit, and energy_tolerance used.
   double energy_error = 0.0;
   double energy_tolerance = 0.0;
+  // max(|lambda_u lambda_s - 1|, |trivial - 1|) of the multipliers, and multiplier_tolerance.
+  double multiplier_error = 0.0;
+  double multiplier_tolerance = 0.0;
   double wall_seconds = 0.0;
 
   bool converged() const { return stop == LyapunovStop::kConverged; }
@@ -119,9 +135,11 @@ struct LyapunovOrbit {
   State initial_state = State::Zero();
   Eigen::Vector3d section_coordinates = Eigen::Vector3d::Zero();  // y = (q1, p1, p2)
   Matrix4 monodromy = Matrix4::Identity();                        // Phi(T) at z0
-  // Eigenvalues of the monodromy: lambda_u (largest modulus), the trivial pair (the two
-  // closest to 1, larger first), 1 / lambda_u. Product 1 and the pair at 1 up to round-off.
+  // lambda_u (the monodromy's eigenvalue of largest modulus), the trivial pair (larger
+  // first, see above), lambda_s (smallest modulus), from the monodromy at multiplier_state
+  // (z0 for an orbit of the differential correction).
   std::array<std::complex<double>, 4> multipliers{};
+  State multiplier_state = State::Zero();
   double stability_index = 0.0;  // (lambda_u + 1 / lambda_u) / 2 (real part)
   // max |z(T) - z0| over the four components (the p2 row is not among the Newton
   // equations: this checks it).
@@ -149,9 +167,9 @@ struct LyapunovFamilyOptions {
   // Collocation and pseudo-arclength settings in the normal-form coordinates; target and
   // report_parameters are set by lyapunov_family.
   PeriodicFamilyOptions continuation = default_continuation();
-  // 0: report every orbit of the continuation (each converged at its own energy); N >= 2:
-  // report N orbits at energies evenly spaced in [h_start, h_end], each corrected at its
-  // energy from the neighbouring orbits of the family.
+  // 0: report every orbit of the continuation (each converged at its own energy); N in
+  // [2, kMaxOrbits]: report N orbits at energies evenly spaced in [h_start, h_end], each
+  // corrected at its energy from the neighbouring orbits of the family.
   int orbits = 0;
   // Non-empty: report the orbits at exactly these energies instead (each within the range
   // [h_start, h_end]; orbits must then be 0).
@@ -165,6 +183,11 @@ struct LyapunovFamilyOptions {
   // with multipliers ~1e4 need it; the message says which mesh was used).
   double periodicity_tolerance = 1e-6;
   int max_mesh_doublings = 2;
+  // The variational equations for each reported orbit's monodromy (at its best-conditioned
+  // point and at z0): DOP853 at 1e-13, as the periodicity check.
+  FlowOptions monodromy_flow = default_periodicity_flow();
+  // orbits above this would not fit in memory (each keeps its mesh); none is ever needed.
+  static constexpr int kMaxOrbits = 100000;
 
   bool IsValid(std::string* error) const;
 
