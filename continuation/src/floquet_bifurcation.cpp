@@ -108,11 +108,13 @@ FloquetMultipliers multipliers_at(const PeriodicOrbitProblem& problem, const Vec
   for (const auto& [a, b] : out.pairs) out.traces.push_back((a + b).real());
   // The trivial pair: the multiplier of the flow direction (first order in the monodromy's
   // error, where the Jordan block's eigenvalues split by its square root), and the one that
-  // the determinant leaves.
-  std::complex<double> product = 1.0;
-  for (const auto& [a, b] : out.pairs) product *= a * b;
+  // the product of all eigenvalues leaves (det M, more accurately than an LU determinant of a
+  // non-normal M).
+  std::complex<double> pairs = 1.0, all_product = 1.0;
+  for (const auto& [a, b] : out.pairs) pairs *= a * b;
+  for (const auto& z : out.all) all_product *= z;
   const double along_flow = f.dot(monodromy * f) / f.squaredNorm();
-  out.trivial = {along_flow, (monodromy.determinant() / (along_flow * product)).real()};
+  out.trivial = {along_flow, (all_product / (along_flow * pairs)).real()};
   out.error = std::max(std::abs(out.trivial.first - 1.0), std::abs(out.trivial.second - 1.0));
   for (const auto& [a, b] : out.pairs) out.error = std::max(out.error, std::abs(a * b - 1.0));
   if (!std::isfinite(out.error)) out.error = INFINITY;
@@ -156,8 +158,8 @@ bool FloquetBifurcationOptions::IsValid(std::string* error) const {
   return true;
 }
 
-std::vector<FloquetMultipliers> orbit_multipliers(const PeriodicOrbitProblem& problem,
-                                                  const std::vector<PeriodicOrbitSolution>& orbits) {
+std::vector<FloquetMultipliers> orbit_multipliers(
+    const PeriodicOrbitProblem& problem, const std::vector<PeriodicOrbitSolution>& orbits) {
   std::vector<FloquetMultipliers> multipliers;
   multipliers.reserve(orbits.size());
   for (const PeriodicOrbitSolution& o : orbits) {
@@ -182,10 +184,9 @@ std::vector<FloquetSpecialPoint> floquet_special_points(
   if (!options.IsValid(&error)) throw std::invalid_argument("floquet_special_points: " + error);
   const std::vector<PeriodicOrbitSolution>& orbits = family.orbits;
   if (multipliers.size() != orbits.size()) {
-    throw std::invalid_argument("floquet_special_points: " +
-                                format_number(static_cast<int>(multipliers.size())) +
-                                " multipliers for " +
-                                format_number(static_cast<int>(orbits.size())) + " orbits");
+    throw std::invalid_argument(
+        "floquet_special_points: " + format_number(static_cast<int>(multipliers.size())) +
+        " multipliers for " + format_number(static_cast<int>(orbits.size())) + " orbits");
   }
   std::vector<FloquetSpecialPoint> points;
   for (std::size_t i = 1; i < orbits.size(); ++i) {

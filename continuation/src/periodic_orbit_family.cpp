@@ -616,8 +616,8 @@ OrbitMonodromy orbit_monodromy(const PeriodicOrbitProblem& problem,
   std::vector<MatrixXd> suffix(static_cast<std::size_t>(intervals + 1));
   suffix[static_cast<std::size_t>(intervals)] = MatrixXd::Identity(n, n);
   for (int j = intervals - 1; j >= 0; --j) {
-    suffix[static_cast<std::size_t>(j)] =
-        suffix[static_cast<std::size_t>(j + 1)] * transfers[static_cast<std::size_t>(j)].bottomRows(n);
+    suffix[static_cast<std::size_t>(j)] = suffix[static_cast<std::size_t>(j + 1)] *
+                                          transfers[static_cast<std::size_t>(j)].bottomRows(n);
   }
   MatrixXd prefix = MatrixXd::Identity(n, n);
   OrbitMonodromy out;

@@ -117,9 +117,9 @@ PeriodicOrbitProblem centre_mode_problem(const DynamicalSystemN& system, const S
   }
   std::string flow_error;
   if (!monodromy_flow.IsValid(&flow_error) || monodromy_flow.method != FlowMethod::kDop853) {
-    throw std::invalid_argument("centre_mode_problem: monodromy_flow: " +
-                                (flow_error.empty() ? "the N-DOF flow needs method dop853"
-                                                    : flow_error));
+    throw std::invalid_argument(
+        "centre_mode_problem: monodromy_flow: " +
+        (flow_error.empty() ? "the N-DOF flow needs method dop853" : flow_error));
   }
   PeriodicOrbitProblem p;
   p.dimension = system.state_dimension();
@@ -139,10 +139,10 @@ PeriodicOrbitProblem centre_mode_problem(const DynamicalSystemN& system, const S
   p.section_normal = saddle.normal_form.C_inverse.row(mode).transpose();
   p.section_offset = 0.0;
   p.transition = [&system, &z_star, monodromy_flow](const VectorXd& x, double duration,
-                                                     MatrixXd* transition, std::string* failure) {
+                                                    MatrixXd* transition, std::string* failure) {
     const int n = static_cast<int>(x.size());
-    const VariationalResultN r = integrate_variational(
-        system, z_star + x, MatrixXd::Identity(n, n), 0.0, duration, {}, monodromy_flow);
+    const VariationalResultN r = integrate_variational(system, z_star + x, MatrixXd::Identity(n, n),
+                                                       0.0, duration, {}, monodromy_flow);
     if (r.flow.stop != FlowStop::kReachedEnd) {
       *failure = r.flow.message;
       return false;

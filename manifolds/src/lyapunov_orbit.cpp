@@ -178,8 +178,8 @@ class ReturnProblem {
 
 // Multipliers, their error and the stability index from the monodromy matrix at z (the
 // field f there): lambda_u and lambda_s the eigenvalues of largest and smallest modulus, the
-// trivial pair the multiplier of the flow direction and the one det(M) leaves (the Jordan
-// block's eigenvalues split by the square root of M's error).
+// trivial pair the multiplier of the flow direction and the one the middle eigenvalues'
+// product leaves (the Jordan block's eigenvalues split by the square root of M's error).
 void set_multipliers(const Matrix4& monodromy, const State& z, const State& f,
                      LyapunovOrbit* orbit) {
   Eigen::EigenSolver<Matrix4> eig(monodromy, false);
@@ -189,13 +189,15 @@ void set_multipliers(const Matrix4& monodromy, const State& z, const State& f,
             [](const auto& a, const auto& b) { return std::abs(a) > std::abs(b); });
   const std::complex<double> lambda_u = values[0], lambda_s = values[3];
   const double along_flow = f.dot(monodromy * f) / f.squaredNorm();
-  const double other = (monodromy.determinant() / (along_flow * lambda_u * lambda_s)).real();
+  // The middle eigenvalues' product (their sum and product are well conditioned, unlike each
+  // of them; and more accurate than an LU determinant of this non-normal matrix).
+  const double other = (values[1] * values[2] / along_flow).real();
   orbit->multipliers = {lambda_u, std::max(along_flow, other), std::min(along_flow, other),
                         lambda_s};
   orbit->multiplier_state = z;
   orbit->stability_index = 0.5 * (lambda_u.real() + lambda_s.real());
-  double error = std::max({std::abs(lambda_u * lambda_s - 1.0), std::abs(along_flow - 1.0),
-                           std::abs(other - 1.0)});
+  double error = std::max(
+      {std::abs(lambda_u * lambda_s - 1.0), std::abs(along_flow - 1.0), std::abs(other - 1.0)});
   if (!std::isfinite(error)) error = INFINITY;
   orbit->summary.multiplier_error = error;
 }
@@ -303,7 +305,8 @@ bool LyapunovFamilyOptions::IsValid(std::string* error) const {
     return false;
   }
   if (monodromy_flow.method == FlowMethod::kBdf) {
-    if (error != nullptr) *error = "monodromy_flow.method = bdf: the variational equations need another method";
+    if (error != nullptr)
+      *error = "monodromy_flow.method = bdf: the variational equations need another method";
     return false;
   }
   return continuation.IsValid(error) && periodicity_flow.IsValid(error) &&
@@ -481,9 +484,8 @@ PeriodicOrbitProblem normal_form_problem(const DynamicalSystem& system, const Sa
   p.transition = [&system, c, c_inverse, z_star, monodromy_flow](
                      const Eigen::VectorXd& w, double duration, Eigen::MatrixXd* transition,
                      std::string* failure) {
-    const VariationalResult r = integrate_variational(system, z_star + c * State(w),
-                                                      Matrix4::Identity(), 0.0, duration, {},
-                                                      monodromy_flow);
+    const VariationalResult r = integrate_variational(
+        system, z_star + c * State(w), Matrix4::Identity(), 0.0, duration, {}, monodromy_flow);
     if (r.flow.stop != FlowStop::kReachedEnd) {
       *failure = r.flow.message;
       return false;
@@ -589,9 +591,9 @@ LyapunovOrbit collocation_orbit(const DynamicalSystem& system, const Saddle& sad
   orbit.monodromy = monodromy_base;
   std::string monodromy_note = base.message;
   if (base.mesh_point != 0 || !base.from_flow) {
-    const VariationalResult at_start = integrate_variational(
-        system, orbit.initial_state, Matrix4::Identity(), 0.0, orbit.period, {},
-        options.monodromy_flow);
+    const VariationalResult at_start =
+        integrate_variational(system, orbit.initial_state, Matrix4::Identity(), 0.0, orbit.period,
+                              {}, options.monodromy_flow);
     if (at_start.flow.stop == FlowStop::kReachedEnd) {
       orbit.monodromy = at_start.tangents_final;
     } else {

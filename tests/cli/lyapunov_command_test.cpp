@@ -52,6 +52,72 @@ TEST(cliLyapunov, PcrtbpL1FamilyAsJson) {
   }
 }
 
+// Far along the Sun-Jupiter L1 family (to h = 0.2, multipliers up to 5199) every orbit's
+// multipliers keep the structure of a Hamiltonian orbit: lambda_u lambda_s = 1 and the
+// trivial pair at 1, to 1e-6, and each orbit reports its multiplier_error. (From the
+// collocation's product at the initial state, the close approach to Jupiter, h = 0.05 had the
+// trivial pair 1.19, 0.81 and h = 0.2 lambda_u lambda_s = -3.6, all "converged".)
+TEST(cliLyapunov, FarFamilyMultipliersKeepTheSymplecticStructure) {
+  const auto r = run_escape({"lyapunov", "--model", "pcr3bp", "--set", "mu=9.537e-4", "--from",
+                             "L1", "--energy-range", "1e-4:0.2", "--orbits", "5", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json j = parse_output(r);
+  EXPECT_TRUE(j["summary"]["complete"].get<bool>());
+  ASSERT_EQ(j["orbits"].size(), 5u);
+  for (const Json& o : j["orbits"]) {
+    const double h = o["h"].get<double>();
+    EXPECT_EQ(o["summary"]["stop"], "converged") << h;
+    std::vector<std::complex<double>> m;
+    for (const auto& z : o["multipliers"]) m.emplace_back(z[0].get<double>(), z[1].get<double>());
+    ASSERT_EQ(m.size(), 4u);
+    EXPECT_GT(m[0].real(), 500.0) << h;
+    EXPECT_LE(std::abs(m[0] * m[3] - 1.0), 1e-6) << h << ": " << m[0] << " " << m[3];
+    EXPECT_LE(std::abs(m[1] - 1.0), 1e-6) << h << ": " << m[1];
+    EXPECT_LE(std::abs(m[2] - 1.0), 1e-6) << h << ": " << m[2];
+    const double error = o["summary"]["multiplier_error"].get<double>();
+    EXPECT_LE(error, 1e-6) << h;
+    EXPECT_GE(error, std::abs(m[0] * m[3] - 1.0)) << h;
+    EXPECT_EQ(o["summary"]["multiplier_tolerance"].get<double>(), 1e-6);
+  }
+}
+
+std::vector<std::string> earth_moon_l1(std::vector<std::string> extra);
+
+// Every count option has a documented maximum, refused before anything runs (100000 mesh
+// intervals used to end in SIGSEGV under a memory limit, 2e9 orbits were accepted).
+TEST(cliLyapunov, CountOptionsHaveDocumentedMaxima) {
+  const std::vector<std::string> base = {"lyapunov", "--model",        "pcr3bp",   "--from",
+                                         "L1",       "--energy-range", "1e-4:1e-3"};
+  const struct {
+    const char* option;
+    const char* value;
+    const char* message;
+  } cases[] = {{"--orbits", "2000000000", "--orbits 2000000000 is above the maximum 100000"},
+               {"--max-steps", "10001", "--max-steps 10001 is above the maximum 10000"},
+               {"--mesh-intervals", "100000", "--mesh-intervals 100000 is above the maximum 1000"}};
+  for (const auto& c : cases) {
+    for (const bool spatial : {false, true}) {
+      std::vector<std::string> args =
+          spatial ? earth_moon_l1({"--family", "planar", "--energy-range", "1e-4:1e-3"}) : base;
+      args.insert(args.end(), {c.option, c.value});
+      const auto r = run_escape(args);
+      EXPECT_EQ(r.exit_code, 2) << c.option << " " << r.err;
+      EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
+    }
+  }
+  const auto help = run_escape({"lyapunov", "--help"});
+  ASSERT_EQ(help.exit_code, 0) << help.err;
+  // The help wraps its lines: compare with the whitespace collapsed.
+  std::string text;
+  for (const char c : help.out) {
+    const bool space = c == ' ' || c == '\n';
+    if (!space || (!text.empty() && text.back() != ' ')) text += space ? ' ' : c;
+  }
+  for (const char* bound : {"N in [2, 100000]", "N in [1, 10000]", "N in [3, 1000]"}) {
+    EXPECT_NE(text.find(bound), std::string::npos) << bound << "\n" << help.out;
+  }
+}
+
 // Tiny energies (H(L1) ~ -1.52 leaves h = 1e-14 two digits in a plain difference): every
 // orbit has the energy asked for to its stated relative tolerance.
 TEST(cliLyapunov, TinyEnergiesAreMet) {
@@ -258,7 +324,13 @@ TEST(cliLyapunovSpatial, HaloBranchesFromTheBranchPoint) {
       EXPECT_EQ(n["state"][c].get<double>(), sign * s["state"][c].get<double>()) << c;
     }
     EXPECT_GT(std::abs(n["state"][2].get<double>()), 0.01);
+    // The halo orbits' multipliers (six of them) keep the Hamiltonian structure.
+    EXPECT_EQ(n["stop"], "converged");
+    EXPECT_LE(n["multiplier_error"].get<double>(), 1e-6);
+    for (const auto& t : n["trivial_multipliers"]) EXPECT_NEAR(t.get<double>(), 1.0, 1e-6);
   }
+  EXPECT_LE(north["summary"]["continuation"]["max_multiplier_error"].get<double>(), 1e-6);
+  EXPECT_LE(north["switch"]["point"]["multiplier_error"].get<double>(), 1e-6);
   // The period grows from the branch point's along the halo branch.
   EXPECT_GT(north["orbits"][0]["period"].get<double>(),
             north["switch"]["point"]["period"].get<double>());

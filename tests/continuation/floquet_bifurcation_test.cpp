@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <tuple>
+#include <vector>
 
 #include "pendulum_problem.hpp"
 
@@ -185,6 +187,59 @@ TEST(continuationFloquetBifurcations, BranchSwitchAtAPitchforkGivesMirrorBranche
   }
 }
 
+// With the problem's true flow (here RK4 on the variational equations) orbit_monodromy
+// integrates the monodromy from its base point, and the multipliers keep the structure of a
+// Hamiltonian orbit: error (pairs' products and the trivial pair) below 1e-6, the pair's trace
+// that of the monodromy at x(0). A transition that fails falls back on the collocation's
+// transfer matrices and says so.
+TEST(continuationFloquetBifurcations, MultipliersFromTheFlowKeepTheStructure) {
+  PeriodicOrbitProblem p = coupled_pendulum(0.5, 0.0);
+  int calls = 0;
+  p.transition = [&p, &calls](const Eigen::VectorXd& x, double duration,
+                              Eigen::MatrixXd* transition, std::string*) {
+    ++calls;
+    *transition = rk4_monodromy(p, x, duration);
+    return true;
+  };
+  const PeriodicOrbitSolution start = small_orbit(p, 0.05);
+  PeriodicFamilyOptions options;
+  options.target = 1.5;
+  const PeriodicFamily family = continue_periodic_family(p, start, options);
+  ASSERT_EQ(family.summary.stop, PeriodicFamilyStop::kTargetReached);
+  const std::vector<FloquetMultipliers> all = orbit_multipliers(p, family.orbits);
+  ASSERT_EQ(all.size(), family.orbits.size());
+  EXPECT_EQ(calls, static_cast<int>(family.orbits.size()));
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const PeriodicOrbitSolution& o = family.orbits[i];
+    const FloquetMultipliers& m = all[i];
+    EXPECT_LE(m.error, 1e-6) << o.parameter;
+    EXPECT_NEAR(m.trivial.first, 1.0, 1e-6) << o.parameter;
+    EXPECT_NEAR(m.trivial.second, 1.0, 1e-6) << o.parameter;
+    ASSERT_EQ(m.pairs.size(), 1u);
+    EXPECT_LE(std::abs(m.pairs[0].first * m.pairs[0].second - 1.0), m.error);
+    const FloquetMultipliers at_start =
+        floquet_multipliers(p, o, rk4_monodromy(p, o.initial_state(), o.period));
+    EXPECT_NEAR(m.traces[0], at_start.traces[0], 1e-7) << o.parameter;
+  }
+  // The base point is a mesh value of the orbit.
+  const PeriodicOrbitSolution& last = family.orbits.back();
+  const OrbitMonodromy om = orbit_monodromy(p, last);
+  EXPECT_TRUE(om.from_flow);
+  EXPECT_TRUE(om.message.empty()) << om.message;
+  EXPECT_EQ(om.state, last.values.col(om.mesh_point * last.degree));
+  EXPECT_EQ(om.tau, last.mesh[om.mesh_point]);
+
+  p.transition = [](const Eigen::VectorXd&, double, Eigen::MatrixXd*, std::string* failure) {
+    *failure = "integration failed";
+    return false;
+  };
+  const OrbitMonodromy fallback = orbit_monodromy(p, last);
+  EXPECT_FALSE(fallback.from_flow);
+  EXPECT_NE(fallback.message.find("integration failed"), std::string::npos) << fallback.message;
+  EXPECT_TRUE(fallback.matrix.allFinite());
+  EXPECT_LE(floquet_multipliers(p, fallback).error, 1e-6);
+}
+
 TEST(continuationFloquetBifurcations, BadInputIsRejected) {
   const PeriodicOrbitProblem p = pendulum(1);
   const PeriodicOrbitSolution o = small_orbit(p, 0.05);
@@ -205,6 +260,13 @@ TEST(continuationFloquetBifurcations, BadInputIsRejected) {
   f.parameter_tolerance = 0.0;
   PeriodicFamily family;
   EXPECT_THROW(floquet_special_points(p, family, f), std::invalid_argument);
+  family.orbits.push_back(o);
+  EXPECT_THROW(floquet_special_points(p, family, std::vector<FloquetMultipliers>{}),
+               std::invalid_argument);
+  OrbitMonodromy wrong;
+  wrong.state = Eigen::VectorXd::Zero(3);
+  wrong.matrix = Eigen::MatrixXd::Identity(3, 3);
+  EXPECT_THROW(floquet_multipliers(p, wrong), std::invalid_argument);
 }
 
 }  // namespace

@@ -83,8 +83,19 @@ TEST(continuationPeriodicOrbits, RejectsBadInput) {
   options.target = 1.0;
   options.max_steps = 0;
   EXPECT_THROW(continue_periodic_family(p, start, options), std::invalid_argument);
+  // Counts above what fits in memory are refused, naming the bound.
+  options.max_steps = PeriodicFamilyOptions::kMaxSteps + 1;
+  std::string error;
+  EXPECT_FALSE(options.IsValid(&error));
+  EXPECT_NE(error.find("max_steps = 10001 must be in [1, 10000]"), std::string::npos) << error;
+  EXPECT_THROW(continue_periodic_family(p, start, options), std::invalid_argument);
   CollocationOptions collocation;
   collocation.intervals = 2;
+  EXPECT_THROW(correct_periodic_orbit(p, start, start.parameter, collocation),
+               std::invalid_argument);
+  collocation.intervals = CollocationOptions::kMaxIntervals + 1;
+  EXPECT_FALSE(collocation.IsValid(&error));
+  EXPECT_NE(error.find("intervals = 1001 must be in [3, 1000]"), std::string::npos) << error;
   EXPECT_THROW(correct_periodic_orbit(p, start, start.parameter, collocation),
                std::invalid_argument);
   p.section_normal = Eigen::VectorXd::Zero(2);

@@ -74,6 +74,15 @@ TEST(manifoldsCentreModeFamily, EarthMoonPlanarBranchPointsMatchAuto) {
   EXPECT_NE(planar, vertical);
   const CentreModeFamily f = centre_mode_family(*em.system, em.saddle, planar, 1e-4, 0.09);
   ASSERT_TRUE(f.complete) << f.message;
+  // Every orbit's multipliers (from the variational equations) keep the Hamiltonian
+  // structure: pairs' products and the trivial pair at 1.
+  ASSERT_EQ(f.multipliers.size(), f.family.orbits.size());
+  EXPECT_LE(f.max_multiplier_error, 1e-6);
+  for (const FloquetMultipliers& m : f.multipliers) {
+    EXPECT_LE(m.error, 1e-6);
+    EXPECT_NEAR(m.trivial.first, 1.0, 1e-6);
+    EXPECT_NEAR(m.trivial.second, 1.0, 1e-6);
+  }
   for (const PeriodicOrbitSolution& o : f.family.orbits) {
     EXPECT_EQ(o.values.row(2).cwiseAbs().maxCoeff(), 0.0);
     EXPECT_EQ(o.values.row(5).cwiseAbs().maxCoeff(), 0.0);
@@ -223,6 +232,22 @@ TEST(manifoldsCentreModeFamily, EarthMoonHaloFamilyMatchesAuto) {
     }
     EXPECT_NEAR(std::max(top, -bottom), rows[k][2], 1e-5) << k;
   }
+}
+
+// A monodromy integrated too loosely (1e-6 instead of 1e-13) misses the structure by more
+// than multiplier_tolerance: the family says so and is not complete.
+TEST(manifoldsCentreModeFamily, InaccurateMultipliersMakeTheFamilyIncomplete) {
+  const EarthMoonL1 em = earth_moon_l1();
+  const int planar = centre_mode_in_plane(em.saddle, 2);
+  CentreModeFamilyOptions options;
+  options.monodromy_flow.relative_tolerance = 1e-6;
+  options.monodromy_flow.absolute_tolerance = 1e-8;
+  const CentreModeFamily f =
+      centre_mode_family(*em.system, em.saddle, planar, 1e-4, 0.0075, options);
+  EXPECT_EQ(f.family.summary.stop, PeriodicFamilyStop::kTargetReached);
+  EXPECT_FALSE(f.complete) << f.message;
+  EXPECT_GT(f.max_multiplier_error, options.multiplier_tolerance);
+  EXPECT_NE(f.message.find("multipliers inaccurate"), std::string::npos) << f.message;
 }
 
 TEST(manifoldsCentreModeFamily, BadInputIsRejected) {

@@ -2,11 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <memory>
 #include <numbers>
+#include <vector>
 
+#include "escape/core/flow.hpp"
 #include "escape/core/models/pcr3bp.hpp"
 #include "manifold_test_support.hpp"
 
@@ -174,6 +178,84 @@ TEST(LyapunovFamily, MeshIsDoubledUntilTheOrbitsArePeriodicOnTheFlow) {
   }
 }
 
+// The multipliers of an orbit from an independent computation: the variational equations by
+// ARKODE's Fehlberg 8 (the library uses DOP853) over a period from the orbit's state at T / 16
+// (the library chooses its own base point), sorted by modulus.
+std::vector<std::complex<double>> variational_multipliers(const DynamicalSystem& system,
+                                                          const LyapunovOrbit& orbit) {
+  FlowOptions flow;
+  flow.method = FlowMethod::kFehlberg8;
+  flow.relative_tolerance = 1e-13;
+  flow.absolute_tolerance = 1e-15;
+  const double t0 = orbit.period / 16.0;
+  const FlowResult to_base = integrate(system, orbit.initial_state, 0.0, t0, {}, flow);
+  EXPECT_TRUE(to_base.ok()) << to_base.message;
+  const VariationalResult r = integrate_variational(system, to_base.z_final, Matrix4::Identity(),
+                                                    t0, t0 + orbit.period, {}, flow);
+  EXPECT_TRUE(r.flow.ok()) << r.flow.message;
+  const Eigen::Vector4cd eig = Matrix4(r.tangents_final).eigenvalues();
+  std::vector<std::complex<double>> values(eig.data(), eig.data() + 4);
+  std::sort(values.begin(), values.end(),
+            [](const auto& a, const auto& b) { return std::abs(a) > std::abs(b); });
+  return values;
+}
+
+// Far along the Sun-Jupiter L1 family (h = 0.05 and 0.2, periods ~8, multipliers 628 and
+// 5199) the initial state is the close approach to Jupiter, where the monodromy has entries
+// ~1e8: there the collocation's product gave the trivial pair 1.19, 0.81 and
+// lambda_u lambda_s = 0.69 (h = 0.05), -3.6 (h = 0.2), yet "converged". Every orbit keeps the
+// structure of a Hamiltonian orbit to 1e-6 and matches the independent variational integration.
+TEST(LyapunovFamily, FarSunJupiterMultipliersKeepTheSymplecticStructure) {
+  const System s = pcr3bp_l1();
+  LyapunovFamilyOptions options;
+  options.energies = {0.05, 0.2};
+  const LyapunovFamily family = lyapunov_family(*s.system, s.saddle, 1e-4, 0.2, options);
+  ASSERT_TRUE(family.complete) << family.message;
+  ASSERT_EQ(family.orbits.size(), 2u);
+  for (const LyapunovOrbit& o : family.orbits) {
+    ASSERT_TRUE(o.summary.converged()) << o.summary.BriefReport();
+    const auto& m = o.multipliers;
+    EXPECT_GT(m[0].real(), 500.0) << o.energy;
+    EXPECT_LE(std::abs(m[0] * m[3] - 1.0), 1e-6) << o.energy << ": " << m[0] << " " << m[3];
+    EXPECT_LE(std::abs(m[1] - 1.0), 1e-6) << o.energy << ": " << m[1];
+    EXPECT_LE(std::abs(m[2] - 1.0), 1e-6) << o.energy << ": " << m[2];
+    EXPECT_LE(o.summary.multiplier_error, 1e-6) << o.summary.BriefReport();
+    EXPECT_GE(o.summary.multiplier_error, std::abs(m[0] * m[3] - 1.0));
+    const std::vector<std::complex<double>> reference = variational_multipliers(*s.system, o);
+    EXPECT_LE(std::abs(m[0] - reference[0]), 1e-6 * std::abs(reference[0])) << o.energy;
+    EXPECT_LE(std::abs(m[3] - reference[3]), 1e-6 * std::abs(reference[3])) << o.energy;
+    // The stable tube's monodromy at z0 is the flow's too: the flow direction is its
+    // eigenvector to the accuracy of the integration.
+    const State f = s.system->vector_field(o.initial_state);
+    EXPECT_LE((o.monodromy * f - f).norm(), 1e-6 * f.norm()) << o.energy;
+  }
+}
+
+// The check refuses convergence when the monodromy is not accurate enough: with the
+// variational equations integrated to 1e-8 instead of 1e-13, the h = 0.2 orbit's multipliers
+// miss by ~3e-5, so it is "multipliers inaccurate" and the family is not complete.
+TEST(LyapunovFamily, InaccurateMultipliersAreNotConverged) {
+  const System s = pcr3bp_l1();
+  LyapunovFamilyOptions options;
+  options.energies = {0.2};
+  options.monodromy_flow.relative_tolerance = 1e-8;
+  options.monodromy_flow.absolute_tolerance = 1e-10;
+  const LyapunovFamily family = lyapunov_family(*s.system, s.saddle, 1e-4, 0.2, options);
+  EXPECT_FALSE(family.complete) << family.message;
+  EXPECT_NE(family.message.find("some orbits did not converge"), std::string::npos)
+      << family.message;
+  ASSERT_EQ(family.orbits.size(), 1u);
+  const LyapunovOrbit& o = family.orbits[0];
+  EXPECT_EQ(o.summary.stop, LyapunovStop::kInaccurateMultipliers) << o.summary.BriefReport();
+  EXPECT_FALSE(o.summary.converged());
+  EXPECT_GT(o.summary.multiplier_error, o.summary.multiplier_tolerance);
+  EXPECT_EQ(o.summary.multiplier_tolerance, 1e-6);
+  EXPECT_EQ(to_string(o.summary.stop), "multipliers inaccurate");
+  EXPECT_NE(o.summary.BriefReport().find("multiplier error"), std::string::npos);
+  // The orbit itself is as periodic as ever: only its multipliers are refused.
+  EXPECT_LE(o.periodicity_residual, 1e-6 * o.initial_state.cwiseAbs().maxCoeff());
+}
+
 // At h = 1e-14 the difference H(z0) - H(L1) (H ~ -1.52) keeps only two digits; every orbit
 // must still have the energy asked for, to energy_tolerance relative to h. The quadratic
 // energy H2(dz), exact up to O(|dz|^3) ~ 1e-7 h here, checks it independently.
@@ -236,6 +318,26 @@ TEST(LyapunovOrbit, RejectsBadInput) {
     EXPECT_NE(std::string(e.what()).find("not conservative"), std::string::npos) << e.what();
   }
   EXPECT_THROW(lyapunov_family(*s.system, s.saddle, 0.01, 0.01), std::invalid_argument);
+  LyapunovOrbitOptions no_multiplier_tolerance;
+  no_multiplier_tolerance.multiplier_tolerance = 0.0;
+  EXPECT_THROW(lyapunov_orbit(*s.system, s.saddle, 0.01, no_multiplier_tolerance),
+               std::invalid_argument);
+  // Counts past what fits in memory are refused before anything is allocated.
+  LyapunovFamilyOptions too_many;
+  too_many.orbits = LyapunovFamilyOptions::kMaxOrbits + 1;
+  try {
+    lyapunov_family(*s.system, s.saddle, 0.01, 0.02, too_many);
+    FAIL() << "orbits above the maximum were accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("orbits = 100001"), std::string::npos) << e.what();
+  }
+  LyapunovFamilyOptions fine_mesh;
+  fine_mesh.continuation.collocation.intervals = CollocationOptions::kMaxIntervals + 1;
+  EXPECT_THROW(lyapunov_family(*s.system, s.saddle, 0.01, 0.02, fine_mesh), std::invalid_argument);
+  LyapunovFamilyOptions long_family;
+  long_family.continuation.max_steps = PeriodicFamilyOptions::kMaxSteps + 1;
+  EXPECT_THROW(lyapunov_family(*s.system, s.saddle, 0.01, 0.02, long_family),
+               std::invalid_argument);
 }
 
 // One Newton step from the linear guess does not reach the rotating ball's orbit at

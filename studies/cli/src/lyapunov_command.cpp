@@ -199,8 +199,8 @@ Json json_spatial_orbit(const SpatialOrbitRow& r) {
               {"h", r.h},
               {"period", r.period},
               {"multipliers", json_multipliers(r.multipliers)},
-              {"trivial_multipliers", Json::array({r.multipliers.trivial.first,
-                                                   r.multipliers.trivial.second})},
+              {"trivial_multipliers",
+               Json::array({r.multipliers.trivial.first, r.multipliers.trivial.second})},
               {"pair_traces", traces},
               {"multiplier_error", r.multipliers.error},
               {"stop", r.multipliers_accurate ? "converged" : "multipliers inaccurate"},
@@ -348,10 +348,10 @@ int run_centre_mode_family(const CommandContext& context, const ModelSetup& setu
     Json special = Json::array();
     for (std::size_t i = 0; i < shown->special_points.size(); ++i) {
       const FloquetSpecialPoint& p = shown->special_points[i];
-      special.push_back(json_special_point(
-          p, labels[i],
-          spatial_row(p.orbit, p.multipliers, options.multiplier_tolerance, saddle.state(),
-                      h_star, mirror)));
+      special.push_back(
+          json_special_point(p, labels[i],
+                             spatial_row(p.orbit, p.multipliers, options.multiplier_tolerance,
+                                         saddle.state(), h_star, mirror)));
     }
     out["special_points"] = special;
     out["summary"] = json_run_summary(complete, shown->message, rows.size(),
@@ -379,9 +379,9 @@ int run_centre_mode_family(const CommandContext& context, const ModelSetup& setu
       for (Eigen::Index k = 0; k < r.state.size(); ++k) {
         context.out << "," << format_number(r.state[k]);
       }
-      context.out << "," << format_number(r.residual) << ","
-                  << format_number(r.multipliers.error) << ","
-                  << (r.multipliers_accurate ? "converged" : "multipliers inaccurate") << "\n";
+      context.out << "," << format_number(r.residual) << "," << format_number(r.multipliers.error)
+                  << "," << (r.multipliers_accurate ? "converged" : "multipliers inaccurate")
+                  << "\n";
     }
   }
   context.err << "lyapunov: " << rows.size() << " orbits, " << shown->special_points.size()
@@ -425,8 +425,7 @@ int run_lyapunov(const CommandContext& context) {
       ("collocation mesh intervals per orbit, N in [3, " +
        std::to_string(CollocationOptions::kMaxIntervals) +
        "] (more for large, strongly unstable orbits)")
-          .c_str())(
-      "json", po::bool_switch(&json), "JSON instead of CSV")(
+          .c_str())("json", po::bool_switch(&json), "JSON instead of CSV")(
       "quiet", po::bool_switch(&quiet),
       "no progress of the --orbits on standard error (by default: a live line on a terminal, "
       "else a one-line summary when they are done)")(
@@ -453,8 +452,8 @@ int run_lyapunov(const CommandContext& context) {
     throw UsageError("--orbits " + format_number(orbits) + ": must be 0 or at least 2");
   }
   const auto above = [](const char* option, int value, int maximum) {
-    return UsageError(std::string(option) + " " + std::to_string(value) +
-                      " is above the maximum " + std::to_string(maximum));
+    return UsageError(std::string(option) + " " + std::to_string(value) + " is above the maximum " +
+                      std::to_string(maximum));
   };
   if (orbits > LyapunovFamilyOptions::kMaxOrbits) {
     throw above("--orbits", orbits, LyapunovFamilyOptions::kMaxOrbits);

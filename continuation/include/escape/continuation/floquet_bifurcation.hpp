@@ -46,8 +46,8 @@ struct FloquetMultipliers {
   std::vector<std::pair<std::complex<double>, std::complex<double>>> pairs;
   std::vector<double> traces;  // Re(lambda + lambda') of each pair, decreasing
   // The trivial pair, both 1 for an exact monodromy: the multiplier of the flow direction,
-  // f . M f / |f|^2, and det(M) over it and the pairs' product. (The two eigenvalues of M
-  // closest to 1 are a Jordan block's: an error e of M splits them by ~sqrt(e).)
+  // f . M f / |f|^2, and det(M) (the product of `all`) over it and the pairs' product. (The two
+  // eigenvalues of M closest to 1 are a Jordan block's: an error e of M splits them by ~sqrt(e).)
   std::pair<double, double> trivial{1.0, 1.0};
   // How far the multipliers are from the structure of a Hamiltonian orbit: the largest of
   // |lambda lambda' - 1| over the pairs and |t - 1| over the trivial pair.

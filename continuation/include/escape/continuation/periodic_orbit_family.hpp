@@ -71,9 +71,10 @@ struct PeriodicOrbitProblem {
 };
 
 struct CollocationOptions {
-  // Above this many intervals the Newton matrix (N m n rows) and its LU no longer fit in a few
-  // GB; the mesh never needs as many (the Lyapunov family to its collision orbit: 80).
-  static constexpr int kMaxIntervals = 5000;
+  // The Newton matrix's LU grows faster than N (1000 intervals of a 4-dimensional orbit:
+  // ~0.3 GB, 5000: more than 4 GB); no orbit needs nearly as many (the Lyapunov family to its
+  // collision orbit: 80).
+  static constexpr int kMaxIntervals = 1000;
   int intervals = 40;  // N, 3 .. kMaxIntervals
   int degree = 6;      // m, Gauss-Legendre points per interval
   bool adapt_mesh = true;

@@ -57,9 +57,9 @@ FlowOptions centre_mode_monodromy_flow();
 // transition from `monodromy_flow` (DOP853 only: the N-DOF flow). It keeps references to system
 // and saddle: they must outlive it. Throws std::invalid_argument for a mode outside 1 .. N-1, a
 // system that is not conservative or invalid flow options.
-PeriodicOrbitProblem centre_mode_problem(const DynamicalSystemN& system, const SaddleN& saddle,
-                                         int mode,
-                                         const FlowOptions& monodromy_flow = centre_mode_monodromy_flow());
+PeriodicOrbitProblem centre_mode_problem(
+    const DynamicalSystemN& system, const SaddleN& saddle, int mode,
+    const FlowOptions& monodromy_flow = centre_mode_monodromy_flow());
 
 struct CentreModeFamilyOptions {
   PeriodicFamilyOptions continuation = default_continuation();

@@ -21,8 +21,9 @@
 // along the PCR3BP family z0 is the close approach to the planet, where the monodromy has
 // entries ~1e8 for lambda_u ~ 5e3 and no computation of it keeps lambda_u lambda_s = 1 (the
 // collocation's product gave -3.6). The trivial pair is the multiplier of the flow direction,
-// f . M f / |f|^2, and the one det(M) leaves: the two eigenvalues of M closest to 1 are a
-// Jordan block's, split by the square root of M's error. multiplier_error =
+// f . M f / |f|^2, and the one the product of M's two middle eigenvalues leaves: each of those
+// eigenvalues is a Jordan block's, split by the square root of M's error (their product is
+// not). multiplier_error =
 // max(|lambda_u lambda_s - 1|, |trivial - 1|); an orbit above multiplier_tolerance is not
 // converged ("multipliers inaccurate").
 //
@@ -90,12 +91,12 @@ struct LyapunovOrbitOptions {
 };
 
 enum class LyapunovStop {
-  kConverged,         // residual (or step) below tolerance
-  kMaxIterations,     // Newton did not converge within max_iterations
-  kNoReturn,          // the orbit did not come back to Sigma (integration failure, too long)
-  kSingularJacobian,  // the Newton matrix could not be inverted
-  kNotPeriodic,       // converged by collocation, but the initial state integrated over the
-                      // period misses itself by more than the family's periodicity_tolerance
+  kConverged,              // residual (or step) below tolerance
+  kMaxIterations,          // Newton did not converge within max_iterations
+  kNoReturn,               // the orbit did not come back to Sigma (integration failure, too long)
+  kSingularJacobian,       // the Newton matrix could not be inverted
+  kNotPeriodic,            // converged by collocation, but the initial state integrated over the
+                           // period misses itself by more than the family's periodicity_tolerance
   kInaccurateMultipliers,  // the orbit converged, its multipliers miss the Hamiltonian
                            // structure by more than multiplier_tolerance
 };
