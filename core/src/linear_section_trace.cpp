@@ -53,6 +53,31 @@ VectorXd transit_functional(const SymplecticNormalForm& nf) {
   return nf.C_inverse.row(0).transpose();
 }
 
+bool section_cuts_transit(const VectorXd& functional, int fixed) {
+  const int dof = static_cast<int>(functional.size() / 2);
+  if (fixed < 0 || fixed >= dof) return false;
+  return std::abs(functional[dof + fixed]) >= 1e-14 * functional.norm();
+}
+
+std::string section_not_cutting_transit(int fixed,
+                                        const std::vector<std::string>& coordinate_names) {
+  const int dof = static_cast<int>(coordinate_names.size() / 2);
+  const bool named = !coordinate_names.empty() && fixed >= 0 && fixed < dof;
+  std::string coordinate = "q";
+  if (named) {
+    coordinate = coordinate_names[static_cast<std::size_t>(fixed)];
+  } else {
+    coordinate += format_number(fixed + 1);  // appended: GCC 12 warns falsely on "q" + s
+  }
+  const std::string momentum = named ? coordinate_names[static_cast<std::size_t>(dof + fixed)]
+                                     : "the momentum conjugate to it";
+  return "a section in " + coordinate + " does not cut the transit boundary: the boundary does " +
+         "not involve " + momentum +
+         " (the momentum closed by the energy on that section; its transit functional has no "
+         "component along it); use a section in a coordinate the transit involves, such as the "
+         "neck's";
+}
+
 SectionTraceN linear_section_trace(const MatrixXd& hessian, const MatrixXd& A,
                                    const VectorXd& functional, int fixed, double displacement,
                                    double energy, int samples) {
@@ -76,10 +101,8 @@ SectionTraceN linear_section_trace(const MatrixXd& hessian, const MatrixXd& A,
   t.free = free_coordinates(dof, fixed);
   const VectorXd& l = functional;
   const int j = t.closed;
-  if (std::abs(l[j]) < 1e-14 * l.norm()) {
-    throw std::invalid_argument(std::string(who) +
-                                ": the boundary does not constrain the closed momentum " +
-                                format_number(j) + " (its functional has no component along it)");
+  if (!section_cuts_transit(l, fixed)) {
+    throw std::invalid_argument(std::string(who) + ": " + section_not_cutting_transit(fixed, {}));
   }
   const int n = 2 * dof, m = n - 2;
   t.offset = VectorXd::Zero(n);

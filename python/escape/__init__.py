@@ -174,7 +174,8 @@ def boundary(model, parameters=None, equilibrium=None, energy=None, section=None
     manifold only; None, the default: 1e-10). Models of N != 2 degrees of freedom:
     escape.command("boundary", ...). Returns points (rays_ok x 2), states, angles, radii,
     failed (rays that found no point), stop, message, closed, integrations, wall_seconds,
-    threads. Fewer than 3 points is a RuntimeError; some failed rays a RuntimeWarning.
+    threads. Fewer than 3 points is a RuntimeError; some failed rays escape.Incomplete, with
+    the points found in its .result (the tool's exit code 1).
     """
     f = "boundary"
     method = _text(f, "method", method)
@@ -192,8 +193,10 @@ def boundary(model, parameters=None, equilibrium=None, energy=None, section=None
         _count(f, "rays", rays), 0 if threads is None else _count(f, "threads", threads),
         _BOUNDARY_TOLERANCE if tol is None else _number(f, "tol", tol))
     if result["failed"] > 0:
-        warnings.warn(f"{result['failed']} of {result['rays']} rays failed; their points are "
-                      "left out", RuntimeWarning, stacklevel=2)
+        # As the tool: a boundary with failed rays is incomplete (exit 1 with its points).
+        raise Incomplete(f"{f}(): INCOMPLETE boundary: {result['failed']} of {result['rays']} "
+                         f"rays failed ({result['message']}); the points found are in .result",
+                         result)
     return result
 
 

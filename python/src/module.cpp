@@ -39,6 +39,7 @@
 #include "escape/core/section.hpp"
 #include "escape/core/version.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
+#include "escape/manifolds/boundary_limits.hpp"
 #include "escape/manifolds/nonlinear_transition_ellipsoid.hpp"
 #include "escape/manifolds/stable_manifold_boundary.hpp"
 #include "escape/manifolds/transit_boundary.hpp"
@@ -327,6 +328,11 @@ py::dict boundary(const std::string& model, const py::dict& parameters,
   escape::require_sample_count(rays, "rays");  // a million rays at most, as trace points
   const Selection s = select(model, parameters, equilibrium);
   const escape::BoundaryMethod which = escape::parse_boundary_method(method);
+  if (which == escape::BoundaryMethod::kBisection || which == escape::BoundaryMethod::kManifold) {
+    if (const std::string error = escape::boundary_tolerance_error(tol, "tol"); !error.empty()) {
+      throw std::invalid_argument(error);
+    }
+  }
   const escape::TransitBoundary b = interruptible([&] {
     const escape::TransitProblem problem =
         escape::make_transit_problem(*s.entry, s.values, s.equilibrium.name, section, energy);

@@ -177,6 +177,22 @@ TEST(cliTransitionN, SectionsTakeTheSameFormsWithThreePositions) {
       << momentum.err;
 }
 
+TEST(cliTransitionN, ASectionThatDoesNotCutTheTransitNamesItsCoordinateAndMomentum) {
+  // At L1 the transit involves only the planar motion: a section in z leaves pz, which the
+  // energy would close, out of the boundary.
+  for (const char* command : {"transition", "boundary"}) {
+    std::vector<std::string> args = {command};
+    if (std::string(command) == "boundary") args = {"boundary", "--method", "bisection"};
+    const ProcessResult result =
+        run_escape(with(args, kSunJupiterInternal, {"--energy", "1e-4", "--section", "dz=0.001"}));
+    EXPECT_EQ(result.exit_code, 1) << command;
+    EXPECT_NE(result.err.find("--section dz=0.001: a section in z does not cut the transit "
+                              "boundary: the boundary does not involve pz"),
+              std::string::npos)
+        << result.err;
+  }
+}
+
 TEST(cliN, CommandsOnTheTwoDofKernelsRefuseOtherModelsByName) {
   const std::vector<std::vector<std::string>> commands = {
       {"lyapunov", "--model", "cr3bp", "--equilibrium", "L1", "--energy-range", "1e-6:1e-5"},

@@ -204,6 +204,12 @@ TEST(cliSweep, BadGridsAndShardsAreUsageErrorsNamingTheValue) {
     EXPECT_EQ(result.exit_code, 2) << shard;
     EXPECT_NE(result.err.find("'" + shard + "'"), std::string::npos) << result.err;
   }
+  // A count beyond the axis's maximum is refused before its values are made.
+  const ProcessResult huge = run_escape(sweep_args({"--grid", "c_d=0:1:2000000000"}));
+  EXPECT_EQ(huge.exit_code, 2);
+  EXPECT_NE(huge.err.find("the count 2000000000 is above the maximum 1000000 values"),
+            std::string::npos)
+      << huge.err;
   const ProcessResult repeated = run_escape(sweep_args({"--grid", "c_d=0", "--grid", "c_d=1"}));
   EXPECT_EQ(repeated.exit_code, 2);
   const ProcessResult no_energy = run_escape(sweep_args({"--grid", "energy=0.1"}));

@@ -245,8 +245,10 @@ class Misuse(unittest.TestCase):
                                       energy=0.01, rays=10**9, **section)
         self.assert_raises_naming(V, ["threads must be >= 0"], escape.boundary,
                                   "ball", BALL, energy=0.01, threads=-1, **section)
-        self.assert_raises_naming(V, ["tolerance must be > 0", "got -1"], escape.boundary,
-                                  "ball", BALL, energy=0.01, tol=-1, **section)
+        for tol in (-1, 0, 1, 1e-300):
+            self.assert_raises_naming(V, ["tol %g is not a usable boundary tolerance" % tol,
+                                          "[1e-14, 0.01)"], escape.boundary, "ball", BALL,
+                                      energy=0.01, tol=tol, **section)
         self.assert_raises_naming(V, ["tol", "linear"], escape.boundary, "ball", BALL,
                                   method="linear", energy=0.01, tol=1e-8, **section)
         self.assert_raises_naming(V, ["energy must be a finite number > 0", "got -1"],
@@ -267,6 +269,26 @@ class Misuse(unittest.TestCase):
                            **arguments)
         self.assertNotIsInstance(tool.exception, escape.Incomplete)
         self.assertEqual(str(native.exception), str(tool.exception))
+
+    def test_a_boundary_with_failed_rays_is_incomplete_in_both_front_ends(self):
+        # Most meridians of this nonlinear ellipsoid do not reach the section.
+        model, parameters = "pcr3bp", {"drag": "internal", "c_h": 0.01}
+        arguments = dict(energy=1e-4, section="dx=-0.01", rays=16)
+        with self.assertRaises(escape.Incomplete) as tool:
+            escape.command("boundary", model=model, set=parameters, method="ellipsoid",
+                           energy_mode="quadratic", no_worst_case=True, quiet=True, **arguments)
+        failed = tool.exception.result["failed_rays"]
+        self.assertGreater(len(failed), 1)
+        self.assertEqual(len({ray["angle"] for ray in failed}), len(failed))
+        self.assertIn("INCOMPLETE boundary", str(tool.exception))
+        # The native function: the same, with the points found in .result.
+        with self.assertRaises(escape.Incomplete) as native:
+            escape.boundary(model, parameters, energy=1e-4, section="dx=-0.02",
+                            method="ellipsoid", rays=16)
+        self.assertIn("INCOMPLETE boundary", str(native.exception))
+        result = native.exception.result
+        self.assertGreater(result["failed"], 0)
+        self.assertEqual(len(result["points"]) + result["failed"], 16)
 
     def test_usage_errors_are_value_errors_of_their_own(self):
         for options in (dict(no_such_option=1), dict(rays=True), dict()):

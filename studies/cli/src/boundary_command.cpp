@@ -94,7 +94,8 @@ po::options_description boundary_options(BoundaryArguments& arguments) {
       "start and trace are sequential, its rays parallel)");
   add("neck-width", po::value<double>()->value_name("W"),
       "half width w of the neck |xi| < w, in units of the neck position coordinate xi; it must "
-      "contain the section (default: 5 x the largest |xi| on the linear trace)");
+      "contain the section (default: 5 x the largest |xi| on the linear trace, but not past "
+      "half the way to the nearest well or singularity along the reaction line)");
   add("time-limit", po::value<double>()->value_name("T"),
       "bisection: integration time after which an orbit still in the neck is undecided; "
       "manifold, ellipsoid: limit of each backward flight; T > 0 (default: 60 / lambda; "
@@ -556,6 +557,10 @@ BoundarySetupN setup_boundary_n(const ModelArguments& arguments, const EnergyArg
   const SaddleN saddle = analyze_saddle(*model.system_n, model.equilibrium.guess);
   const std::vector<std::string>& names = model.entry->coordinate_names;
   const SectionChoice choice = parse_section_choice(section.section, names, saddle.state());
+  if (!section_cuts_transit(transit_functional(saddle.normal_form), choice.coordinate)) {
+    throw std::invalid_argument("--section " + section.section + ": " +
+                                section_not_cutting_transit(choice.coordinate, names));
+  }
   std::shared_ptr<const DynamicalSystemN> system(std::move(model.system_n));
   TransitProblemN problem(std::move(system), saddle, choice.coordinate, choice.displacement,
                           energy.energy, mode);

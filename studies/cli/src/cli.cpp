@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cstring>
 #include <exception>
+#include <new>
 #include <sstream>
 #include <string_view>
 
@@ -98,6 +99,12 @@ int report_current_exception(std::ostream& err, const std::string& command_name)
     err << "Try 'escape " << (command_name.empty() ? "" : command_name + " ")
         << "--help' for more information.\n";
     return kExitUsage;
+  } catch (const std::bad_alloc&) {
+    report(err, "out of memory: " +
+                    (command_name.empty() ? std::string("the command") : "escape " + command_name) +
+                    " needed more memory than the machine gives; lower the counts asked for (rays, "
+                    "points, orbits, mesh intervals, steps, grid values)");
+    return kExitFailure;
   } catch (const std::exception& e) {
     report(err, e.what());
     return kExitFailure;

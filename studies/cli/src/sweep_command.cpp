@@ -36,6 +36,10 @@ namespace escape::cli {
 namespace {
 
 constexpr std::string_view kGridSyntax = "NAME=V1,V2,..., NAME=a:b:n or NAME=log:a:b:n";
+// Checked before the values are made: one axis has at most this many, the whole grid at most
+// kMaxGridPoints points.
+constexpr long long kMaxAxisValues = 1'000'000;
+constexpr std::size_t kMaxGridPoints = 100'000'000;
 
 // The commands with an --energy option, which the grid names energy and h set.
 bool has_energy_option(std::string_view command) {
@@ -122,6 +126,10 @@ GridAxis parse_grid(const std::string& spec) {
   if (!a || !std::isfinite(*a)) throw fail("the start '" + parts[0] + "' is not a finite number");
   if (!b || !std::isfinite(*b)) throw fail("the end '" + parts[1] + "' is not a finite number");
   if (!n || *n < 2) throw fail("the count '" + parts[2] + "' is not an integer >= 2");
+  if (*n > kMaxAxisValues) {
+    throw fail("the count " + parts[2] + " is above the maximum " + format_number(kMaxAxisValues) +
+               " values of one axis");
+  }
   if (logarithmic && (*a <= 0.0 || *b <= 0.0)) {
     throw fail("a log range needs a > 0 and b > 0, got " + format_number(*a) + " and " +
                format_number(*b));
@@ -352,8 +360,9 @@ Sweep parse_sweep(const std::vector<std::string>& grid_specs,
         }
       }
     }
-    if (axis.texts.size() > 100000000 / sweep.points) {
-      throw UsageError("--grid '" + spec + "': the grid has more than 1e8 points");
+    if (axis.texts.size() > kMaxGridPoints / sweep.points) {
+      throw UsageError("--grid '" + spec + "': the grid has more than " +
+                       format_number(kMaxGridPoints) + " points");
     }
     sweep.points *= axis.texts.size();
     sweep.grid.push_back(std::move(axis));
@@ -561,7 +570,8 @@ int run_sweep(const CommandContext& context) {
   options.add_options()("grid", po::value(&grid_specs)->composing()->value_name("SPEC"),
                         "a grid axis: NAME=V1,V2,..., NAME=a:b:n (n values from a to b, evenly "
                         "spaced) or NAME=log:a:b:n (evenly spaced in log); repeatable, the "
-                        "points are the Cartesian product")(
+                        "points are the Cartesian product (at most 1000000 values per axis, "
+                        "100000000 points)")(
       "shard", po::value(&shard_text)->value_name("i/K"),
       "compute only shard i of K (the points k with k mod K = i); default: the Slurm array "
       "task, the mpirun rank, or the whole grid")(

@@ -65,6 +65,10 @@ TransitionN setup_transition_n(const ModelArguments& model, const EnergyArgument
   t.saddle = analyze_saddle(*t.model.system_n, t.model.equilibrium.guess);
   const std::vector<std::string>& names = t.model.entry->coordinate_names;
   t.section = parse_section_choice(section.section, names, t.saddle.state());
+  if (!section_cuts_transit(transit_functional(t.saddle.normal_form), t.section.coordinate)) {
+    throw std::invalid_argument("--section " + section.section + ": " +
+                                section_not_cutting_transit(t.section.coordinate, names));
+  }
   t.section_spec = section.section;
   const LinearizationN& lin = t.saddle.linearization;
   t.trace = linear_section_trace(lin.hessian, lin.A, transit_functional(t.saddle.normal_form),

@@ -357,6 +357,35 @@ TEST(Pcr3bpModel, CollisionsThrowInsteadOfReturningNaN) {
   EXPECT_TRUE(system->hamiltonian_hessian(near).allFinite());
 }
 
+TEST(Pcr3bpModel, L1AndL2AreAbsentForAMuTooSmallToResolveThem) {
+  // L1 and L2 lie about (mu/3)^(1/3) from m2: at mu = 1e-320 that is 1.5e-107, far below what
+  // the model resolves. They are absent (with the reason); L3..L5 stay.
+  const ModelEntry& entry = find_model("pcr3bp");
+  const ParameterValues values = entry.resolve({{"mu", "1e-320"}});
+  for (const char* name : {"L1", "L2"}) {
+    try {
+      find_equilibrium(entry, values, name);
+      ADD_FAILURE() << name << " was found";
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("mu = 1e-320 is too small for " + std::string(name)), std::string::npos)
+          << what;
+      EXPECT_EQ(what.find("not bracketed"), std::string::npos) << what;
+    }
+  }
+  EXPECT_TRUE(find_equilibrium(entry, values, "L3").guess.allFinite());
+  EXPECT_THROW(Pcr3bp::collinear_point(1e-320, 1), std::invalid_argument);
+  // Small but resolved: L1 sits (mu/3)^(1/3) from m2, to first order.
+  for (double mu : {1e-12, 1e-20, 1e-26}) {
+    const double x = Pcr3bp::collinear_point(mu, 1);
+    EXPECT_NEAR((1.0 - mu - x) / std::cbrt(mu / 3.0), 1.0, 1e-3) << mu;
+  }
+  // The same in the spatial problem.
+  const ModelEntry& spatial = find_model("cr3bp");
+  EXPECT_THROW(find_equilibrium(spatial, spatial.resolve({{"mu", "1e-320"}}), "L2"),
+               std::invalid_argument);
+}
+
 TEST(Pcr3bpModel, ParametersPresetsAndValidation) {
   const ModelEntry& entry = find_model("pcr3bp");
   EXPECT_EQ(entry.coordinate_names, (std::vector<std::string>{"x", "y", "px", "py"}));

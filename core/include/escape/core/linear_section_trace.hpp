@@ -47,6 +47,13 @@ struct SectionTraceN {
 // the left eigenvector n of beta1 with it.
 Eigen::VectorXd transit_functional(const SymplecticNormalForm& normal_form);
 
+// Whether a section in the position coordinate `fixed` cuts the transit boundary of this
+// functional: the boundary must involve the momentum the energy closes on the section.
+bool section_cuts_transit(const Eigen::VectorXd& functional, int fixed);
+// Why it does not, naming the coordinate and its momentum by coordinate_names (q1..qN,
+// p1..pN; empty: "q<fixed + 1>"): the message of the refusal.
+std::string section_not_cutting_transit(int fixed, const std::vector<std::string>& coordinate_names);
+
 // Throws std::invalid_argument for sizes that disagree, a fixed coordinate outside
 // [0, N), an energy that is not a finite number > 0, samples outside 3 .. kMaxSamplePoints,
 // a functional with no component along the closed momentum, an H2 that is not positive

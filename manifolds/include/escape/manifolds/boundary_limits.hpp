@@ -11,11 +11,13 @@
 #include <string>
 #include <string_view>
 
+#include "escape/core/linear_geometry_inputs.hpp"  // kMaxSamplePoints
+
 namespace escape {
 
 inline constexpr double kMinBoundaryTolerance = 1e-14;
 inline constexpr double kMaxBoundaryTolerance = 1e-2;
-inline constexpr int kMaxBoundaryPoints = 1'000'000;
+inline constexpr int kMaxBoundaryPoints = kMaxSamplePoints;  // as many as a sampled trace
 
 // Empty when kMinBoundaryTolerance <= tolerance < kMaxBoundaryTolerance; otherwise why not,
 // naming `name` (the option as the caller knows it: "--tol", "tolerance") and the value.

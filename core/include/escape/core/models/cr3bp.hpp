@@ -114,6 +114,7 @@ inline ModelDescription<Cr3bp> Cr3bp::describe() {
     d.equilibrium("L" + format_number(i), Pcr3bp::lagrange_description(i, degrees_of_freedom),
                   [i](const Cr3bp& model) {
                     const EquilibriumGuess planar = Pcr3bp::lagrange_guess(model.parameters(), i);
+                    if (!planar.state) return planar;  // not resolved (tiny mu)
                     return EquilibriumGuess::at(lagrange_point(model.parameters().mu, i),
                                                 planar.note);
                   });

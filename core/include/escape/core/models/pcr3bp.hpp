@@ -89,6 +89,9 @@ class Pcr3bp {
   // States closer than this to a primary (in units of the primaries' separation) are
   // collisions: 1/r and its first two derivatives stay finite well beyond it.
   static constexpr double kCollisionDistance = 1e-12;
+  // L1 and L2 lie about the Hill radius (mu / 3)^(1/3) from m2; below this they are not
+  // resolved (they would fall within a few thousand collision distances of m2).
+  static constexpr double kMinHillRadius = 1e3 * kCollisionDistance;
 
   // Throws std::invalid_argument naming the bad value (mu outside (0, 1/2], c_h < 0, or
   // c_h > 0 with drag = none).
@@ -159,6 +162,8 @@ class Pcr3bp {
   // m2) or L3 (beyond m1) of the undamped problem: the root of dU/dx (x, 0) = 0 in its
   // interval, found with the bracketing root finder (root_finding.hpp). which = 1, 2 or 3.
   static double collinear_point(double mu, int which);
+  // Why L1 or L2 (which = 1, 2) cannot be computed for this mu (it is too small), or "".
+  static std::string unresolved_collinear_point(double mu, int which);
   // The undamped equilibrium state (x_e, y_e, -y_e, x_e) of L1..L5 (which = 1..5).
   static State lagrange_point(double mu, int which);
   // mu_bar = mu |x_e - 1 + mu|^-3 + (1 - mu) |x_e + mu|^-3 at a collinear point x_e.
@@ -194,20 +199,38 @@ class Pcr3bp {
   Pcr3bpParameters parameters_;
 };
 
+inline std::string Pcr3bp::unresolved_collinear_point(double mu, int which) {
+  if (which != 1 && which != 2) return {};
+  const double hill = std::cbrt(mu / 3.0);
+  if (hill >= kMinHillRadius) return {};
+  return "mu = " + format_number(mu) + " is too small for L" + format_number(which) +
+         ": it would lie (mu / 3)^(1/3) = " + format_number(hill) +
+         " from the primary m2, closer than " + format_number(kMinHillRadius) +
+         ", where the model does not resolve it (collisions are at " +
+         format_number(kCollisionDistance) +
+         "); L1 and L2 need (mu / 3)^(1/3) >= " + format_number(kMinHillRadius) + ", mu >= 3e-27";
+}
+
 inline double Pcr3bp::collinear_point(double mu, int which) {
   check_mu(mu);
+  if (const std::string why = unresolved_collinear_point(mu, which); !why.empty()) {
+    throw std::invalid_argument("pcr3bp: " + why);
+  }
   // On the x-axis, -dU/dx = x - (1 - mu)(x + mu)/r1^3 - mu (x - 1 + mu)/r2^3 has the
   // derivative 1 + 2 (1 - mu)/r1^3 + 2 mu/r2^3 > 0 and runs from -inf to +inf on each of
   // the three intervals separated by the primaries: exactly one root in each.
+  // The brackets stop short of the primaries; next to m2 by less than the distance of L1 and
+  // L2 from it, about (mu / 3)^(1/3).
   const double gap = 1e-9;
+  const double gap_m2 = std::min(gap, 1e-3 * std::cbrt(mu / 3.0));
   double lo = 0.0, hi = 0.0;
   switch (which) {
     case 1:
       lo = -mu + gap;
-      hi = 1.0 - mu - gap;
+      hi = 1.0 - mu - gap_m2;
       break;
     case 2:
-      lo = 1.0 - mu + gap;
+      lo = 1.0 - mu + gap_m2;
       hi = 2.0;
       break;
     case 3:
@@ -295,6 +318,9 @@ inline void Pcr3bp::add_parameters(ParameterTable<Pcr3bpParameters>& t) {
 // L4 move towards each other along the unit circle and vanish in a fold (c_h ~ 6.9e-4 for
 // Sun-Jupiter, 8.8e-3 for Earth-Moon).
 inline EquilibriumGuess Pcr3bp::lagrange_guess(const Pcr3bpParameters& p, int which) {
+  if (const std::string why = unresolved_collinear_point(p.mu, which); !why.empty()) {
+    return EquilibriumGuess::absent(why);
+  }
   std::string note;
   if (p.drag == Pcr3bpDrag::kExternal && p.c_h > 0.0) {
     note = "the guess is the undamped location, external drag moves the equilibrium";
