@@ -27,6 +27,16 @@ void require_sample_count(int count, std::string_view name) {
   }
 }
 
+void require_energy_resolved(double energy, double least, double roundoff,
+                             std::string_view section) {
+  if (energy > roundoff || least > energy + roundoff) return;
+  throw std::invalid_argument(
+      "energy " + format_number(energy) + " is below the round-off of H2 on section " +
+      std::string(section) + " (about " + format_number(roundoff) +
+      "): the trace there is not resolved in double precision; raise the energy or move the "
+      "section closer to the saddle");
+}
+
 void require_finite_at_energy(double value, std::string_view what, double energy) {
   if (std::isfinite(value)) return;
   throw std::invalid_argument("energy " + format_number(energy) + ": " + std::string(what) +

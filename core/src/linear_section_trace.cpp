@@ -1,5 +1,6 @@
 #include "escape/core/linear_section_trace.hpp"
 
+#include <Eigen/Cholesky>
 #include <cmath>
 #include <stdexcept>
 
@@ -116,6 +117,10 @@ SectionTraceN linear_section_trace(const MatrixXd& hessian, const MatrixXd& A,
   const MatrixXd Q = t.map.transpose() * hessian * t.map;
   const VectorXd b = t.map.transpose() * hessian * t.offset;
   const double c0 = 0.5 * t.offset.dot(hessian * t.offset) - energy;
+  const double least = c0 + energy - 0.5 * b.dot(Eigen::LDLT<MatrixXd>(Q).solve(b));
+  require_energy_resolved(
+      energy, least, quadratic_energy_roundoff(hessian, t.offset),
+      "at displacement " + format_number(displacement) + " of coordinate " + format_number(fixed));
   std::optional<HyperEllipsoid> e;
   try {
     e = hyper_ellipsoid_from_quadratic(Q, b, c0);

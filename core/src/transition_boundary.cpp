@@ -1,5 +1,6 @@
 #include "escape/core/transition_boundary.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <cmath>
@@ -102,6 +103,10 @@ SectionTrace LinearTransitionBoundary::trace(const SectionPlane& section, int po
   const Eigen::Matrix2d Q = G.transpose() * S * G;
   const Eigen::Vector2d b = G.transpose() * S * d0;
   const double c0 = 0.5 * d0.dot(S * d0) - energy_;
+  const Eigen::LDLT<Eigen::Matrix2d> q_factor(Q);
+  const double least = c0 + energy_ - 0.5 * b.dot(q_factor.solve(b));  // min of H2 on the plane
+  require_energy_resolved(energy_, least, quadratic_energy_roundoff(S, d0),
+                          "'" + section.spec + "'");
 
   SectionTrace trace;
   std::optional<Ellipse2> ellipse;

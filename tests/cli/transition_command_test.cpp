@@ -380,11 +380,17 @@ TEST(cliTransition, TinyEnergiesGiveTheEmptyTraceAndAFiniteRegion) {
                 scale * unit["configuration"]["semi_axes"][k].get<double>(), 1e-12 * scale);
   }
   EXPECT_EQ(region["angle"], unit["configuration"]["angle"]);
-  // The tube still reaches the section at 1e-320, with a finite trace.
-  const Json tube =
-      run_json({"transition", "--model", "ball", "--energy", "1e-320", "--section", "dx=-0.02"});
-  EXPECT_EQ(tube["trace"]["empty"], false);
-  EXPECT_GT(tube["trace"]["area"].get<double>(), 0.0);
+  // The tube reaches every section at every energy, but at 1e-320 its trace on dx = -0.02
+  // is below the round-off of H2 there (~1e-15): refused, where it used to come out as the
+  // round-off's ellipse. Above the round-off the trace's area is proportional to h.
+  expect_exit({"transition", "--model", "ball", "--energy", "1e-320", "--section", "dx=-0.02"},
+              kExitFailure, {"energy 1e-320 is below the round-off of H2 on section 'dx=-0.02'"});
+  const auto tube_area = [](const char* energy) {
+    return run_json({"transition", "--model", "ball", "--energy", energy, "--section",
+                     "dx=-0.02"})["trace"]["area"]
+        .get<double>();
+  };
+  EXPECT_NEAR(tube_area("1e-13") / tube_area("1e-3"), 1e-10, 1e-10 * 1e-2);
   // Through the saddle the trace at 1e-320 has an infinite shape ~ 1 / h: refused, naming
   // the energy.
   expect_exit({"transition", "--model", "ball", "--set", "c_d=0.5", "--energy", "1e-320",

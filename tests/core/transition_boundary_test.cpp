@@ -186,6 +186,30 @@ TEST(TransitionBoundary, LightDampingTendsToTheTube) {
   EXPECT_NEAR(area(1e-300), tube, 1e-12 * tube);
 }
 
+TEST(TransitionBoundary, AnEnergyBelowTheRoundOffOfTheSectionIsRefused) {
+  // The tube's trace on dx = -0.02 at h: c0 = H2(d0) - h with H2(d0) = 0 up to round-off
+  // (~1e-15 here). Below it the computed trace would be the round-off's.
+  const Ball tube(ball(0.0, 0.0));
+  const SectionPlane section = parse_section("dx=-0.02", kNames, State::Zero());
+  for (double h : {1e-16, 1e-300, 1e-320}) {
+    try {
+      LinearTransitionBoundary(tube.lin, tube.nf, h).trace(section, 16);
+      ADD_FAILURE() << "h = " << h << " was traced";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("below the round-off of H2"), std::string::npos)
+          << e.what();
+    }
+  }
+  const double area13 =
+      LinearTransitionBoundary(tube.lin, tube.nf, 1e-13).trace(section, 16).ellipse.area();
+  const double area3 =
+      LinearTransitionBoundary(tube.lin, tube.nf, 1e-3).trace(section, 16).ellipse.area();
+  EXPECT_NEAR(area13 / area3, 1e-10, 1e-12);  // proportional to h once resolved
+  // A section the damped ellipsoid clearly misses is empty however small h is.
+  const Ball damped(ball(0.0, 0.5));
+  EXPECT_TRUE(LinearTransitionBoundary(damped.lin, damped.nf, 1e-320).trace(section, 16).empty);
+}
+
 TEST(TransitionBoundary, RejectsBadInput) {
   const Ball b(ball(1.0, 0.3));
   EXPECT_THROW(LinearTransitionBoundary(b.lin, b.nf, 0.0), std::invalid_argument);

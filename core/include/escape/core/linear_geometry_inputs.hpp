@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <limits>
 #include <string_view>
 
 namespace escape {
@@ -29,6 +30,23 @@ void require_energy_above_saddle(double energy, std::string_view name = "energy"
 // Throws std::invalid_argument "NAME must be >= 3, got N" or "NAME must be <= 1000000, got N"
 // unless 3 <= count <= kMaxSamplePoints.
 void require_sample_count(int count, std::string_view name = "points");
+
+// The round-off of H2(d) = d^T S d / 2 at a displacement d: a multiple of eps |d|^T |S| |d|
+// (the absolute values entrywise), the size below which an energy cannot be told from zero
+// at the section d lies on.
+template <class Matrix, class Vector>
+double quadratic_energy_roundoff(const Matrix& hessian, const Vector& d) {
+  return 1e2 * std::numeric_limits<double>::epsilon() *
+         d.cwiseAbs().dot(hessian.cwiseAbs() * d.cwiseAbs());
+}
+
+// Throws std::invalid_argument "energy X is below the round-off of H2 on section SPEC ..."
+// when the answer on the section would be the round-off's, not h's: h is not above the
+// round-off, and the section is not clearly missed (`least`, the least H2 on the section's
+// part of the boundary's hyperplane, is not above h by more than the round-off). A tube's
+// trace at such an h would come out empty or of the wrong size.
+void require_energy_resolved(double energy, double least, double roundoff,
+                             std::string_view section);
 
 // Throws std::invalid_argument "energy X: WHAT is not a finite number (the energy is too
 // large or too small for the model's scale)" when `value` is inf or NaN; `what` names the
