@@ -20,6 +20,7 @@ configure_file(src/version.hpp.in
 escape_add_library(core
   SOURCES
     ${CMAKE_CURRENT_BINARY_DIR}/builtin_models.cpp
+    src/ceres_logging.cpp
     src/configuration_region.cpp
     src/dynamical_system.cpp
     src/dynamical_system_n.cpp
@@ -35,6 +36,7 @@ escape_add_library(core
     src/linear_classifier.cpp
     src/linearization.cpp
     src/mcgehee.cpp
+    src/model_evaluation.cpp
     src/model_plugin.cpp
     src/model_registry.cpp
     src/normal_form.cpp

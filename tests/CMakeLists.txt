@@ -17,6 +17,7 @@ escape_add_test(core_tests
     core/autodiff_test.cpp
     core/ball_on_surface_test.cpp
     core/configuration_region_test.cpp
+    core/elementary_functions_test.cpp
     core/ellipse_test.cpp
     core/equilibrium_test.cpp
     core/dynamical_system_test.cpp
@@ -27,6 +28,7 @@ escape_add_test(core_tests
     core/linearization_test.cpp
     core/mcgehee_test.cpp
     core/model_conformance_test.cpp
+    core/model_evaluation_test.cpp
     core/model_plugin_test.cpp
     core/model_registry_test.cpp
     core/normal_form_test.cpp
@@ -47,6 +49,8 @@ add_dependencies(core_tests test_plugins)
 # The flow's internal switches (core/src/flow_backend.hpp), for the tests that check that
 # the choices give the same results.
 target_include_directories(core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../core/src)
+# The models of tests/plugins/misbehaving_models.hpp, built without the catalogue.
+target_include_directories(core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/plugins)
 
 # Test folders that mirror other source folders register themselves when present.
 foreach(folder core/models continuation manifolds benchmarks)

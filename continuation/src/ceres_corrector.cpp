@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "escape/core/ceres_logging.hpp"
 #include "evaluation.hpp"
 
 namespace escape {
@@ -104,6 +105,7 @@ CorrectionResult CeresCorrector::correct(const ContinuationProblem& problem,
   solver_options.minimizer_progress_to_stdout = false;
   solver_options.callbacks.push_back(&stop);
 
+  quiet_ceres_logging();
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, &ceres_problem, &summary);
   result.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);

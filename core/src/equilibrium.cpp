@@ -2,18 +2,26 @@
 
 #include <ceres/ceres.h>
 
+#include <algorithm>
+#include <exception>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
 
+#include "escape/core/ceres_logging.hpp"
 #include "escape/core/errors.hpp"
 #include "escape/core/format.hpp"
+#include "escape/core/model_evaluation.hpp"
 
 namespace escape {
 namespace {
 
 // Residual f(z) with the exact Jacobian df/dz supplied by the system's autodiff; the same
 // for the 2-DOF DynamicalSystem (State) and the N-DOF DynamicalSystemN (Eigen::VectorXd).
+// A state where the model is not finite is an unsuccessful step for Ceres (which backs off);
+// the first such state is kept for the message, and an exception of the model is kept to be
+// rethrown after Ceres (it must not cross Ceres' frames).
 template <class System, class Vector>
 class VectorFieldResidual final : public ceres::CostFunction {
  public:
@@ -26,21 +34,41 @@ class VectorFieldResidual final : public ceres::CostFunction {
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
     const Vector z = Eigen::Map<const Eigen::VectorXd>(parameters[0], dimension_);
-    const Vector f = system_.vector_field(z);
-    if (!f.allFinite()) {
-      return false;  // Ceres treats this as an unsuccessful step and backs off
+    try {
+      const Vector f = system_.vector_field(z);
+      if (!f.allFinite()) return failed(z, ModelDerivatives::kVectorField);
+      Eigen::Map<Eigen::VectorXd>(residuals, dimension_) = f;
+      if (jacobians != nullptr && jacobians[0] != nullptr) {
+        const auto jacobian = system_.vector_field_jacobian(z);
+        if (!jacobian.allFinite()) return failed(z, ModelDerivatives::kJacobian);
+        Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+            jacobians[0], dimension_, dimension_) = jacobian;
+      }
+      return true;
+    } catch (...) {
+      if (!exception_) exception_ = std::current_exception();
+      return false;
     }
-    Eigen::Map<Eigen::VectorXd>(residuals, dimension_) = f;
-    if (jacobians != nullptr && jacobians[0] != nullptr) {
-      Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-          jacobians[0], dimension_, dimension_) = system_.vector_field_jacobian(z);
-    }
-    return true;
   }
 
+  int failed_evaluations() const { return failed_evaluations_; }
+  // The first state where the model was not finite and what was not, or empty.
+  const std::string& first_failure() const { return first_failure_; }
+  const std::exception_ptr& exception() const { return exception_; }
+
  private:
+  bool failed(const Vector& z, ModelDerivatives needs) const {
+    if (failed_evaluations_++ == 0) {
+      first_failure_ = "z = " + format_state(z) + ": " + non_finite_evaluation(system_, z, needs);
+    }
+    return false;
+  }
+
   const System& system_;
   int dimension_;
+  mutable int failed_evaluations_ = 0;
+  mutable std::string first_failure_;
+  mutable std::exception_ptr exception_;
 };
 
 // Levenberg-Marquardt from `guess` to a zero of the vector field; result.state must hold the
@@ -56,15 +84,22 @@ void solve(const System& system, const EquilibriumOptions& options, Result& resu
     throw std::invalid_argument("solve_equilibrium: the guess has a non-finite component");
   }
   const Vector guess = result.state;
+  // The model at the guess, outside Ceres: an exception of the model propagates as it is, and
+  // a model that is not finite there is said to be so rather than "not converged".
+  if (const std::string problem = non_finite_evaluation(system, guess, ModelDerivatives::kJacobian);
+      !problem.empty()) {
+    throw EquilibriumError("solve_equilibrium: " + model_label(system) +
+                           " cannot be evaluated at the guess z = " + format_state(guess) + ": " +
+                           problem);
+  }
   result.summary.residual_tolerance = options.residual_tolerance;
   result.summary.initial_residual = system.vector_field(guess).cwiseAbs().maxCoeff();
 
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(problem_options);
-  problem.AddResidualBlock(
-      new VectorFieldResidual<System, Vector>(system, static_cast<int>(guess.size())), nullptr,
-      result.state.data());
+  auto* residual = new VectorFieldResidual<System, Vector>(system, static_cast<int>(guess.size()));
+  problem.AddResidualBlock(residual, nullptr, result.state.data());
 
   ceres::Solver::Options solver_options;
   solver_options.linear_solver_type = ceres::DENSE_QR;
@@ -75,21 +110,30 @@ void solve(const System& system, const EquilibriumOptions& options, Result& resu
   solver_options.logging_type = ceres::SILENT;
   solver_options.minimizer_progress_to_stdout = false;
 
+  quiet_ceres_logging();
   ceres::Solver::Summary ceres_summary;
   ceres::Solve(solver_options, &problem, &ceres_summary);
+  if (residual->exception()) std::rethrow_exception(residual->exception());
 
   auto& summary = result.summary;
-  summary.iterations = static_cast<int>(ceres_summary.iterations.size()) - 1;
+  summary.iterations = std::max(0, static_cast<int>(ceres_summary.iterations.size()) - 1);
   summary.termination = ceres::TerminationTypeToString(ceres_summary.termination_type);
   summary.message = ceres_summary.message;
+  summary.failed_evaluations = residual->failed_evaluations();
   const Vector f = system.vector_field(result.state);
   summary.final_residual =
       f.allFinite() ? f.cwiseAbs().maxCoeff() : std::numeric_limits<double>::infinity();
   summary.converged =
       result.state.allFinite() && summary.final_residual <= options.residual_tolerance;
   if (!summary.converged) {
-    throw EquilibriumError("solve_equilibrium failed: " + summary.BriefReport() + " (" +
-                           summary.message + ")");
+    std::string message =
+        "solve_equilibrium failed: " + summary.BriefReport() + " (" + summary.message + ")";
+    if (summary.failed_evaluations > 0) {
+      message += "; " + model_label(system) + " was not finite at " +
+                 format_number(summary.failed_evaluations) +
+                 " of the states the solver tried, first at " + residual->first_failure();
+    }
+    throw EquilibriumError(message);
   }
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "escape/core/flow.hpp"
+#include "escape/core/model_evaluation.hpp"
 
 namespace escape::detail {
 
@@ -79,6 +80,7 @@ inline bool evaluate_rhs(const DynamicalSystem& system, int tangents, double t, 
   const State z = Eigen::Map<const State>(y);
   auto not_finite = [&] {
     *error = "the vector field is not finite at " + describe(t, z) +
+             non_finite_detail(system, z, ModelDerivatives::kVectorField) +
              " (a singularity of the model, e.g. a collision)";
     return false;
   };
@@ -92,7 +94,8 @@ inline bool evaluate_rhs(const DynamicalSystem& system, int tangents, double t, 
     const FieldAndJacobian fj = system.vector_field_with_jacobian(z);
     if (!z.allFinite() || !fj.f.allFinite()) return not_finite();
     if (!fj.jacobian.allFinite()) {
-      *error = "the Jacobian is not finite at " + describe(t, z);
+      *error = "the Jacobian is not finite at " + describe(t, z) +
+               non_finite_detail(system, z, ModelDerivatives::kJacobian);
       return false;
     }
     as_state(ydot) = fj.f;

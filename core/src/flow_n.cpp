@@ -7,6 +7,7 @@
 
 #include "dop853_run.hpp"
 #include "escape/core/format.hpp"
+#include "escape/core/model_evaluation.hpp"
 #include "flow_backend.hpp"
 
 namespace escape {
@@ -29,6 +30,7 @@ struct NDofHooks {
     }
     if (!y.allFinite() || !f.allFinite()) {
       error = "the vector field is not finite at " + detail::describe(t, y) +
+              non_finite_detail(system, y, ModelDerivatives::kVectorField) +
               " (a singularity of the model, e.g. a collision)";
       return false;
     }
@@ -62,11 +64,13 @@ struct NDofVariationalHooks {
       const Eigen::MatrixXd& jacobian = fj.jacobian;
       if (!y.allFinite() || !field.allFinite()) {
         error = "the vector field is not finite at " + detail::describe(t, z) +
+                non_finite_detail(system, z, ModelDerivatives::kVectorField) +
                 " (a singularity of the model, e.g. a collision)";
         return false;
       }
       if (!jacobian.allFinite()) {
-        error = "the Jacobian is not finite at " + detail::describe(t, z);
+        error = "the Jacobian is not finite at " + detail::describe(t, z) +
+                non_finite_detail(system, z, ModelDerivatives::kJacobian);
         return false;
       }
       f.resize(y.size());

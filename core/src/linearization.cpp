@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "escape/core/format.hpp"
+#include "escape/core/model_evaluation.hpp"
 
 namespace escape {
 
@@ -21,7 +22,9 @@ void fill(const System& system, const Vector& z, const Matrix& J, Result& lin) {
   lin.D = system.force_jacobian(z);
   lin.A = lin.M + lin.D;
   if (!lin.A.allFinite()) {
-    throw std::invalid_argument("linearize: the Jacobian is not finite at this state");
+    throw std::invalid_argument("linearize: " + model_label(system) +
+                                ": the Jacobian is not finite at z = " + format_state(z) + ": " +
+                                non_finite_evaluation(system, z, ModelDerivatives::kJacobian));
   }
   const Matrix jm = J * lin.M;
   lin.hamiltonian_defect = (jm - jm.transpose()).cwiseAbs().maxCoeff();

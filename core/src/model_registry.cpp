@@ -1,6 +1,7 @@
 #include "escape/core/model_registry.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -19,6 +20,18 @@ std::string list_names(const Items& items, Name name_of) {
   return out;
 }
 
+// Why `name` cannot name a coordinate, parameter or equilibrium: the command line reads them
+// out of `--set NAME=VALUE`, `--section NAME=VALUE` and `--at A=1,B=2`. Empty when it can.
+std::string name_problem(const std::string& name) {
+  if (name.empty()) return "is empty";
+  for (const char c : name) {
+    if (c == '=' || c == ',' || std::isspace(static_cast<unsigned char>(c)) != 0) {
+      return "contains '" + std::string(1, c) + "' (names are read out of NAME=VALUE lists)";
+    }
+  }
+  return {};
+}
+
 void check_entry(const ModelEntry& entry) {
   if (entry.name.empty()) throw std::invalid_argument("a model needs a name");
   const std::size_t n = entry.coordinate_names.size();
@@ -28,6 +41,20 @@ void check_entry(const ModelEntry& entry) {
                                 " degrees of freedom but " + format_number(n) +
                                 " coordinate names; expected q1..qN, p1..pN");
   }
+  detail::check_names(entry.name, "coordinate", "coordinates", entry.coordinate_names);
+  // A section is given as NAME=VALUE or dNAME=VALUE (relative to the equilibrium).
+  for (const std::string& a : entry.coordinate_names) {
+    for (const std::string& b : entry.coordinate_names) {
+      if (a == "d" + b) {
+        throw std::invalid_argument("model '" + entry.name + "': coordinate name '" + a +
+                                    "' reads as the displacement of coordinate '" + b +
+                                    "' (--section " + a + "=VALUE); rename one of them");
+      }
+    }
+  }
+  std::vector<std::string> parameter_names;
+  for (const ParameterSpec& spec : entry.parameters) parameter_names.push_back(spec.name);
+  detail::check_names(entry.name, "parameter", "parameters", parameter_names);
   if (!entry.equilibria || !entry.make_system || !entry.make_system_n) {
     throw std::invalid_argument("model '" + entry.name + "' does not say how to build its system");
   }
@@ -80,6 +107,22 @@ Registry& registry() {
 
 }  // namespace
 
+void detail::check_names(const std::string& model, const std::string& kind,
+                         const std::string& kinds, const std::vector<std::string>& names) {
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (const std::string problem = name_problem(names[i]); !problem.empty()) {
+      throw std::invalid_argument("model '" + model + "': " + kind + " name '" + names[i] + "' " +
+                                  problem);
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (names[j] == names[i]) {
+        throw std::invalid_argument("model '" + model + "' has two " + kinds + " named '" +
+                                    names[i] + "' (" + kind + " names must be unique)");
+      }
+    }
+  }
+}
+
 const std::deque<ModelEntry>& model_registry() {
   return registry().entries;
 }
@@ -110,8 +153,12 @@ const ModelEntry& find_model(std::string_view name) {
 NamedEquilibrium find_equilibrium(const ModelEntry& model, const ParameterValues& values,
                                   std::string_view name) {
   const auto equilibria = model.equilibria(values);
-  const auto it = std::find_if(equilibria.begin(), equilibria.end(),
-                               [&](const NamedEquilibrium& e) { return e.name == name; });
+  const auto named = [&](const NamedEquilibrium& e) { return e.name == name; };
+  const auto it = std::find_if(equilibria.begin(), equilibria.end(), named);
+  if (std::count_if(equilibria.begin(), equilibria.end(), named) > 1) {
+    throw std::invalid_argument("model '" + model.name + "' has two equilibria named '" +
+                                std::string(name) + "' (equilibrium names must be unique)");
+  }
   if (it == equilibria.end()) {
     throw std::invalid_argument(
         "unknown equilibrium '" + std::string(name) + "' for model '" + model.name +

@@ -590,9 +590,11 @@ TracePoint trace_point(const Eigen::Vector2d& y, const Shot& shot, const Eigen::
 
 // The first point on the curve: for a fixed azimuth b, r1 grows with the scale s, so a
 // safeguarded scalar Newton iteration in s from s = 1 finds it; azimuths are tried in turn.
+// *last_failure: why the last failed shot failed.
 std::optional<std::pair<Eigen::Vector2d, Shot>> find_start(const Shooter& shooter, double h,
                                                            const ManifoldBoundaryOptions& options,
-                                                           ManifoldBoundarySummary& summary) {
+                                                           ManifoldBoundarySummary& summary,
+                                                           std::string* last_failure) {
   constexpr int kAzimuths = 8;
   const double linear = shooter.linear_guess(0.0)[0];
   summary.linear_azimuth = linear;
@@ -606,7 +608,10 @@ std::optional<std::pair<Eigen::Vector2d, Shot>> find_start(const Shooter& shoote
     for (int iteration = 0; iteration < 2 * options.max_newton_iterations; ++iteration) {
       const Shot shot = shooter.shoot(y, 0.0, &summary.integrations);
       ++summary.start_iterations;
-      if (!shot.ok) break;
+      if (!shot.ok) {
+        *last_failure = shot.failure;
+        break;
+      }
       if (energy_converged(shot, h, options.tolerance)) {
         summary.start_azimuth = y[0];
         summary.start_scale = y[1];
@@ -1031,13 +1036,15 @@ TransitBoundary stable_manifold_boundary(const TransitProblem& problem,
   if (remaining > 0) {
     const Shooter shooter(problem, options, parameterization ? &*parameterization : nullptr);
     summary.start_on_parameterization = shooter.on_parameterization();
-    start_point = find_start(shooter, h, options, summary);
+    std::string last_failure;  // of the start's shots: the model's own message, for instance
+    start_point = find_start(shooter, h, options, summary, &last_failure);
     summary.forward_time = shooter.forward_time();
     summary.start_flight_time = start_point ? start_point->second.flight_time : 0.0;
     if (!start_point) {
       summary.trace_stop = ManifoldTraceStop::kNoStart;
       summary.trace_message = "no start point: the scalar Newton iteration in s failed at " +
-                              format_number(summary.start_attempts) + " azimuths";
+                              format_number(summary.start_attempts) + " azimuths" +
+                              (last_failure.empty() ? "" : " (last: " + last_failure + ")");
     }
     if (start_point) trace = trace_curve(shooter, h, *start_point, options, summary);
     traced = summary.trace_stop == ManifoldTraceStop::kClosed;

@@ -167,6 +167,17 @@ class TaylorTape {
           }
           break;
         }
+        case TapeOp::kAntiderivative: {
+          if (n == 0) {
+            c[0] = node.function(a[0]);
+            break;
+          }
+          // As kLog with the denominator b: b_0 c_n = a_n - (1/n) sum_{j=1..n-1} j c_j b_{n-j}.
+          for (int j = 1; j < n; ++j) weighted(k, j, static_cast<double>(j) / n, node.b, n - j, c);
+          const double b0 = part(node.b, 0)[0];
+          for (int i = 0; i < len; ++i) c[i] = (a[i] - c[i]) / b0;
+          break;
+        }
         case TapeOp::kPow: {
           const double p = node.constant;
           if (n == 0) {
@@ -261,6 +272,9 @@ class TaylorTape {
               break;
             case TapeOp::kPow:
               w = node.constant * c0 / a0;
+              break;
+            case TapeOp::kAntiderivative:
+              w = 1.0 / value(node.b);
               break;
             default:
               break;

@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "run_escape.hpp"
@@ -14,6 +16,7 @@
 namespace escape::cli {
 namespace {
 
+using testing::lines;
 using testing::parse_output;
 using testing::run_escape;
 using testing::run_json;
@@ -131,6 +134,144 @@ TEST(cliPlugin, RefusedPluginsNameTheFileAndTheReason) {
   const auto twice = run_escape({"--plugin", ESCAPE_QUARTIC_PLUGIN, "--plugin",
                                  ESCAPE_QUARTIC_PLUGIN, "models", "--model", "quartic_saddle"});
   EXPECT_EQ(twice.exit_code, 0) << twice.err;
+}
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+// A truncated library, an entry point without a models function, one that is data and a
+// model whose coordinates repeat: refused with the file and the reason, no signal.
+TEST(cliPlugin, BrokenPluginsAreRefusedWithoutCrashing) {
+  const std::string cut = ::testing::TempDir() + "/cli_truncated_plugin.so";
+  {
+    std::ifstream in(ESCAPE_QUARTIC_PLUGIN, std::ios::binary);
+    std::string head(3000, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    std::ofstream(cut, std::ios::binary | std::ios::trunc) << head;
+  }
+  const auto truncated = run_escape({"--plugin", cut, "models"});
+  EXPECT_EQ(truncated.exit_code, 1);
+  EXPECT_TRUE(contains(truncated.err, "plugin '" + cut +
+                                          "': not a shared library that can be loaded: it is "
+                                          "truncated"))
+      << truncated.err;
+
+  const auto null_models = run_escape({"--plugin", ESCAPE_NULL_MODELS_PLUGIN, "models"});
+  EXPECT_EQ(null_models.exit_code, 1);
+  EXPECT_TRUE(contains(null_models.err, "its entry point gave no models function (null)"))
+      << null_models.err;
+
+  const auto data = run_escape({"--plugin", ESCAPE_DATA_ENTRY_PLUGIN, "models"});
+  EXPECT_EQ(data.exit_code, 1);
+  EXPECT_TRUE(contains(data.err, "its escape_model_plugin_v1 is not a function but data"))
+      << data.err;
+
+  const auto twice = run_escape({"--plugin", ESCAPE_DUPLICATE_COORDINATES_PLUGIN, "models"});
+  EXPECT_EQ(twice.exit_code, 1);
+  EXPECT_TRUE(contains(twice.err, "model 'twice_x' has two coordinates named 'x'")) << twice.err;
+}
+
+std::vector<std::string> misbehaving(std::vector<std::string> args) {
+  args.insert(args.begin(), {"--plugin", ESCAPE_MISBEHAVING_PLUGIN});
+  return args;
+}
+
+// The models of tests/plugins/misbehaving_models.hpp: the message names the model, what is
+// not finite and where, keeps the model's own exception text, and nothing of Ceres (glog)
+// reaches standard error.
+TEST(cliPlugin, ModelsThatCannotBeEvaluatedSaySo) {
+  const auto nan = run_escape(misbehaving({"linearize", "--model", "nan_at_saddle"}));
+  EXPECT_EQ(nan.exit_code, 1);
+  EXPECT_TRUE(contains(nan.err,
+                       "model 'nan_at_saddle' cannot be evaluated at the guess z = "
+                       "(0, 0, 0, 0): H = nan"))
+      << nan.err;
+  const auto cone = run_escape(misbehaving({"linearize", "--model", "cone"}));
+  EXPECT_EQ(cone.exit_code, 1);
+  EXPECT_TRUE(contains(cone.err, "model 'cone' cannot be evaluated at the guess")) << cone.err;
+  EXPECT_TRUE(contains(cone.err, "H is not differentiable there")) << cone.err;
+  const auto thrown =
+      run_escape(misbehaving({"linearize", "--model", "throwing", "--set", "radius=0"}));
+  EXPECT_EQ(thrown.exit_code, 1);
+  EXPECT_TRUE(contains(thrown.err, "throwing: H is undefined this far from the saddle"))
+      << thrown.err;
+  for (const auto* r : {&nan, &cone, &thrown}) {
+    EXPECT_FALSE(contains(r->err, "WARNING")) << r->err;
+    EXPECT_FALSE(contains(r->err, "trust_region_minimizer")) << r->err;
+    EXPECT_EQ(lines(r->err).size(), 1u) << r->err;
+  }
+}
+
+// The boundaries where the orbits reach the defect: the bisection's transit orbits leave the
+// disc of radius 0.05 at h = 0.001, the manifold method's backward flights that of radius
+// 0.02. The failure says what the model did, not only that a method found nothing ("no start
+// point").
+TEST(cliPlugin, BoundariesThatReachTheDefectSayWhatTheModelDid) {
+  for (const auto& [method, radius] : std::vector<std::pair<std::string, std::string>>{
+           {"manifold", "radius=0.02"}, {"bisection", "radius=0.05"}}) {
+    SCOPED_TRACE(method);
+    const std::vector<std::string> problem = {"--method",  method,     "--energy", "0.001",
+                                              "--section", "dx=-0.03", "--rays",   "8",
+                                              "--set",     "c=0.1",    "--set",    radius};
+    std::vector<std::string> nan = {"boundary", "--model", "nan_away"};
+    nan.insert(nan.end(), problem.begin(), problem.end());
+    const auto n = run_escape(misbehaving(nan));
+    EXPECT_EQ(n.exit_code, 1);
+    EXPECT_TRUE(contains(n.err, "the vector field is not finite at t = ")) << n.err;
+    EXPECT_TRUE(contains(n.err, ": model 'nan_away': H = nan")) << n.err;
+
+    std::vector<std::string> throwing = {"boundary", "--model", "throwing"};
+    throwing.insert(throwing.end(), problem.begin(), problem.end());
+    const auto t = run_escape(misbehaving(throwing));
+    EXPECT_EQ(t.exit_code, 1);
+    EXPECT_TRUE(contains(t.err, "throwing: H is undefined this far from the saddle")) << t.err;
+    for (const auto* r : {&n, &t}) EXPECT_FALSE(contains(r->err, "WARNING")) << r->err;
+  }
+}
+
+// Every elementary function through the commands: the saddle of elementary_saddle.cpp has
+// Hess V = [[-alpha, epsilon], [epsilon, omega^2]], so lambda^2 and -omega_p^2 are the
+// eigenvalues of -Hess V; the nonlinear boundaries (the manifold method on the recorded
+// tape) agree with each other near the linear one.
+TEST(cliPlugin, AModelOfEveryElementaryFunctionRunsThroughTheCommands) {
+  const std::vector<std::string> plugin = {"--plugin", ESCAPE_ELEMENTARY_PLUGIN};
+  std::vector<std::string> args = plugin;
+  for (const char* a : {"linearize", "--model", "elementary_saddle", "--set", "epsilon=0.2"}) {
+    args.push_back(a);
+  }
+  const Json j = run_json(args);
+  const double alpha = 1.0, w2 = 1.5 * 1.5, e = 0.2;
+  const double root = std::sqrt((alpha + w2) * (alpha + w2) + 4.0 * e * e);
+  EXPECT_NEAR(j["lambda"].get<double>(), std::sqrt((alpha - w2 + root) / 2.0), 1e-12);
+  EXPECT_NEAR(j["omega_p"].get<double>(), std::sqrt((w2 - alpha + root) / 2.0), 1e-12);
+
+  // The manifold method also solves every ray on the Taylor parameterization of W^s, which
+  // runs the recorded tape (kAntiderivative nodes, integer powers as products) in Taylor
+  // arithmetic.
+  std::vector<double> areas;
+  for (const std::vector<std::string>& method :
+       {std::vector<std::string>{"--method", "bisection"},
+        std::vector<std::string>{"--method", "manifold"},
+        std::vector<std::string>{"--method", "manifold", "--start-surface", "parameterization"}}) {
+    SCOPED_TRACE(method.back());
+    std::vector<std::string> boundary = plugin;
+    for (const char* a : {"boundary", "--model", "elementary_saddle", "--set", "c=0.2", "--energy",
+                          "0.01", "--section", "dx=-0.1", "--rays", "16", "--tol", "1e-9"}) {
+      boundary.push_back(a);
+    }
+    boundary.insert(boundary.end(), method.begin(), method.end());
+    const Json b = run_json(boundary);
+    EXPECT_EQ(b["summary"]["rays_ok"], 16);
+    EXPECT_LT(b["comparison"]["relative_hausdorff"].get<double>(), 5e-3);
+    EXPECT_GT(b["comparison"]["relative_hausdorff"].get<double>(), 1e-5);
+    if (method.size() > 2) {
+      EXPECT_EQ(b["summary"]["parameterization"]["points_on_it"], 16);
+    }
+    areas.push_back(b["comparison"]["relative_area_boundary"].get<double>());
+  }
+  EXPECT_NEAR(areas[1], areas[0], 1e-7);
+  EXPECT_NEAR(areas[2], areas[0], 1e-7);
 }
 
 }  // namespace

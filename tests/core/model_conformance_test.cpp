@@ -1,4 +1,5 @@
-// Every model of the catalogue (the built-in ones and the example plugin) against what any
+// Every model of the catalogue (the built-in ones, the example plugin and the plugin of every
+// elementary function, tests/plugins/elementary_saddle.cpp) against what any
 // model must satisfy: defaults in range, its equilibria solve, its automatic derivatives
 // agree with finite differences, and the energy balance dH/dt = dH/dp . Q holds (so H is
 // conserved exactly where Q vanishes).
@@ -39,7 +40,8 @@ VectorXd near(const VectorXd& z) {
 // Every model, of any number of degrees of freedom, through the N-DOF layer.
 TEST(ModelConformance, EveryModelOfTheCatalogue) {
   load_model_plugin(ESCAPE_QUARTIC_PLUGIN);
-  ASSERT_GE(model_registry().size(), 7u);
+  load_model_plugin(ESCAPE_ELEMENTARY_PLUGIN);
+  ASSERT_GE(model_registry().size(), 8u);
   for (const ModelEntry& entry : model_registry()) {
     SCOPED_TRACE(entry.name);
     const ParameterValues defaults = entry.resolve();
@@ -91,6 +93,7 @@ TEST(ModelConformance, EveryModelOfTheCatalogue) {
 // same templates with the same dual numbers, so they agree bit for bit.
 TEST(ModelConformance, TwoDofModelsAgreeBitForBitThroughBothLayers) {
   load_model_plugin(ESCAPE_QUARTIC_PLUGIN);
+  load_model_plugin(ESCAPE_ELEMENTARY_PLUGIN);
   int checked = 0;
   for (const ModelEntry& entry : model_registry()) {
     if (entry.degrees_of_freedom != 2) {

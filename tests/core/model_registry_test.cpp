@@ -87,6 +87,77 @@ TEST(ModelRegistry, UserCodeRegistersAModelOnceAndOnlyOnce) {
   EXPECT_THROW(register_model(malformed), std::invalid_argument);
 }
 
+// Each of the names the command line reads (--section x=.., --at x=..,y=.., --set k=..,
+// --equilibrium ..) must name one thing.
+void expect_refused(const ModelEntry& entry, const std::string& part) {
+  try {
+    register_model(entry);
+    FAIL() << "accepted: " << part;
+  } catch (const DuplicateModelError& e) {
+    FAIL() << e.what();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+  }
+}
+
+TEST(ModelRegistry, NamesThatWouldBeAmbiguousAreRefused) {
+  const std::size_t models = model_registry().size();
+  ModelEntry base = make_model_entry<TestWell>();
+  base.name = "test_well_names";
+  ModelEntry e = base;
+  e.coordinate_names = {"x", "x", "px", "px"};
+  expect_refused(e, "model 'test_well_names' has two coordinates named 'x'");
+  e.coordinate_names = {"x", "dx", "px", "py"};
+  expect_refused(e, "coordinate name 'dx' reads as the displacement of coordinate 'x'");
+  e.coordinate_names = {"x", "y=1", "px", "py"};
+  expect_refused(e, "coordinate name 'y=1' contains '='");
+  e.coordinate_names = {"x", "", "px", "py"};
+  expect_refused(e, "coordinate name '' is empty");
+  e = base;
+  e.parameters.push_back(e.parameters.front());
+  expect_refused(e, "model 'test_well_names' has two parameters named 'k'");
+  e = base;
+  e.parameters.front().name = "k,l";
+  expect_refused(e, "parameter name 'k,l' contains ','");
+  EXPECT_EQ(model_registry().size(), models);
+}
+
+// Two equilibria of one name: refused when the entry is made, and when looked up in an entry
+// made by hand.
+struct TwoOrigins : TestWell {
+  static ModelDescription<TwoOrigins> describe() {
+    ModelDescription<TwoOrigins> d("two_origins", "a saddle listed twice");
+    d.coordinates = {"u", "v", "pu", "pv"};
+    d.parameters.real("k", &Parameters::k, "1", "curvature").greater_than(0.0);
+    d.equilibrium("origin", "the saddle", State::Zero());
+    d.equilibrium("origin", "the saddle again", State::Zero());
+    return d;
+  }
+};
+
+TEST(ModelRegistry, EquilibriumNamesAreUnique) {
+  try {
+    make_model_entry<TwoOrigins>();
+    FAIL() << "two equilibria named 'origin' were accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("model 'two_origins' has two equilibria named 'origin'"),
+              std::string::npos)
+        << e.what();
+  }
+  ModelEntry entry = make_model_entry<TestWell>();
+  entry.equilibria = [](const ParameterValues&) {
+    return std::vector<NamedEquilibrium>{{"origin", "one", State::Zero(), true, {}},
+                                         {"origin", "two", State::Zero(), true, {}}};
+  };
+  try {
+    find_equilibrium(entry, entry.resolve(), "origin");
+    FAIL() << "an ambiguous equilibrium name was looked up";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("has two equilibria named 'origin'"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(ModelRegistry, KnownEquilibriaThatDoNotExistSayWhy) {
   const ModelEntry& arch = find_model("arch");
   const auto low = arch.resolve({{"N_T", "100"}});

@@ -93,6 +93,17 @@ class Errors(unittest.TestCase):
             escape.transition("cr3bp", energy=1e-4, section="pz=0")
         self.assertIn("valid coordinates: x, y, z (or dx, dy, dz)", str(raised.exception))
 
+    def test_a_truncated_plugin_is_refused_not_loaded(self):
+        # dlopen of a truncated library is a SIGBUS that would end the interpreter.
+        library = pathlib.Path(escape._escape.__file__).read_bytes()
+        with tempfile.TemporaryDirectory() as directory:
+            cut = pathlib.Path(directory) / "cut.so"
+            cut.write_bytes(library[:3000])
+            with self.assertRaises(RuntimeError) as raised:
+                escape.load_plugin(str(cut))
+        self.assertIn("not a shared library that can be loaded: it is truncated",
+                      str(raised.exception))
+
     def test_the_tools_errors_and_usage_errors(self):
         with self.assertRaises(escape.UsageError):
             escape.command("transition", model="ball", no_such_option=1)

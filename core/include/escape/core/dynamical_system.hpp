@@ -34,6 +34,8 @@ class DynamicalSystem {
   // Q vanishes identically for this system's parameters (derived from the model's Q, see
   // ModelSystem), so the flow conserves H.
   virtual bool is_conservative() const = 0;
+  // The name of the model the system runs, for messages; empty when it runs none.
+  virtual std::string model_name() const { return {}; }
 
   // f(z) = J grad H(z) + (0, Q(z)).
   State vector_field(const State& z) const;
@@ -121,6 +123,7 @@ class ModelSystem final : public DynamicalSystem {
     return jac;
   }
   bool is_conservative() const override { return conservative_; }
+  std::string model_name() const override { return detail::model_name_of<M>(); }
 
   FieldAndJacobian vector_field_with_jacobian(const State& z) const override {
     const autodiff::Jet h = hamiltonian_of_state()(autodiff::seed_jet(z));

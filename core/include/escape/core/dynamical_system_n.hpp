@@ -45,6 +45,8 @@ class DynamicalSystemN {
   virtual Eigen::MatrixXd force_jacobian(const Eigen::VectorXd& z) const = 0;
   // Q vanishes identically for this system's parameters (force_vanishes).
   virtual bool is_conservative() const = 0;
+  // The name of the model the system runs, for messages; empty when it runs none.
+  virtual std::string model_name() const { return {}; }
 
   // f(z) = J grad H(z) + (0, Q(z)).
   virtual Eigen::VectorXd vector_field(const Eigen::VectorXd& z) const;
@@ -105,6 +107,7 @@ class ModelSystemN final : public DynamicalSystemN {
     return jac;
   }
   bool is_conservative() const override { return conservative_; }
+  std::string model_name() const override { return detail::model_name_of<M>(); }
 
   // The base class's formula on fixed-size vectors: one heap allocation (the result) instead
   // of one per term.

@@ -30,8 +30,9 @@ struct EquilibriumSummary {
   double initial_residual = 0.0;  // max |f| at the guess
   double final_residual = 0.0;    // max |f| at the result
   double residual_tolerance = 0.0;
-  std::string termination;  // Ceres termination type, e.g. "CONVERGENCE"
-  std::string message;      // Ceres' own message
+  std::string termination;     // Ceres termination type, e.g. "CONVERGENCE"
+  std::string message;         // Ceres' own message
+  int failed_evaluations = 0;  // states Ceres tried where the model was not finite
 
   std::string BriefReport() const;
 };
@@ -42,7 +43,10 @@ struct Equilibrium {
 };
 
 // Throws std::invalid_argument for invalid options or a non-finite guess, and
-// EquilibriumError (with the summary in the message) if the residual tolerance is not met.
+// EquilibriumError if the model is not finite at the guess (saying what of it is not,
+// model_evaluation.hpp) or the residual tolerance is not met (with the summary and, where
+// the solver stepped onto states where the model is not finite, the first of them). An
+// exception the model throws propagates unchanged.
 Equilibrium solve_equilibrium(const DynamicalSystem& system, const State& guess,
                               const EquilibriumOptions& options = {});
 

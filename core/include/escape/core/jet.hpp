@@ -15,7 +15,9 @@
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
+#include <concepts>
 
+#include "escape/core/elementary_functions.hpp"
 #include "escape/core/types.hpp"
 
 namespace escape::autodiff {
@@ -160,6 +162,24 @@ class JetOf {
     return r;
   }
 
+  // phi(a, b) from its value, first partials (d/da, d/db) and second partials.
+  struct SecondPartials {
+    double aa, ab, bb;
+  };
+  static Jet chain(const Jet& a, const Jet& b, double value, double first_a, double first_b,
+                   const SecondPartials& second) {
+    Jet r(value);
+    for (int i = 0; i < kVariables; ++i) r.g(i) = a.g(i) * first_a + b.g(i) * first_b;
+    int k = 0;
+    for (int i = 0; i < kVariables; ++i) {
+      for (int j = i; j < kVariables; ++j, ++k) {
+        r.h(k) = first_a * a.h(k) + first_b * b.h(k) + second.aa * (a.g(i) * a.g(j)) +
+                 second.bb * (b.g(i) * b.g(j)) + second.ab * (a.g(i) * b.g(j) + b.g(i) * a.g(j));
+      }
+    }
+    return r;
+  }
+
  private:
   double& g(int i) { return gradient_[static_cast<std::size_t>(i)]; }
   double g(int i) const { return gradient_[static_cast<std::size_t>(i)]; }
@@ -173,12 +193,19 @@ class JetOf {
 
 using Jet = JetOf<kStateDimension>;
 
-// The elementary functions, with Eigen's first derivatives (autodiff::Dual) for each.
+// The elementary functions (elementary_functions.hpp), with the first derivatives of the
+// dual numbers for each.
 template <int D>
 JetOf<D> sqrt(const JetOf<D>& a) {
   const double s = std::sqrt(a.value());
   const double first = 0.5 / s;
   return JetOf<D>::chain(a, s, first, -0.5 * first / a.value());
+}
+template <int D>
+JetOf<D> cbrt(const JetOf<D>& a) {
+  const double c = std::cbrt(a.value());
+  const double first = derivative::cbrt_from_value(c);
+  return JetOf<D>::chain(a, c, first, -6.0 * c * (first * first * first));
 }
 template <int D>
 JetOf<D> exp(const JetOf<D>& a) {
@@ -189,6 +216,20 @@ template <int D>
 JetOf<D> log(const JetOf<D>& a) {
   const double first = 1.0 / a.value();
   return JetOf<D>::chain(a, std::log(a.value()), first, -first * first);
+}
+template <int D, std::integral Integer>
+JetOf<D> pow(const JetOf<D>& a, Integer integer) {
+  const int n = static_cast<int>(integer);
+  if (n == 0) return JetOf<D>(1.0);
+  if (n == 1) return a;
+  const double second = static_cast<double>(n) * (n - 1) * std::pow(a.value(), n - 2);
+  return JetOf<D>::chain(a, std::pow(a.value(), n), derivative::pow(a.value(), n), second);
+}
+template <int D>
+JetOf<D> pow(const JetOf<D>& a, double y) {
+  if (const auto n = derivative::integer_exponent(y)) return pow(a, *n);
+  return JetOf<D>::chain(a, std::pow(a.value(), y), derivative::pow(a.value(), y),
+                         y * (y - 1.0) * std::pow(a.value(), y - 2.0));
 }
 template <int D>
 JetOf<D> sin(const JetOf<D>& a) {
@@ -201,13 +242,79 @@ JetOf<D> cos(const JetOf<D>& a) {
   return JetOf<D>::chain(a, c, -std::sin(a.value()), -c);
 }
 template <int D>
-JetOf<D> pow(const JetOf<D>& a, double y) {
-  return JetOf<D>::chain(a, std::pow(a.value(), y), y * std::pow(a.value(), y - 1),
-                         y * (y - 1) * std::pow(a.value(), y - 2));
+JetOf<D> tan(const JetOf<D>& a) {
+  const double t = std::tan(a.value());
+  const double first = derivative::tan(a.value());
+  return JetOf<D>::chain(a, t, first, 2.0 * t * first);
+}
+template <int D>
+JetOf<D> asin(const JetOf<D>& a) {
+  const double first = derivative::asin(a.value());
+  return JetOf<D>::chain(a, std::asin(a.value()), first, a.value() * (first * first * first));
+}
+template <int D>
+JetOf<D> acos(const JetOf<D>& a) {
+  const double first = derivative::acos(a.value());
+  return JetOf<D>::chain(a, std::acos(a.value()), first, a.value() * (first * first * first));
+}
+template <int D>
+JetOf<D> atan(const JetOf<D>& a) {
+  const double first = derivative::atan(a.value());
+  return JetOf<D>::chain(a, std::atan(a.value()), first, -2.0 * a.value() * (first * first));
+}
+template <int D>
+JetOf<D> sinh(const JetOf<D>& a) {
+  const double s = std::sinh(a.value());
+  return JetOf<D>::chain(a, s, derivative::sinh(a.value()), s);
+}
+template <int D>
+JetOf<D> cosh(const JetOf<D>& a) {
+  const double c = std::cosh(a.value());
+  return JetOf<D>::chain(a, c, derivative::cosh(a.value()), c);
+}
+template <int D>
+JetOf<D> tanh(const JetOf<D>& a) {
+  const double t = std::tanh(a.value());
+  const double first = derivative::tanh(a.value());
+  return JetOf<D>::chain(a, t, first, -2.0 * t * first);
 }
 template <int D>
 JetOf<D> abs(const JetOf<D>& a) {
-  return a.value() < 0 ? -a : a;
+  return JetOf<D>::chain(a, std::abs(a.value()), derivative::abs(a.value()), 0.0);
+}
+template <int D>
+JetOf<D> atan2(const JetOf<D>& y, const JetOf<D>& x) {
+  const double yv = y.value(), xv = x.value();
+  const auto first = derivative::atan2(yv, xv);
+  const double r2 = yv * yv + xv * xv;
+  const double r4 = r2 * r2;
+  return JetOf<D>::chain(y, x, std::atan2(yv, xv), first.first, first.second,
+                         {-2.0 * xv * yv / r4, (yv * yv - xv * xv) / r4, 2.0 * xv * yv / r4});
+}
+template <int D>
+JetOf<D> atan2(const JetOf<D>& y, double x) {
+  return atan2(y, JetOf<D>(x));
+}
+template <int D>
+JetOf<D> atan2(double y, const JetOf<D>& x) {
+  return atan2(JetOf<D>(y), x);
+}
+template <int D>
+JetOf<D> hypot(const JetOf<D>& x, const JetOf<D>& y) {
+  const double xv = x.value(), yv = y.value();
+  const double h = std::hypot(xv, yv);
+  const auto first = derivative::hypot_from_value(xv, yv, h);
+  const double h3 = h * h * h;
+  return JetOf<D>::chain(x, y, h, first.first, first.second,
+                         {yv * yv / h3, -xv * yv / h3, xv * xv / h3});
+}
+template <int D>
+JetOf<D> hypot(const JetOf<D>& x, double y) {
+  return hypot(x, JetOf<D>(y));
+}
+template <int D>
+JetOf<D> hypot(double x, const JetOf<D>& y) {
+  return hypot(JetOf<D>(x), y);
 }
 
 }  // namespace escape::autodiff

@@ -12,11 +12,12 @@
 // The equations of motion are then qdot = dH/dp, pdot = -dH/dq + Q. Every derivative the
 // library needs (vector field, Jacobians, Hessian of H) is obtained by automatic
 // differentiation of these templates: nothing about a model is differentiated by hand.
-// H is evaluated with double, autodiff::Dual, Dual2 and Jet; Q with double, Dual and
-// autodiff::Structural (structural.hpp), which proves whether Q vanishes identically for
-// the model's parameters: whether the model is conservative is derived, never declared.
-// Call the elementary functions unqualified after `using std::sqrt;` (Jet has sqrt, exp,
-// log, sin, cos, pow(x, double) and abs).
+// H is evaluated with double, autodiff::Dual, Dual2, Jet and the tape's TapeDual
+// (vector_field_tape.hpp); Q with double, Dual, TapeVar and autodiff::Structural
+// (structural.hpp), which proves whether Q vanishes identically for the model's parameters:
+// whether the model is conservative is derived, never declared.
+// Call the elementary functions unqualified after `using std::sqrt;` (etc.): every scalar has
+// those of elementary_functions.hpp.
 //
 // A DescribedModel adds what the catalogue, the command-line tool and the studies need, in
 // the same class (model_description.hpp): a plain `Parameters` struct whose members carry
@@ -25,6 +26,7 @@
 // describe()` with the name, coordinates, parameter table and named equilibria.
 
 #include <concepts>
+#include <string>
 
 #include "escape/core/autodiff.hpp"
 #include "escape/core/structural.hpp"
@@ -46,6 +48,23 @@ inline constexpr int kModelDof = model_degrees_of_freedom<M>();
 // The positions (or momenta) of model M in the scalar T.
 template <class M, class T>
 using ModelCoordinatesT = CoordinatesT<T, kModelDof<M>>;
+
+namespace detail {
+// The name M's description gives it (model_description.hpp), for messages; empty for a model
+// without one.
+template <class M>
+std::string model_name_of() {
+  if constexpr (requires { M::describe().name; }) {
+    try {
+      return M::describe().name;
+    } catch (...) {
+      return {};
+    }
+  } else {
+    return {};
+  }
+}
+}  // namespace detail
 
 // A 2-DOF model, as the fast fixed-size kernels (flows, boundaries, continuation) take it.
 template <class M>

@@ -70,8 +70,9 @@ class DuplicateModelError : public std::invalid_argument {
 };
 
 // Adds an entry; throws DuplicateModelError if its name is taken (naming who has it) and
-// std::invalid_argument if the entry is malformed (no name, coordinates that are not 2N
-// names).
+// std::invalid_argument if the entry is malformed: no name, coordinates that are not 2N
+// names, a coordinate or parameter name that is empty, given twice or holds '=', ',' or
+// white space, or a coordinate named like the displacement ("dx") of another ("x").
 void register_model(ModelEntry entry);
 // The same for several entries, all or none.
 void register_models(std::vector<ModelEntry> entries);
@@ -80,14 +81,26 @@ void register_models(std::vector<ModelEntry> entries);
 const ModelEntry& find_model(std::string_view name);
 
 // Throws std::invalid_argument listing the model's equilibrium names when `name` is not
-// one of them, and saying why when it is one that does not exist for these values.
+// one of them, saying why when it is one that does not exist for these values, and saying
+// so when two equilibria have that name.
 NamedEquilibrium find_equilibrium(const ModelEntry& model, const ParameterValues& values,
                                   std::string_view name);
 
-// The catalogue entry of a DescribedModel (model_description.hpp).
+namespace detail {
+// Throws std::invalid_argument naming the model and the name if one of `names` (of a `kind`,
+// plural `kinds`) is empty, holds '=', ',' or white space, or is given twice.
+void check_names(const std::string& model, const std::string& kind, const std::string& kinds,
+                 const std::vector<std::string>& names);
+}  // namespace detail
+
+// The catalogue entry of a DescribedModel (model_description.hpp); throws
+// std::invalid_argument if two of its equilibria have one name.
 template <DescribedModel M>
 ModelEntry make_model_entry() {
   const ModelDescription<M>& d = description_of<M>();
+  std::vector<std::string> equilibrium_names;
+  for (const auto& e : d.equilibria) equilibrium_names.push_back(e.name);
+  detail::check_names(d.name, "equilibrium", "equilibria", equilibrium_names);
   ModelEntry entry;
   entry.name = d.name;
   entry.summary = d.summary;

@@ -4,10 +4,12 @@
 // unknowns tells whether Q is identically zero for the model's parameters (e.g. -c p with
 // c = 0), whatever the state: then the model is conservative. Nothing is sampled, so the
 // answer cannot be wrong by luck; where it cannot be decided (a branch on the state, a
-// function of an unknown that may vanish), the force counts as present.
+// function of an unknown that may vanish), the force counts as present. It has every function
+// of elementary_functions.hpp.
 
 #include <Eigen/Core>
 #include <cmath>
+#include <concepts>
 #include <stdexcept>
 
 namespace escape::autodiff {
@@ -124,6 +126,32 @@ inline Structural pow(const Structural& a, double y) {
 }
 inline Structural atan2(const Structural& y, const Structural& x) {
   if (y.is_constant() && x.is_constant()) return std::atan2(y.value(), x.value());
+  return Structural::unknown();
+}
+inline Structural cbrt(const Structural& a) {
+  return Structural::apply(a, [](double x) { return std::cbrt(x); });
+}
+inline Structural asin(const Structural& a) {
+  return Structural::apply(a, [](double x) { return std::asin(x); });
+}
+inline Structural acos(const Structural& a) {
+  return Structural::apply(a, [](double x) { return std::acos(x); });
+}
+inline Structural atan(const Structural& a) {
+  return Structural::apply(a, [](double x) { return std::atan(x); });
+}
+inline Structural sinh(const Structural& a) {
+  return Structural::apply(a, [](double x) { return std::sinh(x); });
+}
+inline Structural cosh(const Structural& a) {
+  return Structural::apply(a, [](double x) { return std::cosh(x); });
+}
+template <std::integral Integer>
+Structural pow(const Structural& a, Integer n) {
+  return Structural::apply(a, [n](double x) { return std::pow(x, n); });
+}
+inline Structural hypot(const Structural& x, const Structural& y) {
+  if (x.is_constant() && y.is_constant()) return std::hypot(x.value(), y.value());
   return Structural::unknown();
 }
 

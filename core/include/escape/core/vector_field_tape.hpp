@@ -11,14 +11,18 @@
 // constants are folded, multiplications by 0 and 1 and additions of 0 are dropped, and the
 // nodes no output depends on are pruned, so the derivatives that vanish identically cost
 // nothing. Branches on the state (abs, comparisons) are taken at the recording point: the
-// tape is the vector field near that point.
+// tape is the vector field near that point. Every function of elementary_functions.hpp is
+// recorded: tan, sinh, cosh, tanh, cbrt and hypot in terms of the others, integer powers as
+// products, atan, asin and acos (and atan2 through atan) as kAntiderivative nodes.
 
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
+#include <concepts>
 #include <stdexcept>
 #include <vector>
 
+#include "escape/core/elementary_functions.hpp"
 #include "escape/core/types.hpp"
 
 namespace escape::autodiff {
@@ -39,13 +43,18 @@ enum class TapeOp {
   kSin,
   kCos,
   kPow,  // a ^ constant
+  // F(a) for a function F whose derivative is 1 / b (b a node): atan (b = 1 + a^2), asin
+  // (b = sqrt(1 - a^2)), acos (b = -sqrt(1 - a^2)). `function` is F, for the value at the
+  // expansion point; the Taylor coefficients follow from b F(a)' = a' as those of log do.
+  kAntiderivative,
 };
 
 struct TapeNode {
   TapeOp op = TapeOp::kConstant;
   int a = -1, b = -1;
   double constant = 0.0;
-  double value = 0.0;  // at the recording point
+  double value = 0.0;                    // at the recording point
+  double (*function)(double) = nullptr;  // kAntiderivative: F
 };
 
 // A tape output: a node, or a constant where the output does not depend on the state.
@@ -110,14 +119,7 @@ class TapeVar {
     if (a.is_constant() && b.is_constant()) return a.value_ / b.value_;
     if (b.is_constant()) return scale(a, 1.0 / b.value_);
     if (a.is_constant(0.0)) return 0.0;
-    TapeVar numerator = a;
-    if (a.is_constant()) {
-      TapeNode n;
-      n.op = TapeOp::kConstant;
-      n.constant = a.value_;
-      n.value = a.value_;
-      numerator = push(n);
-    }
+    const TapeVar numerator = a.is_constant() ? constant_node(a.value_) : a;
     return binary(TapeOp::kDiv, numerator, b, a.value_ / b.value_);
   }
 
@@ -138,8 +140,29 @@ class TapeVar {
     if (a.is_constant()) return value;
     return unary(op, a, c, value);
   }
+  // F(a) with F' = 1 / slope_denominator (kAntiderivative).
+  static TapeVar antiderivative(double (*f)(double), const TapeVar& a,
+                                const TapeVar& slope_denominator) {
+    if (a.is_constant()) return f(a.value_);
+    TapeNode n;
+    n.op = TapeOp::kAntiderivative;
+    n.a = a.node_;
+    n.value = f(a.value_);
+    n.function = f;
+    TapeVar b = slope_denominator;
+    if (b.is_constant()) b = constant_node(b.value_);
+    n.b = b.node_;
+    return push(n);
+  }
 
  private:
+  static TapeVar constant_node(double c) {
+    TapeNode n;
+    n.op = TapeOp::kConstant;
+    n.constant = c;
+    n.value = c;
+    return push(n);
+  }
   static TapeVar push(const TapeNode& n) {
     if (tape_detail::recording == nullptr) {
       throw std::logic_error("TapeVar: an operation on the state outside a tape recording");
@@ -194,13 +217,79 @@ inline TapeVar sin(const TapeVar& a) {
 inline TapeVar cos(const TapeVar& a) {
   return TapeVar::function(TapeOp::kCos, a, std::cos(a.value()));
 }
+// a^n as products (exact Taylor coefficients at a = 0, where kPow's recurrence divides by
+// a), 1 / a^-n for n < 0.
+template <std::integral Integer>
+TapeVar pow(const TapeVar& a, Integer integer) {
+  int n = static_cast<int>(integer);
+  if (n < 0) return 1.0 / pow(a, -n);
+  TapeVar result = 1.0, square = a;
+  for (; n > 0; n /= 2) {
+    if (n % 2 == 1) result *= square;
+    if (n > 1) square *= square;
+  }
+  return result;
+}
 inline TapeVar pow(const TapeVar& a, double y) {
-  if (y == 1.0) return a;
-  if (y == 2.0) return a * a;
+  if (const auto n = derivative::integer_exponent(y)) return pow(a, *n);
   return TapeVar::function(TapeOp::kPow, a, std::pow(a.value(), y), y);
 }
+// The branches are taken at the recording point. abs at 0 is recorded as the constant 0,
+// with derivative 0 (elementary_functions.hpp).
 inline TapeVar abs(const TapeVar& a) {
-  return a.value() < 0 ? -a : a;
+  if (a.value() < 0.0) return -a;
+  if (a.value() > 0.0) return a;
+  return a.is_constant() ? a : TapeVar(0.0);
+}
+inline TapeVar cbrt(const TapeVar& a) {
+  if (a.is_constant()) return std::cbrt(a.value());
+  return a.value() < 0.0 ? -pow(-a, 1.0 / 3.0) : pow(a, 1.0 / 3.0);
+}
+inline TapeVar tan(const TapeVar& a) {
+  return sin(a) / cos(a);
+}
+inline TapeVar sinh(const TapeVar& a) {
+  const TapeVar e = exp(a);
+  return 0.5 * (e - 1.0 / e);
+}
+inline TapeVar cosh(const TapeVar& a) {
+  const TapeVar e = exp(a);
+  return 0.5 * (e + 1.0 / e);
+}
+// (1 - e^-2a) / (1 + e^-2a) with the exponent negative (no overflow).
+inline TapeVar tanh(const TapeVar& a) {
+  if (a.is_constant()) return std::tanh(a.value());
+  if (a.value() >= 0.0) {
+    const TapeVar e = exp(-2.0 * a);
+    return (1.0 - e) / (1.0 + e);
+  }
+  const TapeVar e = exp(2.0 * a);
+  return (e - 1.0) / (e + 1.0);
+}
+inline TapeVar atan(const TapeVar& a) {
+  return TapeVar::antiderivative([](double x) { return std::atan(x); }, a, 1.0 + a * a);
+}
+inline TapeVar asin(const TapeVar& a) {
+  return TapeVar::antiderivative([](double x) { return std::asin(x); }, a, sqrt(1.0 - a * a));
+}
+inline TapeVar acos(const TapeVar& a) {
+  return TapeVar::antiderivative([](double x) { return std::acos(x); }, a, -sqrt(1.0 - a * a));
+}
+// atan(y / x) or -atan(x / y), whichever ratio is at most 1 in size at the recording point,
+// plus the constant that makes it atan2's branch there.
+inline TapeVar atan2(const TapeVar& y, const TapeVar& x) {
+  const double value = std::atan2(y.value(), x.value());
+  if (y.is_constant() && x.is_constant()) return value;
+  if (std::abs(x.value()) >= std::abs(y.value())) {
+    const TapeVar base = atan(y / x);
+    return base + (value - base.value());
+  }
+  const TapeVar base = -atan(x / y);
+  return base + (value - base.value());
+}
+inline TapeVar hypot(const TapeVar& x, const TapeVar& y) {
+  if (x.is_constant() && y.is_constant()) return std::hypot(x.value(), y.value());
+  return sqrt(x * x + y * y);
 }
 
 // A recorded value with its partial derivatives in the 4 state variables (forward mode).
@@ -267,6 +356,13 @@ class TapeDual {
     for (std::size_t i = 0; i < d.size(); ++i) d[i] = a.d_[i] * first;
     return {value, d};
   }
+  // phi(a, b) with its partial derivatives.
+  static TapeDual chain(const TapeDual& a, const TapeDual& b, const TapeVar& value,
+                        const TapeVar& first_a, const TapeVar& first_b) {
+    Partials d;
+    for (std::size_t i = 0; i < d.size(); ++i) d[i] = a.d_[i] * first_a + b.d_[i] * first_b;
+    return {value, d};
+  }
 
  private:
   TapeVar value_;
@@ -290,11 +386,53 @@ inline TapeDual sin(const TapeDual& a) {
 inline TapeDual cos(const TapeDual& a) {
   return TapeDual::chain(a, cos(a.value()), -sin(a.value()));
 }
+template <std::integral Integer>
+TapeDual pow(const TapeDual& a, Integer integer) {
+  const int n = static_cast<int>(integer);
+  if (n == 0) return 1.0;
+  if (n == 1) return a;
+  return TapeDual::chain(a, pow(a.value(), n), derivative::pow(a.value(), n));
+}
 inline TapeDual pow(const TapeDual& a, double y) {
-  return TapeDual::chain(a, pow(a.value(), y), y * pow(a.value(), y - 1.0));
+  if (const auto n = derivative::integer_exponent(y)) return pow(a, *n);
+  return TapeDual::chain(a, pow(a.value(), y), derivative::pow(a.value(), y));
 }
 inline TapeDual abs(const TapeDual& a) {
-  return a.value() < 0.0 ? -a : a;
+  return TapeDual::chain(a, abs(a.value()), derivative::abs(a.value().value()));
+}
+inline TapeDual cbrt(const TapeDual& a) {
+  const TapeVar c = cbrt(a.value());
+  return TapeDual::chain(a, c, derivative::cbrt_from_value(c));
+}
+inline TapeDual tan(const TapeDual& a) {
+  return TapeDual::chain(a, tan(a.value()), derivative::tan(a.value()));
+}
+inline TapeDual asin(const TapeDual& a) {
+  return TapeDual::chain(a, asin(a.value()), derivative::asin(a.value()));
+}
+inline TapeDual acos(const TapeDual& a) {
+  return TapeDual::chain(a, acos(a.value()), derivative::acos(a.value()));
+}
+inline TapeDual atan(const TapeDual& a) {
+  return TapeDual::chain(a, atan(a.value()), derivative::atan(a.value()));
+}
+inline TapeDual sinh(const TapeDual& a) {
+  return TapeDual::chain(a, sinh(a.value()), derivative::sinh(a.value()));
+}
+inline TapeDual cosh(const TapeDual& a) {
+  return TapeDual::chain(a, cosh(a.value()), derivative::cosh(a.value()));
+}
+inline TapeDual tanh(const TapeDual& a) {
+  return TapeDual::chain(a, tanh(a.value()), derivative::tanh(a.value()));
+}
+inline TapeDual atan2(const TapeDual& y, const TapeDual& x) {
+  const auto first = derivative::atan2(y.value(), x.value());
+  return TapeDual::chain(y, x, atan2(y.value(), x.value()), first.first, first.second);
+}
+inline TapeDual hypot(const TapeDual& x, const TapeDual& y) {
+  const TapeVar h = hypot(x.value(), y.value());
+  const auto first = derivative::hypot_from_value(x.value(), y.value(), h);
+  return TapeDual::chain(x, y, h, first.first, first.second);
 }
 
 // Drops the nodes no output depends on and renumbers the rest.
