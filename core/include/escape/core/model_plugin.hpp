@@ -62,12 +62,17 @@ inline constexpr const char* kModelPluginCompiler = "unknown compiler";
 
 // Why a plugin was refused.
 enum class PluginFailure {
-  kNotFound,          // no such file
-  kNotLoadable,       // not a shared library this process can load (dlopen's message)
-  kNotAModelLibrary,  // no escape_model_plugin_v1 entry point
-  kVersionMismatch,   // plugin API, escape version or C++ library differ
-  kBadModel,          // a model of the plugin is malformed
-  kDuplicateModel,    // a model name is already in the catalogue
+  kNotFound,  // no such file
+  // Not a shared library this process can load: not ELF, truncated (a header, segment or
+  // section past the end of the file), for another class, byte order or machine, or
+  // refused by dlopen (its message). Checked before dlopen, which maps what the file claims.
+  kNotLoadable,
+  // No escape_model_plugin_v1 entry point, or one that is not a function of the library, or
+  // that gives an address outside it or no models function.
+  kNotAModelLibrary,
+  kVersionMismatch,  // plugin API, escape version or C++ library differ
+  kBadModel,         // a model of the plugin is malformed (e.g. two coordinates named x)
+  kDuplicateModel,   // a model name is already in the catalogue
 };
 
 std::string to_string(PluginFailure failure);
