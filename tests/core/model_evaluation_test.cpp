@@ -43,7 +43,8 @@ std::string message_of(const std::function<void()>& run) {
   return {};
 }
 
-// What the process writes to its standard error (file descriptor 2) while `run` runs.
+// What the process writes to its standard error (file descriptor 2) while `run` runs (an
+// exception ends the run).
 std::string standard_error_of(const std::function<void()>& run) {
   std::fflush(stderr);
   const std::string path = ::testing::TempDir() + "/model_evaluation_stderr.txt";
@@ -188,7 +189,10 @@ TEST(ModelEvaluation, CeresPrintsNothingOnStandardError) {
   one.max_iterations = 1;
   const std::string err = standard_error_of([&] {
     solve_equilibrium(*system, State(1.5, 0.0, 0.0, 0.0));
-    solve_equilibrium(*system, State(1.5, 0.0, 0.0, 0.0), one);
+    EXPECT_THROW(solve_equilibrium(*system, State(1.5, 0.0, 0.0, 0.0), one), EquilibriumError);
+    // What Ceres wrote on a failed solve ("Terminating: Residual and Jacobian evaluation
+    // failed.") and on a residual block that evaluated to NaN.
+    LOG(ERROR) << "an error of glog, as Ceres writes them";
     LOG(WARNING) << "a warning of glog, as Ceres writes them";
   });
   EXPECT_EQ(err, "");
