@@ -52,6 +52,7 @@ escape_add_library(core
     src/root_finding.cpp
     src/saddle.cpp
     src/section.cpp
+    src/section_singularities.cpp
     src/transition_boundary.cpp
     src/critical_points.cpp
   DEPENDS

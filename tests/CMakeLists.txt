@@ -37,6 +37,7 @@ escape_add_test(core_tests
     core/parameters_test.cpp
     core/root_finding_test.cpp
     core/section_test.cpp
+    core/section_singularities_test.cpp
     core/structural_test.cpp
     core/symplectic_normal_form_test.cpp
     core/hyper_ellipsoid_test.cpp

@@ -37,6 +37,7 @@
 #include "escape/core/model_registry.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/core/section.hpp"
+#include "escape/core/section_singularities.hpp"
 #include "escape/core/version.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/boundary_limits.hpp"
@@ -258,6 +259,16 @@ py::dict linearize(const std::string& model, const py::dict& parameters,
 // The linear trace of the transition tube / ellipsoid on a section, in any number of degrees
 // of freedom: a (2N-3)-ellipsoid in the 2N-2 free coordinates. The library checks the
 // energy (first, as `escape transition` does), the point count and the trace's finiteness.
+// A RuntimeWarning for each singular point of the model near the trace (as the tool warns).
+void warn_about_singularities(const escape::ModelEntry& model,
+                              const escape::ParameterValues& values, const std::string& section,
+                              const std::vector<Eigen::VectorXd>& trace_states) {
+  for (const escape::SingularityNearSection& near :
+       escape::singularities_near_section(model, values, section, trace_states)) {
+    PyErr_WarnEx(PyExc_RuntimeWarning, near.message.c_str(), 1);
+  }
+}
+
 py::dict transition(const std::string& model, const py::dict& parameters,
                     const std::string& equilibrium, double energy, const std::string& section,
                     int points) {
@@ -269,10 +280,22 @@ py::dict transition(const std::string& model, const py::dict& parameters,
       interruptible([&] { return escape::analyze_saddle(*system, s.equilibrium.guess); });
   const escape::SectionChoice choice =
       escape::parse_section_choice(section, s.entry->coordinate_names, saddle.state());
+  const Eigen::VectorXd functional = escape::transit_functional(saddle.normal_form);
+  if (!escape::section_cuts_transit(functional, choice.coordinate)) {
+    throw std::invalid_argument(
+        "section " + section + ": " +
+        escape::section_not_cutting_transit(choice.coordinate, s.entry->coordinate_names));
+  }
   const escape::SectionTraceN trace =
-      escape::linear_section_trace(saddle.linearization.hessian, saddle.linearization.A,
-                                   escape::transit_functional(saddle.normal_form),
+      escape::linear_section_trace(saddle.linearization.hessian, saddle.linearization.A, functional,
                                    choice.coordinate, choice.displacement, energy);
+  if (!trace.empty) {
+    std::vector<Eigen::VectorXd> states;
+    for (const Eigen::VectorXd& x : trace.ellipsoid.sample(256)) {
+      states.push_back(saddle.state() + trace.displacement(x));
+    }
+    warn_about_singularities(*s.entry, s.values, section, states);
+  }
   py::dict out;
   out["kind"] = system->is_conservative() ? "tube" : "ellipsoid";
   out["state"] = saddle.state();
@@ -333,9 +356,17 @@ py::dict boundary(const std::string& model, const py::dict& parameters,
       throw std::invalid_argument(error);
     }
   }
+  const escape::TransitProblem problem = interruptible([&] {
+    return escape::make_transit_problem(*s.entry, s.values, s.equilibrium.name, section, energy);
+  });
+  if (problem.reaches_section()) {
+    std::vector<Eigen::VectorXd> states;
+    for (const escape::State& dz : problem.linear_trace(64).states) {
+      states.emplace_back(problem.saddle().state() + dz);
+    }
+    warn_about_singularities(*s.entry, s.values, section, states);
+  }
   const escape::TransitBoundary b = interruptible([&] {
-    const escape::TransitProblem problem =
-        escape::make_transit_problem(*s.entry, s.values, s.equilibrium.name, section, energy);
     switch (which) {
       case escape::BoundaryMethod::kLinear:
         return escape::linear_boundary(problem, rays);

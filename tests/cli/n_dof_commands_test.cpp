@@ -193,6 +193,31 @@ TEST(cliTransitionN, ASectionThatDoesNotCutTheTransitNamesItsCoordinateAndMoment
   }
 }
 
+TEST(cliTransitionN, ASectionThroughAPrimaryIsWarnedAboutByName) {
+  for (const char* model : {"pcr3bp", "cr3bp"}) {
+    for (const char* command : {"transition", "boundary"}) {
+      std::vector<std::string> args = {command};
+      if (std::string(command) == "boundary") {
+        args = {"boundary", "--method", "bisection", "--rays", "8", "--quiet"};
+      }
+      for (const std::string& arg : std::vector<std::string>{"--model", model, "--energy", "1e-3",
+                                                             "--section", "x=0.999046"}) {
+        args.push_back(arg);
+      }
+      const ProcessResult result = run_escape(args);
+      EXPECT_NE(result.err.find("escape: warning: the section x=0.999046 passes"),
+                std::string::npos)
+          << model << " " << command << ": " << result.err;
+      EXPECT_NE(result.err.find("from the primary m2"), std::string::npos) << result.err;
+    }
+    // Near L1 nothing is said.
+    const ProcessResult near_l1 =
+        run_escape({"transition", "--model", model, "--energy", "1e-4", "--section", "dx=-0.01"});
+    EXPECT_EQ(near_l1.exit_code, 0);
+    EXPECT_EQ(near_l1.err, "");
+  }
+}
+
 TEST(cliN, CommandsOnTheTwoDofKernelsRefuseOtherModelsByName) {
   const std::vector<std::vector<std::string>> commands = {
       {"lyapunov", "--model", "cr3bp", "--equilibrium", "L1", "--energy-range", "1e-6:1e-5"},

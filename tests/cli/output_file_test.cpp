@@ -1,6 +1,7 @@
 // Where the tool's output goes: `--output FILE` never destroys what is at FILE (a device, a
 // FIFO, a symbolic link, a read-only file), concurrent writers never share a temporary file,
-// and a result that cannot be written (a full disk, standard output included) is a failure.
+// and a result that cannot be written (a full disk, standard output included) or computed
+// for want of memory is a failure that says so.
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -206,6 +207,21 @@ TEST(cliStandardOutput, AFullDiskIsAFailureForJsonAndCsv) {
               std::string::npos)
         << result.err;
   }
+}
+
+TEST(cliOutOfMemory, IsReportedByNameNotAsABareBadAlloc) {
+  // Under a 200 MB address-space limit, a million points of a trace (with their JSON) do not
+  // fit: std::bad_alloc reaches the dispatcher, which names it and what to lower.
+  const ProcessResult result = run_program(
+      {"bash", "-c",
+       "ulimit -v 200000; " + quoted(ESCAPE_EXE) +
+           " boundary --method linear --model ball --energy 0.01 --section dx=-0.02 --rays "
+           "1000000"});
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.err.find("escape: error: out of memory: escape boundary needed more memory"),
+            std::string::npos)
+      << result.err;
+  EXPECT_NE(result.err.find("lower the counts"), std::string::npos) << result.err;
 }
 
 // A stream buffer that refuses every character.

@@ -301,6 +301,13 @@ class Misuse(unittest.TestCase):
         self.assertGreater(result["failed"], 0)
         self.assertEqual(len(result["points"]) + result["failed"], 16)
 
+    def test_a_section_through_a_primary_is_warned_about_by_name(self):
+        for call in (lambda: escape.transition("pcr3bp", {}, energy=1e-3, section="x=0.999046"),
+                     lambda: escape.boundary("pcr3bp", {}, energy=1e-3, section="x=0.999046",
+                                             method="linear")):
+            with self.assertWarnsRegex(RuntimeWarning, "passes .* from the primary m2"):
+                call()
+
     def test_usage_errors_are_value_errors_of_their_own(self):
         for options in (dict(no_such_option=1), dict(rays=True), dict()):
             with self.subTest(**options):

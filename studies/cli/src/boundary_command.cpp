@@ -802,10 +802,14 @@ int run_boundary(const CommandContext& context) {
   if (entry.degrees_of_freedom != kDegreesOfFreedom) {
     require_n_dof_method(method, entry, *vm, boundary);
     const BoundarySetupN setup = setup_boundary_n(model, energy, section);
+    warn_about_singularities(context.err, setup.model, setup.section_spec,
+                             setup.problem.saddle().state(), setup.problem.linear_trace());
     return write_boundary_n(context, setup, method, boundary, format, output.style());
   }
 
   const TransitionSetup setup = setup_transition(model, energy, section);
+  warn_about_singularities(context.err, setup.model, section.section, setup.saddle().state(),
+                           setup.problem.linear_trace(64));
   return write_boundary(context, setup, method, boundary, format, output.style());
 }
 

@@ -8,6 +8,7 @@
 
 #include "escape/core/format.hpp"
 #include "escape/core/linear_geometry_inputs.hpp"
+#include "escape/core/section_singularities.hpp"
 
 namespace escape::cli {
 
@@ -82,6 +83,36 @@ TransitionSetup setup_transition(const ModelArguments& model, const EnergyArgume
       make_transit_problem(std::move(selected.system), *selected.entry, selected.equilibrium.guess,
                            section.section, energy.energy, mode);
   return TransitionSetup{std::move(selected), std::move(problem)};
+}
+
+namespace {
+
+void warn_near(std::ostream& err, const ModelSetup& model, const std::string& spec,
+               const std::vector<Eigen::VectorXd>& states) {
+  for (const SingularityNearSection& near :
+       singularities_near_section(*model.entry, model.values, spec, states)) {
+    err << "escape: warning: " << near.message << "\n";
+  }
+}
+
+}  // namespace
+
+void warn_about_singularities(std::ostream& err, const ModelSetup& model, const std::string& spec,
+                              const State& saddle, const SectionTrace& trace) {
+  if (trace.empty) return;
+  std::vector<Eigen::VectorXd> states;
+  for (const State& dz : trace.states) states.emplace_back(saddle + dz);
+  warn_near(err, model, spec, states);
+}
+
+void warn_about_singularities(std::ostream& err, const ModelSetup& model, const std::string& spec,
+                              const Eigen::VectorXd& saddle, const SectionTraceN& trace) {
+  if (trace.empty) return;
+  std::vector<Eigen::VectorXd> states;
+  for (const Eigen::VectorXd& x : trace.ellipsoid.sample(256)) {
+    states.push_back(saddle + trace.displacement(x));
+  }
+  warn_near(err, model, spec, states);
 }
 
 Json json_ellipse(const Ellipse2& ellipse) {

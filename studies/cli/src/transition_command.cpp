@@ -155,6 +155,7 @@ int run_transition_n(const CommandContext& context, const ModelArguments& model,
                      const EnergyArguments& energy, const SectionArguments& section,
                      const TraceOutputArguments& output) {
   const TransitionN t = setup_transition_n(model, energy, section);
+  warn_about_singularities(context.err, t.model, t.section_spec, t.saddle.state(), t.trace);
   if (output.format() == TraceFormat::kCsv) {
     if (t.trace.empty) {
       context.err << "escape: note: empty trace: " << t.trace.reason << "\n";
@@ -200,6 +201,8 @@ int run_transition(const CommandContext& context) {
 
   const TransitionSetup setup = setup_transition(model, energy, section);
   const SectionTrace trace = setup.problem.linear_trace(section.points);
+  warn_about_singularities(context.err, setup.model, section.section, setup.saddle().state(),
+                           trace);
 
   if (format == TraceFormat::kCsv) {
     if (trace.empty) {

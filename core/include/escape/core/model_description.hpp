@@ -2,8 +2,10 @@
 // ModelDescription<M>: everything about a model that is not its equations, declared once in
 // the model's own file by `static ModelDescription<M> describe()`: the name and a summary,
 // the canonical coordinates (q1..qN, p1..pN), the parameter table, the named equilibria with
-// their starting guesses, and optionally named quantities of an equilibrium (the PCR3BP's
-// b1, b2, b3) that `escape continue` prints along a branch.
+// their starting guesses, optionally named quantities of an equilibrium (the PCR3BP's
+// b1, b2, b3) that `escape continue` prints along a branch, and the named singular points of H
+// in position space (the three-body problems' primaries), so that a section through one is
+// reported by name.
 //
 //   static escape::ModelDescription<QuarticSaddle> describe() {
 //     escape::ModelDescription<QuarticSaddle> d("quartic_saddle", "coupled quartic saddle");
@@ -50,6 +52,11 @@ struct ModelDescription {
     std::string description;
     Guess guess;
   };
+  using Position = std::function<Eigen::VectorXd(const M& model)>;  // N positions
+  struct Singularity {
+    std::string name;
+    Position position;
+  };
 
   ModelDescription(std::string model_name, std::string model_summary)
       : name(std::move(model_name)), summary(std::move(model_summary)) {}
@@ -60,6 +67,10 @@ struct ModelDescription {
   }
   void equilibrium(std::string equilibrium_name, std::string description, Guess guess) {
     equilibria.push_back({std::move(equilibrium_name), std::move(description), std::move(guess)});
+  }
+  // A point of position space where H is singular (a primary of a three-body problem).
+  void singularity(std::string singularity_name, Position position) {
+    singularities.push_back({std::move(singularity_name), std::move(position)});
   }
   void equilibrium_quantities(std::vector<std::string> names, Quantities function) {
     quantity_names = std::move(names);
@@ -73,6 +84,7 @@ struct ModelDescription {
   std::vector<Equilibrium> equilibria;
   std::vector<std::string> quantity_names;
   Quantities quantities;
+  std::vector<Singularity> singularities;
 };
 
 template <class M>

@@ -39,7 +39,8 @@ struct EscapeModelPluginInfo {
 
 namespace escape {
 
-inline constexpr std::uint32_t kModelPluginApiVersion = 1;
+// 2: DynamicalSystem and DynamicalSystemN gained model_name() (their vtables changed).
+inline constexpr std::uint32_t kModelPluginApiVersion = 2;
 inline constexpr const char* kModelPluginEntryPoint = "escape_model_plugin_v1";
 
 #if defined(__GLIBCXX__)

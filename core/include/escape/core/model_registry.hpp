@@ -35,6 +35,12 @@ struct NamedEquilibrium {
   std::string absent_reason;  // why it does not exist
 };
 
+// A named point of position space (N coordinates), e.g. where H is singular.
+struct NamedPosition {
+  std::string name;
+  Eigen::VectorXd position;
+};
+
 struct ModelEntry {
   std::string name;
   std::string summary;
@@ -50,6 +56,8 @@ struct ModelEntry {
   // Named quantities of an equilibrium state (none for most models).
   std::vector<std::string> quantity_names;
   std::function<std::vector<double>(const ParameterValues&, const Eigen::VectorXd&)> quantities;
+  // Where H is singular in position space, by name (empty for most models).
+  std::function<std::vector<NamedPosition>(const ParameterValues&)> singularities;
   std::string plugin;  // the file of the plugin that defined it; empty: compiled in
 
   // "built-in" or "plugin <file>", for messages and listings.
@@ -144,6 +152,16 @@ ModelEntry make_model_entry() {
   entry.make_system_n = [model_at](const ParameterValues& values) {
     return std::unique_ptr<DynamicalSystemN>(std::make_unique<ModelSystemN<M>>(model_at(values)));
   };
+  if (!d.singularities.empty()) {
+    entry.singularities = [&d, model_at](const ParameterValues& values) {
+      const M model = model_at(values);
+      std::vector<NamedPosition> out;
+      for (const auto& singular : d.singularities) {
+        out.push_back({singular.name, singular.position(model)});
+      }
+      return out;
+    };
+  }
   entry.quantity_names = d.quantity_names;
   if (d.quantities) {
     entry.quantities = [&d, model_at](const ParameterValues& values, const Eigen::VectorXd& z) {

@@ -110,6 +110,12 @@ inline ModelDescription<Cr3bp> Cr3bp::describe() {
       "with optional internal or external linear drag c_h");
   d.coordinates = {"x", "y", "z", "px", "py", "pz"};
   Pcr3bp::add_parameters(d.parameters);
+  d.singularity("the primary m1", [](const Cr3bp& model) {
+    return Eigen::VectorXd(Eigen::Vector3d(-model.parameters().mu, 0.0, 0.0));
+  });
+  d.singularity("the primary m2", [](const Cr3bp& model) {
+    return Eigen::VectorXd(Eigen::Vector3d(1.0 - model.parameters().mu, 0.0, 0.0));
+  });
   for (int i = 1; i <= 5; ++i) {
     d.equilibrium("L" + format_number(i), Pcr3bp::lagrange_description(i, degrees_of_freedom),
                   [i](const Cr3bp& model) {

@@ -350,6 +350,12 @@ inline ModelDescription<Pcr3bp> Pcr3bp::describe() {
       "with optional internal or external linear drag c_h");
   d.coordinates = {"x", "y", "px", "py"};
   add_parameters(d.parameters);
+  d.singularity("the primary m1", [](const Pcr3bp& model) {
+    return Eigen::VectorXd(Eigen::Vector2d(-model.parameters().mu, 0.0));
+  });
+  d.singularity("the primary m2", [](const Pcr3bp& model) {
+    return Eigen::VectorXd(Eigen::Vector2d(1.0 - model.parameters().mu, 0.0));
+  });
   for (int i = 1; i <= 5; ++i) {
     d.equilibrium("L" + format_number(i), lagrange_description(i),
                   [i](const Pcr3bp& model) { return lagrange_guess(model.parameters(), i); });

@@ -20,6 +20,7 @@
 #include "escape/cli/options.hpp"
 #include "escape/core/configuration_region.hpp"
 #include "escape/core/ellipse.hpp"
+#include "escape/core/linear_section_trace.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/core/section.hpp"
 #include "escape/core/transition_boundary.hpp"
@@ -93,6 +94,14 @@ struct TransitionSetup {
 // Library errors propagate (std::invalid_argument, SpectrumError, EquilibriumError, ...).
 TransitionSetup setup_transition(const ModelArguments& model, const EnergyArguments& energy,
                                  const SectionArguments& section);
+
+// "escape: warning: ..." on err for each singular point of the model near the section's
+// linear trace (section_singularities.hpp); nothing for an empty trace. The 2-DOF form takes
+// the trace's displacements from the saddle, the N-DOF one samples the trace.
+void warn_about_singularities(std::ostream& err, const ModelSetup& model, const std::string& spec,
+                              const State& saddle, const SectionTrace& trace);
+void warn_about_singularities(std::ostream& err, const ModelSetup& model, const std::string& spec,
+                              const Eigen::VectorXd& saddle, const SectionTraceN& trace);
 
 // {center, semi_axes [major, minor], angle, area}.
 Json json_ellipse(const Ellipse2& ellipse);
