@@ -8,8 +8,7 @@ const void* no_models(std::size_t* count, const char** error) {
   *error = "must not be called";
   return nullptr;
 }
-const EscapeModelPluginInfo kInfo{
-    escape::kModelPluginApiVersion + 998, 0, "99.0.0", "none", "none", &no_models};
+const EscapeModelPluginInfo kInfo{999, 0, "99.0.0", "none", "none", &no_models};
 }  // namespace
 
 extern "C" __attribute__((visibility("default"))) const EscapeModelPluginInfo*
