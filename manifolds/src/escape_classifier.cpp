@@ -222,6 +222,19 @@ EscapeResult EscapeClassifier::classify_once(const State& z, double time_limit) 
   if (flow.stop != FlowStop::kTerminalEvent) {
     result.reason = EscapeReason::kIntegrationFailure;
     result.message = to_string(flow.stop) + ": " + flow.message;
+    if (flow.stop == FlowStop::kMaxSteps) {
+      // The step budget ran out long before the time limit: with light damping an orbit
+      // stays in a well for ~10 / delta, the default limit.
+      result.message +=
+          "; the orbit was decided neither way within the step budget, far short of "
+          "the time limit " +
+          format_number(time_limit) +
+          " (60 / beta1 + 10 / delta by default: long for light damping)";
+      if (options_.criterion == EscapeCriterion::kBeforeCapture) {
+        result.message += "; decide on the first passage instead (--criterion first-passage)";
+      }
+      result.message += ", or give a time limit the steps can reach (--time-limit)";
+    }
     return result;
   }
   const EventHit& hit = flow.events.back();

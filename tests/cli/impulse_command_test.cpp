@@ -186,6 +186,17 @@ TEST(cliImpulse, UndecidedAtTheTimeLimitNamesTheOption) {
                "--time-limit 0.001 decides it neither way (the classifier retries at 4x it)");
 }
 
+TEST(cliImpulse, ALightlyDampedSaddleIsADampedSaddleAndItsUndecidedOrbitSaysWhatToChange) {
+  // c_d = 1e-6: a saddle x focus (once refused as "not a saddle"); an orbit kicked into the
+  // well stays there ~10 / delta, beyond the flow's step budget: the message says what to do.
+  expect_error({"impulse", "--model", "arch", "--set", "c_d=1e-6", "--equilibrium", "S1", "--at",
+                "X=0.001,Y=0", "--quiet"},
+               kExitFailure, "decide on the first passage instead (--criterion first-passage)");
+  const ProcessResult r = run_escape({"impulse", "--model", "arch", "--set", "c_d=1e-6",
+                                      "--equilibrium", "S1", "--at", "X=0.001,Y=0", "--quiet"});
+  EXPECT_EQ(r.err.find("not a saddle"), std::string::npos) << r.err;
+}
+
 TEST(cliImpulse, QuietHasNoProgress) {
   const ProcessResult r = run_escape(ball_args({"--at", "x=-0.02,y=0", "--quiet"}));
   ASSERT_EQ(r.exit_code, 0) << r.err;

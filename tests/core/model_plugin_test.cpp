@@ -108,9 +108,12 @@ TEST(ModelPlugin, TruncatedFilesAreRefusedNotLoaded) {
     EXPECT_EQ(e.failure(), PluginFailure::kNotLoadable);
     expect_contains(e.what(), "plugin '" + path + "': not a shared library that can be loaded: ");
     expect_contains(e.what(), bytes < 4 ? "not an ELF file" : "truncated");
+    std::filesystem::remove(path);
   }
-  const PluginError cut = refusal(truncated_copy(ESCAPE_QUARTIC_PLUGIN, 3000));
+  const std::string cut_path = truncated_copy(ESCAPE_QUARTIC_PLUGIN, 3000);
+  const PluginError cut = refusal(cut_path);
   expect_contains(cut.what(), "the file has 3000 bytes");
+  std::filesystem::remove(cut_path);
 }
 
 TEST(ModelPlugin, FilesThatAreNotSharedLibrariesOfThisMachineAreRefused) {
