@@ -31,3 +31,10 @@ escape_set_warnings(lyapunov_benchmark)
 add_executable(boundary_n_benchmark boundary_n_benchmark.cpp)
 target_link_libraries(boundary_n_benchmark PRIVATE escape::manifolds benchmark::benchmark)
 escape_set_warnings(boundary_n_benchmark)
+
+# The fixed-size 2-DOF kernels against the N-DOF ones on the same 2-DOF problems (vector field,
+# saddle, one classification, bisection and manifold boundaries):
+#   build/release/tests/benchmarks/stack_benchmark --benchmark_counters_tabular=true
+add_executable(stack_benchmark stack_benchmark.cpp)
+target_link_libraries(stack_benchmark PRIVATE escape::manifolds benchmark::benchmark)
+escape_set_warnings(stack_benchmark)
