@@ -154,6 +154,10 @@ class Stepper {
     max_step_ = max_step > 0.0 ? max_step : std::numeric_limits<double>::infinity();
     for (auto& k : k_) k.resizeLike(y0);
     f_.resizeLike(y0);
+    dy_.resizeLike(y0);
+    stage_y_.resizeLike(y0);
+    e3_.resizeLike(y0);
+    scale_.resizeLike(y0);
     if (!rhs(t_, y_, f_)) return false;
     ++evaluations_;
     // SciPy's select_initial_step (Hairer, Norsett & Wanner, sec. II.4).
@@ -214,21 +218,22 @@ class Stepper {
   bool prepare_dense(Rhs& rhs) {
     if (dense_ready_) return true;
     for (int s = kStages + 1; s < kExtendedStages; ++s) {
-      Vec dy = kA[s][0] * k_[0];
+      dy_ = kA[s][0] * k_[0];
       for (int j = 1; j < s; ++j) {
-        if (kA[s][j] != 0.0) dy += kA[s][j] * k_[static_cast<std::size_t>(j)];
+        if (kA[s][j] != 0.0) dy_ += kA[s][j] * k_[static_cast<std::size_t>(j)];
       }
-      if (!rhs(t_old_ + kC[s] * h_, (y_old_ + h_ * dy).eval(), k_[static_cast<std::size_t>(s)])) {
-        return false;
-      }
+      stage_y_ = y_old_ + h_ * dy_;
+      if (!rhs(t_old_ + kC[s] * h_, stage_y_, k_[static_cast<std::size_t>(s)])) return false;
       ++evaluations_;
     }
-    const Vec delta = y_ - y_old_;
+    const Vec& delta = dy_;
+    dy_ = y_ - y_old_;
     dense_[0] = delta;
     dense_[1] = h_ * f_old_ - delta;
     dense_[2] = 2.0 * delta - h_ * (f_ + f_old_);
     for (int i = 0; i < 4; ++i) {
-      Vec sum = kD[i][0] * k_[0];
+      Vec& sum = stage_y_;
+      sum = kD[i][0] * k_[0];
       for (int j = 1; j < kExtendedStages; ++j) {
         if (kD[i][j] != 0.0) sum += kD[i][j] * k_[static_cast<std::size_t>(j)];
       }
@@ -263,14 +268,16 @@ class Stepper {
   bool stages(Rhs& rhs, double h) {
     k_[0] = f_;
     for (int s = 1; s < kStages; ++s) {
-      Vec dy = kA[s][0] * k_[0];
+      dy_ = kA[s][0] * k_[0];
       for (int j = 1; j < s; ++j) {
-        if (kA[s][j] != 0.0) dy += kA[s][j] * k_[static_cast<std::size_t>(j)];
+        if (kA[s][j] != 0.0) dy_ += kA[s][j] * k_[static_cast<std::size_t>(j)];
       }
-      if (!rhs(t_ + kC[s] * h, (y_ + h * dy).eval(), k_[static_cast<std::size_t>(s)])) return false;
+      stage_y_ = y_ + h * dy_;
+      if (!rhs(t_ + kC[s] * h, stage_y_, k_[static_cast<std::size_t>(s)])) return false;
       ++evaluations_;
     }
-    Vec sum = kB[0] * k_[0];
+    Vec& sum = dy_;
+    sum = kB[0] * k_[0];
     for (int j = 1; j < kStages; ++j) {
       if (kB[j] != 0.0) sum += kB[j] * k_[static_cast<std::size_t>(j)];
     }
@@ -281,9 +288,12 @@ class Stepper {
   }
 
   // SciPy's DOP853 error norm: the 5th-order estimate, damped by the 3rd-order one.
-  double error_norm(double h) const {
-    const Vec scale = (atol_ + y_.array().abs().max(y_new_.array().abs()) * rtol_).matrix();
-    Vec e5 = kE5[0] * k_[0], e3 = kE3[0] * k_[0];
+  double error_norm(double h) {
+    Vec& scale = scale_;
+    scale = (atol_ + y_.array().abs().max(y_new_.array().abs()) * rtol_).matrix();
+    Vec &e5 = dy_, &e3 = e3_;
+    e5 = kE5[0] * k_[0];
+    e3 = kE3[0] * k_[0];
     for (int j = 1; j <= kStages; ++j) {
       if (kE5[j] != 0.0) e5 += kE5[j] * k_[static_cast<std::size_t>(j)];
       if (kE3[j] != 0.0) e3 += kE3[j] * k_[static_cast<std::size_t>(j)];
@@ -297,6 +307,9 @@ class Stepper {
   double t_ = 0.0, t_old_ = 0.0, h_ = 0.0, h_abs_ = 0.0, direction_ = 1.0;
   double rtol_ = 0.0, atol_ = 0.0, max_step_ = 0.0;
   Vec y_, y_old_, y_new_, f_, f_old_;
+  // Scratch of the stages, the dense output and the error norm: a dynamic-size step then
+  // allocates nothing.
+  Vec dy_, stage_y_, e3_, scale_;
   std::array<Vec, kExtendedStages> k_;
   std::array<Vec, 7> dense_;
   bool dense_ready_ = false;

@@ -28,4 +28,17 @@ FieldAndJacobianN DynamicalSystemN::vector_field_with_jacobian(const Eigen::Vect
   return {vector_field(z), vector_field_jacobian(z)};
 }
 
+void DynamicalSystemN::vector_field_into(const double* z, double* f) const {
+  const int d = state_dimension();
+  Eigen::Map<Eigen::VectorXd>(f, d) = vector_field(Eigen::Map<const Eigen::VectorXd>(z, d));
+}
+
+void DynamicalSystemN::vector_field_with_jacobian_into(const double* z, double* f,
+                                                       double* jacobian) const {
+  const int d = state_dimension();
+  const FieldAndJacobianN r = vector_field_with_jacobian(Eigen::Map<const Eigen::VectorXd>(z, d));
+  Eigen::Map<Eigen::VectorXd>(f, d) = r.f;
+  Eigen::Map<Eigen::MatrixXd>(jacobian, d, d) = r.jacobian;
+}
+
 }  // namespace escape

@@ -15,82 +15,87 @@ namespace {
 
 using Eigen::VectorXd;
 
-// The N-DOF flow: y = z, no tangents.
+// The N-DOF flow: y = z, no tangents, on the stepper's vector Vec (fixed size for the common
+// dimensions, so that a step allocates nothing; Eigen::VectorXd beyond).
+template <class Vec>
 struct NDofHooks {
   const DynamicalSystemN& system;
   const std::vector<FlowEventN>& events;
+  VectorXd z;  // y as the event functions take it, allocated once
   std::string error;
 
-  bool rhs(double t, const VectorXd& y, VectorXd& f) {
+  bool rhs(double t, const Vec& y, Vec& f) {
+    f.resizeLike(y);
     try {
-      f = system.vector_field(y);
+      system.vector_field_into(y.data(), f.data());
     } catch (const std::exception& e) {
-      error = std::string("the model threw at ") + detail::describe(t, y) + ": " + e.what();
+      error = std::string("the model threw at ") + describe(t, y) + ": " + e.what();
       return false;
     }
     if (!y.allFinite() || !f.allFinite()) {
-      error = "the vector field is not finite at " + detail::describe(t, y) +
-              non_finite_detail(system, y, ModelDerivatives::kVectorField) +
+      error = "the vector field is not finite at " + describe(t, y) +
+              non_finite_detail(system, state(y), ModelDerivatives::kVectorField) +
               " (a singularity of the model, e.g. a collision)";
       return false;
     }
     return true;
   }
-  bool event(std::size_t i, double t, const VectorXd& y, double* g) {
-    return detail::event_value_of(events[i], t, y, g, &error);
+  bool event(std::size_t i, double t, const Vec& y, double* g) {
+    z = y;
+    return detail::event_value_of(events[i], t, z, g, &error);
   }
-  const VectorXd& state(const VectorXd& y) const { return y; }
-  std::string describe(double t, const VectorXd& y) const { return detail::describe(t, y); }
-  void on_event(const VectorXd&) {}
-  void on_end(const VectorXd&) {}
+  VectorXd state(const Vec& y) const { return y; }
+  std::string describe(double t, const Vec& y) const { return detail::describe(t, state(y)); }
+  void on_event(const Vec&) {}
+  void on_end(const Vec&) {}
 };
 
-// The N-DOF flow with `columns` tangents after the state in y = (z, vec V).
+// The N-DOF flow with `columns` tangents after the state in y = (z, vec V); the Jacobian of
+// the D = 2N state coordinates (fixed size for the common dimensions) is evaluated into
+// storage of the hooks, so that a step allocates nothing.
+template <int D>
 struct NDofVariationalHooks {
   const DynamicalSystemN& system;
   int columns;
   const std::vector<FlowEventN>& events;
   std::vector<Eigen::MatrixXd>* at_events;
   Eigen::MatrixXd* at_end;
+  Eigen::Matrix<double, D, D> jacobian;
+  VectorXd z;  // the state part of y, for event functions and messages
   std::string error;
 
   int dimension() const { return system.state_dimension(); }
   bool rhs(double t, const VectorXd& y, VectorXd& f) {
     const int d = dimension();
+    f.resize(y.size());
     try {
-      const VectorXd z = y.head(d);
-      const FieldAndJacobianN fj = system.vector_field_with_jacobian(z);
-      const VectorXd& field = fj.f;
-      const Eigen::MatrixXd& jacobian = fj.jacobian;
-      if (!y.allFinite() || !field.allFinite()) {
-        error = "the vector field is not finite at " + detail::describe(t, z) +
-                non_finite_detail(system, z, ModelDerivatives::kVectorField) +
+      system.vector_field_with_jacobian_into(y.data(), f.data(), jacobian.data());
+      if (!y.allFinite() || !f.head(d).allFinite()) {
+        error = "the vector field is not finite at " + describe(t, y) +
+                non_finite_detail(system, state(y), ModelDerivatives::kVectorField) +
                 " (a singularity of the model, e.g. a collision)";
         return false;
       }
       if (!jacobian.allFinite()) {
-        error = "the Jacobian is not finite at " + detail::describe(t, z) +
-                non_finite_detail(system, z, ModelDerivatives::kJacobian);
+        error = "the Jacobian is not finite at " + describe(t, y) +
+                non_finite_detail(system, state(y), ModelDerivatives::kJacobian);
         return false;
       }
-      f.resize(y.size());
-      f.head(d) = field;
-      Eigen::Map<Eigen::MatrixXd>(f.data() + d, d, columns).noalias() =
-          jacobian * Eigen::Map<const Eigen::MatrixXd>(y.data() + d, d, columns);
+      using Tangents = Eigen::Matrix<double, D, Eigen::Dynamic>;
+      Eigen::Map<Tangents>(f.data() + d, d, columns).noalias() =
+          jacobian * Eigen::Map<const Tangents>(y.data() + d, d, columns);
     } catch (const std::exception& e) {
-      error = std::string("the model threw at ") + detail::describe(t, VectorXd(y.head(d))) + ": " +
-              e.what();
+      error = std::string("the model threw at ") + describe(t, y) + ": " + e.what();
       return false;
     }
     return true;
   }
   bool event(std::size_t i, double t, const VectorXd& y, double* g) {
-    return detail::event_value_of(events[i], t, VectorXd(y.head(dimension())), g, &error);
+    z = y.head(dimension());
+    return detail::event_value_of(events[i], t, z, g, &error);
   }
   VectorXd state(const VectorXd& y) const { return y.head(dimension()); }
-  std::string describe(double t, const VectorXd& y) const {
-    return detail::describe(t, VectorXd(y.head(dimension())));
-  }
+  std::string describe(double t, const VectorXd& y) const { return detail::describe(t, state(y)); }
   Eigen::MatrixXd tangents_of(const VectorXd& y) const {
     return Eigen::Map<const Eigen::MatrixXd>(y.data() + dimension(), dimension(), columns);
   }
@@ -153,8 +158,20 @@ FlowResultN integrate(const DynamicalSystemN& system, const VectorXd& z0, double
                       const FlowOptions& options) {
   const std::vector<double> targets =
       checked_output_times(system, z0, t_start, t_end, events, options, "integrate (N DOF): ");
-  NDofHooks hooks{system, events, {}};
-  return detail::run_dop853<FlowResultN>(hooks, z0, t_start, t_end, events, options, targets);
+  auto run = [&]<class Vec>(const Vec& y0) {
+    NDofHooks<Vec> hooks{system, events, VectorXd(z0.size()), {}};
+    return detail::run_dop853<FlowResultN>(hooks, y0, t_start, t_end, events, options, targets);
+  };
+  switch (z0.size()) {
+    case 4:
+      return run(Eigen::Matrix<double, 4, 1>(z0));
+    case 6:
+      return run(Eigen::Matrix<double, 6, 1>(z0));
+    case 8:
+      return run(Eigen::Matrix<double, 8, 1>(z0));
+    default:
+      return run(z0);
+  }
 }
 
 VariationalResultN integrate_variational(const DynamicalSystemN& system, const VectorXd& z0,
@@ -175,10 +192,31 @@ VariationalResultN integrate_variational(const DynamicalSystemN& system, const V
   y0.head(d) = z0;
   Eigen::Map<Eigen::MatrixXd>(y0.data() + d, d, columns) = tangents;
   VariationalResultN result;
-  NDofVariationalHooks hooks{
-      system, columns, events, &result.tangents_at_events, &result.tangents_final, {}};
-  result.flow =
-      detail::run_dop853<FlowResultN>(hooks, y0, t_start, t_end, events, options, targets);
+  auto run = [&]<int D>(Eigen::Matrix<double, D, D> jacobian) {
+    NDofVariationalHooks<D> hooks{system,
+                                  columns,
+                                  events,
+                                  &result.tangents_at_events,
+                                  &result.tangents_final,
+                                  std::move(jacobian),
+                                  VectorXd(d),
+                                  {}};
+    result.flow =
+        detail::run_dop853<FlowResultN>(hooks, y0, t_start, t_end, events, options, targets);
+  };
+  switch (d) {
+    case 4:
+      run(Eigen::Matrix<double, 4, 4>(Eigen::Matrix<double, 4, 4>::Zero()));
+      break;
+    case 6:
+      run(Eigen::Matrix<double, 6, 6>(Eigen::Matrix<double, 6, 6>::Zero()));
+      break;
+    case 8:
+      run(Eigen::Matrix<double, 8, 8>(Eigen::Matrix<double, 8, 8>::Zero()));
+      break;
+    default:
+      run(Eigen::MatrixXd(Eigen::MatrixXd::Zero(d, d)));
+  }
   return result;
 }
 

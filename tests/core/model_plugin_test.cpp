@@ -74,7 +74,8 @@ TEST(ModelPlugin, RefusalsNameTheFileAndTheReason) {
 
   const PluginError wrong_api = refusal(ESCAPE_WRONG_API_PLUGIN);
   EXPECT_EQ(wrong_api.failure(), PluginFailure::kVersionMismatch);
-  expect_contains(wrong_api.what(), "model-plugin API version 999, this escape speaks version 2");
+  expect_contains(wrong_api.what(), "model-plugin API version 999, this escape speaks version " +
+                                        std::to_string(kModelPluginApiVersion));
 
   const std::size_t models = model_registry().size();
   const PluginError duplicate = refusal(ESCAPE_DUPLICATE_PLUGIN);

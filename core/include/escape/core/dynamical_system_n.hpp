@@ -55,6 +55,12 @@ class DynamicalSystemN {
   // Both at once; ModelSystemN evaluates H once in the second-order Jet for it.
   virtual FieldAndJacobianN vector_field_with_jacobian(const Eigen::VectorXd& z) const;
 
+  // The same into caller's storage, for the flows' inner loop: z and f of 2N entries, the
+  // Jacobian 2N x 2N column-major. ModelSystemN writes them without allocating; the defaults
+  // copy the results above. Nothing is checked (the callers own the sizes).
+  virtual void vector_field_into(const double* z, double* f) const;
+  virtual void vector_field_with_jacobian_into(const double* z, double* f, double* jacobian) const;
+
  protected:
   // Throws std::invalid_argument naming `what` unless z has 2N components.
   void check_size(const Eigen::VectorXd& z, const char* what) const;
@@ -113,39 +119,52 @@ class ModelSystemN final : public DynamicalSystemN {
   // of one per term.
   Eigen::VectorXd vector_field(const Eigen::VectorXd& z) const override {
     check_size(z, "vector_field");
-    const FixedState x(z);
-    const FixedState g = autodiff::gradient(hamiltonian_of_state(), x);
     Eigen::VectorXd f(kDim);
-    f.head(kDof) = g.tail(kDof);
-    if constexpr (DeclaresGeneralizedForce<M>) {
-      f.tail(kDof) =
-          -g.head(kDof) + Eigen::Matrix<double, kDof, 1>(generalized_force_of_state()(x));
-    } else {
-      // + Q = 0 as in the base formula: -0 becomes +0, so both agree bit for bit.
-      f.tail(kDof) = -g.head(kDof) + Eigen::Matrix<double, kDof, 1>::Zero();
-    }
+    vector_field_into(z.data(), f.data());
     return f;
   }
 
+  void vector_field_into(const double* z, double* f_out) const override {
+    const FixedState x = Eigen::Map<const FixedState>(z);
+    const FixedState g = autodiff::gradient(hamiltonian_of_state(), x);
+    Eigen::Map<FixedState> f(f_out);
+    f.template head<kDof>() = g.template tail<kDof>();
+    if constexpr (DeclaresGeneralizedForce<M>) {
+      f.template tail<kDof>() = -g.template head<kDof>() +
+                                Eigen::Matrix<double, kDof, 1>(generalized_force_of_state()(x));
+    } else {
+      // + Q = 0 as in the base formula: -0 becomes +0, so both agree bit for bit.
+      f.template tail<kDof>() = -g.template head<kDof>() + Eigen::Matrix<double, kDof, 1>::Zero();
+    }
+  }
+
   FieldAndJacobianN vector_field_with_jacobian(const Eigen::VectorXd& z) const override {
+    check_size(z, "vector_field_with_jacobian");
+    FieldAndJacobianN r{Eigen::VectorXd(kDim), Eigen::MatrixXd(kDim, kDim)};
+    vector_field_with_jacobian_into(z.data(), r.f.data(), r.jacobian.data());
+    return r;
+  }
+
+  void vector_field_with_jacobian_into(const double* z, double* f_out,
+                                       double* jacobian_out) const override {
     using JetD = autodiff::JetOf<kDim>;
+    Eigen::Map<FixedState> f(f_out);
+    Eigen::Map<Eigen::Matrix<double, kDim, kDim>> jacobian(jacobian_out);
     if constexpr (requires(const CoordinatesT<JetD, kDof>& qj) {
                     { model_.hamiltonian(qj, qj) } -> std::convertible_to<JetD>;
                   }) {
-      check_size(z, "vector_field_with_jacobian");
-      const FixedState x(z);
+      const FixedState x = Eigen::Map<const FixedState>(z);
       const JetD h = hamiltonian_of_state()(autodiff::seed_jet<kDim>(x));
-      FieldAndJacobianN r{Eigen::VectorXd(kDim), Eigen::MatrixXd(kDim, kDim)};
       // J grad H and J Hess H: the rows of J select (p-rows, -q-rows), exactly.
       const auto& g = h.gradient();
       for (int i = 0; i < kDof; ++i) {
-        r.f[i] = g[static_cast<std::size_t>(kDof + i)];
-        r.f[kDof + i] = -g[static_cast<std::size_t>(i)];
+        f[i] = g[static_cast<std::size_t>(kDof + i)];
+        f[kDof + i] = -g[static_cast<std::size_t>(i)];
       }
       for (int j = 0; j < kDim; ++j) {
         for (int i = 0; i < kDof; ++i) {
-          r.jacobian(i, j) = h.hessian(kDof + i, j);
-          r.jacobian(kDof + i, j) = -h.hessian(i, j);
+          jacobian(i, j) = h.hessian(kDof + i, j);
+          jacobian(kDof + i, j) = -h.hessian(i, j);
         }
       }
       if constexpr (DeclaresGeneralizedForce<M>) {
@@ -154,14 +173,18 @@ class ModelSystemN final : public DynamicalSystemN {
           const CoordinatesT<autodiff::DualOf<kDim>, kDof> q =
               generalized_force_of_state()(autodiff::seed<kDim>(x));
           for (int i = 0; i < kDof; ++i) {
-            r.f[kDof + i] += q[i].value();
-            r.jacobian.row(kDof + i) += q[i].derivatives().transpose();
+            f[kDof + i] += q[i].value();
+            jacobian.row(kDof + i) += q[i].derivatives().transpose();
           }
         }
       }
-      return r;
     } else {
-      return DynamicalSystemN::vector_field_with_jacobian(z);
+      // The base formula (vector_field and vector_field_jacobian), called by name: the base's
+      // _into would call back into this class.
+      const FieldAndJacobianN r = DynamicalSystemN::vector_field_with_jacobian(
+          Eigen::VectorXd(Eigen::Map<const FixedState>(z)));
+      f = r.f;
+      jacobian = r.jacobian;
     }
   }
 

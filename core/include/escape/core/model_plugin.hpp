@@ -40,7 +40,8 @@ struct EscapeModelPluginInfo {
 namespace escape {
 
 // 2: DynamicalSystem and DynamicalSystemN gained model_name() (their vtables changed).
-inline constexpr std::uint32_t kModelPluginApiVersion = 2;
+// 3: DynamicalSystemN gained vector_field_into and vector_field_with_jacobian_into.
+inline constexpr std::uint32_t kModelPluginApiVersion = 3;
 inline constexpr const char* kModelPluginEntryPoint = "escape_model_plugin_v1";
 
 #if defined(__GLIBCXX__)
