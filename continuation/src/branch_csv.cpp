@@ -14,17 +14,6 @@ namespace {
 
 using SaddleColumn = std::vector<std::optional<SaddleRates>>;
 
-void check_sizes(const EquilibriumBranch& family) {
-  const std::size_t n = family.branch.points.size();
-  for (const PointQuantity& q : family.quantities) {
-    if (q.values.size() != n) {
-      throw std::invalid_argument("write_branch_csv: quantity '" + q.name + "' has " +
-                                  format_number(q.values.size()) + " values for " +
-                                  format_number(n) + " points");
-    }
-  }
-}
-
 std::ofstream open(const std::filesystem::path& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot open " + path.string() + " for writing");
@@ -41,13 +30,15 @@ void write_header(std::ostream& out, const std::vector<std::string>& header) {
   out << '\n';
 }
 
-void write_points(const Branch& branch, const SaddleColumn* saddle,
+// The saddle's columns of an equilibrium branch of N degrees of freedom: lambda, omega_p and,
+// for N > 2, the other centre frequencies omega_3 .. omega_N.
+struct SaddleColumns {
+  const SaddleColumn* rates = nullptr;
+  int centre_frequencies = 1;
+};
+
+void write_points(const Branch& branch, const SaddleColumns& saddle,
                   const std::vector<PointQuantity>& quantities, std::ostream& out) {
-  if (saddle != nullptr && saddle->size() != branch.points.size()) {
-    throw std::invalid_argument("write_branch_csv: " + format_number(saddle->size()) +
-                                " saddle entries for " + format_number(branch.points.size()) +
-                                " points");
-  }
   const bool stability = std::any_of(branch.points.begin(), branch.points.end(),
                                      [](const BranchPoint& p) { return p.unstable_count; });
   Eigen::Index eigenvalues = 0;
@@ -67,7 +58,12 @@ void write_points(const Branch& branch, const SaddleColumn* saddle,
       header.push_back("eig" + format_number(k) + "_im");
     }
   }
-  if (saddle != nullptr) header.insert(header.end(), {"is_saddle", "lambda", "omega_p"});
+  if (saddle.rates != nullptr) {
+    header.insert(header.end(), {"is_saddle", "lambda", "omega_p"});
+    for (int k = 1; k < saddle.centre_frequencies; ++k) {
+      header.push_back("omega_" + format_number(k + 2));
+    }
+  }
   for (const PointQuantity& q : quantities) header.push_back(q.name);
   write_header(out, header);
 
@@ -91,12 +87,13 @@ void write_points(const Branch& branch, const SaddleColumn* saddle,
         }
       }
     }
-    if (saddle != nullptr) {
-      const std::optional<SaddleRates>& rates = (*saddle)[i];
-      if (rates) {
-        out << ",1," << rates->lambda << ',' << rates->omega_p;
-      } else {
-        out << ",0,,";
+    if (saddle.rates != nullptr) {
+      const std::optional<SaddleRates>& rates = (*saddle.rates)[i];
+      out << (rates ? ",1," : ",0,");
+      if (rates) out << rates->lambda;
+      for (int k = 0; k < saddle.centre_frequencies; ++k) {
+        out << ',';
+        if (rates) out << rates->omegas[static_cast<std::size_t>(k)];
       }
     }
     for (const PointQuantity& q : quantities) {
@@ -110,12 +107,13 @@ void write_points(const Branch& branch, const SaddleColumn* saddle,
 }  // namespace
 
 void write_branch_csv(const Branch& branch, std::ostream& out) {
-  write_points(branch, nullptr, {}, out);
+  write_points(branch, {}, {}, out);
 }
 
 void write_branch_csv(const EquilibriumBranch& family, std::ostream& out) {
-  check_sizes(family);
-  write_points(family.branch, &family.saddle, family.quantities, out);
+  check_columns(family, "write_branch_csv");
+  write_points(family.branch, {&family.saddle, family.centre_frequency_count()}, family.quantities,
+               out);
 }
 
 void write_special_points_csv(const Branch& branch, std::ostream& out) {

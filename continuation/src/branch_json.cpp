@@ -101,23 +101,20 @@ Json branch_to_json(const Branch& branch) {
 }
 
 Json branch_to_json(const EquilibriumBranch& family) {
-  if (family.saddle.size() != family.branch.points.size()) {
-    throw std::invalid_argument("branch_to_json: " + format_number(family.saddle.size()) +
-                                " saddle entries for " +
-                                format_number(family.branch.points.size()) + " points");
-  }
+  check_columns(family, "branch_to_json");
   Json out = branch_to_json(family.branch);
+  // All centre frequencies only where there are more than omega_p.
+  const bool omegas = family.centre_frequency_count() > 1;
   for (std::size_t i = 0; i < family.saddle.size(); ++i) {
     const std::optional<SaddleRates>& rates = family.saddle[i];
-    out["points"][i]["saddle"] =
-        rates ? Json{{"lambda", rates->lambda}, {"omega_p", rates->omega_p}} : Json(nullptr);
+    Json saddle(nullptr);
+    if (rates) {
+      saddle = Json{{"lambda", rates->lambda}, {"omega_p", rates->omega_p()}};
+      if (omegas) saddle["omegas"] = rates->omegas;
+    }
+    out["points"][i]["saddle"] = std::move(saddle);
   }
   for (const PointQuantity& q : family.quantities) {
-    if (q.values.size() != family.branch.points.size()) {
-      throw std::invalid_argument("branch_to_json: quantity '" + q.name + "' has " +
-                                  format_number(q.values.size()) + " values for " +
-                                  format_number(family.branch.points.size()) + " points");
-    }
     for (std::size_t i = 0; i < q.values.size(); ++i) {
       Json& point = out["points"][i];
       if (point.contains(q.name)) {

@@ -59,7 +59,7 @@ struct RunTime {
 
 EquilibriumBranch follow(double mu, int which, double c_h_max, RunTime* time) {
   const SystemAtParameter system_at = [mu](double c_h) {
-    return make_system(Pcr3bp(drag_parameters(mu, c_h)));
+    return make_system_n(Pcr3bp(drag_parameters(mu, c_h)));
   };
   EquilibriumContinuationOptions options;
   options.parameter_name = "c_h";
@@ -68,8 +68,8 @@ EquilibriumBranch follow(double mu, int which, double c_h_max, RunTime* time) {
   options.continuation.max_step = 0.01;  // a point at least every 0.01 in c_h
   options.continuation.max_steps = 1000;
   const std::clock_t cpu_start = std::clock();
-  EquilibriumBranch family =
-      continue_equilibrium(system_at, Pcr3bp::lagrange_point(mu, which), 0.0, c_h_max, options);
+  EquilibriumBranch family = continue_equilibrium(
+      system_at, Eigen::VectorXd(Pcr3bp::lagrange_point(mu, which)), 0.0, c_h_max, options);
   time->cpu = double(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   time->wall = family.branch.summary.wall_time_seconds;
   return family;
@@ -96,8 +96,9 @@ nlohmann::json quoted_point(double mu, const EquilibriumBranch& family, double c
     const double s0 = points[i - 1].parameter, s1 = points[i].parameter;
     if ((s0 - c_h) * (s1 - c_h) > 0.0) continue;
     const double t = s1 == s0 ? 0.0 : (c_h - s0) / (s1 - s0);
-    const State guess = (1 - t) * family.state(i - 1) + t * family.state(i);
-    const Equilibrium eq = solve_equilibrium(*make_system(Pcr3bp(drag_parameters(mu, c_h))), guess);
+    const Eigen::VectorXd guess = (1 - t) * family.state(i - 1) + t * family.state(i);
+    const EquilibriumN eq =
+        solve_equilibrium(*make_system_n(Pcr3bp(drag_parameters(mu, c_h))), guess);
     return {{"c_h", c_h},
             {"x", eq.state[0]},
             {"y", eq.state[1]},
@@ -128,7 +129,7 @@ void run(const StudyArgs& args) {
       const auto& rates = family.saddle[i];
       branches.row({double(which), double(i), p.parameter, p.state[0], p.state[1], p.state[2],
                     p.state[3], p.unstable_count ? double(*p.unstable_count) : nan,
-                    rates ? 1.0 : 0.0, rates ? rates->lambda : nan, rates ? rates->omega_p : nan,
+                    rates ? 1.0 : 0.0, rates ? rates->lambda : nan, rates ? rates->omega_p() : nan,
                     b.b1, b.b2, b.b3});
     }
     nlohmann::json special = nlohmann::json::array();

@@ -1,11 +1,17 @@
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+#include <complex>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "escape/cli/cli.hpp"
+#include "escape/core/model_registry.hpp"
+#include "escape/core/saddle.hpp"
 #include "run_escape.hpp"
 
 namespace escape::cli {
@@ -332,13 +338,165 @@ TEST(cliContinue, ReportsProgressUnlessQuiet) {
   EXPECT_EQ(quiet.out, r.out);
 }
 
-TEST(cliContinue, ThreeDegreesOfFreedomAreNamed) {
-  const auto r =
-      run_escape({"continue", "--model", "cr3bp", "--from", "L1", "--param", "mu", "--to", "0.02"});
-  EXPECT_EQ(r.exit_code, kExitFailure) << r.err;
-  EXPECT_NE(r.err.find("escape continue: model 'cr3bp' has 3 degrees of freedom"),
-            std::string::npos)
-      << r.err;
+// ---------------------------------------------------------------------------------------
+// Models of three degrees of freedom, through the same code path as the planar ones.
+
+double number(const Json& value) {
+  return value.get<double>();
+}
+
+// The spatial CR3BP with external drag, continued in c_h from L1: the shifted L1 stays in the
+// plane (z = 0 = pz) and is the planar model's shifted L1, point by point: the planar branch
+// visits the same values of c_h (the out-of-plane components of the tangent vanish, so the
+// steps are the planar ones), and the planar equilibrium solved directly at each c_h of the
+// spatial branch is its (x, y, px, py). The saddle has the planar lambda, and the planar
+// omega_p is one of its two centre frequencies (the other is the vertical one).
+TEST(cliContinue, SpatialCr3bpL1WithDragIsThePlanarShiftedL1) {
+  const auto spatial = run_escape({"continue", "--model", "cr3bp", "--set", "drag=external",
+                                   "--from", "L1", "--param", "c_h", "--to", "0.2", "--json"});
+  ASSERT_EQ(spatial.exit_code, 0) << spatial.err;
+  const Json s = parse_output(spatial);
+  EXPECT_EQ(s["summary"]["stop_reason"], "target reached");
+  EXPECT_EQ(s["state_names"], Json::array({"x", "y", "z", "px", "py", "pz"}));
+  const auto planar_run = run_escape({"continue", "--model", "pcr3bp", "--set", "drag=external",
+                                      "--from", "L1", "--param", "c_h", "--to", "0.2", "--json"});
+  ASSERT_EQ(planar_run.exit_code, 0) << planar_run.err;
+  const Json p = parse_output(planar_run);
+  ASSERT_EQ(s["points"].size(), p["points"].size());
+  ASSERT_GE(s["points"].size(), 3u);
+
+  const ModelEntry& pcr3bp = find_model("pcr3bp");
+  for (std::size_t i = 0; i < s["points"].size(); ++i) {
+    const Json& point = s["points"][i];
+    const Json& z = point["state"];
+    ASSERT_EQ(z.size(), 6u);
+    const double c_h = number(point["c_h"]);
+    SCOPED_TRACE("c_h = " + std::to_string(c_h));
+    EXPECT_LE(std::abs(number(z[2])), 1e-14);
+    EXPECT_LE(std::abs(number(z[5])), 1e-14);
+    const Eigen::Vector4d in_plane(number(z[0]), number(z[1]), number(z[3]), number(z[4]));
+    const Json& q = p["points"][i]["state"];
+    EXPECT_NEAR(number(p["points"][i]["c_h"]), c_h, 1e-12);
+    for (int k = 0; k < 4; ++k) EXPECT_NEAR(number(q[k]), in_plane[k], 1e-10);
+
+    std::ostringstream text;
+    text.precision(17);
+    text << c_h;
+    const ParameterValues values = pcr3bp.resolve({{"drag", "external"}, {"c_h", text.str()}});
+    const SaddleN planar = analyze_saddle(*pcr3bp.make_system_n(values), in_plane);
+    EXPECT_LE((planar.state() - in_plane).cwiseAbs().maxCoeff(), 1e-10);
+    ASSERT_TRUE(point["saddle"].is_object()) << point.dump();
+    const Json& rates = point["saddle"];
+    EXPECT_NEAR(number(rates["lambda"]), planar.normal_form.lambda, 1e-10);
+    ASSERT_EQ(rates["omegas"].size(), 2u);
+    EXPECT_EQ(number(rates["omega_p"]), number(rates["omegas"][0]));
+    const double omega_p = planar.normal_form.omegas.at(0);
+    EXPECT_LT(std::min(std::abs(number(rates["omegas"][0]) - omega_p),
+                       std::abs(number(rates["omegas"][1]) - omega_p)),
+              1e-10);
+  }
+}
+
+// The origin of the rotating saddle stays an equilibrium for every rotation rate omega; its
+// exponents are the roots s of det P(s) = 0, P(s) = s^2 I + 2 s [Omega]x + K + Omega Omega^T
+// - |Omega|^2 I with K = diag(-k1, k2, k3) (r'' + 2 Omega x r' + Omega x (Omega x r) + K r =
+// 0). Continued in omega: lambda and both centre frequencies solve it at every saddle point,
+// and the saddle ends in a branch/saddle-node point where det P(0) = 0 (the rotation
+// stabilizes it), after which no point is a saddle.
+TEST(cliContinue, RotatingSaddleRatesSolveTheCharacteristicEquation) {
+  const auto r = run_escape({"continue", "--model", "rotating_saddle", "--from", "saddle",
+                             "--param", "omega", "--to", "2", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json j = parse_output(r);
+  EXPECT_EQ(j["summary"]["stop_reason"], "target reached");
+  const double k1 = 1.0, k2 = 2.0, k3 = 3.0, theta = 0.6, phi = 0.8;  // the defaults
+  const auto characteristic = [&](double omega, std::complex<double> s) {
+    const Eigen::Vector3d w =
+        omega * Eigen::Vector3d(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+                                std::cos(theta));
+    Eigen::Matrix3d cross;
+    cross << 0.0, -w[2], w[1], w[2], 0.0, -w[0], -w[1], w[0], 0.0;
+    const Eigen::Matrix3d stiffness = Eigen::Vector3d(-k1, k2, k3).asDiagonal().toDenseMatrix() +
+                                      w * w.transpose() -
+                                      w.squaredNorm() * Eigen::Matrix3d::Identity();
+    const Eigen::Matrix3cd P = s * s * Eigen::Matrix3cd::Identity() +
+                               2.0 * s * cross.cast<std::complex<double>>() +
+                               stiffness.cast<std::complex<double>>();
+    // Relative to the size of its terms.
+    const double scale = std::norm(s) + 2.0 * std::abs(s) * omega + stiffness.norm();
+    return std::abs(P.determinant()) / (scale * scale * scale);
+  };
+  int saddles = 0;
+  double saddle_node = -1.0;
+  for (const Json& sp : j["special_points"]) {
+    if (sp["type"] == "branch/saddle-node") saddle_node = number(sp["omega"]);
+  }
+  ASSERT_GT(saddle_node, 0.5);
+  EXPECT_LT(characteristic(saddle_node, 0.0), 1e-9) << "omega = " << saddle_node;
+  for (const Json& point : j["points"]) {
+    const double omega = number(point["omega"]);
+    for (const Json& x : point["state"]) EXPECT_EQ(number(x), 0.0);
+    EXPECT_EQ(point["saddle"].is_object(), omega < saddle_node) << "omega = " << omega;
+    if (!point["saddle"].is_object()) continue;
+    ++saddles;
+    const Json& rates = point["saddle"];
+    EXPECT_LT(characteristic(omega, number(rates["lambda"])), 1e-12) << "omega = " << omega;
+    ASSERT_EQ(rates["omegas"].size(), 2u);
+    EXPECT_LT(number(rates["omegas"][0]), number(rates["omegas"][1]));
+    for (const Json& frequency : rates["omegas"]) {
+      EXPECT_LT(characteristic(omega, std::complex<double>(0.0, number(frequency))), 1e-12)
+          << "omega = " << omega;
+    }
+  }
+  EXPECT_GE(saddles, 5);
+  // The CSV has the second centre frequency as omega_3.
+  const auto csv = run_escape({"continue", "--model", "rotating_saddle", "--from", "saddle",
+                               "--param", "omega", "--to", "1"});
+  ASSERT_EQ(csv.exit_code, 0) << csv.err;
+  const std::string header = csv.out.substr(0, csv.out.find('\n'));
+  EXPECT_EQ(header.rfind("index,omega,x,y,z,px,py,pz,", 0), 0u) << header;
+  EXPECT_EQ(header.substr(header.size() - 33), ",is_saddle,lambda,omega_p,omega_3") << header;
+}
+
+// The 3-DOF plugin tilted_saddle_3d (tests/plugins): its saddle continued in the tilt f runs
+// on the closed form f = alpha x - beta x^3 (alpha = beta = 1) into the fold at f = 2 / (3
+// sqrt 3), x = 1 / sqrt 3, where it meets the well W+, and back to f = 0 at x = 1. On the way
+// the saddle has lambda = sqrt(1 - 3 x^2) and the centre frequencies sqrt(1.5^2 + x^2 / 2),
+// sqrt(2.5^2 + x^2 / 2); the damped well is stable.
+TEST(cliContinue, ThreeDegreesOfFreedomPluginThroughItsFold) {
+  const auto r = run_escape({"--plugin", ESCAPE_TILTED_SADDLE_3D_PLUGIN, "continue", "--model",
+                             "tilted_saddle_3d", "--set", "c=0.1", "--from", "saddle", "--param",
+                             "f", "--to", "0.5", "--min", "0", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json j = parse_output(r);
+  EXPECT_EQ(j["summary"]["stop_reason"], "parameter left bounds");
+  const Json* fold = nullptr;
+  for (const Json& sp : j["special_points"]) {
+    if (sp["type"] == "fold") fold = &sp;
+  }
+  ASSERT_NE(fold, nullptr) << j["special_points"].dump();
+  EXPECT_TRUE((*fold)["located"].get<bool>());
+  EXPECT_NEAR(number((*fold)["f"]), 2.0 / (3.0 * std::sqrt(3.0)), 1e-9);
+  EXPECT_NEAR(number((*fold)["state"][0]), 1.0 / std::sqrt(3.0), 1e-6);
+  const int fold_step = (*fold)["step"].get<int>();
+  for (const Json& point : j["points"]) {
+    const double f = number(point["f"]);
+    const double x = number(point["state"][0]);
+    SCOPED_TRACE("f = " + std::to_string(f) + ", x = " + std::to_string(x));
+    EXPECT_NEAR(x - x * x * x, f, 1e-12);
+    for (std::size_t k = 1; k < 6; ++k) EXPECT_LE(std::abs(number(point["state"][k])), 1e-12);
+    const bool before_fold = point["index"].get<int>() < fold_step;
+    EXPECT_EQ(point["unstable_count"].get<int>(), before_fold ? 1 : 0);
+    ASSERT_EQ(point["saddle"].is_object(), before_fold);
+    if (!before_fold) continue;
+    const Json& rates = point["saddle"];
+    EXPECT_NEAR(number(rates["lambda"]), std::sqrt(1.0 - 3.0 * x * x), 1e-8);
+    ASSERT_EQ(rates["omegas"].size(), 2u);
+    EXPECT_NEAR(number(rates["omegas"][0]), std::sqrt(1.5 * 1.5 + 0.5 * x * x), 1e-10);
+    EXPECT_NEAR(number(rates["omegas"][1]), std::sqrt(2.5 * 2.5 + 0.5 * x * x), 1e-10);
+  }
+  EXPECT_EQ(number(j["points"].back()["f"]), 0.0);
+  EXPECT_NEAR(number(j["points"].back()["state"][0]), 1.0, 1e-12);
 }
 
 TEST(cliContinue, CsvAndErrors) {

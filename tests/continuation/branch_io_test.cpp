@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -69,13 +70,14 @@ TEST(continuationBranchJson, StabilityAndSaddleFields) {
   EquilibriumBranch family;  // the writer only needs points and saddle entries to agree
   family.branch = branch;
   family.saddle.assign(branch.points.size(), std::nullopt);
-  family.saddle[0] = SaddleRates{2.0, 3.0};
+  family.saddle[0] = SaddleRates{2.0, {3.0}};
   const auto json = branch_to_json(family);
   EXPECT_EQ(json["points"][0]["unstable_count"], 1);
   EXPECT_EQ(json["points"][0]["stable"], false);
   EXPECT_EQ(json["points"][0]["eigenvalues"][0], nlohmann::ordered_json::array({1.0, 0.0}));
   EXPECT_EQ(json["points"][0]["saddle"]["lambda"], 2.0);
   EXPECT_EQ(json["points"][0]["saddle"]["omega_p"], 3.0);
+  EXPECT_FALSE(json["points"][0]["saddle"].contains("omegas"));  // omega_p is the only one
   EXPECT_TRUE(json["points"][1]["saddle"].is_null());
   // x crosses zero at the two folds: the eigenvalue x changes sign there too.
   int changes = 0;
@@ -121,7 +123,7 @@ TEST(continuationBranchCsv, EquilibriumColumns) {
   EquilibriumBranch family;
   family.branch = continue_branch(problem, Eigen::VectorXd::Constant(1, 1.0), 0.0);
   family.saddle.assign(family.branch.points.size(), std::nullopt);
-  family.saddle[0] = SaddleRates{2.0, 3.0};
+  family.saddle[0] = SaddleRates{2.0, {3.0}};
   std::ostringstream out;
   write_branch_csv(family, out);
   EXPECT_EQ(first_line(out.str()),
@@ -133,6 +135,56 @@ TEST(continuationBranchCsv, EquilibriumColumns) {
   EXPECT_EQ(row0.substr(row0.size() - 6), ",1,2,3");
 }
 
+// A branch of N = 3 degrees of freedom: the centre frequencies after omega_p get their own
+// CSV columns (omega_3) and a JSON list (omegas, all of them); a saddle with another number of
+// them is refused. Two points by hand: a saddle, then none.
+TEST(continuationBranchCsv, CentreFrequenciesOfThreeDegreesOfFreedom) {
+  EquilibriumBranch family;
+  family.branch.parameter_name = "s";
+  family.branch.state_names = {"x", "y", "z", "px", "py", "pz"};
+  for (double s : {0.0, 1.0}) {
+    BranchPoint point;
+    point.parameter = s;
+    point.state = Eigen::VectorXd::Constant(6, s);
+    point.tangent = Eigen::VectorXd::Unit(7, 6);
+    family.branch.points.push_back(point);
+  }
+  family.saddle = {SaddleRates{2.0, {3.0, 5.0}}, std::nullopt};
+  EXPECT_EQ(family.degrees_of_freedom(), 3);
+  std::ostringstream out;
+  write_branch_csv(family, out);
+  const std::string text = out.str();
+  EXPECT_EQ(first_line(text).substr(first_line(text).size() - 33),
+            ",is_saddle,lambda,omega_p,omega_3")
+      << first_line(text);
+  const std::string rows = text.substr(text.find('\n') + 1);
+  const std::string row0 = rows.substr(0, rows.find('\n'));
+  const std::string row1 = rows.substr(rows.find('\n') + 1);
+  EXPECT_EQ(row0.substr(row0.size() - 8), ",1,2,3,5") << row0;
+  EXPECT_EQ(row1.substr(row1.size() - 6), ",0,,,\n") << row1;
+  const nlohmann::ordered_json json = branch_to_json(family);
+  EXPECT_EQ(json["points"][0]["saddle"]["lambda"], 2.0);
+  EXPECT_EQ(json["points"][0]["saddle"]["omega_p"], 3.0);
+  EXPECT_EQ(json["points"][0]["saddle"]["omegas"], nlohmann::ordered_json::array({3.0, 5.0}));
+  EXPECT_TRUE(json["points"][1]["saddle"].is_null());
+
+  family.saddle[1] = SaddleRates{2.0, {3.0}};
+  std::ostringstream bad;
+  for (const auto& write : {std::function<void()>([&] { write_branch_csv(family, bad); }),
+                            std::function<void()>([&] { branch_to_json(family); })}) {
+    try {
+      write();
+      ADD_FAILURE() << "a saddle with one centre frequency in 3 DOF was written";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(
+                    "a saddle with 1 centre frequencies on a branch of 3 degrees of freedom (2 "
+                    "expected)"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 // Named per-point quantities: extra CSV columns and JSON keys, empty / null where absent,
 // and the input checks of add_point_quantities.
 TEST(continuationBranchCsv, PointQuantities) {
@@ -142,7 +194,7 @@ TEST(continuationBranchCsv, PointQuantities) {
   family.saddle.assign(family.branch.points.size(), std::nullopt);
   const std::size_t n = family.branch.points.size();
   // x0^2 and x0 + s where x0 > 0, nothing elsewhere.
-  add_point_quantities(family, {"square", "sum"}, [](const State& z, double s) {
+  add_point_quantities(family, {"square", "sum"}, [](const Eigen::VectorXd& z, double s) {
     return z[0] > 0 ? std::optional<std::vector<double>>(std::vector<double>{z[0] * z[0], z[0] + s})
                     : std::nullopt;
   });
@@ -164,7 +216,7 @@ TEST(continuationBranchCsv, PointQuantities) {
   }
   EXPECT_TRUE(some_null);  // the circle has x0 < 0 on its far side
 
-  auto f = [](const State&, double) {
+  auto f = [](const Eigen::VectorXd&, double) {
     return std::optional<std::vector<double>>(std::vector<double>{1.0});
   };
   EXPECT_THROW(add_point_quantities(family, {"square"}, f), std::invalid_argument);  // taken

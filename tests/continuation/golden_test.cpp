@@ -146,7 +146,7 @@ EquilibriumBranch pcr3bp_drag_branch(int which, double target, int max_steps) {
     p.mu = kSunJupiterMu;
     p.drag = Pcr3bpDrag::kExternal;
     p.c_h = c_h;
-    return make_system(Pcr3bp(p));
+    return make_system_n(Pcr3bp(p));
   };
   EquilibriumContinuationOptions options;
   options.parameter_name = "c_h";
@@ -154,9 +154,10 @@ EquilibriumBranch pcr3bp_drag_branch(int which, double target, int max_steps) {
   options.continuation.max_steps = max_steps;
   options.continuation.parameter_min = 0.0;
   options.continuation.max_step = 0.01;  // a point at least every 0.01 in c_h
-  EquilibriumBranch family = continue_equilibrium(
-      system_at, Pcr3bp::lagrange_point(kSunJupiterMu, which), 0.0, target, options);
-  add_point_quantities(family, {"b1", "b2", "b3"}, [](const State& z, double) {
+  EquilibriumBranch family =
+      continue_equilibrium(system_at, Eigen::VectorXd(Pcr3bp::lagrange_point(kSunJupiterMu, which)),
+                           0.0, target, options);
+  add_point_quantities(family, {"b1", "b2", "b3"}, [](const Eigen::VectorXd& z, double) {
     const auto b = Pcr3bp::quadratic_coefficients(kSunJupiterMu, z[0], z[1]);
     return std::optional<std::vector<double>>(std::vector<double>{b.b1, b.b2, b.b3});
   });
@@ -165,24 +166,24 @@ EquilibriumBranch pcr3bp_drag_branch(int which, double target, int max_steps) {
 
 // The equilibrium at c_h, solved by Ceres from the branch interpolated linearly between the
 // first two points that bracket c_h.
-State solve_at(const EquilibriumBranch& family, double c_h) {
+Eigen::VectorXd solve_at(const EquilibriumBranch& family, double c_h) {
   const auto& points = family.branch.points;
   for (std::size_t i = 1; i < points.size(); ++i) {
     const double s0 = points[i - 1].parameter, s1 = points[i].parameter;
     if ((s0 - c_h) * (s1 - c_h) <= 0.0) {
       const double t = s1 == s0 ? 0.0 : (c_h - s0) / (s1 - s0);
-      const State guess = (1 - t) * family.state(i - 1) + t * family.state(i);
+      const Eigen::VectorXd guess = (1 - t) * family.state(i - 1) + t * family.state(i);
       Pcr3bpParameters p;
       p.mu = kSunJupiterMu;
       p.drag = Pcr3bpDrag::kExternal;
       p.c_h = c_h;
-      const Equilibrium eq = solve_equilibrium(*make_system(Pcr3bp(p)), guess);
+      const EquilibriumN eq = solve_equilibrium(*make_system_n(Pcr3bp(p)), guess);
       EXPECT_TRUE(eq.summary.converged) << eq.summary.BriefReport();
       return eq.state;
     }
   }
   ADD_FAILURE() << "c_h = " << c_h << " is not on the branch";
-  return State::Zero();
+  return Eigen::VectorXd::Zero(4);
 }
 
 void check_pcr3bp_branch(const std::string& name, const EquilibriumBranch& family,
@@ -191,7 +192,7 @@ void check_pcr3bp_branch(const std::string& name, const EquilibriumBranch& famil
     EXPECT_LE(family.branch.points[i].residual, 1e-12) << name << " point " << i;
   }
   for (const QuotedPoint& q : quoted) {
-    const State z = solve_at(family, q.c_h);
+    const Eigen::VectorXd z = solve_at(family, q.c_h);
     EXPECT_NEAR(z[0], q.x, 1e-9) << name << " at c_h = " << q.c_h;
     EXPECT_NEAR(z[1], q.y, 1e-9) << name << " at c_h = " << q.c_h;
     EXPECT_NEAR(z[2], -z[1], 1e-12);
@@ -230,7 +231,8 @@ TEST(continuationGolden, Pcr3bpL2ExternalDragThroughItsFold) {
   ASSERT_EQ(branch.summary.stop_reason, ContinuationStopReason::kParameterLeftBounds)
       << branch.summary.BriefReport();
   EXPECT_EQ(branch.points.back().parameter, 0.0);
-  EXPECT_LT((l2.state(branch.points.size() - 1) - Pcr3bp::lagrange_point(kSunJupiterMu, 5))
+  EXPECT_LT((l2.state(branch.points.size() - 1) -
+             Eigen::VectorXd(Pcr3bp::lagrange_point(kSunJupiterMu, 5)))
                 .cwiseAbs()
                 .maxCoeff(),
             1e-10);

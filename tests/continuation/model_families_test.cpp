@@ -31,12 +31,13 @@ EquilibriumBranch ship_family(const std::string& parameter, double x_saddle, dou
     ShipParameters p;
     p.c_1 = parameter == "c_1" ? c : other;
     p.c_2 = parameter == "c_2" ? c : other;
-    return make_system(ShipRollPitch(p));
+    return make_system_n(ShipRollPitch(p));
   };
   EquilibriumContinuationOptions options;
   options.parameter_name = parameter;
   options.continuation.max_step = 0.05;  // enough points to test "every point"
-  return continue_equilibrium(system_at, State(x_saddle, 0.5, 0.0, 0.0), 0.0, 0.5, options);
+  return continue_equilibrium(system_at, Eigen::Vector4d(x_saddle, 0.5, 0.0, 0.0), 0.0, 0.5,
+                              options);
 }
 
 TEST(continuationModelFamilies, ShipSaddlesDoNotMoveWithDamping) {
@@ -51,14 +52,14 @@ TEST(continuationModelFamilies, ShipSaddlesDoNotMoveWithDamping) {
             << branch.summary.BriefReport();
         EXPECT_EQ(branch.points.back().parameter, 0.5);
         ASSERT_GE(branch.points.size(), 10u);
-        const State undamped(x_saddle, 0.5, 0.0, 0.0);
+        const Eigen::VectorXd undamped = Eigen::Vector4d(x_saddle, 0.5, 0.0, 0.0);
         for (std::size_t i = 0; i < branch.points.size(); ++i) {
           EXPECT_LE((family.state(i) - undamped).cwiseAbs().maxCoeff(), 1e-12)
               << "at " << parameter << " = " << branch.points[i].parameter;
           // Still an index-1 saddle, with the rates of the undamped one (M does not change).
           ASSERT_TRUE(family.saddle[i].has_value());
           EXPECT_NEAR(family.saddle[i]->lambda, family.saddle[0]->lambda, 1e-10);
-          EXPECT_NEAR(family.saddle[i]->omega_p, family.saddle[0]->omega_p, 1e-10);
+          EXPECT_NEAR(family.saddle[i]->omega_p(), family.saddle[0]->omega_p(), 1e-10);
         }
         // Damping changes no stability here: no fold, no special point.
         EXPECT_TRUE(branch.special_points.empty());
@@ -87,24 +88,24 @@ ArchParameters arch_parameters(double gamma_1, double gamma_2 = kGamma2) {
   return p;
 }
 
-std::unique_ptr<DynamicalSystem> arch_at(double gamma_1) {
-  return make_system(ShallowArch(arch_parameters(gamma_1)));
+std::unique_ptr<DynamicalSystemN> arch_at(double gamma_1) {
+  return make_system_n(ShallowArch(arch_parameters(gamma_1)));
 }
 
 // Type of the equilibrium z of the arch at gamma_1 (conservative, so M decides).
-CriticalPointType arch_type(double gamma_1, const State& z) {
-  return classify_hamiltonian_spectrum(linearize(*arch_at(gamma_1), z).M);
+CriticalPointType arch_type(double gamma_1, const Eigen::VectorXd& z) {
+  return classify_hamiltonian_spectrum(Matrix4(linearize(*arch_at(gamma_1), z).M));
 }
 
 // The named equilibrium of the arch at gamma = (gamma_1, kGamma2), solved directly by Ceres
 // from the registry's guess (arch_equilibria: the symmetric closed form continued in ten
 // natural-parameter steps).
-State direct_solve(const std::string& name, double gamma_1) {
+Eigen::VectorXd direct_solve(const std::string& name, double gamma_1) {
   for (const ArchEquilibrium& e : arch_equilibria(arch_parameters(gamma_1))) {
-    if (e.name == name) return solve_equilibrium(*arch_at(gamma_1), e.state).state;
+    if (e.name == name) return solve_equilibrium(*arch_at(gamma_1), Eigen::VectorXd(e.state)).state;
   }
   ADD_FAILURE() << "no equilibrium " << name;
-  return State::Zero();
+  return Eigen::VectorXd::Zero(4);
 }
 
 EquilibriumBranch arch_family(const std::string& name,
@@ -122,17 +123,17 @@ EquilibriumBranch arch_family(const std::string& name,
 }
 
 // The first pair of points bracketing gamma_1, interpolated, corrected by Ceres.
-State on_branch(const EquilibriumBranch& family, double gamma_1) {
+Eigen::VectorXd on_branch(const EquilibriumBranch& family, double gamma_1) {
   const auto& points = family.branch.points;
   for (std::size_t i = 1; i < points.size(); ++i) {
     const double s0 = points[i - 1].parameter, s1 = points[i].parameter;
     if ((s0 - gamma_1) * (s1 - gamma_1) > 0.0) continue;
     const double t = (gamma_1 - s0) / (s1 - s0);
-    return solve_equilibrium(*arch_at(gamma_1), (1 - t) * family.state(i - 1) + t * family.state(i))
-        .state;
+    const Eigen::VectorXd guess = (1 - t) * family.state(i - 1) + t * family.state(i);
+    return solve_equilibrium(*arch_at(gamma_1), guess).state;
   }
   ADD_FAILURE() << "gamma_1 = " << gamma_1 << " not on the branch";
-  return State::Zero();
+  return Eigen::VectorXd::Zero(4);
 }
 
 struct ArchCase {
@@ -147,7 +148,7 @@ void check_arch_family(const ArchCase& c, const EquilibriumBranch& family, std::
   const Branch& branch = family.branch;
   for (std::size_t i = 0; i < end; ++i) {
     const double g = branch.points[i].parameter;
-    const State z = family.state(i);
+    const Eigen::VectorXd& z = family.state(i);
     EXPECT_LE(arch_at(g)->vector_field(z).cwiseAbs().maxCoeff(), 1e-12) << "gamma_1 = " << g;
     EXPECT_EQ(arch_type(g, z), c.type) << "gamma_1 = " << g;
     EXPECT_EQ(family.saddle[i].has_value(), c.type == CriticalPointType::kSaddleCenter);
@@ -220,8 +221,7 @@ TEST(continuationModelFamilies, ArchWellAndSaddleMeetInAFold) {
     // At the fold the Hessian of U is singular: the eigenvalue pair of M that passes
     // through zero (its square is the Hessian's eigenvalue over the mass) is tiny next to
     // the centre pair: omega^2 ~ 1.7e-8 of the centre's at the located fold.
-    const Eigen::VectorXcd eig =
-        linearize(*arch_at(fold->parameter), State(fold->state)).M.eigenvalues();
+    const Eigen::VectorXcd eig = linearize(*arch_at(fold->parameter), fold->state).M.eigenvalues();
     const double small = eig.cwiseAbs().minCoeff(), large = eig.cwiseAbs().maxCoeff();
     EXPECT_LT(small * small, 1e-6 * large * large) << eig.transpose();
     std::cout << from.name << " -> " << to.name << ": fold at gamma_1 = " << fold->parameter

@@ -83,6 +83,25 @@ class AgainstTheTool(unittest.TestCase):
         self.assertEqual(branch["summary"]["stop_reason"], "target reached")
         self.assertAlmostEqual(branch["points"][-1]["c_h"], 0.05, delta=1e-12)
 
+    def test_continuation_of_a_spatial_model_stays_in_its_plane(self):
+        # The spatial CR3BP's L1 with external drag: z = pz = 0 all along, (x, y, px, py)
+        # the planar model's at the same c_h, and the saddle's centre frequencies both listed.
+        spatial = escape.continue_equilibrium("cr3bp", {"drag": "external"}, "L1", "c_h", 0.1)
+        planar = escape.continue_equilibrium("pcr3bp", {"drag": "external"}, "L1", "c_h", 0.1)
+        self.assertEqual(spatial["summary"]["stop_reason"], "target reached")
+        self.assertEqual(spatial["state_names"], ["x", "y", "z", "px", "py", "pz"])
+        self.assertEqual(len(spatial["points"]), len(planar["points"]))
+        for s, p in zip(spatial["points"], planar["points"]):
+            self.assertAlmostEqual(s["c_h"], p["c_h"], delta=1e-12)
+            self.assertEqual(s["state"].shape, (6,))
+            np.testing.assert_allclose(s["state"][[2, 5]], 0.0, rtol=0, atol=1e-14)
+            np.testing.assert_allclose(s["state"][[0, 1, 3, 4]], p["state"], rtol=0, atol=1e-10)
+            self.assertAlmostEqual(s["saddle"]["lambda"], p["saddle"]["lambda"], delta=1e-10)
+            self.assertEqual(len(s["saddle"]["omegas"]), 2)
+            self.assertLess(min(abs(w - p["saddle"]["omega_p"]) for w in s["saddle"]["omegas"]),
+                            1e-10)
+            self.assertNotIn("omegas", p["saddle"])
+
 
 class Errors(unittest.TestCase):
     def test_library_errors_carry_the_library_message(self):
@@ -112,7 +131,7 @@ class Errors(unittest.TestCase):
         with self.assertRaises(escape.UsageError):
             escape.command("transition", model="ball", no_such_option=1)
         with self.assertRaises(ValueError) as raised:
-            escape.command("continue", model="rotating_saddle", param="c", to=1)
+            escape.command("impulse", model="rotating_saddle", at="x=0,y=0,z=0")
         self.assertIn("has 3 degrees of freedom", str(raised.exception))
 
 

@@ -1,6 +1,7 @@
 // escape continue: follow a named equilibrium of a model in one of its real parameters by
-// pseudo-arclength continuation, printing the branch (CSV, or JSON with --json). Every point
-// has the saddle's lambda, omega_p (empty / null where it is no index-1 saddle) and the
+// pseudo-arclength continuation, printing the branch (CSV, or JSON with --json), for a model
+// of any number N of degrees of freedom. Every point has the saddle's lambda, omega_p (and
+// for N > 2 the other centre frequencies; empty / null where it is no index-1 saddle) and the
 // model's named quantities of an equilibrium (for the PCR3BP b1, b2, b3 of the effective
 // quadratic Hamiltonian).
 
@@ -169,7 +170,7 @@ void check_continuable(const ModelEntry& entry, const ParameterValues& values,
     if (name == parameter) value = nearby;
   }
   try {
-    entry.make_system(ParameterValues(std::move(moved)));
+    entry.make_system_n(ParameterValues(std::move(moved)));
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("--param " + parameter + " cannot be varied from " +
                                 format_number(start) + ": " + e.what());
@@ -234,7 +235,6 @@ int run_continue(const CommandContext& context) {
     throw std::invalid_argument("--corrector must be ceres or newton, got '" + corrector + "'");
   }
   const ModelSetup setup = setup_model(model);
-  require_two_degrees_of_freedom(setup, "continue");
   double start = 0.0;
   try {
     start = setup.values.real(parameter);
@@ -265,9 +265,9 @@ int run_continue(const CommandContext& context) {
     return resolve_parameters(entry.name, entry.parameters, values);
   };
   const SystemAtParameter system_at = [&entry, parameters_at](double s) {
-    return entry.make_system(parameters_at(s));
+    return entry.make_system_n(parameters_at(s));
   };
-  const Equilibrium first = solve_equilibrium(*system_at(start), setup.equilibrium.guess);
+  const EquilibriumN first = solve_equilibrium(*system_at(start), setup.equilibrium.guess);
   const double resolution = step_resolution(first.state, start);
   check_initial_step_resolution(steps, resolution);
   EquilibriumContinuationOptions options;
@@ -292,7 +292,7 @@ int run_continue(const CommandContext& context) {
   if (entry.quantities) {
     // The model's named quantities of an equilibrium (the PCR3BP's b1, b2, b3), per point.
     add_point_quantities(
-        family, entry.quantity_names, [&entry, &parameters_at](const State& z, double s) {
+        family, entry.quantity_names, [&entry, &parameters_at](const Eigen::VectorXd& z, double s) {
           return std::optional<std::vector<double>>(entry.quantities(parameters_at(s), z));
         });
   }

@@ -5,7 +5,8 @@
 // Points: index, <parameter>, <state names>, residual, newton_iterations, step_size,
 //   t_<parameter>, t_<state names>, and with a stability callback unstable_count,
 //   eig<k>_re, eig<k>_im (k = 0 ..); for an equilibrium branch also is_saddle, lambda,
-//   omega_p and one column per PointQuantity (its name).
+//   omega_p (the first centre frequency), for N > 2 degrees of freedom omega_3 .. omega_N,
+//   and one column per PointQuantity (its name).
 // Special points: type, step, <parameter>, <state names>, located, arclength_bracket,
 //   unstable_before, unstable_after.
 

@@ -11,7 +11,8 @@
 //               "newton_iterations": .., "step_size": .., "tangent": [..],
 //               (stability callback only:) "eigenvalues": [[re, im], ..],
 //               "unstable_count": .., "stable": true,
-//               (equilibrium branch only:) "saddle": {"lambda": .., "omega_p": ..} | null,
+//               (equilibrium branch only:) "saddle": {"lambda": .., "omega_p": ..,
+//               (N > 2 degrees of freedom only:) "omegas": [omega_2, .., omega_N]} | null,
 //               and per PointQuantity "<name>": value | null}],
 //   "special_points": [{"type": "fold", "p": .., "state": [..], "step": .., "located": ..,
 //                       "arclength_bracket": .., (stability changes only:)

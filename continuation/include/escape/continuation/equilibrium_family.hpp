@@ -1,20 +1,24 @@
 #pragma once
-// A family of equilibria f(z; s) = 0 of a DynamicalSystem that depends on a parameter s
-// (a tilt, a drag coefficient, a rotation rate), continued in s from a known equilibrium:
+// A family of equilibria f(z; s) = 0 of a system of any number N >= 2 of degrees of freedom
+// that depends on a parameter s (a tilt, a drag coefficient, a rotation rate), continued in s
+// from a known equilibrium:
 //
-//   auto system_at = [](double s) { return make_system(MyModel({.tilt = s})); };
-//   const Equilibrium eq = solve_equilibrium(*system_at(s0), guess);
+//   auto system_at = [](double s) { return make_system_n(MyModel({.tilt = s})); };
+//   const EquilibriumN eq = solve_equilibrium(*system_at(s0), guess);
 //   const EquilibriumBranch family = continue_equilibrium(system_at, eq.state, s0, s1);
 //
-// F(z, s) is the vector field of system_at(s) at z. dF/dz is its exact Jacobian
-// (automatic differentiation in the model); dF/ds is a central difference in s, because
-// a system is rebuilt for every parameter value and exposes no derivative with respect
-// to it, and one scalar direction costs only two extra vector-field evaluations
+// F(z, s) is the vector field of system_at(s) at z (z of size 2N). dF/dz is its exact
+// Jacobian (automatic differentiation in the model); dF/ds is a central difference in s,
+// because a system is rebuilt for every parameter value and exposes no derivative with
+// respect to it, and one scalar direction costs only two extra vector-field evaluations
 // (truncation and round-off ~1e-10, which slows Newton slightly but moves no point: the
 // residual F itself is exact). The corrector is Ceres, as for the first equilibrium. The
 // stability of each point comes from the eigenvalues of the vector-field Jacobian, so a
-// saddle turning into a center at a fold is reported as a branch/saddle-node point.
+// saddle turning into a center at a fold is reported as a branch/saddle-node point; the
+// saddle's rates come from the N-DOF symplectic normal form (symplectic_normal_form.hpp).
 
+#include <Eigen/Core>
+#include <algorithm>
 #include <cstddef>
 #include <functional>
 #include <memory>
@@ -24,9 +28,8 @@
 
 #include "escape/continuation/branch.hpp"
 #include "escape/continuation/continuation.hpp"
-#include "escape/core/dynamical_system.hpp"
-#include "escape/core/normal_form.hpp"
-#include "escape/core/types.hpp"
+#include "escape/core/dynamical_system_n.hpp"
+#include "escape/core/symplectic_normal_form.hpp"
 
 namespace escape {
 
@@ -35,7 +38,7 @@ namespace escape {
 // failed evaluation, so the step is retried shorter. Give that range as
 // options.continuation.parameter_range (a model's ParameterSpec::range) and the branch stops
 // on its end instead (ContinuationStopReason::kParameterRangeEnd).
-using SystemAtParameter = std::function<std::unique_ptr<DynamicalSystem>(double s)>;
+using SystemAtParameter = std::function<std::unique_ptr<DynamicalSystemN>(double s)>;
 
 enum class EquilibriumCorrector { kCeres, kNewton };
 
@@ -46,15 +49,19 @@ struct EquilibriumContinuationOptions {
   // dF/ds = (f(z; s + h) - f(z; s - h)) / (2 h), h = relative step * max(1, |s|).
   double parameter_difference_step = 1e-6;
   std::string parameter_name = "s";
-  NormalFormOptions normal_form;
+  SymplecticNormalFormOptions normal_form;
 
   bool IsValid(std::string* error) const;
 };
 
-// The rates of an index-1 saddle (see SaddleNormalForm).
+// The rates of an index-1 saddle x centre^(N-1) (see SymplecticNormalForm): the saddle's
+// lambda and the centre frequencies omega_2 <= ... <= omega_N.
 struct SaddleRates {
   double lambda = 0.0;
-  double omega_p = 0.0;
+  std::vector<double> omegas;  // N - 1 of them, ascending
+
+  // The first (smallest) centre frequency: the paper's omega_p in 2 DOF.
+  double omega_p() const { return omegas.at(0); }
 };
 
 // A named quantity of a model evaluated at every point of a branch (e.g. the PCR3BP's
@@ -66,20 +73,31 @@ struct PointQuantity {
 };
 
 struct EquilibriumBranch {
-  Branch branch;  // states z = (q1, q2, p1, p2), stability from the vector-field Jacobian
-  // saddle[i] belongs to branch.points[i]: the rates when compute_normal_form succeeds
+  // States z = (q1, .., qN, p1, .., pN), stability from the vector-field Jacobian.
+  Branch branch;
+  // saddle[i] belongs to branch.points[i]: the rates when symplectic_normal_form succeeds
   // there, empty where the equilibrium is no index-1 saddle (it threw SpectrumError).
   std::vector<std::optional<SaddleRates>> saddle;
   // Extra per-point columns, in order (see add_point_quantities); none by default.
   std::vector<PointQuantity> quantities;
 
-  State state(std::size_t i) const { return State(branch.points.at(i).state); }
+  const Eigen::VectorXd& state(std::size_t i) const { return branch.points.at(i).state; }
+  // N, from the state's names (2N of them).
+  int degrees_of_freedom() const { return static_cast<int>(branch.state_names.size()) / 2; }
+  // The centre frequencies of each of its saddles: N - 1 (one for branches of fewer than
+  // 2 DOF, built by hand).
+  int centre_frequency_count() const { return std::max(1, degrees_of_freedom() - 1); }
 };
+
+// For the writers (branch_csv.hpp, branch_json.hpp): throws std::invalid_argument, its
+// message starting with `writer`, unless there is one saddle entry and one value of each
+// quantity per point and every saddle has centre_frequency_count() frequencies.
+void check_columns(const EquilibriumBranch& family, const std::string& writer);
 
 // The values of `names` at one point (state z, parameter s), in the same order, or
 // std::nullopt where they are not defined there.
 using PointQuantityFunction =
-    std::function<std::optional<std::vector<double>>(const State& z, double s)>;
+    std::function<std::optional<std::vector<double>>(const Eigen::VectorXd& z, double s)>;
 
 // Evaluates f at every point of the branch and appends one PointQuantity per name.
 // Throws std::invalid_argument for an empty name list, a name that is already a
@@ -87,10 +105,12 @@ using PointQuantityFunction =
 void add_point_quantities(EquilibriumBranch& family, const std::vector<std::string>& names,
                           const PointQuantityFunction& f);
 
-// Throws std::invalid_argument for invalid options, an empty system_at, a non-finite z0,
-// s0 or s_target, or s_target == s0 (see continue_branch for the rest).
-EquilibriumBranch continue_equilibrium(const SystemAtParameter& system_at, const State& z0,
-                                       double s0, double s_target,
+// Throws std::invalid_argument for invalid options, an empty system_at, a non-finite s0 or
+// s_target, s_target == s0, a null system_at(s0), a z0 whose size is not that system's 2N or
+// that is not finite (see continue_branch for the rest); an exception of system_at(s0)
+// propagates.
+EquilibriumBranch continue_equilibrium(const SystemAtParameter& system_at,
+                                       const Eigen::VectorXd& z0, double s0, double s_target,
                                        const EquilibriumContinuationOptions& options = {});
 
 }  // namespace escape
