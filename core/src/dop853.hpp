@@ -140,7 +140,11 @@ inline constexpr double kErrorExponent = -1.0 / 8.0;  // error estimator of orde
 enum class StepStatus { kAccepted, kRhsFailure, kStepTooSmall };
 
 // One trajectory. `Rhs` is bool(double t, const Vec& y, Vec& f), false on failure.
-template <class Vec>
+// kDynamicOrderSums: the error norms sum their terms in the order of Eigen's dynamic-size
+// reduction also for a fixed-size Vec (Eigen unrolls a fixed-size sum of 6 or more terms in
+// another association), so that a fixed-size stepper takes the dynamic-size one's steps bit for
+// bit. For 4 terms both orders agree.
+template <class Vec, bool kDynamicOrderSums = false>
 class Stepper {
  public:
   template <class Rhs>
@@ -260,8 +264,18 @@ class Stepper {
   long evaluations() const { return evaluations_; }
 
  private:
+  template <class Terms>
+  static double sum(const Terms& terms) {
+    if constexpr (kDynamicOrderSums && Vec::SizeAtCompileTime != Eigen::Dynamic) {
+      const Vec values = terms.matrix();
+      return Eigen::Map<const Eigen::VectorXd>(values.data(), values.size()).sum();
+    } else {
+      return terms.sum();
+    }
+  }
+
   static double rms(const Vec& v, const Vec& scale) {
-    return std::sqrt((v.array() / scale.array()).square().sum() / static_cast<double>(v.size()));
+    return std::sqrt(sum((v.array() / scale.array()).square()) / static_cast<double>(v.size()));
   }
 
   template <class Rhs>
@@ -298,8 +312,8 @@ class Stepper {
       if (kE5[j] != 0.0) e5 += kE5[j] * k_[static_cast<std::size_t>(j)];
       if (kE3[j] != 0.0) e3 += kE3[j] * k_[static_cast<std::size_t>(j)];
     }
-    const double n5 = (e5.array() / scale.array()).square().sum();
-    const double n3 = (e3.array() / scale.array()).square().sum();
+    const double n5 = sum((e5.array() / scale.array()).square());
+    const double n3 = sum((e3.array() / scale.array()).square());
     if (n5 == 0.0 && n3 == 0.0) return 0.0;
     return std::abs(h) * n5 / std::sqrt((n5 + 0.01 * n3) * static_cast<double>(y_.size()));
   }

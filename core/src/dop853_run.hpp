@@ -11,6 +11,7 @@
 //   std::string describe(double t, const Vec& y)      "t = ..., z = (...)" for messages
 //   void on_event(const Vec& y), void on_end(const Vec& y)   e.g. the tangents there
 //   std::string error
+//   static constexpr bool kDynamicOrderSums (optional, default false): Stepper's
 // Result has the members of FlowResult; Event has name, direction and terminal.
 
 #include <algorithm>
@@ -27,6 +28,15 @@
 
 namespace escape::detail {
 
+template <class Hooks>
+constexpr bool dynamic_order_sums() {
+  if constexpr (requires { Hooks::kDynamicOrderSums; }) {
+    return Hooks::kDynamicOrderSums;
+  } else {
+    return false;
+  }
+}
+
 template <class Result, class Vec, class Event, class Hooks>
 Result run_dop853(Hooks& hooks, const Vec& y0, double t_start, double t_end,
                   const std::vector<Event>& events, const FlowOptions& options,
@@ -38,7 +48,7 @@ Result run_dop853(Hooks& hooks, const Vec& y0, double t_start, double t_end,
 
   Result result;
   const double direction = t_end > t_start ? 1.0 : -1.0;
-  dop853::Stepper<Vec> stepper;
+  dop853::Stepper<Vec, dynamic_order_sums<Hooks>()> stepper;
   auto finish = [&](FlowStop stop, const std::string& message, double t, const Vec& y) {
     result.stop = stop;
     result.message = message;

@@ -19,6 +19,8 @@ using Eigen::VectorXd;
 // dimensions, so that a step allocates nothing; Eigen::VectorXd beyond).
 template <class Vec>
 struct NDofHooks {
+  // The steps of the dynamic-size stepper, bit for bit, whatever the size of Vec.
+  static constexpr bool kDynamicOrderSums = true;
   const DynamicalSystemN& system;
   const std::vector<FlowEventN>& events;
   VectorXd z;  // y as the event functions take it, allocated once
