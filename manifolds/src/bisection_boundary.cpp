@@ -129,13 +129,13 @@ bool BisectionOptions::IsValid(std::string* error) const {
   return true;
 }
 
-std::string BisectionSummary::BriefReport() const {
+std::string bisection_report(const BoundarySummary& s, BoundarySearch search) {
   std::ostringstream out;
-  out << "bisection: " << rays_ok << "/" << rays << " rays, " << integrations << " integrations ("
-      << (rays_ok > 0 ? static_cast<double>(integrations) / rays : 0.0) << " per ray), "
-      << undecided << " undecided, " << retries << " retried, " << to_string(search)
-      << " to tolerance " << tolerance << ", " << threads << " threads, " << wall_seconds
-      << " s wall, " << cpu_seconds << " s CPU";
+  out << "bisection: " << s.rays_ok << "/" << s.rays << " rays, " << s.integrations
+      << " integrations (" << (s.rays_ok > 0 ? static_cast<double>(s.integrations) / s.rays : 0.0)
+      << " per ray), " << s.undecided << " undecided, " << s.retries << " retried, "
+      << to_string(search) << " to tolerance " << s.tolerance << ", " << s.threads << " threads, "
+      << s.wall_seconds << " s wall, " << s.cpu_seconds << " s CPU";
   return out.str();
 }
 
@@ -269,32 +269,43 @@ TransitBoundary bisection_boundary(const TransitProblem& problem, const Bisectio
   auto details = std::make_shared<BisectionDetails>();
   details->neck_half_width = search.neck_half_width();
   details->time_limit = search.time_limit();
-  BisectionSummary& s = details->summary;
+  details->search = options.search;
+  TransitBoundary result;
+  set_reference(&result, problem.reference());
+  detail::finish_bisection_boundary(rays, options, threads, search.start_integrations(),
+                                    search.start_retries(), start, cpu_start, std::move(details),
+                                    &result);
+  return result;
+}
+
+namespace detail {
+
+void finish_bisection_boundary(std::vector<BisectionRayPoint>& rays,
+                               const BisectionOptions& options, int threads,
+                               long start_integrations, int start_retries,
+                               std::chrono::steady_clock::time_point start, std::clock_t cpu_start,
+                               std::shared_ptr<BisectionDetails> details, TransitBoundary* result) {
+  result->method = BoundaryMethod::kBisection;
+  BoundarySummary& s = result->summary;
   s.rays = options.rays;
   s.threads = threads;
   s.tolerance = options.tolerance;
-  s.search = options.search;
-  s.integrations = search.start_integrations();
-  s.retries = search.start_retries();
-  TransitBoundary result;
-  result.method = BoundaryMethod::kBisection;
-  result.tolerance = options.tolerance;
-  result.reference = problem.reference();
+  s.integrations = start_integrations;
+  s.retries = start_retries;
   for (BisectionRayPoint& r : rays) {
     s.integrations += r.point.integrations;
     s.undecided += r.ray.undecided;
     s.retries += r.ray.retries;
     (r.point.ok ? s.rays_ok : s.rays_failed) += 1;
-    result.points.push_back(std::move(r.point));
+    result->points.push_back(std::move(r.point));
     details->rays.push_back(r.ray);
   }
   s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   s.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
-  result.stop = s.rays_failed == 0 ? BoundaryStop::kComplete : BoundaryStop::kPartial;
-  result.message = s.BriefReport();
-  result.cost = {s.integrations, 0, s.wall_seconds, s.cpu_seconds, s.threads};
-  result.bisection = std::move(details);
-  return result;
+  result->stop = s.rays_failed == 0 ? BoundaryStop::kComplete : BoundaryStop::kPartial;
+  result->message = bisection_report(s, options.search);
+  result->bisection = std::move(details);
 }
 
+}  // namespace detail
 }  // namespace escape

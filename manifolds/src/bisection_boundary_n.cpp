@@ -65,8 +65,11 @@ std::optional<Sample> probe(const Context& ctx, const VectorXd& x, double r, Ray
   return s;
 }
 
-BoundaryPointN solve_ray(const Context& ctx, const Sample& center, const VectorXd& u) {
-  BoundaryPointN p;
+// One ray of direction u: its point (ok = false with the reason where it failed) and its
+// bracket, undecided orbits and retries.
+BisectionRayPoint solve_ray(const Context& ctx, const Sample& center, const VectorXd& u) {
+  BisectionRayPoint out;
+  BoundaryPoint& p = out.point;
   p.direction = u;
   RayCost cost;
   const VectorXd dir = ctx.map * u;
@@ -82,7 +85,7 @@ BoundaryPointN solve_ray(const Context& ctx, const Sample& center, const VectorX
       p.ok = true;
       cost.failure.clear();
       p.radius = inside.r;
-      p.ray.bracket = outside.r - inside.r;
+      out.ray.bracket = outside.r - inside.r;
       p.point = ctx.center + inside.r * dir;
       p.state = inside.z;
     }
@@ -92,9 +95,9 @@ BoundaryPointN solve_ray(const Context& ctx, const Sample& center, const VectorX
   }
   p.failure = cost.failure;
   p.integrations = cost.integrations;
-  p.ray.undecided = cost.undecided;
-  p.ray.retries = cost.retries;
-  return p;
+  out.ray.undecided = cost.undecided;
+  out.ray.retries = cost.retries;
+  return out;
 }
 
 NeckOptions neck_for(const TransitProblemN& problem, const BisectionOptions& options) {
@@ -125,12 +128,8 @@ NeckOptions neck_for(const TransitProblemN& problem, const BisectionOptions& opt
 
 }  // namespace
 
-VectorXd TransitBoundaryN::linear_point(const VectorXd& direction) const {
-  return reference.center + reference.axes * reference.semi_axes.asDiagonal() * direction;
-}
-
-TransitBoundaryN bisection_boundary(const TransitProblemN& problem,
-                                    const BisectionOptions& options) {
+TransitBoundary bisection_boundary(const TransitProblemN& problem,
+                                   const BisectionOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const std::clock_t cpu_start = std::clock();
   const NeckClassifierN neck(problem.system(), problem.saddle(), neck_for(problem, options));
@@ -148,35 +147,23 @@ TransitBoundaryN bisection_boundary(const TransitProblemN& problem,
   }
 
   const std::vector<VectorXd> directions = sphere_directions(reference.dimension(), options.rays);
-  TransitBoundaryN result;
-  result.points.resize(directions.size());
+  std::vector<BisectionRayPoint> rays(directions.size());
   std::atomic<int> done{0};
   const int threads = detail::parallel_for(options.rays, options.threads, [&](int k) {
     const auto i = static_cast<std::size_t>(k);
-    result.points[i] = solve_ray(ctx, *centre, directions[i]);
+    rays[i] = solve_ray(ctx, *centre, directions[i]);
     if (options.progress) options.progress(++done, options.rays);
   });
 
+  TransitBoundary result;
   result.reference = reference;
-  result.neck_half_width = neck.half_width();
-  result.time_limit = neck.time_limit();
-  BisectionSummary& s = result.summary;
-  s.rays = options.rays;
-  s.threads = threads;
-  s.tolerance = options.tolerance;
-  s.search = options.search;
-  s.integrations = check.integrations;
-  s.retries = check.retries;
-  for (const BoundaryPointN& p : result.points) {
-    s.integrations += p.integrations;
-    s.undecided += p.ray.undecided;
-    s.retries += p.ray.retries;
-    (p.ok ? s.rays_ok : s.rays_failed) += 1;
-  }
-  s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  s.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
-  result.stop = s.rays_failed == 0 ? BoundaryStop::kComplete : BoundaryStop::kPartial;
-  result.message = s.BriefReport();
+  result.frame = DirectionFrame::kPrincipal;
+  auto details = std::make_shared<BisectionDetails>();
+  details->neck_half_width = neck.half_width();
+  details->time_limit = neck.time_limit();
+  details->search = options.search;
+  detail::finish_bisection_boundary(rays, options, threads, check.integrations, check.retries,
+                                    start, cpu_start, std::move(details), &result);
   return result;
 }
 

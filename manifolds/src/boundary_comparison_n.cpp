@@ -9,12 +9,12 @@ namespace escape {
 
 using Eigen::VectorXd;
 
-BoundaryComparisonN compare_with_linear(const TransitBoundaryN& boundary) {
+BoundaryComparisonN compare_with_linear(const TransitBoundary& boundary) {
   std::vector<VectorXd> nonlinear, linear;
   BoundaryComparisonN c;
   double sum_sq = 0.0, sum_rel_sq = 0.0, sum_power = 0.0;
   const int n = boundary.reference.dimension();
-  for (const BoundaryPointN& p : boundary.points) {
+  for (const BoundaryPoint& p : boundary.points) {
     if (!p.ok) continue;
     const VectorXd lin = boundary.linear_point(p.direction);
     const double radial = (p.point - lin).norm();

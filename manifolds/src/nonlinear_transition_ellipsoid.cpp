@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -230,6 +231,7 @@ TransitBoundary NonlinearTransitionEllipsoid::trace(const SectionPlane& plane, i
         format_number(points));
   }
   const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   const Frame f = frame(plane.coordinate);
   const int i = plane.coordinate;
   const double c = plane.displacement;
@@ -398,8 +400,10 @@ TransitBoundary NonlinearTransitionEllipsoid::trace(const SectionPlane& plane, i
 
   TransitBoundary t;
   t.method = BoundaryMethod::kEllipsoid;
-  t.tolerance = options_.chord_tolerance;
-  t.reference.center = Eigen::Vector2d::Zero();
+  // Placed on the rays of the unit circle about the saddle until a reference is given
+  // (nonlinear_ellipsoid_boundary places them on the linear trace's).
+  const Ellipse2 unit_circle;
+  set_reference(&t, unit_circle);
   EllipsoidTraceSummary& sum = details->summary;
   sum.points = points;
   int toward_count = 0;
@@ -413,7 +417,7 @@ TransitBoundary NonlinearTransitionEllipsoid::trace(const SectionPlane& plane, i
     point.state = m.state;
     point.integrations = p.iterations;
     if (m.ok) {
-      place_on_ray(t.reference, &point);
+      place_on_ray(unit_circle, &point);
       ++sum.points_ok;
       toward_count += p.toward_saddle ? 1 : 0;
       sum.max_section_residual = std::max(sum.max_section_residual, std::abs(p.section_residual));
@@ -437,7 +441,15 @@ TransitBoundary NonlinearTransitionEllipsoid::trace(const SectionPlane& plane, i
     t.message = sum.BriefReport();
   }
   sum.wall_seconds = seconds_since(start);
-  t.cost = {sum.integrations, 0, sum.wall_seconds, 0.0, sum.threads};
+  BoundarySummary& common = t.summary;
+  common.rays = points;
+  common.rays_ok = sum.points_ok;
+  common.rays_failed = points - sum.points_ok;
+  common.integrations = sum.integrations;
+  common.threads = sum.threads;
+  common.tolerance = options_.chord_tolerance;
+  common.wall_seconds = sum.wall_seconds;
+  common.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   t.ellipsoid = std::move(details);
   return t;
 }

@@ -9,7 +9,10 @@
 // (transit) and *outside (non-transit or forbidden) with outside->r - inside->r <= tolerance.
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <ctime>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +21,16 @@
 #include "escape/manifolds/bisection_boundary.hpp"
 
 namespace escape::detail {
+
+// Completes a bisection boundary from its solved rays (both dimensions): the points, the
+// summary's counts on top of the start point's classification (its integrations and
+// retries), the per-ray brackets into `details`, the times since `start`, the stop and the
+// message. `result` has its reference; the rays are moved from.
+void finish_bisection_boundary(std::vector<BisectionRayPoint>& rays,
+                               const BisectionOptions& options, int threads,
+                               long start_integrations, int start_retries,
+                               std::chrono::steady_clock::time_point start, std::clock_t cpu_start,
+                               std::shared_ptr<BisectionDetails> details, TransitBoundary* result);
 
 // Classifies the state z of a ray, retrying an orbit still in the neck at the time limit with
 // a 4x longer one up to `undecided_retries` times: the transit indicator, or nothing (with

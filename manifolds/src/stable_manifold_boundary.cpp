@@ -1085,8 +1085,7 @@ TransitBoundary stable_manifold_boundary(const TransitProblem& problem,
 
   TransitBoundary result;
   result.method = BoundaryMethod::kManifold;
-  result.tolerance = options.tolerance;
-  result.reference = problem.reference();
+  set_reference(&result, problem.reference());
   int flown = 0;
   for (int k = 0; k < options.points; ++k) {
     const RaySolve& ray = rays[static_cast<std::size_t>(k)];
@@ -1104,7 +1103,7 @@ TransitBoundary stable_manifold_boundary(const TransitProblem& problem,
     if (ray.ok) {
       p.point = ray.point;
       p.state = ray.state;
-      place_on_ray(result.reference, &p);
+      place_on_ray(problem.reference(), &p);
       p.angle = ray.angle;  // the ray's own angle, which the point meets to the tolerance
       p.direction = Eigen::Vector2d(std::cos(ray.angle), std::sin(ray.angle));
       if (!ray.details.on_chart) {
@@ -1129,9 +1128,16 @@ TransitBoundary stable_manifold_boundary(const TransitProblem& problem,
                 : remaining > 0 && !traced      ? BoundaryStop::kTraceIncomplete
                                                 : BoundaryStop::kPartial;
   result.message = summary.BriefReport();
-  result.cost = {summary.integrations + summary.refinement_integrations, summary.newton_iterations,
-                 summary.wall_seconds,
-                 static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC, summary.threads};
+  BoundarySummary& common = result.summary;
+  common.rays = options.points;
+  common.rays_ok = summary.points_ok;
+  common.rays_failed = options.points - summary.points_ok;
+  common.integrations = summary.integrations + summary.refinement_integrations;
+  common.newton_iterations = summary.newton_iterations;
+  common.threads = summary.threads;
+  common.tolerance = options.tolerance;
+  common.wall_seconds = summary.wall_seconds;
+  common.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   result.manifold = std::move(details);
   return result;
 }

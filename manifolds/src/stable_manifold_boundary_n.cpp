@@ -567,8 +567,8 @@ std::string ManifoldBoundarySummaryN::BriefReport() const {
   return out.str();
 }
 
-TransitBoundaryN stable_manifold_boundary(const TransitProblemN& problem,
-                                          const ManifoldBoundaryNOptions& options) {
+TransitBoundary stable_manifold_boundary(const TransitProblemN& problem,
+                                         const ManifoldBoundaryNOptions& options) {
   check_problem(problem, options);
   const auto start_time = std::chrono::steady_clock::now();
   const std::clock_t cpu_start = std::clock();
@@ -693,19 +693,20 @@ TransitBoundaryN stable_manifold_boundary(const TransitProblemN& problem,
     }
   });
 
-  TransitBoundaryN result;
+  TransitBoundary result;
   result.method = BoundaryMethod::kManifold;
   result.reference = reference;
-  result.time_limit = shooter.time_limit();
+  result.frame = DirectionFrame::kPrincipal;
+  details->time_limit = shooter.time_limit();
   summary.refinement_integrations = start_refinements;
   bool any_flight = false;
   for (std::size_t k = 0; k < directions.size(); ++k) {
     const RaySolution& s = solutions[k];
-    BoundaryPointN p;
+    BoundaryPoint p;
     p.ok = s.ok;
     p.failure = s.failure;
     p.direction = directions[k];
-    p.integrations = static_cast<int>(s.details.shots + s.refinements);
+    p.integrations = s.details.shots + s.refinements;
     summary.shots += s.details.shots;
     summary.refinement_integrations += s.refinements;
     summary.newton_iterations += s.details.newton_iterations;
@@ -729,18 +730,19 @@ TransitBoundaryN stable_manifold_boundary(const TransitProblemN& problem,
   summary.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   summary.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
-  BisectionSummary& common = result.summary;
+  BoundarySummary& common = result.summary;
   common.rays = options.rays;
   common.rays_ok = summary.rays_ok;
   common.rays_failed = options.rays - summary.rays_ok;
   common.integrations = summary.shots + summary.refinement_integrations;
+  common.newton_iterations = summary.newton_iterations;
   common.threads = summary.threads;
   common.tolerance = options.tolerance;
   common.wall_seconds = summary.wall_seconds;
   common.cpu_seconds = summary.cpu_seconds;
   result.stop = summary.rays_ok == options.rays ? BoundaryStop::kComplete : BoundaryStop::kPartial;
   result.message = summary.BriefReport();
-  result.manifold = std::move(details);
+  result.manifold_n = std::move(details);
   return result;
 }
 

@@ -9,6 +9,7 @@
 
 #include "escape/core/format.hpp"
 #include "escape/manifolds/transit_problem.hpp"
+#include "escape/manifolds/transit_problem_n.hpp"
 
 namespace escape {
 
@@ -70,7 +71,7 @@ Curve TransitBoundary::curve() const {
   return out;
 }
 
-Curve TransitBoundary::ordered_curve() const {
+std::vector<const BoundaryPoint*> TransitBoundary::ordered_points() const {
   std::vector<const BoundaryPoint*> found;
   for (const BoundaryPoint& p : points) {
     if (p.ok) found.push_back(&p);
@@ -78,8 +79,12 @@ Curve TransitBoundary::ordered_curve() const {
   std::stable_sort(found.begin(), found.end(), [](const BoundaryPoint* a, const BoundaryPoint* b) {
     return a->angle < b->angle;
   });
+  return found;
+}
+
+Curve TransitBoundary::ordered_curve() const {
   Curve out;
-  for (const BoundaryPoint* p : found) out.emplace_back(p->point[0], p->point[1]);
+  for (const BoundaryPoint* p : ordered_points()) out.emplace_back(p->point[0], p->point[1]);
   return out;
 }
 
@@ -98,6 +103,41 @@ std::string TransitBoundary::first_failure() const {
   return {};
 }
 
+Ellipse2 TransitBoundary::reference_ellipse() const {
+  if (reference.dimension() != 2) {
+    throw std::logic_error("TransitBoundary::reference_ellipse: the reference has " +
+                           format_number(static_cast<long>(reference.dimension())) +
+                           " free coordinates, an ellipse 2");
+  }
+  Ellipse2 out;
+  out.center = reference.center;
+  out.shape = reference.shape;
+  return out;
+}
+
+Eigen::VectorXd TransitBoundary::linear_point(const Eigen::VectorXd& direction) const {
+  if (frame == DirectionFrame::kPrincipal) {
+    return reference.center + reference.axes * reference.semi_axes.asDiagonal() * direction;
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(reference.shape);
+  return reference.center + eig.operatorInverseSqrt() * direction;
+}
+
+HyperEllipsoid hyper_ellipsoid_of(const Ellipse2& ellipse) {
+  HyperEllipsoid e;
+  e.center = ellipse.center;
+  e.shape = ellipse.shape;
+  e.semi_axes = ellipse.semi_axes();
+  const double a = ellipse.angle();
+  e.axes = Eigen::Matrix2d{{std::cos(a), -std::sin(a)}, {std::sin(a), std::cos(a)}};
+  return e;
+}
+
+void set_reference(TransitBoundary* boundary, const Ellipse2& reference) {
+  boundary->reference = hyper_ellipsoid_of(reference);
+  boundary->frame = DirectionFrame::kSymmetric;
+}
+
 void place_on_ray(const Ellipse2& reference, BoundaryPoint* point) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(reference.shape);
   const Eigen::Vector2d w =
@@ -110,7 +150,7 @@ void place_on_ray(const Ellipse2& reference, BoundaryPoint* point) {
 }
 
 void place_on_rays(TransitBoundary* boundary, const Ellipse2& reference) {
-  boundary->reference = reference;
+  set_reference(boundary, reference);
   for (BoundaryPoint& p : boundary->points) {
     if (p.ok) place_on_ray(reference, &p);
   }
@@ -125,23 +165,59 @@ TransitBoundary linear_boundary(const TransitProblem& problem, int points) {
   const SectionTrace trace = problem.linear_trace(points);
   TransitBoundary b;
   b.method = BoundaryMethod::kLinear;
+  b.summary.rays = points;
   if (trace.empty) {
     b.stop = BoundaryStop::kEmpty;
     b.message = trace.reason;
   } else {
     b.stop = BoundaryStop::kComplete;
     b.message = "the linear trace: an ellipse";
-    b.reference = trace.ellipse;
+    set_reference(&b, trace.ellipse);
     for (std::size_t k = 0; k < trace.points.size(); ++k) {
       BoundaryPoint p;
       p.ok = true;
       p.point = trace.points[k];
       p.state = problem.saddle().state() + trace.states[k];
-      place_on_ray(b.reference, &p);
+      place_on_ray(trace.ellipse, &p);
       b.points.push_back(std::move(p));
     }
   }
-  b.cost.wall_seconds =
+  b.summary.rays_ok = b.points_ok();
+  b.summary.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return b;
+}
+
+TransitBoundary linear_boundary(const TransitProblemN& problem, int rays) {
+  if (rays < 1) {
+    throw std::invalid_argument("linear_boundary (N DOF): need at least 1 direction, got " +
+                                format_number(rays));
+  }
+  const auto start = std::chrono::steady_clock::now();
+  TransitBoundary b;
+  b.method = BoundaryMethod::kLinear;
+  b.summary.rays = rays;
+  const SectionTraceN& trace = problem.linear_trace();
+  if (trace.empty) {
+    b.stop = BoundaryStop::kEmpty;
+    b.message = trace.reason;
+    return b;
+  }
+  b.reference = trace.ellipsoid;
+  b.frame = DirectionFrame::kPrincipal;
+  for (const Eigen::VectorXd& u : sphere_directions(trace.ellipsoid.dimension(), rays)) {
+    BoundaryPoint p;
+    p.ok = true;
+    p.direction = u;
+    p.radius = 1.0;
+    p.point = b.linear_point(u);
+    p.state = problem.saddle().state() + trace.displacement(p.point);
+    b.points.push_back(std::move(p));
+  }
+  b.stop = BoundaryStop::kComplete;
+  b.message = "the linear trace at " + format_number(rays) + " directions";
+  b.summary.rays_ok = rays;
+  b.summary.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return b;
 }

@@ -166,16 +166,20 @@ _BOUNDARY_TOLERANCE = 1e-10  # escape boundary --tol
 
 def boundary(model, parameters=None, equilibrium=None, energy=None, section=None,
              method="bisection", rays=128, threads=None, tol=None):
-    """The boundary of transit orbits on a section of a 2-DOF model.
+    """The boundary of transit orbits on a section of a model of any number of degrees of freedom.
 
     As `escape boundary` (the same checks and defaults): method "bisection" (default),
-    "manifold", "ellipsoid" (damped saddles) or "linear"; rays 3 .. (default 128); threads
+    "manifold", "ellipsoid" (damped saddles, 2 degrees of freedom) or "linear"; rays 3 ..
+    (default 128; for N > 2 degrees of freedom the directions on the sphere S^(2N-3)); threads
     >= 1 (None, the default: all hardware threads; 0 means the same); tol > 0 (bisection and
-    manifold only; None, the default: 1e-10). Models of N != 2 degrees of freedom:
-    escape.command("boundary", ...). Returns points (rays_ok x 2), states, angles, radii,
-    failed (rays that found no point), stop, message, closed, integrations, wall_seconds,
-    threads. Fewer than 3 points is a RuntimeError; some failed rays escape.Incomplete, with
-    the points found in its .result (the tool's exit code 1).
+    manifold only; None, the default: 1e-10). Returns the fields of the tool's JSON by the
+    same names, numeric lists as numpy arrays: method, degrees_of_freedom, points (the points
+    found, each a dict of direction, radius, point and state), summary (rays, rays_ok,
+    rays_failed, integrations, undecided, retries, wall_time, cpu_time, threads, tolerance,
+    stop), the method's own dict (neck, manifold or ellipsoid), failed_rays (each direction
+    and reason), linear_trace, and message. Fewer than 3 points in 2 DOF (none in N) is a
+    RuntimeError; some failed rays escape.Incomplete, with the points found in its .result
+    (the tool's exit code 1).
     """
     f = "boundary"
     method = _text(f, "method", method)
@@ -185,18 +189,19 @@ def boundary(model, parameters=None, equilibrium=None, energy=None, section=None
     if method == "linear" and threads is not None:
         raise ValueError(f"{f}(): threads does not apply to method 'linear' (the linear trace "
                          "is closed-form: no rays are solved)")
-    result = _escape.boundary(
+    result = _arrays(_escape.boundary(
         _text(f, "model", model), _parameters(f, "parameters", parameters),
         "" if equilibrium is None else _text(f, "equilibrium", equilibrium),
         _number(f, "energy", _required(f, "energy", energy)),
         _text(f, "section", _required(f, "section", section)), method,
         _count(f, "rays", rays), 0 if threads is None else _count(f, "threads", threads),
-        _BOUNDARY_TOLERANCE if tol is None else _number(f, "tol", tol))
-    if result["failed"] > 0:
+        _BOUNDARY_TOLERANCE if tol is None else _number(f, "tol", tol)))
+    summary = result["summary"]
+    if method != "linear" and summary["rays_failed"] > 0:
         # As the tool: a boundary with failed rays is incomplete (exit 1 with its points).
-        raise Incomplete(f"{f}(): INCOMPLETE boundary: {result['failed']} of {result['rays']} "
-                         f"rays failed ({result['message']}); the points found are in .result",
-                         result)
+        raise Incomplete(f"{f}(): INCOMPLETE boundary: {summary['rays_failed']} of "
+                         f"{summary['rays']} rays failed ({result['message']}); the points "
+                         "found are in .result", result)
     return result
 
 

@@ -27,6 +27,7 @@
 #include <variant>
 #include <vector>
 
+#include "escape/cli/boundary_json.hpp"
 #include "escape/cli/cli.hpp"
 #include "escape/cli/command.hpp"
 #include "escape/core/cancellation.hpp"
@@ -40,11 +41,14 @@
 #include "escape/core/section_singularities.hpp"
 #include "escape/core/version.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
+#include "escape/manifolds/bisection_boundary_n.hpp"
 #include "escape/manifolds/boundary_limits.hpp"
 #include "escape/manifolds/nonlinear_transition_ellipsoid.hpp"
 #include "escape/manifolds/stable_manifold_boundary.hpp"
+#include "escape/manifolds/stable_manifold_boundary_n.hpp"
 #include "escape/manifolds/transit_boundary.hpp"
 #include "escape/manifolds/transit_problem.hpp"
+#include "escape/manifolds/transit_problem_n.hpp"
 
 namespace py = pybind11;
 
@@ -342,23 +346,14 @@ void require_a_curve(const escape::TransitBoundary& b) {
   throw std::runtime_error(message);
 }
 
-// The nonlinear (or linear) boundary of transit orbits on a section of a 2-DOF model, with
-// the options of `escape boundary` (rays 128, tol 1e-10, threads 0 = all hardware threads).
-py::dict boundary(const std::string& model, const py::dict& parameters,
-                  const std::string& equilibrium, double energy, const std::string& section,
-                  const std::string& method, int rays, int threads, double tol) {
-  escape::require_energy_above_saddle(energy);
-  escape::require_sample_count(rays, "rays");  // a million rays at most, as trace points
-  const Selection s = select(model, parameters, equilibrium);
-  const escape::BoundaryMethod which = escape::parse_boundary_method(method);
-  if (which == escape::BoundaryMethod::kBisection || which == escape::BoundaryMethod::kManifold) {
-    if (const std::string error = escape::boundary_tolerance_error(tol, "tol"); !error.empty()) {
-      throw std::invalid_argument(error);
-    }
-  }
+// The 2-DOF boundary of `method` with the options of `escape boundary`.
+escape::TransitBoundary boundary_2dof(const Selection& s, double energy, const std::string& section,
+                                      escape::BoundaryMethod which, int rays, int threads,
+                                      double tol, escape::SectionTrace* trace) {
   const escape::TransitProblem problem = interruptible([&] {
     return escape::make_transit_problem(*s.entry, s.values, s.equilibrium.name, section, energy);
   });
+  *trace = problem.linear_trace();
   if (problem.reaches_section()) {
     std::vector<Eigen::VectorXd> states;
     for (const escape::State& dz : problem.linear_trace(64).states) {
@@ -366,7 +361,7 @@ py::dict boundary(const std::string& model, const py::dict& parameters,
     }
     warn_about_singularities(*s.entry, s.values, section, states);
   }
-  const escape::TransitBoundary b = interruptible([&] {
+  escape::TransitBoundary b = interruptible([&] {
     switch (which) {
       case escape::BoundaryMethod::kLinear:
         return escape::linear_boundary(problem, rays);
@@ -390,41 +385,112 @@ py::dict boundary(const std::string& model, const py::dict& parameters,
         return escape::nonlinear_ellipsoid_boundary(problem, rays, options);
       }
     }
-    throw std::logic_error("boundary: unhandled method '" + method + "'");
+    throw std::logic_error("boundary: unhandled method '" + escape::to_string(which) + "'");
   });
   if (which != escape::BoundaryMethod::kLinear) require_a_curve(b);
-  Eigen::MatrixXd points(b.points_ok(), 2), states(b.points_ok(), 4);
-  Eigen::VectorXd angles(b.points_ok()), radii(b.points_ok());
-  Eigen::Index row = 0;
-  for (const escape::BoundaryPoint& p : b.points) {
-    if (!p.ok) continue;
-    points.row(row) = p.point.transpose();
-    states.row(row) = p.state.transpose();
-    angles[row] = p.angle;
-    radii[row] = p.radius;
-    ++row;
+  return b;
+}
+
+// The N-DOF boundary (bisection, manifold or linear) with the options of `escape boundary`.
+escape::TransitBoundary boundary_n_dof(const Selection& s, double energy,
+                                       const std::string& section, escape::BoundaryMethod which,
+                                       int rays, int threads, double tol,
+                                       escape::SectionTraceN* trace) {
+  if (which == escape::BoundaryMethod::kEllipsoid) {
+    throw std::invalid_argument(
+        "boundary: method 'ellipsoid' is implemented for 2 degrees of "
+        "freedom so far; model '" +
+        s.entry->name + "' has " + escape::format_number(s.entry->degrees_of_freedom) +
+        " (use method 'bisection', 'manifold' or 'linear')");
   }
-  py::dict out;
-  out["method"] = escape::to_string(b.method);
-  out["stop"] = escape::to_string(b.stop);
-  out["message"] = b.message;
-  out["closed"] = b.closed();
-  out["points"] = points;
-  out["states"] = states;
-  out["angles"] = angles;
-  out["radii"] = radii;
-  out["failed"] = which == escape::BoundaryMethod::kLinear
-                      ? 0
-                      : static_cast<int>(b.points.size()) - b.points_ok();
-  out["rays"] = rays;
-  out["tolerance"] =
-      which == escape::BoundaryMethod::kBisection || which == escape::BoundaryMethod::kManifold
-          ? py::object(py::float_(b.tolerance))
-          : py::object(py::none());
-  out["integrations"] = b.cost.integrations;
-  out["wall_seconds"] = b.cost.wall_seconds;
-  out["threads"] = b.cost.threads;
-  return out;
+  std::shared_ptr<const escape::DynamicalSystemN> system = s.entry->make_system_n(s.values);
+  const escape::SaddleN saddle =
+      interruptible([&] { return escape::analyze_saddle(*system, s.equilibrium.guess); });
+  const escape::SectionChoice choice =
+      escape::parse_section_choice(section, s.entry->coordinate_names, saddle.state());
+  if (!escape::section_cuts_transit(escape::transit_functional(saddle.normal_form),
+                                    choice.coordinate)) {
+    throw std::invalid_argument(
+        "section " + section + ": " +
+        escape::section_not_cutting_transit(choice.coordinate, s.entry->coordinate_names));
+  }
+  const escape::TransitProblemN problem(system, saddle, choice.coordinate, choice.displacement,
+                                        energy);
+  *trace = problem.linear_trace();
+  if (!trace->empty) {
+    std::vector<Eigen::VectorXd> states;
+    for (const Eigen::VectorXd& x : trace->ellipsoid.sample(256)) {
+      states.push_back(saddle.state() + trace->displacement(x));
+    }
+    warn_about_singularities(*s.entry, s.values, section, states);
+  }
+  if (which != escape::BoundaryMethod::kLinear && trace->empty) {
+    throw std::invalid_argument(escape::to_string(which) +
+                                " needs the linear trace to start from, but it is empty (" +
+                                trace->reason + ")");
+  }
+  escape::TransitBoundary b = interruptible([&] {
+    if (which == escape::BoundaryMethod::kLinear) return escape::linear_boundary(problem, rays);
+    if (which == escape::BoundaryMethod::kManifold) {
+      escape::ManifoldBoundaryNOptions options;
+      options.rays = rays;
+      options.tolerance = tol;
+      options.threads = threads;
+      return escape::stable_manifold_boundary(problem, options);
+    }
+    escape::BisectionOptions options;
+    options.rays = rays;
+    options.tolerance = tol;
+    options.threads = threads;
+    return escape::bisection_boundary(problem, options);
+  });
+  if (which != escape::BoundaryMethod::kLinear && b.points_ok() < 1) {
+    throw std::runtime_error(escape::to_string(which) + " found none of the " +
+                             escape::format_number(rays) + " boundary points; first failure: " +
+                             (b.points.empty() ? std::string() : b.points.front().failure));
+  }
+  return b;
+}
+
+// The nonlinear (or linear) boundary of transit orbits on a section of a model of any number
+// of degrees of freedom, with the options of `escape boundary` (rays 128, tol 1e-10, threads
+// 0 = all hardware threads), as the JSON of `escape boundary` has it (boundary_json.hpp:
+// points, summary, the method's object, failed_rays, linear_trace) plus method,
+// degrees_of_freedom and message.
+py::object boundary(const std::string& model, const py::dict& parameters,
+                    const std::string& equilibrium, double energy, const std::string& section,
+                    const std::string& method, int rays, int threads, double tol) {
+  escape::require_energy_above_saddle(energy);
+  escape::require_sample_count(rays, "rays");  // a million rays at most, as trace points
+  const Selection s = select(model, parameters, equilibrium);
+  const escape::BoundaryMethod which = escape::parse_boundary_method(method);
+  if (which == escape::BoundaryMethod::kBisection || which == escape::BoundaryMethod::kManifold) {
+    if (const std::string error = escape::boundary_tolerance_error(tol, "tol"); !error.empty()) {
+      throw std::invalid_argument(error);
+    }
+  }
+  escape::cli::Json out = {{"method", escape::to_string(which)},
+                           {"degrees_of_freedom", s.entry->degrees_of_freedom}};
+  if (s.entry->degrees_of_freedom == escape::kDegreesOfFreedom) {
+    escape::SectionTrace trace;
+    const escape::TransitBoundary b =
+        boundary_2dof(s, energy, section, which, rays, threads, tol, &trace);
+    escape::cli::add_boundary_points(b, &out);
+    out["linear_trace"] = escape::cli::json_linear_trace(
+        trace.empty, trace.reason,
+        trace.empty ? escape::HyperEllipsoid{} : escape::hyper_ellipsoid_of(trace.ellipse),
+        trace.toward_saddle_fraction);
+    out["message"] = b.message;
+  } else {
+    escape::SectionTraceN trace;
+    const escape::TransitBoundary b =
+        boundary_n_dof(s, energy, section, which, rays, threads, tol, &trace);
+    escape::cli::add_boundary_points(b, &out);
+    out["linear_trace"] = escape::cli::json_linear_trace(trace.empty, trace.reason, trace.ellipsoid,
+                                                         trace.toward_saddle_fraction);
+    out["message"] = b.message;
+  }
+  return py::module_::import("json").attr("loads")(out.dump());
 }
 
 // One command of the tool in-process: (exit code, standard output, standard error). Its
@@ -467,7 +533,7 @@ PYBIND11_MODULE(_escape, m) {
   m.def("boundary", &boundary, py::arg("model"), py::arg("parameters"), py::arg("equilibrium"),
         py::arg("energy"), py::arg("section"), py::arg("method"), py::arg("rays"),
         py::arg("threads"), py::arg("tol"),
-        "The boundary of transit orbits on a section of a 2-DOF model.");
+        "The boundary of transit orbits on a section (any N), as escape boundary's JSON.");
   m.def("run_command", &run_command, py::arg("name"), py::arg("args"),
         "Runs one command of the escape tool in-process: (exit code, stdout, stderr).");
   m.def("run_cli", &run_cli, py::arg("args"),

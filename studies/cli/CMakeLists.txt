@@ -8,6 +8,7 @@ add_library(escape_cli STATIC
   src/options.cpp
   src/transition.cpp
   src/boundary_command.cpp
+  src/boundary_json.cpp
   src/continue_command.cpp
   src/impulse_command.cpp
   src/linearize_command.cpp

@@ -131,7 +131,7 @@ void run(const StudyArgs& args) {
     table.row({static_cast<double>(i), k.h, closed ? 1.0 : 0.0,
                static_cast<double>(manifold.points_ok()), hausdorff, ray_distance,
                static_cast<double>(manifold.manifold->summary.integrations), manifold_cpu,
-               static_cast<double>(bisection.cost.integrations), bisection_cpu});
+               static_cast<double>(bisection.summary.integrations), bisection_cpu});
     listed.push_back({{"index", i},
                       {"name", k.name},
                       {"model", k.model},

@@ -95,7 +95,7 @@ Eigen::Vector2d trace_point(const Ellipse2& trace, double angle) {
 
 struct Row {
   double h = 0.0, offset = 0.0, major = 0.0, minor = 0.0;
-  BisectionSummary summary;
+  BoundarySummary summary;
   BoundaryComparison comparison;
   double area_error = 0.0, symmetric_difference = 0.0, half_width = 0.0;
   double wall = 0.0, cpu = 0.0;
@@ -188,7 +188,7 @@ void run(const StudyArgs& args) {
       const TransitBoundary boundary = bisection_boundary(problem, options);
       row.cpu = process_cpu_seconds() - cpu0;
       row.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-      row.summary = boundary.bisection->summary;
+      row.summary = boundary.summary;
       row.half_width = boundary.bisection->neck_half_width;
       if (!boundary.closed()) {
         throw std::runtime_error(c.name + " at h = " + format_number(row.h) + ": " +
@@ -244,7 +244,7 @@ void run(const StudyArgs& args) {
                 << ": d_rel = " << m.relative_hausdorff
                 << ", located max |r - 1| = " << row.worst.farthest.distance << " ("
                 << row.worst.evaluations << " ray solves, " << to_string(row.worst.stop()) << "), "
-                << row.summary.BriefReport() << ", CPU " << row.cpu << " s\n";
+                << boundary.message << ", CPU " << row.cpu << " s\n";
       rows.push_back(row);
     }
 

@@ -222,7 +222,7 @@ Member run_member(int family, int index, const StudyArgs& args, double h, double
     // points found are exact. With too few, the comparison is not available (-1).
     m.json["nonlinear_trace_points"] = {trace.points_ok(), trace.points.size()};
     if (trace.points_ok() >= 3) {
-      nonlinear_integrations = trace.cost.integrations;
+      nonlinear_integrations = trace.summary.integrations;
       write_curve(2, trace.ordered_curve());
       ray_deviation = radial_deviation(trace.curve(), radii, ref);
       nonlinear_area = polygon_area(trace.ordered_curve());
@@ -256,7 +256,7 @@ Member run_member(int family, int index, const StudyArgs& args, double h, double
   m.json["linear_vs_bisection_hausdorff"] = vs_linear.relative_hausdorff;
   m.json["nonlinear_vs_bisection_ray_by_ray"] = ray_deviation;
   m.json["bisection"] = bisection.message;
-  m.json["bisection_integrations"] = bisection.cost.integrations;
+  m.json["bisection_integrations"] = bisection.summary.integrations;
   m.json["nonlinear_integrations"] = nonlinear_integrations;
   m.json["neck_half_width"] = bisection.bisection->neck_half_width;
   m.json["wall_seconds"] = wall;
@@ -272,7 +272,7 @@ Member run_member(int family, int index, const StudyArgs& args, double h, double
            bisection_area / ref.area(),
            vs_linear.relative_hausdorff,
            ray_deviation,
-           static_cast<double>(bisection.cost.integrations),
+           static_cast<double>(bisection.summary.integrations),
            static_cast<double>(nonlinear_integrations),
            manifold_area,
            manifold_distance};

@@ -300,11 +300,11 @@ void run(const StudyArgs& args) {
     const SaddleNormalForm& nf = r.normal_form;
     const double index = static_cast<double>(i);
     const double area_ratio = r.nonlinear_area / r.linear_area;
-    const long manifold_integrations = r.manifold ? r.manifold->cost.integrations : 0;
+    const long manifold_integrations = r.manifold ? r.manifold->summary.integrations : 0;
     table.row({index, k.setting.h, r.damped ? 1.0 : 0.0, nf.coupled ? 1.0 : 0.0, nf.coupling_size,
                r.linear_area, r.nonlinear_area, area_ratio, r.hausdorff_linear,
                r.max_radial_deviation, r.hausdorff_manifold, r.max_ray_distance,
-               static_cast<double>(r.bisection.cost.integrations),
+               static_cast<double>(r.bisection.summary.integrations),
                static_cast<double>(manifold_integrations), r.cpu_seconds});
     write_curve(curves, index, 0.0, r.linear);
     write_curve(curves, index, 1.0, r.bisection);
@@ -337,7 +337,7 @@ void run(const StudyArgs& args) {
                             {"hausdorff_bisection_linear", r.hausdorff_linear},
                             {"max_radial_deviation", r.max_radial_deviation},
                             {"bisection", r.bisection.message},
-                            {"bisection_integrations", r.bisection.cost.integrations},
+                            {"bisection_integrations", r.bisection.summary.integrations},
                             {"cpu_seconds", r.cpu_seconds}};
     if (r.damped) {
       entry["beta1"] = nf.damped.beta1;

@@ -123,7 +123,7 @@ void run(const StudyArgs& args) {
 
   // The figure's boundary and its slices.
   const TransitProblemN problem = make_problem(entry, values, h, dx);
-  const TransitBoundaryN boundary = bisection_boundary(problem, bisection_options(args, rays));
+  const TransitBoundary boundary = bisection_boundary(problem, bisection_options(args, rays));
   if (boundary.stop != BoundaryStop::kComplete) {
     throw std::runtime_error("the boundary at h = " + format_number(h) + ": " + boundary.message);
   }
@@ -134,7 +134,7 @@ void run(const StudyArgs& args) {
   manifold_options.rays = rays;
   manifold_options.threads = static_cast<int>(args["threads"]);
   const double manifold_cpu0 = process_cpu_seconds();
-  const TransitBoundaryN manifold = stable_manifold_boundary(problem, manifold_options);
+  const TransitBoundary manifold = stable_manifold_boundary(problem, manifold_options);
   const double manifold_cpu = process_cpu_seconds() - manifold_cpu0;
   if (manifold.stop != BoundaryStop::kComplete) {
     throw std::runtime_error("the stable manifold at h = " + format_number(h) + ": " +
@@ -155,7 +155,7 @@ void run(const StudyArgs& args) {
   std::array<int, 2> in_band{0, 0};
   std::array<double, 2> band_max_error{0.0, 0.0};
   for (std::size_t k = 0; k < boundary.points.size(); ++k) {
-    const BoundaryPointN& p = boundary.points[k];
+    const BoundaryPoint& p = boundary.points[k];
     const VectorXd image = map * p.direction;
     const VectorXd linear = boundary.linear_point(p.direction);
     const std::array<double, 2> off{off_plane(image, 0), off_plane(image, 1)};
@@ -166,7 +166,7 @@ void run(const StudyArgs& args) {
       }
     }
     const VectorXd x = p.ok ? p.point : VectorXd::Constant(4, NAN);
-    const BoundaryPointN& m = manifold.points[k];
+    const BoundaryPoint& m = manifold.points[k];
     points_csv.row({static_cast<double>(k), p.ok ? 1.0 : 0.0, p.ok ? p.radius : NAN, off[0], off[1],
                     x[0], x[1], x[2], x[3], linear[0], linear[1], linear[2], linear[3], m.radius,
                     m.point[0], m.point[1], m.point[2], m.point[3]});
@@ -213,7 +213,7 @@ void run(const StudyArgs& args) {
   for (std::size_t k = 0; k < hs.size(); ++k) {
     const double cpu_k = process_cpu_seconds();
     const TransitProblemN pk = make_problem(entry, values, hs[k], ds[k]);
-    const TransitBoundaryN bk = bisection_boundary(pk, bisection_options(args, sweep_rays));
+    const TransitBoundary bk = bisection_boundary(pk, bisection_options(args, sweep_rays));
     if (bk.stop != BoundaryStop::kComplete) {
       throw std::runtime_error("the boundary at h = " + format_number(hs[k]) + ": " + bk.message);
     }
@@ -258,8 +258,8 @@ void run(const StudyArgs& args) {
   meta["boundary"]["rays"] = boundary.summary.rays;
   meta["boundary"]["rays_failed"] = boundary.summary.rays_failed;
   meta["boundary"]["integrations"] = boundary.summary.integrations;
-  meta["boundary"]["summary"] = boundary.summary.BriefReport();
-  const ManifoldBoundarySummaryN& ms = manifold.manifold->summary;
+  meta["boundary"]["summary"] = boundary.message;
+  const ManifoldBoundarySummaryN& ms = manifold.manifold_n->summary;
   meta["manifold"] = {
       {"rays", ms.rays},
       {"rays_failed", ms.rays - ms.rays_ok},

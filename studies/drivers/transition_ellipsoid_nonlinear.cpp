@@ -226,7 +226,7 @@ int main(int argc, char** argv) {
           }
           const TransitBoundary slice =
               slicer.trace(make_section(0, level, {"x", "y", "px", "py"}), slice_points);
-          slice_flights += slice.cost.integrations;
+          slice_flights += slice.summary.integrations;
           for (const auto& p : slice.points) {
             if (!p.ok) continue;
             std::vector<double> row = {static_cast<double>(k), level};
@@ -298,7 +298,7 @@ int main(int argc, char** argv) {
                                    {"toward_saddle_fraction", ts.toward_saddle_fraction},
                                    {"threads", ts.threads},
                                    {"wall_seconds", ts.wall_seconds}};
-        const BisectionSummary& bs = bisection.bisection->summary;
+        const BoundarySummary& bs = bisection.summary;
         meta["bisection"] = {{"rays", bs.rays},
                              {"rays_ok", bs.rays_ok},
                              {"integrations", bs.integrations},

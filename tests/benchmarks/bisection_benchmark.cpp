@@ -74,9 +74,9 @@ void run(benchmark::State& state, const BoundaryCase& c) {
     const std::clock_t start = std::clock();
     const TransitBoundary b = bisection_boundary(c.problem, options);
     cpu += static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
-    integrations += b.cost.integrations;
+    integrations += b.summary.integrations;
     failed += static_cast<int>(b.points.size()) - b.points_ok();
-    threads = b.cost.threads;
+    threads = b.summary.threads;
   }
   const double points = static_cast<double>(state.iterations()) * options.rays;
   state.counters["integrations_per_point"] = static_cast<double>(integrations) / points;

@@ -124,7 +124,7 @@ void BM_Bisection(benchmark::State& state) {
     const double cpu = thread_cpu_seconds();
     const TransitBoundary b = bisection_boundary(problem, options);
     least = std::min(least, thread_cpu_seconds() - cpu);
-    integrations += b.cost.integrations;
+    integrations += b.summary.integrations;
     ok = b.points_ok();
     bisection_curves()[index] = b.curve();
   }

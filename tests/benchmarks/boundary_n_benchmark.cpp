@@ -53,8 +53,8 @@ BisectionOptions bisection_options(int threads) {
 }
 
 // The bisection's radii, once, for the manifold's agreement counter.
-const TransitBoundaryN& bisection_reference() {
-  static const TransitBoundaryN b = bisection_boundary(problem(), bisection_options(0));
+const TransitBoundary& bisection_reference() {
+  static const TransitBoundary b = bisection_boundary(problem(), bisection_options(0));
   return b;
 }
 
@@ -68,14 +68,14 @@ void time_boundary(benchmark::State& state, const std::string& label, Run run) {
   for (auto _ : state) {
     const double cpu = thread_cpu_seconds();
     const auto start = std::chrono::steady_clock::now();
-    const TransitBoundaryN b = run(threads);
+    const TransitBoundary b = run(threads);
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     least = std::min(least, thread_cpu_seconds() - cpu);
     integrations += b.summary.integrations;
     ok = b.summary.rays_ok;
     if (b.method == BoundaryMethod::kManifold) {
       state.PauseTiming();
-      const TransitBoundaryN& reference = bisection_reference();
+      const TransitBoundary& reference = bisection_reference();
       for (std::size_t k = 0; k < b.points.size(); ++k) {
         if (!b.points[k].ok || !reference.points[k].ok) continue;
         worst = std::max(worst, std::abs(b.points[k].radius - reference.points[k].radius) /

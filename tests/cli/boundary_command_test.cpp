@@ -65,13 +65,23 @@ std::vector<std::vector<double>> csv_rows(const std::vector<std::string>& rows) 
 void expect_exit(const std::vector<std::string>& args, int code,
                  const std::vector<std::string>& words);
 
-// The linear trace's ellipse from the JSON's linear_trace (center, semi_axes, angle).
+// The free coordinates of the printed points, [[u, v], ...] (each point an object).
+Json section_points(const Json& points) {
+  Json out = Json::array();
+  for (const Json& p : points) out.push_back(p["point"]);
+  return out;
+}
+
+// The linear trace's ellipse from the JSON's linear_trace (center, semi_axes, axes).
 Ellipse2 reference_of(const Json& trace) {
   const double a = trace["semi_axes"][0].get<double>(), c = trace["semi_axes"][1].get<double>();
   Ellipse2 reference;
   reference.center = {trace["center"][0].get<double>(), trace["center"][1].get<double>()};
-  const Eigen::Matrix2d rotation =
-      Eigen::Rotation2Dd(trace["angle"].get<double>()).toRotationMatrix();
+  Eigen::Matrix2d rotation;
+  for (int k = 0; k < 2; ++k) {
+    rotation.col(k) =
+        Eigen::Vector2d(trace["axes"][k][0].get<double>(), trace["axes"][k][1].get<double>());
+  }
   reference.shape =
       rotation * Eigen::Vector2d(1.0 / (a * a), 1.0 / (c * c)).asDiagonal() * rotation.transpose();
   return reference;
@@ -83,7 +93,7 @@ std::vector<double> distances_from_trace(const Json& j) {
   const Ellipse2 reference = reference_of(j["linear_trace"]);
   std::vector<double> out;
   for (const Json& p : j["points"]) {
-    const Eigen::Vector2d x(p[0].get<double>(), p[1].get<double>());
+    const Eigen::Vector2d x(p["point"][0].get<double>(), p["point"][1].get<double>());
     out.push_back(std::abs(std::sqrt(reference.level(x)) - 1.0));
   }
   return out;
@@ -153,11 +163,14 @@ Json* cliBoundaryBisection::result_ = nullptr;
 
 TEST_F(cliBoundaryBisection, PrintsEveryRequiredKey) {
   const Json& j = result();
-  for (const char* key :
-       {"method", "model", "parameters", "equilibrium", "energy", "energy_mode", "kind", "section",
-        "neck", "points", "summary", "failed_rays", "linear_trace", "comparison"}) {
+  for (const char* key : {"method", "model", "parameters", "equilibrium", "energy", "energy_mode",
+                          "degrees_of_freedom", "kind", "section", "directions", "neck", "points",
+                          "summary", "failed_rays", "linear_trace", "comparison", "worst_case"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
+  EXPECT_EQ(j["degrees_of_freedom"], 2);
+  EXPECT_EQ(j["directions"]["count"], kRays);
+  EXPECT_EQ(j["directions"]["sphere_dimension"], 1);
   EXPECT_EQ(j.begin().key(), "method");
   EXPECT_EQ(j["method"], "bisection");
   EXPECT_EQ(j["model"], "ball");
@@ -170,10 +183,11 @@ TEST_F(cliBoundaryBisection, PrintsEveryRequiredKey) {
   EXPECT_EQ(j["section"]["free_coordinates"], Json::array({"dy", "dpy"}));
 
   const Json& summary = j["summary"];
-  for (const char* key : {"rays", "rays_ok", "rays_failed", "integrations", "undecided",
-                          "wall_time", "threads", "tolerance"}) {
+  for (const char* key : {"rays", "rays_ok", "rays_failed", "integrations", "undecided", "retries",
+                          "wall_time", "cpu_time", "threads", "tolerance"}) {
     EXPECT_TRUE(summary[key].is_number()) << key;
   }
+  EXPECT_EQ(summary["stop"], "complete");
   EXPECT_EQ(summary["rays"], kRays);
   EXPECT_EQ(summary["tolerance"], 1e-8);
   EXPECT_GE(summary["threads"].get<int>(), 1);
@@ -181,10 +195,10 @@ TEST_F(cliBoundaryBisection, PrintsEveryRequiredKey) {
 
   const Json& trace = j["linear_trace"];
   EXPECT_EQ(trace["empty"], false);
-  for (const char* key : {"center", "semi_axes", "angle", "area"}) {
+  for (const char* key : {"center", "semi_axes", "axes", "volume", "toward_saddle_fraction"}) {
     EXPECT_TRUE(trace.contains(key)) << key;
   }
-  EXPECT_NEAR(trace["area"].get<double>(), 0.011045, 1e-6);  // as in escape transition
+  EXPECT_NEAR(trace["volume"].get<double>(), 0.011045, 1e-6);  // as in escape transition
 
   for (const char* key : {"relative_hausdorff", "relative_area_linear", "relative_area_boundary",
                           "relative_area_overlap"}) {
@@ -238,8 +252,14 @@ TEST_F(cliBoundaryBisection, AllRaysSucceedNearTheLinearTraceInFewIntegrations) 
   EXPECT_TRUE(j["failed_rays"].empty());
   ASSERT_EQ(j["points"].size(), static_cast<std::size_t>(kRays));
   for (const Json& p : j["points"]) {
-    ASSERT_EQ(p.size(), 2u);
-    EXPECT_TRUE(p[0].is_number() && p[1].is_number()) << p;
+    ASSERT_EQ(p.size(), 4u) << p;  // direction, radius, point, state
+    ASSERT_EQ(p["point"].size(), 2u);
+    EXPECT_TRUE(p["point"][0].is_number() && p["point"][1].is_number()) << p;
+    EXPECT_EQ(p["state"].size(), 4u);
+    EXPECT_EQ(p["state"][0].get<double>(), -0.02);  // on the section x = -0.02
+    EXPECT_NEAR(std::hypot(p["direction"][0].get<double>(), p["direction"][1].get<double>()), 1.0,
+                1e-15);
+    EXPECT_NEAR(p["radius"].get<double>(), 1.0, 0.1);
   }
 
   // The nonlinear boundary differs from the linear trace, by little at this energy.
@@ -275,8 +295,8 @@ TEST_F(cliBoundaryBisection, CsvIsTheJsonPointsAndThreadsDoNotChangeThem) {
   const Json& points = result()["points"];
   ASSERT_EQ(values.size(), points.size());
   for (std::size_t i = 0; i < values.size(); ++i) {
-    EXPECT_EQ(values[i][0], points[i][0].get<double>()) << rows[i + 1];
-    EXPECT_EQ(values[i][1], points[i][1].get<double>()) << rows[i + 1];
+    EXPECT_EQ(values[i][0], points[i]["point"][0].get<double>()) << rows[i + 1];
+    EXPECT_EQ(values[i][1], points[i]["point"][1].get<double>()) << rows[i + 1];
   }
 }
 
@@ -318,18 +338,18 @@ TEST_F(cliBoundaryManifold, TheParameterizationGivesTheSamePointsWithoutFlights)
       run_json(ball_args("boundary", "0.5",
                          {"--method", "manifold", "--points", std::to_string(kRays), "--tol",
                           "1e-10", "--start-surface", "parameterization", "--no-worst-case"}));
-  const Json& p = fast["summary"]["parameterization"];
+  const Json& p = fast["manifold"]["parameterization"];
   ASSERT_TRUE(p.is_object());
   EXPECT_GE(p["order"].get<int>(), 10);
   EXPECT_EQ(p["points_on_it"], kRays);  // every ray solved on K: no flights
   EXPECT_EQ(fast["summary"]["rays_ok"], kRays);
-  EXPECT_TRUE(manifold()["summary"]["parameterization"].is_null());  // the flights' run
+  EXPECT_TRUE(manifold()["manifold"]["parameterization"].is_null());  // the flights' run
   // The same boundary as the flights', ray by ray, to the tolerances (trace units ~1e-1).
   ASSERT_EQ(fast["points"].size(), manifold()["points"].size());
   double largest = 0.0;
   for (std::size_t k = 0; k < fast["points"].size(); ++k) {
-    const Json& a = fast["points"][k];
-    const Json& b = manifold()["points"][k];
+    const Json& a = fast["points"][k]["point"];
+    const Json& b = manifold()["points"][k]["point"];
     largest = std::max({largest, std::abs(a[0].get<double>() - b[0].get<double>()),
                         std::abs(a[1].get<double>() - b[1].get<double>())});
   }
@@ -344,31 +364,39 @@ TEST_F(cliBoundaryManifold, TheParameterizationGivesTheSamePointsWithoutFlights)
 TEST_F(cliBoundaryManifold, PrintsTheKeysOfTheOtherMethodsAndItsOwnSummary) {
   const Json& j = manifold();
   for (const char* key :
-       {"method", "model", "parameters", "equilibrium", "energy", "energy_mode", "kind", "section",
-        "points", "summary", "failed_rays", "linear_trace", "comparison"}) {
+       {"method", "model", "parameters", "equilibrium", "energy", "energy_mode",
+        "degrees_of_freedom", "kind", "section", "directions", "points", "summary", "manifold",
+        "failed_rays", "linear_trace", "comparison", "worst_case"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_FALSE(j.contains("neck"));
+  EXPECT_EQ(j["summary"].size(), result()["summary"].size());  // the same keys for every method
   EXPECT_EQ(j["method"], "manifold");
   EXPECT_EQ(j["linear_trace"], result()["linear_trace"]);
   const Json& summary = j["summary"];
-  for (const char* key :
-       {"rays", "rays_ok", "rays_failed", "integrations", "undecided", "wall_time", "threads",
-        "tolerance", "newton_iterations", "forward_time"}) {
+  for (const char* key : {"rays", "rays_ok", "rays_failed", "integrations", "undecided", "retries",
+                          "wall_time", "cpu_time", "threads", "tolerance"}) {
     EXPECT_TRUE(summary[key].is_number()) << key;
   }
   EXPECT_EQ(summary["rays"], kRays);
   EXPECT_EQ(summary["rays_ok"], kRays);
   EXPECT_EQ(summary["rays_failed"], 0);
   EXPECT_EQ(summary["tolerance"], 1e-10);
-  EXPECT_EQ(summary["closed"], true);
-  EXPECT_EQ(summary["trace"]["stop"], "closed");
-  EXPECT_GE(summary["trace"]["steps"].get<int>(), 32);  // at most 2 pi / 32 per step
-  EXPECT_GE(summary["start"]["shots"].get<int>(), 1);
-  EXPECT_TRUE(summary["refinement"]["refined"].is_boolean());
-  EXPECT_TRUE(summary["refinement"]["forward_flights"].is_number());
-  EXPECT_EQ(summary["refinement"]["refined"].get<bool>(),
-            summary["refinement"]["forward_flights"].get<long>() > 0);
+  const Json& own = j["manifold"];
+  for (const char* key : {"shots", "newton_iterations", "forward_time"}) {
+    EXPECT_TRUE(own[key].is_number()) << key;
+  }
+  EXPECT_EQ(own["closed"], true);
+  EXPECT_EQ(own["trace"]["stop"], "closed");
+  EXPECT_GE(own["trace"]["steps"].get<int>(), 32);  // at most 2 pi / 32 per step
+  EXPECT_GE(own["start"]["shots"].get<int>(), 1);
+  EXPECT_TRUE(own["refinement"]["refined"].is_boolean());
+  EXPECT_TRUE(own["refinement"]["forward_flights"].is_number());
+  EXPECT_EQ(own["refinement"]["refined"].get<bool>(),
+            own["refinement"]["forward_flights"].get<long>() > 0);
+  // Every flight counts in the summary: the shots and the refinement's forward flights.
+  EXPECT_EQ(summary["integrations"].get<long>(),
+            own["shots"].get<long>() + own["refinement"]["forward_flights"].get<long>());
   EXPECT_TRUE(j["failed_rays"].empty());
 }
 
@@ -380,8 +408,8 @@ TEST_F(cliBoundaryManifold, AgreesWithBisectionRayByRay) {
   // Bisection ran to 1e-8 of the trace's size; the semi-axes set the scale.
   const double size = result()["linear_trace"]["semi_axes"][1].get<double>();
   for (std::size_t i = 0; i < m.size(); ++i) {
-    const double d = std::hypot(m[i][0].get<double>() - b[i][0].get<double>(),
-                                m[i][1].get<double>() - b[i][1].get<double>());
+    const double d = std::hypot(m[i]["point"][0].get<double>() - b[i]["point"][0].get<double>(),
+                                m[i]["point"][1].get<double>() - b[i]["point"][1].get<double>());
     EXPECT_LT(d, 1e-6 * size) << "ray " << i;
   }
   EXPECT_NEAR(manifold()["comparison"]["relative_hausdorff"].get<double>(),
@@ -410,8 +438,8 @@ TEST_F(cliBoundaryManifold, CsvIsTheJsonPoints) {
   const auto values = csv_rows(rows);
   const Json& points = manifold()["points"];
   for (std::size_t i = 0; i < values.size(); ++i) {
-    EXPECT_EQ(values[i][0], points[i][0].get<double>()) << rows[i + 1];
-    EXPECT_EQ(values[i][1], points[i][1].get<double>()) << rows[i + 1];
+    EXPECT_EQ(values[i][0], points[i]["point"][0].get<double>()) << rows[i + 1];
+    EXPECT_EQ(values[i][1], points[i]["point"][1].get<double>()) << rows[i + 1];
   }
 }
 
@@ -421,10 +449,18 @@ TEST(cliBoundary, LinearMethodIsTheTransitionTrace) {
       run_json(ball_args("transition", "0.5", {"--points", std::to_string(kRays)}));
   EXPECT_EQ(boundary["method"], "linear");
   ASSERT_EQ(boundary["points"].size(), static_cast<std::size_t>(kRays));
-  EXPECT_EQ(boundary["points"], transition["trace"]["points"]);
-  for (const char* key : {"empty", "center", "semi_axes", "angle", "area"}) {
+  EXPECT_EQ(section_points(boundary["points"]), transition["trace"]["points"]);
+  for (const char* key : {"empty", "center", "semi_axes"}) {
     EXPECT_EQ(boundary["linear_trace"][key], transition["trace"][key]) << key;
   }
+  // The major axis at the transition's angle, the volume its area.
+  const Json& major = boundary["linear_trace"]["axes"][0];
+  EXPECT_NEAR(std::atan2(major[1].get<double>(), major[0].get<double>()),
+              transition["trace"]["angle"].get<double>(), 1e-15);
+  EXPECT_NEAR(boundary["linear_trace"]["volume"].get<double>(),
+              transition["trace"]["area"].get<double>(),
+              1e-15 * transition["trace"]["area"].get<double>());
+  for (const Json& p : boundary["points"]) EXPECT_NEAR(p["radius"].get<double>(), 1.0, 1e-12);
   for (const char* key :
        {"model", "parameters", "equilibrium", "energy", "energy_mode", "kind", "section"}) {
     EXPECT_EQ(boundary[key], transition[key]) << key;
@@ -432,7 +468,8 @@ TEST(cliBoundary, LinearMethodIsTheTransitionTrace) {
   EXPECT_EQ(boundary["summary"]["rays_ok"], kRays);
   EXPECT_EQ(boundary["summary"]["integrations"], 0);
   EXPECT_TRUE(boundary["failed_rays"].empty());
-  EXPECT_FALSE(boundary.contains("comparison"));
+  EXPECT_TRUE(boundary["comparison"].is_null());
+  EXPECT_TRUE(boundary["worst_case"].is_null());
   EXPECT_FALSE(boundary.contains("neck"));
 }
 
@@ -453,7 +490,7 @@ TEST(cliBoundary, EmptyTraceIsAResultForLinearAndAnErrorForBisection) {
   EXPECT_TRUE(linear["points"].empty());
   EXPECT_EQ(linear["linear_trace"]["empty"], true);
   EXPECT_TRUE(linear["linear_trace"]["reason"].is_string());
-  EXPECT_TRUE(linear["linear_trace"]["area"].is_null());
+  EXPECT_TRUE(linear["linear_trace"]["volume"].is_null());
   EXPECT_EQ(linear["summary"]["rays_ok"], 0);
 
   const ProcessResult bisection = run_escape(boundary_args("bisection", "8"));
@@ -480,7 +517,9 @@ TEST(cliBoundary, UndecidedRaysAreReportedNotGuessed) {
   EXPECT_EQ(j["points"].size(), summary["rays_ok"].get<std::size_t>());
   ASSERT_EQ(j["failed_rays"].size(), static_cast<std::size_t>(failed));
   for (const Json& ray : j["failed_rays"]) {
-    EXPECT_TRUE(ray["angle"].is_number());
+    ASSERT_EQ(ray["direction"].size(), 2u) << ray;
+    EXPECT_NEAR(std::hypot(ray["direction"][0].get<double>(), ray["direction"][1].get<double>()),
+                1.0, 1e-15);
     EXPECT_NE(ray["reason"].get<std::string>().find("time limit"), std::string::npos) << ray;
   }
   EXPECT_NE(result.err.find("INCOMPLETE boundary"), std::string::npos) << result.err;
@@ -526,10 +565,10 @@ TEST(cliBoundary, FailedMeridiansOfTheEllipsoidHaveTheirOwnAngles) {
   EXPECT_EQ(j["summary"]["stop"], "partial");
   std::set<double> angles;
   for (const Json& ray : failed) {
-    const double angle = ray["angle"];
-    EXPECT_GE(angle, 0.0);
-    EXPECT_LT(angle, 2.0 * std::numbers::pi);
-    angles.insert(angle);
+    // The direction of the meridian's linear estimate, a unit vector.
+    const double u = ray["direction"][0], v = ray["direction"][1];
+    EXPECT_NEAR(std::hypot(u, v), 1.0, 1e-15) << ray;
+    angles.insert(std::atan2(v, u));
   }
   EXPECT_EQ(angles.size(), failed.size()) << failed;  // no two meridians at one angle
 }
@@ -566,18 +605,21 @@ TEST(cliBoundary, EllipsoidMethodLiesOnTheBisectionBoundary) {
   EXPECT_EQ(e["summary"]["rays_ok"], 16);
   EXPECT_EQ(e["summary"]["stop"], "complete");
   EXPECT_TRUE(e["summary"]["tolerance"].is_null());
-  EXPECT_LE(e["summary"]["max_energy_residual"].get<double>(), 1e-10);
+  EXPECT_LE(e["ellipsoid"]["max_energy_residual"].get<double>(), 1e-10);
+  EXPECT_EQ(e["ellipsoid"]["closed"], true);
   const Json b = run_json(
       ball_args("boundary", "2", {"--method", "bisection", "--rays", "32", "--tol", "1e-10"}));
   const Ellipse2 reference = reference_of(b["linear_trace"]);
   std::vector<double> radii;
   for (const Json& p : b["points"]) {
-    const Eigen::Vector2d d(p[0].get<double>() - reference.center[0],
-                            p[1].get<double>() - reference.center[1]);
+    const Eigen::Vector2d d(p["point"][0].get<double>() - reference.center[0],
+                            p["point"][1].get<double>() - reference.center[1]);
     radii.push_back(std::sqrt(d.dot(reference.shape * d)));
   }
   std::vector<Eigen::Vector2d> points;
-  for (const Json& p : e["points"]) points.emplace_back(p[0].get<double>(), p[1].get<double>());
+  for (const Json& p : e["points"]) {
+    points.emplace_back(p["point"][0].get<double>(), p["point"][1].get<double>());
+  }
   EXPECT_LT(radial_deviation(points, radii, reference), 1e-6);
   // Not the linear trace: the comparison has something to measure.
   EXPECT_GT(e["comparison"]["relative_hausdorff"].get<double>(), 1e-4);

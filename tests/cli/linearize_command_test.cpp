@@ -70,11 +70,21 @@ TEST(cliLinearize, PrintsEveryRequiredKey) {
   EXPECT_EQ(eq["summary"]["converged"], true);
 
   const Json& damped = j["damped"];
-  for (const char* key : {"type", "beta1", "beta2", "delta", "omega_d", "description",
-                          "unstable_left", "stable_left", "basis"}) {
+  for (const char* key : {"type", "saddle", "damped", "beta1", "beta2", "stable_real", "foci",
+                          "description", "unstable_left", "stable_left", "unstable", "stable"}) {
     EXPECT_TRUE(damped.contains(key)) << key;
   }
+  EXPECT_EQ(damped.size(), 12u);
   EXPECT_EQ(damped["type"], "saddle x focus");
+  EXPECT_EQ(damped["saddle"], true);
+  EXPECT_EQ(damped["damped"], true);
+  // The focus -delta +- i omega_d, and the fastest stable rate -beta2.
+  ASSERT_EQ(damped["foci"].size(), 1u);
+  EXPECT_LT(damped["foci"][0][0].get<double>(), 0.0);
+  EXPECT_GT(damped["foci"][0][1].get<double>(), 0.0);
+  ASSERT_EQ(damped["stable_real"].size(), 1u);
+  EXPECT_NEAR(damped["stable_real"][0].get<double>(), -damped["beta2"].get<double>(),
+              1e-12 * damped["beta2"].get<double>());
   EXPECT_EQ(damped["unstable_left"].size(), 4u);
   EXPECT_EQ(damped["stable_left"].size(), 4u);
 }
@@ -182,13 +192,13 @@ TEST(cliLinearize, NumbersRoundTripExactly) {
 
 TEST(cliLinearize, LeftEigenvectorsAreDualToTheBasis) {
   // n (unstable_left) and m (stable_left) are left eigenvectors of A for beta1 and -beta2,
-  // scaled so that n . u1 = 1 and m . u2 = 1, with u1, u2 the first two basis columns.
+  // scaled so that n . u1 = 1 and m . u2 = 1, with u1 (unstable) and u2 (stable).
   for (const char* damping : {"c_d=0.1", "c_d=2"}) {
     const Json j = linearize_ball({"omega=1", damping});
     const Json& damped = j["damped"];
     double n_u1 = 0, n_u2 = 0, m_u1 = 0, m_u2 = 0;
     for (int i = 0; i < 4; ++i) {
-      const double u1 = damped["basis"][i][0], u2 = damped["basis"][i][1];
+      const double u1 = damped["unstable"][i], u2 = damped["stable"][i];
       const double n = damped["unstable_left"][i], m = damped["stable_left"][i];
       n_u1 += n * u1;
       n_u2 += n * u2;

@@ -8,9 +8,11 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <set>
 #include <string>
 #include <vector>
 
+#include "escape/cli/cli.hpp"
 #include "escape/core/format.hpp"
 #include "escape/core/linear_section_trace.hpp"
 #include "escape/core/model_registry.hpp"
@@ -26,6 +28,7 @@ namespace escape::cli {
 namespace {
 
 using testing::lines;
+using testing::parse_output;
 using testing::ProcessResult;
 using testing::run_escape;
 using testing::run_json;
@@ -260,7 +263,7 @@ TEST(cliBoundaryN, BisectionOverTheSphereOfDirections) {
   const TransitProblemN problem = sun_jupiter_problem();
   BisectionOptions options;
   options.rays = 12;
-  const TransitBoundaryN library = bisection_boundary(problem, options);
+  const TransitBoundary library = bisection_boundary(problem, options);
   const Eigen::VectorXd eq = problem.saddle().state();
   ASSERT_EQ(j["points"].size(), 12u);
   for (std::size_t k = 0; k < 12; ++k) {
@@ -342,10 +345,10 @@ TEST(cliBoundaryN, ManifoldOverTheSphereOfDirections) {
   const TransitProblemN problem = sun_jupiter_problem();
   ManifoldBoundaryNOptions options;
   options.rays = 12;
-  const TransitBoundaryN library = stable_manifold_boundary(problem, options);
+  const TransitBoundary library = stable_manifold_boundary(problem, options);
   BisectionOptions bo;
   bo.rays = 12;
-  const TransitBoundaryN bisection = bisection_boundary(problem, bo);
+  const TransitBoundary bisection = bisection_boundary(problem, bo);
   ASSERT_EQ(j["points"].size(), 12u);
   for (std::size_t k = 0; k < 12; ++k) {
     const Json& p = j["points"][k];
@@ -388,6 +391,100 @@ TEST(cliBoundaryN, RefusesTheTwoDofMethodsByName) {
       run_escape(with(base, {"--method", "bisection", "--neck-width", "1e-6"}));
   EXPECT_EQ(narrow.exit_code, 1);
   EXPECT_NE(narrow.err.find("does not contain the section"), std::string::npos) << narrow.err;
+}
+
+// The keys of a JSON object.
+std::set<std::string> keys(const Json& j) {
+  std::set<std::string> out;
+  for (auto it = j.begin(); it != j.end(); ++it) out.insert(it.key());
+  return out;
+}
+
+const std::vector<std::string> kDampedBall = {"--model",   "ball",    "--set",    "omega=1",
+                                              "--set",     "c_d=0.5", "--energy", "0.01",
+                                              "--section", "dx=-0.02"};
+const std::vector<std::string> kSunJupiterSection = {"--energy", "1e-4", "--section", "dx=-0.01"};
+
+// escape boundary prints one shape in every dimension: the damped ball (2 DOF) and the
+// spatial three-body problem (3 DOF) have the same keys in the result, a point, the summary
+// and the linear trace, method by method, and their comparisons the keys of every dimension
+// (the 2-DOF polygons and worst case add theirs).
+TEST(cliBoundaryShape, TwoAndThreeDegreesOfFreedomPrintTheSameKeys) {
+  for (const std::string method : {"bisection", "manifold", "linear"}) {
+    std::vector<std::string> options = {"--method", method, "--rays", "8", "--quiet", "--compact"};
+    if (method != "linear") options.insert(options.end(), {"--tol", "1e-8"});
+    const Json two = run_json(with(with({"boundary"}, kDampedBall), options));
+    const Json three =
+        run_json(with(with({"boundary"}, kSunJupiterInternal, kSunJupiterSection), options));
+    EXPECT_EQ(two["degrees_of_freedom"], 2);
+    EXPECT_EQ(three["degrees_of_freedom"], 3);
+    EXPECT_EQ(keys(two), keys(three)) << method;
+    ASSERT_FALSE(two["points"].empty()) << method;
+    ASSERT_FALSE(three["points"].empty()) << method;
+    EXPECT_EQ(keys(two["points"][0]), keys(three["points"][0])) << method;
+    EXPECT_EQ(keys(two["points"][0]),
+              (std::set<std::string>{"direction", "radius", "point", "state"}));
+    EXPECT_EQ(two["points"][0]["point"].size(), 2u);
+    EXPECT_EQ(three["points"][0]["point"].size(), 4u);
+    EXPECT_EQ(keys(two["summary"]), keys(three["summary"])) << method;
+    EXPECT_EQ(keys(two["summary"]),
+              (std::set<std::string>{"rays", "rays_ok", "rays_failed", "integrations", "undecided",
+                                     "retries", "wall_time", "cpu_time", "threads", "tolerance",
+                                     "stop"}));
+    EXPECT_EQ(keys(two["linear_trace"]), keys(three["linear_trace"])) << method;
+    EXPECT_EQ(keys(two["directions"]), keys(three["directions"])) << method;
+    if (method == "linear") {
+      EXPECT_TRUE(two["comparison"].is_null());
+      EXPECT_TRUE(three["comparison"].is_null());
+      continue;
+    }
+    for (const std::string& key : keys(three["comparison"])) {
+      EXPECT_TRUE(two["comparison"][key].is_number()) << method << ": " << key;
+    }
+    EXPECT_TRUE(two["worst_case"].is_object()) << method;
+    EXPECT_TRUE(three["worst_case"].is_null()) << method;
+  }
+}
+
+// A failed ray is {direction, reason} in every dimension: bisection rays with a time limit
+// that leaves some orbits undecided (exit 1, with the points found).
+TEST(cliBoundaryShape, FailedRaysHaveTheSameKeysInEveryDimension) {
+  const std::vector<std::string> options = {"--method", "bisection", "--rays",
+                                            "8",        "--tol",     "1e-8",
+                                            "--quiet",  "--compact", "--no-worst-case"};
+  const ProcessResult two =
+      run_escape(with(with({"boundary"}, kDampedBall), options, {"--time-limit", "3.7"}));
+  std::vector<std::string> three_options(options.begin(), options.end() - 1);  // 2 DOF only
+  const ProcessResult three =
+      run_escape(with(with({"boundary"}, kSunJupiterInternal), kSunJupiterSection,
+                      with(three_options, {"--time-limit", "8.9"})));
+  ASSERT_EQ(two.exit_code, kExitFailure) << two.err;
+  ASSERT_EQ(three.exit_code, kExitFailure) << three.err;
+  const Json a = parse_output(two), b = parse_output(three);
+  ASSERT_FALSE(a["failed_rays"].empty());
+  ASSERT_FALSE(b["failed_rays"].empty());
+  EXPECT_EQ(keys(a), keys(b));
+  for (const Json* j : {&a, &b}) {
+    for (const Json& ray : (*j)["failed_rays"]) {
+      EXPECT_EQ(keys(ray), (std::set<std::string>{"direction", "reason"})) << ray;
+      EXPECT_EQ(ray["direction"].size(), (*j)["points"][0]["direction"].size()) << ray;
+    }
+  }
+  EXPECT_EQ(keys(a["summary"]), keys(b["summary"]));
+  EXPECT_EQ(a["summary"]["stop"], "partial");
+  EXPECT_EQ(b["summary"]["stop"], "partial");
+}
+
+// escape linearize prints one damped spectrum in every dimension.
+TEST(cliLinearizeShape, TheDampedSpectrumHasTheSameKeysInEveryDimension) {
+  const Json two = run_json({"linearize", "--model", "ball", "--set", "c_d=0.5"});
+  const Json three = run_json(with({"linearize"}, kSunJupiterInternal));
+  EXPECT_EQ(keys(two), keys(three));
+  EXPECT_EQ(keys(two["damped"]), keys(three["damped"]));
+  EXPECT_EQ(two["damped"]["foci"].size(), 1u);    // one centre plane
+  EXPECT_EQ(three["damped"]["foci"].size(), 2u);  // two
+  EXPECT_EQ(two["damped"]["unstable"].size(), 4u);
+  EXPECT_EQ(three["damped"]["unstable"].size(), 6u);
 }
 
 }  // namespace

@@ -41,16 +41,19 @@ TEST_P(BisectionNOnAQuadraticModel, EqualsTheLinearTrace) {
   options.rays = 24;
   options.tolerance = 1e-9;
   options.threads = 2;
-  const TransitBoundaryN b = bisection_boundary(problem, options);
+  const TransitBoundary b = bisection_boundary(problem, options);
   EXPECT_EQ(b.stop, BoundaryStop::kComplete) << b.message;
   EXPECT_EQ(b.summary.rays_ok, 24);
   EXPECT_EQ(b.summary.undecided, 0);
   EXPECT_GT(b.summary.integrations, 24 * 3);
   ASSERT_EQ(b.points.size(), 24u);
-  for (const BoundaryPointN& p : b.points) {
+  ASSERT_TRUE(b.bisection);
+  ASSERT_EQ(b.bisection->rays.size(), 24u);
+  for (std::size_t i = 0; i < b.points.size(); ++i) {
+    const BoundaryPoint& p = b.points[i];
     ASSERT_TRUE(p.ok) << p.failure;
     EXPECT_NEAR(p.radius, 1.0, 2e-9) << k.name;
-    EXPECT_LE(p.ray.bracket, 1e-9);
+    EXPECT_LE(b.bisection->rays[i].bracket, 1e-9);
     EXPECT_NEAR(p.direction.norm(), 1.0, 1e-14);
     // The state is on the section and at the energy.
     EXPECT_NEAR(p.state[0], problem.saddle().state()[0] - 0.2, 1e-15);
@@ -83,9 +86,9 @@ TEST(BisectionN, SecantAndBisectionAgreeOnANonlinearModel) {
   BisectionOptions options;
   options.rays = 6;
   options.tolerance = 1e-9;
-  const TransitBoundaryN secant = bisection_boundary(problem, options);
+  const TransitBoundary secant = bisection_boundary(problem, options);
   options.search = BoundarySearch::kBisection;
-  const TransitBoundaryN bisection = bisection_boundary(problem, options);
+  const TransitBoundary bisection = bisection_boundary(problem, options);
   ASSERT_EQ(secant.stop, BoundaryStop::kComplete) << secant.message;
   ASSERT_EQ(bisection.stop, BoundaryStop::kComplete) << bisection.message;
   for (std::size_t k = 0; k < 6; ++k) {

@@ -34,12 +34,12 @@ TEST_P(BisectionOnTheLinearizedModel, EqualsTheLinearTrace) {
   options.neck = testing::neck_options(0.1);
   const TransitBoundary boundary = bisection_boundary(c.problem(), options);
   EXPECT_EQ(boundary.points_ok(), 24) << boundary.message;
-  EXPECT_EQ(boundary.bisection->summary.undecided, 0);
+  EXPECT_EQ(boundary.summary.undecided, 0);
   EXPECT_EQ(boundary.stop, BoundaryStop::kComplete);
   for (const auto& p : normalize(boundary.curve(), trace.ellipse)) {
     EXPECT_NEAR(p.norm(), 1.0, 1e-8) << k.name;  // on the linear trace, relative to its size
   }
-  RecordProperty("integrations", static_cast<int>(boundary.cost.integrations));
+  RecordProperty("integrations", static_cast<int>(boundary.summary.integrations));
 }
 
 INSTANTIATE_TEST_SUITE_P(Ball, BisectionOnTheLinearizedModel,
@@ -139,7 +139,7 @@ TEST(Bisection, SecantSearchEqualsPlainBisection) {
     }
     const double difference = max_radius_difference(plain, secant);
     EXPECT_LT(difference, 1e-9) << run.name;
-    EXPECT_LT(2 * secant.cost.integrations, plain.cost.integrations)
+    EXPECT_LT(2 * secant.summary.integrations, plain.summary.integrations)
         << run.name << ": " << secant.message << " vs " << plain.message;
     std::cout << run.name << ": max difference " << difference << " (reference units); "
               << secant.message << "; " << plain.message << "\n";
@@ -185,9 +185,9 @@ TEST(Bisection, UndecidedOrbitsAreRetriedWithALongerTimeLimit) {
   const TransitBoundary retried = bisection_boundary(c.problem(), options);
   ASSERT_EQ(reference.points_ok(), 6) << reference.message;
   ASSERT_EQ(retried.points_ok(), 6) << retried.message;
-  EXPECT_GT(retried.bisection->summary.retries, 0);
-  EXPECT_EQ(retried.bisection->summary.undecided, 0);
-  EXPECT_EQ(reference.bisection->summary.retries, 0);
+  EXPECT_GT(retried.summary.retries, 0);
+  EXPECT_EQ(retried.summary.undecided, 0);
+  EXPECT_EQ(reference.summary.retries, 0);
   EXPECT_LT(max_radius_difference(reference, retried), 2e-9);
   // Without retries even the start point (its exit time exceeds 4 / lambda) is undecided.
   options.undecided_retries = 0;

@@ -19,14 +19,14 @@ using Eigen::VectorXd;
 // A boundary r(u) = 1.1 on an ellipsoid of semi-axes (3, 2, 1, 0.5): the radial errors are
 // 0.1 |E u|, the relative ones 0.1, the volume 1.1^4 times the ellipsoid's.
 TEST(BoundaryComparisonN, MeasuresAScaledEllipsoid) {
-  TransitBoundaryN b;
+  TransitBoundary b;
   b.reference.center = VectorXd{{1.0, -1.0, 0.5, 0.0}};
   b.reference.semi_axes = VectorXd{{3.0, 2.0, 1.0, 0.5}};
   b.reference.axes = Eigen::MatrixXd::Identity(4, 4);
   b.reference.shape = b.reference.semi_axes.array().square().inverse().matrix().asDiagonal();
   double max_norm = 0.0;
   for (const VectorXd& u : sphere_directions(4, 200)) {
-    BoundaryPointN p;
+    BoundaryPoint p;
     p.ok = true;
     p.direction = u;
     p.radius = 1.1;
@@ -34,7 +34,7 @@ TEST(BoundaryComparisonN, MeasuresAScaledEllipsoid) {
     max_norm = std::max(max_norm, (b.linear_point(u) - b.reference.center).norm());
     b.points.push_back(p);
   }
-  BoundaryPointN failed;  // failed rays are left out
+  BoundaryPoint failed;  // failed rays are left out
   failed.direction = VectorXd::Unit(4, 0);
   b.points.push_back(failed);
   const BoundaryComparisonN c = compare_with_linear(b);
@@ -49,7 +49,7 @@ TEST(BoundaryComparisonN, MeasuresAScaledEllipsoid) {
   EXPECT_NEAR(c.volume_linear, b.reference.volume(), 0.0);
   EXPECT_NEAR(c.volume_nonlinear, c.volume_linear * c.volume_ratio, 1e-12);
 
-  TransitBoundaryN none;
+  TransitBoundary none;
   none.points.push_back(failed);
   EXPECT_THROW(compare_with_linear(none), std::invalid_argument);
 }
@@ -68,7 +68,7 @@ TEST(BoundaryComparisonN, Cr3bpL1ErrorShrinksLikeTheSquareRootOfTheEnergy) {
     BisectionOptions options;
     options.rays = 16;
     options.tolerance = 1e-9;
-    const TransitBoundaryN b = bisection_boundary(problem, options);
+    const TransitBoundary b = bisection_boundary(problem, options);
     ASSERT_EQ(b.stop, BoundaryStop::kComplete) << b.message;
     const BoundaryComparisonN c = compare_with_linear(b);
     energies.push_back(h);

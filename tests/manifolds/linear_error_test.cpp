@@ -206,7 +206,7 @@ TEST_F(LinearErrorOnTheRotatingBall, FarthestBoundsTheSamplesAndAgreesWithADense
   std::cout << "fine scan: max |r - 1| - located = " << fine_max - error.farthest.distance << "\n";
 
   // Cheaper than the 32 sampled rays themselves.
-  EXPECT_LT(error.integrations, samples_->cost.integrations) << error.BriefReport();
+  EXPECT_LT(error.integrations, samples_->summary.integrations) << error.BriefReport();
 }
 
 // The boundary crosses the trace (r - 1 changes sign between rays): the nearest point is

@@ -45,19 +45,19 @@ TEST_P(ManifoldNAgreesWithBisection, OnEveryRay) {
   BisectionOptions bo;
   bo.rays = kRays;
   bo.tolerance = 1e-10;
-  const TransitBoundaryN bisection = bisection_boundary(problem, bo);
+  const TransitBoundary bisection = bisection_boundary(problem, bo);
   ASSERT_EQ(bisection.stop, BoundaryStop::kComplete) << bisection.message;
   ManifoldBoundaryNOptions mo;
   mo.rays = kRays;
   mo.chunks = 4;
-  const TransitBoundaryN manifold = stable_manifold_boundary(problem, mo);
+  const TransitBoundary manifold = stable_manifold_boundary(problem, mo);
   ASSERT_EQ(manifold.method, BoundaryMethod::kManifold);
-  ASSERT_TRUE(manifold.manifold);
+  ASSERT_TRUE(manifold.manifold_n);
   EXPECT_EQ(manifold.stop, BoundaryStop::kComplete) << manifold.message;
   double worst = 0.0;
   for (int i = 0; i < kRays; ++i) {
-    const BoundaryPointN& m = manifold.points[static_cast<std::size_t>(i)];
-    const BoundaryPointN& b = bisection.points[static_cast<std::size_t>(i)];
+    const BoundaryPoint& m = manifold.points[static_cast<std::size_t>(i)];
+    const BoundaryPoint& b = bisection.points[static_cast<std::size_t>(i)];
     ASSERT_TRUE(m.ok) << "ray " << i << ": " << m.failure;
     EXPECT_LT((m.direction - b.direction).norm(), 1e-15);
     worst = std::max(worst, std::abs(m.radius - b.radius) / b.radius);
@@ -70,13 +70,13 @@ TEST_P(ManifoldNAgreesWithBisection, OnEveryRay) {
                                                    manifold.reference.semi_axes.asDiagonal() *
                                                    (m.radius * m.direction));
     EXPECT_LT(off_ray.norm(), 1e-9 * manifold.reference.semi_axes[0]) << "ray " << i;
-    const ManifoldRayN& d = manifold.manifold->rays[static_cast<std::size_t>(i)];
+    const ManifoldRayN& d = manifold.manifold_n->rays[static_cast<std::size_t>(i)];
     EXPECT_LE(std::abs(d.energy_residual), 1e-10);
     EXPECT_LE(d.ray_residual, 1e-10);
     EXPECT_TRUE(d.refined);
     EXPECT_GE(d.shots, 1);
   }
-  const ManifoldBoundarySummaryN& s = manifold.manifold->summary;
+  const ManifoldBoundarySummaryN& s = manifold.manifold_n->summary;
   EXPECT_EQ(s.rays_ok, kRays);
   EXPECT_EQ(s.refined_rays, kRays);
   EXPECT_GE(s.shots, kRays);
@@ -191,12 +191,12 @@ TEST(ManifoldN, OnTwoDofModelsGivesTheAreaOfTheTwoDofMethod) {
         make_transit_problem_n(entry, values, k.equilibrium, 0, k.displacement, k.energy, k.mode);
     ManifoldBoundaryNOptions options;
     options.rays = kRays;
-    const TransitBoundaryN bn = stable_manifold_boundary(n, options);
+    const TransitBoundary bn = stable_manifold_boundary(n, options);
     ASSERT_EQ(bn.stop, BoundaryStop::kComplete) << bn.message;
-    const double area2 = ray_area(b2.radii(), b2.reference);
+    const double area2 = ray_area(b2.radii(), b2.reference_ellipse());
     const double arean = compare_with_linear(bn).volume_nonlinear;
     EXPECT_NEAR(arean, area2, 1e-8 * area2);
-    EXPECT_NEAR(bn.reference.volume(), b2.reference.area(), 1e-12 * area2);
+    EXPECT_NEAR(bn.reference.volume(), b2.reference_ellipse().area(), 1e-12 * area2);
     RecordProperty(std::string(k.model) + "_relative_area_difference",
                    format_number(std::abs(arean - area2) / area2));
   }
@@ -208,9 +208,9 @@ TEST(ManifoldN, EqualsTheLinearTraceOnAQuadraticModel) {
       {"quadratic", "rotating_saddle", "saddle", {{"a", "0"}, {"c", "0.1"}}, 0.01, -0.2});
   ManifoldBoundaryNOptions options;
   options.rays = 32;
-  const TransitBoundaryN b = stable_manifold_boundary(problem, options);
+  const TransitBoundary b = stable_manifold_boundary(problem, options);
   ASSERT_EQ(b.stop, BoundaryStop::kComplete) << b.message;
-  for (const BoundaryPointN& p : b.points) {
+  for (const BoundaryPoint& p : b.points) {
     EXPECT_NEAR(p.radius, 1.0, 1e-9);
     EXPECT_NEAR(problem.linear_trace().ellipsoid.level(p.point), 1.0, 2e-9);
   }
@@ -233,19 +233,19 @@ TEST(ManifoldN, OneAndTwoThreadsGiveTheSamePoints) {
   options.rays = 16;
   options.chunks = 4;
   options.threads = 1;
-  const TransitBoundaryN one = stable_manifold_boundary(problem, options);
+  const TransitBoundary one = stable_manifold_boundary(problem, options);
   options.threads = 2;
-  const TransitBoundaryN two = stable_manifold_boundary(problem, options);
+  const TransitBoundary two = stable_manifold_boundary(problem, options);
   ASSERT_EQ(one.stop, BoundaryStop::kComplete) << one.message;
   ASSERT_EQ(two.stop, BoundaryStop::kComplete) << two.message;
-  EXPECT_EQ(one.manifold->summary.threads, 1);
-  EXPECT_EQ(two.manifold->summary.threads, 2);
+  EXPECT_EQ(one.manifold_n->summary.threads, 1);
+  EXPECT_EQ(two.manifold_n->summary.threads, 2);
   for (std::size_t k = 0; k < one.points.size(); ++k) {
     EXPECT_EQ(one.points[k].radius, two.points[k].radius);
     EXPECT_EQ(one.points[k].state, two.points[k].state);
-    EXPECT_EQ(one.manifold->rays[k].neighbour, two.manifold->rays[k].neighbour);
+    EXPECT_EQ(one.manifold_n->rays[k].neighbour, two.manifold_n->rays[k].neighbour);
   }
-  EXPECT_EQ(one.manifold->summary.shots, two.manifold->summary.shots);
+  EXPECT_EQ(one.manifold_n->summary.shots, two.manifold_n->summary.shots);
 }
 
 TEST(ManifoldN, RefusesAConservativeSaddleAndBadOptions) {

@@ -23,6 +23,12 @@ import escape
 
 SOURCE = pathlib.Path(os.environ.get("ESCAPE_SOURCE_DIR", pathlib.Path(__file__).parents[2]))
 BALL = {"omega": 1, "c_d": 0.5}
+SUN_JUPITER = {"preset": "sun-jupiter", "drag": "internal", "c_h": 1e-3}
+
+
+def section_points(boundary):
+    """The free coordinates of a boundary's points (escape.boundary or the tool's JSON)."""
+    return np.array([p["point"] for p in boundary["points"]])
 
 
 class Catalogue(unittest.TestCase):
@@ -74,9 +80,37 @@ class AgainstTheTool(unittest.TestCase):
                              method="bisection", rays=16, threads=1)
         cli = escape.command("boundary", model="ball", set=BALL, energy=0.01,
                              section="dx=-0.02", method="bisection", rays=16)
-        self.assertTrue(py["closed"])
-        self.assertEqual(py["points"].shape, (16, 2))
-        np.testing.assert_allclose(py["points"], cli["points"], rtol=0, atol=1e-14)
+        self.assertEqual(py["summary"]["stop"], "complete")
+        self.assertEqual(section_points(py).shape, (16, 2))
+        np.testing.assert_allclose(section_points(py), section_points(cli), rtol=0, atol=1e-14)
+        for key in ("summary", "failed_rays", "linear_trace"):
+            self.assertEqual(set(py[key]) if isinstance(py[key], dict) else len(py[key]),
+                             set(cli[key]) if isinstance(cli[key], dict) else len(cli[key]), key)
+
+    def test_boundary_has_the_same_fields_in_two_and_three_degrees_of_freedom(self):
+        for method in ("bisection", "manifold", "linear"):
+            with self.subTest(method=method):
+                tol = None if method == "linear" else 1e-8
+                two = escape.boundary("ball", BALL, energy=0.01, section="dx=-0.02",
+                                      method=method, rays=8, tol=tol)
+                three = escape.boundary("cr3bp", SUN_JUPITER, "L1", energy=1e-4,
+                                        section="dx=-0.01", method=method, rays=8, tol=tol)
+                self.assertEqual((two["degrees_of_freedom"], three["degrees_of_freedom"]), (2, 3))
+                self.assertEqual(set(two), set(three))
+                for key in ("summary", "linear_trace"):
+                    self.assertEqual(set(two[key]), set(three[key]), key)
+                self.assertEqual(set(two["points"][0]), {"direction", "radius", "point", "state"})
+                self.assertEqual(set(two["points"][0]), set(three["points"][0]))
+                self.assertEqual(two["points"][0]["point"].shape, (2,))
+                self.assertEqual(three["points"][0]["point"].shape, (4,))
+                self.assertEqual(three["points"][0]["state"].shape, (6,))
+                # The tool's fields by the tool's names, in 3 DOF too.
+                cli = escape.command("boundary", model="cr3bp", set=SUN_JUPITER,
+                                     equilibrium="L1", energy=1e-4, section="dx=-0.01",
+                                     method=method, rays=8, tol=tol, quiet=True)
+                for key in ("summary", "linear_trace"):
+                    self.assertEqual(set(three[key]), set(cli[key]), key)
+                np.testing.assert_array_equal(section_points(three), section_points(cli))
 
     def test_continuation_through_the_command(self):
         branch = escape.continue_equilibrium("pcr3bp", {"drag": "external"}, "L1", "c_h", 0.05)
@@ -177,15 +211,15 @@ class TheToolsChecks(unittest.TestCase):
         arguments = dict(energy=0.01, section="dx=-0.02")
         py = escape.boundary("ball", BALL, method="linear", **arguments)
         cli = escape.command("boundary", model="ball", set=BALL, method="linear", **arguments)
-        self.assertEqual(py["points"].shape, (128, 2))
+        self.assertEqual(section_points(py).shape, (128, 2))
         self.assertEqual(cli["summary"]["rays"], 128)
-        np.testing.assert_allclose(py["points"], cli["points"], rtol=0, atol=1e-15)
+        np.testing.assert_allclose(section_points(py), section_points(cli), rtol=0, atol=1e-15)
         py = escape.boundary("ball", BALL, method="bisection", rays=8, **arguments)
         cli = escape.command("boundary", model="ball", set=BALL, method="bisection", rays=8,
                              **arguments)
-        self.assertEqual(py["tolerance"], cli["summary"]["tolerance"])
-        self.assertEqual(py["tolerance"], 1e-10)
-        np.testing.assert_allclose(py["points"], cli["points"], rtol=0, atol=1e-14)
+        self.assertEqual(py["summary"]["tolerance"], cli["summary"]["tolerance"])
+        self.assertEqual(py["summary"]["tolerance"], 1e-10)
+        np.testing.assert_allclose(section_points(py), section_points(cli), rtol=0, atol=1e-14)
         t = escape.transition("ball", BALL, **arguments)
         self.assertEqual(t["points"].shape, (64, 2))
         self.assertEqual(len(cli_transition(0.01)["trace"]["points"]), 64)
@@ -290,7 +324,7 @@ class Misuse(unittest.TestCase):
                            energy_mode="quadratic", no_worst_case=True, quiet=True, **arguments)
         failed = tool.exception.result["failed_rays"]
         self.assertGreater(len(failed), 1)
-        self.assertEqual(len({ray["angle"] for ray in failed}), len(failed))
+        self.assertEqual(len({tuple(ray["direction"]) for ray in failed}), len(failed))
         self.assertIn("INCOMPLETE boundary", str(tool.exception))
         # The native function: the same, with the points found in .result.
         with self.assertRaises(escape.Incomplete) as native:
@@ -298,8 +332,9 @@ class Misuse(unittest.TestCase):
                             method="ellipsoid", rays=16)
         self.assertIn("INCOMPLETE boundary", str(native.exception))
         result = native.exception.result
-        self.assertGreater(result["failed"], 0)
-        self.assertEqual(len(result["points"]) + result["failed"], 16)
+        self.assertGreater(result["summary"]["rays_failed"], 0)
+        self.assertEqual(len(result["points"]) + result["summary"]["rays_failed"], 16)
+        self.assertEqual(len(result["failed_rays"]), result["summary"]["rays_failed"])
 
     def test_a_section_through_a_primary_is_warned_about_by_name(self):
         for call in (lambda: escape.transition("pcr3bp", {}, energy=1e-3, section="x=0.999046"),
@@ -365,8 +400,8 @@ class CtrlC(unittest.TestCase):
         self.assert_interrupted_promptly(lambda: escape.boundary("ball", BALL, rays=20000,
                                                                  **arguments))
         after = escape.boundary("ball", BALL, rays=8, **arguments)  # the flag is cleared
-        self.assertTrue(after["closed"])
-        self.assertEqual(after["points"].shape, (8, 2))
+        self.assertEqual(after["summary"]["stop"], "complete")
+        self.assertEqual(section_points(after).shape, (8, 2))
 
     def test_a_long_command_stops_on_ctrl_c(self):
         arguments = dict(model="ball", set=BALL, energy=0.01, section="dx=-0.02",
@@ -412,7 +447,7 @@ class Threads(unittest.TestCase):
         for t in threads:
             t.join()
         for r in results:
-            np.testing.assert_array_equal(r["points"], alone["points"])
+            np.testing.assert_array_equal(section_points(r), section_points(alone))
 
 
 class WorkedExample(unittest.TestCase):

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "escape/cli/boundary_json.hpp"
 #include "escape/cli/command.hpp"
 #include "escape/cli/json.hpp"
 #include "escape/cli/options.hpp"
@@ -186,19 +187,6 @@ void validate_boundary_arguments(BoundaryArguments& arguments, const po::variabl
   }
 }
 
-// The linear trace's ellipse, with `empty` (and `reason` when empty; then the ellipse
-// fields are null).
-Json json_linear_trace(const TransitProblem& problem) {
-  Json out = Json{{"empty", !problem.reaches_section()}};
-  if (!problem.reaches_section()) {
-    out["reason"] = problem.linear_trace(8).reason;
-    for (const char* key : {"center", "semi_axes", "angle", "area"}) out[key] = nullptr;
-    return out;
-  }
-  out.update(json_ellipse(problem.reference()));
-  return out;
-}
-
 // The linear trace at the rays' directions from the centre: the point of the reference
 // ellipse on the half-line from its centre through each boundary point, so that both
 // polygons are compared vertex for vertex (at the same discretization).
@@ -226,59 +214,6 @@ Json json_comparison_with_linear(const Curve& points, const Ellipse2& reference)
   };
 }
 
-// The summary keys every method has, then the method's own. `rays` as asked for (an empty
-// linear trace has no points, and no failed rays either).
-Json json_summary(const TransitBoundary& b, int rays) {
-  const bool linear = b.method == BoundaryMethod::kLinear;
-  Json out = Json{
-      {"rays", rays},
-      {"rays_ok", b.points_ok()},
-      {"rays_failed", linear ? 0 : rays - b.points_ok()},
-      {"integrations", b.cost.integrations},
-      {"undecided", b.bisection ? b.bisection->summary.undecided : 0},
-      {"wall_time", b.cost.wall_seconds},
-      {"threads", b.cost.threads},
-      {"tolerance", b.method == BoundaryMethod::kBisection || b.method == BoundaryMethod::kManifold
-                        ? Json(b.tolerance)
-                        : Json(nullptr)},
-      {"stop", to_string(b.stop)},
-  };
-  if (b.manifold) {
-    const ManifoldBoundarySummary& s = b.manifold->summary;
-    out["integrations"] = s.integrations;  // the variational shots (refinements below)
-    out["newton_iterations"] = s.newton_iterations;
-    out["closed"] = s.closed;
-    out["forward_time"] = s.forward_time;
-    out["start"] = Json{{"azimuth", s.start_azimuth},
-                        {"scale", s.start_scale},
-                        {"linear_azimuth", s.linear_azimuth},
-                        {"shots", s.start_iterations},
-                        {"azimuths_tried", s.start_attempts}};
-    out["trace"] =
-        Json{{"steps", s.trace_steps}, {"rejected", s.trace_rejected}, {"stop", s.trace_message}};
-    out["refinement"] = Json{{"refined", s.refined},
-                             {"forward_flights", s.refinement_integrations},
-                             {"max_correction", s.max_refinement}};
-    out["parameterization"] = s.parameterization_order == 0 && s.parameterization_message.empty()
-                                  ? Json(nullptr)
-                                  : Json{{"order", s.parameterization_order},
-                                         {"build_time", s.parameterization_seconds},
-                                         {"points_on_it", s.chart_points},
-                                         {"newton_iterations", s.chart_newton_iterations},
-                                         {"error_estimate", s.chart_error},
-                                         {"flights_start_on_it", s.start_on_parameterization},
-                                         {"message", s.parameterization_message}};
-  }
-  if (b.ellipsoid) {
-    const EllipsoidTraceSummary& s = b.ellipsoid->summary;
-    out["closed"] = s.closed;
-    out["max_section_residual"] = s.max_section_residual;
-    out["max_energy_residual"] = s.max_energy_residual;
-    out["toward_saddle_fraction"] = s.toward_saddle_fraction;
-  }
-  return out;
-}
-
 // A nonlinear boundary with too few points to be a curve is a failure, with the first
 // reason.
 void require_a_curve(const TransitBoundary& b) {
@@ -301,13 +236,14 @@ void require_a_curve(const TransitBoundary& b) {
 
 // A boundary with failed rays is incomplete: its points are printed, then this reports the
 // failure and the command exits 1 (as `escape lyapunov` does for a family that stops short).
-int report_incomplete(const CommandContext& context, int failed, int rays, int undecided,
-                      bool bisection, TraceFormat format) {
+int report_incomplete(const CommandContext& context, const TransitBoundary& b, TraceFormat format) {
+  const int failed = b.method == BoundaryMethod::kLinear ? 0 : b.summary.rays_failed;
   if (failed == 0) return kExitSuccess;
-  context.err << "escape: error: INCOMPLETE boundary: " << failed << " of " << rays
+  context.err << "escape: error: INCOMPLETE boundary: " << failed << " of " << b.summary.rays
               << " rays failed";
-  if (bisection) {
-    context.err << " (" << undecided << " undecided orbits: raise --time-limit, or narrow "
+  if (b.bisection) {
+    context.err << " (" << b.summary.undecided
+                << " undecided orbits: raise --time-limit, or narrow "
                 << "--neck-width if the orbits wander into another well)";
   }
   context.err << "; the points found are printed"
@@ -468,12 +404,7 @@ int write_boundary(const CommandContext& context, const TransitionSetup& setup,
   const TransitBoundary b = compute(context, setup, method, arguments);
   const bool linear = method == BoundaryMethod::kLinear;
   if (!linear) require_a_curve(b);
-  const int failed_rays = linear ? 0 : static_cast<int>(b.points.size()) - b.points_ok();
-  const auto finish = [&] {
-    return report_incomplete(context, failed_rays, static_cast<int>(b.points.size()),
-                             b.bisection ? b.bisection->summary.undecided : 0,
-                             b.bisection != nullptr, format);
-  };
+  const auto finish = [&] { return report_incomplete(context, b, format); };
   // The ellipsoid's meridians are not rays: its curve is its points by angle.
   const Curve points = method == BoundaryMethod::kEllipsoid ? b.ordered_curve() : b.curve();
   if (format == TraceFormat::kCsv) {
@@ -485,29 +416,43 @@ int write_boundary(const CommandContext& context, const TransitionSetup& setup,
     return finish();
   }
   Json out = Json{{"method", to_string(method)}};
-  out.update(transition_header_json(setup));
-  if (b.bisection) {
-    out["neck"] =
-        Json{{"half_width", b.bisection->neck_half_width}, {"time_limit", b.bisection->time_limit}};
+  const Json header = transition_header_json(setup);
+  for (auto it = header.begin(); it != header.end(); ++it) {
+    if (it.key() == "kind") out["degrees_of_freedom"] = kDegreesOfFreedom;
+    out[it.key()] = it.value();
   }
-  out["points"] = json_points(points);
-  out["summary"] = json_summary(b, arguments.rays);
-  Json failed = Json::array();
-  for (const BoundaryPoint& p : b.points) {
-    if (!p.ok) failed.push_back(Json{{"angle", p.angle}, {"reason", p.failure}});
-  }
-  out["failed_rays"] = std::move(failed);
-  out["linear_trace"] = json_linear_trace(setup.problem);
+  const char* construction =
+      method == BoundaryMethod::kLinear
+          ? "the trace at equally spaced parameter angles from its major axis; each point's "
+            "direction and radius are where it lies"
+      : method == BoundaryMethod::kEllipsoid
+          ? "the nonlinear ellipsoid's meridians, printed by the angle of their points; each "
+            "point's direction and radius are where it lies"
+          : "rays at the angles 2 pi k / count, directions u = (cos, sin); x = center + r "
+            "shape^(-1/2) u, r = 1 on the linear trace";
+  out["directions"] =
+      Json{{"count", arguments.rays}, {"sphere_dimension", 1}, {"construction", construction}};
+  add_boundary_points(b, &out);
+  const SectionTrace trace = setup.problem.linear_trace();
+  out["linear_trace"] = json_linear_trace(
+      trace.empty, trace.reason, trace.empty ? HyperEllipsoid{} : hyper_ellipsoid_of(trace.ellipse),
+      trace.toward_saddle_fraction);
+  out["comparison"] = nullptr;
+  out["worst_case"] = nullptr;
   if (!linear) {
     std::optional<LinearErrorSummary> worst;
     if (!arguments.no_worst_case) worst = worst_case(context, setup, method, arguments, b);
-    Json comparison = json_comparison_with_linear(points, setup.problem.reference());
-    const bool located = worst && worst->farthest.found;
-    if (comparison.is_object()) {
-      // The largest |r - 1| read off the points, and located between them.
-      comparison["max_distance_rays"] = max_radial_distance(b.radii());
-      comparison["max_distance_linear"] = located ? Json(worst->farthest.distance) : Json(nullptr);
+    // The keys of every dimension, then the 2-DOF polygons' and the worst case's.
+    Json comparison = comparison_to_json(compare_with_linear(b));
+    const Json polygons = json_comparison_with_linear(points, setup.problem.reference());
+    for (const char* key : {"relative_hausdorff", "relative_area_linear", "relative_area_boundary",
+                            "relative_area_overlap"}) {
+      comparison[key] = polygons.is_object() ? polygons[key] : Json(nullptr);
     }
+    const bool located = worst && worst->farthest.found;
+    // The largest |r - 1| read off the points, and located between them.
+    comparison["max_distance_rays"] = max_radial_distance(b.radii());
+    comparison["max_distance_linear"] = located ? Json(worst->farthest.distance) : Json(nullptr);
     out["comparison"] = std::move(comparison);
     out["worst_case"] = worst ? json_worst_case(*worst) : Json(nullptr);
   }
@@ -569,35 +514,9 @@ BoundarySetupN setup_boundary_n(const ModelArguments& arguments, const EnergyArg
   return BoundarySetupN{std::move(model), std::move(problem), section.section, free_names};
 }
 
-// The linear trace as a boundary: its points at the rays' directions (radius 1).
-TransitBoundaryN linear_boundary_n(const TransitProblemN& problem, int rays) {
-  TransitBoundaryN b;
-  const SectionTraceN& trace = problem.linear_trace();
-  if (trace.empty) {
-    b.stop = BoundaryStop::kEmpty;
-    b.message = trace.reason;
-    return b;
-  }
-  b.reference = trace.ellipsoid;
-  for (const Eigen::VectorXd& u : sphere_directions(trace.ellipsoid.dimension(), rays)) {
-    BoundaryPointN p;
-    p.ok = true;
-    p.direction = u;
-    p.radius = 1.0;
-    p.point = b.linear_point(u);
-    p.state = problem.saddle().state() + trace.displacement(p.point);
-    b.points.push_back(std::move(p));
-  }
-  b.stop = BoundaryStop::kComplete;
-  b.message = "the linear trace at " + format_number(rays) + " directions";
-  b.summary.rays = b.summary.rays_ok = rays;
-  b.summary.threads = 1;
-  return b;
-}
-
-TransitBoundaryN compute_n(const CommandContext& context, const TransitProblemN& problem,
-                           BoundaryMethod method, const BoundaryArguments& arguments) {
-  if (method == BoundaryMethod::kLinear) return linear_boundary_n(problem, arguments.rays);
+TransitBoundary compute_n(const CommandContext& context, const TransitProblemN& problem,
+                          BoundaryMethod method, const BoundaryArguments& arguments) {
+  if (method == BoundaryMethod::kLinear) return linear_boundary(problem, arguments.rays);
   if (!problem.reaches_section()) {
     throw std::invalid_argument(
         to_string(method) + " needs the linear trace to start from, but it is empty (" +
@@ -618,7 +537,7 @@ TransitBoundaryN compute_n(const CommandContext& context, const TransitProblemN&
     options.threads = arguments.threads;
     options.time_limit = arguments.time_limit.value_or(0.0);  // 0: the library's default
     options.progress = progress.callback();
-    TransitBoundaryN b = stable_manifold_boundary(problem, options);
+    TransitBoundary b = stable_manifold_boundary(problem, options);
     progress.finish();
     return b;
   }
@@ -636,42 +555,30 @@ TransitBoundaryN compute_n(const CommandContext& context, const TransitProblemN&
   }
   warn_if_section_crosses_neck(context, xi);
   options.progress = progress.callback();
-  TransitBoundaryN b = bisection_boundary(problem, options);
+  TransitBoundary b = bisection_boundary(problem, options);
   progress.finish();
   return b;
-}
-
-Json json_point_n(const BoundaryPointN& p) {
-  return Json{{"direction", json_matrix(p.direction)},
-              {"radius", p.radius},
-              {"point", json_matrix(p.point)},
-              {"state", json_matrix(p.state)}};
 }
 
 int write_boundary_n(const CommandContext& context, const BoundarySetupN& setup,
                      BoundaryMethod method, const BoundaryArguments& arguments, TraceFormat format,
                      JsonStyle style) {
   const TransitProblemN& problem = setup.problem;
-  const TransitBoundaryN b = compute_n(context, problem, method, arguments);
+  const TransitBoundary b = compute_n(context, problem, method, arguments);
   const bool linear = method == BoundaryMethod::kLinear;
-  const bool bisection = method == BoundaryMethod::kBisection;
-  const int ok = b.summary.rays_ok;
-  if (!linear && ok < 1) {
+  if (!linear && b.summary.rays_ok < 1) {
     std::string message = to_string(method) + " found none of the " +
                           format_number(arguments.rays) + " boundary points";
     if (!b.points.empty()) message += "; first failure: " + b.points.front().failure;
     throw std::runtime_error(message);
   }
-  const auto finish = [&] {
-    return report_incomplete(context, linear ? 0 : b.summary.rays_failed, b.summary.rays,
-                             b.summary.undecided, bisection, format);
-  };
+  const auto finish = [&] { return report_incomplete(context, b, format); };
   if (format == TraceFormat::kCsv) {
     if (linear && b.stop == BoundaryStop::kEmpty) {
       context.err << "escape: note: empty trace: " << b.message << "\n";
     }
     Json check = Json::array();
-    for (const BoundaryPointN& p : b.points) {
+    for (const BoundaryPoint& p : b.points) {
       if (p.ok) check.push_back(json_matrix(p.point));
     }
     require_finite_output(check, problem.energy());
@@ -679,7 +586,7 @@ int write_boundary_n(const CommandContext& context, const BoundarySetupN& setup,
       context.out << (i == 0 ? "" : ",") << setup.free_names[i];
     }
     context.out << '\n';
-    for (const BoundaryPointN& p : b.points) {
+    for (const BoundaryPoint& p : b.points) {
       if (!p.ok) continue;
       for (Eigen::Index i = 0; i < p.point.size(); ++i) {
         context.out << (i == 0 ? "" : ",") << format_number(p.point[i]);
@@ -712,71 +619,12 @@ int write_boundary_n(const CommandContext& context, const BoundarySetupN& setup,
            {"construction",
             "sphere_directions: Halton points through the inverse normal distribution, "
             "normalized; rays x = center + r axes diag(semi_axes) u, r = 1 on the linear trace"}};
-  if (bisection) {
-    out["neck"] = Json{{"half_width", b.neck_half_width}, {"time_limit", b.time_limit}};
-  }
-  Json points = Json::array(), failed = Json::array();
-  for (const BoundaryPointN& p : b.points) {
-    if (p.ok) {
-      points.push_back(json_point_n(p));
-    } else {
-      failed.push_back(Json{{"direction", json_matrix(p.direction)}, {"reason", p.failure}});
-    }
-  }
-  out["points"] = std::move(points);
-  const BisectionSummary& s = b.summary;
-  out["summary"] = Json{{"rays", arguments.rays},
-                        {"rays_ok", s.rays_ok},
-                        {"rays_failed", s.rays_failed},
-                        {"integrations", s.integrations},
-                        {"undecided", s.undecided},
-                        {"retries", s.retries},
-                        {"wall_time", s.wall_seconds},
-                        {"threads", s.threads},
-                        {"tolerance", linear ? Json(nullptr) : Json(s.tolerance)},
-                        {"stop", to_string(b.stop)}};
-  if (b.manifold) {
-    const ManifoldBoundarySummaryN& m = b.manifold->summary;
-    out["summary"]["cpu_time"] = m.cpu_seconds;
-    out["summary"]["time_limit"] = b.time_limit;
-    out["manifold"] = Json{{"shots", m.shots},
-                           {"newton_iterations", m.newton_iterations},
-                           {"midpoints", m.halvings},
-                           {"forward_time", m.forward_time},
-                           {"min_flight_time", m.min_flight_time},
-                           {"start", Json{{"rho", m.start_scale},
-                                          {"shots", m.start_shots},
-                                          {"flight_time", m.start_flight_time}}},
-                           {"refinement", Json{{"refined_rays", m.refined_rays},
-                                               {"forward_flights", m.refinement_integrations},
-                                               {"max_correction", m.max_refinement}}},
-                           {"pieces", m.chunks}};
-  }
-  out["failed_rays"] = std::move(failed);
+  add_boundary_points(b, &out);
   const SectionTraceN& trace = problem.linear_trace();
-  Json linear_trace = Json{{"empty", trace.empty}};
-  if (trace.empty) {
-    linear_trace["reason"] = trace.reason;
-    for (const char* key : {"center", "semi_axes", "axes", "volume", "toward_saddle_fraction"}) {
-      linear_trace[key] = nullptr;
-    }
-  } else {
-    Json axes = Json::array();
-    for (Eigen::Index k = 0; k < trace.ellipsoid.axes.cols(); ++k) {
-      axes.push_back(json_matrix(Eigen::VectorXd(trace.ellipsoid.axes.col(k))));
-    }
-    linear_trace["center"] = json_matrix(trace.ellipsoid.center);
-    linear_trace["semi_axes"] = json_matrix(trace.ellipsoid.semi_axes);
-    linear_trace["axes"] = axes;
-    linear_trace["volume"] = trace.ellipsoid.volume();
-    linear_trace["toward_saddle_fraction"] = trace.toward_saddle_fraction;
-  }
-  out["linear_trace"] = std::move(linear_trace);
-  if (linear) {
-    out["comparison"] = nullptr;
-  } else {
-    out["comparison"] = comparison_to_json(compare_with_linear(b));
-  }
+  out["linear_trace"] =
+      json_linear_trace(trace.empty, trace.reason, trace.ellipsoid, trace.toward_saddle_fraction);
+  out["comparison"] = linear ? Json(nullptr) : comparison_to_json(compare_with_linear(b));
+  out["worst_case"] = nullptr;  // located between the rays in 2 DOF only
   require_finite_output(out, problem.energy());
   write_json(context.out, out, style);
   return finish();

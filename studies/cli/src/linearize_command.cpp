@@ -18,18 +18,27 @@
 namespace escape::cli {
 namespace {
 
-Json damped_json(const DampedSpectrum& damped) {
+// The spectrum of A = M + D at an N-DOF saddle, the same keys in every dimension: the
+// classification (type, saddle, damped), the rates, the stable spectrum (real rates, one of
+// each focus pair), the left eigenvectors n (of beta1) and m (of -beta2) and the eigenvectors
+// u1, u2. `type` and `description` are the 2-DOF spectrum's when it is given (its type words
+// and a description with the numbers), otherwise the N-DOF description.
+Json damped_json(const DampedSpectrumN& d, const DampedSpectrum* two) {
+  Json foci = Json::array();
+  for (const auto& f : d.foci) foci.push_back(Json::array({f.real(), f.imag()}));
   return Json{
-      {"type", to_string(damped.type)},
-      {"beta1", damped.beta1},
-      {"beta2", damped.beta2},
-      {"delta", damped.delta},
-      {"omega_d", damped.omega_d},
-      {"description", damped.description},
-      {"unstable_left", json_matrix(damped.unstable_left)},
-      {"stable_left", json_matrix(damped.stable_left)},
-      {"basis", json_matrix(damped.basis)},
-  };
+      {"type", two ? to_string(two->type) : d.description},
+      {"saddle", d.saddle},
+      {"damped", d.damped},
+      {"beta1", two ? two->beta1 : d.beta1},
+      {"beta2", two ? two->beta2 : d.beta2},
+      {"stable_real", d.stable_real},
+      {"foci", foci},
+      {"description", two ? two->description : d.description},
+      {"unstable_left", two ? json_matrix(two->unstable_left) : json_matrix(d.unstable_left)},
+      {"stable_left", two ? json_matrix(two->stable_left) : json_matrix(d.stable_left)},
+      {"unstable", two ? json_matrix(Eigen::VectorXd(two->basis.col(0))) : json_matrix(d.unstable)},
+      {"stable", two ? json_matrix(Eigen::VectorXd(two->basis.col(1))) : json_matrix(d.stable)}};
 }
 
 // The keys that hold in any number of degrees of freedom, from the N-DOF normal form: all
@@ -95,8 +104,9 @@ Json linearize_json(const ModelSetup& setup, const Equilibrium& equilibrium,
   out["lambda"] = nf.lambda;
   out["omega_p"] = nf.omega_p;
   add_matrices(out, lin, nf);
-  out["damped"] = damped_json(nf.damped);
-  add_n_dof_keys(out, symplectic_normal_form(lin.M, lin.D));
+  const SymplecticNormalForm n = symplectic_normal_form(lin.M, lin.D);
+  out["damped"] = damped_json(n.damped, &nf.damped);
+  add_n_dof_keys(out, n);
   return out;
 }
 
@@ -121,18 +131,7 @@ Json linearize_json_n(const ModelSetup& setup, const SaddleN& saddle) {
   out["lambda"] = nf.lambda;
   out["omega_p"] = nf.omegas.front();
   add_matrices(out, lin, nf);
-  const DampedSpectrumN& d = nf.damped;
-  Json foci = Json::array();
-  for (const auto& f : d.foci) foci.push_back(Json::array({f.real(), f.imag()}));
-  out["damped"] = Json{{"saddle", d.saddle},
-                       {"damped", d.damped},
-                       {"beta1", d.beta1},
-                       {"beta2", d.beta2},
-                       {"stable_real", d.stable_real},
-                       {"foci", foci},
-                       {"description", d.description},
-                       {"unstable_left", json_matrix(d.unstable_left)},
-                       {"stable_left", json_matrix(d.stable_left)}};
+  out["damped"] = damped_json(nf.damped, nullptr);
   add_n_dof_keys(out, nf);
   return out;
 }

@@ -69,22 +69,6 @@ struct BisectionOptions {
   bool IsValid(std::string* error) const;
 };
 
-struct BisectionSummary {
-  int rays = 0;
-  int rays_ok = 0;
-  int rays_failed = 0;
-  long integrations = 0;  // classifications, retries included
-  int undecided = 0;
-  int retries = 0;
-  int threads = 0;
-  double tolerance = 0.0;
-  BoundarySearch search = BoundarySearch::kSecant;
-  double wall_seconds = 0.0;
-  double cpu_seconds = 0.0;  // CPU time of the whole process during the call (all threads)
-
-  std::string BriefReport() const;
-};
-
 // Per ray, beside its BoundaryPoint: the final bracket width (reference units) and the
 // orbits that stayed undecided or were retried.
 struct BisectionRay {
@@ -93,12 +77,16 @@ struct BisectionRay {
   int retries = 0;    // re-classifications of undecided orbits with a longer time limit
 };
 
+// What is particular to the bisection (the boundary's summary has the counts and times).
 struct BisectionDetails {
-  BisectionSummary summary;
+  BoundarySearch search = BoundarySearch::kSecant;
   std::vector<BisectionRay> rays;  // one per point of the boundary
   double neck_half_width = 0.0;
   double time_limit = 0.0;
 };
+
+// The summary of a bisection boundary in one line (its message).
+std::string bisection_report(const BoundarySummary& summary, BoundarySearch search);
 
 // One ray of the boundary: its point (ok = false with the reason where the ray failed) and
 // its bracket, undecided orbits and retries.

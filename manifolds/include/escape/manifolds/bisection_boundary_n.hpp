@@ -14,15 +14,15 @@
 // bisection, tolerance in r, undecided retries, threads), on the N-DOF neck classifier.
 
 #include "escape/manifolds/bisection_boundary.hpp"
-#include "escape/manifolds/transit_boundary_n.hpp"
+#include "escape/manifolds/transit_boundary.hpp"
 #include "escape/manifolds/transit_problem_n.hpp"
 
 namespace escape {
 
 // Throws std::invalid_argument for invalid options (options.center is 2-DOF only and must be
 // unset), an empty linear trace, a neck that does not contain the section, or a centre that
-// is not a transit orbit.
-TransitBoundaryN bisection_boundary(const TransitProblemN& problem,
-                                    const BisectionOptions& options = {});
+// is not a transit orbit. Method kBisection, the rays' brackets and the neck in `bisection`.
+TransitBoundary bisection_boundary(const TransitProblemN& problem,
+                                   const BisectionOptions& options = {});
 
 }  // namespace escape

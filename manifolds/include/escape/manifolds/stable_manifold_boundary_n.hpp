@@ -55,7 +55,7 @@
 #include "escape/core/flow.hpp"
 #include "escape/core/progress.hpp"
 #include "escape/manifolds/stable_manifold_boundary.hpp"
-#include "escape/manifolds/transit_boundary_n.hpp"
+#include "escape/manifolds/transit_boundary.hpp"
 #include "escape/manifolds/transit_problem_n.hpp"
 
 namespace escape {
@@ -128,12 +128,13 @@ struct ManifoldBoundarySummaryN {
 struct ManifoldDetailsN {
   ManifoldBoundarySummaryN summary;
   std::vector<ManifoldRayN> rays;  // in the order of the directions
+  double time_limit = 0.0;         // of each backward flight
 };
 
-// The boundary (method kManifold, details in `manifold`; summary's common fields filled).
+// The boundary (method kManifold, details in `manifold_n`).
 // Throws std::invalid_argument for invalid options, a saddle without damping, an empty linear
 // trace, or a linear transition ellipsoid that does not reach the section.
-TransitBoundaryN stable_manifold_boundary(const TransitProblemN& problem,
-                                          const ManifoldBoundaryNOptions& options = {});
+TransitBoundary stable_manifold_boundary(const TransitProblemN& problem,
+                                         const ManifoldBoundaryNOptions& options = {});
 
 }  // namespace escape

@@ -1,16 +1,19 @@
 #pragma once
 // TransitBoundary: the boundary of transit orbits of energy h on a section, as every method
-// returns it. The methods answer one question (transit_problem.hpp) in different ways:
+// returns it, for a model of any number N >= 2 of degrees of freedom (n = 2N - 2 free
+// coordinates on the section). The methods answer one question (transit_problem.hpp,
+// transit_problem_n.hpp) in different ways:
 //   kLinear     the trace of the linear tube / ellipsoid (linear_boundary below);
-//   kBisection  bisection along rays with the neck classifier (bisection_boundary.hpp);
+//   kBisection  bisection along rays with the neck classifier (bisection_boundary.hpp,
+//               bisection_boundary_n.hpp);
 //   kManifold   the stable manifold of the damped saddle, shot and continued
-//               (stable_manifold_boundary.hpp);
+//               (stable_manifold_boundary.hpp, stable_manifold_boundary_n.hpp);
 //   kEllipsoid  the nonlinear transition ellipsoid cut by the section, meridian by meridian
-//               (nonlinear_transition_ellipsoid.hpp).
-// Each point has its direction from the reference centre (the linear trace's ellipse, in its
-// normalized coordinates where the trace is the unit sphere), its coordinates on the section
-// and its full state; what is particular to a method (brackets, shots, meridians) is in that
-// method's details.
+//               (nonlinear_transition_ellipsoid.hpp; 2 DOF).
+// Each point has its direction u from the reference centre c (the linear trace's ellipsoid) in
+// normalized coordinates where the trace is the unit sphere (x = c + radius E u, E of the
+// boundary's DirectionFrame), its n free coordinates x on the section and its full state;
+// what is particular to a method (brackets, shots, meridians) is in that method's details.
 
 #include <Eigen/Core>
 #include <memory>
@@ -19,12 +22,14 @@
 #include <vector>
 
 #include "escape/core/ellipse.hpp"
+#include "escape/core/hyper_ellipsoid.hpp"
 #include "escape/core/types.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
 
 namespace escape {
 
 class TransitProblem;
+class TransitProblemN;
 
 enum class BoundaryMethod { kLinear, kBisection, kManifold, kEllipsoid };
 
@@ -45,38 +50,57 @@ std::string to_string(BoundaryStop stop);
 
 struct BoundaryPoint {
   bool ok = false;
-  std::string failure;          // why there is no point
-  Eigen::VectorXd direction;    // unit, in normalized coordinates
-  double angle = 0.0;           // of direction (2 free coordinates)
-  Eigen::VectorXd point;        // free coordinates on the section
-  State state = State::Zero();  // the full state of the point
-  double radius = 0.0;          // distance from the centre, normalized
-  long integrations = 0;        // flights spent on this point
+  std::string failure;        // why there is no point
+  Eigen::VectorXd direction;  // unit, in the reference's normalized coordinates
+  // 2 free coordinates: the angle of direction in [0, 2 pi), as the method placed its ray
+  // (the ray's own angle; atan2 of direction where the point was placed afterwards); 0 for
+  // more free coordinates, whose directions have no angle.
+  double angle = 0.0;
+  Eigen::VectorXd point;  // the n free coordinates on the section
+  Eigen::VectorXd state;  // the full state of the point (2N coordinates)
+  double radius = 0.0;    // distance from the centre, normalized (the linear trace: 1)
+  long integrations = 0;  // flights spent on this point
 };
 
-struct BoundaryCost {
-  long integrations = 0;       // flights of the full (or variational) equations
+// What a boundary computation cost and how it ended, for every method and dimension.
+struct BoundarySummary {
+  int rays = 0;     // points asked for (rays, directions, meridians or trace samples)
+  int rays_ok = 0;  // points found
+  int rays_failed = 0;
+  long integrations = 0;       // flights of the full (or variational) equations, all included
   long newton_iterations = 0;  // of the method's corrections, where it has them
+  int undecided = 0;           // bisection: orbits still in the neck at the time limit
+  int retries = 0;             // bisection: re-classifications with a longer time limit
+  int threads = 1;
+  double tolerance = 0.0;  // the method's, relative to the reference (0 for the linear trace)
   double wall_seconds = 0.0;
   double cpu_seconds = 0.0;  // CPU time of the whole process during the call (all threads)
-  int threads = 1;
 };
+
+// The normalized coordinates u of a boundary's directions, x = c + r E u, where the linear
+// trace (c, shape = E^-T E^-1) is the unit sphere. They differ by a rotation (the axes):
+//   kPrincipal  E = axes diag(semi_axes): the N-DOF methods' sphere_directions;
+//   kSymmetric  E = shape^(-1/2): the 2-DOF methods' rays at angle theta, u = (cos, sin).
+enum class DirectionFrame { kPrincipal, kSymmetric };
 
 struct BisectionDetails;
 struct ManifoldDetails;
+struct ManifoldDetailsN;
 struct EllipsoidDetails;
 
 struct TransitBoundary {
   BoundaryMethod method = BoundaryMethod::kLinear;
   BoundaryStop stop = BoundaryStop::kEmpty;
-  std::string message;     // the stop, in words
-  double tolerance = 0.0;  // relative to the reference (0 for the linear trace)
-  Ellipse2 reference;      // of the directions and radii
+  std::string message;  // the stop, in words
+  // The linear trace's ellipsoid, of the directions and radii (empty when the trace is).
+  HyperEllipsoid reference;
+  DirectionFrame frame = DirectionFrame::kPrincipal;
   std::vector<BoundaryPoint> points;
-  BoundaryCost cost;
+  BoundarySummary summary;
   // What is particular to the method that made the boundary (the others are null).
   std::shared_ptr<const BisectionDetails> bisection;
-  std::shared_ptr<const ManifoldDetails> manifold;
+  std::shared_ptr<const ManifoldDetails> manifold;     // the 2-DOF stable-manifold method
+  std::shared_ptr<const ManifoldDetailsN> manifold_n;  // the N-DOF stable-manifold method
   std::shared_ptr<const EllipsoidDetails> ellipsoid;
 
   int points_ok() const;
@@ -87,8 +111,15 @@ struct TransitBoundary {
   // The same sorted by their angle about the reference centre (for a method whose points
   // are not on equally spaced rays, e.g. the ellipsoid's meridians).
   Curve ordered_curve() const;
+  // The found points in the order of ordered_curve (the order of `points` otherwise).
+  std::vector<const BoundaryPoint*> ordered_points() const;
   // Their radii in normalized coordinates, in order (for ray_area).
   std::vector<double> radii() const;
+  // The reference as the ellipse of a 2-DOF section (its centre and shape); throws
+  // std::logic_error for another dimension.
+  Ellipse2 reference_ellipse() const;
+  // The linear trace's point of direction u: c + E u.
+  Eigen::VectorXd linear_point(const Eigen::VectorXd& direction) const;
   // The first failed point's reason ("" when none failed).
   std::string first_failure() const;
 };
@@ -96,8 +127,15 @@ struct TransitBoundary {
 // A found point's direction, angle and radius from the centre of `reference`, in its
 // normalized coordinates.
 void place_on_ray(const Ellipse2& reference, BoundaryPoint* point);
-// The same for every found point of a boundary, which then has `reference` as its own.
+// The same for every found point of a boundary, which then has `reference` as its own (and
+// frame kSymmetric).
 void place_on_rays(TransitBoundary* boundary, const Ellipse2& reference);
+// A 2-DOF trace's ellipse as an ellipsoid of 2 free coordinates: the same centre and shape,
+// its semi-axes (major, minor) and their unit vectors (the major axis at ellipse.angle()).
+HyperEllipsoid hyper_ellipsoid_of(const Ellipse2& ellipse);
+// A 2-DOF reference as a boundary's: the ellipse as an ellipsoid of 2 free coordinates, and
+// frame kSymmetric.
+void set_reference(TransitBoundary* boundary, const Ellipse2& reference);
 
 // The linear trace as a boundary: the `points` samples of the trace (LinearTransitionBoundary
 // ::trace, as `escape transition` prints them), equally spaced in angle about the reference
@@ -105,5 +143,10 @@ void place_on_rays(TransitBoundary* boundary, const Ellipse2& reference);
 // (kEmpty with the reason when the section is not reached). Throws std::invalid_argument
 // for points < 3.
 TransitBoundary linear_boundary(const TransitProblem& problem, int points);
+// The N-DOF linear trace as a boundary: its points at the rays' directions
+// sphere_directions(n, rays) (radius 1), so that they pair with the N-DOF methods' points
+// (kEmpty with the reason when the section is not reached). Throws std::invalid_argument
+// for rays < 1.
+TransitBoundary linear_boundary(const TransitProblemN& problem, int rays);
 
 }  // namespace escape
