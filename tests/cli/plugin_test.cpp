@@ -266,7 +266,7 @@ TEST(cliPlugin, AModelOfEveryElementaryFunctionRunsThroughTheCommands) {
     EXPECT_LT(b["comparison"]["relative_hausdorff"].get<double>(), 5e-3);
     EXPECT_GT(b["comparison"]["relative_hausdorff"].get<double>(), 1e-5);
     if (method.size() > 2) {
-      EXPECT_EQ(b["summary"]["parameterization"]["points_on_it"], 16);
+      EXPECT_EQ(b["manifold"]["parameterization"]["points_on_it"], 16);
     }
     areas.push_back(b["comparison"]["relative_area_boundary"].get<double>());
   }

@@ -354,7 +354,7 @@ TEST(cliTransition, HugeEnergiesGiveFiniteAreasOrAClearError) {
     boundary[0] = "boundary";
     boundary.insert(boundary.end(), {"--method", "linear"});
     const Json linear = run_json(boundary);
-    EXPECT_DOUBLE_EQ(linear["linear_trace"]["area"].get<double>(),
+    EXPECT_DOUBLE_EQ(linear["linear_trace"]["volume"].get<double>(),
                      huge["trace"]["area"].get<double>());
     // The library's check, naming the energy, where the trace is made.
     expect_exit(at("1.7e308"), kExitFailure,
