@@ -158,10 +158,9 @@ class Stepper {
     max_step_ = max_step > 0.0 ? max_step : std::numeric_limits<double>::infinity();
     for (auto& k : k_) k.resizeLike(y0);
     f_.resizeLike(y0);
-    dy_.resizeLike(y0);
-    stage_y_.resizeLike(y0);
-    e3_.resizeLike(y0);
-    scale_.resizeLike(y0);
+    for (Vec* v : {&scratch_.dy, &scratch_.stage_y, &scratch_.e3, &scratch_.scale}) {
+      v->resizeLike(y0);
+    }
     if (!rhs(t_, y_, f_)) return false;
     ++evaluations_;
     // SciPy's select_initial_step (Hairer, Norsett & Wanner, sec. II.4).
@@ -221,22 +220,24 @@ class Stepper {
   template <class Rhs>
   bool prepare_dense(Rhs& rhs) {
     if (dense_ready_) return true;
+    Scratch local;
+    Vec &dy = scratch(local).dy, &stage_y = scratch(local).stage_y;
     for (int s = kStages + 1; s < kExtendedStages; ++s) {
-      dy_ = kA[s][0] * k_[0];
+      dy = kA[s][0] * k_[0];
       for (int j = 1; j < s; ++j) {
-        if (kA[s][j] != 0.0) dy_ += kA[s][j] * k_[static_cast<std::size_t>(j)];
+        if (kA[s][j] != 0.0) dy += kA[s][j] * k_[static_cast<std::size_t>(j)];
       }
-      stage_y_ = y_old_ + h_ * dy_;
-      if (!rhs(t_old_ + kC[s] * h_, stage_y_, k_[static_cast<std::size_t>(s)])) return false;
+      stage_y = y_old_ + h_ * dy;
+      if (!rhs(t_old_ + kC[s] * h_, stage_y, k_[static_cast<std::size_t>(s)])) return false;
       ++evaluations_;
     }
-    const Vec& delta = dy_;
-    dy_ = y_ - y_old_;
+    const Vec& delta = dy;
+    dy = y_ - y_old_;
     dense_[0] = delta;
     dense_[1] = h_ * f_old_ - delta;
     dense_[2] = 2.0 * delta - h_ * (f_ + f_old_);
     for (int i = 0; i < 4; ++i) {
-      Vec& sum = stage_y_;
+      Vec& sum = stage_y;
       sum = kD[i][0] * k_[0];
       for (int j = 1; j < kExtendedStages; ++j) {
         if (kD[i][j] != 0.0) sum += kD[i][j] * k_[static_cast<std::size_t>(j)];
@@ -280,17 +281,19 @@ class Stepper {
 
   template <class Rhs>
   bool stages(Rhs& rhs, double h) {
+    Scratch local;
+    Vec &dy = scratch(local).dy, &stage_y = scratch(local).stage_y;
     k_[0] = f_;
     for (int s = 1; s < kStages; ++s) {
-      dy_ = kA[s][0] * k_[0];
+      dy = kA[s][0] * k_[0];
       for (int j = 1; j < s; ++j) {
-        if (kA[s][j] != 0.0) dy_ += kA[s][j] * k_[static_cast<std::size_t>(j)];
+        if (kA[s][j] != 0.0) dy += kA[s][j] * k_[static_cast<std::size_t>(j)];
       }
-      stage_y_ = y_ + h * dy_;
-      if (!rhs(t_ + kC[s] * h, stage_y_, k_[static_cast<std::size_t>(s)])) return false;
+      stage_y = y_ + h * dy;
+      if (!rhs(t_ + kC[s] * h, stage_y, k_[static_cast<std::size_t>(s)])) return false;
       ++evaluations_;
     }
-    Vec& sum = dy_;
+    Vec& sum = dy;
     sum = kB[0] * k_[0];
     for (int j = 1; j < kStages; ++j) {
       if (kB[j] != 0.0) sum += kB[j] * k_[static_cast<std::size_t>(j)];
@@ -303,9 +306,10 @@ class Stepper {
 
   // SciPy's DOP853 error norm: the 5th-order estimate, damped by the 3rd-order one.
   double error_norm(double h) {
-    Vec& scale = scale_;
+    Scratch local;
+    Vec& scale = scratch(local).scale;
     scale = (atol_ + y_.array().abs().max(y_new_.array().abs()) * rtol_).matrix();
-    Vec &e5 = dy_, &e3 = e3_;
+    Vec &e5 = scratch(local).dy, &e3 = scratch(local).e3;
     e5 = kE5[0] * k_[0];
     e3 = kE3[0] * k_[0];
     for (int j = 1; j <= kStages; ++j) {
@@ -321,9 +325,20 @@ class Stepper {
   double t_ = 0.0, t_old_ = 0.0, h_ = 0.0, h_abs_ = 0.0, direction_ = 1.0;
   double rtol_ = 0.0, atol_ = 0.0, max_step_ = 0.0;
   Vec y_, y_old_, y_new_, f_, f_old_;
-  // Scratch of the stages, the dense output and the error norm: a dynamic-size step then
-  // allocates nothing.
-  Vec dy_, stage_y_, e3_, scale_;
+  // Scratch of the stages, the dense output and the error norm: the member for a dynamic-size
+  // Vec (sized once, so that a step allocates nothing), a local for a fixed-size one (which
+  // the compiler keeps in registers).
+  struct Scratch {
+    Vec dy, stage_y, e3, scale;
+  };
+  Scratch& scratch(Scratch& local) {
+    if constexpr (Vec::SizeAtCompileTime == Eigen::Dynamic) {
+      return scratch_;
+    } else {
+      return local;
+    }
+  }
+  Scratch scratch_;
   std::array<Vec, kExtendedStages> k_;
   std::array<Vec, 7> dense_;
   bool dense_ready_ = false;

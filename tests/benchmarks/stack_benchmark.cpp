@@ -170,14 +170,14 @@ void BM_Bisection(benchmark::State& state, const std::string& name) {
     options.neck = p.two.neck();
     time_calls(state, [&] {
       const TransitBoundary b = bisection_boundary(p.two, options);
-      state.counters["integrations"] = static_cast<double>(b.cost.integrations);
-      state.counters["points_ok"] = b.points_ok();
+      state.counters["integrations"] = static_cast<double>(b.summary.integrations);
+      state.counters["points_ok"] = b.summary.rays_ok;
       return b.points.size();
     });
   } else {
     options.neck = p.n.neck();
     time_calls(state, [&] {
-      const TransitBoundaryN b = bisection_boundary(p.n, options);
+      const TransitBoundary b = bisection_boundary(p.n, options);
       state.counters["integrations"] = static_cast<double>(b.summary.integrations);
       state.counters["points_ok"] = b.summary.rays_ok;
       return b.points.size();
@@ -194,8 +194,8 @@ void BM_Manifold(benchmark::State& state, const std::string& name) {
     options.threads = 1;
     time_calls(state, [&] {
       const TransitBoundary b = stable_manifold_boundary(p.two, options);
-      state.counters["integrations"] = static_cast<double>(b.cost.integrations);
-      state.counters["points_ok"] = b.points_ok();
+      state.counters["integrations"] = static_cast<double>(b.summary.integrations);
+      state.counters["points_ok"] = b.summary.rays_ok;
       return b.points.size();
     });
   } else {
@@ -204,7 +204,7 @@ void BM_Manifold(benchmark::State& state, const std::string& name) {
     options.tolerance = kTolerance;
     options.threads = 1;
     time_calls(state, [&] {
-      const TransitBoundaryN b = stable_manifold_boundary(p.n, options);
+      const TransitBoundary b = stable_manifold_boundary(p.n, options);
       state.counters["integrations"] = static_cast<double>(b.summary.integrations);
       state.counters["points_ok"] = b.summary.rays_ok;
       return b.points.size();

@@ -170,7 +170,9 @@ void require_two_degrees_of_freedom(const ModelSetup& setup, std::string_view co
   throw std::invalid_argument("escape " + std::string(command) + ": model '" + setup.entry->name +
                               "' has " + format_number(setup.degrees_of_freedom()) +
                               " degrees of freedom; this command takes 2-DOF models so far "
-                              "(escape linearize and escape transition take any number)");
+                              "(linearize, transition, boundary --method "
+                              "bisection|manifold|linear, continue and lyapunov --family "
+                              "planar|vertical take any number)");
 }
 
 po::options_description output_options(OutputArguments& arguments) {

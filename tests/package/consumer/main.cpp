@@ -1,26 +1,30 @@
-// The ball on a rotating saddle surface: find the saddle, linearize, normal form.
+// Any model of the catalogue, of any number of degrees of freedom: find its saddle, linearize,
+// normal form. `saddle_example` runs the ball on a rotating saddle surface, `saddle_example
+// cr3bp L1` the spatial three-body problem.
 #include <cstdlib>
-#include <escape/core/equilibrium.hpp>
-#include <escape/core/linearization.hpp>
 #include <escape/core/model_registry.hpp>
-#include <escape/core/normal_form.hpp>
+#include <escape/core/saddle.hpp>
 #include <iostream>
 #include <map>
 #include <string>
 
-int main() {
-  const escape::ModelEntry& ball = escape::find_model("ball");
-  const std::map<std::string, std::string> overrides = {{"omega", "1"}};
-  const escape::ParameterValues values = ball.resolve(overrides);
-  const auto system = ball.make_system(values);
+int main(int argc, char** argv) {
+  const std::string name = argc > 1 ? argv[1] : "ball";
+  const std::string equilibrium = argc > 2 ? argv[2] : "saddle";
+  const escape::ModelEntry& model = escape::find_model(name);
+  std::map<std::string, std::string> overrides;
+  if (name == "ball") overrides = {{"omega", "1"}};
+  const escape::ParameterValues values = model.resolve(overrides);
+  const auto system = model.make_system_n(values);
 
-  const escape::State guess = escape::find_equilibrium(ball, values, "saddle").guess;
-  const escape::Equilibrium saddle = escape::solve_equilibrium(*system, guess);
-  const escape::Linearization linear = escape::linearize(*system, saddle.state);
-  const escape::SaddleNormalForm normal_form = escape::compute_normal_form(linear);
+  const auto guess = escape::find_equilibrium(model, values, equilibrium).guess;
+  const escape::SaddleN saddle = escape::analyze_saddle(*system, guess);
+  const escape::SymplecticNormalForm& normal_form = saddle.normal_form;
 
-  std::cout << "saddle at " << saddle.state.transpose() << '\n'
-            << "lambda = " << normal_form.lambda << ", omega_p = " << normal_form.omega_p << '\n'
+  std::cout << name << ": " << saddle.degrees_of_freedom() << " degrees of freedom, saddle at "
+            << saddle.state().transpose() << '\n'
+            << "lambda = " << normal_form.lambda << ", omega_p = " << normal_form.omegas.front()
+            << '\n'
             << "symplectic error = " << normal_form.symplectic_error << '\n';
   return normal_form.symplectic_error <= 1e-12 ? EXIT_SUCCESS : EXIT_FAILURE;
 }
