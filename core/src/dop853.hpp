@@ -158,8 +158,10 @@ class Stepper {
     max_step_ = max_step > 0.0 ? max_step : std::numeric_limits<double>::infinity();
     for (auto& k : k_) k.resizeLike(y0);
     f_.resizeLike(y0);
-    for (Vec* v : {&scratch_.dy, &scratch_.stage_y, &scratch_.e3, &scratch_.scale}) {
-      v->resizeLike(y0);
+    if constexpr (Vec::SizeAtCompileTime == Eigen::Dynamic) {
+      for (Vec* v : {&scratch_.dy, &scratch_.stage_y, &scratch_.e3, &scratch_.scale}) {
+        v->resizeLike(y0);
+      }
     }
     if (!rhs(t_, y_, f_)) return false;
     ++evaluations_;
@@ -231,8 +233,8 @@ class Stepper {
       if (!rhs(t_old_ + kC[s] * h_, stage_y, k_[static_cast<std::size_t>(s)])) return false;
       ++evaluations_;
     }
-    const Vec& delta = dy;
-    dy = y_ - y_old_;
+    Vec& delta = dy;
+    delta = y_ - y_old_;
     dense_[0] = delta;
     dense_[1] = h_ * f_old_ - delta;
     dense_[2] = 2.0 * delta - h_ * (f_ + f_old_);

@@ -11,7 +11,8 @@
 //   std::string describe(double t, const Vec& y)      "t = ..., z = (...)" for messages
 //   void on_event(const Vec& y), void on_end(const Vec& y)   e.g. the tangents there
 //   std::string error
-//   static constexpr bool kDynamicOrderSums (optional, default false): Stepper's
+//   static constexpr bool kDynamicOrderSums   optional (default false): dop853::Stepper's
+//                                             option of the same name
 // Result has the members of FlowResult; Event has name, direction and terminal.
 
 #include <algorithm>

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <exception>
 #include <stdexcept>
+#include <type_traits>
 
 #include "dop853_run.hpp"
 #include "escape/core/format.hpp"
@@ -194,13 +195,14 @@ VariationalResultN integrate_variational(const DynamicalSystemN& system, const V
   y0.head(d) = z0;
   Eigen::Map<Eigen::MatrixXd>(y0.data() + d, d, columns) = tangents;
   VariationalResultN result;
-  auto run = [&]<int D>(Eigen::Matrix<double, D, D> jacobian) {
+  // The Jacobian's storage of fixed size D = 2N for the common dimensions.
+  auto run = [&]<int D>(std::integral_constant<int, D>) {
     NDofVariationalHooks<D> hooks{system,
                                   columns,
                                   events,
                                   &result.tangents_at_events,
                                   &result.tangents_final,
-                                  std::move(jacobian),
+                                  Eigen::Matrix<double, D, D>::Zero(d, d),
                                   VectorXd(d),
                                   {}};
     result.flow =
@@ -208,16 +210,16 @@ VariationalResultN integrate_variational(const DynamicalSystemN& system, const V
   };
   switch (d) {
     case 4:
-      run(Eigen::Matrix<double, 4, 4>(Eigen::Matrix<double, 4, 4>::Zero()));
+      run(std::integral_constant<int, 4>{});
       break;
     case 6:
-      run(Eigen::Matrix<double, 6, 6>(Eigen::Matrix<double, 6, 6>::Zero()));
+      run(std::integral_constant<int, 6>{});
       break;
     case 8:
-      run(Eigen::Matrix<double, 8, 8>(Eigen::Matrix<double, 8, 8>::Zero()));
+      run(std::integral_constant<int, 8>{});
       break;
     default:
-      run(Eigen::MatrixXd(Eigen::MatrixXd::Zero(d, d)));
+      run(std::integral_constant<int, Eigen::Dynamic>{});
   }
   return result;
 }
