@@ -53,6 +53,10 @@ std::string to_string(FloquetPointType type) {
 
 namespace {
 
+// Pairs with |lambda| at least this are far from the trivial pair's Jordan block at 1 (whose
+// eigenvalues split by the square root of M's error).
+constexpr double kSeparatedModulus = 2.0;
+
 // The multipliers of the monodromy `monodromy` at x (on the orbit), reduced on the section
 // normal . dx = 0 at fixed energy.
 FloquetMultipliers multipliers_at(const PeriodicOrbitProblem& problem, const VectorXd& x0,
@@ -101,6 +105,21 @@ FloquetMultipliers multipliers_at(const PeriodicOrbitProblem& problem, const Vec
         });
     out.pairs.emplace_back(lambda, *partner);
     rest.erase(partner);
+  }
+  // A pair far off the unit circle is a simple, well-conditioned pair of eigenvalues of M
+  // itself; the reduced map's are not as accurate for a small orbit, whose f and grad I carry
+  // the round-off of z* + x relative to |x| (the projector's error times |M| ~ lambda_u). Take
+  // M's eigenvalues nearest to them (the pairing and the order stay the reduced map's).
+  const auto nearest = [&out](std::complex<double> z) {
+    return *std::min_element(out.all.begin(), out.all.end(), [z](const auto& a, const auto& b) {
+      return std::abs(a - z) < std::abs(b - z);
+    });
+  };
+  for (auto& [a, b] : out.pairs) {
+    if (std::abs(a) >= kSeparatedModulus) {
+      a = nearest(a);
+      b = nearest(b);
+    }
   }
   std::sort(out.pairs.begin(), out.pairs.end(), [](const auto& a, const auto& b) {
     return (a.first + a.second).real() > (b.first + b.second).real();

@@ -1,5 +1,7 @@
 #include "escape/manifolds/centre_mode_family.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -34,6 +36,30 @@ std::vector<double> out_of_plane_weights(const SaddleN& saddle, int coordinate) 
   return weights;
 }
 
+// Below this fraction of max(1, |H(z*)|) the difference H(z) - H(z*) keeps fewer than ten
+// digits of h (its round-off is ~2e-16 |H(z*)|): there h is integrated instead.
+constexpr double kDirectEnergyFraction = 1e-6;
+
+// h = H(z* + x) - H(z*), accurate relative to h also for tiny orbits: below the fraction
+// above, the integral over t in [0, 1] of grad H(z* + t x) . x (8-point Gauss-Legendre; the
+// segment is short against the distance to any singularity of H).
+double energy_above_saddle(const DynamicalSystemN& system, const VectorXd& z_star, double h_star,
+                           const VectorXd& x) {
+  const double direct = system.hamiltonian(z_star + x) - h_star;
+  if (std::abs(direct) > kDirectEnergyFraction * std::max(1.0, std::abs(h_star))) return direct;
+  static constexpr std::array<double, 4> kNodes = {0.1834346424956498, 0.5255324099163290,
+                                                   0.7966664774136267, 0.9602898564975363};
+  static constexpr std::array<double, 4> kWeights = {0.3626837833783620, 0.3137066458778873,
+                                                     0.2223810344533745, 0.1012285362903763};
+  double sum = 0.0;
+  for (std::size_t k = 0; k < kNodes.size(); ++k) {
+    for (const double t : {0.5 * (1.0 - kNodes[k]), 0.5 * (1.0 + kNodes[k])}) {
+      sum += kWeights[k] * system.hamiltonian_gradient(z_star + t * x).dot(x);
+    }
+  }
+  return 0.5 * sum;
+}
+
 void check_mode(const SaddleN& saddle, int mode) {
   const int n = saddle.degrees_of_freedom();
   if (mode < 1 || mode >= n) {
@@ -42,12 +68,61 @@ void check_mode(const SaddleN& saddle, int mode) {
   }
 }
 
-CentreModeFamily finish(const PeriodicOrbitProblem& problem, PeriodicFamily family,
+void check_options(const CentreModeFamilyOptions& options) {
+  std::string error;
+  if (!(options.periodicity_tolerance > 0.0) || !std::isfinite(options.periodicity_tolerance)) {
+    error = "periodicity_tolerance = " + format_number(options.periodicity_tolerance) +
+            " must be positive and finite";
+  } else if (options.max_mesh_doublings < 0 || options.max_mesh_doublings > 10) {
+    error =
+        "max_mesh_doublings = " + format_number(options.max_mesh_doublings) + " must be in [0, 10]";
+  } else if (!options.periodicity_flow.IsValid(&error) ||
+             options.periodicity_flow.method != FlowMethod::kDop853) {
+    error = "periodicity_flow: " + (error.empty() ? "the N-DOF flow needs method dop853" : error);
+  }
+  if (!error.empty()) throw std::invalid_argument("centre_mode_family: " + error);
+}
+
+std::vector<PeriodicityCheck> periodicity_checks(const DynamicalSystemN& system,
+                                                 const SaddleN& saddle,
+                                                 const std::vector<PeriodicOrbitSolution>& orbits,
+                                                 const CentreModeFamilyOptions& options) {
+  std::vector<PeriodicityCheck> checks;
+  checks.reserve(orbits.size());
+  for (const PeriodicOrbitSolution& o : orbits) {
+    const VectorXd x0 = o.initial_state();
+    const VectorXd z0 = saddle.state() + x0;
+    PeriodicityCheck c;
+    c.size = std::max(z0.cwiseAbs().maxCoeff(), x0.cwiseAbs().maxCoeff());
+    const FlowResultN flow = integrate(system, z0, 0.0, o.period, {}, options.periodicity_flow);
+    c.residual =
+        flow.stop == FlowStop::kReachedEnd ? (flow.z_final - z0).cwiseAbs().maxCoeff() : INFINITY;
+    c.periodic = c.residual <= options.periodicity_tolerance * c.size;
+    checks.push_back(c);
+  }
+  return checks;
+}
+
+CentreModeFamily finish(const DynamicalSystemN& system, const SaddleN& saddle,
+                        const PeriodicOrbitProblem& problem, PeriodicFamily family,
                         const CentreModeFamilyOptions& options) {
   CentreModeFamily out;
   out.family = std::move(family);
+  out.mesh_intervals = options.continuation.collocation.intervals;
   const bool reached = out.family.summary.stop == PeriodicFamilyStop::kTargetReached;
   out.message = out.family.summary.BriefReport();
+  out.periodicity = periodicity_checks(system, saddle, out.family.orbits, options);
+  out.reported_periodicity = periodicity_checks(system, saddle, out.family.reported, options);
+  int not_periodic = 0;
+  double worst_residual = 0.0;
+  for (const auto* list : {&out.periodicity, &out.reported_periodicity}) {
+    for (const PeriodicityCheck& c : *list) {
+      if (!c.periodic) {
+        ++not_periodic;
+        worst_residual = std::max(worst_residual, c.residual);
+      }
+    }
+  }
   out.multipliers = orbit_multipliers(problem, out.family.orbits);
   out.reported_multipliers = orbit_multipliers(problem, out.family.reported);
   int inaccurate = 0;
@@ -63,7 +138,13 @@ CentreModeFamily finish(const PeriodicOrbitProblem& problem, PeriodicFamily fami
       }
     }
   }
-  out.complete = reached && inaccurate == 0;
+  out.complete = reached && inaccurate == 0 && not_periodic == 0;
+  if (not_periodic > 0) {
+    out.message += "; " + format_number(not_periodic) +
+                   " orbits not periodic on the flow (largest residual " +
+                   format_number(worst_residual) + ", above " +
+                   format_number(options.periodicity_tolerance) + " x the orbit's size)";
+  }
   if (inaccurate > 0) {
     out.message += "; multipliers inaccurate on " + format_number(inaccurate) +
                    " orbits (largest error " + format_number(out.max_multiplier_error) +
@@ -134,7 +215,7 @@ PeriodicOrbitProblem centre_mode_problem(const DynamicalSystemN& system, const S
   p.integral = [&system, &z_star, h_star](const VectorXd& x, VectorXd* gradient) {
     const VectorXd z = z_star + x;
     if (gradient != nullptr) *gradient = system.hamiltonian_gradient(z);
-    return system.hamiltonian(z) - h_star;
+    return energy_above_saddle(system, z_star, h_star, x);
   };
   p.section_normal = saddle.normal_form.C_inverse.row(mode).transpose();
   p.section_offset = 0.0;
@@ -153,9 +234,11 @@ PeriodicOrbitProblem centre_mode_problem(const DynamicalSystemN& system, const S
   return p;
 }
 
-CentreModeFamily centre_mode_family(const DynamicalSystemN& system, const SaddleN& saddle, int mode,
-                                    double h_start, double h_end,
-                                    const CentreModeFamilyOptions& options) {
+namespace {
+
+CentreModeFamily family_on_mesh(const DynamicalSystemN& system, const SaddleN& saddle, int mode,
+                                double h_start, double h_end,
+                                const CentreModeFamilyOptions& options) {
   const PeriodicOrbitProblem problem =
       centre_mode_problem(system, saddle, mode, options.monodromy_flow);
   const double omega = saddle.normal_form.omegas[static_cast<std::size_t>(mode - 1)];
@@ -186,7 +269,37 @@ CentreModeFamily centre_mode_family(const DynamicalSystemN& system, const Saddle
   }
   PeriodicFamilyOptions continuation = options.continuation;
   continuation.target = h_end;
-  return finish(problem, continue_periodic_family(problem, first.orbit, continuation), options);
+  return finish(system, saddle, problem,
+                continue_periodic_family(problem, first.orbit, continuation), options);
+}
+
+}  // namespace
+
+CentreModeFamily centre_mode_family(const DynamicalSystemN& system, const SaddleN& saddle, int mode,
+                                    double h_start, double h_end,
+                                    const CentreModeFamilyOptions& options) {
+  check_options(options);
+  CentreModeFamilyOptions current = options;
+  CentreModeFamily family;
+  for (int doubling = 0;; ++doubling) {
+    family = family_on_mesh(system, saddle, mode, h_start, h_end, current);
+    const auto not_periodic = [](const PeriodicityCheck& c) { return !c.periodic; };
+    const bool periodic =
+        std::none_of(family.periodicity.begin(), family.periodicity.end(), not_periodic) &&
+        std::none_of(family.reported_periodicity.begin(), family.reported_periodicity.end(),
+                     not_periodic);
+    if (periodic || doubling == options.max_mesh_doublings ||
+        current.continuation.collocation.intervals > CollocationOptions::kMaxIntervals / 2) {
+      break;
+    }
+    current.continuation.collocation.intervals *= 2;
+  }
+  if (family.mesh_intervals != options.continuation.collocation.intervals &&
+      family.mesh_intervals != 0) {
+    family.message += "; mesh doubled to " + format_number(family.mesh_intervals) +
+                      " intervals (periodicity check on the flow)";
+  }
+  return family;
 }
 
 CentreModeFamily switched_centre_mode_family(const DynamicalSystemN& system, const SaddleN& saddle,
@@ -209,7 +322,8 @@ CentreModeFamily switched_centre_mode_family(const DynamicalSystemN& system, con
     out.message = sw.message;
     return out;
   }
-  CentreModeFamily out = finish(problem, sw.branch, options);
+  check_options(options);
+  CentreModeFamily out = finish(system, saddle, problem, sw.branch, options);
   out.message =
       "switched at h = " + format_number(branch_point.orbit.parameter) + ": " + out.message;
   return out;

@@ -25,9 +25,12 @@ TEST(cliLyapunov, PcrtbpL1FamilyAsJson) {
   const Json j = parse_output(r);
   ASSERT_EQ(j["orbits"].size(), 5u);
   EXPECT_TRUE(j["summary"]["complete"].get<bool>());
-  EXPECT_EQ(j["summary"]["continuation"]["stop_reason"], "target reached");
+  EXPECT_EQ(j["summary"]["continuation"]["stop"], "target reached");
+  EXPECT_EQ(j["family"], "planar");
+  EXPECT_EQ(j["mode"], 1);
+  EXPECT_EQ(j["special_points"].size(), 0u);
   const double linear = j["linear_period"].get<double>();
-  EXPECT_NEAR(linear, 2.0 * std::numbers::pi / j["omega_p"].get<double>(), 1e-14);
+  EXPECT_NEAR(linear, 2.0 * std::numbers::pi / j["omega"].get<double>(), 1e-14);
   double previous = 0.0;
   for (std::size_t i = 0; i < 5; ++i) {
     const Json& o = j["orbits"][i];
@@ -35,8 +38,12 @@ TEST(cliLyapunov, PcrtbpL1FamilyAsJson) {
     EXPECT_NEAR(o["energy"].get<double>() - j["equilibrium"]["hamiltonian"].get<double>(),
                 o["h"].get<double>(), 1e-12);
     EXPECT_LE(o["periodicity_residual"].get<double>(), 1e-9);
-    EXPECT_EQ(o["summary"]["stop"], "converged");
+    EXPECT_EQ(o["stop"], "converged");
     ASSERT_EQ(o["state"].size(), 4u);
+    // One non-trivial pair, its trace 2 x the stability index.
+    ASSERT_EQ(o["pair_traces"].size(), 1u);
+    EXPECT_NEAR(o["pair_traces"][0].get<double>(), 2.0 * o["stability_index"].get<double>(),
+                1e-12 * o["pair_traces"][0].get<double>());
     ASSERT_EQ(o["multipliers"].size(), 4u);
     std::complex<double> product = 1.0;
     for (const auto& m : o["multipliers"]) {
@@ -66,7 +73,7 @@ TEST(cliLyapunov, FarFamilyMultipliersKeepTheSymplecticStructure) {
   ASSERT_EQ(j["orbits"].size(), 5u);
   for (const Json& o : j["orbits"]) {
     const double h = o["h"].get<double>();
-    EXPECT_EQ(o["summary"]["stop"], "converged") << h;
+    EXPECT_EQ(o["stop"], "converged") << h;
     std::vector<std::complex<double>> m;
     for (const auto& z : o["multipliers"]) m.emplace_back(z[0].get<double>(), z[1].get<double>());
     ASSERT_EQ(m.size(), 4u);
@@ -74,11 +81,11 @@ TEST(cliLyapunov, FarFamilyMultipliersKeepTheSymplecticStructure) {
     EXPECT_LE(std::abs(m[0] * m[3] - 1.0), 1e-6) << h << ": " << m[0] << " " << m[3];
     EXPECT_LE(std::abs(m[1] - 1.0), 1e-6) << h << ": " << m[1];
     EXPECT_LE(std::abs(m[2] - 1.0), 1e-6) << h << ": " << m[2];
-    const double error = o["summary"]["multiplier_error"].get<double>();
+    const double error = o["multiplier_error"].get<double>();
     EXPECT_LE(error, 1e-6) << h;
     EXPECT_GE(error, std::abs(m[0] * m[3] - 1.0)) << h;
-    EXPECT_EQ(o["summary"]["multiplier_tolerance"].get<double>(), 1e-6);
   }
+  EXPECT_EQ(j["summary"]["continuation"]["multiplier_tolerance"].get<double>(), 1e-6);
 }
 
 std::vector<std::string> earth_moon_l1(std::vector<std::string> extra);
@@ -119,22 +126,31 @@ TEST(cliLyapunov, CountOptionsHaveDocumentedMaxima) {
 }
 
 // Tiny energies (H(L1) ~ -1.52 leaves h = 1e-14 two digits in a plain difference): every
-// orbit has the energy asked for to its stated relative tolerance.
+// orbit has the energy asked for. Checked on the orbits themselves: near the saddle the
+// amplitude |z0 - z*| of the orbit of energy h grows as sqrt(h), so amplitude / sqrt(h) is the
+// same for all of them (an energy off by 3 %, the plain difference's round-off at 1e-14,
+// would move it by 1.5 %).
 TEST(cliLyapunov, TinyEnergiesAreMet) {
   const auto r = run_escape({"lyapunov", "--model", "pcr3bp", "--from", "L1", "--energy-range",
-                             "1e-14:1e-13", "--orbits", "4", "--json"});
+                             "2e-14:1e-13", "--orbits", "4", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json j = parse_output(r);
   ASSERT_EQ(j["orbits"].size(), 4u);
+  const Json& saddle = j["equilibrium"]["state"];
+  std::vector<double> ratio;
   for (std::size_t i = 0; i < 4; ++i) {
     const Json& o = j["orbits"][i];
-    const double asked = 1e-14 + 9e-14 * i / 3.0;
-    const double tolerance = o["summary"]["energy_tolerance"].get<double>();
-    EXPECT_EQ(o["summary"]["stop"], "converged");
-    EXPECT_LE(tolerance, 1e-9);
-    EXPECT_LE(std::abs(o["h"].get<double>() - asked), tolerance * asked) << i;
-    EXPECT_LE(o["summary"]["energy_error"].get<double>(), tolerance);
+    const double asked = 2e-14 + 8e-14 * i / 3.0;
+    EXPECT_EQ(o["stop"], "converged");
+    EXPECT_NEAR(o["h"].get<double>(), asked, 1e-9 * asked) << i;
+    double amplitude = 0.0;
+    for (std::size_t k = 0; k < 4; ++k) {
+      amplitude =
+          std::max(amplitude, std::abs(o["state"][k].get<double>() - saddle[k].get<double>()));
+    }
+    ratio.push_back(amplitude / std::sqrt(asked));
   }
+  for (std::size_t i = 1; i < 4; ++i) EXPECT_NEAR(ratio[i], ratio[0], 1e-4 * ratio[0]) << i;
 }
 
 // The same engine on the other saddles of the library: the ship's capsize saddle and the
@@ -162,7 +178,7 @@ TEST(cliLyapunov, ShipAndArchSaddles) {
                 std::exp(lambda * first["period"].get<double>()), 1e-2 * std::exp(lambda * linear))
         << c.model;
     for (const Json& o : j["orbits"]) {
-      EXPECT_EQ(o["summary"]["stop"], "converged") << c.model;
+      EXPECT_EQ(o["stop"], "converged") << c.model;
       double size = 0.0;
       for (const auto& v : o["state"]) size = std::max(size, std::abs(v.get<double>()));
       EXPECT_LE(o["periodicity_residual"].get<double>(), 1e-9 * size) << c.model;
@@ -185,7 +201,7 @@ TEST(cliLyapunov, MaxStepsLimitsTheContinuation) {
   const auto short_run = with("2");
   EXPECT_EQ(short_run.exit_code, 1) << short_run.err;
   const Json j = parse_output(short_run);
-  EXPECT_EQ(j["summary"]["continuation"]["stop_reason"], "max steps");
+  EXPECT_EQ(j["summary"]["continuation"]["stop"], "max steps");
   EXPECT_EQ(j["summary"]["continuation"]["steps"], 2);
   EXPECT_FALSE(j["summary"]["complete"].get<bool>());
   EXPECT_EQ(j["orbits"].size(), 3u);
@@ -358,22 +374,169 @@ TEST(cliLyapunovSpatial, BadArgumentsAreRejected) {
       earth_moon_l1({"--family", "planar", "--energy-range", "1e-4:1e-3", "--switch-at", "PD1"}));
   EXPECT_EQ(label.exit_code, 2);
   EXPECT_NE(label.err.find("--switch-at 'PD1'"), std::string::npos) << label.err;
-  const auto alone =
-      run_escape(earth_moon_l1({"--energy-range", "1e-4:1e-3", "--switch-at", "BP1"}));
-  EXPECT_EQ(alone.exit_code, 2);
   const auto branch = run_escape(earth_moon_l1({"--family", "planar", "--energy-range", "1e-4:1e-3",
                                                 "--switch-at", "BP1", "--branch", "east"}));
   EXPECT_EQ(branch.exit_code, 2);
+  // A model of 2 degrees of freedom has one centre mode: no vertical family.
   const auto planar_model = run_escape({"lyapunov", "--model", "pcr3bp", "--from", "L1", "--family",
-                                        "planar", "--energy-range", "1e-4:1e-3"});
+                                        "vertical", "--energy-range", "1e-4:1e-3"});
   EXPECT_EQ(planar_model.exit_code, 2);
-  EXPECT_NE(planar_model.err.find("3 or more degrees of freedom"), std::string::npos)
+  EXPECT_NE(planar_model.err.find("--family vertical: model 'pcr3bp' has 2 degrees of freedom"),
+            std::string::npos)
       << planar_model.err;
   // The range does not reach BP1.
   const auto missing = run_escape(
       earth_moon_l1({"--family", "planar", "--energy-range", "1e-4:1e-3", "--switch-at", "BP1"}));
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.err.find("has 0 branch points"), std::string::npos) << missing.err;
+}
+
+// One code path for every N: the spatial CR3BP's default family (no --family) is the planar
+// one, and restricted to z = p_z = 0 its orbits are the planar CR3BP's at the same mu and
+// energies (periods to 1e-9, states to 1e-8).
+TEST(cliLyapunovEveryN, SpatialPlanarFamilyIsThePlanarModels) {
+  const std::vector<std::string> common = {"--set",          "mu=9.537e-4", "--from",   "L1",
+                                           "--energy-range", "1e-4:0.01",   "--orbits", "4",
+                                           "--json"};
+  std::vector<std::string> spatial_args = {"lyapunov", "--model", "cr3bp"};
+  std::vector<std::string> planar_args = {"lyapunov", "--model", "pcr3bp"};
+  spatial_args.insert(spatial_args.end(), common.begin(), common.end());
+  planar_args.insert(planar_args.end(), common.begin(), common.end());
+  const auto spatial_run = run_escape(spatial_args);
+  const auto planar_run = run_escape(planar_args);
+  ASSERT_EQ(spatial_run.exit_code, 0) << spatial_run.err;
+  ASSERT_EQ(planar_run.exit_code, 0) << planar_run.err;
+  const Json spatial = parse_output(spatial_run);
+  const Json planar = parse_output(planar_run);
+  EXPECT_EQ(spatial["family"], "planar");
+  EXPECT_EQ(planar["family"], "planar");
+  ASSERT_EQ(spatial["orbits"].size(), 4u);
+  ASSERT_EQ(planar["orbits"].size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    const Json& s = spatial["orbits"][i];
+    const Json& p = planar["orbits"][i];
+    EXPECT_EQ(s["h"], p["h"]);
+    const double period = p["period"].get<double>();
+    EXPECT_NEAR(s["period"].get<double>(), period, 1e-9 * period) << i;
+    EXPECT_EQ(s["state"][2].get<double>(), 0.0);
+    EXPECT_EQ(s["state"][5].get<double>(), 0.0);
+    const std::size_t in_plane[] = {0, 1, 3, 4};
+    for (std::size_t k = 0; k < 4; ++k) {
+      EXPECT_NEAR(s["state"][in_plane[k]].get<double>(), p["state"][k].get<double>(), 1e-8)
+          << i << " " << k;
+    }
+    // The planar model's one non-trivial pair is the spatial family's in-plane one.
+    const double trace = p["pair_traces"][0].get<double>();
+    EXPECT_NEAR(s["pair_traces"][0].get<double>(), trace, 1e-6 * trace) << i;
+  }
+}
+
+// A model of 2 degrees of freedom gives the same JSON as one of 3: the same keys for the run
+// and for each orbit, multipliers with the trivial pair and special points (none here);
+// --family planar is its one family, the default.
+TEST(cliLyapunovEveryN, TwoDofFamiliesHaveTheKeysOfEveryN) {
+  const auto ball = run_escape({"lyapunov", "--model", "ball", "--set", "omega=1", "--energy-range",
+                                "1e-3:4e-3", "--orbits", "3", "--json"});
+  const auto ball_planar =
+      run_escape({"lyapunov", "--model", "ball", "--set", "omega=1", "--family", "planar",
+                  "--energy-range", "1e-3:4e-3", "--orbits", "3", "--json"});
+  const auto spatial = run_escape(earth_moon_l1({"--energy-range", "1e-4:1e-3", "--orbits", "3"}));
+  ASSERT_EQ(ball.exit_code, 0) << ball.err;
+  ASSERT_EQ(ball_planar.exit_code, 0) << ball_planar.err;
+  ASSERT_EQ(spatial.exit_code, 0) << spatial.err;
+  const Json b = parse_output(ball), s = parse_output(spatial);
+  const Json bp = parse_output(ball_planar);
+  auto keys = [](const Json& object) {
+    std::vector<std::string> k;
+    for (auto it = object.begin(); it != object.end(); ++it) k.push_back(it.key());
+    std::sort(k.begin(), k.end());
+    return k;
+  };
+  EXPECT_EQ(keys(b), keys(s));
+  EXPECT_EQ(keys(b["orbits"][0]), keys(s["orbits"][0]));
+  EXPECT_EQ(keys(b["summary"]["continuation"]), keys(s["summary"]["continuation"]));
+  EXPECT_TRUE(b["special_points"].is_array());
+  ASSERT_EQ(b["orbits"].size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const Json& o = b["orbits"][i];
+    EXPECT_EQ(o["period"], bp["orbits"][i]["period"]);
+    EXPECT_EQ(o["stop"], "converged");
+    ASSERT_EQ(o["multipliers"].size(), 4u);
+    ASSERT_EQ(o["trivial_multipliers"].size(), 2u);
+    for (const auto& t : o["trivial_multipliers"]) EXPECT_NEAR(t.get<double>(), 1.0, 1e-6);
+    // The ball's saddle: lambda_u = exp(lambda T) for small orbits, lambda_u lambda_s = 1.
+    const double u = o["multipliers"][0][0].get<double>();
+    const double st = o["multipliers"][3][0].get<double>();
+    EXPECT_NEAR(u * st, 1.0, 1e-8);
+    EXPECT_NEAR(u, std::exp(b["lambda"].get<double>() * o["period"].get<double>()), 0.05 * u);
+  }
+}
+
+std::vector<std::string> tilted_3d(std::vector<std::string> extra) {
+  std::vector<std::string> args = {"--plugin",         ESCAPE_TILTED_SADDLE_3D_PLUGIN,
+                                   "lyapunov",         "--model",
+                                   "tilted_saddle_3d", "--from",
+                                   "saddle",           "--json"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
+}
+
+// The 3-DOF plugin: without tilt the line x = p_x = 0 is invariant and each transverse
+// oscillator is harmonic there, so the planar (y) and vertical (z) families have the periods
+// 2 pi / omega_y and 2 pi / omega_z at every energy; with a tilt the saddle moves off x = 0,
+// the oscillators couple to x, and the periods tend to 2 pi / omega_k (omega_k^2 = omega^2 +
+// epsilon x*^2) as h -> 0, linearly in h.
+TEST(cliLyapunovEveryN, TiltedSaddlePluginPeriods) {
+  for (const auto& [family, omega] : {std::pair{"planar", 1.5}, std::pair{"vertical", 2.5}}) {
+    const auto r =
+        run_escape(tilted_3d({"--family", family, "--energy-range", "1e-3:0.2", "--orbits", "3"}));
+    ASSERT_EQ(r.exit_code, 0) << family << ": " << r.err;
+    const Json j = parse_output(r);
+    EXPECT_EQ(j["family"], family);
+    ASSERT_EQ(j["orbits"].size(), 3u);
+    for (const Json& o : j["orbits"]) {
+      EXPECT_NEAR(o["period"].get<double>(), 2.0 * std::numbers::pi / omega, 1e-9) << family;
+      EXPECT_EQ(o["stop"], "converged");
+    }
+  }
+  for (const auto& [family, omega] : {std::pair{"planar", 1.5}, std::pair{"vertical", 2.5}}) {
+    const auto r = run_escape(tilted_3d(
+        {"--set", "f=0.2", "--family", family, "--energy-range", "1e-6:1e-5", "--orbits", "2"}));
+    ASSERT_EQ(r.exit_code, 0) << family << ": " << r.err;
+    const Json j = parse_output(r);
+    const double x_star = j["equilibrium"]["state"][0].get<double>();
+    EXPECT_GT(std::abs(x_star), 0.1);
+    const double linear = 2.0 * std::numbers::pi / std::sqrt(omega * omega + 0.5 * x_star * x_star);
+    EXPECT_NEAR(j["linear_period"].get<double>(), linear, 1e-12 * linear) << family;
+    const double d_small = j["orbits"][0]["period"].get<double>() - linear;
+    const double d_large = j["orbits"][1]["period"].get<double>() - linear;
+    EXPECT_LE(std::abs(d_small), 1e-5 * linear) << family;
+    EXPECT_NE(d_large, 0.0);
+    EXPECT_NEAR(d_large / d_small, 10.0, 0.5) << family << ": " << d_small << " " << d_large;
+  }
+}
+
+// rotating_saddle (3 DOF, Coriolis coupling of every coordinate): both centre modes' periods
+// tend to 2 pi / omega_k, the deviation linear in h.
+TEST(cliLyapunovEveryN, RotatingSaddlePeriodsTendToTheLinearOnes) {
+  double omegas[2] = {0.0, 0.0};
+  int index = 0;
+  for (const char* family : {"planar", "vertical"}) {
+    const auto r = run_escape({"lyapunov", "--model", "rotating_saddle", "--family", family,
+                               "--energy-range", "1e-7:1e-6", "--orbits", "2", "--json"});
+    ASSERT_EQ(r.exit_code, 0) << family << ": " << r.err;
+    const Json j = parse_output(r);
+    const double omega = j["omega"].get<double>();
+    omegas[index++] = omega;
+    const double linear = 2.0 * std::numbers::pi / omega;
+    const double d_small = j["orbits"][0]["period"].get<double>() - linear;
+    const double d_large = j["orbits"][1]["period"].get<double>() - linear;
+    EXPECT_LE(std::abs(d_small), 1e-5 * linear) << family;
+    EXPECT_NE(d_large, 0.0);
+    EXPECT_NEAR(d_large / d_small, 10.0, 0.5) << family << ": " << d_small << " " << d_large;
+    for (const Json& o : j["orbits"]) EXPECT_EQ(o["stop"], "converged") << family;
+  }
+  EXPECT_NE(omegas[0], omegas[1]);
 }
 
 }  // namespace

@@ -1,13 +1,15 @@
-// escape lyapunov: the family of Lyapunov periodic orbits of a conservative saddle over a
-// range of energies (orthogonal collocation + pseudo-arclength continuation,
-// escape/manifolds/lyapunov_orbit.hpp), printed as CSV or, with --json, as an `orbits` array
-// with the run's summary. On models of 3 or more degrees of freedom, --family planar|vertical
-// follows the family of one centre mode (escape/manifolds/centre_mode_family.hpp) with its
-// special points (branch points, period doublings, folds), and --switch-at BPk the branch
-// that crosses it at its k-th branch point (the halo orbits of the CR3BP's planar family).
+// escape lyapunov: the family of periodic orbits of one centre mode of a conservative saddle
+// over a range of energies (orthogonal collocation + pseudo-arclength continuation,
+// escape/manifolds/centre_mode_family.hpp), for a model of any number N of degrees of freedom,
+// with its Floquet multipliers and special points (branch points, period doublings, folds),
+// printed as CSV or, with --json, as an `orbits` array with the run's summary. N = 2: the
+// saddle's one Lyapunov family; N >= 3: --family planar (the default) | vertical, the centre
+// mode in (out of) the plane of the last coordinate; --switch-at BPk the branch that crosses
+// the family at its k-th branch point (the halo orbits of the CR3BP's planar family).
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <cstddef>
 #include <numbers>
 #include <ostream>
@@ -21,10 +23,12 @@
 #include "escape/core/format.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/manifolds/centre_mode_family.hpp"
-#include "escape/manifolds/lyapunov_orbit.hpp"
 
 namespace escape::cli {
 namespace {
+
+// --orbits above this would not fit in memory (each orbit keeps its mesh); none is ever needed.
+constexpr int kMaxReportedOrbits = 100000;
 
 struct EnergyRange {
   double start = 0.0;
@@ -58,34 +62,8 @@ EnergyRange parse_energy_range(const std::string& text) {
   return range;
 }
 
-Json json_orbit(const LyapunovOrbit& orbit) {
-  Json multipliers = Json::array();
-  for (const auto& m : orbit.multipliers) multipliers.push_back(json_complex(m));
-  return Json{
-      // The JSON contract: `energy` is the value of H on the orbit; `h` = H - H(saddle) is
-      // the energy above the saddle, the unit of --energy-range and of the other commands.
-      {"energy", orbit.hamiltonian},
-      {"h", orbit.energy},
-      {"period", orbit.period},
-      {"multipliers", multipliers},
-      {"stability_index", orbit.stability_index},
-      {"state", json_matrix(orbit.initial_state)},
-      {"periodicity_residual", orbit.periodicity_residual},
-      {"summary",
-       {{"stop", to_string(orbit.summary.stop)},
-        {"iterations", orbit.summary.iterations},
-        {"residual", orbit.summary.residual},
-        {"tolerance", orbit.summary.tolerance},
-        {"energy_error", orbit.summary.energy_error},
-        {"energy_tolerance", orbit.summary.energy_tolerance},
-        {"multiplier_error", orbit.summary.multiplier_error},
-        {"multiplier_tolerance", orbit.summary.multiplier_tolerance}}},
-  };
-}
-
 // The run's model, parameters and equilibrium (the first keys of both JSON forms).
-template <class StateVector>
-Json json_run_header(const ModelSetup& setup, const StateVector& state, double hamiltonian) {
+Json json_run_header(const ModelSetup& setup, const Eigen::VectorXd& state, double hamiltonian) {
   Json out = Json::object();
   out["model"] = setup.entry->name;
   out["parameters"] = json_parameters(setup.values);
@@ -109,9 +87,9 @@ void write_multiplier_columns(std::ostream& out, int count) {
   for (int k = 0; k < count; ++k) out << ",multiplier" << k << "_re,multiplier" << k << "_im";
 }
 
-// --family and --switch-at on a model of N >= 3 degrees of freedom.
+// --family and --switch-at.
 struct SpatialArguments {
-  std::string family;       // planar | vertical
+  std::string family;       // "" (the default: planar) | planar | vertical
   std::string switch_at;    // "" or BPk
   std::string branch;       // north | south
   double branch_end = 0.0;  // the switched branch's last h (0: the range's end)
@@ -157,67 +135,97 @@ std::vector<std::string> special_point_labels(const std::vector<FloquetSpecialPo
   return labels;
 }
 
+// The multipliers as printed: the non-trivial pairs (eigenvalues of the reduced return map)
+// and the trivial pair, largest modulus first. (The two eigenvalues of the monodromy nearest 1
+// are a Jordan block's, split by the square root of its error: the trivial pair replaces them.)
+std::vector<std::complex<double>> printed_multipliers(const FloquetMultipliers& m) {
+  std::vector<std::complex<double>> out = {m.trivial.first, m.trivial.second};
+  for (const auto& [a, b] : m.pairs) {
+    out.push_back(a);
+    out.push_back(b);
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const auto& a, const auto& b) { return std::abs(a) > std::abs(b); });
+  return out;
+}
+
 // What the output needs of one orbit of a centre-mode family: the state z* + R x(0) (R the
-// mirror for the south branch, else the identity), energies and multipliers (the family's,
-// from the flow's variational equations).
-struct SpatialOrbitRow {
+// mirror for the south branch, else the identity), energies, multipliers (the family's, from
+// the flow's variational equations) and the check on the flow.
+struct OrbitRow {
   double energy = 0.0;
   double h = 0.0;
   double period = 0.0;
   Eigen::VectorXd state;
   FloquetMultipliers multipliers;
-  bool multipliers_accurate = true;
+  std::vector<std::complex<double>> printed;  // printed_multipliers
+  double stability_index = 0.0;               // half the largest pair trace
+  double periodicity_residual = 0.0;
+  std::string stop;
   double residual = 0.0;
   double unfolding = 0.0;
+  int iterations = 0;
 };
 
-SpatialOrbitRow spatial_row(const PeriodicOrbitSolution& o, const FloquetMultipliers& multipliers,
-                            double multiplier_tolerance, const Eigen::VectorXd& z_star,
-                            double h_star, const Eigen::VectorXd& mirror) {
-  SpatialOrbitRow r;
+OrbitRow orbit_row(const PeriodicOrbitSolution& o, const FloquetMultipliers& multipliers,
+                   const PeriodicityCheck* periodicity, double multiplier_tolerance,
+                   const Eigen::VectorXd& z_star, double h_star, const Eigen::VectorXd& mirror) {
+  OrbitRow r;
   r.h = o.parameter;
   r.energy = h_star + o.parameter;
   r.period = o.period;
   r.state = z_star + mirror.asDiagonal() * o.initial_state();
   r.multipliers = multipliers;
-  r.multipliers_accurate = multipliers.error <= multiplier_tolerance;
+  r.printed = printed_multipliers(multipliers);
+  r.stability_index = multipliers.traces.empty() ? 1.0 : 0.5 * multipliers.traces.front();
+  r.periodicity_residual = periodicity != nullptr ? periodicity->residual : 0.0;
+  if (periodicity != nullptr && !periodicity->periodic) {
+    r.stop = "not periodic on the flow";
+  } else if (!(multipliers.error <= multiplier_tolerance)) {
+    r.stop = "multipliers inaccurate";
+  } else {
+    r.stop = "converged";
+  }
   r.residual = o.residual;
   r.unfolding = o.unfolding;
+  r.iterations = o.newton_iterations;
   return r;
 }
 
-Json json_multipliers(const FloquetMultipliers& m) {
+Json json_multipliers(const std::vector<std::complex<double>>& m) {
   Json out = Json::array();
-  for (const auto& z : m.all) out.push_back(json_complex(z));
+  for (const auto& z : m) out.push_back(json_complex(z));
   return out;
 }
 
-Json json_spatial_orbit(const SpatialOrbitRow& r) {
+Json json_orbit(const OrbitRow& r) {
   Json traces = Json::array();
   for (const double t : r.multipliers.traces) traces.push_back(t);
   return Json{{"energy", r.energy},
               {"h", r.h},
               {"period", r.period},
-              {"multipliers", json_multipliers(r.multipliers)},
+              {"multipliers", json_multipliers(r.printed)},
               {"trivial_multipliers",
                Json::array({r.multipliers.trivial.first, r.multipliers.trivial.second})},
               {"pair_traces", traces},
+              {"stability_index", r.stability_index},
               {"multiplier_error", r.multipliers.error},
-              {"stop", r.multipliers_accurate ? "converged" : "multipliers inaccurate"},
+              {"periodicity_residual", r.periodicity_residual},
+              {"stop", r.stop},
               {"state", json_matrix(r.state)},
               {"residual", r.residual},
-              {"unfolding", r.unfolding}};
+              {"unfolding", r.unfolding},
+              {"iterations", r.iterations}};
 }
 
-Json json_special_point(const FloquetSpecialPoint& p, const std::string& label,
-                        const SpatialOrbitRow& r) {
+Json json_special_point(const FloquetSpecialPoint& p, const std::string& label, const OrbitRow& r) {
   return Json{{"label", label},
               {"type", to_string(p.type)},
               {"energy", r.energy},
               {"h", r.h},
               {"period", r.period},
               {"state", json_matrix(r.state)},
-              {"multipliers", json_multipliers(p.multipliers)},
+              {"multipliers", json_multipliers(r.printed)},
               {"multiplier_error", p.multipliers.error},
               {"pair", p.pair},
               {"test_value", p.test_value},
@@ -225,10 +233,9 @@ Json json_special_point(const FloquetSpecialPoint& p, const std::string& label,
               {"message", p.message}};
 }
 
-int run_centre_mode_family(const CommandContext& context, const ModelSetup& setup,
-                           const SpatialArguments& spatial, const EnergyRange& range, int orbits,
-                           int max_steps, int intervals, bool json, bool quiet,
-                           const OutputArguments& output) {
+int run_family(const CommandContext& context, const ModelSetup& setup,
+               const SpatialArguments& spatial, const EnergyRange& range, int orbits, int max_steps,
+               int intervals, bool json, bool quiet, const OutputArguments& output) {
   const int n = setup.degrees_of_freedom();
   const DynamicalSystemN& system = *setup.system_n;
   if (!system.is_conservative()) {
@@ -237,10 +244,12 @@ int run_centre_mode_family(const CommandContext& context, const ModelSetup& setu
         "families need zero damping / drag)");
   }
   const SaddleN saddle = analyze_saddle(system, setup.equilibrium.guess);
-  // The plane of the last position coordinate (the CR3BP's z = p_z = 0).
+  // The plane of the last position coordinate (the CR3BP's z = p_z = 0). With N = 2 the one
+  // centre mode is both the in-plane and the out-of-plane one.
   const int plane_coordinate = n - 1;
-  const int mode = spatial.family == "planar" ? centre_mode_in_plane(saddle, plane_coordinate)
-                                              : centre_mode_out_of_plane(saddle, plane_coordinate);
+  const std::string family_name = spatial.family.empty() ? "planar" : spatial.family;
+  const int mode = family_name == "planar" ? centre_mode_in_plane(saddle, plane_coordinate)
+                                           : centre_mode_out_of_plane(saddle, plane_coordinate);
   const double h_star = system.hamiltonian(saddle.state());
   CentreModeFamilyOptions options;
   options.continuation.max_steps = max_steps;
@@ -272,7 +281,7 @@ int run_centre_mode_family(const CommandContext& context, const ModelSetup& setu
     const auto it = std::find(labels.begin(), labels.end(), spatial.switch_at);
     if (it == labels.end()) {
       throw std::runtime_error(
-          "escape lyapunov: --switch-at " + spatial.switch_at + ": the " + spatial.family +
+          "escape lyapunov: --switch-at " + spatial.switch_at + ": the " + family_name +
           " family over h in [" + format_number(range.start) + ", " + format_number(range.end) +
           "] has " +
           format_number(static_cast<int>(std::count_if(
@@ -310,11 +319,11 @@ int run_centre_mode_family(const CommandContext& context, const ModelSetup& setu
     const bool computed_north = last.maxCoeff() > -last.minCoeff();
     if (computed_north != (spatial.branch == "north")) mirror = reflection;
     shown = &branch;
-    const SpatialOrbitRow at = spatial_row(bp.orbit, bp.multipliers, options.multiplier_tolerance,
-                                           saddle.state(), h_star, identity);
+    const OrbitRow at = orbit_row(bp.orbit, bp.multipliers, nullptr, options.multiplier_tolerance,
+                                  saddle.state(), h_star, identity);
     switched = Json{{"at", spatial.switch_at},
                     {"branch", spatial.branch},
-                    {"from_family", spatial.family},
+                    {"from_family", family_name},
                     {"amplitude", spatial.amplitude},
                     {"point", json_special_point(bp, spatial.switch_at, at)}};
   }
@@ -324,10 +333,12 @@ int run_centre_mode_family(const CommandContext& context, const ModelSetup& setu
       reported ? shown->family.reported : shown->family.orbits;
   const std::vector<FloquetMultipliers>& list_multipliers =
       reported ? shown->reported_multipliers : shown->multipliers;
-  std::vector<SpatialOrbitRow> rows;
+  const std::vector<PeriodicityCheck>& list_periodicity =
+      reported ? shown->reported_periodicity : shown->periodicity;
+  std::vector<OrbitRow> rows;
   for (std::size_t i = 0; i < list.size(); ++i) {
-    rows.push_back(spatial_row(list[i], list_multipliers[i], options.multiplier_tolerance,
-                               saddle.state(), h_star, mirror));
+    rows.push_back(orbit_row(list[i], list_multipliers[i], &list_periodicity[i],
+                             options.multiplier_tolerance, saddle.state(), h_star, mirror));
   }
   const std::vector<std::string> labels = special_point_labels(shown->special_points);
   const bool complete = shown->complete && (orbits < 2 || static_cast<int>(rows.size()) == orbits);
@@ -335,7 +346,8 @@ int run_centre_mode_family(const CommandContext& context, const ModelSetup& setu
   const auto& names = setup.entry->coordinate_names;
   if (json) {
     Json out = json_run_header(setup, saddle.state(), h_star);
-    out["family"] = spatial.switch_at.empty() ? spatial.family : "switched";
+    out["family"] = spatial.switch_at.empty() ? family_name : "switched";
+    out["mode"] = mode;
     out["lambda"] = saddle.normal_form.lambda;
     out["omega"] = saddle.normal_form.omegas[static_cast<std::size_t>(mode - 1)];
     out["linear_period"] =
@@ -343,15 +355,15 @@ int run_centre_mode_family(const CommandContext& context, const ModelSetup& setu
     out["energy_range"] = Json::array({range.start, range.end});
     if (!switched.is_null()) out["switch"] = switched;
     Json list_json = Json::array();
-    for (const auto& r : rows) list_json.push_back(json_spatial_orbit(r));
+    for (const auto& r : rows) list_json.push_back(json_orbit(r));
     out["orbits"] = list_json;
     Json special = Json::array();
     for (std::size_t i = 0; i < shown->special_points.size(); ++i) {
       const FloquetSpecialPoint& p = shown->special_points[i];
-      special.push_back(
-          json_special_point(p, labels[i],
-                             spatial_row(p.orbit, p.multipliers, options.multiplier_tolerance,
-                                         saddle.state(), h_star, mirror)));
+      special.push_back(json_special_point(
+          p, labels[i],
+          orbit_row(p.orbit, p.multipliers, nullptr, options.multiplier_tolerance, saddle.state(),
+                    h_star, mirror)));
     }
     out["special_points"] = special;
     out["summary"] = json_run_summary(complete, shown->message, rows.size(),
@@ -361,27 +373,29 @@ int run_centre_mode_family(const CommandContext& context, const ModelSetup& setu
                                            {"newton_iterations", cs.newton_iterations},
                                            {"max_residual", cs.max_residual},
                                            {"max_multiplier_error", shown->max_multiplier_error},
-                                           {"multiplier_tolerance", options.multiplier_tolerance}},
+                                           {"multiplier_tolerance", options.multiplier_tolerance},
+                                           {"periodicity_tolerance", options.periodicity_tolerance},
+                                           {"mesh_intervals", shown->mesh_intervals}},
                                       cs.wall_seconds);
     write_json(context.out, out, output.style());
   } else {
-    context.out << "index,energy,h,period";
+    context.out << "index,energy,h,period,stability_index";
     write_multiplier_columns(context.out, 2 * n);
     for (const auto& name : names) context.out << "," << name;
-    context.out << ",residual,multiplier_error,stop\n";
+    context.out << ",periodicity_residual,iterations,residual,multiplier_error,stop\n";
     for (std::size_t i = 0; i < rows.size(); ++i) {
-      const SpatialOrbitRow& r = rows[i];
+      const OrbitRow& r = rows[i];
       context.out << i << "," << format_number(r.energy) << "," << format_number(r.h) << ","
-                  << format_number(r.period);
-      for (const auto& m : r.multipliers.all) {
+                  << format_number(r.period) << "," << format_number(r.stability_index);
+      for (const auto& m : r.printed) {
         context.out << "," << format_number(m.real()) << "," << format_number(m.imag());
       }
       for (Eigen::Index k = 0; k < r.state.size(); ++k) {
         context.out << "," << format_number(r.state[k]);
       }
-      context.out << "," << format_number(r.residual) << "," << format_number(r.multipliers.error)
-                  << "," << (r.multipliers_accurate ? "converged" : "multipliers inaccurate")
-                  << "\n";
+      context.out << "," << format_number(r.periodicity_residual) << "," << r.iterations << ","
+                  << format_number(r.residual) << "," << format_number(r.multipliers.error) << ","
+                  << r.stop << "\n";
     }
   }
   context.err << "lyapunov: " << rows.size() << " orbits, " << shown->special_points.size()
@@ -403,8 +417,8 @@ int run_lyapunov(const CommandContext& context) {
   std::string from;
   std::string range_text;
   int orbits = 0;
-  int max_steps = LyapunovFamilyOptions::default_continuation().max_steps;
-  int intervals = LyapunovFamilyOptions::default_continuation().collocation.intervals;
+  int max_steps = CentreModeFamilyOptions::default_continuation().max_steps;
+  int intervals = CentreModeFamilyOptions::default_continuation().collocation.intervals;
   bool json = false;
   bool quiet = false;
   SpatialArguments spatial;
@@ -414,7 +428,7 @@ int run_lyapunov(const CommandContext& context) {
       "energy-range", po::value<std::string>(&range_text)->required(),
       "a:b, energies above the saddle (H - H(saddle)); the family starts at a")(
       "orbits", po::value<int>(&orbits)->default_value(0),
-      ("N in [2, " + std::to_string(LyapunovFamilyOptions::kMaxOrbits) +
+      ("N in [2, " + std::to_string(kMaxReportedOrbits) +
        "]: N orbits at evenly spaced energies (with --switch-at: from the branch point, "
        "excluded, to --branch-end); 0: every point of the continuation")
           .c_str())("max-steps", po::value<int>(&max_steps)->default_value(max_steps),
@@ -430,8 +444,9 @@ int run_lyapunov(const CommandContext& context) {
       "no progress of the --orbits on standard error (by default: a live line on a terminal, "
       "else a one-line summary when they are done)")(
       "family", po::value<std::string>(&spatial.family),
-      "planar | vertical: on a model of 3 or more degrees of freedom, the family of the centre "
-      "mode in (out of) the plane of the last coordinate, z = p_z = 0 for cr3bp")(
+      "planar | vertical: the family of the centre mode in (out of) the plane of the last "
+      "coordinate, z = p_z = 0 for cr3bp; default planar (on a model of 2 degrees of freedom: "
+      "its one Lyapunov family, vertical refused)")(
       "switch-at", po::value<std::string>(&spatial.switch_at),
       "BPk: with --family, continue the branch that crosses the family at its k-th branch "
       "point (cr3bp planar family: the halo orbits)")(
@@ -455,8 +470,8 @@ int run_lyapunov(const CommandContext& context) {
     return UsageError(std::string(option) + " " + std::to_string(value) + " is above the maximum " +
                       std::to_string(maximum));
   };
-  if (orbits > LyapunovFamilyOptions::kMaxOrbits) {
-    throw above("--orbits", orbits, LyapunovFamilyOptions::kMaxOrbits);
+  if (orbits > kMaxReportedOrbits) {
+    throw above("--orbits", orbits, kMaxReportedOrbits);
   }
   if (max_steps < 1) {
     throw UsageError("--max-steps " + format_number(max_steps) + ": must be at least 1");
@@ -471,7 +486,6 @@ int run_lyapunov(const CommandContext& context) {
     throw above("--mesh-intervals", intervals, CollocationOptions::kMaxIntervals);
   }
   if (!spatial.switch_at.empty()) {
-    if (spatial.family.empty()) throw UsageError("--switch-at needs --family");
     branch_point_number(spatial.switch_at);
   }
   if (spatial.branch != "north" && spatial.branch != "south") {
@@ -481,78 +495,18 @@ int run_lyapunov(const CommandContext& context) {
     throw UsageError("--branch-end " + format_number(spatial.branch_end) +
                      ": expected an energy h > 0 above the saddle (or 0)");
   }
+  if (!spatial.family.empty() && spatial.family != "planar" && spatial.family != "vertical") {
+    throw UsageError("--family '" + spatial.family + "': expected planar or vertical");
+  }
   const ModelSetup setup = setup_model(model);
-  if (!spatial.family.empty()) {
-    if (spatial.family != "planar" && spatial.family != "vertical") {
-      throw UsageError("--family '" + spatial.family + "': expected planar or vertical");
-    }
-    if (setup.degrees_of_freedom() < 3) {
-      throw UsageError("--family applies to models of 3 or more degrees of freedom; model '" +
-                       setup.entry->name + "' has " + format_number(setup.degrees_of_freedom()) +
-                       " (its one Lyapunov family is the default)");
-    }
-    return run_centre_mode_family(context, setup, spatial, range, orbits, max_steps, intervals,
-                                  json, quiet, output);
+  if (spatial.family == "vertical" && setup.degrees_of_freedom() < 3) {
+    throw UsageError("--family vertical: model '" + setup.entry->name + "' has " +
+                     format_number(setup.degrees_of_freedom()) +
+                     " degrees of freedom and one centre mode; its one Lyapunov family is the "
+                     "default (planar)");
   }
-  require_two_degrees_of_freedom(setup, "lyapunov");
-  const DynamicalSystem& system = *setup.system;
-  if (!system.is_conservative()) {
-    throw std::invalid_argument(
-        "escape lyapunov: the model with these parameters is not conservative (Lyapunov orbits "
-        "need zero damping / drag)");
-  }
-  const Saddle saddle = analyze_saddle(system, setup.equilibrium.guess);
-  LyapunovFamilyOptions options;
-  options.orbits = orbits;
-  options.continuation.max_steps = max_steps;
-  options.continuation.collocation.intervals = intervals;
-  ProgressReporter progress(context.err, progress_mode(context, quiet), "lyapunov orbits");
-  options.continuation.progress = progress.callback();
-  const LyapunovFamily result = lyapunov_family(system, saddle, range.start, range.end, options);
-  progress.finish();
-  if (result.orbits.empty()) {
-    throw std::runtime_error("escape lyapunov: " + result.message);
-  }
-  const auto& names = setup.entry->coordinate_names;
-  const ContinuationSummary& cs = result.branch.summary;
-  if (json) {
-    Json out = json_run_header(setup, saddle.state(), system.hamiltonian(saddle.state()));
-    out["lambda"] = saddle.normal_form.lambda;
-    out["omega_p"] = saddle.normal_form.omega_p;
-    out["linear_period"] = 2.0 * std::numbers::pi / saddle.normal_form.omega_p;
-    out["energy_range"] = Json::array({range.start, range.end});
-    Json list = Json::array();
-    for (const auto& o : result.orbits) list.push_back(json_orbit(o));
-    out["orbits"] = list;
-    out["summary"] = json_run_summary(result.complete, result.message, result.orbits.size(),
-                                      Json{{"stop_reason", to_string(cs.stop_reason)},
-                                           {"steps", cs.steps},
-                                           {"rejected_steps", cs.rejected_steps},
-                                           {"newton_iterations", cs.newton_iterations},
-                                           {"max_residual", cs.max_residual}},
-                                      result.wall_seconds);
-    write_json(context.out, out, output.style());
-  } else {
-    context.out << "index,energy,h,period,stability_index";
-    write_multiplier_columns(context.out, 4);
-    for (const auto& n : names) context.out << "," << n;
-    context.out << ",periodicity_residual,iterations,residual,stop\n";
-    for (std::size_t i = 0; i < result.orbits.size(); ++i) {
-      const LyapunovOrbit& o = result.orbits[i];
-      context.out << i << "," << format_number(o.hamiltonian) << "," << format_number(o.energy)
-                  << "," << format_number(o.period) << "," << format_number(o.stability_index);
-      for (const auto& m : o.multipliers) {
-        context.out << "," << format_number(m.real()) << "," << format_number(m.imag());
-      }
-      for (int k = 0; k < 4; ++k) context.out << "," << format_number(o.initial_state[k]);
-      context.out << "," << format_number(o.periodicity_residual) << "," << o.summary.iterations
-                  << "," << format_number(o.summary.residual) << "," << to_string(o.summary.stop)
-                  << "\n";
-    }
-  }
-  context.err << "lyapunov: " << result.orbits.size() << " orbits, "
-              << (result.complete ? "complete" : "INCOMPLETE") << "; " << result.message << "\n";
-  return result.complete ? kExitSuccess : kExitFailure;
+  return run_family(context, setup, spatial, range, orbits, max_steps, intervals, json, quiet,
+                    output);
 }
 
 }  // namespace escape::cli

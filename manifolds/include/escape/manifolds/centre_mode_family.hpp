@@ -21,6 +21,14 @@
 // point (orbit_monodromy); an orbit whose multipliers miss the Hamiltonian structure by more
 // than multiplier_tolerance (FloquetMultipliers::error) makes the family incomplete.
 //
+// Periodicity: each orbit's initial state is integrated over its period on the true flow
+// (DOP853 at 1e-13); an orbit that misses itself by more than periodicity_tolerance times its
+// size is not periodic, and the family is computed again on a mesh twice as fine, up to
+// max_mesh_doublings times (large, strongly unstable orbits need it).
+//
+// For N = 2 the one centre mode (k = 1) gives the Lyapunov family of the saddle (Zhong & Ross,
+// section 2: the periodic orbit S^1_h continued into the nonlinear system).
+//
 //   const SaddleN saddle = analyze_saddle(*system, guess);
 //   const int planar = centre_mode_in_plane(saddle, 2);      // cr3bp: z is coordinate 2
 //   CentreModeFamily f = centre_mode_family(*system, saddle, planar, 1e-4, 0.01);
@@ -67,10 +75,23 @@ struct CentreModeFamilyOptions {
   FlowOptions monodromy_flow = centre_mode_monodromy_flow();
   // The largest FloquetMultipliers::error of a complete family's orbits.
   double multiplier_tolerance = 1e-6;
+  // The check of each orbit on the true flow (see above): the largest periodicity residual
+  // max |z(T) - z(0)| relative to the orbit's size max(max |z0|, max |z0 - z*|), and how many
+  // times the mesh may be doubled when an orbit exceeds it.
+  FlowOptions periodicity_flow = centre_mode_monodromy_flow();
+  double periodicity_tolerance = 1e-6;
+  int max_mesh_doublings = 2;
 
   static PeriodicFamilyOptions default_continuation() {
     return PeriodicFamilyOptions::from_a_saddle_centre();
   }
+};
+
+// One orbit's initial state integrated over its period on the true flow.
+struct PeriodicityCheck {
+  double residual = 0.0;  // max |z(T) - z(0)| (infinite when the integration failed)
+  double size = 0.0;      // max(max |z0|, max |z0 - z*|), the scale of the tolerance
+  bool periodic = false;  // residual <= periodicity_tolerance * size
 };
 
 struct CentreModeFamily {
@@ -81,17 +102,21 @@ struct CentreModeFamily {
   // Of family.orbits and family.reported, in their order.
   std::vector<FloquetMultipliers> multipliers;
   std::vector<FloquetMultipliers> reported_multipliers;
+  std::vector<PeriodicityCheck> periodicity;
+  std::vector<PeriodicityCheck> reported_periodicity;
   double max_multiplier_error = 0.0;  // over all of them
+  // The collocation mesh intervals the family was computed on (the options' or doubled).
+  int mesh_intervals = 0;
   // True when the family reached h_end and every orbit's multiplier error is within
-  // multiplier_tolerance.
+  // multiplier_tolerance and every orbit is periodic on the flow.
   bool complete = false;
   std::string message;
 };
 
 // Mode k's family from h_start to h_end (different, both of the mode's Krein sign). A first
 // orbit that does not converge gives an empty family, complete = false and the reason in
-// `message`. Throws std::invalid_argument as centre_mode_problem, for h_start = h_end or
-// energies of the wrong sign.
+// `message`. Throws std::invalid_argument as centre_mode_problem, for h_start = h_end,
+// energies of the wrong sign or invalid options.
 CentreModeFamily centre_mode_family(const DynamicalSystemN& system, const SaddleN& saddle, int mode,
                                     double h_start, double h_end,
                                     const CentreModeFamilyOptions& options = {});
