@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include "escape/core/flow_n.hpp"
@@ -236,12 +238,90 @@ PeriodicOrbitProblem centre_mode_problem(const DynamicalSystemN& system, const S
 
 namespace {
 
+// The linear orbit of mode k at energy h on tau in [0, 1]: q_k = 0 and decreasing at tau = 0.
+std::function<VectorXd(double)> linear_orbit(const SaddleN& saddle, int mode, double energy) {
+  const int n = saddle.degrees_of_freedom();
+  const VectorXd cq = saddle.normal_form.C.col(mode);
+  const VectorXd cp = saddle.normal_form.C.col(n + mode);
+  const double omega = saddle.normal_form.omegas[static_cast<std::size_t>(mode - 1)];
+  const double sign = saddle.normal_form.krein_signs[static_cast<std::size_t>(mode - 1)];
+  const double r = std::sqrt(2.0 * energy * sign / omega);
+  return [cq, cp, sign, r](double tau) {
+    const double a = 2.0 * std::numbers::pi * tau;
+    return VectorXd(r * (-std::sin(a) * cq - sign * std::cos(a) * cp));
+  };
+}
+
+struct StartOrbit {
+  std::optional<PeriodicOrbitSolution> orbit;  // converged at h_start
+  int iterations = 0;                          // Newton iterations before the family's
+  std::string message;                         // how it was found, when not directly
+};
+
+// The first orbit at h: corrected from the linear orbit at h or, when that fails (too far from
+// the saddle for the linear guess), at h / 4, h / 16, ... and continued from there to h. Far
+// from the linear orbit collocation may converge to another periodic orbit: a start must stay
+// close to the linear one (period within 5 %, normal-form amplitude within 20 %).
+StartOrbit start_orbit(const PeriodicOrbitProblem& problem, const SaddleN& saddle, int mode,
+                       double energy, const PeriodicFamilyOptions& family) {
+  const double omega = saddle.normal_form.omegas[static_cast<std::size_t>(mode - 1)];
+  const double sign = saddle.normal_form.krein_signs[static_cast<std::size_t>(mode - 1)];
+  const double linear_period = 2.0 * std::numbers::pi / omega;
+  StartOrbit r;
+  std::optional<PeriodicOrbitSolution> first;
+  std::string failure;
+  double h0 = energy;
+  for (int quarter = 0; quarter < 40; ++quarter, h0 *= 0.25) {
+    const PeriodicOrbitCorrection c = correct_periodic_orbit(
+        problem, linear_orbit(saddle, mode, h0), linear_period, h0, family.collocation);
+    r.iterations += c.orbit.newton_iterations;
+    const double amplitude = (saddle.normal_form.C_inverse * c.orbit.values).cwiseAbs().maxCoeff();
+    const double r_linear = std::sqrt(2.0 * h0 * sign / omega);
+    if (c.converged() && std::abs(c.orbit.period - linear_period) <= 0.05 * linear_period &&
+        std::abs(amplitude - r_linear) <= 0.2 * r_linear) {
+      first = c.orbit;
+      break;
+    }
+    failure = "from the linear orbit at h = " + format_number(h0) + ": " +
+              (c.converged() ? "converged far from the linear orbit (period " +
+                                   format_number(c.orbit.period) + ")"
+                             : to_string(c.stop) + ", " + c.message);
+  }
+  if (!first) {
+    r.message = "no energy down to h / 4^40 converged from the linear orbit (last " + failure + ")";
+    return r;
+  }
+  if (h0 == energy) {
+    r.iterations = 0;  // the start is the family's first orbit, its iterations counted there
+    r.orbit = first;
+    return r;
+  }
+  PeriodicFamilyOptions options = family;
+  options.target = energy;
+  options.report_parameters.clear();
+  options.progress = nullptr;
+  const PeriodicFamily f = continue_periodic_family(problem, *first, options);
+  r.iterations += f.summary.newton_iterations;
+  if (f.summary.stop != PeriodicFamilyStop::kTargetReached) {
+    r.message =
+        "continuation from h = " + format_number(h0) + " stopped: " + f.summary.BriefReport();
+    return r;
+  }
+  r.orbit = f.orbits.back();
+  r.message = "was continued by collocation from h = " + format_number(h0) + " (" +
+              format_number(f.summary.steps) + " steps)";
+  return r;
+}
+
+}  // namespace
+
+namespace {
+
 CentreModeFamily family_on_mesh(const DynamicalSystemN& system, const SaddleN& saddle, int mode,
                                 double h_start, double h_end,
                                 const CentreModeFamilyOptions& options) {
   const PeriodicOrbitProblem problem =
       centre_mode_problem(system, saddle, mode, options.monodromy_flow);
-  const double omega = saddle.normal_form.omegas[static_cast<std::size_t>(mode - 1)];
   const double sign = saddle.normal_form.krein_signs[static_cast<std::size_t>(mode - 1)];
   if (!(h_start * sign > 0.0) || !(h_end * sign > 0.0) || !std::isfinite(h_start) ||
       !std::isfinite(h_end) || h_start == h_end) {
@@ -250,27 +330,21 @@ CentreModeFamily family_on_mesh(const DynamicalSystemN& system, const SaddleN& s
                                 " must be finite, different and of the mode's Krein sign " +
                                 format_number(sign));
   }
-  const int n = saddle.degrees_of_freedom();
-  const VectorXd cq = saddle.normal_form.C.col(mode);
-  const VectorXd cp = saddle.normal_form.C.col(n + mode);
-  const double r = std::sqrt(2.0 * h_start * sign / omega);
-  const auto linear = [&](double tau) {
-    const double a = 2.0 * std::numbers::pi * tau;
-    return VectorXd(r * (-std::sin(a) * cq - sign * std::cos(a) * cp));
-  };
-  const PeriodicOrbitCorrection first = correct_periodic_orbit(
-      problem, linear, 2.0 * std::numbers::pi / omega, h_start, options.continuation.collocation);
-  if (!first.converged()) {
+  const StartOrbit start = start_orbit(problem, saddle, mode, h_start, options.continuation);
+  if (!start.orbit) {
     CentreModeFamily out;
-    out.message = "the first orbit (h = " + format_number(h_start) +
-                  ") did not converge from the linear one: " + to_string(first.stop) + ", " +
-                  first.message;
+    out.message =
+        "the first orbit (h = " + format_number(h_start) + ") did not converge: " + start.message;
     return out;
   }
   PeriodicFamilyOptions continuation = options.continuation;
   continuation.target = h_end;
-  return finish(system, saddle, problem,
-                continue_periodic_family(problem, first.orbit, continuation), options);
+  CentreModeFamily out =
+      finish(system, saddle, problem, continue_periodic_family(problem, *start.orbit, continuation),
+             options);
+  out.family.summary.newton_iterations += start.iterations;
+  if (!start.message.empty()) out.message += "; the first orbit " + start.message;
+  return out;
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "escape/continuation/periodic_orbit_family.hpp"
 #include "escape/core/format.hpp"
 
 namespace escape {
@@ -26,6 +27,22 @@ std::string format(double value) {
   out << value;
   return out.str();
 }
+
+// The collocation that finds the start of the differential correction (and the answer when
+// the correction does not improve it): the orbit's tolerances, the continuation from a small
+// orbit, the check of the collocation orbit on the flow and its monodromy's integration.
+struct CollocationStart {
+  LyapunovOrbitOptions orbit;
+  PeriodicFamilyOptions continuation = PeriodicFamilyOptions::from_a_saddle_centre();
+  FlowOptions periodicity_flow = dop853(LyapunovOrbitOptions::default_flow());
+  double periodicity_tolerance = 1e-6;
+  FlowOptions monodromy_flow = dop853(LyapunovOrbitOptions::default_flow());
+
+  static FlowOptions dop853(FlowOptions f) {
+    f.method = FlowMethod::kDop853;
+    return f;
+  }
+};
 
 // Normal-form indices of the unknowns y = (q1, p1, p2) and of the section coordinate q2.
 constexpr std::array<int, 3> kUnknowns = {0, 2, 3};
@@ -274,43 +291,6 @@ bool LyapunovOrbitOptions::IsValid(std::string* error) const {
     return fail("flow.method = bdf: the variational equations need another method");
   }
   return flow.IsValid(error);
-}
-
-bool LyapunovFamilyOptions::IsValid(std::string* error) const {
-  if (!orbit.IsValid(error)) return false;
-  if (orbits == 1 || orbits < 0 || orbits > kMaxOrbits) {
-    if (error != nullptr) {
-      *error = "orbits = " + format_number(orbits) + " must be 0 or in [2, " +
-               format_number(kMaxOrbits) + "]";
-    }
-    return false;
-  }
-  if (!energies.empty() && orbits != 0) {
-    if (error != nullptr)
-      *error = "energies and orbits = " + format_number(orbits) + " exclude each other";
-    return false;
-  }
-  for (const double h : energies) {
-    if (!(h > 0.0) || !std::isfinite(h)) {
-      if (error != nullptr) *error = "energies: h = " + format(h) + " must be positive and finite";
-      return false;
-    }
-  }
-  if (!(periodicity_tolerance > 0.0) || max_mesh_doublings < 0 || max_mesh_doublings > 10) {
-    if (error != nullptr) {
-      *error = "periodicity_tolerance = " + format_number(periodicity_tolerance) +
-               " must be positive and max_mesh_doublings = " + format_number(max_mesh_doublings) +
-               " in [0, 10]";
-    }
-    return false;
-  }
-  if (monodromy_flow.method == FlowMethod::kBdf) {
-    if (error != nullptr)
-      *error = "monodromy_flow.method = bdf: the variational equations need another method";
-    return false;
-  }
-  return continuation.IsValid(error) && periodicity_flow.IsValid(error) &&
-         monodromy_flow.IsValid(error);
 }
 
 std::string to_string(LyapunovStop stop) {
@@ -572,7 +552,7 @@ CollocatedOrbit collocated_orbit(const PeriodicOrbitProblem& problem, const Sadd
 LyapunovOrbit collocation_orbit(const DynamicalSystem& system, const Saddle& saddle,
                                 const ReturnProblem& returns, const PeriodicOrbitProblem& problem,
                                 const PeriodicOrbitSolution& solution,
-                                const LyapunovFamilyOptions& options) {
+                                const CollocationStart& options) {
   const auto start = Clock::now();
   LyapunovOrbit orbit;
   const State w0 = State(solution.initial_state());
@@ -638,20 +618,6 @@ LyapunovOrbit collocation_orbit(const DynamicalSystem& system, const Saddle& sad
   return orbit;
 }
 
-ContinuationStopReason branch_stop(PeriodicFamilyStop stop) {
-  switch (stop) {
-    case PeriodicFamilyStop::kTargetReached:
-      return ContinuationStopReason::kTargetReached;
-    case PeriodicFamilyStop::kMaxSteps:
-      return ContinuationStopReason::kMaxSteps;
-    case PeriodicFamilyStop::kStepSizeBelowMinimum:
-      return ContinuationStopReason::kStepSizeBelowMinimum;
-    case PeriodicFamilyStop::kStartFailed:
-      return ContinuationStopReason::kCorrectorFailed;
-  }
-  return ContinuationStopReason::kCorrectorFailed;
-}
-
 }  // namespace
 
 LyapunovOrbit lyapunov_orbit(const DynamicalSystem& system, const Saddle& saddle, double energy,
@@ -664,7 +630,7 @@ LyapunovOrbit lyapunov_orbit(const DynamicalSystem& system, const Saddle& saddle
   }
   const auto start = Clock::now();
   const ReturnProblem returns(system, saddle, options);
-  const LyapunovFamilyOptions defaults;
+  const CollocationStart defaults;
   const PeriodicOrbitProblem problem =
       normal_form_problem(system, saddle, returns, defaults.monodromy_flow);
   const CollocatedOrbit c = collocated_orbit(problem, saddle, energy, defaults.continuation);
@@ -689,7 +655,7 @@ LyapunovOrbit lyapunov_orbit(const DynamicalSystem& system, const Saddle& saddle
   // collocation orbit is the answer.
   const bool same = std::abs(orbit.period - c.orbit->period) <= 1e-6 * c.orbit->period;
   if (!orbit.summary.converged() || !same) {
-    LyapunovFamilyOptions family;
+    CollocationStart family;
     family.orbit = options;
     const std::string shooting = orbit.summary.BriefReport();
     orbit = collocation_orbit(system, saddle, returns, problem, *c.orbit, family);
@@ -702,135 +668,6 @@ LyapunovOrbit lyapunov_orbit(const DynamicalSystem& system, const Saddle& saddle
   orbit.summary.iterations += c.iterations;
   orbit.summary.wall_seconds = seconds_since(start);
   return orbit;
-}
-
-namespace {
-
-LyapunovFamily family_on_mesh(const DynamicalSystem& system, const Saddle& saddle, double h_start,
-                              double h_end, const LyapunovFamilyOptions& options) {
-  const auto start = Clock::now();
-  LyapunovFamily family;
-  const ReturnProblem returns(system, saddle, options.orbit);
-  const PeriodicOrbitProblem problem =
-      normal_form_problem(system, saddle, returns, options.monodromy_flow);
-  const CollocatedOrbit first = collocated_orbit(problem, saddle, h_start, options.continuation);
-  family.branch.parameter_name = "energy";
-  family.branch.state_names = {"q1", "p1", "p2"};
-  if (!first.orbit) {
-    family.message =
-        "the first orbit (h = " + format(h_start) + ") did not converge: " + first.message;
-    family.continuation.message = family.message;
-    family.branch.summary.message = family.message;
-    family.wall_seconds = seconds_since(start);
-    return family;
-  }
-  PeriodicFamilyOptions continuation = options.continuation;
-  continuation.target = h_end;
-  continuation.report_parameters = options.energies;
-  if (options.orbits >= 2) {
-    for (int k = 0; k < options.orbits; ++k) {
-      continuation.report_parameters.push_back(
-          k + 1 == options.orbits ? h_end : h_start + (h_end - h_start) * k / (options.orbits - 1));
-    }
-  }
-  const PeriodicFamily f = continue_periodic_family(problem, *first.orbit, continuation);
-  family.continuation = f.summary;
-  family.continuation.newton_iterations += first.iterations;
-
-  std::vector<const PeriodicOrbitSolution*> reported;
-  bool all_found = true;
-  if (options.orbits == 0 && options.energies.empty()) {
-    for (const auto& o : f.orbits) reported.push_back(&o);
-  } else {
-    for (const double h : continuation.report_parameters) {
-      const auto it =
-          std::find_if(f.reported.begin(), f.reported.end(),
-                       [h](const PeriodicOrbitSolution& o) { return o.parameter == h; });
-      if (it != f.reported.end()) {
-        reported.push_back(&*it);
-      } else {
-        all_found = false;
-      }
-    }
-  }
-  bool all_converged = all_found;
-  for (const PeriodicOrbitSolution* o : reported) {
-    LyapunovOrbit orbit = collocation_orbit(system, saddle, returns, problem, *o, options);
-    all_converged = all_converged && orbit.summary.converged();
-    family.orbits.push_back(std::move(orbit));
-  }
-  // The continuation as a branch in (y, h).
-  for (std::size_t i = 0; i < f.orbits.size(); ++i) {
-    const PeriodicOrbitSolution& o = f.orbits[i];
-    BranchPoint p;
-    p.parameter = o.parameter;
-    const Eigen::VectorXd w0 = o.initial_state();
-    p.state = Eigen::Vector3d(w0[0], w0[2], w0[3]);
-    p.residual = o.residual;
-    p.newton_iterations = o.newton_iterations;
-    family.branch.points.push_back(std::move(p));
-  }
-  for (const int i : f.folds) {
-    SpecialPoint fold;
-    fold.type = SpecialPointType::kFold;
-    fold.step = i;
-    fold.parameter = f.orbits[static_cast<std::size_t>(i)].parameter;
-    fold.state = family.branch.points[static_cast<std::size_t>(i)].state;
-    family.branch.special_points.push_back(std::move(fold));
-  }
-  ContinuationSummary& bs = family.branch.summary;
-  bs.stop_reason = branch_stop(f.summary.stop);
-  bs.message = f.summary.message;
-  bs.corrector = "collocation";
-  bs.steps = f.summary.steps;
-  bs.rejected_steps = f.summary.rejected_steps;
-  bs.newton_iterations = family.continuation.newton_iterations;
-  bs.special_points = static_cast<int>(f.folds.size());
-  bs.max_residual = f.summary.max_residual;
-  bs.arclength = f.summary.arclength;
-  bs.wall_time_seconds = f.summary.wall_seconds;
-
-  const bool reached = f.summary.stop == PeriodicFamilyStop::kTargetReached;
-  family.complete = reached && all_converged;
-  family.message = family.continuation.BriefReport();
-  if (!all_found) family.message += "; some requested energies were not reached";
-  if (!all_converged) family.message += "; some orbits did not converge";
-  family.wall_seconds = seconds_since(start);
-  return family;
-}
-
-}  // namespace
-
-LyapunovFamily lyapunov_family(const DynamicalSystem& system, const Saddle& saddle, double h_start,
-                               double h_end, const LyapunovFamilyOptions& options) {
-  std::string error;
-  if (!options.IsValid(&error)) throw std::invalid_argument("lyapunov_family: " + error);
-  check_input(system, saddle, h_start, options.orbit);
-  check_input(system, saddle, h_end, options.orbit);
-  if (h_start == h_end) {
-    throw std::invalid_argument("lyapunov_family: h_start = h_end = " + format(h_start));
-  }
-  const auto start = Clock::now();
-  LyapunovFamilyOptions current = options;
-  LyapunovFamily family;
-  for (int doubling = 0;; ++doubling) {
-    family = family_on_mesh(system, saddle, h_start, h_end, current);
-    const bool periodic = std::none_of(
-        family.orbits.begin(), family.orbits.end(),
-        [](const LyapunovOrbit& o) { return o.summary.stop == LyapunovStop::kNotPeriodic; });
-    if (periodic || doubling == options.max_mesh_doublings ||
-        current.continuation.collocation.intervals > CollocationOptions::kMaxIntervals / 2) {
-      break;
-    }
-    current.continuation.collocation.intervals *= 2;
-  }
-  if (current.continuation.collocation.intervals != options.continuation.collocation.intervals) {
-    family.message += "; mesh doubled to " +
-                      format_number(current.continuation.collocation.intervals) +
-                      " intervals (periodicity check on the flow)";
-  }
-  family.wall_seconds = seconds_since(start);
-  return family;
 }
 
 }  // namespace escape

@@ -33,17 +33,20 @@
 #include <cmath>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <numbers>
 #include <string>
 #include <vector>
 
 #include "escape/core/dynamical_system.hpp"
+#include "escape/core/dynamical_system_n.hpp"
 #include "escape/core/flow.hpp"
 #include "escape/core/models/ball_on_surface.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/core/section.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
+#include "escape/manifolds/centre_mode_family.hpp"
 #include "escape/manifolds/energy_section.hpp"
 #include "escape/manifolds/lyapunov_orbit.hpp"
 #include "escape/manifolds/neck_classifier.hpp"
@@ -109,23 +112,35 @@ void run(const StudyArgs& args) {
   meta["case"] = describe(ball);
   meta["section"] = {{"spec", plane.spec}, {"x", plane.displacement}};
 
-  // The Lyapunov family and the orbit of energy h.
+  // The Lyapunov family (the family of the saddle's one centre mode, on the N-DOF stack) and
+  // the orbit of energy h.
   const auto t_family = std::chrono::steady_clock::now();
-  LyapunovFamilyOptions family_options;
-  family_options.orbits = static_cast<int>(args["family_orbits"]);
-  const LyapunovFamily family =
-      lyapunov_family(*system, saddle, args["family_h_min"], args["family_h_max"], family_options);
-  if (!family.complete) throw std::runtime_error("Lyapunov family incomplete: " + family.message);
+  const std::unique_ptr<DynamicalSystemN> system_n = make_system_n(BallOnSurface(ball.parameters));
+  const SaddleN saddle_n = analyze_saddle(*system_n, Eigen::VectorXd::Zero(kStateDimension));
+  const double h_min = args["family_h_min"], h_max = args["family_h_max"];
+  const int family_orbits = static_cast<int>(args["family_orbits"]);
+  CentreModeFamilyOptions family_options;
+  for (int k = 0; k < family_orbits; ++k) {
+    family_options.continuation.report_parameters.push_back(
+        k + 1 == family_orbits ? h_max : h_min + (h_max - h_min) * k / (family_orbits - 1));
+  }
+  const CentreModeFamily family =
+      centre_mode_family(*system_n, saddle_n, 1, h_min, h_max, family_options);
+  if (!family.complete || static_cast<int>(family.family.reported.size()) != family_orbits) {
+    throw std::runtime_error("Lyapunov family incomplete: " + family.message);
+  }
   auto family_csv = out.csv(
       "family.csv", {"energy", "period", "stability_index", "lambda_u", "periodicity_residual"});
-  for (const auto& o : family.orbits) {
-    family_csv.row(
-        {o.energy, o.period, o.stability_index, o.multipliers[0].real(), o.periodicity_residual});
+  for (std::size_t i = 0; i < family.family.reported.size(); ++i) {
+    const FloquetMultipliers& m = family.reported_multipliers[i];
+    family_csv.row({family.family.reported[i].parameter, family.family.reported[i].period,
+                    0.5 * m.traces.front(), m.pairs.front().first.real(),
+                    family.reported_periodicity[i].residual});
   }
   meta["family"] = {
-      {"orbits", family.orbits.size()},
+      {"orbits", family.family.reported.size()},
       {"message", family.message},
-      {"continuation_steps", family.branch.summary.steps},
+      {"continuation_steps", family.family.summary.steps},
       {"linear_period", 2 * kPi / saddle.normal_form.omega_p},
       {"seconds",
        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_family).count()}};

@@ -1,5 +1,6 @@
 // The Sun-Jupiter (mu = 9.537e-4) L1 Lyapunov family by collocation and pseudo-arclength
-// continuation (lyapunov_family), against AUTO-07p on the same family.
+// continuation (centre_mode_family of the one centre mode, on the N-DOF stack as
+// `escape lyapunov` runs it), against AUTO-07p on the same family.
 //
 // Cases:
 // Arguments: range (0, 1 below), first mesh intervals (40 is the default, degree 6; doubled
@@ -18,8 +19,9 @@
 //   interpolation in E), our self-convergence (the default mesh, 40 intervals of degree 6,
 //   against 80 intervals of degree 7 at the same energies) and the unstable multiplier
 //   against AUTO's (printed with 6 digits by AUTO). It prints the table of orbits.
-//   BM_MultiplierCheck: the collocation's unstable multiplier against the monodromy matrix of
-//   the variational equations integrated along the orbit (80 intervals, h up to 0.4).
+//   BM_MultiplierCheck: the family's unstable multiplier against the monodromy matrix of the
+//   variational equations integrated along the orbit from its initial state (80 intervals,
+//   h up to 0.4).
 //
 //   build/release/tests/benchmarks/lyapunov_benchmark --benchmark_counters_tabular=true
 //
@@ -41,16 +43,17 @@
 #include <string>
 #include <vector>
 
-#include "escape/core/flow.hpp"
+#include "escape/core/dynamical_system_n.hpp"
+#include "escape/core/flow_n.hpp"
 #include "escape/core/models/pcr3bp.hpp"
-#include "escape/manifolds/lyapunov_orbit.hpp"
+#include "escape/manifolds/centre_mode_family.hpp"
 
 namespace escape {
 namespace {
 
 struct Setup {
-  std::unique_ptr<DynamicalSystem> system;
-  Saddle saddle;
+  std::unique_ptr<DynamicalSystemN> system;
+  SaddleN saddle;
   double auto_energy_l1 = 0.0;  // AUTO's E at L1
 };
 
@@ -59,8 +62,8 @@ const Setup& sun_jupiter() {
     Pcr3bpParameters p;
     p.mu = kSunJupiterMu;
     Setup r;
-    r.system = make_system(Pcr3bp(p));
-    r.saddle = analyze_saddle(*r.system, Pcr3bp::lagrange_point(p.mu, 1));
+    r.system = make_system_n(Pcr3bp(p));
+    r.saddle = analyze_saddle(*r.system, Eigen::VectorXd(Pcr3bp::lagrange_point(p.mu, 1)));
     const double x = r.saddle.state()[0], mu = p.mu;
     r.auto_energy_l1 =
         -(0.5 * x * x + (1.0 - mu) / std::abs(x + mu) + mu / std::abs(x - 1.0 + mu)) -
@@ -120,26 +123,27 @@ double interpolate(const std::vector<AutoPoint>& table, double energy) {
 void BM_SunJupiterL1Family(benchmark::State& state) {
   const Setup& s = sun_jupiter();
   const double h_end = state.range(0) == 0 ? 0.0199 : 0.4469;
-  LyapunovFamilyOptions options;
+  CentreModeFamilyOptions options;
   options.continuation.collocation.intervals = static_cast<int>(state.range(1));
-  LyapunovFamily family;
+  CentreModeFamily family;
   double cpu = 0.0;
   for (auto _ : state) {
     const std::clock_t start = std::clock();
-    family = lyapunov_family(*s.system, s.saddle, 1e-4, h_end, options);
+    family = centre_mode_family(*s.system, s.saddle, 1, 1e-4, h_end, options);
     cpu += static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
   }
   double residual = 0.0;
-  for (const auto& o : family.orbits) residual = std::max(residual, o.periodicity_residual);
-  const auto& c = family.continuation;
+  for (const auto& c : family.periodicity) residual = std::max(residual, c.residual);
+  const auto& c = family.family.summary;
   state.counters["complete"] = family.complete ? 1 : 0;
-  state.counters["orbits"] = static_cast<double>(family.orbits.size());
+  state.counters["orbits"] = static_cast<double>(family.family.orbits.size());
   state.counters["steps"] = c.steps;
   state.counters["rejected"] = c.rejected_steps;
   state.counters["newton"] = c.newton_iterations;
   state.counters["cpu"] = cpu / static_cast<double>(state.iterations());
   state.counters["max_periodicity_residual"] = residual;
-  state.counters["final_period"] = family.orbits.empty() ? 0.0 : family.orbits.back().period;
+  state.counters["final_period"] =
+      family.family.orbits.empty() ? 0.0 : family.family.orbits.back().period;
   state.SetLabel(family.message.substr(0, 60));
 }
 
@@ -156,13 +160,13 @@ void BM_AutoComparison(benchmark::State& state) {
   std::vector<double> energies;
   for (const auto& p : targets) energies.push_back(p.energy - s.auto_energy_l1);
   auto run = [&](int intervals, int degree) {
-    LyapunovFamilyOptions options;
-    options.energies = energies;
+    CentreModeFamilyOptions options;
+    options.continuation.report_parameters = energies;
     options.continuation.collocation.intervals = intervals;
     options.continuation.collocation.degree = degree;
-    return lyapunov_family(*s.system, s.saddle, 1e-4, energies.back(), options);
+    return centre_mode_family(*s.system, s.saddle, 1, 1e-4, energies.back(), options);
   };
-  LyapunovFamily ours, fine;
+  CentreModeFamily ours, fine;
   for (auto _ : state) {
     ours = run(40, 6);
     fine = run(80, 7);
@@ -171,24 +175,27 @@ void BM_AutoComparison(benchmark::State& state) {
   double fine_vs_far = 0.0;
   std::printf("%-6s %-4s %-14s %-18s %-18s %-10s %-12s %-12s\n", "run", "pt", "h", "period",
               "period AUTO", "rel diff", "lambda_u", "AUTO lambda_u");
-  const bool matched = ours.orbits.size() == targets.size() && fine.orbits.size() == targets.size();
+  const auto& found = ours.family.reported;
+  const auto& found_fine = fine.family.reported;
+  const bool matched = found.size() == targets.size() && found_fine.size() == targets.size();
   for (std::size_t i = 0; matched && i < targets.size(); ++i) {
-    const LyapunovOrbit& o = ours.orbits[i];
+    const PeriodicOrbitSolution& o = found[i];
+    const double lambda_u = ours.reported_multipliers[i].pairs.front().first.real();
     const double d = std::abs(o.period - targets[i].period) / targets[i].period;
-    const double d_self = std::abs(o.period - fine.orbits[i].period) / fine.orbits[i].period;
+    const double d_self = std::abs(o.period - found_fine[i].period) / found_fine[i].period;
     const bool near = targets[i].run == "dsmax0.01";
     (near ? vs100 : vs100_far) = std::max(near ? vs100 : vs100_far, d);
     (near ? self : self_far) = std::max(near ? self : self_far, d_self);
     if (!near) {
       fine_vs_far = std::max(
-          fine_vs_far, std::abs(fine.orbits[i].period - targets[i].period) / targets[i].period);
+          fine_vs_far, std::abs(found_fine[i].period - targets[i].period) / targets[i].period);
     }
-    multiplier = std::max(multiplier, std::abs(std::abs(o.multipliers[0].real()) -
-                                               std::abs(targets[i].multiplier_u)) /
-                                          std::abs(targets[i].multiplier_u));
+    multiplier =
+        std::max(multiplier, std::abs(std::abs(lambda_u) - std::abs(targets[i].multiplier_u)) /
+                                 std::abs(targets[i].multiplier_u));
     std::printf("%-6s %-4zu %-14.8g %-18.12f %-18.12f %-10.2e %-12.6g %-12.6g\n",
                 targets[i].run.substr(0, 6).c_str(), i, energies[i], o.period, targets[i].period, d,
-                o.multipliers[0].real(), targets[i].multiplier_u);
+                lambda_u, targets[i].multiplier_u);
   }
   double auto_self = 0.0;
   for (const auto& p : auto50) {
@@ -197,7 +204,7 @@ void BM_AutoComparison(benchmark::State& state) {
                                         interpolate(auto100, p.energy));
   }
   state.counters["matched"] = matched ? 1 : 0;
-  state.counters["orbits"] = static_cast<double>(ours.orbits.size());
+  state.counters["orbits"] = static_cast<double>(found.size());
   state.counters["vs_auto100"] = vs100;
   state.counters["vs_auto50_far"] = vs100_far;
   state.counters["fine_vs_auto50_far"] = fine_vs_far;
@@ -207,36 +214,38 @@ void BM_AutoComparison(benchmark::State& state) {
   state.counters["multiplier_vs_auto"] = multiplier;
 }
 
-// Far along the family (80 intervals): the collocation's unstable multiplier against the
-// monodromy matrix from the variational equations integrated along the orbit (DOP853, 1e-13)
-// from its initial state over its period, and the single orbits of lyapunov_orbit.
+// Far along the family (80 intervals): the family's unstable multiplier against the monodromy
+// matrix from the variational equations integrated along the orbit (DOP853, 1e-13) from its
+// initial state over its period.
 void BM_MultiplierCheck(benchmark::State& state) {
   const Setup& s = sun_jupiter();
   const std::vector<double> energies = {0.0199, 0.0204, 0.05, 0.1, 0.2, 0.3, 0.4};
-  LyapunovFamilyOptions options;
-  options.energies = energies;
+  CentreModeFamilyOptions options;
+  options.continuation.report_parameters = energies;
   options.continuation.collocation.intervals = 80;
-  LyapunovFamily family;
+  CentreModeFamily family;
   for (auto _ : state) {
-    family = lyapunov_family(*s.system, s.saddle, 1e-4, energies.back(), options);
+    family = centre_mode_family(*s.system, s.saddle, 1, 1e-4, energies.back(), options);
   }
   std::printf("%-8s %-18s %-14s %-14s %-10s %s\n", "h", "period", "lambda_u", "(variational)",
               "rel diff", "periodicity residual");
   double worst = 0.0;
-  FlowOptions flow = LyapunovFamilyOptions::default_periodicity_flow();
-  for (std::size_t i = 0; i < family.orbits.size(); ++i) {
-    const LyapunovOrbit& o = family.orbits[i];
-    const VariationalResult v = integrate_variational(*s.system, o.initial_state,
-                                                      Matrix4::Identity(), 0.0, o.period, {}, flow);
-    Eigen::EigenSolver<Matrix4> eig(Matrix4(v.tangents_final), false);
+  const FlowOptions flow = centre_mode_monodromy_flow();
+  for (std::size_t i = 0; i < family.family.reported.size(); ++i) {
+    const PeriodicOrbitSolution& o = family.family.reported[i];
+    const double lambda_u = family.reported_multipliers[i].pairs.front().first.real();
+    const VariationalResultN v =
+        integrate_variational(*s.system, s.saddle.state() + o.initial_state(),
+                              Eigen::MatrixXd::Identity(4, 4), 0.0, o.period, {}, flow);
+    const Eigen::VectorXcd eig = v.tangents_final.eigenvalues();
     double largest = 0.0;
     for (int k = 0; k < 4; ++k) {
-      if (std::abs(eig.eigenvalues()[k]) > std::abs(largest)) largest = eig.eigenvalues()[k].real();
+      if (std::abs(eig[k]) > std::abs(largest)) largest = eig[k].real();
     }
-    const double d = std::abs(o.multipliers[0].real() - largest) / std::abs(largest);
+    const double d = std::abs(lambda_u - largest) / std::abs(largest);
     worst = std::max(worst, d);
-    std::printf("%-8.4g %-18.12f %-14.8g %-14.8g %-10.2e %.2e\n", energies[i], o.period,
-                o.multipliers[0].real(), largest, d, o.periodicity_residual);
+    std::printf("%-8.4g %-18.12f %-14.8g %-14.8g %-10.2e %.2e\n", energies[i], o.period, lambda_u,
+                largest, d, family.reported_periodicity[i].residual);
   }
   state.counters["multiplier_vs_variational"] = worst;
 }

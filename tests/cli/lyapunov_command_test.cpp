@@ -539,5 +539,33 @@ TEST(cliLyapunovEveryN, RotatingSaddlePeriodsTendToTheLinearOnes) {
   EXPECT_NE(omegas[0], omegas[1]);
 }
 
+// A family that starts far from the saddle, where the linear orbit is no guess (Sun-Jupiter L1
+// at h = 0.05, period 8 against the linear 2.9): its first orbit is continued from a smaller
+// energy, in 3 DOF as in 2 (the spatial planar family equals the planar model's).
+TEST(cliLyapunovEveryN, FamiliesStartFarFromTheSaddle) {
+  std::vector<double> periods[2];
+  int index = 0;
+  for (const char* model : {"cr3bp", "pcr3bp"}) {
+    const auto r = run_escape({"lyapunov", "--model", model, "--set", "mu=9.537e-4", "--from", "L1",
+                               "--energy-range", "0.05:0.1", "--orbits", "2", "--json"});
+    ASSERT_EQ(r.exit_code, 0) << model << ": " << r.err;
+    const Json j = parse_output(r);
+    EXPECT_NE(j["summary"]["message"].get<std::string>().find("continued by collocation from h ="),
+              std::string::npos)
+        << j["summary"]["message"];
+    for (const Json& o : j["orbits"]) {
+      EXPECT_EQ(o["stop"], "converged") << model;
+      periods[index].push_back(o["period"].get<double>());
+    }
+    ++index;
+  }
+  ASSERT_EQ(periods[0].size(), 2u);
+  ASSERT_EQ(periods[1].size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_GT(periods[1][i], 7.0);
+    EXPECT_NEAR(periods[0][i], periods[1][i], 1e-9 * periods[1][i]) << i;
+  }
+}
+
 }  // namespace
 }  // namespace escape::cli

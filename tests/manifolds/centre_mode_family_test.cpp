@@ -2,17 +2,26 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <complex>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include "escape/core/flow.hpp"
+#include "escape/core/flow_n.hpp"
 #include "escape/core/model_registry.hpp"
+#include "escape/core/models/ball_on_surface.hpp"
+#include "escape/core/models/pcr3bp.hpp"
+#include "escape/manifolds/lyapunov_orbit.hpp"
+#include "manifold_test_support.hpp"
 
 namespace escape {
 namespace {
@@ -263,6 +272,246 @@ TEST(manifoldsCentreModeFamily, BadInputIsRejected) {
       entry.resolve({{"preset", "earth-moon"}, {"drag", "internal"}, {"c_h", "0.01"}});
   const auto system = entry.make_system_n(damped);
   EXPECT_THROW(centre_mode_problem(*system, em.saddle, 1), std::invalid_argument);
+}
+
+// ---- Two degrees of freedom: the Lyapunov family is the family of the one centre mode. ----
+
+struct TwoDof {
+  std::unique_ptr<DynamicalSystemN> system;
+  SaddleN saddle;
+  // The same model on the 2-DOF stack, for the independent checks.
+  std::unique_ptr<DynamicalSystem> system_2;
+  Saddle saddle_2;
+};
+
+TwoDof rotating_ball() {
+  TwoDof s;
+  s.system = make_system_n(BallOnSurface(testing::ball(1.0, 0.0)));
+  s.saddle = analyze_saddle(*s.system, VectorXd::Zero(4));
+  s.system_2 = make_system(BallOnSurface(testing::ball(1.0, 0.0)));
+  s.saddle_2 = analyze_saddle(*s.system_2, State::Zero());
+  return s;
+}
+
+TwoDof sun_jupiter_l1() {
+  Pcr3bpParameters p;
+  p.mu = kSunJupiterMu;
+  TwoDof s;
+  s.system = make_system_n(Pcr3bp(p));
+  s.saddle = analyze_saddle(*s.system, VectorXd(Pcr3bp::lagrange_point(p.mu, 1)));
+  s.system_2 = make_system(Pcr3bp(p));
+  s.saddle_2 = analyze_saddle(*s.system_2, Pcr3bp::lagrange_point(p.mu, 1));
+  return s;
+}
+
+std::vector<double> evenly(double a, double b, int n) {
+  std::vector<double> at;
+  for (int k = 0; k < n; ++k) at.push_back(k + 1 == n ? b : a + (b - a) * k / (n - 1));
+  return at;
+}
+
+// The family by pseudo-arclength continuation in h: complete, periods growing with h, each
+// orbit periodic on the true flow; resampled at given energies its last orbit is the one the
+// 2-DOF stack's differential correction finds at that energy (lyapunov_orbit).
+TEST(manifoldsCentreModeFamilyTwoDof, RotatingBallFromSmallToLargeEnergy) {
+  const TwoDof s = rotating_ball();
+  CentreModeFamilyOptions options;
+  const CentreModeFamily family = centre_mode_family(*s.system, s.saddle, 1, 1e-4, 0.02, options);
+  ASSERT_TRUE(family.complete) << family.message;
+  const auto& orbits = family.family.orbits;
+  ASSERT_GE(orbits.size(), 3u);
+  EXPECT_EQ(orbits.back().parameter, 0.02);
+  for (std::size_t i = 0; i < orbits.size(); ++i) {
+    EXPECT_LE(family.periodicity[i].residual, 1e-8) << i;
+    if (i > 0) {
+      EXPECT_GT(orbits[i].parameter, orbits[i - 1].parameter);
+    }
+  }
+  options.continuation.report_parameters = evenly(1e-4, 0.02, 3);
+  const CentreModeFamily resampled =
+      centre_mode_family(*s.system, s.saddle, 1, 1e-4, 0.02, options);
+  ASSERT_TRUE(resampled.complete) << resampled.message;
+  ASSERT_EQ(resampled.family.reported.size(), 3u);
+  const LyapunovOrbit direct = lyapunov_orbit(*s.system_2, s.saddle_2, 0.02);
+  ASSERT_TRUE(direct.summary.converged()) << direct.summary.BriefReport();
+  const PeriodicOrbitSolution& last = resampled.family.reported[2];
+  EXPECT_NEAR(last.period, direct.period, 1e-10);
+  EXPECT_LE((s.saddle.state() + last.initial_state() - VectorXd(direct.initial_state)).norm(),
+            1e-9);
+  EXPECT_EQ(resampled.family.reported[1].parameter, 0.5 * (1e-4 + 0.02));
+}
+
+// The Sun-Jupiter L1 family over AUTO-07p's range (to its E = -1.5, h = 0.01985) in a few
+// dozen steps, with AUTO's NTST = 100 periods (tests/benchmarks/data/
+// auto07p_sj_l1_lyapunov.csv; AUTO's NTST 50 and 100 differ by 4e-9) at its energies
+// E = |v|^2 / 2 - (x^2 + y^2) / 2 - (1 - mu) / r1 - mu / r2 - mu (1 - mu) / 2, every orbit
+// periodic on the true flow, and no special point (one hyperbolic pair, far from +-1).
+TEST(manifoldsCentreModeFamilyTwoDof, SunJupiterL1MatchesAuto07p) {
+  const TwoDof s = sun_jupiter_l1();
+  const double mu = kSunJupiterMu, x = s.saddle.state()[0];
+  const double energy_l1 =
+      -(0.5 * x * x + (1.0 - mu) / std::abs(x + mu) + mu / std::abs(x - 1.0 + mu)) -
+      0.5 * mu * (1.0 - mu);
+  struct Point {
+    double energy, period;
+  };
+  const Point points[] = {
+      {-1.5183057778, 2.9395544537}, {-1.5114704849, 3.2930811489}, {-1.4999999214, 5.1229567974}};
+  CentreModeFamilyOptions options;
+  for (const Point& p : points)
+    options.continuation.report_parameters.push_back(p.energy - energy_l1);
+  const CentreModeFamily family = centre_mode_family(
+      *s.system, s.saddle, 1, 1e-4, options.continuation.report_parameters.back(), options);
+  ASSERT_TRUE(family.complete) << family.message;
+  EXPECT_LE(family.family.summary.steps, 30) << family.message;
+  EXPECT_TRUE(family.special_points.empty());
+  ASSERT_EQ(family.family.reported.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const PeriodicOrbitSolution& o = family.family.reported[i];
+    EXPECT_NEAR(o.period, points[i].period, 1e-8 * points[i].period) << i;
+    EXPECT_LE(family.reported_periodicity[i].residual, 1e-9) << i;
+    ASSERT_EQ(family.reported_multipliers[i].pairs.size(), 1u);
+  }
+}
+
+// Far along the Sun-Jupiter L1 family (multipliers ~2000-4000, close approaches to Jupiter)
+// 40 intervals miss the true flow: without doublings the family says so (not complete, orbits
+// not periodic on the flow); with them it is recomputed on 80 intervals and every orbit passes.
+TEST(manifoldsCentreModeFamilyTwoDof, MeshIsDoubledUntilTheOrbitsArePeriodicOnTheFlow) {
+  const TwoDof s = sun_jupiter_l1();
+  CentreModeFamilyOptions options;
+  options.continuation.report_parameters = evenly(0.05, 0.15, 3);
+  options.max_mesh_doublings = 0;
+  const CentreModeFamily coarse = centre_mode_family(*s.system, s.saddle, 1, 0.05, 0.15, options);
+  EXPECT_FALSE(coarse.complete) << coarse.message;
+  EXPECT_NE(coarse.message.find("not periodic on the flow"), std::string::npos) << coarse.message;
+  EXPECT_EQ(coarse.mesh_intervals, 40);
+  options.max_mesh_doublings = 2;
+  const CentreModeFamily fine = centre_mode_family(*s.system, s.saddle, 1, 0.05, 0.15, options);
+  ASSERT_TRUE(fine.complete) << fine.message;
+  EXPECT_NE(fine.message.find("mesh doubled"), std::string::npos) << fine.message;
+  EXPECT_GT(fine.mesh_intervals, 40);
+  ASSERT_EQ(fine.family.reported.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_TRUE(fine.reported_periodicity[i].periodic) << i;
+    EXPECT_GT(fine.reported_multipliers[i].pairs.front().first.real(), 500.0) << i;
+  }
+}
+
+// Far along the Sun-Jupiter L1 family (h = 0.05 and 0.2, multipliers 628 and 5199) the orbits'
+// multipliers keep the structure of a Hamiltonian orbit to 1e-6 and match an independent
+// computation: the 2-DOF stack's variational equations by ARKODE's Fehlberg 8 over a period
+// from the orbit's state at T / 16.
+TEST(manifoldsCentreModeFamilyTwoDof, FarSunJupiterMultipliersKeepTheSymplecticStructure) {
+  const TwoDof s = sun_jupiter_l1();
+  CentreModeFamilyOptions options;
+  options.continuation.report_parameters = {0.05, 0.2};
+  const CentreModeFamily family = centre_mode_family(*s.system, s.saddle, 1, 1e-4, 0.2, options);
+  ASSERT_TRUE(family.complete) << family.message;
+  ASSERT_EQ(family.family.reported.size(), 2u);
+  FlowOptions flow;
+  flow.method = FlowMethod::kFehlberg8;
+  flow.relative_tolerance = 1e-13;
+  flow.absolute_tolerance = 1e-15;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const PeriodicOrbitSolution& o = family.family.reported[i];
+    const FloquetMultipliers& m = family.reported_multipliers[i];
+    ASSERT_EQ(m.pairs.size(), 1u);
+    const auto [u, st] = m.pairs[0];
+    EXPECT_GT(u.real(), 500.0) << o.parameter;
+    EXPECT_LE(std::abs(u * st - 1.0), 1e-6) << o.parameter << ": " << u << " " << st;
+    EXPECT_LE(std::abs(m.trivial.first - 1.0), 1e-6) << o.parameter;
+    EXPECT_LE(std::abs(m.trivial.second - 1.0), 1e-6) << o.parameter;
+    EXPECT_LE(m.error, 1e-6) << o.parameter;
+    const State z0 = State(s.saddle.state() + o.initial_state());
+    const double t0 = o.period / 16.0;
+    const FlowResult to_base = integrate(*s.system_2, z0, 0.0, t0, {}, flow);
+    ASSERT_TRUE(to_base.ok()) << to_base.message;
+    const VariationalResult r = integrate_variational(
+        *s.system_2, to_base.z_final, Matrix4::Identity(), t0, t0 + o.period, {}, flow);
+    ASSERT_TRUE(r.flow.ok()) << r.flow.message;
+    const Eigen::Vector4cd eig = Matrix4(r.tangents_final).eigenvalues();
+    std::vector<std::complex<double>> reference(eig.data(), eig.data() + 4);
+    std::sort(reference.begin(), reference.end(),
+              [](const auto& a, const auto& b) { return std::abs(a) > std::abs(b); });
+    EXPECT_LE(std::abs(u - reference[0]), 1e-6 * std::abs(reference[0])) << o.parameter;
+    EXPECT_LE(std::abs(st - reference[3]), 1e-6 * std::abs(reference[3])) << o.parameter;
+  }
+}
+
+// The check refuses a family whose monodromies are not accurate enough: with the variational
+// equations integrated to 1e-8 instead of 1e-13 the h = 0.2 orbit's multipliers miss by
+// ~3e-5, so the family is not complete, though its orbits are as periodic as ever.
+TEST(manifoldsCentreModeFamilyTwoDof, InaccurateMultipliersMakeTheFamilyIncomplete) {
+  const TwoDof s = sun_jupiter_l1();
+  CentreModeFamilyOptions options;
+  options.continuation.report_parameters = {0.2};
+  options.monodromy_flow.relative_tolerance = 1e-8;
+  options.monodromy_flow.absolute_tolerance = 1e-10;
+  const CentreModeFamily family = centre_mode_family(*s.system, s.saddle, 1, 1e-4, 0.2, options);
+  EXPECT_FALSE(family.complete) << family.message;
+  EXPECT_NE(family.message.find("multipliers inaccurate"), std::string::npos) << family.message;
+  ASSERT_EQ(family.family.reported.size(), 1u);
+  EXPECT_GT(family.reported_multipliers[0].error, options.multiplier_tolerance);
+  EXPECT_TRUE(family.reported_periodicity[0].periodic);
+}
+
+// At h ~ 1e-14 the difference H(z0) - H(L1) (H ~ -1.52) keeps only two digits; every orbit
+// must still have the energy asked for. The quadratic energy H2(dz) of the 2-DOF saddle,
+// exact up to O(|dz|^3) ~ 1e-7 h here, checks it independently.
+TEST(manifoldsCentreModeFamilyTwoDof, TinyEnergiesAreMet) {
+  const TwoDof s = sun_jupiter_l1();
+  const double h_start = 2e-14, h_end = 1e-13;
+  for (const bool every_orbit : {true, false}) {
+    CentreModeFamilyOptions options;
+    if (!every_orbit) options.continuation.report_parameters = evenly(h_start, h_end, 4);
+    const CentreModeFamily family =
+        centre_mode_family(*s.system, s.saddle, 1, h_start, h_end, options);
+    ASSERT_TRUE(family.complete) << family.message;
+    const auto& orbits = every_orbit ? family.family.orbits : family.family.reported;
+    ASSERT_GE(orbits.size(), 2u);
+    for (std::size_t i = 0; i < orbits.size(); ++i) {
+      const double asked = orbits[i].parameter;
+      const double quadratic =
+          s.saddle_2.linearization.quadratic_energy(State(orbits[i].initial_state()));
+      EXPECT_NEAR(quadratic, asked, 1e-6 * asked) << every_orbit << " #" << i;
+    }
+  }
+}
+
+TEST(manifoldsCentreModeFamilyTwoDof, BadInputIsRejected) {
+  const TwoDof s = rotating_ball();
+  EXPECT_THROW(centre_mode_family(*s.system, s.saddle, 1, 0.01, 0.01), std::invalid_argument);
+  EXPECT_THROW(centre_mode_family(*s.system, s.saddle, 2, 0.01, 0.02), std::invalid_argument);
+  CentreModeFamilyOptions fine_mesh;
+  fine_mesh.continuation.collocation.intervals = CollocationOptions::kMaxIntervals + 1;
+  EXPECT_THROW(centre_mode_family(*s.system, s.saddle, 1, 0.01, 0.02, fine_mesh),
+               std::invalid_argument);
+  CentreModeFamilyOptions long_family;
+  long_family.continuation.max_steps = PeriodicFamilyOptions::kMaxSteps + 1;
+  EXPECT_THROW(centre_mode_family(*s.system, s.saddle, 1, 0.01, 0.02, long_family),
+               std::invalid_argument);
+  CentreModeFamilyOptions no_tolerance;
+  no_tolerance.periodicity_tolerance = 0.0;
+  try {
+    centre_mode_family(*s.system, s.saddle, 1, 0.01, 0.02, no_tolerance);
+    FAIL() << "periodicity_tolerance = 0 was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("periodicity_tolerance = 0"), std::string::npos)
+        << e.what();
+  }
+  CentreModeFamilyOptions doublings;
+  doublings.max_mesh_doublings = 11;
+  EXPECT_THROW(centre_mode_family(*s.system, s.saddle, 1, 0.01, 0.02, doublings),
+               std::invalid_argument);
+  const auto damped = make_system_n(BallOnSurface(testing::ball(0.0, 0.5)));
+  const SaddleN saddle = analyze_saddle(*damped, VectorXd::Zero(4));
+  try {
+    centre_mode_family(*damped, saddle, 1, 0.01, 0.02);
+    FAIL() << "a damped system was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("not conservative"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -9,25 +9,23 @@
 // Sigma = {q2 = 0} is crossed twice per revolution; the orbit's initial state is taken on it
 // with q2 decreasing (p2 < 0), and y = (q1, p1, p2) are its section coordinates.
 //
-// The family (lyapunov_family) is computed by orthogonal collocation and pseudo-arclength
-// continuation in the normal-form coordinates (continuation/periodic_orbit_family.hpp): the
-// boundary-value problem of the whole orbit, with the unfolding parameter that a conservative
-// system needs, the phase condition q2(0) = 0 and the energy condition h(w(0)) = h. A
-// collocation mesh keeps the Newton matrix well conditioned whatever the unstable multiplier
-// (~2000 for the PCR3BP L1), so the family is followed with long steps; the periodicity
-// residual comes from one integration of the initial state over the period (the check on the
-// true flow). The multipliers come from the variational equations integrated over the period
-// from the orbit's best-conditioned point (orbit_monodromy in periodic_orbit_family.hpp): far
-// along the PCR3BP family z0 is the close approach to the planet, where the monodromy has
-// entries ~1e8 for lambda_u ~ 5e3 and no computation of it keeps lambda_u lambda_s = 1 (the
-// collocation's product gave -3.6). The trivial pair is the multiplier of the flow direction,
+// A single orbit of the 2-DOF stack, for the stable tube (stable_tube.hpp). The family, for a
+// model of any number of degrees of freedom (for N = 2 the Lyapunov family is the family of
+// the one centre mode), with its multipliers and special points, is centre_mode_family.hpp.
+//
+// The start is found by orthogonal collocation (from the linear orbit at h, or continued
+// from a smaller energy) in the normal-form coordinates (continuation/
+// periodic_orbit_family.hpp): the boundary-value problem of the whole orbit, with the
+// unfolding parameter that a conservative system needs, the phase condition q2(0) = 0 and
+// the energy condition h(w(0)) = h. The multipliers come from the variational equations
+// integrated over the period (for a collocation orbit from its best-conditioned point,
+// orbit_monodromy). The trivial pair is the multiplier of the flow direction,
 // f . M f / |f|^2, and the one the product of M's two middle eigenvalues leaves: each of those
 // eigenvalues is a Jordan block's, split by the square root of M's error (their product is
-// not). multiplier_error =
-// max(|lambda_u lambda_s - 1|, |trivial - 1|); an orbit above multiplier_tolerance is not
-// converged ("multipliers inaccurate").
+// not). multiplier_error = max(|lambda_u lambda_s - 1|, |trivial - 1|); an orbit above
+// multiplier_tolerance is not converged ("multipliers inaccurate").
 //
-// A single orbit (lyapunov_orbit) is found on that family and finished by differential
+// The collocation orbit is finished by differential
 // correction (single shooting): Newton on the square system
 //   q1(P) - q1 = 0,  p1(P) - p1 = 0,  H(z0) - H(z*) - h = 0,
 // P(y) the first return to Sigma in the same direction after a full revolution (time T(y)),
@@ -49,10 +47,7 @@
 #include <complex>
 #include <optional>
 #include <string>
-#include <vector>
 
-#include "escape/continuation/branch.hpp"
-#include "escape/continuation/periodic_orbit_family.hpp"
 #include "escape/core/dynamical_system.hpp"
 #include "escape/core/flow.hpp"
 #include "escape/core/saddle.hpp"
@@ -124,9 +119,10 @@ struct LyapunovSummary {
   std::string BriefReport() const;
 };
 
-// From lyapunov_family (collocation), summary.residual is the collocation residual relative
-// to the orbit's size in normal-form units and summary.tolerance the collocation's
-// residual_tolerance; from the differential correction, the shooting residual.
+// From the collocation (when the differential correction does not improve its orbit),
+// summary.residual is the collocation residual relative to the orbit's size in normal-form
+// units and summary.tolerance the collocation's residual_tolerance; from the differential
+// correction, the shooting residual.
 struct LyapunovOrbit {
   double energy = 0.0;       // h = H(z0) - H(z*) (the value reached, not the target)
   double hamiltonian = 0.0;  // H(z0), the model's own value
@@ -162,65 +158,5 @@ LyapunovOrbit lyapunov_orbit(const DynamicalSystem& system, const Saddle& saddle
 
 // The state on the orbit's section with section coordinates y (normal form).
 State lyapunov_section_state(const Saddle& saddle, const Eigen::Vector3d& y);
-
-struct LyapunovFamilyOptions {
-  LyapunovOrbitOptions orbit;
-  // Collocation and pseudo-arclength settings in the normal-form coordinates; target and
-  // report_parameters are set by lyapunov_family.
-  PeriodicFamilyOptions continuation = default_continuation();
-  // 0: report every orbit of the continuation (each converged at its own energy); N in
-  // [2, kMaxOrbits]: report N orbits at energies evenly spaced in [h_start, h_end], each
-  // corrected at its energy from the neighbouring orbits of the family.
-  int orbits = 0;
-  // Non-empty: report the orbits at exactly these energies instead (each within the range
-  // [h_start, h_end]; orbits must then be 0).
-  std::vector<double> energies;
-  // The check of each reported orbit on the true flow: its initial state integrated over the
-  // period (periodicity_residual = max |z(T) - z(0)|).
-  FlowOptions periodicity_flow = default_periodicity_flow();
-  // An orbit is converged only when that residual is at most periodicity_tolerance times the
-  // size of its state (max |z0|, max |z0 - z*|). When an orbit fails it, the family is
-  // computed again on a mesh twice as fine, up to max_mesh_doublings times (large orbits
-  // with multipliers ~1e4 need it; the message says which mesh was used).
-  double periodicity_tolerance = 1e-6;
-  int max_mesh_doublings = 2;
-  // The variational equations for each reported orbit's monodromy (at its best-conditioned
-  // point and at z0): DOP853 at 1e-13, as the periodicity check.
-  FlowOptions monodromy_flow = default_periodicity_flow();
-  // orbits above this would not fit in memory (each keeps its mesh); none is ever needed.
-  static constexpr int kMaxOrbits = 100000;
-
-  bool IsValid(std::string* error) const;
-
-  // The orbit's tolerances with the native DOP853 (no variational equations here).
-  static FlowOptions default_periodicity_flow() {
-    FlowOptions f = LyapunovOrbitOptions::default_flow();
-    f.method = FlowMethod::kDop853;
-    return f;
-  }
-
-  static PeriodicFamilyOptions default_continuation() {
-    return PeriodicFamilyOptions::from_a_saddle_centre();
-  }
-};
-
-struct LyapunovFamily {
-  std::vector<LyapunovOrbit> orbits;  // in order of the branch (or of the energies)
-  // The continuation's orbits as a branch in (y, h), y the section coordinates; its summary
-  // is the continuation's (steps, rejected steps, Newton iterations, max residual).
-  Branch branch;
-  PeriodicFamilySummary continuation;
-  // True when the branch reached h_end and every reported orbit converged.
-  bool complete = false;
-  std::string message;
-  double wall_seconds = 0.0;
-};
-
-// The family from h_start to h_end (both > 0, different). The first orbit is corrected from
-// the linear guess at h_start (take it small, where the linear orbit is close). Throws
-// std::invalid_argument as lyapunov_orbit; a first orbit that does not converge gives an
-// empty family with complete = false and the reason in `message`.
-LyapunovFamily lyapunov_family(const DynamicalSystem& system, const Saddle& saddle, double h_start,
-                               double h_end, const LyapunovFamilyOptions& options = {});
 
 }  // namespace escape
