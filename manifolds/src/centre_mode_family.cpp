@@ -105,9 +105,12 @@ std::vector<PeriodicityCheck> periodicity_checks(const DynamicalSystemN& system,
   return checks;
 }
 
+// The family's checks on the flow, multipliers and special points. With `retry` (the mesh may
+// still be doubled) a family with orbits that are not periodic is returned without its
+// multipliers: it is computed again, and the monodromies are the costly part.
 CentreModeFamily finish(const DynamicalSystemN& system, const SaddleN& saddle,
                         const PeriodicOrbitProblem& problem, PeriodicFamily family,
-                        const CentreModeFamilyOptions& options) {
+                        const CentreModeFamilyOptions& options, bool retry) {
   CentreModeFamily out;
   out.family = std::move(family);
   out.mesh_intervals = options.continuation.collocation.intervals;
@@ -124,6 +127,10 @@ CentreModeFamily finish(const DynamicalSystemN& system, const SaddleN& saddle,
         worst_residual = std::max(worst_residual, c.residual);
       }
     }
+  }
+  if (not_periodic > 0 && retry) {
+    out.message += "; orbits not periodic on the flow";
+    return out;
   }
   out.multipliers = orbit_multipliers(problem, out.family.orbits);
   out.reported_multipliers = orbit_multipliers(problem, out.family.reported);
@@ -319,7 +326,7 @@ namespace {
 
 CentreModeFamily family_on_mesh(const DynamicalSystemN& system, const SaddleN& saddle, int mode,
                                 double h_start, double h_end,
-                                const CentreModeFamilyOptions& options) {
+                                const CentreModeFamilyOptions& options, bool retry) {
   const PeriodicOrbitProblem problem =
       centre_mode_problem(system, saddle, mode, options.monodromy_flow);
   const double sign = saddle.normal_form.krein_signs[static_cast<std::size_t>(mode - 1)];
@@ -341,7 +348,7 @@ CentreModeFamily family_on_mesh(const DynamicalSystemN& system, const SaddleN& s
   continuation.target = h_end;
   CentreModeFamily out =
       finish(system, saddle, problem, continue_periodic_family(problem, *start.orbit, continuation),
-             options);
+             options, retry);
   out.family.summary.newton_iterations += start.iterations;
   if (!start.message.empty()) out.message += "; the first orbit " + start.message;
   return out;
@@ -356,16 +363,16 @@ CentreModeFamily centre_mode_family(const DynamicalSystemN& system, const Saddle
   CentreModeFamilyOptions current = options;
   CentreModeFamily family;
   for (int doubling = 0;; ++doubling) {
-    family = family_on_mesh(system, saddle, mode, h_start, h_end, current);
+    const bool last =
+        doubling == options.max_mesh_doublings ||
+        current.continuation.collocation.intervals > CollocationOptions::kMaxIntervals / 2;
+    family = family_on_mesh(system, saddle, mode, h_start, h_end, current, !last);
     const auto not_periodic = [](const PeriodicityCheck& c) { return !c.periodic; };
     const bool periodic =
         std::none_of(family.periodicity.begin(), family.periodicity.end(), not_periodic) &&
         std::none_of(family.reported_periodicity.begin(), family.reported_periodicity.end(),
                      not_periodic);
-    if (periodic || doubling == options.max_mesh_doublings ||
-        current.continuation.collocation.intervals > CollocationOptions::kMaxIntervals / 2) {
-      break;
-    }
+    if (periodic || last) break;
     current.continuation.collocation.intervals *= 2;
   }
   if (family.mesh_intervals != options.continuation.collocation.intervals &&
@@ -397,7 +404,7 @@ CentreModeFamily switched_centre_mode_family(const DynamicalSystemN& system, con
     return out;
   }
   check_options(options);
-  CentreModeFamily out = finish(system, saddle, problem, sw.branch, options);
+  CentreModeFamily out = finish(system, saddle, problem, sw.branch, options, false);
   out.message =
       "switched at h = " + format_number(branch_point.orbit.parameter) + ": " + out.message;
   return out;

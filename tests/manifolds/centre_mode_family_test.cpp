@@ -514,5 +514,33 @@ TEST(manifoldsCentreModeFamilyTwoDof, BadInputIsRejected) {
   }
 }
 
+// A tiny orbit (h = 1e-13, amplitude 3e-7 about L1 at x = 0.93) carries in f and grad H the
+// round-off of z* + x relative to |x|, 1e-9: the section's projector then errs by ~1e-9, the
+// reduced return map by ~lambda_u 1e-9. Its hyperbolic pair keeps lambda_u lambda_s = 1 to
+// 1e-8 and equals the 2-DOF stack's eigenvalues of the same monodromy (the reduced map's gave
+// lambda_u lambda_s - 1 = -6e-7).
+TEST(manifoldsCentreModeFamilyTwoDof, TinyOrbitsKeepTheirHyperbolicPair) {
+  const TwoDof s = sun_jupiter_l1();
+  CentreModeFamilyOptions options;
+  options.continuation.report_parameters = {1e-13};
+  const CentreModeFamily family = centre_mode_family(*s.system, s.saddle, 1, 2e-14, 1e-13, options);
+  ASSERT_EQ(family.family.reported.size(), 1u) << family.message;
+  const FloquetMultipliers& m = family.reported_multipliers[0];
+  ASSERT_EQ(m.pairs.size(), 1u);
+  const auto [u, st] = m.pairs[0];
+  EXPECT_GT(u.real(), 2000.0);
+  EXPECT_LE(std::abs(u * st - 1.0), 1e-8) << u << " " << st;
+  // The same orbit's monodromy on the 2-DOF stack, from its initial state.
+  const PeriodicOrbitSolution& o = family.family.reported[0];
+  const VariationalResult r =
+      integrate_variational(*s.system_2, State(s.saddle.state() + o.initial_state()),
+                            Matrix4::Identity(), 0.0, o.period, {}, centre_mode_monodromy_flow());
+  ASSERT_TRUE(r.flow.ok()) << r.flow.message;
+  const Eigen::Vector4cd eig = Matrix4(r.tangents_final).eigenvalues();
+  double largest = 0.0;
+  for (int k = 0; k < 4; ++k) largest = std::max(largest, std::abs(eig[k]));
+  EXPECT_NEAR(std::abs(u), largest, 1e-8 * largest);
+}
+
 }  // namespace
 }  // namespace escape
