@@ -1,6 +1,9 @@
 #pragma once
-// Lyapunov periodic orbits of a conservative index-1 saddle (Zhong & Ross, section 2: the
-// periodic orbit S^1_h of the linear system, continued into the nonlinear one).
+// The Lyapunov periodic orbit of energy h of a conservative index-1 saddle in 2 DOF (Zhong &
+// Ross, section 2: the periodic orbit S^1_h of the linear system, continued into the
+// nonlinear one), for the stable tube (stable_tube.hpp). The family, for a model of any
+// number of degrees of freedom (for N = 2 the Lyapunov family is the family of the one centre
+// mode), with its multipliers and special points, is centre_mode_family.hpp.
 //
 // Generic: no symmetry of the model is used, so it works for every saddle x centre of the
 // library's models (ball, arch, ship, PCR3BP). In the saddle's normal-form coordinates
@@ -8,10 +11,6 @@
 // q1 = p1 = 0, q2 + i p2 = r e^(-i omega_p t), r = sqrt(2 h / omega_p). The section
 // Sigma = {q2 = 0} is crossed twice per revolution; the orbit's initial state is taken on it
 // with q2 decreasing (p2 < 0), and y = (q1, p1, p2) are its section coordinates.
-//
-// A single orbit of the 2-DOF stack, for the stable tube (stable_tube.hpp). The family, for a
-// model of any number of degrees of freedom (for N = 2 the Lyapunov family is the family of
-// the one centre mode), with its multipliers and special points, is centre_mode_family.hpp.
 //
 // The start is found by orthogonal collocation (from the linear orbit at h, or continued
 // from a smaller energy) in the normal-form coordinates (continuation/
@@ -25,8 +24,8 @@
 // not). multiplier_error = max(|lambda_u lambda_s - 1|, |trivial - 1|); an orbit above
 // multiplier_tolerance is not converged ("multipliers inaccurate").
 //
-// The collocation orbit is finished by differential
-// correction (single shooting): Newton on the square system
+// The collocation orbit is finished by differential correction (single shooting): Newton on
+// the square system
 //   q1(P) - q1 = 0,  p1(P) - p1 = 0,  H(z0) - H(z*) - h = 0,
 // P(y) the first return to Sigma in the same direction after a full revolution (time T(y)),
 // the p2 component of the periodicity being implied by the other two and energy
