@@ -5,10 +5,15 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <iostream>
+#include <map>
 #include <numbers>
 
 #include "escape/core/format.hpp"
+#include "escape/core/model_registry.hpp"
+#include "escape/manifolds/bisection_boundary_n.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
+#include "escape/manifolds/boundary_comparison_n.hpp"
+#include "escape/manifolds/neck_classifier_n.hpp"
 #include "escape/manifolds/neck_coordinate.hpp"
 #include "manifold_test_support.hpp"
 
@@ -182,6 +187,209 @@ TEST(NonlinearTransitionEllipsoid, RejectsBadInput) {
   EXPECT_THROW(ellipsoid.surface(2, 8), std::invalid_argument);
   EXPECT_THROW(ellipsoid.trace(c.plane, 2), std::invalid_argument);
   EXPECT_THROW(ellipsoid.reach(0, 0), std::invalid_argument);
+}
+
+// --- N degrees of freedom.
+
+struct CaseN {
+  const char* name;
+  const char* model;
+  const char* equilibrium;
+  std::map<std::string, std::string> settings;
+  double energy;
+  double displacement;
+};
+
+TransitProblemN problem_of(const CaseN& k) {
+  const ModelEntry& entry = find_model(k.model);
+  return make_transit_problem_n(entry, entry.resolve(k.settings), k.equilibrium, 0, k.displacement,
+                                k.energy);
+}
+
+// Whether the state of energy h on the section at radius r along the direction u (the
+// trace's normalized coordinates) transits.
+bool transits(const TransitProblemN& problem, const NeckClassifierN& neck,
+              const Eigen::VectorXd& direction, double radius) {
+  const HyperEllipsoid& e = problem.linear_trace().ellipsoid;
+  const auto z = problem.energy_section().state(e.center + e.axes * e.semi_axes.asDiagonal() *
+                                                               (radius * direction));
+  if (!z) return false;
+  const NeckOutcome o = neck.classify(*z).outcome;
+  return o == NeckOutcome::kTransitRight || o == NeckOutcome::kTransitLeft;
+}
+
+// The bisection's radius along u (its criterion: transit inside, none outside), searched in
+// [r / 2, 2 r] to `tolerance` in r by plain bisection.
+double bisection_radius(const TransitProblemN& problem, const NeckClassifierN& neck,
+                        const Eigen::VectorXd& direction, double guess, double tolerance) {
+  double inside = 0.5 * guess, outside = 2.0 * guess;
+  EXPECT_TRUE(transits(problem, neck, direction, inside));
+  EXPECT_FALSE(transits(problem, neck, direction, outside));
+  while (outside - inside > tolerance) {
+    const double mid = 0.5 * (inside + outside);
+    (transits(problem, neck, direction, mid) ? inside : outside) = mid;
+  }
+  return 0.5 * (inside + outside);
+}
+
+class EllipsoidNOnTheBisectionBoundary : public ::testing::TestWithParam<CaseN> {};
+
+// On damped 3-DOF saddles every meridian cuts the section, at energy h and on the section to
+// round-off, and each point's radius is the bisection's along its own direction (transit
+// inside, none outside, searched to 1e-11) to 1e-9: the points lie on W^s.
+TEST_P(EllipsoidNOnTheBisectionBoundary, AlongEachPointsDirection) {
+  const CaseN& k = GetParam();
+  const TransitProblemN problem = problem_of(k);
+  constexpr int kRays = 12;
+  const TransitBoundary b = nonlinear_ellipsoid_boundary(problem, kRays);
+  ASSERT_EQ(b.stop, BoundaryStop::kComplete) << b.message;
+  EXPECT_EQ(b.method, BoundaryMethod::kEllipsoid);
+  EXPECT_EQ(b.frame, DirectionFrame::kPrincipal);
+  ASSERT_TRUE(b.ellipsoid);
+  const EllipsoidTraceSummary& s = b.ellipsoid->summary;
+  EXPECT_EQ(s.points_ok, kRays);
+  EXPECT_EQ(s.toward_saddle_fraction, 1.0);
+  EXPECT_LE(s.max_energy_residual, 1e-10 * k.energy);
+  EXPECT_EQ(b.summary.integrations, s.integrations);
+  NeckOptions neck_options = problem.neck();
+  neck_options.time_limit = 600.0 / problem.saddle().normal_form.lambda;
+  const NeckClassifierN neck(problem.system(), problem.saddle(), neck_options);
+  const std::vector<Eigen::VectorXd> asked = sphere_directions(4, kRays);
+  double worst = 0.0;
+  for (std::size_t i = 0; i < b.points.size(); ++i) {
+    const BoundaryPoint& p = b.points[i];
+    ASSERT_TRUE(p.ok) << p.failure;
+    EXPECT_NEAR(p.state[0], problem.saddle().state()[0] + k.displacement, 1e-14);
+    EXPECT_NEAR(problem.energy_section().energy_of(p.state), k.energy, 1e-10 * k.energy);
+    EXPECT_NEAR(p.direction.norm(), 1.0, 1e-14);
+    EXPECT_LT((b.linear_point(p.radius * p.direction) - p.point).norm(), 1e-14);
+    // Near the ray it was asked for (the meridian's cut is not on it).
+    EXPECT_GT(p.direction.dot(asked[i]), 0.5);
+    EXPECT_EQ(b.ellipsoid->meridians[i].direction, asked[i]);
+    const double r = bisection_radius(problem, neck, p.direction, p.radius, 1e-11);
+    worst = std::max(worst, std::abs(r - p.radius));
+    EXPECT_NEAR(p.radius, r, 1e-9) << "point " << i;
+  }
+  // Not the linear trace: there is a difference to resolve.
+  EXPECT_GT(compare_with_linear(b).max_relative_error, 1e-3);
+  RecordProperty("worst_radius_difference", format_number(worst));
+  RecordProperty("flights_per_point", format_number(static_cast<double>(s.integrations) / kRays));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    DampedSaddles, EllipsoidNOnTheBisectionBoundary,
+    ::testing::Values(CaseN{"cr3bp_sun_jupiter_internal",
+                            "cr3bp",
+                            "L1",
+                            {{"preset", "sun-jupiter"}, {"drag", "internal"}, {"c_h", "0.1"}},
+                            1e-4,
+                            -0.01},
+                      CaseN{"cr3bp_earth_moon_internal",
+                            "cr3bp",
+                            "L1",
+                            {{"preset", "earth-moon"}, {"drag", "internal"}, {"c_h", "0.3"}},
+                            1e-4,
+                            -0.01},
+                      CaseN{"rotating_saddle_quartic_internal",
+                            "rotating_saddle",
+                            "saddle",
+                            {{"a", "1"}, {"c", "0.1"}},
+                            0.01,
+                            -0.2}),
+    [](const ::testing::TestParamInfo<CaseN>& param_info) {
+      return std::string(param_info.param.name);
+    });
+
+// The spatial CR3BP on meridians through directions of the planar subspace (z = pz = 0) stays
+// in it (z = pz = 0 is invariant and the meridians are H2-orthogonal to the vertical modes),
+// and its points are those of the planar PCR3BP's ellipsoid (the N-DOF method on the 2-DOF
+// model) on the meridians through the same points of the linear trace.
+TEST(NonlinearTransitionEllipsoidN, SpatialCr3bpInThePlaneIsThePlanarEllipsoid) {
+  const std::map<std::string, std::string> drag = {{"drag", "internal"}, {"c_h", "0.1"}};
+  const ModelEntry& spatial_model = find_model("cr3bp");
+  const ModelEntry& planar_model = find_model("pcr3bp");
+  constexpr double kEnergy = 1e-4, kDisplacement = -0.01;
+  const TransitProblemN spatial = make_transit_problem_n(spatial_model, spatial_model.resolve(drag),
+                                                         "L1", 0, kDisplacement, kEnergy);
+  const TransitProblemN planar = make_transit_problem_n(planar_model, planar_model.resolve(drag),
+                                                        "L1", 0, kDisplacement, kEnergy);
+  // Free coordinates: spatial (y, z, py, pz), planar (y, py).
+  const HyperEllipsoid& e3 = spatial.linear_trace().ellipsoid;
+  const HyperEllipsoid& e2 = planar.linear_trace().ellipsoid;
+  ASSERT_LT(std::abs(e3.center[1]) + std::abs(e3.center[3]), 1e-15);
+  std::vector<Eigen::VectorXd> directions3, directions2;
+  for (int k = 0; k < 8; ++k) {
+    // The linear trace's point at angle t in the planar trace, in both problems.
+    const double t = 2.0 * std::numbers::pi * (k + 0.3) / 8;
+    const Eigen::VectorXd x2 = e2.point(Eigen::Vector2d(std::cos(t), std::sin(t)));
+    Eigen::VectorXd x3(4);
+    x3 << x2[0], 0.0, x2[1], 0.0;
+    EXPECT_NEAR(e3.level(x3), 1.0, 1e-10);
+    Eigen::VectorXd u3 =
+        e3.semi_axes.cwiseInverse().asDiagonal() * e3.axes.transpose() * (x3 - e3.center);
+    directions3.push_back(u3.normalized());
+    directions2.push_back(Eigen::Vector2d(std::cos(t), std::sin(t)));
+  }
+  const TransitBoundary b3 = NonlinearTransitionEllipsoidN(spatial).trace(directions3);
+  const TransitBoundary b2 = NonlinearTransitionEllipsoidN(planar).trace(directions2);
+  ASSERT_EQ(b3.stop, BoundaryStop::kComplete) << b3.message;
+  ASSERT_EQ(b2.stop, BoundaryStop::kComplete) << b2.message;
+  double worst = 0.0;
+  for (std::size_t k = 0; k < directions3.size(); ++k) {
+    const Eigen::VectorXd& z3 = b3.points[k].state;
+    const Eigen::VectorXd& z2 = b2.points[k].state;
+    EXPECT_LT(std::abs(z3[2]) + std::abs(z3[5]), 1e-15) << k;
+    const Eigen::Vector4d planar_part(z3[0], z3[1], z3[3], z3[4]);
+    worst = std::max(worst, (planar_part - z2).norm() / e2.semi_axes.minCoeff());
+    EXPECT_LT((planar_part - z2).norm(), 1e-9 * e2.semi_axes.minCoeff()) << k;
+  }
+  RecordProperty("worst_planar_difference_relative", format_number(worst));
+  std::cout << "spatial in the plane vs planar: largest difference " << worst
+            << " of the trace's smallest semi-axis\n";
+}
+
+TEST(NonlinearTransitionEllipsoidN, RejectsBadInput) {
+  const ModelEntry& cr3bp = find_model("cr3bp");
+  const TransitProblemN conservative =
+      make_transit_problem_n(cr3bp, cr3bp.resolve({}), "L1", 0, -0.01, 1e-4);
+  try {
+    NonlinearTransitionEllipsoidN{conservative};
+    ADD_FAILURE() << "no exception for a conservative saddle";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("needs a damped saddle"), std::string::npos) << e.what();
+  }
+  const TransitProblemN problem = make_transit_problem_n(
+      cr3bp, cr3bp.resolve({{"drag", "internal"}, {"c_h", "0.1"}}), "L1", 0, -0.01, 1e-4);
+  NonlinearEllipsoidNOptions options;
+  options.refine_rates = -1.0;
+  EXPECT_THROW(NonlinearTransitionEllipsoidN(problem, options), std::invalid_argument);
+  options = {};
+  options.flow.method = FlowMethod::kAdams;
+  EXPECT_THROW(NonlinearTransitionEllipsoidN(problem, options), std::invalid_argument);
+  const NonlinearTransitionEllipsoidN ellipsoid(problem);
+  EXPECT_THROW(ellipsoid.trace({}), std::invalid_argument);
+  EXPECT_THROW(ellipsoid.trace({Eigen::Vector2d(1.0, 0.0)}), std::invalid_argument);
+  EXPECT_THROW(ellipsoid.trace({Eigen::Vector4d(1.0, 1.0, 0.0, 0.0)}), std::invalid_argument);
+  EXPECT_THROW(ellipsoid.surface(0), std::invalid_argument);
+  EXPECT_THROW(nonlinear_ellipsoid_boundary(problem, 0), std::invalid_argument);
+}
+
+// The surface's points have E = h and, refined onto W^s, fly forward back towards the saddle.
+TEST(NonlinearTransitionEllipsoidN, SurfacePointsHaveEnergyH) {
+  const ModelEntry& entry = find_model("rotating_saddle");
+  const TransitProblemN problem =
+      make_transit_problem_n(entry, entry.resolve({{"c", "0.1"}}), "saddle", 0, -0.2, 0.01);
+  const NonlinearTransitionEllipsoidN ellipsoid(problem);
+  const EllipsoidSurfaceN s = ellipsoid.surface(20);
+  EXPECT_EQ(s.summary.points_ok, 20) << s.summary.BriefReport();
+  EXPECT_EQ(ellipsoid.sphere_size(), 5);
+  for (const EllipsoidPointN& p : s.points) {
+    ASSERT_TRUE(p.ok) << p.failure;
+    EXPECT_LE(std::abs(p.energy_residual), 1e-10 * 0.01);
+    EXPECT_NEAR(p.sphere.norm(), 1.0, 1e-15);
+    EXPECT_EQ(p.refinement_flights, 4);
+    EXPECT_GT(p.flight_time, 0.0);
+  }
 }
 
 }  // namespace

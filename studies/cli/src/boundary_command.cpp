@@ -84,7 +84,8 @@ po::options_description boundary_options(BoundaryArguments& arguments) {
       "number of rays (bisection, manifold), meridians (ellipsoid) or trace points (linear), "
       "3 <= N <= 1000000; for models of N != 2 degrees of freedom the number of directions of the "
       "rays "
-      "on the sphere S^(2N-3) (bisection, manifold) or of trace points (linear) (default: 128)");
+      "on the sphere S^(2N-3) (bisection, manifold), of the meridians through them (ellipsoid) or "
+      "of trace points (linear) (default: 128)");
   add("points", po::value<int>()->value_name("N"), "the same as --rays");
   add("tol", po::value(&arguments.tolerance)->value_name("TOL"),
       "bisection: tolerance along each ray, relative to the linear trace's size (the distance "
@@ -461,19 +462,14 @@ int write_boundary(const CommandContext& context, const TransitionSetup& setup,
   return finish();
 }
 
-// --- N degrees of freedom: bisection or the stable manifold over the sphere S^(2N-3) of
-// directions, or the linear trace at the same directions (manifolds/bisection_boundary_n.hpp,
-// manifolds/stable_manifold_boundary_n.hpp).
+// --- N degrees of freedom: bisection, the stable manifold or the nonlinear ellipsoid's
+// meridians over the sphere S^(2N-3) of directions, or the linear trace at the same directions
+// (manifolds/bisection_boundary_n.hpp, manifolds/stable_manifold_boundary_n.hpp,
+// manifolds/nonlinear_transition_ellipsoid.hpp).
 
 // The methods of the N-DOF layer; the others are refused by name.
 void require_n_dof_method(BoundaryMethod method, const ModelEntry& entry,
                           const po::variables_map& vm, const BoundaryArguments& arguments) {
-  if (method == BoundaryMethod::kEllipsoid) {
-    throw std::invalid_argument("--method " + to_string(method) +
-                                " is implemented for 2 degrees of freedom so far; model '" +
-                                entry.name + "' has " + format_number(entry.degrees_of_freedom) +
-                                " (use --method bisection, manifold or linear)");
-  }
   if (method == BoundaryMethod::kManifold && arguments.start_surface != "flights") {
     throw std::invalid_argument("--start-surface " + arguments.start_surface +
                                 " is implemented for 2 degrees of freedom only; model '" +
@@ -530,6 +526,15 @@ TransitBoundary compute_n(const CommandContext& context, const TransitProblemN& 
                    "ends, the boundary follows its edge, not the trace\n";
   }
   ProgressReporter progress(context.err, progress_mode(context, arguments.quiet), "boundary rays");
+  if (method == BoundaryMethod::kEllipsoid) {
+    NonlinearEllipsoidNOptions options;
+    options.threads = arguments.threads;
+    options.time_limit = arguments.time_limit.value_or(0.0);  // 0: the library's default
+    options.progress = progress.callback();
+    TransitBoundary b = nonlinear_ellipsoid_boundary(problem, arguments.rays, options);
+    progress.finish();
+    return b;
+  }
   if (method == BoundaryMethod::kManifold) {
     ManifoldBoundaryNOptions options;
     options.rays = arguments.rays;

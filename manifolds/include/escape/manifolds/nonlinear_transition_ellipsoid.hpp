@@ -52,12 +52,15 @@
 #include "escape/core/dynamical_system.hpp"
 #include "escape/core/ellipse.hpp"
 #include "escape/core/flow.hpp"
+#include "escape/core/flow_n.hpp"
+#include "escape/core/progress.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/core/section.hpp"
 #include "escape/manifolds/energy_section.hpp"
 #include "escape/manifolds/stable_subspace_chart.hpp"
 #include "escape/manifolds/transit_boundary.hpp"
 #include "escape/manifolds/transit_problem.hpp"
+#include "escape/manifolds/transit_problem_n.hpp"
 
 namespace escape {
 
@@ -135,6 +138,10 @@ struct EllipsoidMeridian {
   double section_residual = 0.0;  // z_i(P) - c
   double energy_residual = 0.0;   // E(P) - h
   bool toward_saddle = false;     // the velocity crosses the section towards the saddle
+  // N DOF: the direction u asked for (the trace's normalized coordinates) and the meridian's
+  // direction v on the latitude sphere, orthogonal to the pole (empty in 2 DOF).
+  Eigen::VectorXd direction;
+  Eigen::VectorXd meridian;
 };
 
 struct EllipsoidTraceSummary {
@@ -237,5 +244,128 @@ class NonlinearTransitionEllipsoid {
 // problem's section in `points` meridians, on the rays of the problem's reference.
 TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblem& problem, int points,
                                              NonlinearEllipsoidOptions options = {});
+
+// --- Any number N >= 2 of degrees of freedom, on the N-DOF layer (DynamicalSystemN, SaddleN,
+// flow_n.hpp's DOP853). The same construction one dimension at a time: E^s has dimension
+// 2N-1, the linear ellipsoid L(h) = E^s ∩ {H2 = h} is the (2N-2)-sphere of y in S^(2N-2),
+// q(y) = B S y (B an orthonormal basis of E^s = {n . dz = 0}, S = sqrt(h) Q^(-1/2), Q = B^T
+// Hess H B / 2), the start surface z* + exp(A tau) q(y), and P(y) the point of the backward
+// orbit where E = h. With the pole normal to the section's coordinate z_f, the linear trace
+// on {z_f = z*_f + d} is the latitude (2N-3)-sphere cos a = d / |g| (g the row of B S for
+// z_f), and on it the linear trace's point of direction u (x = c + E u, E = axes
+// diag(semi_axes), the N-DOF methods' frame kPrincipal) is y = cos a0 pole + sin a0 v(u),
+// v(u) = K (sin a0 F B S K)^-1 (E u + c - c_lat) normalized (K an orthonormal basis of the
+// pole's complement, F the free rows, c_lat the latitude's centre: an orthogonal map, as the
+// latitude and the trace are both unit spheres of their coordinates). The meridian of u is
+// the great half-circle a -> cos a pole + sin a v(u), a in [0, pi], and trace() cuts the
+// section on it exactly as the 2-DOF trace does on its meridians (the same bracket, bisection,
+// root finder and chord, with the same options). A point's direction and radius are its own
+// (w = E^-1 (x - c), radius |w|, direction w / |w|), not u: the meridian's cut is near u's ray
+// but not on it, so compare with the bisection along the point's own direction.
+//
+//   const TransitProblemN problem = make_transit_problem_n(entry, values, "L1", 0, -0.01, 1e-4);
+//   TransitBoundary b = nonlinear_ellipsoid_boundary(problem, 64);  // sphere_directions(2N-2, 64)
+//
+// The 2-DOF class above stays for 2-DOF models: its flights run on the 2-DOF flow (CVODES
+// Adams by default, which the N-DOF layer does not have) and it has the surface's sphere
+// chart and reach() that its study uses.
+
+struct NonlinearEllipsoidNOptions {
+  double forward_time = 0.0;  // tau of the start surface; 0: 14 / beta1
+  double time_limit = 0.0;    // backward flight limit; 0: 4 tau + 20 / beta2
+  // The meridian's latitude, as NonlinearEllipsoidOptions: relative to the linear ellipsoid's
+  // extent along the section's coordinate.
+  double angle_tolerance = 1e-13;
+  double section_tolerance = 1e-13;
+  double chord_tolerance = 1e-6;
+  int max_trace_iterations = 60;
+  // The start points are refined onto W^s by forward flights of refine_rates / beta1 (in
+  // stages of 3 / beta1): each moves along u1 until its forward orbit ends on the quadratic
+  // graph of W^s, which contracts the graph's third-order error by exp(-refine_rates); 0: no
+  // refinement (the backward flight alone contracts it, by exp(-beta1 tau)).
+  double refine_rates = 12.0;
+  int threads = 0;            // 0: all hardware threads
+  ProgressCallback progress;  // after each meridian of trace()
+  FlowOptions flow = dop853_flow_options();
+
+  bool IsValid(std::string* error) const;
+};
+
+// One orbit of W^s in N DOF: from its start point near the saddle backward to E = h.
+struct EllipsoidPointN {
+  bool ok = false;
+  std::string failure;     // why there is no point (the flight did not reach E = h)
+  Eigen::VectorXd sphere;  // y on S^(2N-2)
+  double polar = 0.0;      // a, on a meridian (0 off one)
+  Eigen::VectorXd linear;  // z* + q(y), on L(h)
+  Eigen::VectorXd start;   // z* + exp(A tau) q(y)
+  Eigen::VectorXd state;   // P(y): on W^s with E(P) = h
+  double flight_time = 0.0;
+  double energy_residual = 0.0;  // E(P) - h
+  int refinement_flights = 0;    // forward flights that refined the start onto W^s
+};
+
+struct EllipsoidSurfaceN {
+  std::vector<EllipsoidPointN> points;  // at sphere_directions(2N - 1, count)
+  EllipsoidSurfaceSummary summary;
+};
+
+class NonlinearTransitionEllipsoidN {
+ public:
+  // The problem's energy, energy mode and section. Throws std::invalid_argument for invalid
+  // options, an equilibrium that is not an index-1 saddle, a saddle without damping, H2 not
+  // positive on E^s, or an empty linear trace. Keeps a reference to the problem.
+  explicit NonlinearTransitionEllipsoidN(const TransitProblemN& problem,
+                                         const NonlinearEllipsoidNOptions& options = {});
+
+  double forward_time() const { return tau_; }
+  double time_limit() const { return time_limit_; }
+  // 2N - 1: the sphere coordinates y of L(h) (unit vectors of this size).
+  int sphere_size() const { return static_cast<int>(to_linear_.cols()); }
+  // The unit vector of the sphere whose z_f is largest on L(h), and that largest z_f - z*_f.
+  const Eigen::VectorXd& pole() const { return pole_; }
+  double pole_extent() const { return pole_extent_; }
+
+  // One orbit from the sphere point y (unit, sphere_size() entries; normalized here).
+  EllipsoidPointN point(const Eigen::VectorXd& sphere) const;
+  // The surface W^s ∩ {E = h} at `count` quasi-uniform points of the sphere. Throws
+  // std::invalid_argument for count < 1.
+  EllipsoidSurfaceN surface(int count) const;
+  // The unit direction v, orthogonal to the pole, of the meridian through the linear trace's
+  // point of direction u (unit, 2N-2 entries, frame kPrincipal).
+  Eigen::VectorXd meridian(const Eigen::VectorXd& direction) const;
+  // The trace on the problem's section, one meridian per direction (method kEllipsoid,
+  // details in `ellipsoid`, reference the linear trace, frame kPrincipal; a failed meridian
+  // keeps its asked direction and has no point). Throws std::invalid_argument for no
+  // directions or one that is not a unit vector of 2N-2 entries.
+  TransitBoundary trace(const std::vector<Eigen::VectorXd>& directions) const;
+
+ private:
+  // Moves p->start along u1 onto W^s (options.refine_rates); false with p->failure set when a
+  // flight fails.
+  bool refine_onto_manifold(EllipsoidPointN* p) const;
+
+  const TransitProblemN& problem_;
+  NonlinearEllipsoidNOptions options_;
+  double tau_ = 0.0;
+  double time_limit_ = 0.0;
+  Eigen::MatrixXd to_linear_;  // y -> q(y) = B S y
+  Eigen::MatrixXd to_start_;   // y -> exp(A tau) B S y
+  Eigen::MatrixXd basis_;      // B
+  Eigen::MatrixXd graph_;      // G of the quadratic graph of W^s over E^s
+  Eigen::VectorXd unstable_;   // u1
+  Eigen::VectorXd pole_;
+  double pole_extent_ = 0.0;
+  Eigen::MatrixXd latitude_basis_;     // K: the pole's complement
+  double start_polar_ = 0.0;           // a0 of the linear trace
+  Eigen::MatrixXd trace_to_latitude_;  // (sin a0 F B S K)^-1
+  Eigen::VectorXd latitude_center_;    // c_lat = cos a0 F B S pole
+};
+
+// The problem's nonlinear transition ellipsoid cut by its section on the meridians of the
+// directions sphere_directions(2N-2, rays) (those of bisection_boundary_n.hpp). Throws as
+// NonlinearTransitionEllipsoidN and for rays < 1.
+TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblemN& problem, int rays,
+                                             const NonlinearEllipsoidNOptions& options = {});
 
 }  // namespace escape
