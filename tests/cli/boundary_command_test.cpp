@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <set>
 #include <sstream>
@@ -15,6 +16,10 @@
 
 #include "escape/cli/cli.hpp"
 #include "escape/core/ellipse.hpp"
+#include "escape/core/format.hpp"
+#include "escape/core/model_plugin.hpp"
+#include "escape/core/model_registry.hpp"
+#include "escape/manifolds/neck_classifier_n.hpp"
 #include "escape/manifolds/nonlinear_transition_ellipsoid.hpp"
 #include "run_escape.hpp"
 
@@ -633,6 +638,70 @@ TEST(cliBoundary, EllipsoidMethodLiesOnTheBisectionBoundary) {
               {"--tol does not apply to --method ellipsoid"});
   expect_exit(ball_args("boundary", "2", {"--method", "ellipsoid", "--neck-width", "0.2"}),
               kExitFailure, {"--neck-width applies to --method bisection only"});
+}
+
+// --method ellipsoid on models of 3 degrees of freedom (the spatial CR3BP with internal drag,
+// the damped rotating saddle, the tilted_saddle_3d plugin): every meridian cuts the section,
+// the output is the library's answer, and each point lies on the bisection boundary along its
+// own direction (the state of energy h just inside it transits, the one just outside does not).
+TEST(cliBoundary, EllipsoidOnThreeDofModelsLiesOnTheBisectionBoundary) {
+  load_model_plugin(ESCAPE_TILTED_SADDLE_3D_PLUGIN);
+  struct Case {
+    const char* model;
+    const char* equilibrium;
+    std::map<std::string, std::string> settings;
+    double energy;
+    double displacement;
+  };
+  for (const Case& k : {Case{"cr3bp",
+                             "L1",
+                             {{"preset", "sun-jupiter"}, {"drag", "internal"}, {"c_h", "0.1"}},
+                             1e-4,
+                             -0.01},
+                        Case{"rotating_saddle", "saddle", {{"c", "0.1"}}, 0.01, -0.2},
+                        Case{"tilted_saddle_3d", "saddle", {{"c", "0.1"}}, 0.01, -0.2}}) {
+    SCOPED_TRACE(k.model);
+    constexpr int kMeridians = 6;
+    std::vector<std::string> args = {"--plugin",   ESCAPE_TILTED_SADDLE_3D_PLUGIN,
+                                     "boundary",   "--method",
+                                     "ellipsoid",  "--model",
+                                     k.model,      "--equilibrium",
+                                     k.equilibrium};
+    for (const auto& [name, value] : k.settings)
+      args.insert(args.end(), {"--set", name + "=" + value});
+    args.insert(args.end(), {"--energy", format_number(k.energy), "--section",
+                             "dx=" + format_number(k.displacement), "--rays",
+                             std::to_string(kMeridians), "--quiet"});
+    const Json j = run_json(args);
+    EXPECT_EQ(j["method"], "ellipsoid");
+    EXPECT_EQ(j["degrees_of_freedom"], 3);
+    EXPECT_EQ(j["summary"]["stop"], "complete");
+    EXPECT_EQ(j["summary"]["rays_ok"], kMeridians);
+    EXPECT_EQ(j["ellipsoid"]["closed"], true);
+    EXPECT_EQ(j["ellipsoid"]["toward_saddle_fraction"], 1.0);
+    ASSERT_EQ(j["points"].size(), static_cast<std::size_t>(kMeridians));
+    const ModelEntry& entry = find_model(k.model);
+    const TransitProblemN problem = make_transit_problem_n(
+        entry, entry.resolve(k.settings), k.equilibrium, 0, k.displacement, k.energy);
+    const TransitBoundary library = nonlinear_ellipsoid_boundary(problem, kMeridians);
+    const NeckClassifierN neck(problem.system(), problem.saddle(), problem.neck());
+    const HyperEllipsoid& e = problem.linear_trace().ellipsoid;
+    auto transits = [&](const Eigen::VectorXd& direction, double radius) {
+      const auto z = problem.energy_section().state(e.center + e.axes * e.semi_axes.asDiagonal() *
+                                                                   (radius * direction));
+      return z && neck.classify(*z).outcome == NeckOutcome::kTransitRight;
+    };
+    for (std::size_t i = 0; i < j["points"].size(); ++i) {
+      const Json& p = j["points"][i];
+      const double radius = p["radius"].get<double>();
+      Eigen::VectorXd direction(4);
+      for (Eigen::Index c = 0; c < 4; ++c) direction[c] = p["direction"][c].get<double>();
+      EXPECT_NEAR(radius, library.points[i].radius, 1e-14) << i;
+      EXPECT_LT((direction - library.points[i].direction).norm(), 1e-14) << i;
+      EXPECT_TRUE(transits(direction, radius * (1.0 - 1e-8))) << i;
+      EXPECT_FALSE(transits(direction, radius * (1.0 + 1e-8))) << i;
+    }
+  }
 }
 
 TEST(cliBoundary, MethodMustBeOneOfTheKnownOnes) {

@@ -364,12 +364,6 @@ TEST(cliBoundaryN, ManifoldOverTheSphereOfDirections) {
 TEST(cliBoundaryN, RefusesTheTwoDofMethodsByName) {
   const std::vector<std::string> base =
       with({"boundary"}, kSunJupiterInternal, {"--energy", "1e-4", "--section", "dx=-0.01"});
-  const ProcessResult r = run_escape(with(base, {"--method", "ellipsoid"}));
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("--method ellipsoid is implemented for 2 degrees of freedom so far; model "
-                       "'cr3bp' has 3"),
-            std::string::npos)
-      << r.err;
   const ProcessResult chart =
       run_escape(with(base, {"--method", "manifold", "--start-surface", "parameterization"}));
   EXPECT_EQ(chart.exit_code, 1);

@@ -9,7 +9,7 @@
 //   kManifold   the stable manifold of the damped saddle, shot and continued
 //               (stable_manifold_boundary.hpp, stable_manifold_boundary_n.hpp);
 //   kEllipsoid  the nonlinear transition ellipsoid cut by the section, meridian by meridian
-//               (nonlinear_transition_ellipsoid.hpp; 2 DOF).
+//               (nonlinear_transition_ellipsoid.hpp).
 // Each point has its direction u from the reference centre c (the linear trace's ellipsoid) in
 // normalized coordinates where the trace is the unit sphere (x = c + radius E u, E of the
 // boundary's DirectionFrame), its n free coordinates x on the section and its full state;
