@@ -249,19 +249,27 @@ TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblem& problem, int 
 // flow_n.hpp's DOP853). The same construction one dimension at a time: E^s has dimension
 // 2N-1, the linear ellipsoid L(h) = E^s ∩ {H2 = h} is the (2N-2)-sphere of y in S^(2N-2),
 // q(y) = B S y (B an orthonormal basis of E^s = {n . dz = 0}, S = sqrt(h) Q^(-1/2), Q = B^T
-// Hess H B / 2), the start surface z* + exp(A tau) q(y), and P(y) the point of the backward
-// orbit where E = h. With the pole normal to the section's coordinate z_f, the linear trace
-// on {z_f = z*_f + d} is the latitude (2N-3)-sphere cos a = d / |g| (g the row of B S for
-// z_f), and on it the linear trace's point of direction u (x = c + E u, E = axes
-// diag(semi_axes), the N-DOF methods' frame kPrincipal) is y = cos a0 pole + sin a0 v(u),
+// Hess H B / 2), the start point z* + exp(A tau) q(y) lifted along u1 by the quadratic graph
+// of W^s and refined onto W^s by forward flights (refine_rates), and P(y) the point of its
+// backward orbit where E = h. The 2-DOF start (tau = 14 / beta1, no lift, no refinement) fails
+// in 3 DOF: over the long flight the centre modes turn by their nonlinear frequency shift, so
+// a meridian's image no longer crosses the section (the spatial CR3BP); the short default tau
+// (5 / beta1) avoids that twist and the refinement restores the accuracy that the short
+// backward flight alone would lose (docs/nonlinear.md). With the pole normal to the section's
+// coordinate z_f, the linear trace on {z_f = z*_f + d} is the latitude (2N-3)-sphere cos a = d /
+// |g| (g the row of B S for z_f), and on it the linear trace's point of direction u (x = c + E u, E
+// = axes diag(semi_axes), the N-DOF methods' frame kPrincipal) is y = cos a0 pole + sin a0 v(u),
 // v(u) = K (sin a0 F B S K)^-1 (E u + c - c_lat) normalized (K an orthonormal basis of the
 // pole's complement, F the free rows, c_lat the latitude's centre: an orthogonal map, as the
 // latitude and the trace are both unit spheres of their coordinates). The meridian of u is
 // the great half-circle a -> cos a pole + sin a v(u), a in [0, pi], and trace() cuts the
-// section on it exactly as the 2-DOF trace does on its meridians (the same bracket, bisection,
-// root finder and chord, with the same options). A point's direction and radius are its own
-// (w = E^-1 (x - c), radius |w|, direction w / |w|), not u: the meridian's cut is near u's ray
-// but not on it, so compare with the bisection along the point's own direction.
+// section on it as the 2-DOF trace does on its meridians (the same bracket, bisection, root
+// finder and chord; the chord resolved relative to the trace's smallest semi-axis). Needs E to
+// decrease along orbits (internal damping) and damping strong enough that the start surface
+// is a cross-section of the flow on W^s; elsewhere meridians fail, each saying why. A point's
+// direction and radius are its own (w = E^-1 (x - c), radius |w|, direction w / |w|), not u: the
+// meridian's cut is near u's ray but not on it, so compare with the bisection along the point's own
+// direction.
 //
 //   const TransitProblemN problem = make_transit_problem_n(entry, values, "L1", 0, -0.01, 1e-4);
 //   TransitBoundary b = nonlinear_ellipsoid_boundary(problem, 64);  // sphere_directions(2N-2, 64)
@@ -271,10 +279,11 @@ TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblem& problem, int 
 // chart and reach() that its study uses.
 
 struct NonlinearEllipsoidNOptions {
-  double forward_time = 0.0;  // tau of the start surface; 0: 14 / beta1
+  double forward_time = 0.0;  // tau of the start surface; 0: 5 / beta1
   double time_limit = 0.0;    // backward flight limit; 0: 4 tau + 20 / beta2
-  // The meridian's latitude, as NonlinearEllipsoidOptions: relative to the linear ellipsoid's
-  // extent along the section's coordinate.
+  // The meridian's latitude, as NonlinearEllipsoidOptions: angle [rad]; section residual
+  // relative to the linear ellipsoid's extent along the section's coordinate; chord relative
+  // to the linear trace's smallest semi-axis.
   double angle_tolerance = 1e-13;
   double section_tolerance = 1e-13;
   double chord_tolerance = 1e-6;
