@@ -128,15 +128,27 @@ NeckOptions neck_for(const TransitProblemN& problem, const BisectionOptions& opt
 
 }  // namespace
 
-TransitBoundary bisection_boundary(const TransitProblemN& problem,
-                                   const BisectionOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  const std::clock_t cpu_start = std::clock();
-  const NeckClassifierN neck(problem.system(), problem.saddle(), neck_for(problem, options));
-  const HyperEllipsoid& reference = problem.linear_trace().ellipsoid;
-  const Context ctx{problem.energy_section(), neck, options, reference.center,
-                    reference.axes * reference.semi_axes.asDiagonal()};
-  RayCost check;
+// The ray search, set up once: ctx refers to the members before it (Impl is never moved).
+struct BisectionRaySearchN::Impl {
+  BisectionOptions options;
+  NeckClassifierN neck;
+  Context ctx;
+  RayCost check;  // the start point's classification
+  Sample centre;
+
+  Impl(const TransitProblemN& problem, const BisectionOptions& given, NeckOptions neck_options)
+      : options(given),
+        neck(problem.system(), problem.saddle(), neck_options),
+        ctx{problem.energy_section(), neck, options, problem.linear_trace().ellipsoid.center,
+            problem.linear_trace().ellipsoid.axes *
+                problem.linear_trace().ellipsoid.semi_axes.asDiagonal()} {}
+};
+
+BisectionRaySearchN::BisectionRaySearchN(const TransitProblemN& problem,
+                                         const BisectionOptions& options)
+    : impl_(std::make_unique<Impl>(problem, options, neck_for(problem, options))) {
+  const Context& ctx = impl_->ctx;
+  RayCost& check = impl_->check;
   const std::optional<Sample> centre = probe(ctx, ctx.center, 0.0, &check);
   if (!centre || !centre->transit()) {
     throw std::invalid_argument(
@@ -145,13 +157,54 @@ TransitBoundary bisection_boundary(const TransitProblemN& problem,
         (centre ? std::string("non-transit or energetically forbidden") : check.failure) + ")" +
         (centre ? std::string() : detail::undecided_hint(ctx.neck.half_width())));
   }
+  impl_->centre = *centre;
+}
 
+BisectionRaySearchN::~BisectionRaySearchN() = default;
+BisectionRaySearchN::BisectionRaySearchN(BisectionRaySearchN&&) noexcept = default;
+BisectionRaySearchN& BisectionRaySearchN::operator=(BisectionRaySearchN&&) noexcept = default;
+
+BisectionRayPoint BisectionRaySearchN::solve(const VectorXd& direction) const {
+  const Context& ctx = impl_->ctx;
+  const double length = direction.norm();
+  if (direction.size() != ctx.center.size() || !std::isfinite(length) || !(length > 0.0)) {
+    throw std::invalid_argument("bisection ray (N DOF): the direction must be a finite nonzero " +
+                                format_number(ctx.center.size()) + "-vector, got " +
+                                format_vector(direction));
+  }
+  // A unit direction (to round-off) is used as given: the boundary's own rays bit for bit.
+  const bool unit = std::abs(length - 1.0) <= 1e-12;
+  return solve_ray(ctx, impl_->centre, unit ? direction : VectorXd(direction / length));
+}
+
+const BisectionOptions& BisectionRaySearchN::options() const {
+  return impl_->options;
+}
+double BisectionRaySearchN::neck_half_width() const {
+  return impl_->neck.half_width();
+}
+double BisectionRaySearchN::time_limit() const {
+  return impl_->neck.time_limit();
+}
+int BisectionRaySearchN::start_integrations() const {
+  return impl_->check.integrations;
+}
+int BisectionRaySearchN::start_retries() const {
+  return impl_->check.retries;
+}
+
+TransitBoundary bisection_boundary(const TransitProblemN& problem,
+                                   const BisectionOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
+  const BisectionRaySearchN search(problem, options);
+  const HyperEllipsoid& reference = problem.linear_trace().ellipsoid;
   const std::vector<VectorXd> directions = sphere_directions(reference.dimension(), options.rays);
   std::vector<BisectionRayPoint> rays(directions.size());
   std::atomic<int> done{0};
   const int threads = detail::parallel_for(options.rays, options.threads, [&](int k) {
     const auto i = static_cast<std::size_t>(k);
-    rays[i] = solve_ray(ctx, *centre, directions[i]);
+    rays[i] = search.solve(directions[i]);
     if (options.progress) options.progress(++done, options.rays);
   });
 
@@ -159,11 +212,12 @@ TransitBoundary bisection_boundary(const TransitProblemN& problem,
   result.reference = reference;
   result.frame = DirectionFrame::kPrincipal;
   auto details = std::make_shared<BisectionDetails>();
-  details->neck_half_width = neck.half_width();
-  details->time_limit = neck.time_limit();
+  details->neck_half_width = search.neck_half_width();
+  details->time_limit = search.time_limit();
   details->search = options.search;
-  detail::finish_bisection_boundary(rays, options, threads, check.integrations, check.retries,
-                                    start, cpu_start, std::move(details), &result);
+  detail::finish_bisection_boundary(rays, options, threads, search.start_integrations(),
+                                    search.start_retries(), start, cpu_start, std::move(details),
+                                    &result);
   return result;
 }
 

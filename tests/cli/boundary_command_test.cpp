@@ -735,5 +735,149 @@ TEST(cliBoundary, RunsInProcess) {
   EXPECT_EQ(lines(out.str()).size(), 4u);
 }
 
+// --- The worst case in N degrees of freedom: the directions on the sphere S^(2N-3).
+
+// escape boundary on an N-DOF model with `extra` (quiet, compact, 2 threads).
+Json boundary_n(const std::vector<std::string>& model, const std::vector<std::string>& extra) {
+  std::vector<std::string> args = {"boundary"};
+  args.insert(args.end(), model.begin(), model.end());
+  args.insert(args.end(), extra.begin(), extra.end());
+  args.insert(args.end(), {"--threads", "2", "--quiet", "--compact"});
+  return run_json(args);
+}
+
+const std::vector<std::string> kSunJupiterL1 = {
+    "--set", "preset=sun-jupiter", "--set", "drag=internal", "--set",   "c_h=1e-3", "--equilibrium",
+    "L1",    "--energy",           "1e-4",  "--section",     "dx=-0.01"};
+
+std::vector<std::string> with_model(const std::string& model, std::vector<std::string> rest) {
+  rest.insert(rest.begin(), {"--model", model});
+  return rest;
+}
+
+// The N-DOF worst case's keys, and its values consistent with its points and the printed
+// boundary (as expect_worst_case in 2 DOF): each extremum has the boundary points' keys, the
+// direction instead of the angle and its search's neighbourhood instead of the bracket.
+void expect_worst_case_n(const Json& j, double tolerance) {
+  ASSERT_TRUE(j["worst_case"].is_object()) << j["worst_case"];
+  const Json& w = j["worst_case"];
+  const std::size_t n = j["linear_trace"]["center"].size();
+  for (const char* which : {"farthest", "nearest"}) {
+    const Json& e = w[which];
+    EXPECT_EQ(e["found"], true) << which;
+    for (const char* key : {"radius", "distance", "signed", "section_distance", "sampled_distance",
+                            "neighbourhood", "evaluations", "candidates"}) {
+      EXPECT_TRUE(e[key].is_number()) << which << "." << key;
+    }
+    EXPECT_FALSE(e.contains("angle")) << which;
+    EXPECT_FALSE(e.contains("bracket")) << which;
+    EXPECT_EQ(e["direction"].size(), n) << which;
+    EXPECT_EQ(e["sampled_direction"].size(), n) << which;
+    EXPECT_EQ(e["point"].size(), n) << which;
+    EXPECT_EQ(e["state"].size(), n + 2) << which;
+    EXPECT_EQ(e["distance"].get<double>(), std::abs(e["signed"].get<double>())) << which;
+    EXPECT_EQ(e["signed"].get<double>(), e["radius"].get<double>() - 1.0) << which;
+    EXPECT_TRUE(e["stop"].is_string()) << which;
+  }
+  double sampled_max = 0.0, sampled_min = INFINITY;
+  for (const Json& p : j["points"]) {
+    const double d = std::abs(p["radius"].get<double>() - 1.0);
+    sampled_max = std::max(sampled_max, d);
+    sampled_min = std::min(sampled_min, d);
+  }
+  EXPECT_GE(w["farthest"]["distance"].get<double>(), sampled_max - tolerance);
+  EXPECT_LE(w["nearest"]["distance"].get<double>(), sampled_min + tolerance);
+  EXPECT_EQ(j["comparison"]["max_distance_linear"], w["farthest"]["distance"]);
+  EXPECT_NEAR(j["comparison"]["max_distance_rays"].get<double>(), sampled_max, 1e-12);
+  const Json& optimizer = w["optimizer"];
+  EXPECT_EQ(optimizer["algorithm"], "LN_BOBYQA");
+  EXPECT_EQ(optimizer["samples"].get<std::size_t>(), j["points"].size());
+  EXPECT_EQ(optimizer["evaluations"].get<int>(), optimizer["filled"].get<int>() +
+                                                     w["farthest"]["evaluations"].get<int>() +
+                                                     w["nearest"]["evaluations"].get<int>());
+  EXPECT_EQ(optimizer["converged"], true) << optimizer;
+  EXPECT_EQ(optimizer["max_spacing"], 1.0);
+}
+
+// The spatial CR3BP at Sun-Jupiter L1 is symmetric in z: its farthest point from the linear
+// trace lies in the plane z = p_z = 0 and is the planar problem's, |r - 1| the same to the
+// rays' tolerance, by either method's samples.
+TEST(cliBoundaryN, TheWorstCaseOfTheSpatialCr3bpIsThePlanarOne) {
+  const Json planar =
+      boundary_n(with_model("pcr3bp", kSunJupiterL1), {"--method", "bisection", "--tol", "1e-10"});
+  ASSERT_EQ(planar["worst_case"]["optimizer"]["converged"], true) << planar["worst_case"];
+  const double expected = planar["worst_case"]["farthest"]["distance"].get<double>();
+  for (const char* method : {"bisection", "manifold"}) {
+    const Json j = boundary_n(with_model("cr3bp", kSunJupiterL1),
+                              {"--method", method, "--rays", "64", "--tol", "1e-10"});
+    EXPECT_EQ(j["degrees_of_freedom"], 3);
+    expect_worst_case_n(j, 1e-10);
+    const Json& farthest = j["worst_case"]["farthest"];
+    EXPECT_NEAR(farthest["distance"].get<double>(), expected, 2e-10) << method;
+    // Between the rays: farther than every printed point.
+    EXPECT_GT(farthest["distance"].get<double>(),
+              j["comparison"]["max_distance_rays"].get<double>() + 1e-3)
+        << method;
+    EXPECT_LT(std::abs(farthest["state"][2].get<double>()), 1e-7) << method;  // z
+    EXPECT_LT(std::abs(farthest["state"][5].get<double>()), 1e-7) << method;  // p_z
+    EXPECT_LE(j["worst_case"]["nearest"]["distance"].get<double>(), 1e-10) << method;
+  }
+}
+
+// rotating_saddle with a = 0 is exactly quadratic: its boundary is the linear trace, and the
+// located worst case is zero to the rays' tolerance.
+TEST(cliBoundaryN, TheWorstCaseIsZeroOnTheQuadraticRotatingSaddle) {
+  const std::vector<std::string> model = {"--model",   "rotating_saddle", "--set",    "a=0",
+                                          "--set",     "c=0.1",           "--energy", "0.01",
+                                          "--section", "dx=-0.2"};
+  for (const char* method : {"bisection", "manifold"}) {
+    const Json j = boundary_n(model, {"--method", method, "--rays", "32", "--tol", "1e-10"});
+    expect_worst_case_n(j, 1e-10);
+    EXPECT_LE(j["worst_case"]["farthest"]["distance"].get<double>(), 2e-10) << method;
+    EXPECT_GT(j["worst_case"]["optimizer"]["filled"].get<int>(), 0) << method;
+  }
+}
+
+// A 3-DOF plugin model gets its worst case too, and --no-worst-case leaves it out and
+// everything else as it was.
+TEST(cliBoundaryN, TheWorstCaseOfAPluginAndNoWorstCase) {
+  const std::vector<std::string> args = {"--plugin",
+                                         ESCAPE_TILTED_SADDLE_3D_PLUGIN,
+                                         "boundary",
+                                         "--model",
+                                         "tilted_saddle_3d",
+                                         "--set",
+                                         "c=0.1",
+                                         "--energy",
+                                         "0.05",
+                                         "--section",
+                                         "dx=-0.2",
+                                         "--method",
+                                         "bisection",
+                                         "--rays",
+                                         "32",
+                                         "--tol",
+                                         "1e-10",
+                                         "--threads",
+                                         "2",
+                                         "--quiet",
+                                         "--compact"};
+  const Json j = run_json(args);
+  expect_worst_case_n(j, 1e-10);
+  EXPECT_GT(j["worst_case"]["farthest"]["distance"].get<double>(), 1e-4);
+  std::vector<std::string> without = args;
+  without.push_back("--no-worst-case");
+  const Json k = run_json(without);
+  EXPECT_TRUE(k["worst_case"].is_null());
+  EXPECT_TRUE(k["comparison"]["max_distance_linear"].is_null());
+  EXPECT_EQ(k["comparison"]["max_distance_rays"], j["comparison"]["max_distance_rays"]);
+  EXPECT_EQ(k["points"], j["points"]);
+  EXPECT_EQ(k["linear_trace"], j["linear_trace"]);
+  // The linear trace has no worst case in N DOF either.
+  std::vector<std::string> linear(args.begin(), args.begin() + 11);
+  linear.insert(linear.end(), {"--method", "linear", "--no-worst-case"});
+  expect_exit(linear, kExitFailure, {"--no-worst-case does not apply to --method linear"});
+}
+
 }  // namespace
 }  // namespace escape::cli

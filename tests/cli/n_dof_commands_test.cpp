@@ -383,10 +383,6 @@ TEST(cliBoundaryN, RefusesTheTwoDofMethodsByName) {
                   "--section", "dx=-0.01", "--method", "manifold", "--rays", "8"});
   EXPECT_EQ(conservative.exit_code, 1);
   EXPECT_NE(conservative.err.find("needs a damped saddle"), std::string::npos) << conservative.err;
-  const ProcessResult worst = run_escape(with(base, {"--method", "bisection", "--no-worst-case"}));
-  EXPECT_EQ(worst.exit_code, 1);
-  EXPECT_NE(worst.err.find("--no-worst-case applies to 2-DOF models only"), std::string::npos)
-      << worst.err;
   const ProcessResult narrow =
       run_escape(with(base, {"--method", "bisection", "--neck-width", "1e-6"}));
   EXPECT_EQ(narrow.exit_code, 1);
@@ -441,8 +437,21 @@ TEST(cliBoundaryShape, TwoAndThreeDegreesOfFreedomPrintTheSameKeys) {
     for (const std::string& key : keys(three["comparison"])) {
       EXPECT_TRUE(two["comparison"][key].is_number()) << method << ": " << key;
     }
-    EXPECT_TRUE(two["worst_case"].is_object()) << method;
-    EXPECT_TRUE(three["worst_case"].is_null()) << method;
+    EXPECT_EQ(keys(two["comparison"]).count("max_distance_linear"), 1u) << method;
+    EXPECT_EQ(keys(three["comparison"]).count("max_distance_linear"), 1u) << method;
+    // The worst case: the same keys but the 2-DOF angle and bracket of the rays, the N-DOF
+    // direction of the best sample and neighbourhood of the search.
+    EXPECT_EQ(keys(two["worst_case"]), keys(three["worst_case"])) << method;
+    EXPECT_EQ(keys(two["worst_case"]["optimizer"]), keys(three["worst_case"]["optimizer"]));
+    std::set<std::string> planar = keys(two["worst_case"]["farthest"]);
+    std::set<std::string> spatial = keys(three["worst_case"]["farthest"]);
+    for (const char* key : {"angle", "bracket"}) EXPECT_EQ(planar.erase(key), 1u) << key;
+    planar.erase("reason");  // only where a search did not converge
+    spatial.erase("reason");
+    for (const char* key : {"sampled_direction", "neighbourhood"}) {
+      EXPECT_EQ(spatial.erase(key), 1u) << key;
+    }
+    EXPECT_EQ(planar, spatial) << method;
   }
 }
 
@@ -454,10 +463,9 @@ TEST(cliBoundaryShape, FailedRaysHaveTheSameKeysInEveryDimension) {
                                             "--quiet",  "--compact", "--no-worst-case"};
   const ProcessResult two =
       run_escape(with(with({"boundary"}, kDampedBall), options, {"--time-limit", "3.7"}));
-  std::vector<std::string> three_options(options.begin(), options.end() - 1);  // 2 DOF only
   const ProcessResult three =
       run_escape(with(with({"boundary"}, kSunJupiterInternal), kSunJupiterSection,
-                      with(three_options, {"--time-limit", "8.9"})));
+                      with(options, {"--time-limit", "8.9"})));
   ASSERT_EQ(two.exit_code, kExitFailure) << two.err;
   ASSERT_EQ(three.exit_code, kExitFailure) << three.err;
   const Json a = parse_output(two), b = parse_output(three);

@@ -11,9 +11,13 @@
 #include <string>
 #include <vector>
 
+#include "escape/core/hyper_ellipsoid.hpp"
+#include "escape/core/model_registry.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
+#include "escape/manifolds/bisection_boundary_n.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
 #include "escape/manifolds/stable_manifold_boundary.hpp"
+#include "escape/manifolds/stable_manifold_boundary_n.hpp"
 #include "manifold_test_support.hpp"
 
 namespace escape {
@@ -391,6 +395,241 @@ TEST(LinearError, StopsHaveNames) {
   EXPECT_TRUE(converged(ExtremumStop::kBracketResolved));
   EXPECT_FALSE(converged(ExtremumStop::kRoundoffLimited));
   EXPECT_FALSE(converged(ExtremumStop::kOptimizerFailure));
+}
+
+// --- N degrees of freedom: the directions on the sphere S^(2N-3).
+
+// An N-DOF extremum's numbers agree with its point: distance = |signed| = |r - 1|, the point
+// on the ray of its direction at radius r in the trace's principal normalized coordinates.
+void expect_consistent_n(const LinearErrorExtremum& e, const TransitProblemN& problem) {
+  ASSERT_TRUE(e.found) << e.message;
+  const HyperEllipsoid& trace = problem.linear_trace().ellipsoid;
+  EXPECT_EQ(e.signed_distance, e.point.radius - 1.0);
+  EXPECT_EQ(e.distance, std::abs(e.signed_distance));
+  EXPECT_NEAR(e.point.direction.norm(), 1.0, 1e-14);
+  const Eigen::VectorXd x =
+      trace.center +
+      e.point.radius * (trace.axes * trace.semi_axes.asDiagonal() * e.point.direction);
+  EXPECT_LT((x - e.point.point).norm(), 1e-14 * trace.semi_axes.maxCoeff());
+  EXPECT_NEAR(e.section_distance,
+              e.distance * (trace.axes * trace.semi_axes.asDiagonal() * e.point.direction).norm(),
+              1e-15);
+  EXPECT_EQ(e.point.state.size(), 2 * problem.saddle().degrees_of_freedom());
+  EXPECT_GT(e.evaluations, 0);
+  EXPECT_GE(e.candidates, 1);
+}
+
+TransitProblemN sun_jupiter(const char* model, double h, double d) {
+  const ModelEntry& entry = find_model(model);
+  const ParameterValues values =
+      entry.resolve({{"preset", "sun-jupiter"}, {"drag", "internal"}, {"c_h", "1e-3"}});
+  return make_transit_problem_n(entry, values, "L1", 0, d, h);
+}
+
+// rotating_saddle with a = 0 is exactly quadratic: its boundary is the linear trace on every
+// ray of S^3, so the located error is zero to the rays' tolerance, conservative or damped,
+// from the bisection's samples or the stable manifold's.
+TEST(LinearErrorN, IsZeroOnTheQuadraticRotatingSaddle) {
+  const ModelEntry& entry = find_model("rotating_saddle");
+  for (const char* c : {"0", "0.1"}) {
+    const TransitProblemN problem = make_transit_problem_n(
+        entry, entry.resolve({{"a", "0"}, {"c", c}}), "saddle", 0, -0.2, 0.01);
+    ASSERT_EQ(problem.linear_trace().ellipsoid.dimension(), 4);
+    LinearErrorOptions options;
+    options.bisection.rays = 32;
+    options.bisection.tolerance = kTolerance;
+    options.bisection.threads = 2;
+    std::vector<TransitBoundary> samples = {bisection_boundary(problem, options.bisection)};
+    if (std::string(c) != "0") {
+      ManifoldBoundaryNOptions manifold;
+      manifold.rays = 32;
+      manifold.threads = 2;
+      samples.push_back(stable_manifold_boundary(problem, manifold));
+    }
+    for (const TransitBoundary& b : samples) {
+      ASSERT_EQ(b.stop, BoundaryStop::kComplete) << b.message;
+      const LinearErrorSummary error = locate_linear_error(problem, b, options);
+      expect_consistent_n(error.farthest, problem);
+      expect_consistent_n(error.nearest, problem);
+      EXPECT_TRUE(error.converged()) << error.BriefReport();
+      EXPECT_LE(error.farthest.distance, 2 * kTolerance) << error.BriefReport();
+      EXPECT_LE(error.nearest.distance, error.farthest.distance);
+      EXPECT_EQ(error.dimension, 4);
+      EXPECT_EQ(error.samples, 32);
+      EXPECT_EQ(error.max_spacing, LinearErrorOptions::kSphereMaxSpacing);
+      EXPECT_GT(error.filled, 0);  // 32 directions leave gaps of S^3 wider than 1 rad
+      EXPECT_EQ(error.evaluations,
+                error.filled + error.farthest.evaluations + error.nearest.evaluations);
+      std::cout << "quadratic rotating saddle, c = " << c << ", " << to_string(b.method) << ": "
+                << error.BriefReport() << "\n";
+    }
+  }
+}
+
+// Sun-Jupiter with internal drag at L1 (h = 1e-4, dx = -0.01): the spatial problem is
+// symmetric in z, and its farthest point lies in the plane z = p_z = 0, so it is the planar
+// problem's farthest point: the same |r - 1| as the PCR3BP's, located on the 2-DOF stack and
+// on the N-DOF stack (n = 2, the circle), to the rays' tolerance. No ray of a dense set
+// around the spatial farthest point is farther by more than the tolerance.
+class LinearErrorOnTheSpatialCr3bp : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    problem_ = new TransitProblemN(sun_jupiter("cr3bp", 1e-4, -0.01));
+    LinearErrorOptions o = options();
+    samples_ = new TransitBoundary(bisection_boundary(*problem_, o.bisection));
+    error_ = new LinearErrorSummary(locate_linear_error(*problem_, *samples_, o));
+    std::cout << "spatial cr3bp: " << error_->BriefReport() << "\n";
+  }
+  static void TearDownTestSuite() {
+    delete error_;
+    delete samples_;
+    delete problem_;
+  }
+  static LinearErrorOptions options() {
+    LinearErrorOptions o;
+    o.bisection.rays = 64;
+    o.bisection.tolerance = kTolerance;
+    o.bisection.threads = 2;
+    return o;
+  }
+  static TransitProblemN* problem_;
+  static TransitBoundary* samples_;
+  static LinearErrorSummary* error_;
+};
+
+TransitProblemN* LinearErrorOnTheSpatialCr3bp::problem_ = nullptr;
+TransitBoundary* LinearErrorOnTheSpatialCr3bp::samples_ = nullptr;
+LinearErrorSummary* LinearErrorOnTheSpatialCr3bp::error_ = nullptr;
+
+TEST_F(LinearErrorOnTheSpatialCr3bp, FarthestBoundsTheSamplesAndADenseSetAroundIt) {
+  const LinearErrorSummary& error = *error_;
+  ASSERT_EQ(samples_->stop, BoundaryStop::kComplete) << samples_->message;
+  expect_consistent_n(error.farthest, *problem_);
+  expect_consistent_n(error.nearest, *problem_);
+  EXPECT_TRUE(error.converged()) << error.BriefReport();
+  EXPECT_EQ(error.dimension, 4);
+  EXPECT_GE(error.farthest.distance, max_sampled_distance(*samples_) - kTolerance);
+  EXPECT_GT(error.farthest.distance, max_sampled_distance(*samples_) + 1e-3);  // between rays
+  EXPECT_LE(error.nearest.distance, min_sampled_distance(*samples_) + kTolerance);
+  EXPECT_LE(error.nearest.distance, kTolerance);  // the boundary crosses the trace
+  // Rays in 200 quasi-uniform directions within 0.05 rad of the farthest one.
+  const BisectionRaySearchN rays(*problem_, options().bisection);
+  const Eigen::VectorXd u0 = error.farthest.point.direction;
+  double dense = 0.0;
+  int solved = 0;
+  for (const Eigen::VectorXd& v : sphere_directions(4, 200)) {
+    const Eigen::VectorXd tangent = v - v.dot(u0) * u0;
+    const double angle = 0.05 * std::abs(v.dot(u0));  // spread over the cap
+    const Eigen::VectorXd u = std::cos(angle) * u0 + std::sin(angle) * tangent.normalized();
+    const BisectionRayPoint ray = rays.solve(u);
+    ASSERT_TRUE(ray.point.ok) << ray.point.failure;
+    dense = std::max(dense, std::abs(ray.point.radius - 1.0));
+    ++solved;
+  }
+  EXPECT_EQ(solved, 200);
+  EXPECT_LE(dense, error.farthest.distance + 2 * kTolerance);
+  EXPECT_GE(dense, error.farthest.distance - 1e-4);  // the cap holds the maximum
+}
+
+TEST_F(LinearErrorOnTheSpatialCr3bp, FarthestIsThePlanarProblemsOnBothStacks) {
+  const LinearErrorSummary& spatial = *error_;
+  // The state's z and p_z (coordinates x, y, z, px, py, pz) vanish: a planar orbit.
+  const Eigen::VectorXd& z = spatial.farthest.point.state;
+  const double size = problem_->linear_trace().ellipsoid.semi_axes.maxCoeff();
+  EXPECT_LT(std::abs(z[2]), 1e-5 * size) << z.transpose();
+  EXPECT_LT(std::abs(z[5]), 1e-5 * size) << z.transpose();
+
+  const TransitProblemN planar_n = sun_jupiter("pcr3bp", 1e-4, -0.01);
+  ASSERT_EQ(planar_n.linear_trace().ellipsoid.dimension(), 2);
+  LinearErrorOptions o = options();
+  o.bisection.rays = 32;
+  const LinearErrorSummary on_n =
+      locate_linear_error(planar_n, bisection_boundary(planar_n, o.bisection), o);
+  const ModelEntry& pcr3bp = find_model("pcr3bp");
+  const TransitProblem planar = make_transit_problem(
+      pcr3bp, pcr3bp.resolve({{"preset", "sun-jupiter"}, {"drag", "internal"}, {"c_h", "1e-3"}}),
+      "L1", "dx=-0.01", 1e-4);
+  const LinearErrorSummary on_2 =
+      locate_linear_error(planar, bisection_boundary(planar, o.bisection), o);
+  for (const LinearErrorSummary* e : {&on_n, &on_2}) {
+    EXPECT_TRUE(e->converged()) << e->BriefReport();
+    EXPECT_EQ(e->dimension, 2);
+    EXPECT_NEAR(e->farthest.distance, spatial.farthest.distance, 2 * kTolerance)
+        << e->BriefReport();
+    const Eigen::VectorXd& u = e->farthest.point.direction;
+    EXPECT_NEAR(
+        std::remainder(e->farthest.point.angle - std::atan2(u[1], u[0]), 2 * std::numbers::pi), 0.0,
+        1e-12);
+  }
+  expect_consistent_n(on_n.farthest, planar_n);
+  // The same boundary point in the section's coordinates (x, px on both).
+  EXPECT_LT((on_n.farthest.point.point - on_2.farthest.point.point).norm(), 1e-4 * size);
+}
+
+TEST_F(LinearErrorOnTheSpatialCr3bp, OtherSamplesFindTheSameFarthestPoint) {
+  // The stable manifold's points, and a coarse boundary whose gaps are filled.
+  ManifoldBoundaryNOptions manifold;
+  manifold.rays = 64;
+  manifold.threads = 2;
+  const TransitBoundary from_manifold = stable_manifold_boundary(*problem_, manifold);
+  ASSERT_EQ(from_manifold.stop, BoundaryStop::kComplete) << from_manifold.message;
+  const LinearErrorSummary a = locate_linear_error(*problem_, from_manifold, options());
+  LinearErrorOptions coarse = options();
+  coarse.bisection.rays = 12;
+  const LinearErrorSummary b =
+      locate_linear_error(*problem_, bisection_boundary(*problem_, coarse.bisection), options());
+  EXPECT_GT(b.filled, 12);  // 12 directions leave most of S^3 farther than 0.5 rad
+  for (const LinearErrorSummary* e : {&a, &b}) {
+    EXPECT_NEAR(e->farthest.distance, error_->farthest.distance, 2 * kTolerance)
+        << e->BriefReport();
+  }
+}
+
+TEST_F(LinearErrorOnTheSpatialCr3bp, ASearchCutShortSaysSo) {
+  LinearErrorOptions o = options();
+  o.max_evaluations = 2;
+  const LinearErrorSummary error = locate_linear_error(*problem_, *samples_, o);
+  EXPECT_FALSE(error.converged());
+  EXPECT_EQ(error.farthest.stop, ExtremumStop::kMaxEvaluations) << error.BriefReport();
+  EXPECT_EQ(error.stop(), ExtremumStop::kMaxEvaluations);
+  EXPECT_GE(error.farthest.distance, max_sampled_distance(*samples_) - kTolerance);
+}
+
+TEST_F(LinearErrorOnTheSpatialCr3bp, RejectsBadInput) {
+  TransitBoundary four = *samples_;
+  for (std::size_t k = 4; k < four.points.size(); ++k) four.points[k].ok = false;
+  EXPECT_NE(testing::message_of([&] {
+              locate_linear_error(*problem_, four, options());
+            }).find("at least 5 found boundary points away from the centre, got 4"),
+            std::string::npos);
+  LinearErrorOptions o = options();
+  o.max_spacing = -1.0;
+  EXPECT_NE(testing::message_of([&] {
+              locate_linear_error(*problem_, *samples_, o);
+            }).find("max_spacing must be a finite number > 0, got -1"),
+            std::string::npos);
+  const BisectionRaySearchN rays(*problem_, options().bisection);
+  EXPECT_NE(testing::message_of([&] {
+              rays.solve(Eigen::Vector2d(1.0, 0.0));
+            }).find("the direction must be a finite nonzero 4-vector"),
+            std::string::npos);
+  EXPECT_NE(testing::message_of([&] {
+              rays.solve(Eigen::VectorXd::Zero(4));
+            }).find("the direction must be a finite nonzero 4-vector"),
+            std::string::npos);
+}
+
+// The N-DOF ray search is the bisection's own: a boundary's direction solved again gives its
+// point bit for bit.
+TEST_F(LinearErrorOnTheSpatialCr3bp, TheRaySearchIsTheBoundarysRay) {
+  const BisectionRaySearchN rays(*problem_, options().bisection);
+  for (std::size_t k : {0u, 17u, 63u}) {
+    const BoundaryPoint& p = samples_->points[k];
+    const BisectionRayPoint again = rays.solve(p.direction);
+    EXPECT_EQ(again.point.radius, p.radius);
+    EXPECT_EQ(again.point.point, p.point);
+    EXPECT_EQ(again.point.integrations, p.integrations);
+  }
 }
 
 }  // namespace

@@ -339,24 +339,35 @@ TransitBoundary compute(const CommandContext& context, const TransitionSetup& se
   return nonlinear_ellipsoid_boundary(problem, arguments.rays, options);
 }
 
-Json json_extremum(const LinearErrorExtremum& e) {
+// One extremum of the worst case: its boundary point as the boundary's points print it
+// ({direction, radius, point, state}), the distances, and how its search went; in 2 DOF with
+// the angle and the bracket of the rays, in N DOF with the neighbourhood of the search.
+Json json_extremum(const LinearErrorExtremum& e, int dimension) {
+  const bool circle = dimension == 2;
   Json out = Json{{"found", e.found}};
   if (e.found) {
-    out["angle"] = e.point.angle;
-    out["radius"] = e.point.radius;
+    const Json point = json_boundary_point(e.point);
+    out["direction"] = point["direction"];
+    if (circle) out["angle"] = e.point.angle;
+    out["radius"] = point["radius"];
     out["distance"] = e.distance;
     out["signed"] = e.signed_distance;
     out["section_distance"] = e.section_distance;
-    out["point"] = json_matrix(e.point.point);
-    out["state"] = json_matrix(e.point.state);
+    out["point"] = point["point"];
+    out["state"] = point["state"];
   } else {
-    for (const char* key :
-         {"angle", "radius", "distance", "signed", "section_distance", "point", "state"}) {
-      out[key] = nullptr;
+    for (const char* key : {"direction", "angle", "radius", "distance", "signed",
+                            "section_distance", "point", "state"}) {
+      if (circle || std::string(key) != "angle") out[key] = nullptr;
     }
   }
   out["sampled_distance"] = e.sampled_distance;
-  out["bracket"] = Json::array({e.lower, e.upper});
+  if (circle) {
+    out["bracket"] = Json::array({e.lower, e.upper});
+  } else {
+    out["sampled_direction"] = json_matrix(e.sampled_direction);
+    out["neighbourhood"] = e.neighbourhood;
+  }
   out["candidates"] = e.candidates;
   out["evaluations"] = e.evaluations;
   out["stop"] = to_string(e.stop);
@@ -365,37 +376,49 @@ Json json_extremum(const LinearErrorExtremum& e) {
 }
 
 Json json_worst_case(const LinearErrorSummary& s) {
-  return Json{{"farthest", json_extremum(s.farthest)},
-              {"nearest", json_extremum(s.nearest)},
+  return Json{{"farthest", json_extremum(s.farthest, s.dimension)},
+              {"nearest", json_extremum(s.nearest, s.dimension)},
               {"optimizer", Json{{"algorithm", s.algorithm},
                                  {"samples", s.samples},
                                  {"filled", s.filled},
+                                 {"max_spacing", s.max_spacing},
                                  {"evaluations", s.evaluations},
                                  {"integrations", s.integrations},
                                  {"angle_tolerance", s.angle_tolerance},
                                  {"radius_tolerance", s.radius_tolerance},
                                  {"converged", s.converged()},
                                  {"stop", to_string(s.stop())},
-                                 {"wall_time", s.wall_seconds}}}};
+                                 {"wall_time", s.wall_seconds},
+                                 {"threads", s.threads}}}};
 }
 
 // The worst case of the linear picture from the boundary's rays, each ray solved by
-// bisection (the nonlinear truth, whichever method made the boundary); nothing, with a
-// warning, where the bisection cannot start (its start point, the trace's centre, does not
-// transit).
-std::optional<LinearErrorSummary> worst_case(const CommandContext& context,
-                                             const TransitionSetup& setup, BoundaryMethod method,
-                                             const BoundaryArguments& arguments,
-                                             const TransitBoundary& b) {
+// bisection (the nonlinear truth, whichever method made the boundary), in 2 or N DOF;
+// nothing, with a warning, where the bisection cannot start (its start point, the trace's
+// centre, does not transit).
+template <class Problem>
+std::optional<LinearErrorSummary> locate_worst_case(const CommandContext& context,
+                                                    const Problem& problem,
+                                                    const BisectionOptions& bisection,
+                                                    const TransitBoundary& b) {
   LinearErrorOptions options;
-  options.bisection = bisection_options(setup.problem, method, arguments);
+  options.bisection = bisection;
+  options.bisection.progress = nullptr;
   try {
-    return locate_linear_error(setup.problem, b, options);
+    return locate_linear_error(problem, b, options);
   } catch (const std::invalid_argument& e) {
     context.err << "escape: warning: the worst case of the linear picture was not located: "
                 << e.what() << "\n";
     return std::nullopt;
   }
+}
+
+std::optional<LinearErrorSummary> worst_case(const CommandContext& context,
+                                             const TransitionSetup& setup, BoundaryMethod method,
+                                             const BoundaryArguments& arguments,
+                                             const TransitBoundary& b) {
+  return locate_worst_case(context, setup.problem,
+                           bisection_options(setup.problem, method, arguments), b);
 }
 
 int write_boundary(const CommandContext& context, const TransitionSetup& setup,
@@ -467,7 +490,7 @@ int write_boundary(const CommandContext& context, const TransitionSetup& setup,
 
 // The methods of the N-DOF layer; the others are refused by name.
 void require_n_dof_method(BoundaryMethod method, const ModelEntry& entry,
-                          const po::variables_map& vm, const BoundaryArguments& arguments) {
+                          const BoundaryArguments& arguments) {
   if (method == BoundaryMethod::kEllipsoid) {
     throw std::invalid_argument("--method " + to_string(method) +
                                 " is implemented for 2 degrees of freedom so far; model '" +
@@ -480,10 +503,6 @@ void require_n_dof_method(BoundaryMethod method, const ModelEntry& entry,
                                 entry.name + "' has " + format_number(entry.degrees_of_freedom) +
                                 " (the N-DOF manifold method flies from the refined start "
                                 "surface: --start-surface flights)");
-  }
-  if (vm.count("no-worst-case") != 0 && !vm["no-worst-case"].defaulted()) {
-    throw std::invalid_argument(
-        "--no-worst-case applies to 2-DOF models only (the N-DOF output locates no worst case)");
   }
 }
 
@@ -514,6 +533,25 @@ BoundarySetupN setup_boundary_n(const ModelArguments& arguments, const EnergyArg
   return BoundarySetupN{std::move(model), std::move(problem), section.section, free_names};
 }
 
+// The options of the N-DOF bisection rays, as bisection_options for 2 DOF: the boundary's own
+// for --method bisection, otherwise the worst case's: --tol and --threads only.
+BisectionOptions bisection_options_n(const TransitProblemN& problem, BoundaryMethod method,
+                                     const BoundaryArguments& arguments) {
+  BisectionOptions options;
+  options.rays = arguments.rays;
+  options.tolerance = arguments.tolerance;
+  options.threads = arguments.threads;
+  if (method != BoundaryMethod::kBisection) return options;
+  options.neck.time_limit = arguments.time_limit.value_or(0.0);  // 0: the library's default
+  if (arguments.neck_width) {
+    options.neck.half_width = *arguments.neck_width;  // checked by the bisection
+  } else if (!(problem.neck_reach().extent() > 0.0)) {
+    throw std::invalid_argument(
+        "the section lies on the saddle's dividing surface xi = 0; give --neck-width");
+  }
+  return options;
+}
+
 TransitBoundary compute_n(const CommandContext& context, const TransitProblemN& problem,
                           BoundaryMethod method, const BoundaryArguments& arguments) {
   if (method == BoundaryMethod::kLinear) return linear_boundary(problem, arguments.rays);
@@ -541,19 +579,8 @@ TransitBoundary compute_n(const CommandContext& context, const TransitProblemN& 
     progress.finish();
     return b;
   }
-  BisectionOptions options;
-  options.rays = arguments.rays;
-  options.tolerance = arguments.tolerance;
-  options.threads = arguments.threads;
-  options.neck.time_limit = arguments.time_limit.value_or(0.0);  // 0: the library's default
-  const NeckReach xi = problem.neck_reach();
-  if (arguments.neck_width) {
-    options.neck.half_width = *arguments.neck_width;  // checked by the bisection
-  } else if (!(xi.extent() > 0.0)) {
-    throw std::invalid_argument(
-        "the section lies on the saddle's dividing surface xi = 0; give --neck-width");
-  }
-  warn_if_section_crosses_neck(context, xi);
+  BisectionOptions options = bisection_options_n(problem, method, arguments);
+  warn_if_section_crosses_neck(context, problem.neck_reach());
   options.progress = progress.callback();
   TransitBoundary b = bisection_boundary(problem, options);
   progress.finish();
@@ -623,8 +650,22 @@ int write_boundary_n(const CommandContext& context, const BoundarySetupN& setup,
   const SectionTraceN& trace = problem.linear_trace();
   out["linear_trace"] =
       json_linear_trace(trace.empty, trace.reason, trace.ellipsoid, trace.toward_saddle_fraction);
-  out["comparison"] = linear ? Json(nullptr) : comparison_to_json(compare_with_linear(b));
-  out["worst_case"] = nullptr;  // located between the rays in 2 DOF only
+  out["comparison"] = nullptr;
+  out["worst_case"] = nullptr;
+  if (!linear) {
+    std::optional<LinearErrorSummary> worst;
+    if (!arguments.no_worst_case) {
+      worst =
+          locate_worst_case(context, problem, bisection_options_n(problem, method, arguments), b);
+    }
+    Json comparison = comparison_to_json(compare_with_linear(b));
+    // The largest |r - 1| read off the points, and located between them (as in 2 DOF).
+    comparison["max_distance_rays"] = max_radial_distance(b.radii());
+    comparison["max_distance_linear"] =
+        worst && worst->farthest.found ? Json(worst->farthest.distance) : Json(nullptr);
+    out["comparison"] = std::move(comparison);
+    out["worst_case"] = worst ? json_worst_case(*worst) : Json(nullptr);
+  }
   require_finite_output(out, problem.energy());
   write_json(context.out, out, style);
   return finish();
@@ -648,7 +689,7 @@ int run_boundary(const CommandContext& context) {
   validate_boundary_arguments(boundary, *vm);
   const ModelEntry& entry = find_model(model.model);
   if (entry.degrees_of_freedom != kDegreesOfFreedom) {
-    require_n_dof_method(method, entry, *vm, boundary);
+    require_n_dof_method(method, entry, boundary);
     const BoundarySetupN setup = setup_boundary_n(model, energy, section);
     warn_about_singularities(context.err, setup.model, setup.section_spec,
                              setup.problem.saddle().state(), setup.problem.linear_trace());
