@@ -250,6 +250,29 @@ Search polish(const RaySource& source, const Bracket& bracket, const LinearError
   return out;
 }
 
+// The samples that are local extrema of |r - 1| (by `is_extremum`, over their neighbours)
+// within `margin` of the best of them, best first, at most max_candidates.
+template <class IsExtremum>
+std::vector<int> best_extrema(const std::vector<Sample>& s, Goal goal, double margin,
+                              int max_candidates, IsExtremum is_extremum) {
+  std::vector<int> extrema;
+  double best_value = goal == Goal::kFarthest ? 0.0 : INFINITY;
+  for (int i = 0; i < static_cast<int>(s.size()); ++i) {
+    if (!is_extremum(i)) continue;
+    const double d = std::abs(s[i].f);
+    extrema.push_back(i);
+    best_value = goal == Goal::kFarthest ? std::max(best_value, d) : std::min(best_value, d);
+  }
+  std::erase_if(extrema, [&](int i) {
+    const double d = std::abs(s[i].f);
+    return goal == Goal::kFarthest ? d < best_value - margin : d > best_value + margin;
+  });
+  std::stable_sort(extrema.begin(), extrema.end(),
+                   [&](int i, int j) { return better(goal, s[i].f, s[j].f); });
+  if (static_cast<int>(extrema.size()) > max_candidates) extrema.resize(max_candidates);
+  return extrema;
+}
+
 // The local extrema of |r - 1| among the samples that may hide the global one (see the
 // header), as brackets between their neighbour rays; the nearest point's bracket is a
 // crossing of the trace where there is one.
@@ -276,24 +299,11 @@ std::vector<Bracket> candidates(const std::vector<Sample>& s, Goal goal, double 
       return out;
     }
   }
-  std::vector<int> extrema;
-  double best_value = goal == Goal::kFarthest ? 0.0 : INFINITY;
-  for (int i = 0; i < n; ++i) {
+  const std::vector<int> extrema = best_extrema(s, goal, margin, max_candidates, [&](int i) {
     const double d = std::abs(s[i].f);
-    const bool extremum = goal == Goal::kFarthest
-                              ? d >= std::abs(f_prev(i)) && d >= std::abs(f_next(i))
-                              : d <= std::abs(f_prev(i)) && d <= std::abs(f_next(i));
-    if (!extremum) continue;
-    extrema.push_back(i);
-    best_value = goal == Goal::kFarthest ? std::max(best_value, d) : std::min(best_value, d);
-  }
-  std::erase_if(extrema, [&](int i) {
-    const double d = std::abs(s[i].f);
-    return goal == Goal::kFarthest ? d < best_value - margin : d > best_value + margin;
+    return goal == Goal::kFarthest ? d >= std::abs(f_prev(i)) && d >= std::abs(f_next(i))
+                                   : d <= std::abs(f_prev(i)) && d <= std::abs(f_next(i));
   });
-  std::stable_sort(extrema.begin(), extrema.end(),
-                   [&](int i, int j) { return better(goal, s[i].f, s[j].f); });
-  if (static_cast<int>(extrema.size()) > max_candidates) extrema.resize(max_candidates);
   for (int i : extrema) out.push_back({goal, prev(i), s[i].angle, next(i), false, {}, 0.0, {}, i});
   return out;
 }
@@ -419,26 +429,14 @@ std::vector<Bracket> sphere_candidates(const std::vector<Sample>& s, const Neigh
       return out;
     }
   }
-  std::vector<int> extrema;
-  double best_value = goal == Goal::kFarthest ? 0.0 : INFINITY;
-  for (int i = 0; i < m; ++i) {
+  const std::vector<int> extrema = best_extrema(s, goal, margin, max_candidates, [&](int i) {
     const double d = std::abs(s[i].f);
-    bool extremum = true;
     for (const int j : nb.index[static_cast<std::size_t>(i)]) {
       const double other = std::abs(s[j].f);
-      if (goal == Goal::kFarthest ? d < other : d > other) extremum = false;
+      if (goal == Goal::kFarthest ? d < other : d > other) return false;
     }
-    if (!extremum) continue;
-    extrema.push_back(i);
-    best_value = goal == Goal::kFarthest ? std::max(best_value, d) : std::min(best_value, d);
-  }
-  std::erase_if(extrema, [&](int i) {
-    const double d = std::abs(s[i].f);
-    return goal == Goal::kFarthest ? d < best_value - margin : d > best_value + margin;
+    return true;
   });
-  std::stable_sort(extrema.begin(), extrema.end(),
-                   [&](int i, int j) { return better(goal, s[i].f, s[j].f); });
-  if (static_cast<int>(extrema.size()) > max_candidates) extrema.resize(max_candidates);
   for (const int i : extrema) {
     Bracket bracket;
     bracket.goal = goal;

@@ -99,6 +99,18 @@ std::vector<double> distances_from_trace(const Json& j) {
   return out;
 }
 
+// The worst case's optimizer: its algorithm, samples (the printed points) and ray solves
+// (the gaps' and both extrema's), in every dimension.
+void expect_optimizer_counts(const Json& j) {
+  const Json& w = j["worst_case"];
+  const Json& optimizer = w["optimizer"];
+  EXPECT_EQ(optimizer["algorithm"], "LN_BOBYQA");
+  EXPECT_EQ(optimizer["samples"].get<std::size_t>(), j["points"].size());
+  EXPECT_EQ(optimizer["evaluations"].get<int>(), optimizer["filled"].get<int>() +
+                                                     w["farthest"]["evaluations"].get<int>() +
+                                                     w["nearest"]["evaluations"].get<int>());
+}
+
 // The worst case's keys, and its values consistent with its points and with the printed
 // boundary: no printed point is farther from the trace than the farthest point (to the
 // rays' tolerance), none nearer than the nearest.
@@ -133,12 +145,8 @@ void expect_worst_case(const Json& j, double tolerance) {
   EXPECT_NEAR(j["comparison"]["max_distance_rays"].get<double>(), sampled_max, 1e-12);
   EXPECT_GE(j["comparison"]["max_distance_linear"].get<double>(),
             j["comparison"]["max_distance_rays"].get<double>() - tolerance);
+  expect_optimizer_counts(j);
   const Json& optimizer = w["optimizer"];
-  EXPECT_EQ(optimizer["algorithm"], "LN_BOBYQA");
-  EXPECT_EQ(optimizer["samples"].get<std::size_t>(), j["points"].size());
-  EXPECT_EQ(optimizer["evaluations"].get<int>(), optimizer["filled"].get<int>() +
-                                                     w["farthest"]["evaluations"].get<int>() +
-                                                     w["nearest"]["evaluations"].get<int>());
   EXPECT_GT(optimizer["integrations"].get<long>(), optimizer["evaluations"].get<long>());
   EXPECT_EQ(optimizer["converged"], true) << optimizer;
   EXPECT_TRUE(optimizer["stop"].is_string());
@@ -789,14 +797,9 @@ void expect_worst_case_n(const Json& j, double tolerance) {
   EXPECT_LE(w["nearest"]["distance"].get<double>(), sampled_min + tolerance);
   EXPECT_EQ(j["comparison"]["max_distance_linear"], w["farthest"]["distance"]);
   EXPECT_NEAR(j["comparison"]["max_distance_rays"].get<double>(), sampled_max, 1e-12);
-  const Json& optimizer = w["optimizer"];
-  EXPECT_EQ(optimizer["algorithm"], "LN_BOBYQA");
-  EXPECT_EQ(optimizer["samples"].get<std::size_t>(), j["points"].size());
-  EXPECT_EQ(optimizer["evaluations"].get<int>(), optimizer["filled"].get<int>() +
-                                                     w["farthest"]["evaluations"].get<int>() +
-                                                     w["nearest"]["evaluations"].get<int>());
-  EXPECT_EQ(optimizer["converged"], true) << optimizer;
-  EXPECT_EQ(optimizer["max_spacing"], 1.0);
+  expect_optimizer_counts(j);
+  EXPECT_EQ(w["optimizer"]["converged"], true) << w["optimizer"];
+  EXPECT_EQ(w["optimizer"]["max_spacing"], 1.0);
 }
 
 // The spatial CR3BP at Sun-Jupiter L1 is symmetric in z: its farthest point from the linear

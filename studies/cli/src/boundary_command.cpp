@@ -255,7 +255,9 @@ int report_incomplete(const CommandContext& context, const TransitBoundary& b, T
 // The options of the bisection rays: the boundary's own for --method bisection (with the
 // checks of --neck-width), otherwise the refinement's of the worst case: --tol and
 // --threads only (--time-limit and --neck-width are the other methods' own or rejected).
-BisectionOptions bisection_options(const TransitProblem& problem, BoundaryMethod method,
+// TransitProblem or TransitProblemN.
+template <class Problem>
+BisectionOptions bisection_options(const Problem& problem, BoundaryMethod method,
                                    const BoundaryArguments& arguments) {
   BisectionOptions options;
   options.rays = arguments.rays;
@@ -270,7 +272,7 @@ BisectionOptions bisection_options(const TransitProblem& problem, BoundaryMethod
           "--neck-width " + format_number(*arguments.neck_width) +
           " does not contain the section: the neck coordinate reaches |xi| = " +
           format_number(xi.extent()) + " on the linear trace (the default half width is " +
-          format_number(TransitProblem::kNeckWidthFactor * xi.extent()) + ")");
+          format_number(Problem::kNeckWidthFactor * xi.extent()) + ")");
     }
     options.neck.half_width = *arguments.neck_width;
   } else if (!(xi.extent() > 0.0)) {
@@ -533,25 +535,6 @@ BoundarySetupN setup_boundary_n(const ModelArguments& arguments, const EnergyArg
   return BoundarySetupN{std::move(model), std::move(problem), section.section, free_names};
 }
 
-// The options of the N-DOF bisection rays, as bisection_options for 2 DOF: the boundary's own
-// for --method bisection, otherwise the worst case's: --tol and --threads only.
-BisectionOptions bisection_options_n(const TransitProblemN& problem, BoundaryMethod method,
-                                     const BoundaryArguments& arguments) {
-  BisectionOptions options;
-  options.rays = arguments.rays;
-  options.tolerance = arguments.tolerance;
-  options.threads = arguments.threads;
-  if (method != BoundaryMethod::kBisection) return options;
-  options.neck.time_limit = arguments.time_limit.value_or(0.0);  // 0: the library's default
-  if (arguments.neck_width) {
-    options.neck.half_width = *arguments.neck_width;  // checked by the bisection
-  } else if (!(problem.neck_reach().extent() > 0.0)) {
-    throw std::invalid_argument(
-        "the section lies on the saddle's dividing surface xi = 0; give --neck-width");
-  }
-  return options;
-}
-
 TransitBoundary compute_n(const CommandContext& context, const TransitProblemN& problem,
                           BoundaryMethod method, const BoundaryArguments& arguments) {
   if (method == BoundaryMethod::kLinear) return linear_boundary(problem, arguments.rays);
@@ -579,7 +562,7 @@ TransitBoundary compute_n(const CommandContext& context, const TransitProblemN& 
     progress.finish();
     return b;
   }
-  BisectionOptions options = bisection_options_n(problem, method, arguments);
+  BisectionOptions options = bisection_options(problem, method, arguments);
   warn_if_section_crosses_neck(context, problem.neck_reach());
   options.progress = progress.callback();
   TransitBoundary b = bisection_boundary(problem, options);
@@ -655,8 +638,7 @@ int write_boundary_n(const CommandContext& context, const BoundarySetupN& setup,
   if (!linear) {
     std::optional<LinearErrorSummary> worst;
     if (!arguments.no_worst_case) {
-      worst =
-          locate_worst_case(context, problem, bisection_options_n(problem, method, arguments), b);
+      worst = locate_worst_case(context, problem, bisection_options(problem, method, arguments), b);
     }
     Json comparison = comparison_to_json(compare_with_linear(b));
     // The largest |r - 1| read off the points, and located between them (as in 2 DOF).
