@@ -696,6 +696,16 @@ LinearErrorSummary locate(const RaySource& source, std::vector<Sample> sampled,
   return summary;
 }
 
+// Valid options and a linear trace to measure from (`reason`: why the trace is empty).
+void require_a_start(const LinearErrorOptions& options, bool reaches_section,
+                     const std::function<std::string()>& reason) {
+  std::string error;
+  if (!options.IsValid(&error)) throw std::invalid_argument("locate_linear_error: " + error);
+  if (!reaches_section) {
+    throw std::invalid_argument("locate_linear_error needs the linear trace, but " + reason());
+  }
+}
+
 void require_samples(std::size_t found, std::size_t needed) {
   if (found < needed) {
     throw std::invalid_argument("locate_linear_error needs at least " + format_number(needed) +
@@ -709,14 +719,10 @@ void require_samples(std::size_t found, std::size_t needed) {
 LinearErrorSummary locate_linear_error(const TransitProblem& problem,
                                        const TransitBoundary& samples,
                                        const LinearErrorOptions& options) {
-  std::string error;
-  if (!options.IsValid(&error)) throw std::invalid_argument("locate_linear_error: " + error);
   const auto start = std::chrono::steady_clock::now();
   const std::clock_t cpu_start = std::clock();
-  if (!problem.reaches_section()) {
-    throw std::invalid_argument("locate_linear_error needs the linear trace, but " +
-                                problem.linear_trace(8).reason);
-  }
+  require_a_start(options, problem.reaches_section(),
+                  [&] { return problem.linear_trace(8).reason; });
   const Ellipse2& reference = problem.reference();
   // The samples by angle, placed against this problem's reference from their coordinates.
   std::vector<Sample> sampled;
@@ -742,14 +748,10 @@ LinearErrorSummary locate_linear_error(const TransitProblem& problem,
 LinearErrorSummary locate_linear_error(const TransitProblemN& problem,
                                        const TransitBoundary& samples,
                                        const LinearErrorOptions& options) {
-  std::string error;
-  if (!options.IsValid(&error)) throw std::invalid_argument("locate_linear_error: " + error);
   const auto start = std::chrono::steady_clock::now();
   const std::clock_t cpu_start = std::clock();
-  if (!problem.reaches_section()) {
-    throw std::invalid_argument("locate_linear_error needs the linear trace, but " +
-                                problem.linear_trace().reason);
-  }
+  require_a_start(options, problem.reaches_section(),
+                  [&] { return problem.linear_trace().reason; });
   const HyperEllipsoid& reference = problem.linear_trace().ellipsoid;
   const int n = reference.dimension();
   // E = axes diag(semi_axes), the rays' map (bisection_boundary_n.hpp); axes is orthogonal.
