@@ -340,16 +340,17 @@ Neighbours nearest_neighbours(const std::vector<Sample>& s, int k) {
   Neighbours out;
   out.index.resize(s.size());
   out.angle.resize(s.size());
+  // By -u_i . u_j (the angle grows with it), the angle itself only for the k nearest.
   std::vector<std::pair<double, int>> all;
   for (int i = 0; i < m; ++i) {
     all.clear();
     for (int j = 0; j < m; ++j) {
-      if (j != i) all.emplace_back(arc(s[i].u, s[j].u), j);
+      if (j != i) all.emplace_back(-s[i].u.dot(s[j].u), j);
     }
     std::partial_sort(all.begin(), all.begin() + k, all.end());
     for (int a = 0; a < k; ++a) {
       out.index[i].push_back(all[a].second);
-      out.angle[i].push_back(all[a].first);
+      out.angle[i].push_back(arc(s[i].u, s[all[a].second].u));
     }
   }
   return out;
@@ -454,11 +455,17 @@ std::vector<VectorXd> sphere_gaps(const std::vector<Sample>& s, int dimension, d
   std::vector<VectorXd> out;
   if (!(max_spacing < std::numbers::pi)) return out;
   const int probes = std::max(1024, 8 * static_cast<int>(s.size()));
+  // Within max_spacing / 2 of a ray: p . u >= cos(max_spacing / 2) (the first one ends the
+  // search for that probe).
+  const double covered = std::cos(0.5 * max_spacing);
   for (const VectorXd& p : sphere_directions(dimension, probes)) {
-    double nearest = INFINITY;
-    for (const Sample& q : s) nearest = std::min(nearest, arc(p, q.u));
-    for (const VectorXd& q : out) nearest = std::min(nearest, arc(p, q));
-    if (nearest > 0.5 * max_spacing) out.push_back(p);
+    const bool near_a_sample =
+        std::any_of(s.begin(), s.end(), [&](const Sample& q) { return p.dot(q.u) >= covered; });
+    if (near_a_sample || std::any_of(out.begin(), out.end(),
+                                     [&](const VectorXd& q) { return p.dot(q) >= covered; })) {
+      continue;
+    }
+    out.push_back(p);
   }
   return out;
 }
