@@ -415,14 +415,6 @@ std::optional<LinearErrorSummary> locate_worst_case(const CommandContext& contex
   }
 }
 
-std::optional<LinearErrorSummary> worst_case(const CommandContext& context,
-                                             const TransitionSetup& setup, BoundaryMethod method,
-                                             const BoundaryArguments& arguments,
-                                             const TransitBoundary& b) {
-  return locate_worst_case(context, setup.problem,
-                           bisection_options(setup.problem, method, arguments), b);
-}
-
 int write_boundary(const CommandContext& context, const TransitionSetup& setup,
                    BoundaryMethod method, const BoundaryArguments& arguments, TraceFormat format,
                    JsonStyle style) {
@@ -466,7 +458,10 @@ int write_boundary(const CommandContext& context, const TransitionSetup& setup,
   out["worst_case"] = nullptr;
   if (!linear) {
     std::optional<LinearErrorSummary> worst;
-    if (!arguments.no_worst_case) worst = worst_case(context, setup, method, arguments, b);
+    if (!arguments.no_worst_case) {
+      worst = locate_worst_case(context, setup.problem,
+                                bisection_options(setup.problem, method, arguments), b);
+    }
     // The keys of every dimension, then the 2-DOF polygons' and the worst case's.
     Json comparison = comparison_to_json(compare_with_linear(b));
     const Json polygons = json_comparison_with_linear(points, setup.problem.reference());

@@ -44,8 +44,8 @@
 //     from every ray gets a ray of its own; the search is over n - 1 angles t of geodesic
 //     normal coordinates centred on the candidate, u(t) = cos|t| u0 + sin|t| T t / |t| (T an
 //     orthonormal basis of the tangent space at u0: the chart has no pole near the search),
-//     in the box |t_i| <= rho, rho = the angle to the candidate's n-th nearest neighbour (for
-//     a crossing: the angle between its two samples).
+//     in the box |t_i| <= rho, rho = the angle to the candidate's n-th nearest neighbour; a
+//     crossing is searched along the great circle between its two samples, by one angle.
 
 #include <Eigen/Core>
 #include <numbers>
