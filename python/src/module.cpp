@@ -391,18 +391,12 @@ escape::TransitBoundary boundary_2dof(const Selection& s, double energy, const s
   return b;
 }
 
-// The N-DOF boundary (bisection, manifold or linear) with the options of `escape boundary`.
+// The N-DOF boundary (bisection, manifold, ellipsoid or linear) with the options of `escape
+// boundary`.
 escape::TransitBoundary boundary_n_dof(const Selection& s, double energy,
                                        const std::string& section, escape::BoundaryMethod which,
                                        int rays, int threads, double tol,
                                        escape::SectionTraceN* trace) {
-  if (which == escape::BoundaryMethod::kEllipsoid) {
-    throw std::invalid_argument(
-        "boundary: method 'ellipsoid' is implemented for 2 degrees of "
-        "freedom so far; model '" +
-        s.entry->name + "' has " + escape::format_number(s.entry->degrees_of_freedom) +
-        " (use method 'bisection', 'manifold' or 'linear')");
-  }
   std::shared_ptr<const escape::DynamicalSystemN> system = s.entry->make_system_n(s.values);
   const escape::SaddleN saddle =
       interruptible([&] { return escape::analyze_saddle(*system, s.equilibrium.guess); });
@@ -437,6 +431,11 @@ escape::TransitBoundary boundary_n_dof(const Selection& s, double energy,
       options.tolerance = tol;
       options.threads = threads;
       return escape::stable_manifold_boundary(problem, options);
+    }
+    if (which == escape::BoundaryMethod::kEllipsoid) {
+      escape::NonlinearEllipsoidNOptions options;
+      options.threads = threads;
+      return escape::nonlinear_ellipsoid_boundary(problem, rays, options);
     }
     escape::BisectionOptions options;
     options.rays = rays;

@@ -112,6 +112,23 @@ class AgainstTheTool(unittest.TestCase):
                     self.assertEqual(set(three[key]), set(cli[key]), key)
                 np.testing.assert_array_equal(section_points(three), section_points(cli))
 
+    def test_the_ellipsoid_in_three_degrees_of_freedom_is_the_tools(self):
+        # The nonlinear transition ellipsoid needs a damped saddle: the spatial problem with
+        # internal drag. Native and tool give the same meridian points on the section.
+        damped = {"preset": "sun-jupiter", "drag": "internal", "c_h": 0.1}
+        arguments = dict(energy=1e-4, section="dx=-0.01")
+        three = escape.boundary("cr3bp", damped, "L1", method="ellipsoid", rays=8, **arguments)
+        self.assertEqual(three["degrees_of_freedom"], 3)
+        self.assertEqual(three["summary"]["rays_ok"], 8)
+        saddle_x = escape.linearize("cr3bp", damped, "L1")["state"][0]
+        for p in three["points"]:
+            self.assertEqual(p["state"].shape, (6,))
+            self.assertAlmostEqual(p["state"][0], saddle_x - 0.01, delta=1e-12)
+        cli = escape.command("boundary", model="cr3bp", set=damped, equilibrium="L1",
+                             method="ellipsoid", rays=8, no_worst_case=True, quiet=True,
+                             **arguments)
+        np.testing.assert_array_equal(section_points(three), section_points(cli))
+
     def test_continuation_through_the_command(self):
         branch = escape.continue_equilibrium("pcr3bp", {"drag": "external"}, "L1", "c_h", 0.05)
         self.assertEqual(branch["summary"]["stop_reason"], "target reached")
