@@ -85,59 +85,67 @@ constexpr int kFarSectionEvent = 0;
 constexpr int kEnergyEvent = 1;
 constexpr int kDividingSurfaceEvent = 2;
 
-// The slowest decay rate of the saddle's stable eigenvalues other than -beta2 (the focus's
-// delta, or the slower node rate); 0 without damping.
-double slowest_decay(const DampedSpectrum& damped) {
-  if (damped.type == DampedSaddleType::kSaddleFocus) return damped.delta;
-  if (damped.type == DampedSaddleType::kOverdamped) {
-    return std::min(std::abs(damped.eigenvalues[2].real()), std::abs(damped.eigenvalues[3].real()));
+// The slowest decay rate of the saddle's stable eigenvalues other than -beta2 (a focus's
+// delta, or a slower node rate); 0 without damping.
+double slowest_decay(const DampedSpectrumN& damped) {
+  if (!damped.damped) return 0.0;
+  double slowest = 0.0;
+  auto include = [&](double rate) {
+    if (rate > 0.0 && (slowest == 0.0 || rate < slowest)) slowest = rate;
+  };
+  // stable_real[0] is -beta2 (fastest first).
+  for (std::size_t k = 1; k < damped.stable_real.size(); ++k) {
+    include(std::abs(damped.stable_real[k]));
   }
-  return 0.0;
+  for (const std::complex<double>& focus : damped.foci) include(std::abs(focus.real()));
+  return slowest;
 }
 
 // dH/dt - tol |dH/dp| |Q|: positive where the force adds energy beyond round-off.
-double energy_rate_excess(const DynamicalSystem& system, const State& z, double tolerance) {
-  const Vector2T<double> velocity = system.hamiltonian_gradient(z).tail<kDegreesOfFreedom>();
-  const Vector2T<double> force = system.generalized_force(z);
+double energy_rate_excess(const DynamicalSystemN& system, const Eigen::VectorXd& z,
+                          double tolerance) {
+  const Eigen::VectorXd velocity =
+      system.hamiltonian_gradient(z).tail(system.degrees_of_freedom());
+  const Eigen::VectorXd force = system.generalized_force(z);
   return velocity.dot(force) - tolerance * velocity.norm() * force.norm();
 }
 
 }  // namespace
 
-EscapeClassifier::EscapeClassifier(const DynamicalSystem& system, const Saddle& saddle,
+EscapeClassifier::EscapeClassifier(const DynamicalSystemN& system, const SaddleN& saddle,
                                    const EscapeClassifierOptions& options)
     : system_(system), xi_(saddle), options_(options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("EscapeClassifier: " + error);
   saddle_energy_ = system.hamiltonian(saddle.state());
-  const DampedSpectrum& damped = saddle.normal_form.damped;
+  const DampedSpectrumN& damped = saddle.normal_form.damped;
   rate_ = damped.beta1 > 0.0 ? damped.beta1 : saddle.normal_form.lambda;
   const double decay = system.is_conservative() ? 0.0 : slowest_decay(damped);
   time_limit_ = options.time_limit > 0.0 ? options.time_limit
                                          : 60.0 / rate_ + (decay > 0.0 ? 10.0 / decay : 0.0);
   near_half_width_ = options.near_half_width > 0.0 ? options.near_half_width : options.half_width;
 
-  const State f = xi_.functional();
-  const State eq = xi_.equilibrium();
+  const Eigen::VectorXd f = xi_.functional();
+  const Eigen::VectorXd eq = xi_.equilibrium();
   const double s = options.target_side;
   const double w = options.half_width;
-  const DynamicalSystem* sys = &system;
+  const DynamicalSystemN* sys = &system;
   const double e0 = saddle_energy_;
   events_.push_back({"far section",
-                     [f, eq, s, w](double, const State& z) { return s * f.dot(z - eq) - w; },
+                     [f, eq, s, w](double, const Eigen::VectorXd& z) { return s * f.dot(z - eq) - w; },
                      EventDirection::kIncreasing, true});
   events_.push_back({"energy below the saddle's",
-                     [sys, e0](double, const State& z) { return sys->hamiltonian(z) - e0; },
+                     [sys, e0](double, const Eigen::VectorXd& z) { return sys->hamiltonian(z) - e0; },
                      EventDirection::kDecreasing, true});
   events_.push_back({"dividing surface",
-                     [f, eq, s](double, const State& z) { return s * f.dot(z - eq); },
+                     [f, eq, s](double, const Eigen::VectorXd& z) { return s * f.dot(z - eq); },
                      EventDirection::kIncreasing, false});
   if (options.criterion == EscapeCriterion::kFirstPassage) {
     // Moving away from the saddle through xi = -s wn.
     const double wn = near_half_width_;
     near_event_ = static_cast<int>(events_.size());
     events_.push_back({"near section",
-                       [f, eq, s, wn](double, const State& z) { return s * f.dot(z - eq) + wn; },
+                       [f, eq, s, wn](double, const Eigen::VectorXd& z) { return s * f.dot(z - eq) + wn; },
                        EventDirection::kDecreasing, true});
   }
   if (!system.is_conservative()) {
@@ -145,7 +153,7 @@ EscapeClassifier::EscapeClassifier(const DynamicalSystem& system, const Saddle& 
     rate_event_ = static_cast<int>(events_.size());
     events_.push_back(
         {"energy rising",
-         [sys, tol](double, const State& z) { return energy_rate_excess(*sys, z, tol); },
+         [sys, tol](double, const Eigen::VectorXd& z) { return energy_rate_excess(*sys, z, tol); },
          EventDirection::kIncreasing, true});
   }
 }
@@ -156,7 +164,7 @@ double EscapeClassifier::indicator(const EscapeResult& result) const {
   return result.outcome == EscapeOutcome::kEscaped ? magnitude : -magnitude;
 }
 
-EscapeResult EscapeClassifier::classify(const State& z) const {
+EscapeResult EscapeClassifier::classify(const Eigen::VectorXd& z) const {
   EscapeResult result = classify_once(z, time_limit_);
   double limit = time_limit_;
   long steps = result.steps;
@@ -178,7 +186,12 @@ EscapeResult EscapeClassifier::classify(const State& z) const {
   return result;
 }
 
-EscapeResult EscapeClassifier::classify_once(const State& z, double time_limit) const {
+EscapeResult EscapeClassifier::classify_once(const Eigen::VectorXd& z, double time_limit) const {
+  if (z.size() != system_.state_dimension()) {
+    throw std::invalid_argument("EscapeClassifier::classify: the state has " +
+                                format_number(static_cast<double>(z.size())) + " entries, expected " +
+                                format_number(system_.state_dimension()));
+  }
   if (!z.allFinite()) throw std::invalid_argument("EscapeClassifier::classify: state not finite");
   const int s = options_.target_side;
   const double w = options_.half_width;
@@ -211,7 +224,7 @@ EscapeResult EscapeClassifier::classify_once(const State& z, double time_limit) 
     return result;
   }
 
-  const FlowResult flow = integrate(system_, z, 0.0, time_limit, events_, options_.flow);
+  const FlowResultN flow = integrate(system_, z, 0.0, time_limit, events_, options_.flow);
   result.flow_stop = flow.stop;
   result.steps = flow.steps;
   if (flow.stop == FlowStop::kReachedEnd) {
@@ -237,7 +250,7 @@ EscapeResult EscapeClassifier::classify_once(const State& z, double time_limit) 
     }
     return result;
   }
-  const EventHit& hit = flow.events.back();
+  const EventHitN& hit = flow.events.back();
   result.time = hit.t;
   result.decision_side = side_of(neck_coordinate(hit.z));
   if (hit.index == kFarSectionEvent) {
@@ -259,7 +272,7 @@ EscapeResult EscapeClassifier::classify_once(const State& z, double time_limit) 
                      ": the force is not dissipative there, so the energy cannot decide";
   }
   if (result.escaped()) {
-    for (const EventHit& e : flow.events) {
+    for (const EventHitN& e : flow.events) {
       if (e.index == kDividingSurfaceEvent) result.transit_time = e.t;
     }
   }

@@ -12,14 +12,12 @@
 namespace escape {
 namespace {
 
-constexpr int kN = kDegreesOfFreedom;
-
-// A vector of N finite entries, or std::invalid_argument naming what it is.
-void check_vector(const char* where, const char* what, const Eigen::VectorXd& v) {
-  if (v.size() != kN) {
+// A vector of n finite entries, or std::invalid_argument naming what it is.
+void check_vector(const char* where, const char* what, const Eigen::VectorXd& v, int n) {
+  if (v.size() != n) {
     throw std::invalid_argument(std::string(where) + ": " + what + " has " +
                                 format_number(static_cast<long>(v.size())) + " entries, expected " +
-                                format_number(kN) + " (one per degree of freedom)");
+                                format_number(n) + " (one per degree of freedom)");
   }
   if (!v.allFinite()) {
     throw std::invalid_argument(std::string(where) + ": " + what + " " + format_vector(v) +
@@ -27,7 +25,7 @@ void check_vector(const char* where, const char* what, const Eigen::VectorXd& v)
   }
 }
 
-const DynamicalSystem& checked(const std::shared_ptr<const DynamicalSystem>& system) {
+const DynamicalSystemN& checked(const std::shared_ptr<const DynamicalSystemN>& system) {
   if (!system) throw std::invalid_argument("KickProblem: no system");
   return *system;
 }
@@ -40,12 +38,13 @@ const KickOptions& checked(const KickOptions& options) {
 
 // (q0, p(0)): the configuration at rest. A model that throws there (a configuration outside its
 // domain) is reported with q0.
-State rest_state_of(const DynamicalSystem& system, const Eigen::VectorXd& q0,
-                    const MomentumOptions& options) {
-  check_vector("KickProblem", "the configuration", q0);
+Eigen::VectorXd rest_state_of(const DynamicalSystemN& system, const Eigen::VectorXd& q0,
+                              const MomentumOptions& options) {
+  const int n = system.degrees_of_freedom();
+  check_vector("KickProblem", "the configuration", q0, n);
   MomentumSummary m;
   try {
-    m = momentum_from_velocity(system, q0, Eigen::VectorXd::Zero(kN), options);
+    m = momentum_from_velocity(system, q0, Eigen::VectorXd::Zero(n), options);
     (void)system.hamiltonian(m.state);
   } catch (const std::invalid_argument&) {
     throw;
@@ -61,9 +60,15 @@ State rest_state_of(const DynamicalSystem& system, const Eigen::VectorXd& q0,
   return m.state;
 }
 
-EscapeClassifierOptions resolved(const KickOptions& options, const DynamicalSystem& system,
-                                 const Saddle& saddle, const Eigen::VectorXd& q0, double rest_xi) {
-  if (saddle.normal_form.damped.type == DampedSaddleType::kNotSaddle) {
+EscapeClassifierOptions resolved(const KickOptions& options, const DynamicalSystemN& system,
+                                 const SaddleN& saddle, const Eigen::VectorXd& q0, double rest_xi) {
+  if (saddle.degrees_of_freedom() != system.degrees_of_freedom()) {
+    throw std::invalid_argument("KickProblem: the saddle has " +
+                                format_number(saddle.degrees_of_freedom()) +
+                                " degrees of freedom, the system " +
+                                format_number(system.degrees_of_freedom()));
+  }
+  if (!saddle.normal_form.damped.saddle) {
     throw std::invalid_argument("KickProblem: the damped linearization is not a saddle: " +
                                 saddle.normal_form.damped.description);
   }
@@ -73,7 +78,7 @@ EscapeClassifierOptions resolved(const KickOptions& options, const DynamicalSyst
         "captured by its energy and the criterion 'before capture' cannot decide; use "
         "EscapeCriterion::kFirstPassage (escape on the first visit to the neck)");
   }
-  const double distance = (q0 - saddle.state().head(kN)).norm();
+  const double distance = (q0 - saddle.state().head(system.degrees_of_freedom())).norm();
   const bool on_surface = std::abs(rest_xi) <= 1e-10 * distance;
   EscapeClassifierOptions escape = options.escape;
   if (options.target_side != 0) {
@@ -132,7 +137,7 @@ bool KickOptions::IsValid(std::string* error) const {
   return escape_checked.IsValid(error) && momentum.IsValid(error);
 }
 
-KickProblem::KickProblem(std::shared_ptr<const DynamicalSystem> system, const Saddle& saddle,
+KickProblem::KickProblem(std::shared_ptr<const DynamicalSystemN> system, const SaddleN& saddle,
                          const Eigen::VectorXd& configuration, const KickOptions& options)
     : system_(std::move(system)),
       saddle_(saddle),
@@ -140,14 +145,15 @@ KickProblem::KickProblem(std::shared_ptr<const DynamicalSystem> system, const Sa
       options_(checked(options)),
       rest_state_(rest_state_of(checked(system_), configuration, options.momentum)),
       rest_energy_(system_->hamiltonian(rest_state_) - system_->hamiltonian(saddle.state())),
-      rest_xi_(NeckCoordinate(saddle)(rest_state_)),
+      rest_xi_(NeckCoordinateN(saddle)(rest_state_)),
       classifier_(*system_, saddle_, resolved(options, *system_, saddle, configuration, rest_xi_)) {
 }
 
-State KickProblem::state(const Eigen::VectorXd& velocity) const {
-  check_vector("KickProblem::state", "the velocity", velocity);
+Eigen::VectorXd KickProblem::state(const Eigen::VectorXd& velocity) const {
+  const int n = degrees_of_freedom();
+  check_vector("KickProblem::state", "the velocity", velocity, n);
   const MomentumSummary m = momentum_from_velocity(*system_, configuration_, velocity,
-                                                   options_.momentum, rest_state_.tail(kN));
+                                                   options_.momentum, rest_state_.tail(n));
   if (!m.converged()) {
     throw std::runtime_error("KickProblem: no momentum for the velocity " +
                              format_vector(velocity) + " at q0 = " + format_vector(configuration_) +
@@ -162,7 +168,7 @@ double KickProblem::energy(const Eigen::VectorXd& velocity) const {
 }
 
 EscapeResult KickProblem::classify(const Eigen::VectorXd& velocity) const {
-  const State z = state(velocity);
+  const Eigen::VectorXd z = state(velocity);
   const double xi = classifier_.neck_coordinate(z);
   if (target_side() * xi >= half_width()) {
     // Where xi depends on the momentum (gyroscopic terms), a kick can move it past the far
@@ -177,7 +183,8 @@ EscapeResult KickProblem::classify(const Eigen::VectorXd& velocity) const {
 }
 
 double KickProblem::energetic_bound(const Eigen::VectorXd& direction) const {
-  check_vector("KickProblem::energetic_bound", "the direction", direction);
+  const int n = degrees_of_freedom();
+  check_vector("KickProblem::energetic_bound", "the direction", direction, n);
   if (!(direction.norm() > 0.0)) {
     throw std::invalid_argument("KickProblem::energetic_bound: the direction " +
                                 format_vector(direction) + " is zero");
@@ -186,7 +193,7 @@ double KickProblem::energetic_bound(const Eigen::VectorXd& direction) const {
   const Eigen::VectorXd d = direction.normalized();
   const auto energy_at = [&](double v) { return energy(v * d); };
   // The quadratic model E(v) ~ E(0) + v^2 d . (d2H/dp2)^-1 d / 2 is exact for mechanical H.
-  const Eigen::MatrixXd mass = system_->hamiltonian_hessian(rest_state_).bottomRightCorner(kN, kN);
+  const Eigen::MatrixXd mass = system_->hamiltonian_hessian(rest_state_).bottomRightCorner(n, n);
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(mass);
   const double metric = ldlt.info() == Eigen::Success ? d.dot(ldlt.solve(d)) : 0.0;
   double upper = metric > 0.0 ? std::sqrt(-2.0 * rest_energy_ / metric) : speed_scale();

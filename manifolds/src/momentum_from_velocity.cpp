@@ -39,8 +39,7 @@ bool MomentumOptions::IsValid(std::string* error) const {
 
 namespace {
 
-void check_vector(const char* what, const Eigen::VectorXd& v) {
-  constexpr int n = kDegreesOfFreedom;
+void check_vector(const char* what, const Eigen::VectorXd& v, int n) {
   if (v.size() != n) {
     throw std::invalid_argument("momentum_from_velocity: " + std::string(what) + " has " +
                                 format_number(static_cast<long>(v.size())) + " entries, expected " +
@@ -54,17 +53,18 @@ void check_vector(const char* what, const Eigen::VectorXd& v) {
 
 }  // namespace
 
-MomentumSummary momentum_from_velocity(const DynamicalSystem& system, const Eigen::VectorXd& q,
+MomentumSummary momentum_from_velocity(const DynamicalSystemN& system, const Eigen::VectorXd& q,
                                        const Eigen::VectorXd& velocity,
                                        const MomentumOptions& options,
                                        const Eigen::VectorXd& start) {
-  constexpr int n = kDegreesOfFreedom;
+  const int n = system.degrees_of_freedom();
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("momentum_from_velocity: " + error);
-  check_vector("q", q);
-  check_vector("the velocity", velocity);
-  if (start.size() != 0) check_vector("the start", start);
+  check_vector("q", q, n);
+  check_vector("the velocity", velocity, n);
+  if (start.size() != 0) check_vector("the start", start, n);
   MomentumSummary s;
+  s.state.resize(2 * n);
   s.state.head(n) = q;
   s.state.tail(n) = start.size() == 0 ? Eigen::VectorXd::Zero(n) : start;
   auto velocity_error = [&]() -> Eigen::VectorXd {

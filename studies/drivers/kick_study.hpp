@@ -32,7 +32,7 @@
 #include <string>
 #include <vector>
 
-#include "escape/core/flow.hpp"
+#include "escape/core/flow_n.hpp"
 #include "escape/core/parameters.hpp"
 #include "escape/manifolds/minimum_escape_speed.hpp"
 #include "escape/manifolds/threshold_speed.hpp"
@@ -58,7 +58,7 @@ struct KickCase {
 
 struct SaddleKick {
   std::string name;
-  State state = State::Zero();  // the saddle z*
+  Eigen::VectorXd state;  // the saddle z*
   double energy = 0.0;          // H(z*)
   MinimumEscapeSpeed minimum;
 };
@@ -73,7 +73,7 @@ struct KickCaseResult {
   bool escapes_above = false;     // the minimizing kick x (1 + sharpness) escapes
   bool captured_below = false;    // x (1 - sharpness) is captured
   double excess_energy = 0.0;     // H(kick state) - H(z*) of the best saddle
-  std::vector<FlowSample> orbit;  // the minimizing orbit
+  std::vector<FlowSampleN> orbit;  // the minimizing orbit
   double cpu_seconds = 0.0;       // of the case's thread
 
   const SaddleKick& winner() const { return saddles[best]; }

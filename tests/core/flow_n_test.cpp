@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <stdexcept>
 #include <string>
 
@@ -91,6 +92,84 @@ TEST(FlowN, AgreesWithThe2DofFlowOnThePlanarProblem) {
        VectorXd(r2.samples[0].z))
           .norm(),
       1e-9);
+}
+
+// The N-DOF flow on a 2-DOF model (fixed-size 4-vectors through ModelSystemN) takes the 2-DOF
+// flow's steps bit for bit: the same events, samples, final state, step and evaluation counts,
+// also with tangents (the 2-DOF variational flow carries 1 to 4 columns in fixed-size vectors).
+void expect_same_flow(const FlowResult& r2, const FlowResultN& rn) {
+  EXPECT_EQ(rn.stop, r2.stop);
+  EXPECT_EQ(rn.steps, r2.steps);
+  EXPECT_EQ(rn.rhs_evaluations, r2.rhs_evaluations);
+  EXPECT_EQ(rn.t_final, r2.t_final);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(rn.z_final[i], r2.z_final[i]) << "entry " << i;
+  ASSERT_EQ(rn.events.size(), r2.events.size());
+  for (std::size_t k = 0; k < r2.events.size(); ++k) {
+    EXPECT_EQ(rn.events[k].t, r2.events[k].t) << "event " << k;
+    for (int i = 0; i < 4; ++i) EXPECT_EQ(rn.events[k].z[i], r2.events[k].z[i]);
+  }
+  ASSERT_EQ(rn.samples.size(), r2.samples.size());
+  for (std::size_t k = 0; k < r2.samples.size(); ++k) {
+    for (int i = 0; i < 4; ++i) EXPECT_EQ(rn.samples[k].z[i], r2.samples[k].z[i]);
+  }
+}
+
+struct TwoDofCase {
+  const char* model;
+  std::map<std::string, std::string> parameters;
+  const char* saddle;
+  State offset;
+  double t_end;
+};
+
+TEST(FlowN, TakesThe2DofFlowsStepsBitForBitOn2DofModels) {
+  const std::vector<TwoDofCase> cases{
+      {"ball", {{"c_d", "0.05"}, {"omega", "0.5"}}, "saddle", State(0.03, -0.01, 0.02, 0.04), 6.0},
+      {"pcr3bp", {{"drag", "external"}, {"c_h", "0.01"}}, "L1",
+       State(-0.01, 0.002, 0.003, -0.004), 4.0}};
+  for (const TwoDofCase& c : cases) {
+    SCOPED_TRACE(c.model);
+    const ModelEntry& entry = find_model(c.model);
+    const ParameterValues values = entry.resolve(c.parameters);
+    const auto system2 = entry.make_system(values);
+    const auto systemn = entry.make_system_n(values);
+    const State z0 = State(find_equilibrium(entry, values, c.saddle).guess) + c.offset;
+    const double y_event = z0[1] + 0.5 * c.offset[1];
+    const std::vector<FlowEvent> events2{
+        {"y", [=](double, const State& z) { return z[1] - y_event; }, EventDirection::kAny,
+         false},
+        {"x", [=](double, const State& z) { return z[0] - z0[0]; }, EventDirection::kAny, false}};
+    const std::vector<FlowEventN> eventsn{
+        {"y", [=](double, const VectorXd& z) { return z[1] - y_event; }, EventDirection::kAny,
+         false},
+        {"x", [=](double, const VectorXd& z) { return z[0] - z0[0]; }, EventDirection::kAny,
+         false}};
+    FlowOptions options = dop853_flow_options();
+    options.output_times = {0.5 * c.t_end, c.t_end};
+    const FlowResult r2 = integrate(*system2, z0, 0.0, c.t_end, events2, options);
+    const FlowResultN rn = integrate(*systemn, VectorXd(z0), 0.0, c.t_end, eventsn, options);
+    ASSERT_TRUE(r2.ok()) << r2.message;
+    EXPECT_GE(r2.events.size(), 1u);
+    expect_same_flow(r2, rn);
+
+    for (int columns = 1; columns <= 5; ++columns) {
+      SCOPED_TRACE("tangent columns " + std::to_string(columns));
+      TangentMatrix v(4, columns);
+      for (int j = 0; j < columns; ++j) {
+        for (int i = 0; i < 4; ++i) v(i, j) = (i == j % 4 ? 1.0 : 0.0) + 0.1 * (i + 2 * j);
+      }
+      const VariationalResult v2 =
+          integrate_variational(*system2, z0, v, 0.0, c.t_end, events2, options);
+      const VariationalResultN vn = integrate_variational(
+          *systemn, VectorXd(z0), Eigen::MatrixXd(v), 0.0, c.t_end, eventsn, options);
+      expect_same_flow(v2.flow, vn.flow);
+      ASSERT_EQ(vn.tangents_at_events.size(), v2.tangents_at_events.size());
+      for (std::size_t k = 0; k < v2.tangents_at_events.size(); ++k) {
+        EXPECT_EQ(vn.tangents_at_events[k], Eigen::MatrixXd(v2.tangents_at_events[k]));
+      }
+      EXPECT_EQ(vn.tangents_final, Eigen::MatrixXd(v2.tangents_final));
+    }
+  }
 }
 
 // Events keep the 2-DOF semantics: direction filters, a terminal event stops at the located

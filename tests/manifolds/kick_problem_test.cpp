@@ -15,7 +15,7 @@
 
 #include "escape/core/saddle.hpp"
 #include "escape/manifolds/momentum_from_velocity.hpp"
-#include "escape/manifolds/neck_coordinate.hpp"
+#include "escape/manifolds/neck_classifier_n.hpp"
 #include "kick_test_support.hpp"
 
 namespace escape {
@@ -121,8 +121,8 @@ TEST(KickProblem, RejectsBadInput) {
               (void)KickProblem(nullptr, c.saddle, vec(-0.02, 0.0));
             }).find("no system"),
             std::string::npos);
-  Saddle not_a_saddle = c.saddle;
-  not_a_saddle.normal_form.damped.type = DampedSaddleType::kNotSaddle;
+  SaddleN not_a_saddle = c.saddle;
+  not_a_saddle.normal_form.damped.saddle = false;
   not_a_saddle.normal_form.damped.description = "two unstable eigenvalues";
   EXPECT_NE(invalid_argument_message([&] {
               (void)KickProblem(c.system, not_a_saddle, vec(-0.02, 0.0));
@@ -186,7 +186,7 @@ TEST(KickProblem, NamesAKickThatStartsBeyondTheFarSection) {
   KickOptions narrow;
   narrow.half_width = 0.001;
   const KickProblem problem(c.system, c.saddle, vec(-0.0005, 0.0), narrow);
-  const Eigen::VectorXd along = NeckCoordinate(c.saddle).functional().tail<2>().normalized();
+  const Eigen::VectorXd along = NeckCoordinateN(c.saddle).functional().tail<2>().normalized();
   EXPECT_NE(invalid_argument_message([&] {
               (void)problem.classify(1.0 * along);
             }).find("starts beyond the far section"),
@@ -196,7 +196,7 @@ TEST(KickProblem, NamesAKickThatStartsBeyondTheFarSection) {
 TEST(EscapeClassifier, RejectsAStartBeyondTheFarSection) {
   const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
   const KickProblem problem(c.system, c.saddle, vec(-0.02, 0.0));
-  State beyond = State::Zero();
+  Eigen::VectorXd beyond = Eigen::VectorXd::Zero(4);
   beyond[0] = 0.05;
   EXPECT_NE(invalid_argument_message([&] {
               (void)problem.classifier().classify(beyond);

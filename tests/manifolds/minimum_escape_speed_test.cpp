@@ -21,7 +21,7 @@
 #include "escape/core/models/ball_on_surface.hpp"
 #include "escape/core/models/linearized_model.hpp"
 #include "escape/core/saddle.hpp"
-#include "escape/manifolds/neck_coordinate.hpp"
+#include "escape/manifolds/neck_classifier_n.hpp"
 #include "kick_test_support.hpp"
 
 namespace escape {
@@ -50,7 +50,7 @@ void check_against_scan(const KickProblem& problem) {
   EXPECT_NEAR(m.direction.norm(), 1.0, 1e-15);
   // The state is (q0, p) with dH/dp = the velocity.
   EXPECT_EQ(m.state.head<2>(), Eigen::Vector2d(problem.configuration()));
-  const State gradient = problem.system().hamiltonian_gradient(m.state);
+  const Eigen::VectorXd gradient = problem.system().hamiltonian_gradient(m.state);
   EXPECT_LT((gradient.tail<2>() - Eigen::Vector2d(m.velocity)).norm(), 1e-12 * m.speed);
   EXPECT_GT(m.transit_time, 0.0);
   ASSERT_EQ(m.stages.size(), 2u);
@@ -81,7 +81,7 @@ TEST(MinimumEscapeSpeed, DampedArchAgreesWithADenseScan) {
   const KickCase c = testing::make_kick_case("arch", settings, "S1");
   const ModelEntry& entry = find_model("arch");
   const ParameterValues values = entry.resolve(settings);
-  const Equilibrium well =
+  const EquilibriumN well =
       solve_equilibrium(*c.system, find_equilibrium(entry, values, "W1").guess);
   check_against_scan(KickProblem(c.system, c.saddle, Eigen::VectorXd(well.state.head<2>())));
 }
@@ -146,8 +146,8 @@ TEST(ThresholdSpeed, ScanSummarizesTheDirections) {
 // b = n . (q0 - q*, p(0) - p*). The smallest escaping kick is the foot of the perpendicular
 // from 0 to the hyperplane a . v = -b: v* = -b a / |a|^2, |v*| = |b| / |a|.
 struct LinearCase {
-  std::shared_ptr<DynamicalSystem> system;
-  Saddle saddle;
+  std::shared_ptr<DynamicalSystemN> system;
+  SaddleN saddle;
   Eigen::Vector2d closed_form;
 
   LinearCase(double c_d, const Eigen::Vector2d& q0) {
@@ -155,11 +155,11 @@ struct LinearCase {
     p.omega = 1.0;
     p.c_d = c_d;
     const auto ball = make_system(BallOnSurface(p));
-    system = make_system(LinearizedModel(linearize(*ball, State::Zero())));
-    saddle = analyze_saddle(*system, State::Zero());
-    const State n = c_d > 0.0 ? saddle.normal_form.damped.unstable_left
+    system = make_system_n(LinearizedModel(linearize(*ball, State::Zero())));
+    saddle = analyze_saddle(*system, Eigen::VectorXd::Zero(4));
+    const State n = c_d > 0.0 ? State(saddle.normal_form.damped.unstable_left)
                               : State(saddle.normal_form.C_inverse.row(0).transpose());
-    const Matrix4& S = saddle.linearization.hessian;
+    const Matrix4 S = saddle.linearization.hessian;
     const Eigen::Matrix2d mass = S.bottomRightCorner<2, 2>();
     const Eigen::Vector2d a = mass.inverse() * n.tail<2>();
     State rest;  // dz at rest: dH/dp = S_pq dq + S_pp dp = 0
@@ -203,14 +203,14 @@ TEST(MinimumEscapeSpeed, LinearDampedSaddleMatchesTheClosedForm) {
 // (xi ~ q1 - p1): speed 0, no kick, reported as such.
 TEST(MinimumEscapeSpeed, EscapeFromRestIsSpeedZero) {
   const LinearCase probe(0.0, Eigen::Vector2d(-0.02, 0.0));
-  const NeckCoordinate xi(probe.saddle);
-  const Matrix4& S = probe.saddle.linearization.hessian;
+  const NeckCoordinateN xi(probe.saddle);
+  const Matrix4 S = probe.saddle.linearization.hessian;
   const Eigen::Matrix2d mass = S.bottomRightCorner<2, 2>();
   int found = 0;
   for (int k = 0; k < 360 && found == 0; ++k) {
     const double a = 2.0 * std::numbers::pi * k / 360.0;
     const Eigen::Vector2d q0 = 0.02 * Eigen::Vector2d(std::cos(a), std::sin(a));
-    State rest;
+    Eigen::VectorXd rest(4);
     rest << q0, -mass.inverse() * S.bottomLeftCorner<2, 2>() * q0;
     const double q1 = probe.saddle.normal_form.C_inverse.row(0).dot(rest);
     if (!(xi(rest) < -1e-3 && q1 > 1e-3)) continue;

@@ -1,7 +1,8 @@
 // escape impulse: the smallest kick that escapes. At a configuration q0 (--at, all position
 // coordinates), the smallest speed |qdot| whose orbit from (q0, p(qdot)) crosses the saddle's
 // neck in the full flow with the model's damping, the velocity achieving it and the initial
-// state (manifolds/minimum_escape_speed.hpp), as text or JSON.
+// state (manifolds/minimum_escape_speed.hpp), as text or JSON; any number N >= 2 of degrees of
+// freedom, on the N-DOF layer (vectors of N entries, states of 2N, the same keys for every N).
 
 #include <cmath>
 #include <set>
@@ -224,10 +225,9 @@ int run_impulse(const CommandContext& context) {
   kick_options.escape.time_limit = time_limit;
 
   ModelSetup setup = setup_model(model);
-  require_two_degrees_of_freedom(setup, "impulse");
   const auto& names = setup.entry->coordinate_names;
   const Eigen::VectorXd q0 = parse_configuration(at, names);
-  const std::shared_ptr<const DynamicalSystem> system = std::move(setup.system);
+  const std::shared_ptr<const DynamicalSystemN> system = std::move(setup.system_n);
   if (system->is_conservative() &&
       kick_options.escape.criterion == EscapeCriterion::kBeforeCapture) {
     throw std::invalid_argument(
@@ -237,7 +237,7 @@ int run_impulse(const CommandContext& context) {
         "--criterion first-passage (escape on the first visit to the neck) or a damping "
         "parameter");
   }
-  Saddle saddle;
+  SaddleN saddle;
   try {
     saddle = analyze_saddle(*system, setup.equilibrium.guess);
   } catch (const std::exception& e) {

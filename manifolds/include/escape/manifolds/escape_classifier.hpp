@@ -4,7 +4,10 @@
 // inside the neck and decides at the first bounding section reached) the start may be far
 // from the saddle, e.g. at the bottom of a well.
 //
-// Sides are the half-spaces of the saddle's neck coordinate xi (neck_coordinate.hpp): the
+// Any number N >= 2 of degrees of freedom (states of size 2N, the N-DOF flow flow_n.hpp).
+//
+// Sides are the half-spaces of the saddle's neck coordinate xi (NeckCoordinateN,
+// neck_classifier_n.hpp): the
 // orbit escapes to the target side s (+1 right, -1 left) when
 //   - it crosses the far bounding section {xi = s w} moving outwards, or
 //   - its energy E = H - H(z*) falls below 0 where s xi > 0 (it is trapped beyond the neck);
@@ -29,13 +32,14 @@
 // reaches {s xi >= w} by another route (e.g. over another saddle of the same energy and round)
 // escapes too.
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
 
-#include "escape/core/dynamical_system.hpp"
-#include "escape/core/flow.hpp"
+#include "escape/core/dynamical_system_n.hpp"
+#include "escape/core/flow_n.hpp"
 #include "escape/core/saddle.hpp"
-#include "escape/manifolds/neck_coordinate.hpp"
+#include "escape/manifolds/neck_classifier_n.hpp"
 
 namespace escape {
 
@@ -112,13 +116,13 @@ struct EscapeResult {
 class EscapeClassifier {
  public:
   // Throws std::invalid_argument for invalid options.
-  EscapeClassifier(const DynamicalSystem& system, const Saddle& saddle,
+  EscapeClassifier(const DynamicalSystemN& system, const SaddleN& saddle,
                    const EscapeClassifierOptions& options);
 
   // Throws std::invalid_argument for a non-finite state, a start beyond the far section
   // (s xi >= w) or, with kFirstPassage, on the near section. An exception of the model passes
   // through.
-  EscapeResult classify(const State& z) const;
+  EscapeResult classify(const Eigen::VectorXd& z) const;
 
   // A signed, continuous measure of how far the orbit is from the escape threshold:
   // +exp(-rate T) for an escape, -exp(-rate T) for a capture, with T the decision time and
@@ -128,25 +132,25 @@ class EscapeClassifier {
   // function with a kink there.
   double indicator(const EscapeResult& result) const;
 
-  double neck_coordinate(const State& z) const { return xi_(z); }
-  double energy(const State& z) const { return system_.hamiltonian(z) - saddle_energy_; }
+  double neck_coordinate(const Eigen::VectorXd& z) const { return xi_(z); }
+  double energy(const Eigen::VectorXd& z) const { return system_.hamiltonian(z) - saddle_energy_; }
   double saddle_energy() const { return saddle_energy_; }
   double rate() const { return rate_; }
   double time_limit() const { return time_limit_; }
   const EscapeClassifierOptions& options() const { return options_; }
 
  private:
-  EscapeResult classify_once(const State& z, double time_limit) const;
+  EscapeResult classify_once(const Eigen::VectorXd& z, double time_limit) const;
 
-  const DynamicalSystem& system_;
-  NeckCoordinate xi_;
+  const DynamicalSystemN& system_;
+  NeckCoordinateN xi_;
   EscapeClassifierOptions options_;
   double saddle_energy_ = 0.0;
   double rate_ = 0.0;
   double time_limit_ = 0.0;
   double near_half_width_ = 0.0;
   // far section, energy, dividing surface (not terminal), [near section], [energy rate]
-  std::vector<FlowEvent> events_;
+  std::vector<FlowEventN> events_;
   int near_event_ = -1;  // index of the near section, -1 without
   int rate_event_ = -1;  // index of the energy-rate check, -1 without
 };

@@ -15,15 +15,15 @@
 // a decisive far section; give half_width there too.
 //
 // Configurations, velocities and directions are vectors with one entry per degree of freedom
-// N of the system (degrees_of_freedom()); nothing here depends on N = 2.
+// N of the system (degrees_of_freedom(), any N >= 2); states have 2N entries.
 //
-//   const KickProblem problem(system, analyze_saddle(*system, guess), q0);
+//   const KickProblem problem(system_n, analyze_saddle(*system_n, guess), q0);
 //   const MinimumEscapeSpeed m = minimum_escape_speed(problem);   // minimum_escape_speed.hpp
 
 #include <Eigen/Core>
 #include <memory>
 
-#include "escape/core/dynamical_system.hpp"
+#include "escape/core/dynamical_system_n.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/manifolds/escape_classifier.hpp"
 #include "escape/manifolds/momentum_from_velocity.hpp"
@@ -53,15 +53,15 @@ class KickProblem {
   // spectrum is not a saddle's, a configuration outside the model's domain (the model's own
   // message is kept) or on the dividing surface without target_side and half_width.
   // A configuration with the wrong number of entries or not finite is named in the message.
-  KickProblem(std::shared_ptr<const DynamicalSystem> system, const Saddle& saddle,
+  KickProblem(std::shared_ptr<const DynamicalSystemN> system, const SaddleN& saddle,
               const Eigen::VectorXd& configuration, const KickOptions& options = {});
 
-  static constexpr int degrees_of_freedom() { return kDegreesOfFreedom; }
+  int degrees_of_freedom() const { return system_->degrees_of_freedom(); }
 
-  const DynamicalSystem& system() const { return *system_; }
-  const Saddle& saddle() const { return saddle_; }
+  const DynamicalSystemN& system() const { return *system_; }
+  const SaddleN& saddle() const { return saddle_; }
   const Eigen::VectorXd& configuration() const { return configuration_; }
-  const State& rest_state() const { return rest_state_; }  // (q0, p(0))
+  const Eigen::VectorXd& rest_state() const { return rest_state_; }  // (q0, p(0))
   double rest_energy() const { return rest_energy_; }      // H - H(z*) at rest
   double rest_xi() const { return rest_xi_; }              // xi(q0, p(0))
   int target_side() const { return classifier_.options().target_side; }
@@ -71,7 +71,7 @@ class KickProblem {
   // (q0, p(velocity)). Throws std::runtime_error naming the velocity if the momentum does
   // not converge, std::invalid_argument for a velocity of the wrong size or not finite; an
   // exception of the model passes through.
-  State state(const Eigen::VectorXd& velocity) const;
+  Eigen::VectorXd state(const Eigen::VectorXd& velocity) const;
   double energy(const Eigen::VectorXd& velocity) const;  // H - H(z*) of state(velocity)
   // The orbit of state(velocity). Throws std::invalid_argument naming the kick if it starts
   // beyond the far section (xi depends on the momentum where the model has gyroscopic terms:
@@ -90,11 +90,11 @@ class KickProblem {
   double speed_scale() const { return classifier_.rate() * half_width(); }
 
  private:
-  std::shared_ptr<const DynamicalSystem> system_;
-  Saddle saddle_;
+  std::shared_ptr<const DynamicalSystemN> system_;
+  SaddleN saddle_;
   Eigen::VectorXd configuration_;
   KickOptions options_;
-  State rest_state_ = State::Zero();
+  Eigen::VectorXd rest_state_;
   double rest_energy_ = 0.0;
   double rest_xi_ = 0.0;
   EscapeClassifier classifier_;

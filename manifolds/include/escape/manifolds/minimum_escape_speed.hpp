@@ -32,7 +32,6 @@
 #include <vector>
 
 #include "escape/core/progress.hpp"
-#include "escape/core/types.hpp"
 #include "escape/manifolds/kick_problem.hpp"
 #include "escape/manifolds/threshold_speed.hpp"
 
@@ -112,7 +111,7 @@ struct MinimumEscapeSpeed {
   Eigen::VectorXd velocity;     // qdot = speed x direction, one entry per degree of freedom
   Eigen::VectorXd direction;    // unit; empty when q0 escapes from rest
   std::vector<double> angles;   // of the direction (angles_of)
-  State state = State::Zero();  // (q0, p(velocity)): the minimizing initial state
+  Eigen::VectorXd state;        // (q0, p(velocity)): the minimizing initial state, 2N entries
   double transit_time = 0.0;    // when that orbit crosses the neck (EscapeResult::transit_time)
   ThresholdSpeed threshold;     // along the minimizing direction (bracket, v_E, scan)
   std::vector<OptimizerStage> stages;  // global, then local

@@ -4,7 +4,7 @@
 // residual |dH/dp(q, p) - qdot| is checked either way, so a model whose velocity is not
 // affine in p converges in a few steps or reports why not.
 //
-// Vectors have one entry per degree of freedom of the system (kDegreesOfFreedom).
+// Vectors have one entry per degree of freedom N of the system (any N >= 2).
 //
 //   const MomentumSummary m = momentum_from_velocity(system, q, qdot);
 //   if (m.converged()) use(m.state);  // (q, p)
@@ -12,8 +12,7 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "escape/core/dynamical_system.hpp"
-#include "escape/core/types.hpp"
+#include "escape/core/dynamical_system_n.hpp"
 
 namespace escape {
 
@@ -38,8 +37,8 @@ struct MomentumOptions {
 
 struct MomentumSummary {
   MomentumStop stop = MomentumStop::kMaxIterations;
-  Eigen::VectorXd momentum;     // p
-  State state = State::Zero();  // (q, p)
+  Eigen::VectorXd momentum;  // p
+  Eigen::VectorXd state;     // (q, p)
   double residual = 0.0;        // |dH/dp(q, p) - qdot|
   double scale = 0.0;           // the velocity scale the tolerance is relative to
   int iterations = 0;           // Newton steps taken
@@ -50,7 +49,7 @@ struct MomentumSummary {
 // Newton from p = start (an empty start: p = 0). Throws std::invalid_argument for invalid
 // options, a q, velocity or start of the wrong size (naming it) or not finite; an exception
 // of the model (e.g. a configuration outside its domain) passes through.
-MomentumSummary momentum_from_velocity(const DynamicalSystem& system, const Eigen::VectorXd& q,
+MomentumSummary momentum_from_velocity(const DynamicalSystemN& system, const Eigen::VectorXd& q,
                                        const Eigen::VectorXd& velocity,
                                        const MomentumOptions& options = {},
                                        const Eigen::VectorXd& start = Eigen::VectorXd());
