@@ -235,6 +235,16 @@ void set_box(nlopt::opt& opt, int angles, double radius) {
   opt.set_upper_bounds(upper);
 }
 
+// Twice the spacing of global_evaluations points spread evenly over the box of `angles` angles
+// (volume 2 pi^angles): the global stage's resolution, so that the local box reaches beyond
+// the cell DIRECT's best lies in. One angle: 4 pi / global_evaluations.
+double automatic_local_radius(int angles, int global_evaluations) {
+  const double pi = std::numbers::pi;
+  if (angles == 1) return 4.0 * pi / global_evaluations;
+  const double volume = 2.0 * std::pow(pi, angles);
+  return std::min(pi, 2.0 * std::pow(volume / global_evaluations, 1.0 / angles));
+}
+
 // The objective of one stage: the threshold speed along the direction of the angles (in the
 // stage's frame), the scan's bound where nothing escapes up to it. The first failure is kept
 // and stops NLopt.
@@ -406,8 +416,9 @@ MinimumEscapeSpeed minimum_escape_speed(const KickProblem& problem,
   local.evaluations_total = total;
   local.progress = &options.progress;
   if (options.local != LocalSearch::kNone) {
-    const double radius =
-        options.local_radius > 0.0 ? options.local_radius : 4.0 * pi / options.global_evaluations;
+    const double radius = options.local_radius > 0.0
+                              ? options.local_radius
+                              : automatic_local_radius(angles, options.global_evaluations);
     nlopt::opt local_opt(to_nlopt(options.local), static_cast<unsigned>(angles));
     set_box(local_opt, angles, radius);
     local_opt.set_initial_step(0.25 * radius);

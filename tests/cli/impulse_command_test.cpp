@@ -4,8 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
+
 #include <cmath>
 #include <memory>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -64,8 +67,8 @@ TEST(cliImpulse, JsonHasEveryKeyAndAgreesWithTheLibrary) {
   // The library on the same problem gives the same kick, bit for bit.
   const ModelEntry& entry = find_model("ball");
   const ParameterValues values = entry.resolve({{"omega", "1"}, {"c_d", "0.5"}});
-  const std::shared_ptr<const DynamicalSystem> system = entry.make_system(values);
-  const Saddle saddle = analyze_saddle(*system, find_equilibrium(entry, values, "saddle").guess);
+  const std::shared_ptr<const DynamicalSystemN> system = entry.make_system_n(values);
+  const SaddleN saddle = analyze_saddle(*system, find_equilibrium(entry, values, "saddle").guess);
   const MinimumEscapeSpeed m =
       minimum_escape_speed(KickProblem(system, saddle, Eigen::Vector2d(-0.02, 0.0)));
   ASSERT_TRUE(m.converged()) << m.message;
@@ -115,6 +118,118 @@ TEST(cliImpulse, WorksOnAPluginModel) {
   EXPECT_NEAR(direction[1], 0.0, 2e-3);
   EXPECT_GT(j["speed"].get<double>(), std::sqrt(0.5));
   EXPECT_LT(j["speed"].get<double>(), 1.5 * std::sqrt(0.5));
+}
+
+// The key paths of a JSON value (objects' keys, recursively; arrays as one level).
+void collect_keys(const Json& j, const std::string& prefix, std::set<std::string>* keys) {
+  if (!j.is_object()) return;
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    keys->insert(prefix + it.key());
+    collect_keys(it.value(), prefix + it.key() + ".", keys);
+  }
+}
+
+// The spatial CR3BP at z = 0 (internal drag) is the planar one: the optimal kick has no z
+// component and the same speed; the JSON has the same keys in 3 DOF as in 2, with vectors of
+// N and 2N entries.
+TEST(cliImpulse, SpatialCr3bpInItsPlaneIsThePlanarOne) {
+  const std::vector<std::string> common = {"--set",         "drag=internal", "--set", "c_h=0.01",
+                                           "--equilibrium", "L1",            "--json"};
+  std::vector<std::string> planar = {"impulse", "--model", "pcr3bp", "--at", "x=0.92,y=0"};
+  std::vector<std::string> spatial = {"impulse", "--model", "cr3bp", "--at", "x=0.92,y=0,z=0"};
+  planar.insert(planar.end(), common.begin(), common.end());
+  spatial.insert(spatial.end(), common.begin(), common.end());
+  const Json p = run_json(planar);
+  const Json s = run_json(spatial);
+  ASSERT_EQ(p["stop"], "converged");
+  ASSERT_EQ(s["stop"], "converged");
+  const double speed = p["speed"].get<double>();
+  EXPECT_NEAR(s["speed"].get<double>(), speed, 1e-9 * speed);
+  const std::vector<double> vp = numbers(p["velocity"]), vs = numbers(s["velocity"]);
+  ASSERT_EQ(vp.size(), 2u);
+  ASSERT_EQ(vs.size(), 3u);
+  EXPECT_NEAR(vs[0], vp[0], 1e-6 * speed);
+  EXPECT_NEAR(vs[1], vp[1], 1e-6 * speed);
+  EXPECT_LT(std::abs(vs[2]), 1e-6 * speed);  // no kick out of the plane
+  EXPECT_EQ(numbers(s["direction"]).size(), 3u);
+  EXPECT_EQ(numbers(s["configuration"]).size(), 3u);
+  const std::vector<double> state = numbers(s["state"]);
+  ASSERT_EQ(state.size(), 6u);
+  EXPECT_EQ(state[2], 0.0);
+  EXPECT_LT(std::abs(state[5]), 1e-6 * speed);
+  EXPECT_EQ(numbers(s["equilibrium"]["state"]).size(), 6u);
+  EXPECT_EQ(s["equilibrium"]["coordinates"].size(), 6u);
+  EXPECT_NEAR(s["energetic_bound"].get<double>(), p["energetic_bound"].get<double>(),
+              1e-12 * speed);
+  EXPECT_NEAR(s["transit_time"].get<double>(), p["transit_time"].get<double>(), 1e-6);
+  std::set<std::string> keys_p, keys_s;
+  collect_keys(p, "", &keys_p);
+  collect_keys(s, "", &keys_s);
+  EXPECT_EQ(keys_s, keys_p);
+}
+
+// The rotating saddle with a = 0 is linear (quadratic H, gyroscopic and damping forces linear
+// in p): its minimum kick is the closed form |b| / |a| of docs/escape.md in 3 DOF, with n the
+// row of q1 in C^-1 (conservative, first passage) or the left eigenvector of beta1 (damped).
+TEST(cliImpulse, LinearRotatingSaddleMatchesTheClosedFormIn3Dof) {
+  for (const char* damping : {"0", "0.2"}) {
+    SCOPED_TRACE(std::string("c = ") + damping);
+    const bool damped = std::string(damping) != "0";
+    std::vector<std::string> args = {"impulse", "--model", "rotating_saddle", "--set", "a=0",
+                                     "--set",   std::string("c=") + damping,   "--at",
+                                     "x=-0.3,y=0.1,z=0.2", "--json"};
+    if (!damped) args.insert(args.end(), {"--criterion", "first-passage"});
+    const Json j = run_json(args);
+    ASSERT_EQ(j["stop"], "converged");
+
+    const ModelEntry& entry = find_model("rotating_saddle");
+    const ParameterValues values = entry.resolve({{"a", "0"}, {"c", damping}});
+    const auto system = entry.make_system_n(values);
+    const SaddleN saddle = analyze_saddle(*system, find_equilibrium(entry, values, "saddle").guess);
+    const Eigen::VectorXd n = damped ? saddle.normal_form.damped.unstable_left
+                                     : Eigen::VectorXd(saddle.normal_form.C_inverse.row(0));
+    const Eigen::MatrixXd& S = saddle.linearization.hessian;
+    const Eigen::MatrixXd mass_inverse = S.bottomRightCorner(3, 3).inverse();
+    const Eigen::VectorXd q0{{-0.3, 0.1, 0.2}};
+    Eigen::VectorXd rest(6);  // dz at rest: dH/dp = S_pq dq + S_pp dp = 0
+    rest << q0 - saddle.state().head(3), -mass_inverse * S.bottomLeftCorner(3, 3) * q0;
+    const Eigen::VectorXd a = mass_inverse * n.tail(3);
+    const double b = n.dot(rest);
+    const Eigen::VectorXd closed_form = -b * a / a.squaredNorm();
+    EXPECT_NEAR(j["speed"].get<double>(), closed_form.norm(), 1e-9 * closed_form.norm());
+    const std::vector<double> direction = numbers(j["direction"]);
+    ASSERT_EQ(direction.size(), 3u);
+    EXPECT_LT((Eigen::Vector3d(direction[0], direction[1], direction[2]) - closed_form.normalized())
+                  .norm(),
+              1e-4);
+  }
+}
+
+// The 3-DOF tilted double well without tilt and coupling (f = epsilon = 0) and the 2-DOF
+// quartic saddle with the same alpha, beta and damping are the same decoupled x motion plus
+// damped transverse oscillators, which only take energy: from the well (x = +-1) the minimum
+// kick is along the x axis, the 1-D threshold, the same number in both (above the energetic
+// bound sqrt(2 alpha^2 / (4 beta)) = sqrt(1/2), which damping makes insufficient).
+TEST(cliImpulse, Tilted3DofWellIsTheDecoupled2DofOne) {
+  const Json two = run_json({"--plugin", ESCAPE_QUARTIC_PLUGIN, "impulse", "--model",
+                             "quartic_saddle", "--set", "c=0.2", "--set", "epsilon=0", "--set",
+                             "alpha=1", "--set", "beta=1", "--equilibrium", "saddle", "--at",
+                             "x=-1,y=0", "--json"});
+  const Json three = run_json({"--plugin", ESCAPE_TILTED_SADDLE_3D_PLUGIN, "impulse", "--model",
+                               "tilted_saddle_3d", "--set", "c=0.2", "--set", "epsilon=0",
+                               "--set", "f=0", "--set", "alpha=1", "--set", "beta=1",
+                               "--equilibrium", "saddle", "--at", "x=1,y=0,z=0", "--json"});
+  ASSERT_EQ(two["stop"], "converged");
+  ASSERT_EQ(three["stop"], "converged");
+  const double speed = two["speed"].get<double>();
+  EXPECT_NEAR(three["speed"].get<double>(), speed, 1e-9 * speed);
+  EXPECT_NEAR(three["energetic_bound"].get<double>(), std::sqrt(0.5), 1e-12);
+  EXPECT_GT(speed, std::sqrt(0.5));
+  const std::vector<double> direction = numbers(three["direction"]);
+  ASSERT_EQ(direction.size(), 3u);
+  EXPECT_NEAR(direction[0], -1.0, 1e-8);
+  EXPECT_LT(std::hypot(direction[1], direction[2]), 1e-4);
+  EXPECT_EQ(three["neck"]["target_side"], "left");
 }
 
 void expect_error(const std::vector<std::string>& args, int code, const std::string& text) {

@@ -82,7 +82,10 @@ struct MinimumEscapeOptions {
   double global_tolerance = 1e-6;  // the threshold's relative tolerance in the global stage
   LocalSearch local = LocalSearch::kBobyqa;
   int local_evaluations = 60;      // 2 .. kMaxEvaluationsLimit (unless local is kNone)
-  double local_radius = 0.0;       // [rad]; 0: 4 pi / global_evaluations
+  // [rad]; 0: twice the spacing of global_evaluations points spread evenly over the box of
+  // N - 1 angles (volume 2 pi^(N-1)): 2 (2 pi^(N-1) / global_evaluations)^(1/(N-1)), at most
+  // pi; 4 pi / global_evaluations in 2 DOF.
+  double local_radius = 0.0;
   double angle_tolerance = 1e-7;   // [rad]
   double speed_tolerance = 1e-11;  // relative change of the best speed
   unsigned seed = 1;               // GN_CRS2_LM's random numbers
