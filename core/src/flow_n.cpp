@@ -55,8 +55,12 @@ struct NDofHooks {
 
 // The N-DOF flow with `columns` tangents after the state in y = (z, vec V); the Jacobian of
 // the D = 2N state coordinates (fixed size for the common dimensions) is evaluated into
-// storage of the hooks, so that a step allocates nothing.
-template <int D>
+// storage of the hooks, so that a step allocates nothing. Vec is Eigen::VectorXd, or for
+// D = 4 with 1 to 4 columns the fixed size 4 (1 + columns) of the 2-DOF variational flow
+// (flow_dop853.cpp), whose steps it then takes bit for bit: the same vector type, the same
+// error-norm order and, for D = 4, the tangents' derivative J V summed column by column as
+// there.
+template <int D, class Vec = VectorXd>
 struct NDofVariationalHooks {
   const DynamicalSystemN& system;
   int columns;
@@ -68,7 +72,7 @@ struct NDofVariationalHooks {
   std::string error;
 
   int dimension() const { return system.state_dimension(); }
-  bool rhs(double t, const VectorXd& y, VectorXd& f) {
+  bool rhs(double t, const Vec& y, Vec& f) {
     const int d = dimension();
     f.resize(y.size());
     try {
@@ -84,26 +88,35 @@ struct NDofVariationalHooks {
                 non_finite_detail(system, state(y), ModelDerivatives::kJacobian);
         return false;
       }
-      using Tangents = Eigen::Matrix<double, D, Eigen::Dynamic>;
-      Eigen::Map<Tangents>(f.data() + d, d, columns).noalias() =
-          jacobian * Eigen::Map<const Tangents>(y.data() + d, d, columns);
+      if constexpr (D == 4) {
+        for (int c = 0; c < columns; ++c) {
+          const double* v = y.data() + 4 * (1 + c);
+          Eigen::Map<Eigen::Vector4d>(f.data() + 4 * (1 + c)) =
+              jacobian.col(0) * v[0] + jacobian.col(1) * v[1] + jacobian.col(2) * v[2] +
+              jacobian.col(3) * v[3];
+        }
+      } else {
+        using Tangents = Eigen::Matrix<double, D, Eigen::Dynamic>;
+        Eigen::Map<Tangents>(f.data() + d, d, columns).noalias() =
+            jacobian * Eigen::Map<const Tangents>(y.data() + d, d, columns);
+      }
     } catch (const std::exception& e) {
       error = std::string("the model threw at ") + describe(t, y) + ": " + e.what();
       return false;
     }
     return true;
   }
-  bool event(std::size_t i, double t, const VectorXd& y, double* g) {
+  bool event(std::size_t i, double t, const Vec& y, double* g) {
     z = y.head(dimension());
     return detail::event_value_of(events[i], t, z, g, &error);
   }
-  VectorXd state(const VectorXd& y) const { return y.head(dimension()); }
-  std::string describe(double t, const VectorXd& y) const { return detail::describe(t, state(y)); }
-  Eigen::MatrixXd tangents_of(const VectorXd& y) const {
+  VectorXd state(const Vec& y) const { return y.head(dimension()); }
+  std::string describe(double t, const Vec& y) const { return detail::describe(t, state(y)); }
+  Eigen::MatrixXd tangents_of(const Vec& y) const {
     return Eigen::Map<const Eigen::MatrixXd>(y.data() + dimension(), dimension(), columns);
   }
-  void on_event(const VectorXd& y) { at_events->push_back(tangents_of(y)); }
-  void on_end(const VectorXd& y) { *at_end = tangents_of(y); }
+  void on_event(const Vec& y) { at_events->push_back(tangents_of(y)); }
+  void on_end(const Vec& y) { *at_end = tangents_of(y); }
 };
 
 // The checks both N-DOF flows make before integrating; the targets sorted along the flow.
@@ -196,8 +209,8 @@ VariationalResultN integrate_variational(const DynamicalSystemN& system, const V
   Eigen::Map<Eigen::MatrixXd>(y0.data() + d, d, columns) = tangents;
   VariationalResultN result;
   // The Jacobian's storage of fixed size D = 2N for the common dimensions.
-  auto run = [&]<int D>(std::integral_constant<int, D>) {
-    NDofVariationalHooks<D> hooks{system,
+  auto run = [&]<int D, class Vec = VectorXd>(std::integral_constant<int, D>, const Vec& start) {
+    NDofVariationalHooks<D, Vec> hooks{system,
                                   columns,
                                   events,
                                   &result.tangents_at_events,
@@ -206,20 +219,37 @@ VariationalResultN integrate_variational(const DynamicalSystemN& system, const V
                                   VectorXd(d),
                                   {}};
     result.flow =
-        detail::run_dop853<FlowResultN>(hooks, y0, t_start, t_end, events, options, targets);
+        detail::run_dop853<FlowResultN>(hooks, start, t_start, t_end, events, options, targets);
   };
+  constexpr std::integral_constant<int, 4> kFour{};
   switch (d) {
     case 4:
-      run(std::integral_constant<int, 4>{});
+      // 2 DOF: the 2-DOF variational flow's vectors (flow_dop853.cpp).
+      switch (columns) {
+        case 1:
+          run(kFour, Eigen::Matrix<double, 8, 1>(y0));
+          break;
+        case 2:
+          run(kFour, Eigen::Matrix<double, 12, 1>(y0));
+          break;
+        case 3:
+          run(kFour, Eigen::Matrix<double, 16, 1>(y0));
+          break;
+        case 4:
+          run(kFour, Eigen::Matrix<double, 20, 1>(y0));
+          break;
+        default:
+          run(kFour, y0);
+      }
       break;
     case 6:
-      run(std::integral_constant<int, 6>{});
+      run(std::integral_constant<int, 6>{}, y0);
       break;
     case 8:
-      run(std::integral_constant<int, 8>{});
+      run(std::integral_constant<int, 8>{}, y0);
       break;
     default:
-      run(std::integral_constant<int, Eigen::Dynamic>{});
+      run(std::integral_constant<int, Eigen::Dynamic>{}, y0);
   }
   return result;
 }
