@@ -211,13 +211,13 @@ VariationalResultN integrate_variational(const DynamicalSystemN& system, const V
   // The Jacobian's storage of fixed size D = 2N for the common dimensions.
   auto run = [&]<int D, class Vec = VectorXd>(std::integral_constant<int, D>, const Vec& start) {
     NDofVariationalHooks<D, Vec> hooks{system,
-                                  columns,
-                                  events,
-                                  &result.tangents_at_events,
-                                  &result.tangents_final,
-                                  Eigen::Matrix<double, D, D>::Zero(d, d),
-                                  VectorXd(d),
-                                  {}};
+                                       columns,
+                                       events,
+                                       &result.tangents_at_events,
+                                       &result.tangents_final,
+                                       Eigen::Matrix<double, D, D>::Zero(d, d),
+                                       VectorXd(d),
+                                       {}};
     result.flow =
         detail::run_dop853<FlowResultN>(hooks, start, t_start, t_end, events, options, targets);
   };

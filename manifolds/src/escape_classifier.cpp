@@ -104,8 +104,7 @@ double slowest_decay(const DampedSpectrumN& damped) {
 // dH/dt - tol |dH/dp| |Q|: positive where the force adds energy beyond round-off.
 double energy_rate_excess(const DynamicalSystemN& system, const Eigen::VectorXd& z,
                           double tolerance) {
-  const Eigen::VectorXd velocity =
-      system.hamiltonian_gradient(z).tail(system.degrees_of_freedom());
+  const Eigen::VectorXd velocity = system.hamiltonian_gradient(z).tail(system.degrees_of_freedom());
   const Eigen::VectorXd force = system.generalized_force(z);
   return velocity.dot(force) - tolerance * velocity.norm() * force.norm();
 }
@@ -131,12 +130,14 @@ EscapeClassifier::EscapeClassifier(const DynamicalSystemN& system, const SaddleN
   const double w = options.half_width;
   const DynamicalSystemN* sys = &system;
   const double e0 = saddle_energy_;
-  events_.push_back({"far section",
-                     [f, eq, s, w](double, const Eigen::VectorXd& z) { return s * f.dot(z - eq) - w; },
-                     EventDirection::kIncreasing, true});
-  events_.push_back({"energy below the saddle's",
-                     [sys, e0](double, const Eigen::VectorXd& z) { return sys->hamiltonian(z) - e0; },
-                     EventDirection::kDecreasing, true});
+  events_.push_back(
+      {"far section",
+       [f, eq, s, w](double, const Eigen::VectorXd& z) { return s * f.dot(z - eq) - w; },
+       EventDirection::kIncreasing, true});
+  events_.push_back(
+      {"energy below the saddle's",
+       [sys, e0](double, const Eigen::VectorXd& z) { return sys->hamiltonian(z) - e0; },
+       EventDirection::kDecreasing, true});
   events_.push_back({"dividing surface",
                      [f, eq, s](double, const Eigen::VectorXd& z) { return s * f.dot(z - eq); },
                      EventDirection::kIncreasing, false});
@@ -144,9 +145,10 @@ EscapeClassifier::EscapeClassifier(const DynamicalSystemN& system, const SaddleN
     // Moving away from the saddle through xi = -s wn.
     const double wn = near_half_width_;
     near_event_ = static_cast<int>(events_.size());
-    events_.push_back({"near section",
-                       [f, eq, s, wn](double, const Eigen::VectorXd& z) { return s * f.dot(z - eq) + wn; },
-                       EventDirection::kDecreasing, true});
+    events_.push_back(
+        {"near section",
+         [f, eq, s, wn](double, const Eigen::VectorXd& z) { return s * f.dot(z - eq) + wn; },
+         EventDirection::kDecreasing, true});
   }
   if (!system.is_conservative()) {
     const double tol = options.energy_rate_tolerance;
@@ -189,8 +191,8 @@ EscapeResult EscapeClassifier::classify(const Eigen::VectorXd& z) const {
 EscapeResult EscapeClassifier::classify_once(const Eigen::VectorXd& z, double time_limit) const {
   if (z.size() != system_.state_dimension()) {
     throw std::invalid_argument("EscapeClassifier::classify: the state has " +
-                                format_number(static_cast<double>(z.size())) + " entries, expected " +
-                                format_number(system_.state_dimension()));
+                                format_number(static_cast<double>(z.size())) +
+                                " entries, expected " + format_number(system_.state_dimension()));
   }
   if (!z.allFinite()) throw std::invalid_argument("EscapeClassifier::classify: state not finite");
   const int s = options_.target_side;

@@ -63,10 +63,9 @@ Eigen::VectorXd rest_state_of(const DynamicalSystemN& system, const Eigen::Vecto
 EscapeClassifierOptions resolved(const KickOptions& options, const DynamicalSystemN& system,
                                  const SaddleN& saddle, const Eigen::VectorXd& q0, double rest_xi) {
   if (saddle.degrees_of_freedom() != system.degrees_of_freedom()) {
-    throw std::invalid_argument("KickProblem: the saddle has " +
-                                format_number(saddle.degrees_of_freedom()) +
-                                " degrees of freedom, the system " +
-                                format_number(system.degrees_of_freedom()));
+    throw std::invalid_argument(
+        "KickProblem: the saddle has " + format_number(saddle.degrees_of_freedom()) +
+        " degrees of freedom, the system " + format_number(system.degrees_of_freedom()));
   }
   if (!saddle.normal_form.damped.saddle) {
     throw std::invalid_argument("KickProblem: the damped linearization is not a saddle: " +

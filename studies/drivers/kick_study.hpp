@@ -59,7 +59,7 @@ struct KickCase {
 struct SaddleKick {
   std::string name;
   Eigen::VectorXd state;  // the saddle z*
-  double energy = 0.0;          // H(z*)
+  double energy = 0.0;    // H(z*)
   MinimumEscapeSpeed minimum;
 };
 
@@ -67,14 +67,14 @@ struct KickCaseResult {
   ParameterValues values;  // resolved by the model's catalogue entry
   Eigen::VectorXd start;   // q0
   std::vector<SaddleKick> saddles;
-  int best = 0;                   // the saddle with the smallest kick
-  ThresholdScan scan;             // along scan directions, for the best saddle
-  double scan_gap = 0.0;          // speed / (the scan's smallest threshold) - 1
-  bool escapes_above = false;     // the minimizing kick x (1 + sharpness) escapes
-  bool captured_below = false;    // x (1 - sharpness) is captured
-  double excess_energy = 0.0;     // H(kick state) - H(z*) of the best saddle
+  int best = 0;                    // the saddle with the smallest kick
+  ThresholdScan scan;              // along scan directions, for the best saddle
+  double scan_gap = 0.0;           // speed / (the scan's smallest threshold) - 1
+  bool escapes_above = false;      // the minimizing kick x (1 + sharpness) escapes
+  bool captured_below = false;     // x (1 - sharpness) is captured
+  double excess_energy = 0.0;      // H(kick state) - H(z*) of the best saddle
   std::vector<FlowSampleN> orbit;  // the minimizing orbit
-  double cpu_seconds = 0.0;       // of the case's thread
+  double cpu_seconds = 0.0;        // of the case's thread
 
   const SaddleKick& winner() const { return saddles[best]; }
 };

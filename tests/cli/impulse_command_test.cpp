@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
-
 #include <cmath>
 #include <memory>
 #include <set>
@@ -133,8 +132,8 @@ void collect_keys(const Json& j, const std::string& prefix, std::set<std::string
 // component and the same speed; the JSON has the same keys in 3 DOF as in 2, with vectors of
 // N and 2N entries.
 TEST(cliImpulse, SpatialCr3bpInItsPlaneIsThePlanarOne) {
-  const std::vector<std::string> common = {"--set",         "drag=internal", "--set", "c_h=0.01",
-                                           "--equilibrium", "L1",            "--json"};
+  const std::vector<std::string> common = {
+      "--set", "drag=internal", "--set", "c_h=0.01", "--equilibrium", "L1", "--json"};
   std::vector<std::string> planar = {"impulse", "--model", "pcr3bp", "--at", "x=0.92,y=0"};
   std::vector<std::string> spatial = {"impulse", "--model", "cr3bp", "--at", "x=0.92,y=0,z=0"};
   planar.insert(planar.end(), common.begin(), common.end());
@@ -175,9 +174,16 @@ TEST(cliImpulse, LinearRotatingSaddleMatchesTheClosedFormIn3Dof) {
   for (const char* damping : {"0", "0.2"}) {
     SCOPED_TRACE(std::string("c = ") + damping);
     const bool damped = std::string(damping) != "0";
-    std::vector<std::string> args = {"impulse", "--model", "rotating_saddle", "--set", "a=0",
-                                     "--set",   std::string("c=") + damping,   "--at",
-                                     "x=-0.3,y=0.1,z=0.2", "--json"};
+    std::vector<std::string> args = {"impulse",
+                                     "--model",
+                                     "rotating_saddle",
+                                     "--set",
+                                     "a=0",
+                                     "--set",
+                                     std::string("c=") + damping,
+                                     "--at",
+                                     "x=-0.3,y=0.1,z=0.2",
+                                     "--json"};
     if (!damped) args.insert(args.end(), {"--criterion", "first-passage"});
     const Json j = run_json(args);
     ASSERT_EQ(j["stop"], "converged");
@@ -211,14 +217,30 @@ TEST(cliImpulse, LinearRotatingSaddleMatchesTheClosedFormIn3Dof) {
 // kick is along the x axis, the 1-D threshold, the same number in both (above the energetic
 // bound sqrt(2 alpha^2 / (4 beta)) = sqrt(1/2), which damping makes insufficient).
 TEST(cliImpulse, Tilted3DofWellIsTheDecoupled2DofOne) {
-  const Json two = run_json({"--plugin", ESCAPE_QUARTIC_PLUGIN, "impulse", "--model",
-                             "quartic_saddle", "--set", "c=0.2", "--set", "epsilon=0", "--set",
-                             "alpha=1", "--set", "beta=1", "--equilibrium", "saddle", "--at",
-                             "x=-1,y=0", "--json"});
-  const Json three = run_json({"--plugin", ESCAPE_TILTED_SADDLE_3D_PLUGIN, "impulse", "--model",
-                               "tilted_saddle_3d", "--set", "c=0.2", "--set", "epsilon=0",
-                               "--set", "f=0", "--set", "alpha=1", "--set", "beta=1",
-                               "--equilibrium", "saddle", "--at", "x=1,y=0,z=0", "--json"});
+  const Json two =
+      run_json({"--plugin", ESCAPE_QUARTIC_PLUGIN, "impulse", "--model", "quartic_saddle", "--set",
+                "c=0.2", "--set", "epsilon=0", "--set", "alpha=1", "--set", "beta=1",
+                "--equilibrium", "saddle", "--at", "x=-1,y=0", "--json"});
+  const Json three = run_json({"--plugin",
+                               ESCAPE_TILTED_SADDLE_3D_PLUGIN,
+                               "impulse",
+                               "--model",
+                               "tilted_saddle_3d",
+                               "--set",
+                               "c=0.2",
+                               "--set",
+                               "epsilon=0",
+                               "--set",
+                               "f=0",
+                               "--set",
+                               "alpha=1",
+                               "--set",
+                               "beta=1",
+                               "--equilibrium",
+                               "saddle",
+                               "--at",
+                               "x=1,y=0,z=0",
+                               "--json"});
   ASSERT_EQ(two["stop"], "converged");
   ASSERT_EQ(three["stop"], "converged");
   const double speed = two["speed"].get<double>();

@@ -125,8 +125,11 @@ struct TwoDofCase {
 TEST(FlowN, TakesThe2DofFlowsStepsBitForBitOn2DofModels) {
   const std::vector<TwoDofCase> cases{
       {"ball", {{"c_d", "0.05"}, {"omega", "0.5"}}, "saddle", State(0.03, -0.01, 0.02, 0.04), 6.0},
-      {"pcr3bp", {{"drag", "external"}, {"c_h", "0.01"}}, "L1",
-       State(-0.01, 0.002, 0.003, -0.004), 4.0}};
+      {"pcr3bp",
+       {{"drag", "external"}, {"c_h", "0.01"}},
+       "L1",
+       State(-0.01, 0.002, 0.003, -0.004),
+       4.0}};
   for (const TwoDofCase& c : cases) {
     SCOPED_TRACE(c.model);
     const ModelEntry& entry = find_model(c.model);
@@ -136,8 +139,7 @@ TEST(FlowN, TakesThe2DofFlowsStepsBitForBitOn2DofModels) {
     const State z0 = State(find_equilibrium(entry, values, c.saddle).guess) + c.offset;
     const double y_event = z0[1] + 0.5 * c.offset[1];
     const std::vector<FlowEvent> events2{
-        {"y", [=](double, const State& z) { return z[1] - y_event; }, EventDirection::kAny,
-         false},
+        {"y", [=](double, const State& z) { return z[1] - y_event; }, EventDirection::kAny, false},
         {"x", [=](double, const State& z) { return z[0] - z0[0]; }, EventDirection::kAny, false}};
     const std::vector<FlowEventN> eventsn{
         {"y", [=](double, const VectorXd& z) { return z[1] - y_event; }, EventDirection::kAny,

@@ -160,8 +160,10 @@ int run_impulse(const CommandContext& context) {
       "makes at most " +
       format_number(ThresholdOptions::kMaxScanPointsLimit) + " speeds per direction (--step >= " +
       rounded_up(smallest_relative_step(options.threshold.bound_factor, false)) + " for --bound 4)";
-  const std::string evaluations_help = "directions tried by the global stage (GN_DIRECT_L), 3 .. " +
-                                       format_number(MinimumEscapeOptions::kMaxEvaluationsLimit);
+  const std::string evaluations_help =
+      "directions tried by the global stage (GN_DIRECT_L over the N - 1 angles of a direction; "
+      "the same default for every N, docs/escape.md), 3 .. " +
+      format_number(MinimumEscapeOptions::kMaxEvaluationsLimit);
   po::options_description kick("Kick options");
   kick.add_options()("at", po::value<std::string>(&at)->required()->value_name("COORD=V,..."),
                      "the configuration q0, every position coordinate (e.g. X=0,Y=0)")(

@@ -62,8 +62,8 @@ class KickProblem {
   const SaddleN& saddle() const { return saddle_; }
   const Eigen::VectorXd& configuration() const { return configuration_; }
   const Eigen::VectorXd& rest_state() const { return rest_state_; }  // (q0, p(0))
-  double rest_energy() const { return rest_energy_; }      // H - H(z*) at rest
-  double rest_xi() const { return rest_xi_; }              // xi(q0, p(0))
+  double rest_energy() const { return rest_energy_; }                // H - H(z*) at rest
+  double rest_xi() const { return rest_xi_; }                        // xi(q0, p(0))
   int target_side() const { return classifier_.options().target_side; }
   double half_width() const { return classifier_.options().half_width; }
   const EscapeClassifier& classifier() const { return classifier_; }

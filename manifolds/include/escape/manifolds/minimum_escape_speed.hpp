@@ -81,7 +81,7 @@ struct MinimumEscapeOptions {
   int global_evaluations = 48;     // 3 .. kMaxEvaluationsLimit
   double global_tolerance = 1e-6;  // the threshold's relative tolerance in the global stage
   LocalSearch local = LocalSearch::kBobyqa;
-  int local_evaluations = 60;      // 2 .. kMaxEvaluationsLimit (unless local is kNone)
+  int local_evaluations = 60;  // 2 .. kMaxEvaluationsLimit (unless local is kNone)
   // [rad]; 0: twice the spacing of global_evaluations points spread evenly over the box of
   // N - 1 angles (volume 2 pi^(N-1)): 2 (2 pi^(N-1) / global_evaluations)^(1/(N-1)), at most
   // pi; 4 pi / global_evaluations in 2 DOF.
@@ -110,13 +110,13 @@ std::string to_string(MinimumStop stop);
 struct MinimumEscapeSpeed {
   MinimumStop stop = MinimumStop::kFailed;
   std::string message;
-  double speed = 0.0;           // |qdot| of the minimizing kick
-  Eigen::VectorXd velocity;     // qdot = speed x direction, one entry per degree of freedom
-  Eigen::VectorXd direction;    // unit; empty when q0 escapes from rest
-  std::vector<double> angles;   // of the direction (angles_of)
-  Eigen::VectorXd state;        // (q0, p(velocity)): the minimizing initial state, 2N entries
-  double transit_time = 0.0;    // when that orbit crosses the neck (EscapeResult::transit_time)
-  ThresholdSpeed threshold;     // along the minimizing direction (bracket, v_E, scan)
+  double speed = 0.0;          // |qdot| of the minimizing kick
+  Eigen::VectorXd velocity;    // qdot = speed x direction, one entry per degree of freedom
+  Eigen::VectorXd direction;   // unit; empty when q0 escapes from rest
+  std::vector<double> angles;  // of the direction (angles_of)
+  Eigen::VectorXd state;       // (q0, p(velocity)): the minimizing initial state, 2N entries
+  double transit_time = 0.0;   // when that orbit crosses the neck (EscapeResult::transit_time)
+  ThresholdSpeed threshold;    // along the minimizing direction (bracket, v_E, scan)
   std::vector<OptimizerStage> stages;  // global, then local
   int evaluations = 0;                 // threshold speeds computed in all
   long integrations = 0;               // orbits classified in all

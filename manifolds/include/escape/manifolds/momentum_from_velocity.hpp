@@ -39,9 +39,9 @@ struct MomentumSummary {
   MomentumStop stop = MomentumStop::kMaxIterations;
   Eigen::VectorXd momentum;  // p
   Eigen::VectorXd state;     // (q, p)
-  double residual = 0.0;        // |dH/dp(q, p) - qdot|
-  double scale = 0.0;           // the velocity scale the tolerance is relative to
-  int iterations = 0;           // Newton steps taken
+  double residual = 0.0;     // |dH/dp(q, p) - qdot|
+  double scale = 0.0;        // the velocity scale the tolerance is relative to
+  int iterations = 0;        // Newton steps taken
 
   bool converged() const { return stop == MomentumStop::kConverged; }
 };
