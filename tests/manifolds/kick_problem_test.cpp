@@ -204,5 +204,39 @@ TEST(EscapeClassifier, RejectsAStartBeyondTheFarSection) {
             std::string::npos);
 }
 
+// In 3 DOF (the spatial CR3BP, gyroscopic: p = v + Omega x q) the vectors have 3 entries and
+// the states 6: the kick's momentum reproduces the velocity, the energetic bound is where the
+// start's energy reaches the saddle's, and vectors of the 2-DOF size are named.
+TEST(KickProblem, WorksIn3Dof) {
+  const KickCase c =
+      testing::make_kick_case("cr3bp", {{"drag", "internal"}, {"c_h", "0.01"}}, "L1");
+  const Eigen::VectorXd q0{{0.92, 0.0, 0.001}};
+  const KickProblem problem(c.system, c.saddle, q0);
+  EXPECT_EQ(problem.degrees_of_freedom(), 3);
+  ASSERT_EQ(problem.rest_state().size(), 6);
+  EXPECT_LT(c.system->hamiltonian_gradient(problem.rest_state()).tail(3).norm(), 1e-15);
+  EXPECT_EQ(problem.target_side(), 1);  // q0 is on the Sun's side of L1
+  const Eigen::VectorXd v{{0.02, 0.01, -0.005}};
+  const Eigen::VectorXd z = problem.state(v);
+  ASSERT_EQ(z.size(), 6);
+  EXPECT_EQ(Eigen::VectorXd(z.head(3)), q0);
+  EXPECT_LT((c.system->hamiltonian_gradient(z).tail(3) - v).norm(), 1e-14);
+  const double bound = problem.energetic_bound(v);
+  EXPECT_GT(bound, 0.0);
+  EXPECT_NEAR(problem.energy(bound * v.normalized()), 0.0, 1e-12 * -problem.rest_energy());
+  EXPECT_NE(invalid_argument_message([&] {
+              (void)problem.state(vec(0.01, 0.0));
+            }).find("the velocity has 2 entries, expected 3 (one per degree of freedom)"),
+            std::string::npos);
+  EXPECT_NE(invalid_argument_message([&] {
+              (void)KickProblem(c.system, c.saddle, vec(0.92, 0.0));
+            }).find("the configuration has 2 entries, expected 3"),
+            std::string::npos);
+  EXPECT_NE(invalid_argument_message([&] {
+              (void)problem.classifier().classify(Eigen::VectorXd::Zero(4));
+            }).find("the state has 4 entries, expected 6"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace escape

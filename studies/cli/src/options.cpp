@@ -171,8 +171,8 @@ void require_two_degrees_of_freedom(const ModelSetup& setup, std::string_view co
                               "' has " + format_number(setup.degrees_of_freedom()) +
                               " degrees of freedom; this command takes 2-DOF models so far "
                               "(linearize, transition, boundary --method "
-                              "bisection|manifold|linear, continue and lyapunov --family "
-                              "planar|vertical take any number)");
+                              "bisection|manifold|linear, continue, impulse and lyapunov "
+                              "--family planar|vertical take any number)");
 }
 
 po::options_description output_options(OutputArguments& arguments) {
