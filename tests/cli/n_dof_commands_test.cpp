@@ -223,8 +223,7 @@ TEST(cliTransitionN, ASectionThroughAPrimaryIsWarnedAboutByName) {
 
 TEST(cliN, CommandsOnTheTwoDofKernelsRefuseOtherModelsByName) {
   const std::vector<std::vector<std::string>> commands = {
-      {"lyapunov", "--model", "cr3bp", "--equilibrium", "L1", "--energy-range", "1e-6:1e-5"},
-      {"impulse", "--model", "rotating_saddle", "--at", "x=0,y=0,z=0"}};
+      {"lyapunov", "--model", "cr3bp", "--equilibrium", "L1", "--energy-range", "1e-6:1e-5"}};
   for (const auto& args : commands) {
     const ProcessResult r = run_escape(args);
     EXPECT_EQ(r.exit_code, 1) << args[0];

@@ -165,8 +165,23 @@ class Errors(unittest.TestCase):
         with self.assertRaises(escape.UsageError):
             escape.command("transition", model="ball", no_such_option=1)
         with self.assertRaises(ValueError) as raised:
-            escape.command("impulse", model="rotating_saddle", at="x=0,y=0,z=0")
+            escape.command("lyapunov", model="cr3bp", equilibrium="L1",
+                           energy_range="1e-6:1e-5")
         self.assertIn("has 3 degrees of freedom", str(raised.exception))
+
+    def test_impulse_in_three_degrees_of_freedom(self):
+        # The spatial CR3BP at z = 0 kicks like the planar one: the same speed, no z velocity,
+        # the same keys with vectors of N entries.
+        drag = {"drag": "internal", "c_h": 0.01}
+        planar = escape.command("impulse", model="pcr3bp", set=drag, equilibrium="L1",
+                                at="x=0.92,y=0", quiet=True)
+        spatial = escape.command("impulse", model="cr3bp", set=drag, equilibrium="L1",
+                                 at="x=0.92,y=0,z=0", quiet=True)
+        self.assertEqual(set(spatial), set(planar))
+        self.assertAlmostEqual(spatial["speed"], planar["speed"], delta=1e-9 * planar["speed"])
+        self.assertEqual(len(spatial["velocity"]), 3)
+        self.assertEqual(len(spatial["state"]), 6)
+        self.assertLess(abs(spatial["velocity"][2]), 1e-6 * planar["speed"])
 
 
 def cli_transition(energy, section="dx=-0.02", **options):
