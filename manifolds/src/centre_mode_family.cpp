@@ -1,7 +1,11 @@
 #include "escape/manifolds/centre_mode_family.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <functional>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include "escape/core/flow_n.hpp"
@@ -34,6 +38,30 @@ std::vector<double> out_of_plane_weights(const SaddleN& saddle, int coordinate) 
   return weights;
 }
 
+// Below this fraction of max(1, |H(z*)|) the difference H(z) - H(z*) keeps fewer than ten
+// digits of h (its round-off is ~2e-16 |H(z*)|): there h is integrated instead.
+constexpr double kDirectEnergyFraction = 1e-6;
+
+// h = H(z* + x) - H(z*), accurate relative to h also for tiny orbits: below the fraction
+// above, the integral over t in [0, 1] of grad H(z* + t x) . x (8-point Gauss-Legendre; the
+// segment is short against the distance to any singularity of H).
+double energy_above_saddle(const DynamicalSystemN& system, const VectorXd& z_star, double h_star,
+                           const VectorXd& x) {
+  const double direct = system.hamiltonian(z_star + x) - h_star;
+  if (std::abs(direct) > kDirectEnergyFraction * std::max(1.0, std::abs(h_star))) return direct;
+  static constexpr std::array<double, 4> kNodes = {0.1834346424956498, 0.5255324099163290,
+                                                   0.7966664774136267, 0.9602898564975363};
+  static constexpr std::array<double, 4> kWeights = {0.3626837833783620, 0.3137066458778873,
+                                                     0.2223810344533745, 0.1012285362903763};
+  double sum = 0.0;
+  for (std::size_t k = 0; k < kNodes.size(); ++k) {
+    for (const double t : {0.5 * (1.0 - kNodes[k]), 0.5 * (1.0 + kNodes[k])}) {
+      sum += kWeights[k] * system.hamiltonian_gradient(z_star + t * x).dot(x);
+    }
+  }
+  return 0.5 * sum;
+}
+
 void check_mode(const SaddleN& saddle, int mode) {
   const int n = saddle.degrees_of_freedom();
   if (mode < 1 || mode >= n) {
@@ -42,12 +70,68 @@ void check_mode(const SaddleN& saddle, int mode) {
   }
 }
 
-CentreModeFamily finish(const PeriodicOrbitProblem& problem, PeriodicFamily family,
-                        const CentreModeFamilyOptions& options) {
+void check_options(const CentreModeFamilyOptions& options) {
+  std::string error;
+  if (!(options.periodicity_tolerance > 0.0) || !std::isfinite(options.periodicity_tolerance)) {
+    error = "periodicity_tolerance = " + format_number(options.periodicity_tolerance) +
+            " must be positive and finite";
+  } else if (options.max_mesh_doublings < 0 || options.max_mesh_doublings > 10) {
+    error =
+        "max_mesh_doublings = " + format_number(options.max_mesh_doublings) + " must be in [0, 10]";
+  } else if (!options.periodicity_flow.IsValid(&error) ||
+             options.periodicity_flow.method != FlowMethod::kDop853) {
+    error = "periodicity_flow: " + (error.empty() ? "the N-DOF flow needs method dop853" : error);
+  }
+  if (!error.empty()) throw std::invalid_argument("centre_mode_family: " + error);
+}
+
+std::vector<PeriodicityCheck> periodicity_checks(const DynamicalSystemN& system,
+                                                 const SaddleN& saddle,
+                                                 const std::vector<PeriodicOrbitSolution>& orbits,
+                                                 const CentreModeFamilyOptions& options) {
+  std::vector<PeriodicityCheck> checks;
+  checks.reserve(orbits.size());
+  for (const PeriodicOrbitSolution& o : orbits) {
+    const VectorXd x0 = o.initial_state();
+    const VectorXd z0 = saddle.state() + x0;
+    PeriodicityCheck c;
+    c.size = std::max(z0.cwiseAbs().maxCoeff(), x0.cwiseAbs().maxCoeff());
+    const FlowResultN flow = integrate(system, z0, 0.0, o.period, {}, options.periodicity_flow);
+    c.residual =
+        flow.stop == FlowStop::kReachedEnd ? (flow.z_final - z0).cwiseAbs().maxCoeff() : INFINITY;
+    c.periodic = c.residual <= options.periodicity_tolerance * c.size;
+    checks.push_back(c);
+  }
+  return checks;
+}
+
+// The family's checks on the flow, multipliers and special points. With `retry` (the mesh may
+// still be doubled) a family with orbits that are not periodic is returned without its
+// multipliers: it is computed again, and the monodromies are the costly part.
+CentreModeFamily finish(const DynamicalSystemN& system, const SaddleN& saddle,
+                        const PeriodicOrbitProblem& problem, PeriodicFamily family,
+                        const CentreModeFamilyOptions& options, bool retry) {
   CentreModeFamily out;
   out.family = std::move(family);
+  out.mesh_intervals = options.continuation.collocation.intervals;
   const bool reached = out.family.summary.stop == PeriodicFamilyStop::kTargetReached;
   out.message = out.family.summary.BriefReport();
+  out.periodicity = periodicity_checks(system, saddle, out.family.orbits, options);
+  out.reported_periodicity = periodicity_checks(system, saddle, out.family.reported, options);
+  int not_periodic = 0;
+  double worst_residual = 0.0;
+  for (const auto* list : {&out.periodicity, &out.reported_periodicity}) {
+    for (const PeriodicityCheck& c : *list) {
+      if (!c.periodic) {
+        ++not_periodic;
+        worst_residual = std::max(worst_residual, c.residual);
+      }
+    }
+  }
+  if (not_periodic > 0 && retry) {
+    out.message += "; orbits not periodic on the flow";
+    return out;
+  }
   out.multipliers = orbit_multipliers(problem, out.family.orbits);
   out.reported_multipliers = orbit_multipliers(problem, out.family.reported);
   int inaccurate = 0;
@@ -63,7 +147,13 @@ CentreModeFamily finish(const PeriodicOrbitProblem& problem, PeriodicFamily fami
       }
     }
   }
-  out.complete = reached && inaccurate == 0;
+  out.complete = reached && inaccurate == 0 && not_periodic == 0;
+  if (not_periodic > 0) {
+    out.message += "; " + format_number(not_periodic) +
+                   " orbits not periodic on the flow (largest residual " +
+                   format_number(worst_residual) + ", above " +
+                   format_number(options.periodicity_tolerance) + " x the orbit's size)";
+  }
   if (inaccurate > 0) {
     out.message += "; multipliers inaccurate on " + format_number(inaccurate) +
                    " orbits (largest error " + format_number(out.max_multiplier_error) +
@@ -134,7 +224,7 @@ PeriodicOrbitProblem centre_mode_problem(const DynamicalSystemN& system, const S
   p.integral = [&system, &z_star, h_star](const VectorXd& x, VectorXd* gradient) {
     const VectorXd z = z_star + x;
     if (gradient != nullptr) *gradient = system.hamiltonian_gradient(z);
-    return system.hamiltonian(z) - h_star;
+    return energy_above_saddle(system, z_star, h_star, x);
   };
   p.section_normal = saddle.normal_form.C_inverse.row(mode).transpose();
   p.section_offset = 0.0;
@@ -153,12 +243,92 @@ PeriodicOrbitProblem centre_mode_problem(const DynamicalSystemN& system, const S
   return p;
 }
 
-CentreModeFamily centre_mode_family(const DynamicalSystemN& system, const SaddleN& saddle, int mode,
-                                    double h_start, double h_end,
-                                    const CentreModeFamilyOptions& options) {
+namespace {
+
+// The linear orbit of mode k at energy h on tau in [0, 1]: q_k = 0 and decreasing at tau = 0.
+std::function<VectorXd(double)> linear_orbit(const SaddleN& saddle, int mode, double energy) {
+  const int n = saddle.degrees_of_freedom();
+  const VectorXd cq = saddle.normal_form.C.col(mode);
+  const VectorXd cp = saddle.normal_form.C.col(n + mode);
+  const double omega = saddle.normal_form.omegas[static_cast<std::size_t>(mode - 1)];
+  const double sign = saddle.normal_form.krein_signs[static_cast<std::size_t>(mode - 1)];
+  const double r = std::sqrt(2.0 * energy * sign / omega);
+  return [cq, cp, sign, r](double tau) {
+    const double a = 2.0 * std::numbers::pi * tau;
+    return VectorXd(r * (-std::sin(a) * cq - sign * std::cos(a) * cp));
+  };
+}
+
+struct StartOrbit {
+  std::optional<PeriodicOrbitSolution> orbit;  // converged at h_start
+  int iterations = 0;                          // Newton iterations before the family's
+  std::string message;                         // how it was found, when not directly
+};
+
+// The first orbit at h: corrected from the linear orbit at h or, when that fails (too far from
+// the saddle for the linear guess), at h / 4, h / 16, ... and continued from there to h. Far
+// from the linear orbit collocation may converge to another periodic orbit: a start must stay
+// close to the linear one (period within 5 %, normal-form amplitude within 20 %).
+StartOrbit start_orbit(const PeriodicOrbitProblem& problem, const SaddleN& saddle, int mode,
+                       double energy, const PeriodicFamilyOptions& family) {
+  const double omega = saddle.normal_form.omegas[static_cast<std::size_t>(mode - 1)];
+  const double sign = saddle.normal_form.krein_signs[static_cast<std::size_t>(mode - 1)];
+  const double linear_period = 2.0 * std::numbers::pi / omega;
+  StartOrbit r;
+  std::optional<PeriodicOrbitSolution> first;
+  std::string failure;
+  double h0 = energy;
+  for (int quarter = 0; quarter < 40; ++quarter, h0 *= 0.25) {
+    const PeriodicOrbitCorrection c = correct_periodic_orbit(
+        problem, linear_orbit(saddle, mode, h0), linear_period, h0, family.collocation);
+    r.iterations += c.orbit.newton_iterations;
+    const double amplitude = (saddle.normal_form.C_inverse * c.orbit.values).cwiseAbs().maxCoeff();
+    const double r_linear = std::sqrt(2.0 * h0 * sign / omega);
+    if (c.converged() && std::abs(c.orbit.period - linear_period) <= 0.05 * linear_period &&
+        std::abs(amplitude - r_linear) <= 0.2 * r_linear) {
+      first = c.orbit;
+      break;
+    }
+    failure = "from the linear orbit at h = " + format_number(h0) + ": " +
+              (c.converged() ? "converged far from the linear orbit (period " +
+                                   format_number(c.orbit.period) + ")"
+                             : to_string(c.stop) + ", " + c.message);
+  }
+  if (!first) {
+    r.message = "no energy down to h / 4^40 converged from the linear orbit (last " + failure + ")";
+    return r;
+  }
+  if (h0 == energy) {
+    r.iterations = 0;  // the start is the family's first orbit, its iterations counted there
+    r.orbit = first;
+    return r;
+  }
+  PeriodicFamilyOptions options = family;
+  options.target = energy;
+  options.report_parameters.clear();
+  options.progress = nullptr;
+  const PeriodicFamily f = continue_periodic_family(problem, *first, options);
+  r.iterations += f.summary.newton_iterations;
+  if (f.summary.stop != PeriodicFamilyStop::kTargetReached) {
+    r.message =
+        "continuation from h = " + format_number(h0) + " stopped: " + f.summary.BriefReport();
+    return r;
+  }
+  r.orbit = f.orbits.back();
+  r.message = "was continued by collocation from h = " + format_number(h0) + " (" +
+              format_number(f.summary.steps) + " steps)";
+  return r;
+}
+
+}  // namespace
+
+namespace {
+
+CentreModeFamily family_on_mesh(const DynamicalSystemN& system, const SaddleN& saddle, int mode,
+                                double h_start, double h_end,
+                                const CentreModeFamilyOptions& options, bool retry) {
   const PeriodicOrbitProblem problem =
       centre_mode_problem(system, saddle, mode, options.monodromy_flow);
-  const double omega = saddle.normal_form.omegas[static_cast<std::size_t>(mode - 1)];
   const double sign = saddle.normal_form.krein_signs[static_cast<std::size_t>(mode - 1)];
   if (!(h_start * sign > 0.0) || !(h_end * sign > 0.0) || !std::isfinite(h_start) ||
       !std::isfinite(h_end) || h_start == h_end) {
@@ -167,26 +337,50 @@ CentreModeFamily centre_mode_family(const DynamicalSystemN& system, const Saddle
                                 " must be finite, different and of the mode's Krein sign " +
                                 format_number(sign));
   }
-  const int n = saddle.degrees_of_freedom();
-  const VectorXd cq = saddle.normal_form.C.col(mode);
-  const VectorXd cp = saddle.normal_form.C.col(n + mode);
-  const double r = std::sqrt(2.0 * h_start * sign / omega);
-  const auto linear = [&](double tau) {
-    const double a = 2.0 * std::numbers::pi * tau;
-    return VectorXd(r * (-std::sin(a) * cq - sign * std::cos(a) * cp));
-  };
-  const PeriodicOrbitCorrection first = correct_periodic_orbit(
-      problem, linear, 2.0 * std::numbers::pi / omega, h_start, options.continuation.collocation);
-  if (!first.converged()) {
+  const StartOrbit start = start_orbit(problem, saddle, mode, h_start, options.continuation);
+  if (!start.orbit) {
     CentreModeFamily out;
-    out.message = "the first orbit (h = " + format_number(h_start) +
-                  ") did not converge from the linear one: " + to_string(first.stop) + ", " +
-                  first.message;
+    out.message =
+        "the first orbit (h = " + format_number(h_start) + ") did not converge: " + start.message;
     return out;
   }
   PeriodicFamilyOptions continuation = options.continuation;
   continuation.target = h_end;
-  return finish(problem, continue_periodic_family(problem, first.orbit, continuation), options);
+  CentreModeFamily out =
+      finish(system, saddle, problem, continue_periodic_family(problem, *start.orbit, continuation),
+             options, retry);
+  out.family.summary.newton_iterations += start.iterations;
+  if (!start.message.empty()) out.message += "; the first orbit " + start.message;
+  return out;
+}
+
+}  // namespace
+
+CentreModeFamily centre_mode_family(const DynamicalSystemN& system, const SaddleN& saddle, int mode,
+                                    double h_start, double h_end,
+                                    const CentreModeFamilyOptions& options) {
+  check_options(options);
+  CentreModeFamilyOptions current = options;
+  CentreModeFamily family;
+  for (int doubling = 0;; ++doubling) {
+    const bool last =
+        doubling == options.max_mesh_doublings ||
+        current.continuation.collocation.intervals > CollocationOptions::kMaxIntervals / 2;
+    family = family_on_mesh(system, saddle, mode, h_start, h_end, current, !last);
+    const auto not_periodic = [](const PeriodicityCheck& c) { return !c.periodic; };
+    const bool periodic =
+        std::none_of(family.periodicity.begin(), family.periodicity.end(), not_periodic) &&
+        std::none_of(family.reported_periodicity.begin(), family.reported_periodicity.end(),
+                     not_periodic);
+    if (periodic || last) break;
+    current.continuation.collocation.intervals *= 2;
+  }
+  if (family.mesh_intervals != options.continuation.collocation.intervals &&
+      family.mesh_intervals != 0) {
+    family.message += "; mesh doubled to " + format_number(family.mesh_intervals) +
+                      " intervals (periodicity check on the flow)";
+  }
+  return family;
 }
 
 CentreModeFamily switched_centre_mode_family(const DynamicalSystemN& system, const SaddleN& saddle,
@@ -209,7 +403,8 @@ CentreModeFamily switched_centre_mode_family(const DynamicalSystemN& system, con
     out.message = sw.message;
     return out;
   }
-  CentreModeFamily out = finish(problem, sw.branch, options);
+  check_options(options);
+  CentreModeFamily out = finish(system, saddle, problem, sw.branch, options, false);
   out.message =
       "switched at h = " + format_number(branch_point.orbit.parameter) + ": " + out.message;
   return out;

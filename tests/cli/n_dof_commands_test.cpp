@@ -221,19 +221,6 @@ TEST(cliTransitionN, ASectionThroughAPrimaryIsWarnedAboutByName) {
   }
 }
 
-TEST(cliN, CommandsOnTheTwoDofKernelsRefuseOtherModelsByName) {
-  const std::vector<std::vector<std::string>> commands = {
-      {"lyapunov", "--model", "cr3bp", "--equilibrium", "L1", "--energy-range", "1e-6:1e-5"}};
-  for (const auto& args : commands) {
-    const ProcessResult r = run_escape(args);
-    EXPECT_EQ(r.exit_code, 1) << args[0];
-    EXPECT_NE(r.err.find("escape " + args[0] + ": model '" + args[2] +
-                         "' has 3 degrees of freedom; this command takes 2-DOF models"),
-              std::string::npos)
-        << r.err;
-  }
-}
-
 // escape boundary on a 3-DOF model: the bisection over S^3 gives the library's boundary, each
 // point with its direction, free coordinates and state on the section; the comparison with
 // the linear trace; the linear method at the same directions; CSV; the 2-DOF-only methods and
@@ -363,12 +350,6 @@ TEST(cliBoundaryN, ManifoldOverTheSphereOfDirections) {
 TEST(cliBoundaryN, RefusesTheTwoDofMethodsByName) {
   const std::vector<std::string> base =
       with({"boundary"}, kSunJupiterInternal, {"--energy", "1e-4", "--section", "dx=-0.01"});
-  const ProcessResult r = run_escape(with(base, {"--method", "ellipsoid"}));
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("--method ellipsoid is implemented for 2 degrees of freedom so far; model "
-                       "'cr3bp' has 3"),
-            std::string::npos)
-      << r.err;
   const ProcessResult chart =
       run_escape(with(base, {"--method", "manifold", "--start-surface", "parameterization"}));
   EXPECT_EQ(chart.exit_code, 1);

@@ -165,9 +165,8 @@ class Errors(unittest.TestCase):
         with self.assertRaises(escape.UsageError):
             escape.command("transition", model="ball", no_such_option=1)
         with self.assertRaises(ValueError) as raised:
-            escape.command("lyapunov", model="cr3bp", equilibrium="L1",
-                           energy_range="1e-6:1e-5")
-        self.assertIn("has 3 degrees of freedom", str(raised.exception))
+            escape.command("impulse", model="rotating_saddle", at="x=0,y=0,z=0")
+        self.assertIn("is conservative for these parameters", str(raised.exception))
 
     def test_impulse_in_three_degrees_of_freedom(self):
         # The spatial CR3BP at z = 0 kicks like the planar one: the same speed, no z velocity,
