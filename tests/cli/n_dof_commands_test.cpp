@@ -221,19 +221,6 @@ TEST(cliTransitionN, ASectionThroughAPrimaryIsWarnedAboutByName) {
   }
 }
 
-TEST(cliN, CommandsOnTheTwoDofKernelsRefuseOtherModelsByName) {
-  const std::vector<std::vector<std::string>> commands = {
-      {"impulse", "--model", "rotating_saddle", "--at", "x=0,y=0,z=0"}};
-  for (const auto& args : commands) {
-    const ProcessResult r = run_escape(args);
-    EXPECT_EQ(r.exit_code, 1) << args[0];
-    EXPECT_NE(r.err.find("escape " + args[0] + ": model '" + args[2] +
-                         "' has 3 degrees of freedom; this command takes 2-DOF models"),
-              std::string::npos)
-        << r.err;
-  }
-}
-
 // escape boundary on a 3-DOF model: the bisection over S^3 gives the library's boundary, each
 // point with its direction, free coordinates and state on the section; the comparison with
 // the linear trace; the linear method at the same directions; CSV; the 2-DOF-only methods and

@@ -15,7 +15,7 @@
 
 #include "escape/core/saddle.hpp"
 #include "escape/manifolds/momentum_from_velocity.hpp"
-#include "escape/manifolds/neck_coordinate.hpp"
+#include "escape/manifolds/neck_classifier_n.hpp"
 #include "kick_test_support.hpp"
 
 namespace escape {
@@ -121,8 +121,8 @@ TEST(KickProblem, RejectsBadInput) {
               (void)KickProblem(nullptr, c.saddle, vec(-0.02, 0.0));
             }).find("no system"),
             std::string::npos);
-  Saddle not_a_saddle = c.saddle;
-  not_a_saddle.normal_form.damped.type = DampedSaddleType::kNotSaddle;
+  SaddleN not_a_saddle = c.saddle;
+  not_a_saddle.normal_form.damped.saddle = false;
   not_a_saddle.normal_form.damped.description = "two unstable eigenvalues";
   EXPECT_NE(invalid_argument_message([&] {
               (void)KickProblem(c.system, not_a_saddle, vec(-0.02, 0.0));
@@ -186,7 +186,7 @@ TEST(KickProblem, NamesAKickThatStartsBeyondTheFarSection) {
   KickOptions narrow;
   narrow.half_width = 0.001;
   const KickProblem problem(c.system, c.saddle, vec(-0.0005, 0.0), narrow);
-  const Eigen::VectorXd along = NeckCoordinate(c.saddle).functional().tail<2>().normalized();
+  const Eigen::VectorXd along = NeckCoordinateN(c.saddle).functional().tail<2>().normalized();
   EXPECT_NE(invalid_argument_message([&] {
               (void)problem.classify(1.0 * along);
             }).find("starts beyond the far section"),
@@ -196,11 +196,45 @@ TEST(KickProblem, NamesAKickThatStartsBeyondTheFarSection) {
 TEST(EscapeClassifier, RejectsAStartBeyondTheFarSection) {
   const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
   const KickProblem problem(c.system, c.saddle, vec(-0.02, 0.0));
-  State beyond = State::Zero();
+  Eigen::VectorXd beyond = Eigen::VectorXd::Zero(4);
   beyond[0] = 0.05;
   EXPECT_NE(invalid_argument_message([&] {
               (void)problem.classifier().classify(beyond);
             }).find("starts beyond the far section"),
+            std::string::npos);
+}
+
+// In 3 DOF (the spatial CR3BP, gyroscopic: p = v + Omega x q) the vectors have 3 entries and
+// the states 6: the kick's momentum reproduces the velocity, the energetic bound is where the
+// start's energy reaches the saddle's, and vectors of the 2-DOF size are named.
+TEST(KickProblem, WorksIn3Dof) {
+  const KickCase c =
+      testing::make_kick_case("cr3bp", {{"drag", "internal"}, {"c_h", "0.01"}}, "L1");
+  const Eigen::VectorXd q0{{0.92, 0.0, 0.001}};
+  const KickProblem problem(c.system, c.saddle, q0);
+  EXPECT_EQ(problem.degrees_of_freedom(), 3);
+  ASSERT_EQ(problem.rest_state().size(), 6);
+  EXPECT_LT(c.system->hamiltonian_gradient(problem.rest_state()).tail(3).norm(), 1e-15);
+  EXPECT_EQ(problem.target_side(), 1);  // q0 is on the Sun's side of L1
+  const Eigen::VectorXd v{{0.02, 0.01, -0.005}};
+  const Eigen::VectorXd z = problem.state(v);
+  ASSERT_EQ(z.size(), 6);
+  EXPECT_EQ(Eigen::VectorXd(z.head(3)), q0);
+  EXPECT_LT((c.system->hamiltonian_gradient(z).tail(3) - v).norm(), 1e-14);
+  const double bound = problem.energetic_bound(v);
+  EXPECT_GT(bound, 0.0);
+  EXPECT_NEAR(problem.energy(bound * v.normalized()), 0.0, 1e-12 * -problem.rest_energy());
+  EXPECT_NE(invalid_argument_message([&] {
+              (void)problem.state(vec(0.01, 0.0));
+            }).find("the velocity has 2 entries, expected 3 (one per degree of freedom)"),
+            std::string::npos);
+  EXPECT_NE(invalid_argument_message([&] {
+              (void)KickProblem(c.system, c.saddle, vec(0.92, 0.0));
+            }).find("the configuration has 2 entries, expected 3"),
+            std::string::npos);
+  EXPECT_NE(invalid_argument_message([&] {
+              (void)problem.classifier().classify(Eigen::VectorXd::Zero(4));
+            }).find("the state has 4 entries, expected 6"),
             std::string::npos);
 }
 

@@ -1,7 +1,8 @@
 // escape impulse: the smallest kick that escapes. At a configuration q0 (--at, all position
 // coordinates), the smallest speed |qdot| whose orbit from (q0, p(qdot)) crosses the saddle's
 // neck in the full flow with the model's damping, the velocity achieving it and the initial
-// state (manifolds/minimum_escape_speed.hpp), as text or JSON.
+// state (manifolds/minimum_escape_speed.hpp), as text or JSON; any number N >= 2 of degrees of
+// freedom, on the N-DOF layer (vectors of N entries, states of 2N, the same keys for every N).
 
 #include <cmath>
 #include <set>
@@ -159,8 +160,10 @@ int run_impulse(const CommandContext& context) {
       "makes at most " +
       format_number(ThresholdOptions::kMaxScanPointsLimit) + " speeds per direction (--step >= " +
       rounded_up(smallest_relative_step(options.threshold.bound_factor, false)) + " for --bound 4)";
-  const std::string evaluations_help = "directions tried by the global stage (GN_DIRECT_L), 3 .. " +
-                                       format_number(MinimumEscapeOptions::kMaxEvaluationsLimit);
+  const std::string evaluations_help =
+      "directions tried by the global stage (GN_DIRECT_L over the N - 1 angles of a direction; "
+      "the same default for every N, docs/escape.md), 3 .. " +
+      format_number(MinimumEscapeOptions::kMaxEvaluationsLimit);
   po::options_description kick("Kick options");
   kick.add_options()("at", po::value<std::string>(&at)->required()->value_name("COORD=V,..."),
                      "the configuration q0, every position coordinate (e.g. X=0,Y=0)")(
@@ -224,10 +227,9 @@ int run_impulse(const CommandContext& context) {
   kick_options.escape.time_limit = time_limit;
 
   ModelSetup setup = setup_model(model);
-  require_two_degrees_of_freedom(setup, "impulse");
   const auto& names = setup.entry->coordinate_names;
   const Eigen::VectorXd q0 = parse_configuration(at, names);
-  const std::shared_ptr<const DynamicalSystem> system = std::move(setup.system);
+  const std::shared_ptr<const DynamicalSystemN> system = std::move(setup.system_n);
   if (system->is_conservative() &&
       kick_options.escape.criterion == EscapeCriterion::kBeforeCapture) {
     throw std::invalid_argument(
@@ -237,7 +239,7 @@ int run_impulse(const CommandContext& context) {
         "--criterion first-passage (escape on the first visit to the neck) or a damping "
         "parameter");
   }
-  Saddle saddle;
+  SaddleN saddle;
   try {
     saddle = analyze_saddle(*system, setup.equilibrium.guess);
   } catch (const std::exception& e) {
