@@ -1,5 +1,5 @@
-// escape linearize: equilibrium -> linearization -> symplectic normal form, as JSON; a model
-// of N != 2 degrees of freedom through the N-DOF layer.
+// escape linearize: equilibrium -> linearization -> symplectic normal form, as JSON, for a
+// model of any number of degrees of freedom (one normal form, core/symplectic_normal_form.hpp).
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -9,36 +9,31 @@
 #include "escape/cli/command.hpp"
 #include "escape/cli/json.hpp"
 #include "escape/cli/options.hpp"
-#include "escape/core/equilibrium.hpp"
-#include "escape/core/linearization.hpp"
-#include "escape/core/normal_form.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/core/symplectic_normal_form.hpp"
 
 namespace escape::cli {
 namespace {
 
-// The spectrum of A = M + D at an N-DOF saddle, the same keys in every dimension: the
+// The spectrum of A = M + D at the saddle, the same keys in every dimension: the
 // classification (type, saddle, damped), the rates, the stable spectrum (real rates, one of
 // each focus pair), the left eigenvectors n (of beta1) and m (of -beta2) and the eigenvectors
-// u1, u2. `type` and `description` are the 2-DOF spectrum's when it is given (its type words
-// and a description with the numbers), otherwise the N-DOF description.
-Json damped_json(const DampedSpectrumN& d, const DampedSpectrum* two) {
+// u1, u2. `type` and `description` are the spectrum's words, e.g. "saddle x focus^2".
+Json damped_json(const DampedSpectrumN& d) {
   Json foci = Json::array();
   for (const auto& f : d.foci) foci.push_back(Json::array({f.real(), f.imag()}));
-  return Json{
-      {"type", two ? to_string(two->type) : d.description},
-      {"saddle", d.saddle},
-      {"damped", d.damped},
-      {"beta1", two ? two->beta1 : d.beta1},
-      {"beta2", two ? two->beta2 : d.beta2},
-      {"stable_real", d.stable_real},
-      {"foci", foci},
-      {"description", two ? two->description : d.description},
-      {"unstable_left", two ? json_matrix(two->unstable_left) : json_matrix(d.unstable_left)},
-      {"stable_left", two ? json_matrix(two->stable_left) : json_matrix(d.stable_left)},
-      {"unstable", two ? json_matrix(Eigen::VectorXd(two->basis.col(0))) : json_matrix(d.unstable)},
-      {"stable", two ? json_matrix(Eigen::VectorXd(two->basis.col(1))) : json_matrix(d.stable)}};
+  return Json{{"type", d.description},
+              {"saddle", d.saddle},
+              {"damped", d.damped},
+              {"beta1", d.beta1},
+              {"beta2", d.beta2},
+              {"stable_real", d.stable_real},
+              {"foci", foci},
+              {"description", d.description},
+              {"unstable_left", json_matrix(d.unstable_left)},
+              {"stable_left", json_matrix(d.stable_left)},
+              {"unstable", json_matrix(d.unstable)},
+              {"stable", json_matrix(d.stable)}};
 }
 
 // The keys that hold in any number of degrees of freedom, from the N-DOF normal form: all
@@ -76,11 +71,8 @@ Json linearize_header(const ModelSetup& setup, const Eigen::VectorXd& state,
   return out;
 }
 
-// The linearization's and the normal form's matrices and errors, the same keys in 2 and in
-// N degrees of freedom (Linearization / LinearizationN, SaddleNormalForm /
-// SymplecticNormalForm).
-template <class Lin, class NormalForm>
-void add_matrices(Json& out, const Lin& lin, const NormalForm& nf) {
+// The linearization's and the normal form's matrices and errors.
+void add_matrices(Json& out, const LinearizationN& lin, const SymplecticNormalForm& nf) {
   out["hessian"] = json_matrix(lin.hessian);
   out["M"] = json_matrix(lin.M);
   out["D"] = json_matrix(lin.D);
@@ -96,20 +88,6 @@ void add_matrices(Json& out, const Lin& lin, const NormalForm& nf) {
   out["normal_form_error"] = nf.normal_form_error;
 }
 
-Json linearize_json(const ModelSetup& setup, const Equilibrium& equilibrium,
-                    const Linearization& lin, const SaddleNormalForm& nf) {
-  Json out = linearize_header(setup, equilibrium.state, equilibrium.summary);
-  out["eigenvalues_M"] = json_complex_array(nf.eigenvalues_M);
-  out["eigenvalues_A"] = json_complex_array(nf.damped.eigenvalues);
-  out["lambda"] = nf.lambda;
-  out["omega_p"] = nf.omega_p;
-  add_matrices(out, lin, nf);
-  const SymplecticNormalForm n = symplectic_normal_form(lin.M, lin.D);
-  out["damped"] = damped_json(n.damped, &nf.damped);
-  add_n_dof_keys(out, n);
-  return out;
-}
-
 // The spectrum of A = M + D, ordered by decreasing real part (then imaginary part).
 Eigen::VectorXcd damped_eigenvalues(const Eigen::MatrixXd& A) {
   const Eigen::VectorXcd e = Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues();
@@ -120,9 +98,9 @@ Eigen::VectorXcd damped_eigenvalues(const Eigen::MatrixXd& A) {
   return Eigen::Map<const Eigen::VectorXcd>(v.data(), static_cast<Eigen::Index>(v.size()));
 }
 
-// An N-DOF saddle: the 2-DOF keys that keep their meaning (lambda, omega_p = the first
-// centre frequency, the matrices, the errors) and the N-DOF ones.
-Json linearize_json_n(const ModelSetup& setup, const SaddleN& saddle) {
+// A saddle of any number of degrees of freedom: lambda, omega_p (the first centre frequency),
+// the matrices, the errors, the damped spectrum and the keys of N centre planes.
+Json linearize_json(const ModelSetup& setup, const SaddleN& saddle) {
   const LinearizationN& lin = saddle.linearization;
   const SymplecticNormalForm& nf = saddle.normal_form;
   Json out = linearize_header(setup, saddle.state(), saddle.equilibrium.summary);
@@ -131,7 +109,7 @@ Json linearize_json_n(const ModelSetup& setup, const SaddleN& saddle) {
   out["lambda"] = nf.lambda;
   out["omega_p"] = nf.omegas.front();
   add_matrices(out, lin, nf);
-  out["damped"] = damped_json(nf.damped, nullptr);
+  out["damped"] = damped_json(nf.damped);
   add_n_dof_keys(out, nf);
   return out;
 }
@@ -146,15 +124,8 @@ int run_linearize(const CommandContext& context) {
   }
 
   const ModelSetup setup = setup_model(model);
-  if (setup.degrees_of_freedom() != kDegreesOfFreedom) {
-    const SaddleN saddle = analyze_saddle(*setup.system_n, setup.equilibrium.guess);
-    write_json(context.out, linearize_json_n(setup, saddle), output.style());
-    return kExitSuccess;
-  }
-  const Equilibrium equilibrium = solve_equilibrium(*setup.system, setup.equilibrium.guess);
-  const Linearization lin = linearize(*setup.system, equilibrium.state);
-  const SaddleNormalForm nf = compute_normal_form(lin);
-  write_json(context.out, linearize_json(setup, equilibrium, lin, nf), output.style());
+  const SaddleN saddle = analyze_saddle(*setup.system_n, setup.equilibrium.guess);
+  write_json(context.out, linearize_json(setup, saddle), output.style());
   return kExitSuccess;
 }
 
