@@ -10,6 +10,7 @@
 #include <cmath>
 #include <ctime>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -29,6 +30,39 @@ constexpr double kPi = std::numbers::pi;
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// The stop, message and common summary of a traced ellipsoid, the same for every N, from its
+// points' tally in `details` (toward_count of them move towards the saddle); `empty` is the
+// message when no meridian reached the section.
+void finish_trace(TransitBoundary* t, std::shared_ptr<EllipsoidDetails> details, int count,
+                  int toward_count, double chord_tolerance, const std::string& empty,
+                  std::chrono::steady_clock::time_point start, std::clock_t cpu_start) {
+  EllipsoidTraceSummary& sum = details->summary;
+  sum.closed = sum.points_ok == count;
+  sum.toward_saddle_fraction =
+      sum.points_ok > 0 ? static_cast<double>(toward_count) / sum.points_ok : 0.0;
+  if (sum.points_ok == 0) {
+    t->stop = BoundaryStop::kEmpty;
+    t->message = empty;
+  } else if (!sum.closed) {
+    t->stop = BoundaryStop::kPartial;
+    t->message = "some meridians do not reach the section (first: " + t->first_failure() + ")";
+  } else {
+    t->stop = BoundaryStop::kComplete;
+    t->message = sum.BriefReport();
+  }
+  sum.wall_seconds = seconds_since(start);
+  BoundarySummary& common = t->summary;
+  common.rays = count;
+  common.rays_ok = sum.points_ok;
+  common.rays_failed = count - sum.points_ok;
+  common.integrations = sum.integrations;
+  common.threads = sum.threads;
+  common.tolerance = chord_tolerance;
+  common.wall_seconds = sum.wall_seconds;
+  common.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  t->ellipsoid = std::move(details);
 }
 
 // The periodic interpolant's kernel for n equispaced nodes: 1 at x = 0, 0 at the other
@@ -468,31 +502,10 @@ TransitBoundary NonlinearTransitionEllipsoid::trace(const SectionPlane& plane, i
     t.points.push_back(std::move(point));
     details->meridians.push_back(p);
   }
-  sum.closed = sum.points_ok == points;
-  sum.toward_saddle_fraction =
-      sum.points_ok > 0 ? static_cast<double>(toward_count) / sum.points_ok : 0.0;
-  if (sum.points_ok == 0) {
-    t.stop = BoundaryStop::kEmpty;
-    t.message =
-        "W^s ∩ {E = h} does not reach the section " + plane.spec + ": " + meridians.front().failure;
-  } else if (!sum.closed) {
-    t.stop = BoundaryStop::kPartial;
-    t.message = "some meridians do not reach the section (first: " + t.first_failure() + ")";
-  } else {
-    t.stop = BoundaryStop::kComplete;
-    t.message = sum.BriefReport();
-  }
-  sum.wall_seconds = seconds_since(start);
-  BoundarySummary& common = t.summary;
-  common.rays = points;
-  common.rays_ok = sum.points_ok;
-  common.rays_failed = points - sum.points_ok;
-  common.integrations = sum.integrations;
-  common.threads = sum.threads;
-  common.tolerance = options_.chord_tolerance;
-  common.wall_seconds = sum.wall_seconds;
-  common.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
-  t.ellipsoid = std::move(details);
+  finish_trace(
+      &t, std::move(details), points, toward_count, options_.chord_tolerance,
+      "W^s ∩ {E = h} does not reach the section " + plane.spec + ": " + meridians.front().failure,
+      start, cpu_start);
   return t;
 }
 
@@ -936,30 +949,9 @@ TransitBoundary NonlinearTransitionEllipsoidN::trace(
     sum.max_section_residual = std::max(sum.max_section_residual, std::abs(p.section_residual));
     sum.max_energy_residual = std::max(sum.max_energy_residual, std::abs(p.energy_residual));
   }
-  sum.closed = sum.points_ok == count;
-  sum.toward_saddle_fraction =
-      sum.points_ok > 0 ? static_cast<double>(toward_count) / sum.points_ok : 0.0;
-  if (sum.points_ok == 0) {
-    t.stop = BoundaryStop::kEmpty;
-    t.message = "W^s ∩ {E = h} does not reach the section on any meridian: " + t.first_failure();
-  } else if (!sum.closed) {
-    t.stop = BoundaryStop::kPartial;
-    t.message = "some meridians do not reach the section (first: " + t.first_failure() + ")";
-  } else {
-    t.stop = BoundaryStop::kComplete;
-    t.message = sum.BriefReport();
-  }
-  sum.wall_seconds = seconds_since(start);
-  BoundarySummary& common = t.summary;
-  common.rays = count;
-  common.rays_ok = sum.points_ok;
-  common.rays_failed = count - sum.points_ok;
-  common.integrations = sum.integrations;
-  common.threads = sum.threads;
-  common.tolerance = options_.chord_tolerance;
-  common.wall_seconds = sum.wall_seconds;
-  common.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
-  t.ellipsoid = std::move(details);
+  finish_trace(&t, std::move(details), count, toward_count, options_.chord_tolerance,
+               "W^s ∩ {E = h} does not reach the section on any meridian: " + t.first_failure(),
+               start, cpu_start);
   return t;
 }
 
