@@ -32,6 +32,27 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// The surface summary's tally of its points (any point type with ok, energy_residual and
+// flight_time), one flight each.
+template <class Point>
+void tally_surface(const std::vector<Point>& points, double forward_time,
+                   std::chrono::steady_clock::time_point start, EllipsoidSurfaceSummary* sum) {
+  sum->points = static_cast<int>(points.size());
+  sum->integrations = sum->points;
+  sum->forward_time = forward_time;
+  sum->min_flight_time = INFINITY;
+  sum->max_flight_time = 0.0;
+  for (const Point& p : points) {
+    if (!p.ok) continue;
+    ++sum->points_ok;
+    sum->max_energy_residual = std::max(sum->max_energy_residual, std::abs(p.energy_residual));
+    sum->min_flight_time = std::min(sum->min_flight_time, p.flight_time);
+    sum->max_flight_time = std::max(sum->max_flight_time, p.flight_time);
+  }
+  if (sum->points_ok == 0) sum->min_flight_time = 0.0;
+  sum->wall_seconds = seconds_since(start);
+}
+
 // The stop, message and common summary of a traced ellipsoid, the same for every N, from its
 // points' tally in `details` (toward_count of them move towards the saddle); `empty` is the
 // message when no meridian reached the section.
@@ -388,21 +409,7 @@ EllipsoidSurface NonlinearTransitionEllipsoid::surface(int rows, int columns) co
     s.points[static_cast<std::size_t>(k)] =
         shoot(frame_, kPi * i / (rows - 1), 2.0 * kPi * j / columns);
   });
-  EllipsoidSurfaceSummary& sum = s.summary;
-  sum.points = rows * columns;
-  sum.integrations = sum.points;
-  sum.forward_time = tau_;
-  sum.min_flight_time = INFINITY;
-  sum.max_flight_time = 0.0;
-  for (const auto& p : s.points) {
-    if (!p.ok) continue;
-    ++sum.points_ok;
-    sum.max_energy_residual = std::max(sum.max_energy_residual, std::abs(p.energy_residual));
-    sum.min_flight_time = std::min(sum.min_flight_time, p.flight_time);
-    sum.max_flight_time = std::max(sum.max_flight_time, p.flight_time);
-  }
-  if (sum.points_ok == 0) sum.min_flight_time = 0.0;
-  sum.wall_seconds = seconds_since(start);
+  tally_surface(s.points, tau_, start, &s.summary);
   return s;
 }
 
@@ -817,19 +824,7 @@ EllipsoidSurfaceN NonlinearTransitionEllipsoidN::surface(int count) const {
   sum.threads = detail::parallel_for(count, options_.threads, [&](int k) {
     s.points[static_cast<std::size_t>(k)] = point(sphere[static_cast<std::size_t>(k)]);
   });
-  sum.points = count;
-  sum.integrations = count;
-  sum.forward_time = tau_;
-  sum.min_flight_time = INFINITY;
-  for (const EllipsoidPointN& p : s.points) {
-    if (!p.ok) continue;
-    ++sum.points_ok;
-    sum.max_energy_residual = std::max(sum.max_energy_residual, std::abs(p.energy_residual));
-    sum.min_flight_time = std::min(sum.min_flight_time, p.flight_time);
-    sum.max_flight_time = std::max(sum.max_flight_time, p.flight_time);
-  }
-  if (sum.points_ok == 0) sum.min_flight_time = 0.0;
-  sum.wall_seconds = seconds_since(start);
+  tally_surface(s.points, tau_, start, &sum);
   return s;
 }
 
