@@ -94,6 +94,47 @@ TEST(cliSweep, OneResultPerGridPointEqualToTheDirectRun) {
   }
 }
 
+// Models of 3 degrees of freedom, from the catalogue and from a plugin: every point's output
+// is the direct run's, and the swept parameter moves the answer.
+TEST(cliSweep, ThreeDofModelsAndPluginsGiveTheDirectRuns) {
+  struct Case {
+    std::vector<std::string> prefix;  // global options before `sweep`
+    std::string name;
+    std::vector<std::string> values;
+    std::vector<std::string> command;
+  };
+  const std::vector<Case> cases = {
+      {{}, "mu", {"0.001", "0.01"}, {"linearize", "--model", "cr3bp", "--equilibrium", "L1"}},
+      {{},
+       "h",
+       {"0.01", "0.02"},
+       {"transition", "--model", "rotating_saddle", "--set", "c=0.1", "--section", "dx=-0.2"}},
+      {{"--plugin", ESCAPE_TILTED_SADDLE_3D_PLUGIN},
+       "c",
+       {"0.05", "0.1"},
+       {"transition", "--model", "tilted_saddle_3d", "--energy", "0.05", "--section", "dx=-0.2"}},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> args = c.prefix;
+    args.insert(args.end(), {"sweep", "--quiet", "--grid",
+                             c.name + "=" + c.values[0] + "," + c.values[1], "--"});
+    args.insert(args.end(), c.command.begin(), c.command.end());
+    const Json j = testing::run_json(args);
+    ASSERT_EQ(j["results"].size(), 2u) << c.name;
+    for (std::size_t k = 0; k < 2; ++k) {
+      std::vector<std::string> direct = c.prefix;
+      direct.insert(direct.end(), c.command.begin(), c.command.end());
+      const std::vector<std::string> setting =
+          c.name == "h" ? std::vector<std::string>{"--energy", c.values[k]}
+                        : std::vector<std::string>{"--set", c.name + "=" + c.values[k]};
+      direct.insert(direct.end(), setting.begin(), setting.end());
+      EXPECT_EQ(j["results"][k]["exit_code"], 0) << c.name << " " << k;
+      EXPECT_EQ(j["results"][k]["output"], testing::run_json(direct)) << c.name << " " << k;
+    }
+    EXPECT_NE(j["results"][0]["output"], j["results"][1]["output"]) << c.name;
+  }
+}
+
 TEST(cliSweep, RangesAreLinearOrLogarithmicWithExactEnds) {
   const ProcessResult result =
       run_escape(sweep_args({"--grid", "c_d=0:1:5", "--grid", "omega=log:0.01:1:3"}));
