@@ -7,11 +7,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
 #include "escape/core/errors.hpp"
 #include "escape/core/format.hpp"
+#include "escape/core/linearization.hpp"
+#include "escape/core/normal_form.hpp"
 #include "spectral_helpers.hpp"
 
 namespace escape {
@@ -163,6 +166,91 @@ DampedSpectrumN damped_spectrum(const MatrixXd& M, const MatrixXd& D, int neck, 
   return s;
 }
 
+// The damped spectrum of A = M + D into nf; without damping its rates and directions are the
+// saddle's own, from C (u1 = C e_0, u2 = C e_N, normalized).
+void set_damped_spectrum(const MatrixXd& M, const MatrixXd& D,
+                         const SymplecticNormalFormOptions& options, SymplecticNormalForm* nf) {
+  const int dof = nf->degrees_of_freedom;
+  nf->damped = damped_spectrum(M, D, options.neck_coordinate, options.spectrum_tolerance);
+  if (nf->damped.damped) return;
+  const MatrixXd J = symplectic_matrix(dof);
+  nf->damped.beta1 = nf->lambda;
+  nf->damped.unstable = nf->C.col(0).normalized();
+  nf->damped.unstable_left = (J * nf->C.col(dof)) * nf->C.col(0).norm();  // n . u1 = 1
+  // p1 = (C^-1 dz)_N = -(J C e_0) . dz: the coefficient of C e_N, scaled to its unit vector.
+  nf->damped.beta2 = nf->lambda;
+  nf->damped.stable = nf->C.col(dof).normalized();
+  nf->damped.stable_left = -(J * nf->C.col(0)) * nf->C.col(dof).norm();
+}
+
+// N = 2 by the fixed-size construction of normal_form.hpp, so that a 2-DOF model gets the
+// same numbers bit for bit from either layer (the two constructions agree to round-off only,
+// and a boundary solved to 1e-10 would inherit that difference at its tolerance). Empty where
+// that construction refuses the saddle (e.g. a centre of negative Krein signature, which the
+// general construction accepts) or its damped spectrum is not a saddle's: the general
+// construction then decides and words the refusal.
+std::optional<SymplecticNormalForm> two_dof_normal_form(
+    const MatrixXd& M, const MatrixXd& D, const SymplecticNormalFormOptions& options) {
+  Linearization lin;
+  lin.M = M;
+  lin.D = D;
+  lin.A = lin.M + lin.D;
+  lin.hessian = -symplectic_matrix(2) * M;  // exact: J has entries 0 and +-1
+  NormalFormOptions two;
+  two.neck_coordinate = options.neck_coordinate;
+  two.spectrum_tolerance = options.spectrum_tolerance;
+  two.coupling_tolerance = options.coupling_tolerance;
+  SaddleNormalForm f;
+  try {
+    f = compute_normal_form(lin, two);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  const bool damped = D.cwiseAbs().maxCoeff() > 0.0;
+  if (damped && f.damped.type == DampedSaddleType::kNotSaddle) return std::nullopt;
+  SymplecticNormalForm nf;
+  nf.degrees_of_freedom = 2;
+  nf.lambda = f.lambda;
+  nf.omegas = {f.omega_p};
+  nf.krein_signs = {1};
+  nf.clusters = {0};
+  nf.C = f.C;
+  nf.C_inverse = f.C_inverse;
+  nf.Lambda = f.Lambda;
+  nf.Delta = f.Delta;
+  nf.eigenvalues_M = Eigen::Map<const VectorXcd>(f.eigenvalues_M.data(), 4);
+  nf.symplectic_error = f.symplectic_error;
+  nf.normal_form_error = f.normal_form_error;
+  nf.coupling = VectorXd::Zero(2);
+  nf.coupling[1] = f.coupling_size;
+  if (f.coupled) nf.coupled_centers = {1};
+  nf.coupling_size = f.coupling_size;
+  nf.coupled = f.coupled;
+  if (!damped) {
+    set_damped_spectrum(M, D, options, &nf);
+    return nf;
+  }
+  const DampedSpectrum& d = f.damped;
+  DampedSpectrumN& s = nf.damped;
+  s.saddle = true;
+  s.damped = true;
+  s.beta1 = d.beta1;
+  s.beta2 = d.beta2;
+  s.stable_real = {-d.beta2};
+  if (d.type == DampedSaddleType::kOverdamped) {
+    s.stable_real.push_back(d.eigenvalues[2].real());
+    s.stable_real.push_back(d.eigenvalues[3].real());
+  } else {
+    s.foci = {d.eigenvalues[2]};  // -delta + i omega_d
+  }
+  s.unstable = d.basis.col(0);
+  s.unstable_left = d.unstable_left;
+  s.stable = d.basis.col(1);
+  s.stable_left = d.stable_left;
+  s.description = "saddle" + power("node", (static_cast<int>(s.stable_real.size()) - 1) / 2) +
+                  power("focus", static_cast<int>(s.foci.size()));
+  return nf;
+}
 }  // namespace
 
 bool SymplecticNormalFormOptions::IsValid(std::string* error) const {
@@ -241,6 +329,9 @@ SymplecticNormalForm symplectic_normal_form(const MatrixXd& M, const MatrixXd& D
   if (neck >= dof) {
     throw std::invalid_argument("symplectic_normal_form: neck_coordinate must be < " +
                                 format_number(dof) + ", got " + format_number(neck));
+  }
+  if (dof == 2) {
+    if (std::optional<SymplecticNormalForm> nf = two_dof_normal_form(M, D, options)) return *nf;
   }
 
   const VectorXcd ev = Eigen::EigenSolver<MatrixXd>(M, false).eigenvalues();
@@ -373,16 +464,7 @@ SymplecticNormalForm symplectic_normal_form(const MatrixXd& M, const MatrixXd& D
   }
   nf.coupling_size = nf.coupling.maxCoeff();
   nf.coupled = !nf.coupled_centers.empty();
-  nf.damped = damped_spectrum(M, D, neck, options.spectrum_tolerance);
-  if (!nf.damped.damped) {
-    nf.damped.beta1 = nf.lambda;
-    nf.damped.unstable = nf.C.col(0).normalized();
-    nf.damped.unstable_left = (J * nf.C.col(dof)) * nf.C.col(0).norm();  // n . u1 = 1
-    // p1 = (C^-1 dz)_N = -(J C e_0) . dz: the coefficient of C e_N, scaled to its unit vector.
-    nf.damped.beta2 = nf.lambda;
-    nf.damped.stable = nf.C.col(dof).normalized();
-    nf.damped.stable_left = -(J * nf.C.col(0)) * nf.C.col(dof).norm();
-  }
+  set_damped_spectrum(M, D, options, &nf);
   return nf;
 }
 

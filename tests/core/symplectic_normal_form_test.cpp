@@ -213,6 +213,69 @@ TEST(SymplecticNormalForm, AgreesWithTheTwoDegreeOfFreedomNormalForm) {
   }
 }
 
+// For N = 2 the N-DOF normal form is the 2-DOF construction's, bit for bit, so a 2-DOF model
+// gets the same numbers from either layer: focus, node, conservative and lightly damped saddles.
+TEST(SymplecticNormalForm, IsTheTwoDegreeOfFreedomNormalFormBitForBit) {
+  struct Case {
+    const char* model;
+    std::map<std::string, std::string> settings;
+    const char* saddle;
+  };
+  const std::vector<Case> cases = {
+      {"ball", {{"omega", "1"}, {"c_d", "0.5"}}, "saddle"},
+      {"ball", {{"c_d", "1e6"}}, "saddle"},
+      {"ball", {{"c_d", "1e-12"}}, "saddle"},
+      {"ball", {}, "saddle"},
+      {"ship", {{"c_1", "0.5"}, {"c_2", "0.1"}}, "saddle+"},
+      {"pcr3bp", {{"preset", "sun-jupiter"}, {"drag", "external"}, {"c_h", "0.05"}}, "L1"},
+      {"arch", {{"c_d", "0.5"}}, "S1"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(std::string(c.model) +
+                 (c.settings.empty()
+                      ? ""
+                      : " " + c.settings.begin()->first + "=" + c.settings.begin()->second));
+    Linearization lin;
+    const SaddleNormalForm two = two_dof(c.model, c.settings, c.saddle, &lin);
+    const SymplecticNormalForm n = symplectic_normal_form(lin.M, lin.D);
+    EXPECT_EQ(n.lambda, two.lambda);
+    ASSERT_EQ(n.omegas.size(), 1u);
+    EXPECT_EQ(n.omegas[0], two.omega_p);
+    EXPECT_EQ(n.C, MatrixXd(two.C));
+    EXPECT_EQ(n.C_inverse, MatrixXd(two.C_inverse));
+    EXPECT_EQ(n.Delta, MatrixXd(two.Delta));
+    EXPECT_EQ(n.coupling_size, two.coupling_size);
+    EXPECT_EQ(n.coupled, two.coupled);
+    EXPECT_TRUE(n.damped.saddle);
+    if (n.damped.damped) {
+      EXPECT_EQ(n.damped.beta1, two.damped.beta1);
+      EXPECT_EQ(n.damped.beta2, two.damped.beta2);
+      EXPECT_EQ(n.damped.unstable_left, VectorXd(two.damped.unstable_left));
+      EXPECT_EQ(n.damped.stable_left, VectorXd(two.damped.stable_left));
+      EXPECT_EQ(n.damped.unstable, VectorXd(two.damped.basis.col(0)));
+      EXPECT_EQ(n.damped.stable, VectorXd(two.damped.basis.col(1)));
+      EXPECT_EQ(n.damped.stable_real.front(), -two.damped.beta2);
+      if (two.damped.type == DampedSaddleType::kOverdamped) {
+        EXPECT_EQ(n.damped.description, "saddle x node");
+        EXPECT_TRUE(n.damped.foci.empty());
+        EXPECT_EQ(n.damped.stable_real.size(), 3u);
+      } else {
+        EXPECT_EQ(n.damped.description, "saddle x focus");
+        ASSERT_EQ(n.damped.foci.size(), 1u);
+        EXPECT_EQ(n.damped.foci[0], two.damped.eigenvalues[2]);
+      }
+    } else {
+      EXPECT_EQ(n.damped.description, "saddle x center");
+      EXPECT_EQ(n.damped.beta1, two.lambda);
+    }
+  }
+  // A centre of negative Krein signature, which the 2-DOF construction refuses: the general
+  // construction takes it.
+  const Hidden h = hide(2.0, {0.7}, {-1}, 33u);
+  const SymplecticNormalForm negative = symplectic_normal_form(h.M, MatrixXd::Zero(4, 4));
+  expect_normal_form(negative, h, 2.0, {0.7}, {-1}, 1e-12);
+}
+
 TEST(SymplecticNormalForm, ClassifiesTheDampedSpectrumInNDegreesOfFreedom) {
   const std::vector<double> omegas = {0.8, 1.5};
   const std::vector<int> signs = {1, 1};

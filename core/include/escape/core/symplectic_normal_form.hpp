@@ -109,6 +109,9 @@ Eigen::MatrixXd symplectic_matrix(int degrees_of_freedom);
 Eigen::MatrixXd standard_normal_form_matrix(double lambda, const std::vector<double>& omegas,
                                             const std::vector<int>& krein_signs);
 
+// For N = 2 the result is the fixed-size construction of normal_form.hpp, bit for bit (where
+// that construction takes the saddle; a centre of negative Krein signature goes the general
+// way), so a 2-DOF model has the same numbers in both layers.
 // Throws SpectrumError (errors.hpp, naming the eigenvalues) unless M is an index-1 saddle x
 // center^(N-1), and std::invalid_argument for matrices that are not square of even size
 // >= 4, of different sizes, not finite, or invalid options.
