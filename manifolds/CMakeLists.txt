@@ -2,7 +2,7 @@ escape_add_library(manifolds
   SOURCES
     src/bisection_boundary.cpp
     src/bisection_boundary_n.cpp
-    src/boundary_comparison_n.cpp
+    src/linear_comparison.cpp
     src/boundary_limits.cpp
     src/energy_section_n.cpp
     src/neck_classifier_n.cpp

@@ -43,7 +43,7 @@ escape_add_test(core_tests
     core/hyper_ellipsoid_test.cpp
     core/linear_section_trace_test.cpp
     core/configuration_region_n_test.cpp
-    core/critical_sphere_n_test.cpp
+    core/critical_sphere_test.cpp
     core/transition_boundary_test.cpp
   LIBS escape::core)
 target_compile_definitions(core_tests PRIVATE ${ESCAPE_TEST_PLUGIN_DEFINITIONS})

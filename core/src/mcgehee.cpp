@@ -77,8 +77,8 @@ std::vector<McGeheeSphere> mcgehee_spheres(const LinearTransitionBoundary& bound
   const double scale = std::sqrt(nf.lambda / (2.0 * nf.omega_p));
   const LinearClassifier& classifier = boundary.classifier();
   // Functionals in normal-form coordinates: f . dz = (C^T f) . z.
-  const State k1 = nf.C.transpose() * classifier.unstable_functional();
-  const State k2 = nf.C.transpose() * classifier.stable_functional();
+  const State k1 = nf.C.transpose() * State(classifier.unstable_functional());
+  const State k2 = nf.C.transpose() * State(classifier.stable_functional());
   // d/dt (p1 - q1) = (e3 - e1)^T C^-1 A C z.
   const State e31(-1.0, 0.0, 1.0, 0.0);
   const State tangency =

@@ -47,7 +47,7 @@
 #include "escape/core/format.hpp"
 #include "escape/core/model_registry.hpp"
 #include "escape/manifolds/bisection_boundary_n.hpp"
-#include "escape/manifolds/boundary_comparison_n.hpp"
+#include "escape/manifolds/linear_comparison.hpp"
 #include "escape/manifolds/power_law_fit.hpp"
 #include "escape/manifolds/stable_manifold_boundary_n.hpp"
 #include "escape/manifolds/transit_problem_n.hpp"
@@ -127,7 +127,7 @@ void run(const StudyArgs& args) {
   if (boundary.stop != BoundaryStop::kComplete) {
     throw std::runtime_error("the boundary at h = " + format_number(h) + ": " + boundary.message);
   }
-  const BoundaryComparisonN comparison = compare_with_linear(boundary);
+  const LinearComparison comparison = compare_with_linear(boundary);
   // The same boundary as the damped saddle's stable manifold, on the same rays: the two
   // methods answer one question, so their radii must agree.
   ManifoldBoundaryNOptions manifold_options;
@@ -217,7 +217,7 @@ void run(const StudyArgs& args) {
     if (bk.stop != BoundaryStop::kComplete) {
       throw std::runtime_error("the boundary at h = " + format_number(hs[k]) + ": " + bk.message);
     }
-    const BoundaryComparisonN ck = compare_with_linear(bk);
+    const LinearComparison ck = compare_with_linear(bk);
     const double cpu = process_cpu_seconds() - cpu_k;
     sweep_csv.row({hs[k], ds[k], static_cast<double>(bk.summary.rays),
                    static_cast<double>(bk.summary.rays_ok), ck.volume_ratio, ck.max_relative_error,

@@ -15,7 +15,7 @@
 //     external drag): vol(trace solid) / vol(energy region), 4-volumes in the free
 //     coordinates, cross-checked by Monte Carlo: points uniform in the energy region, the
 //     energy closed on the branch moving towards the saddle (close_linear_energy), each
-//     classified by the exact linear flow (classify_linear) and counted if it transits.
+//     classified by the exact linear flow (LinearClassifier) and counted if it transits.
 //
 // The energy region. On the section the displacement is d e_x + P x + s e_px with x the free
 // coordinates and s = dpx; H2 - h = a s^2 + b(x) s + c(x) with a = Hess(px, px) / 2, b affine
@@ -58,7 +58,7 @@
 
 #include "escape/core/format.hpp"
 #include "escape/core/hyper_ellipsoid.hpp"
-#include "escape/core/linear_classifier_n.hpp"
+#include "escape/core/linear_classifier.hpp"
 #include "escape/core/linear_section_trace.hpp"
 #include "escape/core/model_registry.hpp"
 #include "escape/core/saddle.hpp"
@@ -163,7 +163,7 @@ MonteCarlo monte_carlo(const Case& c, double dx, double h, int samples, std::uin
     return 2.0 * static_cast<double>(engine() >> 11) * 0x1.0p-53 - 1.0;
   };
   const LinearizationN& lin = c.saddle.linearization;
-  const SaddleFunctionals functionals = saddle_functionals(c.saddle.normal_form);
+  const LinearClassifier classifier(c.saddle.normal_form);
   const int m = c.region.dimension();
   const MatrixXd map = c.region.axes * c.region.semi_axes.asDiagonal();
   MonteCarlo mc;
@@ -179,7 +179,7 @@ MonteCarlo monte_carlo(const Case& c, double dx, double h, int samples, std::uin
       ++mc.not_closed;
       continue;
     }
-    const LinearOutcome outcome = classify_linear(functionals, *dz);
+    const LinearOutcome outcome = classifier.classify(*dz);
     const bool transit = outcome == LinearOutcome::kTransitRight;
     if (outcome == LinearOutcome::kAsymptotic) ++mc.asymptotic;
     if (transit) ++mc.transits;

@@ -19,7 +19,7 @@
 #include "escape/core/models/pcr3bp.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/manifolds/bisection_boundary_n.hpp"
-#include "escape/manifolds/boundary_comparison_n.hpp"
+#include "escape/manifolds/linear_comparison.hpp"
 #include "escape/manifolds/stable_manifold_boundary_n.hpp"
 #include "escape/manifolds/transit_problem_n.hpp"
 #include "run_escape.hpp"
@@ -266,7 +266,7 @@ TEST(cliBoundaryN, BisectionOverTheSphereOfDirections) {
     const Eigen::VectorXd free{{z[1] - eq[1], z[2] - eq[2], z[4] - eq[4], z[5] - eq[5]}};
     EXPECT_LT((free - x).norm(), 1e-15);
   }
-  const BoundaryComparisonN c = compare_with_linear(library);
+  const LinearComparison c = compare_with_linear(library);
   const Json& comparison = j["comparison"];
   EXPECT_EQ(comparison["points"], 12);
   EXPECT_NEAR(comparison["max_relative_error"].get<double>(), c.max_relative_error, 1e-14);

@@ -75,7 +75,7 @@ void check_region_and_cone(double c, unsigned seed) {
       dz << x, cone.momentum(y);
       EXPECT_NEAR(0.5 * dz.dot(s.hessian * dz), h, 1e-12);
       const LinearOutcome outcome = cone.outcome(y);
-      EXPECT_EQ(outcome, classify_linear(f, dz, 0.0));
+      EXPECT_EQ(outcome, LinearClassifier(f, 0.0).classify(dz));
       // k1's sign is where the exact linear flow goes.
       if (outcome == LinearOutcome::kTransitRight || outcome == LinearOutcome::kTransitLeft) {
         const int side = (propagator * dz)[0] > 0.0 ? 1 : -1;
@@ -108,7 +108,7 @@ TEST(TransitRegionN, RefusesBadInput) {
   EXPECT_THROW(transit_region(not_convex, f, 0.01), std::invalid_argument);
   EXPECT_THROW(velocity_cone(s.hessian, s.M + s.D, f, VectorXd::Zero(2), 0.01),
                std::invalid_argument);
-  EXPECT_THROW(classify_linear(f, VectorXd::Zero(4)), std::invalid_argument);
+  EXPECT_THROW(LinearClassifier(f).classify(VectorXd::Zero(4)), std::invalid_argument);
   // A position where no momentum has energy h: an empty cone.
   const VelocityCone none = velocity_cone(s.hessian, s.M + s.D, f, Eigen::Vector3d(0, 5, 0), 0.01);
   EXPECT_TRUE(none.empty());

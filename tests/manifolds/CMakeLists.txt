@@ -2,7 +2,7 @@ escape_add_test(manifolds_tests
   SOURCES
     bisection_boundary_test.cpp
     bisection_boundary_n_test.cpp
-    boundary_comparison_n_test.cpp
+    linear_comparison_test.cpp
     boundary_convergence_test.cpp
     boundary_comparison_test.cpp
     configuration_transit_region_test.cpp

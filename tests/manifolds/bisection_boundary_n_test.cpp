@@ -8,7 +8,7 @@
 #include <string>
 
 #include "escape/core/model_registry.hpp"
-#include "escape/manifolds/boundary_comparison_n.hpp"
+#include "escape/manifolds/linear_comparison.hpp"
 
 namespace escape {
 namespace {
@@ -60,7 +60,7 @@ TEST_P(BisectionNOnAQuadraticModel, EqualsTheLinearTrace) {
     EXPECT_NEAR(problem.energy_section().energy_of(p.state), 0.01, 1e-12);
     EXPECT_NEAR(problem.linear_trace().ellipsoid.level(p.point), 1.0, 1e-8);
   }
-  const BoundaryComparisonN c = compare_with_linear(b);
+  const LinearComparison c = compare_with_linear(b);
   EXPECT_EQ(c.points, 24);
   EXPECT_LT(c.max_relative_error, 2e-9);
   EXPECT_LE(c.rms_relative_error, c.max_relative_error);

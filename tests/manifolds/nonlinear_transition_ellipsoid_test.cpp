@@ -12,7 +12,7 @@
 #include "escape/core/model_registry.hpp"
 #include "escape/manifolds/bisection_boundary_n.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
-#include "escape/manifolds/boundary_comparison_n.hpp"
+#include "escape/manifolds/linear_comparison.hpp"
 #include "escape/manifolds/neck_classifier_n.hpp"
 #include "escape/manifolds/neck_coordinate.hpp"
 #include "manifold_test_support.hpp"

@@ -12,7 +12,7 @@
 #include "escape/core/model_registry.hpp"
 #include "escape/manifolds/bisection_boundary_n.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
-#include "escape/manifolds/boundary_comparison_n.hpp"
+#include "escape/manifolds/linear_comparison.hpp"
 #include "escape/manifolds/transit_problem.hpp"
 
 namespace escape {
@@ -214,7 +214,7 @@ TEST(ManifoldN, EqualsTheLinearTraceOnAQuadraticModel) {
     EXPECT_NEAR(p.radius, 1.0, 1e-9);
     EXPECT_NEAR(problem.linear_trace().ellipsoid.level(p.point), 1.0, 2e-9);
   }
-  const BoundaryComparisonN c = compare_with_linear(b);
+  const LinearComparison c = compare_with_linear(b);
   EXPECT_LT(c.max_relative_error, 1e-9);
   EXPECT_NEAR(c.volume_ratio, 1.0, 1e-8);
 }

@@ -26,7 +26,7 @@
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/bisection_boundary_n.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
-#include "escape/manifolds/boundary_comparison_n.hpp"
+#include "escape/manifolds/linear_comparison.hpp"
 #include "escape/manifolds/boundary_limits.hpp"
 #include "escape/manifolds/energy_section.hpp"
 #include "escape/manifolds/linear_error.hpp"

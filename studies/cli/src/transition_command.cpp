@@ -10,7 +10,7 @@
 #include "escape/core/configuration_region_n.hpp"
 #include "escape/core/format.hpp"
 #include "escape/core/hyper_ellipsoid.hpp"
-#include "escape/core/linear_classifier_n.hpp"
+#include "escape/core/linear_classifier.hpp"
 #include "escape/core/linear_section_trace.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/core/section.hpp"

@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "escape/core/hyper_ellipsoid.hpp"
-#include "escape/core/linear_classifier_n.hpp"
+#include "escape/core/linear_classifier.hpp"
 
 namespace escape {
 

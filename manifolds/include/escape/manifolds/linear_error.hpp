@@ -107,7 +107,7 @@ struct LinearErrorExtremum {
   double distance = 0.0;         // |r - 1|: from the linear trace, in units of its size
   double signed_distance = 0.0;  // r - 1: > 0 outside the linear trace, < 0 inside
   // From the trace in section coordinates: to its nearest point for n = 2, along the ray
-  // (|r - 1| |E u|, the radial error of boundary_comparison_n.hpp) for n > 2.
+  // (|r - 1| |E u|, the radial error of linear_comparison.hpp) for n > 2.
   double section_distance = 0.0;
   double sampled_distance = 0.0;  // |r - 1| of the global phase's best ray
   Eigen::VectorXd sampled_direction;

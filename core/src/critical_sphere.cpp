@@ -1,4 +1,4 @@
-#include "escape/core/critical_sphere_n.hpp"
+#include "escape/core/critical_sphere.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>

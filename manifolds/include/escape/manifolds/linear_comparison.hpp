@@ -20,7 +20,7 @@
 
 namespace escape {
 
-struct BoundaryComparisonN {
+struct LinearComparison {
   int points = 0;  // rays compared (ok)
   double max_radial_error = 0.0;
   double rms_radial_error = 0.0;
@@ -33,10 +33,10 @@ struct BoundaryComparisonN {
 };
 
 // Throws std::invalid_argument when no ray succeeded.
-BoundaryComparisonN compare_with_linear(const TransitBoundary& boundary);
+LinearComparison compare_with_linear(const TransitBoundary& boundary);
 
 // The fields above under their own names, in this order (the command-line tool's JSON and
 // the studies' meta.json).
-nlohmann::ordered_json comparison_to_json(const BoundaryComparisonN& comparison);
+nlohmann::ordered_json comparison_to_json(const LinearComparison& comparison);
 
 }  // namespace escape

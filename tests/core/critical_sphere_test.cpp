@@ -2,7 +2,7 @@
 // LinearTransitionBoundary; in 3 and 4 DOF the sphere's states have no saddle component,
 // energy h, and the exact linear flow keeps them (bounded without damping, decaying with).
 
-#include "escape/core/critical_sphere_n.hpp"
+#include "escape/core/critical_sphere.hpp"
 
 #include <gtest/gtest.h>
 
@@ -23,7 +23,7 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-TEST(CriticalSphereN, InTwoDofIsTheCriticalCircleAndSide) {
+TEST(CriticalSphere, InTwoDofIsTheCriticalCircleAndSide) {
   for (const char* c_d : {"0", "0.5"}) {
     const ModelEntry& entry = find_model("ball");
     const ParameterValues values = entry.resolve({{"omega", "1"}, {"c_d", c_d}});
@@ -57,7 +57,7 @@ TEST(CriticalSphereN, InTwoDofIsTheCriticalCircleAndSide) {
   }
 }
 
-TEST(CriticalSphereN, TheLinearFlowKeepsItsStatesNearTheSaddle) {
+TEST(CriticalSphere, TheLinearFlowKeepsItsStatesNearTheSaddle) {
   for (const auto& [n, c] : {std::pair{3, 0.0}, std::pair{3, 0.2}, std::pair{4, 0.15}}) {
     const testing::MechanicalSaddle s = testing::mechanical_saddle(n, c, 11u);
     const SymplecticNormalForm nf = symplectic_normal_form(s.M, s.D);
@@ -79,7 +79,7 @@ TEST(CriticalSphereN, TheLinearFlowKeepsItsStatesNearTheSaddle) {
   }
 }
 
-TEST(CriticalSphereN, RefusesBadInput) {
+TEST(CriticalSphere, RefusesBadInput) {
   const testing::MechanicalSaddle s = testing::mechanical_saddle(3, 0.2, 12u);
   const SymplecticNormalForm nf = symplectic_normal_form(s.M, s.D);
   const SaddleFunctionals f = saddle_functionals(nf);

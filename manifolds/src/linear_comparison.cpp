@@ -1,4 +1,4 @@
-#include "escape/manifolds/boundary_comparison_n.hpp"
+#include "escape/manifolds/linear_comparison.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,9 +9,9 @@ namespace escape {
 
 using Eigen::VectorXd;
 
-BoundaryComparisonN compare_with_linear(const TransitBoundary& boundary) {
+LinearComparison compare_with_linear(const TransitBoundary& boundary) {
   std::vector<VectorXd> nonlinear, linear;
-  BoundaryComparisonN c;
+  LinearComparison c;
   double sum_sq = 0.0, sum_rel_sq = 0.0, sum_power = 0.0;
   const int n = boundary.reference.dimension();
   for (const BoundaryPoint& p : boundary.points) {
@@ -48,7 +48,7 @@ BoundaryComparisonN compare_with_linear(const TransitBoundary& boundary) {
   return c;
 }
 
-nlohmann::ordered_json comparison_to_json(const BoundaryComparisonN& c) {
+nlohmann::ordered_json comparison_to_json(const LinearComparison& c) {
   return {{"points", c.points},
           {"max_radial_error", c.max_radial_error},
           {"rms_radial_error", c.rms_radial_error},

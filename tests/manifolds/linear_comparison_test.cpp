@@ -1,4 +1,4 @@
-#include "escape/manifolds/boundary_comparison_n.hpp"
+#include "escape/manifolds/linear_comparison.hpp"
 
 #include <gtest/gtest.h>
 
@@ -18,7 +18,7 @@ using Eigen::VectorXd;
 
 // A boundary r(u) = 1.1 on an ellipsoid of semi-axes (3, 2, 1, 0.5): the radial errors are
 // 0.1 |E u|, the relative ones 0.1, the volume 1.1^4 times the ellipsoid's.
-TEST(BoundaryComparisonN, MeasuresAScaledEllipsoid) {
+TEST(LinearComparison, MeasuresAScaledEllipsoid) {
   TransitBoundary b;
   b.reference.center = VectorXd{{1.0, -1.0, 0.5, 0.0}};
   b.reference.semi_axes = VectorXd{{3.0, 2.0, 1.0, 0.5}};
@@ -37,7 +37,7 @@ TEST(BoundaryComparisonN, MeasuresAScaledEllipsoid) {
   BoundaryPoint failed;  // failed rays are left out
   failed.direction = VectorXd::Unit(4, 0);
   b.points.push_back(failed);
-  const BoundaryComparisonN c = compare_with_linear(b);
+  const LinearComparison c = compare_with_linear(b);
   EXPECT_EQ(c.points, 200);
   EXPECT_NEAR(c.max_relative_error, 0.1, 1e-14);
   EXPECT_NEAR(c.rms_relative_error, 0.1, 1e-14);
@@ -57,7 +57,7 @@ TEST(BoundaryComparisonN, MeasuresAScaledEllipsoid) {
 // On the spatial CR3BP at L1 the lowest nonlinear term of the potential is cubic: on a
 // section whose offset scales like the amplitude sqrt(h), the boundary's relative distance
 // from the linear trace shrinks like sqrt(h).
-TEST(BoundaryComparisonN, Cr3bpL1ErrorShrinksLikeTheSquareRootOfTheEnergy) {
+TEST(LinearComparison, Cr3bpL1ErrorShrinksLikeTheSquareRootOfTheEnergy) {
   const ModelEntry& entry = find_model("cr3bp");
   const ParameterValues values = entry.resolve();
   std::vector<double> energies, errors;
@@ -70,7 +70,7 @@ TEST(BoundaryComparisonN, Cr3bpL1ErrorShrinksLikeTheSquareRootOfTheEnergy) {
     options.tolerance = 1e-9;
     const TransitBoundary b = bisection_boundary(problem, options);
     ASSERT_EQ(b.stop, BoundaryStop::kComplete) << b.message;
-    const BoundaryComparisonN c = compare_with_linear(b);
+    const LinearComparison c = compare_with_linear(b);
     energies.push_back(h);
     errors.push_back(c.max_relative_error);
     EXPECT_GT(c.max_relative_error, 100 * options.tolerance);

@@ -15,7 +15,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "escape/core/linear_classifier_n.hpp"
+#include "escape/core/linear_classifier.hpp"
 
 namespace escape {
 
