@@ -23,7 +23,6 @@ escape_add_library(core
     src/ceres_logging.cpp
     src/configuration_region.cpp
     src/dynamical_system.cpp
-    src/dynamical_system_n.cpp
     src/progress.cpp
     src/atomic_file.cpp
     src/cancellation.cpp

@@ -4,8 +4,6 @@ escape_add_library(manifolds
     src/bisection_boundary_n.cpp
     src/linear_comparison.cpp
     src/boundary_limits.cpp
-    src/energy_section_n.cpp
-    src/neck_classifier_n.cpp
     src/transit_problem_n.cpp
     src/boundary_comparison.cpp
     src/configuration_transit_region.cpp

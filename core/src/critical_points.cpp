@@ -313,7 +313,7 @@ CriticalPointsResult critical_points(const ModelEntry& model, const ParameterVal
   for (const NamedEquilibrium& named : model.equilibria(values)) {
     State z;
     try {
-      z = solve_equilibrium(*system, named.guess, options.equilibrium).state;
+      z = solve_equilibrium(*system, State(named.guess), options.equilibrium).state;
     } catch (const std::exception&) {
       continue;  // this named point does not exist for these parameters
     }

@@ -1,6 +1,110 @@
 #include "escape/core/dynamical_system.hpp"
 
+#include <stdexcept>
+
+#include "escape/core/format.hpp"
+#include "escape/core/symplectic_normal_form.hpp"
+
 namespace escape {
+void DynamicalSystemN::check_size(const Eigen::VectorXd& z, const char* what) const {
+  if (z.size() != state_dimension()) {
+    throw std::invalid_argument(std::string(what) + ": a state of " +
+                                format_number(degrees_of_freedom()) + " degrees of freedom has " +
+                                format_number(state_dimension()) + " components, got " +
+                                format_number(static_cast<double>(z.size())));
+  }
+}
+
+Eigen::VectorXd DynamicalSystemN::vector_field(const Eigen::VectorXd& z) const {
+  const int n = degrees_of_freedom();
+  const Eigen::VectorXd grad = hamiltonian_gradient(z);
+  Eigen::VectorXd f(2 * n);
+  f.head(n) = grad.tail(n);
+  f.tail(n) = -grad.head(n) + generalized_force(z);
+  return f;
+}
+
+Eigen::MatrixXd DynamicalSystemN::vector_field_jacobian(const Eigen::VectorXd& z) const {
+  return symplectic_matrix(degrees_of_freedom()) * hamiltonian_hessian(z) + force_jacobian(z);
+}
+
+FieldAndJacobianN DynamicalSystemN::vector_field_with_jacobian(const Eigen::VectorXd& z) const {
+  return {vector_field(z), vector_field_jacobian(z)};
+}
+
+void DynamicalSystemN::vector_field_into(const double* z, double* f) const {
+  const int d = state_dimension();
+  Eigen::Map<Eigen::VectorXd>(f, d) = vector_field(Eigen::Map<const Eigen::VectorXd>(z, d));
+}
+
+void DynamicalSystemN::vector_field_with_jacobian_into(const double* z, double* f,
+                                                       double* jacobian) const {
+  const int d = state_dimension();
+  const FieldAndJacobianN r = vector_field_with_jacobian(Eigen::Map<const Eigen::VectorXd>(z, d));
+  Eigen::Map<Eigen::VectorXd>(f, d) = r.f;
+  Eigen::Map<Eigen::MatrixXd>(jacobian, d, d) = r.jacobian;
+}
+
+namespace detail {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+double TwoDofAsNDof::hamiltonian(const VectorXd& z) const {
+  check_size(z, "hamiltonian");
+  return fixed_hamiltonian(State(z));
+}
+
+VectorXd TwoDofAsNDof::hamiltonian_gradient(const VectorXd& z) const {
+  check_size(z, "hamiltonian_gradient");
+  return fixed_hamiltonian_gradient(State(z));
+}
+
+MatrixXd TwoDofAsNDof::hamiltonian_hessian(const VectorXd& z) const {
+  check_size(z, "hamiltonian_hessian");
+  return fixed_hamiltonian_hessian(State(z));
+}
+
+VectorXd TwoDofAsNDof::generalized_force(const VectorXd& z) const {
+  check_size(z, "generalized_force");
+  return fixed_generalized_force(State(z));
+}
+
+MatrixXd TwoDofAsNDof::force_jacobian(const VectorXd& z) const {
+  check_size(z, "force_jacobian");
+  return fixed_force_jacobian(State(z));
+}
+
+VectorXd TwoDofAsNDof::vector_field(const VectorXd& z) const {
+  check_size(z, "vector_field");
+  return fixed_vector_field(State(z));
+}
+
+FieldAndJacobianN TwoDofAsNDof::vector_field_with_jacobian(const VectorXd& z) const {
+  check_size(z, "vector_field_with_jacobian");
+  State f;
+  Matrix4 jacobian;
+  fixed_vector_field_with_jacobian(State(z), &f, &jacobian);
+  return {f, jacobian};
+}
+
+void TwoDofAsNDof::vector_field_into(const double* z, double* f) const {
+  Eigen::Map<State> out(f);
+  out = fixed_vector_field(Eigen::Map<const State>(z));
+}
+
+void TwoDofAsNDof::vector_field_with_jacobian_into(const double* z, double* f,
+                                                   double* jacobian) const {
+  State field;
+  Matrix4 jac;
+  fixed_vector_field_with_jacobian(Eigen::Map<const State>(z), &field, &jac);
+  Eigen::Map<State> f_out(f);
+  Eigen::Map<Matrix4> jacobian_out(jacobian);
+  f_out = field;
+  jacobian_out = jac;
+}
+
+}  // namespace detail
 
 State DynamicalSystem::vector_field(const State& z) const {
   const State grad = hamiltonian_gradient(z);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "escape/core/flow.hpp"
+#include "escape/core/flow_n.hpp"
 #include "escape/core/model_evaluation.hpp"
 
 namespace escape::detail {
@@ -60,6 +61,16 @@ struct TangentOutputs {
 
 FlowResult integrate_dop853(const FlowProblem& problem, const TangentOutputs& tangents);
 FlowResult integrate_sundials(const FlowProblem& problem, const TangentOutputs& tangents);
+// The SUNDIALS methods in N DOF (validated arguments): y = (z, V) with the columns of
+// `tangents` (none for a plain flow) after the state, `targets` the output times sorted along
+// the flow; the tangents at the events and at the end go where the pointers say (null: not
+// wanted).
+FlowResultN integrate_sundials(const DynamicalSystemN& system, const Eigen::VectorXd& z0,
+                               const Eigen::MatrixXd& tangents, double t_start, double t_end,
+                               const std::vector<FlowEventN>& events, const FlowOptions& options,
+                               const std::vector<double>& targets,
+                               std::vector<Eigen::MatrixXd>* tangents_at_events,
+                               Eigen::MatrixXd* tangents_at_end);
 
 using TangentMap = Eigen::Map<Eigen::Matrix<double, 4, Eigen::Dynamic>>;
 

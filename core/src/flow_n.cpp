@@ -126,11 +126,6 @@ std::vector<double> checked_output_times(const DynamicalSystemN& system, const V
                                          const FlowOptions& options, const char* who) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(who + error);
-  if (options.method != FlowMethod::kDop853) {
-    throw std::invalid_argument(std::string(who) +
-                                "only the method dop853 is implemented in N DOF, got " +
-                                to_string(options.method));
-  }
   if (z0.size() != system.state_dimension()) {
     throw std::invalid_argument(std::string(who) + "the initial state must have " +
                                 format_number(system.state_dimension()) + " entries, got " +
@@ -174,6 +169,10 @@ FlowResultN integrate(const DynamicalSystemN& system, const VectorXd& z0, double
                       const FlowOptions& options) {
   const std::vector<double> targets =
       checked_output_times(system, z0, t_start, t_end, events, options, "integrate (N DOF): ");
+  if (options.method != FlowMethod::kDop853) {
+    return detail::integrate_sundials(system, z0, Eigen::MatrixXd(z0.size(), 0), t_start, t_end,
+                                      events, options, targets, nullptr, nullptr);
+  }
   auto run = [&]<class Vec>(const Vec& y0) {
     NDofHooks<Vec> hooks{system, events, VectorXd(z0.size()), {}};
     return detail::run_dop853<FlowResultN>(hooks, y0, t_start, t_end, events, options, targets);
@@ -203,11 +202,20 @@ VariationalResultN integrate_variational(const DynamicalSystemN& system, const V
                                 format_number(d) + " rows, got " +
                                 format_number(static_cast<double>(tangents.rows())));
   }
+  VariationalResultN result;
+  if (tangents.cols() > 0 && options.method == FlowMethod::kBdf) {
+    throw std::invalid_argument(std::string(who) + "use an explicit or the Adams method, not BDF");
+  }
+  if (options.method != FlowMethod::kDop853) {
+    result.flow =
+        detail::integrate_sundials(system, z0, tangents, t_start, t_end, events, options, targets,
+                                   &result.tangents_at_events, &result.tangents_final);
+    return result;
+  }
   const int columns = static_cast<int>(tangents.cols());
   VectorXd y0(d * (1 + columns));
   y0.head(d) = z0;
   Eigen::Map<Eigen::MatrixXd>(y0.data() + d, d, columns) = tangents;
-  VariationalResultN result;
   // The Jacobian's storage of fixed size D = 2N for the common dimensions.
   auto run = [&]<int D, class Vec = VectorXd>(std::integral_constant<int, D>, const Vec& start) {
     NDofVariationalHooks<D, Vec> hooks{system,

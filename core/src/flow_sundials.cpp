@@ -6,6 +6,8 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include <algorithm>
+#include <exception>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -32,15 +34,16 @@ struct NonlinearSolverDeleter {
   void operator()(_generic_SUNNonlinearSolver* s) const { SUNNonlinSolFree(s); }
 };
 
-Eigen::Map<State> as_state(N_Vector v) {
-  return detail::as_state(N_VGetArrayPointer(v));
-}
-
-// What the C callbacks see.
+// What the C callbacks see: the flow's hooks behind plain function pointers, so that one
+// pooled integrator serves every state type (its right-hand side is fixed when it is created).
 struct CallbackData {
-  const DynamicalSystem* system = nullptr;
-  const std::vector<FlowEvent>* events = nullptr;
-  int tangents = 0;  // variational columns integrated after the state
+  void* hooks = nullptr;
+  bool (*rhs)(void* hooks, double t, const double* y, double* ydot, std::string* error) = nullptr;
+  bool (*jacobian)(void* hooks, const double* y, SUNMatrix jac, std::string* error) = nullptr;
+  bool (*event)(void* hooks, std::size_t i, double t, const double* y, double* g,
+                std::string* error) = nullptr;
+  std::size_t event_count = 0;
+  std::vector<int> directions;
   std::string error;
 };
 
@@ -56,17 +59,15 @@ void error_handler(int error_code, const char* module, const char* function, cha
 
 int rhs_callback(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data) {
   auto* data = static_cast<CallbackData*>(user_data);
-  return evaluate_rhs(*data->system, data->tangents, t, N_VGetArrayPointer(y),
-                      N_VGetArrayPointer(ydot), &data->error)
+  return data->rhs(data->hooks, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), &data->error)
              ? 0
              : -1;
 }
 
 int root_callback(sunrealtype t, N_Vector y, sunrealtype* gout, void* user_data) {
   auto* data = static_cast<CallbackData*>(user_data);
-  const State z = as_state(y);
-  for (std::size_t i = 0; i < data->events->size(); ++i) {
-    if (!event_value((*data->events)[i], t, z, &gout[i], &data->error)) return -1;
+  for (std::size_t i = 0; i < data->event_count; ++i) {
+    if (!data->event(data->hooks, i, t, N_VGetArrayPointer(y), &gout[i], &data->error)) return -1;
   }
   return 0;
 }
@@ -74,20 +75,21 @@ int root_callback(sunrealtype t, N_Vector y, sunrealtype* gout, void* user_data)
 int jacobian_callback(sunrealtype, N_Vector y, N_Vector, SUNMatrix jac, void* user_data, N_Vector,
                       N_Vector, N_Vector) {
   auto* data = static_cast<CallbackData*>(user_data);
-  try {
-    const Matrix4 m = data->system->vector_field_jacobian(as_state(y));
-    if (!m.allFinite()) return -1;
-    for (int i = 0; i < 4; ++i) {
-      for (int j = 0; j < 4; ++j) SM_ELEMENT_D(jac, i, j) = m(i, j);
-    }
-    return 0;
-  } catch (const std::exception& e) {
-    data->error = std::string("the Jacobian threw: ") + e.what();
-    return -1;
-  }
+  return data->jacobian(data->hooks, N_VGetArrayPointer(y), jac, &data->error) ? 0 : -1;
 }
 
-std::vector<int> root_directions(const std::vector<FlowEvent>& events) {
+// A Jacobian into SUNDIALS' dense matrix; false where it is not finite.
+template <class Matrix>
+bool fill_jacobian(const Matrix& m, SUNMatrix jac) {
+  if (!m.allFinite()) return false;
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    for (Eigen::Index j = 0; j < m.cols(); ++j) SM_ELEMENT_D(jac, i, j) = m(i, j);
+  }
+  return true;
+}
+
+template <class Event>
+std::vector<int> root_directions(const std::vector<Event>& events) {
   std::vector<int> dirs;
   for (const auto& e : events) {
     dirs.push_back(e.direction == EventDirection::kIncreasing   ? 1
@@ -235,11 +237,10 @@ class Integrator {
     check(api_->user_data(mem_, data), "SetUserData");
     check(api_->error_handler(mem_, error_handler, data), "SetErrHandlerFn");
     check(api_->max_step(mem_, options.max_step_size), "SetMaxStep");  // 0: no limit
-    const int events = static_cast<int>(data->events->size());
+    const int events = static_cast<int>(data->event_count);
     check(api_->root_init(mem_, events, events > 0 ? root_callback : nullptr), "RootInit");
     if (events > 0) {
-      std::vector<int> dirs = root_directions(*data->events);
-      check(api_->root_direction(mem_, dirs.data()), "SetRootDirection");
+      check(api_->root_direction(mem_, data->directions.data()), "SetRootDirection");
       check(api_->no_inactive_root_warn(mem_), "SetNoInactiveRootWarn");
     }
   }
@@ -340,31 +341,37 @@ class IntegratorLease {
   std::unique_ptr<Integrator> integrator_;
 };
 
-}  // namespace
-
-// ARKODE and CVODES: output times and t_end are targets of the integrator, events are its
-// roots (SUNDIALS' own root finding).
-FlowResult integrate_sundials(const FlowProblem& problem, const TangentOutputs& out) {
-  const FlowOptions& options = problem.options;
-  const std::vector<FlowEvent>& events = problem.events;
-  std::vector<double> targets = problem.outputs;
+// The SUNDIALS run for any state type. Hooks give the state's length (with the tangent
+// columns after it), the right-hand side, the Jacobian of the state part (BDF), the event
+// values, the state of a y for the result, a description for messages and on_event / on_end
+// for the tangents; Result is FlowResult or FlowResultN.
+template <class Result, class Hooks, class Event>
+Result run_sundials(Hooks& hooks, const double* y0, double t_start, double t_end,
+                    const std::vector<Event>& events, const FlowOptions& options,
+                    std::vector<double> targets, bool reuse_integrator) {
   const std::size_t output_count = targets.size();
-  targets.push_back(problem.t_end);
+  targets.push_back(t_end);
   CallbackData data;
-  data.system = &problem.system;
-  data.events = &events;
-  data.tangents = problem.tangents();
+  data.hooks = &hooks;
+  data.rhs = [](void* h, double t, const double* y, double* ydot, std::string* error) {
+    return static_cast<Hooks*>(h)->rhs(t, y, ydot, error);
+  };
+  data.jacobian = [](void* h, const double* y, SUNMatrix jac, std::string* error) {
+    return static_cast<Hooks*>(h)->jacobian(y, jac, error);
+  };
+  data.event = [](void* h, std::size_t i, double t, const double* y, double* g,
+                  std::string* error) { return static_cast<Hooks*>(h)->event(i, t, y, g, error); };
+  data.event_count = events.size();
+  data.directions = root_directions(events);
 
-  IntegratorLease stepper(options.method, 4 * (1 + data.tangents),
-                          problem.switches.reuse_integrator);
+  IntegratorLease stepper(options.method, hooks.length(), reuse_integrator);
   N_Vector y = stepper->y();
-  as_state(y) = problem.z0;
-  auto tangents = [&] { return TangentMap(N_VGetArrayPointer(y) + 4, 4, data.tangents); };
-  if (data.tangents > 0) tangents() = problem.v0;
-  stepper->start(options, problem.t_start, &data);
+  double* yv = N_VGetArrayPointer(y);
+  std::copy(y0, y0 + hooks.length(), yv);
+  stepper->start(options, t_start, &data);
 
-  FlowResult result;
-  double t = problem.t_start;
+  Result result;
+  double t = t_start;
   bool finished = false;
   for (std::size_t k = 0; k < targets.size() && !finished; ++k) {
     const double target = targets[k];
@@ -373,7 +380,7 @@ FlowResult integrate_sundials(const FlowProblem& problem, const TangentOutputs& 
       if (remaining <= 0) {
         result.stop = FlowStop::kMaxSteps;
         result.message = "max_steps = " + format_number(options.max_steps) + " reached at " +
-                         describe(t, State(as_state(y)));
+                         hooks.describe(t, yv);
         finished = true;
         break;
       }
@@ -381,7 +388,7 @@ FlowResult integrate_sundials(const FlowProblem& problem, const TangentOutputs& 
       std::string flag;
       const SolveStatus status = stepper->solve(target, &t, &flag);
       if (status == SolveStatus::kSuccess) {
-        if (k < output_count) result.samples.push_back({t, as_state(y)});
+        if (k < output_count) result.samples.push_back({t, hooks.state(yv)});
         break;
       }
       if (status == SolveStatus::kRoot) {
@@ -389,8 +396,8 @@ FlowResult integrate_sundials(const FlowProblem& problem, const TangentOutputs& 
         const std::vector<int> info = stepper->root_info(static_cast<int>(events.size()));
         for (std::size_t i = 0; i < events.size(); ++i) {
           if (info[i] == 0) continue;
-          result.events.push_back({static_cast<int>(i), events[i].name, t, as_state(y)});
-          if (out.at_events != nullptr) out.at_events->push_back(tangents());
+          result.events.push_back({static_cast<int>(i), events[i].name, t, hooks.state(yv)});
+          hooks.on_event(yv);
           terminal = terminal || events[i].terminal;
         }
         if (terminal) {
@@ -419,14 +426,162 @@ FlowResult integrate_sundials(const FlowProblem& problem, const TangentOutputs& 
   }
   if (!finished) {
     result.stop = FlowStop::kReachedEnd;
-    result.message = "reached t_end = " + format_number(problem.t_end);
+    result.message = "reached t_end = " + format_number(t_end);
   }
   result.t_final = t;
-  result.z_final = as_state(y);
+  result.z_final = hooks.state(yv);
   result.steps = stepper->steps();
   result.rhs_evaluations = stepper->rhs_evaluations();
-  if (out.at_end != nullptr) *out.at_end = tangents();
+  hooks.on_end(yv);
   return result;
+}
+
+// The 2-DOF flow: y = (z, V) on fixed-size states.
+struct TwoDofHooks {
+  const DynamicalSystem& system;
+  const std::vector<FlowEvent>& events;
+  int tangents;
+  const TangentOutputs& out;
+
+  int length() const { return 4 * (1 + tangents); }
+  bool rhs(double t, const double* y, double* ydot, std::string* error) const {
+    return evaluate_rhs(system, tangents, t, y, ydot, error);
+  }
+  bool jacobian(const double* y, SUNMatrix jac, std::string* error) const {
+    try {
+      return fill_jacobian(system.vector_field_jacobian(state(y)), jac);
+    } catch (const std::exception& e) {
+      *error = std::string("the Jacobian threw: ") + e.what();
+      return false;
+    }
+  }
+  bool event(std::size_t i, double t, const double* y, double* g, std::string* error) const {
+    return event_value(events[i], t, state(y), g, error);
+  }
+  State state(const double* y) const { return Eigen::Map<const State>(y); }
+  std::string describe(double t, const double* y) const { return detail::describe(t, state(y)); }
+  TangentMap tangents_of(const double* y) const {
+    return TangentMap(const_cast<double*>(y) + 4, 4, tangents);
+  }
+  void on_event(const double* y) const {
+    if (out.at_events != nullptr) out.at_events->push_back(tangents_of(y));
+  }
+  void on_end(const double* y) const {
+    if (out.at_end != nullptr) *out.at_end = tangents_of(y);
+  }
+};
+
+// V' = J V for the tangent columns after the state in y; in 2 DOF summed column by column as
+// the 2-DOF flow does (evaluate_rhs), so that both take the same steps.
+void tangent_derivatives(const Eigen::MatrixXd& jacobian, int columns, const double* y,
+                         double* ydot) {
+  const Eigen::Index d = jacobian.rows();
+  if (d == 4) {
+    const Eigen::Map<const Eigen::Matrix4d> j(jacobian.data());
+    for (int c = 0; c < columns; ++c) {
+      const double* v = y + 4 * (1 + c);
+      Eigen::Map<Eigen::Vector4d>(ydot + 4 * (1 + c)) =
+          j.col(0) * v[0] + j.col(1) * v[1] + j.col(2) * v[2] + j.col(3) * v[3];
+    }
+    return;
+  }
+  Eigen::Map<Eigen::MatrixXd>(ydot + d, d, columns).noalias() =
+      jacobian * Eigen::Map<const Eigen::MatrixXd>(y + d, d, columns);
+}
+
+// The N-DOF flow: y = (z, V), z of size D = 2N, V of `columns` tangent columns.
+struct NDofHooks {
+  const DynamicalSystemN& system;
+  const std::vector<FlowEventN>& events;
+  int columns;
+  std::vector<Eigen::MatrixXd>* at_events;
+  Eigen::MatrixXd* at_end;
+  int d = system.state_dimension();
+  Eigen::MatrixXd jacobian_scratch = Eigen::MatrixXd(d, d);
+  Eigen::VectorXd z = Eigen::VectorXd(d);  // the state part of y, for event functions
+
+  int length() const { return d * (1 + columns); }
+  bool rhs(double t, const double* y, double* ydot, std::string* error) {
+    try {
+      if (columns == 0) {
+        system.vector_field_into(y, ydot);
+      } else {
+        system.vector_field_with_jacobian_into(y, ydot, jacobian_scratch.data());
+      }
+      const Eigen::Map<const Eigen::VectorXd> zy(y, d), f(ydot, d);
+      if (!zy.allFinite() || !f.allFinite()) {
+        *error = "the vector field is not finite at " + describe(t, y) +
+                 non_finite_detail(system, state(y), ModelDerivatives::kVectorField) +
+                 " (a singularity of the model, e.g. a collision)";
+        return false;
+      }
+      if (columns == 0) return true;
+      if (!jacobian_scratch.allFinite()) {
+        *error = "the Jacobian is not finite at " + describe(t, y) +
+                 non_finite_detail(system, state(y), ModelDerivatives::kJacobian);
+        return false;
+      }
+      tangent_derivatives(jacobian_scratch, columns, y, ydot);
+    } catch (const std::exception& e) {
+      *error = std::string("the model threw at ") + describe(t, y) + ": " + e.what();
+      return false;
+    }
+    return true;
+  }
+  bool jacobian(const double* y, SUNMatrix jac, std::string* error) {
+    try {
+      // J Hess H + dQ/dz as the 2-DOF flow takes it (vector_field_jacobian): the same Newton
+      // matrices, so BDF takes the 2-DOF steps on a 2-DOF model.
+      return fill_jacobian(system.vector_field_jacobian(state(y)), jac);
+    } catch (const std::exception& e) {
+      *error = std::string("the Jacobian threw: ") + e.what();
+      return false;
+    }
+  }
+  bool event(std::size_t i, double t, const double* y, double* g, std::string* error) {
+    z = Eigen::Map<const Eigen::VectorXd>(y, d);
+    return event_value_of(events[i], t, z, g, error);
+  }
+  Eigen::VectorXd state(const double* y) const { return Eigen::Map<const Eigen::VectorXd>(y, d); }
+  std::string describe(double t, const double* y) const { return detail::describe(t, state(y)); }
+  Eigen::MatrixXd tangents_of(const double* y) const {
+    return Eigen::Map<const Eigen::MatrixXd>(y + d, d, columns);
+  }
+  void on_event(const double* y) {
+    if (at_events != nullptr) at_events->push_back(tangents_of(y));
+  }
+  void on_end(const double* y) {
+    if (at_end != nullptr) *at_end = tangents_of(y);
+  }
+};
+
+}  // namespace
+
+// ARKODE and CVODES: output times and t_end are targets of the integrator, events are its
+// roots (SUNDIALS' own root finding).
+FlowResult integrate_sundials(const FlowProblem& problem, const TangentOutputs& out) {
+  TwoDofHooks hooks{problem.system, problem.events, problem.tangents(), out};
+  std::vector<double> y0(static_cast<std::size_t>(hooks.length()));
+  as_state(y0.data()) = problem.z0;
+  if (problem.tangents() > 0) TangentMap(y0.data() + 4, 4, problem.tangents()) = problem.v0;
+  return run_sundials<FlowResult>(hooks, y0.data(), problem.t_start, problem.t_end, problem.events,
+                                  problem.options, problem.outputs,
+                                  problem.switches.reuse_integrator);
+}
+
+FlowResultN integrate_sundials(const DynamicalSystemN& system, const Eigen::VectorXd& z0,
+                               const Eigen::MatrixXd& tangents, double t_start, double t_end,
+                               const std::vector<FlowEventN>& events, const FlowOptions& options,
+                               const std::vector<double>& targets,
+                               std::vector<Eigen::MatrixXd>* tangents_at_events,
+                               Eigen::MatrixXd* tangents_at_end) {
+  NDofHooks hooks{system, events, static_cast<int>(tangents.cols()), tangents_at_events,
+                  tangents_at_end};
+  Eigen::VectorXd y0(hooks.length());
+  y0.head(hooks.d) = z0;
+  Eigen::Map<Eigen::MatrixXd>(y0.data() + hooks.d, hooks.d, hooks.columns) = tangents;
+  return run_sundials<FlowResultN>(hooks, y0.data(), t_start, t_end, events, options, targets,
+                                   true);
 }
 
 }  // namespace escape::detail

@@ -35,8 +35,8 @@ struct RayCost {
 };
 
 struct Context {
-  const EnergySectionN& section;
-  const NeckClassifierN& neck;
+  const EnergySection& section;
+  const NeckClassifier& neck;
   const BisectionOptions& options;
   VectorXd center;
   Eigen::MatrixXd map;  // E = axes diag(semi_axes): normalized -> free coordinates
@@ -131,7 +131,7 @@ NeckOptions neck_for(const TransitProblemN& problem, const BisectionOptions& opt
 // The ray search, set up once: ctx refers to the members before it (Impl is never moved).
 struct BisectionRaySearchN::Impl {
   BisectionOptions options;
-  NeckClassifierN neck;
+  NeckClassifier neck;
   Context ctx;
   RayCost check;  // the start point's classification
   Sample centre;

@@ -144,7 +144,7 @@ KickProblem::KickProblem(std::shared_ptr<const DynamicalSystemN> system, const S
       options_(checked(options)),
       rest_state_(rest_state_of(checked(system_), configuration, options.momentum)),
       rest_energy_(system_->hamiltonian(rest_state_) - system_->hamiltonian(saddle.state())),
-      rest_xi_(NeckCoordinateN(saddle)(rest_state_)),
+      rest_xi_(NeckCoordinate(saddle)(rest_state_)),
       classifier_(*system_, saddle_, resolved(options, *system_, saddle, configuration, rest_xi_)) {
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "escape/core/format.hpp"
 #include "neck_outcome.hpp"
@@ -43,25 +44,34 @@ bool NeckOptions::IsValid(std::string* error) const {
   return flow.IsValid(error);
 }
 
-NeckClassifier::NeckClassifier(const DynamicalSystem& system, const Saddle& saddle,
+NeckClassifier::NeckClassifier(const DynamicalSystemN& system, NeckCoordinate xi, double lambda,
                                const NeckOptions& options)
-    : system_(system), xi_(saddle), options_(options) {
+    : system_(system), xi_(std::move(xi)), options_(options), lambda_(lambda) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("NeckClassifier: " + error);
-  lambda_ = saddle.normal_form.lambda;
-  const State f = xi_.functional();
-  const State eq = xi_.equilibrium();
+  const Eigen::VectorXd f = xi_.functional();
+  const Eigen::VectorXd eq = xi_.equilibrium();
   const double w = options.half_width;
   events_ = {
-      {"right bounding section", [f, eq, w](double, const State& s) { return f.dot(s - eq) - w; },
+      {"right bounding section",
+       [f, eq, w](double, const Eigen::VectorXd& s) { return f.dot(s - eq) - w; },
        EventDirection::kIncreasing, true},
-      {"left bounding section", [f, eq, w](double, const State& s) { return f.dot(s - eq) + w; },
+      {"left bounding section",
+       [f, eq, w](double, const Eigen::VectorXd& s) { return f.dot(s - eq) + w; },
        EventDirection::kDecreasing, true},
   };
   time_limit_ = options.time_limit > 0.0 ? options.time_limit : 60.0 / lambda_;
 }
 
-NeckResult NeckClassifier::classify(const State& z) const {
+NeckClassifier::NeckClassifier(const DynamicalSystemN& system, const SaddleN& saddle,
+                               const NeckOptions& options)
+    : NeckClassifier(system, NeckCoordinate(saddle), saddle.normal_form.lambda, options) {}
+
+NeckClassifier::NeckClassifier(const DynamicalSystem& system, const Saddle& saddle,
+                               const NeckOptions& options)
+    : NeckClassifier(system, NeckCoordinate(saddle), saddle.normal_form.lambda, options) {}
+
+NeckResult NeckClassifier::classify(const Eigen::Ref<const Eigen::VectorXd>& z) const {
   return classify(z, time_limit_);
 }
 
@@ -71,10 +81,16 @@ double NeckClassifier::transit_indicator(const NeckResult& result) const {
   return result.outcome == NeckOutcome::kNonTransit ? -magnitude : magnitude;
 }
 
-NeckResult NeckClassifier::classify(const State& z, double time_limit) const {
+NeckResult NeckClassifier::classify(const Eigen::Ref<const Eigen::VectorXd>& z,
+                                    double time_limit) const {
   if (!(time_limit > 0.0) || !std::isfinite(time_limit)) {
     throw std::invalid_argument("NeckClassifier::classify: time_limit must be > 0, got " +
                                 format_number(time_limit));
+  }
+  if (z.size() != system_.state_dimension()) {
+    throw std::invalid_argument("NeckClassifier::classify: the state must have " +
+                                format_number(system_.state_dimension()) + " entries, got " +
+                                format_number(static_cast<double>(z.size())));
   }
   if (!z.allFinite()) throw std::invalid_argument("NeckClassifier::classify: state not finite");
   const double xi = neck_coordinate(z);
@@ -83,7 +99,8 @@ NeckResult NeckClassifier::classify(const State& z, double time_limit) const {
     throw std::invalid_argument("NeckClassifier::classify: the state is outside the neck (xi = " +
                                 format_number(xi) + ", half width " + format_number(w) + ")");
   }
-  const FlowResult flow = integrate(system_, z, 0.0, time_limit, events_, options_.flow);
+  const FlowResultN flow =
+      integrate(system_, Eigen::VectorXd(z), 0.0, time_limit, events_, options_.flow);
   return detail::neck_result(flow, xi, time_limit);
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// Internal to the neck classifiers (neck_classifier.cpp in 2 DOF, neck_classifier_n.cpp in
+// Internal to the neck classifiers (neck_classifier.cpp in 2 DOF, neck_classifier.cpp in
 // N DOF): the result of a classification from its flow between the two bounding sections
 // (event 0 the right one, event 1 the left one), for FlowResult and FlowResultN alike.
 

@@ -2,7 +2,6 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
-#include <functional>
 #include <stdexcept>
 
 #include "escape/core/format.hpp"
@@ -19,19 +18,12 @@ constexpr int kStepsPerReach = 4;
 constexpr int kMaxSteps = 100000;  // factor x reach is reached long before (factor < 2.5e4)
 constexpr int kMomentumIterations = 30;
 
-// H and its derivatives on states of either layer, as dynamic vectors.
-struct Landscape {
-  std::function<double(const VectorXd&)> energy;
-  std::function<VectorXd(const VectorXd&)> gradient;
-  std::function<MatrixXd(const VectorXd&)> hessian;
-};
-
 // The state at rest at the positions of z: the momenta minimizing H(q, .), by Newton from
 // those of z. Nothing where H is not convex in the momenta or the iteration does not settle.
-std::optional<VectorXd> at_rest(const Landscape& h, VectorXd z, int n) {
+std::optional<VectorXd> at_rest(const DynamicalSystemN& h, VectorXd z, int n) {
   for (int iteration = 0; iteration < kMomentumIterations; ++iteration) {
-    const VectorXd g = h.gradient(z).tail(n);
-    const MatrixXd hpp = h.hessian(z).bottomRightCorner(n, n);
+    const VectorXd g = h.hamiltonian_gradient(z).tail(n);
+    const MatrixXd hpp = h.hamiltonian_hessian(z).bottomRightCorner(n, n);
     if (!g.allFinite() || !hpp.allFinite()) return std::nullopt;
     const Eigen::LLT<MatrixXd> llt(hpp);
     if (llt.info() != Eigen::Success) return std::nullopt;
@@ -44,8 +36,9 @@ std::optional<VectorXd> at_rest(const Landscape& h, VectorXd z, int n) {
 
 // |xi| where the energy at rest along the reaction line z* + s e (positions) stops falling on
 // the side `side` (+1: increasing xi), or ends at a singularity; nothing within factor x reach.
-std::optional<double> turn_on_side(const Landscape& h, const VectorXd& z_star, const VectorXd& l,
-                                   const VectorXd& e, double reach, double factor, int side) {
+std::optional<double> turn_on_side(const DynamicalSystemN& h, const VectorXd& z_star,
+                                   const VectorXd& l, const VectorXd& e, double reach,
+                                   double factor, int side) {
   const int n = static_cast<int>(z_star.size() / 2);
   const double rate = l.head(n).dot(e);  // d xi / ds at fixed momenta, > 0
   const double ds = reach / (kStepsPerReach * rate);
@@ -58,13 +51,14 @@ std::optional<double> turn_on_side(const Landscape& h, const VectorXd& z_star, c
     if (!rest) {
       // No energy at rest here: a singularity of H (its derivatives are not finite), a turn;
       // or H is not convex in the momenta: the landscape says nothing.
-      const bool singular = !h.gradient(trial).allFinite() || !std::isfinite(h.energy(trial));
+      const bool singular =
+          !h.hamiltonian_gradient(trial).allFinite() || !std::isfinite(h.hamiltonian(trial));
       if (singular) return std::abs(l.dot(trial - z_star));
       return std::nullopt;
     }
     const double xi = std::abs(l.dot(*rest - z_star));
-    const VectorXd g = h.gradient(*rest);
-    if (!g.allFinite() || !std::isfinite(h.energy(*rest))) return xi;
+    const VectorXd g = h.hamiltonian_gradient(*rest);
+    if (!g.allFinite() || !std::isfinite(h.hamiltonian(*rest))) return xi;
     const double slope = side * g.head(n).dot(e);
     if (slope < 0.0) {
       falling = true;
@@ -77,7 +71,7 @@ std::optional<double> turn_on_side(const Landscape& h, const VectorXd& z_star, c
   return std::nullopt;
 }
 
-NeckWidth neck_width(const Landscape& h, const VectorXd& z_star, const VectorXd& functional,
+NeckWidth neck_width(const DynamicalSystemN& h, const VectorXd& z_star, const VectorXd& functional,
                      const VectorXd& unstable, double reach, double factor) {
   if (!(reach > 0.0) || !std::isfinite(reach)) {
     throw std::invalid_argument("default_neck_width: the section's reach must be > 0, got " +
@@ -114,22 +108,16 @@ NeckWidth neck_width(const Landscape& h, const VectorXd& z_star, const VectorXd&
 
 }  // namespace
 
+// A 2-DOF system is a DynamicalSystemN: its calls there are its fixed-size ones.
 NeckWidth default_neck_width(const DynamicalSystem& system, const Saddle& saddle,
                              const NeckCoordinate& xi, double reach, double factor) {
-  const Landscape h{
-      [&system](const VectorXd& z) { return system.hamiltonian(State(z)); },
-      [&system](const VectorXd& z) { return VectorXd(system.hamiltonian_gradient(State(z))); },
-      [&system](const VectorXd& z) { return MatrixXd(system.hamiltonian_hessian(State(z))); }};
-  return neck_width(h, VectorXd(saddle.state()), VectorXd(xi.functional()),
+  return neck_width(system, VectorXd(saddle.state()), xi.functional(),
                     VectorXd(saddle.normal_form.C.col(0)), reach, factor);
 }
 
 NeckWidth default_neck_width(const DynamicalSystemN& system, const SaddleN& saddle,
-                             const NeckCoordinateN& xi, double reach, double factor) {
-  const Landscape h{[&system](const VectorXd& z) { return system.hamiltonian(z); },
-                    [&system](const VectorXd& z) { return system.hamiltonian_gradient(z); },
-                    [&system](const VectorXd& z) { return system.hamiltonian_hessian(z); }};
-  return neck_width(h, saddle.state(), xi.functional(), VectorXd(saddle.normal_form.C.col(0)),
+                             const NeckCoordinate& xi, double reach, double factor) {
+  return neck_width(system, saddle.state(), xi.functional(), VectorXd(saddle.normal_form.C.col(0)),
                     reach, factor);
 }
 

@@ -682,8 +682,8 @@ bool NonlinearEllipsoidNOptions::IsValid(std::string* error) const {
     return fail("refine_rates must be >= 0 (0: no refinement), got " + format_number(refine_rates));
   if (threads < 0)
     return fail("threads must be >= 0 (0: all hardware threads), got " + format_number(threads));
-  if (flow.method != FlowMethod::kDop853) {
-    return fail("flow.method must be dop853 in N DOF, got " + to_string(flow.method));
+  if (flow.method == FlowMethod::kBdf) {
+    return fail("flow.method = bdf: the variational equations need another method");
   }
   return flow.IsValid(error);
 }
@@ -761,7 +761,7 @@ EllipsoidPointN NonlinearTransitionEllipsoidN::point(const Eigen::VectorXd& sphe
   const Eigen::VectorXd c = basis_.transpose() * linear_start;
   p.start = eq + linear_start + 0.5 * c.dot(graph_ * c) * unstable_;
   if (!refine_onto_manifold(&p)) return p;
-  const EnergySectionN& section = problem_.energy_section();
+  const EnergySection& section = problem_.energy_section();
   const double h = problem_.energy();
   const std::vector<FlowEventN> events = {
       {"E = h",

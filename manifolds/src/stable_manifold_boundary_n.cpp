@@ -289,7 +289,7 @@ class ShooterN {
   }
 
   const DynamicalSystemN& system_;
-  const EnergySectionN& section_;
+  const EnergySection& section_;
   VectorXd eq_;
   int fixed_;
   double energy_;
@@ -548,8 +548,8 @@ bool ManifoldBoundaryNOptions::IsValid(std::string* error) const {
   if (threads < 0) {
     return fail("threads must be >= 0 (0: all hardware threads), got " + format_number(threads));
   }
-  if (flow.method != FlowMethod::kDop853) {
-    return fail("flow.method must be dop853 in N DOF, got " + to_string(flow.method));
+  if (flow.method == FlowMethod::kBdf) {
+    return fail("flow.method = bdf: the variational equations need another method");
   }
   return flow.IsValid(error);
 }

@@ -91,7 +91,7 @@ void run(const StudyArgs& args) {
     const ParameterValues values = entry.resolve(k.overrides);
     const std::shared_ptr<const DynamicalSystem> system = entry.make_system(values);
     const Saddle saddle =
-        analyze_saddle(*system, find_equilibrium(entry, values, k.equilibrium).guess);
+        analyze_saddle(*system, State(find_equilibrium(entry, values, k.equilibrium).guess));
     const TransitProblem problem(system, saddle,
                                  make_section(k.coordinate, k.displacement, entry.coordinate_names),
                                  k.h, k.mode);

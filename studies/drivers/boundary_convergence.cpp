@@ -163,7 +163,7 @@ void run(const StudyArgs& args) {
     const ParameterValues values = entry.resolve(c.overrides);
     const std::shared_ptr<const DynamicalSystem> system = entry.make_system(values);
     const Saddle saddle =
-        analyze_saddle(*system, find_equilibrium(entry, values, c.equilibrium).guess);
+        analyze_saddle(*system, State(find_equilibrium(entry, values, c.equilibrium).guess));
 
     std::vector<Row> rows;
     nlohmann::json per_energy = nlohmann::json::array();

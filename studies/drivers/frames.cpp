@@ -62,7 +62,7 @@ void write_three_body(StudyOutput& out) {
     std::string name = "L";  // (GCC 12 warns falsely of overlap on "L" + std::string)
     name += format_number(i);
     const NamedEquilibrium guess = find_equilibrium(entry, values, name);
-    const Equilibrium e = solve_equilibrium(*system, guess.guess);
+    const Equilibrium e = solve_equilibrium(*system, State(guess.guess));
     const double energy = system->hamiltonian(e.state);
     bool saddle = true;
     try {

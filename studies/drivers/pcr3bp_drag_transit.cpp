@@ -218,7 +218,7 @@ void run(const StudyArgs& args) {
                                                      {"drag", "external"},
                                                      {"c_h", format_number(args["c_h"])}});
   const auto system = entry.make_system(values);
-  const Saddle saddle = analyze_saddle(*system, find_equilibrium(entry, values, "L1").guess);
+  const Saddle saddle = analyze_saddle(*system, State(find_equilibrium(entry, values, "L1").guess));
   const State& eq = saddle.state();
 
   // Linear: the ellipse of transition; effective conservative system: strips, periodic orbit.

@@ -155,7 +155,7 @@ void BM_Classify(benchmark::State& state, const std::string& name) {
     const NeckClassifier classifier(p.two.system(), p.two.saddle(), p.two.neck());
     time_calls(state, [&] { return classifier.classify(z).outcome; });
   } else {
-    const NeckClassifierN classifier(p.n.system(), p.n.saddle(), p.n.neck());
+    const NeckClassifier classifier(p.n.system(), p.n.saddle(), p.n.neck());
     time_calls(state, [&] { return classifier.classify(zn).outcome; });
   }
 }

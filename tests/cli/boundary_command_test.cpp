@@ -19,7 +19,7 @@
 #include "escape/core/format.hpp"
 #include "escape/core/model_plugin.hpp"
 #include "escape/core/model_registry.hpp"
-#include "escape/manifolds/neck_classifier_n.hpp"
+#include "escape/manifolds/neck_classifier.hpp"
 #include "escape/manifolds/nonlinear_transition_ellipsoid.hpp"
 #include "run_escape.hpp"
 
@@ -692,7 +692,7 @@ TEST(cliBoundary, EllipsoidOnThreeDofModelsLiesOnTheBisectionBoundary) {
     const TransitProblemN problem = make_transit_problem_n(
         entry, entry.resolve(k.settings), k.equilibrium, 0, k.displacement, k.energy);
     const TransitBoundary library = nonlinear_ellipsoid_boundary(problem, kMeridians);
-    const NeckClassifierN neck(problem.system(), problem.saddle(), problem.neck());
+    const NeckClassifier neck(problem.system(), problem.saddle(), problem.neck());
     const HyperEllipsoid& e = problem.linear_trace().ellipsoid;
     auto transits = [&](const Eigen::VectorXd& direction, double radius) {
       const auto z = problem.energy_section().state(e.center + e.axes * e.semi_axes.asDiagonal() *

@@ -268,7 +268,7 @@ TEST(cliTransition, MatchesTheLibraryBitForBit) {
       resolve_parameters("ball", entry.parameters, {{"omega", "1"}, {"c_d", "0.5"}});
   const auto system = entry.make_system(values);
   const Equilibrium eq =
-      solve_equilibrium(*system, find_equilibrium(entry, values, "saddle").guess);
+      solve_equilibrium(*system, State(find_equilibrium(entry, values, "saddle").guess));
   const Linearization lin = linearize(*system, eq.state);
   const SaddleNormalForm nf = compute_normal_form(lin);
   const LinearTransitionBoundary boundary(lin, nf, 0.01);

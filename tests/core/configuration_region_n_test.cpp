@@ -30,7 +30,8 @@ TEST(TransitRegionN, InTwoDofIsTheEllipseOrTheStrip) {
     const ModelEntry& entry = find_model("ball");
     const ParameterValues values = entry.resolve({{"c_d", c_d}});
     const auto system = entry.make_system(values);
-    const Saddle saddle = analyze_saddle(*system, find_equilibrium(entry, values, "saddle").guess);
+    const Saddle saddle =
+        analyze_saddle(*system, State(find_equilibrium(entry, values, "saddle").guess));
     const double h = 0.01;
     const ConfigurationRegion two =
         configuration_region(LinearTransitionBoundary(saddle.linearization, saddle.normal_form, h));

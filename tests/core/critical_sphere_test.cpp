@@ -28,7 +28,8 @@ TEST(CriticalSphere, InTwoDofIsTheCriticalCircleAndSide) {
     const ModelEntry& entry = find_model("ball");
     const ParameterValues values = entry.resolve({{"omega", "1"}, {"c_d", c_d}});
     const auto system = entry.make_system(values);
-    const Saddle saddle = analyze_saddle(*system, find_equilibrium(entry, values, "saddle").guess);
+    const Saddle saddle =
+        analyze_saddle(*system, State(find_equilibrium(entry, values, "saddle").guess));
     const double h = 0.01;
     const LinearTransitionBoundary boundary(saddle.linearization, saddle.normal_form, h);
     const Linearization& lin = saddle.linearization;

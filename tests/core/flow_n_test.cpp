@@ -138,39 +138,94 @@ TEST(FlowN, TakesThe2DofFlowsStepsBitForBitOn2DofModels) {
     const auto systemn = entry.make_system_n(values);
     const State z0 = State(find_equilibrium(entry, values, c.saddle).guess) + c.offset;
     const double y_event = z0[1] + 0.5 * c.offset[1];
+    // Off the start: CVODES refuses a root at the initial time.
+    const double x_event = z0[0] + 0.25 * c.offset[0];
     const std::vector<FlowEvent> events2{
         {"y", [=](double, const State& z) { return z[1] - y_event; }, EventDirection::kAny, false},
-        {"x", [=](double, const State& z) { return z[0] - z0[0]; }, EventDirection::kAny, false}};
+        {"x", [=](double, const State& z) { return z[0] - x_event; }, EventDirection::kAny, false}};
     const std::vector<FlowEventN> eventsn{
         {"y", [=](double, const VectorXd& z) { return z[1] - y_event; }, EventDirection::kAny,
          false},
-        {"x", [=](double, const VectorXd& z) { return z[0] - z0[0]; }, EventDirection::kAny,
+        {"x", [=](double, const VectorXd& z) { return z[0] - x_event; }, EventDirection::kAny,
          false}};
-    FlowOptions options = dop853_flow_options();
-    options.output_times = {0.5 * c.t_end, c.t_end};
-    const FlowResult r2 = integrate(*system2, z0, 0.0, c.t_end, events2, options);
-    const FlowResultN rn = integrate(*systemn, VectorXd(z0), 0.0, c.t_end, eventsn, options);
-    ASSERT_TRUE(r2.ok()) << r2.message;
-    EXPECT_GE(r2.events.size(), 1u);
-    expect_same_flow(r2, rn);
+    for (const FlowMethod method :
+         {FlowMethod::kDop853, FlowMethod::kAdams, FlowMethod::kBdf, FlowMethod::kFehlberg8,
+          FlowMethod::kVerner6, FlowMethod::kDormandPrince5}) {
+      SCOPED_TRACE(to_string(method));
+      FlowOptions options = dop853_flow_options();
+      options.method = method;
+      options.output_times = {0.5 * c.t_end, c.t_end};
+      const FlowResult r2 = integrate(*system2, z0, 0.0, c.t_end, events2, options);
+      const FlowResultN rn = integrate(*systemn, VectorXd(z0), 0.0, c.t_end, eventsn, options);
+      // SUNDIALS' root finding can stop right after a non-terminal root ("root found at and
+      // very near t"): the N-DOF flow must then stop in the same way.
+      if (method == FlowMethod::kDop853) {
+        ASSERT_TRUE(r2.ok()) << r2.message;
+      }
+      EXPECT_GE(r2.events.size(), 1u);
+      expect_same_flow(r2, rn);
+      EXPECT_EQ(rn.message, r2.message);
+      if (method == FlowMethod::kBdf) continue;  // no variational flow with BDF
 
-    for (int columns = 1; columns <= 5; ++columns) {
-      SCOPED_TRACE("tangent columns " + std::to_string(columns));
-      TangentMatrix v(4, columns);
-      for (int j = 0; j < columns; ++j) {
-        for (int i = 0; i < 4; ++i) v(i, j) = (i == j % 4 ? 1.0 : 0.0) + 0.1 * (i + 2 * j);
+      for (int columns = 1; columns <= 5; ++columns) {
+        SCOPED_TRACE("tangent columns " + std::to_string(columns));
+        TangentMatrix v(4, columns);
+        for (int j = 0; j < columns; ++j) {
+          for (int i = 0; i < 4; ++i) v(i, j) = (i == j % 4 ? 1.0 : 0.0) + 0.1 * (i + 2 * j);
+        }
+        const VariationalResult v2 =
+            integrate_variational(*system2, z0, v, 0.0, c.t_end, events2, options);
+        const VariationalResultN vn = integrate_variational(
+            *systemn, VectorXd(z0), Eigen::MatrixXd(v), 0.0, c.t_end, eventsn, options);
+        expect_same_flow(v2.flow, vn.flow);
+        ASSERT_EQ(vn.tangents_at_events.size(), v2.tangents_at_events.size());
+        for (std::size_t k = 0; k < v2.tangents_at_events.size(); ++k) {
+          EXPECT_EQ(vn.tangents_at_events[k], Eigen::MatrixXd(v2.tangents_at_events[k]));
+        }
+        EXPECT_EQ(vn.tangents_final, Eigen::MatrixXd(v2.tangents_final));
       }
-      const VariationalResult v2 =
-          integrate_variational(*system2, z0, v, 0.0, c.t_end, events2, options);
-      const VariationalResultN vn = integrate_variational(
-          *systemn, VectorXd(z0), Eigen::MatrixXd(v), 0.0, c.t_end, eventsn, options);
-      expect_same_flow(v2.flow, vn.flow);
-      ASSERT_EQ(vn.tangents_at_events.size(), v2.tangents_at_events.size());
-      for (std::size_t k = 0; k < v2.tangents_at_events.size(); ++k) {
-        EXPECT_EQ(vn.tangents_at_events[k], Eigen::MatrixXd(v2.tangents_at_events[k]));
-      }
-      EXPECT_EQ(vn.tangents_final, Eigen::MatrixXd(v2.tangents_final));
     }
+  }
+}
+
+// Every SUNDIALS method runs in 3 DOF: an out-of-plane orbit of the spatial CR3BP near L1
+// ends where the DOP853 one does (all at tight tolerances), crossing the same section.
+TEST(FlowN, EverySundialsMethodRunsInThreeDof) {
+  const ModelEntry& entry = find_model("cr3bp");
+  const ParameterValues values = entry.resolve();
+  const auto system = entry.make_system_n(values);
+  VectorXd z0 = l1_of(entry, values);
+  z0[2] += 1e-3;
+  z0[3] += 2e-4;
+  const FlowEventN plane{"z = 0", [](double, const VectorXd& z) { return z[2]; },
+                         EventDirection::kDecreasing, false};
+  FlowOptions tight = dop853_flow_options();
+  tight.relative_tolerance = tight.absolute_tolerance = 1e-12;
+  const FlowResultN reference = integrate(*system, z0, 0.0, 3.0, {plane}, tight);
+  ASSERT_TRUE(reference.ok()) << reference.message;
+  ASSERT_GE(reference.events.size(), 1u);
+  for (const FlowMethod method : {FlowMethod::kAdams, FlowMethod::kBdf, FlowMethod::kFehlberg8,
+                                  FlowMethod::kVerner6, FlowMethod::kDormandPrince5}) {
+    SCOPED_TRACE(to_string(method));
+    FlowOptions options = tight;
+    options.method = method;
+    const FlowResultN r = integrate(*system, z0, 0.0, 3.0, {plane}, options);
+    ASSERT_EQ(r.stop, FlowStop::kReachedEnd) << r.message;
+    EXPECT_EQ(r.t_final, 3.0);
+    // The orbit near L1 amplifies the step errors by ~e^(lambda t), ~2e3 here.
+    EXPECT_LT((r.z_final - reference.z_final).norm(), 1e-6);
+    ASSERT_EQ(r.events.size(), reference.events.size());
+    for (std::size_t k = 0; k < r.events.size(); ++k) {
+      EXPECT_NEAR(r.events[k].t, reference.events[k].t, 1e-6);
+    }
+    EXPECT_GT(r.steps, 0);
+    if (method == FlowMethod::kBdf) continue;
+    const VariationalResultN v =
+        integrate_variational(*system, z0, Eigen::MatrixXd::Identity(6, 2), 0.0, 3.0, {}, options);
+    const VariationalResultN vr =
+        integrate_variational(*system, z0, Eigen::MatrixXd::Identity(6, 2), 0.0, 3.0, {}, tight);
+    ASSERT_TRUE(v.flow.ok()) << v.flow.message;
+    EXPECT_LT((v.tangents_final - vr.tangents_final).norm(), 1e-6 * vr.tangents_final.norm());
   }
 }
 
@@ -211,12 +266,13 @@ TEST(FlowN, RejectsBadInput) {
   const ModelEntry& entry = find_model("cr3bp");
   const auto system = entry.make_system_n(entry.resolve());
   const VectorXd z0 = l1_of(entry, entry.resolve());
-  FlowOptions adams;  // CVODES Adams: 2-DOF only
+  FlowOptions bdf;
+  bdf.method = FlowMethod::kBdf;
   try {
-    integrate(*system, z0, 0.0, 1.0, {}, adams);
+    integrate_variational(*system, z0, Eigen::MatrixXd::Identity(6, 1), 0.0, 1.0, {}, bdf);
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("dop853"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("BDF"), std::string::npos) << e.what();
   }
   EXPECT_THROW(integrate(*system, VectorXd::Zero(4), 0.0, 1.0), std::invalid_argument);
   EXPECT_THROW(integrate(*system, z0, 1.0, 1.0), std::invalid_argument);

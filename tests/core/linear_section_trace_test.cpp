@@ -90,7 +90,8 @@ TEST(LinearSectionTrace, InTwoDofIsTheEllipseOfTheLinearBoundary) {
     const ModelEntry& entry = find_model("ball");
     const ParameterValues values = entry.resolve(settings);
     const auto system = entry.make_system(values);
-    const Saddle saddle = analyze_saddle(*system, find_equilibrium(entry, values, "saddle").guess);
+    const Saddle saddle =
+        analyze_saddle(*system, State(find_equilibrium(entry, values, "saddle").guess));
     const double h = 0.01;
     const LinearTransitionBoundary boundary(saddle.linearization, saddle.normal_form, h);
     const SectionPlane section = parse_section("dx=-0.02", {"x", "y", "px", "py"}, saddle.state());

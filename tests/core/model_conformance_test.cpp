@@ -113,7 +113,7 @@ TEST(ModelConformance, TwoDofModelsAgreeBitForBitThroughBothLayers) {
       for (const NamedEquilibrium& e : entry.equilibria(values)) {
         if (!e.exists) continue;
         SCOPED_TRACE(e.name);
-        const Equilibrium a = solve_equilibrium(*fixed, e.guess);
+        const Equilibrium a = solve_equilibrium(*fixed, State(e.guess));
         const EquilibriumN b = solve_equilibrium(*dynamic, e.guess);
         EXPECT_EQ(VectorXd(a.state), b.state);
         const State z = near(VectorXd(a.state));

@@ -44,11 +44,12 @@ TEST(ModelPlugin, TheExampleModelJoinsTheCatalogueAndRuns) {
   const auto system = entry.make_system(values);
   EXPECT_TRUE(system->is_conservative());
   const Equilibrium saddle =
-      solve_equilibrium(*system, find_equilibrium(entry, values, "saddle").guess);
+      solve_equilibrium(*system, State(find_equilibrium(entry, values, "saddle").guess));
   const SaddleNormalForm nf = compute_normal_form(linearize(*system, saddle.state));
   EXPECT_NEAR(nf.lambda, std::sqrt(2.0), 1e-13);
   EXPECT_NEAR(nf.omega_p, 1.25, 1e-13);
-  const Equilibrium well = solve_equilibrium(*system, find_equilibrium(entry, values, "W-").guess);
+  const Equilibrium well =
+      solve_equilibrium(*system, State(find_equilibrium(entry, values, "W-").guess));
   EXPECT_NEAR(well.state[0], -std::sqrt(2.0), 1e-12);
   EXPECT_FALSE(entry.make_system(entry.resolve({{"c", "0.1"}}))->is_conservative());
 

@@ -15,7 +15,7 @@ TEST(ModelRegistry, FindsTheBallAndBuildsItsSystem) {
   const auto values = resolve_parameters(ball.name, ball.parameters, {{"omega", "1"}});
   const auto system = ball.make_system(values);
   const NamedEquilibrium saddle = find_equilibrium(ball, values, "saddle");
-  const Equilibrium eq = solve_equilibrium(*system, saddle.guess);
+  const Equilibrium eq = solve_equilibrium(*system, State(saddle.guess));
   EXPECT_LT(eq.state.norm(), 1e-14);
 }
 

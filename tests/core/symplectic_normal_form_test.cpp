@@ -172,7 +172,7 @@ SaddleNormalForm two_dof(const char* model, const std::map<std::string, std::str
   const ModelEntry& entry = find_model(model);
   const ParameterValues values = entry.resolve(settings);
   const auto system = entry.make_system(values);
-  const Saddle s = analyze_saddle(*system, find_equilibrium(entry, values, saddle).guess);
+  const Saddle s = analyze_saddle(*system, State(find_equilibrium(entry, values, saddle).guess));
   *lin = s.linearization;
   return s.normal_form;
 }

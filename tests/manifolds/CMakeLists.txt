@@ -7,11 +7,9 @@ escape_add_test(manifolds_tests
     boundary_comparison_test.cpp
     configuration_transit_region_test.cpp
     energy_section_test.cpp
-    energy_section_n_test.cpp
     linear_error_test.cpp
     neck_classifier_test.cpp
     neck_width_test.cpp
-    neck_classifier_n_test.cpp
     nonlinear_transition_ellipsoid_test.cpp
     parallel_for_test.cpp
     power_law_fit_test.cpp

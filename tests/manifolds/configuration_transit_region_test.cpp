@@ -25,7 +25,7 @@ struct DragCase {
     const ParameterValues values =
         resolve_parameters(entry.name, entry.parameters, {{"drag", "external"}, {"c_h", "0.05"}});
     auto full = entry.make_system(values);
-    const Saddle s = analyze_saddle(*full, find_equilibrium(entry, values, "L1").guess);
+    const Saddle s = analyze_saddle(*full, State(find_equilibrium(entry, values, "L1").guess));
     system = linear ? make_system(LinearizedModel(s.linearization)) : std::move(full);
     saddle = analyze_saddle(*system, s.state());
   }

@@ -15,7 +15,7 @@
 
 #include "escape/core/saddle.hpp"
 #include "escape/manifolds/momentum_from_velocity.hpp"
-#include "escape/manifolds/neck_classifier_n.hpp"
+#include "escape/manifolds/neck_classifier.hpp"
 #include "kick_test_support.hpp"
 
 namespace escape {
@@ -186,7 +186,7 @@ TEST(KickProblem, NamesAKickThatStartsBeyondTheFarSection) {
   KickOptions narrow;
   narrow.half_width = 0.001;
   const KickProblem problem(c.system, c.saddle, vec(-0.0005, 0.0), narrow);
-  const Eigen::VectorXd along = NeckCoordinateN(c.saddle).functional().tail<2>().normalized();
+  const Eigen::VectorXd along = NeckCoordinate(c.saddle).functional().tail<2>().normalized();
   EXPECT_NE(invalid_argument_message([&] {
               (void)problem.classify(1.0 * along);
             }).find("starts beyond the far section"),

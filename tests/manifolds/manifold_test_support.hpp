@@ -86,7 +86,7 @@ inline ModelCase make_case(const Case& k) {
   const ParameterValues values = resolve_parameters(k.model, entry.parameters, k.parameters);
   ModelCase c;
   c.system = entry.make_system(values);
-  c.saddle = analyze_saddle(*c.system, find_equilibrium(entry, values, k.equilibrium).guess);
+  c.saddle = analyze_saddle(*c.system, State(find_equilibrium(entry, values, k.equilibrium).guess));
   c.plane = make_section(k.coordinate, k.displacement, entry.coordinate_names);
   c.energy = k.h;
   c.mode = k.mode;

@@ -21,7 +21,7 @@
 #include "escape/core/models/ball_on_surface.hpp"
 #include "escape/core/models/linearized_model.hpp"
 #include "escape/core/saddle.hpp"
-#include "escape/manifolds/neck_classifier_n.hpp"
+#include "escape/manifolds/neck_classifier.hpp"
 #include "kick_test_support.hpp"
 
 namespace escape {
@@ -203,7 +203,7 @@ TEST(MinimumEscapeSpeed, LinearDampedSaddleMatchesTheClosedForm) {
 // (xi ~ q1 - p1): speed 0, no kick, reported as such.
 TEST(MinimumEscapeSpeed, EscapeFromRestIsSpeedZero) {
   const LinearCase probe(0.0, Eigen::Vector2d(-0.02, 0.0));
-  const NeckCoordinateN xi(probe.saddle);
+  const NeckCoordinate xi(probe.saddle);
   const Matrix4 S = probe.saddle.linearization.hessian;
   const Eigen::Matrix2d mass = S.bottomRightCorner<2, 2>();
   int found = 0;

@@ -13,7 +13,7 @@
 #include "escape/manifolds/bisection_boundary_n.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
 #include "escape/manifolds/linear_comparison.hpp"
-#include "escape/manifolds/neck_classifier_n.hpp"
+#include "escape/manifolds/neck_classifier.hpp"
 #include "escape/manifolds/neck_coordinate.hpp"
 #include "manifold_test_support.hpp"
 
@@ -208,7 +208,7 @@ TransitProblemN problem_of(const CaseN& k) {
 
 // Whether the state of energy h on the section at radius r along the direction u (the
 // trace's normalized coordinates) transits.
-bool transits(const TransitProblemN& problem, const NeckClassifierN& neck,
+bool transits(const TransitProblemN& problem, const NeckClassifier& neck,
               const Eigen::VectorXd& direction, double radius) {
   const HyperEllipsoid& e = problem.linear_trace().ellipsoid;
   const auto z = problem.energy_section().state(e.center + e.axes * e.semi_axes.asDiagonal() *
@@ -220,7 +220,7 @@ bool transits(const TransitProblemN& problem, const NeckClassifierN& neck,
 
 // The bisection's radius along u (its criterion: transit inside, none outside), searched in
 // [r / 2, 2 r] to `tolerance` in r by plain bisection.
-double bisection_radius(const TransitProblemN& problem, const NeckClassifierN& neck,
+double bisection_radius(const TransitProblemN& problem, const NeckClassifier& neck,
                         const Eigen::VectorXd& direction, double guess, double tolerance) {
   double inside = 0.5 * guess, outside = 2.0 * guess;
   EXPECT_TRUE(transits(problem, neck, direction, inside));
@@ -253,7 +253,7 @@ TEST_P(EllipsoidNOnTheBisectionBoundary, AlongEachPointsDirection) {
   EXPECT_EQ(b.summary.integrations, s.integrations);
   NeckOptions neck_options = problem.neck();
   neck_options.time_limit = 600.0 / problem.saddle().normal_form.lambda;
-  const NeckClassifierN neck(problem.system(), problem.saddle(), neck_options);
+  const NeckClassifier neck(problem.system(), problem.saddle(), neck_options);
   const std::vector<Eigen::VectorXd> asked = sphere_directions(4, kRays);
   double worst = 0.0;
   for (std::size_t i = 0; i < b.points.size(); ++i) {
@@ -364,7 +364,7 @@ TEST(NonlinearTransitionEllipsoidN, RejectsBadInput) {
   options.refine_rates = -1.0;
   EXPECT_THROW(NonlinearTransitionEllipsoidN(problem, options), std::invalid_argument);
   options = {};
-  options.flow.method = FlowMethod::kAdams;
+  options.flow.method = FlowMethod::kBdf;
   EXPECT_THROW(NonlinearTransitionEllipsoidN(problem, options), std::invalid_argument);
   const NonlinearTransitionEllipsoidN ellipsoid(problem);
   EXPECT_THROW(ellipsoid.trace({}), std::invalid_argument);

@@ -274,7 +274,7 @@ TEST(ManifoldN, RefusesAConservativeSaddleAndBadOptions) {
   rejects([](ManifoldBoundaryNOptions& o) { o.rays = 2000000; }, "above the maximum 1000000");
   rejects([](ManifoldBoundaryNOptions& o) { o.chunks = 0; }, "chunks must be >= 1");
   rejects([](ManifoldBoundaryNOptions& o) { o.forward_time = -1.0; }, "forward_time");
-  rejects([](ManifoldBoundaryNOptions& o) { o.flow.method = FlowMethod::kVerner6; }, "dop853");
+  rejects([](ManifoldBoundaryNOptions& o) { o.flow.method = FlowMethod::kBdf; }, "bdf");
 }
 
 }  // namespace

@@ -428,7 +428,7 @@ TEST(ArchModel, RegistryEntryBuildsTheModel) {
   const auto system = arch.make_system(values);
   EXPECT_FALSE(system->is_conservative());
   const NamedEquilibrium s2 = find_equilibrium(arch, values, "S2");
-  const Equilibrium eq = solve_equilibrium(*system, s2.guess);
+  const Equilibrium eq = solve_equilibrium(*system, State(s2.guess));
   EXPECT_LT((eq.state - s2.guess).norm(), 1e-12);
   const auto ss = resolve_parameters(arch.name, arch.parameters, {{"ends", "simply-supported"}});
   EXPECT_EQ(parameters_from<ShallowArch>(ss).ends, ArchEnds::kSimplySupported);

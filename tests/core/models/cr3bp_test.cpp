@@ -56,7 +56,8 @@ TEST(SpatialCr3bp, CollinearPointsHoldThePlanarSaddleAndTheVerticalFrequency) {
     const ParameterValues values = entry.resolve({{"preset", preset}});
     const auto system = entry.make_system(values);
     const char* name = point == 1 ? "L1" : "L2";
-    const Saddle planar = analyze_saddle(*system, find_equilibrium(entry, values, name).guess);
+    const Saddle planar =
+        analyze_saddle(*system, State(find_equilibrium(entry, values, name).guess));
     const double mu = preset == std::string("sun-jupiter") ? kSunJupiterMu : kEarthMoonMu;
     const double x = planar.state()[0];
     const MatrixXd hessian = spatial_hessian(mu, x);
@@ -148,7 +149,8 @@ TEST(Cr3bp, ThePlanarPartIsThePlanarProblemToRoundOff) {
     for (const NamedEquilibrium& e : spatial.equilibria(spatial.resolve(overrides))) {
       SCOPED_TRACE(e.name);
       const ParameterValues pv = planar.resolve(overrides);
-      const State zp = solve_equilibrium(*p, find_equilibrium(planar, pv, e.name).guess).state;
+      const State zp =
+          solve_equilibrium(*p, State(find_equilibrium(planar, pv, e.name).guess)).state;
       const Eigen::VectorXd zs = solve_equilibrium(*s, e.guess).state;
       for (int i = 0; i < 4; ++i) EXPECT_NEAR(zs[planar_index[i]], zp[i], 1e-13);
       EXPECT_LT(std::abs(zs[2]) + std::abs(zs[5]), 1e-15);

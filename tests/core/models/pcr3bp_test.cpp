@@ -422,7 +422,7 @@ TEST(Pcr3bpModel, ParametersPresetsAndValidation) {
   const auto system = entry.make_system(values);
   const NamedEquilibrium l1 = find_equilibrium(entry, values, "L1");
   EXPECT_EQ(l1.guess[1], 0.0);
-  const State shifted = solve_equilibrium(*system, l1.guess).state;
+  const State shifted = solve_equilibrium(*system, State(l1.guess)).state;
   EXPECT_LT(shifted[1], -1e-4);
   EXPECT_EQ(entry.equilibria(values).size(), 5u);
 }

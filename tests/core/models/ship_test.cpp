@@ -92,7 +92,7 @@ TEST(ShipModel, SaddlesAndTheirLinearization) {
   const auto system = entry.make_system(values);
   for (const char* name : {"saddle+", "saddle-"}) {
     const NamedEquilibrium saddle = find_equilibrium(entry, values, name);
-    const State z = solve_equilibrium(*system, saddle.guess).state;
+    const State z = solve_equilibrium(*system, State(saddle.guess)).state;
     const double sign = name[6] == '+' ? 1.0 : -1.0;
     EXPECT_LT((z - State(sign, 0.5, 0, 0)).norm(), 1e-15) << name;
     // The appendix's linearization at (1, 1/2) (and its mirror image at (-1, 1/2)).

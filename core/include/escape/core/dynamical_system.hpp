@@ -1,8 +1,15 @@
 #pragma once
-// DynamicalSystem: the run-time interface every algorithm works with. It is built from a
-// HamiltonianModel by ModelSystem<M>, which supplies all derivatives by automatic
-// differentiation, so algorithms never depend on a particular model type.
+// The run-time interface every algorithm works with, so that algorithms never depend on a
+// particular model type:
+//   - DynamicalSystemN: a system of any number N >= 2 of degrees of freedom, on states
+//     z = (q1, .., qN, p1, .., pN) of size 2N held in Eigen::VectorXd (ModelSystemN<M>,
+//     dynamical_system_n.hpp, builds it from any model);
+//   - DynamicalSystem: a system of 2 degrees of freedom with a fixed-size interface on
+//     4-vectors as well (ModelSystem<M> builds it from a HamiltonianModel, all derivatives by
+//     automatic differentiation). It is a DynamicalSystemN: every N-DOF method runs on it, the
+//     N-DOF calls going through its fixed-size ones (the same numbers).
 
+#include <Eigen/Core>
 #include <memory>
 #include <optional>
 #include <string>
@@ -15,27 +22,99 @@
 
 namespace escape {
 
+class DynamicalSystem;
+
+// f(z) and df/dz together (the variational equations need both at every step).
+struct FieldAndJacobianN {
+  Eigen::VectorXd f;
+  Eigen::MatrixXd jacobian;
+};
+
+class DynamicalSystemN {
+ public:
+  virtual ~DynamicalSystemN() = default;
+
+  virtual int degrees_of_freedom() const = 0;
+  int state_dimension() const { return 2 * degrees_of_freedom(); }
+
+  // Each throws std::invalid_argument for a state whose size is not 2N.
+  virtual double hamiltonian(const Eigen::VectorXd& z) const = 0;
+  virtual Eigen::VectorXd hamiltonian_gradient(const Eigen::VectorXd& z) const = 0;
+  virtual Eigen::MatrixXd hamiltonian_hessian(const Eigen::VectorXd& z) const = 0;
+  virtual Eigen::VectorXd generalized_force(const Eigen::VectorXd& z) const = 0;
+  // d(0, Q)/dz, 2N x 2N.
+  virtual Eigen::MatrixXd force_jacobian(const Eigen::VectorXd& z) const = 0;
+  // Q vanishes identically for this system's parameters (force_vanishes).
+  virtual bool is_conservative() const = 0;
+  // The name of the model the system runs, for messages; empty when it runs none.
+  virtual std::string model_name() const { return {}; }
+
+  // f(z) = J grad H(z) + (0, Q(z)).
+  virtual Eigen::VectorXd vector_field(const Eigen::VectorXd& z) const;
+  // df/dz = J Hess H(z) + dQ/dz.
+  Eigen::MatrixXd vector_field_jacobian(const Eigen::VectorXd& z) const;
+  // Both at once; ModelSystemN evaluates H once in the second-order Jet for it.
+  virtual FieldAndJacobianN vector_field_with_jacobian(const Eigen::VectorXd& z) const;
+
+  // The same into caller's storage, for the flows' inner loop: z and f of 2N entries, the
+  // Jacobian 2N x 2N column-major. ModelSystemN writes them without allocating; the defaults
+  // copy the results above. Nothing is checked (the callers own the sizes).
+  virtual void vector_field_into(const double* z, double* f) const;
+  virtual void vector_field_with_jacobian_into(const double* z, double* f, double* jacobian) const;
+
+ protected:
+  // Throws std::invalid_argument naming `what` unless z has 2N components.
+  void check_size(const Eigen::VectorXd& z, const char* what) const;
+};
+
+namespace detail {
+
+// The N-DOF interface of a 2-DOF system on its fixed-size one. The fixed-size calls are
+// reached through these hooks, named apart, so that DynamicalSystem's own overloads on
+// 4-vectors hide the dynamic ones (a call with a vector expression stays unambiguous).
+class TwoDofAsNDof : public DynamicalSystemN {
+ public:
+  int degrees_of_freedom() const final { return 2; }
+  double hamiltonian(const Eigen::VectorXd& z) const final;
+  Eigen::VectorXd hamiltonian_gradient(const Eigen::VectorXd& z) const final;
+  Eigen::MatrixXd hamiltonian_hessian(const Eigen::VectorXd& z) const final;
+  Eigen::VectorXd generalized_force(const Eigen::VectorXd& z) const final;
+  Eigen::MatrixXd force_jacobian(const Eigen::VectorXd& z) const final;
+  Eigen::VectorXd vector_field(const Eigen::VectorXd& z) const final;
+  FieldAndJacobianN vector_field_with_jacobian(const Eigen::VectorXd& z) const final;
+  void vector_field_into(const double* z, double* f) const final;
+  void vector_field_with_jacobian_into(const double* z, double* f, double* jacobian) const final;
+
+ private:
+  friend class escape::DynamicalSystem;
+  virtual double fixed_hamiltonian(const State& z) const = 0;
+  virtual State fixed_hamiltonian_gradient(const State& z) const = 0;
+  virtual Matrix4 fixed_hamiltonian_hessian(const State& z) const = 0;
+  virtual Eigen::Vector2d fixed_generalized_force(const State& z) const = 0;
+  virtual Matrix4 fixed_force_jacobian(const State& z) const = 0;
+  virtual State fixed_vector_field(const State& z) const = 0;
+  virtual void fixed_vector_field_with_jacobian(const State& z, State* f,
+                                                Matrix4* jacobian) const = 0;
+};
+
+}  // namespace detail
+
 // The vector field and its Jacobian at one state.
 struct FieldAndJacobian {
   State f = State::Zero();
   Matrix4 jacobian = Matrix4::Zero();
 };
 
-class DynamicalSystem {
+class DynamicalSystem : public detail::TwoDofAsNDof {
  public:
-  virtual ~DynamicalSystem() = default;
-
   virtual double hamiltonian(const State& z) const = 0;
   virtual State hamiltonian_gradient(const State& z) const = 0;
   virtual Matrix4 hamiltonian_hessian(const State& z) const = 0;
   virtual Eigen::Vector2d generalized_force(const State& z) const = 0;
   // d(0, Q)/dz: the 4x4 Jacobian of the non-conservative part of the vector field.
   virtual Matrix4 force_jacobian(const State& z) const = 0;
-  // Q vanishes identically for this system's parameters (derived from the model's Q, see
-  // ModelSystem), so the flow conserves H.
-  virtual bool is_conservative() const = 0;
-  // The name of the model the system runs, for messages; empty when it runs none.
-  virtual std::string model_name() const { return {}; }
+  // is_conservative() and model_name() as in DynamicalSystemN (ModelSystem derives the first
+  // from the model's Q, so the flow conserves H).
 
   // f(z) = J grad H(z) + (0, Q(z)).
   State vector_field(const State& z) const;
@@ -49,6 +128,21 @@ class DynamicalSystem {
   // The vector field recorded at z as a tape of elementary operations, for Taylor arithmetic
   // (vector_field_tape.hpp); std::nullopt where the system cannot be recorded.
   virtual std::optional<autodiff::VectorFieldTape> vector_field_tape(const State& z) const;
+
+ private:
+  double fixed_hamiltonian(const State& z) const final { return hamiltonian(z); }
+  State fixed_hamiltonian_gradient(const State& z) const final { return hamiltonian_gradient(z); }
+  Matrix4 fixed_hamiltonian_hessian(const State& z) const final { return hamiltonian_hessian(z); }
+  Eigen::Vector2d fixed_generalized_force(const State& z) const final {
+    return generalized_force(z);
+  }
+  Matrix4 fixed_force_jacobian(const State& z) const final { return force_jacobian(z); }
+  State fixed_vector_field(const State& z) const final { return vector_field(z); }
+  void fixed_vector_field_with_jacobian(const State& z, State* f, Matrix4* jacobian) const final {
+    const FieldAndJacobian r = vector_field_with_jacobian(z);
+    *f = r.f;
+    *jacobian = r.jacobian;
+  }
 };
 
 // The model's templates accept the recording scalars (vector_field_tape.hpp).

@@ -1,11 +1,7 @@
 #pragma once
-// DynamicalSystemN: the run-time interface of a system with any number N >= 2 of degrees of
-// freedom, on states z = (q1, .., qN, p1, .., pN) of size 2N held in Eigen::VectorXd. It is
-// what the N-DOF layer (equilibria, linearization, the symplectic normal form, the linear
-// transition traces) works with. ModelSystemN<M> builds it from any HamiltonianModelN,
+// ModelSystemN<M>: the DynamicalSystemN (dynamical_system.hpp) of any HamiltonianModelN,
 // 2-DOF models included, with fixed-size dual numbers of the model's own dimension inside, so
-// only the interface is dynamic. The 2-DOF kernels (flows, boundaries, continuation) keep
-// their fixed-size DynamicalSystem (dynamical_system.hpp).
+// only the interface is dynamic.
 
 #include <Eigen/Core>
 #include <memory>
@@ -22,49 +18,6 @@
 #include "escape/core/types.hpp"
 
 namespace escape {
-
-// f(z) and df/dz together (the variational equations need both at every step).
-struct FieldAndJacobianN {
-  Eigen::VectorXd f;
-  Eigen::MatrixXd jacobian;
-};
-
-class DynamicalSystemN {
- public:
-  virtual ~DynamicalSystemN() = default;
-
-  virtual int degrees_of_freedom() const = 0;
-  int state_dimension() const { return 2 * degrees_of_freedom(); }
-
-  // Each throws std::invalid_argument for a state whose size is not 2N.
-  virtual double hamiltonian(const Eigen::VectorXd& z) const = 0;
-  virtual Eigen::VectorXd hamiltonian_gradient(const Eigen::VectorXd& z) const = 0;
-  virtual Eigen::MatrixXd hamiltonian_hessian(const Eigen::VectorXd& z) const = 0;
-  virtual Eigen::VectorXd generalized_force(const Eigen::VectorXd& z) const = 0;
-  // d(0, Q)/dz, 2N x 2N.
-  virtual Eigen::MatrixXd force_jacobian(const Eigen::VectorXd& z) const = 0;
-  // Q vanishes identically for this system's parameters (force_vanishes).
-  virtual bool is_conservative() const = 0;
-  // The name of the model the system runs, for messages; empty when it runs none.
-  virtual std::string model_name() const { return {}; }
-
-  // f(z) = J grad H(z) + (0, Q(z)).
-  virtual Eigen::VectorXd vector_field(const Eigen::VectorXd& z) const;
-  // df/dz = J Hess H(z) + dQ/dz.
-  Eigen::MatrixXd vector_field_jacobian(const Eigen::VectorXd& z) const;
-  // Both at once; ModelSystemN evaluates H once in the second-order Jet for it.
-  virtual FieldAndJacobianN vector_field_with_jacobian(const Eigen::VectorXd& z) const;
-
-  // The same into caller's storage, for the flows' inner loop: z and f of 2N entries, the
-  // Jacobian 2N x 2N column-major. ModelSystemN writes them without allocating; the defaults
-  // copy the results above. Nothing is checked (the callers own the sizes).
-  virtual void vector_field_into(const double* z, double* f) const;
-  virtual void vector_field_with_jacobian_into(const double* z, double* f, double* jacobian) const;
-
- protected:
-  // Throws std::invalid_argument naming `what` unless z has 2N components.
-  void check_size(const Eigen::VectorXd& z, const char* what) const;
-};
 
 template <class M>
 requires HamiltonianModelN<M>

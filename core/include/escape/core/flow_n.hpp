@@ -9,7 +9,8 @@
 //                      EventDirection::kIncreasing, /*terminal=*/true};
 //   FlowResultN r = integrate(system_n, z0, 0.0, 10.0, {section}, dop853_flow_options());
 //
-// Only FlowMethod::kDop853 is implemented in N DOF (SUNDIALS stays 2-DOF).
+// Every FlowMethod runs in N DOF: the native DOP853 (the default here) and the SUNDIALS
+// methods, which on a 2-DOF model take the 2-DOF flow's steps bit for bit.
 
 #include <Eigen/Core>
 #include <functional>
@@ -53,10 +54,11 @@ struct FlowResultN {
   bool ok() const { return stop == FlowStop::kReachedEnd || stop == FlowStop::kTerminalEvent; }
 };
 
-// FlowOptions with method = kDop853 (the default FlowOptions' CVODES Adams is 2-DOF only).
+// FlowOptions with method = kDop853, the N-DOF flow's default (FlowOptions' own default is
+// CVODES Adams).
 FlowOptions dop853_flow_options();
 
-// Throws std::invalid_argument for invalid options, a method other than kDop853, a z0 that is
+// Throws std::invalid_argument for invalid options, a z0 that is
 // not finite or not of size 2N, non-finite or equal times, output times outside [t_start,
 // t_end], or an event without a function. Everything that happens during the integration is
 // reported in the result.
@@ -73,7 +75,8 @@ struct VariationalResultN {
   Eigen::MatrixXd tangents_final;                   // at flow.t_final
 };
 
-// Throws as integrate() does, and for tangents that do not have 2N rows or are not finite.
+// Throws as integrate() does, for tangents that do not have 2N rows or are not finite, and for
+// the BDF method (its Newton iteration would need the tangents' Jacobian).
 VariationalResultN integrate_variational(const DynamicalSystemN& system, const Eigen::VectorXd& z0,
                                          const Eigen::MatrixXd& tangents, double t_start,
                                          double t_end, const std::vector<FlowEventN>& events = {},

@@ -6,8 +6,8 @@
 //
 // Any number N >= 2 of degrees of freedom (states of size 2N, the N-DOF flow flow_n.hpp).
 //
-// Sides are the half-spaces of the saddle's neck coordinate xi (NeckCoordinateN,
-// neck_classifier_n.hpp): the
+// Sides are the half-spaces of the saddle's neck coordinate xi (NeckCoordinate,
+// neck_classifier.hpp): the
 // orbit escapes to the target side s (+1 right, -1 left) when
 //   - it crosses the far bounding section {xi = s w} moving outwards, or
 //   - its energy E = H - H(z*) falls below 0 where s xi > 0 (it is trapped beyond the neck);
@@ -39,7 +39,7 @@
 #include "escape/core/dynamical_system_n.hpp"
 #include "escape/core/flow_n.hpp"
 #include "escape/core/saddle.hpp"
-#include "escape/manifolds/neck_classifier_n.hpp"
+#include "escape/manifolds/neck_classifier.hpp"
 
 namespace escape {
 
@@ -143,7 +143,7 @@ class EscapeClassifier {
   EscapeResult classify_once(const Eigen::VectorXd& z, double time_limit) const;
 
   const DynamicalSystemN& system_;
-  NeckCoordinateN xi_;
+  NeckCoordinate xi_;
   EscapeClassifierOptions options_;
   double saddle_energy_ = 0.0;
   double rate_ = 0.0;

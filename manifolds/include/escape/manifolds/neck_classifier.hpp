@@ -1,18 +1,21 @@
 #pragma once
-// Nonlinear transit through the neck of a saddle, decided by where the orbit leaves it.
+// Nonlinear transit through the neck of a saddle, decided by where the orbit leaves it, in
+// any number of degrees of freedom.
 //
 // The neck is bounded by two sections {xi = -w} (left) and {xi = +w} (right) of the
 // saddle's own neck coordinate xi (neck_coordinate.hpp). An orbit started inside the neck on
-// the left (xi < 0) transits to the
-// right if, integrated forward, it leaves through the right section; it does not transit
-// if it comes back through the left one. Orbits that do neither within the time limit, or
-// whose integration fails, are undecided — counted and reported, never guessed.
+// the left (xi < 0) transits to the right if, integrated forward, it leaves through the right
+// section; it does not transit if it comes back through the left one. Orbits that do neither
+// within the time limit, or whose integration fails, are undecided — counted and reported,
+// never guessed.
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
 
 #include "escape/core/dynamical_system.hpp"
 #include "escape/core/flow.hpp"
+#include "escape/core/flow_n.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/manifolds/neck_coordinate.hpp"
 
@@ -46,10 +49,12 @@ struct NeckResult {
 
 class NeckClassifier {
  public:
-  // Throws std::invalid_argument for invalid options.
+  // Throw std::invalid_argument for invalid options. The 2-DOF form takes a 2-DOF system and
+  // its saddle (the same classifier: the system is a DynamicalSystemN).
+  NeckClassifier(const DynamicalSystemN& system, const SaddleN& saddle, const NeckOptions& options);
   NeckClassifier(const DynamicalSystem& system, const Saddle& saddle, const NeckOptions& options);
 
-  double neck_coordinate(const State& z) const { return xi_(z); }
+  double neck_coordinate(const Eigen::Ref<const Eigen::VectorXd>& z) const { return xi_(z); }
   double half_width() const { return options_.half_width; }
   double time_limit() const { return time_limit_; }
   // The saddle's real eigenvalue lambda: near the boundary an orbit leaves the neck
@@ -57,10 +62,10 @@ class NeckClassifier {
   double lambda() const { return lambda_; }
 
   // Classifies the orbit of the state z (not a displacement). Throws
-  // std::invalid_argument if z is outside the neck (|xi| >= w) or not finite.
-  NeckResult classify(const State& z) const;
+  // std::invalid_argument if z is outside the neck (|xi| >= w), not finite or not of size 2N.
+  NeckResult classify(const Eigen::Ref<const Eigen::VectorXd>& z) const;
   // The same with another time limit (> 0), e.g. to retry an undecided orbit.
-  NeckResult classify(const State& z, double time_limit) const;
+  NeckResult classify(const Eigen::Ref<const Eigen::VectorXd>& z, double time_limit) const;
 
   // A signed, continuous measure of how far the orbit is from the transit boundary:
   // +exp(-lambda T) for a transit, -exp(-lambda T) for a non-transit, with T the exit
@@ -71,12 +76,15 @@ class NeckClassifier {
   double transit_indicator(const NeckResult& result) const;
 
  private:
-  const DynamicalSystem& system_;
+  NeckClassifier(const DynamicalSystemN& system, NeckCoordinate xi, double lambda,
+                 const NeckOptions& options);
+
+  const DynamicalSystemN& system_;
   NeckCoordinate xi_;
   NeckOptions options_;
   double time_limit_;
   double lambda_;
-  std::vector<FlowEvent> events_;  // the two bounding sections
+  std::vector<FlowEventN> events_;  // the two bounding sections
 };
 
 // Neck options whose bounding sections contain a section's linear trace: half width =

@@ -19,7 +19,6 @@
 #include "escape/core/dynamical_system.hpp"
 #include "escape/core/dynamical_system_n.hpp"
 #include "escape/core/saddle.hpp"
-#include "escape/manifolds/neck_classifier_n.hpp"  // NeckCoordinateN
 #include "escape/manifolds/neck_coordinate.hpp"
 
 namespace escape {
@@ -40,6 +39,6 @@ struct NeckWidth {
 NeckWidth default_neck_width(const DynamicalSystem& system, const Saddle& saddle,
                              const NeckCoordinate& xi, double reach, double factor);
 NeckWidth default_neck_width(const DynamicalSystemN& system, const SaddleN& saddle,
-                             const NeckCoordinateN& xi, double reach, double factor);
+                             const NeckCoordinate& xi, double reach, double factor);
 
 }  // namespace escape

@@ -12,8 +12,8 @@
 #include "escape/core/linear_section_trace.hpp"
 #include "escape/core/model_registry.hpp"
 #include "escape/core/saddle.hpp"
-#include "escape/manifolds/energy_section_n.hpp"
-#include "escape/manifolds/neck_classifier_n.hpp"
+#include "escape/manifolds/energy_section.hpp"
+#include "escape/manifolds/neck_classifier.hpp"
 #include "escape/manifolds/neck_width.hpp"
 
 namespace escape {
@@ -38,8 +38,8 @@ class TransitProblemN {
   // is not reached.
   const SectionTraceN& linear_trace() const { return trace_; }
   bool reaches_section() const { return !trace_.empty; }
-  const EnergySectionN& energy_section() const { return energy_section_; }
-  const NeckCoordinateN& neck_coordinate() const { return neck_coordinate_; }
+  const EnergySection& energy_section() const { return energy_section_; }
+  const NeckCoordinate& neck_coordinate() const { return neck_coordinate_; }
   // xi over the trace's sampled states and its centre; throws for an empty trace.
   NeckReach neck_reach() const;
   // Neck options whose bounding sections contain the section: half width = factor x the
@@ -58,8 +58,8 @@ class TransitProblemN {
   double energy_;
   EnergyMode mode_;
   SectionTraceN trace_;
-  EnergySectionN energy_section_;
-  NeckCoordinateN neck_coordinate_;
+  EnergySection energy_section_;
+  NeckCoordinate neck_coordinate_;
 };
 
 // The problem of a catalogue model: the N-DOF system built from `values`, the named

@@ -322,7 +322,7 @@ inline EquilibriumGuess arch_equilibrium(const ArchParameters& parameters,
     scaled.c_d = 0.0;  // equilibria do not depend on the damping
     const ModelSystem<ShallowArch> system{ShallowArch(scaled)};
     try {
-      guess.state = solve_equilibrium(system, *guess.state).state;
+      guess.state = solve_equilibrium(system, State(*guess.state)).state;
     } catch (const EquilibriumError&) {
       guess.note = "continuation from the symmetric arch failed at " + format_number(s) +
                    " of the imperfection: the point may have disappeared in a fold";
