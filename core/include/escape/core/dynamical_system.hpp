@@ -82,8 +82,9 @@ class TwoDofAsNDof : public DynamicalSystemN {
   Eigen::MatrixXd force_jacobian(const Eigen::VectorXd& z) const final;
   Eigen::VectorXd vector_field(const Eigen::VectorXd& z) const final;
   FieldAndJacobianN vector_field_with_jacobian(const Eigen::VectorXd& z) const final;
-  void vector_field_into(const double* z, double* f) const final;
-  void vector_field_with_jacobian_into(const double* z, double* f, double* jacobian) const final;
+  // ModelSystem overrides these two with its own fixed-size calls (the flows' inner loop).
+  void vector_field_into(const double* z, double* f) const override;
+  void vector_field_with_jacobian_into(const double* z, double* f, double* jacobian) const override;
 
  private:
   friend class escape::DynamicalSystem;
@@ -244,6 +245,24 @@ class ModelSystem final : public DynamicalSystem {
       }
     }
     return r;
+  }
+
+  // The N-DOF flows' right-hand sides on this class's own calls (resolved at compile time:
+  // the class is final), with the arithmetic of vector_field and vector_field_with_jacobian.
+  void vector_field_into(const double* z, double* f_out) const override {
+    const State x = Eigen::Map<const State>(z);
+    const State grad = hamiltonian_gradient(x);
+    Eigen::Map<State> f(f_out);
+    f.head<2>() = grad.tail<2>();
+    f.tail<2>() = -grad.head<2>() + generalized_force(x);
+  }
+  void vector_field_with_jacobian_into(const double* z, double* f_out,
+                                       double* jacobian_out) const override {
+    const FieldAndJacobian r = vector_field_with_jacobian(State(Eigen::Map<const State>(z)));
+    Eigen::Map<State> f(f_out);
+    Eigen::Map<Matrix4> jacobian(jacobian_out);
+    f = r.f;
+    jacobian = r.jacobian;
   }
 
   std::optional<autodiff::VectorFieldTape> vector_field_tape(const State& z) const override {
