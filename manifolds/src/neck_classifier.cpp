@@ -6,9 +6,35 @@
 #include <utility>
 
 #include "escape/core/format.hpp"
-#include "neck_outcome.hpp"
 
 namespace escape {
+namespace {
+
+// The result of a classification from its flow between the two bounding sections (event 0
+// the right one, event 1 the left one); xi: the neck coordinate of the start state.
+NeckResult neck_result(const FlowResultN& flow, double xi, double time_limit) {
+  NeckResult result;
+  result.start_side = xi < 0.0 ? -1 : 1;
+  result.flow_stop = flow.stop;
+  result.steps = flow.steps;
+  if (flow.stop != FlowStop::kTerminalEvent) {
+    result.outcome = NeckOutcome::kUndecided;
+    result.message = flow.stop == FlowStop::kReachedEnd
+                         ? "still in the neck at the time limit " + format_number(time_limit)
+                         : to_string(flow.stop) + ": " + flow.message;
+    return result;
+  }
+  result.exit_side = flow.events.back().index == 0 ? 1 : -1;
+  result.exit_time = flow.events.back().t;
+  if (result.exit_side == result.start_side) {
+    result.outcome = NeckOutcome::kNonTransit;
+  } else {
+    result.outcome = result.exit_side > 0 ? NeckOutcome::kTransitRight : NeckOutcome::kTransitLeft;
+  }
+  return result;
+}
+
+}  // namespace
 
 std::string to_string(NeckOutcome outcome) {
   switch (outcome) {
@@ -101,7 +127,7 @@ NeckResult NeckClassifier::classify(const Eigen::Ref<const Eigen::VectorXd>& z,
   }
   const FlowResultN flow =
       integrate(system_, Eigen::VectorXd(z), 0.0, time_limit, events_, options_.flow);
-  return detail::neck_result(flow, xi, time_limit);
+  return neck_result(flow, xi, time_limit);
 }
 
 NeckOptions neck_containing(const Saddle& saddle, const std::vector<State>& trace_states,

@@ -11,7 +11,7 @@
 // quasi-uniform on S^(n-1) for every n (for N = 3, n = 4: S^3), and the same directions as the
 // trace's own samples (HyperEllipsoid::sample), so a nonlinear point and its linear
 // counterpart share u. Each ray is searched as in 2 DOF (BisectionOptions: secant or
-// bisection, tolerance in r, undecided retries, threads), on the N-DOF neck classifier.
+// bisection, tolerance in r, undecided retries, threads), on the neck classifier.
 
 #include <memory>
 

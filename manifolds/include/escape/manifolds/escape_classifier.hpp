@@ -7,7 +7,7 @@
 // Any number N >= 2 of degrees of freedom (states of size 2N, the N-DOF flow flow_n.hpp).
 //
 // Sides are the half-spaces of the saddle's neck coordinate xi (NeckCoordinate,
-// neck_classifier.hpp): the
+// neck_coordinate.hpp): the
 // orbit escapes to the target side s (+1 right, -1 left) when
 //   - it crosses the far bounding section {xi = s w} moving outwards, or
 //   - its energy E = H - H(z*) falls below 0 where s xi > 0 (it is trapped beyond the neck);
