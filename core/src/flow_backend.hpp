@@ -122,6 +122,55 @@ inline bool evaluate_rhs(const DynamicalSystem& system, int tangents, double t, 
   }
 }
 
+// The same for a DynamicalSystemN: y = (z, V), z of d = 2N entries (D where known at compile
+// time) and `columns` tangent columns V after it, the Jacobian evaluated into `jacobian` (d x d,
+// column-major: fixed size D x D or dynamic). In 2 DOF V' = J V is summed column by column as
+// evaluate_rhs does, so that both take the same steps. A non-finite y (tangents included) or f
+// is reported as the vector field's.
+template <int D, class Jacobian>
+inline bool evaluate_rhs_n(const DynamicalSystemN& system, int columns, double t, const double* y,
+                           double* ydot, Jacobian& jacobian, std::string* error) {
+  const int d = system.state_dimension();
+  auto state = [&] { return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(y, d)); };
+  try {
+    if (columns == 0) {
+      system.vector_field_into(y, ydot);
+    } else {
+      system.vector_field_with_jacobian_into(y, ydot, jacobian.data());
+    }
+    const Eigen::Index length = static_cast<Eigen::Index>(d) * (1 + columns);
+    if (!Eigen::Map<const Eigen::VectorXd>(y, length).allFinite() ||
+        !Eigen::Map<const Eigen::Matrix<double, D, 1>>(ydot, d).allFinite()) {
+      *error = "the vector field is not finite at " + describe(t, state()) +
+               non_finite_detail(system, state(), ModelDerivatives::kVectorField) +
+               " (a singularity of the model, e.g. a collision)";
+      return false;
+    }
+    if (columns == 0) return true;
+    if (!jacobian.allFinite()) {
+      *error = "the Jacobian is not finite at " + describe(t, state()) +
+               non_finite_detail(system, state(), ModelDerivatives::kJacobian);
+      return false;
+    }
+    if (d == 4) {
+      const Eigen::Map<const Eigen::Matrix4d> j(jacobian.data());
+      for (int c = 0; c < columns; ++c) {
+        const double* v = y + 4 * (1 + c);
+        Eigen::Map<Eigen::Vector4d>(ydot + 4 * (1 + c)) =
+            j.col(0) * v[0] + j.col(1) * v[1] + j.col(2) * v[2] + j.col(3) * v[3];
+      }
+    } else {
+      using Tangents = Eigen::Matrix<double, D, Eigen::Dynamic>;
+      Eigen::Map<Tangents>(ydot + d, d, columns).noalias() =
+          jacobian * Eigen::Map<const Tangents>(y + d, d, columns);
+    }
+  } catch (const std::exception& e) {
+    *error = std::string("the model threw at ") + describe(t, state()) + ": " + e.what();
+    return false;
+  }
+  return true;
+}
+
 // The value of an event function; false, with the reason in *error, when it is not finite
 // or throws. event_value_of for any event and state type with a describe() above.
 bool event_value(const FlowEvent& event, double t, const State& z, double* g, std::string* error);

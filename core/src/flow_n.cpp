@@ -26,22 +26,12 @@ struct NDofHooks {
   const std::vector<FlowEventN>& events;
   VectorXd z;  // y as the event functions take it, allocated once
   std::string error;
+  Eigen::MatrixXd no_jacobian;  // a plain flow evaluates none
 
   bool rhs(double t, const Vec& y, Vec& f) {
     f.resizeLike(y);
-    try {
-      system.vector_field_into(y.data(), f.data());
-    } catch (const std::exception& e) {
-      error = std::string("the model threw at ") + describe(t, y) + ": " + e.what();
-      return false;
-    }
-    if (!y.allFinite() || !f.allFinite()) {
-      error = "the vector field is not finite at " + describe(t, y) +
-              non_finite_detail(system, state(y), ModelDerivatives::kVectorField) +
-              " (a singularity of the model, e.g. a collision)";
-      return false;
-    }
-    return true;
+    return detail::evaluate_rhs_n<Vec::RowsAtCompileTime>(system, 0, t, y.data(), f.data(),
+                                                          no_jacobian, &error);
   }
   bool event(std::size_t i, double t, const Vec& y, double* g) {
     z = y;
@@ -73,38 +63,8 @@ struct NDofVariationalHooks {
 
   int dimension() const { return system.state_dimension(); }
   bool rhs(double t, const Vec& y, Vec& f) {
-    const int d = dimension();
     f.resize(y.size());
-    try {
-      system.vector_field_with_jacobian_into(y.data(), f.data(), jacobian.data());
-      if (!y.allFinite() || !f.head(d).allFinite()) {
-        error = "the vector field is not finite at " + describe(t, y) +
-                non_finite_detail(system, state(y), ModelDerivatives::kVectorField) +
-                " (a singularity of the model, e.g. a collision)";
-        return false;
-      }
-      if (!jacobian.allFinite()) {
-        error = "the Jacobian is not finite at " + describe(t, y) +
-                non_finite_detail(system, state(y), ModelDerivatives::kJacobian);
-        return false;
-      }
-      if constexpr (D == 4) {
-        for (int c = 0; c < columns; ++c) {
-          const double* v = y.data() + 4 * (1 + c);
-          Eigen::Map<Eigen::Vector4d>(f.data() + 4 * (1 + c)) =
-              jacobian.col(0) * v[0] + jacobian.col(1) * v[1] + jacobian.col(2) * v[2] +
-              jacobian.col(3) * v[3];
-        }
-      } else {
-        using Tangents = Eigen::Matrix<double, D, Eigen::Dynamic>;
-        Eigen::Map<Tangents>(f.data() + d, d, columns).noalias() =
-            jacobian * Eigen::Map<const Tangents>(y.data() + d, d, columns);
-      }
-    } catch (const std::exception& e) {
-      error = std::string("the model threw at ") + describe(t, y) + ": " + e.what();
-      return false;
-    }
-    return true;
+    return detail::evaluate_rhs_n<D>(system, columns, t, y.data(), f.data(), jacobian, &error);
   }
   bool event(std::size_t i, double t, const Vec& y, double* g) {
     z = y.head(dimension());
@@ -174,7 +134,7 @@ FlowResultN integrate(const DynamicalSystemN& system, const VectorXd& z0, double
                                       events, options, targets, nullptr, nullptr);
   }
   auto run = [&]<class Vec>(const Vec& y0) {
-    NDofHooks<Vec> hooks{system, events, VectorXd(z0.size()), {}};
+    NDofHooks<Vec> hooks{system, events, VectorXd(z0.size()), {}, {}};
     return detail::run_dop853<FlowResultN>(hooks, y0, t_start, t_end, events, options, targets);
   };
   switch (z0.size()) {

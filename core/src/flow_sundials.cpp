@@ -471,24 +471,6 @@ struct TwoDofHooks {
   }
 };
 
-// V' = J V for the tangent columns after the state in y; in 2 DOF summed column by column as
-// the 2-DOF flow does (evaluate_rhs), so that both take the same steps.
-void tangent_derivatives(const Eigen::MatrixXd& jacobian, int columns, const double* y,
-                         double* ydot) {
-  const Eigen::Index d = jacobian.rows();
-  if (d == 4) {
-    const Eigen::Map<const Eigen::Matrix4d> j(jacobian.data());
-    for (int c = 0; c < columns; ++c) {
-      const double* v = y + 4 * (1 + c);
-      Eigen::Map<Eigen::Vector4d>(ydot + 4 * (1 + c)) =
-          j.col(0) * v[0] + j.col(1) * v[1] + j.col(2) * v[2] + j.col(3) * v[3];
-    }
-    return;
-  }
-  Eigen::Map<Eigen::MatrixXd>(ydot + d, d, columns).noalias() =
-      jacobian * Eigen::Map<const Eigen::MatrixXd>(y + d, d, columns);
-}
-
 // The N-DOF flow: y = (z, V), z of size D = 2N, V of `columns` tangent columns.
 struct NDofHooks {
   const DynamicalSystemN& system;
@@ -502,31 +484,7 @@ struct NDofHooks {
 
   int length() const { return d * (1 + columns); }
   bool rhs(double t, const double* y, double* ydot, std::string* error) {
-    try {
-      if (columns == 0) {
-        system.vector_field_into(y, ydot);
-      } else {
-        system.vector_field_with_jacobian_into(y, ydot, jacobian_scratch.data());
-      }
-      const Eigen::Map<const Eigen::VectorXd> zy(y, d), f(ydot, d);
-      if (!zy.allFinite() || !f.allFinite()) {
-        *error = "the vector field is not finite at " + describe(t, y) +
-                 non_finite_detail(system, state(y), ModelDerivatives::kVectorField) +
-                 " (a singularity of the model, e.g. a collision)";
-        return false;
-      }
-      if (columns == 0) return true;
-      if (!jacobian_scratch.allFinite()) {
-        *error = "the Jacobian is not finite at " + describe(t, y) +
-                 non_finite_detail(system, state(y), ModelDerivatives::kJacobian);
-        return false;
-      }
-      tangent_derivatives(jacobian_scratch, columns, y, ydot);
-    } catch (const std::exception& e) {
-      *error = std::string("the model threw at ") + describe(t, y) + ": " + e.what();
-      return false;
-    }
-    return true;
+    return evaluate_rhs_n<Eigen::Dynamic>(system, columns, t, y, ydot, jacobian_scratch, error);
   }
   bool jacobian(const double* y, SUNMatrix jac, std::string* error) {
     try {

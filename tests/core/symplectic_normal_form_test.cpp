@@ -177,19 +177,21 @@ SaddleNormalForm two_dof(const char* model, const std::map<std::string, std::str
   return s.normal_form;
 }
 
+// A 2-DOF model, its parameters and the saddle to compare the two normal forms at.
+struct TwoDofCase {
+  const char* model;
+  std::map<std::string, std::string> settings;
+  const char* saddle;
+};
+
 TEST(SymplecticNormalForm, AgreesWithTheTwoDegreeOfFreedomNormalForm) {
-  struct Case {
-    const char* model;
-    std::map<std::string, std::string> settings;
-    const char* saddle;
-  };
-  const std::vector<Case> cases = {
+  const std::vector<TwoDofCase> cases = {
       {"ball", {{"omega", "1"}, {"c_d", "0.5"}}, "saddle"},
       {"ship", {{"c_1", "0.5"}, {"c_2", "0.1"}}, "saddle+"},
       {"pcr3bp", {{"preset", "sun-jupiter"}, {"drag", "external"}, {"c_h", "0.05"}}, "L1"},
       {"arch", {{"c_d", "0.5"}}, "S1"},
   };
-  for (const Case& c : cases) {
+  for (const TwoDofCase& c : cases) {
     SCOPED_TRACE(c.model);
     Linearization lin;
     const SaddleNormalForm two = two_dof(c.model, c.settings, c.saddle, &lin);
@@ -216,12 +218,7 @@ TEST(SymplecticNormalForm, AgreesWithTheTwoDegreeOfFreedomNormalForm) {
 // For N = 2 the N-DOF normal form is the 2-DOF construction's, bit for bit, so a 2-DOF model
 // gets the same numbers from either layer: focus, node, conservative and lightly damped saddles.
 TEST(SymplecticNormalForm, IsTheTwoDegreeOfFreedomNormalFormBitForBit) {
-  struct Case {
-    const char* model;
-    std::map<std::string, std::string> settings;
-    const char* saddle;
-  };
-  const std::vector<Case> cases = {
+  const std::vector<TwoDofCase> cases = {
       {"ball", {{"omega", "1"}, {"c_d", "0.5"}}, "saddle"},
       {"ball", {{"c_d", "1e6"}}, "saddle"},
       {"ball", {{"c_d", "1e-12"}}, "saddle"},
@@ -230,7 +227,7 @@ TEST(SymplecticNormalForm, IsTheTwoDegreeOfFreedomNormalFormBitForBit) {
       {"pcr3bp", {{"preset", "sun-jupiter"}, {"drag", "external"}, {"c_h", "0.05"}}, "L1"},
       {"arch", {{"c_d", "0.5"}}, "S1"},
   };
-  for (const Case& c : cases) {
+  for (const TwoDofCase& c : cases) {
     SCOPED_TRACE(std::string(c.model) +
                  (c.settings.empty()
                       ? ""
