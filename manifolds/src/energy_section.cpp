@@ -97,9 +97,6 @@ EnergySection::EnergySection(const DynamicalSystemN& system, const SaddleN& sadd
 EnergySection::EnergySection(const DynamicalSystem& system, const Saddle& saddle,
                              const SectionPlane& plane, double energy, EnergyMode mode)
     : system_(system),
-      linearization_{saddle.linearization.equilibrium, saddle.linearization.hessian,
-                     saddle.linearization.M,           saddle.linearization.D,
-                     saddle.linearization.A,           saddle.linearization.hamiltonian_defect},
       linearization_2dof_(saddle.linearization),
       plane_(plane),
       fixed_(plane.coordinate),
@@ -108,7 +105,6 @@ EnergySection::EnergySection(const DynamicalSystem& system, const Saddle& saddle
       mode_(mode),
       saddle_energy_(system.hamiltonian(saddle.state())) {
   check_energy(energy);
-  linearization_.equilibrium = saddle.state();
   linearization_2dof_->equilibrium = saddle.state();
 }
 
@@ -132,8 +128,6 @@ double EnergySection::energy_of(const Eigen::Ref<const VectorXd>& z) const {
 }
 
 std::optional<VectorXd> EnergySection::state(const VectorXd& x) const {
-  const VectorXd& eq = linearization_.equilibrium;
-  const int n = static_cast<int>(eq.size() / 2);
   if (linearization_2dof_) {
     if (x.size() != 2) {
       throw std::invalid_argument("EnergySection::state: 2 free coordinates expected, got " +
@@ -143,6 +137,8 @@ std::optional<VectorXd> EnergySection::state(const VectorXd& x) const {
     if (!z) return std::nullopt;
     return VectorXd(*z);
   }
+  const VectorXd& eq = linearization_.equilibrium;
+  const int n = static_cast<int>(eq.size() / 2);
   // The linear closure (it checks the size of x): exact in quadratic mode, the starting point
   // in full mode.
   const std::optional<VectorXd> linear = close_linear_energy(

@@ -57,8 +57,9 @@ class EnergySection {
 
  private:
   const DynamicalSystemN& system_;
+  // One of the two is set: the form for any N has the dynamic linearization, the 2-DOF form
+  // the fixed-size one, so that its closures keep the 2-DOF arithmetic.
   LinearizationN linearization_;
-  // The 2-DOF form's fixed-size linearization, so that its closures keep the 2-DOF arithmetic.
   std::optional<Linearization> linearization_2dof_;
   std::optional<SectionPlane> plane_;
   int fixed_;
