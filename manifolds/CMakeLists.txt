@@ -1,7 +1,6 @@
 escape_add_library(manifolds
   SOURCES
     src/bisection_boundary.cpp
-    src/bisection_boundary_n.cpp
     src/linear_comparison.cpp
     src/boundary_limits.cpp
     src/transit_problem_n.cpp

@@ -15,7 +15,7 @@
 
 #include "escape/core/format.hpp"
 #include "escape/core/hyper_ellipsoid.hpp"
-#include "escape/manifolds/bisection_boundary_n.hpp"
+#include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
 #include "escape/manifolds/format_vector.hpp"
 #include "parallel_for.hpp"
@@ -761,7 +761,7 @@ LinearErrorSummary locate_linear_error(const TransitProblemN& problem,
                   [&] { return problem.linear_trace().reason; });
   const HyperEllipsoid& reference = problem.linear_trace().ellipsoid;
   const int n = reference.dimension();
-  // E = axes diag(semi_axes), the rays' map (bisection_boundary_n.hpp); axes is orthogonal.
+  // E = axes diag(semi_axes), the rays' map of an N-DOF problem (bisection_boundary.hpp); axes is orthogonal.
   const Eigen::MatrixXd map = reference.axes * reference.semi_axes.asDiagonal();
   const Eigen::MatrixXd inverse =
       reference.semi_axes.cwiseInverse().asDiagonal() * reference.axes.transpose();
@@ -776,7 +776,7 @@ LinearErrorSummary locate_linear_error(const TransitProblemN& problem,
     sampled.push_back({n == 2 ? wrap(std::atan2(u[1], u[0])) : 0.0, r - 1.0, u});
   }
   require_samples(sampled.size(), n == 2 ? 3 : static_cast<std::size_t>(n) + 1);
-  const auto rays = std::make_shared<const BisectionRaySearchN>(problem, options.bisection);
+  const auto rays = std::make_shared<const BisectionRaySearch>(problem, options.bisection);
   RaySource source;
   source.dimension = n;
   source.at_direction = [rays](const VectorXd& u) { return rays->solve(u); };

@@ -1,7 +1,7 @@
 #pragma once
-// Internal to the bisection boundaries (bisection_boundary.cpp in 2 DOF, bisection_boundary_n.cpp
-// in N DOF): the search of one ray for a transit / non-transit bracket narrowed to the
-// tolerance, on any sample type, so that both run the same arithmetic. A Sample has r (the
+// Internal to the bisection boundary (bisection_boundary.cpp): the search of one ray for a
+// transit / non-transit bracket narrowed to the tolerance, on any sample type, so that the
+// fixed-size 2-DOF rays and the N-DOF ones run the same arithmetic. A Sample has r (the
 // radius along the ray), g (the transit indicator, > 0 transit; -1 where forbidden),
 // forbidden and transit(); probe(r) classifies the point at radius r and returns nothing when
 // the ray fails (its reason already recorded by the probe). Both searches return false, with

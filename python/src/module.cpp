@@ -41,7 +41,6 @@
 #include "escape/core/section_singularities.hpp"
 #include "escape/core/version.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
-#include "escape/manifolds/bisection_boundary_n.hpp"
 #include "escape/manifolds/boundary_limits.hpp"
 #include "escape/manifolds/nonlinear_transition_ellipsoid.hpp"
 #include "escape/manifolds/stable_manifold_boundary.hpp"

@@ -6,7 +6,7 @@
 // above the saddle (full energy), section {dx = d} with d < 0 (the Sun's side). On the
 // section the linear trace is a 3-ellipsoid in the free coordinates (dy, dz, dpy, dpz); the
 // nonlinear boundary is found on rays x = c + r E u from its centre c (E = axes
-// diag(semi_axes), r = 1 on the linear trace; bisection_boundary_n.hpp). Shown:
+// diag(semi_axes), r = 1 on the linear trace; bisection_boundary.hpp). Shown:
 //   - at h = args["h"], d = args["dx"]: the boundary also as the stable manifold on the same
 //     rays (stable_manifold_boundary_n.hpp), its radii against the bisection's;
 //   - at h = args["h"], d = args["dx"]: slices of both boundaries in the planes (dy, dpy) and
@@ -46,7 +46,7 @@
 
 #include "escape/core/format.hpp"
 #include "escape/core/model_registry.hpp"
-#include "escape/manifolds/bisection_boundary_n.hpp"
+#include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/linear_comparison.hpp"
 #include "escape/manifolds/power_law_fit.hpp"
 #include "escape/manifolds/stable_manifold_boundary_n.hpp"

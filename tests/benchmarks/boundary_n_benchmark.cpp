@@ -20,7 +20,7 @@
 #include <utility>
 
 #include "escape/core/model_registry.hpp"
-#include "escape/manifolds/bisection_boundary_n.hpp"
+#include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/stable_manifold_boundary_n.hpp"
 
 namespace escape {

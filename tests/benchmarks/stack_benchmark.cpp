@@ -28,7 +28,6 @@
 #include "escape/core/model_registry.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
-#include "escape/manifolds/bisection_boundary_n.hpp"
 #include "escape/manifolds/stable_manifold_boundary.hpp"
 #include "escape/manifolds/stable_manifold_boundary_n.hpp"
 #include "escape/manifolds/transit_problem.hpp"

@@ -18,7 +18,7 @@
 #include "escape/core/model_registry.hpp"
 #include "escape/core/models/pcr3bp.hpp"
 #include "escape/core/saddle.hpp"
-#include "escape/manifolds/bisection_boundary_n.hpp"
+#include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/linear_comparison.hpp"
 #include "escape/manifolds/stable_manifold_boundary_n.hpp"
 #include "escape/manifolds/transit_problem_n.hpp"

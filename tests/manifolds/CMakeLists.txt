@@ -1,7 +1,6 @@
 escape_add_test(manifolds_tests
   SOURCES
     bisection_boundary_test.cpp
-    bisection_boundary_n_test.cpp
     linear_comparison_test.cpp
     boundary_convergence_test.cpp
     boundary_comparison_test.cpp

@@ -5,11 +5,16 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <map>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include "escape/core/format.hpp"
+#include "escape/core/model_registry.hpp"
 #include "escape/core/models/pcr3bp.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
+#include "escape/manifolds/linear_comparison.hpp"
 #include "manifold_test_support.hpp"
 
 namespace escape {
@@ -284,6 +289,154 @@ TEST(BisectionRay, IsTheBoundarysRayAtThatAngle) {
   EXPECT_FALSE(failed.point.ok);
   EXPECT_NE(failed.point.failure.find("time limit"), std::string::npos) << failed.point.failure;
   EXPECT_GT(failed.ray.undecided, 0);
+}
+
+// --- N degrees of freedom: the rays over the sphere S^(2N-3) of directions.
+
+TransitProblemN rotating_saddle(const std::map<std::string, std::string>& settings, double h,
+                                double d) {
+  const ModelEntry& entry = find_model("rotating_saddle");
+  return make_transit_problem_n(entry, entry.resolve(settings), "saddle", 0, d, h);
+}
+
+struct RotatingCase {
+  const char* name;
+  std::map<std::string, std::string> settings;
+};
+
+class BisectionOnAQuadraticModelInThreeDof : public ::testing::TestWithParam<RotatingCase> {};
+
+// rotating_saddle with a = 0 is exactly quadratic: its flow is the linear flow and its energy
+// H2, so the bisection boundary is the linear trace (the tube without damping, the ellipsoid
+// with it) to the bisection tolerance, on every ray of S^3.
+TEST_P(BisectionOnAQuadraticModelInThreeDof, EqualsTheLinearTrace) {
+  const RotatingCase& k = GetParam();
+  // A section transverse to the flow on the whole trace (at dx = -0.05 some trace points move
+  // away from the saddle, and there the section's branch ends before the trace).
+  const TransitProblemN problem = rotating_saddle(k.settings, 0.01, -0.2);
+  ASSERT_TRUE(problem.reaches_section()) << problem.linear_trace().reason;
+  ASSERT_EQ(problem.linear_trace().toward_saddle_fraction, 1.0);
+  ASSERT_EQ(problem.linear_trace().ellipsoid.dimension(), 4);
+  BisectionOptions options;
+  options.rays = 24;
+  options.tolerance = 1e-9;
+  options.threads = 2;
+  const TransitBoundary b = bisection_boundary(problem, options);
+  EXPECT_EQ(b.stop, BoundaryStop::kComplete) << b.message;
+  EXPECT_EQ(b.summary.rays_ok, 24);
+  EXPECT_EQ(b.summary.undecided, 0);
+  EXPECT_GT(b.summary.integrations, 24 * 3);
+  ASSERT_EQ(b.points.size(), 24u);
+  ASSERT_TRUE(b.bisection);
+  ASSERT_EQ(b.bisection->rays.size(), 24u);
+  for (std::size_t i = 0; i < b.points.size(); ++i) {
+    const BoundaryPoint& p = b.points[i];
+    ASSERT_TRUE(p.ok) << p.failure;
+    EXPECT_NEAR(p.radius, 1.0, 2e-9) << k.name;
+    EXPECT_LE(b.bisection->rays[i].bracket, 1e-9);
+    EXPECT_NEAR(p.direction.norm(), 1.0, 1e-14);
+    // The state is on the section and at the energy.
+    EXPECT_NEAR(p.state[0], problem.saddle().state()[0] - 0.2, 1e-15);
+    EXPECT_NEAR(problem.energy_section().energy_of(p.state), 0.01, 1e-12);
+    EXPECT_NEAR(problem.linear_trace().ellipsoid.level(p.point), 1.0, 1e-8);
+  }
+  const LinearComparison c = compare_with_linear(b);
+  EXPECT_EQ(c.points, 24);
+  EXPECT_LT(c.max_relative_error, 2e-9);
+  EXPECT_LE(c.rms_relative_error, c.max_relative_error);
+  EXPECT_LT(c.hausdorff, 1e-8);
+  EXPECT_NEAR(c.volume_ratio, 1.0, 1e-8);
+  EXPECT_NEAR(c.volume_linear, problem.linear_trace().ellipsoid.volume(), 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    RotatingSaddle, BisectionOnAQuadraticModelInThreeDof,
+    ::testing::Values(RotatingCase{"conservative", {{"a", "0"}}},
+                      RotatingCase{"internal_damping", {{"a", "0"}, {"c", "0.1"}}},
+                      RotatingCase{"external_damping",
+                                   {{"a", "0"}, {"c", "0.1"}, {"damping", "external"}}}),
+    [](const ::testing::TestParamInfo<RotatingCase>& param_info) {
+      return std::string(param_info.param.name);
+    });
+
+// With the quartic term the boundary leaves the linear trace, and the plain bisection finds
+// the same points as the secant search.
+TEST(BisectionNDof, SecantAndBisectionAgreeOnANonlinearModel) {
+  const TransitProblemN problem = rotating_saddle({{"a", "1"}}, 0.05, -0.1);
+  BisectionOptions options;
+  options.rays = 6;
+  options.tolerance = 1e-9;
+  const TransitBoundary secant = bisection_boundary(problem, options);
+  options.search = BoundarySearch::kBisection;
+  const TransitBoundary bisection = bisection_boundary(problem, options);
+  ASSERT_EQ(secant.stop, BoundaryStop::kComplete) << secant.message;
+  ASSERT_EQ(bisection.stop, BoundaryStop::kComplete) << bisection.message;
+  for (std::size_t k = 0; k < 6; ++k) {
+    EXPECT_NEAR(secant.points[k].radius, bisection.points[k].radius, 2e-9);
+  }
+  EXPECT_LT(secant.summary.integrations, bisection.summary.integrations);
+  EXPECT_GT(compare_with_linear(secant).max_relative_error, 1e-4);
+}
+
+TEST(BisectionNDof, RejectsBadInput) {
+  const TransitProblemN problem = rotating_saddle({{"a", "0"}}, 0.01, -0.05);
+  BisectionOptions options;
+  options.rays = 2;
+  EXPECT_THROW(bisection_boundary(problem, options), std::invalid_argument);
+  options.rays = 8;
+  options.center = Eigen::Vector2d(0.0, 0.0);
+  EXPECT_THROW(bisection_boundary(problem, options), std::invalid_argument);
+  options.center.reset();
+  options.neck.half_width = 1e-6;  // does not contain the section
+  try {
+    bisection_boundary(problem, options);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("does not contain the section"), std::string::npos)
+        << e.what();
+  }
+}
+
+// A direction in the 2-DOF rays' frame is the ray at its angle, bit for bit; a 2-DOF model's
+// N-DOF problem takes angles too (its rays in the trace's principal frame), and an angle on a
+// section of more free coordinates is refused.
+TEST(BisectionRay, DirectionsAndAnglesAreOneRay) {
+  const testing::SaddleCase c(testing::ball(1.0, 0.5), 0.01, -0.02, false);
+  const TransitProblem problem = c.problem();
+  BisectionOptions options;
+  options.rays = 8;
+  const BisectionRaySearch search(problem, options);
+  EXPECT_EQ(search.dimension(), 2);
+  EXPECT_EQ(search.frame(), DirectionFrame::kSymmetric);
+  const double angle = 2.0 * std::numbers::pi * 5 / options.rays;
+  const BisectionRayPoint by_angle = search.solve(angle);
+  const BisectionRayPoint by_direction =
+      search.solve(Eigen::VectorXd(Eigen::Vector2d(std::cos(angle), std::sin(angle))));
+  ASSERT_TRUE(by_angle.point.ok) << by_angle.point.failure;
+  EXPECT_EQ(by_direction.point.radius, by_angle.point.radius);
+  EXPECT_EQ(by_direction.point.state, by_angle.point.state);
+  EXPECT_NEAR(by_direction.point.angle, angle, 1e-15);
+  EXPECT_THROW(search.solve(Eigen::VectorXd::Ones(3)), std::invalid_argument);
+
+  const ModelEntry& ball = find_model("ball");
+  const TransitProblemN as_n =
+      make_transit_problem_n(ball, ball.resolve({}), "saddle", 0, -0.02, 0.01);
+  const BisectionRaySearch n_search(as_n, options);
+  EXPECT_EQ(n_search.dimension(), 2);
+  EXPECT_EQ(n_search.frame(), DirectionFrame::kPrincipal);
+  const BisectionRayPoint n_ray = n_search.solve(angle);
+  ASSERT_TRUE(n_ray.point.ok) << n_ray.point.failure;
+  EXPECT_EQ(n_ray.point.angle, angle);
+  EXPECT_NEAR(n_ray.point.direction[0], std::cos(angle), 1e-15);
+
+  const TransitProblemN spatial = rotating_saddle({{"a", "0"}}, 0.01, -0.2);
+  const BisectionRaySearch s_search(spatial, options);
+  EXPECT_EQ(s_search.dimension(), 4);
+  EXPECT_THROW(s_search.solve(0.5), std::invalid_argument);
+  const BisectionRayPoint s_ray = s_search.solve(Eigen::VectorXd::Unit(4, 1) * 3.0);
+  ASSERT_TRUE(s_ray.point.ok) << s_ray.point.failure;
+  EXPECT_EQ(s_ray.point.direction, Eigen::VectorXd::Unit(4, 1));
+  EXPECT_EQ(s_ray.point.angle, 0.0);
 }
 
 }  // namespace

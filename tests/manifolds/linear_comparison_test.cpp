@@ -8,7 +8,7 @@
 
 #include "escape/core/hyper_ellipsoid.hpp"
 #include "escape/core/model_registry.hpp"
-#include "escape/manifolds/bisection_boundary_n.hpp"
+#include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/power_law_fit.hpp"
 
 namespace escape {

@@ -14,7 +14,6 @@
 #include "escape/core/hyper_ellipsoid.hpp"
 #include "escape/core/model_registry.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
-#include "escape/manifolds/bisection_boundary_n.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
 #include "escape/manifolds/stable_manifold_boundary.hpp"
 #include "escape/manifolds/stable_manifold_boundary_n.hpp"
@@ -513,7 +512,7 @@ TEST_F(LinearErrorOnTheSpatialCr3bp, FarthestBoundsTheSamplesAndADenseSetAroundI
   EXPECT_LE(error.nearest.distance, min_sampled_distance(*samples_) + kTolerance);
   EXPECT_LE(error.nearest.distance, kTolerance);  // the boundary crosses the trace
   // Rays in 200 quasi-uniform directions within 0.05 rad of the farthest one.
-  const BisectionRaySearchN rays(*problem_, options().bisection);
+  const BisectionRaySearch rays(*problem_, options().bisection);
   const Eigen::VectorXd u0 = error.farthest.point.direction;
   double dense = 0.0;
   int solved = 0;
@@ -608,7 +607,7 @@ TEST_F(LinearErrorOnTheSpatialCr3bp, RejectsBadInput) {
               locate_linear_error(*problem_, *samples_, o);
             }).find("max_spacing must be a finite number > 0, got -1"),
             std::string::npos);
-  const BisectionRaySearchN rays(*problem_, options().bisection);
+  const BisectionRaySearch rays(*problem_, options().bisection);
   EXPECT_NE(testing::message_of([&] {
               rays.solve(Eigen::Vector2d(1.0, 0.0));
             }).find("the direction must be a finite nonzero 4-vector"),
@@ -622,7 +621,7 @@ TEST_F(LinearErrorOnTheSpatialCr3bp, RejectsBadInput) {
 // The N-DOF ray search is the bisection's own: a boundary's direction solved again gives its
 // point bit for bit.
 TEST_F(LinearErrorOnTheSpatialCr3bp, TheRaySearchIsTheBoundarysRay) {
-  const BisectionRaySearchN rays(*problem_, options().bisection);
+  const BisectionRaySearch rays(*problem_, options().bisection);
   for (std::size_t k : {0u, 17u, 63u}) {
     const BoundaryPoint& p = samples_->points[k];
     const BisectionRayPoint again = rays.solve(p.direction);

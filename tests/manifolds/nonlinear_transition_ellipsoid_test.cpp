@@ -10,7 +10,7 @@
 
 #include "escape/core/format.hpp"
 #include "escape/core/model_registry.hpp"
-#include "escape/manifolds/bisection_boundary_n.hpp"
+#include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
 #include "escape/manifolds/linear_comparison.hpp"
 #include "escape/manifolds/neck_classifier.hpp"

@@ -24,7 +24,6 @@
 #include "escape/core/hyper_ellipsoid.hpp"
 #include "escape/core/section.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
-#include "escape/manifolds/bisection_boundary_n.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
 #include "escape/manifolds/linear_comparison.hpp"
 #include "escape/manifolds/boundary_limits.hpp"
@@ -484,7 +483,7 @@ int write_boundary(const CommandContext& context, const TransitionSetup& setup,
 
 // --- N degrees of freedom: bisection, the stable manifold or the nonlinear ellipsoid's
 // meridians over the sphere S^(2N-3) of directions, or the linear trace at the same directions
-// (manifolds/bisection_boundary_n.hpp, manifolds/stable_manifold_boundary_n.hpp,
+// (manifolds/bisection_boundary.hpp, manifolds/stable_manifold_boundary_n.hpp,
 // manifolds/nonlinear_transition_ellipsoid.hpp).
 
 // The methods of the N-DOF layer; the others are refused by name.

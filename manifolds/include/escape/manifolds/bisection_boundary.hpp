@@ -1,14 +1,23 @@
 #pragma once
 // The nonlinear boundary of transit orbits on a section at fixed initial energy, by
-// bisection along rays (Zhong & Ross, section 4.3; Zhong, Virgin & Ross 2018).
+// bisection along rays (Zhong & Ross, section 4.3; Zhong, Virgin & Ross 2018), for a model
+// of any number N >= 2 of degrees of freedom.
 //
-// Rays leave a transit point (by default the centre of the problem's reference ellipse, its
-// linear trace) in the reference ellipse's normalized coordinates, where the linear trace
-// is the unit circle: point(theta, r) = centre + shape^(-1/2) (r cos theta, r sin theta)
-// (see boundary_comparison.hpp). Along each ray a transit / non-transit bracket is found
-// near r = initial_radius and narrowed to `tolerance` in r, i.e. to tolerance * a along
-// the major axis. Energetically forbidden points count as outside. Rays run in parallel
-// threads.
+// Rays leave a transit point (by default the centre of the linear trace, an ellipsoid in the
+// n = 2N - 2 free coordinates of the section) in its normalized coordinates, where the linear
+// trace is the unit sphere: x(u, r) = c + r E u with |u| = 1, so r = 1 is the linear trace
+// along every ray and the tolerance is relative to its size. The frame of u
+// (transit_boundary.hpp, DirectionFrame) is the problem's:
+//   TransitProblem (2 DOF)   E = shape^(-1/2) (kSymmetric), the rays at angles 2 pi k / rays,
+//                            u = (cos theta, sin theta) (see boundary_comparison.hpp);
+//   TransitProblemN (any N)  E = axes diag(semi_axes) (kPrincipal), the directions
+//                            sphere_directions(n, rays) (hyper_ellipsoid.hpp): Halton points
+//                            through the inverse normal distribution, normalized; the same as
+//                            the trace's own samples, so a nonlinear point and its linear
+//                            counterpart share u.
+// Along each ray a transit / non-transit bracket is found near r = initial_radius and
+// narrowed to `tolerance` in r. Energetically forbidden points count as outside. Rays run in
+// parallel threads.
 //
 // Two ways to narrow the bracket (BisectionOptions::search):
 //   kSecant (default): a safeguarded one-sided secant on the neck classifier's transit
@@ -38,6 +47,7 @@
 #include "escape/manifolds/neck_classifier.hpp"
 #include "escape/manifolds/transit_boundary.hpp"
 #include "escape/manifolds/transit_problem.hpp"
+#include "escape/manifolds/transit_problem_n.hpp"
 
 namespace escape {
 
@@ -95,8 +105,8 @@ struct BisectionRayPoint {
   BisectionRay ray;
 };
 
-// The search along one ray at any angle, set up once for a problem (the neck classifier and
-// the classification of the start point): what bisection_boundary runs on its rays, for
+// The search along one ray of any direction, set up once for a problem (the neck classifier
+// and the classification of the start point): what bisection_boundary runs on its rays, for
 // callers that need the boundary in directions of their own (e.g. linear_error.hpp).
 // `options.rays` is checked but not used. The problem must outlive the search. solve() may be
 // called from several threads at once.
@@ -104,16 +114,23 @@ class BisectionRaySearch {
  public:
   // Throws as bisection_boundary does.
   explicit BisectionRaySearch(const TransitProblem& problem, const BisectionOptions& options = {});
+  explicit BisectionRaySearch(const TransitProblemN& problem, const BisectionOptions& options = {});
   ~BisectionRaySearch();
   BisectionRaySearch(BisectionRaySearch&&) noexcept;
   BisectionRaySearch& operator=(BisectionRaySearch&&) noexcept;
 
-  // The boundary point on the ray at `angle` (radians, in the reference's normalized
-  // coordinates, from options.center or the reference centre). A ray that fails (an
-  // undecided orbit, no non-transit point) is reported in the point, not thrown; a
-  // non-finite angle throws std::invalid_argument.
+  // The boundary point on the ray of unit direction u (in the frame of the problem's rays,
+  // from options.center or the trace's centre). A ray that fails (an undecided orbit, no
+  // non-transit point) is reported in the point, not thrown; a direction of the wrong size,
+  // not finite or of zero length throws std::invalid_argument (a direction not of unit length
+  // is normalized). With 2 free coordinates the point's angle is that of u, in [0, 2 pi).
+  BisectionRayPoint solve(const Eigen::VectorXd& direction) const;
+  // The same at u = (cos angle, sin angle), for a section of 2 free coordinates; a non-finite
+  // angle or another dimension throws std::invalid_argument.
   BisectionRayPoint solve(double angle) const;
 
+  int dimension() const;  // of the directions: the section's free coordinates, 2N - 2
+  DirectionFrame frame() const;
   const BisectionOptions& options() const;
   double neck_half_width() const;
   double time_limit() const;
@@ -131,9 +148,12 @@ BisectionRayPoint bisection_ray(const TransitProblem& problem, double angle,
                                 const BisectionOptions& options = {});
 
 // The boundary (method kBisection, details in `bisection`). Throws std::invalid_argument for
-// invalid options, an empty linear trace (no reference), a neck that does not contain the
-// section, or a start point that is not a transit (the message says what it is instead).
+// invalid options (options.center is a 2-DOF section point, refused for a TransitProblemN), an
+// empty linear trace (no reference), a neck that does not contain the section, or a start
+// point that is not a transit (the message says what it is instead).
 TransitBoundary bisection_boundary(const TransitProblem& problem,
+                                   const BisectionOptions& options = {});
+TransitBoundary bisection_boundary(const TransitProblemN& problem,
                                    const BisectionOptions& options = {});
 
 }  // namespace escape

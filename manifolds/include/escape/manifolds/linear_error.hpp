@@ -10,8 +10,7 @@
 // boundary to the trace; a sampled boundary only bounds it from below, by its rays.
 //
 // r(u) in any direction is one ray of the bisection search (BisectionRaySearch,
-// bisection_boundary.hpp; BisectionRaySearchN, bisection_boundary_n.hpp): the nonlinear
-// truth, to its tolerance in r, whatever method made the samples (bisection, the stable
+// bisection_boundary.hpp): the nonlinear truth, to its tolerance in r, whatever method made the samples (bisection, the stable
 // manifold, the nonlinear ellipsoid).
 //
 // Global, then local. The samples (the boundary's own rays, already paid for) are the

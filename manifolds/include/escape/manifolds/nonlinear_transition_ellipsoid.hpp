@@ -372,7 +372,7 @@ class NonlinearTransitionEllipsoidN {
 };
 
 // The problem's nonlinear transition ellipsoid cut by its section on the meridians of the
-// directions sphere_directions(2N-2, rays) (those of bisection_boundary_n.hpp). Throws as
+// directions sphere_directions(2N-2, rays) (those of bisection_boundary.hpp). Throws as
 // NonlinearTransitionEllipsoidN and for rays < 1.
 TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblemN& problem, int rays,
                                              const NonlinearEllipsoidNOptions& options = {});

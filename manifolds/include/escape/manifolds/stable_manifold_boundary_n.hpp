@@ -2,7 +2,7 @@
 // The boundary of transit orbits on an N-DOF section at fixed initial energy h as the stable
 // manifold W^s of the damped index-1 saddle (dimension 2N-1) cut by the energy and the section:
 // a (2N-3)-sphere in the 2N-2 free coordinates, found on the rays of the N-DOF bisection
-// (bisection_boundary_n.hpp: the same directions u, the same radii r), so that the two compare
+// (bisection_boundary.hpp: the same directions u, the same radii r), so that the two compare
 // point by point. The 2-DOF method is stable_manifold_boundary.hpp.
 //
 // Start surface. On the stable subspace E^s = {n . dz = 0} the linear section piece

@@ -4,8 +4,7 @@
 // coordinates on the section). The methods answer one question (transit_problem.hpp,
 // transit_problem_n.hpp) in different ways:
 //   kLinear     the trace of the linear tube / ellipsoid (linear_boundary below);
-//   kBisection  bisection along rays with the neck classifier (bisection_boundary.hpp,
-//               bisection_boundary_n.hpp);
+//   kBisection  bisection along rays with the neck classifier (bisection_boundary.hpp);
 //   kManifold   the stable manifold of the damped saddle, shot and continued
 //               (stable_manifold_boundary.hpp, stable_manifold_boundary_n.hpp);
 //   kEllipsoid  the nonlinear transition ellipsoid cut by the section, meridian by meridian
