@@ -3,7 +3,6 @@ escape_add_library(manifolds
     src/bisection_boundary.cpp
     src/linear_comparison.cpp
     src/boundary_limits.cpp
-    src/transit_problem_n.cpp
     src/boundary_comparison.cpp
     src/configuration_transit_region.cpp
     src/energy_section.cpp

@@ -162,18 +162,15 @@ RayCost classify_start(RayContext<Dim>* ctx) {
 }
 
 std::string empty_trace_reason(const TransitProblem& problem) {
-  return problem.linear_trace(8).reason;
-}
-std::string empty_trace_reason(const TransitProblemN& problem) {
-  return problem.linear_trace().reason;
+  const PlanarTransit* planar = problem.planar();
+  return planar ? planar->linear_trace(8).reason : problem.linear_trace().reason;
 }
 
 // The neck of the rays' classifier: the options' own, or the problem's default width.
-template <class Problem>
-NeckOptions neck_for(const Problem& problem, const BisectionOptions& options) {
+NeckOptions neck_for(const TransitProblem& problem, const BisectionOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("bisection_boundary: " + error);
-  if (std::is_same_v<Problem, TransitProblemN> && options.center) {
+  if (!problem.planar() && options.center) {
     throw std::invalid_argument(
         "bisection_boundary: options.center is a 2-DOF section point; the rays of an N-DOF "
         "problem start at the linear trace's centre");
@@ -243,47 +240,48 @@ struct BisectionRaySearch::Impl {
   std::optional<RayContext<Eigen::Dynamic>> general;  // an N-DOF problem's rays
   RayCost check;                                      // the start point's classification
 
-  // Rays in the reference ellipse's normalized coordinates w = shape^(1/2) (uv - centre), the
-  // same ones boundary_comparison.hpp and the 2-DOF manifold method use, so results share
-  // angles.
   Impl(const TransitProblem& problem, const BisectionOptions& given)
       : options(given),
-        neck(problem.system(), problem.saddle(), neck_for(problem, given)),
-        frame(DirectionFrame::kSymmetric) {
-    const Ellipse2& reference = problem.reference();
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(reference.shape);
-    planar.emplace(RayContext<2>{problem.energy_section(),
-                                 neck,
-                                 options,
-                                 options.center.value_or(reference.center),
-                                 eig.operatorInverseSqrt(),
-                                 {}});
-    check = classify_start(&*planar);
+        neck(make_neck(problem, neck_for(problem, given))),
+        frame(problem.planar() ? DirectionFrame::kSymmetric : DirectionFrame::kPrincipal) {
+    if (const PlanarTransit* p = problem.planar()) {
+      // Rays in the reference ellipse's normalized coordinates w = shape^(1/2) (uv - centre),
+      // the same ones boundary_comparison.hpp and the 2-DOF manifold method use, so results
+      // share angles.
+      const Ellipse2& reference = p->reference();
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(reference.shape);
+      planar.emplace(RayContext<2>{problem.energy_section(),
+                                   neck,
+                                   options,
+                                   options.center.value_or(reference.center),
+                                   eig.operatorInverseSqrt(),
+                                   {}});
+      check = classify_start(&*planar);
+    } else {
+      // Rays in the trace's principal normalized coordinates, E = axes diag(semi_axes).
+      const HyperEllipsoid& trace = problem.linear_trace().ellipsoid;
+      general.emplace(RayContext<Eigen::Dynamic>{problem.energy_section(),
+                                                 neck,
+                                                 options,
+                                                 trace.center,
+                                                 trace.axes * trace.semi_axes.asDiagonal(),
+                                                 {}});
+      check = classify_start(&*general);
+    }
   }
 
-  // Rays in the trace's principal normalized coordinates, E = axes diag(semi_axes).
-  Impl(const TransitProblemN& problem, const BisectionOptions& given)
-      : options(given),
-        neck(problem.system(), problem.saddle(), neck_for(problem, given)),
-        frame(DirectionFrame::kPrincipal) {
-    const HyperEllipsoid& trace = problem.linear_trace().ellipsoid;
-    general.emplace(RayContext<Eigen::Dynamic>{problem.energy_section(),
-                                               neck,
-                                               options,
-                                               trace.center,
-                                               trace.axes * trace.semi_axes.asDiagonal(),
-                                               {}});
-    check = classify_start(&*general);
+  // The planar problem's classifier keeps the fixed-size saddle.
+  static NeckClassifier make_neck(const TransitProblem& problem, const NeckOptions& neck_options) {
+    if (const PlanarTransit* p = problem.planar()) {
+      return NeckClassifier(p->system(), p->saddle(), neck_options);
+    }
+    return NeckClassifier(problem.system(), problem.saddle(), neck_options);
   }
 
   int dimension() const { return planar ? 2 : static_cast<int>(general->center.size()); }
 };
 
 BisectionRaySearch::BisectionRaySearch(const TransitProblem& problem,
-                                       const BisectionOptions& options)
-    : impl_(std::make_unique<Impl>(problem, options)) {}
-
-BisectionRaySearch::BisectionRaySearch(const TransitProblemN& problem,
                                        const BisectionOptions& options)
     : impl_(std::make_unique<Impl>(problem, options)) {}
 
@@ -386,18 +384,12 @@ TransitBoundary bisection_boundary(const TransitProblem& problem, const Bisectio
   const std::clock_t cpu_start = std::clock();
   const BisectionRaySearch search(problem, options);
   TransitBoundary result;
-  set_reference(&result, problem.reference());
-  return solve_rays(
-      search, [&](int k) { return search.solve(2.0 * std::numbers::pi * k / options.rays); }, start,
-      cpu_start, std::move(result));
-}
-
-TransitBoundary bisection_boundary(const TransitProblemN& problem,
-                                   const BisectionOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  const std::clock_t cpu_start = std::clock();
-  const BisectionRaySearch search(problem, options);
-  TransitBoundary result;
+  if (const PlanarTransit* planar = problem.planar()) {
+    set_reference(&result, planar->reference());
+    return solve_rays(
+        search, [&](int k) { return search.solve(2.0 * std::numbers::pi * k / options.rays); },
+        start, cpu_start, std::move(result));
+  }
   result.reference = problem.linear_trace().ellipsoid;
   result.frame = DirectionFrame::kPrincipal;
   const std::vector<VectorXd> directions =

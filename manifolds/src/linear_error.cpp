@@ -721,16 +721,15 @@ void require_samples(std::size_t found, std::size_t needed) {
   }
 }
 
-}  // namespace
-
-LinearErrorSummary locate_linear_error(const TransitProblem& problem,
-                                       const TransitBoundary& samples,
-                                       const LinearErrorOptions& options) {
+// A planar problem: the samples by angle in its reference ellipse's symmetric frame.
+LinearErrorSummary locate_planar(const TransitProblem& problem, const PlanarTransit& planar,
+                                 const TransitBoundary& samples,
+                                 const LinearErrorOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const std::clock_t cpu_start = std::clock();
   require_a_start(options, problem.reaches_section(),
-                  [&] { return problem.linear_trace(8).reason; });
-  const Ellipse2& reference = problem.reference();
+                  [&] { return planar.linear_trace(8).reason; });
+  const Ellipse2& reference = planar.reference();
   // The samples by angle, placed against this problem's reference from their coordinates.
   std::vector<Sample> sampled;
   for (const BoundaryPoint& p : samples.points) {
@@ -752,16 +751,17 @@ LinearErrorSummary locate_linear_error(const TransitProblem& problem,
   return locate(source, std::move(sampled), options, start, cpu_start);
 }
 
-LinearErrorSummary locate_linear_error(const TransitProblemN& problem,
-                                       const TransitBoundary& samples,
-                                       const LinearErrorOptions& options) {
+// Any other problem: the samples by direction in the trace's principal frame.
+LinearErrorSummary locate_general(const TransitProblem& problem, const TransitBoundary& samples,
+                                  const LinearErrorOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const std::clock_t cpu_start = std::clock();
   require_a_start(options, problem.reaches_section(),
                   [&] { return problem.linear_trace().reason; });
   const HyperEllipsoid& reference = problem.linear_trace().ellipsoid;
   const int n = reference.dimension();
-  // E = axes diag(semi_axes), the rays' map of an N-DOF problem (bisection_boundary.hpp); axes is orthogonal.
+  // E = axes diag(semi_axes), the rays' map of an N-DOF problem (bisection_boundary.hpp); axes is
+  // orthogonal.
   const Eigen::MatrixXd map = reference.axes * reference.semi_axes.asDiagonal();
   const Eigen::MatrixXd inverse =
       reference.semi_axes.cwiseInverse().asDiagonal() * reference.axes.transpose();
@@ -790,6 +790,17 @@ LinearErrorSummary locate_linear_error(const TransitProblemN& problem,
   };
   source.start_integrations = rays->start_integrations();
   return locate(source, std::move(sampled), options, start, cpu_start);
+}
+
+}  // namespace
+
+LinearErrorSummary locate_linear_error(const TransitProblem& problem,
+                                       const TransitBoundary& samples,
+                                       const LinearErrorOptions& options) {
+  if (const PlanarTransit* planar = problem.planar()) {
+    return locate_planar(problem, *planar, samples, options);
+  }
+  return locate_general(problem, samples, options);
 }
 
 }  // namespace escape

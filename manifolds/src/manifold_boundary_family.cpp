@@ -29,7 +29,8 @@ Attempt attempt_member(const ManifoldFamilyBuilder& builder, double parameter,
   try {
     const TransitProblem problem = builder(parameter);
     if (!problem.reaches_section()) {
-      a.failure = "no linear trace" + at + ": " + problem.linear_trace(8).reason;
+      a.failure = "no linear trace" + at + ": " +
+                  problem.require_planar("the manifold boundary family").linear_trace(8).reason;
       return a;
     }
     ManifoldBoundaryOptions boundary_options = options.boundary;
@@ -49,7 +50,7 @@ Attempt attempt_member(const ManifoldFamilyBuilder& builder, double parameter,
       }
       return a;
     }
-    const Ellipse2& reference = problem.reference();
+    const Ellipse2& reference = problem.require_planar("the manifold boundary family").reference();
     a.member.reference = reference;
     a.member.linear_area = reference.area();
     std::vector<double> radii;

@@ -518,18 +518,20 @@ TransitBoundary NonlinearTransitionEllipsoid::trace(const SectionPlane& plane, i
 
 TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblem& problem, int points,
                                              NonlinearEllipsoidOptions options) {
+  const PlanarTransit& planar =
+      problem.require_planar("the 2-DOF nonlinear ellipsoid (NonlinearEllipsoidOptions)");
   options.mode = problem.energy_mode();
-  const NonlinearTransitionEllipsoid ellipsoid(problem.system(), problem.saddle(), problem.energy(),
+  const NonlinearTransitionEllipsoid ellipsoid(planar.system(), planar.saddle(), problem.energy(),
                                                options);
-  TransitBoundary boundary = ellipsoid.trace(problem.section(), points);
+  TransitBoundary boundary = ellipsoid.trace(planar.section(), points);
   if (problem.reaches_section()) {
-    place_on_rays(&boundary, problem.reference());
+    place_on_rays(&boundary, planar.reference());
     // A failed meridian's direction and angle are those of its linear estimate (trace()
     // leaves it in `point`); it has no point of its own.
     for (BoundaryPoint& p : boundary.points) {
       if (p.ok) continue;
       BoundaryPoint estimate = p;
-      place_on_ray(problem.reference(), &estimate);
+      place_on_ray(planar.reference(), &estimate);
       p.angle = estimate.angle;
       p.direction = estimate.direction;
       p.point = Eigen::VectorXd();
@@ -637,7 +639,7 @@ Eigen::MatrixXd orthogonal_complement(const Eigen::VectorXd& v) {
   return (qr.householderQ() * Eigen::MatrixXd::Identity(n, n)).rightCols(n - 1);
 }
 
-void check_ellipsoid_problem(const TransitProblemN& problem,
+void check_ellipsoid_problem(const TransitProblem& problem,
                              const NonlinearEllipsoidNOptions& options) {
   const std::string who = "nonlinear transition ellipsoid (N DOF): ";
   std::string error;
@@ -689,7 +691,7 @@ bool NonlinearEllipsoidNOptions::IsValid(std::string* error) const {
 }
 
 NonlinearTransitionEllipsoidN::NonlinearTransitionEllipsoidN(
-    const TransitProblemN& problem, const NonlinearEllipsoidNOptions& options)
+    const TransitProblem& problem, const NonlinearEllipsoidNOptions& options)
     : problem_(problem), options_(options) {
   check_ellipsoid_problem(problem, options);
   const SaddleN& saddle = problem.saddle();
@@ -950,7 +952,7 @@ TransitBoundary NonlinearTransitionEllipsoidN::trace(
   return t;
 }
 
-TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblemN& problem, int rays,
+TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblem& problem, int rays,
                                              const NonlinearEllipsoidNOptions& options) {
   if (rays < 1) {
     throw std::invalid_argument("nonlinear_ellipsoid_boundary: need rays >= 1, got " +
@@ -958,6 +960,12 @@ TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblemN& problem, int
   }
   const NonlinearTransitionEllipsoidN ellipsoid(problem, options);
   return ellipsoid.trace(sphere_directions(problem.linear_trace().ellipsoid.dimension(), rays));
+}
+
+TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblem& problem, int points) {
+  if (problem.planar())
+    return nonlinear_ellipsoid_boundary(problem, points, NonlinearEllipsoidOptions{});
+  return nonlinear_ellipsoid_boundary(problem, points, NonlinearEllipsoidNOptions{});
 }
 
 }  // namespace escape

@@ -32,6 +32,11 @@ constexpr double kPi = std::numbers::pi;
 // error by less than exp(-10).
 constexpr double kAutoRefineRates = 10.0;
 
+// The 2-DOF method runs on a planar problem (transit_problem.hpp).
+const PlanarTransit& planar_of(const TransitProblem& problem) {
+  return problem.require_planar("the 2-DOF stable-manifold method (ManifoldBoundaryOptions)");
+}
+
 double wrap_angle(double x) {
   return std::remainder(x, 2.0 * kPi);
 }
@@ -54,14 +59,15 @@ SectionResiduals<Columns> section_residuals(const TransitProblem& problem,
                                             const Eigen::Matrix<double, 4, Columns>& dP,
                                             double theta) {
   const EnergySection& section = problem.energy_section();
-  const Saddle& saddle = problem.saddle();
+  const Saddle& saddle = planar_of(problem).saddle();
   const SectionPlane& plane = section.plane();
   const State dz = P - saddle.state();
   const State gradient = section.mode() == EnergyMode::kQuadratic
                              ? State(saddle.linearization.hessian * dz)
-                             : problem.system().hamiltonian_gradient(P);
+                             : planar_of(problem).system().hamiltonian_gradient(P);
   SectionResiduals<Columns> out;
-  out.w = normalize * (Eigen::Vector2d(dz[plane.u], dz[plane.v]) - problem.reference().center);
+  out.w = normalize *
+          (Eigen::Vector2d(dz[plane.u], dz[plane.v]) - planar_of(problem).reference().center);
   out.dw.row(0) = dP.row(plane.u);
   out.dw.row(1) = dP.row(plane.v);
   out.dw = normalize * out.dw;
@@ -106,10 +112,10 @@ class Shooter {
   Shooter(const TransitProblem& problem, const ManifoldBoundaryOptions& options,
           const StableManifoldParameterization* parameterization = nullptr)
       : problem_(problem),
-        system_(problem.system()),
-        saddle_(problem.saddle()),
+        system_(planar_of(problem).system()),
+        saddle_(planar_of(problem).saddle()),
         section_(problem.energy_section()),
-        reference_(problem.reference()),
+        reference_(planar_of(problem).reference()),
         chart_(chart(problem, options)) {
     const DampedSpectrum& damped = saddle_.normal_form.damped;
     tau_ = chart_.forward_time();
@@ -342,10 +348,10 @@ class Shooter {
   // The chart of E^s at energy h with the forward time of the options (default 14 / beta1).
   static StableSubspaceChart chart(const TransitProblem& problem,
                                    const ManifoldBoundaryOptions& options) {
-    const DampedSpectrum& damped = problem.saddle().normal_form.damped;
+    const DampedSpectrum& damped = planar_of(problem).saddle().normal_form.damped;
     const double tau = options.forward_time > 0.0 ? options.forward_time : 14.0 / damped.beta1;
     try {
-      return StableSubspaceChart(problem.saddle(), problem.energy(), tau);
+      return StableSubspaceChart(planar_of(problem).saddle(), problem.energy(), tau);
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(std::string("stable_manifold_boundary: ") + e.what());
     }
@@ -391,10 +397,10 @@ class ChartSolver {
   ChartSolver(const TransitProblem& problem, const StableManifoldParameterization& k,
               const ManifoldBoundaryOptions& options)
       : problem_(problem),
-        system_(problem.system()),
-        saddle_(problem.saddle()),
+        system_(planar_of(problem).system()),
+        saddle_(planar_of(problem).saddle()),
         section_(problem.energy_section()),
-        reference_(problem.reference()),
+        reference_(planar_of(problem).reference()),
         k_(k),
         tolerance_(options.tolerance),
         max_iterations_(2 * options.max_newton_iterations) {
@@ -863,7 +869,7 @@ void solve_on_chart(const TransitProblem& problem, const StableManifoldParameter
     const double a = extents[count - 1].first;
     double b = 0.0;
     for (std::size_t q = 0; q < count; ++q) b = std::max(b, extents[q].second);
-    const double bound = k.cylinder_error_bound(problem.system(), a, b);
+    const double bound = k.cylinder_error_bound(planar_of(problem).system(), a, b);
     if (level == 0 || bound <= trust) summary.chart_error = bound;
     if (bound <= trust) {
       fast_limit = a;
@@ -876,7 +882,7 @@ void solve_on_chart(const TransitProblem& problem, const StableManifoldParameter
     RaySolve& ray = rays[static_cast<std::size_t>(r)];
     ray.ok = true;
     ray.state = x.P;
-    const State dz = x.P - problem.saddle().state();
+    const State dz = x.P - planar_of(problem).saddle().state();
     ray.point = Eigen::Vector2d(dz[problem.energy_section().plane().u],
                                 dz[problem.energy_section().plane().v]);
     ray.details.on_chart = true;
@@ -893,7 +899,8 @@ void solve_on_chart(const TransitProblem& problem, const StableManifoldParameter
 
 double parameterization_trust_distance(const TransitProblem& problem,
                                        const ManifoldBoundaryOptions& options) {
-  return options.parameterization_trust * options.tolerance * problem.reference().semi_axes()[1];
+  return options.parameterization_trust * options.tolerance *
+         planar_of(problem).reference().semi_axes()[1];
 }
 
 FlowOptions ManifoldBoundaryOptions::DefaultFlow() {
@@ -996,7 +1003,7 @@ TransitBoundary stable_manifold_boundary(const TransitProblem& problem,
     throw std::invalid_argument(
         "stable_manifold_boundary needs the linear trace to start from, "
         "but " +
-        problem.linear_trace(8).reason);
+        planar_of(problem).linear_trace(8).reason);
   }
   const auto start = std::chrono::steady_clock::now();
   const std::clock_t cpu_start = std::clock();
@@ -1016,7 +1023,7 @@ TransitBoundary stable_manifold_boundary(const TransitProblem& problem,
     po.order = options.parameterization_order;
     po.sample_spheres = false;
     try {
-      parameterization.emplace(problem.system(), problem.saddle(), h, po);
+      parameterization.emplace(planar_of(problem).system(), planar_of(problem).saddle(), h, po);
       summary.parameterization_order = po.order;
       summary.parameterization_seconds = parameterization->summary().seconds;
       solve_on_chart(problem, *parameterization, options, rays, pending, summary);
@@ -1085,7 +1092,7 @@ TransitBoundary stable_manifold_boundary(const TransitProblem& problem,
 
   TransitBoundary result;
   result.method = BoundaryMethod::kManifold;
-  set_reference(&result, problem.reference());
+  set_reference(&result, planar_of(problem).reference());
   int flown = 0;
   for (int k = 0; k < options.points; ++k) {
     const RaySolve& ray = rays[static_cast<std::size_t>(k)];
@@ -1103,7 +1110,7 @@ TransitBoundary stable_manifold_boundary(const TransitProblem& problem,
     if (ray.ok) {
       p.point = ray.point;
       p.state = ray.state;
-      place_on_ray(problem.reference(), &p);
+      place_on_ray(planar_of(problem).reference(), &p);
       p.angle = ray.angle;  // the ray's own angle, which the point meets to the tolerance
       p.direction = Eigen::Vector2d(std::cos(ray.angle), std::sin(ray.angle));
       if (!ray.details.on_chart) {

@@ -104,7 +104,7 @@ VectorXd newton_step(const RayEquations& equations) {
 // Everything fixed during one boundary computation.
 class ShooterN {
  public:
-  ShooterN(const TransitProblemN& problem, const ManifoldBoundaryNOptions& options)
+  ShooterN(const TransitProblem& problem, const ManifoldBoundaryNOptions& options)
       : system_(problem.system()),
         section_(problem.energy_section()),
         eq_(problem.saddle().state()),
@@ -495,7 +495,7 @@ int nearest_solved(const std::vector<VectorXd>& directions, const std::vector<Ra
                            [&](int k) { return solved[static_cast<std::size_t>(k)].ok; });
 }
 
-void check_problem(const TransitProblemN& problem, const ManifoldBoundaryNOptions& options) {
+void check_problem(const TransitProblem& problem, const ManifoldBoundaryNOptions& options) {
   const char* who = "stable_manifold_boundary (N DOF): ";
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(who + error);
@@ -567,7 +567,7 @@ std::string ManifoldBoundarySummaryN::BriefReport() const {
   return out.str();
 }
 
-TransitBoundary stable_manifold_boundary(const TransitProblemN& problem,
+TransitBoundary stable_manifold_boundary(const TransitProblem& problem,
                                          const ManifoldBoundaryNOptions& options) {
   check_problem(problem, options);
   const auto start_time = std::chrono::steady_clock::now();
@@ -744,6 +744,11 @@ TransitBoundary stable_manifold_boundary(const TransitProblemN& problem,
   result.message = summary.BriefReport();
   result.manifold_n = std::move(details);
   return result;
+}
+
+TransitBoundary stable_manifold_boundary(const TransitProblem& problem) {
+  if (problem.planar()) return stable_manifold_boundary(problem, ManifoldBoundaryOptions{});
+  return stable_manifold_boundary(problem, ManifoldBoundaryNOptions{});
 }
 
 }  // namespace escape

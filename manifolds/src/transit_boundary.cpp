@@ -9,7 +9,6 @@
 
 #include "escape/core/format.hpp"
 #include "escape/manifolds/transit_problem.hpp"
-#include "escape/manifolds/transit_problem_n.hpp"
 
 namespace escape {
 
@@ -156,7 +155,9 @@ void place_on_rays(TransitBoundary* boundary, const Ellipse2& reference) {
   }
 }
 
-TransitBoundary linear_boundary(const TransitProblem& problem, int points) {
+namespace {
+
+TransitBoundary planar_linear_boundary(const PlanarTransit& problem, int points) {
   if (points < 3) {
     throw std::invalid_argument("linear_boundary: need at least 3 points, got " +
                                 format_number(points));
@@ -188,7 +189,7 @@ TransitBoundary linear_boundary(const TransitProblem& problem, int points) {
   return b;
 }
 
-TransitBoundary linear_boundary(const TransitProblemN& problem, int rays) {
+TransitBoundary general_linear_boundary(const TransitProblem& problem, int rays) {
   if (rays < 1) {
     throw std::invalid_argument("linear_boundary (N DOF): need at least 1 direction, got " +
                                 format_number(rays));
@@ -220,6 +221,14 @@ TransitBoundary linear_boundary(const TransitProblemN& problem, int rays) {
   b.summary.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return b;
+}
+
+}  // namespace
+
+TransitBoundary linear_boundary(const TransitProblem& problem, int points) {
+  if (const PlanarTransit* planar = problem.planar())
+    return planar_linear_boundary(*planar, points);
+  return general_linear_boundary(problem, points);
 }
 
 }  // namespace escape

@@ -1,7 +1,9 @@
 #include "escape/manifolds/transit_problem.hpp"
 
 #include <cmath>
+#include <mutex>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "escape/core/format.hpp"
@@ -10,30 +12,71 @@
 namespace escape {
 namespace {
 
-// Samples of the reference trace: enough to measure how far the section reaches along the
-// neck (the ellipse itself does not depend on them).
+// Samples of the planar reference trace: enough to measure how far the section reaches along
+// the neck (the ellipse itself does not depend on them).
 constexpr int kReferenceSamples = 360;
 
-const DynamicalSystem& checked(const std::shared_ptr<const DynamicalSystem>& system) {
+template <class System>
+std::shared_ptr<const System> checked(std::shared_ptr<const System> system) {
   if (!system) throw std::invalid_argument("TransitProblem: no system");
-  return *system;
+  return system;
+}
+
+// The N-DOF view of a 2-DOF saddle: its equilibrium and linearization as they are, and the
+// symplectic normal form of its linearization.
+SaddleN general_saddle(const Saddle& saddle) {
+  SaddleN out;
+  out.equilibrium.state = saddle.equilibrium.state;
+  out.equilibrium.summary = saddle.equilibrium.summary;
+  const Linearization& l = saddle.linearization;
+  out.linearization.equilibrium = l.equilibrium;
+  out.linearization.hessian = l.hessian;
+  out.linearization.M = l.M;
+  out.linearization.D = l.D;
+  out.linearization.A = l.A;
+  out.linearization.hamiltonian_defect = l.hamiltonian_defect;
+  out.normal_form = symplectic_normal_form(out.linearization.M, out.linearization.D);
+  return out;
+}
+
+SectionTraceN general_trace(const SaddleN& saddle, int fixed, double displacement, double energy) {
+  return linear_section_trace(saddle.linearization.hessian, saddle.linearization.A,
+                              transit_functional(saddle.normal_form), fixed, displacement, energy);
 }
 
 }  // namespace
 
-TransitProblem::TransitProblem(std::shared_ptr<const DynamicalSystem> system, const Saddle& saddle,
-                               const SectionPlane& section, double energy, EnergyMode mode)
+// The N-DOF saddle and trace: given for a problem of any N, computed on first use (once, by
+// whichever thread asks first) for a planar one.
+struct TransitProblem::GeneralForm {
+  std::once_flag saddle_once;
+  std::once_flag trace_once;
+  std::optional<SaddleN> saddle;
+  std::optional<SectionTraceN> trace;
+};
+
+// A problem of any N has its N-DOF form from the start (its trace checks the inputs first).
+std::shared_ptr<TransitProblem::GeneralForm> TransitProblem::given_form(const SaddleN& saddle,
+                                                                        int fixed,
+                                                                        double displacement,
+                                                                        double energy) {
+  auto form = std::make_shared<GeneralForm>();
+  form->trace = general_trace(saddle, fixed, displacement, energy);
+  form->saddle = saddle;
+  std::call_once(form->saddle_once, [] {});
+  std::call_once(form->trace_once, [] {});
+  return form;
+}
+
+PlanarTransit::PlanarTransit(std::shared_ptr<const DynamicalSystem> system, const Saddle& saddle,
+                             const SectionPlane& section, double energy)
     : system_(std::move(system)),
       saddle_(saddle),
       section_(section),
-      energy_(energy),
-      mode_(mode),
       linear_(saddle.linearization, saddle.normal_form, energy),
-      reference_trace_(linear_.trace(section, kReferenceSamples)),
-      energy_section_(checked(system_), saddle_, section, energy, mode),
-      neck_coordinate_(saddle) {}
+      reference_trace_(linear_.trace(section, kReferenceSamples)) {}
 
-const Ellipse2& TransitProblem::reference() const {
+const Ellipse2& PlanarTransit::reference() const {
   if (reference_trace_.empty) {
     throw std::invalid_argument("the linear trace on section '" + section_.spec + "' is empty (" +
                                 reference_trace_.reason + ")");
@@ -41,13 +84,79 @@ const Ellipse2& TransitProblem::reference() const {
   return reference_trace_.ellipse;
 }
 
-NeckReach TransitProblem::neck_reach() const {
-  const Ellipse2& ellipse = reference();
-  std::vector<State> states;
-  for (const State& dz : reference_trace_.states) states.push_back(saddle_.state() + dz);
-  if (const std::optional<State> z = energy_section_.state(ellipse.center[0], ellipse.center[1])) {
-    states.push_back(*z);
+TransitProblem::TransitProblem(std::shared_ptr<const DynamicalSystemN> system,
+                               const SaddleN& saddle, int fixed, double displacement, double energy,
+                               EnergyMode mode)
+    : system_(checked(std::move(system))),
+      fixed_(fixed),
+      displacement_(displacement),
+      energy_(energy),
+      mode_(mode),
+      general_(given_form(saddle, fixed, displacement, energy)),
+      energy_section_(*system_, saddle, fixed, displacement, energy, mode),
+      neck_coordinate_(saddle) {}
+
+TransitProblem::TransitProblem(std::shared_ptr<const DynamicalSystem> system, const Saddle& saddle,
+                               const SectionPlane& section, double energy, EnergyMode mode)
+    : system_(checked(system)),
+      planar_(new PlanarTransit(system, saddle, section, energy)),
+      fixed_(section.coordinate),
+      displacement_(section.displacement),
+      energy_(energy),
+      mode_(mode),
+      general_(std::make_shared<GeneralForm>()),
+      energy_section_(planar_->system(), planar_->saddle(), section, energy, mode),
+      neck_coordinate_(planar_->saddle()) {}
+
+const SaddleN& TransitProblem::saddle() const {
+  std::call_once(general_->saddle_once,
+                 [this] { general_->saddle = general_saddle(planar_->saddle()); });
+  return *general_->saddle;
+}
+
+const SectionTraceN& TransitProblem::linear_trace() const {
+  const SaddleN& s = saddle();
+  std::call_once(general_->trace_once,
+                 [&] { general_->trace = general_trace(s, fixed_, displacement_, energy_); });
+  return *general_->trace;
+}
+
+bool TransitProblem::reaches_section() const {
+  return planar_ ? planar_->reaches_section() : !linear_trace().empty;
+}
+
+const PlanarTransit& TransitProblem::require_planar(std::string_view what) const {
+  if (!planar_) {
+    throw std::invalid_argument(
+        std::string(what) + " needs a 2-DOF problem made from a section plane; this one has " +
+        format_number(degrees_of_freedom()) + " degrees of freedom and the section {q" +
+        format_number(fixed_ + 1) + " = q" + format_number(fixed_ + 1) + "* + " +
+        format_number(displacement_) + "}");
   }
+  return *planar_;
+}
+
+NeckReach TransitProblem::neck_reach() const {
+  if (planar_) {
+    const Ellipse2& ellipse = planar_->reference();
+    std::vector<State> states;
+    for (const State& dz : planar_->reference_trace_.states) {
+      states.push_back(planar_->saddle().state() + dz);
+    }
+    if (const std::optional<State> z =
+            energy_section_.state(ellipse.center[0], ellipse.center[1])) {
+      states.push_back(*z);
+    }
+    return escape::neck_reach(neck_coordinate_, states);
+  }
+  const SectionTraceN& trace = linear_trace();
+  if (trace.empty) {
+    throw std::invalid_argument("TransitProblem::neck_reach: empty linear trace: " + trace.reason);
+  }
+  std::vector<Eigen::VectorXd> states;
+  std::vector<Eigen::VectorXd> xs = trace.ellipsoid.sample(256);
+  xs.push_back(trace.ellipsoid.center);
+  for (const Eigen::VectorXd& x : xs) states.push_back(saddle().state() + trace.displacement(x));
   return escape::neck_reach(neck_coordinate_, states);
 }
 
@@ -58,10 +167,16 @@ NeckWidth TransitProblem::neck_width(double factor) const {
   }
   const double reach = neck_reach().extent();
   if (!(reach > 0.0)) {
-    throw std::invalid_argument("the section '" + section_.spec +
-                                "' lies on the saddle's dividing surface xi = 0");
+    throw std::invalid_argument(
+        planar_ ? "the section '" + planar_->section().spec +
+                      "' lies on the saddle's dividing surface xi = 0"
+                : std::string("the section does not leave the saddle's neck coordinate xi = 0"));
   }
-  return default_neck_width(*system_, saddle_, neck_coordinate_, reach, factor);
+  if (planar_) {
+    return default_neck_width(planar_->system(), planar_->saddle(), neck_coordinate_, reach,
+                              factor);
+  }
+  return default_neck_width(*system_, saddle(), neck_coordinate_, reach, factor);
 }
 
 NeckOptions TransitProblem::neck(double factor) const {
@@ -86,6 +201,15 @@ TransitProblem make_transit_problem(std::shared_ptr<const DynamicalSystem> syste
   const Saddle saddle = analyze_saddle(*system, guess);
   const SectionPlane plane = parse_section(section, model.coordinate_names, saddle.state());
   return TransitProblem(std::move(system), saddle, plane, energy, mode);
+}
+
+TransitProblem make_transit_problem(const ModelEntry& model, const ParameterValues& values,
+                                    std::string_view equilibrium, int fixed, double displacement,
+                                    double energy, EnergyMode mode) {
+  const NamedEquilibrium named = find_equilibrium(model, values, equilibrium);
+  std::shared_ptr<const DynamicalSystemN> system = model.make_system_n(values);
+  const SaddleN saddle = analyze_saddle(*system, named.guess);
+  return TransitProblem(std::move(system), saddle, fixed, displacement, energy, mode);
 }
 
 }  // namespace escape

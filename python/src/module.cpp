@@ -47,7 +47,6 @@
 #include "escape/manifolds/stable_manifold_boundary_n.hpp"
 #include "escape/manifolds/transit_boundary.hpp"
 #include "escape/manifolds/transit_problem.hpp"
-#include "escape/manifolds/transit_problem_n.hpp"
 
 namespace py = pybind11;
 
@@ -352,11 +351,11 @@ escape::TransitBoundary boundary_2dof(const Selection& s, double energy, const s
   const escape::TransitProblem problem = interruptible([&] {
     return escape::make_transit_problem(*s.entry, s.values, s.equilibrium.name, section, energy);
   });
-  *trace = problem.linear_trace();
+  *trace = problem.planar()->linear_trace();
   if (problem.reaches_section()) {
     std::vector<Eigen::VectorXd> states;
-    for (const escape::State& dz : problem.linear_trace(64).states) {
-      states.emplace_back(problem.saddle().state() + dz);
+    for (const escape::State& dz : problem.planar()->linear_trace(64).states) {
+      states.emplace_back(problem.planar()->saddle().state() + dz);
     }
     warn_about_singularities(*s.entry, s.values, section, states);
   }
@@ -407,8 +406,8 @@ escape::TransitBoundary boundary_n_dof(const Selection& s, double energy,
         "section " + section + ": " +
         escape::section_not_cutting_transit(choice.coordinate, s.entry->coordinate_names));
   }
-  const escape::TransitProblemN problem(system, saddle, choice.coordinate, choice.displacement,
-                                        energy);
+  const escape::TransitProblem problem(system, saddle, choice.coordinate, choice.displacement,
+                                       energy);
   *trace = problem.linear_trace();
   if (!trace->empty) {
     std::vector<Eigen::VectorXd> states;

@@ -95,8 +95,8 @@ void run(const StudyArgs& args) {
     const TransitProblem problem(system, saddle,
                                  make_section(k.coordinate, k.displacement, entry.coordinate_names),
                                  k.h, k.mode);
-    const SectionPlane& plane = problem.section();
-    const Ellipse2& reference = problem.reference();
+    const SectionPlane& plane = problem.planar()->section();
+    const Ellipse2& reference = problem.planar()->reference();
 
     ManifoldBoundaryOptions manifold_options;
     manifold_options.points = rays;

@@ -175,9 +175,9 @@ void run(const StudyArgs& args) {
           system, saddle, make_section(0, row.offset, entry.coordinate_names), row.h, c.mode);
       if (!problem.reaches_section()) {
         throw std::runtime_error(c.name + ": empty linear trace at h = " + format_number(row.h) +
-                                 ": " + problem.linear_trace(8).reason);
+                                 ": " + problem.planar()->linear_trace(8).reason);
       }
-      const Ellipse2& reference = problem.reference();
+      const Ellipse2& reference = problem.planar()->reference();
       row.major = reference.semi_axes()[0];
       row.minor = reference.semi_axes()[1];
 

@@ -183,7 +183,7 @@ Member run_member(int family, int index, const StudyArgs& args, double h, double
   const double I = args["I"];
   const TransitProblem problem = ball_problem(args, h, c_d);
   const int rays = static_cast<int>(args["rays"]);
-  const SectionTrace linear = problem.linear_trace(rays);
+  const SectionTrace linear = problem.planar()->linear_trace(rays);
   m.json = {
       {"family", family == 0 ? "energy" : "damping"}, {"h", h}, {"c_d", c_d}, {"c_h", c_d / I}};
   if (linear.empty) {
@@ -206,7 +206,7 @@ Member run_member(int family, int index, const StudyArgs& args, double h, double
   }
   const Curve bisection_points = bisection.curve();
   write_curve(1, bisection_points);
-  const Ellipse2& ref = problem.reference();
+  const Ellipse2& ref = problem.planar()->reference();
   const std::vector<double> radii = bisection.radii();
   const double bisection_area = ray_area(radii, ref);
   const double polygon = polygon_area(bisection_points);

@@ -179,13 +179,13 @@ CaseResult run_case(const CatalogueCase& k, int rays, double tolerance, double a
     throw std::runtime_error(k.name + ": the linear trace does not reach section " +
                              k.setting.section);
   }
-  const Ellipse2& reference = problem.reference();
+  const Ellipse2& reference = problem.planar()->reference();
 
   CaseResult r;
   r.values = values;
-  r.normal_form = problem.saddle().normal_form;
-  r.equilibrium = problem.saddle().state();
-  r.free_names = problem.section().free_names;
+  r.normal_form = problem.planar()->saddle().normal_form;
+  r.equilibrium = problem.planar()->saddle().state();
+  r.free_names = problem.planar()->section().free_names;
   r.damped = r.normal_form.damped.type != DampedSaddleType::kSaddleCenter;
 
   r.linear_area = reference.area();

@@ -50,7 +50,7 @@
 #include "escape/manifolds/linear_comparison.hpp"
 #include "escape/manifolds/power_law_fit.hpp"
 #include "escape/manifolds/stable_manifold_boundary_n.hpp"
-#include "escape/manifolds/transit_problem_n.hpp"
+#include "escape/manifolds/transit_problem.hpp"
 #include "linear_ball.hpp"
 
 namespace {
@@ -66,9 +66,9 @@ constexpr int kFixed = 0;  // the section fixes x
 const std::array<std::array<int, 2>, 2> kPlanes = {{{0, 2}, {1, 3}}};
 const std::array<std::array<int, 2>, 2> kOthers = {{{1, 3}, {0, 2}}};
 
-TransitProblemN make_problem(const ModelEntry& entry, const ParameterValues& values, double h,
-                             double dx) {
-  TransitProblemN problem = make_transit_problem_n(entry, values, "L1", kFixed, dx, h);
+TransitProblem make_problem(const ModelEntry& entry, const ParameterValues& values, double h,
+                            double dx) {
+  TransitProblem problem = make_transit_problem(entry, values, "L1", kFixed, dx, h);
   if (problem.linear_trace().toward_saddle_fraction != 1.0) {
     throw std::runtime_error("the section dx = " + format_number(dx) +
                              " at h = " + format_number(h) +
@@ -122,7 +122,7 @@ void run(const StudyArgs& args) {
       entry.resolve({{"preset", "sun-jupiter"}, {"drag", "internal"}, {"c_h", format_number(c_h)}});
 
   // The figure's boundary and its slices.
-  const TransitProblemN problem = make_problem(entry, values, h, dx);
+  const TransitProblem problem = make_problem(entry, values, h, dx);
   const TransitBoundary boundary = bisection_boundary(problem, bisection_options(args, rays));
   if (boundary.stop != BoundaryStop::kComplete) {
     throw std::runtime_error("the boundary at h = " + format_number(h) + ": " + boundary.message);
@@ -212,7 +212,7 @@ void run(const StudyArgs& args) {
   nlohmann::json sweep = nlohmann::json::array();
   for (std::size_t k = 0; k < hs.size(); ++k) {
     const double cpu_k = process_cpu_seconds();
-    const TransitProblemN pk = make_problem(entry, values, hs[k], ds[k]);
+    const TransitProblem pk = make_problem(entry, values, hs[k], ds[k]);
     const TransitBoundary bk = bisection_boundary(pk, bisection_options(args, sweep_rays));
     if (bk.stop != BoundaryStop::kComplete) {
       throw std::runtime_error("the boundary at h = " + format_number(hs[k]) + ": " + bk.message);

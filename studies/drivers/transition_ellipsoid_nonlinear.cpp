@@ -95,10 +95,10 @@ int main(int argc, char** argv) {
         const TransitProblem problem(system, saddle,
                                      make_section(0, args["section_x"], {"x", "y", "px", "py"}), h,
                                      EnergyMode::kFull);
-        const SectionPlane& plane = problem.section();
-        const LinearTransitionBoundary& linear = problem.linear();
+        const SectionPlane& plane = problem.planar()->section();
+        const LinearTransitionBoundary& linear = problem.planar()->linear();
         const int trace_points = static_cast<int>(args["trace_points"]);
-        const SectionTrace linear_trace = problem.linear_trace(trace_points);
+        const SectionTrace linear_trace = problem.planar()->linear_trace(trace_points);
         if (linear_trace.empty) {
           throw std::runtime_error("the linear trace is empty: " + linear_trace.reason);
         }
@@ -113,7 +113,7 @@ int main(int argc, char** argv) {
         }
         TransitBoundary trace = ellipsoid.trace(plane, trace_points);
         if (!trace.closed()) throw std::runtime_error(trace.message);
-        const Ellipse2& reference = problem.reference();
+        const Ellipse2& reference = problem.planar()->reference();
         place_on_rays(&trace, reference);
         std::cout << surface.summary.BriefReport() << "\n" << trace.message << "\n";
 

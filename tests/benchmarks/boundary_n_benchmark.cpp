@@ -28,12 +28,12 @@ namespace {
 
 constexpr int kDirections = 1024;
 
-const TransitProblemN& problem() {
-  static const TransitProblemN p = [] {
+const TransitProblem& problem() {
+  static const TransitProblem p = [] {
     const ModelEntry& entry = find_model("cr3bp");
     const ParameterValues values =
         entry.resolve({{"preset", "sun-jupiter"}, {"drag", "internal"}, {"c_h", "1e-3"}});
-    return make_transit_problem_n(entry, values, "L1", 0, -0.01, 1e-4);
+    return make_transit_problem(entry, values, "L1", 0, -0.01, 1e-4);
   }();
   return p;
 }

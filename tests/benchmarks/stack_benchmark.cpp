@@ -31,7 +31,6 @@
 #include "escape/manifolds/stable_manifold_boundary.hpp"
 #include "escape/manifolds/stable_manifold_boundary_n.hpp"
 #include "escape/manifolds/transit_problem.hpp"
-#include "escape/manifolds/transit_problem_n.hpp"
 
 namespace escape {
 namespace {
@@ -66,7 +65,7 @@ const Case& case_of(const std::string& name) {
 // Both layers' problem of one case.
 struct Problems {
   TransitProblem two;
-  TransitProblemN n;
+  TransitProblem n;
 };
 
 const Problems& problems(const std::string& name) {
@@ -79,7 +78,7 @@ const Problems& problems(const std::string& name) {
     const std::string section = "dx=" + std::to_string(c.displacement);
     slot = std::make_unique<Problems>(Problems{
         make_transit_problem(entry, values, c.equilibrium, section, c.energy, c.mode),
-        make_transit_problem_n(entry, values, c.equilibrium, 0, c.displacement, c.energy, c.mode)});
+        make_transit_problem(entry, values, c.equilibrium, 0, c.displacement, c.energy, c.mode)});
   }
   return *slot;
 }
@@ -110,7 +109,7 @@ bool two_dof(const benchmark::State& state) {
 
 // A state half way from the saddle to the linear trace's first point (inside the neck).
 State half_way(const TransitProblem& p) {
-  return p.saddle().state() + 0.5 * p.linear_trace(8).states.front();
+  return p.planar()->saddle().state() + 0.5 * p.planar()->linear_trace(8).states.front();
 }
 
 void BM_VectorField(benchmark::State& state, const std::string& name) {
@@ -118,7 +117,7 @@ void BM_VectorField(benchmark::State& state, const std::string& name) {
   const State z = half_way(p.two);
   const Eigen::VectorXd zn = z;
   if (two_dof(state)) {
-    time_calls(state, [&] { return p.two.system().vector_field(z); });
+    time_calls(state, [&] { return p.two.planar()->system().vector_field(z); });
   } else {
     time_calls(state, [&] { return p.n.system().vector_field(zn); });
   }
@@ -129,7 +128,7 @@ void BM_FieldJacobian(benchmark::State& state, const std::string& name) {
   const State z = half_way(p.two);
   const Eigen::VectorXd zn = z;
   if (two_dof(state)) {
-    time_calls(state, [&] { return p.two.system().vector_field_with_jacobian(z); });
+    time_calls(state, [&] { return p.two.planar()->system().vector_field_with_jacobian(z); });
   } else {
     time_calls(state, [&] { return p.n.system().vector_field_with_jacobian(zn); });
   }
@@ -137,10 +136,10 @@ void BM_FieldJacobian(benchmark::State& state, const std::string& name) {
 
 void BM_Saddle(benchmark::State& state, const std::string& name) {
   const Problems& p = problems(name);
-  const State guess = p.two.saddle().state();
+  const State guess = p.two.planar()->saddle().state();
   const Eigen::VectorXd guess_n = guess;
   if (two_dof(state)) {
-    time_calls(state, [&] { return analyze_saddle(p.two.system(), guess).state(); });
+    time_calls(state, [&] { return analyze_saddle(p.two.planar()->system(), guess).state(); });
   } else {
     time_calls(state, [&] { return analyze_saddle(p.n.system(), guess_n).state(); });
   }
@@ -151,7 +150,8 @@ void BM_Classify(benchmark::State& state, const std::string& name) {
   const State z = half_way(p.two);
   const Eigen::VectorXd zn = z;
   if (two_dof(state)) {
-    const NeckClassifier classifier(p.two.system(), p.two.saddle(), p.two.neck());
+    const NeckClassifier classifier(p.two.planar()->system(), p.two.planar()->saddle(),
+                                    p.two.neck());
     time_calls(state, [&] { return classifier.classify(z).outcome; });
   } else {
     const NeckClassifier classifier(p.n.system(), p.n.saddle(), p.n.neck());

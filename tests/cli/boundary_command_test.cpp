@@ -689,8 +689,8 @@ TEST(cliBoundary, EllipsoidOnThreeDofModelsLiesOnTheBisectionBoundary) {
     EXPECT_EQ(j["ellipsoid"]["toward_saddle_fraction"], 1.0);
     ASSERT_EQ(j["points"].size(), static_cast<std::size_t>(kMeridians));
     const ModelEntry& entry = find_model(k.model);
-    const TransitProblemN problem = make_transit_problem_n(
-        entry, entry.resolve(k.settings), k.equilibrium, 0, k.displacement, k.energy);
+    const TransitProblem problem = make_transit_problem(entry, entry.resolve(k.settings),
+                                                        k.equilibrium, 0, k.displacement, k.energy);
     const TransitBoundary library = nonlinear_ellipsoid_boundary(problem, kMeridians);
     const NeckClassifier neck(problem.system(), problem.saddle(), problem.neck());
     const HyperEllipsoid& e = problem.linear_trace().ellipsoid;

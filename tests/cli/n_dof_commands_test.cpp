@@ -21,7 +21,7 @@
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/linear_comparison.hpp"
 #include "escape/manifolds/stable_manifold_boundary_n.hpp"
-#include "escape/manifolds/transit_problem_n.hpp"
+#include "escape/manifolds/transit_problem.hpp"
 #include "run_escape.hpp"
 
 namespace escape::cli {
@@ -45,11 +45,11 @@ std::vector<std::string> with(std::vector<std::string> head, const std::vector<s
 }
 
 // The library's problem of the boundary tests' command lines.
-TransitProblemN sun_jupiter_problem() {
+TransitProblem sun_jupiter_problem() {
   const ModelEntry& entry = find_model("cr3bp");
   const ParameterValues values =
       entry.resolve({{"preset", "sun-jupiter"}, {"drag", "internal"}, {"c_h", "1e-3"}});
-  return make_transit_problem_n(entry, values, "L1", 0, -0.01, 1e-4);
+  return make_transit_problem(entry, values, "L1", 0, -0.01, 1e-4);
 }
 
 Eigen::VectorXd vector_of(const Json& j) {
@@ -246,7 +246,7 @@ TEST(cliBoundaryN, BisectionOverTheSphereOfDirections) {
   EXPECT_TRUE(j["failed_rays"].empty());
 
   // The library's boundary of the same problem, point for point.
-  const TransitProblemN problem = sun_jupiter_problem();
+  const TransitProblem problem = sun_jupiter_problem();
   BisectionOptions options;
   options.rays = 12;
   const TransitBoundary library = bisection_boundary(problem, options);
@@ -328,7 +328,7 @@ TEST(cliBoundaryN, ManifoldOverTheSphereOfDirections) {
   EXPECT_EQ(j["summary"]["integrations"].get<long>(),
             m["shots"].get<long>() + m["refinement"]["forward_flights"].get<long>());
 
-  const TransitProblemN problem = sun_jupiter_problem();
+  const TransitProblem problem = sun_jupiter_problem();
   ManifoldBoundaryNOptions options;
   options.rays = 12;
   const TransitBoundary library = stable_manifold_boundary(problem, options);

@@ -15,6 +15,7 @@ escape_add_test(manifolds_tests
     stable_manifold_boundary_test.cpp
     stable_manifold_boundary_n_test.cpp
     stable_manifold_parameterization_test.cpp
+    transit_problem_test.cpp
     manifold_boundary_family_test.cpp
     lyapunov_orbit_test.cpp
     centre_mode_family_test.cpp

@@ -293,10 +293,10 @@ TEST(BisectionRay, IsTheBoundarysRayAtThatAngle) {
 
 // --- N degrees of freedom: the rays over the sphere S^(2N-3) of directions.
 
-TransitProblemN rotating_saddle(const std::map<std::string, std::string>& settings, double h,
-                                double d) {
+TransitProblem rotating_saddle(const std::map<std::string, std::string>& settings, double h,
+                               double d) {
   const ModelEntry& entry = find_model("rotating_saddle");
-  return make_transit_problem_n(entry, entry.resolve(settings), "saddle", 0, d, h);
+  return make_transit_problem(entry, entry.resolve(settings), "saddle", 0, d, h);
 }
 
 struct RotatingCase {
@@ -313,7 +313,7 @@ TEST_P(BisectionOnAQuadraticModelInThreeDof, EqualsTheLinearTrace) {
   const RotatingCase& k = GetParam();
   // A section transverse to the flow on the whole trace (at dx = -0.05 some trace points move
   // away from the saddle, and there the section's branch ends before the trace).
-  const TransitProblemN problem = rotating_saddle(k.settings, 0.01, -0.2);
+  const TransitProblem problem = rotating_saddle(k.settings, 0.01, -0.2);
   ASSERT_TRUE(problem.reaches_section()) << problem.linear_trace().reason;
   ASSERT_EQ(problem.linear_trace().toward_saddle_fraction, 1.0);
   ASSERT_EQ(problem.linear_trace().ellipsoid.dimension(), 4);
@@ -362,7 +362,7 @@ INSTANTIATE_TEST_SUITE_P(
 // With the quartic term the boundary leaves the linear trace, and the plain bisection finds
 // the same points as the secant search.
 TEST(BisectionNDof, SecantAndBisectionAgreeOnANonlinearModel) {
-  const TransitProblemN problem = rotating_saddle({{"a", "1"}}, 0.05, -0.1);
+  const TransitProblem problem = rotating_saddle({{"a", "1"}}, 0.05, -0.1);
   BisectionOptions options;
   options.rays = 6;
   options.tolerance = 1e-9;
@@ -379,7 +379,7 @@ TEST(BisectionNDof, SecantAndBisectionAgreeOnANonlinearModel) {
 }
 
 TEST(BisectionNDof, RejectsBadInput) {
-  const TransitProblemN problem = rotating_saddle({{"a", "0"}}, 0.01, -0.05);
+  const TransitProblem problem = rotating_saddle({{"a", "0"}}, 0.01, -0.05);
   BisectionOptions options;
   options.rays = 2;
   EXPECT_THROW(bisection_boundary(problem, options), std::invalid_argument);
@@ -419,8 +419,8 @@ TEST(BisectionRay, DirectionsAndAnglesAreOneRay) {
   EXPECT_THROW(search.solve(Eigen::VectorXd::Ones(3)), std::invalid_argument);
 
   const ModelEntry& ball = find_model("ball");
-  const TransitProblemN as_n =
-      make_transit_problem_n(ball, ball.resolve({}), "saddle", 0, -0.02, 0.01);
+  const TransitProblem as_n =
+      make_transit_problem(ball, ball.resolve({}), "saddle", 0, -0.02, 0.01);
   const BisectionRaySearch n_search(as_n, options);
   EXPECT_EQ(n_search.dimension(), 2);
   EXPECT_EQ(n_search.frame(), DirectionFrame::kPrincipal);
@@ -429,7 +429,7 @@ TEST(BisectionRay, DirectionsAndAnglesAreOneRay) {
   EXPECT_EQ(n_ray.point.angle, angle);
   EXPECT_NEAR(n_ray.point.direction[0], std::cos(angle), 1e-15);
 
-  const TransitProblemN spatial = rotating_saddle({{"a", "0"}}, 0.01, -0.2);
+  const TransitProblem spatial = rotating_saddle({{"a", "0"}}, 0.01, -0.2);
   const BisectionRaySearch s_search(spatial, options);
   EXPECT_EQ(s_search.dimension(), 4);
   EXPECT_THROW(s_search.solve(0.5), std::invalid_argument);

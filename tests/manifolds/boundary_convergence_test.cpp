@@ -39,7 +39,7 @@ double relative_distance(const ConvergenceCase& c, double h, double* size) {
   const TransitProblem problem =
       make_transit_problem(entry, values, c.equilibrium, section, h, c.mode);
   EXPECT_TRUE(problem.reaches_section());
-  const Ellipse2& reference = problem.reference();
+  const Ellipse2& reference = problem.planar()->reference();
   BisectionOptions options;
   options.rays = 16;
   options.tolerance = 1e-8;

@@ -63,7 +63,7 @@ TEST(LinearComparison, Cr3bpL1ErrorShrinksLikeTheSquareRootOfTheEnergy) {
   std::vector<double> energies, errors;
   for (const double h : {2.5e-5, 1e-4, 4e-4}) {
     const double d = -0.01 * std::sqrt(h / 1e-4);
-    const TransitProblemN problem = make_transit_problem_n(entry, values, "L1", 0, d, h);
+    const TransitProblem problem = make_transit_problem(entry, values, "L1", 0, d, h);
     ASSERT_EQ(problem.linear_trace().toward_saddle_fraction, 1.0);
     BisectionOptions options;
     options.rays = 16;

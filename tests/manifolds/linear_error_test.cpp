@@ -103,13 +103,13 @@ TEST(LinearError, IsZeroOnTheLinearizedModel) {
     const TransitBoundary samples = bisection_boundary(problem, options.bisection);
     ASSERT_TRUE(samples.closed()) << samples.message;
     const LinearErrorSummary error = locate_linear_error(problem, samples, options);
-    expect_consistent(error.farthest, problem.reference());
-    expect_consistent(error.nearest, problem.reference());
+    expect_consistent(error.farthest, problem.planar()->reference());
+    expect_consistent(error.nearest, problem.planar()->reference());
     EXPECT_TRUE(error.converged()) << error.BriefReport();
     EXPECT_LE(error.farthest.distance, 1e-8) << error.BriefReport();
     EXPECT_GE(error.farthest.distance, max_sampled_distance(samples) - kTolerance);
     EXPECT_LE(error.nearest.distance, error.farthest.distance);
-    const double size = problem.reference().semi_axes()[0];
+    const double size = problem.planar()->reference().semi_axes()[0];
     EXPECT_LE(error.farthest.section_distance, 1e-8 * size);
     EXPECT_EQ(error.algorithm, "LN_BOBYQA");
     EXPECT_EQ(error.samples, 24);
@@ -175,7 +175,7 @@ TEST_F(LinearErrorOnTheRotatingBall, FarthestBoundsTheSamplesAndAgreesWithADense
   ASSERT_TRUE(dense_rays().closed()) << dense_rays().message;
   const LinearErrorSummary error = locate_linear_error(*problem_, *samples_, options());
   std::cout << error.BriefReport() << "\n";
-  expect_consistent(error.farthest, problem_->reference());
+  expect_consistent(error.farthest, problem_->planar()->reference());
   EXPECT_TRUE(error.farthest.converged()) << to_string(error.farthest.stop);
   EXPECT_GE(error.farthest.distance, max_sampled_distance(*samples_) - kTolerance);
   EXPECT_NEAR(error.farthest.sampled_distance, max_sampled_distance(*samples_), 1e-13);
@@ -216,12 +216,12 @@ TEST_F(LinearErrorOnTheRotatingBall, FarthestBoundsTheSamplesAndAgreesWithADense
 // on the trace to the rays' tolerance, and no dense ray is nearer than it.
 TEST_F(LinearErrorOnTheRotatingBall, NearestIsACrossingOfTheTrace) {
   const LinearErrorSummary error = locate_linear_error(*problem_, *samples_, options());
-  expect_consistent(error.nearest, problem_->reference());
+  expect_consistent(error.nearest, problem_->planar()->reference());
   EXPECT_TRUE(error.nearest.converged()) << to_string(error.nearest.stop);
   EXPECT_LE(error.nearest.distance, kTolerance) << error.BriefReport();
   EXPECT_EQ(error.nearest.candidates, 1);  // one crossing is enough
   EXPECT_LE(error.nearest.distance, scan(dense_rays()).min + kTolerance);
-  EXPECT_LE(error.nearest.section_distance, 1e-8 * problem_->reference().semi_axes()[0]);
+  EXPECT_LE(error.nearest.section_distance, 1e-8 * problem_->planar()->reference().semi_axes()[0]);
 }
 
 // With the energy measured by H2 (the quadratic mode) the boundary of the rotating ball lies
@@ -246,8 +246,8 @@ TEST(LinearError, NearestWithoutACrossingAgreesWithADenseScan) {
   const LinearErrorSummary error = locate_linear_error(problem, samples, o);
   std::cout << error.BriefReport() << "\n";
   EXPECT_TRUE(error.converged()) << error.BriefReport();
-  expect_consistent(error.nearest, problem.reference());
-  expect_consistent(error.farthest, problem.reference());
+  expect_consistent(error.nearest, problem.planar()->reference());
+  expect_consistent(error.farthest, problem.planar()->reference());
   EXPECT_LT(error.nearest.signed_distance, 0.0);
   EXPECT_GT(error.nearest.distance, 1e-4);  // not on the trace
   EXPECT_LE(error.nearest.distance, min_sampled_distance(samples) + kTolerance);
@@ -372,7 +372,7 @@ TEST(LinearError, RejectsBadInput) {
   EXPECT_NE(message(o, samples).find("tolerance -1 is not a usable boundary tolerance"),
             std::string::npos);
   o = {};
-  o.bisection.center = problem.reference().center;
+  o.bisection.center = problem.planar()->reference().center;
   EXPECT_NE(message(o, samples).find("center must be unset"), std::string::npos);
   // Too few points to bracket anything.
   TransitBoundary two = samples;
@@ -400,7 +400,7 @@ TEST(LinearError, StopsHaveNames) {
 
 // An N-DOF extremum's numbers agree with its point: distance = |signed| = |r - 1|, the point
 // on the ray of its direction at radius r in the trace's principal normalized coordinates.
-void expect_consistent_n(const LinearErrorExtremum& e, const TransitProblemN& problem) {
+void expect_consistent_n(const LinearErrorExtremum& e, const TransitProblem& problem) {
   ASSERT_TRUE(e.found) << e.message;
   const HyperEllipsoid& trace = problem.linear_trace().ellipsoid;
   EXPECT_EQ(e.signed_distance, e.point.radius - 1.0);
@@ -418,11 +418,11 @@ void expect_consistent_n(const LinearErrorExtremum& e, const TransitProblemN& pr
   EXPECT_GE(e.candidates, 1);
 }
 
-TransitProblemN sun_jupiter(const char* model, double h, double d) {
+TransitProblem sun_jupiter(const char* model, double h, double d) {
   const ModelEntry& entry = find_model(model);
   const ParameterValues values =
       entry.resolve({{"preset", "sun-jupiter"}, {"drag", "internal"}, {"c_h", "1e-3"}});
-  return make_transit_problem_n(entry, values, "L1", 0, d, h);
+  return make_transit_problem(entry, values, "L1", 0, d, h);
 }
 
 // rotating_saddle with a = 0 is exactly quadratic: its boundary is the linear trace on every
@@ -431,8 +431,8 @@ TransitProblemN sun_jupiter(const char* model, double h, double d) {
 TEST(LinearErrorN, IsZeroOnTheQuadraticRotatingSaddle) {
   const ModelEntry& entry = find_model("rotating_saddle");
   for (const char* c : {"0", "0.1"}) {
-    const TransitProblemN problem = make_transit_problem_n(
-        entry, entry.resolve({{"a", "0"}, {"c", c}}), "saddle", 0, -0.2, 0.01);
+    const TransitProblem problem =
+        make_transit_problem(entry, entry.resolve({{"a", "0"}, {"c", c}}), "saddle", 0, -0.2, 0.01);
     ASSERT_EQ(problem.linear_trace().ellipsoid.dimension(), 4);
     LinearErrorOptions options;
     options.bisection.rays = 32;
@@ -473,7 +473,7 @@ TEST(LinearErrorN, IsZeroOnTheQuadraticRotatingSaddle) {
 class LinearErrorOnTheSpatialCr3bp : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    problem_ = new TransitProblemN(sun_jupiter("cr3bp", 1e-4, -0.01));
+    problem_ = new TransitProblem(sun_jupiter("cr3bp", 1e-4, -0.01));
     LinearErrorOptions o = options();
     samples_ = new TransitBoundary(bisection_boundary(*problem_, o.bisection));
     error_ = new LinearErrorSummary(locate_linear_error(*problem_, *samples_, o));
@@ -491,12 +491,12 @@ class LinearErrorOnTheSpatialCr3bp : public ::testing::Test {
     o.bisection.threads = 2;
     return o;
   }
-  static TransitProblemN* problem_;
+  static TransitProblem* problem_;
   static TransitBoundary* samples_;
   static LinearErrorSummary* error_;
 };
 
-TransitProblemN* LinearErrorOnTheSpatialCr3bp::problem_ = nullptr;
+TransitProblem* LinearErrorOnTheSpatialCr3bp::problem_ = nullptr;
 TransitBoundary* LinearErrorOnTheSpatialCr3bp::samples_ = nullptr;
 LinearErrorSummary* LinearErrorOnTheSpatialCr3bp::error_ = nullptr;
 
@@ -538,7 +538,7 @@ TEST_F(LinearErrorOnTheSpatialCr3bp, FarthestIsThePlanarProblemsOnBothStacks) {
   EXPECT_LT(std::abs(z[2]), 1e-5 * size) << z.transpose();
   EXPECT_LT(std::abs(z[5]), 1e-5 * size) << z.transpose();
 
-  const TransitProblemN planar_n = sun_jupiter("pcr3bp", 1e-4, -0.01);
+  const TransitProblem planar_n = sun_jupiter("pcr3bp", 1e-4, -0.01);
   ASSERT_EQ(planar_n.linear_trace().ellipsoid.dimension(), 2);
   LinearErrorOptions o = options();
   o.bisection.rays = 32;

@@ -200,15 +200,15 @@ struct CaseN {
   double displacement;
 };
 
-TransitProblemN problem_of(const CaseN& k) {
+TransitProblem problem_of(const CaseN& k) {
   const ModelEntry& entry = find_model(k.model);
-  return make_transit_problem_n(entry, entry.resolve(k.settings), k.equilibrium, 0, k.displacement,
-                                k.energy);
+  return make_transit_problem(entry, entry.resolve(k.settings), k.equilibrium, 0, k.displacement,
+                              k.energy);
 }
 
 // Whether the state of energy h on the section at radius r along the direction u (the
 // trace's normalized coordinates) transits.
-bool transits(const TransitProblemN& problem, const NeckClassifier& neck,
+bool transits(const TransitProblem& problem, const NeckClassifier& neck,
               const Eigen::VectorXd& direction, double radius) {
   const HyperEllipsoid& e = problem.linear_trace().ellipsoid;
   const auto z = problem.energy_section().state(e.center + e.axes * e.semi_axes.asDiagonal() *
@@ -220,7 +220,7 @@ bool transits(const TransitProblemN& problem, const NeckClassifier& neck,
 
 // The bisection's radius along u (its criterion: transit inside, none outside), searched in
 // [r / 2, 2 r] to `tolerance` in r by plain bisection.
-double bisection_radius(const TransitProblemN& problem, const NeckClassifier& neck,
+double bisection_radius(const TransitProblem& problem, const NeckClassifier& neck,
                         const Eigen::VectorXd& direction, double guess, double tolerance) {
   double inside = 0.5 * guess, outside = 2.0 * guess;
   EXPECT_TRUE(transits(problem, neck, direction, inside));
@@ -239,7 +239,7 @@ class EllipsoidNOnTheBisectionBoundary : public ::testing::TestWithParam<CaseN> 
 // inside, none outside, searched to 1e-11) to 1e-9: the points lie on W^s.
 TEST_P(EllipsoidNOnTheBisectionBoundary, AlongEachPointsDirection) {
   const CaseN& k = GetParam();
-  const TransitProblemN problem = problem_of(k);
+  const TransitProblem problem = problem_of(k);
   constexpr int kRays = 12;
   const TransitBoundary b = nonlinear_ellipsoid_boundary(problem, kRays);
   ASSERT_EQ(b.stop, BoundaryStop::kComplete) << b.message;
@@ -309,10 +309,10 @@ TEST(NonlinearTransitionEllipsoidN, SpatialCr3bpInThePlaneIsThePlanarEllipsoid) 
   const ModelEntry& spatial_model = find_model("cr3bp");
   const ModelEntry& planar_model = find_model("pcr3bp");
   constexpr double kEnergy = 1e-4, kDisplacement = -0.01;
-  const TransitProblemN spatial = make_transit_problem_n(spatial_model, spatial_model.resolve(drag),
-                                                         "L1", 0, kDisplacement, kEnergy);
-  const TransitProblemN planar = make_transit_problem_n(planar_model, planar_model.resolve(drag),
-                                                        "L1", 0, kDisplacement, kEnergy);
+  const TransitProblem spatial = make_transit_problem(spatial_model, spatial_model.resolve(drag),
+                                                      "L1", 0, kDisplacement, kEnergy);
+  const TransitProblem planar = make_transit_problem(planar_model, planar_model.resolve(drag), "L1",
+                                                     0, kDisplacement, kEnergy);
   // Free coordinates: spatial (y, z, py, pz), planar (y, py).
   const HyperEllipsoid& e3 = spatial.linear_trace().ellipsoid;
   const HyperEllipsoid& e2 = planar.linear_trace().ellipsoid;
@@ -350,15 +350,15 @@ TEST(NonlinearTransitionEllipsoidN, SpatialCr3bpInThePlaneIsThePlanarEllipsoid) 
 
 TEST(NonlinearTransitionEllipsoidN, RejectsBadInput) {
   const ModelEntry& cr3bp = find_model("cr3bp");
-  const TransitProblemN conservative =
-      make_transit_problem_n(cr3bp, cr3bp.resolve({}), "L1", 0, -0.01, 1e-4);
+  const TransitProblem conservative =
+      make_transit_problem(cr3bp, cr3bp.resolve({}), "L1", 0, -0.01, 1e-4);
   try {
     NonlinearTransitionEllipsoidN{conservative};
     ADD_FAILURE() << "no exception for a conservative saddle";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("needs a damped saddle"), std::string::npos) << e.what();
   }
-  const TransitProblemN problem = make_transit_problem_n(
+  const TransitProblem problem = make_transit_problem(
       cr3bp, cr3bp.resolve({{"drag", "internal"}, {"c_h", "0.1"}}), "L1", 0, -0.01, 1e-4);
   NonlinearEllipsoidNOptions options;
   options.refine_rates = -1.0;
@@ -377,8 +377,8 @@ TEST(NonlinearTransitionEllipsoidN, RejectsBadInput) {
 // The surface's points have E = h and, refined onto W^s, fly forward back towards the saddle.
 TEST(NonlinearTransitionEllipsoidN, SurfacePointsHaveEnergyH) {
   const ModelEntry& entry = find_model("rotating_saddle");
-  const TransitProblemN problem =
-      make_transit_problem_n(entry, entry.resolve({{"c", "0.1"}}), "saddle", 0, -0.2, 0.01);
+  const TransitProblem problem =
+      make_transit_problem(entry, entry.resolve({{"c", "0.1"}}), "saddle", 0, -0.2, 0.01);
   const NonlinearTransitionEllipsoidN ellipsoid(problem);
   const EllipsoidSurfaceN s = ellipsoid.surface(20);
   EXPECT_EQ(s.summary.points_ok, 20) << s.summary.BriefReport();

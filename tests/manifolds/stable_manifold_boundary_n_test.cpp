@@ -27,10 +27,10 @@ struct Case {
   double displacement;
 };
 
-TransitProblemN problem_of(const Case& k) {
+TransitProblem problem_of(const Case& k) {
   const ModelEntry& entry = find_model(k.model);
-  return make_transit_problem_n(entry, entry.resolve(k.settings), k.equilibrium, 0, k.displacement,
-                                k.energy);
+  return make_transit_problem(entry, entry.resolve(k.settings), k.equilibrium, 0, k.displacement,
+                              k.energy);
 }
 
 class ManifoldNAgreesWithBisection : public ::testing::TestWithParam<Case> {};
@@ -39,7 +39,7 @@ class ManifoldNAgreesWithBisection : public ::testing::TestWithParam<Case> {};
 // radii agree to 1e-6 relative on every damped N-DOF case.
 TEST_P(ManifoldNAgreesWithBisection, OnEveryRay) {
   const Case& k = GetParam();
-  const TransitProblemN problem = problem_of(k);
+  const TransitProblem problem = problem_of(k);
   ASSERT_TRUE(problem.reaches_section()) << problem.linear_trace().reason;
   constexpr int kRays = 24;
   BisectionOptions bo;
@@ -187,8 +187,8 @@ TEST(ManifoldN, OnTwoDofModelsGivesTheAreaOfTheTwoDofMethod) {
     options2.points = kRays;
     const TransitBoundary b2 = stable_manifold_boundary(two, options2);
     ASSERT_EQ(b2.stop, BoundaryStop::kComplete) << b2.message;
-    const TransitProblemN n =
-        make_transit_problem_n(entry, values, k.equilibrium, 0, k.displacement, k.energy, k.mode);
+    const TransitProblem n =
+        make_transit_problem(entry, values, k.equilibrium, 0, k.displacement, k.energy, k.mode);
     ManifoldBoundaryNOptions options;
     options.rays = kRays;
     const TransitBoundary bn = stable_manifold_boundary(n, options);
@@ -204,7 +204,7 @@ TEST(ManifoldN, OnTwoDofModelsGivesTheAreaOfTheTwoDofMethod) {
 
 // The exactly quadratic model: W^s is E^s, so the boundary is the linear ellipsoid's trace.
 TEST(ManifoldN, EqualsTheLinearTraceOnAQuadraticModel) {
-  const TransitProblemN problem = problem_of(
+  const TransitProblem problem = problem_of(
       {"quadratic", "rotating_saddle", "saddle", {{"a", "0"}, {"c", "0.1"}}, 0.01, -0.2});
   ManifoldBoundaryNOptions options;
   options.rays = 32;
@@ -222,7 +222,7 @@ TEST(ManifoldN, EqualsTheLinearTraceOnAQuadraticModel) {
 // The pieces of the directions' tour do not depend on the threads: the points are the same
 // bit for bit on one thread and on two.
 TEST(ManifoldN, OneAndTwoThreadsGiveTheSamePoints) {
-  const TransitProblemN problem =
+  const TransitProblem problem =
       problem_of({"cr3bp",
                   "cr3bp",
                   "L1",
@@ -249,7 +249,7 @@ TEST(ManifoldN, OneAndTwoThreadsGiveTheSamePoints) {
 }
 
 TEST(ManifoldN, RefusesAConservativeSaddleAndBadOptions) {
-  const TransitProblemN conservative =
+  const TransitProblem conservative =
       problem_of({"conservative", "rotating_saddle", "saddle", {{"a", "1"}}, 0.01, -0.2});
   try {
     stable_manifold_boundary(conservative);
@@ -257,7 +257,7 @@ TEST(ManifoldN, RefusesAConservativeSaddleAndBadOptions) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("needs a damped saddle"), std::string::npos) << e.what();
   }
-  const TransitProblemN damped =
+  const TransitProblem damped =
       problem_of({"damped", "rotating_saddle", "saddle", {{"a", "1"}, {"c", "0.1"}}, 0.01, -0.2});
   auto rejects = [&](auto change, const char* text) {
     ManifoldBoundaryNOptions options;

@@ -25,9 +25,9 @@
 #include "escape/core/section.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
-#include "escape/manifolds/linear_comparison.hpp"
 #include "escape/manifolds/boundary_limits.hpp"
 #include "escape/manifolds/energy_section.hpp"
+#include "escape/manifolds/linear_comparison.hpp"
 #include "escape/manifolds/linear_error.hpp"
 #include "escape/manifolds/neck_classifier.hpp"
 #include "escape/manifolds/nonlinear_transition_ellipsoid.hpp"
@@ -35,7 +35,6 @@
 #include "escape/manifolds/stable_manifold_boundary_n.hpp"
 #include "escape/manifolds/transit_boundary.hpp"
 #include "escape/manifolds/transit_problem.hpp"
-#include "escape/manifolds/transit_problem_n.hpp"
 
 namespace escape::cli {
 namespace {
@@ -255,9 +254,7 @@ int report_incomplete(const CommandContext& context, const TransitBoundary& b, T
 // The options of the bisection rays: the boundary's own for --method bisection (with the
 // checks of --neck-width), otherwise the refinement's of the worst case: --tol and
 // --threads only (--time-limit and --neck-width are the other methods' own or rejected).
-// TransitProblem or TransitProblemN.
-template <class Problem>
-BisectionOptions bisection_options(const Problem& problem, BoundaryMethod method,
+BisectionOptions bisection_options(const TransitProblem& problem, BoundaryMethod method,
                                    const BoundaryArguments& arguments) {
   BisectionOptions options;
   options.rays = arguments.rays;
@@ -272,7 +269,7 @@ BisectionOptions bisection_options(const Problem& problem, BoundaryMethod method
           "--neck-width " + format_number(*arguments.neck_width) +
           " does not contain the section: the neck coordinate reaches |xi| = " +
           format_number(xi.extent()) + " on the linear trace (the default half width is " +
-          format_number(Problem::kNeckWidthFactor * xi.extent()) + ")");
+          format_number(TransitProblem::kNeckWidthFactor * xi.extent()) + ")");
     }
     options.neck.half_width = *arguments.neck_width;
   } else if (!(xi.extent() > 0.0)) {
@@ -301,7 +298,7 @@ TransitBoundary compute(const CommandContext& context, const TransitionSetup& se
   if (!problem.reaches_section()) {
     throw std::invalid_argument(
         to_string(method) + " needs a transit start point, but the linear trace is empty (" +
-        problem.linear_trace(8).reason +
+        problem.planar()->linear_trace(8).reason +
         "); `escape boundary --method linear` reports the empty trace as a result");
   }
   if (method == BoundaryMethod::kBisection) {
@@ -398,9 +395,8 @@ Json json_worst_case(const LinearErrorSummary& s) {
 // bisection (the nonlinear truth, whichever method made the boundary), in 2 or N DOF;
 // nothing, with a warning, where the bisection cannot start (its start point, the trace's
 // centre, does not transit).
-template <class Problem>
 std::optional<LinearErrorSummary> locate_worst_case(const CommandContext& context,
-                                                    const Problem& problem,
+                                                    const TransitProblem& problem,
                                                     const BisectionOptions& bisection,
                                                     const TransitBoundary& b) {
   LinearErrorOptions options;
@@ -450,7 +446,7 @@ int write_boundary(const CommandContext& context, const TransitionSetup& setup,
   out["directions"] =
       Json{{"count", arguments.rays}, {"sphere_dimension", 1}, {"construction", construction}};
   add_boundary_points(b, &out);
-  const SectionTrace trace = setup.problem.linear_trace();
+  const SectionTrace trace = setup.problem.planar()->linear_trace();
   out["linear_trace"] = json_linear_trace(
       trace.empty, trace.reason, trace.empty ? HyperEllipsoid{} : hyper_ellipsoid_of(trace.ellipse),
       trace.toward_saddle_fraction);
@@ -464,7 +460,7 @@ int write_boundary(const CommandContext& context, const TransitionSetup& setup,
     }
     // The keys of every dimension, then the 2-DOF polygons' and the worst case's.
     Json comparison = comparison_to_json(compare_with_linear(b));
-    const Json polygons = json_comparison_with_linear(points, setup.problem.reference());
+    const Json polygons = json_comparison_with_linear(points, setup.problem.planar()->reference());
     for (const char* key : {"relative_hausdorff", "relative_area_linear", "relative_area_boundary",
                             "relative_area_overlap"}) {
       comparison[key] = polygons.is_object() ? polygons[key] : Json(nullptr);
@@ -500,7 +496,7 @@ void require_n_dof_method(BoundaryMethod method, const ModelEntry& entry,
 
 struct BoundarySetupN {
   ModelSetup model;
-  TransitProblemN problem;
+  TransitProblem problem;
   std::string section_spec;
   std::vector<std::string> free_names;
 };
@@ -518,14 +514,14 @@ BoundarySetupN setup_boundary_n(const ModelArguments& arguments, const EnergyArg
                                 section_not_cutting_transit(choice.coordinate, names));
   }
   std::shared_ptr<const DynamicalSystemN> system(std::move(model.system_n));
-  TransitProblemN problem(std::move(system), saddle, choice.coordinate, choice.displacement,
-                          energy.energy, mode);
+  TransitProblem problem(std::move(system), saddle, choice.coordinate, choice.displacement,
+                         energy.energy, mode);
   std::vector<std::string> free_names;
   for (const int i : problem.linear_trace().free) free_names.push_back("d" + names.at(i));
   return BoundarySetupN{std::move(model), std::move(problem), section.section, free_names};
 }
 
-TransitBoundary compute_n(const CommandContext& context, const TransitProblemN& problem,
+TransitBoundary compute_n(const CommandContext& context, const TransitProblem& problem,
                           BoundaryMethod method, const BoundaryArguments& arguments) {
   if (method == BoundaryMethod::kLinear) return linear_boundary(problem, arguments.rays);
   if (!problem.reaches_section()) {
@@ -572,7 +568,7 @@ TransitBoundary compute_n(const CommandContext& context, const TransitProblemN& 
 int write_boundary_n(const CommandContext& context, const BoundarySetupN& setup,
                      BoundaryMethod method, const BoundaryArguments& arguments, TraceFormat format,
                      JsonStyle style) {
-  const TransitProblemN& problem = setup.problem;
+  const TransitProblem& problem = setup.problem;
   const TransitBoundary b = compute_n(context, problem, method, arguments);
   const bool linear = method == BoundaryMethod::kLinear;
   if (!linear && b.summary.rays_ok < 1) {
@@ -684,7 +680,7 @@ int run_boundary(const CommandContext& context) {
 
   const TransitionSetup setup = setup_transition(model, energy, section);
   warn_about_singularities(context.err, setup.model, section.section, setup.saddle().state(),
-                           setup.problem.linear_trace(64));
+                           setup.problem.planar()->linear_trace(64));
   return write_boundary(context, setup, method, boundary, format, output.style());
 }
 

@@ -145,7 +145,7 @@ Json transition_header_json(const TransitionSetup& setup) {
   };
   out["energy"] = setup.energy();
   out["energy_mode"] = to_string(setup.problem.energy_mode());
-  out["kind"] = to_string(setup.problem.linear().kind());
+  out["kind"] = to_string(setup.problem.planar()->linear().kind());
   const auto coordinate = static_cast<std::size_t>(section.coordinate);
   out["section"] = Json{
       {"spec", section.spec},
@@ -196,7 +196,7 @@ Json json_region(const ConfigurationRegion& unit_region, double energy) {
 }
 
 Json json_configuration(const TransitionSetup& setup, int points) {
-  const LinearTransitionBoundary& boundary = setup.problem.linear();
+  const LinearTransitionBoundary& boundary = setup.problem.planar()->linear();
   const Linearization& lin = setup.saddle().linearization;
   const SaddleNormalForm& nf = setup.saddle().normal_form;
   const std::vector<std::string>& names = setup.model.entry->coordinate_names;

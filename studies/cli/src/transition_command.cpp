@@ -200,7 +200,7 @@ int run_transition(const CommandContext& context) {
   }
 
   const TransitionSetup setup = setup_transition(model, energy, section);
-  const SectionTrace trace = setup.problem.linear_trace(section.points);
+  const SectionTrace trace = setup.problem.planar()->linear_trace(section.points);
   warn_about_singularities(context.err, setup.model, section.section, setup.saddle().state(),
                            trace);
 

@@ -7,14 +7,15 @@
 // n = 2N - 2 free coordinates of the section) in its normalized coordinates, where the linear
 // trace is the unit sphere: x(u, r) = c + r E u with |u| = 1, so r = 1 is the linear trace
 // along every ray and the tolerance is relative to its size. The frame of u
-// (transit_boundary.hpp, DirectionFrame) is the problem's:
-//   TransitProblem (2 DOF)   E = shape^(-1/2) (kSymmetric), the rays at angles 2 pi k / rays,
-//                            u = (cos theta, sin theta) (see boundary_comparison.hpp);
-//   TransitProblemN (any N)  E = axes diag(semi_axes) (kPrincipal), the directions
-//                            sphere_directions(n, rays) (hyper_ellipsoid.hpp): Halton points
-//                            through the inverse normal distribution, normalized; the same as
-//                            the trace's own samples, so a nonlinear point and its linear
-//                            counterpart share u.
+// (transit_boundary.hpp, DirectionFrame) is the problem's (transit_problem.hpp):
+//   planar (2 DOF, a section plane)  E = shape^(-1/2) (kSymmetric), the rays at angles
+//                                    2 pi k / rays, u = (cos theta, sin theta) (see
+//                                    boundary_comparison.hpp);
+//   any other                        E = axes diag(semi_axes) (kPrincipal), the directions
+//                                    sphere_directions(n, rays) (hyper_ellipsoid.hpp): Halton
+//                                    points through the inverse normal distribution,
+//                                    normalized; the same as the trace's own samples, so a
+//                                    nonlinear point and its linear counterpart share u.
 // Along each ray a transit / non-transit bracket is found near r = initial_radius and
 // narrowed to `tolerance` in r. Energetically forbidden points count as outside. Rays run in
 // parallel threads.
@@ -47,7 +48,6 @@
 #include "escape/manifolds/neck_classifier.hpp"
 #include "escape/manifolds/transit_boundary.hpp"
 #include "escape/manifolds/transit_problem.hpp"
-#include "escape/manifolds/transit_problem_n.hpp"
 
 namespace escape {
 
@@ -114,7 +114,6 @@ class BisectionRaySearch {
  public:
   // Throws as bisection_boundary does.
   explicit BisectionRaySearch(const TransitProblem& problem, const BisectionOptions& options = {});
-  explicit BisectionRaySearch(const TransitProblemN& problem, const BisectionOptions& options = {});
   ~BisectionRaySearch();
   BisectionRaySearch(BisectionRaySearch&&) noexcept;
   BisectionRaySearch& operator=(BisectionRaySearch&&) noexcept;
@@ -148,12 +147,10 @@ BisectionRayPoint bisection_ray(const TransitProblem& problem, double angle,
                                 const BisectionOptions& options = {});
 
 // The boundary (method kBisection, details in `bisection`). Throws std::invalid_argument for
-// invalid options (options.center is a 2-DOF section point, refused for a TransitProblemN), an
+// invalid options (options.center is a planar problem's section point, refused for another), an
 // empty linear trace (no reference), a neck that does not contain the section, or a start
 // point that is not a transit (the message says what it is instead).
 TransitBoundary bisection_boundary(const TransitProblem& problem,
-                                   const BisectionOptions& options = {});
-TransitBoundary bisection_boundary(const TransitProblemN& problem,
                                    const BisectionOptions& options = {});
 
 }  // namespace escape

@@ -10,8 +10,8 @@
 // boundary to the trace; a sampled boundary only bounds it from below, by its rays.
 //
 // r(u) in any direction is one ray of the bisection search (BisectionRaySearch,
-// bisection_boundary.hpp): the nonlinear truth, to its tolerance in r, whatever method made the samples (bisection, the stable
-// manifold, the nonlinear ellipsoid).
+// bisection_boundary.hpp): the nonlinear truth, to its tolerance in r, whatever method made the
+// samples (bisection, the stable manifold, the nonlinear ellipsoid).
 //
 // Global, then local. The samples (the boundary's own rays, already paid for) are the
 // global phase, with bisection rays added where the directions leave gaps wider than
@@ -54,7 +54,6 @@
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/transit_boundary.hpp"
 #include "escape/manifolds/transit_problem.hpp"
-#include "escape/manifolds/transit_problem_n.hpp"
 
 namespace escape {
 
@@ -151,15 +150,12 @@ struct LinearErrorSummary {
 // Locates the farthest and nearest points of the problem's nonlinear boundary from its
 // linear trace, seeded by the found points of `samples` (any method's boundary of this
 // problem, e.g. bisection_boundary(problem)): their directions and radii are taken from
-// their section coordinates against the problem's linear trace (the 2-DOF problem's
-// reference ellipse in its symmetric frame, angles as its rays have them; the N-DOF
-// problem's trace ellipsoid in its principal frame, directions as its rays have them).
+// their section coordinates against the problem's linear trace (a planar problem's
+// reference ellipse in its symmetric frame, angles as its rays have them; otherwise the
+// trace ellipsoid in its principal frame, directions as its rays have them).
 // Throws std::invalid_argument for invalid options, fewer than 3 found points (n + 1 for
 // n > 2), or a problem whose bisection cannot start (as the ray search).
 LinearErrorSummary locate_linear_error(const TransitProblem& problem,
-                                       const TransitBoundary& samples,
-                                       const LinearErrorOptions& options = {});
-LinearErrorSummary locate_linear_error(const TransitProblemN& problem,
                                        const TransitBoundary& samples,
                                        const LinearErrorOptions& options = {});
 

@@ -60,7 +60,6 @@
 #include "escape/manifolds/stable_subspace_chart.hpp"
 #include "escape/manifolds/transit_boundary.hpp"
 #include "escape/manifolds/transit_problem.hpp"
-#include "escape/manifolds/transit_problem_n.hpp"
 
 namespace escape {
 
@@ -243,7 +242,7 @@ class NonlinearTransitionEllipsoid {
 // The nonlinear transition ellipsoid of the problem (its energy and energy mode) cut by the
 // problem's section in `points` meridians, on the rays of the problem's reference.
 TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblem& problem, int points,
-                                             NonlinearEllipsoidOptions options = {});
+                                             NonlinearEllipsoidOptions options);
 
 // --- Any number N >= 2 of degrees of freedom, on the N-DOF layer (DynamicalSystemN, SaddleN,
 // flow_n.hpp's DOP853). The same construction one dimension at a time: E^s has dimension
@@ -271,7 +270,7 @@ TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblem& problem, int 
 // meridian's cut is near u's ray but not on it, so compare with the bisection along the point's own
 // direction.
 //
-//   const TransitProblemN problem = make_transit_problem_n(entry, values, "L1", 0, -0.01, 1e-4);
+//   const TransitProblem problem = make_transit_problem(entry, values, "L1", 0, -0.01, 1e-4);
 //   TransitBoundary b = nonlinear_ellipsoid_boundary(problem, 64);  // sphere_directions(2N-2, 64)
 //
 // The 2-DOF class above stays for 2-DOF models: its flights run on the 2-DOF flow (CVODES
@@ -324,7 +323,7 @@ class NonlinearTransitionEllipsoidN {
   // The problem's energy, energy mode and section. Throws std::invalid_argument for invalid
   // options, an equilibrium that is not an index-1 saddle, a saddle without damping, H2 not
   // positive on E^s, or an empty linear trace. Keeps a reference to the problem.
-  explicit NonlinearTransitionEllipsoidN(const TransitProblemN& problem,
+  explicit NonlinearTransitionEllipsoidN(const TransitProblem& problem,
                                          const NonlinearEllipsoidNOptions& options = {});
 
   double forward_time() const { return tau_; }
@@ -354,7 +353,7 @@ class NonlinearTransitionEllipsoidN {
   // flight fails.
   bool refine_onto_manifold(EllipsoidPointN* p) const;
 
-  const TransitProblemN& problem_;
+  const TransitProblem& problem_;
   NonlinearEllipsoidNOptions options_;
   double tau_ = 0.0;
   double time_limit_ = 0.0;
@@ -374,7 +373,10 @@ class NonlinearTransitionEllipsoidN {
 // The problem's nonlinear transition ellipsoid cut by its section on the meridians of the
 // directions sphere_directions(2N-2, rays) (those of bisection_boundary.hpp). Throws as
 // NonlinearTransitionEllipsoidN and for rays < 1.
-TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblemN& problem, int rays,
-                                             const NonlinearEllipsoidNOptions& options = {});
+TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblem& problem, int rays,
+                                             const NonlinearEllipsoidNOptions& options);
+// The same with the default options of the problem's method: the 2-DOF one on a planar
+// problem (transit_problem.hpp), the N-DOF one otherwise.
+TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblem& problem, int points);
 
 }  // namespace escape

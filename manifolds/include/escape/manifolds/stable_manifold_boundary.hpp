@@ -249,6 +249,9 @@ double parameterization_trust_distance(const TransitProblem& problem,
 // The boundary (method kManifold, details in `manifold`). Throws std::invalid_argument for
 // invalid options, a saddle without damping, or an empty linear trace (no reference).
 TransitBoundary stable_manifold_boundary(const TransitProblem& problem,
-                                         const ManifoldBoundaryOptions& options = {});
+                                         const ManifoldBoundaryOptions& options);
+// The same with the default options of the problem's method: this 2-DOF one on a planar
+// problem (transit_problem.hpp), the N-DOF one (stable_manifold_boundary_n.hpp) otherwise.
+TransitBoundary stable_manifold_boundary(const TransitProblem& problem);
 
 }  // namespace escape

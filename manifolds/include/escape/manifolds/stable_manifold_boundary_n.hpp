@@ -56,7 +56,7 @@
 #include "escape/core/progress.hpp"
 #include "escape/manifolds/stable_manifold_boundary.hpp"
 #include "escape/manifolds/transit_boundary.hpp"
-#include "escape/manifolds/transit_problem_n.hpp"
+#include "escape/manifolds/transit_problem.hpp"
 
 namespace escape {
 
@@ -134,7 +134,7 @@ struct ManifoldDetailsN {
 // The boundary (method kManifold, details in `manifold_n`).
 // Throws std::invalid_argument for invalid options, a saddle without damping, an empty linear
 // trace, or a linear transition ellipsoid that does not reach the section.
-TransitBoundary stable_manifold_boundary(const TransitProblemN& problem,
-                                         const ManifoldBoundaryNOptions& options = {});
+TransitBoundary stable_manifold_boundary(const TransitProblem& problem,
+                                         const ManifoldBoundaryNOptions& options);
 
 }  // namespace escape

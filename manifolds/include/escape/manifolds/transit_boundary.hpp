@@ -28,7 +28,6 @@
 namespace escape {
 
 class TransitProblem;
-class TransitProblemN;
 
 enum class BoundaryMethod { kLinear, kBisection, kManifold, kEllipsoid };
 
@@ -136,16 +135,13 @@ HyperEllipsoid hyper_ellipsoid_of(const Ellipse2& ellipse);
 // frame kSymmetric.
 void set_reference(TransitBoundary* boundary, const Ellipse2& reference);
 
-// The linear trace as a boundary: the `points` samples of the trace (LinearTransitionBoundary
-// ::trace, as `escape transition` prints them), equally spaced in angle about the reference
-// centre from its major axis, so not on the rays 2 pi k / points of the other methods
-// (kEmpty with the reason when the section is not reached). Throws std::invalid_argument
-// for points < 3.
+// The linear trace as a boundary of `points` points (kEmpty with the reason when the section
+// is not reached). A planar problem (transit_problem.hpp): the samples of the trace
+// (LinearTransitionBoundary::trace, as `escape transition` prints them), equally spaced in
+// angle about the reference centre from its major axis, so not on the rays 2 pi k / points of
+// the other methods; throws std::invalid_argument for points < 3. Otherwise: the trace at
+// the rays' directions sphere_directions(n, points) (radius 1), so that they pair with the
+// N-DOF methods' points; throws std::invalid_argument for points < 1.
 TransitBoundary linear_boundary(const TransitProblem& problem, int points);
-// The N-DOF linear trace as a boundary: its points at the rays' directions
-// sphere_directions(n, rays) (radius 1), so that they pair with the N-DOF methods' points
-// (kEmpty with the reason when the section is not reached). Throws std::invalid_argument
-// for rays < 1.
-TransitBoundary linear_boundary(const TransitProblemN& problem, int rays);
 
 }  // namespace escape

@@ -1,22 +1,32 @@
 #pragma once
-// TransitProblem: one transit question, as every transit computation needs it: a system, its
-// index-1 saddle, a Poincare section through the neck and an initial energy h above the
-// saddle (measured with the full H or with H2, the energy mode). From it follow the linear
-// reference (the transition tube or ellipsoid at H2 = h and its trace on the section, whose
-// ellipse is the reference of the rays), the states of energy h on the section, and the
-// neck: its coordinate xi and the bounding sections that contain the section.
+// TransitProblem: one transit question, as every transit computation needs it, for a model of
+// any number N >= 2 of degrees of freedom: a system, its index-1 saddle, the section
+// {q_f = q_f* + d} through the neck and an initial energy h above the saddle (measured with
+// the full H or with H2, the energy mode). From it follow the linear reference (the trace of
+// the transition tube or ellipsoid at H2 = h: a (2N-3)-ellipsoid in the 2N-2 free coordinates
+// of the section), the states of energy h on the section and the neck: its coordinate xi and
+// the bounding sections that contain the section.
+//
+// A 2-DOF problem made from a section plane (the paper's problem) also has its planar form
+// (planar(): the fixed-size system and saddle, the plane, the linear tube / ellipsoid and its
+// trace's ellipse), and the methods take the paper's 2-DOF path on it: rays at angles in the
+// reference ellipse's symmetric frame, the stable manifold from its parameterization. A problem
+// made from a coordinate index and a displacement has no planar form and takes the N-DOF path
+// (directions in the trace's principal frame), whatever its N.
 //
 //   const TransitProblem problem = make_transit_problem(find_model("ball"), values, "saddle",
 //                                                       "dx=-0.02", 0.01);
-//   const TransitBoundary bisection = bisection_boundary(problem);        // bisection_boundary.hpp
-//   const TransitBoundary manifold = stable_manifold_boundary(problem);   //
+//   const TransitBoundary bisection = bisection_boundary(problem);       // bisection_boundary.hpp
+//   const TransitBoundary manifold = stable_manifold_boundary(problem);  //
 //   stable_manifold_boundary.hpp
 
 #include <memory>
+#include <optional>
 #include <string_view>
 
 #include "escape/core/dynamical_system.hpp"
 #include "escape/core/ellipse.hpp"
+#include "escape/core/linear_section_trace.hpp"
 #include "escape/core/model_registry.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/core/section.hpp"
@@ -28,34 +38,75 @@
 
 namespace escape {
 
-class TransitProblem {
+// The planar form of a 2-DOF problem: what the 2-DOF methods need beyond the N-DOF view, in
+// fixed-size types.
+class PlanarTransit {
  public:
-  // The default half width of the neck, in multiples of the largest |xi| on the linear trace.
-  static constexpr double kNeckWidthFactor = 5.0;
-
-  // Throws std::invalid_argument for no system, an energy that is not a finite number > 0,
-  // an energy whose linear trace is not finite (too large or too small for the model's
-  // scale: linear_geometry_inputs.hpp), or a saddle that has no linear transition geometry
-  // (see LinearTransitionBoundary); the messages name the energy.
-  TransitProblem(std::shared_ptr<const DynamicalSystem> system, const Saddle& saddle,
-                 const SectionPlane& section, double energy, EnergyMode mode = EnergyMode::kFull);
-
   const DynamicalSystem& system() const { return *system_; }
   const std::shared_ptr<const DynamicalSystem>& shared_system() const { return system_; }
   const Saddle& saddle() const { return saddle_; }
   const SectionPlane& section() const { return section_; }
-  double energy() const { return energy_; }
-  EnergyMode energy_mode() const { return mode_; }
-
   // The linear transition tube (conservative) or ellipsoid (damped) at H2 = h.
   const LinearTransitionBoundary& linear() const { return linear_; }
   // Its trace on the section with `points` samples; empty (with the reason) where the
   // section is not reached.
   SectionTrace linear_trace(int points = 256) const { return linear_.trace(section_, points); }
-  // Whether the linear trace is not empty, and its ellipse: the reference of the rays.
-  // reference() throws std::invalid_argument with the trace's reason when it is empty.
   bool reaches_section() const { return !reference_trace_.empty; }
+  // The trace's ellipse: the reference of the rays. Throws std::invalid_argument with the
+  // trace's reason when the trace is empty.
   const Ellipse2& reference() const;
+
+ private:
+  friend class TransitProblem;
+  PlanarTransit(std::shared_ptr<const DynamicalSystem> system, const Saddle& saddle,
+                const SectionPlane& section, double energy);
+
+  std::shared_ptr<const DynamicalSystem> system_;
+  Saddle saddle_;
+  SectionPlane section_;
+  LinearTransitionBoundary linear_;
+  SectionTrace reference_trace_;
+};
+
+class TransitProblem {
+ public:
+  // The default half width of the neck, in multiples of the largest |xi| on the linear trace.
+  static constexpr double kNeckWidthFactor = 5.0;
+
+  // Any N: the section {q_fixed = q_fixed* + displacement}. Throws std::invalid_argument for
+  // no system, an energy that is not a finite number > 0, a fixed coordinate outside [0, N)
+  // or a saddle without linear transition geometry (linear_section_trace.hpp).
+  TransitProblem(std::shared_ptr<const DynamicalSystemN> system, const SaddleN& saddle, int fixed,
+                 double displacement, double energy, EnergyMode mode = EnergyMode::kFull);
+  // 2 DOF on a section plane, with the planar form. Throws std::invalid_argument for no
+  // system, an energy that is not a finite number > 0, an energy whose linear trace is not
+  // finite (too large or too small for the model's scale: linear_geometry_inputs.hpp), or a
+  // saddle that has no linear transition geometry (see LinearTransitionBoundary); the
+  // messages name the energy.
+  TransitProblem(std::shared_ptr<const DynamicalSystem> system, const Saddle& saddle,
+                 const SectionPlane& section, double energy, EnergyMode mode = EnergyMode::kFull);
+
+  int degrees_of_freedom() const { return system_->degrees_of_freedom(); }
+  const DynamicalSystemN& system() const { return *system_; }
+  const std::shared_ptr<const DynamicalSystemN>& shared_system() const { return system_; }
+  // The saddle with the N-DOF normal form (for a planar problem computed on first use from
+  // the planar saddle's equilibrium and linearization).
+  const SaddleN& saddle() const;
+  int fixed() const { return fixed_; }
+  double displacement() const { return displacement_; }
+  double energy() const { return energy_; }
+  EnergyMode energy_mode() const { return mode_; }
+
+  // The planar form, for a 2-DOF problem made from a section plane; nullptr otherwise.
+  const PlanarTransit* planar() const { return planar_.get(); }
+  // The same, throwing std::invalid_argument naming `what` needs it where there is none.
+  const PlanarTransit& require_planar(std::string_view what) const;
+
+  // The linear trace (the reference of the rays): a (2N-3)-ellipsoid in the free
+  // coordinates; empty, with the reason, where the section is not reached. For a planar
+  // problem computed on first use (the planar trace is planar()->linear_trace).
+  const SectionTraceN& linear_trace() const;
+  bool reaches_section() const;
 
   // States of energy h on the section, on the branch that moves towards the saddle.
   const EnergySection& energy_section() const { return energy_section_; }
@@ -73,22 +124,26 @@ class TransitProblem {
   NeckWidth neck_width(double factor = kNeckWidthFactor) const;
 
  private:
-  std::shared_ptr<const DynamicalSystem> system_;
-  Saddle saddle_;
-  SectionPlane section_;
+  struct GeneralForm;  // the N-DOF saddle and trace, computed once (shared by copies)
+  static std::shared_ptr<GeneralForm> given_form(const SaddleN& saddle, int fixed,
+                                                 double displacement, double energy);
+
+  std::shared_ptr<const DynamicalSystemN> system_;
+  std::shared_ptr<const PlanarTransit> planar_;
+  int fixed_;
+  double displacement_;
   double energy_;
   EnergyMode mode_;
-  LinearTransitionBoundary linear_;
-  SectionTrace reference_trace_;
+  std::shared_ptr<GeneralForm> general_;
   EnergySection energy_section_;
   NeckCoordinate neck_coordinate_;
 };
 
-// The transit problem of a catalogue model: the system built from `values`, the named
-// equilibrium solved from its guess and analyzed, the section parsed from `section`
-// ("x=-0.02": absolute, "dx=-0.02": displacement from the saddle). Throws as those steps
-// do (std::invalid_argument naming the bad name or value, EquilibriumError, SpectrumError);
-// the energy is checked first, before any solve.
+// The transit problem of a catalogue model with a 2-DOF section plane: the system built from
+// `values`, the named equilibrium solved from its guess and analyzed, the section parsed from
+// `section` ("x=-0.02": absolute, "dx=-0.02": displacement from the saddle). Throws as those
+// steps do (std::invalid_argument naming the bad name or value, EquilibriumError,
+// SpectrumError); the energy is checked first, before any solve.
 TransitProblem make_transit_problem(const ModelEntry& model, const ParameterValues& values,
                                     std::string_view equilibrium, std::string_view section,
                                     double energy, EnergyMode mode = EnergyMode::kFull);
@@ -97,5 +152,11 @@ TransitProblem make_transit_problem(std::shared_ptr<const DynamicalSystem> syste
                                     const ModelEntry& model, const State& guess,
                                     std::string_view section, double energy,
                                     EnergyMode mode = EnergyMode::kFull);
+// The problem of a catalogue model of any N on the section {q_fixed = q_fixed* +
+// displacement}: the system built from `values`, the named equilibrium solved from its guess
+// and analyzed with the N-DOF normal form. Throws as those steps do.
+TransitProblem make_transit_problem(const ModelEntry& model, const ParameterValues& values,
+                                    std::string_view equilibrium, int fixed, double displacement,
+                                    double energy, EnergyMode mode = EnergyMode::kFull);
 
 }  // namespace escape

@@ -83,8 +83,8 @@ struct TransitionSetup {
   ModelSetup model;
   TransitProblem problem;
 
-  const Saddle& saddle() const { return problem.saddle(); }
-  const SectionPlane& section() const { return problem.section(); }
+  const Saddle& saddle() const { return problem.planar()->saddle(); }
+  const SectionPlane& section() const { return problem.planar()->section(); }
   double energy() const { return problem.energy(); }
 };
 
