@@ -344,20 +344,56 @@ void require_a_curve(const escape::TransitBoundary& b) {
   throw std::runtime_error(message);
 }
 
-// The 2-DOF boundary of `method` with the options of `escape boundary`.
-escape::TransitBoundary boundary_2dof(const Selection& s, double energy, const std::string& section,
-                                      escape::BoundaryMethod which, int rays, int threads,
-                                      double tol, escape::SectionTrace* trace) {
-  const escape::TransitProblem problem = interruptible([&] {
-    return escape::make_transit_problem(*s.entry, s.values, s.equilibrium.name, section, energy);
-  });
-  *trace = problem.planar()->linear_trace();
-  if (problem.reaches_section()) {
-    std::vector<Eigen::VectorXd> states;
-    for (const escape::State& dz : problem.planar()->linear_trace(64).states) {
-      states.emplace_back(problem.planar()->saddle().state() + dz);
+// The transit problem of a selection: on a 2-DOF model the paper's section plane (a planar
+// problem, transit_problem.hpp), on any other the section {q_f = q_f* + d}; warns about
+// singularities near the section's linear trace.
+escape::TransitProblem transit_problem(const Selection& s, double energy,
+                                       const std::string& section) {
+  std::vector<Eigen::VectorXd> states;  // on the linear trace, for the warnings
+  if (s.entry->degrees_of_freedom == escape::kDegreesOfFreedom) {
+    escape::TransitProblem problem = interruptible([&] {
+      return escape::make_transit_problem(*s.entry, s.values, s.equilibrium.name, section, energy);
+    });
+    if (problem.reaches_section()) {
+      for (const escape::State& dz : problem.planar()->linear_trace(64).states) {
+        states.emplace_back(problem.planar()->saddle().state() + dz);
+      }
     }
-    warn_about_singularities(*s.entry, s.values, section, states);
+    if (!states.empty()) warn_about_singularities(*s.entry, s.values, section, states);
+    return problem;
+  }
+  std::shared_ptr<const escape::DynamicalSystemN> system = s.entry->make_system_n(s.values);
+  const escape::SaddleN saddle =
+      interruptible([&] { return escape::analyze_saddle(*system, s.equilibrium.guess); });
+  const escape::SectionChoice choice =
+      escape::parse_section_choice(section, s.entry->coordinate_names, saddle.state());
+  if (!escape::section_cuts_transit(escape::transit_functional(saddle.normal_form),
+                                    choice.coordinate)) {
+    throw std::invalid_argument(
+        "section " + section + ": " +
+        escape::section_not_cutting_transit(choice.coordinate, s.entry->coordinate_names));
+  }
+  escape::TransitProblem problem(system, saddle, choice.coordinate, choice.displacement, energy);
+  const escape::SectionTraceN& trace = problem.linear_trace();
+  if (!trace.empty) {
+    for (const Eigen::VectorXd& x : trace.ellipsoid.sample(256)) {
+      states.push_back(saddle.state() + trace.displacement(x));
+    }
+  }
+  if (!states.empty()) warn_about_singularities(*s.entry, s.values, section, states);
+  return problem;
+}
+
+// The boundary of `method` with the options of `escape boundary`: the paper's 2-DOF methods
+// on a planar problem, the N-DOF ones otherwise.
+escape::TransitBoundary boundary_of(const escape::TransitProblem& problem,
+                                    escape::BoundaryMethod which, int rays, int threads,
+                                    double tol) {
+  const bool planar = problem.planar() != nullptr;
+  if (!planar && which != escape::BoundaryMethod::kLinear && !problem.reaches_section()) {
+    throw std::invalid_argument(escape::to_string(which) +
+                                " needs the linear trace to start from, but it is empty (" +
+                                problem.linear_trace().reason + ")");
   }
   escape::TransitBoundary b = interruptible([&] {
     switch (which) {
@@ -371,6 +407,13 @@ escape::TransitBoundary boundary_2dof(const Selection& s, double energy, const s
         return escape::bisection_boundary(problem, options);
       }
       case escape::BoundaryMethod::kManifold: {
+        if (!planar) {
+          escape::ManifoldBoundaryNOptions options;
+          options.rays = rays;
+          options.tolerance = tol;
+          options.threads = threads;
+          return escape::stable_manifold_boundary(problem, options);
+        }
         escape::ManifoldBoundaryOptions options;
         options.points = rays;
         options.tolerance = tol;
@@ -378,6 +421,11 @@ escape::TransitBoundary boundary_2dof(const Selection& s, double energy, const s
         return escape::stable_manifold_boundary(problem, options);
       }
       case escape::BoundaryMethod::kEllipsoid: {
+        if (!planar) {
+          escape::NonlinearEllipsoidNOptions options;
+          options.threads = threads;
+          return escape::nonlinear_ellipsoid_boundary(problem, rays, options);
+        }
         escape::NonlinearEllipsoidOptions options;
         options.threads = threads;
         return escape::nonlinear_ellipsoid_boundary(problem, rays, options);
@@ -385,63 +433,10 @@ escape::TransitBoundary boundary_2dof(const Selection& s, double energy, const s
     }
     throw std::logic_error("boundary: unhandled method '" + escape::to_string(which) + "'");
   });
-  if (which != escape::BoundaryMethod::kLinear) require_a_curve(b);
-  return b;
-}
-
-// The N-DOF boundary (bisection, manifold, ellipsoid or linear) with the options of `escape
-// boundary`.
-escape::TransitBoundary boundary_n_dof(const Selection& s, double energy,
-                                       const std::string& section, escape::BoundaryMethod which,
-                                       int rays, int threads, double tol,
-                                       escape::SectionTraceN* trace) {
-  std::shared_ptr<const escape::DynamicalSystemN> system = s.entry->make_system_n(s.values);
-  const escape::SaddleN saddle =
-      interruptible([&] { return escape::analyze_saddle(*system, s.equilibrium.guess); });
-  const escape::SectionChoice choice =
-      escape::parse_section_choice(section, s.entry->coordinate_names, saddle.state());
-  if (!escape::section_cuts_transit(escape::transit_functional(saddle.normal_form),
-                                    choice.coordinate)) {
-    throw std::invalid_argument(
-        "section " + section + ": " +
-        escape::section_not_cutting_transit(choice.coordinate, s.entry->coordinate_names));
-  }
-  const escape::TransitProblem problem(system, saddle, choice.coordinate, choice.displacement,
-                                       energy);
-  *trace = problem.linear_trace();
-  if (!trace->empty) {
-    std::vector<Eigen::VectorXd> states;
-    for (const Eigen::VectorXd& x : trace->ellipsoid.sample(256)) {
-      states.push_back(saddle.state() + trace->displacement(x));
-    }
-    warn_about_singularities(*s.entry, s.values, section, states);
-  }
-  if (which != escape::BoundaryMethod::kLinear && trace->empty) {
-    throw std::invalid_argument(escape::to_string(which) +
-                                " needs the linear trace to start from, but it is empty (" +
-                                trace->reason + ")");
-  }
-  escape::TransitBoundary b = interruptible([&] {
-    if (which == escape::BoundaryMethod::kLinear) return escape::linear_boundary(problem, rays);
-    if (which == escape::BoundaryMethod::kManifold) {
-      escape::ManifoldBoundaryNOptions options;
-      options.rays = rays;
-      options.tolerance = tol;
-      options.threads = threads;
-      return escape::stable_manifold_boundary(problem, options);
-    }
-    if (which == escape::BoundaryMethod::kEllipsoid) {
-      escape::NonlinearEllipsoidNOptions options;
-      options.threads = threads;
-      return escape::nonlinear_ellipsoid_boundary(problem, rays, options);
-    }
-    escape::BisectionOptions options;
-    options.rays = rays;
-    options.tolerance = tol;
-    options.threads = threads;
-    return escape::bisection_boundary(problem, options);
-  });
-  if (which != escape::BoundaryMethod::kLinear && b.points_ok() < 1) {
+  if (which == escape::BoundaryMethod::kLinear) return b;
+  if (planar) {
+    require_a_curve(b);
+  } else if (b.points_ok() < 1) {
     throw std::runtime_error(escape::to_string(which) + " found none of the " +
                              escape::format_number(rays) + " boundary points; first failure: " +
                              (b.points.empty() ? std::string() : b.points.front().failure));
@@ -468,25 +463,21 @@ py::object boundary(const std::string& model, const py::dict& parameters,
   }
   escape::cli::Json out = {{"method", escape::to_string(which)},
                            {"degrees_of_freedom", s.entry->degrees_of_freedom}};
-  if (s.entry->degrees_of_freedom == escape::kDegreesOfFreedom) {
-    escape::SectionTrace trace;
-    const escape::TransitBoundary b =
-        boundary_2dof(s, energy, section, which, rays, threads, tol, &trace);
-    escape::cli::add_boundary_points(b, &out);
+  const escape::TransitProblem problem = transit_problem(s, energy, section);
+  const escape::TransitBoundary b = boundary_of(problem, which, rays, threads, tol);
+  escape::cli::add_boundary_points(b, &out);
+  if (const escape::PlanarTransit* planar = problem.planar()) {
+    const escape::SectionTrace trace = planar->linear_trace();
     out["linear_trace"] = escape::cli::json_linear_trace(
         trace.empty, trace.reason,
         trace.empty ? escape::HyperEllipsoid{} : escape::hyper_ellipsoid_of(trace.ellipse),
         trace.toward_saddle_fraction);
-    out["message"] = b.message;
   } else {
-    escape::SectionTraceN trace;
-    const escape::TransitBoundary b =
-        boundary_n_dof(s, energy, section, which, rays, threads, tol, &trace);
-    escape::cli::add_boundary_points(b, &out);
+    const escape::SectionTraceN& trace = problem.linear_trace();
     out["linear_trace"] = escape::cli::json_linear_trace(trace.empty, trace.reason, trace.ellipsoid,
                                                          trace.toward_saddle_fraction);
-    out["message"] = b.message;
   }
+  out["message"] = b.message;
   return py::module_::import("json").attr("loads")(out.dump());
 }
 

@@ -290,28 +290,32 @@ void warn_if_section_crosses_neck(const CommandContext& context, const NeckReach
   }
 }
 
-// One boundary of the problem by `method`, with the command's options.
-TransitBoundary compute(const CommandContext& context, const TransitionSetup& setup,
+// One boundary of the problem by `method`, with the command's options: the paper's 2-DOF
+// methods on a planar problem, the N-DOF ones otherwise (transit_problem.hpp).
+TransitBoundary compute(const CommandContext& context, const TransitProblem& problem,
                         BoundaryMethod method, const BoundaryArguments& arguments) {
-  const TransitProblem& problem = setup.problem;
   if (method == BoundaryMethod::kLinear) return linear_boundary(problem, arguments.rays);
+  const PlanarTransit* planar = problem.planar();
   if (!problem.reaches_section()) {
     throw std::invalid_argument(
         to_string(method) + " needs a transit start point, but the linear trace is empty (" +
-        problem.planar()->linear_trace(8).reason +
+        (planar ? planar->linear_trace(8).reason : problem.linear_trace().reason) +
         "); `escape boundary --method linear` reports the empty trace as a result");
   }
+  if (!planar && problem.linear_trace().toward_saddle_fraction < 1.0) {
+    context.err << "escape: warning: the section is not transverse on the whole linear trace ("
+                << format_number(problem.linear_trace().toward_saddle_fraction)
+                << " of its points move towards the saddle): where the branch towards the saddle "
+                   "ends, the boundary follows its edge, not the trace\n";
+  }
+  ProgressReporter progress(context.err, progress_mode(context, arguments.quiet), "boundary rays");
+  TransitBoundary b;
   if (method == BoundaryMethod::kBisection) {
     warn_if_section_crosses_neck(context, problem.neck_reach());
     BisectionOptions options = bisection_options(problem, method, arguments);
-    ProgressReporter progress(context.err, progress_mode(context, arguments.quiet),
-                              "boundary rays");
     options.progress = progress.callback();
-    TransitBoundary b = bisection_boundary(problem, options);
-    progress.finish();
-    return b;
-  }
-  if (method == BoundaryMethod::kManifold) {
+    b = bisection_boundary(problem, options);
+  } else if (method == BoundaryMethod::kManifold && planar) {
     ManifoldBoundaryOptions options;
     options.points = arguments.rays;
     options.tolerance = arguments.tolerance;
@@ -325,17 +329,30 @@ TransitBoundary compute(const CommandContext& context, const TransitionSetup& se
       throw UsageError("--start-surface must be 'flights' or 'parameterization', got '" +
                        arguments.start_surface + "'");
     }
-    ProgressReporter progress(context.err, progress_mode(context, arguments.quiet),
-                              "boundary rays");
     options.progress = progress.callback();
-    TransitBoundary b = stable_manifold_boundary(problem, options);
-    progress.finish();
-    return b;
+    b = stable_manifold_boundary(problem, options);
+  } else if (method == BoundaryMethod::kManifold) {
+    ManifoldBoundaryNOptions options;
+    options.rays = arguments.rays;
+    options.tolerance = arguments.tolerance;
+    options.threads = arguments.threads;
+    options.time_limit = arguments.time_limit.value_or(0.0);  // 0: the library's default
+    options.progress = progress.callback();
+    b = stable_manifold_boundary(problem, options);
+  } else if (planar) {  // the ellipsoid's meridians
+    NonlinearEllipsoidOptions options;
+    options.time_limit = arguments.time_limit.value_or(0.0);
+    options.threads = arguments.threads;
+    return nonlinear_ellipsoid_boundary(problem, arguments.rays, options);
+  } else {
+    NonlinearEllipsoidNOptions options;
+    options.threads = arguments.threads;
+    options.time_limit = arguments.time_limit.value_or(0.0);  // 0: the library's default
+    options.progress = progress.callback();
+    b = nonlinear_ellipsoid_boundary(problem, arguments.rays, options);
   }
-  NonlinearEllipsoidOptions options;
-  options.time_limit = arguments.time_limit.value_or(0.0);
-  options.threads = arguments.threads;
-  return nonlinear_ellipsoid_boundary(problem, arguments.rays, options);
+  progress.finish();
+  return b;
 }
 
 // One extremum of the worst case: its boundary point as the boundary's points print it
@@ -414,7 +431,7 @@ std::optional<LinearErrorSummary> locate_worst_case(const CommandContext& contex
 int write_boundary(const CommandContext& context, const TransitionSetup& setup,
                    BoundaryMethod method, const BoundaryArguments& arguments, TraceFormat format,
                    JsonStyle style) {
-  const TransitBoundary b = compute(context, setup, method, arguments);
+  const TransitBoundary b = compute(context, setup.problem, method, arguments);
   const bool linear = method == BoundaryMethod::kLinear;
   if (!linear) require_a_curve(b);
   const auto finish = [&] { return report_incomplete(context, b, format); };
@@ -521,55 +538,11 @@ BoundarySetupN setup_boundary_n(const ModelArguments& arguments, const EnergyArg
   return BoundarySetupN{std::move(model), std::move(problem), section.section, free_names};
 }
 
-TransitBoundary compute_n(const CommandContext& context, const TransitProblem& problem,
-                          BoundaryMethod method, const BoundaryArguments& arguments) {
-  if (method == BoundaryMethod::kLinear) return linear_boundary(problem, arguments.rays);
-  if (!problem.reaches_section()) {
-    throw std::invalid_argument(
-        to_string(method) + " needs the linear trace to start from, but it is empty (" +
-        problem.linear_trace().reason +
-        "); `escape boundary --method linear` reports the empty trace as a result");
-  }
-  if (problem.linear_trace().toward_saddle_fraction < 1.0) {
-    context.err << "escape: warning: the section is not transverse on the whole linear trace ("
-                << format_number(problem.linear_trace().toward_saddle_fraction)
-                << " of its points move towards the saddle): where the branch towards the saddle "
-                   "ends, the boundary follows its edge, not the trace\n";
-  }
-  ProgressReporter progress(context.err, progress_mode(context, arguments.quiet), "boundary rays");
-  if (method == BoundaryMethod::kEllipsoid) {
-    NonlinearEllipsoidNOptions options;
-    options.threads = arguments.threads;
-    options.time_limit = arguments.time_limit.value_or(0.0);  // 0: the library's default
-    options.progress = progress.callback();
-    TransitBoundary b = nonlinear_ellipsoid_boundary(problem, arguments.rays, options);
-    progress.finish();
-    return b;
-  }
-  if (method == BoundaryMethod::kManifold) {
-    ManifoldBoundaryNOptions options;
-    options.rays = arguments.rays;
-    options.tolerance = arguments.tolerance;
-    options.threads = arguments.threads;
-    options.time_limit = arguments.time_limit.value_or(0.0);  // 0: the library's default
-    options.progress = progress.callback();
-    TransitBoundary b = stable_manifold_boundary(problem, options);
-    progress.finish();
-    return b;
-  }
-  BisectionOptions options = bisection_options(problem, method, arguments);
-  warn_if_section_crosses_neck(context, problem.neck_reach());
-  options.progress = progress.callback();
-  TransitBoundary b = bisection_boundary(problem, options);
-  progress.finish();
-  return b;
-}
-
 int write_boundary_n(const CommandContext& context, const BoundarySetupN& setup,
                      BoundaryMethod method, const BoundaryArguments& arguments, TraceFormat format,
                      JsonStyle style) {
   const TransitProblem& problem = setup.problem;
-  const TransitBoundary b = compute_n(context, problem, method, arguments);
+  const TransitBoundary b = compute(context, problem, method, arguments);
   const bool linear = method == BoundaryMethod::kLinear;
   if (!linear && b.summary.rays_ok < 1) {
     std::string message = to_string(method) + " found none of the " +
