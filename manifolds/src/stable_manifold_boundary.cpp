@@ -22,6 +22,7 @@
 #include "escape/manifolds/boundary_limits.hpp"
 #include "escape/manifolds/stable_manifold_parameterization.hpp"
 #include "escape/manifolds/stable_subspace_chart.hpp"
+#include "manifold_refinement.hpp"
 #include "parallel_for.hpp"
 
 namespace escape {
@@ -79,17 +80,7 @@ SectionResiduals<Columns> section_residuals(const TransitProblem& problem,
   return out;
 }
 
-// The refinement of one shot, for the next shot of the same ray: the correction of u
-// beyond the quadratic graph at the unknowns y, and its gradient in them.
-struct RefineSeed {
-  Eigen::Vector2d y = Eigen::Vector2d::Zero();
-  double du = 0.0;
-  Eigen::Vector2d gradient = Eigen::Vector2d::Zero();
-};
-// A seed predicts the next correction within this distance in (b, s), so that only the
-// last stage is flown; within kSeedSkipRadius it replaces the flight.
-constexpr double kSeedRadius = 1e-2;
-constexpr double kSeedSkipRadius = 3e-4;
+using RefineSeed = detail::RefineSeed<Eigen::Vector2d>;
 
 struct Shot {
   bool ok = false;
@@ -236,73 +227,31 @@ class Shooter {
     return shot;
   }
 
-  // Refinement of a start point onto W^s (see ManifoldBoundaryOptions::refine_start): sigma
-  // moves along u1 so that its forward orbit ends on the quadratic graph of W^s,
-  //   R(u) = n . dz(tf) - g(c(tf)) = 0,   dz(tf) = z(tf) - z*,  c = B^T (dz - (n . dz) u1),
-  // which contracts the graph's error by exp(-beta1 tf). An error of u grows like
-  // exp(beta1 t) forward, so tf grows in stages of 3 / beta1, one Newton step each (the
-  // deviation at the end stays ~e^3 times the remaining error: R is close to linear in u).
-  // The last stage carries the tangents too and adds du/d(unknowns) = -R_p / R_u to them.
+  // Refinement of a start point onto W^s (see ManifoldBoundaryOptions::refine_start;
+  // manifold_refinement.hpp). A shot whose seed's prediction replaced the flight reports no
+  // refinement.
   bool refine_onto_manifold(State& sigma, TangentMatrix& tangents, const Eigen::Vector2d& x,
                             const RefineSeed* seed, long* integrations, Shot* shot) const {
-    const State& eq = saddle_.state();
-    const State& n = saddle_.normal_form.damped.unstable_left;
-    // A seed from the ray's previous shot nearby predicts the correction to second order in
-    // the step, so only the last (longest) stage is needed.
-    double total = 0.0;
-    int first = 1;
-    const double distance = seed != nullptr ? (x - seed->y).norm() : kSeedRadius + 1.0;
-    if (distance <= kSeedRadius) {
-      total = seed->du + seed->gradient.dot(x - seed->y);
-      sigma += total * chart_.unstable();
-      first = refine_stages_;
+    const detail::RefinementChart<DynamicalSystem, State, StableSubspaceChart::Basis,
+                                  Eigen::Matrix3d>
+        chart{system_,
+              saddle_.state(),
+              chart_.unstable(),
+              saddle_.normal_form.damped.unstable_left,
+              chart_.basis(),
+              graph_,
+              flow_,
+              coarse_flow_,
+              refine_step_,
+              refine_stages_};
+    const detail::Refinement<Eigen::Vector2d> r =
+        detail::refine_onto_manifold(chart, sigma, tangents, x, seed, integrations);
+    if (!r.ok) {
+      shot->failure = r.failure;
+      return false;
     }
-    if (distance <= kSeedSkipRadius) {
-      // So close that the prediction's second-order error (~ du * distance^2, contracted
-      // again by the backward flight) is far below the tolerance: no flight at all.
-      for (int k = 0; k < 2; ++k) tangents.col(k) += seed->gradient[k] * chart_.unstable();
-      shot->refinement = 0.0;
-      shot->seed = RefineSeed{x, total, seed->gradient};
-      return true;
-    }
-    for (int stage = first; stage <= refine_stages_; ++stage) {
-      const bool last = stage == refine_stages_;
-      TangentMatrix v(4, last ? 3 : 1);
-      v.col(0) = chart_.unstable();
-      if (last) v.rightCols(2) = tangents;
-      ++*integrations;
-      // The early stages only predict u for the last one: a looser tolerance does.
-      const VariationalResult r = integrate_variational(
-          system_, sigma, v, 0.0, stage * refine_step_, {}, last ? flow_ : coarse_flow_);
-      if (r.flow.stop != FlowStop::kReachedEnd) {
-        shot->failure = "the forward refinement flight failed: " + r.flow.message;
-        return false;
-      }
-      const State dz = r.flow.z_final - eq;
-      const Eigen::Vector3d c = chart_.basis().transpose() * (dz - n.dot(dz) * chart_.unstable());
-      const double residual = n.dot(dz) - 0.5 * c.dot(graph_ * c);
-      const Eigen::Vector3d gc = graph_ * c;
-      auto derivative = [&](const State& t) {
-        return n.dot(t) - gc.dot(chart_.basis().transpose() * (t - n.dot(t) * chart_.unstable()));
-      };
-      const double slope = derivative(r.tangents_final.col(0));
-      if (!(std::abs(slope) > 0.0) || !std::isfinite(residual)) {
-        shot->failure = "the forward refinement has no slope in the unstable coordinate";
-        return false;
-      }
-      const double du = -residual / slope;
-      sigma += du * chart_.unstable();
-      total += du;
-      if (last) {
-        Eigen::Vector2d gradient;
-        for (int k = 0; k < 2; ++k) {
-          gradient[k] = -derivative(r.tangents_final.col(k + 1)) / slope;
-          tangents.col(k) += gradient[k] * chart_.unstable();
-        }
-        shot->refinement = std::abs(du) / (sigma - eq).norm();
-        shot->seed = RefineSeed{x, total, gradient};
-      }
-    }
+    shot->refinement = r.flown ? r.seed.correction : 0.0;
+    shot->seed = r.seed;
     return true;
   }
 

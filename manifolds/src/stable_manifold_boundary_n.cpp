@@ -19,6 +19,7 @@
 #include "escape/core/flow_n.hpp"
 #include "escape/core/format.hpp"
 #include "escape/manifolds/boundary_limits.hpp"
+#include "manifold_refinement.hpp"
 #include "parallel_for.hpp"
 #include "quadratic_graph.hpp"
 
@@ -30,10 +31,6 @@ using Eigen::VectorXd;
 
 // kAuto refines when a flight contracts the start surface's error by less than exp(-10).
 constexpr double kAutoRefineRates = 10.0;
-// A refinement seed predicts the next correction within this distance of the unknowns, so
-// that only the last stage is flown; within kSeedSkipRadius it replaces the flight.
-constexpr double kSeedRadius = 1e-2;
-constexpr double kSeedSkipRadius = 3e-4;
 // Newton's step limit in the unknowns (normalized units: the linear trace has radius 1).
 constexpr double kMaxStep = 0.5;
 constexpr int kBacktracks = 5;
@@ -50,14 +47,7 @@ MatrixXd complement(const VectorXd& v) {
 // point's linear preimage on the section (|zeta| = 1 on the linear trace).
 using Unknowns = VectorXd;
 
-// The correction along u1 of one refined shot and its gradient in the unknowns, for the next
-// shot nearby.
-struct RefineSeed {
-  Unknowns at;
-  double du = 0.0;
-  VectorXd gradient;
-  double correction = 0.0;  // the last flown Newton correction, relative to |sigma - z*|
-};
+using RefineSeed = detail::RefineSeed<Unknowns>;
 
 struct Shot {
   bool ok = false;
@@ -217,74 +207,21 @@ class ShooterN {
     return detail::quadratic_graph<Eigen::Dynamic>(system_, eq_, basis_, left_, as, beta1_);
   }
 
-  // Refinement of a start point onto W^s: sigma moves along u1 so that its forward orbit ends
-  // on the quadratic graph of W^s,
-  //   R(u) = n . dz(tf) - g(c(tf)) = 0,   c = B^T (dz - (n . dz) u1),
-  // which contracts the graph's error by exp(-beta1 tf). An error of u grows like
-  // exp(beta1 t) forward, so tf grows in stages of 3 / beta1, one Newton step each; the last
-  // stage carries the tangents and adds du/d(unknowns) = -R_p / R_u to them.
+  // Refinement of a start point onto W^s (manifold_refinement.hpp); the seed is updated. A
+  // shot whose seed's prediction replaced the flight reports the seed's last correction.
   bool refine_onto_manifold(const Unknowns& x, VectorXd& sigma, MatrixXd& tangents,
                             std::optional<RefineSeed>* seed, long* integrations, Shot* shot) const {
-    const Eigen::Index n = x.size();
-    // The seed's prediction: its correction plus its gradient times the change of unknowns.
-    double total = 0.0;
-    int first = 1;
-    double distance = kSeedRadius + 1.0;
-    VectorXd change = VectorXd::Zero(n);
-    if (seed->has_value()) {
-      change = x - (*seed)->at;
-      distance = change.norm();
+    const detail::RefinementChart<DynamicalSystemN, VectorXd, MatrixXd, MatrixXd> chart{
+        system_, eq_,   unstable_,    left_,        basis_,
+        graph_,  flow_, coarse_flow_, refine_step_, refine_stages_};
+    const detail::Refinement<Unknowns> r = detail::refine_onto_manifold(
+        chart, sigma, tangents, x, seed->has_value() ? &**seed : nullptr, integrations);
+    if (!r.ok) {
+      shot->failure = r.failure;
+      return false;
     }
-    if (distance <= kSeedRadius) {
-      total = (*seed)->du + (*seed)->gradient.dot(change);
-      sigma += total * unstable_;
-      first = refine_stages_;
-    }
-    if (distance <= kSeedSkipRadius) {
-      // The prediction's second-order error (~ du distance^2, contracted again by the
-      // backward flight) is far below the tolerance: no flight at all.
-      tangents += unstable_ * (*seed)->gradient.transpose();
-      shot->refinement = (*seed)->correction;
-      *seed = RefineSeed{x, total, (*seed)->gradient, (*seed)->correction};
-      return true;
-    }
-    for (int stage = first; stage <= refine_stages_; ++stage) {
-      const bool last = stage == refine_stages_;
-      MatrixXd v(eq_.size(), last ? n + 1 : 1);
-      v.col(0) = unstable_;
-      if (last) v.rightCols(n) = tangents;
-      ++*integrations;
-      const VariationalResultN r = integrate_variational(
-          system_, sigma, v, 0.0, stage * refine_step_, {}, last ? flow_ : coarse_flow_);
-      if (r.flow.stop != FlowStop::kReachedEnd) {
-        shot->failure = "the forward refinement flight failed: " + r.flow.message;
-        return false;
-      }
-      const VectorXd dz = r.flow.z_final - eq_;
-      const VectorXd c = basis_.transpose() * (dz - left_.dot(dz) * unstable_);
-      const VectorXd gc = graph_ * c;
-      const double residual = left_.dot(dz) - 0.5 * c.dot(gc);
-      auto derivative = [&](const VectorXd& t) {
-        return left_.dot(t) - gc.dot(basis_.transpose() * (t - left_.dot(t) * unstable_));
-      };
-      const double slope = derivative(r.tangents_final.col(0));
-      if (!(std::abs(slope) > 0.0) || !std::isfinite(residual)) {
-        shot->failure = "the forward refinement has no slope in the unstable coordinate";
-        return false;
-      }
-      const double du = -residual / slope;
-      sigma += du * unstable_;
-      total += du;
-      if (last) {
-        Eigen::RowVectorXd g(n);
-        for (Eigen::Index k = 0; k < n; ++k) {
-          g[k] = -derivative(r.tangents_final.col(k + 1)) / slope;
-        }
-        tangents += unstable_ * g;
-        shot->refinement = std::abs(du) / (sigma - eq_).norm();
-        *seed = RefineSeed{x, total, g.transpose(), shot->refinement};
-      }
-    }
+    shot->refinement = r.seed.correction;
+    *seed = r.seed;
     return true;
   }
 

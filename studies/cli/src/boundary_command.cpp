@@ -511,15 +511,17 @@ void require_n_dof_method(BoundaryMethod method, const ModelEntry& entry,
   }
 }
 
-struct BoundarySetupN {
+// A problem of the general form (transit_problem.hpp: the section {q_f = q_f* + d}, any N).
+struct GeneralBoundarySetup {
   ModelSetup model;
   TransitProblem problem;
   std::string section_spec;
   std::vector<std::string> free_names;
 };
 
-BoundarySetupN setup_boundary_n(const ModelArguments& arguments, const EnergyArguments& energy,
-                                const SectionArguments& section) {
+GeneralBoundarySetup setup_general_boundary(const ModelArguments& arguments,
+                                            const EnergyArguments& energy,
+                                            const SectionArguments& section) {
   const EnergyMode mode = parse_energy_mode_option(energy.mode);
   validate_energy(energy.energy);
   ModelSetup model = setup_model(arguments);
@@ -535,12 +537,12 @@ BoundarySetupN setup_boundary_n(const ModelArguments& arguments, const EnergyArg
                          energy.energy, mode);
   std::vector<std::string> free_names;
   for (const int i : problem.linear_trace().free) free_names.push_back("d" + names.at(i));
-  return BoundarySetupN{std::move(model), std::move(problem), section.section, free_names};
+  return GeneralBoundarySetup{std::move(model), std::move(problem), section.section, free_names};
 }
 
-int write_boundary_n(const CommandContext& context, const BoundarySetupN& setup,
-                     BoundaryMethod method, const BoundaryArguments& arguments, TraceFormat format,
-                     JsonStyle style) {
+int write_general_boundary(const CommandContext& context, const GeneralBoundarySetup& setup,
+                           BoundaryMethod method, const BoundaryArguments& arguments,
+                           TraceFormat format, JsonStyle style) {
   const TransitProblem& problem = setup.problem;
   const TransitBoundary b = compute(context, problem, method, arguments);
   const bool linear = method == BoundaryMethod::kLinear;
@@ -645,10 +647,10 @@ int run_boundary(const CommandContext& context) {
   const ModelEntry& entry = find_model(model.model);
   if (entry.degrees_of_freedom != kDegreesOfFreedom) {
     require_n_dof_method(method, entry, boundary);
-    const BoundarySetupN setup = setup_boundary_n(model, energy, section);
+    const GeneralBoundarySetup setup = setup_general_boundary(model, energy, section);
     warn_about_singularities(context.err, setup.model, setup.section_spec,
                              setup.problem.saddle().state(), setup.problem.linear_trace());
-    return write_boundary_n(context, setup, method, boundary, format, output.style());
+    return write_general_boundary(context, setup, method, boundary, format, output.style());
   }
 
   const TransitionSetup setup = setup_transition(model, energy, section);

@@ -44,7 +44,7 @@ void add_n_dof_trace_keys(Json& trace, const TransitionSetup& setup) {
 // The N-DOF transition: the saddle from the N-DOF layer, the trace of the tube or ellipsoid
 // on the section as a (2N-3)-ellipsoid in the 2N-2 free coordinates, and the projection to
 // positions (the N-dimensional region of transition).
-struct TransitionN {
+struct GeneralTransition {
   ModelSetup model;
   SaddleN saddle;
   SectionChoice section;
@@ -55,9 +55,10 @@ struct TransitionN {
   std::vector<std::string> free_names;
 };
 
-TransitionN setup_transition_n(const ModelArguments& model, const EnergyArguments& energy,
-                               const SectionArguments& section) {
-  TransitionN t;
+GeneralTransition setup_general_transition(const ModelArguments& model,
+                                           const EnergyArguments& energy,
+                                           const SectionArguments& section) {
+  GeneralTransition t;
   t.mode = parse_energy_mode_option(energy.mode);
   validate_energy(energy.energy);
   t.energy = energy.energy;
@@ -88,7 +89,7 @@ Json json_hyper_ellipsoid(const HyperEllipsoid& e) {
               {"volume", e.volume()}};
 }
 
-Json json_transition_n(const TransitionN& t, int points) {
+Json json_general_transition(const GeneralTransition& t, int points) {
   const ModelEntry& entry = *t.model.entry;
   const SymplecticNormalForm& nf = t.saddle.normal_form;
   const bool conservative = t.model.system_n->is_conservative();
@@ -151,10 +152,10 @@ Json json_transition_n(const TransitionN& t, int points) {
   return out;
 }
 
-int run_transition_n(const CommandContext& context, const ModelArguments& model,
-                     const EnergyArguments& energy, const SectionArguments& section,
-                     const TraceOutputArguments& output) {
-  const TransitionN t = setup_transition_n(model, energy, section);
+int run_general_transition(const CommandContext& context, const ModelArguments& model,
+                           const EnergyArguments& energy, const SectionArguments& section,
+                           const TraceOutputArguments& output) {
+  const GeneralTransition t = setup_general_transition(model, energy, section);
   warn_about_singularities(context.err, t.model, t.section_spec, t.saddle.state(), t.trace);
   if (output.format() == TraceFormat::kCsv) {
     if (t.trace.empty) {
@@ -176,7 +177,7 @@ int run_transition_n(const CommandContext& context, const ModelArguments& model,
     }
     return kExitSuccess;
   }
-  const Json out = json_transition_n(t, section.points);
+  const Json out = json_general_transition(t, section.points);
   require_finite_output(out, t.energy);
   write_json(context.out, out, output.style());
   return kExitSuccess;
@@ -196,7 +197,7 @@ int run_transition(const CommandContext& context) {
   const TraceFormat format = output.format();
   validate_points(section.points);
   if (find_model(model.model).degrees_of_freedom != kDegreesOfFreedom) {
-    return run_transition_n(context, model, energy, section, output);
+    return run_general_transition(context, model, energy, section, output);
   }
 
   const TransitionSetup setup = setup_transition(model, energy, section);
