@@ -44,7 +44,6 @@ escape_add_library(core
     src/hyper_ellipsoid.cpp
     src/linear_section_trace.cpp
     src/linear_geometry_inputs.cpp
-    src/configuration_region_n.cpp
     src/critical_sphere.cpp
     src/parameters.cpp
     src/root_finding.cpp

@@ -42,7 +42,6 @@ escape_add_test(core_tests
     core/symplectic_normal_form_test.cpp
     core/hyper_ellipsoid_test.cpp
     core/linear_section_trace_test.cpp
-    core/configuration_region_n_test.cpp
     core/critical_sphere_test.cpp
     core/transition_boundary_test.cpp
   LIBS escape::core)

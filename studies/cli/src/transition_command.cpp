@@ -7,7 +7,7 @@
 #include "escape/cli/json.hpp"
 #include "escape/cli/options.hpp"
 #include "escape/cli/transition.hpp"
-#include "escape/core/configuration_region_n.hpp"
+#include "escape/core/configuration_region.hpp"
 #include "escape/core/format.hpp"
 #include "escape/core/hyper_ellipsoid.hpp"
 #include "escape/core/linear_classifier.hpp"
@@ -126,7 +126,7 @@ Json json_general_transition(const GeneralTransition& t, int points) {
   const int n = t.saddle.degrees_of_freedom();
   Json coordinates = Json::array();
   for (int i = 0; i < n; ++i) coordinates.push_back("d" + entry.coordinate_names.at(i));
-  const TransitRegionN region =
+  const RegionOfTransition region =
       transit_region(t.saddle.linearization.hessian, saddle_functionals(nf), t.energy);
   Json configuration = Json{{"coordinates", coordinates},
                             {"shape", region.bounded() ? "ellipsoid" : "cylinder"},
