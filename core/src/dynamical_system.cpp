@@ -32,6 +32,13 @@ FieldAndJacobianN DynamicalSystemN::vector_field_with_jacobian(const Eigen::Vect
   return {vector_field(z), vector_field_jacobian(z)};
 }
 
+EnergyRate DynamicalSystemN::energy_rate(const Eigen::VectorXd& z) const {
+  const Eigen::VectorXd gradient = hamiltonian_gradient(z);
+  const auto velocity = gradient.tail(degrees_of_freedom());  // a view: no copy
+  const Eigen::VectorXd force = generalized_force(z);
+  return {velocity.dot(force), velocity.norm(), force.norm()};
+}
+
 void DynamicalSystemN::vector_field_into(const double* z, double* f) const {
   const int d = state_dimension();
   Eigen::Map<Eigen::VectorXd>(f, d) = vector_field(Eigen::Map<const Eigen::VectorXd>(z, d));
@@ -68,6 +75,14 @@ MatrixXd TwoDofAsNDof::hamiltonian_hessian(const VectorXd& z) const {
 VectorXd TwoDofAsNDof::generalized_force(const VectorXd& z) const {
   check_size(z, "generalized_force");
   return fixed_generalized_force(State(z));
+}
+
+EnergyRate TwoDofAsNDof::energy_rate(const VectorXd& z) const {
+  check_size(z, "energy_rate");
+  const State state(z);
+  const Eigen::Vector2d velocity = fixed_hamiltonian_gradient(state).tail<2>();
+  const Eigen::Vector2d force = fixed_generalized_force(state);
+  return {velocity.dot(force), velocity.norm(), force.norm()};
 }
 
 MatrixXd TwoDofAsNDof::force_jacobian(const VectorXd& z) const {

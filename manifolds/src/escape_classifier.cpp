@@ -104,10 +104,8 @@ double slowest_decay(const DampedSpectrumN& damped) {
 // dH/dt - tol |dH/dp| |Q|: positive where the force adds energy beyond round-off.
 double energy_rate_excess(const DynamicalSystemN& system, const Eigen::VectorXd& z,
                           double tolerance) {
-  const Eigen::VectorXd gradient = system.hamiltonian_gradient(z);
-  const auto velocity = gradient.tail(system.degrees_of_freedom());  // a view: no copy
-  const Eigen::VectorXd force = system.generalized_force(z);
-  return velocity.dot(force) - tolerance * velocity.norm() * force.norm();
+  const EnergyRate r = system.energy_rate(z);
+  return r.rate - tolerance * r.velocity_norm * r.force_norm;
 }
 
 }  // namespace

@@ -86,6 +86,31 @@ TEST(DynamicalSystem, VectorFieldWithJacobianAgreesWithTheSeparateEvaluations) {
   }
 }
 
+// The 2-DOF energy rate (fixed-size, no allocation) is the N-DOF interface's default
+// evaluation, dH/dp . Q from the gradient and the force, bit for bit; it vanishes without
+// damping, and a state of the wrong size is refused.
+TEST(DynamicalSystem, EnergyRateIsTheGradientDottedWithTheForce) {
+  const std::vector<State> pattern = {State(0.3, -0.7, 0.5, 0.2), State(-1.0, 0.4, -0.6, 0.9)};
+  for (const Case& c : cases()) {
+    const DynamicalSystemN& n = *c.system;
+    for (const State& u : pattern) {
+      const Eigen::VectorXd z = c.center + c.scale.cwiseProduct(u);
+      const EnergyRate r = n.energy_rate(z);
+      const Eigen::VectorXd gradient = n.hamiltonian_gradient(z);
+      const Eigen::VectorXd velocity = gradient.tail(2);
+      const Eigen::VectorXd force = n.generalized_force(z);
+      EXPECT_EQ(r.rate, velocity.dot(force)) << c.name;
+      EXPECT_EQ(r.velocity_norm, velocity.norm()) << c.name;
+      EXPECT_EQ(r.force_norm, force.norm()) << c.name;
+      if (c.system->is_conservative()) {
+        EXPECT_EQ(r.rate, 0.0) << c.name;
+      }
+    }
+  }
+  EXPECT_THROW(cases().front().system->energy_rate(Eigen::VectorXd::Zero(3)),
+               std::invalid_argument);
+}
+
 TEST(DynamicalSystem, VectorFieldWithJacobianReportsACollisionLikeTheVectorField) {
   const auto system = make_system(Pcr3bp(pcr3bp(Pcr3bpDrag::kNone, 0.0)));
   const State at_jupiter(1.0 - kSunJupiterMu, 0.0, 0.0, 1.0 - kSunJupiterMu);

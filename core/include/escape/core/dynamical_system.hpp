@@ -24,6 +24,14 @@ namespace escape {
 
 class DynamicalSystem;
 
+// The rate dH/dt = dH/dp . Q at which the non-conservative force changes the energy, with the
+// sizes |dH/dp| and |Q| that scale its round-off.
+struct EnergyRate {
+  double rate = 0.0;
+  double velocity_norm = 0.0;
+  double force_norm = 0.0;
+};
+
 // f(z) and df/dz together (the variational equations need both at every step).
 struct FieldAndJacobianN {
   Eigen::VectorXd f;
@@ -55,6 +63,10 @@ class DynamicalSystemN {
   Eigen::MatrixXd vector_field_jacobian(const Eigen::VectorXd& z) const;
   // Both at once; ModelSystemN evaluates H once in the second-order Jet for it.
   virtual FieldAndJacobianN vector_field_with_jacobian(const Eigen::VectorXd& z) const;
+  // dH/dt of the force at z (an event function of the escape classifier, evaluated at every
+  // step): the default from hamiltonian_gradient and generalized_force; a 2-DOF system's
+  // without allocating.
+  virtual EnergyRate energy_rate(const Eigen::VectorXd& z) const;
 
   // The same into caller's storage, for the flows' inner loop: z and f of 2N entries, the
   // Jacobian 2N x 2N column-major. ModelSystemN writes them without allocating; the defaults
@@ -82,6 +94,7 @@ class TwoDofAsNDof : public DynamicalSystemN {
   Eigen::MatrixXd force_jacobian(const Eigen::VectorXd& z) const final;
   Eigen::VectorXd vector_field(const Eigen::VectorXd& z) const final;
   FieldAndJacobianN vector_field_with_jacobian(const Eigen::VectorXd& z) const final;
+  EnergyRate energy_rate(const Eigen::VectorXd& z) const final;
   // ModelSystem overrides these two with its own fixed-size calls (the flows' inner loop).
   void vector_field_into(const double* z, double* f) const override;
   void vector_field_with_jacobian_into(const double* z, double* f, double* jacobian) const override;
