@@ -193,6 +193,7 @@ NeckOptions neck_for(const TransitProblem& problem, const BisectionOptions& opti
 }
 
 }  // namespace
+
 std::string to_string(BoundarySearch search) {
   return search == BoundarySearch::kSecant ? "secant" : "bisection";
 }
@@ -235,15 +236,12 @@ std::string bisection_report(const BoundarySummary& s, BoundarySearch search) {
 struct BisectionRaySearch::Impl {
   BisectionOptions options;
   NeckClassifier neck;
-  DirectionFrame frame;
   std::optional<RayContext<2>> planar;                // a 2-DOF problem's rays
   std::optional<RayContext<Eigen::Dynamic>> general;  // an N-DOF problem's rays
   RayCost check;                                      // the start point's classification
 
   Impl(const TransitProblem& problem, const BisectionOptions& given)
-      : options(given),
-        neck(make_neck(problem, neck_for(problem, given))),
-        frame(problem.planar() ? DirectionFrame::kSymmetric : DirectionFrame::kPrincipal) {
+      : options(given), neck(make_neck(problem, neck_for(problem, given))) {
     if (const PlanarTransit* p = problem.planar()) {
       // Rays in the reference ellipse's normalized coordinates w = shape^(1/2) (uv - centre),
       // the same ones boundary_comparison.hpp and the 2-DOF manifold method use, so results
@@ -329,7 +327,7 @@ int BisectionRaySearch::dimension() const {
   return impl_->dimension();
 }
 DirectionFrame BisectionRaySearch::frame() const {
-  return impl_->frame;
+  return impl_->planar ? DirectionFrame::kSymmetric : DirectionFrame::kPrincipal;
 }
 const BisectionOptions& BisectionRaySearch::options() const {
   return impl_->options;

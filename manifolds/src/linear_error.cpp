@@ -780,11 +780,7 @@ LinearErrorSummary locate_general(const TransitProblem& problem, const TransitBo
   RaySource source;
   source.dimension = n;
   source.at_direction = [rays](const VectorXd& u) { return rays->solve(u); };
-  source.at_angle = [rays](double angle) {
-    BisectionRayPoint ray = rays->solve(Eigen::Vector2d(std::cos(angle), std::sin(angle)));
-    ray.point.angle = angle;
-    return ray;
-  };
+  source.at_angle = [rays](double angle) { return rays->solve(angle); };
   source.section_distance = [map](const BoundaryPoint& p) {
     return std::abs(p.radius - 1.0) * (map * p.direction).norm();
   };

@@ -20,6 +20,7 @@
 #include "escape/core/format.hpp"
 #include "escape/core/transition_boundary.hpp"
 #include "escape/manifolds/boundary_limits.hpp"
+#include "escape/manifolds/stable_manifold_boundary_n.hpp"
 #include "escape/manifolds/stable_manifold_parameterization.hpp"
 #include "escape/manifolds/stable_subspace_chart.hpp"
 #include "manifold_refinement.hpp"
@@ -1096,6 +1097,11 @@ TransitBoundary stable_manifold_boundary(const TransitProblem& problem,
   common.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   result.manifold = std::move(details);
   return result;
+}
+
+TransitBoundary stable_manifold_boundary(const TransitProblem& problem) {
+  if (problem.planar()) return stable_manifold_boundary(problem, ManifoldBoundaryOptions{});
+  return stable_manifold_boundary(problem, ManifoldBoundaryNOptions{});
 }
 
 }  // namespace escape

@@ -683,9 +683,4 @@ TransitBoundary stable_manifold_boundary(const TransitProblem& problem,
   return result;
 }
 
-TransitBoundary stable_manifold_boundary(const TransitProblem& problem) {
-  if (problem.planar()) return stable_manifold_boundary(problem, ManifoldBoundaryOptions{});
-  return stable_manifold_boundary(problem, ManifoldBoundaryNOptions{});
-}
-
 }  // namespace escape

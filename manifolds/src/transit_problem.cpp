@@ -46,8 +46,8 @@ SectionTraceN general_trace(const SaddleN& saddle, int fixed, double displacemen
 
 }  // namespace
 
-// The N-DOF saddle and trace: given for a problem of any N, computed on first use (once, by
-// whichever thread asks first) for a planar one.
+// The N-DOF saddle and trace: given for a problem made from a coordinate and a displacement;
+// computed on first use for a planar one (once, by whichever thread asks first).
 struct TransitProblem::GeneralForm {
   std::once_flag saddle_once;
   std::once_flag trace_once;
@@ -63,8 +63,6 @@ std::shared_ptr<TransitProblem::GeneralForm> TransitProblem::given_form(const Sa
   auto form = std::make_shared<GeneralForm>();
   form->trace = general_trace(saddle, fixed, displacement, energy);
   form->saddle = saddle;
-  std::call_once(form->saddle_once, [] {});
-  std::call_once(form->trace_once, [] {});
   return form;
 }
 
@@ -109,15 +107,19 @@ TransitProblem::TransitProblem(std::shared_ptr<const DynamicalSystem> system, co
       neck_coordinate_(planar_->saddle()) {}
 
 const SaddleN& TransitProblem::saddle() const {
-  std::call_once(general_->saddle_once,
-                 [this] { general_->saddle = general_saddle(planar_->saddle()); });
+  if (planar_) {
+    std::call_once(general_->saddle_once,
+                   [this] { general_->saddle = general_saddle(planar_->saddle()); });
+  }
   return *general_->saddle;
 }
 
 const SectionTraceN& TransitProblem::linear_trace() const {
-  const SaddleN& s = saddle();
-  std::call_once(general_->trace_once,
-                 [&] { general_->trace = general_trace(s, fixed_, displacement_, energy_); });
+  if (planar_) {
+    const SaddleN& s = saddle();
+    std::call_once(general_->trace_once,
+                   [&] { general_->trace = general_trace(s, fixed_, displacement_, energy_); });
+  }
   return *general_->trace;
 }
 

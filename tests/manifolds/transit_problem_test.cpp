@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "escape/core/model_registry.hpp"
+#include "test_support.hpp"
 
 namespace escape {
 namespace {
@@ -88,16 +89,11 @@ TEST(TransitProblem, ThePlanarFormIsRequiredByName) {
       make_transit_problem(entry, entry.resolve({}), "L1", 0, -0.01, 1e-4);
   EXPECT_EQ(problem.degrees_of_freedom(), 3);
   EXPECT_EQ(problem.planar(), nullptr);
-  try {
-    problem.require_planar("the 2-DOF thing");
-    FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("the 2-DOF thing needs a 2-DOF problem made from a section plane"),
-              std::string::npos)
-        << what;
-    EXPECT_NE(what.find("3 degrees of freedom"), std::string::npos) << what;
-  }
+  const std::string what = testing::message_of([&] { problem.require_planar("the 2-DOF thing"); });
+  EXPECT_NE(what.find("the 2-DOF thing needs a 2-DOF problem made from a section plane"),
+            std::string::npos)
+      << what;
+  EXPECT_NE(what.find("3 degrees of freedom"), std::string::npos) << what;
   EXPECT_THROW(TransitProblem(nullptr, problem.saddle(), 0, -0.01, 1e-4), std::invalid_argument);
   EXPECT_THROW(TransitProblem(problem.shared_system(), problem.saddle(), 0, -0.01, -1.0),
                std::invalid_argument);
