@@ -30,7 +30,6 @@ escape_add_library(core
     src/equilibrium.cpp
     src/flow.cpp
     src/flow_dop853.cpp
-    src/flow_n.cpp
     src/flow_sundials.cpp
     src/format.cpp
     src/linear_classifier.cpp

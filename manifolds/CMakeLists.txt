@@ -13,7 +13,7 @@ escape_add_library(manifolds
     src/nonlinear_transition_ellipsoid.cpp
     src/power_law_fit.cpp
     src/stable_manifold_boundary.cpp
-    src/stable_manifold_boundary_n.cpp
+    src/stable_manifold_shooting.cpp
     src/stable_manifold_parameterization.cpp
     src/stable_subspace_chart.cpp
     src/transit_boundary.cpp

@@ -23,7 +23,6 @@ escape_add_test(core_tests
     core/equilibrium_test.cpp
     core/dynamical_system_test.cpp
     core/flow_test.cpp
-    core/flow_n_test.cpp
     core/jet_test.cpp
     core/linear_classifier_test.cpp
     core/linearization_test.cpp

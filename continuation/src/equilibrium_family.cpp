@@ -33,14 +33,14 @@ void check(bool valid, const std::string& what) {
 ProblemFunction equilibrium_function(const SystemAtParameter& system_at, double relative_step) {
   return [&system_at, relative_step](const Eigen::VectorXd& z, double s, Eigen::VectorXd* residual,
                                      Eigen::MatrixXd* jacobian) {
-    const std::unique_ptr<DynamicalSystemN> system = system_at(s);
+    const std::unique_ptr<DynamicalSystem> system = system_at(s);
     if (!system) return false;
     *residual = system->vector_field(z);
     if (jacobian != nullptr) {
       const double h = relative_step * std::max(1.0, std::abs(s));
       // Central difference, or one-sided at the edge of the model's range (e.g. a drag
       // coefficient continued from c_h = 0, where s - h is rejected by the model).
-      auto try_system = [&system_at](double value) -> std::unique_ptr<DynamicalSystemN> {
+      auto try_system = [&system_at](double value) -> std::unique_ptr<DynamicalSystem> {
         try {
           return system_at(value);
         } catch (const std::exception&) {
@@ -49,8 +49,8 @@ ProblemFunction equilibrium_function(const SystemAtParameter& system_at, double 
       };
       double s_plus = s + h;
       double s_minus = s - h;
-      std::unique_ptr<DynamicalSystemN> plus = try_system(s_plus);
-      std::unique_ptr<DynamicalSystemN> minus = try_system(s_minus);
+      std::unique_ptr<DynamicalSystem> plus = try_system(s_plus);
+      std::unique_ptr<DynamicalSystem> minus = try_system(s_minus);
       if (!minus && plus) {
         s_minus = s;
         minus = system_at(s);
@@ -72,7 +72,7 @@ ProblemFunction equilibrium_function(const SystemAtParameter& system_at, double 
 StabilityFunction equilibrium_stability(const SystemAtParameter& system_at) {
   return [&system_at](const Eigen::VectorXd& z, double s) -> Eigen::VectorXcd {
     try {
-      const std::unique_ptr<DynamicalSystemN> system = system_at(s);
+      const std::unique_ptr<DynamicalSystem> system = system_at(s);
       if (system) {
         const Eigen::EigenSolver<Eigen::MatrixXd> solver(system->vector_field_jacobian(z), false);
         if (solver.info() == Eigen::Success) return solver.eigenvalues();
@@ -83,10 +83,10 @@ StabilityFunction equilibrium_stability(const SystemAtParameter& system_at) {
   };
 }
 
-std::optional<SaddleRates> saddle_rates(const DynamicalSystemN& system, const Eigen::VectorXd& z,
+std::optional<SaddleRates> saddle_rates(const DynamicalSystem& system, const Eigen::VectorXd& z,
                                         const SymplecticNormalFormOptions& options) {
   try {
-    const LinearizationN linearization = linearize(system, z);
+    const Linearization linearization = linearize(system, z);
     const SymplecticNormalForm form =
         symplectic_normal_form(linearization.M, linearization.D, options);
     return SaddleRates{form.lambda, form.omegas};
@@ -129,7 +129,7 @@ EquilibriumBranch continue_equilibrium(const SystemAtParameter& system_at,
   check(std::isfinite(s0), "s0 (" + format(s0) + ") is not finite");
   check(std::isfinite(s_target), "s_target (" + format(s_target) + ") is not finite");
   check(s_target != s0, "s_target (" + format(s_target) + ") equals s0: nothing to continue");
-  const std::unique_ptr<DynamicalSystemN> start = system_at(s0);
+  const std::unique_ptr<DynamicalSystem> start = system_at(s0);
   check(start != nullptr, "system_at(s0) returned no system");
   const int dof = start->degrees_of_freedom();
   check(z0.size() == start->state_dimension(),
@@ -155,7 +155,7 @@ EquilibriumBranch continue_equilibrium(const SystemAtParameter& system_at,
   }
   family.saddle.reserve(family.branch.points.size());
   for (const BranchPoint& point : family.branch.points) {
-    const std::unique_ptr<DynamicalSystemN> system = system_at(point.parameter);
+    const std::unique_ptr<DynamicalSystem> system = system_at(point.parameter);
     family.saddle.push_back(saddle_rates(*system, point.state, options.normal_form));
   }
   return family;

@@ -128,7 +128,7 @@ const VelocityWedge* VelocityWedges::wedge_at(double phi) const {
 }
 
 VelocityWedges velocity_wedges(const LinearTransitionBoundary& boundary, const Eigen::Vector2d& x) {
-  const Linearization& lin = boundary.linearization();
+  const TwoDofLinearization& lin = boundary.linearization();
   const Blocks s = blocks(lin.hessian);
   const double h = boundary.energy();
   VelocityWedges result;
@@ -217,7 +217,7 @@ std::vector<std::vector<Eigen::Vector2d>> ZeroVelocityCurve::branches(double ext
   return out;
 }
 
-ZeroVelocityCurve zero_velocity_curve(const Linearization& linearization, double energy) {
+ZeroVelocityCurve zero_velocity_curve(const TwoDofLinearization& linearization, double energy) {
   const Blocks s = blocks(linearization.hessian);
   ZeroVelocityCurve curve;
   curve.V = s.qq - s.qp * s.pp.ldlt().solve(s.qp.transpose());

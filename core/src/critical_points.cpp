@@ -11,6 +11,7 @@
 #include "escape/core/errors.hpp"
 #include "escape/core/format.hpp"
 #include "escape/core/linearization.hpp"
+#include "escape/core/model_system.hpp"
 
 namespace escape {
 namespace {
@@ -86,7 +87,7 @@ DampedPointType classify_damped(const std::array<Complex, 4>& ev, bool conservat
 }
 
 // Newton on g(p) = dH/dp (q, p) = 0 at fixed q. False if it does not settle.
-bool solve_momenta(const DynamicalSystem& system, State& z, int iterations) {
+bool solve_momenta(const TwoDofSystem& system, State& z, int iterations) {
   for (int k = 0; k < iterations; ++k) {
     const State grad = system.hamiltonian_gradient(z);
     const Eigen::Vector2d g = grad.tail<2>();
@@ -104,13 +105,13 @@ bool solve_momenta(const DynamicalSystem& system, State& z, int iterations) {
   return system.hamiltonian_gradient(z).tail<2>().allFinite();
 }
 
-CriticalPoint describe(const DynamicalSystem& system, const State& z,
+CriticalPoint describe(const TwoDofSystem& system, const State& z,
                        const CriticalPointOptions& options) {
   CriticalPoint point;
   point.state = z;
   point.energy = system.hamiltonian(z);
   point.residual = system.vector_field(z).cwiseAbs().maxCoeff();
-  const Linearization lin = linearize(system, z);
+  const TwoDofLinearization lin = linearize(system, z);
   point.eigenvalues_M = sorted_eigenvalues(lin.M);
   point.type = classify(point.eigenvalues_M, options.spectrum_tolerance);
   point.eigenvalues_A = sorted_eigenvalues(lin.A);
@@ -255,7 +256,7 @@ int CriticalPointsResult::count(CriticalPointType type) const {
       std::count_if(points.begin(), points.end(), [&](const auto& p) { return p.type == type; }));
 }
 
-CriticalPointsResult critical_points(const DynamicalSystem& system, const PositionBox& box,
+CriticalPointsResult critical_points(const TwoDofSystem& system, const PositionBox& box,
                                      const CriticalPointOptions& options) {
   validate(box, options);
   const auto start_time = std::chrono::steady_clock::now();
@@ -306,7 +307,7 @@ CriticalPointsResult critical_points(const ModelEntry& model, const ParameterVal
                                      const PositionBox& box, const CriticalPointOptions& options) {
   validate(box, options);
   const auto start_time = std::chrono::steady_clock::now();
-  const auto system = model.make_system(values);
+  const auto system = model.make_two_dof_system(values);
   CriticalPointsResult result = critical_points(*system, box, options);
   const double same = options.duplicate_tolerance * box.diagonal();
   const double margin = 1e-9 * box.diagonal();

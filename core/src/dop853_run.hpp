@@ -1,5 +1,5 @@
 #pragma once
-// Internal to the DOP853 flows (flow_dop853.cpp for 2 DOF with tangents, flow_n.cpp for N
+// Internal to the DOP853 flows (flow_dop853.cpp for 2 DOF with tangents, flow.cpp for N
 // DOF): one integration on the DOP853 stepper with the contract of flow.hpp (stop reasons,
 // events with direction and terminal flag, dense output, messages). Events are found from the
 // sign of each event function at the ends of every step and located by locate_event.
@@ -13,7 +13,7 @@
 //   std::string error
 //   static constexpr bool kDynamicOrderSums   optional (default false): dop853::Stepper's
 //                                             option of the same name
-// Result has the members of FlowResult; Event has name, direction and terminal.
+// Result has the members of TwoDofFlowResult; Event has name, direction and terminal.
 
 #include <algorithm>
 #include <cstddef>

@@ -6,7 +6,7 @@
 #include "escape/core/symplectic_normal_form.hpp"
 
 namespace escape {
-void DynamicalSystemN::check_size(const Eigen::VectorXd& z, const char* what) const {
+void DynamicalSystem::check_size(const Eigen::VectorXd& z, const char* what) const {
   if (z.size() != state_dimension()) {
     throw std::invalid_argument(std::string(what) + ": a state of " +
                                 format_number(degrees_of_freedom()) + " degrees of freedom has " +
@@ -15,7 +15,7 @@ void DynamicalSystemN::check_size(const Eigen::VectorXd& z, const char* what) co
   }
 }
 
-Eigen::VectorXd DynamicalSystemN::vector_field(const Eigen::VectorXd& z) const {
+Eigen::VectorXd DynamicalSystem::vector_field(const Eigen::VectorXd& z) const {
   const int n = degrees_of_freedom();
   const Eigen::VectorXd grad = hamiltonian_gradient(z);
   Eigen::VectorXd f(2 * n);
@@ -24,30 +24,30 @@ Eigen::VectorXd DynamicalSystemN::vector_field(const Eigen::VectorXd& z) const {
   return f;
 }
 
-Eigen::MatrixXd DynamicalSystemN::vector_field_jacobian(const Eigen::VectorXd& z) const {
+Eigen::MatrixXd DynamicalSystem::vector_field_jacobian(const Eigen::VectorXd& z) const {
   return symplectic_matrix(degrees_of_freedom()) * hamiltonian_hessian(z) + force_jacobian(z);
 }
 
-FieldAndJacobianN DynamicalSystemN::vector_field_with_jacobian(const Eigen::VectorXd& z) const {
+FieldAndJacobian DynamicalSystem::vector_field_with_jacobian(const Eigen::VectorXd& z) const {
   return {vector_field(z), vector_field_jacobian(z)};
 }
 
-EnergyRate DynamicalSystemN::energy_rate(const Eigen::VectorXd& z) const {
+EnergyRate DynamicalSystem::energy_rate(const Eigen::VectorXd& z) const {
   const Eigen::VectorXd gradient = hamiltonian_gradient(z);
   const auto velocity = gradient.tail(degrees_of_freedom());  // a view: no copy
   const Eigen::VectorXd force = generalized_force(z);
   return {velocity.dot(force), velocity.norm(), force.norm()};
 }
 
-void DynamicalSystemN::vector_field_into(const double* z, double* f) const {
+void DynamicalSystem::vector_field_into(const double* z, double* f) const {
   const int d = state_dimension();
   Eigen::Map<Eigen::VectorXd>(f, d) = vector_field(Eigen::Map<const Eigen::VectorXd>(z, d));
 }
 
-void DynamicalSystemN::vector_field_with_jacobian_into(const double* z, double* f,
-                                                       double* jacobian) const {
+void DynamicalSystem::vector_field_with_jacobian_into(const double* z, double* f,
+                                                      double* jacobian) const {
   const int d = state_dimension();
-  const FieldAndJacobianN r = vector_field_with_jacobian(Eigen::Map<const Eigen::VectorXd>(z, d));
+  const FieldAndJacobian r = vector_field_with_jacobian(Eigen::Map<const Eigen::VectorXd>(z, d));
   Eigen::Map<Eigen::VectorXd>(f, d) = r.f;
   Eigen::Map<Eigen::MatrixXd>(jacobian, d, d) = r.jacobian;
 }
@@ -57,27 +57,27 @@ namespace detail {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-double TwoDofAsNDof::hamiltonian(const VectorXd& z) const {
+double TwoDofAsGeneral::hamiltonian(const VectorXd& z) const {
   check_size(z, "hamiltonian");
   return fixed_hamiltonian(State(z));
 }
 
-VectorXd TwoDofAsNDof::hamiltonian_gradient(const VectorXd& z) const {
+VectorXd TwoDofAsGeneral::hamiltonian_gradient(const VectorXd& z) const {
   check_size(z, "hamiltonian_gradient");
   return fixed_hamiltonian_gradient(State(z));
 }
 
-MatrixXd TwoDofAsNDof::hamiltonian_hessian(const VectorXd& z) const {
+MatrixXd TwoDofAsGeneral::hamiltonian_hessian(const VectorXd& z) const {
   check_size(z, "hamiltonian_hessian");
   return fixed_hamiltonian_hessian(State(z));
 }
 
-VectorXd TwoDofAsNDof::generalized_force(const VectorXd& z) const {
+VectorXd TwoDofAsGeneral::generalized_force(const VectorXd& z) const {
   check_size(z, "generalized_force");
   return fixed_generalized_force(State(z));
 }
 
-EnergyRate TwoDofAsNDof::energy_rate(const VectorXd& z) const {
+EnergyRate TwoDofAsGeneral::energy_rate(const VectorXd& z) const {
   check_size(z, "energy_rate");
   const State state(z);
   const Eigen::Vector2d velocity = fixed_hamiltonian_gradient(state).tail<2>();
@@ -85,17 +85,17 @@ EnergyRate TwoDofAsNDof::energy_rate(const VectorXd& z) const {
   return {velocity.dot(force), velocity.norm(), force.norm()};
 }
 
-MatrixXd TwoDofAsNDof::force_jacobian(const VectorXd& z) const {
+MatrixXd TwoDofAsGeneral::force_jacobian(const VectorXd& z) const {
   check_size(z, "force_jacobian");
   return fixed_force_jacobian(State(z));
 }
 
-VectorXd TwoDofAsNDof::vector_field(const VectorXd& z) const {
+VectorXd TwoDofAsGeneral::vector_field(const VectorXd& z) const {
   check_size(z, "vector_field");
   return fixed_vector_field(State(z));
 }
 
-FieldAndJacobianN TwoDofAsNDof::vector_field_with_jacobian(const VectorXd& z) const {
+FieldAndJacobian TwoDofAsGeneral::vector_field_with_jacobian(const VectorXd& z) const {
   check_size(z, "vector_field_with_jacobian");
   State f;
   Matrix4 jacobian;
@@ -103,13 +103,13 @@ FieldAndJacobianN TwoDofAsNDof::vector_field_with_jacobian(const VectorXd& z) co
   return {f, jacobian};
 }
 
-void TwoDofAsNDof::vector_field_into(const double* z, double* f) const {
+void TwoDofAsGeneral::vector_field_into(const double* z, double* f) const {
   Eigen::Map<State> out(f);
   out = fixed_vector_field(Eigen::Map<const State>(z));
 }
 
-void TwoDofAsNDof::vector_field_with_jacobian_into(const double* z, double* f,
-                                                   double* jacobian) const {
+void TwoDofAsGeneral::vector_field_with_jacobian_into(const double* z, double* f,
+                                                      double* jacobian) const {
   State field;
   Matrix4 jac;
   fixed_vector_field_with_jacobian(Eigen::Map<const State>(z), &field, &jac);
@@ -121,7 +121,7 @@ void TwoDofAsNDof::vector_field_with_jacobian_into(const double* z, double* f,
 
 }  // namespace detail
 
-State DynamicalSystem::vector_field(const State& z) const {
+State TwoDofSystem::vector_field(const State& z) const {
   const State grad = hamiltonian_gradient(z);
   State f;
   f.head<2>() = grad.tail<2>();
@@ -129,15 +129,15 @@ State DynamicalSystem::vector_field(const State& z) const {
   return f;
 }
 
-Matrix4 DynamicalSystem::vector_field_jacobian(const State& z) const {
+Matrix4 TwoDofSystem::vector_field_jacobian(const State& z) const {
   return symplectic_matrix() * hamiltonian_hessian(z) + force_jacobian(z);
 }
 
-FieldAndJacobian DynamicalSystem::vector_field_with_jacobian(const State& z) const {
+TwoDofFieldAndJacobian TwoDofSystem::vector_field_with_jacobian(const State& z) const {
   return {vector_field(z), vector_field_jacobian(z)};
 }
 
-std::optional<autodiff::VectorFieldTape> DynamicalSystem::vector_field_tape(const State&) const {
+std::optional<autodiff::VectorFieldTape> TwoDofSystem::vector_field_tape(const State&) const {
   return std::nullopt;
 }
 

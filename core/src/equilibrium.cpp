@@ -18,7 +18,7 @@ namespace escape {
 namespace {
 
 // Residual f(z) with the exact Jacobian df/dz supplied by the system's autodiff; the same
-// for the 2-DOF DynamicalSystem (State) and the N-DOF DynamicalSystemN (Eigen::VectorXd).
+// for the 2-DOF TwoDofSystem (State) and the N-DOF DynamicalSystem (Eigen::VectorXd).
 // A state where the model is not finite is an unsuccessful step for Ceres (which backs off);
 // the first such state is kept for the message, and an exception of the model is kept to be
 // rethrown after Ceres (it must not cross Ceres' frames).
@@ -162,22 +162,22 @@ std::string EquilibriumSummary::BriefReport() const {
   return out.str();
 }
 
-Equilibrium solve_equilibrium(const DynamicalSystem& system, const State& guess,
-                              const EquilibriumOptions& options) {
-  Equilibrium result;
+TwoDofEquilibrium solve_equilibrium(const TwoDofSystem& system, const State& guess,
+                                    const EquilibriumOptions& options) {
+  TwoDofEquilibrium result;
   result.state = guess;
   solve(system, options, result);
   return result;
 }
 
-EquilibriumN solve_equilibrium(const DynamicalSystemN& system, const Eigen::VectorXd& guess,
-                               const EquilibriumOptions& options) {
+Equilibrium solve_equilibrium(const DynamicalSystem& system, const Eigen::VectorXd& guess,
+                              const EquilibriumOptions& options) {
   if (guess.size() != system.state_dimension()) {
     throw std::invalid_argument(
         "solve_equilibrium: the guess has " + format_number(static_cast<double>(guess.size())) +
         " components, the system's state " + format_number(system.state_dimension()));
   }
-  EquilibriumN result;
+  Equilibrium result;
   result.state = guess;
   solve(system, options, result);
   return result;

@@ -1,5 +1,5 @@
 #pragma once
-// Internal to the DOP853 flows (flow_dop853.cpp for 2 DOF, flow_n.cpp for N DOF): where an
+// Internal to the DOP853 flows (flow_dop853.cpp for 2 DOF, flow.cpp for N DOF): where an
 // event function crosses zero on one step, on the step's dense output.
 
 #include <algorithm>

@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "escape/core/flow.hpp"
-#include "escape/core/flow_n.hpp"
 #include "escape/core/model_evaluation.hpp"
 
 namespace escape::detail {
@@ -29,22 +28,24 @@ struct FlowSwitches {
 };
 
 // integrate() and integrate_variational() with the switches given.
-FlowResult integrate(const DynamicalSystem& system, const State& z0, double t_start, double t_end,
-                     const std::vector<FlowEvent>& events, const FlowOptions& options,
-                     const FlowSwitches& switches);
-VariationalResult integrate_variational(const DynamicalSystem& system, const State& z0,
-                                        const TangentMatrix& tangents, double t_start, double t_end,
-                                        const std::vector<FlowEvent>& events,
-                                        const FlowOptions& options, const FlowSwitches& switches);
+TwoDofFlowResult integrate(const TwoDofSystem& system, const State& z0, double t_start,
+                           double t_end, const std::vector<TwoDofFlowEvent>& events,
+                           const FlowOptions& options, const FlowSwitches& switches);
+TwoDofVariationalResult integrate_variational(const TwoDofSystem& system, const State& z0,
+                                              const TangentMatrix& tangents, double t_start,
+                                              double t_end,
+                                              const std::vector<TwoDofFlowEvent>& events,
+                                              const FlowOptions& options,
+                                              const FlowSwitches& switches);
 
 // A validated call: y = (z, V) with V the tangent columns (none for a plain flow).
 struct FlowProblem {
-  const DynamicalSystem& system;
+  const TwoDofSystem& system;
   const State& z0;
   const TangentMatrix& v0;
   double t_start = 0.0;
   double t_end = 0.0;
-  const std::vector<FlowEvent>& events;
+  const std::vector<TwoDofFlowEvent>& events;
   const FlowOptions& options;
   std::vector<double> outputs;  // options.output_times, sorted in the direction of integration
   FlowSwitches switches;
@@ -59,18 +60,18 @@ struct TangentOutputs {
   TangentMatrix* at_end = nullptr;
 };
 
-FlowResult integrate_dop853(const FlowProblem& problem, const TangentOutputs& tangents);
-FlowResult integrate_sundials(const FlowProblem& problem, const TangentOutputs& tangents);
+TwoDofFlowResult integrate_dop853(const FlowProblem& problem, const TangentOutputs& tangents);
+TwoDofFlowResult integrate_sundials(const FlowProblem& problem, const TangentOutputs& tangents);
 // The SUNDIALS methods in N DOF (validated arguments): y = (z, V) with the columns of
 // `tangents` (none for a plain flow) after the state, `targets` the output times sorted along
 // the flow; the tangents at the events and at the end go where the pointers say (null: not
 // wanted).
-FlowResultN integrate_sundials(const DynamicalSystemN& system, const Eigen::VectorXd& z0,
-                               const Eigen::MatrixXd& tangents, double t_start, double t_end,
-                               const std::vector<FlowEventN>& events, const FlowOptions& options,
-                               const std::vector<double>& targets,
-                               std::vector<Eigen::MatrixXd>* tangents_at_events,
-                               Eigen::MatrixXd* tangents_at_end);
+FlowResult integrate_sundials(const DynamicalSystem& system, const Eigen::VectorXd& z0,
+                              const Eigen::MatrixXd& tangents, double t_start, double t_end,
+                              const std::vector<FlowEvent>& events, const FlowOptions& options,
+                              const std::vector<double>& targets,
+                              std::vector<Eigen::MatrixXd>* tangents_at_events,
+                              Eigen::MatrixXd* tangents_at_end);
 
 using TangentMap = Eigen::Map<Eigen::Matrix<double, 4, Eigen::Dynamic>>;
 
@@ -86,7 +87,7 @@ std::string describe(double t, const Eigen::VectorXd& z);
 // variational equations V' = (df/dz) V. False, with the reason in *error, when the vector
 // field or its Jacobian is not finite or the model throws. Inline: it is the inner loop of
 // the DOP853 stepper.
-inline bool evaluate_rhs(const DynamicalSystem& system, int tangents, double t, const double* y,
+inline bool evaluate_rhs(const TwoDofSystem& system, int tangents, double t, const double* y,
                          double* ydot, std::string* error) {
   const State z = Eigen::Map<const State>(y);
   auto not_finite = [&] {
@@ -102,7 +103,7 @@ inline bool evaluate_rhs(const DynamicalSystem& system, int tangents, double t, 
       as_state(ydot) = f;
       return true;
     }
-    const FieldAndJacobian fj = system.vector_field_with_jacobian(z);
+    const TwoDofFieldAndJacobian fj = system.vector_field_with_jacobian(z);
     if (!z.allFinite() || !fj.f.allFinite()) return not_finite();
     if (!fj.jacobian.allFinite()) {
       *error = "the Jacobian is not finite at " + describe(t, z) +
@@ -122,13 +123,13 @@ inline bool evaluate_rhs(const DynamicalSystem& system, int tangents, double t, 
   }
 }
 
-// The same for a DynamicalSystemN: y = (z, V), z of d = 2N entries (D where known at compile
+// The same for a DynamicalSystem: y = (z, V), z of d = 2N entries (D where known at compile
 // time) and `columns` tangent columns V after it, the Jacobian evaluated into `jacobian` (d x d,
 // column-major: fixed size D x D or dynamic). In 2 DOF V' = J V is summed column by column as
 // evaluate_rhs does, so that both take the same steps. A non-finite y (tangents included) or f
 // is reported as the vector field's.
 template <int D, class Jacobian>
-inline bool evaluate_rhs_n(const DynamicalSystemN& system, int columns, double t, const double* y,
+inline bool evaluate_rhs(const DynamicalSystem& system, int columns, double t, const double* y,
                            double* ydot, Jacobian& jacobian, std::string* error) {
   const int d = system.state_dimension();
   auto state = [&] { return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(y, d)); };
@@ -173,7 +174,8 @@ inline bool evaluate_rhs_n(const DynamicalSystemN& system, int columns, double t
 
 // The value of an event function; false, with the reason in *error, when it is not finite
 // or throws. event_value_of for any event and state type with a describe() above.
-bool event_value(const FlowEvent& event, double t, const State& z, double* g, std::string* error);
+bool event_value(const TwoDofFlowEvent& event, double t, const State& z, double* g,
+                 std::string* error);
 template <class Event, class Z>
 bool event_value_of(const Event& event, double t, const Z& z, double* g, std::string* error) {
   try {

@@ -11,9 +11,9 @@ namespace {
 // The 2-DOF flow with `tangents` columns after the state in y = (z, V).
 template <class Vec>
 struct TwoDofHooks {
-  const DynamicalSystem& system;
+  const TwoDofSystem& system;
   int tangents;
-  const std::vector<FlowEvent>& events;
+  const std::vector<TwoDofFlowEvent>& events;
   const TangentOutputs& out;
   std::string error;
 
@@ -39,15 +39,15 @@ struct TwoDofHooks {
 };
 
 template <class Vec>
-FlowResult run(const FlowProblem& problem, const Vec& y0, const TangentOutputs& out) {
+TwoDofFlowResult run(const FlowProblem& problem, const Vec& y0, const TangentOutputs& out) {
   TwoDofHooks<Vec> hooks{problem.system, problem.tangents(), problem.events, out, {}};
-  return run_dop853<FlowResult>(hooks, y0, problem.t_start, problem.t_end, problem.events,
-                                problem.options, problem.outputs);
+  return run_dop853<TwoDofFlowResult>(hooks, y0, problem.t_start, problem.t_end, problem.events,
+                                      problem.options, problem.outputs);
 }
 
 }  // namespace
 
-FlowResult integrate_dop853(const FlowProblem& problem, const TangentOutputs& tangents) {
+TwoDofFlowResult integrate_dop853(const FlowProblem& problem, const TangentOutputs& tangents) {
   const int columns = problem.tangents();
   if (columns == 0) return run<State>(problem, problem.z0, tangents);
   // y = (z, V) on the stack for up to 4 columns (a full state transition matrix), so that

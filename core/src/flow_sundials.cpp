@@ -47,7 +47,7 @@ struct CallbackData {
   std::string error;
 };
 
-// SUNDIALS reports through an error handler; keep its messages for FlowResult::message
+// SUNDIALS reports through an error handler; keep its messages for TwoDofFlowResult::message
 // instead of letting them reach stderr.
 void error_handler(int error_code, const char* module, const char* function, char* message,
                    void* user_data) {
@@ -344,7 +344,7 @@ class IntegratorLease {
 // The SUNDIALS run for any state type. Hooks give the state's length (with the tangent
 // columns after it), the right-hand side, the Jacobian of the state part (BDF), the event
 // values, the state of a y for the result, a description for messages and on_event / on_end
-// for the tangents; Result is FlowResult or FlowResultN.
+// for the tangents; Result is TwoDofFlowResult or FlowResult.
 template <class Result, class Hooks, class Event>
 Result run_sundials(Hooks& hooks, const double* y0, double t_start, double t_end,
                     const std::vector<Event>& events, const FlowOptions& options,
@@ -438,8 +438,8 @@ Result run_sundials(Hooks& hooks, const double* y0, double t_start, double t_end
 
 // The 2-DOF flow: y = (z, V) on fixed-size states.
 struct TwoDofHooks {
-  const DynamicalSystem& system;
-  const std::vector<FlowEvent>& events;
+  const TwoDofSystem& system;
+  const std::vector<TwoDofFlowEvent>& events;
   int tangents;
   const TangentOutputs& out;
 
@@ -473,8 +473,8 @@ struct TwoDofHooks {
 
 // The N-DOF flow: y = (z, V), z of size D = 2N, V of `columns` tangent columns.
 struct NDofHooks {
-  const DynamicalSystemN& system;
-  const std::vector<FlowEventN>& events;
+  const DynamicalSystem& system;
+  const std::vector<FlowEvent>& events;
   int columns;
   std::vector<Eigen::MatrixXd>* at_events;
   Eigen::MatrixXd* at_end;
@@ -484,7 +484,7 @@ struct NDofHooks {
 
   int length() const { return d * (1 + columns); }
   bool rhs(double t, const double* y, double* ydot, std::string* error) {
-    return evaluate_rhs_n<Eigen::Dynamic>(system, columns, t, y, ydot, jacobian_scratch, error);
+    return evaluate_rhs<Eigen::Dynamic>(system, columns, t, y, ydot, jacobian_scratch, error);
   }
   bool jacobian(const double* y, SUNMatrix jac, std::string* error) {
     try {
@@ -517,29 +517,28 @@ struct NDofHooks {
 
 // ARKODE and CVODES: output times and t_end are targets of the integrator, events are its
 // roots (SUNDIALS' own root finding).
-FlowResult integrate_sundials(const FlowProblem& problem, const TangentOutputs& out) {
+TwoDofFlowResult integrate_sundials(const FlowProblem& problem, const TangentOutputs& out) {
   TwoDofHooks hooks{problem.system, problem.events, problem.tangents(), out};
   std::vector<double> y0(static_cast<std::size_t>(hooks.length()));
   as_state(y0.data()) = problem.z0;
   if (problem.tangents() > 0) TangentMap(y0.data() + 4, 4, problem.tangents()) = problem.v0;
-  return run_sundials<FlowResult>(hooks, y0.data(), problem.t_start, problem.t_end, problem.events,
-                                  problem.options, problem.outputs,
-                                  problem.switches.reuse_integrator);
+  return run_sundials<TwoDofFlowResult>(hooks, y0.data(), problem.t_start, problem.t_end,
+                                        problem.events, problem.options, problem.outputs,
+                                        problem.switches.reuse_integrator);
 }
 
-FlowResultN integrate_sundials(const DynamicalSystemN& system, const Eigen::VectorXd& z0,
-                               const Eigen::MatrixXd& tangents, double t_start, double t_end,
-                               const std::vector<FlowEventN>& events, const FlowOptions& options,
-                               const std::vector<double>& targets,
-                               std::vector<Eigen::MatrixXd>* tangents_at_events,
-                               Eigen::MatrixXd* tangents_at_end) {
+FlowResult integrate_sundials(const DynamicalSystem& system, const Eigen::VectorXd& z0,
+                              const Eigen::MatrixXd& tangents, double t_start, double t_end,
+                              const std::vector<FlowEvent>& events, const FlowOptions& options,
+                              const std::vector<double>& targets,
+                              std::vector<Eigen::MatrixXd>* tangents_at_events,
+                              Eigen::MatrixXd* tangents_at_end) {
   NDofHooks hooks{system, events, static_cast<int>(tangents.cols()), tangents_at_events,
                   tangents_at_end};
   Eigen::VectorXd y0(hooks.length());
   y0.head(hooks.d) = z0;
   Eigen::Map<Eigen::MatrixXd>(y0.data() + hooks.d, hooks.d, hooks.columns) = tangents;
-  return run_sundials<FlowResultN>(hooks, y0.data(), t_start, t_end, events, options, targets,
-                                   true);
+  return run_sundials<FlowResult>(hooks, y0.data(), t_start, t_end, events, options, targets, true);
 }
 
 }  // namespace escape::detail

@@ -79,9 +79,9 @@ std::string section_not_cutting_transit(int fixed,
          "neck's";
 }
 
-SectionTraceN linear_section_trace(const MatrixXd& hessian, const MatrixXd& A,
-                                   const VectorXd& functional, int fixed, double displacement,
-                                   double energy, int samples) {
+SectionTrace linear_section_trace(const MatrixXd& hessian, const MatrixXd& A,
+                                  const VectorXd& functional, int fixed, double displacement,
+                                  double energy, int samples) {
   const char* who = "linear_section_trace";
   const int dof = degrees_of_freedom_of(hessian, A, who);
   check_fixed(dof, fixed, who);
@@ -96,7 +96,7 @@ SectionTraceN linear_section_trace(const MatrixXd& hessian, const MatrixXd& A,
                                 format_number(displacement));
   }
   require_sample_count(samples, "linear_section_trace: samples");
-  SectionTraceN t;
+  SectionTrace t;
   t.fixed = fixed;
   t.closed = dof + fixed;
   t.free = free_coordinates(dof, fixed);
@@ -150,7 +150,7 @@ SectionTraceN linear_section_trace(const MatrixXd& hessian, const MatrixXd& A,
   return t;
 }
 
-std::vector<VectorXd> trace_points(const SectionTraceN& trace, int count) {
+std::vector<VectorXd> trace_points(const SectionTrace& trace, int count) {
   require_sample_count(count, "points");
   if (trace.empty) return {};
   return trace.ellipsoid.sample(count);

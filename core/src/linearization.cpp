@@ -32,19 +32,19 @@ void fill(const System& system, const Vector& z, const Matrix& J, Result& lin) {
 
 }  // namespace
 
-Linearization linearize(const DynamicalSystem& system, const State& z) {
-  Linearization lin;
+TwoDofLinearization linearize(const TwoDofSystem& system, const State& z) {
+  TwoDofLinearization lin;
   fill(system, z, symplectic_matrix(), lin);
   return lin;
 }
 
-LinearizationN linearize(const DynamicalSystemN& system, const Eigen::VectorXd& z) {
+Linearization linearize(const DynamicalSystem& system, const Eigen::VectorXd& z) {
   if (z.size() != system.state_dimension()) {
     throw std::invalid_argument(
         "linearize: the state has " + format_number(static_cast<double>(z.size())) +
         " components, the system's state " + format_number(system.state_dimension()));
   }
-  LinearizationN lin;
+  Linearization lin;
   fill(system, z, symplectic_matrix(system.degrees_of_freedom()), lin);
   return lin;
 }

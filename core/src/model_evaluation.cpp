@@ -69,31 +69,30 @@ std::string detail_of(const System& system, const Vector& z, ModelDerivatives ne
 
 }  // namespace
 
-std::string non_finite_detail(const DynamicalSystem& system, const State& z,
+std::string non_finite_detail(const TwoDofSystem& system, const State& z, ModelDerivatives needs) {
+  return detail_of(system, z, needs);
+}
+
+std::string non_finite_detail(const DynamicalSystem& system, const Eigen::VectorXd& z,
                               ModelDerivatives needs) {
   return detail_of(system, z, needs);
 }
 
-std::string non_finite_detail(const DynamicalSystemN& system, const Eigen::VectorXd& z,
-                              ModelDerivatives needs) {
-  return detail_of(system, z, needs);
-}
-
-std::string non_finite_evaluation(const DynamicalSystem& system, const State& z,
+std::string non_finite_evaluation(const TwoDofSystem& system, const State& z,
                                   ModelDerivatives needs) {
   return diagnose(system, z, needs);
 }
 
-std::string non_finite_evaluation(const DynamicalSystemN& system, const Eigen::VectorXd& z,
+std::string non_finite_evaluation(const DynamicalSystem& system, const Eigen::VectorXd& z,
                                   ModelDerivatives needs) {
   return diagnose(system, z, needs);
 }
 
-std::string model_label(const DynamicalSystem& system) {
+std::string model_label(const TwoDofSystem& system) {
   return label(system.model_name());
 }
 
-std::string model_label(const DynamicalSystemN& system) {
+std::string model_label(const DynamicalSystem& system) {
   return label(system.model_name());
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "escape/core/format.hpp"
+#include "escape/core/model_system.hpp"
 
 namespace escape {
 namespace {
@@ -55,7 +56,7 @@ void check_entry(const ModelEntry& entry) {
   std::vector<std::string> parameter_names;
   for (const ParameterSpec& spec : entry.parameters) parameter_names.push_back(spec.name);
   detail::check_names(entry.name, "parameter", "parameters", parameter_names);
-  if (!entry.equilibria || !entry.make_system || !entry.make_system_n) {
+  if (!entry.equilibria || !entry.make_two_dof_system || !entry.make_system) {
     throw std::invalid_argument("model '" + entry.name + "' does not say how to build its system");
   }
 }

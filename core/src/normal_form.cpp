@@ -80,9 +80,9 @@ SpectrumCounts classify(const Eigen::Matrix<Complex, 4, 1>& ev, double tol) {
                       "; eigenvalues of M = J Hess H: " + format_eigenvalues(ev));
 }
 
-DampedSpectrum damped_spectrum(const Linearization& lin, int a, int b, double tol_rel,
-                               const SaddleNormalForm& nf) {
-  DampedSpectrum s;
+TwoDofDampedSpectrum damped_spectrum(const TwoDofLinearization& lin, int a, int b, double tol_rel,
+                                     const SaddleNormalForm& nf) {
+  TwoDofDampedSpectrum s;
   const Matrix4& A = lin.A;
   Eigen::EigenSolver<Matrix4> solver(A, false);
   const double tol = tol_rel * solver.eigenvalues().cwiseAbs().maxCoeff();
@@ -234,7 +234,8 @@ Matrix4 standard_lambda(double lambda, double omega_p) {
   return m;
 }
 
-SaddleNormalForm compute_normal_form(const Linearization& lin, const NormalFormOptions& options) {
+SaddleNormalForm compute_normal_form(const TwoDofLinearization& lin,
+                                     const NormalFormOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) {
     throw std::invalid_argument("compute_normal_form: invalid options: " + error);

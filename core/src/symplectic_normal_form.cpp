@@ -100,8 +100,8 @@ std::string power(const std::string& name, int count) {
   return out.str();
 }
 
-DampedSpectrumN damped_spectrum(const MatrixXd& M, const MatrixXd& D, int neck, double tol_rel) {
-  DampedSpectrumN s;
+DampedSpectrum damped_spectrum(const MatrixXd& M, const MatrixXd& D, int neck, double tol_rel) {
+  DampedSpectrum s;
   s.damped = D.cwiseAbs().maxCoeff() > 0.0;
   const MatrixXd A = M + D;
   VectorXcd ev = Eigen::EigenSolver<MatrixXd>(A, false).eigenvalues();
@@ -191,7 +191,7 @@ void set_damped_spectrum(const MatrixXd& M, const MatrixXd& D,
 // construction then decides and words the refusal.
 std::optional<SymplecticNormalForm> two_dof_normal_form(
     const MatrixXd& M, const MatrixXd& D, const SymplecticNormalFormOptions& options) {
-  Linearization lin;
+  TwoDofLinearization lin;
   lin.M = M;
   lin.D = D;
   lin.A = lin.M + lin.D;
@@ -230,8 +230,8 @@ std::optional<SymplecticNormalForm> two_dof_normal_form(
     set_damped_spectrum(M, D, options, &nf);
     return nf;
   }
-  const DampedSpectrum& d = f.damped;
-  DampedSpectrumN& s = nf.damped;
+  const TwoDofDampedSpectrum& d = f.damped;
+  DampedSpectrum& s = nf.damped;
   s.saddle = true;
   s.damped = true;
   s.beta1 = d.beta1;

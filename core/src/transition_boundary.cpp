@@ -25,7 +25,7 @@ std::string to_string(BoundaryKind kind) {
   return kind == BoundaryKind::kTube ? "tube" : "ellipsoid";
 }
 
-LinearTransitionBoundary::LinearTransitionBoundary(const Linearization& linearization,
+LinearTransitionBoundary::LinearTransitionBoundary(const TwoDofLinearization& linearization,
                                                    const SaddleNormalForm& normal_form,
                                                    double energy, TubeBranch branch)
     : linearization_(linearization),
@@ -80,7 +80,7 @@ State LinearTransitionBoundary::surface_point(double a, double b) const {
   return normal_form_.from_normal(z);
 }
 
-SectionTrace LinearTransitionBoundary::trace(const SectionPlane& section, int points) const {
+TwoDofSectionTrace LinearTransitionBoundary::trace(const SectionPlane& section, int points) const {
   require_sample_count(points);
   const State& l = functional_;
   const int i = section.coordinate, j = section.solved;
@@ -108,7 +108,7 @@ SectionTrace LinearTransitionBoundary::trace(const SectionPlane& section, int po
   require_energy_resolved(energy_, least, quadratic_energy_roundoff(S, d0),
                           "'" + section.spec + "'");
 
-  SectionTrace trace;
+  TwoDofSectionTrace trace;
   std::optional<Ellipse2> ellipse;
   try {
     ellipse = ellipse_from_quadratic(Q, b, c0);
@@ -168,8 +168,9 @@ double LinearTransitionBoundary::critical_side(const State& dz) const {
   return z[0] - z[2];
 }
 
-std::optional<State> close_linear_energy(const Linearization& lin, const SectionPlane& section,
-                                         double u, double v, double energy) {
+std::optional<State> close_linear_energy(const TwoDofLinearization& lin,
+                                         const SectionPlane& section, double u, double v,
+                                         double energy) {
   // H2(d + x e_j) = a x^2 + b x + c with d the state at x = 0.
   const State d = section.displacement_at(u, v, 0.0);
   const int j = section.solved;

@@ -8,7 +8,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "escape/core/flow_n.hpp"
+#include "escape/core/flow.hpp"
 #include "escape/core/format.hpp"
 
 namespace escape {
@@ -18,7 +18,7 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 // Each centre mode's weight in (q_c, p_c): the share of its two columns' norm there.
-std::vector<double> out_of_plane_weights(const SaddleN& saddle, int coordinate) {
+std::vector<double> out_of_plane_weights(const Saddle& saddle, int coordinate) {
   const int n = saddle.degrees_of_freedom();
   if (coordinate < 0 || coordinate >= n) {
     throw std::invalid_argument("centre mode: coordinate " + format_number(coordinate) +
@@ -45,7 +45,7 @@ constexpr double kDirectEnergyFraction = 1e-6;
 // h = H(z* + x) - H(z*), accurate relative to h also for tiny orbits: below the fraction
 // above, the integral over t in [0, 1] of grad H(z* + t x) . x (8-point Gauss-Legendre; the
 // segment is short against the distance to any singularity of H).
-double energy_above_saddle(const DynamicalSystemN& system, const VectorXd& z_star, double h_star,
+double energy_above_saddle(const DynamicalSystem& system, const VectorXd& z_star, double h_star,
                            const VectorXd& x) {
   const double direct = system.hamiltonian(z_star + x) - h_star;
   if (std::abs(direct) > kDirectEnergyFraction * std::max(1.0, std::abs(h_star))) return direct;
@@ -62,7 +62,7 @@ double energy_above_saddle(const DynamicalSystemN& system, const VectorXd& z_sta
   return 0.5 * sum;
 }
 
-void check_mode(const SaddleN& saddle, int mode) {
+void check_mode(const Saddle& saddle, int mode) {
   const int n = saddle.degrees_of_freedom();
   if (mode < 1 || mode >= n) {
     throw std::invalid_argument("centre mode " + format_number(mode) + " outside 1 .. " +
@@ -85,8 +85,8 @@ void check_options(const CentreModeFamilyOptions& options) {
   if (!error.empty()) throw std::invalid_argument("centre_mode_family: " + error);
 }
 
-std::vector<PeriodicityCheck> periodicity_checks(const DynamicalSystemN& system,
-                                                 const SaddleN& saddle,
+std::vector<PeriodicityCheck> periodicity_checks(const DynamicalSystem& system,
+                                                 const Saddle& saddle,
                                                  const std::vector<PeriodicOrbitSolution>& orbits,
                                                  const CentreModeFamilyOptions& options) {
   std::vector<PeriodicityCheck> checks;
@@ -96,7 +96,7 @@ std::vector<PeriodicityCheck> periodicity_checks(const DynamicalSystemN& system,
     const VectorXd z0 = saddle.state() + x0;
     PeriodicityCheck c;
     c.size = std::max(z0.cwiseAbs().maxCoeff(), x0.cwiseAbs().maxCoeff());
-    const FlowResultN flow = integrate(system, z0, 0.0, o.period, {}, options.periodicity_flow);
+    const FlowResult flow = integrate(system, z0, 0.0, o.period, {}, options.periodicity_flow);
     c.residual =
         flow.stop == FlowStop::kReachedEnd ? (flow.z_final - z0).cwiseAbs().maxCoeff() : INFINITY;
     c.periodic = c.residual <= options.periodicity_tolerance * c.size;
@@ -108,7 +108,7 @@ std::vector<PeriodicityCheck> periodicity_checks(const DynamicalSystemN& system,
 // The family's checks on the flow, multipliers and special points. With `retry` (the mesh may
 // still be doubled) a family with orbits that are not periodic is returned without its
 // multipliers: it is computed again, and the monodromies are the costly part.
-CentreModeFamily finish(const DynamicalSystemN& system, const SaddleN& saddle,
+CentreModeFamily finish(const DynamicalSystem& system, const Saddle& saddle,
                         const PeriodicOrbitProblem& problem, PeriodicFamily family,
                         const CentreModeFamilyOptions& options, bool retry) {
   CentreModeFamily out;
@@ -169,12 +169,12 @@ CentreModeFamily finish(const DynamicalSystemN& system, const SaddleN& saddle,
 
 }  // namespace
 
-int centre_mode_in_plane(const SaddleN& saddle, int coordinate) {
+int centre_mode_in_plane(const Saddle& saddle, int coordinate) {
   const std::vector<double> w = out_of_plane_weights(saddle, coordinate);
   return 1 + static_cast<int>(std::min_element(w.begin(), w.end()) - w.begin());
 }
 
-int centre_mode_out_of_plane(const SaddleN& saddle, int coordinate) {
+int centre_mode_out_of_plane(const Saddle& saddle, int coordinate) {
   const std::vector<double> w = out_of_plane_weights(saddle, coordinate);
   return 1 + static_cast<int>(std::max_element(w.begin(), w.end()) - w.begin());
 }
@@ -197,7 +197,7 @@ FlowOptions centre_mode_monodromy_flow() {
   return f;
 }
 
-PeriodicOrbitProblem centre_mode_problem(const DynamicalSystemN& system, const SaddleN& saddle,
+PeriodicOrbitProblem centre_mode_problem(const DynamicalSystem& system, const Saddle& saddle,
                                          int mode, const FlowOptions& monodromy_flow) {
   check_mode(saddle, mode);
   if (!system.is_conservative()) {
@@ -231,8 +231,8 @@ PeriodicOrbitProblem centre_mode_problem(const DynamicalSystemN& system, const S
   p.transition = [&system, &z_star, monodromy_flow](const VectorXd& x, double duration,
                                                     MatrixXd* transition, std::string* failure) {
     const int n = static_cast<int>(x.size());
-    const VariationalResultN r = integrate_variational(system, z_star + x, MatrixXd::Identity(n, n),
-                                                       0.0, duration, {}, monodromy_flow);
+    const VariationalResult r = integrate_variational(system, z_star + x, MatrixXd::Identity(n, n),
+                                                      0.0, duration, {}, monodromy_flow);
     if (r.flow.stop != FlowStop::kReachedEnd) {
       *failure = r.flow.message;
       return false;
@@ -246,7 +246,7 @@ PeriodicOrbitProblem centre_mode_problem(const DynamicalSystemN& system, const S
 namespace {
 
 // The linear orbit of mode k at energy h on tau in [0, 1]: q_k = 0 and decreasing at tau = 0.
-std::function<VectorXd(double)> linear_orbit(const SaddleN& saddle, int mode, double energy) {
+std::function<VectorXd(double)> linear_orbit(const Saddle& saddle, int mode, double energy) {
   const int n = saddle.degrees_of_freedom();
   const VectorXd cq = saddle.normal_form.C.col(mode);
   const VectorXd cp = saddle.normal_form.C.col(n + mode);
@@ -269,7 +269,7 @@ struct StartOrbit {
 // the saddle for the linear guess), at h / 4, h / 16, ... and continued from there to h. Far
 // from the linear orbit collocation may converge to another periodic orbit: a start must stay
 // close to the linear one (period within 5 %, normal-form amplitude within 20 %).
-StartOrbit start_orbit(const PeriodicOrbitProblem& problem, const SaddleN& saddle, int mode,
+StartOrbit start_orbit(const PeriodicOrbitProblem& problem, const Saddle& saddle, int mode,
                        double energy, const PeriodicFamilyOptions& family) {
   const double omega = saddle.normal_form.omegas[static_cast<std::size_t>(mode - 1)];
   const double sign = saddle.normal_form.krein_signs[static_cast<std::size_t>(mode - 1)];
@@ -324,7 +324,7 @@ StartOrbit start_orbit(const PeriodicOrbitProblem& problem, const SaddleN& saddl
 
 namespace {
 
-CentreModeFamily family_on_mesh(const DynamicalSystemN& system, const SaddleN& saddle, int mode,
+CentreModeFamily family_on_mesh(const DynamicalSystem& system, const Saddle& saddle, int mode,
                                 double h_start, double h_end,
                                 const CentreModeFamilyOptions& options, bool retry) {
   const PeriodicOrbitProblem problem =
@@ -356,7 +356,7 @@ CentreModeFamily family_on_mesh(const DynamicalSystemN& system, const SaddleN& s
 
 }  // namespace
 
-CentreModeFamily centre_mode_family(const DynamicalSystemN& system, const SaddleN& saddle, int mode,
+CentreModeFamily centre_mode_family(const DynamicalSystem& system, const Saddle& saddle, int mode,
                                     double h_start, double h_end,
                                     const CentreModeFamilyOptions& options) {
   check_options(options);
@@ -383,7 +383,7 @@ CentreModeFamily centre_mode_family(const DynamicalSystemN& system, const Saddle
   return family;
 }
 
-CentreModeFamily switched_centre_mode_family(const DynamicalSystemN& system, const SaddleN& saddle,
+CentreModeFamily switched_centre_mode_family(const DynamicalSystem& system, const Saddle& saddle,
                                              int mode, const FloquetSpecialPoint& branch_point,
                                              const VectorXd& reflection, double amplitude,
                                              double h_end, const CentreModeFamilyOptions& options) {

@@ -208,8 +208,8 @@ Eigen::Vector2d MomentumEllipse::momentum(double psi) const {
   return center + axes * unit(psi);
 }
 
-PositionEnergy::PositionEnergy(const DynamicalSystem& system, const Saddle& saddle, double energy,
-                               EnergyMode mode)
+PositionEnergy::PositionEnergy(const TwoDofSystem& system, const TwoDofSaddle& saddle,
+                               double energy, EnergyMode mode)
     : system_(system),
       saddle_(saddle),
       energy_(energy),
@@ -310,7 +310,7 @@ std::vector<Eigen::Vector2d> TransitRegion::points() const {
   return out;
 }
 
-TransitRegion configuration_transit_region(const DynamicalSystem& system, const Saddle& saddle,
+TransitRegion configuration_transit_region(const TwoDofSystem& system, const TwoDofSaddle& saddle,
                                            const NeckClassifier& neck, double energy,
                                            EnergyMode mode, const Ellipse2& reference,
                                            const TransitRegionOptions& options) {

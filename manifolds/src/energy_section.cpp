@@ -19,7 +19,7 @@ using Eigen::VectorXd;
 // dH/dp_j then remove round-off (and make the closure correct for any smooth H). On the
 // fixed-size State in 2 DOF, VectorXd otherwise: the same arithmetic either way.
 template <class Vec>
-std::optional<Vec> close_full_energy(const DynamicalSystemN& system, const Vec& eq, Vec dz, int j,
+std::optional<Vec> close_full_energy(const DynamicalSystem& system, const Vec& eq, Vec dz, int j,
                                      double s0, int fixed, double displacement,
                                      double saddle_energy, double energy) {
   auto z_of = [&](double s) {
@@ -72,7 +72,7 @@ EnergyMode parse_energy_mode(const std::string& text) {
   throw std::invalid_argument("energy mode '" + text + "' is not one of: full, quadratic");
 }
 
-EnergySection::EnergySection(const DynamicalSystemN& system, const SaddleN& saddle, int fixed,
+EnergySection::EnergySection(const DynamicalSystem& system, const Saddle& saddle, int fixed,
                              double displacement, double energy, EnergyMode mode)
     : system_(system),
       linearization_(saddle.linearization),
@@ -94,7 +94,7 @@ EnergySection::EnergySection(const DynamicalSystemN& system, const SaddleN& sadd
   }
 }
 
-EnergySection::EnergySection(const DynamicalSystem& system, const Saddle& saddle,
+EnergySection::EnergySection(const TwoDofSystem& system, const TwoDofSaddle& saddle,
                              const SectionPlane& plane, double energy, EnergyMode mode)
     : system_(system),
       linearization_2dof_(saddle.linearization),

@@ -87,7 +87,7 @@ constexpr int kDividingSurfaceEvent = 2;
 
 // The slowest decay rate of the saddle's stable eigenvalues other than -beta2 (a focus's
 // delta, or a slower node rate); 0 without damping.
-double slowest_decay(const DampedSpectrumN& damped) {
+double slowest_decay(const DampedSpectrum& damped) {
   if (!damped.damped) return 0.0;
   double slowest = 0.0;
   auto include = [&](double rate) {
@@ -102,7 +102,7 @@ double slowest_decay(const DampedSpectrumN& damped) {
 }
 
 // dH/dt - tol |dH/dp| |Q|: positive where the force adds energy beyond round-off.
-double energy_rate_excess(const DynamicalSystemN& system, const Eigen::VectorXd& z,
+double energy_rate_excess(const DynamicalSystem& system, const Eigen::VectorXd& z,
                           double tolerance) {
   const EnergyRate r = system.energy_rate(z);
   return r.rate - tolerance * r.velocity_norm * r.force_norm;
@@ -110,13 +110,13 @@ double energy_rate_excess(const DynamicalSystemN& system, const Eigen::VectorXd&
 
 }  // namespace
 
-EscapeClassifier::EscapeClassifier(const DynamicalSystemN& system, const SaddleN& saddle,
+EscapeClassifier::EscapeClassifier(const DynamicalSystem& system, const Saddle& saddle,
                                    const EscapeClassifierOptions& options)
     : system_(system), xi_(saddle), options_(options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("EscapeClassifier: " + error);
   saddle_energy_ = system.hamiltonian(saddle.state());
-  const DampedSpectrumN& damped = saddle.normal_form.damped;
+  const DampedSpectrum& damped = saddle.normal_form.damped;
   rate_ = damped.beta1 > 0.0 ? damped.beta1 : saddle.normal_form.lambda;
   const double decay = system.is_conservative() ? 0.0 : slowest_decay(damped);
   time_limit_ = options.time_limit > 0.0 ? options.time_limit
@@ -127,7 +127,7 @@ EscapeClassifier::EscapeClassifier(const DynamicalSystemN& system, const SaddleN
   const Eigen::VectorXd eq = xi_.equilibrium();
   const double s = options.target_side;
   const double w = options.half_width;
-  const DynamicalSystemN* sys = &system;
+  const DynamicalSystem* sys = &system;
   const double e0 = saddle_energy_;
   events_.push_back(
       {"far section",
@@ -225,7 +225,7 @@ EscapeResult EscapeClassifier::classify_once(const Eigen::VectorXd& z, double ti
     return result;
   }
 
-  const FlowResultN flow = integrate(system_, z, 0.0, time_limit, events_, options_.flow);
+  const FlowResult flow = integrate(system_, z, 0.0, time_limit, events_, options_.flow);
   result.flow_stop = flow.stop;
   result.steps = flow.steps;
   if (flow.stop == FlowStop::kReachedEnd) {
@@ -251,7 +251,7 @@ EscapeResult EscapeClassifier::classify_once(const Eigen::VectorXd& z, double ti
     }
     return result;
   }
-  const EventHitN& hit = flow.events.back();
+  const EventHit& hit = flow.events.back();
   result.time = hit.t;
   result.decision_side = side_of(neck_coordinate(hit.z));
   if (hit.index == kFarSectionEvent) {
@@ -273,7 +273,7 @@ EscapeResult EscapeClassifier::classify_once(const Eigen::VectorXd& z, double ti
                      ": the force is not dissipative there, so the energy cannot decide";
   }
   if (result.escaped()) {
-    for (const EventHitN& e : flow.events) {
+    for (const EventHit& e : flow.events) {
       if (e.index == kDividingSurfaceEvent) result.transit_time = e.t;
     }
   }

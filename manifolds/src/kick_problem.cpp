@@ -25,7 +25,7 @@ void check_vector(const char* where, const char* what, const Eigen::VectorXd& v,
   }
 }
 
-const DynamicalSystemN& checked(const std::shared_ptr<const DynamicalSystemN>& system) {
+const DynamicalSystem& checked(const std::shared_ptr<const DynamicalSystem>& system) {
   if (!system) throw std::invalid_argument("KickProblem: no system");
   return *system;
 }
@@ -38,7 +38,7 @@ const KickOptions& checked(const KickOptions& options) {
 
 // (q0, p(0)): the configuration at rest. A model that throws there (a configuration outside its
 // domain) is reported with q0.
-Eigen::VectorXd rest_state_of(const DynamicalSystemN& system, const Eigen::VectorXd& q0,
+Eigen::VectorXd rest_state_of(const DynamicalSystem& system, const Eigen::VectorXd& q0,
                               const MomentumOptions& options) {
   const int n = system.degrees_of_freedom();
   check_vector("KickProblem", "the configuration", q0, n);
@@ -60,8 +60,8 @@ Eigen::VectorXd rest_state_of(const DynamicalSystemN& system, const Eigen::Vecto
   return m.state;
 }
 
-EscapeClassifierOptions resolved(const KickOptions& options, const DynamicalSystemN& system,
-                                 const SaddleN& saddle, const Eigen::VectorXd& q0, double rest_xi) {
+EscapeClassifierOptions resolved(const KickOptions& options, const DynamicalSystem& system,
+                                 const Saddle& saddle, const Eigen::VectorXd& q0, double rest_xi) {
   if (saddle.degrees_of_freedom() != system.degrees_of_freedom()) {
     throw std::invalid_argument(
         "KickProblem: the saddle has " + format_number(saddle.degrees_of_freedom()) +
@@ -136,7 +136,7 @@ bool KickOptions::IsValid(std::string* error) const {
   return escape_checked.IsValid(error) && momentum.IsValid(error);
 }
 
-KickProblem::KickProblem(std::shared_ptr<const DynamicalSystemN> system, const SaddleN& saddle,
+KickProblem::KickProblem(std::shared_ptr<const DynamicalSystem> system, const Saddle& saddle,
                          const Eigen::VectorXd& configuration, const KickOptions& options)
     : system_(std::move(system)),
       saddle_(saddle),

@@ -67,7 +67,7 @@ struct ReturnMap {
 
 class ReturnProblem {
  public:
-  ReturnProblem(const DynamicalSystem& system, const Saddle& saddle,
+  ReturnProblem(const TwoDofSystem& system, const TwoDofSaddle& saddle,
                 const LyapunovOrbitOptions& options)
       : system_(system),
         saddle_(saddle),
@@ -118,11 +118,11 @@ class ReturnProblem {
     // Start on Sigma with q2 decreasing: the half-way crossing (q2 increasing) first, then
     // the full return (q2 decreasing). Two stages, so that a start a round-off away from
     // Sigma can never count as the return.
-    const FlowEvent half{"q2 = 0 increasing", g, EventDirection::kIncreasing, true};
-    const FlowEvent full{"q2 = 0 decreasing", g, EventDirection::kDecreasing, true};
+    const TwoDofFlowEvent half{"q2 = 0 increasing", g, EventDirection::kIncreasing, true};
+    const TwoDofFlowEvent full{"q2 = 0 decreasing", g, EventDirection::kDecreasing, true};
     // With an expected period (a large orbit may cross Sigma more than twice per revolution),
     // the first stage runs to 0.9 of it and the return is the next crossing.
-    const VariationalResult first =
+    const TwoDofVariationalResult first =
         expected_period_ > 0.0 ? integrate_variational(system_, r.z0, Matrix4::Identity(), 0.0,
                                                        0.98 * expected_period_, {}, options_.flow)
                                : integrate_variational(system_, r.z0, Matrix4::Identity(), 0.0,
@@ -135,8 +135,8 @@ class ReturnProblem {
     }
     // With an expected period the start may cross Sigma either way (far along a family the
     // crossing at tau = 0 of the collocation orbit need not stay decreasing).
-    const FlowEvent any{"q2 = 0", g, EventDirection::kAny, true};
-    const VariationalResult second =
+    const TwoDofFlowEvent any{"q2 = 0", g, EventDirection::kAny, true};
+    const TwoDofVariationalResult second =
         integrate_variational(system_, first.flow.z_final, first.tangents_final, first.flow.t_final,
                               std::max(time_limit_, 1.5 * expected_period_),
                               {expected_period_ > 0.0 ? any : full}, options_.flow);
@@ -182,8 +182,8 @@ class ReturnProblem {
   }
 
  private:
-  const DynamicalSystem& system_;
-  const Saddle& saddle_;
+  const TwoDofSystem& system_;
+  const TwoDofSaddle& saddle_;
   const LyapunovOrbitOptions& options_;
   State section_normal_;
   double saddle_energy_;
@@ -231,7 +231,7 @@ void check_multipliers(const LyapunovOrbitOptions& options, LyapunovOrbit* orbit
   }
 }
 
-void fill_orbit(const DynamicalSystem& system, const ReturnProblem& problem, const ReturnMap& map,
+void fill_orbit(const TwoDofSystem& system, const ReturnProblem& problem, const ReturnMap& map,
                 const Eigen::Vector3d& y, LyapunovOrbit* orbit) {
   orbit->initial_state = map.z0;
   orbit->section_coordinates = y;
@@ -243,7 +243,7 @@ void fill_orbit(const DynamicalSystem& system, const ReturnProblem& problem, con
   set_multipliers(map.monodromy, map.z0, system.vector_field(map.z0), orbit);
 }
 
-void check_input(const DynamicalSystem& system, const Saddle& saddle, double energy,
+void check_input(const TwoDofSystem& system, const TwoDofSaddle& saddle, double energy,
                  const LyapunovOrbitOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("lyapunov_orbit: " + error);
@@ -322,7 +322,7 @@ std::string LyapunovSummary::BriefReport() const {
   return out.str();
 }
 
-State lyapunov_section_state(const Saddle& saddle, const Eigen::Vector3d& y) {
+State lyapunov_section_state(const TwoDofSaddle& saddle, const Eigen::Vector3d& y) {
   State w = State::Zero();
   for (int j = 0; j < 3; ++j) w[kUnknowns[static_cast<std::size_t>(j)]] = y[j];
   return saddle.state() + saddle.normal_form.from_normal(w);
@@ -352,7 +352,7 @@ Distance distance(const ReturnMap& map, double energy, const LyapunovOrbitOption
 }
 
 // Newton on F(y; h) = 0 from y (no fallback).
-LyapunovOrbit correct_orbit(const DynamicalSystem& system, const Saddle& saddle, double energy,
+LyapunovOrbit correct_orbit(const TwoDofSystem& system, const TwoDofSaddle& saddle, double energy,
                             const LyapunovOrbitOptions& options, Eigen::Vector3d y,
                             double expected_period = 0.0) {
   const auto start = Clock::now();
@@ -435,7 +435,7 @@ LyapunovOrbit correct_orbit(const DynamicalSystem& system, const Saddle& saddle,
 // The saddle's periodic-orbit problem in normal-form coordinates w = C^-1 (z - z*): the
 // orbit's size is its amplitude (sqrt(2 h / omega_p) for small h) whatever the model's units,
 // and the section q2 = 0 is a coordinate plane.
-PeriodicOrbitProblem normal_form_problem(const DynamicalSystem& system, const Saddle& saddle,
+PeriodicOrbitProblem normal_form_problem(const TwoDofSystem& system, const TwoDofSaddle& saddle,
                                          const ReturnProblem& returns,
                                          const FlowOptions& monodromy_flow) {
   const Matrix4 c = saddle.normal_form.C;
@@ -447,7 +447,7 @@ PeriodicOrbitProblem normal_form_problem(const DynamicalSystem& system, const Sa
                                             Eigen::MatrixXd* jacobian) {
     const State z = z_star + c * State(w);
     if (jacobian != nullptr) {
-      const FieldAndJacobian fj = system.vector_field_with_jacobian(z);
+      const TwoDofFieldAndJacobian fj = system.vector_field_with_jacobian(z);
       *f = c_inverse * fj.f;
       *jacobian = c_inverse * fj.jacobian * c;
     } else {
@@ -464,7 +464,7 @@ PeriodicOrbitProblem normal_form_problem(const DynamicalSystem& system, const Sa
   p.transition = [&system, c, c_inverse, z_star, monodromy_flow](
                      const Eigen::VectorXd& w, double duration, Eigen::MatrixXd* transition,
                      std::string* failure) {
-    const VariationalResult r = integrate_variational(
+    const TwoDofVariationalResult r = integrate_variational(
         system, z_star + c * State(w), Matrix4::Identity(), 0.0, duration, {}, monodromy_flow);
     if (r.flow.stop != FlowStop::kReachedEnd) {
       *failure = r.flow.message;
@@ -477,7 +477,7 @@ PeriodicOrbitProblem normal_form_problem(const DynamicalSystem& system, const Sa
 }
 
 // The linear orbit of energy h on tau in [0, 1], starting on Sigma with q2 decreasing.
-std::function<Eigen::VectorXd(double)> linear_orbit(const Saddle& saddle, double energy) {
+std::function<Eigen::VectorXd(double)> linear_orbit(const TwoDofSaddle& saddle, double energy) {
   const double r = std::sqrt(2.0 * energy / saddle.normal_form.omega_p);
   return [r](double tau) {
     const double phase = 2.0 * std::numbers::pi * tau;
@@ -498,7 +498,7 @@ struct CollocatedOrbit {
   std::string message;
 };
 
-CollocatedOrbit collocated_orbit(const PeriodicOrbitProblem& problem, const Saddle& saddle,
+CollocatedOrbit collocated_orbit(const PeriodicOrbitProblem& problem, const TwoDofSaddle& saddle,
                                  double energy, const PeriodicFamilyOptions& family) {
   CollocatedOrbit r;
   const double linear_period = 2.0 * std::numbers::pi / saddle.normal_form.omega_p;
@@ -549,7 +549,7 @@ CollocatedOrbit collocated_orbit(const PeriodicOrbitProblem& problem, const Sadd
 
 // A LyapunovOrbit from a collocation solution: the initial state, period and multipliers of
 // the collocation, the periodicity residual from integrating the initial state over T.
-LyapunovOrbit collocation_orbit(const DynamicalSystem& system, const Saddle& saddle,
+LyapunovOrbit collocation_orbit(const TwoDofSystem& system, const TwoDofSaddle& saddle,
                                 const ReturnProblem& returns, const PeriodicOrbitProblem& problem,
                                 const PeriodicOrbitSolution& solution,
                                 const CollocationStart& options) {
@@ -571,7 +571,7 @@ LyapunovOrbit collocation_orbit(const DynamicalSystem& system, const Saddle& sad
   orbit.monodromy = monodromy_base;
   std::string monodromy_note = base.message;
   if (base.mesh_point != 0 || !base.from_flow) {
-    const VariationalResult at_start =
+    const TwoDofVariationalResult at_start =
         integrate_variational(system, orbit.initial_state, Matrix4::Identity(), 0.0, orbit.period,
                               {}, options.monodromy_flow);
     if (at_start.flow.stop == FlowStop::kReachedEnd) {
@@ -588,7 +588,7 @@ LyapunovOrbit collocation_orbit(const DynamicalSystem& system, const Saddle& sad
   s.tolerance = options.continuation.collocation.residual_tolerance;
   s.energy_tolerance = options.orbit.energy_tolerance;
   s.energy_error = std::abs(orbit.energy - solution.parameter) / std::abs(solution.parameter);
-  const FlowResult flow =
+  const TwoDofFlowResult flow =
       integrate(system, orbit.initial_state, 0.0, orbit.period, {}, options.periodicity_flow);
   s.integrations = 1;
   if (!flow.ok()) {
@@ -620,7 +620,7 @@ LyapunovOrbit collocation_orbit(const DynamicalSystem& system, const Saddle& sad
 
 }  // namespace
 
-LyapunovOrbit lyapunov_orbit(const DynamicalSystem& system, const Saddle& saddle, double energy,
+LyapunovOrbit lyapunov_orbit(const TwoDofSystem& system, const TwoDofSaddle& saddle, double energy,
                              const LyapunovOrbitOptions& options,
                              const std::optional<Eigen::Vector3d>& guess) {
   check_input(system, saddle, energy, options);

@@ -1,6 +1,6 @@
 #pragma once
 // Internal to the stable-manifold boundaries (stable_manifold_boundary.cpp for a planar
-// problem, stable_manifold_boundary_n.cpp for any other): the refinement of a start point onto
+// problem, stable_manifold_shooting.cpp for any other): the refinement of a start point onto
 // W^s, one code for both state types.
 //
 // The start point sigma moves along the unstable eigenvector u1 so that its forward orbit ends

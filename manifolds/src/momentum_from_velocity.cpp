@@ -53,7 +53,7 @@ void check_vector(const char* what, const Eigen::VectorXd& v, int n) {
 
 }  // namespace
 
-MomentumSummary momentum_from_velocity(const DynamicalSystemN& system, const Eigen::VectorXd& q,
+MomentumSummary momentum_from_velocity(const DynamicalSystem& system, const Eigen::VectorXd& q,
                                        const Eigen::VectorXd& velocity,
                                        const MomentumOptions& options,
                                        const Eigen::VectorXd& start) {

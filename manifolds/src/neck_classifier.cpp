@@ -12,7 +12,7 @@ namespace {
 
 // The result of a classification from its flow between the two bounding sections (event 0
 // the right one, event 1 the left one); xi: the neck coordinate of the start state.
-NeckResult neck_result(const FlowResultN& flow, double xi, double time_limit) {
+NeckResult neck_result(const FlowResult& flow, double xi, double time_limit) {
   NeckResult result;
   result.start_side = xi < 0.0 ? -1 : 1;
   result.flow_stop = flow.stop;
@@ -70,7 +70,7 @@ bool NeckOptions::IsValid(std::string* error) const {
   return flow.IsValid(error);
 }
 
-NeckClassifier::NeckClassifier(const DynamicalSystemN& system, NeckCoordinate xi, double lambda,
+NeckClassifier::NeckClassifier(const DynamicalSystem& system, NeckCoordinate xi, double lambda,
                                const NeckOptions& options)
     : system_(system), xi_(std::move(xi)), options_(options), lambda_(lambda) {
   std::string error;
@@ -89,11 +89,11 @@ NeckClassifier::NeckClassifier(const DynamicalSystemN& system, NeckCoordinate xi
   time_limit_ = options.time_limit > 0.0 ? options.time_limit : 60.0 / lambda_;
 }
 
-NeckClassifier::NeckClassifier(const DynamicalSystemN& system, const SaddleN& saddle,
+NeckClassifier::NeckClassifier(const DynamicalSystem& system, const Saddle& saddle,
                                const NeckOptions& options)
     : NeckClassifier(system, NeckCoordinate(saddle), saddle.normal_form.lambda, options) {}
 
-NeckClassifier::NeckClassifier(const DynamicalSystem& system, const Saddle& saddle,
+NeckClassifier::NeckClassifier(const TwoDofSystem& system, const TwoDofSaddle& saddle,
                                const NeckOptions& options)
     : NeckClassifier(system, NeckCoordinate(saddle), saddle.normal_form.lambda, options) {}
 
@@ -125,12 +125,12 @@ NeckResult NeckClassifier::classify(const Eigen::Ref<const Eigen::VectorXd>& z,
     throw std::invalid_argument("NeckClassifier::classify: the state is outside the neck (xi = " +
                                 format_number(xi) + ", half width " + format_number(w) + ")");
   }
-  const FlowResultN flow =
+  const FlowResult flow =
       integrate(system_, Eigen::VectorXd(z), 0.0, time_limit, events_, options_.flow);
   return neck_result(flow, xi, time_limit);
 }
 
-NeckOptions neck_containing(const Saddle& saddle, const std::vector<State>& trace_states,
+NeckOptions neck_containing(const TwoDofSaddle& saddle, const std::vector<State>& trace_states,
                             double factor) {
   if (trace_states.empty()) throw std::invalid_argument("neck_containing: empty trace");
   if (!(factor > 1.0) || !std::isfinite(factor)) {

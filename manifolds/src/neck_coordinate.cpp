@@ -18,10 +18,10 @@ NeckCoordinate::NeckCoordinate(Eigen::VectorXd equilibrium, const Eigen::MatrixX
   functional_ = l / l[a];
 }
 
-NeckCoordinate::NeckCoordinate(const SaddleN& saddle)
+NeckCoordinate::NeckCoordinate(const Saddle& saddle)
     : NeckCoordinate(saddle.state(), saddle.normal_form.C_inverse) {}
 
-NeckCoordinate::NeckCoordinate(const Saddle& saddle)
+NeckCoordinate::NeckCoordinate(const TwoDofSaddle& saddle)
     : NeckCoordinate(saddle.state(), saddle.normal_form.C_inverse) {}
 
 double NeckReach::extent() const {

@@ -20,7 +20,7 @@ constexpr int kMomentumIterations = 30;
 
 // The state at rest at the positions of z: the momenta minimizing H(q, .), by Newton from
 // those of z. Nothing where H is not convex in the momenta or the iteration does not settle.
-std::optional<VectorXd> at_rest(const DynamicalSystemN& h, VectorXd z, int n) {
+std::optional<VectorXd> at_rest(const DynamicalSystem& h, VectorXd z, int n) {
   for (int iteration = 0; iteration < kMomentumIterations; ++iteration) {
     const VectorXd g = h.hamiltonian_gradient(z).tail(n);
     const MatrixXd hpp = h.hamiltonian_hessian(z).bottomRightCorner(n, n);
@@ -36,7 +36,7 @@ std::optional<VectorXd> at_rest(const DynamicalSystemN& h, VectorXd z, int n) {
 
 // |xi| where the energy at rest along the reaction line z* + s e (positions) stops falling on
 // the side `side` (+1: increasing xi), or ends at a singularity; nothing within factor x reach.
-std::optional<double> turn_on_side(const DynamicalSystemN& h, const VectorXd& z_star,
+std::optional<double> turn_on_side(const DynamicalSystem& h, const VectorXd& z_star,
                                    const VectorXd& l, const VectorXd& e, double reach,
                                    double factor, int side) {
   const int n = static_cast<int>(z_star.size() / 2);
@@ -71,7 +71,7 @@ std::optional<double> turn_on_side(const DynamicalSystemN& h, const VectorXd& z_
   return std::nullopt;
 }
 
-NeckWidth neck_width(const DynamicalSystemN& h, const VectorXd& z_star, const VectorXd& functional,
+NeckWidth neck_width(const DynamicalSystem& h, const VectorXd& z_star, const VectorXd& functional,
                      const VectorXd& unstable, double reach, double factor) {
   if (!(reach > 0.0) || !std::isfinite(reach)) {
     throw std::invalid_argument("default_neck_width: the section's reach must be > 0, got " +
@@ -108,14 +108,14 @@ NeckWidth neck_width(const DynamicalSystemN& h, const VectorXd& z_star, const Ve
 
 }  // namespace
 
-// A 2-DOF system is a DynamicalSystemN: its calls there are its fixed-size ones.
-NeckWidth default_neck_width(const DynamicalSystem& system, const Saddle& saddle,
+// A 2-DOF system is a DynamicalSystem: its calls there are its fixed-size ones.
+NeckWidth default_neck_width(const TwoDofSystem& system, const TwoDofSaddle& saddle,
                              const NeckCoordinate& xi, double reach, double factor) {
   return neck_width(system, VectorXd(saddle.state()), xi.functional(),
                     VectorXd(saddle.normal_form.C.col(0)), reach, factor);
 }
 
-NeckWidth default_neck_width(const DynamicalSystemN& system, const SaddleN& saddle,
+NeckWidth default_neck_width(const DynamicalSystem& system, const Saddle& saddle,
                              const NeckCoordinate& xi, double reach, double factor) {
   return neck_width(system, saddle.state(), xi.functional(), VectorXd(saddle.normal_form.C.col(0)),
                     reach, factor);

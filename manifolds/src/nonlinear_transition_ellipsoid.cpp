@@ -110,8 +110,8 @@ struct MeridianSearch {
 };
 
 // The point where the meridian a -> shoot(a) (a in [0, pi], z_i largest at the pole a = 0) cuts
-// the section, for any dimension of the state (Point: EllipsoidPoint or EllipsoidPointN). Counts
-// its flights in *iterations; throws std::runtime_error with the reason where it finds none.
+// the section, for any dimension of the state (Point: TwoDofEllipsoidPoint or EllipsoidPoint).
+// Counts its flights in *iterations; throws std::runtime_error with the reason where it finds none.
 template <class Point, class Shoot, class EnergyResidual>
 Point solve_meridian(const MeridianSearch& search, Shoot&& shoot, EnergyResidual&& energy_residual,
                      int* iterations) {
@@ -265,7 +265,7 @@ double radial_deviation(const std::vector<Eigen::Vector2d>& points,
   return worst;
 }
 
-bool NonlinearEllipsoidOptions::IsValid(std::string* error) const {
+bool TwoDofNonlinearEllipsoidOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& why) {
     if (error != nullptr) *error = why;
     return false;
@@ -311,8 +311,8 @@ namespace {
 
 // The chart of E^s at energy h with the options' forward time (default 14 / beta1), the
 // options checked first.
-StableSubspaceChart ellipsoid_chart(const Saddle& saddle, double energy,
-                                    const NonlinearEllipsoidOptions& options) {
+StableSubspaceChart ellipsoid_chart(const TwoDofSaddle& saddle, double energy,
+                                    const TwoDofNonlinearEllipsoidOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) {
     throw std::invalid_argument("NonlinearTransitionEllipsoid: " + error);
@@ -328,9 +328,9 @@ StableSubspaceChart ellipsoid_chart(const Saddle& saddle, double energy,
 
 }  // namespace
 
-NonlinearTransitionEllipsoid::NonlinearTransitionEllipsoid(const DynamicalSystem& system,
-                                                           const Saddle& saddle, double energy,
-                                                           const NonlinearEllipsoidOptions& options)
+TwoDofNonlinearTransitionEllipsoid::TwoDofNonlinearTransitionEllipsoid(
+    const TwoDofSystem& system, const TwoDofSaddle& saddle, double energy,
+    const TwoDofNonlinearEllipsoidOptions& options)
     : system_(system),
       saddle_(saddle),
       energy_(energy),
@@ -343,29 +343,30 @@ NonlinearTransitionEllipsoid::NonlinearTransitionEllipsoid(const DynamicalSystem
   frame_ = frame(options.pole_coordinate);
 }
 
-double NonlinearTransitionEllipsoid::energy_of(const State& z) const {
+double TwoDofNonlinearTransitionEllipsoid::energy_of(const State& z) const {
   if (options_.mode == EnergyMode::kQuadratic) {
     return saddle_.linearization.quadratic_energy(z - saddle_.state());
   }
   return system_.hamiltonian(z) - saddle_energy_;
 }
 
-Eigen::Vector3d NonlinearTransitionEllipsoid::sphere_direction(const State& z) const {
+Eigen::Vector3d TwoDofNonlinearTransitionEllipsoid::sphere_direction(const State& z) const {
   const Eigen::Vector3d y = chart_.sphere_coordinates(z - saddle_.state());
   // Frame coordinates: (e1, e2, pole) components, so that the pole is the third axis.
   return Eigen::Vector3d(y.dot(frame_.e1), y.dot(frame_.e2), y.dot(frame_.pole)).normalized();
 }
 
-EllipsoidPoint NonlinearTransitionEllipsoid::shoot_direction(const Eigen::Vector3d& y) const {
-  EllipsoidPoint p;
+TwoDofEllipsoidPoint TwoDofNonlinearTransitionEllipsoid::shoot_direction(
+    const Eigen::Vector3d& y) const {
+  TwoDofEllipsoidPoint p;
   const State& eq = saddle_.state();
   p.linear = eq + chart_.to_linear() * y;
   p.start = eq + chart_.to_start() * y;
   const double h = energy_;
-  const std::vector<FlowEvent> events = {
+  const std::vector<TwoDofFlowEvent> events = {
       {"E = h", [this, h](double, const State& z) { return energy_of(z) - h; },
        EventDirection::kAny, true}};
-  const FlowResult r = integrate(system_, p.start, 0.0, -time_limit_, events, options_.flow);
+  const TwoDofFlowResult r = integrate(system_, p.start, 0.0, -time_limit_, events, options_.flow);
   if (r.stop != FlowStop::kTerminalEvent || r.events.empty()) {
     p.failure = "the backward orbit did not reach E = h within " + format_number(time_limit_) +
                 " (" + to_string(r.stop) + (r.message.empty() ? "" : ": " + r.message) + ")";
@@ -378,21 +379,21 @@ EllipsoidPoint NonlinearTransitionEllipsoid::shoot_direction(const Eigen::Vector
   return p;
 }
 
-EllipsoidPoint NonlinearTransitionEllipsoid::shoot(const Frame& f, double polar,
-                                                   double azimuth) const {
+TwoDofEllipsoidPoint TwoDofNonlinearTransitionEllipsoid::shoot(const Frame& f, double polar,
+                                                               double azimuth) const {
   const Eigen::Vector3d y = std::cos(polar) * f.pole +
                             std::sin(polar) * (std::cos(azimuth) * f.e1 + std::sin(azimuth) * f.e2);
-  EllipsoidPoint p = shoot_direction(y);
+  TwoDofEllipsoidPoint p = shoot_direction(y);
   p.polar = polar;
   p.azimuth = azimuth;
   return p;
 }
 
-EllipsoidPoint NonlinearTransitionEllipsoid::point(double polar, double azimuth) const {
+TwoDofEllipsoidPoint TwoDofNonlinearTransitionEllipsoid::point(double polar, double azimuth) const {
   return shoot(frame_, polar, azimuth);
 }
 
-EllipsoidSurface NonlinearTransitionEllipsoid::surface(int rows, int columns) const {
+TwoDofEllipsoidSurface TwoDofNonlinearTransitionEllipsoid::surface(int rows, int columns) const {
   if (rows < 3 || columns < 3) {
     throw std::invalid_argument(
         "NonlinearTransitionEllipsoid::surface: need rows >= 3 and "
@@ -400,7 +401,7 @@ EllipsoidSurface NonlinearTransitionEllipsoid::surface(int rows, int columns) co
         format_number(rows) + " x " + format_number(columns));
   }
   const auto start = std::chrono::steady_clock::now();
-  EllipsoidSurface s;
+  TwoDofEllipsoidSurface s;
   s.rows = rows;
   s.columns = columns;
   s.points.resize(static_cast<std::size_t>(rows * columns));
@@ -413,7 +414,8 @@ EllipsoidSurface NonlinearTransitionEllipsoid::surface(int rows, int columns) co
   return s;
 }
 
-TransitBoundary NonlinearTransitionEllipsoid::trace(const SectionPlane& plane, int points) const {
+TransitBoundary TwoDofNonlinearTransitionEllipsoid::trace(const SectionPlane& plane,
+                                                          int points) const {
   if (points < 3) {
     throw std::invalid_argument(
         "NonlinearTransitionEllipsoid::trace: need at least 3 points, "
@@ -456,7 +458,7 @@ TransitBoundary NonlinearTransitionEllipsoid::trace(const SectionPlane& plane, i
     EllipsoidMeridian& tp = meridian.details;
     tp.azimuth = 2.0 * kPi * k / points;
     try {
-      const EllipsoidPoint best = solve_meridian<EllipsoidPoint>(
+      const TwoDofEllipsoidPoint best = solve_meridian<TwoDofEllipsoidPoint>(
           search, [&](double a) { return shoot(f, a, tp.azimuth); },
           [&](const State& z) { return energy_of(z) - energy_; }, &tp.iterations);
       meridian.ok = true;
@@ -517,12 +519,12 @@ TransitBoundary NonlinearTransitionEllipsoid::trace(const SectionPlane& plane, i
 }
 
 TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblem& problem, int points,
-                                             NonlinearEllipsoidOptions options) {
+                                             TwoDofNonlinearEllipsoidOptions options) {
   const PlanarTransit& planar =
-      problem.require_planar("the 2-DOF nonlinear ellipsoid (NonlinearEllipsoidOptions)");
+      problem.require_planar("the 2-DOF nonlinear ellipsoid (TwoDofNonlinearEllipsoidOptions)");
   options.mode = problem.energy_mode();
-  const NonlinearTransitionEllipsoid ellipsoid(planar.system(), planar.saddle(), problem.energy(),
-                                               options);
+  const TwoDofNonlinearTransitionEllipsoid ellipsoid(planar.system(), planar.saddle(),
+                                                     problem.energy(), options);
   TransitBoundary boundary = ellipsoid.trace(planar.section(), points);
   if (problem.reaches_section()) {
     place_on_rays(&boundary, planar.reference());
@@ -540,7 +542,7 @@ TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblem& problem, int 
   return boundary;
 }
 
-EllipsoidReach NonlinearTransitionEllipsoid::reach(int coordinate, int direction) const {
+EllipsoidReach TwoDofNonlinearTransitionEllipsoid::reach(int coordinate, int direction) const {
   if (direction != -1 && direction != 1) {
     throw std::invalid_argument(
         "NonlinearTransitionEllipsoid::reach: direction must be -1 "
@@ -556,7 +558,7 @@ EllipsoidReach NonlinearTransitionEllipsoid::reach(int coordinate, int direction
   // Maximize s(y) = direction * (z_i(P(y)) - z*_i) on a chart around y0:
   // y(u, v) = normalize(y0 + u e1 + v e2).
   Eigen::Vector3d y0 = direction * f.pole;
-  auto value = [&](const Eigen::Vector3d& y, EllipsoidPoint* out) {
+  auto value = [&](const Eigen::Vector3d& y, TwoDofEllipsoidPoint* out) {
     ++r.integrations;
     *out = shoot_direction(y.normalized());
     if (!out->ok) throw std::runtime_error(out->failure);
@@ -565,12 +567,12 @@ EllipsoidReach NonlinearTransitionEllipsoid::reach(int coordinate, int direction
   try {
     double step = 1e-3;  // finite-difference step on the chart [rad]
     double previous = INFINITY;
-    EllipsoidPoint centre;
+    TwoDofEllipsoidPoint centre;
     for (r.iterations = 1; r.iterations <= options_.max_reach_iterations; ++r.iterations) {
       const Eigen::Vector3d e1 = y0.unitOrthogonal();
       const Eigen::Vector3d e2 = y0.cross(e1);
       auto at = [&](double u, double v) {
-        EllipsoidPoint p;
+        TwoDofEllipsoidPoint p;
         return value(y0 + u * e1 + v * e2, &p);
       };
       const double f0 = value(y0, &centre);
@@ -612,7 +614,7 @@ EllipsoidReach NonlinearTransitionEllipsoid::reach(int coordinate, int direction
                   " Newton steps (last step " + format_number(r.last_step) + " rad)";
     } else {
       // The value at the final point (the step just taken is below the tolerance).
-      EllipsoidPoint p;
+      TwoDofEllipsoidPoint p;
       r.value = direction * value(y0, &p);
       r.state = p.state;
     }
@@ -640,11 +642,11 @@ Eigen::MatrixXd orthogonal_complement(const Eigen::VectorXd& v) {
 }
 
 void check_ellipsoid_problem(const TransitProblem& problem,
-                             const NonlinearEllipsoidNOptions& options) {
+                             const NonlinearEllipsoidOptions& options) {
   const std::string who = "nonlinear transition ellipsoid (N DOF): ";
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(who + error);
-  const DampedSpectrumN& damped = problem.saddle().normal_form.damped;
+  const DampedSpectrum& damped = problem.saddle().normal_form.damped;
   if (!damped.saddle) {
     throw std::invalid_argument(who + "the equilibrium is not an index-1 saddle (" +
                                 damped.description + ")");
@@ -663,7 +665,7 @@ void check_ellipsoid_problem(const TransitProblem& problem,
 
 }  // namespace
 
-bool NonlinearEllipsoidNOptions::IsValid(std::string* error) const {
+bool NonlinearEllipsoidOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& why) {
     if (error != nullptr) *error = why;
     return false;
@@ -690,12 +692,12 @@ bool NonlinearEllipsoidNOptions::IsValid(std::string* error) const {
   return flow.IsValid(error);
 }
 
-NonlinearTransitionEllipsoidN::NonlinearTransitionEllipsoidN(
-    const TransitProblem& problem, const NonlinearEllipsoidNOptions& options)
+NonlinearTransitionEllipsoid::NonlinearTransitionEllipsoid(const TransitProblem& problem,
+                                                           const NonlinearEllipsoidOptions& options)
     : problem_(problem), options_(options) {
   check_ellipsoid_problem(problem, options);
-  const SaddleN& saddle = problem.saddle();
-  const DampedSpectrumN& damped = saddle.normal_form.damped;
+  const Saddle& saddle = problem.saddle();
+  const DampedSpectrum& damped = saddle.normal_form.damped;
   tau_ = options.forward_time > 0.0 ? options.forward_time : 5.0 / damped.beta1;
   time_limit_ = options.time_limit > 0.0 ? options.time_limit : 4.0 * tau_ + 20.0 / damped.beta2;
 
@@ -750,12 +752,12 @@ NonlinearTransitionEllipsoidN::NonlinearTransitionEllipsoidN(
   trace_to_latitude_ = lu.inverse();
 }
 
-EllipsoidPointN NonlinearTransitionEllipsoidN::point(const Eigen::VectorXd& sphere) const {
+EllipsoidPoint NonlinearTransitionEllipsoid::point(const Eigen::VectorXd& sphere) const {
   if (sphere.size() != sphere_size() || !sphere.allFinite() || !(sphere.norm() > 0.0)) {
-    throw std::invalid_argument("NonlinearTransitionEllipsoidN::point: need a nonzero vector of " +
+    throw std::invalid_argument("NonlinearTransitionEllipsoid::point: need a nonzero vector of " +
                                 format_number(sphere_size()) + " finite entries");
   }
-  EllipsoidPointN p;
+  EllipsoidPoint p;
   p.sphere = sphere.normalized();
   const Eigen::VectorXd& eq = problem_.saddle().state();
   p.linear = eq + to_linear_ * p.sphere;
@@ -765,11 +767,11 @@ EllipsoidPointN NonlinearTransitionEllipsoidN::point(const Eigen::VectorXd& sphe
   if (!refine_onto_manifold(&p)) return p;
   const EnergySection& section = problem_.energy_section();
   const double h = problem_.energy();
-  const std::vector<FlowEventN> events = {
+  const std::vector<FlowEvent> events = {
       {"E = h",
        [&section, h](double, const Eigen::VectorXd& z) { return section.energy_of(z) - h; },
        EventDirection::kAny, true}};
-  const FlowResultN r =
+  const FlowResult r =
       integrate(problem_.system(), p.start, 0.0, -time_limit_, events, options_.flow);
   if (r.stop != FlowStop::kTerminalEvent || r.events.empty()) {
     p.failure = "the backward orbit did not reach E = h within " + format_number(time_limit_) +
@@ -783,14 +785,14 @@ EllipsoidPointN NonlinearTransitionEllipsoidN::point(const Eigen::VectorXd& sphe
   return p;
 }
 
-bool NonlinearTransitionEllipsoidN::refine_onto_manifold(EllipsoidPointN* p) const {
+bool NonlinearTransitionEllipsoid::refine_onto_manifold(EllipsoidPoint* p) const {
   const Eigen::VectorXd& eq = problem_.saddle().state();
-  const DampedSpectrumN& damped = problem_.saddle().normal_form.damped;
+  const DampedSpectrum& damped = problem_.saddle().normal_form.damped;
   const Eigen::VectorXd& left = damped.unstable_left;
   const int stages = static_cast<int>(std::ceil(options_.refine_rates / kRefineStageRates));
   for (int stage = 1; stage <= stages; ++stage) {
     const double t = stage * kRefineStageRates / damped.beta1;
-    const VariationalResultN r =
+    const VariationalResult r =
         integrate_variational(problem_.system(), p->start, unstable_, 0.0, t, {}, options_.flow);
     if (r.flow.stop != FlowStop::kReachedEnd) {
       p->failure = "the forward refinement flight failed: " + r.flow.message;
@@ -813,14 +815,14 @@ bool NonlinearTransitionEllipsoidN::refine_onto_manifold(EllipsoidPointN* p) con
   return true;
 }
 
-EllipsoidSurfaceN NonlinearTransitionEllipsoidN::surface(int count) const {
+EllipsoidSurface NonlinearTransitionEllipsoid::surface(int count) const {
   if (count < 1) {
-    throw std::invalid_argument("NonlinearTransitionEllipsoidN::surface: need count >= 1, got " +
+    throw std::invalid_argument("NonlinearTransitionEllipsoid::surface: need count >= 1, got " +
                                 format_number(count));
   }
   const auto start = std::chrono::steady_clock::now();
   const std::vector<Eigen::VectorXd> sphere = sphere_directions(sphere_size(), count);
-  EllipsoidSurfaceN s;
+  EllipsoidSurface s;
   s.points.resize(static_cast<std::size_t>(count));
   EllipsoidSurfaceSummary& sum = s.summary;
   sum.threads = detail::parallel_for(count, options_.threads, [&](int k) {
@@ -830,12 +832,12 @@ EllipsoidSurfaceN NonlinearTransitionEllipsoidN::surface(int count) const {
   return s;
 }
 
-Eigen::VectorXd NonlinearTransitionEllipsoidN::meridian(const Eigen::VectorXd& direction) const {
+Eigen::VectorXd NonlinearTransitionEllipsoid::meridian(const Eigen::VectorXd& direction) const {
   const HyperEllipsoid& e = problem_.linear_trace().ellipsoid;
   if (direction.size() != e.dimension() || !direction.allFinite() ||
       std::abs(direction.norm() - 1.0) > 1e-12) {
     throw std::invalid_argument(
-        "NonlinearTransitionEllipsoidN: a direction must be a unit vector of " +
+        "NonlinearTransitionEllipsoid: a direction must be a unit vector of " +
         format_number(e.dimension()) + " finite entries, got one of " +
         format_number(static_cast<long>(direction.size())) + " entries and norm " +
         format_number(direction.norm()));
@@ -844,10 +846,10 @@ Eigen::VectorXd NonlinearTransitionEllipsoidN::meridian(const Eigen::VectorXd& d
   return latitude_basis_ * (trace_to_latitude_ * (x - latitude_center_)).normalized();
 }
 
-TransitBoundary NonlinearTransitionEllipsoidN::trace(
+TransitBoundary NonlinearTransitionEllipsoid::trace(
     const std::vector<Eigen::VectorXd>& directions) const {
   if (directions.empty()) {
-    throw std::invalid_argument("NonlinearTransitionEllipsoidN::trace: need at least 1 direction");
+    throw std::invalid_argument("NonlinearTransitionEllipsoid::trace: need at least 1 direction");
   }
   std::vector<Eigen::VectorXd> meridians;
   for (const Eigen::VectorXd& u : directions) meridians.push_back(meridian(u));
@@ -857,7 +859,7 @@ TransitBoundary NonlinearTransitionEllipsoidN::trace(
   const int i = problem_.fixed();
   const double c = problem_.displacement();
   const Eigen::VectorXd& eq = problem_.saddle().state();
-  const SectionTraceN& linear = problem_.linear_trace();
+  const SectionTrace& linear = problem_.linear_trace();
   const HyperEllipsoid& reference = linear.ellipsoid;
   const Eigen::MatrixXd normalize =
       reference.semi_axes.cwiseInverse().asDiagonal() * reference.axes.transpose();
@@ -892,10 +894,10 @@ TransitBoundary NonlinearTransitionEllipsoidN::trace(
     int iterations = 0;
     long refinements = 0;
     try {
-      const EllipsoidPointN best = solve_meridian<EllipsoidPointN>(
+      const EllipsoidPoint best = solve_meridian<EllipsoidPoint>(
           search,
           [&](double a) {
-            EllipsoidPointN p = point(std::cos(a) * pole_ + std::sin(a) * tp.meridian);
+            EllipsoidPoint p = point(std::cos(a) * pole_ + std::sin(a) * tp.meridian);
             p.polar = a;
             refinements += p.refinement_flights;
             return p;
@@ -953,19 +955,19 @@ TransitBoundary NonlinearTransitionEllipsoidN::trace(
 }
 
 TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblem& problem, int rays,
-                                             const NonlinearEllipsoidNOptions& options) {
+                                             const NonlinearEllipsoidOptions& options) {
   if (rays < 1) {
     throw std::invalid_argument("nonlinear_ellipsoid_boundary: need rays >= 1, got " +
                                 format_number(rays));
   }
-  const NonlinearTransitionEllipsoidN ellipsoid(problem, options);
+  const NonlinearTransitionEllipsoid ellipsoid(problem, options);
   return ellipsoid.trace(sphere_directions(problem.linear_trace().ellipsoid.dimension(), rays));
 }
 
 TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblem& problem, int points) {
   if (problem.planar())
-    return nonlinear_ellipsoid_boundary(problem, points, NonlinearEllipsoidOptions{});
-  return nonlinear_ellipsoid_boundary(problem, points, NonlinearEllipsoidNOptions{});
+    return nonlinear_ellipsoid_boundary(problem, points, TwoDofNonlinearEllipsoidOptions{});
+  return nonlinear_ellipsoid_boundary(problem, points, NonlinearEllipsoidOptions{});
 }
 
 }  // namespace escape

@@ -1,6 +1,6 @@
 #pragma once
 // Internal to the stable-manifold methods (2 DOF: stable_subspace_chart.cpp; N DOF:
-// stable_manifold_boundary_n.cpp): the matrix G of the quadratic graph of W^s over the stable
+// stable_manifold_shooting.cpp): the matrix G of the quadratic graph of W^s over the stable
 // subspace E^s of a damped saddle, n . dz = c^T G c / 2 + O(|c|^3) with dz = B c + (n . dz) u1
 // (B an orthonormal basis of E^s, n the left eigenvector of beta1 with n . u1 = 1). Invariance
 // at second order is the Sylvester equation

@@ -20,8 +20,8 @@
 #include "escape/core/format.hpp"
 #include "escape/core/transition_boundary.hpp"
 #include "escape/manifolds/boundary_limits.hpp"
-#include "escape/manifolds/stable_manifold_boundary_n.hpp"
 #include "escape/manifolds/stable_manifold_parameterization.hpp"
+#include "escape/manifolds/stable_manifold_shooting.hpp"
 #include "escape/manifolds/stable_subspace_chart.hpp"
 #include "manifold_refinement.hpp"
 #include "parallel_for.hpp"
@@ -61,7 +61,7 @@ SectionResiduals<Columns> section_residuals(const TransitProblem& problem,
                                             const Eigen::Matrix<double, 4, Columns>& dP,
                                             double theta) {
   const EnergySection& section = problem.energy_section();
-  const Saddle& saddle = planar_of(problem).saddle();
+  const TwoDofSaddle& saddle = planar_of(problem).saddle();
   const SectionPlane& plane = section.plane();
   const State dz = P - saddle.state();
   const State gradient = section.mode() == EnergyMode::kQuadratic
@@ -109,7 +109,7 @@ class Shooter {
         section_(problem.energy_section()),
         reference_(planar_of(problem).reference()),
         chart_(chart(problem, options)) {
-    const DampedSpectrum& damped = saddle_.normal_form.damped;
+    const TwoDofDampedSpectrum& damped = saddle_.normal_form.damped;
     tau_ = chart_.forward_time();
     time_limit_ = options.time_limit > 0.0 ? options.time_limit : 4.0 * tau_ + 20.0 / damped.beta2;
     flow_ = options.flow;
@@ -196,14 +196,14 @@ class Shooter {
     // A guard ends shots that miss the section and run away (their residuals are useless).
     const double guard = 10.0 * std::abs(plane.displacement);
     const State& eq = saddle_.state();
-    const std::vector<FlowEvent> events = {
+    const std::vector<TwoDofFlowEvent> events = {
         {"section", [i, target](double, const State& z) { return z[i] - target; },
          EventDirection::kAny, true},
         {"escape guard",
          [guard, eq](double, const State& z) { return (z - eq).head<2>().norm() - guard; },
          EventDirection::kIncreasing, true}};
     ++*integrations;
-    const VariationalResult r =
+    const TwoDofVariationalResult r =
         integrate_variational(system_, sigma, tangents, 0.0, -time_limit_, events, flow_);
     if (r.flow.stop != FlowStop::kTerminalEvent || r.flow.events.back().index != 0) {
       shot.failure = "the backward orbit did not reach the section: " + r.flow.message;
@@ -233,8 +233,7 @@ class Shooter {
   // refinement.
   bool refine_onto_manifold(State& sigma, TangentMatrix& tangents, const Eigen::Vector2d& x,
                             const RefineSeed* seed, long* integrations, Shot* shot) const {
-    const detail::RefinementChart<DynamicalSystem, State, StableSubspaceChart::Basis,
-                                  Eigen::Matrix3d>
+    const detail::RefinementChart<TwoDofSystem, State, StableSubspaceChart::Basis, Eigen::Matrix3d>
         chart{system_,
               saddle_.state(),
               chart_.unstable(),
@@ -298,7 +297,7 @@ class Shooter {
   // The chart of E^s at energy h with the forward time of the options (default 14 / beta1).
   static StableSubspaceChart chart(const TransitProblem& problem,
                                    const ManifoldBoundaryOptions& options) {
-    const DampedSpectrum& damped = planar_of(problem).saddle().normal_form.damped;
+    const TwoDofDampedSpectrum& damped = planar_of(problem).saddle().normal_form.damped;
     const double tau = options.forward_time > 0.0 ? options.forward_time : 14.0 / damped.beta1;
     try {
       return StableSubspaceChart(planar_of(problem).saddle(), problem.energy(), tau);
@@ -308,8 +307,8 @@ class Shooter {
   }
 
   const TransitProblem& problem_;
-  const DynamicalSystem& system_;
-  const Saddle& saddle_;
+  const TwoDofSystem& system_;
+  const TwoDofSaddle& saddle_;
   const EnergySection& section_;
   const Ellipse2& reference_;
   StableSubspaceChart chart_;
@@ -491,8 +490,8 @@ class ChartSolver {
   }
 
   const TransitProblem& problem_;
-  const DynamicalSystem& system_;
-  const Saddle& saddle_;
+  const TwoDofSystem& system_;
+  const TwoDofSaddle& saddle_;
   const EnergySection& section_;
   const Ellipse2& reference_;
   const StableManifoldParameterization& k_;
@@ -1101,7 +1100,7 @@ TransitBoundary stable_manifold_boundary(const TransitProblem& problem,
 
 TransitBoundary stable_manifold_boundary(const TransitProblem& problem) {
   if (problem.planar()) return stable_manifold_boundary(problem, ManifoldBoundaryOptions{});
-  return stable_manifold_boundary(problem, ManifoldBoundaryNOptions{});
+  return stable_manifold_boundary(problem, ManifoldShootingOptions{});
 }
 
 }  // namespace escape

@@ -413,14 +413,14 @@ std::vector<std::array<int, 3>> StableManifoldParameterization::monomial_exponen
 }
 
 StableManifoldParameterization::StableManifoldParameterization(
-    const DynamicalSystem& system, const Saddle& saddle, double energy,
+    const TwoDofSystem& system, const TwoDofSaddle& saddle, double energy,
     const ParameterizationOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   std::string error;
   if (!options.IsValid(&error)) {
     throw std::invalid_argument("StableManifoldParameterization: " + error);
   }
-  const DampedSpectrum& damped = saddle.normal_form.damped;
+  const TwoDofDampedSpectrum& damped = saddle.normal_form.damped;
   if (damped.type != DampedSaddleType::kSaddleFocus &&
       damped.type != DampedSaddleType::kOverdamped) {
     throw std::invalid_argument("StableManifoldParameterization needs a damped saddle (" +
@@ -501,7 +501,7 @@ StableManifoldParameterization::StableManifoldParameterization(
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-void StableManifoldParameterization::build(const DynamicalSystem& system,
+void StableManifoldParameterization::build(const TwoDofSystem& system,
                                            const ParameterizationOptions& options) {
   const std::optional<autodiff::VectorFieldTape> tape = system.vector_field_tape(equilibrium_);
   if (!tape) {
@@ -821,14 +821,14 @@ Eigen::Matrix3d StableManifoldParameterization::linear_flow(double t) const {
   return e;
 }
 
-State StableManifoldParameterization::defect(const DynamicalSystem& system,
+State StableManifoldParameterization::defect(const TwoDofSystem& system,
                                              const Eigen::Vector3d& s) const {
   Eigen::Matrix<double, kStateDimension, 3> dk;
   const State k = point(s, &dk);
   return system.vector_field(k) - dk * dynamics(s);
 }
 
-double StableManifoldParameterization::error_bound(const DynamicalSystem& system,
+double StableManifoldParameterization::error_bound(const TwoDofSystem& system,
                                                    double radius) const {
   static const std::vector<Eigen::Vector3d> directions = sphere_directions(24);
   double worst = 0.0;
@@ -839,7 +839,7 @@ double StableManifoldParameterization::error_bound(const DynamicalSystem& system
   return worst * unstable_.norm() / beta1_;
 }
 
-double StableManifoldParameterization::cylinder_error_bound(const DynamicalSystem& system,
+double StableManifoldParameterization::cylinder_error_bound(const TwoDofSystem& system,
                                                             double fast_radius,
                                                             double focus_radius) const {
   // Under the linear part of R, |s1| and |(s2, s3)| both decrease: the forward orbit of a
@@ -864,7 +864,7 @@ double StableManifoldParameterization::cylinder_error_bound(const DynamicalSyste
   return worst * unstable_.norm() / beta1_;
 }
 
-void StableManifoldParameterization::sample_error(const DynamicalSystem& system,
+void StableManifoldParameterization::sample_error(const TwoDofSystem& system,
                                                   const ParameterizationOptions& options) {
   // Radii from 1/4 of L(h) outwards by factors of 1.25; the envelope (the ball, not the
   // sphere) is what bounds the distance.

@@ -14,13 +14,14 @@
 
 namespace escape {
 
-StableSubspaceChart::StableSubspaceChart(const Saddle& saddle, double energy, double forward_time)
+StableSubspaceChart::StableSubspaceChart(const TwoDofSaddle& saddle, double energy,
+                                         double forward_time)
     : equilibrium_(saddle.state()),
       a_(saddle.linearization.A),
       beta1_(saddle.normal_form.damped.beta1),
       energy_(energy),
       tau_(forward_time) {
-  const DampedSpectrum& damped = saddle.normal_form.damped;
+  const TwoDofDampedSpectrum& damped = saddle.normal_form.damped;
   if (damped.type != DampedSaddleType::kSaddleFocus &&
       damped.type != DampedSaddleType::kOverdamped) {
     throw std::invalid_argument(
@@ -90,7 +91,7 @@ StableSubspaceChart::Frame StableSubspaceChart::frame(int coordinate) const {
   return f;
 }
 
-Eigen::Matrix3d StableSubspaceChart::quadratic_graph(const DynamicalSystem& system) const {
+Eigen::Matrix3d StableSubspaceChart::quadratic_graph(const TwoDofSystem& system) const {
   const Eigen::Matrix3d as = basis_.transpose() * a_ * basis_;
   return detail::quadratic_graph<3>(system, equilibrium_, basis_, unstable_left_, as, beta1_);
 }

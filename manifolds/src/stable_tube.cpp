@@ -71,7 +71,7 @@ std::vector<Eigen::Vector2d> StableTubeTrace::curve() const {
   return out;
 }
 
-StableTube::StableTube(const DynamicalSystem& system, const Saddle& saddle,
+StableTube::StableTube(const TwoDofSystem& system, const TwoDofSaddle& saddle,
                        const LyapunovOrbit& orbit, const StableTubeOptions& options)
     : system_(system), saddle_(saddle), orbit_(orbit), options_(options) {
   std::string error;
@@ -108,8 +108,8 @@ StableTube::StableTube(const DynamicalSystem& system, const Saddle& saddle,
     states_.push_back(z);
     directions_.push_back(v);
     if (i + 1 == n) break;
-    const VariationalResult r = integrate_variational(system, z, TangentMatrix(v), -phases_.back(),
-                                                      -period * (i + 1) / n, {}, options.flow);
+    const TwoDofVariationalResult r = integrate_variational(
+        system, z, TangentMatrix(v), -phases_.back(), -period * (i + 1) / n, {}, options.flow);
     ++globalization_integrations_;
     if (!r.flow.ok()) {
       throw std::runtime_error("StableTube: integration along the orbit failed: " + r.flow.message);
@@ -130,7 +130,7 @@ std::pair<State, State> StableTube::at(double phase) const {
   const double from = phases_[static_cast<std::size_t>(k)];
   if (phase == from)
     return {states_[static_cast<std::size_t>(k)], directions_[static_cast<std::size_t>(k)]};
-  const VariationalResult r = integrate_variational(
+  const TwoDofVariationalResult r = integrate_variational(
       system_, states_[static_cast<std::size_t>(k)],
       TangentMatrix(directions_[static_cast<std::size_t>(k)]), -from, -phase, {}, options_.flow);
   if (!r.flow.ok()) {
@@ -160,10 +160,11 @@ TubePoint StableTube::point_at_phase(double phase, const SectionPlane& plane) co
 
   const int c = plane.coordinate;
   const double value = saddle_.state()[c] + plane.displacement;
-  const FlowEvent section{"section", [c, value](double, const State& s) { return s[c] - value; },
-                          EventDirection::kAny, true};
+  const TwoDofFlowEvent section{"section",
+                                [c, value](double, const State& s) { return s[c] - value; },
+                                EventDirection::kAny, true};
   const double t_limit = options_.time_limit_periods * orbit_.period;
-  const FlowResult r = integrate(system_, start, 0.0, -t_limit, {section}, options_.flow);
+  const TwoDofFlowResult r = integrate(system_, start, 0.0, -t_limit, {section}, options_.flow);
   ++p.integrations;
   if (r.stop != FlowStop::kTerminalEvent) {
     p.failure =

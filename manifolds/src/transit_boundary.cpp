@@ -163,7 +163,7 @@ TransitBoundary planar_linear_boundary(const PlanarTransit& problem, int points)
                                 format_number(points));
   }
   const auto start = std::chrono::steady_clock::now();
-  const SectionTrace trace = problem.linear_trace(points);
+  const TwoDofSectionTrace trace = problem.linear_trace(points);
   TransitBoundary b;
   b.method = BoundaryMethod::kLinear;
   b.summary.rays = points;
@@ -198,7 +198,7 @@ TransitBoundary general_linear_boundary(const TransitProblem& problem, int rays)
   TransitBoundary b;
   b.method = BoundaryMethod::kLinear;
   b.summary.rays = rays;
-  const SectionTraceN& trace = problem.linear_trace();
+  const SectionTrace& trace = problem.linear_trace();
   if (trace.empty) {
     b.stop = BoundaryStop::kEmpty;
     b.message = trace.reason;

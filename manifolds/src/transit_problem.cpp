@@ -8,6 +8,7 @@
 
 #include "escape/core/format.hpp"
 #include "escape/core/linear_geometry_inputs.hpp"
+#include "escape/core/model_system.hpp"
 
 namespace escape {
 namespace {
@@ -24,11 +25,11 @@ std::shared_ptr<const System> checked(std::shared_ptr<const System> system) {
 
 // The N-DOF view of a 2-DOF saddle: its equilibrium and linearization as they are, and the
 // symplectic normal form of its linearization.
-SaddleN general_saddle(const Saddle& saddle) {
-  SaddleN out;
+Saddle general_saddle(const TwoDofSaddle& saddle) {
+  Saddle out;
   out.equilibrium.state = saddle.equilibrium.state;
   out.equilibrium.summary = saddle.equilibrium.summary;
-  const Linearization& l = saddle.linearization;
+  const TwoDofLinearization& l = saddle.linearization;
   out.linearization.equilibrium = l.equilibrium;
   out.linearization.hessian = l.hessian;
   out.linearization.M = l.M;
@@ -39,7 +40,7 @@ SaddleN general_saddle(const Saddle& saddle) {
   return out;
 }
 
-SectionTraceN general_trace(const SaddleN& saddle, int fixed, double displacement, double energy) {
+SectionTrace general_trace(const Saddle& saddle, int fixed, double displacement, double energy) {
   return linear_section_trace(saddle.linearization.hessian, saddle.linearization.A,
                               transit_functional(saddle.normal_form), fixed, displacement, energy);
 }
@@ -51,12 +52,12 @@ SectionTraceN general_trace(const SaddleN& saddle, int fixed, double displacemen
 struct TransitProblem::GeneralForm {
   std::once_flag saddle_once;
   std::once_flag trace_once;
-  std::optional<SaddleN> saddle;
-  std::optional<SectionTraceN> trace;
+  std::optional<Saddle> saddle;
+  std::optional<SectionTrace> trace;
 };
 
 // A problem of any N has its N-DOF form from the start (its trace checks the inputs first).
-std::shared_ptr<TransitProblem::GeneralForm> TransitProblem::given_form(const SaddleN& saddle,
+std::shared_ptr<TransitProblem::GeneralForm> TransitProblem::given_form(const Saddle& saddle,
                                                                         int fixed,
                                                                         double displacement,
                                                                         double energy) {
@@ -66,7 +67,7 @@ std::shared_ptr<TransitProblem::GeneralForm> TransitProblem::given_form(const Sa
   return form;
 }
 
-PlanarTransit::PlanarTransit(std::shared_ptr<const DynamicalSystem> system, const Saddle& saddle,
+PlanarTransit::PlanarTransit(std::shared_ptr<const TwoDofSystem> system, const TwoDofSaddle& saddle,
                              const SectionPlane& section, double energy)
     : system_(std::move(system)),
       saddle_(saddle),
@@ -82,9 +83,8 @@ const Ellipse2& PlanarTransit::reference() const {
   return reference_trace_.ellipse;
 }
 
-TransitProblem::TransitProblem(std::shared_ptr<const DynamicalSystemN> system,
-                               const SaddleN& saddle, int fixed, double displacement, double energy,
-                               EnergyMode mode)
+TransitProblem::TransitProblem(std::shared_ptr<const DynamicalSystem> system, const Saddle& saddle,
+                               int fixed, double displacement, double energy, EnergyMode mode)
     : system_(checked(std::move(system))),
       fixed_(fixed),
       displacement_(displacement),
@@ -94,8 +94,9 @@ TransitProblem::TransitProblem(std::shared_ptr<const DynamicalSystemN> system,
       energy_section_(*system_, saddle, fixed, displacement, energy, mode),
       neck_coordinate_(saddle) {}
 
-TransitProblem::TransitProblem(std::shared_ptr<const DynamicalSystem> system, const Saddle& saddle,
-                               const SectionPlane& section, double energy, EnergyMode mode)
+TransitProblem::TransitProblem(std::shared_ptr<const TwoDofSystem> system,
+                               const TwoDofSaddle& saddle, const SectionPlane& section,
+                               double energy, EnergyMode mode)
     : system_(checked(system)),
       planar_(new PlanarTransit(system, saddle, section, energy)),
       fixed_(section.coordinate),
@@ -106,7 +107,7 @@ TransitProblem::TransitProblem(std::shared_ptr<const DynamicalSystem> system, co
       energy_section_(planar_->system(), planar_->saddle(), section, energy, mode),
       neck_coordinate_(planar_->saddle()) {}
 
-const SaddleN& TransitProblem::saddle() const {
+const Saddle& TransitProblem::saddle() const {
   if (planar_) {
     std::call_once(general_->saddle_once,
                    [this] { general_->saddle = general_saddle(planar_->saddle()); });
@@ -114,9 +115,9 @@ const SaddleN& TransitProblem::saddle() const {
   return *general_->saddle;
 }
 
-const SectionTraceN& TransitProblem::linear_trace() const {
+const SectionTrace& TransitProblem::linear_trace() const {
   if (planar_) {
-    const SaddleN& s = saddle();
+    const Saddle& s = saddle();
     std::call_once(general_->trace_once,
                    [&] { general_->trace = general_trace(s, fixed_, displacement_, energy_); });
   }
@@ -151,7 +152,7 @@ NeckReach TransitProblem::neck_reach() const {
     }
     return escape::neck_reach(neck_coordinate_, states);
   }
-  const SectionTraceN& trace = linear_trace();
+  const SectionTrace& trace = linear_trace();
   if (trace.empty) {
     throw std::invalid_argument("TransitProblem::neck_reach: empty linear trace: " + trace.reason);
   }
@@ -192,15 +193,16 @@ TransitProblem make_transit_problem(const ModelEntry& model, const ParameterValu
                                     double energy, EnergyMode mode) {
   require_energy_above_saddle(energy);
   const State guess = find_equilibrium(model, values, equilibrium).guess;
-  return make_transit_problem(model.make_system(values), model, guess, section, energy, mode);
+  return make_transit_problem(model.make_two_dof_system(values), model, guess, section, energy,
+                              mode);
 }
 
-TransitProblem make_transit_problem(std::shared_ptr<const DynamicalSystem> system,
+TransitProblem make_transit_problem(std::shared_ptr<const TwoDofSystem> system,
                                     const ModelEntry& model, const State& guess,
                                     std::string_view section, double energy, EnergyMode mode) {
   if (!system) throw std::invalid_argument("make_transit_problem: no system");
   require_energy_above_saddle(energy);  // before the solve: a bad energy fails at once
-  const Saddle saddle = analyze_saddle(*system, guess);
+  const TwoDofSaddle saddle = analyze_saddle(*system, guess);
   const SectionPlane plane = parse_section(section, model.coordinate_names, saddle.state());
   return TransitProblem(std::move(system), saddle, plane, energy, mode);
 }
@@ -209,8 +211,8 @@ TransitProblem make_transit_problem(const ModelEntry& model, const ParameterValu
                                     std::string_view equilibrium, int fixed, double displacement,
                                     double energy, EnergyMode mode) {
   const NamedEquilibrium named = find_equilibrium(model, values, equilibrium);
-  std::shared_ptr<const DynamicalSystemN> system = model.make_system_n(values);
-  const SaddleN saddle = analyze_saddle(*system, named.guess);
+  std::shared_ptr<const DynamicalSystem> system = model.make_system(values);
+  const Saddle saddle = analyze_saddle(*system, named.guess);
   return TransitProblem(std::move(system), saddle, fixed, displacement, energy, mode);
 }
 

@@ -44,7 +44,7 @@
 #include "escape/manifolds/boundary_limits.hpp"
 #include "escape/manifolds/nonlinear_transition_ellipsoid.hpp"
 #include "escape/manifolds/stable_manifold_boundary.hpp"
-#include "escape/manifolds/stable_manifold_boundary_n.hpp"
+#include "escape/manifolds/stable_manifold_shooting.hpp"
 #include "escape/manifolds/transit_boundary.hpp"
 #include "escape/manifolds/transit_problem.hpp"
 
@@ -226,8 +226,8 @@ py::list equilibria(const std::string& model, const py::dict& parameters) {
 py::dict linearize(const std::string& model, const py::dict& parameters,
                    const std::string& equilibrium) {
   const Selection s = select(model, parameters, equilibrium);
-  const auto system = s.entry->make_system_n(s.values);
-  const escape::SaddleN saddle =
+  const auto system = s.entry->make_system(s.values);
+  const escape::Saddle saddle =
       interruptible([&] { return escape::analyze_saddle(*system, s.equilibrium.guess); });
   const escape::SymplecticNormalForm& nf = saddle.normal_form;
   py::dict out;
@@ -277,8 +277,8 @@ py::dict transition(const std::string& model, const py::dict& parameters,
   escape::require_energy_above_saddle(energy);
   escape::require_sample_count(points);
   const Selection s = select(model, parameters, equilibrium);
-  const auto system = s.entry->make_system_n(s.values);
-  const escape::SaddleN saddle =
+  const auto system = s.entry->make_system(s.values);
+  const escape::Saddle saddle =
       interruptible([&] { return escape::analyze_saddle(*system, s.equilibrium.guess); });
   const escape::SectionChoice choice =
       escape::parse_section_choice(section, s.entry->coordinate_names, saddle.state());
@@ -288,7 +288,7 @@ py::dict transition(const std::string& model, const py::dict& parameters,
         "section " + section + ": " +
         escape::section_not_cutting_transit(choice.coordinate, s.entry->coordinate_names));
   }
-  const escape::SectionTraceN trace =
+  const escape::SectionTrace trace =
       escape::linear_section_trace(saddle.linearization.hessian, saddle.linearization.A, functional,
                                    choice.coordinate, choice.displacement, energy);
   if (!trace.empty) {
@@ -362,8 +362,8 @@ escape::TransitProblem transit_problem(const Selection& s, double energy,
     if (!states.empty()) warn_about_singularities(*s.entry, s.values, section, states);
     return problem;
   }
-  std::shared_ptr<const escape::DynamicalSystemN> system = s.entry->make_system_n(s.values);
-  const escape::SaddleN saddle =
+  std::shared_ptr<const escape::DynamicalSystem> system = s.entry->make_system(s.values);
+  const escape::Saddle saddle =
       interruptible([&] { return escape::analyze_saddle(*system, s.equilibrium.guess); });
   const escape::SectionChoice choice =
       escape::parse_section_choice(section, s.entry->coordinate_names, saddle.state());
@@ -374,7 +374,7 @@ escape::TransitProblem transit_problem(const Selection& s, double energy,
         escape::section_not_cutting_transit(choice.coordinate, s.entry->coordinate_names));
   }
   escape::TransitProblem problem(system, saddle, choice.coordinate, choice.displacement, energy);
-  const escape::SectionTraceN& trace = problem.linear_trace();
+  const escape::SectionTrace& trace = problem.linear_trace();
   if (!trace.empty) {
     for (const Eigen::VectorXd& x : trace.ellipsoid.sample(256)) {
       states.push_back(saddle.state() + trace.displacement(x));
@@ -408,7 +408,7 @@ escape::TransitBoundary boundary_of(const escape::TransitProblem& problem,
       }
       case escape::BoundaryMethod::kManifold: {
         if (!planar) {
-          escape::ManifoldBoundaryNOptions options;
+          escape::ManifoldShootingOptions options;
           options.rays = rays;
           options.tolerance = tol;
           options.threads = threads;
@@ -422,11 +422,11 @@ escape::TransitBoundary boundary_of(const escape::TransitProblem& problem,
       }
       case escape::BoundaryMethod::kEllipsoid: {
         if (!planar) {
-          escape::NonlinearEllipsoidNOptions options;
+          escape::NonlinearEllipsoidOptions options;
           options.threads = threads;
           return escape::nonlinear_ellipsoid_boundary(problem, rays, options);
         }
-        escape::NonlinearEllipsoidOptions options;
+        escape::TwoDofNonlinearEllipsoidOptions options;
         options.threads = threads;
         return escape::nonlinear_ellipsoid_boundary(problem, rays, options);
       }
@@ -467,13 +467,13 @@ py::object boundary(const std::string& model, const py::dict& parameters,
   const escape::TransitBoundary b = boundary_of(problem, which, rays, threads, tol);
   escape::cli::add_boundary_points(b, &out);
   if (const escape::PlanarTransit* planar = problem.planar()) {
-    const escape::SectionTrace trace = planar->linear_trace();
+    const escape::TwoDofSectionTrace trace = planar->linear_trace();
     out["linear_trace"] = escape::cli::json_linear_trace(
         trace.empty, trace.reason,
         trace.empty ? escape::HyperEllipsoid{} : escape::hyper_ellipsoid_of(trace.ellipse),
         trace.toward_saddle_fraction);
   } else {
-    const escape::SectionTraceN& trace = problem.linear_trace();
+    const escape::SectionTrace& trace = problem.linear_trace();
     out["linear_trace"] = escape::cli::json_linear_trace(trace.empty, trace.reason, trace.ellipsoid,
                                                          trace.toward_saddle_fraction);
   }

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "escape/core/model_registry.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/section.hpp"
 #include "escape/core/transition_boundary.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
@@ -89,8 +90,8 @@ void run(const StudyArgs& args) {
     const AgreementCase k = cases()[i];
     const ModelEntry& entry = find_model(k.model);
     const ParameterValues values = entry.resolve(k.overrides);
-    const std::shared_ptr<const DynamicalSystem> system = entry.make_system(values);
-    const Saddle saddle =
+    const std::shared_ptr<const TwoDofSystem> system = entry.make_two_dof_system(values);
+    const TwoDofSaddle saddle =
         analyze_saddle(*system, State(find_equilibrium(entry, values, k.equilibrium).guess));
     const TransitProblem problem(system, saddle,
                                  make_section(k.coordinate, k.displacement, entry.coordinate_names),

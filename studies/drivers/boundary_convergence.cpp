@@ -54,6 +54,7 @@
 
 #include "escape/core/format.hpp"
 #include "escape/core/model_registry.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/core/section.hpp"
 #include "escape/core/transition_boundary.hpp"
@@ -161,8 +162,8 @@ void run(const StudyArgs& args) {
     const SystemCase& c = systems[s];
     const ModelEntry& entry = find_model(c.model);
     const ParameterValues values = entry.resolve(c.overrides);
-    const std::shared_ptr<const DynamicalSystem> system = entry.make_system(values);
-    const Saddle saddle =
+    const std::shared_ptr<const TwoDofSystem> system = entry.make_two_dof_system(values);
+    const TwoDofSaddle saddle =
         analyze_saddle(*system, State(find_equilibrium(entry, values, c.equilibrium).guess));
 
     std::vector<Row> rows;
@@ -268,7 +269,7 @@ void run(const StudyArgs& args) {
                     {"symmetric_difference", fit_json(fit_power_law(size, symmetric))},
                     {"max_distance_linear", fit_json(fit_power_law(size, worst))},
                     {"expected_order", c.expected_order}};
-    const DampedSpectrum& spectrum = saddle.normal_form.damped;
+    const TwoDofDampedSpectrum& spectrum = saddle.normal_form.damped;
     systems_meta.push_back({{"name", c.name},
                             {"description", c.description},
                             {"model", c.model},

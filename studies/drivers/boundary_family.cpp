@@ -61,6 +61,7 @@
 #include <vector>
 
 #include "escape/core/format.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/models/ball_on_surface.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/core/section.hpp"
@@ -92,8 +93,8 @@ BallParameters ball_parameters(const StudyArgs& args, double c_d) {
 
 // The transit problem of one member: the ball at (h, c_d) on the section x = section_x.
 TransitProblem ball_problem(const StudyArgs& args, double h, double c_d) {
-  const std::shared_ptr<const DynamicalSystem> system =
-      make_system(BallOnSurface(ball_parameters(args, c_d)));
+  const std::shared_ptr<const TwoDofSystem> system =
+      make_two_dof_system(BallOnSurface(ball_parameters(args, c_d)));
   return TransitProblem(system, analyze_saddle(*system, State::Zero()),
                         make_section(0, args["section_x"], kNames), h, EnergyMode::kFull);
 }
@@ -183,7 +184,7 @@ Member run_member(int family, int index, const StudyArgs& args, double h, double
   const double I = args["I"];
   const TransitProblem problem = ball_problem(args, h, c_d);
   const int rays = static_cast<int>(args["rays"]);
-  const SectionTrace linear = problem.planar()->linear_trace(rays);
+  const TwoDofSectionTrace linear = problem.planar()->linear_trace(rays);
   m.json = {
       {"family", family == 0 ? "energy" : "damping"}, {"h", h}, {"c_d", c_d}, {"c_h", c_d / I}};
   if (linear.empty) {

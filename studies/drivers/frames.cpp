@@ -21,6 +21,7 @@
 
 #include "escape/core/equilibrium.hpp"
 #include "escape/core/model_registry.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/models/ball_on_surface.hpp"
 #include "escape/core/models/pcr3bp.hpp"
 #include "escape/core/saddle.hpp"
@@ -54,7 +55,7 @@ void write_surface(StudyOutput& out) {
 void write_three_body(StudyOutput& out) {
   const ModelEntry& entry = find_model("pcr3bp");
   const ParameterValues values = entry.resolve({{"preset", "earth-moon"}});
-  const auto system = entry.make_system(values);
+  const auto system = entry.make_two_dof_system(values);
   const double mu = values.real("mu");
   auto csv = out.csv("lagrange.csv", {"point", "x", "y", "energy", "is_saddle"});
   nlohmann::json points = nlohmann::json::array();
@@ -62,7 +63,7 @@ void write_three_body(StudyOutput& out) {
     std::string name = "L";  // (GCC 12 warns falsely of overlap on "L" + std::string)
     name += format_number(i);
     const NamedEquilibrium guess = find_equilibrium(entry, values, name);
-    const Equilibrium e = solve_equilibrium(*system, State(guess.guess));
+    const TwoDofEquilibrium e = solve_equilibrium(*system, State(guess.guess));
     const double energy = system->hamiltonian(e.state);
     bool saddle = true;
     try {

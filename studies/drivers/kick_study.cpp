@@ -23,14 +23,14 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 Eigen::VectorXd configuration_of(const ModelEntry& entry, const ParameterValues& values,
-                                 const DynamicalSystemN& system, const std::string& name) {
+                                 const DynamicalSystem& system, const std::string& name) {
   // solve_equilibrium throws (with its summary) when the residual tolerance is not met.
   return solve_equilibrium(system, find_equilibrium(entry, values, name).guess)
       .state.head(system.degrees_of_freedom());
 }
 
-std::vector<FlowSampleN> minimizing_orbit(const DynamicalSystemN& system,
-                                          const MinimumEscapeSpeed& m, int samples) {
+std::vector<FlowSample> minimizing_orbit(const DynamicalSystem& system, const MinimumEscapeSpeed& m,
+                                         int samples) {
   const double t_end = 1.25 * m.transit_time;
   FlowOptions options;
   options.method = FlowMethod::kDop853;
@@ -39,7 +39,7 @@ std::vector<FlowSampleN> minimizing_orbit(const DynamicalSystemN& system,
                                    static_cast<double>(samples - 1));
   }
   options.output_times.push_back(t_end);  // exactly: a rounded last time may overshoot it
-  FlowResultN flow = integrate(system, m.state, 0.0, t_end, {}, options);
+  FlowResult flow = integrate(system, m.state, 0.0, t_end, {}, options);
   if (flow.stop != FlowStop::kReachedEnd) {
     throw std::runtime_error("the minimizing orbit stopped early: " + flow.message);
   }
@@ -51,7 +51,7 @@ KickCaseResult run_case(const KickCase& k, const KickStudySettings& settings) {
   const ModelEntry& entry = find_model(k.model);
   KickCaseResult r;
   r.values = entry.resolve(k.overrides);
-  const std::shared_ptr<const DynamicalSystemN> system = entry.make_system_n(r.values);
+  const std::shared_ptr<const DynamicalSystem> system = entry.make_system(r.values);
   r.start = k.start_equilibrium.empty()
                 ? k.start
                 : configuration_of(entry, r.values, *system, k.start_equilibrium);
@@ -62,7 +62,7 @@ KickCaseResult run_case(const KickCase& k, const KickStudySettings& settings) {
   for (const std::string& name : k.saddles) {
     SaddleKick s;
     s.name = name;
-    const SaddleN saddle = analyze_saddle(*system, find_equilibrium(entry, r.values, name).guess);
+    const Saddle saddle = analyze_saddle(*system, find_equilibrium(entry, r.values, name).guess);
     s.state = saddle.state();
     s.energy = system->hamiltonian(s.state);
     KickOptions kick;
@@ -141,7 +141,7 @@ std::pair<Eigen::Vector2d, Eigen::Vector2d> picture_box(const std::vector<KickCa
   for (const KickCaseResult& r : all) {
     include(r.start);
     for (const SaddleKick& s : r.saddles) include(s.state.head<2>());
-    for (const FlowSampleN& f : r.orbit) include(f.z.head<2>());
+    for (const FlowSample& f : r.orbit) include(f.z.head<2>());
   }
   const Eigen::Vector2d margin = 0.2 * (high - low).cwiseMax(1e-3 * (high - low).maxCoeff());
   return {low - margin, high + margin};
@@ -245,7 +245,7 @@ void write_kick_study(StudyOutput& out, const std::vector<KickCase>& cases,
       scan.row({index, static_cast<double>(d), std::atan2(t.direction[1], t.direction[0]),
                 t.converged() ? t.speed : kNaN, static_cast<double>(static_cast<int>(t.stop))});
     }
-    for (const FlowSampleN& f : r.orbit) orbits.row({index, f.t, f.z[0], f.z[1]});
+    for (const FlowSample& f : r.orbit) orbits.row({index, f.t, f.z[0], f.z[1]});
 
     nlohmann::json saddles = nlohmann::json::array();
     for (const SaddleKick& s : r.saddles) {
@@ -275,7 +275,7 @@ void write_kick_study(StudyOutput& out, const std::vector<KickCase>& cases,
 
     if (k.grid) {
       const ModelEntry& model = find_model(k.model);
-      const std::shared_ptr<const DynamicalSystemN> system = model.make_system_n(r.values);
+      const std::shared_ptr<const DynamicalSystem> system = model.make_system(r.values);
       const int n = settings.grid_points;
       const double grid_index = static_cast<double>(grids.size());
       for (int a = 0; a < n; ++a) {

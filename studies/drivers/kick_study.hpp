@@ -32,7 +32,7 @@
 #include <string>
 #include <vector>
 
-#include "escape/core/flow_n.hpp"
+#include "escape/core/flow.hpp"
 #include "escape/core/parameters.hpp"
 #include "escape/manifolds/minimum_escape_speed.hpp"
 #include "escape/manifolds/threshold_speed.hpp"
@@ -67,14 +67,14 @@ struct KickCaseResult {
   ParameterValues values;  // resolved by the model's catalogue entry
   Eigen::VectorXd start;   // q0
   std::vector<SaddleKick> saddles;
-  int best = 0;                    // the saddle with the smallest kick
-  ThresholdScan scan;              // along scan directions, for the best saddle
-  double scan_gap = 0.0;           // speed / (the scan's smallest threshold) - 1
-  bool escapes_above = false;      // the minimizing kick x (1 + sharpness) escapes
-  bool captured_below = false;     // x (1 - sharpness) is captured
-  double excess_energy = 0.0;      // H(kick state) - H(z*) of the best saddle
-  std::vector<FlowSampleN> orbit;  // the minimizing orbit
-  double cpu_seconds = 0.0;        // of the case's thread
+  int best = 0;                   // the saddle with the smallest kick
+  ThresholdScan scan;             // along scan directions, for the best saddle
+  double scan_gap = 0.0;          // speed / (the scan's smallest threshold) - 1
+  bool escapes_above = false;     // the minimizing kick x (1 + sharpness) escapes
+  bool captured_below = false;    // x (1 - sharpness) is captured
+  double excess_energy = 0.0;     // H(kick state) - H(z*) of the best saddle
+  std::vector<FlowSample> orbit;  // the minimizing orbit
+  double cpu_seconds = 0.0;       // of the case's thread
 
   const SaddleKick& winner() const { return saddles[best]; }
 };

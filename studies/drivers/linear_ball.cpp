@@ -12,6 +12,7 @@
 #include "escape/core/dynamical_system.hpp"
 #include "escape/core/format.hpp"
 #include "escape/core/mcgehee.hpp"
+#include "escape/core/model_system.hpp"
 
 namespace escape::studies {
 
@@ -31,7 +32,7 @@ BallCase make_ball_case(std::string name, double omega, double c_d, double energ
   ball.parameters.I = inertia;
   ball.parameters.damping = BallDamping::kInternal;
   validate_parameters<BallOnSurface>(ball.parameters);
-  const auto system = make_system(BallOnSurface(ball.parameters));
+  const auto system = make_two_dof_system(BallOnSurface(ball.parameters));
   ball.linearization = linearize(*system, State::Zero());
   ball.normal_form = compute_normal_form(ball.linearization);
   ball.energy = energy;

@@ -37,7 +37,7 @@ namespace escape::studies {
 struct BallCase {
   std::string name;  // e.g. "conservative", "dissipative"
   BallParameters parameters;
-  Linearization linearization;
+  TwoDofLinearization linearization;
   SaddleNormalForm normal_form;
   double energy = 0.0;  // h, in the model's H2
 

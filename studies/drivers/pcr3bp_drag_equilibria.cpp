@@ -59,7 +59,7 @@ struct RunTime {
 
 EquilibriumBranch follow(double mu, int which, double c_h_max, RunTime* time) {
   const SystemAtParameter system_at = [mu](double c_h) {
-    return make_system_n(Pcr3bp(drag_parameters(mu, c_h)));
+    return make_system(Pcr3bp(drag_parameters(mu, c_h)));
   };
   EquilibriumContinuationOptions options;
   options.parameter_name = "c_h";
@@ -97,8 +97,7 @@ nlohmann::json quoted_point(double mu, const EquilibriumBranch& family, double c
     if ((s0 - c_h) * (s1 - c_h) > 0.0) continue;
     const double t = s1 == s0 ? 0.0 : (c_h - s0) / (s1 - s0);
     const Eigen::VectorXd guess = (1 - t) * family.state(i - 1) + t * family.state(i);
-    const EquilibriumN eq =
-        solve_equilibrium(*make_system_n(Pcr3bp(drag_parameters(mu, c_h))), guess);
+    const Equilibrium eq = solve_equilibrium(*make_system(Pcr3bp(drag_parameters(mu, c_h))), guess);
     return {{"c_h", c_h},
             {"x", eq.state[0]},
             {"y", eq.state[1]},

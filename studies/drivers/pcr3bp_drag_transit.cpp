@@ -50,6 +50,7 @@
 #include "escape/core/flow.hpp"
 #include "escape/core/format.hpp"
 #include "escape/core/model_registry.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/normal_form.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/core/transition_boundary.hpp"
@@ -76,9 +77,9 @@ Eigen::Vector2d unit(double a) {
 }
 
 struct Setup {
-  std::unique_ptr<DynamicalSystem> system;
+  std::unique_ptr<TwoDofSystem> system;
   ParameterValues values;
-  Saddle saddle;
+  TwoDofSaddle saddle;
 };
 
 // The y-interval of the region {r(theta) <= R} (polygon of the rays) on the line x = x0.
@@ -169,24 +170,24 @@ struct Orbit {
 
 // The nonlinear orbit from z0 sampled every dt until it leaves the box |dx| <= X, |dy| <= Y
 // or reaches t_end.
-Orbit sample(const DynamicalSystem& system, const State& eq, const State& z0, double t_end,
-             double dt, double X, double Y) {
+Orbit sample(const TwoDofSystem& system, const State& eq, const State& z0, double t_end, double dt,
+             double X, double Y) {
   FlowOptions options;
   for (double t = dt; t < t_end; t += dt) options.output_times.push_back(t);
-  std::vector<FlowEvent> events;
+  std::vector<TwoDofFlowEvent> events;
   for (int i = 0; i < 2; ++i) {
     const double L = i == 0 ? X : Y;
     events.push_back({"box",
                       [i, L, eq](double, const State& z) { return std::abs(z[i] - eq[i]) - L; },
                       EventDirection::kIncreasing, true});
   }
-  const FlowResult r = integrate(system, z0, 0.0, t_end, events, options);
+  const TwoDofFlowResult r = integrate(system, z0, 0.0, t_end, events, options);
   if (!r.ok()) throw std::runtime_error("orbit integration failed: " + r.message);
   Orbit o;
   o.initial = z0;
   o.t.push_back(0.0);
   o.z.push_back(z0);
-  for (const FlowSample& s : r.samples) {
+  for (const TwoDofFlowSample& s : r.samples) {
     o.t.push_back(s.t);
     o.z.push_back(s.z);
   }
@@ -217,8 +218,9 @@ void run(const StudyArgs& args) {
                                                     {{"mu", format_number(args["mu"])},
                                                      {"drag", "external"},
                                                      {"c_h", format_number(args["c_h"])}});
-  const auto system = entry.make_system(values);
-  const Saddle saddle = analyze_saddle(*system, State(find_equilibrium(entry, values, "L1").guess));
+  const auto system = entry.make_two_dof_system(values);
+  const TwoDofSaddle saddle =
+      analyze_saddle(*system, State(find_equilibrium(entry, values, "L1").guess));
   const State& eq = saddle.state();
 
   // Linear: the ellipse of transition; effective conservative system: strips, periodic orbit.
@@ -228,7 +230,7 @@ void run(const StudyArgs& args) {
     throw std::logic_error("the linear region is not an ellipse: is there damping?");
   }
   const Ellipse2& ellipse = region.ellipse;
-  Linearization effective = saddle.linearization;
+  TwoDofLinearization effective = saddle.linearization;
   effective.D.setZero();
   effective.A = effective.M;
   const SaddleNormalForm effective_nf = compute_normal_form(effective);
@@ -474,7 +476,7 @@ void run(const StudyArgs& args) {
   meta["parameters"] = nlohmann::json(args.values);
   meta["model"] = {{"name", "pcr3bp"}, {"parameters", to_json(values)}};
   meta["equilibrium"] = {{"name", "L1 (shifted)"}, {"state", state_json(eq)}};
-  const DampedSpectrum& sp = saddle.normal_form.damped;
+  const TwoDofDampedSpectrum& sp = saddle.normal_form.damped;
   meta["spectrum"] = {{"lambda", saddle.normal_form.lambda},
                       {"omega_p", saddle.normal_form.omega_p},
                       {"beta1", sp.beta1},

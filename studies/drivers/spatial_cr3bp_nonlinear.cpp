@@ -8,7 +8,7 @@
 // nonlinear boundary is found on rays x = c + r E u from its centre c (E = axes
 // diag(semi_axes), r = 1 on the linear trace; bisection_boundary.hpp). Shown:
 //   - at h = args["h"], d = args["dx"]: the boundary also as the stable manifold on the same
-//     rays (stable_manifold_boundary_n.hpp), its radii against the bisection's;
+//     rays (stable_manifold_shooting.hpp), its radii against the bisection's;
 //   - at h = args["h"], d = args["dx"]: slices of both boundaries in the planes (dy, dpy) and
 //     (dz, dpz) through c. The rays' directions u are the library's quasi-uniform set on S^3
 //     (BisectionOptions takes no directions of its own), so a slice draws the rays whose image
@@ -49,7 +49,7 @@
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/linear_comparison.hpp"
 #include "escape/manifolds/power_law_fit.hpp"
-#include "escape/manifolds/stable_manifold_boundary_n.hpp"
+#include "escape/manifolds/stable_manifold_shooting.hpp"
 #include "escape/manifolds/transit_problem.hpp"
 #include "linear_ball.hpp"
 
@@ -130,7 +130,7 @@ void run(const StudyArgs& args) {
   const LinearComparison comparison = compare_with_linear(boundary);
   // The same boundary as the damped saddle's stable manifold, on the same rays: the two
   // methods answer one question, so their radii must agree.
-  ManifoldBoundaryNOptions manifold_options;
+  ManifoldShootingOptions manifold_options;
   manifold_options.rays = rays;
   manifold_options.threads = static_cast<int>(args["threads"]);
   const double manifold_cpu0 = process_cpu_seconds();
@@ -259,7 +259,7 @@ void run(const StudyArgs& args) {
   meta["boundary"]["rays_failed"] = boundary.summary.rays_failed;
   meta["boundary"]["integrations"] = boundary.summary.integrations;
   meta["boundary"]["summary"] = boundary.message;
-  const ManifoldBoundarySummaryN& ms = manifold.manifold_n->summary;
+  const ManifoldShootingSummary& ms = manifold.manifold_shooting->summary;
   meta["manifold"] = {
       {"rays", ms.rays},
       {"rays_failed", ms.rays - ms.rays_ok},

@@ -85,8 +85,8 @@ struct Case {
   int drag = 0;  // index into kDragNames
   double c_h = 0.0;
   ParameterValues values;
-  SaddleN saddle;
-  SectionTraceN trace;
+  Saddle saddle;
+  SectionTrace trace;
   HyperEllipsoid region;
   double fraction = 0.0;  // trace volume / region volume
 };
@@ -122,9 +122,9 @@ Case make_case(const ModelEntry& entry, int drag, double c_h, double h, double d
   c.values = entry.resolve({{"preset", "sun-jupiter"},
                             {"drag", kDragNames.at(static_cast<std::size_t>(drag))},
                             {"c_h", format_number(c_h)}});
-  const auto system = entry.make_system_n(c.values);
+  const auto system = entry.make_system(c.values);
   c.saddle = analyze_saddle(*system, find_equilibrium(entry, c.values, "L1").guess);
-  const LinearizationN& lin = c.saddle.linearization;
+  const Linearization& lin = c.saddle.linearization;
   c.trace = linear_section_trace(lin.hessian, lin.A, transit_functional(c.saddle.normal_form),
                                  kFixed, dx, h);
   if (c.trace.empty) {
@@ -162,7 +162,7 @@ MonteCarlo monte_carlo(const Case& c, double dx, double h, int samples, std::uin
   auto uniform = [&engine]() {  // in [-1, 1)
     return 2.0 * static_cast<double>(engine() >> 11) * 0x1.0p-53 - 1.0;
   };
-  const LinearizationN& lin = c.saddle.linearization;
+  const Linearization& lin = c.saddle.linearization;
   const LinearClassifier classifier(c.saddle.normal_form);
   const int m = c.region.dimension();
   const MatrixXd map = c.region.axes * c.region.semi_axes.asDiagonal();

@@ -116,8 +116,8 @@ void run(const StudyArgs& args) {
   const double cpu0 = process_cpu_seconds();
   const ModelEntry& entry = find_model("cr3bp");
   const ParameterValues values = entry.resolve({{"preset", "earth-moon"}});
-  const auto system = entry.make_system_n(values);
-  const SaddleN saddle = analyze_saddle(*system, find_equilibrium(entry, values, "L1").guess);
+  const auto system = entry.make_system(values);
+  const Saddle saddle = analyze_saddle(*system, find_equilibrium(entry, values, "L1").guess);
   const double h_star = system->hamiltonian(saddle.state());
   const double mu = values.real("mu");
   const int planar = centre_mode_in_plane(saddle, kPlane);

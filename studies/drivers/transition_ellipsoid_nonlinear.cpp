@@ -6,7 +6,7 @@
 // Problem. The initial conditions of energy h asymptotic to the saddle are W^s(z*) cut by
 // {E = h}, E = H - H(z*): a 2-sphere. Linearized it is the transition ellipsoid
 // E^s ∩ {H2 = h} (transition_tube.cpp); here it is computed for the nonlinear ball with
-// NonlinearTransitionEllipsoid (manifolds/nonlinear_transition_ellipsoid.hpp): the linear
+// TwoDofNonlinearTransitionEllipsoid (manifolds/nonlinear_transition_ellipsoid.hpp): the linear
 // ellipsoid carried towards the saddle by exp(A tau), each point integrated backward with
 // the full nonlinear flow until E = h. Both are drawn in (qbar1, qbar2, pbar2) =
 // (x, y, p_y / I) on the same (a, b) grid, so a grid point of the linear surface and the
@@ -40,6 +40,7 @@
 #include <string>
 #include <vector>
 
+#include "escape/core/model_system.hpp"
 #include "escape/core/models/ball_on_surface.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/core/section.hpp"
@@ -89,25 +90,25 @@ int main(int argc, char** argv) {
         const double h = args["h"];
         const BallCase ball =
             make_ball_case("dissipative", args["omega"], args["c_d"], h, args["I"]);
-        const std::shared_ptr<const DynamicalSystem> system =
-            make_system(BallOnSurface(ball.parameters));
-        const Saddle saddle = analyze_saddle(*system, State::Zero());
+        const std::shared_ptr<const TwoDofSystem> system =
+            make_two_dof_system(BallOnSurface(ball.parameters));
+        const TwoDofSaddle saddle = analyze_saddle(*system, State::Zero());
         const TransitProblem problem(system, saddle,
                                      make_section(0, args["section_x"], {"x", "y", "px", "py"}), h,
                                      EnergyMode::kFull);
         const SectionPlane& plane = problem.planar()->section();
         const LinearTransitionBoundary& linear = problem.planar()->linear();
         const int trace_points = static_cast<int>(args["trace_points"]);
-        const SectionTrace linear_trace = problem.planar()->linear_trace(trace_points);
+        const TwoDofSectionTrace linear_trace = problem.planar()->linear_trace(trace_points);
         if (linear_trace.empty) {
           throw std::runtime_error("the linear trace is empty: " + linear_trace.reason);
         }
 
         // The nonlinear ellipsoid: surface and trace.
-        const NonlinearTransitionEllipsoid ellipsoid(*system, saddle, h);
+        const TwoDofNonlinearTransitionEllipsoid ellipsoid(*system, saddle, h);
         const int rows = static_cast<int>(args["surface_rows"]);
         const int columns = static_cast<int>(args["surface_columns"]);
-        const EllipsoidSurface surface = ellipsoid.surface(rows, columns);
+        const TwoDofEllipsoidSurface surface = ellipsoid.surface(rows, columns);
         if (surface.summary.points_ok != surface.summary.points) {
           throw std::runtime_error(surface.summary.BriefReport());
         }
@@ -182,7 +183,7 @@ int main(int argc, char** argv) {
           // The nonlinear points: a scattered sample (see the library header), each pole once.
           const bool pole = i == 0 || i == rows - 1;
           for (int j = 0; j < (pole ? 1 : columns); ++j) {
-            const EllipsoidPoint& p = surface.at(i, j);
+            const TwoDofEllipsoidPoint& p = surface.at(i, j);
             const State dn = p.state - saddle.state();
             const Eigen::Vector3d dir = ellipsoid.sphere_direction(p.state);
             std::vector<double> row = {static_cast<double>(i),
@@ -202,10 +203,10 @@ int main(int argc, char** argv) {
         if (!x_min.converged || !x_max.converged) {
           throw std::runtime_error("reach: " + x_min.failure + " " + x_max.failure);
         }
-        NonlinearEllipsoidOptions slice_options;
+        TwoDofNonlinearEllipsoidOptions slice_options;
         slice_options.chord_tolerance = 1e-4;
         slice_options.angle_tolerance = 1e-8;
-        const NonlinearTransitionEllipsoid slicer(*system, saddle, h, slice_options);
+        const TwoDofNonlinearTransitionEllipsoid slicer(*system, saddle, h, slice_options);
         const int slices = static_cast<int>(args["slices"]);
         const int slice_points = static_cast<int>(args["slice_points"]);
         auto slices_csv = out.csv("nonlinear_slices.csv", [&] {

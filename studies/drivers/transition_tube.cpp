@@ -107,13 +107,13 @@ nlohmann::json run_case(StudyOutput& out, const BallCase& ball, const BallCase& 
   const double I = ball.parameters.I;
   const SectionPlane section = make_section(0, args["section_x"], {"x", "y", "px", "py"});
   const LinearTransitionBoundary boundary = ball.boundary();
-  const SectionTrace cons_trace = conservative.boundary().trace(section, kTracePoints);
-  const SectionTrace diss_trace = dissipative.boundary().trace(section, kTracePoints);
+  const TwoDofSectionTrace cons_trace = conservative.boundary().trace(section, kTracePoints);
+  const TwoDofSectionTrace diss_trace = dissipative.boundary().trace(section, kTracePoints);
   if (cons_trace.empty || diss_trace.empty) {
     throw std::runtime_error("empty trace on the section: " + cons_trace.reason + " " +
                              diss_trace.reason);
   }
-  const SectionTrace& trace = ball.conservative() ? cons_trace : diss_trace;
+  const TwoDofSectionTrace& trace = ball.conservative() ? cons_trace : diss_trace;
 
   // The shared initial condition: along the ray from the centre of the conservative trace
   // at parameter angle `ray_angle`, halfway between the two traces.

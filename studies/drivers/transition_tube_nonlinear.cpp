@@ -39,8 +39,8 @@
 #include <vector>
 
 #include "escape/core/dynamical_system.hpp"
-#include "escape/core/dynamical_system_n.hpp"
 #include "escape/core/flow.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/models/ball_on_surface.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/core/section.hpp"
@@ -75,11 +75,11 @@ std::vector<std::string> header(const std::string& first) {
 }
 
 // The orbit z(t), t in [0, T], sampled at `count` times.
-std::vector<State> sample_periodic(const DynamicalSystem& system, const LyapunovOrbit& orbit,
+std::vector<State> sample_periodic(const TwoDofSystem& system, const LyapunovOrbit& orbit,
                                    int count) {
   FlowOptions options;
   for (int k = 1; k <= count; ++k) options.output_times.push_back(orbit.period * k / count);
-  const FlowResult r = integrate(system, orbit.initial_state, 0.0, orbit.period, {}, options);
+  const TwoDofFlowResult r = integrate(system, orbit.initial_state, 0.0, orbit.period, {}, options);
   if (!r.ok()) throw std::runtime_error("sampling the Lyapunov orbit failed: " + r.message);
   std::vector<State> out = {orbit.initial_state};
   for (const auto& s : r.samples) out.push_back(s.z);
@@ -102,8 +102,9 @@ void run(const StudyArgs& args) {
   StudyOutput out(kStudy, args.directory);
   const double h = args["h"];
   const BallCase ball = make_ball_case("conservative", args["omega"], 0.0, h, args["I"]);
-  const std::shared_ptr<const DynamicalSystem> system = make_system(BallOnSurface(ball.parameters));
-  const Saddle saddle = analyze_saddle(*system, State::Zero());
+  const std::shared_ptr<const TwoDofSystem> system =
+      make_two_dof_system(BallOnSurface(ball.parameters));
+  const TwoDofSaddle saddle = analyze_saddle(*system, State::Zero());
   const SectionPlane plane = make_section(0, args["section_x"], {"x", "y", "px", "py"});
   auto& meta = out.meta();
   meta["description"] =
@@ -115,8 +116,10 @@ void run(const StudyArgs& args) {
   // The Lyapunov family (the family of the saddle's one centre mode, on the N-DOF stack) and
   // the orbit of energy h.
   const auto t_family = std::chrono::steady_clock::now();
-  const std::unique_ptr<DynamicalSystemN> system_n = make_system_n(BallOnSurface(ball.parameters));
-  const SaddleN saddle_n = analyze_saddle(*system_n, Eigen::VectorXd::Zero(kStateDimension));
+  const std::unique_ptr<DynamicalSystem> general_system =
+      make_system(BallOnSurface(ball.parameters));
+  const Saddle general_saddle =
+      analyze_saddle(*general_system, Eigen::VectorXd::Zero(kStateDimension));
   const double h_min = args["family_h_min"], h_max = args["family_h_max"];
   const int family_orbits = static_cast<int>(args["family_orbits"]);
   CentreModeFamilyOptions family_options;
@@ -125,7 +128,7 @@ void run(const StudyArgs& args) {
         k + 1 == family_orbits ? h_max : h_min + (h_max - h_min) * k / (family_orbits - 1));
   }
   const CentreModeFamily family =
-      centre_mode_family(*system_n, saddle_n, 1, h_min, h_max, family_options);
+      centre_mode_family(*general_system, general_saddle, 1, h_min, h_max, family_options);
   if (!family.complete || static_cast<int>(family.family.reported.size()) != family_orbits) {
     throw std::runtime_error("Lyapunov family incomplete: " + family.message);
   }
@@ -168,7 +171,7 @@ void run(const StudyArgs& args) {
   }
   const double tube_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_tube).count();
-  const SectionTrace linear = ball.boundary().trace(plane, 361);
+  const TwoDofSectionTrace linear = ball.boundary().trace(plane, 361);
 
   // Bisection on rays of the same section (full H = h): the check of the tube.
   const int rays = static_cast<int>(args["check_rays"]);
@@ -233,7 +236,7 @@ void run(const StudyArgs& args) {
     FlowOptions flow;
     const int samples = 300;
     for (int s = 1; s < samples; ++s) flow.output_times.push_back(p.flight_time * s / samples);
-    const FlowResult r = integrate(*system, p.crossing, 0.0, p.flight_time, {}, flow);
+    const TwoDofFlowResult r = integrate(*system, p.crossing, 0.0, p.flight_time, {}, flow);
     if (!r.ok()) throw std::runtime_error("tube orbit: " + r.message);
     std::vector<State> path = {p.crossing};
     for (const auto& sample : r.samples) path.push_back(sample.z);

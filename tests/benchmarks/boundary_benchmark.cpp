@@ -77,7 +77,7 @@ const std::vector<testing::Case>& cases() {
 
 struct Prepared {
   testing::ModelCase c;
-  SectionTrace trace;
+  TwoDofSectionTrace trace;
 };
 
 const Prepared& prepared(int index) {

@@ -21,7 +21,7 @@
 
 #include "escape/core/model_registry.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
-#include "escape/manifolds/stable_manifold_boundary_n.hpp"
+#include "escape/manifolds/stable_manifold_shooting.hpp"
 
 namespace escape {
 namespace {
@@ -101,7 +101,7 @@ void BM_BisectionN(benchmark::State& state) {
 
 void BM_ManifoldN(benchmark::State& state) {
   time_boundary(state, "stable manifold, cr3bp sun-jupiter L1 internal drag", [](int threads) {
-    ManifoldBoundaryNOptions options;
+    ManifoldShootingOptions options;
     options.rays = kDirections;
     options.tolerance = 1e-10;
     options.threads = threads;

@@ -43,8 +43,8 @@
 #include <string>
 #include <vector>
 
-#include "escape/core/dynamical_system_n.hpp"
-#include "escape/core/flow_n.hpp"
+#include "escape/core/flow.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/models/pcr3bp.hpp"
 #include "escape/manifolds/centre_mode_family.hpp"
 
@@ -52,8 +52,8 @@ namespace escape {
 namespace {
 
 struct Setup {
-  std::unique_ptr<DynamicalSystemN> system;
-  SaddleN saddle;
+  std::unique_ptr<DynamicalSystem> system;
+  Saddle saddle;
   double auto_energy_l1 = 0.0;  // AUTO's E at L1
 };
 
@@ -62,7 +62,7 @@ const Setup& sun_jupiter() {
     Pcr3bpParameters p;
     p.mu = kSunJupiterMu;
     Setup r;
-    r.system = make_system_n(Pcr3bp(p));
+    r.system = make_system(Pcr3bp(p));
     r.saddle = analyze_saddle(*r.system, Eigen::VectorXd(Pcr3bp::lagrange_point(p.mu, 1)));
     const double x = r.saddle.state()[0], mu = p.mu;
     r.auto_energy_l1 =
@@ -234,7 +234,7 @@ void BM_MultiplierCheck(benchmark::State& state) {
   for (std::size_t i = 0; i < family.family.reported.size(); ++i) {
     const PeriodicOrbitSolution& o = family.family.reported[i];
     const double lambda_u = family.reported_multipliers[i].pairs.front().first.real();
-    const VariationalResultN v =
+    const VariationalResult v =
         integrate_variational(*s.system, s.saddle.state() + o.initial_state(),
                               Eigen::MatrixXd::Identity(4, 4), 0.0, o.period, {}, flow);
     const Eigen::VectorXcd eig = v.tangents_final.eigenvalues();

@@ -1,7 +1,7 @@
 // The fixed-size 2-DOF kernels against the dimension-free N-DOF ones on the same 2-DOF
 // problems, step by step down the data flow, so the cost of running a 2-DOF model through the
 // N-DOF layer is known:
-//   VectorField      f(z) of the system (DynamicalSystem / DynamicalSystemN)
+//   VectorField      f(z) of the system (TwoDofSystem / DynamicalSystem)
 //   FieldJacobian    f and df/dz together (the variational equations' right-hand side)
 //   Saddle           equilibrium, linearization and normal form (analyze_saddle)
 //   Classify         one neck classification of a state half way to the linear trace (the
@@ -29,7 +29,7 @@
 #include "escape/core/saddle.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/stable_manifold_boundary.hpp"
-#include "escape/manifolds/stable_manifold_boundary_n.hpp"
+#include "escape/manifolds/stable_manifold_shooting.hpp"
 #include "escape/manifolds/transit_problem.hpp"
 
 namespace escape {
@@ -198,7 +198,7 @@ void BM_Manifold(benchmark::State& state, const std::string& name) {
       return b.points.size();
     });
   } else {
-    ManifoldBoundaryNOptions options;
+    ManifoldShootingOptions options;
     options.rays = kRays;
     options.tolerance = kTolerance;
     options.threads = 1;

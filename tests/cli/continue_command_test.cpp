@@ -383,7 +383,7 @@ TEST(cliContinue, SpatialCr3bpL1WithDragIsThePlanarShiftedL1) {
     text.precision(17);
     text << c_h;
     const ParameterValues values = pcr3bp.resolve({{"drag", "external"}, {"c_h", text.str()}});
-    const SaddleN planar = analyze_saddle(*pcr3bp.make_system_n(values), in_plane);
+    const Saddle planar = analyze_saddle(*pcr3bp.make_system(values), in_plane);
     EXPECT_LE((planar.state() - in_plane).cwiseAbs().maxCoeff(), 1e-10);
     ASSERT_TRUE(point["saddle"].is_object()) << point.dump();
     const Json& rates = point["saddle"];

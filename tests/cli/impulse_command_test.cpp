@@ -66,8 +66,8 @@ TEST(cliImpulse, JsonHasEveryKeyAndAgreesWithTheLibrary) {
   // The library on the same problem gives the same kick, bit for bit.
   const ModelEntry& entry = find_model("ball");
   const ParameterValues values = entry.resolve({{"omega", "1"}, {"c_d", "0.5"}});
-  const std::shared_ptr<const DynamicalSystemN> system = entry.make_system_n(values);
-  const SaddleN saddle = analyze_saddle(*system, find_equilibrium(entry, values, "saddle").guess);
+  const std::shared_ptr<const DynamicalSystem> system = entry.make_system(values);
+  const Saddle saddle = analyze_saddle(*system, find_equilibrium(entry, values, "saddle").guess);
   const MinimumEscapeSpeed m =
       minimum_escape_speed(KickProblem(system, saddle, Eigen::Vector2d(-0.02, 0.0)));
   ASSERT_TRUE(m.converged()) << m.message;
@@ -190,8 +190,8 @@ TEST(cliImpulse, LinearRotatingSaddleMatchesTheClosedFormIn3Dof) {
 
     const ModelEntry& entry = find_model("rotating_saddle");
     const ParameterValues values = entry.resolve({{"a", "0"}, {"c", damping}});
-    const auto system = entry.make_system_n(values);
-    const SaddleN saddle = analyze_saddle(*system, find_equilibrium(entry, values, "saddle").guess);
+    const auto system = entry.make_system(values);
+    const Saddle saddle = analyze_saddle(*system, find_equilibrium(entry, values, "saddle").guess);
     const Eigen::VectorXd n = damped ? saddle.normal_form.damped.unstable_left
                                      : Eigen::VectorXd(saddle.normal_form.C_inverse.row(0));
     const Eigen::MatrixXd& S = saddle.linearization.hessian;

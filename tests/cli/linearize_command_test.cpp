@@ -169,8 +169,8 @@ TEST(cliLinearize, NumbersRoundTripExactly) {
       {"omega", "1"}, {"c_d", "0.1"}, {"damping", "external"}};
   const ModelEntry& entry = find_model("ball");
   const ParameterValues values = resolve_parameters("ball", entry.parameters, overrides);
-  const auto system = entry.make_system_n(values);
-  const SaddleN saddle = analyze_saddle(*system, Eigen::VectorXd::Zero(4));
+  const auto system = entry.make_system(values);
+  const Saddle saddle = analyze_saddle(*system, Eigen::VectorXd::Zero(4));
   const SymplecticNormalForm& nf = saddle.normal_form;
   EXPECT_EQ(j["lambda"].get<double>(), nf.lambda);
   EXPECT_EQ(j["omega_p"].get<double>(), nf.omegas.front());

@@ -20,7 +20,7 @@
 #include "escape/core/saddle.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/linear_comparison.hpp"
-#include "escape/manifolds/stable_manifold_boundary_n.hpp"
+#include "escape/manifolds/stable_manifold_shooting.hpp"
 #include "escape/manifolds/transit_problem.hpp"
 #include "run_escape.hpp"
 
@@ -127,9 +127,9 @@ TEST(cliTransitionN, TheSpatialTraceIsTheLibrarysThreeEllipsoid) {
   const ModelEntry& entry = find_model("cr3bp");
   const ParameterValues values =
       entry.resolve({{"preset", "sun-jupiter"}, {"drag", "internal"}, {"c_h", "1e-3"}});
-  const SaddleN saddle =
-      analyze_saddle(*entry.make_system_n(values), find_equilibrium(entry, values, "L1").guess);
-  const SectionTraceN library =
+  const Saddle saddle =
+      analyze_saddle(*entry.make_system(values), find_equilibrium(entry, values, "L1").guess);
+  const SectionTrace library =
       linear_section_trace(saddle.linearization.hessian, saddle.linearization.A,
                            transit_functional(saddle.normal_form), 0, -0.01, 1e-4);
   EXPECT_LT((library.ellipsoid.center - center).cwiseAbs().maxCoeff(), 1e-15);
@@ -329,7 +329,7 @@ TEST(cliBoundaryN, ManifoldOverTheSphereOfDirections) {
             m["shots"].get<long>() + m["refinement"]["forward_flights"].get<long>());
 
   const TransitProblem problem = sun_jupiter_problem();
-  ManifoldBoundaryNOptions options;
+  ManifoldShootingOptions options;
   options.rays = 12;
   const TransitBoundary library = stable_manifold_boundary(problem, options);
   BisectionOptions bo;

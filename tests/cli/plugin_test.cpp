@@ -1,9 +1,11 @@
 // Every command of `escape` on a user's model loaded with --plugin: the coupled quartic
-// saddle of examples/user_model (built in the tree as ESCAPE_QUARTIC_PLUGIN), checked
-// against its closed forms, and the refusals of the plugin loader as the tool reports them.
+// saddle of examples/user_model (built in the tree as ESCAPE_QUARTIC_PLUGIN) and a 3-DOF
+// plugin, checked against their closed forms, and the refusals of the plugin loader as the
+// tool reports them.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -104,6 +106,69 @@ TEST(cliPlugin, LyapunovOrbitsOfTheSaddle) {
   for (const Json& orbit : j["orbits"]) {
     EXPECT_NEAR(orbit["period"].get<double>(), j["linear_period"].get<double>(), 1e-3);
     EXPECT_LE(orbit["periodicity_residual"].get<double>(), 1e-9);
+  }
+}
+
+// A 3-DOF plugin (tests/plugins/tilted_saddle_3d.cpp) through linearize and transition: at
+// f = 0 its saddle is the origin with lambda = sqrt(alpha), centre frequencies omega_y and
+// omega_z, and Q = -c p damps each mode on its own: beta1 = (-c + sqrt(c^2 + 4 alpha)) / 2 and
+// the foci -c / 2 +- i sqrt(omega^2 - c^2 / 4). Without damping the tube's trace on any
+// section x = -d is the 3-sphere of centre-mode energy h: semi-axes sqrt(2h) along py and pz,
+// sqrt(2h) / omega along y and z.
+TEST(cliPlugin, AThreeDofPluginHasTheClosedFormSaddleAndTube) {
+  const std::vector<std::string> plugin = {"--plugin", ESCAPE_TILTED_SADDLE_3D_PLUGIN};
+  std::vector<std::string> linearize = plugin;
+  for (const char* a :
+       {"linearize", "--model", "tilted_saddle_3d", "--set", "alpha=2", "--set", "c=0.3"}) {
+    linearize.push_back(a);
+  }
+  const Json j = run_json(linearize);
+  const double c = 0.3;
+  EXPECT_NEAR(j["lambda"].get<double>(), std::sqrt(2.0), 1e-14);
+  ASSERT_EQ(j["omegas"].size(), 2u);
+  EXPECT_NEAR(j["omegas"][0].get<double>(), 1.5, 1e-14);
+  EXPECT_NEAR(j["omegas"][1].get<double>(), 2.5, 1e-14);
+  EXPECT_EQ(j["krein_signs"], Json::array({1, 1}));
+  EXPECT_FALSE(j["coupled"].get<bool>());
+  const Json& damped = j["damped"];
+  EXPECT_TRUE(damped["saddle"].get<bool>());
+  EXPECT_NEAR(damped["beta1"].get<double>(), (-c + std::sqrt(c * c + 8.0)) / 2.0, 1e-13);
+  ASSERT_EQ(damped["foci"].size(), 2u);
+  std::vector<double> frequencies;
+  for (const Json& focus : damped["foci"]) {
+    EXPECT_NEAR(focus[0].get<double>(), -c / 2.0, 1e-13);
+    frequencies.push_back(focus[1].get<double>());
+  }
+  std::sort(frequencies.begin(), frequencies.end());
+  EXPECT_NEAR(frequencies[0], std::sqrt(1.5 * 1.5 - c * c / 4.0), 1e-13);
+  EXPECT_NEAR(frequencies[1], std::sqrt(2.5 * 2.5 - c * c / 4.0), 1e-13);
+
+  const double h = 0.01;
+  for (const char* section : {"dx=-0.05", "x=-0.2"}) {
+    SCOPED_TRACE(section);
+    std::vector<std::string> transition = plugin;
+    for (const char* a : {"transition", "--model", "tilted_saddle_3d", "--energy", "0.01",
+                          "--section", section, "--points", "24"}) {
+      transition.push_back(a);
+    }
+    const Json t = run_json(transition);
+    EXPECT_EQ(t["kind"], "tube");
+    EXPECT_EQ(t["section"]["free_coordinates"], Json::array({"dy", "dz", "dpy", "dpz"}));
+    const Json& trace = t["trace"];
+    ASSERT_EQ(trace["empty"], false);
+    const double r = std::sqrt(2.0 * h);
+    const std::vector<double> expected = {r, r, r / 1.5, r / 2.5};  // descending
+    ASSERT_EQ(trace["semi_axes"].size(), 4u);
+    for (std::size_t k = 0; k < 4; ++k) {
+      EXPECT_NEAR(trace["semi_axes"][k].get<double>(), expected[k], 1e-12 * r);
+      EXPECT_NEAR(trace["center"][k].get<double>(), 0.0, 1e-14);
+    }
+    ASSERT_EQ(trace["points"].size(), 24u);
+    for (const Json& p : trace["points"]) {
+      // Each point has centre-mode energy h: (py^2 + omega_y^2 y^2 + pz^2 + omega_z^2 z^2) / 2.
+      const double y = p[0], z = p[1], py = p[2], pz = p[3];
+      EXPECT_NEAR((py * py + 2.25 * y * y + pz * pz + 6.25 * z * z) / 2.0, h, 1e-12 * h);
+    }
   }
 }
 

@@ -13,6 +13,7 @@
 #include "escape/core/equilibrium.hpp"
 #include "escape/core/linearization.hpp"
 #include "escape/core/model_registry.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/normal_form.hpp"
 #include "escape/core/section.hpp"
 #include "escape/core/transition_boundary.hpp"
@@ -266,13 +267,13 @@ TEST(cliTransition, MatchesTheLibraryBitForBit) {
   const ModelEntry& entry = find_model("ball");
   const ParameterValues values =
       resolve_parameters("ball", entry.parameters, {{"omega", "1"}, {"c_d", "0.5"}});
-  const auto system = entry.make_system(values);
-  const Equilibrium eq =
+  const auto system = entry.make_two_dof_system(values);
+  const TwoDofEquilibrium eq =
       solve_equilibrium(*system, State(find_equilibrium(entry, values, "saddle").guess));
-  const Linearization lin = linearize(*system, eq.state);
+  const TwoDofLinearization lin = linearize(*system, eq.state);
   const SaddleNormalForm nf = compute_normal_form(lin);
   const LinearTransitionBoundary boundary(lin, nf, 0.01);
-  const SectionTrace trace =
+  const TwoDofSectionTrace trace =
       boundary.trace(parse_section("dx=-0.02", entry.coordinate_names, eq.state), 9);
   ASSERT_FALSE(trace.empty);
   EXPECT_EQ(j["trace"]["area"].get<double>(), trace.ellipse.area());

@@ -480,9 +480,9 @@ TEST(continuationStop, Pcr3bpL2BranchStopsOnTheEndOfTheRangeOfCh) {
     return entry.resolve({{"mu", "9.537e-4"}, {"drag", "external"}, {"c_h", text.str()}});
   };
   const SystemAtParameter system_at = [&entry, values_at](double c_h) {
-    return entry.make_system_n(values_at(c_h));
+    return entry.make_system(values_at(c_h));
   };
-  const EquilibriumN l2 =
+  const Equilibrium l2 =
       solve_equilibrium(*system_at(0.0), find_equilibrium(entry, values_at(0.0), "L2").guess);
   const auto spec = std::find_if(entry.parameters.begin(), entry.parameters.end(),
                                  [](const ParameterSpec& p) { return p.name == "c_h"; });

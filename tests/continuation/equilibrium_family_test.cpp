@@ -35,8 +35,8 @@ struct TiltedWell {
   Parameters parameters_;
 };
 
-std::unique_ptr<DynamicalSystemN> tilted_well(double s) {
-  return make_system_n(TiltedWell(s));
+std::unique_ptr<DynamicalSystem> tilted_well(double s) {
+  return make_system(TiltedWell(s));
 }
 
 double fold_tilt() {
@@ -45,7 +45,7 @@ double fold_tilt() {
 
 EquilibriumBranch tilted_family(EquilibriumCorrector corrector) {
   // The minimum of V at s = -1/2, found as a user would: Ceres from a guess.
-  const EquilibriumN start =
+  const Equilibrium start =
       solve_equilibrium(*tilted_well(-0.5), Eigen::Vector4d(1.2, 0.1, 0.0, 0.0));
   EquilibriumContinuationOptions options;
   options.corrector = corrector;
@@ -161,10 +161,10 @@ struct TiltedWell3 {
 };
 
 TEST(continuationEquilibriumFamily, ThreeDegreesOfFreedomThroughBothFolds) {
-  const SystemAtParameter well = [](double s) { return make_system_n(TiltedWell3{s}); };
+  const SystemAtParameter well = [](double s) { return make_system(TiltedWell3{s}); };
   Eigen::VectorXd guess = Eigen::VectorXd::Zero(6);
   guess << 1.2, 0.1, -0.1, 0.0, 0.0, 0.0;
-  const EquilibriumN start = solve_equilibrium(*well(-0.5), guess);
+  const Equilibrium start = solve_equilibrium(*well(-0.5), guess);
   EquilibriumContinuationOptions options;
   options.parameter_name = "tilt";
   const EquilibriumBranch family = continue_equilibrium(well, start.state, -0.5, 0.5, options);
@@ -253,7 +253,7 @@ TEST(continuationEquilibriumFamily, BadInputThrowsNamingTheValue) {
             }).find("z0 has 6 components, the state of the system's 2 degrees of freedom 4"),
             std::string::npos);
   EXPECT_NE(message([&] {
-              continue_equilibrium([](double) { return std::unique_ptr<DynamicalSystemN>(); }, z0,
+              continue_equilibrium([](double) { return std::unique_ptr<DynamicalSystem>(); }, z0,
                                    -0.5, 0.5, defaults);
             }).find("system_at(s0) returned no system"),
             std::string::npos);

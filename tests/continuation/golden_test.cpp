@@ -146,7 +146,7 @@ EquilibriumBranch pcr3bp_drag_branch(int which, double target, int max_steps) {
     p.mu = kSunJupiterMu;
     p.drag = Pcr3bpDrag::kExternal;
     p.c_h = c_h;
-    return make_system_n(Pcr3bp(p));
+    return make_system(Pcr3bp(p));
   };
   EquilibriumContinuationOptions options;
   options.parameter_name = "c_h";
@@ -177,7 +177,7 @@ Eigen::VectorXd solve_at(const EquilibriumBranch& family, double c_h) {
       p.mu = kSunJupiterMu;
       p.drag = Pcr3bpDrag::kExternal;
       p.c_h = c_h;
-      const EquilibriumN eq = solve_equilibrium(*make_system_n(Pcr3bp(p)), guess);
+      const Equilibrium eq = solve_equilibrium(*make_system(Pcr3bp(p)), guess);
       EXPECT_TRUE(eq.summary.converged) << eq.summary.BriefReport();
       return eq.state;
     }

@@ -31,7 +31,7 @@ EquilibriumBranch ship_family(const std::string& parameter, double x_saddle, dou
     ShipParameters p;
     p.c_1 = parameter == "c_1" ? c : other;
     p.c_2 = parameter == "c_2" ? c : other;
-    return make_system_n(ShipRollPitch(p));
+    return make_system(ShipRollPitch(p));
   };
   EquilibriumContinuationOptions options;
   options.parameter_name = parameter;
@@ -88,8 +88,8 @@ ArchParameters arch_parameters(double gamma_1, double gamma_2 = kGamma2) {
   return p;
 }
 
-std::unique_ptr<DynamicalSystemN> arch_at(double gamma_1) {
-  return make_system_n(ShallowArch(arch_parameters(gamma_1)));
+std::unique_ptr<DynamicalSystem> arch_at(double gamma_1) {
+  return make_system(ShallowArch(arch_parameters(gamma_1)));
 }
 
 // Type of the equilibrium z of the arch at gamma_1 (conservative, so M decides).

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "escape/core/dynamical_system.hpp"
+#include "escape/core/model_system.hpp"
 #include "test_support.hpp"
 
 namespace escape {
@@ -63,7 +64,7 @@ TEST(BallOnSurface, HamiltonianEqualsTheAppendixFormula) {
   for (double omega : {0.0, 1.0, 2.5}) {
     const BallParameters p = ball(omega, 0.0, 1.0);
     const BallOnSurface model(p);
-    const auto system = make_system(model);
+    const auto system = make_two_dof_system(model);
     for (int i = 0; i < 50; ++i) {
       const State z(u(rng), u(rng), 3 * u(rng), 3 * u(rng));
       EXPECT_NEAR(system->hamiltonian(z), paper_hamiltonian(p, z), 1e-13);
@@ -79,7 +80,7 @@ TEST(BallOnSurface, VectorFieldReproducesTheLagrangeEquations) {
       for (BallDamping kind : {BallDamping::kInternal, BallDamping::kExternal}) {
         for (double inertia : {1.0, 1.4}) {
           const BallParameters p = ball(omega, c_d, inertia, kind);
-          const auto system = make_system(BallOnSurface(p));
+          const auto system = make_two_dof_system(BallOnSurface(p));
           for (int i = 0; i < 20; ++i) {
             const Eigen::Vector2d q(u(rng), u(rng));
             const Eigen::Vector2d v(2 * u(rng), 2 * u(rng));
@@ -100,8 +101,8 @@ TEST(BallOnSurface, VectorFieldReproducesTheLagrangeEquations) {
 }
 
 TEST(BallOnSurface, ConservativeExactlyWhenUndamped) {
-  EXPECT_TRUE(make_system(BallOnSurface(ball(1.0, 0.0)))->is_conservative());
-  EXPECT_FALSE(make_system(BallOnSurface(ball(1.0, 0.1)))->is_conservative());
+  EXPECT_TRUE(make_two_dof_system(BallOnSurface(ball(1.0, 0.0)))->is_conservative());
+  EXPECT_FALSE(make_two_dof_system(BallOnSurface(ball(1.0, 0.1)))->is_conservative());
 }
 
 TEST(BallOnSurface, BadParametersAreRejectedNamingTheValue) {

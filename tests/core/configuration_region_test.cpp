@@ -13,6 +13,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "escape/core/model_registry.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/core/transition_boundary.hpp"
 #include "mechanical_saddle.hpp"
@@ -25,7 +26,7 @@ using testing::ball;
 
 struct Ball {
   BallParameters p;
-  Linearization lin;
+  TwoDofLinearization lin;
   SaddleNormalForm nf;
   double cx, cy;
   explicit Ball(const BallParameters& params)
@@ -139,7 +140,7 @@ TEST(ConfigurationRegion, WedgesSeparateTransitFromNonTransit) {
       const Ball b(ball(omega, c_d));
       const double h = 0.01;
       const LinearTransitionBoundary boundary(b.lin, b.nf, h);
-      const DampedSpectrum& s = b.nf.damped;
+      const TwoDofDampedSpectrum& s = b.nf.damped;
       const Matrix4 future = (b.lin.A * (30.0 / (s.beta1 + s.delta))).exp();
       const Matrix4 past = (b.lin.A * (-30.0 / (s.beta2 - s.delta))).exp();
       auto transits = [&](const State& dz) {
@@ -219,14 +220,14 @@ TEST(RegionOfTransition, InTwoDofIsTheEllipseOrTheStrip) {
            {"0.5", RegionShape::kEllipse}, {"0", RegionShape::kStrip}}) {
     const ModelEntry& entry = find_model("ball");
     const ParameterValues values = entry.resolve({{"c_d", c_d}});
-    const auto system = entry.make_system(values);
-    const Saddle saddle =
+    const auto system = entry.make_two_dof_system(values);
+    const TwoDofSaddle saddle =
         analyze_saddle(*system, State(find_equilibrium(entry, values, "saddle").guess));
     const double h = 0.01;
     const ConfigurationRegion two =
         configuration_region(LinearTransitionBoundary(saddle.linearization, saddle.normal_form, h));
     ASSERT_EQ(two.shape, shape);
-    const Linearization& lin = saddle.linearization;
+    const TwoDofLinearization& lin = saddle.linearization;
     const RegionOfTransition n =
         transit_region(lin.hessian, saddle_functionals(symplectic_normal_form(lin.M, lin.D)), h);
     EXPECT_LT((n.W - MatrixXd(two.W)).cwiseAbs().maxCoeff(), 1e-10 * two.W.cwiseAbs().maxCoeff());

@@ -13,6 +13,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "escape/core/model_registry.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/core/transition_boundary.hpp"
 #include "mechanical_saddle.hpp"
@@ -27,12 +28,12 @@ TEST(CriticalSphere, InTwoDofIsTheCriticalCircleAndSide) {
   for (const char* c_d : {"0", "0.5"}) {
     const ModelEntry& entry = find_model("ball");
     const ParameterValues values = entry.resolve({{"omega", "1"}, {"c_d", c_d}});
-    const auto system = entry.make_system(values);
-    const Saddle saddle =
+    const auto system = entry.make_two_dof_system(values);
+    const TwoDofSaddle saddle =
         analyze_saddle(*system, State(find_equilibrium(entry, values, "saddle").guess));
     const double h = 0.01;
     const LinearTransitionBoundary boundary(saddle.linearization, saddle.normal_form, h);
-    const Linearization& lin = saddle.linearization;
+    const TwoDofLinearization& lin = saddle.linearization;
     const SymplecticNormalForm nf = symplectic_normal_form(lin.M, lin.D);
     const SaddleFunctionals f = saddle_functionals(nf);
     const std::vector<VectorXd> ours = critical_sphere(lin.hessian, f, h, 64);

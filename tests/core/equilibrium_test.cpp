@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "escape/core/errors.hpp"
+#include "escape/core/model_system.hpp"
 #include "test_support.hpp"
 
 namespace escape {
@@ -16,9 +17,9 @@ struct ConstantForce {
   }
 };
 
-TEST(Equilibrium, FindsTheSaddleFromADistantGuessAndReports) {
-  const auto system = make_system(BallOnSurface(testing::ball(1.0, 0.2)));
-  const Equilibrium eq = solve_equilibrium(*system, State(0.05, -0.03, 0.2, -0.1));
+TEST(TwoDofEquilibrium, FindsTheSaddleFromADistantGuessAndReports) {
+  const auto system = make_two_dof_system(BallOnSurface(testing::ball(1.0, 0.2)));
+  const TwoDofEquilibrium eq = solve_equilibrium(*system, State(0.05, -0.03, 0.2, -0.1));
   EXPECT_TRUE(eq.summary.converged);
   EXPECT_LT(eq.state.norm(), 1e-12);
   EXPECT_LE(eq.summary.final_residual, 1e-11);
@@ -28,8 +29,8 @@ TEST(Equilibrium, FindsTheSaddleFromADistantGuessAndReports) {
   EXPECT_NE(eq.summary.BriefReport().find("converged"), std::string::npos);
 }
 
-TEST(Equilibrium, NoEquilibriumIsAnExceptionWithTheSummary) {
-  const auto system = make_system(ConstantForce{});
+TEST(TwoDofEquilibrium, NoEquilibriumIsAnExceptionWithTheSummary) {
+  const auto system = make_two_dof_system(ConstantForce{});
   try {
     solve_equilibrium(*system, State(0.1, 0.2, 0.3, 0.4));
     FAIL() << "expected EquilibriumError";
@@ -38,8 +39,8 @@ TEST(Equilibrium, NoEquilibriumIsAnExceptionWithTheSummary) {
   }
 }
 
-TEST(Equilibrium, BadInputIsRejected) {
-  const auto system = make_system(BallOnSurface());
+TEST(TwoDofEquilibrium, BadInputIsRejected) {
+  const auto system = make_two_dof_system(BallOnSurface());
   EquilibriumOptions options;
   options.max_iterations = 0;
   EXPECT_THROW(solve_equilibrium(*system, State::Zero(), options), std::invalid_argument);

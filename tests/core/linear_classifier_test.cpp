@@ -31,10 +31,10 @@ LinearOutcome exact_outcome(const Matrix4& past, const Matrix4& future, const St
 
 TEST_P(LinearClassifierMonteCarlo, AgreesWithTheMatrixExponentialOutsideABand) {
   const Case c = GetParam();
-  const Linearization lin = testing::linearize_ball(testing::ball(c.omega, c.c_d));
+  const TwoDofLinearization lin = testing::linearize_ball(testing::ball(c.omega, c.c_d));
   const SaddleNormalForm nf = compute_normal_form(lin);
   const LinearClassifier classifier(nf, 0.0);
-  const DampedSpectrum& s = nf.damped;
+  const TwoDofDampedSpectrum& s = nf.damped;
   ASSERT_GT(s.beta2, s.delta) << "backward dominance needs beta2 > delta";
   // Times at which the dominant saddle term beats everything else by a factor e^30.
   const Matrix4 future = (lin.A * (30.0 / (s.beta1 + s.delta))).exp();

@@ -18,6 +18,7 @@
 #include "escape/core/format.hpp"
 #include "escape/core/linear_geometry_inputs.hpp"
 #include "escape/core/model_registry.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/core/section.hpp"
 #include "escape/core/transition_boundary.hpp"
@@ -39,7 +40,7 @@ void monte_carlo(int n, double c, unsigned seed) {
   const testing::MechanicalSaddle s = testing::mechanical_saddle(n, c, seed);
   const SymplecticNormalForm nf = symplectic_normal_form(s.M, s.D);
   const double h = 0.01, d = -0.05;
-  const SectionTraceN t =
+  const SectionTrace t =
       linear_section_trace(s.hessian, s.M + s.D, transit_functional(nf), 0, d, h);
   ASSERT_FALSE(t.empty) << t.reason;
   EXPECT_EQ(t.toward_saddle_fraction, 1.0);
@@ -89,19 +90,19 @@ TEST(LinearSectionTrace, InTwoDofIsTheEllipseOfTheLinearBoundary) {
         std::map<std::string, std::string>{{"omega", "1"}, {"c_d", "0"}}}) {
     const ModelEntry& entry = find_model("ball");
     const ParameterValues values = entry.resolve(settings);
-    const auto system = entry.make_system(values);
-    const Saddle saddle =
+    const auto system = entry.make_two_dof_system(values);
+    const TwoDofSaddle saddle =
         analyze_saddle(*system, State(find_equilibrium(entry, values, "saddle").guess));
     const double h = 0.01;
     const LinearTransitionBoundary boundary(saddle.linearization, saddle.normal_form, h);
     const SectionPlane section = parse_section("dx=-0.02", {"x", "y", "px", "py"}, saddle.state());
-    const SectionTrace two = boundary.trace(section);
+    const TwoDofSectionTrace two = boundary.trace(section);
     ASSERT_FALSE(two.empty);
 
-    const Linearization& lin = saddle.linearization;
+    const TwoDofLinearization& lin = saddle.linearization;
     const SymplecticNormalForm nf = symplectic_normal_form(lin.M, lin.D);
-    const SectionTraceN n = linear_section_trace(lin.hessian, lin.A, transit_functional(nf), 0,
-                                                 section.displacement, h);
+    const SectionTrace n = linear_section_trace(lin.hessian, lin.A, transit_functional(nf), 0,
+                                                section.displacement, h);
     ASSERT_FALSE(n.empty);
     ASSERT_EQ(n.free, (std::vector<int>{1, 3}));  // y, py: the section's u, v
     EXPECT_LT((n.ellipsoid.center - two.ellipse.center).norm(), 1e-12);
@@ -117,7 +118,7 @@ TEST(LinearSectionTrace, SaysWhenTheBoundaryDoesNotReachTheSectionAndRefusesBadI
   const SymplecticNormalForm nf = symplectic_normal_form(s.M, s.D);
   const VectorXd l = transit_functional(nf);
   const MatrixXd A = s.M + s.D;
-  const SectionTraceN far = linear_section_trace(s.hessian, A, l, 0, -10.0, 0.01);
+  const SectionTrace far = linear_section_trace(s.hessian, A, l, 0, -10.0, 0.01);
   EXPECT_TRUE(far.empty);
   EXPECT_NE(far.reason.find("does not reach"), std::string::npos);
   EXPECT_THROW(linear_section_trace(s.hessian, A, l, 3, -0.03, 0.01), std::invalid_argument);
@@ -152,10 +153,10 @@ TEST(LinearSectionTrace, RefusesAnEnergyOutOfTheModelsScaleAndBadPointCounts) {
   }
   // Through the saddle a tiny energy still reaches the section, and the shape ~ 1 / h is inf.
   EXPECT_THROW(linear_section_trace(s.hessian, A, l, 0, 0.0, 1e-320), std::invalid_argument);
-  const SectionTraceN tiny = linear_section_trace(s.hessian, A, l, 0, -0.03, 1e-320);
+  const SectionTrace tiny = linear_section_trace(s.hessian, A, l, 0, -0.03, 1e-320);
   EXPECT_TRUE(tiny.empty);
   EXPECT_TRUE(trace_points(tiny, 5).empty());
-  const SectionTraceN t = linear_section_trace(s.hessian, A, l, 0, -0.03, 0.01);
+  const SectionTrace t = linear_section_trace(s.hessian, A, l, 0, -0.03, 0.01);
   EXPECT_EQ(trace_points(t, 3).size(), 3u);
   EXPECT_EQ(trace_points(t, kMaxSamplePoints).size(), static_cast<std::size_t>(kMaxSamplePoints));
   for (const int count : {2, 0, -1, kMaxSamplePoints + 1}) {

@@ -18,7 +18,7 @@ struct Spheres {
 };
 
 Spheres spheres_for(double omega, double c_d, double h, double c) {
-  const Linearization lin = testing::linearize_ball(ball(omega, c_d));
+  const TwoDofLinearization lin = testing::linearize_ball(ball(omega, c_d));
   Spheres s{compute_normal_form(lin), {}};
   McGeheeOptions options;
   options.c = c;
@@ -81,7 +81,7 @@ TEST(McGehee, ZonesAgreeWithTheClassifierAndTheFlowDirection) {
   const double h = 0.01, c = 0.05;
   for (double omega : {0.0, 1.0}) {
     for (double c_d : {0.0, 0.8}) {
-      const Linearization lin = testing::linearize_ball(ball(omega, c_d));
+      const TwoDofLinearization lin = testing::linearize_ball(ball(omega, c_d));
       const SaddleNormalForm nf = compute_normal_form(lin);
       const LinearTransitionBoundary boundary(lin, nf, h);
       McGeheeOptions options;

@@ -16,6 +16,7 @@
 #include "escape/core/flow.hpp"
 #include "escape/core/model_plugin.hpp"
 #include "escape/core/model_registry.hpp"
+#include "escape/core/model_system.hpp"
 
 namespace escape {
 namespace {
@@ -51,7 +52,7 @@ TEST(ModelConformance, EveryModelOfTheCatalogue) {
         EXPECT_NO_THROW(check_parameter(entry.name, spec, defaults.real(spec.name)));
       }
     }
-    const auto system = entry.make_system_n(defaults);
+    const auto system = entry.make_system(defaults);
     const int n = entry.degrees_of_freedom;
     ASSERT_EQ(system->degrees_of_freedom(), n);
     const auto equilibria = entry.equilibria(defaults);
@@ -60,7 +61,7 @@ TEST(ModelConformance, EveryModelOfTheCatalogue) {
       SCOPED_TRACE(e.name);
       ASSERT_TRUE(e.exists) << e.absent_reason;
       ASSERT_EQ(e.guess.size(), 2 * n);
-      const EquilibriumN eq = solve_equilibrium(*system, e.guess);
+      const Equilibrium eq = solve_equilibrium(*system, e.guess);
       EXPECT_LE(eq.summary.final_residual, 1e-11);
 
       const VectorXd z = near(eq.state);
@@ -97,7 +98,7 @@ TEST(ModelConformance, TwoDofModelsAgreeBitForBitThroughBothLayers) {
   int checked = 0;
   for (const ModelEntry& entry : model_registry()) {
     if (entry.degrees_of_freedom != 2) {
-      EXPECT_THROW(entry.make_system(entry.resolve()), std::invalid_argument);
+      EXPECT_THROW(entry.make_two_dof_system(entry.resolve()), std::invalid_argument);
       continue;
     }
     SCOPED_TRACE(entry.name);
@@ -107,14 +108,14 @@ TEST(ModelConformance, TwoDofModelsAgreeBitForBitThroughBothLayers) {
                  ? std::map<std::string, std::string>{{"drag", "external"}, {"c_h", "1e-4"}}
                  : std::map<std::string, std::string>{}}) {
       const ParameterValues values = entry.resolve(overrides);
-      const auto fixed = entry.make_system(values);
-      const auto dynamic = entry.make_system_n(values);
+      const auto fixed = entry.make_two_dof_system(values);
+      const auto dynamic = entry.make_system(values);
       EXPECT_EQ(fixed->is_conservative(), dynamic->is_conservative());
       for (const NamedEquilibrium& e : entry.equilibria(values)) {
         if (!e.exists) continue;
         SCOPED_TRACE(e.name);
-        const Equilibrium a = solve_equilibrium(*fixed, State(e.guess));
-        const EquilibriumN b = solve_equilibrium(*dynamic, e.guess);
+        const TwoDofEquilibrium a = solve_equilibrium(*fixed, State(e.guess));
+        const Equilibrium b = solve_equilibrium(*dynamic, e.guess);
         EXPECT_EQ(VectorXd(a.state), b.state);
         const State z = near(VectorXd(a.state));
         const VectorXd zn = z;
@@ -124,8 +125,8 @@ TEST(ModelConformance, TwoDofModelsAgreeBitForBitThroughBothLayers) {
         EXPECT_EQ(VectorXd(fixed->generalized_force(z)), dynamic->generalized_force(zn));
         EXPECT_EQ(MatrixXd(fixed->force_jacobian(z)), dynamic->force_jacobian(zn));
         EXPECT_EQ(VectorXd(fixed->vector_field(z)), dynamic->vector_field(zn));
-        const FieldAndJacobian fj = fixed->vector_field_with_jacobian(z);
-        const FieldAndJacobianN fjn = dynamic->vector_field_with_jacobian(zn);
+        const TwoDofFieldAndJacobian fj = fixed->vector_field_with_jacobian(z);
+        const FieldAndJacobian fjn = dynamic->vector_field_with_jacobian(zn);
         EXPECT_EQ(VectorXd(fj.f), fjn.f);
         EXPECT_EQ(MatrixXd(fj.jacobian), fjn.jacobian);
         ++checked;
@@ -148,11 +149,11 @@ TEST(ModelConformance, TheNDofFieldAndJacobianAgreeWithTheSeparateEvaluations) {
   for (const auto& [name, overrides] : cases) {
     const ModelEntry& entry = find_model(name);
     const ParameterValues values = entry.resolve(overrides);
-    const auto system = entry.make_system_n(values);
+    const auto system = entry.make_system(values);
     const NamedEquilibrium e = entry.equilibria(values).front();
     VectorXd z = e.guess;
     for (Eigen::Index i = 0; i < z.size(); ++i) z[i] += 0.01 * static_cast<double>(i + 1);
-    const FieldAndJacobianN fj = system->vector_field_with_jacobian(z);
+    const FieldAndJacobian fj = system->vector_field_with_jacobian(z);
     const VectorXd f = system->vector_field(z);
     const MatrixXd jacobian = system->vector_field_jacobian(z);
     EXPECT_LT((fj.f - f).norm(), 1e-14 * f.norm()) << name;
@@ -162,7 +163,7 @@ TEST(ModelConformance, TheNDofFieldAndJacobianAgreeWithTheSeparateEvaluations) {
 
 TEST(ModelConformance, TheNDofLayerRefusesStatesOfAnotherSize) {
   const ModelEntry& entry = find_model("cr3bp");
-  const auto system = entry.make_system_n(entry.resolve());
+  const auto system = entry.make_system(entry.resolve());
   try {
     system->hamiltonian(VectorXd::Zero(4));
     FAIL() << "no exception";
@@ -173,7 +174,7 @@ TEST(ModelConformance, TheNDofLayerRefusesStatesOfAnotherSize) {
   }
   EXPECT_THROW(solve_equilibrium(*system, VectorXd::Zero(4)), std::invalid_argument);
   try {
-    entry.make_system(entry.resolve());
+    entry.make_two_dof_system(entry.resolve());
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("cr3bp has 3 degrees of freedom"), std::string::npos)

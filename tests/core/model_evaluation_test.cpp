@@ -18,6 +18,7 @@
 #include "escape/core/equilibrium.hpp"
 #include "escape/core/errors.hpp"
 #include "escape/core/linearization.hpp"
+#include "escape/core/model_system.hpp"
 #include "misbehaving_models.hpp"
 
 namespace escape {
@@ -88,10 +89,10 @@ struct Overshoot {
 };
 
 TEST(ModelEvaluation, StatesOfTheSolverWhereTheModelIsNotFiniteAreReported) {
-  const auto system = make_system(Overshoot{});
+  const auto system = make_two_dof_system(Overshoot{});
   const State guess(1.5, 0.0, 0.0, 0.0);
   // Ceres backs off from the NaN and converges; the summary counts the failed evaluations.
-  const Equilibrium eq = solve_equilibrium(*system, guess);
+  const TwoDofEquilibrium eq = solve_equilibrium(*system, guess);
   EXPECT_LT(eq.state.norm(), 1e-12);
   EXPECT_GE(eq.summary.failed_evaluations, 1);
   // Stopped after one iteration, the message says where the model was not finite.
@@ -107,7 +108,7 @@ TEST(ModelEvaluation, StatesOfTheSolverWhereTheModelIsNotFiniteAreReported) {
 }
 
 TEST(ModelEvaluation, NanAtTheSaddleIsNamedNotUnconverged) {
-  const auto system = make_system(NanAtSaddle{});
+  const auto system = make_two_dof_system(NanAtSaddle{});
   const std::string m =
       message_of<EquilibriumError>([&] { solve_equilibrium(*system, State::Zero()); });
   expect_contains(m, "model 'nan_at_saddle' cannot be evaluated at the guess z = (0, 0, 0, 0)");
@@ -115,9 +116,9 @@ TEST(ModelEvaluation, NanAtTheSaddleIsNamedNotUnconverged) {
   EXPECT_EQ(m.find("NOT converged"), std::string::npos) << m;
   EXPECT_EQ(m.find("-1 iterations"), std::string::npos) << m;
 
-  ModelSystemN<NanAtSaddle> system_n(NanAtSaddle{});
+  ModelSystem<NanAtSaddle> general(NanAtSaddle{});
   const std::string n =
-      message_of<EquilibriumError>([&] { solve_equilibrium(system_n, Eigen::VectorXd::Zero(4)); });
+      message_of<EquilibriumError>([&] { solve_equilibrium(general, Eigen::VectorXd::Zero(4)); });
   expect_contains(n, "model 'nan_at_saddle' cannot be evaluated at the guess z = (0, 0, 0, 0)");
 
   const std::string l =
@@ -128,7 +129,7 @@ TEST(ModelEvaluation, NanAtTheSaddleIsNamedNotUnconverged) {
 }
 
 TEST(ModelEvaluation, NotDifferentiableAtTheSaddleSaysSo) {
-  const auto system = make_system(Cone{});
+  const auto system = make_two_dof_system(Cone{});
   const std::string m =
       message_of<EquilibriumError>([&] { solve_equilibrium(*system, State::Zero()); });
   expect_contains(m, "model 'cone' cannot be evaluated at the guess z = (0, 0, 0, 0)");
@@ -143,7 +144,7 @@ TEST(ModelEvaluation, NotDifferentiableAtTheSaddleSaysSo) {
 TEST(ModelEvaluation, NanAwayFromTheSaddleIsReportedWithTheFirstState) {
   // The guess is off the disc where H is finite, the solve fails: the message says where the
   // model was not finite.
-  const auto system = make_system(NanAway{});
+  const auto system = make_two_dof_system(NanAway{});
   const State outside(0.2, 0.0, 0.0, 0.0);
   const std::string m = message_of<EquilibriumError>([&] { solve_equilibrium(*system, outside); });
   expect_contains(m,
@@ -155,7 +156,7 @@ TEST(ModelEvaluation, NanAwayFromTheSaddleIsReportedWithTheFirstState) {
 TEST(ModelEvaluation, AnExceptionOfTheModelKeepsItsText) {
   Throwing model;
   model.parameters.radius = 0.0;  // throws everywhere
-  const auto system = make_system(model);
+  const auto system = make_two_dof_system(model);
   const std::string m =
       message_of<std::domain_error>([&] { solve_equilibrium(*system, State::Zero()); });
   EXPECT_EQ(m, "throwing: H is undefined this far from the saddle");
@@ -166,25 +167,25 @@ TEST(ModelEvaluation, AnExceptionOfTheModelKeepsItsText) {
   Overshoot overshoot;
   overshoot.parameters.throws = true;
   const std::string s = message_of<std::domain_error>(
-      [&] { solve_equilibrium(*make_system(overshoot), State(1.5, 0.0, 0.0, 0.0)); });
+      [&] { solve_equilibrium(*make_two_dof_system(overshoot), State(1.5, 0.0, 0.0, 0.0)); });
   EXPECT_EQ(s, "overshoot: too far");
 }
 
 TEST(ModelEvaluation, NonFiniteEvaluationListsEveryPart) {
-  EXPECT_EQ(
-      non_finite_evaluation(*make_system(NanAway{}), State::Zero(), ModelDerivatives::kJacobian),
-      "");
-  const std::string all = non_finite_evaluation(*make_system(NanAway{}), State(1.0, 0.0, 0.0, 0.0),
-                                                ModelDerivatives::kJacobian);
+  EXPECT_EQ(non_finite_evaluation(*make_two_dof_system(NanAway{}), State::Zero(),
+                                  ModelDerivatives::kJacobian),
+            "");
+  const std::string all = non_finite_evaluation(
+      *make_two_dof_system(NanAway{}), State(1.0, 0.0, 0.0, 0.0), ModelDerivatives::kJacobian);
   expect_contains(all, "H = nan");
   expect_contains(all, "grad H = (nan, nan, nan, nan) is not finite");
   expect_contains(all, "Hess H is not finite (nan at row 0, column 0)");
-  EXPECT_EQ(model_label(*make_system(Cone{})), "model 'cone'");
+  EXPECT_EQ(model_label(*make_two_dof_system(Cone{})), "model 'cone'");
 }
 
 // glog would print Ceres' warnings on standard error: nothing of a failing solve reaches it.
 TEST(ModelEvaluation, CeresPrintsNothingOnStandardError) {
-  const auto system = make_system(Overshoot{});
+  const auto system = make_two_dof_system(Overshoot{});
   EquilibriumOptions one;
   one.max_iterations = 1;
   const std::string err = standard_error_of([&] {

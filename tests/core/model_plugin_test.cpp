@@ -13,6 +13,7 @@
 #include "escape/core/equilibrium.hpp"
 #include "escape/core/linearization.hpp"
 #include "escape/core/model_registry.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/normal_form.hpp"
 
 namespace escape {
@@ -41,17 +42,17 @@ TEST(ModelPlugin, TheExampleModelJoinsTheCatalogueAndRuns) {
 
   // The saddle: lambda = sqrt(alpha), omega_p = omega; the wells at x = +-sqrt(alpha/beta).
   const ParameterValues values = entry.resolve({{"alpha", "2"}, {"omega", "1.25"}});
-  const auto system = entry.make_system(values);
+  const auto system = entry.make_two_dof_system(values);
   EXPECT_TRUE(system->is_conservative());
-  const Equilibrium saddle =
+  const TwoDofEquilibrium saddle =
       solve_equilibrium(*system, State(find_equilibrium(entry, values, "saddle").guess));
   const SaddleNormalForm nf = compute_normal_form(linearize(*system, saddle.state));
   EXPECT_NEAR(nf.lambda, std::sqrt(2.0), 1e-13);
   EXPECT_NEAR(nf.omega_p, 1.25, 1e-13);
-  const Equilibrium well =
+  const TwoDofEquilibrium well =
       solve_equilibrium(*system, State(find_equilibrium(entry, values, "W-").guess));
   EXPECT_NEAR(well.state[0], -std::sqrt(2.0), 1e-12);
-  EXPECT_FALSE(entry.make_system(entry.resolve({{"c", "0.1"}}))->is_conservative());
+  EXPECT_FALSE(entry.make_two_dof_system(entry.resolve({{"c", "0.1"}}))->is_conservative());
 
   // Loading the same file again adds nothing and is no error.
   const LoadedPlugin again = load_model_plugin(ESCAPE_QUARTIC_PLUGIN);

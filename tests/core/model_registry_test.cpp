@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "escape/core/equilibrium.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/models/arch.hpp"
 #include "escape/core/register_model.hpp"
 
@@ -13,9 +14,9 @@ TEST(ModelRegistry, FindsTheBallAndBuildsItsSystem) {
   const ModelEntry& ball = find_model("ball");
   EXPECT_EQ(ball.coordinate_names, (std::vector<std::string>{"x", "y", "px", "py"}));
   const auto values = resolve_parameters(ball.name, ball.parameters, {{"omega", "1"}});
-  const auto system = ball.make_system(values);
+  const auto system = ball.make_two_dof_system(values);
   const NamedEquilibrium saddle = find_equilibrium(ball, values, "saddle");
-  const Equilibrium eq = solve_equilibrium(*system, State(saddle.guess));
+  const TwoDofEquilibrium eq = solve_equilibrium(*system, State(saddle.guess));
   EXPECT_LT(eq.state.norm(), 1e-14);
 }
 
@@ -45,7 +46,7 @@ TEST(ModelRegistry, InvalidParametersAreRejectedWhenBuilding) {
   for (auto& [name, value] : entries) {
     if (name == "I") value = 0.0;
   }
-  EXPECT_THROW(ball.make_system(ParameterValues(entries)), std::invalid_argument);
+  EXPECT_THROW(ball.make_two_dof_system(ParameterValues(entries)), std::invalid_argument);
 }
 
 // A model compiled into the program, registered from user code.
@@ -73,7 +74,7 @@ TEST(ModelRegistry, UserCodeRegistersAModelOnceAndOnlyOnce) {
   const ModelEntry& well = find_model("test_well");
   EXPECT_EQ(well.origin(), "built-in");
   EXPECT_EQ(well.degrees_of_freedom, 2);
-  EXPECT_TRUE(well.make_system(well.resolve())->is_conservative());
+  EXPECT_TRUE(well.make_two_dof_system(well.resolve())->is_conservative());
   EXPECT_THROW(well.resolve({{"k", "-1"}}), std::invalid_argument);
   try {
     register_model<TestWell>();

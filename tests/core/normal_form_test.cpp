@@ -127,7 +127,7 @@ TEST(NormalForm, AntiDampingOfTheCentreIsNoSaddleHoweverSmall) {
   // Energy fed into the centre (the damping's sign reversed): an unstable focus, not a
   // damped saddle.
   for (double c_d : {1e-3, 1e-12, 1e-300}) {
-    Linearization lin = testing::linearize_ball(ball(0.0, c_d, 1.4));
+    TwoDofLinearization lin = testing::linearize_ball(ball(0.0, c_d, 1.4));
     lin.D = -lin.D;
     lin.A = lin.M + lin.D;
     const SaddleNormalForm nf = compute_normal_form(lin);
@@ -247,7 +247,7 @@ TEST(NormalForm, StronglyOverdampedSaddleKeepsItsSlowUnstableRate) {
     EXPECT_NEAR(nf.damped.eigenvalues[3].real(), slow, 1e-6 * std::abs(slow)) << "c_d " << c_d;
     EXPECT_GT(nf.damped.beta2, 0.9 * c_h);
     // n is the left eigenvector of beta1, scaled so that n . u1 = 1.
-    const Linearization lin = testing::linearize_ball(p);
+    const TwoDofLinearization lin = testing::linearize_ball(p);
     const State& n = nf.damped.unstable_left;
     EXPECT_LT((lin.A.transpose() * n - nf.damped.beta1 * n).norm(), 1e-6 * nf.damped.beta1);
     EXPECT_NEAR(n.dot(nf.damped.basis.col(0)), 1.0, 1e-12);
@@ -276,7 +276,7 @@ TEST(NormalForm, GyroscopicallyStabilizedSaddleIsRejected) {
 }
 
 TEST(NormalForm, DegenerateAndIndexTwoSpectraAreRejected) {
-  Linearization lin;
+  TwoDofLinearization lin;
   lin.M = Matrix4::Zero();
   lin.A = lin.M;
   EXPECT_THROW(compute_normal_form(lin), SpectrumError);

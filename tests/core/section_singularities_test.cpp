@@ -15,10 +15,10 @@ namespace {
 // The trace of L1's tube at energy h on the section `spec`, as full states.
 std::vector<Eigen::VectorXd> trace_states(const ModelEntry& model, const ParameterValues& values,
                                           const std::string& spec, double h) {
-  const auto system = model.make_system_n(values);
-  const SaddleN saddle = analyze_saddle(*system, find_equilibrium(model, values, "L1").guess);
+  const auto system = model.make_system(values);
+  const Saddle saddle = analyze_saddle(*system, find_equilibrium(model, values, "L1").guess);
   const SectionChoice choice = parse_section_choice(spec, model.coordinate_names, saddle.state());
-  const SectionTraceN trace = linear_section_trace(
+  const SectionTrace trace = linear_section_trace(
       saddle.linearization.hessian, saddle.linearization.A, transit_functional(saddle.normal_form),
       choice.coordinate, choice.displacement, h);
   std::vector<Eigen::VectorXd> states;

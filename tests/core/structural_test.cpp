@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "escape/core/dynamical_system.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/models/ball_on_surface.hpp"
 #include "escape/core/models/linearized_model.hpp"
 #include "escape/core/models/pcr3bp.hpp"
@@ -76,7 +77,7 @@ TEST(Structural, ConservativeIsDerivedFromTheForce) {
   EXPECT_TRUE(force_vanishes(Pcr3bp(p)));
   p.c_h = 0.05;
   EXPECT_FALSE(force_vanishes(Pcr3bp(p)));
-  const Linearization damped = testing::linearize_ball(testing::ball(1.0, 0.4));
+  const TwoDofLinearization damped = testing::linearize_ball(testing::ball(1.0, 0.4));
   EXPECT_FALSE(force_vanishes(LinearizedModel(damped)));
   EXPECT_TRUE(force_vanishes(LinearizedModel(testing::linearize_ball(testing::ball(1.0, 0.0)))));
 }
@@ -84,7 +85,7 @@ TEST(Structural, ConservativeIsDerivedFromTheForce) {
 // The variational equations of a system whose force is present are exact: dQ/dz is never
 // dropped, whatever the parameters look like.
 TEST(Structural, TheForceJacobianIsKeptWhereverTheForceIsPresent) {
-  const auto system = make_system(QuadraticDrag{});
+  const auto system = make_two_dof_system(QuadraticDrag{});
   EXPECT_FALSE(system->is_conservative());
   const State z(0.1, -0.2, 0.3, -0.4);
   Matrix4 expected = Matrix4::Zero();

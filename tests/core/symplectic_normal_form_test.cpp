@@ -16,6 +16,7 @@
 
 #include "escape/core/errors.hpp"
 #include "escape/core/model_registry.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/normal_form.hpp"
 #include "escape/core/saddle.hpp"
 
@@ -168,11 +169,12 @@ TEST(SymplecticNormalForm, CouplingBlocksNameTheCentreModesTheDampingCouples) {
 }
 
 SaddleNormalForm two_dof(const char* model, const std::map<std::string, std::string>& settings,
-                         const char* saddle, Linearization* lin) {
+                         const char* saddle, TwoDofLinearization* lin) {
   const ModelEntry& entry = find_model(model);
   const ParameterValues values = entry.resolve(settings);
-  const auto system = entry.make_system(values);
-  const Saddle s = analyze_saddle(*system, State(find_equilibrium(entry, values, saddle).guess));
+  const auto system = entry.make_two_dof_system(values);
+  const TwoDofSaddle s =
+      analyze_saddle(*system, State(find_equilibrium(entry, values, saddle).guess));
   *lin = s.linearization;
   return s.normal_form;
 }
@@ -193,7 +195,7 @@ TEST(SymplecticNormalForm, AgreesWithTheTwoDegreeOfFreedomNormalForm) {
   };
   for (const TwoDofCase& c : cases) {
     SCOPED_TRACE(c.model);
-    Linearization lin;
+    TwoDofLinearization lin;
     const SaddleNormalForm two = two_dof(c.model, c.settings, c.saddle, &lin);
     const SymplecticNormalForm n = symplectic_normal_form(lin.M, lin.D);
     const double scale = lin.M.cwiseAbs().maxCoeff();
@@ -232,7 +234,7 @@ TEST(SymplecticNormalForm, IsTheTwoDegreeOfFreedomNormalFormBitForBit) {
                  (c.settings.empty()
                       ? ""
                       : " " + c.settings.begin()->first + "=" + c.settings.begin()->second));
-    Linearization lin;
+    TwoDofLinearization lin;
     const SaddleNormalForm two = two_dof(c.model, c.settings, c.saddle, &lin);
     const SymplecticNormalForm n = symplectic_normal_form(lin.M, lin.D);
     EXPECT_EQ(n.lambda, two.lambda);

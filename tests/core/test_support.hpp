@@ -8,6 +8,7 @@
 
 #include "escape/core/dynamical_system.hpp"
 #include "escape/core/linearization.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/models/ball_on_surface.hpp"
 #include "escape/core/normal_form.hpp"
 
@@ -33,8 +34,8 @@ inline BallParameters ball(double omega, double c_d, double inertia = 7.0 / 5.0,
   return p;
 }
 
-inline Linearization linearize_ball(const BallParameters& p) {
-  const auto system = make_system(BallOnSurface(p));
+inline TwoDofLinearization linearize_ball(const BallParameters& p) {
+  const auto system = make_two_dof_system(BallOnSurface(p));
   return linearize(*system, State::Zero());
 }
 
@@ -55,11 +56,11 @@ inline double max_abs(const Matrix4& m) {
 }
 
 // A system that forwards everything to `inner` except vector_field_with_jacobian, which
-// keeps DynamicalSystem's default (vector_field and vector_field_jacobian, i.e. the dual and
-// nested-dual passes): the reference for the one-pass Jet of ModelSystem.
-class NestedDualSystem final : public DynamicalSystem {
+// keeps TwoDofSystem's default (vector_field and vector_field_jacobian, i.e. the dual and
+// nested-dual passes): the reference for the one-pass Jet of TwoDofModelSystem.
+class NestedDualSystem final : public TwoDofSystem {
  public:
-  explicit NestedDualSystem(const DynamicalSystem& inner) : inner_(inner) {}
+  explicit NestedDualSystem(const TwoDofSystem& inner) : inner_(inner) {}
   double hamiltonian(const State& z) const override { return inner_.hamiltonian(z); }
   State hamiltonian_gradient(const State& z) const override {
     return inner_.hamiltonian_gradient(z);
@@ -74,7 +75,7 @@ class NestedDualSystem final : public DynamicalSystem {
   bool is_conservative() const override { return inner_.is_conservative(); }
 
  private:
-  const DynamicalSystem& inner_;
+  const TwoDofSystem& inner_;
 };
 
 }  // namespace escape::testing

@@ -23,7 +23,7 @@ const std::vector<std::string> kNames = {"x", "y", "px", "py"};
 
 struct Ball {
   BallParameters p;
-  Linearization lin;
+  TwoDofLinearization lin;
   SaddleNormalForm nf;
   explicit Ball(const BallParameters& params)
       : p(params), lin(testing::linearize_ball(params)), nf(compute_normal_form(lin)) {}
@@ -80,7 +80,7 @@ TEST(TransitionBoundary, TraceIsAClosedEllipseOfBoundaryStates) {
   const double h = 0.01;
   const LinearTransitionBoundary boundary(b.lin, b.nf, h);
   const SectionPlane section = make_section(0, -0.02, kNames);
-  const SectionTrace trace = boundary.trace(section, 64);
+  const TwoDofSectionTrace trace = boundary.trace(section, 64);
   ASSERT_FALSE(trace.empty);
   EXPECT_EQ(trace.points.size(), 64u);
   EXPECT_DOUBLE_EQ(trace.toward_saddle_fraction, 1.0);
@@ -111,13 +111,14 @@ TEST(TransitionBoundary, RotatingTraceShrinksWithDampingAndStaysInsideTheTube) {
   const double h = 0.01;
   const SectionPlane section = make_section(0, -0.02, kNames);
   const Ball conservative(ball(1.0, 0.0));
-  const SectionTrace tube =
+  const TwoDofSectionTrace tube =
       LinearTransitionBoundary(conservative.lin, conservative.nf, h).trace(section);
   ASSERT_FALSE(tube.empty);
   double previous_area = tube.ellipse.area();
   for (double c_d : {0.05, 0.2, 0.5, 1.0, 2.0, 4.0}) {
     const Ball damped(ball(1.0, c_d));
-    const SectionTrace trace = LinearTransitionBoundary(damped.lin, damped.nf, h).trace(section);
+    const TwoDofSectionTrace trace =
+        LinearTransitionBoundary(damped.lin, damped.nf, h).trace(section);
     ASSERT_FALSE(trace.empty) << c_d;
     EXPECT_LT(trace.ellipse.area(), previous_area) << c_d;
     EXPECT_TRUE(trace.ellipse.inside(tube.ellipse)) << c_d;
@@ -132,10 +133,11 @@ TEST(TransitionBoundary, NearTheGyroscopicLimitTheTraceShiftsOutOfTheTube) {
   const double h = 0.01;
   const SectionPlane section = make_section(0, -0.02, kNames);
   const Ball conservative(ball(5.0, 0.0));
-  const SectionTrace tube =
+  const TwoDofSectionTrace tube =
       LinearTransitionBoundary(conservative.lin, conservative.nf, h).trace(section);
   const Ball damped(ball(5.0, 0.5));
-  const SectionTrace trace = LinearTransitionBoundary(damped.lin, damped.nf, h).trace(section);
+  const TwoDofSectionTrace trace =
+      LinearTransitionBoundary(damped.lin, damped.nf, h).trace(section);
   ASSERT_FALSE(trace.empty);
   EXPECT_LT(trace.ellipse.area(), tube.ellipse.area());
   EXPECT_FALSE(trace.ellipse.inside(tube.ellipse));
@@ -145,7 +147,7 @@ TEST(TransitionBoundary, NearTheGyroscopicLimitTheTraceShiftsOutOfTheTube) {
 
 TEST(TransitionBoundary, LargeDampingEmptiesTheTraceAsAResult) {
   const Ball damped(ball(1.0, 8.0));
-  const SectionTrace trace =
+  const TwoDofSectionTrace trace =
       LinearTransitionBoundary(damped.lin, damped.nf, 0.01).trace(make_section(0, -0.02, kNames));
   EXPECT_TRUE(trace.empty);
   EXPECT_NE(trace.reason.find("no transit"), std::string::npos) << trace.reason;
@@ -172,10 +174,10 @@ TEST(TransitionBoundary, LightDampingTendsToTheTube) {
   const SectionPlane section = parse_section("dx=-0.02", {"x", "y", "px", "py"}, State::Zero());
   const auto area = [&section](double c_d) {
     const BallParameters p = ball(1.0, c_d);
-    const Linearization lin = testing::linearize_ball(p);
+    const TwoDofLinearization lin = testing::linearize_ball(p);
     const SaddleNormalForm nf = compute_normal_form(lin);
     const LinearTransitionBoundary boundary(lin, nf, 0.01);
-    const SectionTrace trace = boundary.trace(section, 64);
+    const TwoDofSectionTrace trace = boundary.trace(section, 64);
     EXPECT_FALSE(trace.empty) << c_d;
     return trace.ellipse.area();
   };
@@ -257,7 +259,7 @@ namespace {
 
 TEST(TransitionBoundaryCritical, DampedCriticalCircleIsFocusTypeAsymptotic) {
   for (double omega : {0.0, 1.0}) {
-    const Linearization lin = testing::linearize_ball(testing::ball(omega, 2.0));
+    const TwoDofLinearization lin = testing::linearize_ball(testing::ball(omega, 2.0));
     const SaddleNormalForm nf = compute_normal_form(lin);
     const LinearTransitionBoundary boundary(lin, nf, 0.01);
     const LinearClassifier& k = boundary.classifier();

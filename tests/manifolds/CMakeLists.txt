@@ -13,7 +13,7 @@ escape_add_test(manifolds_tests
     parallel_for_test.cpp
     power_law_fit_test.cpp
     stable_manifold_boundary_test.cpp
-    stable_manifold_boundary_n_test.cpp
+    stable_manifold_shooting_test.cpp
     stable_manifold_parameterization_test.cpp
     transit_problem_test.cpp
     manifold_boundary_family_test.cpp

@@ -12,6 +12,7 @@
 
 #include "escape/core/format.hpp"
 #include "escape/core/model_registry.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/models/pcr3bp.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
 #include "escape/manifolds/linear_comparison.hpp"
@@ -31,7 +32,7 @@ class BisectionOnTheLinearizedModel : public ::testing::TestWithParam<Case> {};
 TEST_P(BisectionOnTheLinearizedModel, EqualsTheLinearTrace) {
   const Case k = GetParam();
   const testing::SaddleCase c(testing::ball(k.omega, k.c_d), 0.01, -0.02, true);
-  const SectionTrace trace = c.linear_trace();
+  const TwoDofSectionTrace trace = c.linear_trace();
   ASSERT_FALSE(trace.empty);
   BisectionOptions options;
   options.rays = 24;
@@ -63,7 +64,7 @@ TEST(Bisection, NonlinearBoundaryConvergesToTheLinearTrace) {
   for (double h : {0.04, 0.01, 0.0025}) {
     const double dx = -0.02 * std::sqrt(h / 0.01);
     const testing::SaddleCase c(testing::ball(1.0, 0.5), h, dx, false);
-    const SectionTrace trace = c.linear_trace(512);
+    const TwoDofSectionTrace trace = c.linear_trace(512);
     BisectionOptions options;
     options.rays = 16;
     options.tolerance = 1e-8;
@@ -82,10 +83,10 @@ TEST(Bisection, NonlinearBoundaryConvergesToTheLinearTrace) {
 // h = 1e-4 on the section dx = -0.003, neck half width 5x the section's reach along xi
 // (the paper's section 5.3 case, as in the benchmark and the convergence study).
 struct Pcr3bpCase {
-  std::shared_ptr<DynamicalSystem> system;
-  Saddle saddle;
+  std::shared_ptr<TwoDofSystem> system;
+  TwoDofSaddle saddle;
   SectionPlane plane;
-  SectionTrace trace;
+  TwoDofSectionTrace trace;
   double half_width = 0.0;
   static constexpr double kEnergy = 1e-4;
 
@@ -93,7 +94,7 @@ struct Pcr3bpCase {
     Pcr3bpParameters p;
     p.drag = Pcr3bpDrag::kExternal;
     p.c_h = 0.05;
-    system = make_system(Pcr3bp(p));
+    system = make_two_dof_system(Pcr3bp(p));
     saddle = analyze_saddle(*system, Pcr3bp::lagrange_point(p.mu, 1));
     plane = make_section(0, -0.003, {"x", "y", "px", "py"});
     trace = LinearTransitionBoundary(saddle.linearization, saddle.normal_form, kEnergy)
@@ -223,7 +224,7 @@ TEST(Bisection, UndecidedOrbitsAreRetriedWithALongerTimeLimit) {
 TEST(Bisection, StartMustBeATransit) {
   const testing::SaddleCase c(testing::ball(0.0, 0.0), 0.01, -0.02, true);
   const TransitProblem problem = c.problem();
-  const SectionTrace trace = c.linear_trace();
+  const TwoDofSectionTrace trace = c.linear_trace();
   BisectionOptions options;
   options.neck = testing::neck_options(0.1);
   options.center = trace.ellipse.center + 3.0 * (trace.ellipse.point(0.0) - trace.ellipse.center);

@@ -16,8 +16,8 @@
 #include <string>
 
 #include "escape/core/flow.hpp"
-#include "escape/core/flow_n.hpp"
 #include "escape/core/model_registry.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/models/ball_on_surface.hpp"
 #include "escape/core/models/pcr3bp.hpp"
 #include "escape/manifolds/lyapunov_orbit.hpp"
@@ -29,8 +29,8 @@ namespace {
 using Eigen::VectorXd;
 
 struct EarthMoonL1 {
-  std::unique_ptr<DynamicalSystemN> system;
-  SaddleN saddle;
+  std::unique_ptr<DynamicalSystem> system;
+  Saddle saddle;
   double h_star = 0.0;
 };
 
@@ -38,7 +38,7 @@ EarthMoonL1 earth_moon_l1() {
   const ModelEntry& entry = find_model("cr3bp");
   const ParameterValues values = entry.resolve({{"preset", "earth-moon"}});
   EarthMoonL1 e;
-  e.system = entry.make_system_n(values);
+  e.system = entry.make_system(values);
   e.saddle = analyze_saddle(*e.system, find_equilibrium(entry, values, "L1").guess);
   e.h_star = e.system->hamiltonian(e.saddle.state());
   return e;
@@ -270,25 +270,25 @@ TEST(manifoldsCentreModeFamily, BadInputIsRejected) {
   const ModelEntry& entry = find_model("cr3bp");
   const ParameterValues damped =
       entry.resolve({{"preset", "earth-moon"}, {"drag", "internal"}, {"c_h", "0.01"}});
-  const auto system = entry.make_system_n(damped);
+  const auto system = entry.make_system(damped);
   EXPECT_THROW(centre_mode_problem(*system, em.saddle, 1), std::invalid_argument);
 }
 
 // ---- Two degrees of freedom: the Lyapunov family is the family of the one centre mode. ----
 
 struct TwoDof {
-  std::unique_ptr<DynamicalSystemN> system;
-  SaddleN saddle;
+  std::unique_ptr<DynamicalSystem> system;
+  Saddle saddle;
   // The same model on the 2-DOF stack, for the independent checks.
-  std::unique_ptr<DynamicalSystem> system_2;
-  Saddle saddle_2;
+  std::unique_ptr<TwoDofSystem> system_2;
+  TwoDofSaddle saddle_2;
 };
 
 TwoDof rotating_ball() {
   TwoDof s;
-  s.system = make_system_n(BallOnSurface(testing::ball(1.0, 0.0)));
+  s.system = make_system(BallOnSurface(testing::ball(1.0, 0.0)));
   s.saddle = analyze_saddle(*s.system, VectorXd::Zero(4));
-  s.system_2 = make_system(BallOnSurface(testing::ball(1.0, 0.0)));
+  s.system_2 = make_two_dof_system(BallOnSurface(testing::ball(1.0, 0.0)));
   s.saddle_2 = analyze_saddle(*s.system_2, State::Zero());
   return s;
 }
@@ -297,9 +297,9 @@ TwoDof sun_jupiter_l1() {
   Pcr3bpParameters p;
   p.mu = kSunJupiterMu;
   TwoDof s;
-  s.system = make_system_n(Pcr3bp(p));
+  s.system = make_system(Pcr3bp(p));
   s.saddle = analyze_saddle(*s.system, VectorXd(Pcr3bp::lagrange_point(p.mu, 1)));
-  s.system_2 = make_system(Pcr3bp(p));
+  s.system_2 = make_two_dof_system(Pcr3bp(p));
   s.saddle_2 = analyze_saddle(*s.system_2, Pcr3bp::lagrange_point(p.mu, 1));
   return s;
 }
@@ -425,9 +425,9 @@ TEST(manifoldsCentreModeFamilyTwoDof, FarSunJupiterMultipliersKeepTheSymplecticS
     EXPECT_LE(m.error, 1e-6) << o.parameter;
     const State z0 = State(s.saddle.state() + o.initial_state());
     const double t0 = o.period / 16.0;
-    const FlowResult to_base = integrate(*s.system_2, z0, 0.0, t0, {}, flow);
+    const TwoDofFlowResult to_base = integrate(*s.system_2, z0, 0.0, t0, {}, flow);
     ASSERT_TRUE(to_base.ok()) << to_base.message;
-    const VariationalResult r = integrate_variational(
+    const TwoDofVariationalResult r = integrate_variational(
         *s.system_2, to_base.z_final, Matrix4::Identity(), t0, t0 + o.period, {}, flow);
     ASSERT_TRUE(r.flow.ok()) << r.flow.message;
     const Eigen::Vector4cd eig = Matrix4(r.tangents_final).eigenvalues();
@@ -504,8 +504,8 @@ TEST(manifoldsCentreModeFamilyTwoDof, BadInputIsRejected) {
   doublings.max_mesh_doublings = 11;
   EXPECT_THROW(centre_mode_family(*s.system, s.saddle, 1, 0.01, 0.02, doublings),
                std::invalid_argument);
-  const auto damped = make_system_n(BallOnSurface(testing::ball(0.0, 0.5)));
-  const SaddleN saddle = analyze_saddle(*damped, VectorXd::Zero(4));
+  const auto damped = make_system(BallOnSurface(testing::ball(0.0, 0.5)));
+  const Saddle saddle = analyze_saddle(*damped, VectorXd::Zero(4));
   try {
     centre_mode_family(*damped, saddle, 1, 0.01, 0.02);
     FAIL() << "a damped system was accepted";
@@ -532,7 +532,7 @@ TEST(manifoldsCentreModeFamilyTwoDof, TinyOrbitsKeepTheirHyperbolicPair) {
   EXPECT_LE(std::abs(u * st - 1.0), 1e-8) << u << " " << st;
   // The same orbit's monodromy on the 2-DOF stack, from its initial state.
   const PeriodicOrbitSolution& o = family.family.reported[0];
-  const VariationalResult r =
+  const TwoDofVariationalResult r =
       integrate_variational(*s.system_2, State(s.saddle.state() + o.initial_state()),
                             Matrix4::Identity(), 0.0, o.period, {}, centre_mode_monodromy_flow());
   ASSERT_TRUE(r.flow.ok()) << r.flow.message;

@@ -7,6 +7,7 @@
 
 #include "escape/core/configuration_region.hpp"
 #include "escape/core/model_registry.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/models/linearized_model.hpp"
 #include "escape/core/transition_boundary.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
@@ -17,16 +18,17 @@ namespace {
 // The PCR3BP with external drag at the shifted L1 (the paper's section 5.3), or its
 // linearization run as a nonlinear model.
 struct DragCase {
-  std::unique_ptr<DynamicalSystem> system;
-  Saddle saddle;
+  std::unique_ptr<TwoDofSystem> system;
+  TwoDofSaddle saddle;
 
   explicit DragCase(bool linear) {
     const ModelEntry& entry = find_model("pcr3bp");
     const ParameterValues values =
         resolve_parameters(entry.name, entry.parameters, {{"drag", "external"}, {"c_h", "0.05"}});
-    auto full = entry.make_system(values);
-    const Saddle s = analyze_saddle(*full, State(find_equilibrium(entry, values, "L1").guess));
-    system = linear ? make_system(LinearizedModel(s.linearization)) : std::move(full);
+    auto full = entry.make_two_dof_system(values);
+    const TwoDofSaddle s =
+        analyze_saddle(*full, State(find_equilibrium(entry, values, "L1").guess));
+    system = linear ? make_two_dof_system(LinearizedModel(s.linearization)) : std::move(full);
     saddle = analyze_saddle(*system, s.state());
   }
 

@@ -7,6 +7,7 @@
 #include "escape/core/hyper_ellipsoid.hpp"
 #include "escape/core/linear_section_trace.hpp"
 #include "escape/core/model_registry.hpp"
+#include "escape/core/model_system.hpp"
 #include "manifold_test_support.hpp"
 
 namespace escape {
@@ -44,9 +45,9 @@ TEST(EnergySection, QuadraticModeIsTheLinearClosure) {
 using Eigen::VectorXd;
 
 struct SectionCase {
-  std::unique_ptr<DynamicalSystemN> system;
-  SaddleN saddle;
-  SectionTraceN trace;
+  std::unique_ptr<DynamicalSystem> system;
+  Saddle saddle;
+  SectionTrace trace;
 };
 
 SectionCase section_case(const char* model, const char* equilibrium,
@@ -54,9 +55,9 @@ SectionCase section_case(const char* model, const char* equilibrium,
   const ModelEntry& entry = find_model(model);
   const ParameterValues values = entry.resolve(settings);
   SectionCase s;
-  s.system = entry.make_system_n(values);
+  s.system = entry.make_system(values);
   s.saddle = analyze_saddle(*s.system, find_equilibrium(entry, values, equilibrium).guess);
-  const LinearizationN& lin = s.saddle.linearization;
+  const Linearization& lin = s.saddle.linearization;
   s.trace =
       linear_section_trace(lin.hessian, lin.A, transit_functional(s.saddle.normal_form), 0, d, h);
   return s;
@@ -70,7 +71,7 @@ TEST(EnergySection, ClosesTheFullEnergyOnTheSectionInThreeDof) {
   ASSERT_FALSE(s.trace.empty);
   const EnergySection full(*s.system, s.saddle, 0, d, h, EnergyMode::kFull);
   const EnergySection quadratic(*s.system, s.saddle, 0, d, h, EnergyMode::kQuadratic);
-  const LinearizationN& lin = s.saddle.linearization;
+  const Linearization& lin = s.saddle.linearization;
   const VectorXd& eq = s.saddle.state();
   int checked = 0;
   for (const VectorXd& x : s.trace.ellipsoid.sample(32)) {
@@ -121,11 +122,11 @@ TEST(EnergySection, FullIsQuadraticOnAQuadraticModelInThreeDof) {
 TEST(EnergySection, BothFormsAgreeOnA2DofModel) {
   const ModelEntry& entry = find_model("pcr3bp");
   const ParameterValues values = entry.resolve({{"drag", "internal"}, {"c_h", "0.01"}});
-  const auto system2 = entry.make_system(values);
-  const auto systemn = entry.make_system_n(values);
+  const auto system2 = entry.make_two_dof_system(values);
+  const auto systemn = entry.make_system(values);
   const VectorXd guess = find_equilibrium(entry, values, "L1").guess;
-  const Saddle saddle2 = analyze_saddle(*system2, State(guess));
-  const SaddleN saddlen = analyze_saddle(*systemn, guess);
+  const TwoDofSaddle saddle2 = analyze_saddle(*system2, State(guess));
+  const Saddle saddlen = analyze_saddle(*systemn, guess);
   const SectionPlane plane = parse_section("dx=-0.01", {"x", "y", "px", "py"}, saddle2.state());
   for (const EnergyMode mode : {EnergyMode::kFull, EnergyMode::kQuadratic}) {
     const EnergySection two(*system2, saddle2, plane, 1e-4, mode);

@@ -121,7 +121,7 @@ TEST(KickProblem, RejectsBadInput) {
               (void)KickProblem(nullptr, c.saddle, vec(-0.02, 0.0));
             }).find("no system"),
             std::string::npos);
-  SaddleN not_a_saddle = c.saddle;
+  Saddle not_a_saddle = c.saddle;
   not_a_saddle.normal_form.damped.saddle = false;
   not_a_saddle.normal_form.damped.description = "two unstable eigenvalues";
   EXPECT_NE(invalid_argument_message([&] {

@@ -13,15 +13,15 @@ namespace escape::testing {
 using Settings = std::map<std::string, std::string>;
 
 struct KickCase {
-  std::shared_ptr<DynamicalSystemN> system;
-  SaddleN saddle;
+  std::shared_ptr<DynamicalSystem> system;
+  Saddle saddle;
 };
 
 inline KickCase make_kick_case(const char* model, const Settings& settings, const char* saddle) {
   const ModelEntry& entry = find_model(model);
   const ParameterValues values = entry.resolve(settings);
   KickCase c;
-  c.system = entry.make_system_n(values);
+  c.system = entry.make_system(values);
   c.saddle = analyze_saddle(*c.system, find_equilibrium(entry, values, saddle).guess);
   return c;
 }

@@ -16,7 +16,7 @@
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
 #include "escape/manifolds/stable_manifold_boundary.hpp"
-#include "escape/manifolds/stable_manifold_boundary_n.hpp"
+#include "escape/manifolds/stable_manifold_shooting.hpp"
 #include "manifold_test_support.hpp"
 
 namespace escape {
@@ -440,7 +440,7 @@ TEST(LinearErrorN, IsZeroOnTheQuadraticRotatingSaddle) {
     options.bisection.threads = 2;
     std::vector<TransitBoundary> samples = {bisection_boundary(problem, options.bisection)};
     if (std::string(c) != "0") {
-      ManifoldBoundaryNOptions manifold;
+      ManifoldShootingOptions manifold;
       manifold.rays = 32;
       manifold.threads = 2;
       samples.push_back(stable_manifold_boundary(problem, manifold));
@@ -567,7 +567,7 @@ TEST_F(LinearErrorOnTheSpatialCr3bp, FarthestIsThePlanarProblemsOnBothStacks) {
 
 TEST_F(LinearErrorOnTheSpatialCr3bp, OtherSamplesFindTheSameFarthestPoint) {
   // The stable manifold's points, and a coarse boundary whose gaps are filled.
-  ManifoldBoundaryNOptions manifold;
+  ManifoldShootingOptions manifold;
   manifold.rays = 64;
   manifold.threads = 2;
   const TransitBoundary from_manifold = stable_manifold_boundary(*problem_, manifold);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "escape/core/flow.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/models/pcr3bp.hpp"
 #include "manifold_test_support.hpp"
 
@@ -18,13 +19,13 @@ namespace escape {
 namespace {
 
 struct System {
-  std::unique_ptr<DynamicalSystem> system;
-  Saddle saddle;
+  std::unique_ptr<TwoDofSystem> system;
+  TwoDofSaddle saddle;
 };
 
 System ball_system(double omega) {
   System s;
-  s.system = make_system(BallOnSurface(testing::ball(omega, 0.0)));
+  s.system = make_two_dof_system(BallOnSurface(testing::ball(omega, 0.0)));
   s.saddle = analyze_saddle(*s.system, State::Zero());
   return s;
 }
@@ -33,7 +34,7 @@ System pcr3bp_l1() {
   Pcr3bpParameters p;
   p.mu = kSunJupiterMu;
   System s;
-  s.system = make_system(Pcr3bp(p));
+  s.system = make_two_dof_system(Pcr3bp(p));
   s.saddle = analyze_saddle(*s.system, Pcr3bp::lagrange_point(p.mu, 1));
   return s;
 }
@@ -119,8 +120,8 @@ TEST(LyapunovOrbit, RejectsBadInput) {
   no_energy_tolerance.energy_tolerance = 0.0;
   EXPECT_THROW(lyapunov_orbit(*s.system, s.saddle, 0.01, no_energy_tolerance),
                std::invalid_argument);
-  const auto damped = make_system(BallOnSurface(testing::ball(0.0, 0.5)));
-  const Saddle saddle = analyze_saddle(*damped, State::Zero());
+  const auto damped = make_two_dof_system(BallOnSurface(testing::ball(0.0, 0.5)));
+  const TwoDofSaddle saddle = analyze_saddle(*damped, State::Zero());
   try {
     lyapunov_orbit(*damped, saddle, 0.01);
     FAIL() << "a damped system was accepted";

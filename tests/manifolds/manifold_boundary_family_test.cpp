@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "escape/core/format.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/models/ball_on_surface.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
@@ -18,8 +19,8 @@ namespace {
 
 // The ball on the rotating surface (omega = 1), section x = -0.02, full energy.
 TransitProblem rotating_ball(double c_d, double h) {
-  const std::shared_ptr<const DynamicalSystem> system =
-      make_system(BallOnSurface(testing::ball(1.0, c_d)));
+  const std::shared_ptr<const TwoDofSystem> system =
+      make_two_dof_system(BallOnSurface(testing::ball(1.0, c_d)));
   return TransitProblem(system, analyze_saddle(*system, State::Zero()),
                         make_section(0, -0.02, {"x", "y", "px", "py"}), h);
 }

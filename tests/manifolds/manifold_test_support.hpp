@@ -8,6 +8,7 @@
 #include <string>
 
 #include "escape/core/model_registry.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/models/linearized_model.hpp"
 #include "escape/core/section.hpp"
 #include "escape/core/transition_boundary.hpp"
@@ -19,24 +20,24 @@
 namespace escape::testing {
 
 struct SaddleCase {
-  std::shared_ptr<DynamicalSystem> system;
-  Saddle saddle;
+  std::shared_ptr<TwoDofSystem> system;
+  TwoDofSaddle saddle;
   SectionPlane plane;
   double energy;
 
   // The ball itself, or (linear = true) its linearization run as a nonlinear model.
   SaddleCase(const BallParameters& p, double h, double section_dx, bool linear) : energy(h) {
-    const auto ball_system = make_system(BallOnSurface(p));
+    const auto ball_system = make_two_dof_system(BallOnSurface(p));
     if (linear) {
-      system = make_system(LinearizedModel(linearize(*ball_system, State::Zero())));
+      system = make_two_dof_system(LinearizedModel(linearize(*ball_system, State::Zero())));
     } else {
-      system = make_system(BallOnSurface(p));
+      system = make_two_dof_system(BallOnSurface(p));
     }
     saddle = analyze_saddle(*system, State::Zero());
     plane = make_section(0, section_dx, {"x", "y", "px", "py"});
   }
 
-  SectionTrace linear_trace(int points = 256) const {
+  TwoDofSectionTrace linear_trace(int points = 256) const {
     return LinearTransitionBoundary(saddle.linearization, saddle.normal_form, energy)
         .trace(plane, points);
   }
@@ -54,13 +55,13 @@ inline NeckOptions neck_options(double half_width) {
 
 // A saddle of a registry model, its section and the linear trace at energy h.
 struct ModelCase {
-  std::shared_ptr<DynamicalSystem> system;
-  Saddle saddle;
+  std::shared_ptr<TwoDofSystem> system;
+  TwoDofSaddle saddle;
   SectionPlane plane;
   double energy = 0.0;
   EnergyMode mode = EnergyMode::kFull;
 
-  SectionTrace linear_trace() const {
+  TwoDofSectionTrace linear_trace() const {
     return LinearTransitionBoundary(saddle.linearization, saddle.normal_form, energy)
         .trace(plane, 256);
   }
@@ -85,7 +86,7 @@ inline ModelCase make_case(const Case& k) {
   const ModelEntry& entry = find_model(k.model);
   const ParameterValues values = resolve_parameters(k.model, entry.parameters, k.parameters);
   ModelCase c;
-  c.system = entry.make_system(values);
+  c.system = entry.make_two_dof_system(values);
   c.saddle = analyze_saddle(*c.system, State(find_equilibrium(entry, values, k.equilibrium).guess));
   c.plane = make_section(k.coordinate, k.displacement, entry.coordinate_names);
   c.energy = k.h;
@@ -94,7 +95,7 @@ inline ModelCase make_case(const Case& k) {
 }
 
 // The neck must contain the section: 5 x the largest |xi| on the linear trace.
-inline NeckOptions neck_for(const ModelCase& c, const SectionTrace& trace) {
+inline NeckOptions neck_for(const ModelCase& c, const TwoDofSectionTrace& trace) {
   return neck_containing(c.saddle, trace.states);
 }
 

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "escape/core/model_registry.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/models/ball_on_surface.hpp"
 #include "escape/core/models/linearized_model.hpp"
 #include "escape/core/saddle.hpp"
@@ -81,7 +82,7 @@ TEST(MinimumEscapeSpeed, DampedArchAgreesWithADenseScan) {
   const KickCase c = testing::make_kick_case("arch", settings, "S1");
   const ModelEntry& entry = find_model("arch");
   const ParameterValues values = entry.resolve(settings);
-  const EquilibriumN well =
+  const Equilibrium well =
       solve_equilibrium(*c.system, find_equilibrium(entry, values, "W1").guess);
   check_against_scan(KickProblem(c.system, c.saddle, Eigen::VectorXd(well.state.head<2>())));
 }
@@ -146,16 +147,16 @@ TEST(ThresholdSpeed, ScanSummarizesTheDirections) {
 // b = n . (q0 - q*, p(0) - p*). The smallest escaping kick is the foot of the perpendicular
 // from 0 to the hyperplane a . v = -b: v* = -b a / |a|^2, |v*| = |b| / |a|.
 struct LinearCase {
-  std::shared_ptr<DynamicalSystemN> system;
-  SaddleN saddle;
+  std::shared_ptr<DynamicalSystem> system;
+  Saddle saddle;
   Eigen::Vector2d closed_form;
 
   LinearCase(double c_d, const Eigen::Vector2d& q0) {
     BallParameters p;
     p.omega = 1.0;
     p.c_d = c_d;
-    const auto ball = make_system(BallOnSurface(p));
-    system = make_system_n(LinearizedModel(linearize(*ball, State::Zero())));
+    const auto ball = make_two_dof_system(BallOnSurface(p));
+    system = make_system(LinearizedModel(linearize(*ball, State::Zero())));
     saddle = analyze_saddle(*system, Eigen::VectorXd::Zero(4));
     const State n = c_d > 0.0 ? State(saddle.normal_form.damped.unstable_left)
                               : State(saddle.normal_form.C_inverse.row(0).transpose());

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "escape/core/model_registry.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/saddle.hpp"
 #include "manifold_test_support.hpp"
 
@@ -19,7 +20,7 @@ TEST(NeckClassifier, TraceCentreTransitsAndFarPointsReturn) {
   const testing::SaddleCase c(testing::ball(1.0, 0.3), 0.01, -0.02, false);
   const NeckClassifier neck(*c.system, c.saddle, testing::neck_options(0.2));
   const EnergySection section(*c.system, c.saddle, c.plane, 0.01, EnergyMode::kFull);
-  const SectionTrace trace = c.linear_trace();
+  const TwoDofSectionTrace trace = c.linear_trace();
   const auto centre = section.state(trace.ellipse.center[0], trace.ellipse.center[1]);
   ASSERT_TRUE(centre.has_value());
   const NeckResult transit = neck.classify(*centre);
@@ -53,7 +54,7 @@ TEST(NeckClassifier, TransitIndicatorAndLongerTimeLimit) {
   const NeckClassifier neck(*c.system, c.saddle, options);
   EXPECT_DOUBLE_EQ(neck.lambda(), c.saddle.normal_form.lambda);
   const EnergySection section(*c.system, c.saddle, c.plane, 0.01, EnergyMode::kFull);
-  const SectionTrace trace = c.linear_trace();
+  const TwoDofSectionTrace trace = c.linear_trace();
   const Eigen::Vector2d centre = trace.ellipse.center;
   const Eigen::Vector2d far = centre + 1.3 * (trace.ellipse.point(1.0) - centre);
   const NeckResult transit = neck.classify(*section.state(centre[0], centre[1]));
@@ -85,7 +86,7 @@ TEST(NeckClassifier, RejectsBadInput) {
 // trace state starts inside the bounding sections; bad input is rejected.
 TEST(NeckContaining, ContainsTheTraceByTheFactor) {
   const testing::SaddleCase c(testing::ball(1.0, 0.3), 0.01, -0.02, false);
-  const SectionTrace trace = c.linear_trace();
+  const TwoDofSectionTrace trace = c.linear_trace();
   ASSERT_FALSE(trace.empty) << trace.reason;
   const NeckOptions options = neck_containing(c.saddle, trace.states, 3.0);
   const NeckClassifier neck(*c.system, c.saddle, options);
@@ -110,10 +111,11 @@ TEST(NeckClassifier, InThePlaneTheSpatialProblemDecidesAsThePlanarOne) {
   const ModelEntry& planar = find_model("pcr3bp");
   const ModelEntry& spatial = find_model("cr3bp");
   const ParameterValues pv = planar.resolve(drag), sv = spatial.resolve(drag);
-  const auto system2 = planar.make_system(pv);
-  const auto system3 = spatial.make_system_n(sv);
-  const Saddle saddle2 = analyze_saddle(*system2, State(find_equilibrium(planar, pv, "L1").guess));
-  const SaddleN saddle3 = analyze_saddle(*system3, find_equilibrium(spatial, sv, "L1").guess);
+  const auto system2 = planar.make_two_dof_system(pv);
+  const auto system3 = spatial.make_system(sv);
+  const TwoDofSaddle saddle2 =
+      analyze_saddle(*system2, State(find_equilibrium(planar, pv, "L1").guess));
+  const Saddle saddle3 = analyze_saddle(*system3, find_equilibrium(spatial, sv, "L1").guess);
   NeckOptions options;
   options.half_width = 0.03;
   const NeckClassifier c2(*system2, saddle2, options);
@@ -145,8 +147,8 @@ TEST(NeckClassifier, InThePlaneTheSpatialProblemDecidesAsThePlanarOne) {
 TEST(NeckClassifier, ReportsUndecidedOrbitsAndRejectsBadInputInThreeDof) {
   const ModelEntry& entry = find_model("rotating_saddle");
   const ParameterValues values = entry.resolve({{"a", "0"}});
-  const auto system = entry.make_system_n(values);
-  const SaddleN saddle = analyze_saddle(*system, find_equilibrium(entry, values, "saddle").guess);
+  const auto system = entry.make_system(values);
+  const Saddle saddle = analyze_saddle(*system, find_equilibrium(entry, values, "saddle").guess);
   NeckOptions options;
   options.half_width = 0.5;
   const NeckClassifier c(*system, saddle, options);

@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "escape/core/model_registry.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/section.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/transit_problem.hpp"
@@ -34,8 +35,8 @@ struct CosineWells {
 };
 
 TransitProblem cosine_problem(double section_dx, double energy) {
-  std::shared_ptr<const DynamicalSystem> system = make_system(CosineWells());
-  const Saddle saddle = analyze_saddle(*system, State::Zero());
+  std::shared_ptr<const TwoDofSystem> system = make_two_dof_system(CosineWells());
+  const TwoDofSaddle saddle = analyze_saddle(*system, State::Zero());
   const SectionPlane plane = make_section(0, section_dx, {"x", "y", "px", "py"});
   return TransitProblem(system, saddle, plane, energy);
 }
@@ -75,8 +76,8 @@ struct WalledWells {
 };
 
 TEST(NeckWidth, TheDefaultNeckClassifiesEveryRayWhereAWideOneCannot) {
-  std::shared_ptr<const DynamicalSystem> system = make_system(WalledWells());
-  const Saddle saddle = analyze_saddle(*system, State::Zero());
+  std::shared_ptr<const TwoDofSystem> system = make_two_dof_system(WalledWells());
+  const TwoDofSaddle saddle = analyze_saddle(*system, State::Zero());
   const TransitProblem problem(system, saddle, make_section(0, -0.25, {"x", "y", "px", "py"}),
                                0.02);
   const NeckWidth w = problem.neck_width();

@@ -26,14 +26,14 @@ constexpr double kH = 0.01;
 // E^s ∩ {H2 = h} and its trace the linear one. (The backward flight from exp(A tau) q
 // returns onto q only up to the growth of the start's round-off in the fast stable
 // direction, ~exp((beta2 - delta) tau) * 1e-12: a slide along the ellipsoid.)
-TEST(NonlinearTransitionEllipsoid, ReproducesTheLinearEllipsoidOnTheLinearizedModel) {
+TEST(TwoDofNonlinearTransitionEllipsoid, ReproducesTheLinearEllipsoidOnTheLinearizedModel) {
   const testing::SaddleCase c(testing::ball(1.0, 2.0), kH, -0.02, true);
-  const NonlinearTransitionEllipsoid ellipsoid(*c.system, c.saddle, kH);
-  const EllipsoidSurface surface = ellipsoid.surface(5, 6);
+  const TwoDofNonlinearTransitionEllipsoid ellipsoid(*c.system, c.saddle, kH);
+  const TwoDofEllipsoidSurface surface = ellipsoid.surface(5, 6);
   ASSERT_EQ(surface.summary.points_ok, 30) << surface.summary.BriefReport();
   const State& n = c.saddle.normal_form.damped.unstable_left;
   double slide = 0.0;
-  for (const EllipsoidPoint& p : surface.points) {
+  for (const TwoDofEllipsoidPoint& p : surface.points) {
     const State dz = p.state - c.saddle.state();
     EXPECT_NEAR(c.saddle.linearization.quadratic_energy(dz), kH, 1e-14);
     EXPECT_LT(std::abs(n.dot(dz)), 1e-10 * dz.norm()) << p.polar << " " << p.azimuth;
@@ -43,7 +43,7 @@ TEST(NonlinearTransitionEllipsoid, ReproducesTheLinearEllipsoidOnTheLinearizedMo
   RecordProperty("max_relative_slide_along_the_ellipsoid", format_number(slide));
   std::cout << "linearized ball: points slide along the ellipsoid by up to " << slide
             << " (relative)\n";
-  const SectionTrace linear = c.linear_trace();
+  const TwoDofSectionTrace linear = c.linear_trace();
   const TransitBoundary trace = ellipsoid.trace(c.plane, 16);
   ASSERT_TRUE(trace.closed()) << trace.message;
   for (const auto& p : normalize(trace.curve(), linear.ellipse)) EXPECT_NEAR(p.norm(), 1.0, 1e-10);
@@ -60,31 +60,32 @@ TEST(NonlinearTransitionEllipsoid, ReproducesTheLinearEllipsoidOnTheLinearizedMo
 // staying at round-off), and the orbits pushed off it by +-1e-7 of its distance along the
 // unstable eigenvector leave the neck on opposite sides (W^s separates them), while a push
 // of 1e-5 sends the forward orbit away from the saddle.
-TEST(NonlinearTransitionEllipsoid, SurfacePointsHaveEnergyHAndLieOnTheStableManifold) {
+TEST(TwoDofNonlinearTransitionEllipsoid, SurfacePointsHaveEnergyHAndLieOnTheStableManifold) {
   const testing::SaddleCase c(testing::ball(1.0, 2.0), kH, -0.02, false);
-  const NonlinearTransitionEllipsoid ellipsoid(*c.system, c.saddle, kH);
-  const EllipsoidSurface surface = ellipsoid.surface(5, 6);
+  const TwoDofNonlinearTransitionEllipsoid ellipsoid(*c.system, c.saddle, kH);
+  const TwoDofEllipsoidSurface surface = ellipsoid.surface(5, 6);
   ASSERT_EQ(surface.summary.points_ok, 30) << surface.summary.BriefReport();
   const State& eq = c.saddle.state();
-  const DampedSpectrum& damped = c.saddle.normal_form.damped;
+  const TwoDofDampedSpectrum& damped = c.saddle.normal_form.damped;
   const State u1 = damped.basis.col(0).normalized();
   const State& n = damped.unstable_left;
   double max_xi = 0.0;
   const NeckCoordinate xi(c.saddle);
-  for (const EllipsoidPoint& p : surface.points) max_xi = std::max(max_xi, std::abs(xi(p.state)));
+  for (const TwoDofEllipsoidPoint& p : surface.points)
+    max_xi = std::max(max_xi, std::abs(xi(p.state)));
   const NeckClassifier neck(*c.system, c.saddle, testing::neck_options(5.0 * max_xi));
   double worst_return = 0.0;
-  for (const EllipsoidPoint& p : surface.points) {
+  for (const TwoDofEllipsoidPoint& p : surface.points) {
     EXPECT_LE(std::abs(ellipsoid.energy_of(p.state) - kH), 1e-10) << p.polar << " " << p.azimuth;
     const double size = (p.state - eq).norm();
     // Forward over the flight time.
-    const FlowResult f = integrate(*c.system, p.state, 0.0, p.flight_time);
+    const TwoDofFlowResult f = integrate(*c.system, p.state, 0.0, p.flight_time);
     ASSERT_TRUE(f.ok()) << f.message;
     const State end = f.z_final - eq;
     EXPECT_LT(end.norm(), 0.7 * size);
     EXPECT_LT(std::abs(n.dot(end)), 1e-5 * size);
     worst_return = std::max(worst_return, (f.z_final - p.start).norm() / size);
-    const FlowResult g = integrate(*c.system, p.state + 1e-5 * size * u1, 0.0, p.flight_time);
+    const TwoDofFlowResult g = integrate(*c.system, p.state + 1e-5 * size * u1, 0.0, p.flight_time);
     ASSERT_TRUE(g.ok()) << g.message;
     EXPECT_GT(std::abs(n.dot(g.z_final - eq)), 1e-3 * size);
     // Either side of W^s.
@@ -104,9 +105,9 @@ TEST(NonlinearTransitionEllipsoid, SurfacePointsHaveEnergyHAndLieOnTheStableMani
 // along the ray from the linear trace's centre through each trace point, the orbit of
 // energy h on the section just inside (1e-9 of the trace's size) transits and the one just
 // outside does not: the criterion by which bisection_boundary locates it.
-TEST(NonlinearTransitionEllipsoid, TraceIsTheBisectionBoundary) {
+TEST(TwoDofNonlinearTransitionEllipsoid, TraceIsTheBisectionBoundary) {
   const testing::SaddleCase c(testing::ball(1.0, 2.0), kH, -0.02, false);
-  const NonlinearTransitionEllipsoid ellipsoid(*c.system, c.saddle, kH);
+  const TwoDofNonlinearTransitionEllipsoid ellipsoid(*c.system, c.saddle, kH);
   const TransitBoundary trace = ellipsoid.trace(c.plane, 24);
   ASSERT_TRUE(trace.closed()) << trace.message;
   EXPECT_EQ(trace.ellipsoid->summary.toward_saddle_fraction, 1.0);
@@ -114,7 +115,7 @@ TEST(NonlinearTransitionEllipsoid, TraceIsTheBisectionBoundary) {
     EXPECT_LE(std::abs(p.energy_residual), 1e-10);
     EXPECT_LE(std::abs(p.section_residual), 1e-15);
   }
-  const SectionTrace linear = c.linear_trace();
+  const TwoDofSectionTrace linear = c.linear_trace();
   const EnergySection section(*c.system, c.saddle, c.plane, kH, EnergyMode::kFull);
   const NeckClassifier neck(*c.system, c.saddle, testing::neck_options(0.2));
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(linear.ellipse.shape);
@@ -142,9 +143,9 @@ TEST(NonlinearTransitionEllipsoid, TraceIsTheBisectionBoundary) {
 }
 
 // The section {x = c} is cut exactly when c lies beyond the surface's reach in x.
-TEST(NonlinearTransitionEllipsoid, ReachDecidesWhetherTheSectionIsCut) {
+TEST(TwoDofNonlinearTransitionEllipsoid, ReachDecidesWhetherTheSectionIsCut) {
   const testing::SaddleCase c(testing::ball(1.0, 2.0), kH, -0.02, false);
-  const NonlinearTransitionEllipsoid ellipsoid(*c.system, c.saddle, kH);
+  const TwoDofNonlinearTransitionEllipsoid ellipsoid(*c.system, c.saddle, kH);
   const EllipsoidReach reach = ellipsoid.reach(0, -1);
   ASSERT_TRUE(reach.converged) << reach.failure;
   EXPECT_LE(std::abs(ellipsoid.energy_of(reach.state) - kH), 1e-10);
@@ -173,17 +174,17 @@ TEST(RadialDeviation, MeasuresAlongTheRayBetweenTheRays) {
   EXPECT_THROW(radial_deviation({on}, {1.0, 1.0}, reference), std::invalid_argument);
 }
 
-TEST(NonlinearTransitionEllipsoid, RejectsBadInput) {
+TEST(TwoDofNonlinearTransitionEllipsoid, RejectsBadInput) {
   const testing::SaddleCase conservative(testing::ball(1.0, 0.0), kH, -0.02, false);
-  EXPECT_THROW(NonlinearTransitionEllipsoid(*conservative.system, conservative.saddle, kH),
+  EXPECT_THROW(TwoDofNonlinearTransitionEllipsoid(*conservative.system, conservative.saddle, kH),
                std::invalid_argument);
   const testing::SaddleCase c(testing::ball(1.0, 2.0), kH, -0.02, false);
-  EXPECT_THROW(NonlinearTransitionEllipsoid(*c.system, c.saddle, 0.0), std::invalid_argument);
-  NonlinearEllipsoidOptions options;
+  EXPECT_THROW(TwoDofNonlinearTransitionEllipsoid(*c.system, c.saddle, 0.0), std::invalid_argument);
+  TwoDofNonlinearEllipsoidOptions options;
   options.threads = -1;
-  EXPECT_THROW(NonlinearTransitionEllipsoid(*c.system, c.saddle, kH, options),
+  EXPECT_THROW(TwoDofNonlinearTransitionEllipsoid(*c.system, c.saddle, kH, options),
                std::invalid_argument);
-  const NonlinearTransitionEllipsoid ellipsoid(*c.system, c.saddle, kH);
+  const TwoDofNonlinearTransitionEllipsoid ellipsoid(*c.system, c.saddle, kH);
   EXPECT_THROW(ellipsoid.surface(2, 8), std::invalid_argument);
   EXPECT_THROW(ellipsoid.trace(c.plane, 2), std::invalid_argument);
   EXPECT_THROW(ellipsoid.reach(0, 0), std::invalid_argument);
@@ -304,7 +305,7 @@ INSTANTIATE_TEST_SUITE_P(
 // in it (z = pz = 0 is invariant and the meridians are H2-orthogonal to the vertical modes),
 // and its points are those of the planar PCR3BP's ellipsoid (the N-DOF method on the 2-DOF
 // model) on the meridians through the same points of the linear trace.
-TEST(NonlinearTransitionEllipsoidN, SpatialCr3bpInThePlaneIsThePlanarEllipsoid) {
+TEST(NonlinearTransitionEllipsoid, SpatialCr3bpInThePlaneIsThePlanarEllipsoid) {
   const std::map<std::string, std::string> drag = {{"drag", "internal"}, {"c_h", "0.1"}};
   const ModelEntry& spatial_model = find_model("cr3bp");
   const ModelEntry& planar_model = find_model("pcr3bp");
@@ -330,8 +331,8 @@ TEST(NonlinearTransitionEllipsoidN, SpatialCr3bpInThePlaneIsThePlanarEllipsoid) 
     directions3.push_back(u3.normalized());
     directions2.push_back(Eigen::Vector2d(std::cos(t), std::sin(t)));
   }
-  const TransitBoundary b3 = NonlinearTransitionEllipsoidN(spatial).trace(directions3);
-  const TransitBoundary b2 = NonlinearTransitionEllipsoidN(planar).trace(directions2);
+  const TransitBoundary b3 = NonlinearTransitionEllipsoid(spatial).trace(directions3);
+  const TransitBoundary b2 = NonlinearTransitionEllipsoid(planar).trace(directions2);
   ASSERT_EQ(b3.stop, BoundaryStop::kComplete) << b3.message;
   ASSERT_EQ(b2.stop, BoundaryStop::kComplete) << b2.message;
   double worst = 0.0;
@@ -348,25 +349,25 @@ TEST(NonlinearTransitionEllipsoidN, SpatialCr3bpInThePlaneIsThePlanarEllipsoid) 
             << " of the trace's smallest semi-axis\n";
 }
 
-TEST(NonlinearTransitionEllipsoidN, RejectsBadInput) {
+TEST(NonlinearTransitionEllipsoid, RejectsBadInput) {
   const ModelEntry& cr3bp = find_model("cr3bp");
   const TransitProblem conservative =
       make_transit_problem(cr3bp, cr3bp.resolve({}), "L1", 0, -0.01, 1e-4);
   try {
-    NonlinearTransitionEllipsoidN{conservative};
+    NonlinearTransitionEllipsoid{conservative};
     ADD_FAILURE() << "no exception for a conservative saddle";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("needs a damped saddle"), std::string::npos) << e.what();
   }
   const TransitProblem problem = make_transit_problem(
       cr3bp, cr3bp.resolve({{"drag", "internal"}, {"c_h", "0.1"}}), "L1", 0, -0.01, 1e-4);
-  NonlinearEllipsoidNOptions options;
+  NonlinearEllipsoidOptions options;
   options.refine_rates = -1.0;
-  EXPECT_THROW(NonlinearTransitionEllipsoidN(problem, options), std::invalid_argument);
+  EXPECT_THROW(NonlinearTransitionEllipsoid(problem, options), std::invalid_argument);
   options = {};
   options.flow.method = FlowMethod::kBdf;
-  EXPECT_THROW(NonlinearTransitionEllipsoidN(problem, options), std::invalid_argument);
-  const NonlinearTransitionEllipsoidN ellipsoid(problem);
+  EXPECT_THROW(NonlinearTransitionEllipsoid(problem, options), std::invalid_argument);
+  const NonlinearTransitionEllipsoid ellipsoid(problem);
   EXPECT_THROW(ellipsoid.trace({}), std::invalid_argument);
   EXPECT_THROW(ellipsoid.trace({Eigen::Vector2d(1.0, 0.0)}), std::invalid_argument);
   EXPECT_THROW(ellipsoid.trace({Eigen::Vector4d(1.0, 1.0, 0.0, 0.0)}), std::invalid_argument);
@@ -375,15 +376,15 @@ TEST(NonlinearTransitionEllipsoidN, RejectsBadInput) {
 }
 
 // The surface's points have E = h and, refined onto W^s, fly forward back towards the saddle.
-TEST(NonlinearTransitionEllipsoidN, SurfacePointsHaveEnergyH) {
+TEST(NonlinearTransitionEllipsoid, SurfacePointsHaveEnergyH) {
   const ModelEntry& entry = find_model("rotating_saddle");
   const TransitProblem problem =
       make_transit_problem(entry, entry.resolve({{"c", "0.1"}}), "saddle", 0, -0.2, 0.01);
-  const NonlinearTransitionEllipsoidN ellipsoid(problem);
-  const EllipsoidSurfaceN s = ellipsoid.surface(20);
+  const NonlinearTransitionEllipsoid ellipsoid(problem);
+  const EllipsoidSurface s = ellipsoid.surface(20);
   EXPECT_EQ(s.summary.points_ok, 20) << s.summary.BriefReport();
   EXPECT_EQ(ellipsoid.sphere_size(), 5);
-  for (const EllipsoidPointN& p : s.points) {
+  for (const EllipsoidPoint& p : s.points) {
     ASSERT_TRUE(p.ok) << p.failure;
     EXPECT_LE(std::abs(p.energy_residual), 1e-10 * 0.01);
     EXPECT_NEAR(p.sphere.norm(), 1.0, 1e-15);

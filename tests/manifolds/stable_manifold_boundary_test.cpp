@@ -28,7 +28,7 @@ class StableManifoldBoundary : public ::testing::TestWithParam<Case> {};
 TEST_P(StableManifoldBoundary, AgreesWithBisection) {
   const Case k = GetParam();
   const ModelCase c = make_case(k);
-  const SectionTrace trace = c.linear_trace();
+  const TwoDofSectionTrace trace = c.linear_trace();
   ASSERT_FALSE(trace.empty) << trace.reason;
 
   constexpr int kRays = 12;
@@ -101,7 +101,7 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(StableManifoldBoundaryStart, QuadraticStartSurfaceIsMoreAccurateOnTheShip) {
   const ModelCase c =
       make_case(Case{"ship", "ship", kShip, "saddle+", 0, -0.05, 0.0025, EnergyMode::kFull});
-  const SectionTrace trace = c.linear_trace();
+  const TwoDofSectionTrace trace = c.linear_trace();
   constexpr int kRays = 8;
   BisectionOptions bisection;
   bisection.rays = kRays;
@@ -137,7 +137,7 @@ TEST(StableManifoldBoundaryStart, QuadraticStartSurfaceIsMoreAccurateOnTheShip) 
 TEST(StableManifoldBoundaryStart, RefinementOntoTheManifoldMakesThePcr3bpAccurate) {
   const ModelCase c =
       make_case(Case{"pcr3bp", "pcr3bp", kPcr3bp, "L1", 0, -0.006, 1e-4, kQuadratic});
-  const SectionTrace trace = c.linear_trace();
+  const TwoDofSectionTrace trace = c.linear_trace();
   constexpr int kRays = 8;
   BisectionOptions bisection;
   bisection.rays = kRays;
@@ -182,7 +182,7 @@ TEST(StableManifoldBoundaryStart, RefinementOntoTheManifoldMakesThePcr3bpAccurat
 // The rays run in parallel once the trace exists; the points do not depend on the threads.
 TEST(StableManifoldBoundaryStart, RaysInParallelGiveTheSamePoints) {
   const testing::SaddleCase c(testing::ball(1.0, 0.5), 0.01, -0.02, false);
-  const SectionTrace trace = c.linear_trace();
+  const TwoDofSectionTrace trace = c.linear_trace();
   ManifoldBoundaryOptions options;
   options.points = 16;
   options.start_surface = StartSurface::kQuadraticGraph;  // the flights run in parallel
@@ -207,7 +207,7 @@ TEST(StableManifoldBoundaryStart, RaysInParallelGiveTheSamePoints) {
 // points as verifying every one to the tolerance, with fewer shots.
 TEST(StableManifoldBoundaryStart, LinearFinalStepGivesTheVerifiedPoints) {
   const testing::SaddleCase c(testing::ball(1.0, 0.5), 0.01, -0.02, false);
-  const SectionTrace trace = c.linear_trace();
+  const TwoDofSectionTrace trace = c.linear_trace();
   ManifoldBoundaryOptions options;
   options.points = 16;
   options.start_surface = StartSurface::kQuadraticGraph;  // the flights' Newton iteration
@@ -228,7 +228,7 @@ TEST(StableManifoldBoundaryStart, LinearFinalStepGivesTheVerifiedPoints) {
 // less than tau, and are refined onto W^s).
 void expect_independent_of_the_start_surface(double omega, double tolerance) {
   const testing::SaddleCase c(testing::ball(omega, 0.5), 0.01, -0.02, false);
-  const SectionTrace trace = c.linear_trace();
+  const TwoDofSectionTrace trace = c.linear_trace();
   ManifoldBoundaryOptions options;
   options.points = 8;
   options.start_surface = StartSurface::kQuadraticGraph;  // the flights' start surface
@@ -258,7 +258,7 @@ TEST(StableManifoldBoundaryStart, IndependentOfTheStartSurfaceOnTheRotatingBall)
 // The coupled (rotating) case on the linearized model, where the method is exact.
 TEST(StableManifoldBoundaryStart, ReproducesTheLinearTraceOnTheLinearizedRotatingBall) {
   const testing::SaddleCase c(testing::ball(1.0, 0.5), 0.01, -0.02, true);
-  const SectionTrace trace = c.linear_trace();
+  const TwoDofSectionTrace trace = c.linear_trace();
   ManifoldBoundaryOptions options;
   options.points = 16;
   const TransitBoundary m = stable_manifold_boundary(c.problem(), options);
@@ -295,7 +295,7 @@ TEST(StableManifoldBoundaryParameterization, SolvesTheBenchmarkCasesWithoutFligh
       {"pcr3bp", "pcr3bp", kPcr3bp, "L1", 0, -0.006, 1e-4, kQuadratic}};
   for (const Case& k : cases) {
     const ModelCase c = make_case(k);
-    const SectionTrace trace = c.linear_trace();
+    const TwoDofSectionTrace trace = c.linear_trace();
     ManifoldBoundaryOptions options;
     options.points = 32;
     const TransitBoundary chart = stable_manifold_boundary(c.problem(), options);
@@ -333,7 +333,7 @@ TEST(StableManifoldBoundaryParameterization, SolvesTheBenchmarkCasesWithoutFligh
 TEST(StableManifoldBoundaryParameterization, FliesFromKWhereItIsNotTrustedOnTheSection) {
   const ModelCase c =
       make_case({"ball_stationary_h04", "ball", kStationary, "saddle", 0, -0.04, 0.04, kFull});
-  const SectionTrace trace = c.linear_trace();
+  const TwoDofSectionTrace trace = c.linear_trace();
   ManifoldBoundaryOptions options;
   options.points = 16;
   const TransitBoundary m = stable_manifold_boundary(c.problem(), options);

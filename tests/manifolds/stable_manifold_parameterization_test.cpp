@@ -9,6 +9,7 @@
 #include <string>
 
 #include "escape/core/flow.hpp"
+#include "escape/core/model_system.hpp"
 #include "manifold_test_support.hpp"
 
 namespace escape {
@@ -57,7 +58,7 @@ struct ResonantSaddleFocus {
 };
 
 // The largest deviation between the true orbit of K(s) and K(phi_R^t(s)) at the times.
-double conjugacy_error(const DynamicalSystem& system, const StableManifoldParameterization& p,
+double conjugacy_error(const TwoDofSystem& system, const StableManifoldParameterization& p,
                        const Eigen::Vector3d& s, const std::vector<double>& times) {
   FlowOptions flow;
   flow.method = FlowMethod::kDop853;
@@ -65,7 +66,7 @@ double conjugacy_error(const DynamicalSystem& system, const StableManifoldParame
   flow.absolute_tolerance = 1e-15;
   double worst = 0.0;
   for (double t : times) {
-    const FlowResult r = integrate(system, p.point(s), 0.0, t, {}, flow);
+    const TwoDofFlowResult r = integrate(system, p.point(s), 0.0, t, {}, flow);
     EXPECT_EQ(r.stop, FlowStop::kReachedEnd) << r.message;
     worst = std::max(worst, (r.z_final - p.point(p.flow(s, t))).norm());
   }
@@ -156,8 +157,8 @@ TEST(StableManifoldParameterization, NearResonancesOfTheWeaklyDampedFocusStayInR
 // its zero divisor and is kept in R; K then solves the invariance equation, and without
 // the resonance handling it does not.
 TEST(StableManifoldParameterization, ExactResonanceIsKeptInTheConjugateDynamics) {
-  const auto system = make_system(ResonantSaddleFocus{});
-  const Saddle saddle = analyze_saddle(*system, State::Zero());
+  const auto system = make_two_dof_system(ResonantSaddleFocus{});
+  const TwoDofSaddle saddle = analyze_saddle(*system, State::Zero());
   ASSERT_EQ(saddle.normal_form.damped.type, DampedSaddleType::kSaddleFocus);
   const double h = 0.01;
   const StableManifoldParameterization p(*system, saddle, h, order(12));

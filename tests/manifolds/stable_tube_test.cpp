@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "escape/core/model_system.hpp"
 #include "escape/core/models/pcr3bp.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
@@ -23,7 +24,7 @@ struct Case {
 struct TubeCase {
   testing::SaddleCase ball;
   LyapunovOrbit orbit;
-  SectionTrace linear;
+  TwoDofSectionTrace linear;
 
   explicit TubeCase(const Case& k)
       : ball(testing::ball(k.omega, 0.0), k.energy, -0.02, false),
@@ -97,13 +98,13 @@ INSTANTIATE_TEST_SUITE_P(Ball, StableTubeCase,
 TEST(StableTube, Pcr3bpL1AgreesWithBisection) {
   Pcr3bpParameters parameters;
   parameters.mu = kSunJupiterMu;
-  const std::shared_ptr<const DynamicalSystem> system = make_system(Pcr3bp(parameters));
-  const Saddle saddle = analyze_saddle(*system, Pcr3bp::lagrange_point(parameters.mu, 1));
+  const std::shared_ptr<const TwoDofSystem> system = make_two_dof_system(Pcr3bp(parameters));
+  const TwoDofSaddle saddle = analyze_saddle(*system, Pcr3bp::lagrange_point(parameters.mu, 1));
   const double h = 1e-4;
   const SectionPlane plane = make_section(0, -0.005, {"x", "y", "px", "py"});
   const LyapunovOrbit orbit = lyapunov_orbit(*system, saddle, h);
   ASSERT_TRUE(orbit.summary.converged()) << orbit.summary.BriefReport();
-  const SectionTrace linear =
+  const TwoDofSectionTrace linear =
       LinearTransitionBoundary(saddle.linearization, saddle.normal_form, h).trace(plane, 512);
   ASSERT_FALSE(linear.empty) << linear.reason;
   const StableTube tube(*system, saddle, orbit);
@@ -152,7 +153,7 @@ TEST(StableTube, GlobalizedDirectionsAreStableEigenvectors) {
   EXPECT_NEAR(tube.stable_multiplier() * c.orbit.multipliers[0].real(), 1.0, 1e-8);
   const std::size_t k = tube.phases().size() / 3;
   // At z(-phi) the monodromy is Phi(-phi) M Phi(-phi)^-1: integrate z(-phi) over a period.
-  const VariationalResult r =
+  const TwoDofVariationalResult r =
       integrate_variational(*c.ball.system, tube.orbit_states()[k], Matrix4::Identity(), 0.0,
                             c.orbit.period, {}, LyapunovOrbitOptions::default_flow());
   const State v = tube.stable_directions()[k];

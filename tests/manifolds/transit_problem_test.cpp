@@ -43,7 +43,7 @@ TEST(TransitProblem, PlanarAndGeneralFormsOfA2DofProblemAgree) {
     ASSERT_TRUE(general.reaches_section());
 
     // The planar problem's N-DOF saddle is its fixed-size one, bit for bit where copied.
-    const Saddle& fixed = planar.planar()->saddle();
+    const TwoDofSaddle& fixed = planar.planar()->saddle();
     EXPECT_EQ(planar.saddle().state(), Eigen::VectorXd(fixed.state()));
     EXPECT_EQ(planar.saddle().linearization.A, Eigen::MatrixXd(fixed.linearization.A));
     EXPECT_NEAR((planar.saddle().state() - general.saddle().state()).norm(), 0.0, 1e-14);
@@ -70,13 +70,13 @@ TEST(TransitProblem, ThePlanarProblemsGeneralFormIsComputedOnceAcrossThreads) {
   const ModelEntry& entry = find_model("ball");
   const TransitProblem problem =
       make_transit_problem(entry, entry.resolve({}), "saddle", "dx=-0.02", 0.01);
-  std::vector<const SectionTraceN*> seen(4, nullptr);
+  std::vector<const SectionTrace*> seen(4, nullptr);
   std::vector<std::thread> threads;
   for (std::size_t i = 0; i < seen.size(); ++i) {
     threads.emplace_back([&, i] { seen[i] = &problem.linear_trace(); });
   }
   for (std::thread& t : threads) t.join();
-  for (const SectionTraceN* t : seen) EXPECT_EQ(t, seen.front());
+  for (const SectionTrace* t : seen) EXPECT_EQ(t, seen.front());
   // A copy shares it.
   const TransitProblem copy = problem;
   EXPECT_EQ(&copy.linear_trace(), seen.front());

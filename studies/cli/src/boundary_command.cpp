@@ -32,7 +32,7 @@
 #include "escape/manifolds/neck_classifier.hpp"
 #include "escape/manifolds/nonlinear_transition_ellipsoid.hpp"
 #include "escape/manifolds/stable_manifold_boundary.hpp"
-#include "escape/manifolds/stable_manifold_boundary_n.hpp"
+#include "escape/manifolds/stable_manifold_shooting.hpp"
 #include "escape/manifolds/transit_boundary.hpp"
 #include "escape/manifolds/transit_problem.hpp"
 
@@ -332,7 +332,7 @@ TransitBoundary compute(const CommandContext& context, const TransitProblem& pro
     options.progress = progress.callback();
     b = stable_manifold_boundary(problem, options);
   } else if (method == BoundaryMethod::kManifold) {
-    ManifoldBoundaryNOptions options;
+    ManifoldShootingOptions options;
     options.rays = arguments.rays;
     options.tolerance = arguments.tolerance;
     options.threads = arguments.threads;
@@ -340,12 +340,12 @@ TransitBoundary compute(const CommandContext& context, const TransitProblem& pro
     options.progress = progress.callback();
     b = stable_manifold_boundary(problem, options);
   } else if (planar) {  // the ellipsoid's meridians
-    NonlinearEllipsoidOptions options;
+    TwoDofNonlinearEllipsoidOptions options;
     options.time_limit = arguments.time_limit.value_or(0.0);
     options.threads = arguments.threads;
     return nonlinear_ellipsoid_boundary(problem, arguments.rays, options);
   } else {
-    NonlinearEllipsoidNOptions options;
+    NonlinearEllipsoidOptions options;
     options.threads = arguments.threads;
     options.time_limit = arguments.time_limit.value_or(0.0);  // 0: the library's default
     options.progress = progress.callback();
@@ -463,7 +463,7 @@ int write_boundary(const CommandContext& context, const TransitionSetup& setup,
   out["directions"] =
       Json{{"count", arguments.rays}, {"sphere_dimension", 1}, {"construction", construction}};
   add_boundary_points(b, &out);
-  const SectionTrace trace = setup.problem.planar()->linear_trace();
+  const TwoDofSectionTrace trace = setup.problem.planar()->linear_trace();
   out["linear_trace"] = json_linear_trace(
       trace.empty, trace.reason, trace.empty ? HyperEllipsoid{} : hyper_ellipsoid_of(trace.ellipse),
       trace.toward_saddle_fraction);
@@ -496,7 +496,7 @@ int write_boundary(const CommandContext& context, const TransitionSetup& setup,
 
 // --- N degrees of freedom: bisection, the stable manifold or the nonlinear ellipsoid's
 // meridians over the sphere S^(2N-3) of directions, or the linear trace at the same directions
-// (manifolds/bisection_boundary.hpp, manifolds/stable_manifold_boundary_n.hpp,
+// (manifolds/bisection_boundary.hpp, manifolds/stable_manifold_shooting.hpp,
 // manifolds/nonlinear_transition_ellipsoid.hpp).
 
 // The methods of the N-DOF layer; the others are refused by name.
@@ -525,14 +525,14 @@ GeneralBoundarySetup setup_general_boundary(const ModelArguments& arguments,
   const EnergyMode mode = parse_energy_mode_option(energy.mode);
   validate_energy(energy.energy);
   ModelSetup model = setup_model(arguments);
-  const SaddleN saddle = analyze_saddle(*model.system_n, model.equilibrium.guess);
+  const Saddle saddle = analyze_saddle(*model.system, model.equilibrium.guess);
   const std::vector<std::string>& names = model.entry->coordinate_names;
   const SectionChoice choice = parse_section_choice(section.section, names, saddle.state());
   if (!section_cuts_transit(transit_functional(saddle.normal_form), choice.coordinate)) {
     throw std::invalid_argument("--section " + section.section + ": " +
                                 section_not_cutting_transit(choice.coordinate, names));
   }
-  std::shared_ptr<const DynamicalSystemN> system(std::move(model.system_n));
+  std::shared_ptr<const DynamicalSystem> system(std::move(model.system));
   TransitProblem problem(std::move(system), saddle, choice.coordinate, choice.displacement,
                          energy.energy, mode);
   std::vector<std::string> free_names;
@@ -576,7 +576,7 @@ int write_general_boundary(const CommandContext& context, const GeneralBoundaryS
     return finish();
   }
   const ModelEntry& entry = *setup.model.entry;
-  const SaddleN& saddle = problem.saddle();
+  const Saddle& saddle = problem.saddle();
   const auto fixed = static_cast<std::size_t>(problem.fixed());
   Json out = Json{{"method", to_string(method)}};
   out["model"] = entry.name;
@@ -605,7 +605,7 @@ int write_general_boundary(const CommandContext& context, const GeneralBoundaryS
                   "normalized; rays x = center + r axes diag(semi_axes) u, r = 1 on the linear "
                   "trace"}};
   add_boundary_points(b, &out);
-  const SectionTraceN& trace = problem.linear_trace();
+  const SectionTrace& trace = problem.linear_trace();
   out["linear_trace"] =
       json_linear_trace(trace.empty, trace.reason, trace.ellipsoid, trace.toward_saddle_fraction);
   out["comparison"] = nullptr;

@@ -7,7 +7,7 @@
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/nonlinear_transition_ellipsoid.hpp"
 #include "escape/manifolds/stable_manifold_boundary.hpp"
-#include "escape/manifolds/stable_manifold_boundary_n.hpp"
+#include "escape/manifolds/stable_manifold_shooting.hpp"
 
 namespace escape::cli {
 namespace {
@@ -43,9 +43,9 @@ Json json_manifold(const ManifoldBoundarySummary& s) {
 }
 
 // The N-DOF stable-manifold method's continuation over the directions
-// (stable_manifold_boundary_n.hpp).
-Json json_manifold(const ManifoldDetailsN& d) {
-  const ManifoldBoundarySummaryN& m = d.summary;
+// (stable_manifold_shooting.hpp).
+Json json_manifold(const ManifoldShootingDetails& d) {
+  const ManifoldShootingSummary& m = d.summary;
   return Json{{"shots", m.shots},
               {"newton_iterations", m.newton_iterations},
               {"midpoints", m.halvings},
@@ -142,7 +142,7 @@ void add_boundary_points(const TransitBoundary& b, Json* out) {
   o["points"] = std::move(points);
   o["summary"] = json_boundary_summary(b);
   if (b.manifold) o["manifold"] = json_manifold(b.manifold->summary);
-  if (b.manifold_n) o["manifold"] = json_manifold(*b.manifold_n);
+  if (b.manifold_shooting) o["manifold"] = json_manifold(*b.manifold_shooting);
   if (b.ellipsoid) {
     const EllipsoidTraceSummary& s = b.ellipsoid->summary;
     o["ellipsoid"] = Json{{"closed", s.closed},

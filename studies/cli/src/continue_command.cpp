@@ -170,7 +170,7 @@ void check_continuable(const ModelEntry& entry, const ParameterValues& values,
     if (name == parameter) value = nearby;
   }
   try {
-    entry.make_system_n(ParameterValues(std::move(moved)));
+    entry.make_system(ParameterValues(std::move(moved)));
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("--param " + parameter + " cannot be varied from " +
                                 format_number(start) + ": " + e.what());
@@ -265,9 +265,9 @@ int run_continue(const CommandContext& context) {
     return resolve_parameters(entry.name, entry.parameters, values);
   };
   const SystemAtParameter system_at = [&entry, parameters_at](double s) {
-    return entry.make_system_n(parameters_at(s));
+    return entry.make_system(parameters_at(s));
   };
-  const EquilibriumN first = solve_equilibrium(*system_at(start), setup.equilibrium.guess);
+  const Equilibrium first = solve_equilibrium(*system_at(start), setup.equilibrium.guess);
   const double resolution = step_resolution(first.state, start);
   check_initial_step_resolution(steps, resolution);
   EquilibriumContinuationOptions options;

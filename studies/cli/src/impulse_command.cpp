@@ -229,7 +229,7 @@ int run_impulse(const CommandContext& context) {
   ModelSetup setup = setup_model(model);
   const auto& names = setup.entry->coordinate_names;
   const Eigen::VectorXd q0 = parse_configuration(at, names);
-  const std::shared_ptr<const DynamicalSystemN> system = std::move(setup.system_n);
+  const std::shared_ptr<const DynamicalSystem> system = std::move(setup.system);
   if (system->is_conservative() &&
       kick_options.escape.criterion == EscapeCriterion::kBeforeCapture) {
     throw std::invalid_argument(
@@ -239,7 +239,7 @@ int run_impulse(const CommandContext& context) {
         "--criterion first-passage (escape on the first visit to the neck) or a damping "
         "parameter");
   }
-  SaddleN saddle;
+  Saddle saddle;
   try {
     saddle = analyze_saddle(*system, setup.equilibrium.guess);
   } catch (const std::exception& e) {

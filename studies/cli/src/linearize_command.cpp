@@ -19,7 +19,7 @@ namespace {
 // classification (type, saddle, damped), the rates, the stable spectrum (real rates, one of
 // each focus pair), the left eigenvectors n (of beta1) and m (of -beta2) and the eigenvectors
 // u1, u2. `type` and `description` are the spectrum's words, e.g. "saddle x focus^2".
-Json damped_json(const DampedSpectrumN& d) {
+Json damped_json(const DampedSpectrum& d) {
   Json foci = Json::array();
   for (const auto& f : d.foci) foci.push_back(Json::array({f.real(), f.imag()}));
   return Json{{"type", d.description},
@@ -72,7 +72,7 @@ Json linearize_header(const ModelSetup& setup, const Eigen::VectorXd& state,
 }
 
 // The linearization's and the normal form's matrices and errors.
-void add_matrices(Json& out, const LinearizationN& lin, const SymplecticNormalForm& nf) {
+void add_matrices(Json& out, const Linearization& lin, const SymplecticNormalForm& nf) {
   out["hessian"] = json_matrix(lin.hessian);
   out["M"] = json_matrix(lin.M);
   out["D"] = json_matrix(lin.D);
@@ -100,8 +100,8 @@ Eigen::VectorXcd damped_eigenvalues(const Eigen::MatrixXd& A) {
 
 // A saddle of any number of degrees of freedom: lambda, omega_p (the first centre frequency),
 // the matrices, the errors, the damped spectrum and the keys of N centre planes.
-Json linearize_json(const ModelSetup& setup, const SaddleN& saddle) {
-  const LinearizationN& lin = saddle.linearization;
+Json linearize_json(const ModelSetup& setup, const Saddle& saddle) {
+  const Linearization& lin = saddle.linearization;
   const SymplecticNormalForm& nf = saddle.normal_form;
   Json out = linearize_header(setup, saddle.state(), saddle.equilibrium.summary);
   out["eigenvalues_M"] = json_complex_array(nf.eigenvalues_M);
@@ -124,7 +124,7 @@ int run_linearize(const CommandContext& context) {
   }
 
   const ModelSetup setup = setup_model(model);
-  const SaddleN saddle = analyze_saddle(*setup.system_n, setup.equilibrium.guess);
+  const Saddle saddle = analyze_saddle(*setup.system, setup.equilibrium.guess);
   write_json(context.out, linearize_json(setup, saddle), output.style());
   return kExitSuccess;
 }

@@ -237,13 +237,13 @@ int run_family(const CommandContext& context, const ModelSetup& setup,
                const SpatialArguments& spatial, const EnergyRange& range, int orbits, int max_steps,
                int intervals, bool json, bool quiet, const OutputArguments& output) {
   const int n = setup.degrees_of_freedom();
-  const DynamicalSystemN& system = *setup.system_n;
+  const DynamicalSystem& system = *setup.system;
   if (!system.is_conservative()) {
     throw std::invalid_argument(
         "escape lyapunov: the model with these parameters is not conservative (periodic-orbit "
         "families need zero damping / drag)");
   }
-  const SaddleN saddle = analyze_saddle(system, setup.equilibrium.guess);
+  const Saddle saddle = analyze_saddle(system, setup.equilibrium.guess);
   // The plane of the last position coordinate (the CR3BP's z = p_z = 0). With N = 2 the one
   // centre mode is both the in-plane and the out-of-plane one.
   const int plane_coordinate = n - 1;

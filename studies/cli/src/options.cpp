@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "escape/core/format.hpp"
+#include "escape/core/model_system.hpp"
 
 namespace escape::cli {
 namespace {
@@ -149,9 +150,9 @@ ModelSetup setup_model(const ModelArguments& arguments) {
   setup.entry = &find_model(arguments.model);
   const ModelEntry& entry = *setup.entry;
   setup.values = entry.resolve(parse_settings(arguments.settings));
-  setup.system_n = entry.make_system_n(setup.values);
+  setup.system = entry.make_system(setup.values);
   if (entry.degrees_of_freedom == kDegreesOfFreedom) {
-    setup.system = entry.make_system(setup.values);
+    setup.two_dof_system = entry.make_two_dof_system(setup.values);
   }
   if (arguments.equilibrium.empty()) {
     const auto equilibria = entry.equilibria(setup.values);

@@ -80,8 +80,8 @@ TransitionSetup setup_transition(const ModelArguments& model, const EnergyArgume
   ModelSetup selected = setup_model(model);
   require_two_degrees_of_freedom(selected, "boundary");
   TransitProblem problem =
-      make_transit_problem(std::move(selected.system), *selected.entry, selected.equilibrium.guess,
-                           section.section, energy.energy, mode);
+      make_transit_problem(std::move(selected.two_dof_system), *selected.entry,
+                           selected.equilibrium.guess, section.section, energy.energy, mode);
   return TransitionSetup{std::move(selected), std::move(problem)};
 }
 
@@ -98,7 +98,7 @@ void warn_near(std::ostream& err, const ModelSetup& model, const std::string& sp
 }  // namespace
 
 void warn_about_singularities(std::ostream& err, const ModelSetup& model, const std::string& spec,
-                              const State& saddle, const SectionTrace& trace) {
+                              const State& saddle, const TwoDofSectionTrace& trace) {
   if (trace.empty) return;
   std::vector<Eigen::VectorXd> states;
   for (const State& dz : trace.states) states.emplace_back(saddle + dz);
@@ -106,7 +106,7 @@ void warn_about_singularities(std::ostream& err, const ModelSetup& model, const 
 }
 
 void warn_about_singularities(std::ostream& err, const ModelSetup& model, const std::string& spec,
-                              const Eigen::VectorXd& saddle, const SectionTraceN& trace) {
+                              const Eigen::VectorXd& saddle, const SectionTrace& trace) {
   if (trace.empty) return;
   std::vector<Eigen::VectorXd> states;
   for (const Eigen::VectorXd& x : trace.ellipsoid.sample(256)) {
@@ -157,7 +157,7 @@ Json transition_header_json(const TransitionSetup& setup) {
   return out;
 }
 
-Json json_trace(const SectionTrace& trace) {
+Json json_trace(const TwoDofSectionTrace& trace) {
   Json out = Json::object();
   out["empty"] = trace.empty;
   if (trace.empty) {
@@ -197,7 +197,7 @@ Json json_region(const ConfigurationRegion& unit_region, double energy) {
 
 Json json_configuration(const TransitionSetup& setup, int points) {
   const LinearTransitionBoundary& boundary = setup.problem.planar()->linear();
-  const Linearization& lin = setup.saddle().linearization;
+  const TwoDofLinearization& lin = setup.saddle().linearization;
   const SaddleNormalForm& nf = setup.saddle().normal_form;
   const std::vector<std::string>& names = setup.model.entry->coordinate_names;
   Json out = Json{{"coordinates", Json::array({"d" + names.at(0), "d" + names.at(1)})}};
@@ -256,7 +256,8 @@ void write_points_csv(std::ostream& out, const SectionPlane& section,
   }
 }
 
-void write_trace_csv(std::ostream& out, const SectionPlane& section, const SectionTrace& trace) {
+void write_trace_csv(std::ostream& out, const SectionPlane& section,
+                     const TwoDofSectionTrace& trace) {
   write_points_csv(out, section, trace.points);
 }
 

@@ -23,9 +23,9 @@ namespace {
 // order of semi_axes, in the section's free coordinates) and the volume it encloses (for
 // 2 DOF the area), from the N-DOF trace of the same boundary (null for an empty trace).
 void add_n_dof_trace_keys(Json& trace, const TransitionSetup& setup) {
-  const Linearization& lin = setup.saddle().linearization;
+  const TwoDofLinearization& lin = setup.saddle().linearization;
   const SectionPlane& section = setup.section();
-  const SectionTraceN n = linear_section_trace(
+  const SectionTrace n = linear_section_trace(
       lin.hessian, lin.A, transit_functional(symplectic_normal_form(lin.M, lin.D)),
       section.coordinate, section.displacement, setup.energy());
   if (n.empty) {
@@ -46,12 +46,12 @@ void add_n_dof_trace_keys(Json& trace, const TransitionSetup& setup) {
 // positions (the N-dimensional region of transition).
 struct GeneralTransition {
   ModelSetup model;
-  SaddleN saddle;
+  Saddle saddle;
   SectionChoice section;
   std::string section_spec;
   EnergyMode mode = EnergyMode::kFull;
   double energy = 0.0;
-  SectionTraceN trace;
+  SectionTrace trace;
   std::vector<std::string> free_names;
 };
 
@@ -63,7 +63,7 @@ GeneralTransition setup_general_transition(const ModelArguments& model,
   validate_energy(energy.energy);
   t.energy = energy.energy;
   t.model = setup_model(model);
-  t.saddle = analyze_saddle(*t.model.system_n, t.model.equilibrium.guess);
+  t.saddle = analyze_saddle(*t.model.system, t.model.equilibrium.guess);
   const std::vector<std::string>& names = t.model.entry->coordinate_names;
   t.section = parse_section_choice(section.section, names, t.saddle.state());
   if (!section_cuts_transit(transit_functional(t.saddle.normal_form), t.section.coordinate)) {
@@ -71,7 +71,7 @@ GeneralTransition setup_general_transition(const ModelArguments& model,
                                 section_not_cutting_transit(t.section.coordinate, names));
   }
   t.section_spec = section.section;
-  const LinearizationN& lin = t.saddle.linearization;
+  const Linearization& lin = t.saddle.linearization;
   t.trace = linear_section_trace(lin.hessian, lin.A, transit_functional(t.saddle.normal_form),
                                  t.section.coordinate, t.section.displacement, t.energy);
   for (const int i : t.trace.free) t.free_names.push_back("d" + names.at(i));
@@ -92,7 +92,7 @@ Json json_hyper_ellipsoid(const HyperEllipsoid& e) {
 Json json_general_transition(const GeneralTransition& t, int points) {
   const ModelEntry& entry = *t.model.entry;
   const SymplecticNormalForm& nf = t.saddle.normal_form;
-  const bool conservative = t.model.system_n->is_conservative();
+  const bool conservative = t.model.system->is_conservative();
   Json out = Json::object();
   out["model"] = entry.name;
   out["parameters"] = json_parameters(t.model.values);
@@ -201,7 +201,7 @@ int run_transition(const CommandContext& context) {
   }
 
   const TransitionSetup setup = setup_transition(model, energy, section);
-  const SectionTrace trace = setup.problem.planar()->linear_trace(section.points);
+  const TwoDofSectionTrace trace = setup.problem.planar()->linear_trace(section.points);
   warn_about_singularities(context.err, setup.model, section.section, setup.saddle().state(),
                            trace);
 

@@ -19,6 +19,7 @@
 #include "escape/core/equilibrium.hpp"
 #include "escape/core/errors.hpp"
 #include "escape/core/model_registry.hpp"
+#include "escape/core/model_system.hpp"
 
 namespace escape {
 namespace {
@@ -211,7 +212,7 @@ TEST(ArchGalerkin, CoefficientsMatchClosedFormsAndIndependentQuadrature) {
 TEST(ArchModel, HamiltonianIsTheAppendixEnergy) {
   const ArchParameters p = imperfect();
   const ShallowArch arch(p);
-  const auto system = make_system(arch);
+  const auto system = make_two_dof_system(arch);
   const ArchCoefficients& c = arch.coefficients();
   const double e = p.E * p.area() / (2 * p.L), g1 = p.gamma_1, g2 = p.gamma_2;
   std::mt19937 rng(3);
@@ -237,7 +238,7 @@ TEST(ArchModel, VectorFieldIsTheGalerkinProjectionOfTheBeamEquation) {
         ArchParameters p = imperfect(ends, c_d);
         if (perfect) p.gamma_1 = p.gamma_2 = 0.0;
         const ShallowArch arch(p);
-        const auto system = make_system(arch);
+        const auto system = make_two_dof_system(arch);
         const ArchCoefficients& c = arch.coefficients();
         for (int k = 0; k < 6; ++k) {
           const Eigen::Vector2d q(1e-3 * u(rng), 1e-3 * u(rng));
@@ -262,14 +263,14 @@ TEST(ArchModel, SymmetricLandscapeHasTheClosedFormEquilibria) {
     ArchParameters p;
     p.ends = ends;
     const ShallowArch arch(p);
-    const auto system = make_system(arch);
+    const auto system = make_two_dof_system(arch);
     const ArchCoefficients& c = arch.coefficients();
     const auto points = arch_equilibria(p);
     ASSERT_EQ(points.size(), 5u);
     const double xw = std::sqrt((p.N_T - c.P1()) / (c.e * c.G1));
     const double ys = std::sqrt((p.N_T - c.P2()) / (c.e * c.G2));
     for (const auto& e : points) {
-      const Equilibrium eq = solve_equilibrium(*system, e.state);
+      const TwoDofEquilibrium eq = solve_equilibrium(*system, e.state);
       EXPECT_LT((eq.state - e.state).cwiseAbs().maxCoeff(), 1e-15) << e.name;
     }
     EXPECT_NEAR(points[0].state[0], xw, 1e-15);   // W1
@@ -316,7 +317,7 @@ ArchScaling appendix_scaling(const ArchParameters& p, const ArchCoefficients& c,
 TEST(ArchModel, ImperfectSaddlesMatchTheAppendixNormalForm) {
   const ArchParameters p = imperfect(ArchEnds::kClamped, 0.03);
   const ShallowArch arch(p);
-  const auto system = make_system(arch);
+  const auto system = make_two_dof_system(arch);
   const ArchCoefficients& c = arch.coefficients();
   const double EA = p.E * p.area(), L = p.L, g1 = p.gamma_1, g2 = p.gamma_2;
   const auto points = arch_equilibria(p);
@@ -333,7 +334,7 @@ TEST(ArchModel, ImperfectSaddlesMatchTheAppendixNormalForm) {
     const double a32 = -EA * c.G1 * c.G2 * Xe * Ye / L;
     const double a42 = -c.K2 + p.N_T * c.G2 + EA * c.G2 * c.G2 * (g2 * g2 - 3 * Ye * Ye) / (2 * L) +
                        EA * c.G1 * c.G2 * (g1 * g1 - Xe * Xe) / (2 * L);
-    const Linearization lin = linearize(*system, z);
+    const TwoDofLinearization lin = linearize(*system, z);
     EXPECT_NEAR(-lin.hessian(0, 0), a31, 1e-9 * std::abs(a31));
     EXPECT_NEAR(-lin.hessian(0, 1), a32, 1e-9 * std::abs(a31));
     EXPECT_NEAR(-lin.hessian(1, 1), a42, 1e-9 * std::abs(a42));
@@ -396,7 +397,7 @@ TEST(ArchModel, ImperfectSaddlesMatchTheAppendixNormalForm) {
 TEST(ArchModel, ContinuedGuessesReachTheImperfectEquilibria) {
   for (ArchEnds ends : {ArchEnds::kClamped, ArchEnds::kSimplySupported}) {
     const ArchParameters p = imperfect(ends);
-    const auto system = make_system(ShallowArch(p));
+    const auto system = make_two_dof_system(ShallowArch(p));
     const auto points = arch_equilibria(p);
     ASSERT_EQ(points.size(), 5u);
     const char* names[] = {"W1", "W2", "S1", "S2", "H"};
@@ -425,10 +426,10 @@ TEST(ArchModel, RegistryEntryBuildsTheModel) {
   EXPECT_EQ(arch.coordinate_names, (std::vector<std::string>{"X", "Y", "pX", "pY"}));
   const auto values = resolve_parameters(
       arch.name, arch.parameters, {{"gamma_1", "5e-5"}, {"gamma_2", "2e-5"}, {"c_d", "0.03"}});
-  const auto system = arch.make_system(values);
+  const auto system = arch.make_two_dof_system(values);
   EXPECT_FALSE(system->is_conservative());
   const NamedEquilibrium s2 = find_equilibrium(arch, values, "S2");
-  const Equilibrium eq = solve_equilibrium(*system, State(s2.guess));
+  const TwoDofEquilibrium eq = solve_equilibrium(*system, State(s2.guess));
   EXPECT_LT((eq.state - s2.guess).norm(), 1e-12);
   const auto ss = resolve_parameters(arch.name, arch.parameters, {{"ends", "simply-supported"}});
   EXPECT_EQ(parameters_from<ShallowArch>(ss).ends, ArchEnds::kSimplySupported);

@@ -17,6 +17,7 @@
 
 #include "escape/core/equilibrium.hpp"
 #include "escape/core/model_registry.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/models/pcr3bp.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/core/symplectic_normal_form.hpp"
@@ -54,9 +55,9 @@ TEST(SpatialCr3bp, CollinearPointsHoldThePlanarSaddleAndTheVerticalFrequency) {
                                       std::pair{"earth-moon", 1}, std::pair{"earth-moon", 2}}) {
     const ModelEntry& entry = find_model("pcr3bp");
     const ParameterValues values = entry.resolve({{"preset", preset}});
-    const auto system = entry.make_system(values);
+    const auto system = entry.make_two_dof_system(values);
     const char* name = point == 1 ? "L1" : "L2";
-    const Saddle planar =
+    const TwoDofSaddle planar =
         analyze_saddle(*system, State(find_equilibrium(entry, values, name).guess));
     const double mu = preset == std::string("sun-jupiter") ? kSunJupiterMu : kEarthMoonMu;
     const double x = planar.state()[0];
@@ -64,8 +65,8 @@ TEST(SpatialCr3bp, CollinearPointsHoldThePlanarSaddleAndTheVerticalFrequency) {
     // The model's own linearization at its L point is the closed form's.
     const ModelEntry& spatial = find_model("cr3bp");
     const ParameterValues spatial_values = spatial.resolve({{"preset", preset}});
-    const SaddleN model_saddle =
-        analyze_saddle(*spatial.make_system_n(spatial_values),
+    const Saddle model_saddle =
+        analyze_saddle(*spatial.make_system(spatial_values),
                        find_equilibrium(spatial, spatial_values, name).guess);
     EXPECT_NEAR(model_saddle.state()[0], x, 1e-13);
     EXPECT_LT((model_saddle.linearization.hessian - hessian).cwiseAbs().maxCoeff(), 1e-9);
@@ -112,8 +113,8 @@ TEST(Cr3bp, ThePlanarPartIsThePlanarProblemToRoundOff) {
            {{"preset", "earth-moon"}, {"drag", "internal"}, {"c_h", "0.01"}},
            {{"preset", "earth-moon"}, {"drag", "external"}, {"c_h", "0.003"}}}) {
     SCOPED_TRACE(overrides.rbegin()->second);
-    const auto p = planar.make_system(planar.resolve(overrides));
-    const auto s = spatial.make_system_n(spatial.resolve(overrides));
+    const auto p = planar.make_two_dof_system(planar.resolve(overrides));
+    const auto s = spatial.make_system(spatial.resolve(overrides));
     for (const State& z : {State(0.83, 0.02, -0.01, 0.85), State(-0.4, 0.7, -0.69, -0.41),
                            State(1.1, -0.05, 0.03, 1.12)}) {
       Eigen::VectorXd z3 = Eigen::VectorXd::Zero(6);
@@ -163,9 +164,9 @@ TEST(Cr3bp, DragIsThePlanarDragWithItsVerticalComponent) {
   Eigen::VectorXd z(6);
   z << 0.8, 0.1, 0.05, -0.1, 0.9, 0.02;
   const auto internal =
-      spatial.make_system_n(spatial.resolve({{"drag", "internal"}, {"c_h", "0.5"}}));
+      spatial.make_system(spatial.resolve({{"drag", "internal"}, {"c_h", "0.5"}}));
   const auto external =
-      spatial.make_system_n(spatial.resolve({{"drag", "external"}, {"c_h", "0.5"}}));
+      spatial.make_system(spatial.resolve({{"drag", "external"}, {"c_h", "0.5"}}));
   EXPECT_LT(
       (internal->generalized_force(z) - -0.5 * Eigen::Vector3d(z[3] + z[1], z[4] - z[0], z[5]))
           .cwiseAbs()
@@ -176,13 +177,13 @@ TEST(Cr3bp, DragIsThePlanarDragWithItsVerticalComponent) {
                 .maxCoeff(),
             1e-16);
   EXPECT_FALSE(internal->is_conservative());
-  EXPECT_TRUE(spatial.make_system_n(spatial.resolve())->is_conservative());
-  EXPECT_THROW(spatial.make_system_n(spatial.resolve({{"c_h", "0.1"}})), std::invalid_argument);
+  EXPECT_TRUE(spatial.make_system(spatial.resolve())->is_conservative());
+  EXPECT_THROW(spatial.make_system(spatial.resolve({{"c_h", "0.1"}})), std::invalid_argument);
 }
 
 TEST(Cr3bp, ACollisionIsAnErrorNamingThePrimary) {
   const ModelEntry& spatial = find_model("cr3bp");
-  const auto system = spatial.make_system_n(spatial.resolve());
+  const auto system = spatial.make_system(spatial.resolve());
   Eigen::VectorXd z = Eigen::VectorXd::Zero(6);
   z[0] = 1.0 - kSunJupiterMu;
   try {

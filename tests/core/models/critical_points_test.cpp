@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "escape/core/model_registry.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/models/arch.hpp"
 #include "escape/core/models/pcr3bp.hpp"
 #include "escape/core/models/ship.hpp"
@@ -78,7 +79,7 @@ TEST(CriticalPoints, ArchHasTwoWellsTwoSaddlesAndAHilltop) {
     const CriticalPointsResult r = critical_points(arch, values, b);
     expect_arch_landscape(r, c.damped);
     // The same points from the bare system (no names).
-    const auto system = arch.make_system(values);
+    const auto system = arch.make_two_dof_system(values);
     const CriticalPointsResult bare = critical_points(*system, b);
     ASSERT_EQ(bare.points.size(), 5u);
     for (std::size_t i = 0; i < 5; ++i) {
@@ -202,7 +203,7 @@ TEST(CriticalPoints, ClassifiesSpectraDirectly) {
 }
 
 TEST(CriticalPoints, InvalidBoxAndOptionsAreRejected) {
-  const auto system = make_system(ShipRollPitch());
+  const auto system = make_two_dof_system(ShipRollPitch());
   try {
     critical_points(*system, box(1, -1, 0, 1));
     FAIL();

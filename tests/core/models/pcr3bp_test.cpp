@@ -15,6 +15,7 @@
 #include "escape/core/dynamical_system.hpp"
 #include "escape/core/equilibrium.hpp"
 #include "escape/core/model_registry.hpp"
+#include "escape/core/model_system.hpp"
 
 namespace escape {
 namespace {
@@ -68,7 +69,7 @@ TEST(Pcr3bpModel, HamiltonAndLagrangeEquationsWrittenOut) {
   for (double mu : {kSunJupiterMu, kEarthMoonMu, 0.3, 0.5}) {
     for (Pcr3bpDrag drag : {Pcr3bpDrag::kNone, Pcr3bpDrag::kInternal, Pcr3bpDrag::kExternal}) {
       const Pcr3bpParameters p = pcr3bp(mu, drag, drag == Pcr3bpDrag::kNone ? 0.0 : 0.07);
-      const auto system = make_system(Pcr3bp(p));
+      const auto system = make_two_dof_system(Pcr3bp(p));
       for (int k = 0; k < 20; ++k) {
         const State z(u(rng), u(rng), u(rng), u(rng));
         const PotentialDerivatives d = potential(mu, z[0], z[1]);
@@ -98,7 +99,7 @@ TEST(Pcr3bpModel, CollinearPointsAndMuBar) {
   EXPECT_NEAR(Pcr3bp::collinear_point(kEarthMoonMu, 3), -1.005063, 1e-5);
   EXPECT_NEAR(Pcr3bp::collinear_point(0.5, 1), 0.0, 1e-15);
   for (double mu : {kSunJupiterMu, kEarthMoonMu, 0.2}) {
-    const auto system = make_system(Pcr3bp(pcr3bp(mu)));
+    const auto system = make_two_dof_system(Pcr3bp(pcr3bp(mu)));
     for (int i = 1; i <= 5; ++i) {
       const State z = Pcr3bp::lagrange_point(mu, i);
       EXPECT_LT(system->vector_field(z).cwiseAbs().maxCoeff(), 1e-14) << "L" << i;
@@ -112,7 +113,7 @@ TEST(Pcr3bpModel, CollinearPointsAndMuBar) {
       EXPECT_NEAR(Pcr3bp::mu_bar(mu, xe), mu_bar, 1e-12 * mu_bar);
       EXPECT_GT(mu_bar, 1.0);
       // Eq. (H2_pcr3bp): Hess H = [[-2 mu_bar, 0, 0, -1], [0, mu_bar, 1, 0], ...].
-      const Linearization lin = linearize(*system, Pcr3bp::lagrange_point(mu, i));
+      const TwoDofLinearization lin = linearize(*system, Pcr3bp::lagrange_point(mu, i));
       Matrix4 hessian;
       hessian << -2 * mu_bar, 0, 0, -1, 0, mu_bar, 1, 0, 0, 1, 1, 0, -1, 0, 0, 1;
       EXPECT_LT(max_abs(lin.hessian - hessian), 1e-10 * mu_bar) << "mu " << mu << " L" << i;
@@ -165,7 +166,7 @@ const Matrix4 kFlipCentre = Eigen::Vector4d(1, -1, 1, -1).asDiagonal();
 TEST(Pcr3bpModel, CollinearSaddlesMatchTheAppendixC) {
   const Matrix4 J = symplectic_matrix();
   for (double mu : {kSunJupiterMu, kEarthMoonMu, 0.1}) {
-    const auto system = make_system(Pcr3bp(pcr3bp(mu)));
+    const auto system = make_two_dof_system(Pcr3bp(pcr3bp(mu)));
     for (int i : {1, 2, 3}) {
       SCOPED_TRACE("mu " + std::to_string(mu) + " L" + std::to_string(i));
       const State z = Pcr3bp::lagrange_point(mu, i);
@@ -185,7 +186,7 @@ TEST(Pcr3bpModel, CollinearSaddlesMatchTheAppendixC) {
                           -(l * l * l + (1 - 2 * mb) * l));
       const State u(0, -(w * w + 1 + 2 * mb), -w * w + 1 + 2 * mb, 0);
       const State v(2 * w, 0, 0, -w * w * w + (1 - 2 * mb) * w);
-      const Linearization lin = linearize(*system, z);
+      const TwoDofLinearization lin = linearize(*system, z);
       EXPECT_LT((lin.M * u_plus - l * u_plus).norm(), 1e-9 * u_plus.norm());
       EXPECT_LT((lin.M * u_minus + l * u_minus).norm(), 1e-9 * u_minus.norm());
       EXPECT_LT((lin.M * u + w * v).norm(), 1e-9 * u.norm());  // M (u + i v) = i w (u + i v)
@@ -216,7 +217,7 @@ TEST(Pcr3bpModel, ExternalDragShiftsTheCollinearPointsAndGivesTheEffectiveHamilt
     for (double c_h : {0.0, 0.01, 0.02, 0.05}) {
       SCOPED_TRACE("L" + std::to_string(i) + " c_h " + std::to_string(c_h));
       const Pcr3bpParameters p = pcr3bp(mu, Pcr3bpDrag::kExternal, c_h);
-      const auto system = make_system(Pcr3bp(p));
+      const auto system = make_two_dof_system(Pcr3bp(p));
       const State z = solve_equilibrium(*system, undamped).state;
       const double xe = z[0], ye = z[1];
       // Shifted equilibrium (x_e, y_e, -y_e, x_e): x_e nearly fixed, y_e < 0 decreasing.
@@ -235,7 +236,7 @@ TEST(Pcr3bpModel, ExternalDragShiftsTheCollinearPointsAndGivesTheEffectiveHamilt
       // autodiffed linearization: M is eq. (T: Linearization in dissipative) with c_h = 0.
       const PotentialDerivatives d = potential(mu, xe, ye);
       const double b1 = -d.Uxx - 1, b2 = -d.Uxy, b3 = -d.Uyy - 1;
-      const Linearization lin = linearize(*system, z);
+      const TwoDofLinearization lin = linearize(*system, z);
       Matrix4 M;
       M << 0, 1, 1, 0, -1, 0, 0, 1, b1, b2, 0, 1, b2, b3, -1, 0;
       EXPECT_LT(max_abs(lin.M - M), 1e-10 * mb);
@@ -307,13 +308,13 @@ TEST(Pcr3bpModel, EffectiveEnergyRatesAlongTheLinearFlow) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const double c_h = 0.05;
   for (Pcr3bpDrag drag : {Pcr3bpDrag::kInternal, Pcr3bpDrag::kExternal}) {
-    const auto system = make_system(Pcr3bp(pcr3bp(kSunJupiterMu, drag, c_h)));
+    const auto system = make_two_dof_system(Pcr3bp(pcr3bp(kSunJupiterMu, drag, c_h)));
     const State z_e = solve_equilibrium(*system, Pcr3bp::lagrange_point(kSunJupiterMu, 1)).state;
     if (drag == Pcr3bpDrag::kInternal) {
       // Internal drag: no shift.
       EXPECT_LT((z_e - Pcr3bp::lagrange_point(kSunJupiterMu, 1)).norm(), 1e-14);
     }
-    const Linearization lin = linearize(*system, z_e);
+    const TwoDofLinearization lin = linearize(*system, z_e);
     for (int k = 0; k < 50; ++k) {
       const State dz = 1e-2 * State(u(rng), u(rng), u(rng), u(rng));
       // d/dt H2eff(dz) along dz' = A dz.
@@ -333,7 +334,7 @@ TEST(Pcr3bpModel, EffectiveEnergyRatesAlongTheLinearFlow) {
 
 TEST(Pcr3bpModel, CollisionsThrowInsteadOfReturningNaN) {
   const Pcr3bp model(pcr3bp(kEarthMoonMu, Pcr3bpDrag::kExternal, 0.1));
-  const auto system = make_system(model);
+  const auto system = make_two_dof_system(model);
   const State at_m1(-kEarthMoonMu, 0.0, 0.0, 0.0);
   const State at_m2(1 - kEarthMoonMu, 0.0, 0.3, 0.0);
   for (const State& z : {at_m1, at_m2}) {
@@ -413,13 +414,15 @@ TEST(Pcr3bpModel, ParametersPresetsAndValidation) {
   EXPECT_EQ(message(pcr3bp(0.5)), "");
   EXPECT_NE(message(pcr3bp(0.01, Pcr3bpDrag::kExternal, -0.1)).find("c_h"), std::string::npos);
   EXPECT_NE(message(pcr3bp(0.01, Pcr3bpDrag::kNone, 0.1)).find("drag = none"), std::string::npos);
-  EXPECT_TRUE(make_system(Pcr3bp(pcr3bp(0.01, Pcr3bpDrag::kExternal, 0.0)))->is_conservative());
-  EXPECT_FALSE(make_system(Pcr3bp(pcr3bp(0.01, Pcr3bpDrag::kInternal, 0.1)))->is_conservative());
+  EXPECT_TRUE(
+      make_two_dof_system(Pcr3bp(pcr3bp(0.01, Pcr3bpDrag::kExternal, 0.0)))->is_conservative());
+  EXPECT_FALSE(
+      make_two_dof_system(Pcr3bp(pcr3bp(0.01, Pcr3bpDrag::kInternal, 0.1)))->is_conservative());
 
   // Named equilibria: L1..L5, the collinear ones moved by the solver under external drag.
   const auto values =
       resolve_parameters(entry.name, entry.parameters, {{"drag", "external"}, {"c_h", "0.05"}});
-  const auto system = entry.make_system(values);
+  const auto system = entry.make_two_dof_system(values);
   const NamedEquilibrium l1 = find_equilibrium(entry, values, "L1");
   EXPECT_EQ(l1.guess[1], 0.0);
   const State shifted = solve_equilibrium(*system, State(l1.guess)).state;

@@ -141,8 +141,8 @@ TEST(RotatingSaddle, TheModelsLinearizationIsTheClosedForm) {
       SCOPED_TRACE(damping + " |Omega| = " + format_number(rate));
       const ParameterValues values = entry.resolve(
           {{"omega", format_number(rate)}, {"c", "0.1"}, {"a", "2.5"}, {"damping", damping}});
-      const SaddleN saddle = analyze_saddle(*entry.make_system_n(values),
-                                            find_equilibrium(entry, values, "saddle").guess);
+      const Saddle saddle = analyze_saddle(*entry.make_system(values),
+                                           find_equilibrium(entry, values, "saddle").guess);
       ClosedFormRotatingSaddle s;
       s.omega = s.omega.normalized() * rate;
       s.c = 0.1;
@@ -167,7 +167,7 @@ TEST(RotatingSaddle, TheModelsLinearizationIsTheClosedForm) {
 TEST(RotatingSaddle, TheQuarticClosesThePotentialIntoTwoWells) {
   const ModelEntry& entry = find_model("rotating_saddle");
   const ParameterValues values = entry.resolve({{"omega", "0"}, {"a", "4"}});
-  const auto system = entry.make_system_n(values);
+  const auto system = entry.make_system(values);
   // Without rotation the wells are at x = +-sqrt(k1 / a) = +-0.5, where grad V = 0.
   Eigen::VectorXd z = Eigen::VectorXd::Zero(6);
   z[0] = 0.5;

@@ -16,6 +16,7 @@
 #include "escape/core/dynamical_system.hpp"
 #include "escape/core/equilibrium.hpp"
 #include "escape/core/model_registry.hpp"
+#include "escape/core/model_system.hpp"
 
 namespace escape {
 namespace {
@@ -36,7 +37,7 @@ TEST(ShipModel, HamiltonianAndVectorFieldAreTheAppendixEquations) {
   for (double R : {0.8, 1.81, 2.0}) {
     for (auto [c1, c2] : {std::pair{0.0, 0.0}, std::pair{0.1, 0.1}, std::pair{0.05, 0.3}}) {
       const ShipParameters p = ship(R, c1, c2);
-      const auto system = make_system(ShipRollPitch(p));
+      const auto system = make_two_dof_system(ShipRollPitch(p));
       for (int k = 0; k < 20; ++k) {
         const double X = u(rng), Y = u(rng), pX = u(rng), pY = u(rng);
         const State z(X, Y, pX, pY);
@@ -65,7 +66,7 @@ TEST(ShipModel, RescalesTheDimensionalRollPitchEquations) {
   const double phi_e = w_phi * w_theta / (std::sqrt(2.0) * K1) * std::sqrt(Iyy / Ixx);
   const double theta_e = w_phi * w_phi / (2 * K1);
   const ShipParameters p = ship(w_theta / w_phi, c1 / (Ixx * w_phi), c2 / (Iyy * w_phi));
-  const auto system = make_system(ShipRollPitch(p));
+  const auto system = make_two_dof_system(ShipRollPitch(p));
   std::mt19937 rng(19);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int k = 0; k < 20; ++k) {
@@ -89,14 +90,14 @@ TEST(ShipModel, SaddlesAndTheirLinearization) {
   const ModelEntry& entry = find_model("ship");
   const auto values = resolve_parameters(entry.name, entry.parameters,
                                          {{"R", "1.3"}, {"c_1", "0.1"}, {"c_2", "0.25"}});
-  const auto system = entry.make_system(values);
+  const auto system = entry.make_two_dof_system(values);
   for (const char* name : {"saddle+", "saddle-"}) {
     const NamedEquilibrium saddle = find_equilibrium(entry, values, name);
     const State z = solve_equilibrium(*system, State(saddle.guess)).state;
     const double sign = name[6] == '+' ? 1.0 : -1.0;
     EXPECT_LT((z - State(sign, 0.5, 0, 0)).norm(), 1e-15) << name;
     // The appendix's linearization at (1, 1/2) (and its mirror image at (-1, 1/2)).
-    const Linearization lin = linearize(*system, z);
+    const TwoDofLinearization lin = linearize(*system, z);
     Matrix4 A;
     A << 0, 0, 1, 0, 0, 0, 0, 1.3 * 1.3 / 2, 0, 2 * sign, -0.1, 0, 2 * sign, -2, 0, -0.25;
     EXPECT_LT(max_abs(lin.A - A), 1e-14) << name;
@@ -131,8 +132,8 @@ const Matrix4 kFlipCentre = Eigen::Vector4d(1, -1, 1, -1).asDiagonal();
 
 TEST(ShipModel, ConservativeSaddleMatchesTheAppendixC) {
   for (double R : {0.7, 1.0, 1.81, 2.5}) {
-    const auto system = make_system(ShipRollPitch(ship(R)));
-    const Linearization lin = linearize(*system, State(1, 0.5, 0, 0));
+    const auto system = make_two_dof_system(ShipRollPitch(ship(R)));
+    const TwoDofLinearization lin = linearize(*system, State(1, 0.5, 0, 0));
     const ShipScaling s = appendix_scaling(R);
     // Eq. (eq_ship_matrix): M in the appendix's variables.
     Matrix4 M_paper;
@@ -165,8 +166,8 @@ TEST(ShipModel, UnequalDampingMatchesTheAppendixCouplingCoefficients) {
          {std::pair{0.1, 0.1}, std::pair{0.1, 0.3}, std::pair{0.2, 0.05}, std::pair{0.0, 0.2}}) {
       SCOPED_TRACE("R " + std::to_string(R) + " c1 " + std::to_string(c1) + " c2 " +
                    std::to_string(c2));
-      const auto system = make_system(ShipRollPitch(ship(R, c1, c2)));
-      const Linearization lin = linearize(*system, State(1, 0.5, 0, 0));
+      const auto system = make_two_dof_system(ShipRollPitch(ship(R, c1, c2)));
+      const TwoDofLinearization lin = linearize(*system, State(1, 0.5, 0, 0));
       const SaddleNormalForm nf = compute_normal_form(lin);
       const ShipScaling s = appendix_scaling(R);
       const double ch1 = c1 / s.omega0, ch2 = c2 / s.omega0;
@@ -223,8 +224,8 @@ TEST(ShipModel, BadParametersAreRejectedNamingTheValue) {
   EXPECT_NE(message(ship(1.0, 0.1, -1.0)).find("c_2 must be >= 0, got -1"), std::string::npos)
       << message(ship(1.0, 0.1, -1.0));
   EXPECT_NE(message(ship(std::nan(""))).find("R"), std::string::npos);
-  EXPECT_TRUE(make_system(ShipRollPitch(ship(1.0)))->is_conservative());
-  EXPECT_FALSE(make_system(ShipRollPitch(ship(1.0, 0.0, 0.1)))->is_conservative());
+  EXPECT_TRUE(make_two_dof_system(ShipRollPitch(ship(1.0)))->is_conservative());
+  EXPECT_FALSE(make_two_dof_system(ShipRollPitch(ship(1.0, 0.0, 0.1)))->is_conservative());
 }
 
 }  // namespace

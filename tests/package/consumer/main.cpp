@@ -15,10 +15,10 @@ int main(int argc, char** argv) {
   std::map<std::string, std::string> overrides;
   if (name == "ball") overrides = {{"omega", "1"}};
   const escape::ParameterValues values = model.resolve(overrides);
-  const auto system = model.make_system_n(values);
+  const auto system = model.make_system(values);
 
   const auto guess = escape::find_equilibrium(model, values, equilibrium).guess;
-  const escape::SaddleN saddle = escape::analyze_saddle(*system, guess);
+  const escape::Saddle saddle = escape::analyze_saddle(*system, guess);
   const escape::SymplecticNormalForm& normal_form = saddle.normal_form;
 
   std::cout << name << ": " << saddle.degrees_of_freedom() << " degrees of freedom, saddle at "

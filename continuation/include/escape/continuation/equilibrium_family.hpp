@@ -3,8 +3,8 @@
 // that depends on a parameter s (a tilt, a drag coefficient, a rotation rate), continued in s
 // from a known equilibrium:
 //
-//   auto system_at = [](double s) { return make_system_n(MyModel({.tilt = s})); };
-//   const EquilibriumN eq = solve_equilibrium(*system_at(s0), guess);
+//   auto system_at = [](double s) { return make_system(MyModel({.tilt = s})); };
+//   const Equilibrium eq = solve_equilibrium(*system_at(s0), guess);
 //   const EquilibriumBranch family = continue_equilibrium(system_at, eq.state, s0, s1);
 //
 // F(z, s) is the vector field of system_at(s) at z (z of size 2N). dF/dz is its exact
@@ -28,7 +28,7 @@
 
 #include "escape/continuation/branch.hpp"
 #include "escape/continuation/continuation.hpp"
-#include "escape/core/dynamical_system_n.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/symplectic_normal_form.hpp"
 
 namespace escape {
@@ -38,7 +38,7 @@ namespace escape {
 // failed evaluation, so the step is retried shorter. Give that range as
 // options.continuation.parameter_range (a model's ParameterSpec::range) and the branch stops
 // on its end instead (ContinuationStopReason::kParameterRangeEnd).
-using SystemAtParameter = std::function<std::unique_ptr<DynamicalSystemN>(double s)>;
+using SystemAtParameter = std::function<std::unique_ptr<DynamicalSystem>(double s)>;
 
 enum class EquilibriumCorrector { kCeres, kNewton };
 

@@ -94,7 +94,7 @@ struct ZeroVelocityCurve {
   std::vector<std::vector<Eigen::Vector2d>> branches(double extent, int points) const;
 };
 
-ZeroVelocityCurve zero_velocity_curve(const Linearization& linearization, double energy);
+ZeroVelocityCurve zero_velocity_curve(const TwoDofLinearization& linearization, double energy);
 
 // Positions of the critical circle S^1_h (the periodic orbit of the conservative system).
 std::vector<Eigen::Vector2d> periodic_orbit_projection(const LinearTransitionBoundary& boundary,

@@ -116,7 +116,7 @@ struct CriticalPointsResult {
 };
 
 // Throws std::invalid_argument for an invalid box or options.
-CriticalPointsResult critical_points(const DynamicalSystem& system, const PositionBox& box,
+CriticalPointsResult critical_points(const TwoDofSystem& system, const PositionBox& box,
                                      const CriticalPointOptions& options = {});
 
 // The same for a registered model with the given parameter values; the model's named

@@ -1,12 +1,12 @@
 #pragma once
-// Equilibria f(z) = 0 of a DynamicalSystem (2 DOF) or DynamicalSystemN (N DOF), solved from a guess
+// Equilibria f(z) = 0 of a TwoDofSystem (2 DOF) or DynamicalSystem (N DOF), solved from a guess
 // with Ceres (Levenberg-Marquardt on the residual f, Jacobian from automatic differentiation).
 
 #include <Eigen/Core>
 #include <string>
 
 #include "escape/core/dynamical_system.hpp"
-#include "escape/core/dynamical_system_n.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/types.hpp"
 
 namespace escape {
@@ -37,7 +37,7 @@ struct EquilibriumSummary {
   std::string BriefReport() const;
 };
 
-struct Equilibrium {
+struct TwoDofEquilibrium {
   State state = State::Zero();
   EquilibriumSummary summary;
 };
@@ -47,16 +47,16 @@ struct Equilibrium {
 // model_evaluation.hpp) or the residual tolerance is not met (with the summary and, where
 // the solver stepped onto states where the model is not finite, the first of them). An
 // exception the model throws propagates unchanged.
-Equilibrium solve_equilibrium(const DynamicalSystem& system, const State& guess,
-                              const EquilibriumOptions& options = {});
+TwoDofEquilibrium solve_equilibrium(const TwoDofSystem& system, const State& guess,
+                                    const EquilibriumOptions& options = {});
 
 // The same in N degrees of freedom; also throws std::invalid_argument for a guess whose size
 // is not the system's 2N.
-struct EquilibriumN {
+struct Equilibrium {
   Eigen::VectorXd state;
   EquilibriumSummary summary;
 };
-EquilibriumN solve_equilibrium(const DynamicalSystemN& system, const Eigen::VectorXd& guess,
-                               const EquilibriumOptions& options = {});
+Equilibrium solve_equilibrium(const DynamicalSystem& system, const Eigen::VectorXd& guess,
+                              const EquilibriumOptions& options = {});
 
 }  // namespace escape

@@ -1,17 +1,17 @@
 #pragma once
-// Trajectories of a DynamicalSystem with SUNDIALS (ARKODE explicit Runge-Kutta or CVODES
+// Trajectories of a TwoDofSystem with SUNDIALS (ARKODE explicit Runge-Kutta or CVODES
 // Adams / BDF), with events mapped onto SUNDIALS root finding, or with a native DOP853
 // (events located on its dense output).
 //
 //   FlowOptions options;                       // tolerances, method, output times
-//   FlowEvent section{"x = -0.02", [](double, const State& z) { return z[0] + 0.02; },
+//   TwoDofFlowEvent section{"x = -0.02", [](double, const State& z) { return z[0] + 0.02; },
 //                     EventDirection::kIncreasing, /*terminal=*/true};
-//   FlowResult r = integrate(system, z0, 0.0, 10.0, {section}, options);
+//   TwoDofFlowResult r = integrate(system, z0, 0.0, 10.0, {section}, options);
 //   // r.stop, r.events (index, name, t, z), r.samples at options.output_times
 //
 // Integration runs forward when t_end > t_start and backward when t_end < t_start.
 // Integrator failures, a non-finite vector field (e.g. a collision singularity) and an
-// exception thrown by the model are reported in FlowResult::stop and ::message, never
+// exception thrown by the model are reported in TwoDofFlowResult::stop and ::message, never
 // hidden and never propagated through the C library.
 
 #include <functional>
@@ -39,7 +39,7 @@ std::string to_string(FlowMethod method);
 
 enum class EventDirection { kAny, kIncreasing, kDecreasing };
 
-struct FlowEvent {
+struct TwoDofFlowEvent {
   std::string name;
   std::function<double(double t, const State& z)> function;  // the event is a root of this
   EventDirection direction = EventDirection::kAny;
@@ -69,25 +69,25 @@ enum class FlowStop {
 
 std::string to_string(FlowStop stop);
 
-struct EventHit {
+struct TwoDofEventHit {
   int index = 0;  // into the events given to integrate()
   std::string name;
   double t = 0.0;
   State z = State::Zero();
 };
 
-struct FlowSample {
+struct TwoDofFlowSample {
   double t = 0.0;
   State z = State::Zero();
 };
 
-struct FlowResult {
+struct TwoDofFlowResult {
   FlowStop stop = FlowStop::kIntegratorFailure;
   std::string message;
   double t_final = 0.0;
   State z_final = State::Zero();
-  std::vector<EventHit> events;
-  std::vector<FlowSample> samples;
+  std::vector<TwoDofEventHit> events;
+  std::vector<TwoDofFlowSample> samples;
   long steps = 0;
   long rhs_evaluations = 0;
 
@@ -97,15 +97,16 @@ struct FlowResult {
 // Throws std::invalid_argument for invalid options, a non-finite z0 or times, or an
 // event without a function. Everything that happens during the integration is reported
 // in the result.
-FlowResult integrate(const DynamicalSystem& system, const State& z0, double t_start, double t_end,
-                     const std::vector<FlowEvent>& events = {}, const FlowOptions& options = {});
+TwoDofFlowResult integrate(const TwoDofSystem& system, const State& z0, double t_start,
+                           double t_end, const std::vector<TwoDofFlowEvent>& events = {},
+                           const FlowOptions& options = {});
 
 // Tangent vectors carried along a trajectory: V(t) = Phi(t, t_start) V(t_start), with
 // Phi the state transition matrix, from the variational equations V' = (df/dz) V.
 using TangentMatrix = Eigen::Matrix<double, kStateDimension, Eigen::Dynamic>;
 
-struct VariationalResult {
-  FlowResult flow;
+struct TwoDofVariationalResult {
+  TwoDofFlowResult flow;
   std::vector<TangentMatrix> tangents_at_events;  // one per entry of flow.events
   TangentMatrix tangents_final;                   // at flow.t_final
 };
@@ -113,9 +114,72 @@ struct VariationalResult {
 // integrate() with the variational equations for the given tangent columns (use the
 // identity for the full state transition matrix). The step size control includes the
 // tangents. BDF is not available here.
-VariationalResult integrate_variational(const DynamicalSystem& system, const State& z0,
-                                        const TangentMatrix& tangents, double t_start, double t_end,
-                                        const std::vector<FlowEvent>& events = {},
-                                        const FlowOptions& options = {});
+TwoDofVariationalResult integrate_variational(const TwoDofSystem& system, const State& z0,
+                                              const TangentMatrix& tangents, double t_start,
+                                              double t_end,
+                                              const std::vector<TwoDofFlowEvent>& events = {},
+                                              const FlowOptions& options = {});
+
+// ---- Any number N >= 2 of degrees of freedom (states of size 2N in Eigen::VectorXd) ----
+
+struct FlowEvent {
+  std::string name;
+  std::function<double(double t, const Eigen::VectorXd& z)> function;  // a root is the event
+  EventDirection direction = EventDirection::kAny;
+  bool terminal = true;
+};
+
+struct EventHit {
+  int index = 0;  // into the events given to integrate()
+  std::string name;
+  double t = 0.0;
+  Eigen::VectorXd z;
+};
+
+struct FlowSample {
+  double t = 0.0;
+  Eigen::VectorXd z;
+};
+
+struct FlowResult {
+  FlowStop stop = FlowStop::kIntegratorFailure;
+  std::string message;
+  double t_final = 0.0;
+  Eigen::VectorXd z_final;
+  std::vector<EventHit> events;
+  std::vector<FlowSample> samples;
+  long steps = 0;
+  long rhs_evaluations = 0;
+
+  bool ok() const { return stop == FlowStop::kReachedEnd || stop == FlowStop::kTerminalEvent; }
+};
+
+// FlowOptions with method = kDop853, the N-DOF flow's default (FlowOptions' own default is
+// CVODES Adams).
+FlowOptions dop853_flow_options();
+
+// Throws std::invalid_argument for invalid options, a z0 that is
+// not finite or not of size 2N, non-finite or equal times, output times outside [t_start,
+// t_end], or an event without a function. Everything that happens during the integration is
+// reported in the result.
+FlowResult integrate(const DynamicalSystem& system, const Eigen::VectorXd& z0, double t_start,
+                     double t_end, const std::vector<FlowEvent>& events = {},
+                     const FlowOptions& options = dop853_flow_options());
+
+// Tangent vectors carried along an N-DOF trajectory, as the 2-DOF integrate_variational:
+// V(t) = Phi(t, t_start) V(t_start) from V' = (df/dz) V, with the step size control on the
+// state and the tangents together.
+struct VariationalResult {
+  FlowResult flow;
+  std::vector<Eigen::MatrixXd> tangents_at_events;  // one per entry of flow.events
+  Eigen::MatrixXd tangents_final;                   // at flow.t_final
+};
+
+// Throws as integrate() does, for tangents that do not have 2N rows or are not finite, and for
+// the BDF method (its Newton iteration would need the tangents' Jacobian).
+VariationalResult integrate_variational(const DynamicalSystem& system, const Eigen::VectorXd& z0,
+                                        const Eigen::MatrixXd& tangents, double t_start,
+                                        double t_end, const std::vector<FlowEvent>& events = {},
+                                        const FlowOptions& options = dop853_flow_options());
 
 }  // namespace escape

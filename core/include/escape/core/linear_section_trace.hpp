@@ -13,7 +13,7 @@
 // the states of energy h moving towards the saddle transit; outside they do not.
 //
 //   const SymplecticNormalForm nf = symplectic_normal_form(M, D);
-//   const SectionTraceN t = linear_section_trace(hessian, M + D, transit_functional(nf),
+//   const SectionTrace t = linear_section_trace(hessian, M + D, transit_functional(nf),
 //                                                /*fixed=*/0, /*displacement=*/-0.02, h);
 //   t.ellipsoid.center, t.ellipsoid.semi_axes, t.ellipsoid.axes, t.ellipsoid.volume()
 
@@ -27,7 +27,7 @@
 
 namespace escape {
 
-struct SectionTraceN {
+struct SectionTrace {
   bool empty = true;       // no transit through the section at this energy
   std::string reason;      // why, when empty
   int fixed = 0;           // the fixed position coordinate f
@@ -52,22 +52,23 @@ Eigen::VectorXd transit_functional(const SymplecticNormalForm& normal_form);
 bool section_cuts_transit(const Eigen::VectorXd& functional, int fixed);
 // Why it does not, naming the coordinate and its momentum by coordinate_names (q1..qN,
 // p1..pN; empty: "q<fixed + 1>"): the message of the refusal.
-std::string section_not_cutting_transit(int fixed, const std::vector<std::string>& coordinate_names);
+std::string section_not_cutting_transit(int fixed,
+                                        const std::vector<std::string>& coordinate_names);
 
 // Throws std::invalid_argument for sizes that disagree, a fixed coordinate outside
 // [0, N), an energy that is not a finite number > 0, samples outside 3 .. kMaxSamplePoints,
 // a functional with no component along the closed momentum, an H2 that is not positive
 // definite on the trace's hyperplane, or a trace with a number that is not finite (an energy
 // too large or too small for the model's scale; linear_geometry_inputs.hpp), naming the energy.
-SectionTraceN linear_section_trace(const Eigen::MatrixXd& hessian, const Eigen::MatrixXd& A,
-                                   const Eigen::VectorXd& functional, int fixed,
-                                   double displacement, double energy, int samples = 256);
+SectionTrace linear_section_trace(const Eigen::MatrixXd& hessian, const Eigen::MatrixXd& A,
+                                  const Eigen::VectorXd& functional, int fixed, double displacement,
+                                  double energy, int samples = 256);
 
 // `count` points on the trace (HyperEllipsoid::sample), none when it is empty. Throws
 // std::invalid_argument "points must be >= 3, got N" unless 3 <= count <= kMaxSamplePoints.
-std::vector<Eigen::VectorXd> trace_points(const SectionTraceN& trace, int count);
+std::vector<Eigen::VectorXd> trace_points(const SectionTrace& trace, int count);
 
-// The displacement on the section with free coordinates x (ordered as SectionTraceN::free)
+// The displacement on the section with free coordinates x (ordered as SectionTrace::free)
 // whose closed momentum solves H2 = h on the branch moving towards the saddle (for a section
 // through the saddle: towards increasing values of the fixed coordinate); nothing where no
 // real root moves that way. Throws std::invalid_argument when H2 is not convex in the closed

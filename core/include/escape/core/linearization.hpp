@@ -1,16 +1,17 @@
 #pragma once
-// Linearization of a DynamicalSystem (or DynamicalSystemN) at an equilibrium: zdot = A z with A = M
-// + D, M = J Hess H (the Hamiltonian part) and D = d(0, Q)/dz (the damping part).
+// The linearization of a system (a DynamicalSystem of any N, or a TwoDofSystem) at an
+// equilibrium: zdot = A z with A = M + D, M = J Hess H (the Hamiltonian part) and D = d(0, Q)/dz
+// (the damping part).
 
 #include <Eigen/Core>
 
 #include "escape/core/dynamical_system.hpp"
-#include "escape/core/dynamical_system_n.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/types.hpp"
 
 namespace escape {
 
-struct Linearization {
+struct TwoDofLinearization {
   State equilibrium = State::Zero();
   Matrix4 hessian = Matrix4::Zero();  // Hess H at the equilibrium
   Matrix4 M = Matrix4::Zero();        // J Hess H
@@ -24,10 +25,10 @@ struct Linearization {
 };
 
 // Throws std::invalid_argument if z is not finite or a derivative is not finite there.
-Linearization linearize(const DynamicalSystem& system, const State& z);
+TwoDofLinearization linearize(const TwoDofSystem& system, const State& z);
 
 // The same in N degrees of freedom (2N x 2N matrices).
-struct LinearizationN {
+struct Linearization {
   Eigen::VectorXd equilibrium;
   Eigen::MatrixXd hessian, M, D, A;
   double hamiltonian_defect = 0.0;
@@ -35,6 +36,6 @@ struct LinearizationN {
   double quadratic_energy(const Eigen::VectorXd& dz) const { return 0.5 * dz.dot(hessian * dz); }
 };
 // Also throws std::invalid_argument for a state whose size is not the system's 2N.
-LinearizationN linearize(const DynamicalSystemN& system, const Eigen::VectorXd& z);
+Linearization linearize(const DynamicalSystem& system, const Eigen::VectorXd& z);
 
 }  // namespace escape

@@ -1,14 +1,14 @@
 #pragma once
 // The model interface: what a researcher writes to describe a system.
 //
-// A HamiltonianModel is any class with
+// A TwoDofHamiltonianModel is any class with
 //   - `template <class T> T hamiltonian(const Vector2T<T>& q, const Vector2T<T>& p) const`,
 //   - optionally `template <class T> Vector2T<T> generalized_force(const Vector2T<T>& q,
 //                                                                  const Vector2T<T>& p) const`,
 //     the non-conservative generalized force Q(q, p) (none declared: a conservative model).
 // A model with N degrees of freedom declares `static constexpr int degrees_of_freedom = N`
-// and takes `CoordinatesT<T, N>` in place of Vector2T<T> (a HamiltonianModelN): the N-DOF
-// layer (dynamical_system_n.hpp) runs it, and 2-DOF models run there as well.
+// and takes `CoordinatesT<T, N>` in place of Vector2T<T> (a HamiltonianModel): the N-DOF
+// layer (model_system.hpp) runs it, and 2-DOF models run there as well.
 // The equations of motion are then qdot = dH/dp, pdot = -dH/dq + Q. Every derivative the
 // library needs (vector field, Jacobians, Hessian of H) is obtained by automatic
 // differentiation of these templates: nothing about a model is differentiated by hand.
@@ -68,7 +68,7 @@ std::string model_name_of() {
 
 // A 2-DOF model, as the fast fixed-size kernels (flows, boundaries, continuation) take it.
 template <class M>
-concept HamiltonianModel = kModelDof<M>
+concept TwoDofHamiltonianModel = kModelDof<M>
 == kDegreesOfFreedom&& requires(const M& model, const Vector2T<double>& q,
                                 const Vector2T<autodiff::Dual>& qd,
                                 const Vector2T<autodiff::Dual2>& qd2,
@@ -80,9 +80,9 @@ concept HamiltonianModel = kModelDof<M>
 };
 
 // A model with any number N >= 2 of degrees of freedom (N = 2 included), as the N-DOF layer
-// (dynamical_system_n.hpp) takes it: H in double and in the dual numbers of its 2N-state.
+// (model_system.hpp) takes it: H in double and in the dual numbers of its 2N-state.
 template <class M>
-concept HamiltonianModelN = kModelDof<M>
+concept HamiltonianModel = kModelDof<M>
 >= 2 && requires(const M& model, const ModelCoordinatesT<M, double>& q,
                  const ModelCoordinatesT<M, autodiff::DualOf<2 * kModelDof<M>>>& qd,
                  const ModelCoordinatesT<M, autodiff::Dual2Of<2 * kModelDof<M>>>& qd2) {

@@ -47,7 +47,7 @@ struct ModelDescription {
   using Guess = std::function<EquilibriumGuess(const M& model)>;
   using Quantities = std::function<std::vector<double>(const M& model, const ModelState& z)>;
 
-  struct Equilibrium {
+  struct TwoDofEquilibrium {
     std::string name;
     std::string description;
     Guess guess;
@@ -81,14 +81,14 @@ struct ModelDescription {
   std::string summary;
   std::vector<std::string> coordinates;  // q1..qN, p1..pN
   ParameterTable<Parameters> parameters;
-  std::vector<Equilibrium> equilibria;
+  std::vector<TwoDofEquilibrium> equilibria;
   std::vector<std::string> quantity_names;
   Quantities quantities;
   std::vector<Singularity> singularities;
 };
 
 template <class M>
-concept DescribedModel = HamiltonianModelN<M> && requires {
+concept DescribedModel = HamiltonianModel<M> && requires {
   typename M::Parameters;
   { M::degrees_of_freedom } -> std::convertible_to<int>;
   { M::describe() } -> std::convertible_to<ModelDescription<M>>;

@@ -13,7 +13,7 @@
 #include <string>
 
 #include "escape/core/dynamical_system.hpp"
-#include "escape/core/dynamical_system_n.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/types.hpp"
 
 namespace escape {
@@ -23,21 +23,20 @@ enum class ModelDerivatives { kVectorField, kJacobian };
 
 // What is not finite at z, the parts separated by "; "; empty when all that `needs` names is
 // finite. An exception the model throws propagates unchanged.
-std::string non_finite_evaluation(const DynamicalSystem& system, const State& z,
+std::string non_finite_evaluation(const TwoDofSystem& system, const State& z,
                                   ModelDerivatives needs);
-std::string non_finite_evaluation(const DynamicalSystemN& system, const Eigen::VectorXd& z,
+std::string non_finite_evaluation(const DynamicalSystem& system, const Eigen::VectorXd& z,
                                   ModelDerivatives needs);
 
 // ": model 'x': H = nan", what of the model is not finite at z, to follow a message that
 // says where; empty when z itself is not finite (an orbit that diverged) or nothing is.
-std::string non_finite_detail(const DynamicalSystem& system, const State& z,
-                              ModelDerivatives needs);
-std::string non_finite_detail(const DynamicalSystemN& system, const Eigen::VectorXd& z,
+std::string non_finite_detail(const TwoDofSystem& system, const State& z, ModelDerivatives needs);
+std::string non_finite_detail(const DynamicalSystem& system, const Eigen::VectorXd& z,
                               ModelDerivatives needs);
 
 // "model 'ball'", or "the system" for one that runs no named model.
+std::string model_label(const TwoDofSystem& system);
 std::string model_label(const DynamicalSystem& system);
-std::string model_label(const DynamicalSystemN& system);
 
 // "(0.1, 0, -2, 3)".
 std::string format_state(const Eigen::VectorXd& z);

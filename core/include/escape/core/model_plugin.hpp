@@ -39,9 +39,11 @@ struct EscapeModelPluginInfo {
 
 namespace escape {
 
-// 2: DynamicalSystem and DynamicalSystemN gained model_name() (their vtables changed).
-// 3: DynamicalSystemN gained vector_field_into and vector_field_with_jacobian_into.
-inline constexpr std::uint32_t kModelPluginApiVersion = 3;
+// 2: TwoDofSystem and DynamicalSystem gained model_name() (their vtables changed).
+// 3: DynamicalSystem gained vector_field_into and vector_field_with_jacobian_into.
+// 4: the general system took the name DynamicalSystem and the 2-DOF one TwoDofSystem (the
+//    entries' mangled names changed).
+inline constexpr std::uint32_t kModelPluginApiVersion = 4;
 inline constexpr const char* kModelPluginEntryPoint = "escape_model_plugin_v1";
 
 #if defined(__GLIBCXX__)

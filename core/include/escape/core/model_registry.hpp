@@ -19,9 +19,9 @@
 #include <vector>
 
 #include "escape/core/dynamical_system.hpp"
-#include "escape/core/dynamical_system_n.hpp"
 #include "escape/core/format.hpp"
 #include "escape/core/model_description.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/parameters.hpp"
 #include "escape/core/types.hpp"
 
@@ -50,9 +50,9 @@ struct ModelEntry {
   std::function<std::vector<NamedEquilibrium>(const ParameterValues&)> equilibria;
   // Validates the parameters (std::invalid_argument) and builds the 2-DOF system of the
   // fixed-size kernels; for a model of another N it throws std::invalid_argument saying so.
-  std::function<std::unique_ptr<DynamicalSystem>(const ParameterValues&)> make_system;
+  std::function<std::unique_ptr<TwoDofSystem>(const ParameterValues&)> make_two_dof_system;
   // The same for the N-DOF layer, for every model (2-DOF ones included).
-  std::function<std::unique_ptr<DynamicalSystemN>(const ParameterValues&)> make_system_n;
+  std::function<std::unique_ptr<DynamicalSystem>(const ParameterValues&)> make_system;
   // Named quantities of an equilibrium state (none for most models).
   std::vector<std::string> quantity_names;
   std::function<std::vector<double>(const ParameterValues&, const Eigen::VectorXd&)> quantities;
@@ -136,21 +136,22 @@ ModelEntry make_model_entry() {
     }
     return out;
   };
-  if constexpr (HamiltonianModel<M>) {
-    entry.make_system = [model_at](const ParameterValues& values) {
-      return std::unique_ptr<DynamicalSystem>(std::make_unique<ModelSystem<M>>(model_at(values)));
+  if constexpr (TwoDofHamiltonianModel<M>) {
+    entry.make_two_dof_system = [model_at](const ParameterValues& values) {
+      return std::unique_ptr<TwoDofSystem>(
+          std::make_unique<TwoDofModelSystem<M>>(model_at(values)));
     };
   } else {
-    entry.make_system = [name =
-                             d.name](const ParameterValues&) -> std::unique_ptr<DynamicalSystem> {
+    entry.make_two_dof_system =
+        [name = d.name](const ParameterValues&) -> std::unique_ptr<TwoDofSystem> {
       throw std::invalid_argument(
           name + " has " + format_number(M::degrees_of_freedom) +
           " degrees of freedom; this computation is implemented for 2 so far (the linear "
           "theory, escape linearize and escape transition take any N)");
     };
   }
-  entry.make_system_n = [model_at](const ParameterValues& values) {
-    return std::unique_ptr<DynamicalSystemN>(std::make_unique<ModelSystemN<M>>(model_at(values)));
+  entry.make_system = [model_at](const ParameterValues& values) {
+    return std::unique_ptr<DynamicalSystem>(std::make_unique<ModelSystem<M>>(model_at(values)));
   };
   if (!d.singularities.empty()) {
     entry.singularities = [&d, model_at](const ParameterValues& values) {

@@ -1,6 +1,6 @@
 #pragma once
 // The symplectic normal form of an index-1 saddle (Zhong & Ross, section 2 and the
-// appendix), computed generically from a Linearization.
+// appendix), computed generically from a TwoDofLinearization.
 //
 // In normal-form coordinates z = (q1, q2, p1, p2), zbar = C z with C^T J C = J, the
 // conservative part is H2 = lambda q1 p1 + omega_p / 2 (q2^2 + p2^2), i.e.
@@ -49,7 +49,7 @@ enum class DampedSaddleType {
 
 std::string to_string(DampedSaddleType type);
 
-struct DampedSpectrum {
+struct TwoDofDampedSpectrum {
   DampedSaddleType type = DampedSaddleType::kNotSaddle;
   // Ordered: beta1, -beta2, then the remaining pair (-delta +- i omega_d for a focus, the
   // two slower real eigenvalues for a node).
@@ -84,7 +84,7 @@ struct SaddleNormalForm {
   double coupling_size = 0.0;      // max |Delta_ij| over saddle-center index pairs
   double symplectic_error = 0.0;   // max |C^T J C - J|
   double normal_form_error = 0.0;  // max |C^-1 M C - Lambda_standard|
-  DampedSpectrum damped;
+  TwoDofDampedSpectrum damped;
 
   // Normal-form coordinates of a displacement from the equilibrium, and back.
   State to_normal(const State& dz) const { return C_inverse * dz; }
@@ -94,7 +94,7 @@ struct SaddleNormalForm {
 // Throws SpectrumError (naming the eigenvalues found) unless M is an index-1 saddle:
 // complex saddles (quartets), centers, saddle x saddle and degenerate or zero eigenvalues
 // are all rejected. An over-damped or non-saddle A is reported in `damped`, not thrown.
-SaddleNormalForm compute_normal_form(const Linearization& linearization,
+SaddleNormalForm compute_normal_form(const TwoDofLinearization& linearization,
                                      const NormalFormOptions& options = {});
 
 // The standard form of Lambda for given lambda and omega_p.

@@ -10,9 +10,9 @@
 
 namespace escape {
 
-struct Saddle {
-  Equilibrium equilibrium;
-  Linearization linearization;
+struct TwoDofSaddle {
+  TwoDofEquilibrium equilibrium;
+  TwoDofLinearization linearization;
   SaddleNormalForm normal_form;
 
   const State& state() const { return equilibrium.state; }
@@ -20,21 +20,21 @@ struct Saddle {
 
 // Solve for the equilibrium from `guess`, linearize and compute the normal form.
 // Throws EquilibriumError or SpectrumError as the steps do.
-Saddle analyze_saddle(const DynamicalSystem& system, const State& guess,
-                      const EquilibriumOptions& equilibrium_options = {},
-                      const NormalFormOptions& normal_form_options = {});
+TwoDofSaddle analyze_saddle(const TwoDofSystem& system, const State& guess,
+                            const EquilibriumOptions& equilibrium_options = {},
+                            const NormalFormOptions& normal_form_options = {});
 
 // The same in N degrees of freedom, with the N-DOF symplectic normal form.
-struct SaddleN {
-  EquilibriumN equilibrium;
-  LinearizationN linearization;
+struct Saddle {
+  Equilibrium equilibrium;
+  Linearization linearization;
   SymplecticNormalForm normal_form;
 
   const Eigen::VectorXd& state() const { return equilibrium.state; }
   int degrees_of_freedom() const { return static_cast<int>(equilibrium.state.size()) / 2; }
 };
-SaddleN analyze_saddle(const DynamicalSystemN& system, const Eigen::VectorXd& guess,
-                       const EquilibriumOptions& equilibrium_options = {},
-                       const SymplecticNormalFormOptions& normal_form_options = {});
+Saddle analyze_saddle(const DynamicalSystem& system, const Eigen::VectorXd& guess,
+                      const EquilibriumOptions& equilibrium_options = {},
+                      const SymplecticNormalFormOptions& normal_form_options = {});
 
 }  // namespace escape

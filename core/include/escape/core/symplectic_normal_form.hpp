@@ -55,7 +55,7 @@ struct SymplecticNormalFormOptions {
 // ones are real (node directions) or complex pairs (foci). The sign of a real eigenvalue is
 // judged against its own round-off (its condition number), as in 2 DOF: strong damping makes
 // beta1 tiny beside max |eig| and still well resolved.
-struct DampedSpectrumN {
+struct DampedSpectrum {
   bool saddle = false;  // one unstable real eigenvalue, all others stable
   bool damped = false;  // D != 0
   double beta1 = 0.0;
@@ -98,7 +98,7 @@ struct SymplecticNormalForm {
   std::vector<int> coupled_centers;  // the k (1 .. N-1) whose plane the damping couples
   bool coupled = false;
   double coupling_size = 0.0;  // max of coupling
-  DampedSpectrumN damped;      // of A = M + D
+  DampedSpectrum damped;       // of A = M + D
 };
 
 // The canonical J = [[0, I_N], [-I_N, 0]] of size 2N.

@@ -30,7 +30,7 @@ enum class TubeBranch { kStable, kUnstable };
 std::string to_string(BoundaryKind kind);
 
 // The trace of the boundary on a section, in the section's free coordinates (u, v).
-struct SectionTrace {
+struct TwoDofSectionTrace {
   bool empty = true;  // no transit through this section at this energy
   std::string reason;
   Ellipse2 ellipse;                     // valid when !empty
@@ -47,15 +47,16 @@ class LinearTransitionBoundary {
   // h that is not a finite number > 0 (or so large that the ellipsoid overflows;
   // linear_geometry_inputs.hpp), a non-saddle A, or an unstable branch asked of a
   // dissipative system.
-  LinearTransitionBoundary(const Linearization& linearization, const SaddleNormalForm& normal_form,
-                           double energy, TubeBranch branch = TubeBranch::kStable);
+  LinearTransitionBoundary(const TwoDofLinearization& linearization,
+                           const SaddleNormalForm& normal_form, double energy,
+                           TubeBranch branch = TubeBranch::kStable);
 
   BoundaryKind kind() const { return kind_; }
   double energy() const { return energy_; }
   // l: the boundary is {l . dz = 0, H2 = h}.
   const State& functional() const { return functional_; }
   const LinearClassifier& classifier() const { return classifier_; }
-  const Linearization& linearization() const { return linearization_; }
+  const TwoDofLinearization& linearization() const { return linearization_; }
   const SaddleNormalForm& normal_form() const { return normal_form_; }
 
   double quadratic_energy(const State& dz) const { return linearization_.quadratic_energy(dz); }
@@ -72,7 +73,7 @@ class LinearTransitionBoundary {
   // std::invalid_argument unless 3 <= points <= kMaxSamplePoints, and, naming the energy,
   // when a number of the trace is not finite (an energy too large or too small for the
   // model's scale).
-  SectionTrace trace(const SectionPlane& section, int points = 256) const;
+  TwoDofSectionTrace trace(const SectionPlane& section, int points = 256) const;
 
   // The critical circle S^1_h: the periodic orbit {q1 = p1 = 0, H2 = h} of energy h
   // (conservative), or the initial conditions of energy h of the focus-type asymptotic
@@ -85,7 +86,7 @@ class LinearTransitionBoundary {
   double critical_side(const State& dz) const;
 
  private:
-  Linearization linearization_;
+  TwoDofLinearization linearization_;
   SaddleNormalForm normal_form_;
   LinearClassifier classifier_;
   double energy_;
@@ -99,7 +100,7 @@ class LinearTransitionBoundary {
 // closed momentum solves H2 = h on the branch that moves towards the saddle (for a
 // section through the saddle itself: towards increasing neck coordinate). Empty when no
 // real root exists (energetically forbidden there).
-std::optional<State> close_linear_energy(const Linearization& linearization,
+std::optional<State> close_linear_energy(const TwoDofLinearization& linearization,
                                          const SectionPlane& section, double u, double v,
                                          double energy);
 

@@ -16,7 +16,7 @@
 //   r = sqrt(2 h / omega_k)
 // (q_k = 0 and decreasing at tau = 0, as for the 2-DOF Lyapunov orbits).
 //
-// Multipliers: the problem carries the flow's variational equations (flow_n.hpp, DOP853), so
+// Multipliers: the problem carries the flow's variational equations (flow.hpp, DOP853), so
 // every orbit's monodromy is integrated along the true flow from its best-conditioned mesh
 // point (orbit_monodromy); an orbit whose multipliers miss the Hamiltonian structure by more
 // than multiplier_tolerance (FloquetMultipliers::error) makes the family incomplete.
@@ -29,7 +29,7 @@
 // For N = 2 the one centre mode (k = 1) gives the Lyapunov family of the saddle (Zhong & Ross,
 // section 2: the periodic orbit S^1_h continued into the nonlinear system).
 //
-//   const SaddleN saddle = analyze_saddle(*system, guess);
+//   const Saddle saddle = analyze_saddle(*system, guess);
 //   const int planar = centre_mode_in_plane(saddle, 2);      // cr3bp: z is coordinate 2
 //   CentreModeFamily f = centre_mode_family(*system, saddle, planar, 1e-4, 0.01);
 //   for (const FloquetSpecialPoint& p : f.special_points) ...
@@ -40,8 +40,8 @@
 
 #include "escape/continuation/floquet_bifurcation.hpp"
 #include "escape/continuation/periodic_orbit_family.hpp"
-#include "escape/core/dynamical_system_n.hpp"
 #include "escape/core/flow.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/saddle.hpp"
 
 namespace escape {
@@ -50,8 +50,8 @@ namespace escape {
 // smallest (centre_mode_in_plane) or the largest (centre_mode_out_of_plane) weight in the
 // position coordinate `coordinate` and its momentum. Throws std::invalid_argument for a
 // coordinate outside 0 .. N-1.
-int centre_mode_in_plane(const SaddleN& saddle, int coordinate);
-int centre_mode_out_of_plane(const SaddleN& saddle, int coordinate);
+int centre_mode_in_plane(const Saddle& saddle, int coordinate);
+int centre_mode_out_of_plane(const Saddle& saddle, int coordinate);
 
 // diag(+-1) of size 2N with -1 at q_coordinate and p_coordinate: the reflection that keeps
 // the plane q_c = p_c = 0 (for the CR3BP, coordinate 2: z -> -z).
@@ -66,7 +66,7 @@ FlowOptions centre_mode_monodromy_flow();
 // and saddle: they must outlive it. Throws std::invalid_argument for a mode outside 1 .. N-1, a
 // system that is not conservative or invalid flow options.
 PeriodicOrbitProblem centre_mode_problem(
-    const DynamicalSystemN& system, const SaddleN& saddle, int mode,
+    const DynamicalSystem& system, const Saddle& saddle, int mode,
     const FlowOptions& monodromy_flow = centre_mode_monodromy_flow());
 
 struct CentreModeFamilyOptions {
@@ -117,14 +117,14 @@ struct CentreModeFamily {
 // orbit that does not converge gives an empty family, complete = false and the reason in
 // `message`. Throws std::invalid_argument as centre_mode_problem, for h_start = h_end,
 // energies of the wrong sign or invalid options.
-CentreModeFamily centre_mode_family(const DynamicalSystemN& system, const SaddleN& saddle, int mode,
+CentreModeFamily centre_mode_family(const DynamicalSystem& system, const Saddle& saddle, int mode,
                                     double h_start, double h_end,
                                     const CentreModeFamilyOptions& options = {});
 
 // The branch crossing mode k's family at `branch_point` (a located branch point of it),
 // switched onto along the direction that breaks `reflection` (amplitude > 0 and < 0 give the
 // two mirror images) and continued to h_end. Throws as switch_branch.
-CentreModeFamily switched_centre_mode_family(const DynamicalSystemN& system, const SaddleN& saddle,
+CentreModeFamily switched_centre_mode_family(const DynamicalSystem& system, const Saddle& saddle,
                                              int mode, const FloquetSpecialPoint& branch_point,
                                              const Eigen::VectorXd& reflection, double amplitude,
                                              double h_end,

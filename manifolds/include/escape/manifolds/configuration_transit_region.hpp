@@ -111,7 +111,7 @@ struct MomentumEllipse {
 // Energy E of `mode` as a function of the momentum at a fixed position.
 class PositionEnergy {
  public:
-  PositionEnergy(const DynamicalSystem& system, const Saddle& saddle, double energy,
+  PositionEnergy(const TwoDofSystem& system, const TwoDofSaddle& saddle, double energy,
                  EnergyMode mode);
 
   double energy() const { return energy_; }
@@ -124,8 +124,8 @@ class PositionEnergy {
   State state(const Eigen::Vector2d& dx, const Eigen::Vector2d& p) const;
 
  private:
-  const DynamicalSystem& system_;
-  Saddle saddle_;
+  const TwoDofSystem& system_;
+  TwoDofSaddle saddle_;
   double energy_;
   EnergyMode mode_;
   double saddle_energy_;
@@ -133,7 +133,7 @@ class PositionEnergy {
 
 // Throws std::invalid_argument for invalid options or h <= 0. Failed rays are reported in
 // the result (reason in TransitRegionRay::failure), never silently dropped.
-TransitRegion configuration_transit_region(const DynamicalSystem& system, const Saddle& saddle,
+TransitRegion configuration_transit_region(const TwoDofSystem& system, const TwoDofSaddle& saddle,
                                            const NeckClassifier& neck, double energy,
                                            EnergyMode mode, const Ellipse2& reference,
                                            const TransitRegionOptions& options = {});

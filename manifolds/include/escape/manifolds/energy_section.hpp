@@ -1,7 +1,7 @@
 #pragma once
 // A Poincare section at fixed initial energy, in any number N of degrees of freedom:
 // {q_f = q_f* + d} with 2N - 2 free coordinates x (the other positions, then the momenta
-// except p_f, as displacements from the saddle: the order of SectionTraceN::free) and the
+// except p_f, as displacements from the saddle: the order of SectionTrace::free) and the
 // remaining momentum p_f closed from the energy, on the branch that moves towards the saddle.
 // In 2 DOF the free coordinates are the (u, v) of a SectionPlane (the other position and its
 // momentum).
@@ -32,9 +32,9 @@ class EnergySection {
   // Throw std::invalid_argument for h <= 0 or not finite, a fixed coordinate outside [0, N)
   // or a displacement that is not finite. The 2-DOF form takes a 2-DOF system, its saddle and
   // the plane of a section spec.
-  EnergySection(const DynamicalSystemN& system, const SaddleN& saddle, int fixed,
-                double displacement, double energy, EnergyMode mode);
-  EnergySection(const DynamicalSystem& system, const Saddle& saddle, const SectionPlane& plane,
+  EnergySection(const DynamicalSystem& system, const Saddle& saddle, int fixed, double displacement,
+                double energy, EnergyMode mode);
+  EnergySection(const TwoDofSystem& system, const TwoDofSaddle& saddle, const SectionPlane& plane,
                 double energy, EnergyMode mode);
 
   int fixed() const { return fixed_; }
@@ -56,11 +56,11 @@ class EnergySection {
   std::optional<State> state(double u, double v) const;
 
  private:
-  const DynamicalSystemN& system_;
+  const DynamicalSystem& system_;
   // One of the two is set: the form for any N has the dynamic linearization, the 2-DOF form
   // the fixed-size one, so that its closures keep the 2-DOF arithmetic.
-  LinearizationN linearization_;
-  std::optional<Linearization> linearization_2dof_;
+  Linearization linearization_;
+  std::optional<TwoDofLinearization> linearization_2dof_;
   std::optional<SectionPlane> plane_;
   int fixed_;
   double displacement_;

@@ -4,7 +4,7 @@
 // inside the neck and decides at the first bounding section reached) the start may be far
 // from the saddle, e.g. at the bottom of a well.
 //
-// Any number N >= 2 of degrees of freedom (states of size 2N, the N-DOF flow flow_n.hpp).
+// Any number N >= 2 of degrees of freedom (states of size 2N, the N-DOF flow flow.hpp).
 //
 // Sides are the half-spaces of the saddle's neck coordinate xi (NeckCoordinate,
 // neck_coordinate.hpp): the
@@ -36,8 +36,8 @@
 #include <string>
 #include <vector>
 
-#include "escape/core/dynamical_system_n.hpp"
-#include "escape/core/flow_n.hpp"
+#include "escape/core/flow.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/manifolds/neck_classifier.hpp"
 
@@ -116,7 +116,7 @@ struct EscapeResult {
 class EscapeClassifier {
  public:
   // Throws std::invalid_argument for invalid options.
-  EscapeClassifier(const DynamicalSystemN& system, const SaddleN& saddle,
+  EscapeClassifier(const DynamicalSystem& system, const Saddle& saddle,
                    const EscapeClassifierOptions& options);
 
   // Throws std::invalid_argument for a non-finite state, a start beyond the far section
@@ -142,7 +142,7 @@ class EscapeClassifier {
  private:
   EscapeResult classify_once(const Eigen::VectorXd& z, double time_limit) const;
 
-  const DynamicalSystemN& system_;
+  const DynamicalSystem& system_;
   NeckCoordinate xi_;
   EscapeClassifierOptions options_;
   double saddle_energy_ = 0.0;
@@ -150,7 +150,7 @@ class EscapeClassifier {
   double time_limit_ = 0.0;
   double near_half_width_ = 0.0;
   // far section, energy, dividing surface (not terminal), [near section], [energy rate]
-  std::vector<FlowEventN> events_;
+  std::vector<FlowEvent> events_;
   int near_event_ = -1;  // index of the near section, -1 without
   int rate_event_ = -1;  // index of the energy-rate check, -1 without
 };

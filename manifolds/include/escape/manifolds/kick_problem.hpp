@@ -17,13 +17,13 @@
 // Configurations, velocities and directions are vectors with one entry per degree of freedom
 // N of the system (degrees_of_freedom(), any N >= 2); states have 2N entries.
 //
-//   const KickProblem problem(system_n, analyze_saddle(*system_n, guess), q0);
+//   const KickProblem problem(system, analyze_saddle(*system, guess), q0);
 //   const MinimumEscapeSpeed m = minimum_escape_speed(problem);   // minimum_escape_speed.hpp
 
 #include <Eigen/Core>
 #include <memory>
 
-#include "escape/core/dynamical_system_n.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/manifolds/escape_classifier.hpp"
 #include "escape/manifolds/momentum_from_velocity.hpp"
@@ -53,13 +53,13 @@ class KickProblem {
   // spectrum is not a saddle's, a configuration outside the model's domain (the model's own
   // message is kept) or on the dividing surface without target_side and half_width.
   // A configuration with the wrong number of entries or not finite is named in the message.
-  KickProblem(std::shared_ptr<const DynamicalSystemN> system, const SaddleN& saddle,
+  KickProblem(std::shared_ptr<const DynamicalSystem> system, const Saddle& saddle,
               const Eigen::VectorXd& configuration, const KickOptions& options = {});
 
   int degrees_of_freedom() const { return system_->degrees_of_freedom(); }
 
-  const DynamicalSystemN& system() const { return *system_; }
-  const SaddleN& saddle() const { return saddle_; }
+  const DynamicalSystem& system() const { return *system_; }
+  const Saddle& saddle() const { return saddle_; }
   const Eigen::VectorXd& configuration() const { return configuration_; }
   const Eigen::VectorXd& rest_state() const { return rest_state_; }  // (q0, p(0))
   double rest_energy() const { return rest_energy_; }                // H - H(z*) at rest
@@ -90,8 +90,8 @@ class KickProblem {
   double speed_scale() const { return classifier_.rate() * half_width(); }
 
  private:
-  std::shared_ptr<const DynamicalSystemN> system_;
-  SaddleN saddle_;
+  std::shared_ptr<const DynamicalSystem> system_;
+  Saddle saddle_;
   Eigen::VectorXd configuration_;
   KickOptions options_;
   Eigen::VectorXd rest_state_;

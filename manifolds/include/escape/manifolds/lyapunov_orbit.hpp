@@ -38,7 +38,7 @@
 // PCR3BP carries a round-off of 3e-16, 3 % of h = 1e-14), so there it is computed as the
 // integral of grad H . dz along the segment from z* (Gauss-Legendre), accurate relative to h.
 //
-//   const Saddle saddle = analyze_saddle(system, guess);
+//   const TwoDofSaddle saddle = analyze_saddle(system, guess);
 //   LyapunovOrbit orbit = lyapunov_orbit(system, saddle, 0.01);
 //   if (orbit.summary.converged()) use(orbit.period, orbit.multipliers);
 
@@ -151,11 +151,11 @@ struct LyapunovOrbit {
 // integrations count all of it). Throws std::invalid_argument for h <= 0 or not finite,
 // invalid options, or a system that is not conservative. Numerical failure is reported in
 // the summary.
-LyapunovOrbit lyapunov_orbit(const DynamicalSystem& system, const Saddle& saddle, double energy,
+LyapunovOrbit lyapunov_orbit(const TwoDofSystem& system, const TwoDofSaddle& saddle, double energy,
                              const LyapunovOrbitOptions& options = {},
                              const std::optional<Eigen::Vector3d>& guess = std::nullopt);
 
 // The state on the orbit's section with section coordinates y (normal form).
-State lyapunov_section_state(const Saddle& saddle, const Eigen::Vector3d& y);
+State lyapunov_section_state(const TwoDofSaddle& saddle, const Eigen::Vector3d& y);
 
 }  // namespace escape

@@ -12,7 +12,7 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "escape/core/dynamical_system_n.hpp"
+#include "escape/core/model_system.hpp"
 
 namespace escape {
 
@@ -49,7 +49,7 @@ struct MomentumSummary {
 // Newton from p = start (an empty start: p = 0). Throws std::invalid_argument for invalid
 // options, a q, velocity or start of the wrong size (naming it) or not finite; an exception
 // of the model (e.g. a configuration outside its domain) passes through.
-MomentumSummary momentum_from_velocity(const DynamicalSystemN& system, const Eigen::VectorXd& q,
+MomentumSummary momentum_from_velocity(const DynamicalSystem& system, const Eigen::VectorXd& q,
                                        const Eigen::VectorXd& velocity,
                                        const MomentumOptions& options = {},
                                        const Eigen::VectorXd& start = Eigen::VectorXd());

@@ -15,7 +15,6 @@
 
 #include "escape/core/dynamical_system.hpp"
 #include "escape/core/flow.hpp"
-#include "escape/core/flow_n.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/manifolds/neck_coordinate.hpp"
 
@@ -50,9 +49,10 @@ struct NeckResult {
 class NeckClassifier {
  public:
   // Throw std::invalid_argument for invalid options. The 2-DOF form takes a 2-DOF system and
-  // its saddle (the same classifier: the system is a DynamicalSystemN).
-  NeckClassifier(const DynamicalSystemN& system, const SaddleN& saddle, const NeckOptions& options);
+  // its saddle (the same classifier: the system is a DynamicalSystem).
   NeckClassifier(const DynamicalSystem& system, const Saddle& saddle, const NeckOptions& options);
+  NeckClassifier(const TwoDofSystem& system, const TwoDofSaddle& saddle,
+                 const NeckOptions& options);
 
   double neck_coordinate(const Eigen::Ref<const Eigen::VectorXd>& z) const { return xi_(z); }
   double half_width() const { return options_.half_width; }
@@ -76,22 +76,22 @@ class NeckClassifier {
   double transit_indicator(const NeckResult& result) const;
 
  private:
-  NeckClassifier(const DynamicalSystemN& system, NeckCoordinate xi, double lambda,
+  NeckClassifier(const DynamicalSystem& system, NeckCoordinate xi, double lambda,
                  const NeckOptions& options);
 
-  const DynamicalSystemN& system_;
+  const DynamicalSystem& system_;
   NeckCoordinate xi_;
   NeckOptions options_;
   double time_limit_;
   double lambda_;
-  std::vector<FlowEventN> events_;  // the two bounding sections
+  std::vector<FlowEvent> events_;  // the two bounding sections
 };
 
 // Neck options whose bounding sections contain a section's linear trace: half width =
 // factor x the largest |xi| over the trace's states (displacements from the saddle), so
 // that orbits starting on the section begin inside the neck. Throws std::invalid_argument
 // for an empty trace, a trace on xi = 0 or a factor <= 1.
-NeckOptions neck_containing(const Saddle& saddle, const std::vector<State>& trace_states,
+NeckOptions neck_containing(const TwoDofSaddle& saddle, const std::vector<State>& trace_states,
                             double factor = 5.0);
 
 }  // namespace escape

@@ -17,7 +17,7 @@
 #include <string>
 
 #include "escape/core/dynamical_system.hpp"
-#include "escape/core/dynamical_system_n.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/manifolds/neck_coordinate.hpp"
 
@@ -36,9 +36,9 @@ struct NeckWidth {
 };
 
 // Throws std::invalid_argument unless reach > 0 and factor > 1 (finite).
-NeckWidth default_neck_width(const DynamicalSystem& system, const Saddle& saddle,
+NeckWidth default_neck_width(const TwoDofSystem& system, const TwoDofSaddle& saddle,
                              const NeckCoordinate& xi, double reach, double factor);
-NeckWidth default_neck_width(const DynamicalSystemN& system, const SaddleN& saddle,
+NeckWidth default_neck_width(const DynamicalSystem& system, const Saddle& saddle,
                              const NeckCoordinate& xi, double reach, double factor);
 
 }  // namespace escape

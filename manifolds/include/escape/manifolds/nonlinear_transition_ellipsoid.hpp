@@ -37,8 +37,8 @@
 // The start surface is the chart of the stable subspace (stable_subspace_chart.hpp), as for
 // the stable-manifold boundary.
 //
-//   NonlinearTransitionEllipsoid ellipsoid(system, saddle, /*energy=*/0.01);
-//   EllipsoidSurface s = ellipsoid.surface(25, 48);       // W^s ∩ {E = h} on a grid
+//   TwoDofNonlinearTransitionEllipsoid ellipsoid(system, saddle, /*energy=*/0.01);
+//   TwoDofEllipsoidSurface s = ellipsoid.surface(25, 48);       // W^s ∩ {E = h} on a grid
 //   TransitBoundary t = ellipsoid.trace(plane, 128);      // its cut by the section
 //   EllipsoidReach r = ellipsoid.reach(0, -1);            // min of x on it: the section
 //                                                         // {x = c} is cut iff c > r.value
@@ -52,7 +52,6 @@
 #include "escape/core/dynamical_system.hpp"
 #include "escape/core/ellipse.hpp"
 #include "escape/core/flow.hpp"
-#include "escape/core/flow_n.hpp"
 #include "escape/core/progress.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/core/section.hpp"
@@ -63,7 +62,7 @@
 
 namespace escape {
 
-struct NonlinearEllipsoidOptions {
+struct TwoDofNonlinearEllipsoidOptions {
   EnergyMode mode = EnergyMode::kFull;
   double forward_time = 0.0;  // tau of the start surface; 0: 14 / beta1
   double time_limit = 0.0;    // backward flight limit; 0: 4 tau + 20 / beta2
@@ -89,7 +88,7 @@ struct NonlinearEllipsoidOptions {
 };
 
 // One orbit of W^s: from its start point near the saddle backward to E = h.
-struct EllipsoidPoint {
+struct TwoDofEllipsoidPoint {
   double polar = 0.0;    // a
   double azimuth = 0.0;  // b
   bool ok = false;
@@ -117,13 +116,13 @@ struct EllipsoidSurfaceSummary {
 
 // The surface on a grid: rows i = 0..rows-1 at polar angles a_i = pi i / (rows - 1) (poles
 // included), columns j = 0..columns-1 at azimuths b_j = 2 pi j / columns.
-struct EllipsoidSurface {
+struct TwoDofEllipsoidSurface {
   int rows = 0;
   int columns = 0;
-  std::vector<EllipsoidPoint> points;  // row-major
+  std::vector<TwoDofEllipsoidPoint> points;  // row-major
   EllipsoidSurfaceSummary summary;
 
-  const EllipsoidPoint& at(int i, int j) const {
+  const TwoDofEllipsoidPoint& at(int i, int j) const {
     return points[static_cast<std::size_t>(i * columns + j)];
   }
 };
@@ -185,12 +184,13 @@ struct EllipsoidReach {
   double last_step = 0.0;
 };
 
-class NonlinearTransitionEllipsoid {
+class TwoDofNonlinearTransitionEllipsoid {
  public:
   // Throws std::invalid_argument for h <= 0, invalid options, or a saddle without damping
   // (its stable set near the saddle is the 2-D tube, not a 3-D W^s).
-  NonlinearTransitionEllipsoid(const DynamicalSystem& system, const Saddle& saddle, double energy,
-                               const NonlinearEllipsoidOptions& options = {});
+  TwoDofNonlinearTransitionEllipsoid(const TwoDofSystem& system, const TwoDofSaddle& saddle,
+                                     double energy,
+                                     const TwoDofNonlinearEllipsoidOptions& options = {});
 
   double energy() const { return energy_; }
   double forward_time() const { return tau_; }
@@ -203,9 +203,9 @@ class NonlinearTransitionEllipsoid {
   Eigen::Vector3d sphere_direction(const State& z) const;
 
   // One orbit, in the frame of options.pole_coordinate.
-  EllipsoidPoint point(double polar, double azimuth) const;
+  TwoDofEllipsoidPoint point(double polar, double azimuth) const;
   // Throws std::invalid_argument unless rows >= 3 and columns >= 3.
-  EllipsoidSurface surface(int rows, int columns) const;
+  TwoDofEllipsoidSurface surface(int rows, int columns) const;
   // The trace on the section (`points` meridians at azimuths 2 pi k / points; method
   // kEllipsoid, details in `ellipsoid`; kEmpty where no meridian reaches the section). Its
   // points' directions are taken about the origin of the section's free coordinates (the
@@ -225,13 +225,13 @@ class NonlinearTransitionEllipsoid {
  private:
   using Frame = StableSubspaceChart::Frame;
   Frame frame(int coordinate) const { return chart_.frame(coordinate); }
-  EllipsoidPoint shoot(const Frame& f, double polar, double azimuth) const;
-  EllipsoidPoint shoot_direction(const Eigen::Vector3d& y) const;
+  TwoDofEllipsoidPoint shoot(const Frame& f, double polar, double azimuth) const;
+  TwoDofEllipsoidPoint shoot_direction(const Eigen::Vector3d& y) const;
 
-  const DynamicalSystem& system_;
-  Saddle saddle_;
+  const TwoDofSystem& system_;
+  TwoDofSaddle saddle_;
   double energy_;
-  NonlinearEllipsoidOptions options_;
+  TwoDofNonlinearEllipsoidOptions options_;
   double saddle_energy_ = 0.0;
   double tau_ = 0.0;
   double time_limit_ = 0.0;
@@ -242,10 +242,10 @@ class NonlinearTransitionEllipsoid {
 // The nonlinear transition ellipsoid of the problem (its energy and energy mode) cut by the
 // problem's section in `points` meridians, on the rays of the problem's reference.
 TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblem& problem, int points,
-                                             NonlinearEllipsoidOptions options);
+                                             TwoDofNonlinearEllipsoidOptions options);
 
-// --- Any number N >= 2 of degrees of freedom, on the N-DOF layer (DynamicalSystemN, SaddleN,
-// flow_n.hpp's DOP853). The same construction one dimension at a time: E^s has dimension
+// --- Any number N >= 2 of degrees of freedom, on the N-DOF layer (DynamicalSystem, Saddle,
+// flow.hpp's DOP853). The same construction one dimension at a time: E^s has dimension
 // 2N-1, the linear ellipsoid L(h) = E^s ∩ {H2 = h} is the (2N-2)-sphere of y in S^(2N-2),
 // q(y) = B S y (B an orthonormal basis of E^s = {n . dz = 0}, S = sqrt(h) Q^(-1/2), Q = B^T
 // Hess H B / 2), the start point z* + exp(A tau) q(y) lifted along u1 by the quadratic graph
@@ -277,10 +277,10 @@ TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblem& problem, int 
 // Adams by default, which the N-DOF layer does not have) and it has the surface's sphere
 // chart and reach() that its study uses.
 
-struct NonlinearEllipsoidNOptions {
+struct NonlinearEllipsoidOptions {
   double forward_time = 0.0;  // tau of the start surface; 0: 5 / beta1
   double time_limit = 0.0;    // backward flight limit; 0: 4 tau + 20 / beta2
-  // The meridian's latitude, as NonlinearEllipsoidOptions: angle [rad]; section residual
+  // The meridian's latitude, as TwoDofNonlinearEllipsoidOptions: angle [rad]; section residual
   // relative to the linear ellipsoid's extent along the section's coordinate; chord relative
   // to the linear trace's smallest semi-axis.
   double angle_tolerance = 1e-13;
@@ -300,7 +300,7 @@ struct NonlinearEllipsoidNOptions {
 };
 
 // One orbit of W^s in N DOF: from its start point near the saddle backward to E = h.
-struct EllipsoidPointN {
+struct EllipsoidPoint {
   bool ok = false;
   std::string failure;     // why there is no point (the flight did not reach E = h)
   Eigen::VectorXd sphere;  // y on S^(2N-2)
@@ -313,18 +313,18 @@ struct EllipsoidPointN {
   int refinement_flights = 0;    // forward flights that refined the start onto W^s
 };
 
-struct EllipsoidSurfaceN {
-  std::vector<EllipsoidPointN> points;  // at sphere_directions(2N - 1, count)
+struct EllipsoidSurface {
+  std::vector<EllipsoidPoint> points;  // at sphere_directions(2N - 1, count)
   EllipsoidSurfaceSummary summary;
 };
 
-class NonlinearTransitionEllipsoidN {
+class NonlinearTransitionEllipsoid {
  public:
   // The problem's energy, energy mode and section. Throws std::invalid_argument for invalid
   // options, an equilibrium that is not an index-1 saddle, a saddle without damping, H2 not
   // positive on E^s, or an empty linear trace. Keeps a reference to the problem.
-  explicit NonlinearTransitionEllipsoidN(const TransitProblem& problem,
-                                         const NonlinearEllipsoidNOptions& options = {});
+  explicit NonlinearTransitionEllipsoid(const TransitProblem& problem,
+                                        const NonlinearEllipsoidOptions& options = {});
 
   double forward_time() const { return tau_; }
   double time_limit() const { return time_limit_; }
@@ -335,10 +335,10 @@ class NonlinearTransitionEllipsoidN {
   double pole_extent() const { return pole_extent_; }
 
   // One orbit from the sphere point y (unit, sphere_size() entries; normalized here).
-  EllipsoidPointN point(const Eigen::VectorXd& sphere) const;
+  EllipsoidPoint point(const Eigen::VectorXd& sphere) const;
   // The surface W^s ∩ {E = h} at `count` quasi-uniform points of the sphere. Throws
   // std::invalid_argument for count < 1.
-  EllipsoidSurfaceN surface(int count) const;
+  EllipsoidSurface surface(int count) const;
   // The unit direction v, orthogonal to the pole, of the meridian through the linear trace's
   // point of direction u (unit, 2N-2 entries, frame kPrincipal).
   Eigen::VectorXd meridian(const Eigen::VectorXd& direction) const;
@@ -351,10 +351,10 @@ class NonlinearTransitionEllipsoidN {
  private:
   // Moves p->start along u1 onto W^s (options.refine_rates); false with p->failure set when a
   // flight fails.
-  bool refine_onto_manifold(EllipsoidPointN* p) const;
+  bool refine_onto_manifold(EllipsoidPoint* p) const;
 
   const TransitProblem& problem_;
-  NonlinearEllipsoidNOptions options_;
+  NonlinearEllipsoidOptions options_;
   double tau_ = 0.0;
   double time_limit_ = 0.0;
   Eigen::MatrixXd to_linear_;  // y -> q(y) = B S y
@@ -372,9 +372,9 @@ class NonlinearTransitionEllipsoidN {
 
 // The problem's nonlinear transition ellipsoid cut by its section on the meridians of the
 // directions sphere_directions(2N-2, rays) (those of bisection_boundary.hpp). Throws as
-// NonlinearTransitionEllipsoidN and for rays < 1.
+// NonlinearTransitionEllipsoid and for rays < 1.
 TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblem& problem, int rays,
-                                             const NonlinearEllipsoidNOptions& options);
+                                             const NonlinearEllipsoidOptions& options);
 // The same with the default options of the problem's method: the 2-DOF one on a planar
 // problem (transit_problem.hpp), the N-DOF one otherwise.
 TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblem& problem, int points);

@@ -251,7 +251,7 @@ double parameterization_trust_distance(const TransitProblem& problem,
 TransitBoundary stable_manifold_boundary(const TransitProblem& problem,
                                          const ManifoldBoundaryOptions& options);
 // The same with the default options of the problem's method: this 2-DOF one on a planar
-// problem (transit_problem.hpp), the N-DOF one (stable_manifold_boundary_n.hpp) otherwise.
+// problem (transit_problem.hpp), the N-DOF one (stable_manifold_shooting.hpp) otherwise.
 TransitBoundary stable_manifold_boundary(const TransitProblem& problem);
 
 }  // namespace escape

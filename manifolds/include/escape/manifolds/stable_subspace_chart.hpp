@@ -32,7 +32,7 @@ class StableSubspaceChart {
   // Throws std::invalid_argument for a saddle without damping (no 3-dimensional stable
   // subspace: the conservative stable set is the tube), h or tau not > 0, or H2 not
   // positive on E^s.
-  StableSubspaceChart(const Saddle& saddle, double energy, double forward_time);
+  StableSubspaceChart(const TwoDofSaddle& saddle, double energy, double forward_time);
 
   double energy() const { return energy_; }
   double forward_time() const { return tau_; }
@@ -54,7 +54,7 @@ class StableSubspaceChart {
   // G of the quadratic graph of W^s over E^s. Invariance at second order is the Sylvester
   // equation A_s^T G + G A_s - beta1 G = F, A_s = B^T A B, F_ij = n . F2(b_i, b_j), with F2
   // the second derivative of the vector field (central differences of its exact Jacobian).
-  Eigen::Matrix3d quadratic_graph(const DynamicalSystem& system) const;
+  Eigen::Matrix3d quadratic_graph(const TwoDofSystem& system) const;
 
  private:
   State equilibrium_;

@@ -89,7 +89,7 @@ class StableTube {
  public:
   // Throws std::invalid_argument for invalid options, a non-conservative system or an orbit
   // whose monodromy has no real multiplier pair lambda_u > 1 > 1 / lambda_u.
-  StableTube(const DynamicalSystem& system, const Saddle& saddle, const LyapunovOrbit& orbit,
+  StableTube(const TwoDofSystem& system, const TwoDofSaddle& saddle, const LyapunovOrbit& orbit,
              const StableTubeOptions& options = {});
 
   const LyapunovOrbit& orbit() const { return orbit_; }
@@ -112,8 +112,8 @@ class StableTube {
                                 const std::optional<Eigen::Vector2d>& center = std::nullopt) const;
 
  private:
-  const DynamicalSystem& system_;
-  Saddle saddle_;
+  const TwoDofSystem& system_;
+  TwoDofSaddle saddle_;
   LyapunovOrbit orbit_;
   StableTubeOptions options_;
   double stable_multiplier_ = 0.0;

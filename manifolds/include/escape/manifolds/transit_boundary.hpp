@@ -1,12 +1,12 @@
 #pragma once
 // TransitBoundary: the boundary of transit orbits of energy h on a section, as every method
 // returns it, for a model of any number N >= 2 of degrees of freedom (n = 2N - 2 free
-// coordinates on the section). The methods answer one question (transit_problem.hpp,
-// transit_problem_n.hpp) in different ways:
+// coordinates on the section). The methods answer one question (transit_problem.hpp) in
+// different ways:
 //   kLinear     the trace of the linear tube / ellipsoid (linear_boundary below);
 //   kBisection  bisection along rays with the neck classifier (bisection_boundary.hpp);
 //   kManifold   the stable manifold of the damped saddle, shot and continued
-//               (stable_manifold_boundary.hpp, stable_manifold_boundary_n.hpp);
+//               (stable_manifold_boundary.hpp, stable_manifold_shooting.hpp);
 //   kEllipsoid  the nonlinear transition ellipsoid cut by the section, meridian by meridian
 //               (nonlinear_transition_ellipsoid.hpp).
 // Each point has its direction u from the reference centre c (the linear trace's ellipsoid) in
@@ -83,7 +83,7 @@ enum class DirectionFrame { kPrincipal, kSymmetric };
 
 struct BisectionDetails;
 struct ManifoldDetails;
-struct ManifoldDetailsN;
+struct ManifoldShootingDetails;
 struct EllipsoidDetails;
 
 struct TransitBoundary {
@@ -97,8 +97,10 @@ struct TransitBoundary {
   BoundarySummary summary;
   // What is particular to the method that made the boundary (the others are null).
   std::shared_ptr<const BisectionDetails> bisection;
-  std::shared_ptr<const ManifoldDetails> manifold;     // the 2-DOF stable-manifold method
-  std::shared_ptr<const ManifoldDetailsN> manifold_n;  // the N-DOF stable-manifold method
+  // The stable-manifold method: the closed-curve continuation on a planar problem, the
+  // shooting along directions (stable_manifold_shooting.hpp) on any other.
+  std::shared_ptr<const ManifoldDetails> manifold;
+  std::shared_ptr<const ManifoldShootingDetails> manifold_shooting;
   std::shared_ptr<const EllipsoidDetails> ellipsoid;
 
   int points_ok() const;

@@ -42,15 +42,17 @@ namespace escape {
 // fixed-size types.
 class PlanarTransit {
  public:
-  const DynamicalSystem& system() const { return *system_; }
-  const std::shared_ptr<const DynamicalSystem>& shared_system() const { return system_; }
-  const Saddle& saddle() const { return saddle_; }
+  const TwoDofSystem& system() const { return *system_; }
+  const std::shared_ptr<const TwoDofSystem>& shared_system() const { return system_; }
+  const TwoDofSaddle& saddle() const { return saddle_; }
   const SectionPlane& section() const { return section_; }
   // The linear transition tube (conservative) or ellipsoid (damped) at H2 = h.
   const LinearTransitionBoundary& linear() const { return linear_; }
   // Its trace on the section with `points` samples; empty (with the reason) where the
   // section is not reached.
-  SectionTrace linear_trace(int points = 256) const { return linear_.trace(section_, points); }
+  TwoDofSectionTrace linear_trace(int points = 256) const {
+    return linear_.trace(section_, points);
+  }
   bool reaches_section() const { return !reference_trace_.empty; }
   // The trace's ellipse: the reference of the rays. Throws std::invalid_argument with the
   // trace's reason when the trace is empty.
@@ -58,14 +60,14 @@ class PlanarTransit {
 
  private:
   friend class TransitProblem;
-  PlanarTransit(std::shared_ptr<const DynamicalSystem> system, const Saddle& saddle,
+  PlanarTransit(std::shared_ptr<const TwoDofSystem> system, const TwoDofSaddle& saddle,
                 const SectionPlane& section, double energy);
 
-  std::shared_ptr<const DynamicalSystem> system_;
-  Saddle saddle_;
+  std::shared_ptr<const TwoDofSystem> system_;
+  TwoDofSaddle saddle_;
   SectionPlane section_;
   LinearTransitionBoundary linear_;
-  SectionTrace reference_trace_;
+  TwoDofSectionTrace reference_trace_;
 };
 
 class TransitProblem {
@@ -76,22 +78,22 @@ class TransitProblem {
   // Any N: the section {q_fixed = q_fixed* + displacement}. Throws std::invalid_argument for
   // no system, an energy that is not a finite number > 0, a fixed coordinate outside [0, N)
   // or a saddle without linear transition geometry (linear_section_trace.hpp).
-  TransitProblem(std::shared_ptr<const DynamicalSystemN> system, const SaddleN& saddle, int fixed,
+  TransitProblem(std::shared_ptr<const DynamicalSystem> system, const Saddle& saddle, int fixed,
                  double displacement, double energy, EnergyMode mode = EnergyMode::kFull);
   // 2 DOF on a section plane, with the planar form. Throws std::invalid_argument for no
   // system, an energy that is not a finite number > 0, an energy whose linear trace is not
   // finite (too large or too small for the model's scale: linear_geometry_inputs.hpp), or a
   // saddle that has no linear transition geometry (see LinearTransitionBoundary); the
   // messages name the energy.
-  TransitProblem(std::shared_ptr<const DynamicalSystem> system, const Saddle& saddle,
+  TransitProblem(std::shared_ptr<const TwoDofSystem> system, const TwoDofSaddle& saddle,
                  const SectionPlane& section, double energy, EnergyMode mode = EnergyMode::kFull);
 
   int degrees_of_freedom() const { return system_->degrees_of_freedom(); }
-  const DynamicalSystemN& system() const { return *system_; }
-  const std::shared_ptr<const DynamicalSystemN>& shared_system() const { return system_; }
+  const DynamicalSystem& system() const { return *system_; }
+  const std::shared_ptr<const DynamicalSystem>& shared_system() const { return system_; }
   // The saddle with the N-DOF normal form (for a planar problem computed on first use from
   // the planar saddle's equilibrium and linearization).
-  const SaddleN& saddle() const;
+  const Saddle& saddle() const;
   int fixed() const { return fixed_; }
   double displacement() const { return displacement_; }
   double energy() const { return energy_; }
@@ -105,7 +107,7 @@ class TransitProblem {
   // The linear trace (the reference of the rays): a (2N-3)-ellipsoid in the free
   // coordinates; empty, with the reason, where the section is not reached. For a planar
   // problem computed on first use (the planar trace is planar()->linear_trace).
-  const SectionTraceN& linear_trace() const;
+  const SectionTrace& linear_trace() const;
   bool reaches_section() const;
 
   // States of energy h on the section, on the branch that moves towards the saddle.
@@ -125,10 +127,10 @@ class TransitProblem {
 
  private:
   struct GeneralForm;  // the N-DOF saddle and trace, computed once (shared by copies)
-  static std::shared_ptr<GeneralForm> given_form(const SaddleN& saddle, int fixed,
+  static std::shared_ptr<GeneralForm> given_form(const Saddle& saddle, int fixed,
                                                  double displacement, double energy);
 
-  std::shared_ptr<const DynamicalSystemN> system_;
+  std::shared_ptr<const DynamicalSystem> system_;
   std::shared_ptr<const PlanarTransit> planar_;
   int fixed_;
   double displacement_;
@@ -148,7 +150,7 @@ TransitProblem make_transit_problem(const ModelEntry& model, const ParameterValu
                                     std::string_view equilibrium, std::string_view section,
                                     double energy, EnergyMode mode = EnergyMode::kFull);
 // The same with the model's system already built, and the guess of its equilibrium.
-TransitProblem make_transit_problem(std::shared_ptr<const DynamicalSystem> system,
+TransitProblem make_transit_problem(std::shared_ptr<const TwoDofSystem> system,
                                     const ModelEntry& model, const State& guess,
                                     std::string_view section, double energy,
                                     EnergyMode mode = EnergyMode::kFull);

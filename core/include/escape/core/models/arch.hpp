@@ -31,6 +31,7 @@
 #include "escape/core/equilibrium.hpp"
 #include "escape/core/errors.hpp"
 #include "escape/core/format.hpp"
+#include "escape/core/model_system.hpp"
 #include "escape/core/register_model.hpp"
 #include "escape/core/root_finding.hpp"
 
@@ -320,7 +321,7 @@ inline EquilibriumGuess arch_equilibrium(const ArchParameters& parameters,
     scaled.gamma_1 *= s;
     scaled.gamma_2 *= s;
     scaled.c_d = 0.0;  // equilibria do not depend on the damping
-    const ModelSystem<ShallowArch> system{ShallowArch(scaled)};
+    const TwoDofModelSystem<ShallowArch> system{ShallowArch(scaled)};
     try {
       guess.state = solve_equilibrium(system, State(*guess.state)).state;
     } catch (const EquilibriumError&) {

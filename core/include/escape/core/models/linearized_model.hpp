@@ -12,10 +12,10 @@ namespace escape {
 class LinearizedModel {
  public:
   struct Parameters {
-    Linearization linearization;
+    TwoDofLinearization linearization;
   };
 
-  explicit LinearizedModel(const Linearization& linearization) : parameters_{linearization} {}
+  explicit LinearizedModel(const TwoDofLinearization& linearization) : parameters_{linearization} {}
 
   const Parameters& parameters() const { return parameters_; }
 

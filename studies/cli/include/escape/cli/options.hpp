@@ -56,8 +56,8 @@ std::map<std::string, std::string> parse_settings(const std::vector<std::string>
 struct ModelSetup {
   const ModelEntry* entry = nullptr;
   ParameterValues values;
-  std::unique_ptr<DynamicalSystem> system;     // the 2-DOF kernels' system; null for N != 2
-  std::unique_ptr<DynamicalSystemN> system_n;  // the N-DOF layer's, for every model
+  std::unique_ptr<DynamicalSystem> system;       // for every model
+  std::unique_ptr<TwoDofSystem> two_dof_system;  // the 2-DOF kernels' system; null for N != 2
   NamedEquilibrium equilibrium;
 
   int degrees_of_freedom() const { return entry->degrees_of_freedom; }

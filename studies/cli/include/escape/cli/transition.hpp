@@ -83,7 +83,7 @@ struct TransitionSetup {
   ModelSetup model;
   TransitProblem problem;
 
-  const Saddle& saddle() const { return problem.planar()->saddle(); }
+  const TwoDofSaddle& saddle() const { return problem.planar()->saddle(); }
   const SectionPlane& section() const { return problem.planar()->section(); }
   double energy() const { return problem.energy(); }
 };
@@ -99,9 +99,9 @@ TransitionSetup setup_transition(const ModelArguments& model, const EnergyArgume
 // linear trace (section_singularities.hpp); nothing for an empty trace. The 2-DOF form takes
 // the trace's displacements from the saddle, the N-DOF one samples the trace.
 void warn_about_singularities(std::ostream& err, const ModelSetup& model, const std::string& spec,
-                              const State& saddle, const SectionTrace& trace);
+                              const State& saddle, const TwoDofSectionTrace& trace);
 void warn_about_singularities(std::ostream& err, const ModelSetup& model, const std::string& spec,
-                              const Eigen::VectorXd& saddle, const SectionTraceN& trace);
+                              const Eigen::VectorXd& saddle, const SectionTrace& trace);
 
 // {center, semi_axes [major, minor], angle, area}.
 Json json_ellipse(const Ellipse2& ellipse);
@@ -116,7 +116,7 @@ Json transition_header_json(const TransitionSetup& setup);
 
 // {empty, reason (only when empty), points, center, semi_axes, angle, area,
 // toward_saddle_fraction}; the ellipse fields and the fraction are null when empty.
-Json json_trace(const SectionTrace& trace);
+Json json_trace(const TwoDofSectionTrace& trace);
 
 // A position-space region at energy h from the region at unit energy (the linear geometry
 // is homogeneous: lengths scale like sqrt(h), areas like h): {shape: "ellipse", center,
@@ -140,6 +140,7 @@ void write_points_csv(std::ostream& out, const SectionPlane& section,
                       const std::vector<Eigen::Vector2d>& points);
 
 // write_points_csv of the trace's points (an empty trace gives the header alone).
-void write_trace_csv(std::ostream& out, const SectionPlane& section, const SectionTrace& trace);
+void write_trace_csv(std::ostream& out, const SectionPlane& section,
+                     const TwoDofSectionTrace& trace);
 
 }  // namespace escape::cli

@@ -1,4 +1,4 @@
-#include "escape/manifolds/stable_manifold_boundary_n.hpp"
+#include "escape/manifolds/stable_manifold_shooting.hpp"
 
 #include <Eigen/LU>
 #include <Eigen/QR>
@@ -16,7 +16,7 @@
 #include <utility>
 
 #include "escape/core/cancellation.hpp"
-#include "escape/core/flow_n.hpp"
+#include "escape/core/flow.hpp"
 #include "escape/core/format.hpp"
 #include "escape/manifolds/boundary_limits.hpp"
 #include "manifold_refinement.hpp"
@@ -92,9 +92,9 @@ VectorXd newton_step(const RayEquations& equations) {
 }
 
 // Everything fixed during one boundary computation.
-class ShooterN {
+class DirectionShooter {
  public:
-  ShooterN(const TransitProblem& problem, const ManifoldBoundaryNOptions& options)
+  DirectionShooter(const TransitProblem& problem, const ManifoldShootingOptions& options)
       : system_(problem.system()),
         section_(problem.energy_section()),
         eq_(problem.saddle().state()),
@@ -105,7 +105,7 @@ class ShooterN {
         a_(problem.saddle().linearization.A),
         free_(problem.linear_trace().free),
         flow_(options.flow) {
-    const DampedSpectrumN& damped = problem.saddle().normal_form.damped;
+    const DampedSpectrum& damped = problem.saddle().normal_form.damped;
     beta1_ = damped.beta1;
     tau_ = options.forward_time > 0.0 ? options.forward_time : 3.0 / beta1_;
     time_limit_ = options.time_limit > 0.0 ? options.time_limit : 4.0 * tau_ + 20.0 / damped.beta2;
@@ -123,7 +123,7 @@ class ShooterN {
     graph_ = quadratic_graph();
     // The linear section piece E^s ∩ {dz_f = d}: dz = offset + map x (the trace's affine
     // closure), x = c + E zeta, carried forward by exp(A tau).
-    const SectionTraceN& trace = problem.linear_trace();
+    const SectionTrace& trace = problem.linear_trace();
     const HyperEllipsoid& e = trace.ellipsoid;
     center_ = e.center;
     normalize_ = e.semi_axes.cwiseInverse().asDiagonal() * e.axes.transpose();
@@ -160,14 +160,14 @@ class ShooterN {
     const double guard = 10.0 * std::abs(section_.displacement());
     const int dof = static_cast<int>(eq_.size()) / 2;
     const VectorXd& eq = eq_;
-    const std::vector<FlowEventN> events = {
+    const std::vector<FlowEvent> events = {
         {"section", [i, target](double, const VectorXd& z) { return z[i] - target; },
          EventDirection::kAny, true},
         {"escape guard",
          [guard, eq, dof](double, const VectorXd& z) { return (z - eq).head(dof).norm() - guard; },
          EventDirection::kIncreasing, true}};
     ++*shots;
-    const VariationalResultN r =
+    const VariationalResult r =
         integrate_variational(system_, sigma, tangents, 0.0, -time_limit_, events, flow_);
     if (r.flow.stop != FlowStop::kTerminalEvent || r.flow.events.back().index != 0) {
       shot.failure = "the backward orbit did not reach the section: " + r.flow.message;
@@ -211,7 +211,7 @@ class ShooterN {
   // shot whose seed's prediction replaced the flight reports the seed's last correction.
   bool refine_onto_manifold(const Unknowns& x, VectorXd& sigma, MatrixXd& tangents,
                             std::optional<RefineSeed>* seed, long* integrations, Shot* shot) const {
-    const detail::RefinementChart<DynamicalSystemN, VectorXd, MatrixXd, MatrixXd> chart{
+    const detail::RefinementChart<DynamicalSystem, VectorXd, MatrixXd, MatrixXd> chart{
         system_, eq_,   unstable_,    left_,        basis_,
         graph_,  flow_, coarse_flow_, refine_step_, refine_stages_};
     const detail::Refinement<Unknowns> r = detail::refine_onto_manifold(
@@ -225,7 +225,7 @@ class ShooterN {
     return true;
   }
 
-  const DynamicalSystemN& system_;
+  const DynamicalSystem& system_;
   const EnergySection& section_;
   VectorXd eq_;
   int fixed_;
@@ -255,7 +255,7 @@ struct RaySolution {
   Unknowns x;
   Shot shot;
   std::optional<RefineSeed> seed;
-  ManifoldRayN details;
+  ManifoldShot details;
   long refinements = 0;  // forward flights (details.shots counts the backward ones)
 };
 
@@ -269,7 +269,7 @@ void add_cost(RaySolution& to, const RaySolution& other) {
 
 class DirectionSolver {
  public:
-  DirectionSolver(const ShooterN& shooter, const ManifoldBoundaryNOptions& options, double h)
+  DirectionSolver(const DirectionShooter& shooter, const ManifoldShootingOptions& options, double h)
       : shooter_(shooter),
         options_(options),
         h_(h),
@@ -385,8 +385,8 @@ class DirectionSolver {
   }
 
  private:
-  const ShooterN& shooter_;
-  const ManifoldBoundaryNOptions& options_;
+  const DirectionShooter& shooter_;
+  const ManifoldShootingOptions& options_;
   double h_;
   bool refine_;
 };
@@ -432,11 +432,11 @@ int nearest_solved(const std::vector<VectorXd>& directions, const std::vector<Ra
                            [&](int k) { return solved[static_cast<std::size_t>(k)].ok; });
 }
 
-void check_problem(const TransitProblem& problem, const ManifoldBoundaryNOptions& options) {
+void check_problem(const TransitProblem& problem, const ManifoldShootingOptions& options) {
   const char* who = "stable_manifold_boundary (N DOF): ";
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument(who + error);
-  const DampedSpectrumN& damped = problem.saddle().normal_form.damped;
+  const DampedSpectrum& damped = problem.saddle().normal_form.damped;
   if (!damped.saddle) {
     throw std::invalid_argument(std::string(who) + "the equilibrium is not an index-1 saddle (" +
                                 damped.description + ")");
@@ -456,7 +456,7 @@ void check_problem(const TransitProblem& problem, const ManifoldBoundaryNOptions
 
 }  // namespace
 
-bool ManifoldBoundaryNOptions::IsValid(std::string* error) const {
+bool ManifoldShootingOptions::IsValid(std::string* error) const {
   auto fail = [&](const std::string& why) {
     if (error != nullptr) *error = why;
     return false;
@@ -491,7 +491,7 @@ bool ManifoldBoundaryNOptions::IsValid(std::string* error) const {
   return flow.IsValid(error);
 }
 
-std::string ManifoldBoundarySummaryN::BriefReport() const {
+std::string ManifoldShootingSummary::BriefReport() const {
   std::ostringstream out;
   out << "stable manifold (N DOF): " << rays_ok << "/" << rays << " directions, " << shots
       << " variational shots (" << newton_iterations << " Newton iterations, " << halvings
@@ -505,18 +505,18 @@ std::string ManifoldBoundarySummaryN::BriefReport() const {
 }
 
 TransitBoundary stable_manifold_boundary(const TransitProblem& problem,
-                                         const ManifoldBoundaryNOptions& options) {
+                                         const ManifoldShootingOptions& options) {
   check_problem(problem, options);
   const auto start_time = std::chrono::steady_clock::now();
   const std::clock_t cpu_start = std::clock();
   const double h = problem.energy();
-  const ShooterN shooter(problem, options);
+  const DirectionShooter shooter(problem, options);
   const DirectionSolver solver(shooter, options, h);
   const HyperEllipsoid& reference = problem.linear_trace().ellipsoid;
   const std::vector<VectorXd> directions = sphere_directions(reference.dimension(), options.rays);
 
-  auto details = std::make_shared<ManifoldDetailsN>();
-  ManifoldBoundarySummaryN& summary = details->summary;
+  auto details = std::make_shared<ManifoldShootingDetails>();
+  ManifoldShootingSummary& summary = details->summary;
   summary.rays = options.rays;
   summary.tolerance = options.tolerance;
   summary.forward_time = shooter.forward_time();
@@ -679,7 +679,7 @@ TransitBoundary stable_manifold_boundary(const TransitProblem& problem,
   common.cpu_seconds = summary.cpu_seconds;
   result.stop = summary.rays_ok == options.rays ? BoundaryStop::kComplete : BoundaryStop::kPartial;
   result.message = summary.BriefReport();
-  result.manifold_n = std::move(details);
+  result.manifold_shooting = std::move(details);
   return result;
 }
 

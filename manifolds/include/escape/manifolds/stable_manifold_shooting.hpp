@@ -1,9 +1,12 @@
 #pragma once
-// The boundary of transit orbits on an N-DOF section at fixed initial energy h as the stable
-// manifold W^s of the damped index-1 saddle (dimension 2N-1) cut by the energy and the section:
-// a (2N-3)-sphere in the 2N-2 free coordinates, found on the rays of the N-DOF bisection
-// (bisection_boundary.hpp: the same directions u, the same radii r), so that the two compare
-// point by point. The 2-DOF method is stable_manifold_boundary.hpp.
+// The stable-manifold boundary by shooting, in any number N >= 2 of degrees of freedom: the
+// boundary of transit orbits on a section at fixed initial energy h as the stable manifold W^s
+// of the damped index-1 saddle (dimension 2N-1) cut by the energy and the section, a
+// (2N-3)-sphere in the 2N-2 free coordinates, found direction by direction on the rays of the
+// bisection (bisection_boundary.hpp: the same directions u, the same radii r), so that the two
+// compare point by point. stable_manifold_boundary(problem) runs it on every problem without a
+// planar form; on a planar 2-DOF problem it runs the closed-curve continuation of
+// stable_manifold_boundary.hpp instead.
 //
 // Start surface. On the stable subspace E^s = {n . dz = 0} the linear section piece
 // E^s ∩ {dz_f = d} is affine in the free coordinates, dz = offset + map x (the linear trace's
@@ -60,7 +63,7 @@
 
 namespace escape {
 
-struct ManifoldBoundaryNOptions {
+struct ManifoldShootingOptions {
   int rays = 256;  // directions on S^(2N-3), sphere_directions(2N-2, rays)
   // Newton stops when |E - h| <= tolerance * h and |T_u^T w| <= tolerance (normalized units).
   double tolerance = 1e-10;
@@ -85,7 +88,7 @@ struct ManifoldBoundaryNOptions {
 };
 
 // Per direction: the solution's unknowns and how it was reached.
-struct ManifoldRayN {
+struct ManifoldShot {
   // zeta: the start point's linear preimage on the section, in the trace's normalized
   // coordinates (the unit sphere is the linear trace).
   Eigen::VectorXd start;
@@ -100,7 +103,7 @@ struct ManifoldRayN {
   double refinement = 0.0;       // last correction along u1, relative to |sigma - z*|
 };
 
-struct ManifoldBoundarySummaryN {
+struct ManifoldShootingSummary {
   int rays = 0;
   int rays_ok = 0;
   long shots = 0;                    // backward variational flights
@@ -125,16 +128,16 @@ struct ManifoldBoundarySummaryN {
   std::string BriefReport() const;
 };
 
-struct ManifoldDetailsN {
-  ManifoldBoundarySummaryN summary;
-  std::vector<ManifoldRayN> rays;  // in the order of the directions
+struct ManifoldShootingDetails {
+  ManifoldShootingSummary summary;
+  std::vector<ManifoldShot> rays;  // in the order of the directions
   double time_limit = 0.0;         // of each backward flight
 };
 
-// The boundary (method kManifold, details in `manifold_n`).
+// The boundary (method kManifold, details in `manifold_shooting`).
 // Throws std::invalid_argument for invalid options, a saddle without damping, an empty linear
 // trace, or a linear transition ellipsoid that does not reach the section.
 TransitBoundary stable_manifold_boundary(const TransitProblem& problem,
-                                         const ManifoldBoundaryNOptions& options);
+                                         const ManifoldShootingOptions& options);
 
 }  // namespace escape

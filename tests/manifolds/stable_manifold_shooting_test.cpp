@@ -1,4 +1,4 @@
-#include "escape/manifolds/stable_manifold_boundary_n.hpp"
+#include "escape/manifolds/stable_manifold_shooting.hpp"
 
 #include <gtest/gtest.h>
 
@@ -47,12 +47,12 @@ TEST_P(ManifoldNAgreesWithBisection, OnEveryRay) {
   bo.tolerance = 1e-10;
   const TransitBoundary bisection = bisection_boundary(problem, bo);
   ASSERT_EQ(bisection.stop, BoundaryStop::kComplete) << bisection.message;
-  ManifoldBoundaryNOptions mo;
+  ManifoldShootingOptions mo;
   mo.rays = kRays;
   mo.chunks = 4;
   const TransitBoundary manifold = stable_manifold_boundary(problem, mo);
   ASSERT_EQ(manifold.method, BoundaryMethod::kManifold);
-  ASSERT_TRUE(manifold.manifold_n);
+  ASSERT_TRUE(manifold.manifold_shooting);
   EXPECT_EQ(manifold.stop, BoundaryStop::kComplete) << manifold.message;
   double worst = 0.0;
   for (int i = 0; i < kRays; ++i) {
@@ -70,13 +70,13 @@ TEST_P(ManifoldNAgreesWithBisection, OnEveryRay) {
                                                    manifold.reference.semi_axes.asDiagonal() *
                                                    (m.radius * m.direction));
     EXPECT_LT(off_ray.norm(), 1e-9 * manifold.reference.semi_axes[0]) << "ray " << i;
-    const ManifoldRayN& d = manifold.manifold_n->rays[static_cast<std::size_t>(i)];
+    const ManifoldShot& d = manifold.manifold_shooting->rays[static_cast<std::size_t>(i)];
     EXPECT_LE(std::abs(d.energy_residual), 1e-10);
     EXPECT_LE(d.ray_residual, 1e-10);
     EXPECT_TRUE(d.refined);
     EXPECT_GE(d.shots, 1);
   }
-  const ManifoldBoundarySummaryN& s = manifold.manifold_n->summary;
+  const ManifoldShootingSummary& s = manifold.manifold_shooting->summary;
   EXPECT_EQ(s.rays_ok, kRays);
   EXPECT_EQ(s.refined_rays, kRays);
   EXPECT_GE(s.shots, kRays);
@@ -189,7 +189,7 @@ TEST(ManifoldN, OnTwoDofModelsGivesTheAreaOfTheTwoDofMethod) {
     ASSERT_EQ(b2.stop, BoundaryStop::kComplete) << b2.message;
     const TransitProblem n =
         make_transit_problem(entry, values, k.equilibrium, 0, k.displacement, k.energy, k.mode);
-    ManifoldBoundaryNOptions options;
+    ManifoldShootingOptions options;
     options.rays = kRays;
     const TransitBoundary bn = stable_manifold_boundary(n, options);
     ASSERT_EQ(bn.stop, BoundaryStop::kComplete) << bn.message;
@@ -206,7 +206,7 @@ TEST(ManifoldN, OnTwoDofModelsGivesTheAreaOfTheTwoDofMethod) {
 TEST(ManifoldN, EqualsTheLinearTraceOnAQuadraticModel) {
   const TransitProblem problem = problem_of(
       {"quadratic", "rotating_saddle", "saddle", {{"a", "0"}, {"c", "0.1"}}, 0.01, -0.2});
-  ManifoldBoundaryNOptions options;
+  ManifoldShootingOptions options;
   options.rays = 32;
   const TransitBoundary b = stable_manifold_boundary(problem, options);
   ASSERT_EQ(b.stop, BoundaryStop::kComplete) << b.message;
@@ -229,7 +229,7 @@ TEST(ManifoldN, OneAndTwoThreadsGiveTheSamePoints) {
                   {{"preset", "sun-jupiter"}, {"drag", "internal"}, {"c_h", "1e-3"}},
                   1e-4,
                   -0.01});
-  ManifoldBoundaryNOptions options;
+  ManifoldShootingOptions options;
   options.rays = 16;
   options.chunks = 4;
   options.threads = 1;
@@ -238,14 +238,14 @@ TEST(ManifoldN, OneAndTwoThreadsGiveTheSamePoints) {
   const TransitBoundary two = stable_manifold_boundary(problem, options);
   ASSERT_EQ(one.stop, BoundaryStop::kComplete) << one.message;
   ASSERT_EQ(two.stop, BoundaryStop::kComplete) << two.message;
-  EXPECT_EQ(one.manifold_n->summary.threads, 1);
-  EXPECT_EQ(two.manifold_n->summary.threads, 2);
+  EXPECT_EQ(one.manifold_shooting->summary.threads, 1);
+  EXPECT_EQ(two.manifold_shooting->summary.threads, 2);
   for (std::size_t k = 0; k < one.points.size(); ++k) {
     EXPECT_EQ(one.points[k].radius, two.points[k].radius);
     EXPECT_EQ(one.points[k].state, two.points[k].state);
-    EXPECT_EQ(one.manifold_n->rays[k].neighbour, two.manifold_n->rays[k].neighbour);
+    EXPECT_EQ(one.manifold_shooting->rays[k].neighbour, two.manifold_shooting->rays[k].neighbour);
   }
-  EXPECT_EQ(one.manifold_n->summary.shots, two.manifold_n->summary.shots);
+  EXPECT_EQ(one.manifold_shooting->summary.shots, two.manifold_shooting->summary.shots);
 }
 
 TEST(ManifoldN, RefusesAConservativeSaddleAndBadOptions) {
@@ -260,7 +260,7 @@ TEST(ManifoldN, RefusesAConservativeSaddleAndBadOptions) {
   const TransitProblem damped =
       problem_of({"damped", "rotating_saddle", "saddle", {{"a", "1"}, {"c", "0.1"}}, 0.01, -0.2});
   auto rejects = [&](auto change, const char* text) {
-    ManifoldBoundaryNOptions options;
+    ManifoldShootingOptions options;
     change(options);
     try {
       stable_manifold_boundary(damped, options);
@@ -269,12 +269,12 @@ TEST(ManifoldN, RefusesAConservativeSaddleAndBadOptions) {
       EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
     }
   };
-  rejects([](ManifoldBoundaryNOptions& o) { o.rays = 0; }, "rays must be >= 1, got 0");
-  rejects([](ManifoldBoundaryNOptions& o) { o.tolerance = 0.0; }, "must be in [1e-14, 0.01)");
-  rejects([](ManifoldBoundaryNOptions& o) { o.rays = 2000000; }, "above the maximum 1000000");
-  rejects([](ManifoldBoundaryNOptions& o) { o.chunks = 0; }, "chunks must be >= 1");
-  rejects([](ManifoldBoundaryNOptions& o) { o.forward_time = -1.0; }, "forward_time");
-  rejects([](ManifoldBoundaryNOptions& o) { o.flow.method = FlowMethod::kBdf; }, "bdf");
+  rejects([](ManifoldShootingOptions& o) { o.rays = 0; }, "rays must be >= 1, got 0");
+  rejects([](ManifoldShootingOptions& o) { o.tolerance = 0.0; }, "must be in [1e-14, 0.01)");
+  rejects([](ManifoldShootingOptions& o) { o.rays = 2000000; }, "above the maximum 1000000");
+  rejects([](ManifoldShootingOptions& o) { o.chunks = 0; }, "chunks must be >= 1");
+  rejects([](ManifoldShootingOptions& o) { o.forward_time = -1.0; }, "forward_time");
+  rejects([](ManifoldShootingOptions& o) { o.flow.method = FlowMethod::kBdf; }, "bdf");
 }
 
 }  // namespace

@@ -1,0 +1,336 @@
+#pragma once
+// The systems of a model (model.hpp), every derivative by automatic differentiation:
+//   - ModelSystem<M> (make_system): the DynamicalSystem (dynamical_system.hpp) of any
+//     HamiltonianModel, 2-DOF models included, with fixed-size dual numbers of the model's
+//     own dimension inside, so that only the interface is dynamic;
+//   - TwoDofModelSystem<M> (make_two_dof_system): the TwoDofSystem of a 2-DOF model, for the
+//     fixed-size 2-DOF kernels.
+
+#include <Eigen/Core>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "escape/core/autodiff.hpp"
+#include "escape/core/dynamical_system.hpp"
+#include "escape/core/format.hpp"
+#include "escape/core/jet.hpp"
+#include "escape/core/model.hpp"
+#include "escape/core/symplectic_normal_form.hpp"
+#include "escape/core/types.hpp"
+#include "escape/core/vector_field_tape.hpp"
+
+namespace escape {
+
+// The model's templates accept the recording scalars (vector_field_tape.hpp).
+template <class M>
+concept RecordableModel = requires(const M& model, const Vector2T<autodiff::TapeDual>& qd,
+                                   const Vector2T<autodiff::TapeVar>& qv) {
+  { model.hamiltonian(qd, qd) } -> std::convertible_to<autodiff::TapeDual>;
+}
+&&(!DeclaresGeneralizedForce<M> || requires(const M& model, const Vector2T<autodiff::TapeVar>& qv) {
+  { model.generalized_force(qv, qv) } -> std::convertible_to<Vector2T<autodiff::TapeVar>>;
+});
+
+// Whether Q(q, p) vanishes identically for the model's parameters: no force declared, or
+// the force evaluated with the state as unknowns (autodiff::Structural) is exactly zero.
+// A force that branches on the state, or divides by it, counts as present.
+template <class M>
+requires TwoDofHamiltonianModel<M> || HamiltonianModel<M>
+bool force_vanishes(const M& model) {
+  if constexpr (!DeclaresGeneralizedForce<M>) {
+    return true;
+  } else {
+    static_assert(GenericGeneralizedForce<M>,
+                  "generalized_force must be a template in the scalar type T (it is evaluated "
+                  "with double, autodiff::Dual and autodiff::Structural)");
+    using S = autodiff::Structural;
+    using Coordinates = ModelCoordinatesT<M, S>;
+    const Coordinates q = Coordinates::Constant(S::unknown());
+    const Coordinates p = Coordinates::Constant(S::unknown());
+    try {
+      const Coordinates force = model.generalized_force(q, p);
+      for (int i = 0; i < force.size(); ++i) {
+        if (!force[i].is_zero()) return false;
+      }
+      return true;
+    } catch (const autodiff::UndecidableComparison&) {
+      return false;
+    }
+  }
+}
+
+template <class M>
+requires HamiltonianModel<M>
+class ModelSystem final : public DynamicalSystem {
+ public:
+  static constexpr int kDof = kModelDof<M>;
+  static constexpr int kDim = 2 * kDof;
+  using FixedState = StateOf<kDof>;
+
+  explicit ModelSystem(M model) : model_(std::move(model)), conservative_(force_vanishes(model_)) {}
+
+  const M& model() const { return model_; }
+  int degrees_of_freedom() const override { return kDof; }
+
+  double hamiltonian(const Eigen::VectorXd& z) const override {
+    check_size(z, "hamiltonian");
+    return hamiltonian_of_state()(FixedState(z));
+  }
+  Eigen::VectorXd hamiltonian_gradient(const Eigen::VectorXd& z) const override {
+    check_size(z, "hamiltonian_gradient");
+    return autodiff::gradient(hamiltonian_of_state(), FixedState(z));
+  }
+  Eigen::MatrixXd hamiltonian_hessian(const Eigen::VectorXd& z) const override {
+    check_size(z, "hamiltonian_hessian");
+    return autodiff::hessian(hamiltonian_of_state(), FixedState(z));
+  }
+  Eigen::VectorXd generalized_force(const Eigen::VectorXd& z) const override {
+    check_size(z, "generalized_force");
+    if constexpr (DeclaresGeneralizedForce<M>) {
+      return generalized_force_of_state()(FixedState(z));
+    } else {
+      return Eigen::VectorXd::Zero(kDof);
+    }
+  }
+  Eigen::MatrixXd force_jacobian(const Eigen::VectorXd& z) const override {
+    check_size(z, "force_jacobian");
+    Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(kDim, kDim);
+    if constexpr (DeclaresGeneralizedForce<M>) {
+      // Skipping it is exact: conservative_ means Q is identically zero.
+      if (!conservative_) {
+        jac.bottomRows(kDof) =
+            autodiff::jacobian<kDof>(generalized_force_of_state(), FixedState(z));
+      }
+    }
+    return jac;
+  }
+  bool is_conservative() const override { return conservative_; }
+  std::string model_name() const override { return detail::model_name_of<M>(); }
+
+  // The base class's formula on fixed-size vectors: one heap allocation (the result) instead
+  // of one per term.
+  Eigen::VectorXd vector_field(const Eigen::VectorXd& z) const override {
+    check_size(z, "vector_field");
+    Eigen::VectorXd f(kDim);
+    vector_field_into(z.data(), f.data());
+    return f;
+  }
+
+  void vector_field_into(const double* z, double* f_out) const override {
+    const FixedState x = Eigen::Map<const FixedState>(z);
+    const FixedState g = autodiff::gradient(hamiltonian_of_state(), x);
+    Eigen::Map<FixedState> f(f_out);
+    f.template head<kDof>() = g.template tail<kDof>();
+    if constexpr (DeclaresGeneralizedForce<M>) {
+      f.template tail<kDof>() = -g.template head<kDof>() +
+                                Eigen::Matrix<double, kDof, 1>(generalized_force_of_state()(x));
+    } else {
+      // + Q = 0 as in the base formula: -0 becomes +0, so both agree bit for bit.
+      f.template tail<kDof>() = -g.template head<kDof>() + Eigen::Matrix<double, kDof, 1>::Zero();
+    }
+  }
+
+  FieldAndJacobian vector_field_with_jacobian(const Eigen::VectorXd& z) const override {
+    check_size(z, "vector_field_with_jacobian");
+    FieldAndJacobian r{Eigen::VectorXd(kDim), Eigen::MatrixXd(kDim, kDim)};
+    vector_field_with_jacobian_into(z.data(), r.f.data(), r.jacobian.data());
+    return r;
+  }
+
+  void vector_field_with_jacobian_into(const double* z, double* f_out,
+                                       double* jacobian_out) const override {
+    using JetD = autodiff::JetOf<kDim>;
+    Eigen::Map<FixedState> f(f_out);
+    Eigen::Map<Eigen::Matrix<double, kDim, kDim>> jacobian(jacobian_out);
+    if constexpr (requires(const CoordinatesT<JetD, kDof>& qj) {
+                    { model_.hamiltonian(qj, qj) } -> std::convertible_to<JetD>;
+                  }) {
+      const FixedState x = Eigen::Map<const FixedState>(z);
+      const JetD h = hamiltonian_of_state()(autodiff::seed_jet<kDim>(x));
+      // J grad H and J Hess H: the rows of J select (p-rows, -q-rows), exactly.
+      const auto& g = h.gradient();
+      for (int i = 0; i < kDof; ++i) {
+        f[i] = g[static_cast<std::size_t>(kDof + i)];
+        f[kDof + i] = -g[static_cast<std::size_t>(i)];
+      }
+      for (int j = 0; j < kDim; ++j) {
+        for (int i = 0; i < kDof; ++i) {
+          jacobian(i, j) = h.hessian(kDof + i, j);
+          jacobian(kDof + i, j) = -h.hessian(i, j);
+        }
+      }
+      if constexpr (DeclaresGeneralizedForce<M>) {
+        if (!conservative_) {
+          // Q and dQ/dz from one dual pass (its values are the double evaluation's).
+          const CoordinatesT<autodiff::DualOf<kDim>, kDof> q =
+              generalized_force_of_state()(autodiff::seed<kDim>(x));
+          for (int i = 0; i < kDof; ++i) {
+            f[kDof + i] += q[i].value();
+            jacobian.row(kDof + i) += q[i].derivatives().transpose();
+          }
+        }
+      }
+    } else {
+      // The base formula (vector_field and vector_field_jacobian), called by name: the base's
+      // _into would call back into this class.
+      const FieldAndJacobian r = DynamicalSystem::vector_field_with_jacobian(
+          Eigen::VectorXd(Eigen::Map<const FixedState>(z)));
+      f = r.f;
+      jacobian = r.jacobian;
+    }
+  }
+
+ private:
+  auto hamiltonian_of_state() const {
+    return [this](const auto& x) {
+      using T = typename std::decay_t<decltype(x)>::Scalar;
+      return model_.hamiltonian(CoordinatesT<T, kDof>(x.template head<kDof>()),
+                                CoordinatesT<T, kDof>(x.template tail<kDof>()));
+    };
+  }
+  auto generalized_force_of_state() const {
+    return [this](const auto& x) {
+      using T = typename std::decay_t<decltype(x)>::Scalar;
+      return CoordinatesT<T, kDof>(
+          model_.generalized_force(CoordinatesT<T, kDof>(x.template head<kDof>()),
+                                   CoordinatesT<T, kDof>(x.template tail<kDof>())));
+    };
+  }
+
+  M model_;
+  bool conservative_;
+};
+
+template <class M>
+requires HamiltonianModel<M> std::unique_ptr<DynamicalSystem> make_system(M model) {
+  return std::make_unique<ModelSystem<M>>(std::move(model));
+}
+
+template <TwoDofHamiltonianModel M>
+class TwoDofModelSystem final : public TwoDofSystem {
+ public:
+  explicit TwoDofModelSystem(M model)
+      : model_(std::move(model)), conservative_(force_vanishes(model_)) {}
+
+  const M& model() const { return model_; }
+
+  double hamiltonian(const State& z) const override {
+    return model_.hamiltonian(Vector2T<double>(z.head<2>()), Vector2T<double>(z.tail<2>()));
+  }
+  State hamiltonian_gradient(const State& z) const override {
+    return autodiff::gradient(hamiltonian_of_state(), z);
+  }
+  Matrix4 hamiltonian_hessian(const State& z) const override {
+    return autodiff::hessian(hamiltonian_of_state(), z);
+  }
+  Eigen::Vector2d generalized_force(const State& z) const override {
+    if constexpr (DeclaresGeneralizedForce<M>) {
+      return model_.generalized_force(Vector2T<double>(z.head<2>()), Vector2T<double>(z.tail<2>()));
+    } else {
+      return Eigen::Vector2d::Zero();
+    }
+  }
+  Matrix4 force_jacobian(const State& z) const override {
+    Matrix4 jac = Matrix4::Zero();
+    if constexpr (DeclaresGeneralizedForce<M>) {
+      // Skipping it is exact: conservative_ means Q is identically zero.
+      if (!conservative_) {
+        jac.bottomRows<2>() = autodiff::jacobian<2>(generalized_force_of_state(), z);
+      }
+    }
+    return jac;
+  }
+  bool is_conservative() const override { return conservative_; }
+  std::string model_name() const override { return detail::model_name_of<M>(); }
+
+  TwoDofFieldAndJacobian vector_field_with_jacobian(const State& z) const override {
+    const autodiff::Jet h = hamiltonian_of_state()(autodiff::seed_jet(z));
+    TwoDofFieldAndJacobian r;
+    // J grad H and J Hess H: the rows of J select (p-rows, -q-rows), exactly.
+    const auto& g = h.gradient();
+    r.f << g[2], g[3], -g[0], -g[1];
+    for (int j = 0; j < kStateDimension; ++j) {
+      r.jacobian(0, j) = h.hessian(2, j);
+      r.jacobian(1, j) = h.hessian(3, j);
+      r.jacobian(2, j) = -h.hessian(0, j);
+      r.jacobian(3, j) = -h.hessian(1, j);
+    }
+    if constexpr (DeclaresGeneralizedForce<M>) {
+      if (conservative_) {
+        r.f.tail<2>() += generalized_force(z);
+      } else {
+        // Q and dQ/dz from one dual pass (its values are the double evaluation's).
+        const Vector2T<autodiff::Dual> q = generalized_force_of_state()(autodiff::seed(z));
+        for (int i = 0; i < 2; ++i) {
+          r.f[2 + i] += q[i].value();
+          r.jacobian.row(2 + i) += q[i].derivatives().transpose();
+        }
+      }
+    }
+    return r;
+  }
+
+  // The N-DOF flows' right-hand sides on this class's own calls (resolved at compile time:
+  // the class is final), with the arithmetic of vector_field and vector_field_with_jacobian.
+  void vector_field_into(const double* z, double* f_out) const override {
+    const State x = Eigen::Map<const State>(z);
+    const State grad = hamiltonian_gradient(x);
+    Eigen::Map<State> f(f_out);
+    f.head<2>() = grad.tail<2>();
+    f.tail<2>() = -grad.head<2>() + generalized_force(x);
+  }
+  void vector_field_with_jacobian_into(const double* z, double* f_out,
+                                       double* jacobian_out) const override {
+    const TwoDofFieldAndJacobian r = vector_field_with_jacobian(State(Eigen::Map<const State>(z)));
+    Eigen::Map<State> f(f_out);
+    Eigen::Map<Matrix4> jacobian(jacobian_out);
+    f = r.f;
+    jacobian = r.jacobian;
+  }
+
+  std::optional<autodiff::VectorFieldTape> vector_field_tape(const State& z) const override {
+    if constexpr (RecordableModel<M>) {
+      const auto force = [this](const StateT<autodiff::TapeVar>& x) {
+        if constexpr (DeclaresGeneralizedForce<M>) {
+          return model_.generalized_force(Vector2T<autodiff::TapeVar>(x.template head<2>()),
+                                          Vector2T<autodiff::TapeVar>(x.template tail<2>()));
+        } else {
+          return Vector2T<autodiff::TapeVar>(autodiff::TapeVar(0.0), autodiff::TapeVar(0.0));
+        }
+      };
+      return autodiff::record_vector_field(z, hamiltonian_of_state(), force, !conservative_);
+    } else {
+      return std::nullopt;
+    }
+  }
+
+ private:
+  auto hamiltonian_of_state() const {
+    return [this](const auto& x) {
+      using T = typename std::decay_t<decltype(x)>::Scalar;
+      return model_.hamiltonian(Vector2T<T>(x.template head<2>()),
+                                Vector2T<T>(x.template tail<2>()));
+    };
+  }
+
+  auto generalized_force_of_state() const {
+    return [this](const auto& x) {
+      using T = typename std::decay_t<decltype(x)>::Scalar;
+      return model_.generalized_force(Vector2T<T>(x.template head<2>()),
+                                      Vector2T<T>(x.template tail<2>()));
+    };
+  }
+
+  M model_;
+  bool conservative_;
+};
+
+template <TwoDofHamiltonianModel M>
+std::unique_ptr<TwoDofSystem> make_two_dof_system(M model) {
+  return std::make_unique<TwoDofModelSystem<M>>(std::move(model));
+}
+
+}  // namespace escape
