@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "escape/core/format.hpp"
+#include "escape/manifolds/stable_manifold_boundary.hpp"
 #include "escape/manifolds/transit_problem.hpp"
 
 namespace escape {
@@ -93,6 +94,27 @@ std::vector<double> TransitBoundary::radii() const {
     if (p.ok) out.push_back(p.radius);
   }
   return out;
+}
+
+void require_found_points(const TransitBoundary& b, int needed) {
+  const int ok = b.points_ok();
+  if (ok >= needed) return;
+  std::string message = to_string(b.method) + " found only " + format_number(ok) + " of " +
+                        format_number(static_cast<long>(b.points.size())) + " boundary points";
+  if (b.stop != BoundaryStop::kComplete && b.stop != BoundaryStop::kPartial) {
+    message += " (" + (b.manifold ? b.manifold->summary.trace_message : b.message) + ")";
+  }
+  const bool angles = b.reference.dimension() == 2;
+  for (std::size_t k = 0; k < b.points.size(); ++k) {
+    const BoundaryPoint& p = b.points[k];
+    if (p.ok) continue;
+    message += "; first failure (" +
+               (angles ? "ray at angle " + format_number(p.angle)
+                       : "direction " + format_number(static_cast<long>(k))) +
+               "): " + p.failure;
+    break;
+  }
+  throw std::runtime_error(message);
 }
 
 std::string TransitBoundary::first_failure() const {

@@ -124,6 +124,16 @@ const SectionTrace& TransitProblem::linear_trace() const {
   return *general_->trace;
 }
 
+Eigen::VectorXd TransitProblem::saddle_state() const {
+  if (planar_) return planar_->saddle().state();
+  return saddle().state();
+}
+
+BoundaryKind TransitProblem::kind() const {
+  if (planar_) return planar_->linear().kind();
+  return saddle().normal_form.damped.damped ? BoundaryKind::kEllipsoid : BoundaryKind::kTube;
+}
+
 bool TransitProblem::reaches_section() const {
   return planar_ ? planar_->reaches_section() : !linear_trace().empty;
 }
@@ -192,9 +202,22 @@ TransitProblem make_transit_problem(const ModelEntry& model, const ParameterValu
                                     std::string_view equilibrium, std::string_view section,
                                     double energy, EnergyMode mode) {
   require_energy_above_saddle(energy);
-  const State guess = find_equilibrium(model, values, equilibrium).guess;
-  return make_transit_problem(model.make_two_dof_system(values), model, guess, section, energy,
-                              mode);
+  const NamedEquilibrium named = find_equilibrium(model, values, equilibrium);
+  if (model.degrees_of_freedom == kDegreesOfFreedom) {
+    return make_transit_problem(model.make_two_dof_system(values), model, State(named.guess),
+                                section, energy, mode);
+  }
+  std::shared_ptr<const DynamicalSystem> system = model.make_system(values);
+  const Saddle saddle = analyze_saddle(*system, named.guess);
+  const SectionChoice choice =
+      parse_section_choice(section, model.coordinate_names, saddle.state());
+  if (!section_cuts_transit(transit_functional(saddle.normal_form), choice.coordinate)) {
+    throw std::invalid_argument(
+        "section '" + std::string(section) +
+        "': " + section_not_cutting_transit(choice.coordinate, model.coordinate_names));
+  }
+  return TransitProblem(std::move(system), saddle, choice.coordinate, choice.displacement, energy,
+                        mode);
 }
 
 TransitProblem make_transit_problem(std::shared_ptr<const TwoDofSystem> system,

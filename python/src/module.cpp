@@ -324,60 +324,24 @@ py::dict transition(const std::string& model, const py::dict& parameters,
   return out;
 }
 
-// A nonlinear boundary with too few points to be a curve is a failure (RuntimeError, as
-// `escape boundary` exits 1), with the first reason.
-void require_a_curve(const escape::TransitBoundary& b) {
-  const int ok = b.points_ok();
-  if (ok >= 3) return;
-  std::string message = escape::to_string(b.method) + " found only " + escape::format_number(ok) +
-                        " of " + escape::format_number(b.points.size()) + " boundary points";
-  if (b.stop != escape::BoundaryStop::kComplete && b.stop != escape::BoundaryStop::kPartial) {
-    message += " (" + (b.manifold ? b.manifold->summary.trace_message : b.message) + ")";
-  }
-  for (const escape::BoundaryPoint& p : b.points) {
-    if (!p.ok) {
-      message +=
-          "; first failure (ray at angle " + escape::format_number(p.angle) + "): " + p.failure;
-      break;
-    }
-  }
-  throw std::runtime_error(message);
-}
-
-// The transit problem of a selection: on a 2-DOF model the paper's section plane (a planar
-// problem, transit_problem.hpp), on any other the section {q_f = q_f* + d}; warns about
-// singularities near the section's linear trace.
+// The transit problem of a selection (make_transit_problem: on a 2-DOF model the paper's
+// section plane, on any other the section {q_f = q_f* + d}); warns about singularities near
+// the section's linear trace.
 escape::TransitProblem transit_problem(const Selection& s, double energy,
                                        const std::string& section) {
+  escape::TransitProblem problem = interruptible([&] {
+    return escape::make_transit_problem(*s.entry, s.values, s.equilibrium.name, section, energy);
+  });
   std::vector<Eigen::VectorXd> states;  // on the linear trace, for the warnings
-  if (s.entry->degrees_of_freedom == escape::kDegreesOfFreedom) {
-    escape::TransitProblem problem = interruptible([&] {
-      return escape::make_transit_problem(*s.entry, s.values, s.equilibrium.name, section, energy);
-    });
+  if (const escape::PlanarTransit* planar = problem.planar()) {
     if (problem.reaches_section()) {
-      for (const escape::State& dz : problem.planar()->linear_trace(64).states) {
-        states.emplace_back(problem.planar()->saddle().state() + dz);
+      for (const escape::State& dz : planar->linear_trace(64).states) {
+        states.emplace_back(planar->saddle().state() + dz);
       }
     }
-    if (!states.empty()) warn_about_singularities(*s.entry, s.values, section, states);
-    return problem;
-  }
-  std::shared_ptr<const escape::DynamicalSystem> system = s.entry->make_system(s.values);
-  const escape::Saddle saddle =
-      interruptible([&] { return escape::analyze_saddle(*system, s.equilibrium.guess); });
-  const escape::SectionChoice choice =
-      escape::parse_section_choice(section, s.entry->coordinate_names, saddle.state());
-  if (!escape::section_cuts_transit(escape::transit_functional(saddle.normal_form),
-                                    choice.coordinate)) {
-    throw std::invalid_argument(
-        "section " + section + ": " +
-        escape::section_not_cutting_transit(choice.coordinate, s.entry->coordinate_names));
-  }
-  escape::TransitProblem problem(system, saddle, choice.coordinate, choice.displacement, energy);
-  const escape::SectionTrace& trace = problem.linear_trace();
-  if (!trace.empty) {
+  } else if (const escape::SectionTrace& trace = problem.linear_trace(); !trace.empty) {
     for (const Eigen::VectorXd& x : trace.ellipsoid.sample(256)) {
-      states.push_back(saddle.state() + trace.displacement(x));
+      states.push_back(problem.saddle().state() + trace.displacement(x));
     }
   }
   if (!states.empty()) warn_about_singularities(*s.entry, s.values, section, states);
@@ -434,13 +398,8 @@ escape::TransitBoundary boundary_of(const escape::TransitProblem& problem,
     throw std::logic_error("boundary: unhandled method '" + escape::to_string(which) + "'");
   });
   if (which == escape::BoundaryMethod::kLinear) return b;
-  if (planar) {
-    require_a_curve(b);
-  } else if (b.points_ok() < 1) {
-    throw std::runtime_error(escape::to_string(which) + " found none of the " +
-                             escape::format_number(rays) + " boundary points; first failure: " +
-                             (b.points.empty() ? std::string() : b.points.front().failure));
-  }
+  // A RuntimeError (as `escape boundary` exits 1); a planar problem's curve needs 3 points.
+  escape::require_found_points(b, planar ? 3 : 1);
   return b;
 }
 

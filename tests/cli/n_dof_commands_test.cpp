@@ -189,7 +189,7 @@ TEST(cliTransitionN, ASectionThatDoesNotCutTheTransitNamesItsCoordinateAndMoment
     const ProcessResult result =
         run_escape(with(args, kSunJupiterInternal, {"--energy", "1e-4", "--section", "dz=0.001"}));
     EXPECT_EQ(result.exit_code, 1) << command;
-    EXPECT_NE(result.err.find("--section dz=0.001: a section in z does not cut the transit "
+    EXPECT_NE(result.err.find("section 'dz=0.001': a section in z does not cut the transit "
                               "boundary: the boundary does not involve pz"),
               std::string::npos)
         << result.err;

@@ -33,11 +33,11 @@ TransitProblem problem_of(const Case& k) {
                               k.energy);
 }
 
-class ManifoldNAgreesWithBisection : public ::testing::TestWithParam<Case> {};
+class ManifoldShootingAgreesWithBisection : public ::testing::TestWithParam<Case> {};
 
 // The stable manifold and the bisection answer the same question on the same rays: their
 // radii agree to 1e-6 relative on every damped N-DOF case.
-TEST_P(ManifoldNAgreesWithBisection, OnEveryRay) {
+TEST_P(ManifoldShootingAgreesWithBisection, OnEveryRay) {
   const Case& k = GetParam();
   const TransitProblem problem = problem_of(k);
   ASSERT_TRUE(problem.reaches_section()) << problem.linear_trace().reason;
@@ -92,7 +92,7 @@ TEST_P(ManifoldNAgreesWithBisection, OnEveryRay) {
 }
 
 INSTANTIATE_TEST_SUITE_P(
-    DampedSaddles, ManifoldNAgreesWithBisection,
+    DampedSaddles, ManifoldShootingAgreesWithBisection,
     ::testing::Values(Case{"rotating_saddle_quadratic_internal",
                            "rotating_saddle",
                            "saddle",
@@ -160,7 +160,7 @@ INSTANTIATE_TEST_SUITE_P(
 // Two independent implementations: the N-DOF stable manifold on a 2-DOF model (through the
 // N-DOF layer) encloses the area of the 2-DOF method's boundary (stable_manifold_boundary.hpp),
 // both from radii on equally spaced directions (spectrally accurate means of r^2).
-TEST(ManifoldN, OnTwoDofModelsGivesTheAreaOfTheTwoDofMethod) {
+TEST(ManifoldShooting, OnTwoDofModelsGivesTheAreaOfTheTwoDofMethod) {
   struct TwoDof {
     const char* model;
     const char* equilibrium;
@@ -203,7 +203,7 @@ TEST(ManifoldN, OnTwoDofModelsGivesTheAreaOfTheTwoDofMethod) {
 }
 
 // The exactly quadratic model: W^s is E^s, so the boundary is the linear ellipsoid's trace.
-TEST(ManifoldN, EqualsTheLinearTraceOnAQuadraticModel) {
+TEST(ManifoldShooting, EqualsTheLinearTraceOnAQuadraticModel) {
   const TransitProblem problem = problem_of(
       {"quadratic", "rotating_saddle", "saddle", {{"a", "0"}, {"c", "0.1"}}, 0.01, -0.2});
   ManifoldShootingOptions options;
@@ -221,7 +221,7 @@ TEST(ManifoldN, EqualsTheLinearTraceOnAQuadraticModel) {
 
 // The pieces of the directions' tour do not depend on the threads: the points are the same
 // bit for bit on one thread and on two.
-TEST(ManifoldN, OneAndTwoThreadsGiveTheSamePoints) {
+TEST(ManifoldShooting, OneAndTwoThreadsGiveTheSamePoints) {
   const TransitProblem problem =
       problem_of({"cr3bp",
                   "cr3bp",
@@ -248,7 +248,7 @@ TEST(ManifoldN, OneAndTwoThreadsGiveTheSamePoints) {
   EXPECT_EQ(one.manifold_shooting->summary.shots, two.manifold_shooting->summary.shots);
 }
 
-TEST(ManifoldN, RefusesAConservativeSaddleAndBadOptions) {
+TEST(ManifoldShooting, RefusesAConservativeSaddleAndBadOptions) {
   const TransitProblem conservative =
       problem_of({"conservative", "rotating_saddle", "saddle", {{"a", "1"}}, 0.01, -0.2});
   try {

@@ -7,7 +7,9 @@
 #include <thread>
 #include <vector>
 
+#include "escape/core/format.hpp"
 #include "escape/core/model_registry.hpp"
+#include "escape/manifolds/transit_boundary.hpp"
 #include "test_support.hpp"
 
 namespace escape {
@@ -97,6 +99,84 @@ TEST(TransitProblem, ThePlanarFormIsRequiredByName) {
   EXPECT_THROW(TransitProblem(nullptr, problem.saddle(), 0, -0.01, 1e-4), std::invalid_argument);
   EXPECT_THROW(TransitProblem(problem.shared_system(), problem.saddle(), 0, -0.01, -1.0),
                std::invalid_argument);
+}
+
+// One factory from a section spec for every N: a 2-DOF model's problem has its planar form,
+// a 3-DOF model's the general form, the same problem as the one made from the coordinate and
+// displacement (the spec absolute or relative); a section that does not cut the transit is
+// refused by name. The kind of the linear reference follows the damping at the saddle.
+TEST(TransitProblem, OneFactoryFromASectionSpecForEveryN) {
+  const ModelEntry& ball = find_model("ball");
+  const TransitProblem planar =
+      make_transit_problem(ball, ball.resolve({}), "saddle", "dx=-0.02", 0.01);
+  ASSERT_NE(planar.planar(), nullptr);
+  EXPECT_EQ(planar.kind(), BoundaryKind::kTube);
+  EXPECT_EQ(planar.saddle_state(), planar.saddle().state());
+  const TransitProblem damped_ball =
+      make_transit_problem(ball, ball.resolve({{"c_d", "0.1"}}), "saddle", "dx=-0.02", 0.01);
+  EXPECT_EQ(damped_ball.kind(), BoundaryKind::kEllipsoid);
+
+  const ModelEntry& cr3bp = find_model("cr3bp");
+  for (const char* drag : {"none", "internal"}) {
+    SCOPED_TRACE(drag);
+    const ParameterValues values = std::string(drag) == "none"
+                                       ? cr3bp.resolve({})
+                                       : cr3bp.resolve({{"drag", drag}, {"c_h", "1e-3"}});
+    const TransitProblem spec = make_transit_problem(cr3bp, values, "L1", "dx=-0.01", 1e-4);
+    const TransitProblem given = make_transit_problem(cr3bp, values, "L1", 0, -0.01, 1e-4);
+    EXPECT_EQ(spec.planar(), nullptr);
+    EXPECT_EQ(spec.degrees_of_freedom(), 3);
+    EXPECT_EQ(spec.fixed(), 0);
+    EXPECT_EQ(spec.displacement(), -0.01);
+    EXPECT_EQ(spec.saddle_state(), given.saddle().state());
+    EXPECT_EQ(spec.linear_trace().ellipsoid.center, given.linear_trace().ellipsoid.center);
+    EXPECT_EQ(spec.linear_trace().ellipsoid.semi_axes, given.linear_trace().ellipsoid.semi_axes);
+    EXPECT_EQ(spec.kind(),
+              std::string(drag) == "none" ? BoundaryKind::kTube : BoundaryKind::kEllipsoid);
+    // The absolute form of the same section.
+    const std::string absolute = "x=" + format_number(given.saddle().state()[0] - 0.01);
+    const TransitProblem at = make_transit_problem(cr3bp, values, "L1", absolute, 1e-4);
+    EXPECT_NEAR(at.displacement(), -0.01, 1e-15);
+    // At L1 the transit involves the planar motion only: a section in z cuts none of it.
+    const std::string what =
+        testing::message_of([&] { make_transit_problem(cr3bp, values, "L1", "dz=0.001", 1e-4); });
+    EXPECT_NE(what.find("section 'dz=0.001': a section in z does not cut the transit boundary"),
+              std::string::npos)
+        << what;
+  }
+}
+
+// A boundary with too few found points is a failure naming its first failed point: by the
+// angle of its ray on a section with 2 free coordinates, by its index otherwise.
+TEST(TransitProblem, TooFewFoundPointsNameTheFirstFailure) {
+  for (const int free : {2, 4}) {
+    SCOPED_TRACE(free);
+    TransitBoundary b;
+    b.method = BoundaryMethod::kBisection;
+    b.stop = BoundaryStop::kPartial;
+    b.reference.center = Eigen::VectorXd::Zero(free);
+    b.reference.semi_axes = Eigen::VectorXd::Ones(free);
+    b.reference.axes = Eigen::MatrixXd::Identity(free, free);
+    for (int k = 0; k < 4; ++k) {
+      BoundaryPoint p;
+      p.ok = k != 1 && k != 2;
+      p.angle = 0.5 * k;
+      if (!p.ok) p.failure = "reason " + std::to_string(k);
+      b.points.push_back(p);
+    }
+    EXPECT_NO_THROW(require_found_points(b, 2));
+    std::string what;
+    try {
+      require_found_points(b, 3);
+    } catch (const std::runtime_error& e) {
+      what = e.what();
+    }
+    EXPECT_NE(what.find("bisection found only 2 of 4 boundary points"), std::string::npos) << what;
+    EXPECT_NE(what.find(free == 2 ? "first failure (ray at angle 0.5): reason 1"
+                                  : "first failure (direction 1): reason 1"),
+              std::string::npos)
+        << what;
+  }
 }
 
 }  // namespace

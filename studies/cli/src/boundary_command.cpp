@@ -213,28 +213,6 @@ Json json_comparison_with_linear(const Curve& points, const Ellipse2& reference)
   };
 }
 
-// A nonlinear boundary with too few points to be a curve is a failure, with the first
-// reason.
-void require_a_curve(const TransitBoundary& b) {
-  const int ok = b.points_ok();
-  const int count = static_cast<int>(b.points.size());
-  if (ok >= 3) return;
-  std::string message = to_string(b.method) + " found only " + format_number(ok) + " of " +
-                        format_number(count) + " boundary points";
-  if (b.stop != BoundaryStop::kComplete && b.stop != BoundaryStop::kPartial) {
-    message += " (" + (b.manifold ? b.manifold->summary.trace_message : b.message) + ")";
-  }
-  for (const BoundaryPoint& p : b.points) {
-    if (!p.ok) {
-      message += "; first failure (ray at angle " + format_number(p.angle) + "): " + p.failure;
-      break;
-    }
-  }
-  throw std::runtime_error(message);
-}
-
-// A boundary with failed rays is incomplete: its points are printed, then this reports the
-// failure and the command exits 1 (as `escape lyapunov` does for a family that stops short).
 int report_incomplete(const CommandContext& context, const TransitBoundary& b, TraceFormat format) {
   const int failed = b.method == BoundaryMethod::kLinear ? 0 : b.summary.rays_failed;
   if (failed == 0) return kExitSuccess;
@@ -428,56 +406,112 @@ std::optional<LinearErrorSummary> locate_worst_case(const CommandContext& contex
   }
 }
 
+// Header (the free coordinates' names), then one row per point, numbers in round-trip
+// precision.
+void write_boundary_csv(std::ostream& out, const std::vector<std::string>& names,
+                        const std::vector<const BoundaryPoint*>& points) {
+  for (std::size_t i = 0; i < names.size(); ++i) out << (i == 0 ? "" : ",") << names[i];
+  out << '\n';
+  for (const BoundaryPoint* p : points) {
+    for (Eigen::Index i = 0; i < p->point.size(); ++i) {
+      out << (i == 0 ? "" : ",") << format_number(p->point[i]);
+    }
+    out << '\n';
+  }
+}
+
+// What the directions of the boundary's points are, for its JSON.
+const char* directions_construction(BoundaryMethod method, bool planar) {
+  if (planar) {
+    return method == BoundaryMethod::kLinear
+               ? "the trace at equally spaced parameter angles from its major axis; each point's "
+                 "direction and radius are where it lies"
+           : method == BoundaryMethod::kEllipsoid
+               ? "the nonlinear ellipsoid's meridians, printed by the angle of their points; each "
+                 "point's direction and radius are where it lies"
+               : "rays at the angles 2 pi k / count, directions u = (cos, sin); x = center + r "
+                 "shape^(-1/2) u, r = 1 on the linear trace";
+  }
+  return method == BoundaryMethod::kEllipsoid
+             ? "sphere_directions: Halton points through the inverse normal distribution, "
+               "normalized; one meridian of the linear ellipsoid through each, its point placed "
+               "on the ray of its own direction, r = 1 on the linear trace"
+             : "sphere_directions: Halton points through the inverse normal distribution, "
+               "normalized; rays x = center + r axes diag(semi_axes) u, r = 1 on the linear trace";
+}
+
+// The linear trace as the boundary's JSON prints it: the planar trace's ellipse on a planar
+// problem, the (2N-3)-ellipsoid otherwise.
+Json json_linear_trace_of(const TransitProblem& problem) {
+  if (const PlanarTransit* planar = problem.planar()) {
+    const TwoDofSectionTrace trace = planar->linear_trace();
+    return json_linear_trace(trace.empty, trace.reason,
+                             trace.empty ? HyperEllipsoid{} : hyper_ellipsoid_of(trace.ellipse),
+                             trace.toward_saddle_fraction);
+  }
+  const SectionTrace& trace = problem.linear_trace();
+  return json_linear_trace(trace.empty, trace.reason, trace.ellipsoid,
+                           trace.toward_saddle_fraction);
+}
+
+// One boundary of any method on a problem of any N, as CSV (the found points, the ellipsoid's
+// by the angle of their points) or JSON with the keys of every dimension (docs/cli.md); the
+// polygon comparison of a curve is null where the section has more than 2 free coordinates.
 int write_boundary(const CommandContext& context, const TransitionSetup& setup,
                    BoundaryMethod method, const BoundaryArguments& arguments, TraceFormat format,
                    JsonStyle style) {
-  const TransitBoundary b = compute(context, setup.problem, method, arguments);
+  const TransitProblem& problem = setup.problem;
+  const PlanarTransit* planar = problem.planar();
+  const TransitBoundary b = compute(context, problem, method, arguments);
   const bool linear = method == BoundaryMethod::kLinear;
-  if (!linear) require_a_curve(b);
+  // A planar problem's curve needs 3 points for its polygons.
+  if (!linear) require_found_points(b, planar ? 3 : 1);
   const auto finish = [&] { return report_incomplete(context, b, format); };
-  // The ellipsoid's meridians are not rays: its curve is its points by angle.
-  const Curve points = method == BoundaryMethod::kEllipsoid ? b.ordered_curve() : b.curve();
+  // The ellipsoid's meridians are not rays: its points are printed by their angle.
+  std::vector<const BoundaryPoint*> printed;
+  if (method == BoundaryMethod::kEllipsoid) {
+    printed = b.ordered_points();
+  } else {
+    for (const BoundaryPoint& p : b.points) {
+      if (p.ok) printed.push_back(&p);
+    }
+  }
   if (format == TraceFormat::kCsv) {
     if (linear && b.stop == BoundaryStop::kEmpty) {
       context.err << "escape: note: empty trace: " << b.message << "\n";
     }
-    require_finite_output(json_points(points), setup.energy());
-    write_points_csv(context.out, setup.section(), points);
+    Json check = Json::array();
+    for (const BoundaryPoint* p : printed) check.push_back(json_matrix(p->point));
+    require_finite_output(check, problem.energy());
+    write_boundary_csv(context.out, setup.free_names, printed);
     return finish();
   }
   Json out = Json{{"method", to_string(method)}};
   const Json header = transition_header_json(setup);
   for (auto it = header.begin(); it != header.end(); ++it) {
-    if (it.key() == "kind") out["degrees_of_freedom"] = kDegreesOfFreedom;
+    if (it.key() == "kind") out["degrees_of_freedom"] = problem.degrees_of_freedom();
     out[it.key()] = it.value();
   }
-  const char* construction =
-      method == BoundaryMethod::kLinear
-          ? "the trace at equally spaced parameter angles from its major axis; each point's "
-            "direction and radius are where it lies"
-      : method == BoundaryMethod::kEllipsoid
-          ? "the nonlinear ellipsoid's meridians, printed by the angle of their points; each "
-            "point's direction and radius are where it lies"
-          : "rays at the angles 2 pi k / count, directions u = (cos, sin); x = center + r "
-            "shape^(-1/2) u, r = 1 on the linear trace";
-  out["directions"] =
-      Json{{"count", arguments.rays}, {"sphere_dimension", 1}, {"construction", construction}};
+  out["directions"] = Json{{"count", arguments.rays},
+                           {"sphere_dimension", setup.free_names.size() - 1},
+                           {"construction", directions_construction(method, planar != nullptr)}};
   add_boundary_points(b, &out);
-  const TwoDofSectionTrace trace = setup.problem.planar()->linear_trace();
-  out["linear_trace"] = json_linear_trace(
-      trace.empty, trace.reason, trace.empty ? HyperEllipsoid{} : hyper_ellipsoid_of(trace.ellipse),
-      trace.toward_saddle_fraction);
+  out["linear_trace"] = json_linear_trace_of(problem);
   out["comparison"] = nullptr;
   out["worst_case"] = nullptr;
   if (!linear) {
     std::optional<LinearErrorSummary> worst;
     if (!arguments.no_worst_case) {
-      worst = locate_worst_case(context, setup.problem,
-                                bisection_options(setup.problem, method, arguments), b);
+      worst = locate_worst_case(context, problem, bisection_options(problem, method, arguments), b);
     }
-    // The keys of every dimension, then the 2-DOF polygons' and the worst case's.
+    // The keys of every dimension, then a curve's polygons and the worst case's.
     Json comparison = comparison_to_json(compare_with_linear(b));
-    const Json polygons = json_comparison_with_linear(points, setup.problem.planar()->reference());
+    Json polygons = nullptr;
+    if (planar) {
+      Curve curve;
+      for (const BoundaryPoint* p : printed) curve.emplace_back(p->point[0], p->point[1]);
+      polygons = json_comparison_with_linear(curve, planar->reference());
+    }
     for (const char* key : {"relative_hausdorff", "relative_area_linear", "relative_area_boundary",
                             "relative_area_overlap"}) {
       comparison[key] = polygons.is_object() ? polygons[key] : Json(nullptr);
@@ -489,143 +523,24 @@ int write_boundary(const CommandContext& context, const TransitionSetup& setup,
     out["comparison"] = std::move(comparison);
     out["worst_case"] = worst ? json_worst_case(*worst) : Json(nullptr);
   }
-  require_finite_output(out, setup.energy());
-  write_json(context.out, out, style);
-  return finish();
-}
-
-// --- N degrees of freedom: bisection, the stable manifold or the nonlinear ellipsoid's
-// meridians over the sphere S^(2N-3) of directions, or the linear trace at the same directions
-// (manifolds/bisection_boundary.hpp, manifolds/stable_manifold_shooting.hpp,
-// manifolds/nonlinear_transition_ellipsoid.hpp).
-
-// The methods of the N-DOF layer; the others are refused by name.
-void require_n_dof_method(BoundaryMethod method, const ModelEntry& entry,
-                          const BoundaryArguments& arguments) {
-  if (method == BoundaryMethod::kManifold && arguments.start_surface != "flights") {
-    throw std::invalid_argument("--start-surface " + arguments.start_surface +
-                                " is implemented for 2 degrees of freedom only; model '" +
-                                entry.name + "' has " + format_number(entry.degrees_of_freedom) +
-                                " (the N-DOF manifold method flies from the refined start "
-                                "surface: --start-surface flights)");
-  }
-}
-
-// A problem of the general form (transit_problem.hpp: the section {q_f = q_f* + d}, any N).
-struct GeneralBoundarySetup {
-  ModelSetup model;
-  TransitProblem problem;
-  std::string section_spec;
-  std::vector<std::string> free_names;
-};
-
-GeneralBoundarySetup setup_general_boundary(const ModelArguments& arguments,
-                                            const EnergyArguments& energy,
-                                            const SectionArguments& section) {
-  const EnergyMode mode = parse_energy_mode_option(energy.mode);
-  validate_energy(energy.energy);
-  ModelSetup model = setup_model(arguments);
-  const Saddle saddle = analyze_saddle(*model.system, model.equilibrium.guess);
-  const std::vector<std::string>& names = model.entry->coordinate_names;
-  const SectionChoice choice = parse_section_choice(section.section, names, saddle.state());
-  if (!section_cuts_transit(transit_functional(saddle.normal_form), choice.coordinate)) {
-    throw std::invalid_argument("--section " + section.section + ": " +
-                                section_not_cutting_transit(choice.coordinate, names));
-  }
-  std::shared_ptr<const DynamicalSystem> system(std::move(model.system));
-  TransitProblem problem(std::move(system), saddle, choice.coordinate, choice.displacement,
-                         energy.energy, mode);
-  std::vector<std::string> free_names;
-  for (const int i : problem.linear_trace().free) free_names.push_back("d" + names.at(i));
-  return GeneralBoundarySetup{std::move(model), std::move(problem), section.section, free_names};
-}
-
-int write_general_boundary(const CommandContext& context, const GeneralBoundarySetup& setup,
-                           BoundaryMethod method, const BoundaryArguments& arguments,
-                           TraceFormat format, JsonStyle style) {
-  const TransitProblem& problem = setup.problem;
-  const TransitBoundary b = compute(context, problem, method, arguments);
-  const bool linear = method == BoundaryMethod::kLinear;
-  if (!linear && b.summary.rays_ok < 1) {
-    std::string message = to_string(method) + " found none of the " +
-                          format_number(arguments.rays) + " boundary points";
-    if (!b.points.empty()) message += "; first failure: " + b.points.front().failure;
-    throw std::runtime_error(message);
-  }
-  const auto finish = [&] { return report_incomplete(context, b, format); };
-  if (format == TraceFormat::kCsv) {
-    if (linear && b.stop == BoundaryStop::kEmpty) {
-      context.err << "escape: note: empty trace: " << b.message << "\n";
-    }
-    Json check = Json::array();
-    for (const BoundaryPoint& p : b.points) {
-      if (p.ok) check.push_back(json_matrix(p.point));
-    }
-    require_finite_output(check, problem.energy());
-    for (std::size_t i = 0; i < setup.free_names.size(); ++i) {
-      context.out << (i == 0 ? "" : ",") << setup.free_names[i];
-    }
-    context.out << '\n';
-    for (const BoundaryPoint& p : b.points) {
-      if (!p.ok) continue;
-      for (Eigen::Index i = 0; i < p.point.size(); ++i) {
-        context.out << (i == 0 ? "" : ",") << format_number(p.point[i]);
-      }
-      context.out << '\n';
-    }
-    return finish();
-  }
-  const ModelEntry& entry = *setup.model.entry;
-  const Saddle& saddle = problem.saddle();
-  const auto fixed = static_cast<std::size_t>(problem.fixed());
-  Json out = Json{{"method", to_string(method)}};
-  out["model"] = entry.name;
-  out["parameters"] = json_parameters(setup.model.values);
-  out["equilibrium"] = Json{{"name", setup.model.equilibrium.name},
-                            {"coordinates", entry.coordinate_names},
-                            {"state", json_matrix(saddle.state())}};
-  out["energy"] = problem.energy();
-  out["energy_mode"] = to_string(problem.energy_mode());
-  out["degrees_of_freedom"] = saddle.degrees_of_freedom();
-  out["kind"] = problem.system().is_conservative() ? "tube" : "ellipsoid";
-  out["section"] = Json{{"spec", setup.section_spec},
-                        {"coordinate", entry.coordinate_names.at(fixed)},
-                        {"value", saddle.state()[problem.fixed()] + problem.displacement()},
-                        {"displacement", problem.displacement()},
-                        {"free_coordinates", setup.free_names}};
-  out["directions"] =
-      Json{{"count", arguments.rays},
-           {"sphere_dimension", problem.linear_trace().free.size() - 1},
-           {"construction",
-            method == BoundaryMethod::kEllipsoid
-                ? "sphere_directions: Halton points through the inverse normal distribution, "
-                  "normalized; one meridian of the linear ellipsoid through each, its point "
-                  "placed on the ray of its own direction, r = 1 on the linear trace"
-                : "sphere_directions: Halton points through the inverse normal distribution, "
-                  "normalized; rays x = center + r axes diag(semi_axes) u, r = 1 on the linear "
-                  "trace"}};
-  add_boundary_points(b, &out);
-  const SectionTrace& trace = problem.linear_trace();
-  out["linear_trace"] =
-      json_linear_trace(trace.empty, trace.reason, trace.ellipsoid, trace.toward_saddle_fraction);
-  out["comparison"] = nullptr;
-  out["worst_case"] = nullptr;
-  if (!linear) {
-    std::optional<LinearErrorSummary> worst;
-    if (!arguments.no_worst_case) {
-      worst = locate_worst_case(context, problem, bisection_options(problem, method, arguments), b);
-    }
-    Json comparison = comparison_to_json(compare_with_linear(b));
-    // The largest |r - 1| read off the points, and located between them (as in 2 DOF).
-    comparison["max_distance_rays"] = max_radial_distance(b.radii());
-    comparison["max_distance_linear"] =
-        worst && worst->farthest.found ? Json(worst->farthest.distance) : Json(nullptr);
-    out["comparison"] = std::move(comparison);
-    out["worst_case"] = worst ? json_worst_case(*worst) : Json(nullptr);
-  }
   require_finite_output(out, problem.energy());
   write_json(context.out, out, style);
   return finish();
+}
+
+// What a method needs beyond a transit problem: the start surface of the parameterization
+// is the planar problem's.
+void require_method_inputs(BoundaryMethod method, const TransitionSetup& setup,
+                           const BoundaryArguments& arguments) {
+  if (method == BoundaryMethod::kManifold && arguments.start_surface != "flights" &&
+      !setup.problem.planar()) {
+    throw std::invalid_argument("--start-surface " + arguments.start_surface +
+                                " is implemented for 2 degrees of freedom only; model '" +
+                                setup.model.entry->name + "' has " +
+                                format_number(setup.problem.degrees_of_freedom()) +
+                                " (the N-DOF manifold method flies from the refined start "
+                                "surface: --start-surface flights)");
+  }
 }
 
 }  // namespace
@@ -644,18 +559,15 @@ int run_boundary(const CommandContext& context) {
   const BoundaryMethod method = parse_method(boundary.method);
   reject_unused_options(method, *vm);
   validate_boundary_arguments(boundary, *vm);
-  const ModelEntry& entry = find_model(model.model);
-  if (entry.degrees_of_freedom != kDegreesOfFreedom) {
-    require_n_dof_method(method, entry, boundary);
-    const GeneralBoundarySetup setup = setup_general_boundary(model, energy, section);
-    warn_about_singularities(context.err, setup.model, setup.section_spec,
-                             setup.problem.saddle().state(), setup.problem.linear_trace());
-    return write_general_boundary(context, setup, method, boundary, format, output.style());
-  }
-
   const TransitionSetup setup = setup_transition(model, energy, section);
-  warn_about_singularities(context.err, setup.model, section.section, setup.saddle().state(),
-                           setup.problem.planar()->linear_trace(64));
+  require_method_inputs(method, setup, boundary);
+  if (const PlanarTransit* planar = setup.problem.planar()) {
+    warn_about_singularities(context.err, setup.model, section.section, planar->saddle().state(),
+                             planar->linear_trace(64));
+  } else {
+    warn_about_singularities(context.err, setup.model, section.section,
+                             setup.problem.saddle().state(), setup.problem.linear_trace());
+  }
   return write_boundary(context, setup, method, boundary, format, output.style());
 }
 

@@ -151,9 +151,6 @@ ModelSetup setup_model(const ModelArguments& arguments) {
   const ModelEntry& entry = *setup.entry;
   setup.values = entry.resolve(parse_settings(arguments.settings));
   setup.system = entry.make_system(setup.values);
-  if (entry.degrees_of_freedom == kDegreesOfFreedom) {
-    setup.two_dof_system = entry.make_two_dof_system(setup.values);
-  }
   if (arguments.equilibrium.empty()) {
     const auto equilibria = entry.equilibria(setup.values);
     if (equilibria.empty()) {
@@ -164,16 +161,6 @@ ModelSetup setup_model(const ModelArguments& arguments) {
     setup.equilibrium = find_equilibrium(entry, setup.values, arguments.equilibrium);
   }
   return setup;
-}
-
-void require_two_degrees_of_freedom(const ModelSetup& setup, std::string_view command) {
-  if (setup.degrees_of_freedom() == kDegreesOfFreedom) return;
-  throw std::invalid_argument("escape " + std::string(command) + ": model '" + setup.entry->name +
-                              "' has " + format_number(setup.degrees_of_freedom()) +
-                              " degrees of freedom; this command takes 2-DOF models so far "
-                              "(linearize, transition, boundary --method "
-                              "bisection|manifold|linear, continue, impulse and lyapunov "
-                              "--family planar|vertical take any number)");
 }
 
 po::options_description output_options(OutputArguments& arguments) {

@@ -78,11 +78,19 @@ TransitionSetup setup_transition(const ModelArguments& model, const EnergyArgume
   const EnergyMode mode = parse_energy_mode_option(energy.mode);
   validate_energy(energy.energy);
   ModelSetup selected = setup_model(model);
-  require_two_degrees_of_freedom(selected, "boundary");
   TransitProblem problem =
-      make_transit_problem(std::move(selected.two_dof_system), *selected.entry,
-                           selected.equilibrium.guess, section.section, energy.energy, mode);
-  return TransitionSetup{std::move(selected), std::move(problem)};
+      make_transit_problem(*selected.entry, selected.values, selected.equilibrium.name,
+                           section.section, energy.energy, mode);
+  // The free coordinates: every one but the fixed position and its momentum.
+  const int n = problem.degrees_of_freedom();
+  std::vector<std::string> free_names;
+  for (int i = 0; i < 2 * n; ++i) {
+    if (i % n != problem.fixed()) {
+      free_names.push_back("d" + selected.entry->coordinate_names.at(static_cast<std::size_t>(i)));
+    }
+  }
+  return TransitionSetup{std::move(selected), std::move(problem), section.section,
+                         std::move(free_names)};
 }
 
 namespace {
@@ -134,25 +142,25 @@ Json json_points(const std::vector<Eigen::Vector2d>& points) {
 
 Json transition_header_json(const TransitionSetup& setup) {
   const ModelEntry& entry = *setup.model.entry;
-  const SectionPlane& section = setup.section();
+  const TransitProblem& problem = setup.problem;
+  const Eigen::VectorXd state = problem.saddle_state();
   Json out = Json::object();
   out["model"] = entry.name;
   out["parameters"] = json_parameters(setup.model.values);
   out["equilibrium"] = Json{
       {"name", setup.model.equilibrium.name},
       {"coordinates", entry.coordinate_names},
-      {"state", json_matrix(setup.saddle().state())},
+      {"state", json_matrix(state)},
   };
   out["energy"] = setup.energy();
-  out["energy_mode"] = to_string(setup.problem.energy_mode());
-  out["kind"] = to_string(setup.problem.planar()->linear().kind());
-  const auto coordinate = static_cast<std::size_t>(section.coordinate);
+  out["energy_mode"] = to_string(problem.energy_mode());
+  out["kind"] = to_string(problem.kind());
   out["section"] = Json{
-      {"spec", section.spec},
-      {"coordinate", entry.coordinate_names.at(coordinate)},
-      {"value", setup.saddle().state()[section.coordinate] + section.displacement},
-      {"displacement", section.displacement},
-      {"free_coordinates", section.free_names},
+      {"spec", setup.section_spec},
+      {"coordinate", entry.coordinate_names.at(static_cast<std::size_t>(problem.fixed()))},
+      {"value", state[problem.fixed()] + problem.displacement()},
+      {"displacement", problem.displacement()},
+      {"free_coordinates", setup.free_names},
   };
   return out;
 }

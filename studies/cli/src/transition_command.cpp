@@ -1,7 +1,7 @@
 // escape transition: the linear transition tube / ellipsoid at energy h, its trace on a
-// section and its projection onto positions, as JSON (default) or the trace as CSV; in 2
-// DOF through the transit problem, in N DOF through the N-DOF layer (the trace a
-// (2N-3)-ellipsoid in the 2N-2 free coordinates).
+// section and its projection onto positions, as JSON (default) or the trace as CSV, from the
+// transit problem of any N (the trace a (2N-3)-ellipsoid in the 2N-2 free coordinates); a
+// 2-DOF problem's planar form adds the trace's ellipse and the regions of the paper.
 
 #include "escape/cli/command.hpp"
 #include "escape/cli/json.hpp"
@@ -21,13 +21,10 @@ namespace {
 
 // The trace's keys of any number of degrees of freedom: its principal axes (unit, in the
 // order of semi_axes, in the section's free coordinates) and the volume it encloses (for
-// 2 DOF the area), from the N-DOF trace of the same boundary (null for an empty trace).
+// 2 DOF the area), from the problem's general trace of the same boundary (null for an empty
+// trace).
 void add_n_dof_trace_keys(Json& trace, const TransitionSetup& setup) {
-  const TwoDofLinearization& lin = setup.saddle().linearization;
-  const SectionPlane& section = setup.section();
-  const SectionTrace n = linear_section_trace(
-      lin.hessian, lin.A, transit_functional(symplectic_normal_form(lin.M, lin.D)),
-      section.coordinate, section.displacement, setup.energy());
+  const SectionTrace& n = setup.problem.linear_trace();
   if (n.empty) {
     trace["axes"] = nullptr;
     trace["volume"] = nullptr;
@@ -41,43 +38,6 @@ void add_n_dof_trace_keys(Json& trace, const TransitionSetup& setup) {
   trace["volume"] = n.ellipsoid.volume();
 }
 
-// The N-DOF transition: the saddle from the N-DOF layer, the trace of the tube or ellipsoid
-// on the section as a (2N-3)-ellipsoid in the 2N-2 free coordinates, and the projection to
-// positions (the N-dimensional region of transition).
-struct GeneralTransition {
-  ModelSetup model;
-  Saddle saddle;
-  SectionChoice section;
-  std::string section_spec;
-  EnergyMode mode = EnergyMode::kFull;
-  double energy = 0.0;
-  SectionTrace trace;
-  std::vector<std::string> free_names;
-};
-
-GeneralTransition setup_general_transition(const ModelArguments& model,
-                                           const EnergyArguments& energy,
-                                           const SectionArguments& section) {
-  GeneralTransition t;
-  t.mode = parse_energy_mode_option(energy.mode);
-  validate_energy(energy.energy);
-  t.energy = energy.energy;
-  t.model = setup_model(model);
-  t.saddle = analyze_saddle(*t.model.system, t.model.equilibrium.guess);
-  const std::vector<std::string>& names = t.model.entry->coordinate_names;
-  t.section = parse_section_choice(section.section, names, t.saddle.state());
-  if (!section_cuts_transit(transit_functional(t.saddle.normal_form), t.section.coordinate)) {
-    throw std::invalid_argument("--section " + section.section + ": " +
-                                section_not_cutting_transit(t.section.coordinate, names));
-  }
-  t.section_spec = section.section;
-  const Linearization& lin = t.saddle.linearization;
-  t.trace = linear_section_trace(lin.hessian, lin.A, transit_functional(t.saddle.normal_form),
-                                 t.section.coordinate, t.section.displacement, t.energy);
-  for (const int i : t.trace.free) t.free_names.push_back("d" + names.at(i));
-  return t;
-}
-
 Json json_hyper_ellipsoid(const HyperEllipsoid& e) {
   Json axes = Json::array();
   for (Eigen::Index k = 0; k < e.axes.cols(); ++k) {
@@ -89,45 +49,37 @@ Json json_hyper_ellipsoid(const HyperEllipsoid& e) {
               {"volume", e.volume()}};
 }
 
-Json json_general_transition(const GeneralTransition& t, int points) {
-  const ModelEntry& entry = *t.model.entry;
-  const SymplecticNormalForm& nf = t.saddle.normal_form;
-  const bool conservative = t.model.system->is_conservative();
-  Json out = Json::object();
-  out["model"] = entry.name;
-  out["parameters"] = json_parameters(t.model.values);
-  out["equilibrium"] = Json{{"name", t.model.equilibrium.name},
-                            {"coordinates", entry.coordinate_names},
-                            {"state", json_matrix(t.saddle.state())}};
-  out["energy"] = t.energy;
-  out["energy_mode"] = to_string(t.mode);
-  out["kind"] = conservative ? "tube" : "ellipsoid";
-  const auto coordinate = static_cast<std::size_t>(t.section.coordinate);
-  out["section"] = Json{{"spec", t.section_spec},
-                        {"coordinate", entry.coordinate_names.at(coordinate)},
-                        {"value", t.saddle.state()[t.section.coordinate] + t.section.displacement},
-                        {"displacement", t.section.displacement},
-                        {"free_coordinates", t.free_names}};
-  Json trace = Json{{"empty", t.trace.empty}};
-  if (t.trace.empty) {
-    trace["reason"] = t.trace.reason;
+// The transition of a problem in its general form: the trace of the tube or ellipsoid on the
+// section as a (2N-3)-ellipsoid in the 2N-2 free coordinates, and the projection to positions
+// (the N-dimensional region of transition).
+Json json_general_transition(const TransitionSetup& setup, int points) {
+  const ModelEntry& entry = *setup.model.entry;
+  const Saddle& saddle = setup.problem.saddle();
+  const SymplecticNormalForm& nf = saddle.normal_form;
+  const SectionTrace& section_trace = setup.problem.linear_trace();
+  Json out = transition_header_json(setup);
+  Json trace = Json{{"empty", section_trace.empty}};
+  if (section_trace.empty) {
+    trace["reason"] = section_trace.reason;
     for (const char* key : {"center", "semi_axes", "axes", "volume", "toward_saddle_fraction"}) {
       trace[key] = nullptr;
     }
   } else {
-    trace.update(json_hyper_ellipsoid(t.trace.ellipsoid));
-    trace["toward_saddle_fraction"] = t.trace.toward_saddle_fraction;
+    trace.update(json_hyper_ellipsoid(section_trace.ellipsoid));
+    trace["toward_saddle_fraction"] = section_trace.toward_saddle_fraction;
   }
   Json sampled = Json::array();
-  for (const Eigen::VectorXd& x : trace_points(t.trace, points)) sampled.push_back(json_matrix(x));
+  for (const Eigen::VectorXd& x : trace_points(section_trace, points)) {
+    sampled.push_back(json_matrix(x));
+  }
   trace["points"] = sampled;
   out["trace"] = trace;
 
-  const int n = t.saddle.degrees_of_freedom();
+  const int n = saddle.degrees_of_freedom();
   Json coordinates = Json::array();
   for (int i = 0; i < n; ++i) coordinates.push_back("d" + entry.coordinate_names.at(i));
   const RegionOfTransition region =
-      transit_region(t.saddle.linearization.hessian, saddle_functionals(nf), t.energy);
+      transit_region(saddle.linearization.hessian, saddle_functionals(nf), setup.energy());
   Json configuration = Json{{"coordinates", coordinates},
                             {"shape", region.bounded() ? "ellipsoid" : "cylinder"},
                             {"rank", region.rank}};
@@ -152,21 +104,21 @@ Json json_general_transition(const GeneralTransition& t, int points) {
   return out;
 }
 
-int run_general_transition(const CommandContext& context, const ModelArguments& model,
-                           const EnergyArguments& energy, const SectionArguments& section,
-                           const TraceOutputArguments& output) {
-  const GeneralTransition t = setup_general_transition(model, energy, section);
-  warn_about_singularities(context.err, t.model, t.section_spec, t.saddle.state(), t.trace);
+int run_general_transition(const CommandContext& context, const TransitionSetup& setup,
+                           const SectionArguments& section, const TraceOutputArguments& output) {
+  const SectionTrace& trace = setup.problem.linear_trace();
+  warn_about_singularities(context.err, setup.model, setup.section_spec,
+                           setup.problem.saddle().state(), trace);
   if (output.format() == TraceFormat::kCsv) {
-    if (t.trace.empty) {
-      context.err << "escape: note: empty trace: " << t.trace.reason << "\n";
+    if (trace.empty) {
+      context.err << "escape: note: empty trace: " << trace.reason << "\n";
     }
-    const std::vector<Eigen::VectorXd> points = trace_points(t.trace, section.points);
+    const std::vector<Eigen::VectorXd> points = trace_points(trace, section.points);
     Json check = Json::array();
     for (const Eigen::VectorXd& x : points) check.push_back(json_matrix(x));
-    require_finite_output(check, t.energy);
-    for (std::size_t i = 0; i < t.free_names.size(); ++i) {
-      context.out << (i == 0 ? "" : ",") << t.free_names[i];
+    require_finite_output(check, setup.energy());
+    for (std::size_t i = 0; i < setup.free_names.size(); ++i) {
+      context.out << (i == 0 ? "" : ",") << setup.free_names[i];
     }
     context.out << '\n';
     for (const Eigen::VectorXd& x : points) {
@@ -177,8 +129,8 @@ int run_general_transition(const CommandContext& context, const ModelArguments& 
     }
     return kExitSuccess;
   }
-  const Json out = json_general_transition(t, section.points);
-  require_finite_output(out, t.energy);
+  const Json out = json_general_transition(setup, section.points);
+  require_finite_output(out, setup.energy());
   write_json(context.out, out, output.style());
   return kExitSuccess;
 }
@@ -196,11 +148,10 @@ int run_transition(const CommandContext& context) {
   }
   const TraceFormat format = output.format();
   validate_points(section.points);
-  if (find_model(model.model).degrees_of_freedom != kDegreesOfFreedom) {
-    return run_general_transition(context, model, energy, section, output);
-  }
-
   const TransitionSetup setup = setup_transition(model, energy, section);
+  // The planar form adds the paper's strips, wedges and ellipses to the general trace.
+  if (!setup.problem.planar()) return run_general_transition(context, setup, section, output);
+
   const TwoDofSectionTrace trace = setup.problem.planar()->linear_trace(section.points);
   warn_about_singularities(context.err, setup.model, section.section, setup.saddle().state(),
                            trace);

@@ -124,6 +124,11 @@ struct TransitBoundary {
   std::string first_failure() const;
 };
 
+// Throws std::runtime_error unless at least `needed` points were found (a curve needs 3 for its
+// polygons), naming the method, the count, how the method stopped and the first failed point:
+// its ray's angle on a section with 2 free coordinates, its direction's index otherwise.
+void require_found_points(const TransitBoundary& boundary, int needed);
+
 // A found point's direction, angle and radius from the centre of `reference`, in its
 // normalized coordinates.
 void place_on_ray(const Ellipse2& reference, BoundaryPoint* point);

@@ -94,10 +94,16 @@ class TransitProblem {
   // The saddle with the N-DOF normal form (for a planar problem computed on first use from
   // the planar saddle's equilibrium and linearization).
   const Saddle& saddle() const;
+  // The saddle's state z* (a planar problem's without computing the N-DOF normal form).
+  Eigen::VectorXd saddle_state() const;
   int fixed() const { return fixed_; }
   double displacement() const { return displacement_; }
   double energy() const { return energy_; }
   EnergyMode energy_mode() const { return mode_; }
+
+  // The kind of the linear reference: the tube where the damping matrix D vanishes at the
+  // saddle, the ellipsoid otherwise.
+  BoundaryKind kind() const;
 
   // The planar form, for a 2-DOF problem made from a section plane; nullptr otherwise.
   const PlanarTransit* planar() const { return planar_.get(); }
@@ -141,15 +147,18 @@ class TransitProblem {
   NeckCoordinate neck_coordinate_;
 };
 
-// The transit problem of a catalogue model with a 2-DOF section plane: the system built from
-// `values`, the named equilibrium solved from its guess and analyzed, the section parsed from
-// `section` ("x=-0.02": absolute, "dx=-0.02": displacement from the saddle). Throws as those
-// steps do (std::invalid_argument naming the bad name or value, EquilibriumError,
-// SpectrumError); the energy is checked first, before any solve.
+// The transit problem of a catalogue model of any N on the section `section` ("x=-0.02":
+// absolute, "dx=-0.02": displacement from the saddle, in any position coordinate): the system
+// built from `values`, the named equilibrium solved from its guess and analyzed. A 2-DOF model
+// gets its planar form (the fixed-size system and saddle, the section plane), any other the
+// general form. Throws as those steps do (std::invalid_argument naming the bad name or value,
+// or the section that does not cut the transit; EquilibriumError, SpectrumError); the energy
+// is checked first, before any solve.
 TransitProblem make_transit_problem(const ModelEntry& model, const ParameterValues& values,
                                     std::string_view equilibrium, std::string_view section,
                                     double energy, EnergyMode mode = EnergyMode::kFull);
-// The same with the model's system already built, and the guess of its equilibrium.
+// The planar form with the model's 2-DOF system already built, and the guess of its
+// equilibrium.
 TransitProblem make_transit_problem(std::shared_ptr<const TwoDofSystem> system,
                                     const ModelEntry& model, const State& guess,
                                     std::string_view section, double energy,

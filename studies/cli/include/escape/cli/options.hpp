@@ -56,18 +56,13 @@ std::map<std::string, std::string> parse_settings(const std::vector<std::string>
 struct ModelSetup {
   const ModelEntry* entry = nullptr;
   ParameterValues values;
-  std::unique_ptr<DynamicalSystem> system;       // for every model
-  std::unique_ptr<TwoDofSystem> two_dof_system;  // the 2-DOF kernels' system; null for N != 2
+  std::unique_ptr<DynamicalSystem> system;  // for every model
   NamedEquilibrium equilibrium;
 
   int degrees_of_freedom() const { return entry->degrees_of_freedom; }
 };
 
 ModelSetup setup_model(const ModelArguments& arguments);
-
-// Throws std::invalid_argument naming the command and the model unless the model has 2
-// degrees of freedom (the commands built on the 2-DOF kernels).
-void require_two_degrees_of_freedom(const ModelSetup& setup, std::string_view command);
 
 // --compact.
 struct OutputArguments {

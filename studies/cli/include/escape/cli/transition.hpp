@@ -79,19 +79,25 @@ po::options_description trace_output_options(TraceOutputArguments& arguments);
 // Everything between the command line and a trace: the model as selected (its system moved
 // into the problem) and the transit problem, whose linear boundary is the stable one
 // (transition tube or ellipsoid) at H2 = energy.
+// A 2-DOF model's problem has its planar form (transit_problem.hpp), any other model's the
+// general form.
 struct TransitionSetup {
   ModelSetup model;
   TransitProblem problem;
+  std::string section_spec;             // --section as given
+  std::vector<std::string> free_names;  // the section's free coordinates, e.g. {"dy", "dpy"}
 
-  const TwoDofSaddle& saddle() const { return problem.planar()->saddle(); }
-  const SectionPlane& section() const { return problem.planar()->section(); }
+  // The planar form's saddle and section plane (a 2-DOF problem's).
+  const TwoDofSaddle& saddle() const { return problem.require_planar("saddle()").saddle(); }
+  const SectionPlane& section() const { return problem.require_planar("section()").section(); }
   double energy() const { return problem.energy(); }
 };
 
 // Validates the energy and its mode first (before any solve), then solves, linearizes,
-// parses the section and builds the boundary (which refuses an energy whose trace is not
-// finite). The point count is the command's to validate (validate_points for --points).
-// Library errors propagate (std::invalid_argument, SpectrumError, EquilibriumError, ...).
+// parses the section and builds the problem (make_transit_problem, which refuses an energy
+// whose trace is not finite and a section that does not cut the transit). The point count is
+// the command's to validate (validate_points for --points). Library errors propagate
+// (std::invalid_argument, SpectrumError, EquilibriumError, ...).
 TransitionSetup setup_transition(const ModelArguments& model, const EnergyArguments& energy,
                                  const SectionArguments& section);
 
