@@ -222,6 +222,25 @@ py::list equilibria(const std::string& model, const py::dict& parameters) {
   return out;
 }
 
+// The spectrum of A = M + D at the saddle, with the keys of `escape linearize`'s `damped`
+// (the vectors as arrays, the foci as complex numbers).
+py::dict damped_dict(const escape::DampedSpectrum& d) {
+  py::dict out;
+  out["type"] = d.description;
+  out["saddle"] = d.saddle;
+  out["damped"] = d.damped;
+  out["beta1"] = d.beta1;
+  out["beta2"] = d.beta2;
+  out["stable_real"] = d.stable_real;
+  out["foci"] = d.foci;
+  out["description"] = d.description;
+  out["unstable_left"] = d.unstable_left;
+  out["stable_left"] = d.stable_left;
+  out["unstable"] = d.unstable;
+  out["stable"] = d.stable;
+  return out;
+}
+
 // Equilibrium, linearization and symplectic normal form, in any number of degrees of freedom.
 py::dict linearize(const std::string& model, const py::dict& parameters,
                    const std::string& equilibrium) {
@@ -252,8 +271,7 @@ py::dict linearize(const std::string& model, const py::dict& parameters,
   out["coupled"] = nf.coupled;
   out["symplectic_error"] = nf.symplectic_error;
   out["normal_form_error"] = nf.normal_form_error;
-  out["damped"] = py::dict(py::arg("description") = nf.damped.description,
-                           py::arg("beta1") = nf.damped.beta1, py::arg("beta2") = nf.damped.beta2);
+  out["damped"] = damped_dict(nf.damped);
   out["conservative"] = system->is_conservative();
   return out;
 }

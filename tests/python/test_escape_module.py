@@ -57,6 +57,11 @@ class AgainstTheTool(unittest.TestCase):
         self.assertEqual(py["C"].shape, (6, 6))
         np.testing.assert_allclose(py["C"], cli["C"], rtol=0, atol=1e-15)
         self.assertLess(py["symplectic_error"], 1e-12)
+        # The damped spectrum has the tool's keys and numbers.
+        self.assertEqual(list(py["damped"]), list(cli["damped"]))
+        for key in ("type", "saddle", "damped", "beta1", "beta2", "stable_real"):
+            self.assertEqual(py["damped"][key], cli["damped"][key], key)
+        np.testing.assert_array_equal(py["damped"]["unstable_left"], cli["damped"]["unstable_left"])
 
     def test_transition_trace_is_the_tools_in_two_and_three_dof(self):
         for model, parameters, equilibrium, section, energy in (
@@ -152,6 +157,70 @@ class AgainstTheTool(unittest.TestCase):
             self.assertLess(min(abs(w - p["saddle"]["omega_p"]) for w in s["saddle"]["omegas"]),
                             1e-10)
             self.assertNotIn("omegas", p["saddle"])
+
+
+class AThreeDofPlugin(unittest.TestCase):
+    """A 3-DOF plugin (tests/plugins/tilted_saddle_3d.cpp) through the module, against its
+    closed forms: at tilt f the saddle sits at f = alpha x - beta x^3 with lambda =
+    sqrt(alpha - 3 beta x^2) and centre frequencies sqrt(omega^2 + epsilon x^2); Q = -c p
+    damps each mode on its own; without damping the tube's trace is the 3-sphere of
+    centre-mode energy h."""
+
+    @classmethod
+    def setUpClass(cls):
+        path = os.environ.get("ESCAPE_TILTED_SADDLE_3D_PLUGIN")
+        if not path:
+            raise AssertionError("ESCAPE_TILTED_SADDLE_3D_PLUGIN is not set (ctest sets it)")
+        cls.models = escape.load_plugin(path)
+
+    def test_linearize_transition_boundary_and_continue(self):
+        self.assertEqual(self.models, ["tilted_saddle_3d"])
+        c = 0.3
+        lin = escape.linearize("tilted_saddle_3d", {"alpha": 2, "c": c}, "saddle")
+        self.assertAlmostEqual(lin["lambda"], math.sqrt(2.0), delta=1e-14)
+        np.testing.assert_allclose(lin["omegas"], [1.5, 2.5], rtol=1e-14)
+        damped = lin["damped"]
+        # The keys of `escape linearize`'s damped object, in every dimension.
+        self.assertEqual(list(damped), ["type", "saddle", "damped", "beta1", "beta2", "stable_real",
+                                        "foci", "description", "unstable_left", "stable_left",
+                                        "unstable", "stable"])
+        self.assertTrue(damped["saddle"])
+        self.assertAlmostEqual(damped["beta1"], (-c + math.sqrt(c * c + 8.0)) / 2.0, delta=1e-13)
+        self.assertEqual(len(damped["foci"]), 2)
+        for focus in damped["foci"]:
+            self.assertAlmostEqual(focus.real, -c / 2.0, delta=1e-13)
+        self.assertEqual(sorted(round(f.imag, 12) for f in damped["foci"]),
+                         [round(math.sqrt(w * w - c * c / 4.0), 12) for w in (1.5, 2.5)])
+        self.assertEqual(damped["unstable_left"].shape, (6,))
+
+        h = 0.01
+        trace = escape.transition("tilted_saddle_3d", {}, "saddle", energy=h, section="dx=-0.05",
+                                  points=16)
+        self.assertEqual(trace["kind"], "tube")
+        r = math.sqrt(2.0 * h)
+        np.testing.assert_allclose(trace["semi_axes"], [r, r, r / 1.5, r / 2.5], rtol=1e-12)
+
+        # Bisection and the stable manifold on the same 16 directions of the damped problem.
+        radii = {}
+        for method in ("bisection", "manifold"):
+            b = escape.boundary("tilted_saddle_3d", {"c": 0.1}, "saddle", energy=h,
+                                section="dx=-0.05", method=method, rays=16)
+            self.assertEqual(b["degrees_of_freedom"], 3)
+            self.assertEqual(b["summary"]["rays_ok"], 16)
+            radii[method] = np.array([p["radius"] for p in b["points"]])
+        np.testing.assert_allclose(radii["manifold"], radii["bisection"], atol=1e-8)
+        self.assertLess(np.max(np.abs(radii["bisection"] - 1.0)), 1e-2)
+
+        family = escape.continue_equilibrium("tilted_saddle_3d", {}, "saddle", "f", 0.3)
+        self.assertAlmostEqual(family["points"][-1]["f"], 0.3, delta=1e-12)
+        for point in family["points"]:
+            x = point["state"][0]
+            self.assertAlmostEqual(point["f"], x - x ** 3, delta=1e-10)
+            self.assertAlmostEqual(point["saddle"]["lambda"], math.sqrt(1.0 - 3.0 * x * x),
+                                   delta=1e-10)
+            np.testing.assert_allclose(point["saddle"]["omegas"],
+                                       [math.sqrt(w * w + 0.5 * x * x) for w in (1.5, 2.5)],
+                                       rtol=1e-10)
 
 
 class Errors(unittest.TestCase):
