@@ -475,5 +475,57 @@ TEST(cliLinearizeShape, TheDampedSpectrumHasTheSameKeysInEveryDimension) {
   EXPECT_EQ(three["damped"]["unstable"].size(), 6u);
 }
 
+// transition and every boundary method on two more 3-DOF models, the damped rotating saddle
+// and the tilted_saddle_3d plugin: the trace's points lie on the ellipsoid it reports, the
+// linear method is that trace (r = 1), bisection and the stable manifold find every
+// direction and agree along each, and the boundary lies near the trace at this small energy.
+TEST(cliEveryN, TransitionAndTheBoundaryMethodsAgreeOnMoreThreeDofModels) {
+  for (const char* model : {"rotating_saddle", "tilted_saddle_3d"}) {
+    SCOPED_TRACE(model);
+    const std::vector<std::string> problem = {"--model",  model,  "--set",     "c=0.1",
+                                              "--energy", "0.01", "--section", "dx=-0.2"};
+    auto run = [&](std::vector<std::string> args) {
+      args.insert(args.begin(), {"--plugin", ESCAPE_TILTED_SADDLE_3D_PLUGIN});
+      args.insert(args.end(), problem.begin(), problem.end());
+      return run_json(args);
+    };
+    const Json transition = run({"transition", "--points", "20"});
+    EXPECT_EQ(transition["kind"], "ellipsoid");
+    const Json& trace = transition["trace"];
+    ASSERT_EQ(trace["empty"], false);
+    const Eigen::VectorXd center = vector_of(trace["center"]);
+    const Eigen::VectorXd semi_axes = vector_of(trace["semi_axes"]);
+    ASSERT_EQ(semi_axes.size(), 4);
+    Eigen::MatrixXd axes(4, 4);
+    for (int k = 0; k < 4; ++k) axes.col(k) = vector_of(trace["axes"][k]);
+    for (const Json& p : trace["points"]) {
+      const Eigen::VectorXd y = axes.transpose() * (vector_of(p) - center);
+      EXPECT_NEAR(y.cwiseQuotient(semi_axes).squaredNorm(), 1.0, 1e-9);
+    }
+
+    const Json linear = run({"boundary", "--method", "linear", "--rays", "16", "--quiet"});
+    EXPECT_EQ(vector_of(linear["linear_trace"]["center"]), center);
+    EXPECT_EQ(vector_of(linear["linear_trace"]["semi_axes"]), semi_axes);
+    for (const Json& p : linear["points"]) EXPECT_NEAR(p["radius"].get<double>(), 1.0, 1e-12);
+
+    std::vector<double> radii[2];
+    int m = 0;
+    for (const char* method : {"bisection", "manifold"}) {
+      SCOPED_TRACE(method);
+      const Json b = run({"boundary", "--method", method, "--rays", "16", "--tol", "1e-10",
+                          "--no-worst-case", "--quiet"});
+      EXPECT_EQ(b["degrees_of_freedom"], 3);
+      EXPECT_EQ(b["summary"]["rays_ok"], 16);
+      for (const Json& p : b["points"]) radii[m].push_back(p["radius"].get<double>());
+      EXPECT_LT(b["comparison"]["max_distance_rays"].get<double>(), 0.05);
+      EXPECT_GT(b["comparison"]["max_distance_rays"].get<double>(), 1e-6);
+      EXPECT_TRUE(b["comparison"]["relative_hausdorff"].is_null());
+      ++m;
+    }
+    ASSERT_EQ(radii[0].size(), radii[1].size());
+    for (std::size_t k = 0; k < radii[0].size(); ++k) EXPECT_NEAR(radii[1][k], radii[0][k], 1e-8);
+  }
+}
+
 }  // namespace
 }  // namespace escape::cli
