@@ -45,6 +45,16 @@ SectionTrace general_trace(const Saddle& saddle, int fixed, double displacement,
                               transit_functional(saddle.normal_form), fixed, displacement, energy);
 }
 
+// Throws std::invalid_argument naming the section spec when the transit does not involve the
+// momentum that the section's energy closes.
+void require_section_cuts_transit(const Eigen::VectorXd& functional, int coordinate,
+                                  std::string_view section, const std::vector<std::string>& names) {
+  if (!section_cuts_transit(functional, coordinate)) {
+    throw std::invalid_argument("section '" + std::string(section) +
+                                "': " + section_not_cutting_transit(coordinate, names));
+  }
+}
+
 }  // namespace
 
 // The N-DOF saddle and trace: given for a problem made from a coordinate and a displacement;
@@ -211,11 +221,8 @@ TransitProblem make_transit_problem(const ModelEntry& model, const ParameterValu
   const Saddle saddle = analyze_saddle(*system, named.guess);
   const SectionChoice choice =
       parse_section_choice(section, model.coordinate_names, saddle.state());
-  if (!section_cuts_transit(transit_functional(saddle.normal_form), choice.coordinate)) {
-    throw std::invalid_argument(
-        "section '" + std::string(section) +
-        "': " + section_not_cutting_transit(choice.coordinate, model.coordinate_names));
-  }
+  require_section_cuts_transit(transit_functional(saddle.normal_form), choice.coordinate, section,
+                               model.coordinate_names);
   return TransitProblem(std::move(system), saddle, choice.coordinate, choice.displacement, energy,
                         mode);
 }
@@ -227,6 +234,10 @@ TransitProblem make_transit_problem(std::shared_ptr<const TwoDofSystem> system,
   require_energy_above_saddle(energy);  // before the solve: a bad energy fails at once
   const TwoDofSaddle saddle = analyze_saddle(*system, guess);
   const SectionPlane plane = parse_section(section, model.coordinate_names, saddle.state());
+  // The refusal of every N for a section that does not cut the transit, naming it.
+  const Eigen::VectorXd functional =
+      LinearTransitionBoundary(saddle.linearization, saddle.normal_form, energy).functional();
+  require_section_cuts_transit(functional, plane.coordinate, section, model.coordinate_names);
   return TransitProblem(std::move(system), saddle, plane, energy, mode);
 }
 

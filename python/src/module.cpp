@@ -295,34 +295,26 @@ py::dict transition(const std::string& model, const py::dict& parameters,
   escape::require_energy_above_saddle(energy);
   escape::require_sample_count(points);
   const Selection s = select(model, parameters, equilibrium);
-  const auto system = s.entry->make_system(s.values);
-  const escape::Saddle saddle =
-      interruptible([&] { return escape::analyze_saddle(*system, s.equilibrium.guess); });
-  const escape::SectionChoice choice =
-      escape::parse_section_choice(section, s.entry->coordinate_names, saddle.state());
-  const Eigen::VectorXd functional = escape::transit_functional(saddle.normal_form);
-  if (!escape::section_cuts_transit(functional, choice.coordinate)) {
-    throw std::invalid_argument(
-        "section " + section + ": " +
-        escape::section_not_cutting_transit(choice.coordinate, s.entry->coordinate_names));
-  }
-  const escape::SectionTrace trace =
-      escape::linear_section_trace(saddle.linearization.hessian, saddle.linearization.A, functional,
-                                   choice.coordinate, choice.displacement, energy);
+  // The problem of `escape transition` (its planar form on a 2-DOF model); its general trace.
+  const escape::TransitProblem problem = interruptible([&] {
+    return escape::make_transit_problem(*s.entry, s.values, s.equilibrium.name, section, energy);
+  });
+  const escape::SectionTrace& trace = problem.linear_trace();
+  const Eigen::VectorXd state = problem.saddle_state();
   if (!trace.empty) {
     std::vector<Eigen::VectorXd> states;
     for (const Eigen::VectorXd& x : trace.ellipsoid.sample(256)) {
-      states.push_back(saddle.state() + trace.displacement(x));
+      states.push_back(state + trace.displacement(x));
     }
     warn_about_singularities(*s.entry, s.values, section, states);
   }
   py::dict out;
-  out["kind"] = system->is_conservative() ? "tube" : "ellipsoid";
-  out["state"] = saddle.state();
+  out["kind"] = escape::to_string(problem.kind());
+  out["state"] = state;
   std::vector<std::string> free;
   for (const int i : trace.free) free.push_back("d" + s.entry->coordinate_names.at(i));
   out["free_coordinates"] = free;
-  out["displacement"] = choice.displacement;
+  out["displacement"] = problem.displacement();
   out["empty"] = trace.empty;
   if (trace.empty) {
     out["reason"] = trace.reason;

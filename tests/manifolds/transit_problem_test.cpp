@@ -115,6 +115,13 @@ TEST(TransitProblem, OneFactoryFromASectionSpecForEveryN) {
   const TransitProblem damped_ball =
       make_transit_problem(ball, ball.resolve({{"c_d", "0.1"}}), "saddle", "dx=-0.02", 0.01);
   EXPECT_EQ(damped_ball.kind(), BoundaryKind::kEllipsoid);
+  // The ball's transit runs along x: a section in y cuts none of it, in 2 DOF as in 3.
+  const std::string across = testing::message_of([&] {
+    make_transit_problem(ball, ball.resolve({{"c_d", "0.1"}}), "saddle", "dy=0.02", 0.01);
+  });
+  EXPECT_NE(across.find("section 'dy=0.02': a section in y does not cut the transit boundary"),
+            std::string::npos)
+      << across;
 
   const ModelEntry& cr3bp = find_model("cr3bp");
   for (const char* drag : {"none", "internal"}) {
