@@ -67,13 +67,17 @@ class AgainstTheTool(unittest.TestCase):
         for model, parameters, equilibrium, section, energy in (
                 ("ball", BALL, "saddle", "dx=-0.02", 0.01),
                 ("cr3bp", {"preset": "sun-jupiter", "drag": "internal", "c_h": 1e-3}, "L1",
-                 "dx=-0.01", 1e-4)):
+                 "dx=-0.01", 1e-4),
+                ("rotating_saddle", {"c": 0.1}, "saddle", "dx=-0.2", 0.01)):
             py = escape.transition(model, parameters, equilibrium, energy=energy,
                                    section=section, points=32)
             cli = escape.command("transition", model=model, set=parameters,
                                  equilibrium=equilibrium, energy=energy, section=section)
-            np.testing.assert_allclose(py["semi_axes"], cli["trace"]["semi_axes"], rtol=1e-14)
-            self.assertAlmostEqual(py["volume"], cli["trace"]["volume"], delta=1e-14 * py["volume"])
+            # One transit problem behind both: the same numbers.
+            np.testing.assert_array_equal(py["semi_axes"], cli["trace"]["semi_axes"])
+            np.testing.assert_array_equal(py["center"], cli["trace"]["center"])
+            self.assertEqual(py["volume"], cli["trace"]["volume"])
+            self.assertEqual(py["kind"], cli["kind"])
             self.assertEqual(py["free_coordinates"], cli["section"]["free_coordinates"])
             # The sampled points lie on the ellipsoid.
             for x in py["points"]:
