@@ -213,6 +213,8 @@ Json json_comparison_with_linear(const Curve& points, const Ellipse2& reference)
   };
 }
 
+// A boundary with failed rays is incomplete: its points are printed, then this reports the
+// failure and the command exits 1 (as `escape lyapunov` does for a family that stops short).
 int report_incomplete(const CommandContext& context, const TransitBoundary& b, TraceFormat format) {
   const int failed = b.method == BoundaryMethod::kLinear ? 0 : b.summary.rays_failed;
   if (failed == 0) return kExitSuccess;
