@@ -414,8 +414,12 @@ TEST(cliBoundaryShape, TwoAndThreeDegreesOfFreedomPrintTheSameKeys) {
       EXPECT_TRUE(three["comparison"].is_null());
       continue;
     }
+    // The same keys; the polygons of a curve are numbers in 2 DOF and null in 3.
+    EXPECT_EQ(keys(two["comparison"]), keys(three["comparison"])) << method;
     for (const std::string& key : keys(three["comparison"])) {
       EXPECT_TRUE(two["comparison"][key].is_number()) << method << ": " << key;
+      const bool polygon = key.starts_with("relative_");
+      EXPECT_EQ(three["comparison"][key].is_null(), polygon) << method << ": " << key;
     }
     EXPECT_EQ(keys(two["comparison"]).count("max_distance_linear"), 1u) << method;
     EXPECT_EQ(keys(three["comparison"]).count("max_distance_linear"), 1u) << method;
