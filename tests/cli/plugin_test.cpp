@@ -20,6 +20,7 @@ namespace {
 
 using testing::lines;
 using testing::parse_output;
+using testing::ProcessResult;
 using testing::run_escape;
 using testing::run_json;
 
@@ -170,6 +171,96 @@ TEST(cliPlugin, AThreeDofPluginHasTheClosedFormSaddleAndTube) {
       EXPECT_NEAR((py * py + 2.25 * y * y + pz * pz + 6.25 * z * z) / 2.0, h, 1e-12 * h);
     }
   }
+}
+
+// A 4-DOF plugin (tests/plugins/chain_saddle_4d.cpp) through every command, against its
+// closed forms: the saddle at the origin with lambda = 1, centre frequencies 1.2, 1.7, 2.3
+// and, with Q = -c p, beta1 = (-c + sqrt(c^2 + 4)) / 2 and the foci -c / 2 +- i sqrt(omega^2 -
+// c^2 / 4); the undamped tube's trace a 5-sphere of centre-mode energy h; bisection and the
+// stable manifold on the same directions of S^5; the coupling leaves the saddle as it is; the
+// first centre mode's orbits are harmonic (x stays 0); and a kick along x moves in the double
+// well alone, as the 3-DOF plugin's with the same well and damping does.
+TEST(cliPlugin, AFourDofPluginThroughEveryCommand) {
+  const std::vector<std::string> plugins = {"--plugin", ESCAPE_CHAIN_SADDLE_4D_PLUGIN, "--plugin",
+                                            ESCAPE_TILTED_SADDLE_3D_PLUGIN};
+  auto run = [&](std::vector<std::string> args) {
+    args.insert(args.begin(), plugins.begin(), plugins.end());
+    const ProcessResult r = run_escape(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return parse_output(r);
+  };
+  const double omega[3] = {1.2, 1.7, 2.3};
+  const double c = 0.3;
+  const Json lin = run({"linearize", "--model", "chain_saddle_4d", "--set", "c=0.3"});
+  EXPECT_NEAR(lin["lambda"].get<double>(), 1.0, 1e-14);
+  ASSERT_EQ(lin["omegas"].size(), 3u);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(lin["omegas"][k].get<double>(), omega[k], 1e-14);
+  EXPECT_NEAR(lin["damped"]["beta1"].get<double>(), (-c + std::sqrt(c * c + 4.0)) / 2.0, 1e-13);
+  std::vector<double> frequencies;
+  for (const Json& focus : lin["damped"]["foci"]) {
+    EXPECT_NEAR(focus[0].get<double>(), -c / 2.0, 1e-13);
+    frequencies.push_back(focus[1].get<double>());
+  }
+  std::sort(frequencies.begin(), frequencies.end());
+  ASSERT_EQ(frequencies.size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(frequencies[k], std::sqrt(omega[k] * omega[k] - c * c / 4.0), 1e-13);
+  }
+
+  const double h = 0.01;
+  const double r = std::sqrt(2.0 * h);
+  const Json tube = run({"transition", "--model", "chain_saddle_4d", "--energy", "0.01",
+                         "--section", "dx=-0.1", "--points", "12"});
+  EXPECT_EQ(tube["kind"], "tube");
+  EXPECT_EQ(tube["section"]["free_coordinates"],
+            Json::array({"dy1", "dy2", "dy3", "dpy1", "dpy2", "dpy3"}));
+  const std::vector<double> axes = {r, r, r, r / 1.2, r / 1.7, r / 2.3};  // descending
+  ASSERT_EQ(tube["trace"]["semi_axes"].size(), 6u);
+  for (std::size_t k = 0; k < 6; ++k) {
+    EXPECT_NEAR(tube["trace"]["semi_axes"][k].get<double>(), axes[k], 1e-12 * r);
+  }
+
+  std::vector<double> radii[2];
+  int m = 0;
+  for (const char* method : {"bisection", "manifold"}) {
+    SCOPED_TRACE(method);
+    const Json b = run({"boundary", "--model", "chain_saddle_4d", "--set", "c=0.1", "--energy",
+                        "0.01", "--section", "dx=-0.1", "--method", method, "--rays", "16", "--tol",
+                        "1e-10", "--quiet"});
+    EXPECT_EQ(b["degrees_of_freedom"], 4);
+    EXPECT_EQ(b["directions"]["sphere_dimension"], 5);
+    EXPECT_EQ(b["summary"]["rays_ok"], 16);
+    for (const Json& p : b["points"]) radii[m].push_back(p["radius"].get<double>());
+    // The worst case over S^5 lies between the rays: at least their largest |r - 1|.
+    EXPECT_GE(b["comparison"]["max_distance_linear"].get<double>(),
+              b["comparison"]["max_distance_rays"].get<double>());
+    ++m;
+  }
+  ASSERT_EQ(radii[0].size(), radii[1].size());
+  for (std::size_t k = 0; k < radii[0].size(); ++k) EXPECT_NEAR(radii[1][k], radii[0][k], 1e-8);
+
+  const Json family = run(
+      {"continue", "--model", "chain_saddle_4d", "--param", "epsilon", "--to", "1.5", "--json"});
+  EXPECT_NEAR(family["points"].back()["epsilon"].get<double>(), 1.5, 1e-12);
+  for (const Json& point : family["points"]) {
+    for (const Json& x : point["state"]) EXPECT_EQ(x.get<double>(), 0.0);
+    EXPECT_NEAR(point["saddle"]["lambda"].get<double>(), 1.0, 1e-14);
+  }
+
+  const Json orbits = run({"lyapunov", "--model", "chain_saddle_4d", "--energy-range", "1e-5:1e-4",
+                           "--orbits", "3", "--json"});
+  ASSERT_EQ(orbits["orbits"].size(), 3u);
+  for (const Json& orbit : orbits["orbits"]) {
+    EXPECT_NEAR(orbit["period"].get<double>(), 2.0 * std::numbers::pi / 1.2, 1e-9);
+  }
+
+  const Json four = run({"impulse", "--model", "chain_saddle_4d", "--set", "c=0.2", "--at",
+                         "x=-0.5,y1=0,y2=0,y3=0", "--json"});
+  const Json three = run({"impulse", "--model", "tilted_saddle_3d", "--set", "c=0.2", "--at",
+                          "x=-0.5,y=0,z=0", "--json"});
+  EXPECT_NEAR(four["speed"].get<double>(), three["speed"].get<double>(),
+              1e-9 * three["speed"].get<double>());
+  EXPECT_NEAR(four["direction"][0].get<double>(), 1.0, 1e-9);
 }
 
 TEST(cliPlugin, RefusedPluginsNameTheFileAndTheReason) {

@@ -1,11 +1,12 @@
 # Model plugins for the tests: the example of examples/user_model built in the tree, models
-# that run every elementary function, have three degrees of freedom or misbehave, and
+# that run every elementary function, have three or four degrees of freedom or misbehave, and
 # libraries that the plugin loader must refuse, each for another reason.
 escape_add_model(quartic_saddle_plugin
                  ${PROJECT_SOURCE_DIR}/examples/user_model/quartic_saddle.cpp)
 set_target_properties(quartic_saddle_plugin PROPERTIES OUTPUT_NAME quartic_saddle)
 escape_add_model(elementary_saddle_plugin elementary_saddle.cpp)
 escape_add_model(tilted_saddle_3d_plugin tilted_saddle_3d.cpp)
+escape_add_model(chain_saddle_4d_plugin chain_saddle_4d.cpp)
 escape_add_model(misbehaving_models_plugin misbehaving_models.cpp)
 escape_add_model(duplicate_ball_plugin duplicate_ball.cpp)
 escape_add_model(duplicate_coordinates_plugin duplicate_coordinates.cpp)
@@ -18,6 +19,7 @@ endforeach()
 
 add_custom_target(test_plugins
   DEPENDS quartic_saddle_plugin elementary_saddle_plugin tilted_saddle_3d_plugin
+          chain_saddle_4d_plugin
           misbehaving_models_plugin
           duplicate_ball_plugin duplicate_coordinates_plugin not_a_model_plugin
           wrong_api_plugin null_models_plugin data_entry_plugin)
@@ -26,6 +28,7 @@ set(ESCAPE_TEST_PLUGIN_DEFINITIONS
     ESCAPE_QUARTIC_PLUGIN="$<TARGET_FILE:quartic_saddle_plugin>"
     ESCAPE_ELEMENTARY_PLUGIN="$<TARGET_FILE:elementary_saddle_plugin>"
     ESCAPE_TILTED_SADDLE_3D_PLUGIN="$<TARGET_FILE:tilted_saddle_3d_plugin>"
+    ESCAPE_CHAIN_SADDLE_4D_PLUGIN="$<TARGET_FILE:chain_saddle_4d_plugin>"
     ESCAPE_MISBEHAVING_PLUGIN="$<TARGET_FILE:misbehaving_models_plugin>"
     ESCAPE_DUPLICATE_PLUGIN="$<TARGET_FILE:duplicate_ball_plugin>"
     ESCAPE_DUPLICATE_COORDINATES_PLUGIN="$<TARGET_FILE:duplicate_coordinates_plugin>"
