@@ -1,18 +1,21 @@
 #pragma once
-// Trajectories of a TwoDofSystem with SUNDIALS (ARKODE explicit Runge-Kutta or CVODES
-// Adams / BDF), with events mapped onto SUNDIALS root finding, or with a native DOP853
-// (events located on its dense output).
+// Trajectories of a system with SUNDIALS (ARKODE explicit Runge-Kutta or CVODES Adams / BDF),
+// with events mapped onto SUNDIALS root finding, or with a native DOP853 (events located on
+// its 7th-order dense output): of a DynamicalSystem of any number N >= 2 of degrees of freedom
+// on states of size 2N in Eigen::VectorXd (FlowEvent, FlowResult, VariationalResult; DOP853 by
+// default, dop853_flow_options()), or of a TwoDofSystem on 4-vectors (the TwoDof results). Both
+// have the same options, stop reasons, event semantics and dense output, and on a 2-DOF model
+// the general flow takes the 2-DOF flow's steps bit for bit, for every FlowMethod.
 //
-//   FlowOptions options;                       // tolerances, method, output times
-//   TwoDofFlowEvent section{"x = -0.02", [](double, const State& z) { return z[0] + 0.02; },
+//   FlowEvent section{"x = -0.02", [](double, const Eigen::VectorXd& z) { return z[0] + 0.02; },
 //                     EventDirection::kIncreasing, /*terminal=*/true};
-//   TwoDofFlowResult r = integrate(system, z0, 0.0, 10.0, {section}, options);
+//   FlowResult r = integrate(system, z0, 0.0, 10.0, {section}, dop853_flow_options());
 //   // r.stop, r.events (index, name, t, z), r.samples at options.output_times
 //
 // Integration runs forward when t_end > t_start and backward when t_end < t_start.
 // Integrator failures, a non-finite vector field (e.g. a collision singularity) and an
-// exception thrown by the model are reported in TwoDofFlowResult::stop and ::message, never
-// hidden and never propagated through the C library.
+// exception thrown by the model are reported in the result's stop and message, never hidden
+// and never propagated through the C library.
 
 #include <functional>
 #include <string>
