@@ -408,20 +408,6 @@ std::optional<LinearErrorSummary> locate_worst_case(const CommandContext& contex
   }
 }
 
-// Header (the free coordinates' names), then one row per point, numbers in round-trip
-// precision.
-void write_boundary_csv(std::ostream& out, const std::vector<std::string>& names,
-                        const std::vector<const BoundaryPoint*>& points) {
-  for (std::size_t i = 0; i < names.size(); ++i) out << (i == 0 ? "" : ",") << names[i];
-  out << '\n';
-  for (const BoundaryPoint* p : points) {
-    for (Eigen::Index i = 0; i < p->point.size(); ++i) {
-      out << (i == 0 ? "" : ",") << format_number(p->point[i]);
-    }
-    out << '\n';
-  }
-}
-
 // What the directions of the boundary's points are, for its JSON.
 const char* directions_construction(BoundaryMethod method, bool planar) {
   if (planar) {
@@ -482,10 +468,10 @@ int write_boundary(const CommandContext& context, const TransitionSetup& setup,
     if (linear && b.stop == BoundaryStop::kEmpty) {
       context.err << "escape: note: empty trace: " << b.message << "\n";
     }
-    Json check = Json::array();
-    for (const BoundaryPoint* p : printed) check.push_back(json_matrix(p->point));
-    require_finite_output(check, problem.energy());
-    write_boundary_csv(context.out, setup.free_names, printed);
+    std::vector<Eigen::VectorXd> points;
+    for (const BoundaryPoint* p : printed) points.push_back(p->point);
+    require_finite_points(points, problem.energy());
+    write_points_csv(context.out, setup.free_names, points);
     return finish();
   }
   Json out = Json{{"method", to_string(method)}};

@@ -256,17 +256,26 @@ void require_finite_output(const Json& out, double energy) {
   }
 }
 
-void write_points_csv(std::ostream& out, const SectionPlane& section,
-                      const std::vector<Eigen::Vector2d>& points) {
-  out << section.free_names.at(0) << ',' << section.free_names.at(1) << '\n';
-  for (const Eigen::Vector2d& p : points) {
-    out << format_number(p[0]) << ',' << format_number(p[1]) << '\n';
+void require_finite_points(const std::vector<Eigen::VectorXd>& points, double energy) {
+  Json check = Json::array();
+  for (const Eigen::VectorXd& x : points) check.push_back(json_matrix(x));
+  require_finite_output(check, energy);
+}
+
+void write_points_csv(std::ostream& out, const std::vector<std::string>& names,
+                      const std::vector<Eigen::VectorXd>& points) {
+  for (std::size_t i = 0; i < names.size(); ++i) out << (i == 0 ? "" : ",") << names[i];
+  out << '\n';
+  for (const Eigen::VectorXd& x : points) {
+    for (Eigen::Index i = 0; i < x.size(); ++i) out << (i == 0 ? "" : ",") << format_number(x[i]);
+    out << '\n';
   }
 }
 
 void write_trace_csv(std::ostream& out, const SectionPlane& section,
                      const TwoDofSectionTrace& trace) {
-  write_points_csv(out, section, trace.points);
+  write_points_csv(out, section.free_names,
+                   std::vector<Eigen::VectorXd>(trace.points.begin(), trace.points.end()));
 }
 
 }  // namespace escape::cli

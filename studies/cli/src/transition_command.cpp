@@ -114,19 +114,8 @@ int run_general_transition(const CommandContext& context, const TransitionSetup&
       context.err << "escape: note: empty trace: " << trace.reason << "\n";
     }
     const std::vector<Eigen::VectorXd> points = trace_points(trace, section.points);
-    Json check = Json::array();
-    for (const Eigen::VectorXd& x : points) check.push_back(json_matrix(x));
-    require_finite_output(check, setup.energy());
-    for (std::size_t i = 0; i < setup.free_names.size(); ++i) {
-      context.out << (i == 0 ? "" : ",") << setup.free_names[i];
-    }
-    context.out << '\n';
-    for (const Eigen::VectorXd& x : points) {
-      for (Eigen::Index i = 0; i < x.size(); ++i) {
-        context.out << (i == 0 ? "" : ",") << format_number(x[i]);
-      }
-      context.out << '\n';
-    }
+    require_finite_points(points, setup.energy());
+    write_points_csv(context.out, setup.free_names, points);
     return kExitSuccess;
   }
   const Json out = json_general_transition(setup, section.points);

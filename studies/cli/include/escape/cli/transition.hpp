@@ -140,10 +140,13 @@ Json json_configuration(const TransitionSetup& setup, int points);
 // measure of the geometry: call it on the whole output before anything is written.
 void require_finite_output(const Json& out, double energy);
 
-// Header "u,v" (the section's free coordinate names), then one row per point, numbers in
-// round-trip precision. No points give the header alone.
-void write_points_csv(std::ostream& out, const SectionPlane& section,
-                      const std::vector<Eigen::Vector2d>& points);
+// require_finite_output of points on a section (before their CSV is written).
+void require_finite_points(const std::vector<Eigen::VectorXd>& points, double energy);
+
+// Header (the section's free coordinate names, e.g. "dy,dpy"), then one row per point in
+// those coordinates, numbers in round-trip precision. No points give the header alone.
+void write_points_csv(std::ostream& out, const std::vector<std::string>& names,
+                      const std::vector<Eigen::VectorXd>& points);
 
 // write_points_csv of the trace's points (an empty trace gives the header alone).
 void write_trace_csv(std::ostream& out, const SectionPlane& section,
