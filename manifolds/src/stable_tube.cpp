@@ -10,6 +10,7 @@
 
 #include "escape/core/format.hpp"
 #include "escape/core/root_finding.hpp"
+#include "state_space.hpp"
 
 namespace escape {
 namespace {
@@ -63,17 +64,153 @@ std::string StableTubeSummary::BriefReport() const {
   return out.str();
 }
 
-std::vector<Eigen::Vector2d> StableTubeTrace::curve() const {
-  std::vector<Eigen::Vector2d> out;
+std::vector<Eigen::VectorXd> StableTubeTrace::curve() const {
+  std::vector<Eigen::VectorXd> out;
   for (const auto& p : points) {
     if (p.ok) out.push_back(p.point);
   }
   return out;
 }
 
-StableTube::StableTube(const TwoDofSystem& system, const TwoDofSaddle& saddle,
+namespace {
+
+// The stable eigenvector of the monodromy (the real eigenvalue of smallest modulus, unit),
+// carried backward along the orbit to the phases phi_k = k T / count (v_s grows backward: a
+// stable propagation).
+struct Globalized {
+  double multiplier = 0.0;
+  std::vector<double> phases;
+  std::vector<Eigen::VectorXd> states;
+  std::vector<Eigen::VectorXd> directions;
+  int integrations = 0;
+};
+
+template <class S>
+Globalized globalize(const typename S::System& system, const LyapunovOrbit& orbit, int count,
+                     const FlowOptions& flow) {
+  using Vector = typename S::Vector;
+  using Matrix = typename S::Matrix;
+  const Matrix monodromy = orbit.monodromy;
+  Eigen::EigenSolver<Matrix> eig(monodromy, true);
+  int k = 0;
+  for (int i = 1; i < monodromy.rows(); ++i) {
+    if (std::abs(eig.eigenvalues()[i]) < std::abs(eig.eigenvalues()[k])) k = i;
+  }
+  const std::complex<double> mu = eig.eigenvalues()[k];
+  if (std::abs(mu.imag()) > 1e-9 || !(std::abs(mu.real()) < 0.5)) {
+    throw std::invalid_argument("StableTube: the smallest multiplier (" + format(mu.real()) + ", " +
+                                format(mu.imag()) +
+                                ") is not a real stable multiplier 1 / lambda_u");
+  }
+  Globalized g;
+  g.multiplier = mu.real();
+  Vector v = eig.eigenvectors().col(k).real();
+  v.normalize();
+  const double period = orbit.period;
+  Vector z = orbit.initial_state;
+  for (int i = 0; i < count; ++i) {
+    g.phases.push_back(period * i / count);
+    g.states.push_back(z);
+    g.directions.push_back(v);
+    if (i + 1 == count) break;
+    const typename S::Variational r =
+        integrate_variational(system, z, v, -g.phases.back(), -period * (i + 1) / count, {}, flow);
+    ++g.integrations;
+    if (!r.flow.ok()) {
+      throw std::runtime_error("StableTube: integration along the orbit failed: " + r.flow.message);
+    }
+    z = r.flow.z_final;
+    v = r.tangents_final.col(0).normalized();
+  }
+  return g;
+}
+
+// The orbit point z(-phase) and the unit stable direction there, from the grid point at
+// phase `from` (state z, direction v).
+template <class S>
+std::pair<typename S::Vector, typename S::Vector> carry(const typename S::System& system,
+                                                        const typename S::Vector& z,
+                                                        const typename S::Vector& v, double from,
+                                                        double phase, const FlowOptions& flow) {
+  using Vector = typename S::Vector;
+  const typename S::Variational r = integrate_variational(system, z, v, -from, -phase, {}, flow);
+  if (!r.flow.ok()) {
+    throw std::runtime_error("StableTube::at: integration along the orbit failed: " +
+                             r.flow.message);
+  }
+  return {r.flow.z_final, Vector(r.tangents_final.col(0).normalized())};
+}
+
+// What a crossing needs besides the orbit point and direction.
+struct CrossingSetup {
+  const Eigen::VectorXd& saddle_state;
+  const Eigen::MatrixXd& to_normal;
+  double hamiltonian;  // H(z0) of the orbit
+  double time_limit;
+  TubeSide side;
+  double displacement;
+  const FlowOptions& flow;
+};
+
+// The start point off z along v (energy-corrected) and its first backward crossing of
+// {q_c = q_c* + d}.
+template <class S>
+void cross_section(const typename S::System& system, const CrossingSetup& setup,
+                   const typename S::Vector& z, const typename S::Vector& v,
+                   const SectionChoice& section, TubePoint* p) {
+  using Vector = typename S::Vector;
+  using Matrix = typename S::Matrix;
+  const int dof = static_cast<int>(z.size()) / 2;
+  // The branch: approach from the left means a displacement with q1 - p1 < 0.
+  const Vector w = Matrix(setup.to_normal) * v;
+  const double neck = w[0] - w[dof];
+  const double wanted = setup.side == TubeSide::kLeft ? -1.0 : 1.0;
+  const double sigma = neck * wanted >= 0.0 ? 1.0 : -1.0;
+  Vector start = z + sigma * setup.displacement * v;
+  // Back onto H = H(z0) (one gradient step; the energy error is O(eps^2)).
+  const Vector grad = system.hamiltonian_gradient(start);
+  start -= (system.hamiltonian(start) - setup.hamiltonian) / grad.squaredNorm() * grad;
+  p->start = start;
+
+  const int c = section.coordinate;
+  const double value = setup.saddle_state[c] + section.displacement;
+  const typename S::Event crossing{"section",
+                                   [c, value](double, const Vector& s) { return s[c] - value; },
+                                   EventDirection::kAny, true};
+  const auto r = integrate(system, start, 0.0, -setup.time_limit, {crossing}, setup.flow);
+  ++p->integrations;
+  if (r.stop != FlowStop::kTerminalEvent) {
+    p->failure = "no crossing of the section within " + format(setup.time_limit) + " backward (" +
+                 r.message + ")";
+    return;
+  }
+  p->crossing = r.z_final;
+  p->flight_time = -r.t_final;
+  // Forward in time the orbit must cross towards the orbit's side of the section.
+  const double towards = setup.side == TubeSide::kLeft ? 1.0 : -1.0;
+  if (system.vector_field(Vector(r.z_final))[c] * towards <= 0.0) {
+    p->failure = "the first backward crossing moves away from the saddle";
+    return;
+  }
+  // The free coordinates: the other positions, then their momenta.
+  p->point.resize(2 * dof - 2);
+  int j = 0;
+  for (int i = 0; i < 2 * dof; ++i) {
+    if (i == c || i == dof + c) continue;
+    p->point[j++] = r.z_final[i] - setup.saddle_state[i];
+  }
+  p->ok = true;
+}
+
+}  // namespace
+
+StableTube::StableTube(const DynamicalSystem& system, const Saddle& saddle,
                        const LyapunovOrbit& orbit, const StableTubeOptions& options)
-    : system_(system), saddle_(saddle), orbit_(orbit), options_(options) {
+    : system_(system),
+      saddle_state_(saddle.state()),
+      to_normal_(saddle.normal_form.C_inverse),
+      orbit_(orbit),
+      options_(options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("StableTube: " + error);
   if (!system.is_conservative()) {
@@ -83,43 +220,26 @@ StableTube::StableTube(const TwoDofSystem& system, const TwoDofSaddle& saddle,
     throw std::invalid_argument(
         "StableTube: the orbit has no period (period = " + format(orbit.period) + ")");
   }
-  // The stable eigenvector of the monodromy: the real eigenvalue of smallest modulus.
-  Eigen::EigenSolver<Matrix4> eig(orbit.monodromy, true);
-  int k = 0;
-  for (int i = 1; i < 4; ++i) {
-    if (std::abs(eig.eigenvalues()[i]) < std::abs(eig.eigenvalues()[k])) k = i;
+  const int n = system.state_dimension();
+  if (orbit.initial_state.size() != n || orbit.monodromy.rows() != n ||
+      orbit.monodromy.cols() != n || saddle_state_.size() != n || to_normal_.rows() != n) {
+    throw std::invalid_argument("StableTube: the orbit (state dimension " +
+                                format_number(static_cast<double>(orbit.initial_state.size())) +
+                                ") and the saddle (" +
+                                format_number(static_cast<double>(saddle_state_.size())) +
+                                ") must have the system's " + format_number(n));
   }
-  const std::complex<double> mu = eig.eigenvalues()[k];
-  if (std::abs(mu.imag()) > 1e-9 || !(std::abs(mu.real()) < 0.5)) {
-    throw std::invalid_argument("StableTube: the smallest multiplier (" + format(mu.real()) + ", " +
-                                format(mu.imag()) +
-                                ") is not a real stable multiplier 1 / lambda_u");
-  }
-  stable_multiplier_ = mu.real();
-  State v = eig.eigenvectors().col(k).real();
-  v.normalize();
-
-  // Globalize backward along the orbit (v_s grows backward: a stable propagation).
-  const int n = options.orbit_points;
-  const double period = orbit.period;
-  State z = orbit.initial_state;
-  for (int i = 0; i < n; ++i) {
-    phases_.push_back(period * i / n);
-    states_.push_back(z);
-    directions_.push_back(v);
-    if (i + 1 == n) break;
-    const TwoDofVariationalResult r = integrate_variational(
-        system, z, TangentMatrix(v), -phases_.back(), -period * (i + 1) / n, {}, options.flow);
-    ++globalization_integrations_;
-    if (!r.flow.ok()) {
-      throw std::runtime_error("StableTube: integration along the orbit failed: " + r.flow.message);
-    }
-    z = r.flow.z_final;
-    v = r.tangents_final.col(0).normalized();
-  }
+  Globalized g = detail::with_state_space(system, [&](auto space, const auto& typed) {
+    return globalize<decltype(space)>(typed, orbit, options.orbit_points, options.flow);
+  });
+  stable_multiplier_ = g.multiplier;
+  phases_ = std::move(g.phases);
+  states_ = std::move(g.states);
+  directions_ = std::move(g.directions);
+  globalization_integrations_ = g.integrations;
 }
 
-std::pair<State, State> StableTube::at(double phase) const {
+std::pair<Eigen::VectorXd, Eigen::VectorXd> StableTube::at(double phase) const {
   const double period = orbit_.period;
   if (!(phase >= 0.0) || !(phase <= period)) {
     throw std::invalid_argument("StableTube::at: phase " + format(phase) + " outside [0, " +
@@ -127,69 +247,46 @@ std::pair<State, State> StableTube::at(double phase) const {
   }
   const int n = options_.orbit_points;
   const int k = std::min(n - 1, static_cast<int>(std::floor(phase / period * n)));
-  const double from = phases_[static_cast<std::size_t>(k)];
-  if (phase == from)
-    return {states_[static_cast<std::size_t>(k)], directions_[static_cast<std::size_t>(k)]};
-  const TwoDofVariationalResult r = integrate_variational(
-      system_, states_[static_cast<std::size_t>(k)],
-      TangentMatrix(directions_[static_cast<std::size_t>(k)]), -from, -phase, {}, options_.flow);
-  if (!r.flow.ok()) {
-    throw std::runtime_error("StableTube::at: integration along the orbit failed: " +
-                             r.flow.message);
-  }
-  return {r.flow.z_final, State(r.tangents_final.col(0).normalized())};
+  const std::size_t i = static_cast<std::size_t>(k);
+  if (phase == phases_[i]) return {states_[i], directions_[i]};
+  return detail::with_state_space(
+      system_, [&](auto space, const auto& typed) -> std::pair<Eigen::VectorXd, Eigen::VectorXd> {
+        using S = decltype(space);
+        return carry<S>(typed, typename S::Vector(states_[i]), typename S::Vector(directions_[i]),
+                        phases_[i], phase, options_.flow);
+      });
 }
 
-TubePoint StableTube::point_at_phase(double phase, const SectionPlane& plane) const {
+TubePoint StableTube::point_at_phase(double phase, const SectionChoice& section) const {
+  const int dof = system_.degrees_of_freedom();
+  if (section.coordinate < 0 || section.coordinate >= dof || !std::isfinite(section.displacement)) {
+    throw std::invalid_argument("StableTube: the section's coordinate " +
+                                format_number(section.coordinate) +
+                                " must be a position coordinate (0 .. " + format_number(dof - 1) +
+                                ") and its displacement finite");
+  }
   TubePoint p;
   p.phase = phase;
   const auto [z, v] = at(phase);
   const std::size_t k = std::min(
       static_cast<std::size_t>(phase / orbit_.period * options_.orbit_points), phases_.size() - 1);
   p.integrations = phase == phases_[k] ? 0 : 1;  // at(): a short integration off the grid
-  // The branch: approach from the left means a displacement with q1 - p1 < 0.
-  const State w = saddle_.normal_form.to_normal(v);
-  const double neck = w[0] - w[2];
-  const double wanted = options_.side == TubeSide::kLeft ? -1.0 : 1.0;
-  const double sigma = neck * wanted >= 0.0 ? 1.0 : -1.0;
-  State start = z + sigma * options_.displacement * v;
-  // Back onto H = H(z0) (one gradient step; the energy error is O(eps^2)).
-  const State grad = system_.hamiltonian_gradient(start);
-  start -= (system_.hamiltonian(start) - orbit_.hamiltonian) / grad.squaredNorm() * grad;
-  p.start = start;
-
-  const int c = plane.coordinate;
-  const double value = saddle_.state()[c] + plane.displacement;
-  const TwoDofFlowEvent section{"section",
-                                [c, value](double, const State& s) { return s[c] - value; },
-                                EventDirection::kAny, true};
-  const double t_limit = options_.time_limit_periods * orbit_.period;
-  const TwoDofFlowResult r = integrate(system_, start, 0.0, -t_limit, {section}, options_.flow);
-  ++p.integrations;
-  if (r.stop != FlowStop::kTerminalEvent) {
-    p.failure =
-        "no crossing of the section within " + format(t_limit) + " backward (" + r.message + ")";
-    return p;
-  }
-  p.crossing = r.z_final;
-  p.flight_time = -r.t_final;
-  // Forward in time the orbit must cross towards the orbit's side of the section.
-  const double towards = options_.side == TubeSide::kLeft ? 1.0 : -1.0;
-  if (system_.vector_field(p.crossing)[c] * towards <= 0.0) {
-    p.failure = "the first backward crossing moves away from the saddle";
-    return p;
-  }
-  p.point = Eigen::Vector2d(p.crossing[plane.u] - saddle_.state()[plane.u],
-                            p.crossing[plane.v] - saddle_.state()[plane.v]);
-  p.ok = true;
+  const CrossingSetup setup{saddle_state_,      to_normal_,
+                            orbit_.hamiltonian, options_.time_limit_periods * orbit_.period,
+                            options_.side,      options_.displacement,
+                            options_.flow};
+  detail::with_state_space(system_, [&](auto space, const auto& typed) {
+    using S = decltype(space);
+    cross_section<S>(typed, setup, typename S::Vector(z), typename S::Vector(v), section, &p);
+  });
   return p;
 }
 
-StableTubeTrace StableTube::trace(const SectionPlane& plane) const {
+StableTubeTrace StableTube::trace(const SectionChoice& section) const {
   const auto start = Clock::now();
   StableTubeTrace out;
   for (double phase : phases_) {
-    out.points.push_back(point_at_phase(phase, plane));
+    out.points.push_back(point_at_phase(phase, section));
     out.summary.integrations += out.points.back().integrations;
     out.summary.points_ok += out.points.back().ok ? 1 : 0;
   }
@@ -199,9 +296,15 @@ StableTubeTrace StableTube::trace(const SectionPlane& plane) const {
   return out;
 }
 
-StableTubeTrace StableTube::trace_on_rays(const SectionPlane& plane, const Ellipse2& reference,
+StableTubeTrace StableTube::trace_on_rays(const SectionChoice& section, const Ellipse2& reference,
                                           int rays,
                                           const std::optional<Eigen::Vector2d>& center) const {
+  if (system_.degrees_of_freedom() != 2) {
+    throw std::invalid_argument(
+        "StableTube::trace_on_rays: rays in a plane need two free coordinates (N = 2); this "
+        "system has N = " +
+        format_number(system_.degrees_of_freedom()) + " (use trace)");
+  }
   if (rays < 3) {
     throw std::invalid_argument("StableTube::trace_on_rays: rays = " + format_number(rays) +
                                 " must be >= 3");
@@ -210,12 +313,12 @@ StableTubeTrace StableTube::trace_on_rays(const SectionPlane& plane, const Ellip
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(reference.shape);
   const Eigen::Matrix2d to_unit = eig.operatorSqrt();
   const Eigen::Vector2d c = center.value_or(reference.center);
-  auto angle_of = [&](const Eigen::Vector2d& point) {
+  auto angle_of = [&](const Eigen::VectorXd& point) {
     const Eigen::Vector2d w = to_unit * (point - c);
     return std::atan2(w[1], w[0]);
   };
 
-  StableTubeTrace coarse = trace(plane);
+  StableTubeTrace coarse = trace(section);
   StableTubeTrace out;
   out.summary.integrations = coarse.summary.integrations;
   if (coarse.summary.points_ok != coarse.summary.points) {
@@ -261,7 +364,7 @@ StableTubeTrace StableTube::trace_on_rays(const SectionPlane& plane, const Ellip
     }
     std::string failure;
     auto f = [&](double phase) {
-      const TubePoint p = point_at_phase(phase, plane);
+      const TubePoint p = point_at_phase(phase, section);
       out.summary.integrations += p.integrations;
       if (!p.ok) {
         failure = p.failure;
@@ -275,7 +378,7 @@ StableTubeTrace StableTube::trace_on_rays(const SectionPlane& plane, const Ellip
     const double fa = unwrapped[static_cast<std::size_t>(k)] - shifted;
     const double fb = unwrapped[static_cast<std::size_t>(k + 1)] - shifted;
     if (fa == 0.0 || fb == 0.0) {
-      point = point_at_phase(fa == 0.0 ? a : b, plane);
+      point = point_at_phase(fa == 0.0 ? a : b, section);
       out.summary.integrations += point.integrations;
     } else {
       RootOptions phase;

@@ -79,10 +79,18 @@ std::vector<State> sample_periodic(const TwoDofSystem& system, const LyapunovOrb
                                    int count) {
   FlowOptions options;
   for (int k = 1; k <= count; ++k) options.output_times.push_back(orbit.period * k / count);
-  const TwoDofFlowResult r = integrate(system, orbit.initial_state, 0.0, orbit.period, {}, options);
+  const State z0 = orbit.initial_state;
+  const TwoDofFlowResult r = integrate(system, z0, 0.0, orbit.period, {}, options);
   if (!r.ok()) throw std::runtime_error("sampling the Lyapunov orbit failed: " + r.message);
-  std::vector<State> out = {orbit.initial_state};
+  std::vector<State> out = {z0};
   for (const auto& s : r.samples) out.push_back(s.z);
+  return out;
+}
+
+// The tube's crossings in the plane of the section's two free coordinates.
+Curve planar_curve(const StableTubeTrace& trace) {
+  Curve out;
+  for (const Eigen::VectorXd& point : trace.curve()) out.emplace_back(point);
   return out;
 }
 
@@ -93,7 +101,7 @@ nlohmann::json orbit_json(const LyapunovOrbit& o) {
           {"period", o.period},
           {"multipliers", m},
           {"stability_index", o.stability_index},
-          {"initial_state", to_json(o.initial_state)},
+          {"initial_state", to_json(State(o.initial_state))},
           {"periodicity_residual", o.periodicity_residual},
           {"summary", o.summary.BriefReport()}};
 }
@@ -147,7 +155,7 @@ void run(const StudyArgs& args) {
       {"linear_period", 2 * kPi / saddle.normal_form.omega_p},
       {"seconds",
        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_family).count()}};
-  const LyapunovOrbit orbit = lyapunov_orbit(*system, saddle, h);
+  const LyapunovOrbit orbit = lyapunov_orbit(*system, general_saddle, h);
   if (!orbit.summary.converged()) {
     throw std::runtime_error("Lyapunov orbit: " + orbit.summary.BriefReport());
   }
@@ -164,8 +172,9 @@ void run(const StudyArgs& args) {
   const auto t_tube = std::chrono::steady_clock::now();
   StableTubeOptions tube_options;
   tube_options.orbit_points = static_cast<int>(args["tube_points"]);
-  const StableTube tube(*system, saddle, orbit, tube_options);
-  const StableTubeTrace trace = tube.trace(plane);
+  const StableTube tube(*system, general_saddle, orbit, tube_options);
+  const SectionChoice section{plane.coordinate, plane.displacement};
+  const StableTubeTrace trace = tube.trace(section);
   if (trace.summary.points_ok != trace.summary.points) {
     throw std::runtime_error("stable tube: " + trace.summary.BriefReport());
   }
@@ -181,19 +190,20 @@ void run(const StudyArgs& args) {
   bisection_options.neck.half_width = 0.2;
   const TransitBoundary bisection = bisection_boundary(
       TransitProblem(system, saddle, plane, h, EnergyMode::kFull), bisection_options);
-  const StableTubeTrace on_rays = tube.trace_on_rays(plane, linear.ellipse, rays);
+  const StableTubeTrace on_rays = tube.trace_on_rays(section, linear.ellipse, rays);
+  const Curve tube_on_rays = planar_curve(on_rays), tube_trace = planar_curve(trace);
   double pointwise = 0.0;
   {
-    const Curve a = normalize(on_rays.curve(), linear.ellipse);
+    const Curve a = normalize(tube_on_rays, linear.ellipse);
     const Curve b = normalize(bisection.curve(), linear.ellipse);
     if (a.size() != b.size()) throw std::runtime_error("tube and bisection: ray counts differ");
     for (std::size_t i = 0; i < a.size(); ++i)
       pointwise = std::max(pointwise, (a[i] - b[i]).norm());
   }
   const BoundaryComparison tube_vs_bisection =
-      compare_boundaries(on_rays.curve(), bisection.curve(), linear.ellipse);
+      compare_boundaries(tube_on_rays, bisection.curve(), linear.ellipse);
   const BoundaryComparison tube_vs_linear =
-      compare_boundaries(trace.curve(), linear.points, linear.ellipse);
+      compare_boundaries(tube_trace, linear.points, linear.ellipse);
   meta["comparison"] = {
       {"rays", rays},
       {"tube_vs_bisection_relative_hausdorff", tube_vs_bisection.relative_hausdorff},
@@ -217,7 +227,7 @@ void run(const StudyArgs& args) {
   {
     // The tube's trace in the linear trace's normalized coordinates (the unit circle there).
     auto csv = out.csv("trace_deviation.csv", {"angle", "radius_minus_one"});
-    for (const auto& w : normalize(trace.curve(), linear.ellipse)) {
+    for (const auto& w : normalize(tube_trace, linear.ellipse)) {
       csv.row({std::atan2(w[1], w[0]), w.norm() - 1.0});
     }
   }
@@ -236,9 +246,10 @@ void run(const StudyArgs& args) {
     FlowOptions flow;
     const int samples = 300;
     for (int s = 1; s < samples; ++s) flow.output_times.push_back(p.flight_time * s / samples);
-    const TwoDofFlowResult r = integrate(*system, p.crossing, 0.0, p.flight_time, {}, flow);
+    const State crossing = p.crossing;
+    const TwoDofFlowResult r = integrate(*system, crossing, 0.0, p.flight_time, {}, flow);
     if (!r.ok()) throw std::runtime_error("tube orbit: " + r.message);
-    std::vector<State> path = {p.crossing};
+    std::vector<State> path = {crossing};
     for (const auto& sample : r.samples) path.push_back(sample.z);
     path.push_back(r.z_final);
     for (const State& zs : path) {

@@ -332,7 +332,7 @@ TEST(manifoldsCentreModeFamilyTwoDof, RotatingBallFromSmallToLargeEnergy) {
       centre_mode_family(*s.system, s.saddle, 1, 1e-4, 0.02, options);
   ASSERT_TRUE(resampled.complete) << resampled.message;
   ASSERT_EQ(resampled.family.reported.size(), 3u);
-  const LyapunovOrbit direct = lyapunov_orbit(*s.system_2, s.saddle_2, 0.02);
+  const LyapunovOrbit direct = lyapunov_orbit(*s.system_2, s.saddle, 0.02);
   ASSERT_TRUE(direct.summary.converged()) << direct.summary.BriefReport();
   const PeriodicOrbitSolution& last = resampled.family.reported[2];
   EXPECT_NEAR(last.period, direct.period, 1e-10);

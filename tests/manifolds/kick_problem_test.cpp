@@ -21,7 +21,7 @@
 namespace escape {
 namespace {
 
-using testing::KickCase;
+using testing::GeneralSaddle;
 using testing::vec;
 
 template <class F>
@@ -36,7 +36,7 @@ std::string invalid_argument_message(F&& f) {
 
 // The rotating ball has gyroscopic terms (p = I (v + a)): one Newton step is exact.
 TEST(MomentumFromVelocity, ReproducesTheVelocity) {
-  const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
+  const GeneralSaddle c = testing::general_saddle("ball", testing::kDampedBall, "saddle");
   const Eigen::VectorXd q = vec(-0.02, 0.01);
   const Eigen::VectorXd v = vec(0.13, -0.04);
   const MomentumSummary m = momentum_from_velocity(*c.system, q, v);
@@ -48,7 +48,7 @@ TEST(MomentumFromVelocity, ReproducesTheVelocity) {
 }
 
 TEST(MomentumFromVelocity, RejectsBadVectors) {
-  const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
+  const GeneralSaddle c = testing::general_saddle("ball", testing::kDampedBall, "saddle");
   EXPECT_NE(invalid_argument_message([&] {
               (void)momentum_from_velocity(*c.system, Eigen::VectorXd::Zero(3), vec(0, 0));
             }).find("q has 3 entries, expected 2"),
@@ -60,7 +60,7 @@ TEST(MomentumFromVelocity, RejectsBadVectors) {
 }
 
 TEST(KickProblem, SideAndFarSectionFromTheConfiguration) {
-  const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
+  const GeneralSaddle c = testing::general_saddle("ball", testing::kDampedBall, "saddle");
   const KickProblem problem(c.system, c.saddle, vec(-0.02, 0.0));
   EXPECT_EQ(problem.degrees_of_freedom(), 2);
   EXPECT_LT(problem.rest_xi(), 0.0);
@@ -77,7 +77,7 @@ TEST(KickProblem, SideAndFarSectionFromTheConfiguration) {
 }
 
 TEST(KickProblem, ClassifiesKicks) {
-  const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
+  const GeneralSaddle c = testing::general_saddle("ball", testing::kDampedBall, "saddle");
   const KickProblem problem(c.system, c.saddle, vec(-0.02, 0.0));
   // At rest: below the saddle's energy on q0's side.
   const EscapeResult rest = problem.classify(vec(0.0, 0.0));
@@ -96,7 +96,7 @@ TEST(KickProblem, ClassifiesKicks) {
 }
 
 TEST(KickProblem, RejectsBadInput) {
-  const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
+  const GeneralSaddle c = testing::general_saddle("ball", testing::kDampedBall, "saddle");
   EXPECT_NE(invalid_argument_message([&] {
               (void)KickProblem(c.system, c.saddle,
                                 vec(std::numeric_limits<double>::infinity(), 0));
@@ -142,7 +142,7 @@ TEST(KickProblem, RejectsBadInput) {
 // The counts of work per kick have upper bounds: retries of an undecided orbit (each 4x
 // longer than the last) and Newton iterations of the momentum.
 TEST(KickProblem, CountsHaveUpperBounds) {
-  const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
+  const GeneralSaddle c = testing::general_saddle("ball", testing::kDampedBall, "saddle");
   KickOptions retries;
   retries.escape.undecided_retries = 2000000000;
   EXPECT_NE(invalid_argument_message([&] {
@@ -165,7 +165,7 @@ TEST(KickProblem, CountsHaveUpperBounds) {
 // Without damping the energy never captures an orbit above the saddle's: the default
 // criterion cannot decide and is refused; first passage is accepted.
 TEST(KickProblem, ConservativeModelNeedsFirstPassage) {
-  const KickCase c = testing::make_kick_case("ball", {{"omega", "1"}}, "saddle");
+  const GeneralSaddle c = testing::general_saddle("ball", {{"omega", "1"}}, "saddle");
   ASSERT_TRUE(c.system->is_conservative());
   EXPECT_NE(invalid_argument_message([&] {
               (void)KickProblem(c.system, c.saddle, vec(-0.02, 0.0));
@@ -182,7 +182,8 @@ TEST(KickProblem, ConservativeModelNeedsFirstPassage) {
 // In the rotating frame xi depends on the momentum: a kick along the momentum part of xi's
 // functional moves the start past a narrow far section, which is named, not integrated.
 TEST(KickProblem, NamesAKickThatStartsBeyondTheFarSection) {
-  const KickCase c = testing::make_kick_case("ball", {{"omega", "1"}, {"c_d", "0.1"}}, "saddle");
+  const GeneralSaddle c =
+      testing::general_saddle("ball", {{"omega", "1"}, {"c_d", "0.1"}}, "saddle");
   KickOptions narrow;
   narrow.half_width = 0.001;
   const KickProblem problem(c.system, c.saddle, vec(-0.0005, 0.0), narrow);
@@ -194,7 +195,7 @@ TEST(KickProblem, NamesAKickThatStartsBeyondTheFarSection) {
 }
 
 TEST(EscapeClassifier, RejectsAStartBeyondTheFarSection) {
-  const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
+  const GeneralSaddle c = testing::general_saddle("ball", testing::kDampedBall, "saddle");
   const KickProblem problem(c.system, c.saddle, vec(-0.02, 0.0));
   Eigen::VectorXd beyond = Eigen::VectorXd::Zero(4);
   beyond[0] = 0.05;
@@ -208,8 +209,8 @@ TEST(EscapeClassifier, RejectsAStartBeyondTheFarSection) {
 // the states 6: the kick's momentum reproduces the velocity, the energetic bound is where the
 // start's energy reaches the saddle's, and vectors of the 2-DOF size are named.
 TEST(KickProblem, WorksIn3Dof) {
-  const KickCase c =
-      testing::make_kick_case("cr3bp", {{"drag", "internal"}, {"c_h", "0.01"}}, "L1");
+  const GeneralSaddle c =
+      testing::general_saddle("cr3bp", {{"drag", "internal"}, {"c_h", "0.01"}}, "L1");
   const Eigen::VectorXd q0{{0.92, 0.0, 0.001}};
   const KickProblem problem(c.system, c.saddle, q0);
   EXPECT_EQ(problem.degrees_of_freedom(), 3);

@@ -69,6 +69,23 @@ struct ModelCase {
   TransitProblem problem() const { return TransitProblem(system, saddle, plane, energy, mode); }
 };
 
+// A registry model's general system and the saddle of its named equilibrium.
+struct GeneralSaddle {
+  std::shared_ptr<DynamicalSystem> system;
+  Saddle saddle;
+};
+
+inline GeneralSaddle general_saddle(const std::string& model,
+                                    const std::map<std::string, std::string>& parameters,
+                                    const std::string& equilibrium) {
+  const ModelEntry& entry = find_model(model);
+  const ParameterValues values = entry.resolve(parameters);
+  GeneralSaddle s;
+  s.system = entry.make_system(values);
+  s.saddle = analyze_saddle(*s.system, find_equilibrium(entry, values, equilibrium).guess);
+  return s;
+}
+
 // A registry model's saddle, section and energy, by name (for tables of cases).
 struct Case {
   const char* name;

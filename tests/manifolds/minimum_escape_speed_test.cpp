@@ -28,7 +28,7 @@
 namespace escape {
 namespace {
 
-using testing::KickCase;
+using testing::GeneralSaddle;
 using testing::vec;
 
 const testing::Settings kShip = {{"c_1", "0.1"}, {"c_2", "0.1"}};
@@ -67,19 +67,19 @@ void check_against_scan(const KickProblem& problem) {
 }
 
 TEST(MinimumEscapeSpeed, DampedBallAgreesWithADenseScan) {
-  const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
+  const GeneralSaddle c = testing::general_saddle("ball", testing::kDampedBall, "saddle");
   check_against_scan(KickProblem(c.system, c.saddle, vec(-0.02, 0.0)));
 }
 
 TEST(MinimumEscapeSpeed, DampedShipAgreesWithADenseScan) {
-  const KickCase c = testing::make_kick_case("ship", kShip, "saddle+");
+  const GeneralSaddle c = testing::general_saddle("ship", kShip, "saddle+");
   check_against_scan(KickProblem(c.system, c.saddle, vec(0.0, 0.0)));
 }
 
 // The damped arch kicked at the bottom of its well W1, across the saddle S1.
 TEST(MinimumEscapeSpeed, DampedArchAgreesWithADenseScan) {
   const testing::Settings settings = {{"c_d", "5"}};
-  const KickCase c = testing::make_kick_case("arch", settings, "S1");
+  const GeneralSaddle c = testing::general_saddle("arch", settings, "S1");
   const ModelEntry& entry = find_model("arch");
   const ParameterValues values = entry.resolve(settings);
   const Equilibrium well =
@@ -90,7 +90,7 @@ TEST(MinimumEscapeSpeed, DampedArchAgreesWithADenseScan) {
 // The scan's resolution: with a 5x finer scan step the thresholds along 72 directions are
 // the same (the first escape window is found by the default step there).
 TEST(ThresholdSpeed, FinerScanFindsTheSameThresholds) {
-  const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
+  const GeneralSaddle c = testing::general_saddle("ball", testing::kDampedBall, "saddle");
   const KickProblem problem(c.system, c.saddle, vec(-0.02, 0.0));
   ThresholdOptions fine;
   fine.relative_step = 0.01;
@@ -108,7 +108,7 @@ TEST(ThresholdSpeed, FinerScanFindsTheSameThresholds) {
 }
 
 TEST(ThresholdSpeed, BracketsTheThresholdAboveTheEnergeticBound) {
-  const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
+  const GeneralSaddle c = testing::general_saddle("ball", testing::kDampedBall, "saddle");
   const KickProblem problem(c.system, c.saddle, vec(-0.02, 0.0));
   const ThresholdSpeed t = threshold_speed(problem, vec(2.0, 0.0));  // normalized
   ASSERT_EQ(t.stop, ThresholdStop::kConverged) << t.message;
@@ -124,7 +124,7 @@ TEST(ThresholdSpeed, BracketsTheThresholdAboveTheEnergeticBound) {
 }
 
 TEST(ThresholdSpeed, ScanSummarizesTheDirections) {
-  const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
+  const GeneralSaddle c = testing::general_saddle("ball", testing::kDampedBall, "saddle");
   const KickProblem problem(c.system, c.saddle, vec(-0.02, 0.0));
   const ThresholdScan scan = scan_threshold_speeds(problem, circle_directions(8), {}, 2);
   ASSERT_EQ(scan.speeds.size(), 8u);
@@ -233,7 +233,7 @@ TEST(MinimumEscapeSpeed, EscapeFromRestIsSpeedZero) {
 // A start from which nothing escapes up to the scan's bound is a stop with a message, not
 // a number: the damped ball's threshold is ~1.04 x its energetic bound.
 TEST(MinimumEscapeSpeed, NoEscapeUpToTheBoundIsReported) {
-  const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
+  const GeneralSaddle c = testing::general_saddle("ball", testing::kDampedBall, "saddle");
   const KickProblem problem(c.system, c.saddle, vec(-0.02, 0.0));
   MinimumEscapeOptions options;
   options.threshold.bound_factor = 1.02;
@@ -248,7 +248,7 @@ TEST(MinimumEscapeSpeed, NoEscapeUpToTheBoundIsReported) {
 // External damping in the rotating frame can add energy: the energy cannot decide, and the
 // search stops on the first undecided orbit, naming its direction and reason.
 TEST(MinimumEscapeSpeed, UndecidedOrbitStopsTheSearch) {
-  const KickCase c = testing::make_kick_case(
+  const GeneralSaddle c = testing::general_saddle(
       "ball", {{"omega", "1"}, {"c_d", "0.5"}, {"damping", "external"}}, "saddle");
   const KickProblem problem(c.system, c.saddle, vec(-0.02, 0.0));
   const MinimumEscapeSpeed m = minimum_escape_speed(problem);
@@ -269,7 +269,7 @@ std::string invalid_options_message(const KickProblem& problem,
 }
 
 TEST(MinimumEscapeSpeed, RejectsInvalidOptions) {
-  const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
+  const GeneralSaddle c = testing::general_saddle("ball", testing::kDampedBall, "saddle");
   const KickProblem problem(c.system, c.saddle, vec(-0.02, 0.0));
   auto message = [&](const MinimumEscapeOptions& options) {
     return invalid_options_message(problem, options);
@@ -294,7 +294,7 @@ TEST(MinimumEscapeSpeed, RejectsInvalidOptions) {
 // evaluations, the root finder's iterations, and the scan's speeds per direction that a fine
 // step (or a far bound) implies; a tolerance below 4 eps cannot be met by any bracket.
 TEST(MinimumEscapeSpeed, CountsAndTolerancesThatCannotBeMetAreRefused) {
-  const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
+  const GeneralSaddle c = testing::general_saddle("ball", testing::kDampedBall, "saddle");
   const KickProblem problem(c.system, c.saddle, vec(-0.02, 0.0));
   auto message = [&](const MinimumEscapeOptions& options) {
     return invalid_options_message(problem, options);
@@ -360,7 +360,7 @@ TEST(MinimumEscapeSpeed, ScanFromRestHasItsOwnLength) {
 
 // The search reports each threshold speed it computes, out of the most it may compute.
 TEST(MinimumEscapeSpeed, ReportsProgressPerThresholdSpeed) {
-  const KickCase c = testing::make_kick_case("ball", testing::kDampedBall, "saddle");
+  const GeneralSaddle c = testing::general_saddle("ball", testing::kDampedBall, "saddle");
   const KickProblem problem(c.system, c.saddle, vec(-0.02, 0.0));
   MinimumEscapeOptions options;
   std::vector<std::pair<int, int>> reports;
