@@ -494,7 +494,7 @@ TEST(Flow, AgreesWithThe2DofFlowOnThePlanarProblem) {
       1e-9);
 }
 
-// The N-DOF flow on a 2-DOF model (fixed-size 4-vectors through ModelSystem) takes the 2-DOF
+// The N-DOF flow on a 2-DOF model (through its DynamicalSystem interface) takes the 2-DOF
 // flow's steps bit for bit: the same events, samples, final state, step and evaluation counts,
 // also with tangents (the 2-DOF variational flow carries 1 to 4 columns in fixed-size vectors).
 void expect_same_flow(const TwoDofFlowResult& r2, const FlowResult& rn) {

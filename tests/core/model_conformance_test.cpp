@@ -17,6 +17,10 @@
 #include "escape/core/model_plugin.hpp"
 #include "escape/core/model_registry.hpp"
 #include "escape/core/model_system.hpp"
+#include "escape/core/models/arch.hpp"
+#include "escape/core/models/ball_on_surface.hpp"
+#include "escape/core/models/pcr3bp.hpp"
+#include "escape/core/models/ship.hpp"
 
 namespace escape {
 namespace {
@@ -90,50 +94,72 @@ TEST(ModelConformance, EveryModelOfTheCatalogue) {
   }
 }
 
-// A 2-DOF model gives the same numbers through both layers: the N-DOF layer evaluates the
-// same templates with the same dual numbers, so they agree bit for bit.
-TEST(ModelConformance, TwoDofModelsAgreeBitForBitThroughBothLayers) {
+// A 2-DOF model evaluates to the same numbers on its fixed-size system (TwoDofModelSystem,
+// what make_system builds for it) and on the dynamic ModelSystem: both run the same templates
+// with the same dual numbers, so they agree bit for bit.
+template <DescribedModel M>
+int expect_both_evaluations_agree(const std::map<std::string, std::string>& overrides) {
+  const ModelEntry entry = make_model_entry<M>();
+  SCOPED_TRACE(entry.name);
+  const ParameterValues values = entry.resolve(overrides);
+  const M model{description_of<M>().parameters.from(entry.name, values)};
+  const TwoDofModelSystem<M> fixed(model);
+  const ModelSystem<M> dynamic(model);
+  EXPECT_EQ(fixed.is_conservative(), dynamic.is_conservative());
+  int checked = 0;
+  for (const NamedEquilibrium& e : entry.equilibria(values)) {
+    if (!e.exists) continue;
+    SCOPED_TRACE(e.name);
+    const TwoDofEquilibrium a = solve_equilibrium(fixed, State(e.guess));
+    const Equilibrium b = solve_equilibrium(dynamic, e.guess);
+    EXPECT_EQ(VectorXd(a.state), b.state);
+    const State z = near(VectorXd(a.state));
+    const VectorXd zn = z;
+    EXPECT_EQ(fixed.hamiltonian(z), dynamic.hamiltonian(zn));
+    EXPECT_EQ(VectorXd(fixed.hamiltonian_gradient(z)), dynamic.hamiltonian_gradient(zn));
+    EXPECT_EQ(MatrixXd(fixed.hamiltonian_hessian(z)), dynamic.hamiltonian_hessian(zn));
+    EXPECT_EQ(VectorXd(fixed.generalized_force(z)), dynamic.generalized_force(zn));
+    EXPECT_EQ(MatrixXd(fixed.force_jacobian(z)), dynamic.force_jacobian(zn));
+    EXPECT_EQ(VectorXd(fixed.vector_field(z)), dynamic.vector_field(zn));
+    const TwoDofFieldAndJacobian fj = fixed.vector_field_with_jacobian(z);
+    const FieldAndJacobian fjn = dynamic.vector_field_with_jacobian(zn);
+    EXPECT_EQ(VectorXd(fj.f), fjn.f);
+    EXPECT_EQ(MatrixXd(fj.jacobian), fjn.jacobian);
+    ++checked;
+  }
+  return checked;
+}
+
+TEST(ModelConformance, TwoDofModelsEvaluateBitForBitOnBothSystems) {
+  int checked = expect_both_evaluations_agree<BallOnSurface>({});
+  checked += expect_both_evaluations_agree<BallOnSurface>({{"omega", "1"}, {"c_d", "0.5"}});
+  checked += expect_both_evaluations_agree<Pcr3bp>({});
+  checked += expect_both_evaluations_agree<Pcr3bp>({{"drag", "external"}, {"c_h", "1e-4"}});
+  checked += expect_both_evaluations_agree<ShallowArch>({});
+  checked += expect_both_evaluations_agree<ShipRollPitch>({});
+  EXPECT_GE(checked, 15);
+}
+
+// make_system builds a 2-DOF model's fixed-size system (the kernels written on a state space
+// run it on 4-vectors), any other model's dynamic one; make_two_dof_system refuses N != 2.
+TEST(ModelConformance, MakeSystemGivesATwoDofModelItsFixedSizeSystem) {
   load_model_plugin(ESCAPE_QUARTIC_PLUGIN);
   load_model_plugin(ESCAPE_ELEMENTARY_PLUGIN);
-  int checked = 0;
+  int two_dof = 0;
   for (const ModelEntry& entry : model_registry()) {
+    SCOPED_TRACE(entry.name);
+    const auto system = entry.make_system(entry.resolve());
+    EXPECT_EQ(system->degrees_of_freedom(), entry.degrees_of_freedom);
+    const bool fixed = dynamic_cast<const TwoDofSystem*>(system.get()) != nullptr;
+    EXPECT_EQ(fixed, entry.degrees_of_freedom == 2);
     if (entry.degrees_of_freedom != 2) {
       EXPECT_THROW(entry.make_two_dof_system(entry.resolve()), std::invalid_argument);
-      continue;
-    }
-    SCOPED_TRACE(entry.name);
-    for (const auto& overrides : std::vector<std::map<std::string, std::string>>{
-             {},
-             entry.name == "pcr3bp"
-                 ? std::map<std::string, std::string>{{"drag", "external"}, {"c_h", "1e-4"}}
-                 : std::map<std::string, std::string>{}}) {
-      const ParameterValues values = entry.resolve(overrides);
-      const auto fixed = entry.make_two_dof_system(values);
-      const auto dynamic = entry.make_system(values);
-      EXPECT_EQ(fixed->is_conservative(), dynamic->is_conservative());
-      for (const NamedEquilibrium& e : entry.equilibria(values)) {
-        if (!e.exists) continue;
-        SCOPED_TRACE(e.name);
-        const TwoDofEquilibrium a = solve_equilibrium(*fixed, State(e.guess));
-        const Equilibrium b = solve_equilibrium(*dynamic, e.guess);
-        EXPECT_EQ(VectorXd(a.state), b.state);
-        const State z = near(VectorXd(a.state));
-        const VectorXd zn = z;
-        EXPECT_EQ(fixed->hamiltonian(z), dynamic->hamiltonian(zn));
-        EXPECT_EQ(VectorXd(fixed->hamiltonian_gradient(z)), dynamic->hamiltonian_gradient(zn));
-        EXPECT_EQ(MatrixXd(fixed->hamiltonian_hessian(z)), dynamic->hamiltonian_hessian(zn));
-        EXPECT_EQ(VectorXd(fixed->generalized_force(z)), dynamic->generalized_force(zn));
-        EXPECT_EQ(MatrixXd(fixed->force_jacobian(z)), dynamic->force_jacobian(zn));
-        EXPECT_EQ(VectorXd(fixed->vector_field(z)), dynamic->vector_field(zn));
-        const TwoDofFieldAndJacobian fj = fixed->vector_field_with_jacobian(z);
-        const FieldAndJacobian fjn = dynamic->vector_field_with_jacobian(zn);
-        EXPECT_EQ(VectorXd(fj.f), fjn.f);
-        EXPECT_EQ(MatrixXd(fj.jacobian), fjn.jacobian);
-        ++checked;
-      }
+    } else {
+      ++two_dof;
     }
   }
-  EXPECT_GE(checked, 15);
+  EXPECT_GE(two_dof, 6);
+  EXPECT_NE(dynamic_cast<const TwoDofSystem*>(make_system(BallOnSurface()).get()), nullptr);
 }
 
 // The one-pass field and Jacobian (second-order Jet) of the N-DOF layer agree with the

@@ -181,7 +181,8 @@ TEST(LyapunovOrbit, ReportsAFailureInsteadOfThrowing) {
 // finds the orbit of the fixed-size one.
 TEST(LyapunovOrbit, TheDynamicPathOnATwoDofModelFindsTheFixedSizeOrbit) {
   const System fixed = pcr3bp_l1();
-  const std::unique_ptr<DynamicalSystem> general = make_system(Pcr3bp(sun_jupiter()));
+  // ModelSystem directly: make_system gives a 2-DOF model its fixed-size system.
+  const auto general = std::make_unique<ModelSystem<Pcr3bp>>(Pcr3bp(sun_jupiter()));
   const Saddle saddle =
       analyze_saddle(*general, Eigen::VectorXd(Pcr3bp::lagrange_point(kSunJupiterMu, 1)));
   const double h = 4e-4;

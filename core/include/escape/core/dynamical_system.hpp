@@ -2,12 +2,13 @@
 // The run-time interface every algorithm works with, so that algorithms never depend on a
 // particular model type:
 //   - DynamicalSystem: a system of any number N >= 2 of degrees of freedom, on states
-//     z = (q1, .., qN, p1, .., pN) of size 2N held in Eigen::VectorXd (ModelSystem<M>,
+//     z = (q1, .., qN, p1, .., pN) of size 2N held in Eigen::VectorXd (make_system,
 //     model_system.hpp, builds it from any model);
 //   - TwoDofSystem: a system of 2 degrees of freedom with a fixed-size interface on 4-vectors
-//     as well, for the fixed-size 2-DOF kernels (TwoDofModelSystem<M>, model_system.hpp, builds
-//     it from a 2-DOF model). It is a DynamicalSystem: every general method runs on it, the
-//     general calls going through its fixed-size ones (the same numbers).
+//     as well, for the fixed-size 2-DOF kernels (make_system builds one for every 2-DOF
+//     model). It is a DynamicalSystem: every general method runs on it, the general calls
+//     going through its fixed-size ones (the same numbers), and the kernels written once for
+//     every N take its fixed-size path where they find it.
 
 #include <Eigen/Core>
 #include <memory>

@@ -151,7 +151,7 @@ ModelEntry make_model_entry() {
     };
   }
   entry.make_system = [model_at](const ParameterValues& values) {
-    return std::unique_ptr<DynamicalSystem>(std::make_unique<ModelSystem<M>>(model_at(values)));
+    return make_system(model_at(values));
   };
   if (!d.singularities.empty()) {
     entry.singularities = [&d, model_at](const ParameterValues& values) {

@@ -1,10 +1,13 @@
 #pragma once
-// The systems of a model (model.hpp), every derivative by automatic differentiation:
-//   - ModelSystem<M> (make_system): the DynamicalSystem (dynamical_system.hpp) of any
-//     HamiltonianModel, 2-DOF models included, with fixed-size dual numbers of the model's
-//     own dimension inside, so that only the interface is dynamic;
-//   - TwoDofModelSystem<M> (make_two_dof_system): the TwoDofSystem of a 2-DOF model, for the
-//     fixed-size 2-DOF kernels.
+// The systems of a model (model.hpp), every derivative by automatic differentiation;
+// make_system(model) builds the one to use:
+//   - TwoDofModelSystem<M> for a 2-DOF model: a TwoDofSystem, i.e. a DynamicalSystem that also
+//     evaluates on 4-vectors, which the fixed-size 2-DOF kernels run on (make_two_dof_system
+//     returns it as a TwoDofSystem);
+//   - ModelSystem<M> for any other: the DynamicalSystem (dynamical_system.hpp) of any
+//     HamiltonianModel, with fixed-size dual numbers of the model's own dimension inside, so
+//     that only the interface is dynamic. On a 2-DOF model it evaluates to the same numbers
+//     as TwoDofModelSystem, bit for bit.
 
 #include <Eigen/Core>
 #include <memory>
@@ -204,11 +207,6 @@ class ModelSystem final : public DynamicalSystem {
   bool conservative_;
 };
 
-template <class M>
-requires HamiltonianModel<M> std::unique_ptr<DynamicalSystem> make_system(M model) {
-  return std::make_unique<ModelSystem<M>>(std::move(model));
-}
-
 template <TwoDofHamiltonianModel M>
 class TwoDofModelSystem final : public TwoDofSystem {
  public:
@@ -331,6 +329,17 @@ class TwoDofModelSystem final : public TwoDofSystem {
 template <TwoDofHamiltonianModel M>
 std::unique_ptr<TwoDofSystem> make_two_dof_system(M model) {
   return std::make_unique<TwoDofModelSystem<M>>(std::move(model));
+}
+
+// The system of any model: a 2-DOF model's on its fixed-size evaluations (TwoDofModelSystem,
+// which the kernels written on a state space run on 4-vectors), any other's on dynamic ones.
+template <class M>
+requires HamiltonianModel<M> std::unique_ptr<DynamicalSystem> make_system(M model) {
+  if constexpr (TwoDofHamiltonianModel<M>) {
+    return std::make_unique<TwoDofModelSystem<M>>(std::move(model));
+  } else {
+    return std::make_unique<ModelSystem<M>>(std::move(model));
+  }
 }
 
 }  // namespace escape
