@@ -58,7 +58,7 @@ double type_code(CriticalPointType type) {
 nlohmann::json run_case(StudyOutput& out, CsvWriter& equilibria, int index, const std::string& name,
                         const ArchParameters& parameters, const StudyArgs& args) {
   const ShallowArch arch(parameters);
-  const auto system = make_two_dof_system(arch);
+  const std::unique_ptr<DynamicalSystem> system = make_system(arch);
   const int nx = int(args["nx"]), ny = int(args["ny"]);
   const double x_max = args["X_max"], y_max = args["Y_max"];
   if (nx < 2 || ny < 2 || !(x_max > 0) || !(y_max > 0)) {
@@ -75,8 +75,9 @@ nlohmann::json run_case(StudyOutput& out, CsvWriter& equilibria, int index, cons
   }
   nlohmann::json points = nlohmann::json::object();
   for (const ArchEquilibrium& e : arch_equilibria(parameters)) {
-    const TwoDofEquilibrium eq = solve_equilibrium(*system, e.state);
-    const CriticalPointType type = classify_hamiltonian_spectrum(linearize(*system, eq.state).M);
+    const Equilibrium eq = solve_equilibrium(*system, Eigen::VectorXd(e.state));
+    const CriticalPointType type =
+        classify_hamiltonian_spectrum(Matrix4(linearize(*system, eq.state).M));
     const Vector2T<double> q(eq.state[0], eq.state[1]);
     double code = 0;
     for (std::size_t k = 0; k < kNames.size(); ++k) {

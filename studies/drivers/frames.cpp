@@ -55,7 +55,7 @@ void write_surface(StudyOutput& out) {
 void write_three_body(StudyOutput& out) {
   const ModelEntry& entry = find_model("pcr3bp");
   const ParameterValues values = entry.resolve({{"preset", "earth-moon"}});
-  const auto system = entry.make_two_dof_system(values);
+  const std::unique_ptr<DynamicalSystem> system = entry.make_system(values);
   const double mu = values.real("mu");
   auto csv = out.csv("lagrange.csv", {"point", "x", "y", "energy", "is_saddle"});
   nlohmann::json points = nlohmann::json::array();
@@ -63,7 +63,7 @@ void write_three_body(StudyOutput& out) {
     std::string name = "L";  // (GCC 12 warns falsely of overlap on "L" + std::string)
     name += format_number(i);
     const NamedEquilibrium guess = find_equilibrium(entry, values, name);
-    const TwoDofEquilibrium e = solve_equilibrium(*system, State(guess.guess));
+    const Equilibrium e = solve_equilibrium(*system, guess.guess);
     const double energy = system->hamiltonian(e.state);
     bool saddle = true;
     try {
@@ -88,7 +88,7 @@ void write_three_body(StudyOutput& out) {
       const double x = -extent + 2.0 * extent * i / (n - 1);
       const double y = -extent + 2.0 * extent * j / (n - 1);
       // No node is within the collision distance of a primary (the spacing is 1/75).
-      grid.row({x, y, system->hamiltonian(State(x, y, -y, x))});
+      grid.row({x, y, system->hamiltonian(Eigen::Vector4d(x, y, -y, x))});
     }
   }
   out.meta()["three_body"] = {{"parameters", to_json(values)},
