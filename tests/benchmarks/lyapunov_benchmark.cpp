@@ -23,6 +23,11 @@
 //   variational equations integrated along the orbit from its initial state (80 intervals,
 //   h up to 0.4).
 //
+//   BM_OrbitAndTube/0, /1: one orbit by lyapunov_orbit at h = 1e-4 and its stable tube
+//   (StableTube, 64 phases) cut by x = x* - 0.005, on the fixed-size system make_system
+//   builds (/0) and on the dynamic ModelSystem of the same model (/1): the cost of the
+//   kernel's dynamic fallback.
+//
 //   build/release/tests/benchmarks/lyapunov_benchmark --benchmark_counters_tabular=true
 //
 // The AUTO table and how to regenerate it: docs/continuation.md, "Periodic orbits".
@@ -47,6 +52,8 @@
 #include "escape/core/model_system.hpp"
 #include "escape/core/models/pcr3bp.hpp"
 #include "escape/manifolds/centre_mode_family.hpp"
+#include "escape/manifolds/lyapunov_orbit.hpp"
+#include "escape/manifolds/stable_tube.hpp"
 
 namespace escape {
 namespace {
@@ -250,6 +257,29 @@ void BM_MultiplierCheck(benchmark::State& state) {
   state.counters["multiplier_vs_variational"] = worst;
 }
 
+void BM_OrbitAndTube(benchmark::State& state) {
+  Pcr3bpParameters p;
+  p.mu = kSunJupiterMu;
+  const std::unique_ptr<DynamicalSystem> system =
+      state.range(0) == 0 ? make_system(Pcr3bp(p))
+                          : std::make_unique<ModelSystem<Pcr3bp>>(Pcr3bp(p));
+  const Saddle saddle = analyze_saddle(*system, Eigen::VectorXd(Pcr3bp::lagrange_point(p.mu, 1)));
+  double cpu = 0.0;
+  int points_ok = 0;
+  for (auto _ : state) {
+    const std::clock_t start = std::clock();
+    const LyapunovOrbit orbit = lyapunov_orbit(*system, saddle, 1e-4);
+    const StableTube tube(*system, saddle, orbit);
+    const StableTubeTrace trace = tube.trace(SectionChoice{0, -0.005});
+    cpu += static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
+    points_ok = trace.summary.points_ok;
+    benchmark::DoNotOptimize(trace);
+  }
+  state.counters["points_ok"] = points_ok;
+  state.counters["cpu"] = cpu / static_cast<double>(state.iterations());
+}
+
+BENCHMARK(BM_OrbitAndTube)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_SunJupiterL1Family)
     ->Args({0, 40})
     ->Args({1, 40})
