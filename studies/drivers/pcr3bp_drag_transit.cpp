@@ -170,29 +170,29 @@ struct Orbit {
 
 // The nonlinear orbit from z0 sampled every dt until it leaves the box |dx| <= X, |dy| <= Y
 // or reaches t_end.
-Orbit sample(const TwoDofSystem& system, const State& eq, const State& z0, double t_end, double dt,
-             double X, double Y) {
+Orbit sample(const DynamicalSystem& system, const State& eq, const State& z0, double t_end,
+             double dt, double X, double Y) {
   FlowOptions options;
   for (double t = dt; t < t_end; t += dt) options.output_times.push_back(t);
-  std::vector<TwoDofFlowEvent> events;
+  std::vector<FlowEvent> events;
   for (int i = 0; i < 2; ++i) {
     const double L = i == 0 ? X : Y;
-    events.push_back({"box",
-                      [i, L, eq](double, const State& z) { return std::abs(z[i] - eq[i]) - L; },
-                      EventDirection::kIncreasing, true});
+    events.push_back(
+        {"box", [i, L, eq](double, const Eigen::VectorXd& z) { return std::abs(z[i] - eq[i]) - L; },
+         EventDirection::kIncreasing, true});
   }
-  const TwoDofFlowResult r = integrate(system, z0, 0.0, t_end, events, options);
+  const FlowResult r = integrate(system, Eigen::VectorXd(z0), 0.0, t_end, events, options);
   if (!r.ok()) throw std::runtime_error("orbit integration failed: " + r.message);
   Orbit o;
   o.initial = z0;
   o.t.push_back(0.0);
   o.z.push_back(z0);
-  for (const TwoDofFlowSample& s : r.samples) {
+  for (const FlowSample& s : r.samples) {
     o.t.push_back(s.t);
-    o.z.push_back(s.z);
+    o.z.push_back(State(s.z));
   }
   o.t.push_back(r.t_final);
-  o.z.push_back(r.z_final);
+  o.z.push_back(State(r.z_final));
   return o;
 }
 

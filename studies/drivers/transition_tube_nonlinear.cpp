@@ -75,15 +75,14 @@ std::vector<std::string> header(const std::string& first) {
 }
 
 // The orbit z(t), t in [0, T], sampled at `count` times.
-std::vector<State> sample_periodic(const TwoDofSystem& system, const LyapunovOrbit& orbit,
+std::vector<State> sample_periodic(const DynamicalSystem& system, const LyapunovOrbit& orbit,
                                    int count) {
   FlowOptions options;
   for (int k = 1; k <= count; ++k) options.output_times.push_back(orbit.period * k / count);
-  const State z0 = orbit.initial_state;
-  const TwoDofFlowResult r = integrate(system, z0, 0.0, orbit.period, {}, options);
+  const FlowResult r = integrate(system, orbit.initial_state, 0.0, orbit.period, {}, options);
   if (!r.ok()) throw std::runtime_error("sampling the Lyapunov orbit failed: " + r.message);
-  std::vector<State> out = {z0};
-  for (const auto& s : r.samples) out.push_back(s.z);
+  std::vector<State> out = {State(orbit.initial_state)};
+  for (const auto& s : r.samples) out.push_back(State(s.z));
   return out;
 }
 
@@ -113,6 +112,7 @@ void run(const StudyArgs& args) {
   const std::shared_ptr<const TwoDofSystem> system =
       make_two_dof_system(BallOnSurface(ball.parameters));
   const TwoDofSaddle saddle = analyze_saddle(*system, State::Zero());
+  const DynamicalSystem& general = *system;  // the flows' interface (any N)
   const SectionPlane plane = make_section(0, args["section_x"], {"x", "y", "px", "py"});
   auto& meta = out.meta();
   meta["description"] =
@@ -246,12 +246,11 @@ void run(const StudyArgs& args) {
     FlowOptions flow;
     const int samples = 300;
     for (int s = 1; s < samples; ++s) flow.output_times.push_back(p.flight_time * s / samples);
-    const State crossing = p.crossing;
-    const TwoDofFlowResult r = integrate(*system, crossing, 0.0, p.flight_time, {}, flow);
+    const FlowResult r = integrate(general, p.crossing, 0.0, p.flight_time, {}, flow);
     if (!r.ok()) throw std::runtime_error("tube orbit: " + r.message);
-    std::vector<State> path = {crossing};
-    for (const auto& sample : r.samples) path.push_back(sample.z);
-    path.push_back(r.z_final);
+    std::vector<State> path = {State(p.crossing)};
+    for (const auto& sample : r.samples) path.push_back(State(sample.z));
+    path.push_back(State(r.z_final));
     for (const State& zs : path) {
       double d = INFINITY;
       for (const State& z : po) d = std::min(d, (zs - z).head<2>().norm());
