@@ -35,6 +35,7 @@ escape_add_test(core_tests
     core/parameter_table_test.cpp
     core/parameters_test.cpp
     core/root_finding_test.cpp
+    core/saddle_test.cpp
     core/section_test.cpp
     core/section_singularities_test.cpp
     core/structural_test.cpp

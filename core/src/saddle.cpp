@@ -1,5 +1,10 @@
 #include "escape/core/saddle.hpp"
 
+#include <stdexcept>
+#include <string>
+
+#include "escape/core/format.hpp"
+
 namespace escape {
 
 TwoDofSaddle analyze_saddle(const TwoDofSystem& system, const State& guess,
@@ -21,6 +26,31 @@ Saddle analyze_saddle(const DynamicalSystem& system, const Eigen::VectorXd& gues
   saddle.normal_form =
       symplectic_normal_form(saddle.linearization.M, saddle.linearization.D, normal_form_options);
   return saddle;
+}
+
+TwoDofSaddle two_dof_saddle(const Saddle& saddle) {
+  if (saddle.degrees_of_freedom() != kDegreesOfFreedom) {
+    throw std::invalid_argument("two_dof_saddle: the saddle has " +
+                                format_number(saddle.degrees_of_freedom()) +
+                                " degrees of freedom; the fixed-size form needs 2");
+  }
+  TwoDofSaddle two;
+  two.equilibrium.state = saddle.equilibrium.state;
+  two.equilibrium.summary = saddle.equilibrium.summary;
+  const Linearization& lin = saddle.linearization;
+  two.linearization.equilibrium = lin.equilibrium;
+  two.linearization.hessian = lin.hessian;
+  two.linearization.M = lin.M;
+  two.linearization.D = lin.D;
+  two.linearization.A = lin.A;
+  two.linearization.hamiltonian_defect = lin.hamiltonian_defect;
+  const SymplecticNormalFormOptions& o = saddle.normal_form.options;
+  NormalFormOptions options;
+  options.neck_coordinate = o.neck_coordinate;
+  options.spectrum_tolerance = o.spectrum_tolerance;
+  options.coupling_tolerance = o.coupling_tolerance;
+  two.normal_form = compute_normal_form(two.linearization, options);
+  return two;
 }
 
 }  // namespace escape

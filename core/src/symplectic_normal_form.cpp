@@ -331,7 +331,10 @@ SymplecticNormalForm symplectic_normal_form(const MatrixXd& M, const MatrixXd& D
                                 format_number(dof) + ", got " + format_number(neck));
   }
   if (dof == 2) {
-    if (std::optional<SymplecticNormalForm> nf = two_dof_normal_form(M, D, options)) return *nf;
+    if (std::optional<SymplecticNormalForm> nf = two_dof_normal_form(M, D, options)) {
+      nf->options = options;
+      return *nf;
+    }
   }
 
   const VectorXcd ev = Eigen::EigenSolver<MatrixXd>(M, false).eigenvalues();
@@ -465,6 +468,7 @@ SymplecticNormalForm symplectic_normal_form(const MatrixXd& M, const MatrixXd& D
   nf.coupling_size = nf.coupling.maxCoeff();
   nf.coupled = !nf.coupled_centers.empty();
   set_damped_spectrum(M, D, options, &nf);
+  nf.options = options;
   return nf;
 }
 

@@ -23,21 +23,18 @@ std::shared_ptr<const System> checked(std::shared_ptr<const System> system) {
   return system;
 }
 
-// The N-DOF view of a 2-DOF saddle: its equilibrium and linearization as they are, and the
-// symplectic normal form of its linearization.
-Saddle general_saddle(const TwoDofSaddle& saddle) {
-  Saddle out;
-  out.equilibrium.state = saddle.equilibrium.state;
-  out.equilibrium.summary = saddle.equilibrium.summary;
-  const TwoDofLinearization& l = saddle.linearization;
-  out.linearization.equilibrium = l.equilibrium;
-  out.linearization.hessian = l.hessian;
-  out.linearization.M = l.M;
-  out.linearization.D = l.D;
-  out.linearization.A = l.A;
-  out.linearization.hamiltonian_defect = l.hamiltonian_defect;
-  out.normal_form = symplectic_normal_form(out.linearization.M, out.linearization.D);
-  return out;
+// The fixed-size 2-DOF system behind a system given for a section plane.
+std::shared_ptr<const TwoDofSystem> planar_system(
+    const std::shared_ptr<const DynamicalSystem>& system) {
+  auto two_dof = std::dynamic_pointer_cast<const TwoDofSystem>(checked(system));
+  if (!two_dof) {
+    throw std::invalid_argument(
+        "TransitProblem: a section plane needs a 2-DOF system with its fixed-size evaluations "
+        "(make_system of a 2-DOF model builds one); this system has " +
+        format_number(system->degrees_of_freedom()) +
+        " degrees of freedom (give the section as a coordinate and a displacement)");
+  }
+  return two_dof;
 }
 
 SectionTrace general_trace(const Saddle& saddle, int fixed, double displacement, double energy) {
@@ -57,10 +54,10 @@ void require_section_cuts_transit(const Eigen::VectorXd& functional, int coordin
 
 }  // namespace
 
-// The N-DOF saddle and trace: given for a problem made from a coordinate and a displacement;
-// computed on first use for a planar one (once, by whichever thread asks first).
+// The N-DOF saddle and trace: both given for a problem made from a coordinate and a
+// displacement; for a planar one the saddle is given and the trace computed on first use
+// (once, by whichever thread asks first).
 struct TransitProblem::GeneralForm {
-  std::once_flag saddle_once;
   std::once_flag trace_once;
   std::optional<Saddle> saddle;
   std::optional<SectionTrace> trace;
@@ -104,39 +101,31 @@ TransitProblem::TransitProblem(std::shared_ptr<const DynamicalSystem> system, co
       energy_section_(*system_, saddle, fixed, displacement, energy, mode),
       neck_coordinate_(saddle) {}
 
-TransitProblem::TransitProblem(std::shared_ptr<const TwoDofSystem> system,
-                               const TwoDofSaddle& saddle, const SectionPlane& section,
-                               double energy, EnergyMode mode)
+TransitProblem::TransitProblem(std::shared_ptr<const DynamicalSystem> system, const Saddle& saddle,
+                               const SectionPlane& section, double energy, EnergyMode mode)
     : system_(checked(system)),
-      planar_(new PlanarTransit(system, saddle, section, energy)),
+      planar_(new PlanarTransit(planar_system(system_), two_dof_saddle(saddle), section, energy)),
       fixed_(section.coordinate),
       displacement_(section.displacement),
       energy_(energy),
       mode_(mode),
       general_(std::make_shared<GeneralForm>()),
       energy_section_(planar_->system(), planar_->saddle(), section, energy, mode),
-      neck_coordinate_(planar_->saddle()) {}
+      neck_coordinate_(planar_->saddle()) {
+  general_->saddle = saddle;
+}
 
 const Saddle& TransitProblem::saddle() const {
-  if (planar_) {
-    std::call_once(general_->saddle_once,
-                   [this] { general_->saddle = general_saddle(planar_->saddle()); });
-  }
   return *general_->saddle;
 }
 
 const SectionTrace& TransitProblem::linear_trace() const {
   if (planar_) {
-    const Saddle& s = saddle();
-    std::call_once(general_->trace_once,
-                   [&] { general_->trace = general_trace(s, fixed_, displacement_, energy_); });
+    std::call_once(general_->trace_once, [&] {
+      general_->trace = general_trace(saddle(), fixed_, displacement_, energy_);
+    });
   }
   return *general_->trace;
-}
-
-Eigen::VectorXd TransitProblem::saddle_state() const {
-  if (planar_) return planar_->saddle().state();
-  return saddle().state();
 }
 
 BoundaryKind TransitProblem::kind() const {
@@ -214,8 +203,8 @@ TransitProblem make_transit_problem(const ModelEntry& model, const ParameterValu
   require_energy_above_saddle(energy);
   const NamedEquilibrium named = find_equilibrium(model, values, equilibrium);
   if (model.degrees_of_freedom == kDegreesOfFreedom) {
-    return make_transit_problem(model.make_two_dof_system(values), model, State(named.guess),
-                                section, energy, mode);
+    return make_transit_problem(model.make_system(values), model, named.guess, section, energy,
+                                mode);
   }
   std::shared_ptr<const DynamicalSystem> system = model.make_system(values);
   const Saddle saddle = analyze_saddle(*system, named.guess);
@@ -227,17 +216,16 @@ TransitProblem make_transit_problem(const ModelEntry& model, const ParameterValu
                         mode);
 }
 
-TransitProblem make_transit_problem(std::shared_ptr<const TwoDofSystem> system,
-                                    const ModelEntry& model, const State& guess,
+TransitProblem make_transit_problem(std::shared_ptr<const DynamicalSystem> system,
+                                    const ModelEntry& model, const Eigen::VectorXd& guess,
                                     std::string_view section, double energy, EnergyMode mode) {
   if (!system) throw std::invalid_argument("make_transit_problem: no system");
   require_energy_above_saddle(energy);  // before the solve: a bad energy fails at once
-  const TwoDofSaddle saddle = analyze_saddle(*system, guess);
+  const Saddle saddle = analyze_saddle(*system, guess);
   const SectionPlane plane = parse_section(section, model.coordinate_names, saddle.state());
   // The refusal of every N for a section that does not cut the transit, naming it.
-  const Eigen::VectorXd functional =
-      LinearTransitionBoundary(saddle.linearization, saddle.normal_form, energy).functional();
-  require_section_cuts_transit(functional, plane.coordinate, section, model.coordinate_names);
+  require_section_cuts_transit(transit_functional(saddle.normal_form), plane.coordinate, section,
+                               model.coordinate_names);
   return TransitProblem(std::move(system), saddle, plane, energy, mode);
 }
 

@@ -90,9 +90,9 @@ void run(const StudyArgs& args) {
     const AgreementCase k = cases()[i];
     const ModelEntry& entry = find_model(k.model);
     const ParameterValues values = entry.resolve(k.overrides);
-    const std::shared_ptr<const TwoDofSystem> system = entry.make_two_dof_system(values);
-    const TwoDofSaddle saddle =
-        analyze_saddle(*system, State(find_equilibrium(entry, values, k.equilibrium).guess));
+    const std::shared_ptr<const DynamicalSystem> system = entry.make_system(values);
+    const Saddle saddle =
+        analyze_saddle(*system, find_equilibrium(entry, values, k.equilibrium).guess);
     const TransitProblem problem(system, saddle,
                                  make_section(k.coordinate, k.displacement, entry.coordinate_names),
                                  k.h, k.mode);

@@ -162,9 +162,11 @@ void run(const StudyArgs& args) {
     const SystemCase& c = systems[s];
     const ModelEntry& entry = find_model(c.model);
     const ParameterValues values = entry.resolve(c.overrides);
-    const std::shared_ptr<const TwoDofSystem> system = entry.make_two_dof_system(values);
-    const TwoDofSaddle saddle =
-        analyze_saddle(*system, State(find_equilibrium(entry, values, c.equilibrium).guess));
+    const std::shared_ptr<const DynamicalSystem> system = entry.make_system(values);
+    const Saddle general_saddle =
+        analyze_saddle(*system, find_equilibrium(entry, values, c.equilibrium).guess);
+    // The fixed-size form for the 2-DOF spectrum and normal form the summary reports.
+    const TwoDofSaddle saddle = two_dof_saddle(general_saddle);
 
     std::vector<Row> rows;
     nlohmann::json per_energy = nlohmann::json::array();
@@ -172,8 +174,9 @@ void run(const StudyArgs& args) {
       Row row;
       row.h = c.h0 * std::pow(10.0, -decades * k / (energies - 1));
       row.offset = c.d0 * std::sqrt(row.h / c.h0);
-      const TransitProblem problem(
-          system, saddle, make_section(0, row.offset, entry.coordinate_names), row.h, c.mode);
+      const TransitProblem problem(system, general_saddle,
+                                   make_section(0, row.offset, entry.coordinate_names), row.h,
+                                   c.mode);
       if (!problem.reaches_section()) {
         throw std::runtime_error(c.name + ": empty linear trace at h = " + format_number(row.h) +
                                  ": " + problem.planar()->linear_trace(8).reason);

@@ -93,9 +93,9 @@ BallParameters ball_parameters(const StudyArgs& args, double c_d) {
 
 // The transit problem of one member: the ball at (h, c_d) on the section x = section_x.
 TransitProblem ball_problem(const StudyArgs& args, double h, double c_d) {
-  const std::shared_ptr<const TwoDofSystem> system =
-      make_two_dof_system(BallOnSurface(ball_parameters(args, c_d)));
-  return TransitProblem(system, analyze_saddle(*system, State::Zero()),
+  const std::shared_ptr<const DynamicalSystem> system =
+      make_system(BallOnSurface(ball_parameters(args, c_d)));
+  return TransitProblem(system, analyze_saddle(*system, Eigen::VectorXd::Zero(kStateDimension)),
                         make_section(0, args["section_x"], kNames), h, EnergyMode::kFull);
 }
 

@@ -90,13 +90,14 @@ int main(int argc, char** argv) {
         const double h = args["h"];
         const BallCase ball =
             make_ball_case("dissipative", args["omega"], args["c_d"], h, args["I"]);
-        const std::shared_ptr<const TwoDofSystem> system =
-            make_two_dof_system(BallOnSurface(ball.parameters));
-        const TwoDofSaddle saddle = analyze_saddle(*system, State::Zero());
-        const TransitProblem problem(system, saddle,
-                                     make_section(0, args["section_x"], {"x", "y", "px", "py"}), h,
-                                     EnergyMode::kFull);
+        const std::shared_ptr<const DynamicalSystem> general =
+            make_system(BallOnSurface(ball.parameters));
+        const TransitProblem problem(
+            general, analyze_saddle(*general, Eigen::VectorXd::Zero(kStateDimension)),
+            make_section(0, args["section_x"], {"x", "y", "px", "py"}), h, EnergyMode::kFull);
         const SectionPlane& plane = problem.planar()->section();
+        const TwoDofSystem& system = problem.planar()->system();
+        const TwoDofSaddle& saddle = problem.planar()->saddle();
         const LinearTransitionBoundary& linear = problem.planar()->linear();
         const int trace_points = static_cast<int>(args["trace_points"]);
         const TwoDofSectionTrace linear_trace = problem.planar()->linear_trace(trace_points);
@@ -105,7 +106,7 @@ int main(int argc, char** argv) {
         }
 
         // The nonlinear ellipsoid: surface and trace.
-        const TwoDofNonlinearTransitionEllipsoid ellipsoid(*system, saddle, h);
+        const TwoDofNonlinearTransitionEllipsoid ellipsoid(system, saddle, h);
         const int rows = static_cast<int>(args["surface_rows"]);
         const int columns = static_cast<int>(args["surface_columns"]);
         const TwoDofEllipsoidSurface surface = ellipsoid.surface(rows, columns);
@@ -131,7 +132,7 @@ int main(int argc, char** argv) {
         // Each trace point bracketed by classified orbits along its ray from the linear
         // trace's centre: inside (1 - d) transits, outside (1 + d) does not.
         const EnergySection& section = problem.energy_section();
-        const NeckClassifier neck(*system, saddle, problem.neck());
+        const NeckClassifier neck(system, saddle, problem.neck());
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(reference.shape);
         const double d = args["bracket_check"];
         int bracketed = 0;
@@ -206,7 +207,7 @@ int main(int argc, char** argv) {
         TwoDofNonlinearEllipsoidOptions slice_options;
         slice_options.chord_tolerance = 1e-4;
         slice_options.angle_tolerance = 1e-8;
-        const TwoDofNonlinearTransitionEllipsoid slicer(*system, saddle, h, slice_options);
+        const TwoDofNonlinearTransitionEllipsoid slicer(system, saddle, h, slice_options);
         const int slices = static_cast<int>(args["slices"]);
         const int slice_points = static_cast<int>(args["slice_points"]);
         auto slices_csv = out.csv("nonlinear_slices.csv", [&] {

@@ -189,7 +189,7 @@ void run(const StudyArgs& args) {
   bisection_options.tolerance = 1e-10;
   bisection_options.neck.half_width = 0.2;
   const TransitBoundary bisection = bisection_boundary(
-      TransitProblem(system, saddle, plane, h, EnergyMode::kFull), bisection_options);
+      TransitProblem(system, general_saddle, plane, h, EnergyMode::kFull), bisection_options);
   const StableTubeTrace on_rays = tube.trace_on_rays(section, linear.ellipse, rays);
   const Curve tube_on_rays = planar_curve(on_rays), tube_trace = planar_curve(trace);
   double pointwise = 0.0;

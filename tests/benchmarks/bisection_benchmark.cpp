@@ -44,10 +44,10 @@ const BoundaryCase& pcr3bp_case() {
     Pcr3bpParameters p;
     p.drag = Pcr3bpDrag::kExternal;
     p.c_h = 0.05;
-    const std::shared_ptr<const TwoDofSystem> system = make_two_dof_system(Pcr3bp(p));
-    const TransitProblem problem(system, analyze_saddle(*system, Pcr3bp::lagrange_point(p.mu, 1)),
-                                 make_section(0, -0.003, {"x", "y", "px", "py"}), 1e-4,
-                                 EnergyMode::kQuadratic);
+    const std::shared_ptr<const DynamicalSystem> system = make_system(Pcr3bp(p));
+    const TransitProblem problem(
+        system, analyze_saddle(*system, Eigen::VectorXd(Pcr3bp::lagrange_point(p.mu, 1))),
+        make_section(0, -0.003, {"x", "y", "px", "py"}), 1e-4, EnergyMode::kQuadratic);
     return BoundaryCase{problem, problem.neck()};
   }();
   return c;

@@ -85,6 +85,7 @@ TEST(Bisection, NonlinearBoundaryConvergesToTheLinearTrace) {
 struct Pcr3bpCase {
   std::shared_ptr<TwoDofSystem> system;
   TwoDofSaddle saddle;
+  Saddle general;
   SectionPlane plane;
   TwoDofSectionTrace trace;
   double half_width = 0.0;
@@ -96,6 +97,7 @@ struct Pcr3bpCase {
     p.c_h = 0.05;
     system = make_two_dof_system(Pcr3bp(p));
     saddle = analyze_saddle(*system, Pcr3bp::lagrange_point(p.mu, 1));
+    general = testing::general_of(*system, Pcr3bp::lagrange_point(p.mu, 1));
     plane = make_section(0, -0.003, {"x", "y", "px", "py"});
     trace = LinearTransitionBoundary(saddle.linearization, saddle.normal_form, kEnergy)
                 .trace(plane, 360);
@@ -103,7 +105,7 @@ struct Pcr3bpCase {
   }
 
   TransitProblem problem() const {
-    return TransitProblem(system, saddle, plane, kEnergy, EnergyMode::kQuadratic);
+    return TransitProblem(system, general, plane, kEnergy, EnergyMode::kQuadratic);
   }
 };
 

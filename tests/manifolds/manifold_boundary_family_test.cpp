@@ -19,9 +19,9 @@ namespace {
 
 // The ball on the rotating surface (omega = 1), section x = -0.02, full energy.
 TransitProblem rotating_ball(double c_d, double h) {
-  const std::shared_ptr<const TwoDofSystem> system =
-      make_two_dof_system(BallOnSurface(testing::ball(1.0, c_d)));
-  return TransitProblem(system, analyze_saddle(*system, State::Zero()),
+  const std::shared_ptr<const DynamicalSystem> system =
+      make_system(BallOnSurface(testing::ball(1.0, c_d)));
+  return TransitProblem(system, analyze_saddle(*system, Eigen::VectorXd::Zero(4)),
                         make_section(0, -0.02, {"x", "y", "px", "py"}), h);
 }
 

@@ -19,9 +19,16 @@
 
 namespace escape::testing {
 
+// The saddle of a 2-DOF system in the general types, from the guess of its fixed-size one.
+inline Saddle general_of(const TwoDofSystem& system, const State& guess) {
+  const DynamicalSystem& general = system;
+  return analyze_saddle(general, Eigen::VectorXd(guess));
+}
+
 struct SaddleCase {
   std::shared_ptr<TwoDofSystem> system;
   TwoDofSaddle saddle;
+  Saddle general;  // the same saddle in the general types
   SectionPlane plane;
   double energy;
 
@@ -34,6 +41,7 @@ struct SaddleCase {
       system = make_two_dof_system(BallOnSurface(p));
     }
     saddle = analyze_saddle(*system, State::Zero());
+    general = general_of(*system, State::Zero());
     plane = make_section(0, section_dx, {"x", "y", "px", "py"});
   }
 
@@ -43,7 +51,7 @@ struct SaddleCase {
   }
 
   TransitProblem problem(EnergyMode mode = EnergyMode::kFull) const {
-    return TransitProblem(system, saddle, plane, energy, mode);
+    return TransitProblem(system, general, plane, energy, mode);
   }
 };
 
@@ -57,6 +65,7 @@ inline NeckOptions neck_options(double half_width) {
 struct ModelCase {
   std::shared_ptr<TwoDofSystem> system;
   TwoDofSaddle saddle;
+  Saddle general;
   SectionPlane plane;
   double energy = 0.0;
   EnergyMode mode = EnergyMode::kFull;
@@ -66,7 +75,7 @@ struct ModelCase {
         .trace(plane, 256);
   }
 
-  TransitProblem problem() const { return TransitProblem(system, saddle, plane, energy, mode); }
+  TransitProblem problem() const { return TransitProblem(system, general, plane, energy, mode); }
 };
 
 // A registry model's general system and the saddle of its named equilibrium.
@@ -104,7 +113,9 @@ inline ModelCase make_case(const Case& k) {
   const ParameterValues values = resolve_parameters(k.model, entry.parameters, k.parameters);
   ModelCase c;
   c.system = entry.make_two_dof_system(values);
-  c.saddle = analyze_saddle(*c.system, State(find_equilibrium(entry, values, k.equilibrium).guess));
+  const State guess(find_equilibrium(entry, values, k.equilibrium).guess);
+  c.saddle = analyze_saddle(*c.system, guess);
+  c.general = general_of(*c.system, guess);
   c.plane = make_section(k.coordinate, k.displacement, entry.coordinate_names);
   c.energy = k.h;
   c.mode = k.mode;

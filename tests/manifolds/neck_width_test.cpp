@@ -35,8 +35,8 @@ struct CosineWells {
 };
 
 TransitProblem cosine_problem(double section_dx, double energy) {
-  std::shared_ptr<const TwoDofSystem> system = make_two_dof_system(CosineWells());
-  const TwoDofSaddle saddle = analyze_saddle(*system, State::Zero());
+  std::shared_ptr<const DynamicalSystem> system = make_system(CosineWells());
+  const Saddle saddle = analyze_saddle(*system, Eigen::VectorXd::Zero(4));
   const SectionPlane plane = make_section(0, section_dx, {"x", "y", "px", "py"});
   return TransitProblem(system, saddle, plane, energy);
 }
@@ -76,8 +76,8 @@ struct WalledWells {
 };
 
 TEST(NeckWidth, TheDefaultNeckClassifiesEveryRayWhereAWideOneCannot) {
-  std::shared_ptr<const TwoDofSystem> system = make_two_dof_system(WalledWells());
-  const TwoDofSaddle saddle = analyze_saddle(*system, State::Zero());
+  std::shared_ptr<const DynamicalSystem> system = make_system(WalledWells());
+  const Saddle saddle = analyze_saddle(*system, Eigen::VectorXd::Zero(4));
   const TransitProblem problem(system, saddle, make_section(0, -0.25, {"x", "y", "px", "py"}),
                                0.02);
   const NeckWidth w = problem.neck_width();

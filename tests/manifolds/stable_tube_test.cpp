@@ -142,7 +142,7 @@ TEST(StableTube, Pcr3bpL1AgreesWithBisection) {
   options.tolerance = 1e-10;
   options.neck = testing::neck_options(0.02);
   const TransitBoundary bisection =
-      bisection_boundary(TransitProblem(system, saddle, plane, h), options);
+      bisection_boundary(TransitProblem(system, general, plane, h), options);
   ASSERT_EQ(bisection.points_ok(), kRays) << bisection.message;
   const double pointwise = max_pointwise(on_rays.points, bisection.curve(), linear.ellipse);
   EXPECT_LE(pointwise, 1e-6);

@@ -9,6 +9,8 @@
 
 #include "escape/core/format.hpp"
 #include "escape/core/model_registry.hpp"
+#include "escape/core/model_system.hpp"
+#include "escape/core/models/ball_on_surface.hpp"
 #include "escape/manifolds/transit_boundary.hpp"
 #include "test_support.hpp"
 
@@ -49,8 +51,8 @@ TEST(TransitProblem, PlanarAndGeneralFormsOfA2DofProblemAgree) {
     EXPECT_EQ(planar.saddle().state(), Eigen::VectorXd(fixed.state()));
     EXPECT_EQ(planar.saddle().linearization.A, Eigen::MatrixXd(fixed.linearization.A));
     EXPECT_NEAR((planar.saddle().state() - general.saddle().state()).norm(), 0.0, 1e-14);
-    EXPECT_NEAR(planar.saddle().normal_form.lambda, fixed.normal_form.lambda,
-                1e-12 * fixed.normal_form.lambda);
+    EXPECT_EQ(planar.saddle().normal_form.lambda, fixed.normal_form.lambda);
+    EXPECT_EQ(planar.saddle().normal_form.C, Eigen::MatrixXd(fixed.normal_form.C));
 
     // The trace: one ellipse, seen by both forms.
     const HyperEllipsoid& e = planar.linear_trace().ellipsoid;
@@ -184,6 +186,24 @@ TEST(TransitProblem, TooFewFoundPointsNameTheFirstFailure) {
               std::string::npos)
         << what;
   }
+}
+
+// A section plane needs the fixed-size 2-DOF system (what make_system builds for a 2-DOF model);
+// a dynamic system of the same model gets the section as a coordinate and a displacement.
+TEST(TransitProblem, ASectionPlaneNeedsTheFixedSizeSystem) {
+  const auto dynamic = std::make_shared<const ModelSystem<BallOnSurface>>(BallOnSurface());
+  const Saddle saddle = analyze_saddle(*dynamic, Eigen::VectorXd::Zero(4));
+  const SectionPlane plane = make_section(0, -0.02, {"x", "y", "px", "py"});
+  const std::string message =
+      testing::message_of([&] { TransitProblem(dynamic, saddle, plane, 0.01); });
+  EXPECT_NE(message.find("fixed-size evaluations"), std::string::npos) << message;
+  EXPECT_NE(message.find("coordinate and a displacement"), std::string::npos) << message;
+  const TransitProblem general(dynamic, saddle, 0, -0.02, 0.01);
+  EXPECT_TRUE(general.reaches_section());
+  const std::shared_ptr<const DynamicalSystem> fixed = make_system(BallOnSurface());
+  const TransitProblem planar(fixed, saddle, plane, 0.01);
+  ASSERT_NE(planar.planar(), nullptr);
+  EXPECT_EQ(planar.saddle().normal_form.C, saddle.normal_form.C);
 }
 
 }  // namespace

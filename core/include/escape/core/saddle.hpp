@@ -37,4 +37,10 @@ Saddle analyze_saddle(const DynamicalSystem& system, const Eigen::VectorXd& gues
                       const EquilibriumOptions& equilibrium_options = {},
                       const SymplecticNormalFormOptions& normal_form_options = {});
 
+// The fixed-size form of a 2-DOF saddle, for the 2-DOF kernels: its equilibrium and
+// linearization copied, the 2-DOF normal form computed with the options of its normal form
+// (what analyze_saddle of a TwoDofSystem gives from the same system and guess, bit for bit).
+// Throws std::invalid_argument for N != 2, and SpectrumError as compute_normal_form does.
+TwoDofSaddle two_dof_saddle(const Saddle& saddle);
+
 }  // namespace escape

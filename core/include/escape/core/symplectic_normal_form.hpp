@@ -97,8 +97,9 @@ struct SymplecticNormalForm {
   Eigen::VectorXd coupling;
   std::vector<int> coupled_centers;  // the k (1 .. N-1) whose plane the damping couples
   bool coupled = false;
-  double coupling_size = 0.0;  // max of coupling
-  DampedSpectrum damped;       // of A = M + D
+  double coupling_size = 0.0;           // max of coupling
+  DampedSpectrum damped;                // of A = M + D
+  SymplecticNormalFormOptions options;  // what it was computed with (the neck coordinate, ...)
 };
 
 // The canonical J = [[0, I_N], [-I_N, 0]] of size 2N.

@@ -80,22 +80,21 @@ class TransitProblem {
   // or a saddle without linear transition geometry (linear_section_trace.hpp).
   TransitProblem(std::shared_ptr<const DynamicalSystem> system, const Saddle& saddle, int fixed,
                  double displacement, double energy, EnergyMode mode = EnergyMode::kFull);
-  // 2 DOF on a section plane, with the planar form. Throws std::invalid_argument for no
-  // system, an energy that is not a finite number > 0, an energy whose linear trace is not
-  // finite (too large or too small for the model's scale: linear_geometry_inputs.hpp), or a
-  // saddle that has no linear transition geometry (see LinearTransitionBoundary); the
-  // messages name the energy.
-  TransitProblem(std::shared_ptr<const TwoDofSystem> system, const TwoDofSaddle& saddle,
+  // 2 DOF on a section plane, with the planar form (the saddle's fixed-size form,
+  // two_dof_saddle). Throws std::invalid_argument for no system, a system without the
+  // fixed-size 2-DOF evaluations (what make_system builds for a 2-DOF model), an energy that
+  // is not a finite number > 0, an energy whose linear trace is not finite (too large or too
+  // small for the model's scale: linear_geometry_inputs.hpp), or a saddle that has no linear
+  // transition geometry (see LinearTransitionBoundary); the messages name the energy.
+  TransitProblem(std::shared_ptr<const DynamicalSystem> system, const Saddle& saddle,
                  const SectionPlane& section, double energy, EnergyMode mode = EnergyMode::kFull);
 
   int degrees_of_freedom() const { return system_->degrees_of_freedom(); }
   const DynamicalSystem& system() const { return *system_; }
   const std::shared_ptr<const DynamicalSystem>& shared_system() const { return system_; }
-  // The saddle with the N-DOF normal form (for a planar problem computed on first use from
-  // the planar saddle's equilibrium and linearization).
+  // The saddle, with the N-DOF normal form.
   const Saddle& saddle() const;
-  // The saddle's state z* (a planar problem's without computing the N-DOF normal form).
-  Eigen::VectorXd saddle_state() const;
+  Eigen::VectorXd saddle_state() const { return saddle().state(); }
   int fixed() const { return fixed_; }
   double displacement() const { return displacement_; }
   double energy() const { return energy_; }
@@ -157,10 +156,10 @@ class TransitProblem {
 TransitProblem make_transit_problem(const ModelEntry& model, const ParameterValues& values,
                                     std::string_view equilibrium, std::string_view section,
                                     double energy, EnergyMode mode = EnergyMode::kFull);
-// The planar form with the model's 2-DOF system already built, and the guess of its
-// equilibrium.
-TransitProblem make_transit_problem(std::shared_ptr<const TwoDofSystem> system,
-                                    const ModelEntry& model, const State& guess,
+// The planar form with the model's 2-DOF system already built (make_system), and the guess of
+// its equilibrium.
+TransitProblem make_transit_problem(std::shared_ptr<const DynamicalSystem> system,
+                                    const ModelEntry& model, const Eigen::VectorXd& guess,
                                     std::string_view section, double energy,
                                     EnergyMode mode = EnergyMode::kFull);
 // The problem of a catalogue model of any N on the section {q_fixed = q_fixed* +
