@@ -203,8 +203,10 @@ TransitProblem make_transit_problem(const ModelEntry& model, const ParameterValu
   require_energy_above_saddle(energy);
   const NamedEquilibrium named = find_equilibrium(model, values, equilibrium);
   if (model.degrees_of_freedom == kDegreesOfFreedom) {
-    return make_transit_problem(model.make_system(values), model, named.guess, section, energy,
-                                mode);
+    // The entry's fixed-size system (its make_system is the same one, except for a plugin
+    // built before make_system gave 2-DOF models their fixed-size system).
+    return make_transit_problem(model.make_two_dof_system(values), model, named.guess, section,
+                                energy, mode);
   }
   std::shared_ptr<const DynamicalSystem> system = model.make_system(values);
   const Saddle saddle = analyze_saddle(*system, named.guess);
