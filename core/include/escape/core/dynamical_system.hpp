@@ -145,15 +145,22 @@ class TwoDofSystem : public detail::TwoDofAsGeneral {
   virtual std::optional<autodiff::VectorFieldTape> vector_field_tape(const State& z) const;
 
  private:
-  double fixed_hamiltonian(const State& z) const final { return hamiltonian(z); }
-  State fixed_hamiltonian_gradient(const State& z) const final { return hamiltonian_gradient(z); }
-  Matrix4 fixed_hamiltonian_hessian(const State& z) const final { return hamiltonian_hessian(z); }
-  Eigen::Vector2d fixed_generalized_force(const State& z) const final {
+  // A final system class overrides these with its own calls (TwoDofModelSystem), so that a
+  // general call costs one virtual dispatch less.
+  double fixed_hamiltonian(const State& z) const override { return hamiltonian(z); }
+  State fixed_hamiltonian_gradient(const State& z) const override {
+    return hamiltonian_gradient(z);
+  }
+  Matrix4 fixed_hamiltonian_hessian(const State& z) const override {
+    return hamiltonian_hessian(z);
+  }
+  Eigen::Vector2d fixed_generalized_force(const State& z) const override {
     return generalized_force(z);
   }
-  Matrix4 fixed_force_jacobian(const State& z) const final { return force_jacobian(z); }
-  State fixed_vector_field(const State& z) const final { return vector_field(z); }
-  void fixed_vector_field_with_jacobian(const State& z, State* f, Matrix4* jacobian) const final {
+  Matrix4 fixed_force_jacobian(const State& z) const override { return force_jacobian(z); }
+  State fixed_vector_field(const State& z) const override { return vector_field(z); }
+  void fixed_vector_field_with_jacobian(const State& z, State* f,
+                                        Matrix4* jacobian) const override {
     const TwoDofFieldAndJacobian r = vector_field_with_jacobian(z);
     *f = r.f;
     *jacobian = r.jacobian;

@@ -306,6 +306,26 @@ class TwoDofModelSystem final : public TwoDofSystem {
   }
 
  private:
+  // The general interface's hooks on this final class's own calls (resolved at compile time),
+  // the same arithmetic as TwoDofSystem's.
+  double fixed_hamiltonian(const State& z) const override { return hamiltonian(z); }
+  State fixed_hamiltonian_gradient(const State& z) const override {
+    return hamiltonian_gradient(z);
+  }
+  Matrix4 fixed_hamiltonian_hessian(const State& z) const override {
+    return hamiltonian_hessian(z);
+  }
+  Eigen::Vector2d fixed_generalized_force(const State& z) const override {
+    return generalized_force(z);
+  }
+  Matrix4 fixed_force_jacobian(const State& z) const override { return force_jacobian(z); }
+  void fixed_vector_field_with_jacobian(const State& z, State* f,
+                                        Matrix4* jacobian) const override {
+    const TwoDofFieldAndJacobian r = vector_field_with_jacobian(z);
+    *f = r.f;
+    *jacobian = r.jacobian;
+  }
+
   auto hamiltonian_of_state() const {
     return [this](const auto& x) {
       using T = typename std::decay_t<decltype(x)>::Scalar;
