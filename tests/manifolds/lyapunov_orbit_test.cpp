@@ -30,8 +30,7 @@ template <class Model>
 System two_dof(const Model& model, const State& guess) {
   System s;
   s.system = make_two_dof_system(model);
-  const DynamicalSystem& general = *s.system;
-  s.saddle = analyze_saddle(general, Eigen::VectorXd(guess));
+  s.saddle = testing::general_of(*s.system, guess);
   return s;
 }
 

@@ -25,12 +25,6 @@ struct Case {
   double energy;
 };
 
-// The saddle of a 2-DOF system in the general types (the tube's input).
-Saddle general_saddle(const TwoDofSystem& system, const State& guess) {
-  const DynamicalSystem& general = system;
-  return analyze_saddle(general, Eigen::VectorXd(guess));
-}
-
 SectionChoice choice(const SectionPlane& plane) {
   return {plane.coordinate, plane.displacement};
 }
@@ -44,16 +38,14 @@ Curve planar(const std::vector<Eigen::VectorXd>& points) {
 
 struct TubeCase {
   testing::SaddleCase ball;
-  Saddle saddle;
   SectionChoice section;
   LyapunovOrbit orbit;
   TwoDofSectionTrace linear;
 
   explicit TubeCase(const Case& k)
       : ball(testing::ball(k.omega, 0.0), k.energy, -0.02, false),
-        saddle(general_saddle(*ball.system, State::Zero())),
         section(choice(ball.plane)),
-        orbit(lyapunov_orbit(*ball.system, saddle, k.energy)),
+        orbit(lyapunov_orbit(*ball.system, ball.general, k.energy)),
         linear(ball.linear_trace(512)) {}
 };
 
@@ -76,7 +68,7 @@ TEST_P(StableTubeCase, AgreesWithBisection) {
   const Case k = GetParam();
   const TubeCase c(k);
   ASSERT_TRUE(c.orbit.summary.converged()) << c.orbit.summary.BriefReport();
-  const StableTube tube(*c.ball.system, c.saddle, c.orbit);
+  const StableTube tube(*c.ball.system, c.ball.general, c.orbit);
   const StableTubeTrace on_rays = tube.trace_on_rays(c.section, c.linear.ellipse, kRays);
   ASSERT_EQ(on_rays.summary.points_ok, kRays) << on_rays.summary.BriefReport();
   // The phase solve lands on the ray up to the noise of the backward flights.
@@ -126,7 +118,7 @@ TEST(StableTube, Pcr3bpL1AgreesWithBisection) {
   parameters.mu = kSunJupiterMu;
   const std::shared_ptr<const TwoDofSystem> system = make_two_dof_system(Pcr3bp(parameters));
   const TwoDofSaddle saddle = analyze_saddle(*system, Pcr3bp::lagrange_point(parameters.mu, 1));
-  const Saddle general = general_saddle(*system, Pcr3bp::lagrange_point(parameters.mu, 1));
+  const Saddle general = testing::general_of(*system, Pcr3bp::lagrange_point(parameters.mu, 1));
   const double h = 1e-4;
   const SectionPlane plane = make_section(0, -0.005, {"x", "y", "px", "py"});
   const LyapunovOrbit orbit = lyapunov_orbit(*system, general, h);
@@ -156,9 +148,9 @@ TEST(StableTube, IndependentOfTheDisplacement) {
   const TubeCase c(Case{"rotating", 1.0, 0.01});
   ASSERT_TRUE(c.orbit.summary.converged());
   StableTubeOptions options;
-  const StableTube tube(*c.ball.system, c.saddle, c.orbit, options);
+  const StableTube tube(*c.ball.system, c.ball.general, c.orbit, options);
   options.displacement /= 4;
-  const StableTube closer(*c.ball.system, c.saddle, c.orbit, options);
+  const StableTube closer(*c.ball.system, c.ball.general, c.orbit, options);
   const StableTubeTrace a = tube.trace_on_rays(c.section, c.linear.ellipse, kRays);
   const StableTubeTrace b = closer.trace_on_rays(c.section, c.linear.ellipse, kRays);
   ASSERT_EQ(a.summary.points_ok, kRays);
@@ -176,7 +168,7 @@ TEST(StableTube, IndependentOfTheDisplacement) {
 TEST(StableTube, GlobalizedDirectionsAreStableEigenvectors) {
   const TubeCase c(Case{"stationary", 0.0, 0.01});
   ASSERT_TRUE(c.orbit.summary.converged());
-  const StableTube tube(*c.ball.system, c.saddle, c.orbit);
+  const StableTube tube(*c.ball.system, c.ball.general, c.orbit);
   EXPECT_NEAR(tube.stable_multiplier() * c.orbit.multipliers[0].real(), 1.0, 1e-8);
   const std::size_t k = tube.phases().size() / 3;
   // At z(-phi) the monodromy is Phi(-phi) M Phi(-phi)^-1: integrate z(-phi) over a period.
@@ -196,11 +188,11 @@ TEST(StableTube, RejectsBadInput) {
   const TubeCase c(Case{"stationary", 0.0, 0.01});
   StableTubeOptions options;
   options.displacement = 0.0;
-  EXPECT_THROW(StableTube(*c.ball.system, c.saddle, c.orbit, options), std::invalid_argument);
+  EXPECT_THROW(StableTube(*c.ball.system, c.ball.general, c.orbit, options), std::invalid_argument);
   options = StableTubeOptions();
   options.orbit_points = 2;
-  EXPECT_THROW(StableTube(*c.ball.system, c.saddle, c.orbit, options), std::invalid_argument);
-  const StableTube tube(*c.ball.system, c.saddle, c.orbit);
+  EXPECT_THROW(StableTube(*c.ball.system, c.ball.general, c.orbit, options), std::invalid_argument);
+  const StableTube tube(*c.ball.system, c.ball.general, c.orbit);
   EXPECT_THROW(tube.trace_on_rays(c.section, c.linear.ellipse, 2), std::invalid_argument);
   EXPECT_THROW(tube.at(-1.0), std::invalid_argument);
   EXPECT_THROW(tube.point_at_phase(0.0, SectionChoice{2, -0.02}), std::invalid_argument);
@@ -257,7 +249,7 @@ TEST(StableTube, TheSpatialProblemsInPlaneTubeIsThePlanarTube) {
   ASSERT_EQ(trace.summary.points_ok, trace.summary.points) << trace.summary.BriefReport();
   ASSERT_EQ(trace.points[0].point.size(), 4);  // (dy, dz, dpy, dpz)
 
-  const Saddle planar_saddle = general_saddle(*system, guess);
+  const Saddle planar_saddle = testing::general_of(*system, guess);
   const LyapunovOrbit planar_orbit = lyapunov_orbit(*system, planar_saddle, h);
   ASSERT_TRUE(planar_orbit.summary.converged()) << planar_orbit.summary.BriefReport();
   StableTubeOptions fine;
