@@ -122,7 +122,10 @@ class ModelSystem final : public DynamicalSystem {
     return f;
   }
 
-  void vector_field_into(const double* z, double* f_out) const override {
+  // Flattened, as TwoDofModelSystem's evaluations below: the model's dual and jet arithmetic
+  // is the flows' and the collocation's inner loop, and GCC stops inlining it into these
+  // functions in large translation units otherwise.
+  [[gnu::flatten]] void vector_field_into(const double* z, double* f_out) const override {
     const FixedState x = Eigen::Map<const FixedState>(z);
     const FixedState g = autodiff::gradient(hamiltonian_of_state(), x);
     Eigen::Map<FixedState> f(f_out);
@@ -143,8 +146,8 @@ class ModelSystem final : public DynamicalSystem {
     return r;
   }
 
-  void vector_field_with_jacobian_into(const double* z, double* f_out,
-                                       double* jacobian_out) const override {
+  [[gnu::flatten]] void vector_field_with_jacobian_into(const double* z, double* f_out,
+                                                        double* jacobian_out) const override {
     using JetD = autodiff::JetOf<kDim>;
     Eigen::Map<FixedState> f(f_out);
     Eigen::Map<Eigen::Matrix<double, kDim, kDim>> jacobian(jacobian_out);
@@ -218,10 +221,12 @@ class TwoDofModelSystem final : public TwoDofSystem {
   double hamiltonian(const State& z) const override {
     return model_.hamiltonian(Vector2T<double>(z.head<2>()), Vector2T<double>(z.tail<2>()));
   }
-  State hamiltonian_gradient(const State& z) const override {
+  // Flattened, as field_and_jacobian_into below: the model's dual arithmetic is the flows'
+  // inner loop, and GCC stops inlining it in large translation units otherwise.
+  [[gnu::flatten]] State hamiltonian_gradient(const State& z) const override {
     return autodiff::gradient(hamiltonian_of_state(), z);
   }
-  Matrix4 hamiltonian_hessian(const State& z) const override {
+  [[gnu::flatten]] Matrix4 hamiltonian_hessian(const State& z) const override {
     return autodiff::hessian(hamiltonian_of_state(), z);
   }
   Eigen::Vector2d generalized_force(const State& z) const override {
@@ -245,29 +250,8 @@ class TwoDofModelSystem final : public TwoDofSystem {
   std::string model_name() const override { return detail::model_name_of<M>(); }
 
   TwoDofFieldAndJacobian vector_field_with_jacobian(const State& z) const override {
-    const autodiff::Jet h = hamiltonian_of_state()(autodiff::seed_jet(z));
     TwoDofFieldAndJacobian r;
-    // J grad H and J Hess H: the rows of J select (p-rows, -q-rows), exactly.
-    const auto& g = h.gradient();
-    r.f << g[2], g[3], -g[0], -g[1];
-    for (int j = 0; j < kStateDimension; ++j) {
-      r.jacobian(0, j) = h.hessian(2, j);
-      r.jacobian(1, j) = h.hessian(3, j);
-      r.jacobian(2, j) = -h.hessian(0, j);
-      r.jacobian(3, j) = -h.hessian(1, j);
-    }
-    if constexpr (DeclaresGeneralizedForce<M>) {
-      if (conservative_) {
-        r.f.tail<2>() += generalized_force(z);
-      } else {
-        // Q and dQ/dz from one dual pass (its values are the double evaluation's).
-        const Vector2T<autodiff::Dual> q = generalized_force_of_state()(autodiff::seed(z));
-        for (int i = 0; i < 2; ++i) {
-          r.f[2 + i] += q[i].value();
-          r.jacobian.row(2 + i) += q[i].derivatives().transpose();
-        }
-      }
-    }
+    field_and_jacobian_into(z, r.f.data(), r.jacobian.data());
     return r;
   }
 
@@ -282,11 +266,7 @@ class TwoDofModelSystem final : public TwoDofSystem {
   }
   void vector_field_with_jacobian_into(const double* z, double* f_out,
                                        double* jacobian_out) const override {
-    const TwoDofFieldAndJacobian r = vector_field_with_jacobian(State(Eigen::Map<const State>(z)));
-    Eigen::Map<State> f(f_out);
-    Eigen::Map<Matrix4> jacobian(jacobian_out);
-    f = r.f;
-    jacobian = r.jacobian;
+    field_and_jacobian_into(State(Eigen::Map<const State>(z)), f_out, jacobian_out);
   }
 
   std::optional<autodiff::VectorFieldTape> vector_field_tape(const State& z) const override {
@@ -321,9 +301,39 @@ class TwoDofModelSystem final : public TwoDofSystem {
   Matrix4 fixed_force_jacobian(const State& z) const override { return force_jacobian(z); }
   void fixed_vector_field_with_jacobian(const State& z, State* f,
                                         Matrix4* jacobian) const override {
-    const TwoDofFieldAndJacobian r = vector_field_with_jacobian(z);
-    *f = r.f;
-    *jacobian = r.jacobian;
+    field_and_jacobian_into(z, f->data(), jacobian->data());
+  }
+
+  // f = J grad H + (0, Q) and its Jacobian from one second-order jet of H (and one dual pass
+  // of Q), written into the caller's storage: every entry point above shares this arithmetic.
+  // Flattened: the model's jet arithmetic is the collocation's and the classifiers' inner loop
+  // (measured in lyapunov_benchmark; docs/architecture.md).
+  [[gnu::flatten]] void field_and_jacobian_into(const State& z, double* f_out,
+                                                double* jacobian_out) const {
+    const autodiff::Jet h = hamiltonian_of_state()(autodiff::seed_jet(z));
+    Eigen::Map<State> f(f_out);
+    Eigen::Map<Matrix4> jacobian(jacobian_out);
+    // J grad H and J Hess H: the rows of J select (p-rows, -q-rows), exactly.
+    const auto& g = h.gradient();
+    f << g[2], g[3], -g[0], -g[1];
+    for (int j = 0; j < kStateDimension; ++j) {
+      jacobian(0, j) = h.hessian(2, j);
+      jacobian(1, j) = h.hessian(3, j);
+      jacobian(2, j) = -h.hessian(0, j);
+      jacobian(3, j) = -h.hessian(1, j);
+    }
+    if constexpr (DeclaresGeneralizedForce<M>) {
+      if (conservative_) {
+        f.tail<2>() += generalized_force(z);
+      } else {
+        // Q and dQ/dz from one dual pass (its values are the double evaluation's).
+        const Vector2T<autodiff::Dual> q = generalized_force_of_state()(autodiff::seed(z));
+        for (int i = 0; i < 2; ++i) {
+          f[2 + i] += q[i].value();
+          jacobian.row(2 + i) += q[i].derivatives().transpose();
+        }
+      }
+    }
   }
 
   auto hamiltonian_of_state() const {
