@@ -268,11 +268,7 @@ struct BisectionRaySearch::Impl {
     }
   }
 
-  // The planar problem's classifier keeps the fixed-size saddle.
   static NeckClassifier make_neck(const TransitProblem& problem, const NeckOptions& neck_options) {
-    if (const PlanarTransit* p = problem.planar()) {
-      return NeckClassifier(p->system(), p->saddle(), neck_options);
-    }
     return NeckClassifier(problem.system(), problem.saddle(), neck_options);
   }
 

@@ -202,16 +202,27 @@ class RayRun {
   int redone_ = 0;
 };
 
+// The fixed-size form of a 2-DOF saddle: the region lives in the position plane.
+TwoDofSaddle position_plane_saddle(const Saddle& saddle, const char* who) {
+  if (saddle.degrees_of_freedom() != kDegreesOfFreedom) {
+    throw std::invalid_argument(std::string(who) +
+                                ": the region is computed in the position plane of a 2-DOF "
+                                "model; this saddle has " +
+                                format_number(saddle.degrees_of_freedom()) + " degrees of freedom");
+  }
+  return two_dof_saddle(saddle);
+}
+
 }  // namespace
 
 Eigen::Vector2d MomentumEllipse::momentum(double psi) const {
   return center + axes * unit(psi);
 }
 
-PositionEnergy::PositionEnergy(const TwoDofSystem& system, const TwoDofSaddle& saddle,
-                               double energy, EnergyMode mode)
+PositionEnergy::PositionEnergy(const DynamicalSystem& system, const Saddle& saddle, double energy,
+                               EnergyMode mode)
     : system_(system),
-      saddle_(saddle),
+      saddle_(position_plane_saddle(saddle, "PositionEnergy")),
       energy_(energy),
       mode_(mode),
       saddle_energy_(system.hamiltonian(saddle.state())) {
@@ -225,7 +236,7 @@ double PositionEnergy::energy_of(const State& z) const {
   if (mode_ == EnergyMode::kQuadratic) {
     return saddle_.linearization.quadratic_energy(z - saddle_.state());
   }
-  return system_.hamiltonian(z) - saddle_energy_;
+  return system_.hamiltonian(Eigen::VectorXd(z)) - saddle_energy_;
 }
 
 State PositionEnergy::state(const Eigen::Vector2d& dx, const Eigen::Vector2d& p) const {
@@ -310,7 +321,7 @@ std::vector<Eigen::Vector2d> TransitRegion::points() const {
   return out;
 }
 
-TransitRegion configuration_transit_region(const TwoDofSystem& system, const TwoDofSaddle& saddle,
+TransitRegion configuration_transit_region(const DynamicalSystem& system, const Saddle& general,
                                            const NeckClassifier& neck, double energy,
                                            EnergyMode mode, const Ellipse2& reference,
                                            const TransitRegionOptions& options) {
@@ -319,7 +330,8 @@ TransitRegion configuration_transit_region(const TwoDofSystem& system, const Two
     throw std::invalid_argument("configuration_transit_region: " + error);
   }
   const auto start = std::chrono::steady_clock::now();
-  const PositionEnergy position_energy(system, saddle, energy, mode);
+  const TwoDofSaddle saddle = position_plane_saddle(general, "configuration_transit_region");
+  const PositionEnergy position_energy(system, general, energy, mode);
   const LinearTransitionBoundary linear(saddle.linearization, saddle.normal_form, energy);
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(reference.shape);
   const RayContext ctx{
@@ -343,7 +355,7 @@ TransitRegion configuration_transit_region(const TwoDofSystem& system, const Two
     RayRun run(ctx, &ray);
     try {
       run.run();
-      if (ray.ok) ray.velocity = system.vector_field(ray.state).head<2>();
+      if (ray.ok) ray.velocity = system.vector_field(Eigen::VectorXd(ray.state)).head<2>();
     } catch (const Undecided& u) {
       ray.ok = false;
       ray.failure = u.message;

@@ -93,10 +93,6 @@ NeckClassifier::NeckClassifier(const DynamicalSystem& system, const Saddle& sadd
                                const NeckOptions& options)
     : NeckClassifier(system, NeckCoordinate(saddle), saddle.normal_form.lambda, options) {}
 
-NeckClassifier::NeckClassifier(const TwoDofSystem& system, const TwoDofSaddle& saddle,
-                               const NeckOptions& options)
-    : NeckClassifier(system, NeckCoordinate(saddle), saddle.normal_form.lambda, options) {}
-
 NeckResult NeckClassifier::classify(const Eigen::Ref<const Eigen::VectorXd>& z) const {
   return classify(z, time_limit_);
 }
@@ -130,15 +126,23 @@ NeckResult NeckClassifier::classify(const Eigen::Ref<const Eigen::VectorXd>& z,
   return neck_result(flow, xi, time_limit);
 }
 
-NeckOptions neck_containing(const TwoDofSaddle& saddle, const std::vector<State>& trace_states,
-                            double factor) {
+template <class States>
+NeckOptions neck_containing(const Saddle& saddle, const States& trace_states, double factor) {
   if (trace_states.empty()) throw std::invalid_argument("neck_containing: empty trace");
   if (!(factor > 1.0) || !std::isfinite(factor)) {
     throw std::invalid_argument("neck_containing: factor must be a finite number > 1, got " +
                                 format_number(factor));
   }
-  std::vector<State> states;
-  for (const State& dz : trace_states) states.push_back(saddle.state() + dz);
+  std::vector<Eigen::VectorXd> states;
+  for (const auto& dz : trace_states) {
+    if (dz.size() != saddle.state().size()) {
+      throw std::invalid_argument("neck_containing: a trace state has " +
+                                  format_number(static_cast<double>(dz.size())) +
+                                  " entries, the saddle's state " +
+                                  format_number(static_cast<double>(saddle.state().size())));
+    }
+    states.push_back(saddle.state() + Eigen::VectorXd(dz));
+  }
   const double reach = neck_reach(NeckCoordinate(saddle), states).extent();
   NeckOptions options;
   if (!(reach > 0.0)) {
@@ -149,5 +153,8 @@ NeckOptions neck_containing(const TwoDofSaddle& saddle, const std::vector<State>
   options.half_width = factor * reach;
   return options;
 }
+
+template NeckOptions neck_containing(const Saddle&, const std::vector<State>&, double);
+template NeckOptions neck_containing(const Saddle&, const std::vector<Eigen::VectorXd>&, double);
 
 }  // namespace escape

@@ -21,9 +21,6 @@ NeckCoordinate::NeckCoordinate(Eigen::VectorXd equilibrium, const Eigen::MatrixX
 NeckCoordinate::NeckCoordinate(const Saddle& saddle)
     : NeckCoordinate(saddle.state(), saddle.normal_form.C_inverse) {}
 
-NeckCoordinate::NeckCoordinate(const TwoDofSaddle& saddle)
-    : NeckCoordinate(saddle.state(), saddle.normal_form.C_inverse) {}
-
 double NeckReach::extent() const {
   return std::max(std::abs(min), std::abs(max));
 }

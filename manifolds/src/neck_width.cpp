@@ -108,13 +108,6 @@ NeckWidth neck_width(const DynamicalSystem& h, const VectorXd& z_star, const Vec
 
 }  // namespace
 
-// A 2-DOF system is a DynamicalSystem: its calls there are its fixed-size ones.
-NeckWidth default_neck_width(const TwoDofSystem& system, const TwoDofSaddle& saddle,
-                             const NeckCoordinate& xi, double reach, double factor) {
-  return neck_width(system, VectorXd(saddle.state()), xi.functional(),
-                    VectorXd(saddle.normal_form.C.col(0)), reach, factor);
-}
-
 NeckWidth default_neck_width(const DynamicalSystem& system, const Saddle& saddle,
                              const NeckCoordinate& xi, double reach, double factor) {
   return neck_width(system, saddle.state(), xi.functional(), VectorXd(saddle.normal_form.C.col(0)),

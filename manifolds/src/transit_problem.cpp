@@ -110,8 +110,8 @@ TransitProblem::TransitProblem(std::shared_ptr<const DynamicalSystem> system, co
       energy_(energy),
       mode_(mode),
       general_(std::make_shared<GeneralForm>()),
-      energy_section_(planar_->system(), planar_->saddle(), section, energy, mode),
-      neck_coordinate_(planar_->saddle()) {
+      energy_section_(*system_, saddle, section, energy, mode),
+      neck_coordinate_(saddle) {
   general_->saddle = saddle;
 }
 
@@ -183,10 +183,6 @@ NeckWidth TransitProblem::neck_width(double factor) const {
         planar_ ? "the section '" + planar_->section().spec +
                       "' lies on the saddle's dividing surface xi = 0"
                 : std::string("the section does not leave the saddle's neck coordinate xi = 0"));
-  }
-  if (planar_) {
-    return default_neck_width(planar_->system(), planar_->saddle(), neck_coordinate_, reach,
-                              factor);
   }
   return default_neck_width(*system_, saddle(), neck_coordinate_, reach, factor);
 }

@@ -76,12 +76,6 @@ Eigen::Vector2d unit(double a) {
   return Eigen::Vector2d(std::cos(a), std::sin(a));
 }
 
-struct Setup {
-  std::unique_ptr<TwoDofSystem> system;
-  ParameterValues values;
-  TwoDofSaddle saddle;
-};
-
 // The y-interval of the region {r(theta) <= R} (polygon of the rays) on the line x = x0.
 std::optional<std::pair<double, double>> chord(const Curve& polygon, double x0) {
   double lo = INFINITY, hi = -INFINITY;
@@ -218,9 +212,9 @@ void run(const StudyArgs& args) {
                                                     {{"mu", format_number(args["mu"])},
                                                      {"drag", "external"},
                                                      {"c_h", format_number(args["c_h"])}});
-  const auto system = entry.make_two_dof_system(values);
-  const TwoDofSaddle saddle =
-      analyze_saddle(*system, State(find_equilibrium(entry, values, "L1").guess));
+  const std::unique_ptr<DynamicalSystem> system = entry.make_system(values);
+  const Saddle general = analyze_saddle(*system, find_equilibrium(entry, values, "L1").guess);
+  const TwoDofSaddle saddle = two_dof_saddle(general);  // for the paper's 2-D linear geometry
   const State& eq = saddle.state();
 
   // Linear: the ellipse of transition; effective conservative system: strips, periodic orbit.
@@ -240,10 +234,10 @@ void run(const StudyArgs& args) {
   const ConfigurationRegion s2 = configuration_region(unstable_tube);
 
   // The neck: the bounding sections beyond every state of energy h over the linear ellipse.
-  const PositionEnergy energy(*system, saddle, h, EnergyMode::kQuadratic);
+  const PositionEnergy energy(*system, general, h, EnergyMode::kQuadratic);
   double reach = 0.0;
   {
-    const NeckCoordinate xi(saddle);
+    const NeckCoordinate xi(general);
     for (const Eigen::Vector2d& x : ellipse.sample(72)) {
       const auto m = energy.momenta(x);
       if (!m) continue;
@@ -254,7 +248,7 @@ void run(const StudyArgs& args) {
   }
   NeckOptions neck_options;
   neck_options.half_width = args["neck_factor"] * reach;
-  const NeckClassifier neck(*system, saddle, neck_options);
+  const NeckClassifier neck(*system, general, neck_options);
 
   // The nonlinear region.
   TransitRegionOptions options;
@@ -263,7 +257,7 @@ void run(const StudyArgs& args) {
   options.threads = static_cast<int>(args["threads"]);
   const double cpu0 = process_cpu_seconds();
   const TransitRegion transit = configuration_transit_region(
-      *system, saddle, neck, h, EnergyMode::kQuadratic, ellipse, options);
+      *system, general, neck, h, EnergyMode::kQuadratic, ellipse, options);
   const double region_cpu = process_cpu_seconds() - cpu0;
   std::cout << transit.summary.BriefReport() << ", CPU " << region_cpu << " s\n";
   if (transit.summary.rays_failed > 0) {

@@ -132,7 +132,7 @@ int main(int argc, char** argv) {
         // Each trace point bracketed by classified orbits along its ray from the linear
         // trace's centre: inside (1 - d) transits, outside (1 + d) does not.
         const EnergySection& section = problem.energy_section();
-        const NeckClassifier neck(system, saddle, problem.neck());
+        const NeckClassifier neck(problem.system(), problem.saddle(), problem.neck());
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(reference.shape);
         const double d = args["bracket_check"];
         int bracketed = 0;

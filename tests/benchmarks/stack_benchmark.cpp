@@ -150,8 +150,7 @@ void BM_Classify(benchmark::State& state, const std::string& name) {
   const State z = half_way(p.two);
   const Eigen::VectorXd zn = z;
   if (two_dof(state)) {
-    const NeckClassifier classifier(p.two.planar()->system(), p.two.planar()->saddle(),
-                                    p.two.neck());
+    const NeckClassifier classifier(p.two.system(), p.two.saddle(), p.two.neck());
     time_calls(state, [&] { return classifier.classify(z).outcome; });
   } else {
     const NeckClassifier classifier(p.n.system(), p.n.saddle(), p.n.neck());

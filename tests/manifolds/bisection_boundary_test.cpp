@@ -101,7 +101,7 @@ struct Pcr3bpCase {
     plane = make_section(0, -0.003, {"x", "y", "px", "py"});
     trace = LinearTransitionBoundary(saddle.linearization, saddle.normal_form, kEnergy)
                 .trace(plane, 360);
-    half_width = neck_containing(saddle, trace.states).half_width;
+    half_width = neck_containing(general, trace.states).half_width;
   }
 
   TransitProblem problem() const {

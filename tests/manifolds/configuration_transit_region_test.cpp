@@ -19,7 +19,8 @@ namespace {
 // linearization run as a nonlinear model.
 struct DragCase {
   std::unique_ptr<TwoDofSystem> system;
-  TwoDofSaddle saddle;
+  Saddle general;
+  TwoDofSaddle saddle;  // its fixed-size form, for the linear geometry
 
   explicit DragCase(bool linear) {
     const ModelEntry& entry = find_model("pcr3bp");
@@ -29,7 +30,9 @@ struct DragCase {
     const TwoDofSaddle s =
         analyze_saddle(*full, State(find_equilibrium(entry, values, "L1").guess));
     system = linear ? make_two_dof_system(LinearizedModel(s.linearization)) : std::move(full);
-    saddle = analyze_saddle(*system, s.state());
+    general =
+        analyze_saddle(static_cast<const DynamicalSystem&>(*system), Eigen::VectorXd(s.state()));
+    saddle = two_dof_saddle(general);
   }
 
   Ellipse2 ellipse_of_transition(double h) const {
@@ -42,7 +45,7 @@ struct DragCase {
   NeckClassifier neck(double h) const {
     NeckOptions o;
     o.half_width = 3.0 * ellipse_of_transition(h).semi_axes()[0];
-    return NeckClassifier(*system, saddle, o);
+    return NeckClassifier(*system, general, o);
   }
 };
 
@@ -50,7 +53,7 @@ TEST(PositionEnergy, MomentaHaveTheEnergyAndEndAtTheZeroVelocityCurve) {
   const DragCase c(false);
   const double h = 1e-4;
   for (EnergyMode mode : {EnergyMode::kQuadratic, EnergyMode::kFull}) {
-    const PositionEnergy e(*c.system, c.saddle, h, mode);
+    const PositionEnergy e(*c.system, c.general, h, mode);
     const Eigen::Vector2d dx(-0.004, 0.002);
     const auto m = e.momenta(dx);
     ASSERT_TRUE(m.has_value());
@@ -62,7 +65,7 @@ TEST(PositionEnergy, MomentaHaveTheEnergyAndEndAtTheZeroVelocityCurve) {
     // Far along the stable direction of the potential (y) there is no momentum of energy h.
     EXPECT_FALSE(e.momenta(Eigen::Vector2d(0.0, 0.05)).has_value());
   }
-  EXPECT_THROW(PositionEnergy(*c.system, c.saddle, 0.0, EnergyMode::kFull), std::invalid_argument);
+  EXPECT_THROW(PositionEnergy(*c.system, c.general, 0.0, EnergyMode::kFull), std::invalid_argument);
 }
 
 // On the linearized model the region is exactly the ellipse of transition.
@@ -73,7 +76,7 @@ TEST(ConfigurationTransitRegion, EqualsTheEllipseOfTransitionOnTheLinearizedMode
   options.rays = 8;
   options.tolerance = 1e-9;
   const TransitRegion region =
-      configuration_transit_region(*c.system, c.saddle, c.neck(h), h, EnergyMode::kQuadratic,
+      configuration_transit_region(*c.system, c.general, c.neck(h), h, EnergyMode::kQuadratic,
                                    c.ellipse_of_transition(h), options);
   EXPECT_EQ(region.summary.rays_ok, 8) << region.summary.BriefReport();
   EXPECT_EQ(region.summary.undecided, 0);
@@ -100,7 +103,7 @@ TEST(ConfigurationTransitRegion, NonlinearRegionIsCloseToTheLinearOneAtSmallEner
   options.rays = 8;
   options.tolerance = 1e-7;
   const TransitRegion region = configuration_transit_region(
-      *c.system, c.saddle, c.neck(h), h, EnergyMode::kQuadratic, ellipse, options);
+      *c.system, c.general, c.neck(h), h, EnergyMode::kQuadratic, ellipse, options);
   ASSERT_EQ(region.summary.rays_ok, 8) << region.summary.BriefReport();
   const TransitRegionRay* left = &region.rays.front();
   const TransitRegionRay* right = &region.rays.front();
@@ -121,7 +124,7 @@ TEST(ConfigurationTransitRegion, RejectsInvalidOptions) {
   TransitRegionOptions options;
   options.rays = 2;
   EXPECT_THROW(
-      configuration_transit_region(*c.system, c.saddle, c.neck(1e-4), 1e-4, EnergyMode::kQuadratic,
+      configuration_transit_region(*c.system, c.general, c.neck(1e-4), 1e-4, EnergyMode::kQuadratic,
                                    c.ellipse_of_transition(1e-4), options),
       std::invalid_argument);
   options = TransitRegionOptions();
@@ -129,6 +132,20 @@ TEST(ConfigurationTransitRegion, RejectsInvalidOptions) {
   std::string why;
   EXPECT_FALSE(options.IsValid(&why));
   EXPECT_NE(why.find("search_half_width"), std::string::npos);
+}
+
+// The region lives in the position plane of a 2-DOF model: a 3-DOF saddle is refused by name.
+TEST(PositionEnergy, NeedsTwoDegreesOfFreedom) {
+  const ModelEntry& entry = find_model("cr3bp");
+  const ParameterValues values = entry.resolve({{"preset", "sun-jupiter"}});
+  const auto system = entry.make_system(values);
+  const Saddle saddle = analyze_saddle(*system, find_equilibrium(entry, values, "L1").guess);
+  try {
+    const PositionEnergy energy(*system, saddle, 1e-4, EnergyMode::kFull);
+    FAIL() << "a 3-DOF saddle was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("3 degrees of freedom"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -15,7 +15,7 @@ namespace {
 
 TEST(EnergySection, FullModeClosesTheEnergyTowardsTheSaddle) {
   const testing::SaddleCase c(testing::ball(1.0, 0.3), 0.01, -0.02, false);
-  const EnergySection section(*c.system, c.saddle, c.plane, 0.01, EnergyMode::kFull);
+  const EnergySection section(*c.system, c.general, c.plane, 0.01, EnergyMode::kFull);
   for (double u : {-0.01, 0.0, 0.005}) {
     for (double v : {-0.05, 0.0, 0.03}) {
       const auto z = section.state(u, v);
@@ -32,12 +32,12 @@ TEST(EnergySection, FullModeClosesTheEnergyTowardsTheSaddle) {
 
 TEST(EnergySection, QuadraticModeIsTheLinearClosure) {
   const testing::SaddleCase c(testing::ball(0.0, 0.0), 0.01, -0.02, false);
-  const EnergySection section(*c.system, c.saddle, c.plane, 0.01, EnergyMode::kQuadratic);
+  const EnergySection section(*c.system, c.general, c.plane, 0.01, EnergyMode::kQuadratic);
   const auto z = section.state(0.004, 0.02);
   ASSERT_TRUE(z.has_value());
   EXPECT_NEAR(c.saddle.linearization.quadratic_energy(*z - c.saddle.state()), 0.01, 1e-15);
   EXPECT_NEAR(section.energy_of(*z), 0.01, 1e-15);
-  EXPECT_THROW(EnergySection(*c.system, c.saddle, c.plane, 0.0, EnergyMode::kFull),
+  EXPECT_THROW(EnergySection(*c.system, c.general, c.plane, 0.0, EnergyMode::kFull),
                std::invalid_argument);
   EXPECT_THROW(parse_energy_mode("linear"), std::invalid_argument);
 }
@@ -118,18 +118,17 @@ TEST(EnergySection, FullIsQuadraticOnAQuadraticModelInThreeDof) {
 }
 
 // A 2-DOF model in both forms: the plane's (u, v) and the fixed coordinate's free vector give
-// the same states (the 2-DOF form keeps the fixed-size arithmetic, the other the dynamic one).
+// the same states (the plane form keeps the fixed-size arithmetic, the other the dynamic one).
 TEST(EnergySection, BothFormsAgreeOnA2DofModel) {
   const ModelEntry& entry = find_model("pcr3bp");
   const ParameterValues values = entry.resolve({{"drag", "internal"}, {"c_h", "0.01"}});
-  const auto system2 = entry.make_two_dof_system(values);
   const auto systemn = entry.make_system(values);
   const VectorXd guess = find_equilibrium(entry, values, "L1").guess;
-  const TwoDofSaddle saddle2 = analyze_saddle(*system2, State(guess));
   const Saddle saddlen = analyze_saddle(*systemn, guess);
-  const SectionPlane plane = parse_section("dx=-0.01", {"x", "y", "px", "py"}, saddle2.state());
+  const SectionPlane plane =
+      parse_section("dx=-0.01", {"x", "y", "px", "py"}, State(saddlen.state()));
   for (const EnergyMode mode : {EnergyMode::kFull, EnergyMode::kQuadratic}) {
-    const EnergySection two(*system2, saddle2, plane, 1e-4, mode);
+    const EnergySection two(*systemn, saddlen, plane, 1e-4, mode);
     const EnergySection any(*systemn, saddlen, 0, -0.01, 1e-4, mode);
     EXPECT_THROW(any.plane(), std::logic_error);
     EXPECT_THROW(any.state(0.0, 0.0), std::logic_error);
@@ -147,6 +146,21 @@ TEST(EnergySection, BothFormsAgreeOnA2DofModel) {
       }
     }
     EXPECT_GT(closed, 0);
+  }
+}
+
+// A section plane belongs to a 2-DOF model: the plane form refuses a 3-DOF saddle by name.
+TEST(EnergySection, ThePlaneFormNeedsTwoDegreesOfFreedom) {
+  const ModelEntry& entry = find_model("cr3bp");
+  const ParameterValues values = entry.resolve({{"preset", "sun-jupiter"}});
+  const auto system = entry.make_system(values);
+  const Saddle saddle = analyze_saddle(*system, find_equilibrium(entry, values, "L1").guess);
+  const SectionPlane plane = make_section(0, -0.01, {"x", "y", "px", "py"});
+  try {
+    const EnergySection section(*system, saddle, plane, 1e-4, EnergyMode::kFull);
+    FAIL() << "a plane section was built on a 3-DOF saddle";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("3 degrees of freedom"), std::string::npos) << e.what();
   }
 }
 

@@ -124,7 +124,7 @@ inline ModelCase make_case(const Case& k) {
 
 // The neck must contain the section: 5 x the largest |xi| on the linear trace.
 inline NeckOptions neck_for(const ModelCase& c, const TwoDofSectionTrace& trace) {
-  return neck_containing(c.saddle, trace.states);
+  return neck_containing(c.general, trace.states);
 }
 
 }  // namespace escape::testing

@@ -18,8 +18,8 @@ namespace {
 
 TEST(NeckClassifier, TraceCentreTransitsAndFarPointsReturn) {
   const testing::SaddleCase c(testing::ball(1.0, 0.3), 0.01, -0.02, false);
-  const NeckClassifier neck(*c.system, c.saddle, testing::neck_options(0.2));
-  const EnergySection section(*c.system, c.saddle, c.plane, 0.01, EnergyMode::kFull);
+  const NeckClassifier neck(*c.system, c.general, testing::neck_options(0.2));
+  const EnergySection section(*c.system, c.general, c.plane, 0.01, EnergyMode::kFull);
   const TwoDofSectionTrace trace = c.linear_trace();
   const auto centre = section.state(trace.ellipse.center[0], trace.ellipse.center[1]);
   ASSERT_TRUE(centre.has_value());
@@ -39,8 +39,8 @@ TEST(NeckClassifier, TimeLimitGivesUndecidedNotAGuess) {
   const testing::SaddleCase c(testing::ball(0.0, 0.0), 0.01, -0.02, false);
   NeckOptions options = testing::neck_options(0.2);
   options.time_limit = 1e-3;
-  const NeckClassifier neck(*c.system, c.saddle, options);
-  const EnergySection section(*c.system, c.saddle, c.plane, 0.01, EnergyMode::kFull);
+  const NeckClassifier neck(*c.system, c.general, options);
+  const EnergySection section(*c.system, c.general, c.plane, 0.01, EnergyMode::kFull);
   const NeckResult r = neck.classify(*section.state(0.0, 0.0));
   EXPECT_EQ(r.outcome, NeckOutcome::kUndecided);
   EXPECT_NE(r.message.find("time limit"), std::string::npos) << r.message;
@@ -51,9 +51,9 @@ TEST(NeckClassifier, TimeLimitGivesUndecidedNotAGuess) {
 TEST(NeckClassifier, TransitIndicatorAndLongerTimeLimit) {
   const testing::SaddleCase c(testing::ball(1.0, 0.3), 0.01, -0.02, false);
   NeckOptions options = testing::neck_options(0.2);
-  const NeckClassifier neck(*c.system, c.saddle, options);
+  const NeckClassifier neck(*c.system, c.general, options);
   EXPECT_DOUBLE_EQ(neck.lambda(), c.saddle.normal_form.lambda);
-  const EnergySection section(*c.system, c.saddle, c.plane, 0.01, EnergyMode::kFull);
+  const EnergySection section(*c.system, c.general, c.plane, 0.01, EnergyMode::kFull);
   const TwoDofSectionTrace trace = c.linear_trace();
   const Eigen::Vector2d centre = trace.ellipse.center;
   const Eigen::Vector2d far = centre + 1.3 * (trace.ellipse.point(1.0) - centre);
@@ -76,9 +76,9 @@ TEST(NeckClassifier, TransitIndicatorAndLongerTimeLimit) {
 
 TEST(NeckClassifier, RejectsBadInput) {
   const testing::SaddleCase c(testing::ball(0.0, 0.0), 0.01, -0.02, false);
-  EXPECT_THROW(NeckClassifier(*c.system, c.saddle, testing::neck_options(0.0)),
+  EXPECT_THROW(NeckClassifier(*c.system, c.general, testing::neck_options(0.0)),
                std::invalid_argument);
-  const NeckClassifier neck(*c.system, c.saddle, testing::neck_options(0.01));
+  const NeckClassifier neck(*c.system, c.general, testing::neck_options(0.01));
   EXPECT_THROW(neck.classify(State(-0.02, 0.0, 0.1, 0.0)), std::invalid_argument);  // outside
 }
 
@@ -88,17 +88,25 @@ TEST(NeckContaining, ContainsTheTraceByTheFactor) {
   const testing::SaddleCase c(testing::ball(1.0, 0.3), 0.01, -0.02, false);
   const TwoDofSectionTrace trace = c.linear_trace();
   ASSERT_FALSE(trace.empty) << trace.reason;
-  const NeckOptions options = neck_containing(c.saddle, trace.states, 3.0);
-  const NeckClassifier neck(*c.system, c.saddle, options);
+  const NeckOptions options = neck_containing(c.general, trace.states, 3.0);
+  const NeckClassifier neck(*c.system, c.general, options);
   double reach = 0.0;
   for (const State& dz : trace.states) {
     reach = std::max(reach, std::abs(neck.neck_coordinate(c.saddle.state() + dz)));
   }
   EXPECT_GT(reach, 0.0);
   EXPECT_NEAR(options.half_width, 3.0 * reach, 1e-15 * options.half_width);
-  EXPECT_THROW(neck_containing(c.saddle, {}, 3.0), std::invalid_argument);
-  EXPECT_THROW(neck_containing(c.saddle, trace.states, 1.0), std::invalid_argument);
-  EXPECT_THROW(neck_containing(c.saddle, {State::Zero()}, 3.0), std::invalid_argument);
+  EXPECT_THROW(neck_containing(c.general, std::vector<State>{}, 3.0), std::invalid_argument);
+  EXPECT_THROW(neck_containing(c.general, trace.states, 1.0), std::invalid_argument);
+  EXPECT_THROW(neck_containing(c.general, std::vector<State>{State::Zero()}, 3.0),
+               std::invalid_argument);
+  // Displacements of another size than the saddle's state are refused by name.
+  try {
+    neck_containing(c.general, std::vector<Eigen::VectorXd>{Eigen::VectorXd::Ones(6)}, 3.0);
+    FAIL() << "a 6-entry displacement was accepted for a 2-DOF saddle";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("6 entries"), std::string::npos) << e.what();
+  }
 }
 
 using Eigen::VectorXd;
@@ -111,10 +119,9 @@ TEST(NeckClassifier, InThePlaneTheSpatialProblemDecidesAsThePlanarOne) {
   const ModelEntry& planar = find_model("pcr3bp");
   const ModelEntry& spatial = find_model("cr3bp");
   const ParameterValues pv = planar.resolve(drag), sv = spatial.resolve(drag);
-  const auto system2 = planar.make_two_dof_system(pv);
+  const auto system2 = planar.make_system(pv);
   const auto system3 = spatial.make_system(sv);
-  const TwoDofSaddle saddle2 =
-      analyze_saddle(*system2, State(find_equilibrium(planar, pv, "L1").guess));
+  const Saddle saddle2 = analyze_saddle(*system2, find_equilibrium(planar, pv, "L1").guess);
   const Saddle saddle3 = analyze_saddle(*system3, find_equilibrium(spatial, sv, "L1").guess);
   NeckOptions options;
   options.half_width = 0.03;

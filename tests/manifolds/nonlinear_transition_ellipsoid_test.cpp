@@ -70,10 +70,10 @@ TEST(TwoDofNonlinearTransitionEllipsoid, SurfacePointsHaveEnergyHAndLieOnTheStab
   const State u1 = damped.basis.col(0).normalized();
   const State& n = damped.unstable_left;
   double max_xi = 0.0;
-  const NeckCoordinate xi(c.saddle);
+  const NeckCoordinate xi(c.general);
   for (const TwoDofEllipsoidPoint& p : surface.points)
     max_xi = std::max(max_xi, std::abs(xi(p.state)));
-  const NeckClassifier neck(*c.system, c.saddle, testing::neck_options(5.0 * max_xi));
+  const NeckClassifier neck(*c.system, c.general, testing::neck_options(5.0 * max_xi));
   double worst_return = 0.0;
   for (const TwoDofEllipsoidPoint& p : surface.points) {
     EXPECT_LE(std::abs(ellipsoid.energy_of(p.state) - kH), 1e-10) << p.polar << " " << p.azimuth;
@@ -116,8 +116,8 @@ TEST(TwoDofNonlinearTransitionEllipsoid, TraceIsTheBisectionBoundary) {
     EXPECT_LE(std::abs(p.section_residual), 1e-15);
   }
   const TwoDofSectionTrace linear = c.linear_trace();
-  const EnergySection section(*c.system, c.saddle, c.plane, kH, EnergyMode::kFull);
-  const NeckClassifier neck(*c.system, c.saddle, testing::neck_options(0.2));
+  const EnergySection section(*c.system, c.general, c.plane, kH, EnergyMode::kFull);
+  const NeckClassifier neck(*c.system, c.general, testing::neck_options(0.2));
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(linear.ellipse.shape);
   const Eigen::Vector2d& centre = linear.ellipse.center;
   constexpr double kDelta = 1e-9;

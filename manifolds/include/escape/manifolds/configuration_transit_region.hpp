@@ -108,10 +108,11 @@ struct MomentumEllipse {
   Eigen::Vector2d momentum(double psi) const;
 };
 
-// Energy E of `mode` as a function of the momentum at a fixed position.
+// Energy E of `mode` as a function of the momentum at a fixed position of a 2-DOF model.
 class PositionEnergy {
  public:
-  PositionEnergy(const TwoDofSystem& system, const TwoDofSaddle& saddle, double energy,
+  // Throws std::invalid_argument for h <= 0 or a saddle of other than 2 degrees of freedom.
+  PositionEnergy(const DynamicalSystem& system, const Saddle& saddle, double energy,
                  EnergyMode mode);
 
   double energy() const { return energy_; }
@@ -124,16 +125,17 @@ class PositionEnergy {
   State state(const Eigen::Vector2d& dx, const Eigen::Vector2d& p) const;
 
  private:
-  const TwoDofSystem& system_;
-  TwoDofSaddle saddle_;
+  const DynamicalSystem& system_;
+  TwoDofSaddle saddle_;  // the fixed-size form (two_dof_saddle): positions and momenta in 2-D
   double energy_;
   EnergyMode mode_;
   double saddle_energy_;
 };
 
-// Throws std::invalid_argument for invalid options or h <= 0. Failed rays are reported in
+// The region in the position plane of a 2-DOF model. Throws std::invalid_argument for invalid
+// options, h <= 0 or a saddle of other than 2 degrees of freedom. Failed rays are reported in
 // the result (reason in TransitRegionRay::failure), never silently dropped.
-TransitRegion configuration_transit_region(const TwoDofSystem& system, const TwoDofSaddle& saddle,
+TransitRegion configuration_transit_region(const DynamicalSystem& system, const Saddle& saddle,
                                            const NeckClassifier& neck, double energy,
                                            EnergyMode mode, const Ellipse2& reference,
                                            const TransitRegionOptions& options = {});

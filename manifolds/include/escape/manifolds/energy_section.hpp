@@ -30,18 +30,19 @@ EnergyMode parse_energy_mode(const std::string& text);
 class EnergySection {
  public:
   // Throw std::invalid_argument for h <= 0 or not finite, a fixed coordinate outside [0, N)
-  // or a displacement that is not finite. The 2-DOF form takes a 2-DOF system, its saddle and
-  // the plane of a section spec.
+  // or a displacement that is not finite. The plane form takes the plane of a section spec of
+  // a 2-DOF model (std::invalid_argument for a saddle of another N) and closes the energy on
+  // the saddle's fixed-size linearization (two_dof_saddle).
   EnergySection(const DynamicalSystem& system, const Saddle& saddle, int fixed, double displacement,
                 double energy, EnergyMode mode);
-  EnergySection(const TwoDofSystem& system, const TwoDofSaddle& saddle, const SectionPlane& plane,
+  EnergySection(const DynamicalSystem& system, const Saddle& saddle, const SectionPlane& plane,
                 double energy, EnergyMode mode);
 
   int fixed() const { return fixed_; }
   double displacement() const { return displacement_; }
   double energy() const { return energy_; }
   EnergyMode mode() const { return mode_; }
-  // The 2-DOF form's plane; throws std::logic_error for the form built from a fixed coordinate.
+  // The plane form's plane; throws std::logic_error for the form built from a fixed coordinate.
   const SectionPlane& plane() const;
 
   // The energy of a state in this section's mode.
@@ -52,12 +53,12 @@ class EnergySection {
   // saddle. Throws std::invalid_argument when x has not 2N - 2 entries or H is not convex in
   // the closed momentum.
   std::optional<Eigen::VectorXd> state(const Eigen::VectorXd& x) const;
-  // The 2-DOF form: the free coordinates (u, v) of its plane (std::logic_error otherwise).
+  // The plane form: the free coordinates (u, v) of its plane (std::logic_error otherwise).
   std::optional<State> state(double u, double v) const;
 
  private:
   const DynamicalSystem& system_;
-  // One of the two is set: the form for any N has the dynamic linearization, the 2-DOF form
+  // One of the two is set: the form for any N has the dynamic linearization, the plane form
   // the fixed-size one, so that its closures keep the 2-DOF arithmetic.
   Linearization linearization_;
   std::optional<TwoDofLinearization> linearization_2dof_;

@@ -48,11 +48,8 @@ struct NeckResult {
 
 class NeckClassifier {
  public:
-  // Throw std::invalid_argument for invalid options. The 2-DOF form takes a 2-DOF system and
-  // its saddle (the same classifier: the system is a DynamicalSystem).
+  // Throws std::invalid_argument for invalid options.
   NeckClassifier(const DynamicalSystem& system, const Saddle& saddle, const NeckOptions& options);
-  NeckClassifier(const TwoDofSystem& system, const TwoDofSaddle& saddle,
-                 const NeckOptions& options);
 
   double neck_coordinate(const Eigen::Ref<const Eigen::VectorXd>& z) const { return xi_(z); }
   double half_width() const { return options_.half_width; }
@@ -88,10 +85,11 @@ class NeckClassifier {
 };
 
 // Neck options whose bounding sections contain a section's linear trace: half width =
-// factor x the largest |xi| over the trace's states (displacements from the saddle), so
-// that orbits starting on the section begin inside the neck. Throws std::invalid_argument
-// for an empty trace, a trace on xi = 0 or a factor <= 1.
-NeckOptions neck_containing(const TwoDofSaddle& saddle, const std::vector<State>& trace_states,
-                            double factor = 5.0);
+// factor x the largest |xi| over the trace's states (displacements from the saddle, 2N
+// entries), so that orbits starting on the section begin inside the neck. Throws
+// std::invalid_argument for an empty trace, a trace on xi = 0 or a factor <= 1. States:
+// std::vector of State or VectorXd.
+template <class States>
+NeckOptions neck_containing(const Saddle& saddle, const States& trace_states, double factor = 5.0);
 
 }  // namespace escape

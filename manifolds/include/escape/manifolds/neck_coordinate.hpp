@@ -17,7 +17,6 @@ class NeckCoordinate {
  public:
   // Throw std::invalid_argument if the normal form's neck direction has no q_neck part.
   explicit NeckCoordinate(const Saddle& saddle);
-  explicit NeckCoordinate(const TwoDofSaddle& saddle);
 
   double operator()(const Eigen::Ref<const Eigen::VectorXd>& z) const {
     return functional_.dot(z - equilibrium_);

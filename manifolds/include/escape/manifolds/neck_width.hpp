@@ -36,8 +36,6 @@ struct NeckWidth {
 };
 
 // Throws std::invalid_argument unless reach > 0 and factor > 1 (finite).
-NeckWidth default_neck_width(const TwoDofSystem& system, const TwoDofSaddle& saddle,
-                             const NeckCoordinate& xi, double reach, double factor);
 NeckWidth default_neck_width(const DynamicalSystem& system, const Saddle& saddle,
                              const NeckCoordinate& xi, double reach, double factor);
 
