@@ -13,10 +13,13 @@
 
 #include "escape/core/format.hpp"
 #include "escape/core/transition_boundary.hpp"
+#include "fixed_size_forms.hpp"
 #include "parallel_for.hpp"
 
 namespace escape {
 namespace {
+
+const char* const kPositionPlane = "the region is computed in the position plane";
 
 Eigen::Vector2d unit(double angle) {
   return Eigen::Vector2d(std::cos(angle), std::sin(angle));
@@ -202,17 +205,6 @@ class RayRun {
   int redone_ = 0;
 };
 
-// The fixed-size form of a 2-DOF saddle: the region lives in the position plane.
-TwoDofSaddle position_plane_saddle(const Saddle& saddle, const char* who) {
-  if (saddle.degrees_of_freedom() != kDegreesOfFreedom) {
-    throw std::invalid_argument(std::string(who) +
-                                ": the region is computed in the position plane of a 2-DOF "
-                                "model; this saddle has " +
-                                format_number(saddle.degrees_of_freedom()) + " degrees of freedom");
-  }
-  return two_dof_saddle(saddle);
-}
-
 }  // namespace
 
 Eigen::Vector2d MomentumEllipse::momentum(double psi) const {
@@ -222,7 +214,7 @@ Eigen::Vector2d MomentumEllipse::momentum(double psi) const {
 PositionEnergy::PositionEnergy(const DynamicalSystem& system, const Saddle& saddle, double energy,
                                EnergyMode mode)
     : system_(system),
-      saddle_(position_plane_saddle(saddle, "PositionEnergy")),
+      saddle_(detail::fixed_size_saddle(saddle, "PositionEnergy", kPositionPlane)),
       energy_(energy),
       mode_(mode),
       saddle_energy_(system.hamiltonian(saddle.state())) {
@@ -330,7 +322,8 @@ TransitRegion configuration_transit_region(const DynamicalSystem& system, const 
     throw std::invalid_argument("configuration_transit_region: " + error);
   }
   const auto start = std::chrono::steady_clock::now();
-  const TwoDofSaddle saddle = position_plane_saddle(general, "configuration_transit_region");
+  const TwoDofSaddle saddle =
+      detail::fixed_size_saddle(general, "configuration_transit_region", kPositionPlane);
   const PositionEnergy position_energy(system, general, energy, mode);
   const LinearTransitionBoundary linear(saddle.linearization, saddle.normal_form, energy);
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(reference.shape);

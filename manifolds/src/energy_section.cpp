@@ -6,6 +6,7 @@
 #include "escape/core/format.hpp"
 #include "escape/core/linear_section_trace.hpp"
 #include "escape/core/transition_boundary.hpp"
+#include "fixed_size_forms.hpp"
 
 namespace escape {
 namespace {
@@ -53,16 +54,6 @@ std::optional<Vec> close_full_energy(const DynamicalSystem& system, const Vec& e
   return std::nullopt;
 }
 
-TwoDofLinearization fixed_size_linearization(const Saddle& saddle) {
-  if (saddle.degrees_of_freedom() != kDegreesOfFreedom) {
-    throw std::invalid_argument(
-        "EnergySection: a section plane is a section of a 2-DOF model; this saddle has " +
-        format_number(saddle.degrees_of_freedom()) +
-        " degrees of freedom (give the section as a fixed coordinate and a displacement)");
-  }
-  return two_dof_saddle(saddle).linearization;
-}
-
 void check_energy(double energy) {
   if (!(energy > 0.0) || !std::isfinite(energy)) {
     throw std::invalid_argument("EnergySection: the energy above the saddle must be > 0, got " +
@@ -107,7 +98,11 @@ EnergySection::EnergySection(const DynamicalSystem& system, const Saddle& saddle
 EnergySection::EnergySection(const DynamicalSystem& system, const Saddle& saddle,
                              const SectionPlane& plane, double energy, EnergyMode mode)
     : system_(system),
-      linearization_2dof_(fixed_size_linearization(saddle)),
+      linearization_2dof_(detail::fixed_size_saddle(saddle, "EnergySection",
+                                                    "a section plane is a section",
+                                                    " (give the section as a fixed coordinate "
+                                                    "and a displacement)")
+                              .linearization),
       plane_(plane),
       fixed_(plane.coordinate),
       displacement_(plane.displacement),

@@ -20,6 +20,7 @@
 
 #include "escape/core/format.hpp"
 #include "escape/core/root_finding.hpp"
+#include "fixed_size_forms.hpp"
 #include "parallel_for.hpp"
 #include "quadratic_graph.hpp"
 
@@ -309,6 +310,11 @@ std::string EllipsoidTraceSummary::BriefReport() const {
 
 namespace {
 
+// The 2-DOF ellipsoid's flights run on the fixed-size flow, and its chart on 4-vectors.
+const char* const kEllipsoid = "TwoDofNonlinearTransitionEllipsoid";
+const char* const kFlights = "its flights run on the fixed-size system";
+const char* const kAnySystem = " (NonlinearTransitionEllipsoid takes any system)";
+
 // The chart of E^s at energy h with the options' forward time (default 14 / beta1), the
 // options checked first.
 StableSubspaceChart ellipsoid_chart(const TwoDofSaddle& saddle, double energy,
@@ -329,17 +335,17 @@ StableSubspaceChart ellipsoid_chart(const TwoDofSaddle& saddle, double energy,
 }  // namespace
 
 TwoDofNonlinearTransitionEllipsoid::TwoDofNonlinearTransitionEllipsoid(
-    const TwoDofSystem& system, const TwoDofSaddle& saddle, double energy,
+    const DynamicalSystem& system, const Saddle& saddle, double energy,
     const TwoDofNonlinearEllipsoidOptions& options)
-    : system_(system),
-      saddle_(saddle),
+    : system_(detail::fixed_size_system(system, kEllipsoid, kFlights, kAnySystem)),
+      saddle_(detail::fixed_size_saddle(saddle, kEllipsoid, kFlights, kAnySystem)),
       energy_(energy),
       options_(options),
-      chart_(ellipsoid_chart(saddle, energy, options)) {
-  saddle_energy_ = system.hamiltonian(saddle.state());
+      chart_(ellipsoid_chart(saddle_, energy, options)) {
+  saddle_energy_ = system_.hamiltonian(saddle_.state());
   tau_ = chart_.forward_time();
   time_limit_ = options.time_limit > 0.0 ? options.time_limit
-                                         : 4.0 * tau_ + 20.0 / saddle.normal_form.damped.beta2;
+                                         : 4.0 * tau_ + 20.0 / saddle_.normal_form.damped.beta2;
   frame_ = frame(options.pole_coordinate);
 }
 
@@ -523,7 +529,7 @@ TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblem& problem, int 
   const PlanarTransit& planar =
       problem.require_planar("the 2-DOF nonlinear ellipsoid (TwoDofNonlinearEllipsoidOptions)");
   options.mode = problem.energy_mode();
-  const TwoDofNonlinearTransitionEllipsoid ellipsoid(planar.system(), planar.saddle(),
+  const TwoDofNonlinearTransitionEllipsoid ellipsoid(problem.system(), problem.saddle(),
                                                      problem.energy(), options);
   TransitBoundary boundary = ellipsoid.trace(planar.section(), points);
   if (problem.reaches_section()) {

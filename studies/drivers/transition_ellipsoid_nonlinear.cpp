@@ -96,8 +96,7 @@ int main(int argc, char** argv) {
             general, analyze_saddle(*general, Eigen::VectorXd::Zero(kStateDimension)),
             make_section(0, args["section_x"], {"x", "y", "px", "py"}), h, EnergyMode::kFull);
         const SectionPlane& plane = problem.planar()->section();
-        const TwoDofSystem& system = problem.planar()->system();
-        const TwoDofSaddle& saddle = problem.planar()->saddle();
+        const State saddle_state(problem.saddle().state());
         const LinearTransitionBoundary& linear = problem.planar()->linear();
         const int trace_points = static_cast<int>(args["trace_points"]);
         const TwoDofSectionTrace linear_trace = problem.planar()->linear_trace(trace_points);
@@ -106,7 +105,7 @@ int main(int argc, char** argv) {
         }
 
         // The nonlinear ellipsoid: surface and trace.
-        const TwoDofNonlinearTransitionEllipsoid ellipsoid(system, saddle, h);
+        const TwoDofNonlinearTransitionEllipsoid ellipsoid(problem.system(), problem.saddle(), h);
         const int rows = static_cast<int>(args["surface_rows"]);
         const int columns = static_cast<int>(args["surface_columns"]);
         const TwoDofEllipsoidSurface surface = ellipsoid.surface(rows, columns);
@@ -178,14 +177,14 @@ int main(int argc, char** argv) {
         auto nonlinear_csv = out.csv("nonlinear_surface.csv", nl_header);
         for (int i = 0; i < rows; ++i) {
           for (int jj = 0; jj <= columns; ++jj) {  // the first column repeated: a closed grid
-            const State dl = surface.at(i, jj % columns).linear - saddle.state();
+            const State dl = surface.at(i, jj % columns).linear - saddle_state;
             linear_csv.row(grid_row(i, jj, linear.critical_side(dl), ball, dl));
           }
           // The nonlinear points: a scattered sample (see the library header), each pole once.
           const bool pole = i == 0 || i == rows - 1;
           for (int j = 0; j < (pole ? 1 : columns); ++j) {
             const TwoDofEllipsoidPoint& p = surface.at(i, j);
-            const State dn = p.state - saddle.state();
+            const State dn = p.state - saddle_state;
             const Eigen::Vector3d dir = ellipsoid.sphere_direction(p.state);
             std::vector<double> row = {static_cast<double>(i),
                                        static_cast<double>(j),
@@ -207,7 +206,8 @@ int main(int argc, char** argv) {
         TwoDofNonlinearEllipsoidOptions slice_options;
         slice_options.chord_tolerance = 1e-4;
         slice_options.angle_tolerance = 1e-8;
-        const TwoDofNonlinearTransitionEllipsoid slicer(system, saddle, h, slice_options);
+        const TwoDofNonlinearTransitionEllipsoid slicer(problem.system(), problem.saddle(), h,
+                                                        slice_options);
         const int slices = static_cast<int>(args["slices"]);
         const int slice_points = static_cast<int>(args["slice_points"]);
         auto slices_csv = out.csv("nonlinear_slices.csv", [&] {
@@ -220,7 +220,7 @@ int main(int argc, char** argv) {
           const double t = 0.5 * (1.0 - std::cos(std::numbers::pi * k / (slices + 1)));
           const double level = x_min.value + t * (x_max.value - x_min.value);
           if (k == 0 || k == slices + 1) {  // the extreme points: the caps
-            const State dz = (k == 0 ? x_min.state : x_max.state) - saddle.state();
+            const State dz = (k == 0 ? x_min.state : x_max.state) - saddle_state;
             std::vector<double> row = {static_cast<double>(k), level};
             for (double v : state_values(ball, dz)) row.push_back(v);
             slices_csv.row(row);
@@ -232,7 +232,7 @@ int main(int argc, char** argv) {
           for (const auto& p : slice.points) {
             if (!p.ok) continue;
             std::vector<double> row = {static_cast<double>(k), level};
-            for (double v : state_values(ball, p.state - saddle.state())) row.push_back(v);
+            for (double v : state_values(ball, p.state - saddle_state)) row.push_back(v);
             slices_csv.row(row);
           }
         }
@@ -241,14 +241,14 @@ int main(int argc, char** argv) {
           // In the order of ordered_curve: by angle around the linear trace's centre.
           std::vector<std::pair<double, State>> keyed;
           for (const auto& p : trace.points) {
-            if (p.ok) keyed.emplace_back(p.angle, p.state - saddle.state());
+            if (p.ok) keyed.emplace_back(p.angle, p.state - saddle_state);
           }
           std::stable_sort(keyed.begin(), keyed.end(),
                            [](const auto& l, const auto& r) { return l.first < r.first; });
           for (const auto& k : keyed) nonlinear_states.push_back(k.second);
         }
         for (const auto& r : bisection.points) {
-          if (r.ok) bisection_states.push_back(r.state - saddle.state());
+          if (r.ok) bisection_states.push_back(r.state - saddle_state);
         }
         const nlohmann::json trace_names =
             write_named_curves(out, "traces.csv", ball,

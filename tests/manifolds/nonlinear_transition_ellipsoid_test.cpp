@@ -28,7 +28,7 @@ constexpr double kH = 0.01;
 // direction, ~exp((beta2 - delta) tau) * 1e-12: a slide along the ellipsoid.)
 TEST(TwoDofNonlinearTransitionEllipsoid, ReproducesTheLinearEllipsoidOnTheLinearizedModel) {
   const testing::SaddleCase c(testing::ball(1.0, 2.0), kH, -0.02, true);
-  const TwoDofNonlinearTransitionEllipsoid ellipsoid(*c.system, c.saddle, kH);
+  const TwoDofNonlinearTransitionEllipsoid ellipsoid(*c.system, c.general, kH);
   const TwoDofEllipsoidSurface surface = ellipsoid.surface(5, 6);
   ASSERT_EQ(surface.summary.points_ok, 30) << surface.summary.BriefReport();
   const State& n = c.saddle.normal_form.damped.unstable_left;
@@ -62,7 +62,7 @@ TEST(TwoDofNonlinearTransitionEllipsoid, ReproducesTheLinearEllipsoidOnTheLinear
 // of 1e-5 sends the forward orbit away from the saddle.
 TEST(TwoDofNonlinearTransitionEllipsoid, SurfacePointsHaveEnergyHAndLieOnTheStableManifold) {
   const testing::SaddleCase c(testing::ball(1.0, 2.0), kH, -0.02, false);
-  const TwoDofNonlinearTransitionEllipsoid ellipsoid(*c.system, c.saddle, kH);
+  const TwoDofNonlinearTransitionEllipsoid ellipsoid(*c.system, c.general, kH);
   const TwoDofEllipsoidSurface surface = ellipsoid.surface(5, 6);
   ASSERT_EQ(surface.summary.points_ok, 30) << surface.summary.BriefReport();
   const State& eq = c.saddle.state();
@@ -107,7 +107,7 @@ TEST(TwoDofNonlinearTransitionEllipsoid, SurfacePointsHaveEnergyHAndLieOnTheStab
 // outside does not: the criterion by which bisection_boundary locates it.
 TEST(TwoDofNonlinearTransitionEllipsoid, TraceIsTheBisectionBoundary) {
   const testing::SaddleCase c(testing::ball(1.0, 2.0), kH, -0.02, false);
-  const TwoDofNonlinearTransitionEllipsoid ellipsoid(*c.system, c.saddle, kH);
+  const TwoDofNonlinearTransitionEllipsoid ellipsoid(*c.system, c.general, kH);
   const TransitBoundary trace = ellipsoid.trace(c.plane, 24);
   ASSERT_TRUE(trace.closed()) << trace.message;
   EXPECT_EQ(trace.ellipsoid->summary.toward_saddle_fraction, 1.0);
@@ -145,7 +145,7 @@ TEST(TwoDofNonlinearTransitionEllipsoid, TraceIsTheBisectionBoundary) {
 // The section {x = c} is cut exactly when c lies beyond the surface's reach in x.
 TEST(TwoDofNonlinearTransitionEllipsoid, ReachDecidesWhetherTheSectionIsCut) {
   const testing::SaddleCase c(testing::ball(1.0, 2.0), kH, -0.02, false);
-  const TwoDofNonlinearTransitionEllipsoid ellipsoid(*c.system, c.saddle, kH);
+  const TwoDofNonlinearTransitionEllipsoid ellipsoid(*c.system, c.general, kH);
   const EllipsoidReach reach = ellipsoid.reach(0, -1);
   ASSERT_TRUE(reach.converged) << reach.failure;
   EXPECT_LE(std::abs(ellipsoid.energy_of(reach.state) - kH), 1e-10);
@@ -176,15 +176,27 @@ TEST(RadialDeviation, MeasuresAlongTheRayBetweenTheRays) {
 
 TEST(TwoDofNonlinearTransitionEllipsoid, RejectsBadInput) {
   const testing::SaddleCase conservative(testing::ball(1.0, 0.0), kH, -0.02, false);
-  EXPECT_THROW(TwoDofNonlinearTransitionEllipsoid(*conservative.system, conservative.saddle, kH),
+  EXPECT_THROW(TwoDofNonlinearTransitionEllipsoid(*conservative.system, conservative.general, kH),
                std::invalid_argument);
   const testing::SaddleCase c(testing::ball(1.0, 2.0), kH, -0.02, false);
-  EXPECT_THROW(TwoDofNonlinearTransitionEllipsoid(*c.system, c.saddle, 0.0), std::invalid_argument);
+  EXPECT_THROW(TwoDofNonlinearTransitionEllipsoid(*c.system, c.general, 0.0),
+               std::invalid_argument);
   TwoDofNonlinearEllipsoidOptions options;
   options.threads = -1;
-  EXPECT_THROW(TwoDofNonlinearTransitionEllipsoid(*c.system, c.saddle, kH, options),
+  EXPECT_THROW(TwoDofNonlinearTransitionEllipsoid(*c.system, c.general, kH, options),
                std::invalid_argument);
-  const TwoDofNonlinearTransitionEllipsoid ellipsoid(*c.system, c.saddle, kH);
+  // The 2-DOF construction needs the fixed-size system of a 2-DOF model, and says so.
+  const ModelEntry& spatial = find_model("cr3bp");
+  const ParameterValues values = spatial.resolve({{"drag", "internal"}, {"c_h", "0.001"}});
+  const auto system3 = spatial.make_system(values);
+  const Saddle saddle3 = analyze_saddle(*system3, find_equilibrium(spatial, values, "L1").guess);
+  try {
+    const TwoDofNonlinearTransitionEllipsoid e3(*system3, saddle3, kH);
+    FAIL() << "a 3-DOF system was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("3 degrees of freedom"), std::string::npos) << e.what();
+  }
+  const TwoDofNonlinearTransitionEllipsoid ellipsoid(*c.system, c.general, kH);
   EXPECT_THROW(ellipsoid.surface(2, 8), std::invalid_argument);
   EXPECT_THROW(ellipsoid.trace(c.plane, 2), std::invalid_argument);
   EXPECT_THROW(ellipsoid.reach(0, 0), std::invalid_argument);

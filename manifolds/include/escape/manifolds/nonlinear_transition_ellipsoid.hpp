@@ -37,7 +37,7 @@
 // The start surface is the chart of the stable subspace (stable_subspace_chart.hpp), as for
 // the stable-manifold boundary.
 //
-//   TwoDofNonlinearTransitionEllipsoid ellipsoid(system, saddle, /*energy=*/0.01);
+//   TwoDofNonlinearTransitionEllipsoid ellipsoid(*system, saddle, /*energy=*/0.01);
 //   TwoDofEllipsoidSurface s = ellipsoid.surface(25, 48);       // W^s ∩ {E = h} on a grid
 //   TransitBoundary t = ellipsoid.trace(plane, 128);      // its cut by the section
 //   EllipsoidReach r = ellipsoid.reach(0, -1);            // min of x on it: the section
@@ -186,9 +186,11 @@ struct EllipsoidReach {
 
 class TwoDofNonlinearTransitionEllipsoid {
  public:
-  // Throws std::invalid_argument for h <= 0, invalid options, or a saddle without damping
+  // The system is the fixed-size system of a 2-DOF model (make_system builds it for one): the
+  // flights run on the 2-DOF flow. Throws std::invalid_argument for another system, a saddle
+  // of other than 2 degrees of freedom, h <= 0, invalid options, or a saddle without damping
   // (its stable set near the saddle is the 2-D tube, not a 3-D W^s).
-  TwoDofNonlinearTransitionEllipsoid(const TwoDofSystem& system, const TwoDofSaddle& saddle,
+  TwoDofNonlinearTransitionEllipsoid(const DynamicalSystem& system, const Saddle& saddle,
                                      double energy,
                                      const TwoDofNonlinearEllipsoidOptions& options = {});
 
@@ -229,7 +231,7 @@ class TwoDofNonlinearTransitionEllipsoid {
   TwoDofEllipsoidPoint shoot_direction(const Eigen::Vector3d& y) const;
 
   const TwoDofSystem& system_;
-  TwoDofSaddle saddle_;
+  TwoDofSaddle saddle_;  // the fixed-size form (two_dof_saddle)
   double energy_;
   TwoDofNonlinearEllipsoidOptions options_;
   double saddle_energy_ = 0.0;
