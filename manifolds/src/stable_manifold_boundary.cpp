@@ -972,7 +972,7 @@ TransitBoundary stable_manifold_boundary(const TransitProblem& problem,
     po.order = options.parameterization_order;
     po.sample_spheres = false;
     try {
-      parameterization.emplace(planar_of(problem).system(), planar_of(problem).saddle(), h, po);
+      parameterization.emplace(problem.system(), problem.saddle(), h, po);
       summary.parameterization_order = po.order;
       summary.parameterization_seconds = parameterization->summary().seconds;
       solve_on_chart(problem, *parameterization, options, rays, pending, summary);

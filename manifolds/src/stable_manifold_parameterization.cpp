@@ -10,9 +10,18 @@
 #include <stdexcept>
 
 #include "escape/core/format.hpp"
+#include "fixed_size_forms.hpp"
 
 namespace escape {
 namespace {
+
+// K is built from a tape of the fixed-size vector field, and evaluated on 4-vectors.
+const char* const kParameterization = "StableManifoldParameterization";
+const char* const kTapes = "K is built on the fixed-size system";
+
+const TwoDofSystem& fixed_size(const DynamicalSystem& system) {
+  return detail::fixed_size_system(system, kParameterization, kTapes);
+}
 
 using Complex = std::complex<double>;
 using autodiff::TapeOp;
@@ -413,9 +422,11 @@ std::vector<std::array<int, 3>> StableManifoldParameterization::monomial_exponen
 }
 
 StableManifoldParameterization::StableManifoldParameterization(
-    const TwoDofSystem& system, const TwoDofSaddle& saddle, double energy,
+    const DynamicalSystem& general_system, const Saddle& general_saddle, double energy,
     const ParameterizationOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  const TwoDofSystem& system = fixed_size(general_system);
+  const TwoDofSaddle saddle = detail::fixed_size_saddle(general_saddle, kParameterization, kTapes);
   std::string error;
   if (!options.IsValid(&error)) {
     throw std::invalid_argument("StableManifoldParameterization: " + error);
@@ -821,27 +832,34 @@ Eigen::Matrix3d StableManifoldParameterization::linear_flow(double t) const {
   return e;
 }
 
-State StableManifoldParameterization::defect(const TwoDofSystem& system,
+State StableManifoldParameterization::defect(const DynamicalSystem& system,
                                              const Eigen::Vector3d& s) const {
+  return defect_on(fixed_size(system), s);
+}
+
+State StableManifoldParameterization::defect_on(const TwoDofSystem& system,
+                                                const Eigen::Vector3d& s) const {
   Eigen::Matrix<double, kStateDimension, 3> dk;
   const State k = point(s, &dk);
   return system.vector_field(k) - dk * dynamics(s);
 }
 
-double StableManifoldParameterization::error_bound(const TwoDofSystem& system,
+double StableManifoldParameterization::error_bound(const DynamicalSystem& general,
                                                    double radius) const {
+  const TwoDofSystem& system = fixed_size(general);
   static const std::vector<Eigen::Vector3d> directions = sphere_directions(24);
   double worst = 0.0;
   for (const Eigen::Vector3d& d : directions) {
-    const State e = defect(system, radius * d);
+    const State e = defect_on(system, radius * d);
     worst = std::max(worst, std::abs(unstable_left_.dot(e)));
   }
   return worst * unstable_.norm() / beta1_;
 }
 
-double StableManifoldParameterization::cylinder_error_bound(const TwoDofSystem& system,
+double StableManifoldParameterization::cylinder_error_bound(const DynamicalSystem& general,
                                                             double fast_radius,
                                                             double focus_radius) const {
+  const TwoDofSystem& system = fixed_size(general);
   // Under the linear part of R, |s1| and |(s2, s3)| both decrease: the forward orbit of a
   // point of the cylinder stays in it. Sampled on its rims at 4 heights and 4 radii.
   // The rims |s1| = a with |(s2, s3)| = b (where the majorant of the defect, sum |c_alpha|
@@ -857,7 +875,7 @@ double StableManifoldParameterization::cylinder_error_bound(const TwoDofSystem& 
       for (int k = 0; k < angles; ++k) {
         const double phi = 2.0 * std::numbers::pi * (k + 0.5 * (sign > 0)) / kAngles;
         const Eigen::Vector3d s(sign * height, radius * std::cos(phi), radius * std::sin(phi));
-        worst = std::max(worst, std::abs(unstable_left_.dot(defect(system, s))));
+        worst = std::max(worst, std::abs(unstable_left_.dot(defect_on(system, s))));
       }
     }
   }

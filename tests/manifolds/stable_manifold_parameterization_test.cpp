@@ -9,6 +9,7 @@
 #include <string>
 
 #include "escape/core/flow.hpp"
+#include "escape/core/model_registry.hpp"
 #include "escape/core/model_system.hpp"
 #include "manifold_test_support.hpp"
 
@@ -79,7 +80,7 @@ TEST(StableManifoldParameterization, InvarianceDefectDecaysWithTheOrder) {
   for (const testing::ModelCase& c : {rotating_ball(), pcr3bp()}) {
     double previous = 0.0;
     for (int n : {6, 10, 14, 18}) {
-      const StableManifoldParameterization p(*c.system, c.saddle, c.energy, order(n));
+      const StableManifoldParameterization p(*c.system, c.general, c.energy, order(n));
       EXPECT_LT(p.summary().linear_defect, 1e-12);
       const double e = p.cylinder_error_bound(*c.system, 0.3, 1.0);
       std::cout << "order " << n << ": defect bound on |s1| <= 0.3, |s_focus| <= 1: " << e << "\n";
@@ -98,7 +99,7 @@ TEST(StableManifoldParameterization, TrustedRadiusFromTheSampledError) {
   const testing::ModelCase c = rotating_ball();
   ParameterizationOptions o;
   o.order = 16;
-  const StableManifoldParameterization p(*c.system, c.saddle, c.energy, o);
+  const StableManifoldParameterization p(*c.system, c.general, c.energy, o);
   const ParameterizationSummary& s = p.summary();
   ASSERT_GE(s.radii.size(), 2u);
   EXPECT_GT(s.trusted_radius, 0.2);
@@ -113,7 +114,7 @@ TEST(StableManifoldParameterization, TrustedRadiusFromTheSampledError) {
 // period T of the focus, for a start in the focus plane.
 TEST(StableManifoldParameterization, ForwardOrbitConvergesAtTheRateOfR) {
   const testing::ModelCase c = rotating_ball();
-  const StableManifoldParameterization p(*c.system, c.saddle, c.energy, order(20));
+  const StableManifoldParameterization p(*c.system, c.general, c.energy, order(20));
   const double beta1 = c.saddle.normal_form.damped.beta1;
   const Eigen::Vector3d s(0.2, 0.6, 0.5);
   const double error = conjugacy_error(*c.system, p, s, {1.0 / beta1, 4.0 / beta1, 8.0 / beta1});
@@ -140,7 +141,7 @@ TEST(StableManifoldParameterization, ForwardOrbitConvergesAtTheRateOfR) {
 // they are kept in R, which is then nonlinear, and K(s) still flies as phi_R.
 TEST(StableManifoldParameterization, NearResonancesOfTheWeaklyDampedFocusStayInR) {
   const testing::ModelCase c = pcr3bp();
-  const StableManifoldParameterization p(*c.system, c.saddle, c.energy, order(20));
+  const StableManifoldParameterization p(*c.system, c.general, c.energy, order(20));
   EXPECT_TRUE(p.resonant());
   EXPECT_FALSE(p.summary().resonances.empty());
   for (const ParameterizationResonance& r : p.summary().resonances) {
@@ -159,9 +160,10 @@ TEST(StableManifoldParameterization, NearResonancesOfTheWeaklyDampedFocusStayInR
 TEST(StableManifoldParameterization, ExactResonanceIsKeptInTheConjugateDynamics) {
   const auto system = make_two_dof_system(ResonantSaddleFocus{});
   const TwoDofSaddle saddle = analyze_saddle(*system, State::Zero());
+  const Saddle general = testing::general_of(*system, State::Zero());
   ASSERT_EQ(saddle.normal_form.damped.type, DampedSaddleType::kSaddleFocus);
   const double h = 0.01;
-  const StableManifoldParameterization p(*system, saddle, h, order(12));
+  const StableManifoldParameterization p(*system, general, h, order(12));
   const double beta2 = -p.linear_dynamics()(0, 0), delta = -p.linear_dynamics()(1, 1);
   ASSERT_NEAR(beta2, 2.0 * delta, 1e-12);
   const double beta1 = saddle.normal_form.damped.beta1;
@@ -187,7 +189,7 @@ TEST(StableManifoldParameterization, ExactResonanceIsKeptInTheConjugateDynamics)
 
   ParameterizationOptions divide = order(12);
   divide.resonance_tolerance = 0.0;  // divide by the zero divisor
-  const StableManifoldParameterization q(*system, saddle, h, divide);
+  const StableManifoldParameterization q(*system, general, h, divide);
   EXPECT_FALSE(q.resonant());
   EXPECT_FALSE(q.cylinder_error_bound(*system, 0.5, 0.5) < 1e-4);
 }
@@ -196,12 +198,23 @@ TEST(StableManifoldParameterization, InvalidInputIsRejected) {
   const testing::ModelCase c = rotating_ball();
   ParameterizationOptions o;
   o.order = 0;
-  EXPECT_THROW(StableManifoldParameterization(*c.system, c.saddle, c.energy, o),
+  EXPECT_THROW(StableManifoldParameterization(*c.system, c.general, c.energy, o),
                std::invalid_argument);
-  EXPECT_THROW(StableManifoldParameterization(*c.system, c.saddle, -1.0), std::invalid_argument);
+  EXPECT_THROW(StableManifoldParameterization(*c.system, c.general, -1.0), std::invalid_argument);
   const testing::SaddleCase conservative(testing::ball(1.0, 0.0), 0.01, -0.02, false);
-  EXPECT_THROW(StableManifoldParameterization(*conservative.system, conservative.saddle, 0.01),
+  EXPECT_THROW(StableManifoldParameterization(*conservative.system, conservative.general, 0.01),
                std::invalid_argument);
+  // K is built on the fixed-size system of a 2-DOF model, and a 3-DOF one is refused by name.
+  const ModelEntry& spatial = find_model("cr3bp");
+  const ParameterValues values = spatial.resolve({{"drag", "internal"}, {"c_h", "0.001"}});
+  const auto system3 = spatial.make_system(values);
+  const Saddle saddle3 = analyze_saddle(*system3, find_equilibrium(spatial, values, "L1").guess);
+  try {
+    const StableManifoldParameterization k3(*system3, saddle3, 0.01);
+    FAIL() << "a 3-DOF system was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("3 degrees of freedom"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

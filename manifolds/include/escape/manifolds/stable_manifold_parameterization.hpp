@@ -83,10 +83,12 @@ struct ParameterizationSummary {
 
 class StableManifoldParameterization {
  public:
-  // Throws std::invalid_argument for invalid options, a saddle without damping, a system
-  // whose vector field cannot be recorded as a tape, or H2 not positive on E^s.
-  StableManifoldParameterization(const TwoDofSystem& system, const TwoDofSaddle& saddle,
-                                 double energy, const ParameterizationOptions& options = {});
+  // The system is the fixed-size system of a 2-DOF model (make_system builds it for one),
+  // here and in the methods that take one. Throws std::invalid_argument for another system or
+  // N, invalid options, a saddle without damping, a system whose vector field cannot be
+  // recorded as a tape, or H2 not positive on E^s.
+  StableManifoldParameterization(const DynamicalSystem& system, const Saddle& saddle, double energy,
+                                 const ParameterizationOptions& options = {});
 
   int order() const { return order_; }
   const ParameterizationSummary& summary() const { return summary_; }
@@ -105,7 +107,7 @@ class StableManifoldParameterization {
   // R(s), the conjugate dynamics.
   Eigen::Vector3d dynamics(const Eigen::Vector3d& s) const;
   // The invariance defect f(K(s)) - DK(s) R(s).
-  State defect(const TwoDofSystem& system, const Eigen::Vector3d& s) const;
+  State defect(const DynamicalSystem& system, const Eigen::Vector3d& s) const;
   // phi_R^t(s), the flow of R (exact where R = Lambda s, else RK4).
   Eigen::Vector3d flow(const Eigen::Vector3d& s, double t) const;
   // exp(Lambda t).
@@ -113,10 +115,10 @@ class StableManifoldParameterization {
   // Whether R has resonant terms (else R(s) = Lambda s).
   bool resonant() const { return !r_linear_; }
   // The estimate of the distance from K(s) to W^s for |s| <= radius (see the header).
-  double error_bound(const TwoDofSystem& system, double radius) const;
+  double error_bound(const DynamicalSystem& system, double radius) const;
   // The same estimate over the cylinder |s1| <= fast_radius, |(s2, s3)| <= focus_radius,
   // which the linear part of R maps into itself (forward orbits of its points stay in it).
-  double cylinder_error_bound(const TwoDofSystem& system, double fast_radius,
+  double cylinder_error_bound(const DynamicalSystem& system, double fast_radius,
                               double focus_radius) const;
   // The coefficients of K_n (state displacement per monomial s1^a s2^b s3^c, a + b + c = n,
   // in the order of monomial_exponents(n)).
@@ -126,6 +128,7 @@ class StableManifoldParameterization {
   Eigen::Vector3d linear_coordinates(const State& dz) const;
 
  private:
+  State defect_on(const TwoDofSystem& system, const Eigen::Vector3d& s) const;
   void build(const TwoDofSystem& system, const ParameterizationOptions& options);
   void sample_error(const TwoDofSystem& system, const ParameterizationOptions& options);
   void build_tables();
