@@ -109,10 +109,9 @@ void run(const StudyArgs& args) {
   StudyOutput out(kStudy, args.directory);
   const double h = args["h"];
   const BallCase ball = make_ball_case("conservative", args["omega"], 0.0, h, args["I"]);
-  const std::shared_ptr<const TwoDofSystem> system =
-      make_two_dof_system(BallOnSurface(ball.parameters));
-  const TwoDofSaddle saddle = analyze_saddle(*system, State::Zero());
-  const DynamicalSystem& general = *system;  // the flows' interface (any N)
+  // The ball's fixed-size system (make_system builds it for a 2-DOF model) and its saddle.
+  const std::shared_ptr<const DynamicalSystem> system = make_system(BallOnSurface(ball.parameters));
+  const Saddle saddle = analyze_saddle(*system, Eigen::VectorXd::Zero(kStateDimension));
   const SectionPlane plane = make_section(0, args["section_x"], {"x", "y", "px", "py"});
   auto& meta = out.meta();
   meta["description"] =
@@ -124,10 +123,6 @@ void run(const StudyArgs& args) {
   // The Lyapunov family (the family of the saddle's one centre mode, on the N-DOF stack) and
   // the orbit of energy h.
   const auto t_family = std::chrono::steady_clock::now();
-  const std::unique_ptr<DynamicalSystem> general_system =
-      make_system(BallOnSurface(ball.parameters));
-  const Saddle general_saddle =
-      analyze_saddle(*general_system, Eigen::VectorXd::Zero(kStateDimension));
   const double h_min = args["family_h_min"], h_max = args["family_h_max"];
   const int family_orbits = static_cast<int>(args["family_orbits"]);
   CentreModeFamilyOptions family_options;
@@ -136,7 +131,7 @@ void run(const StudyArgs& args) {
         k + 1 == family_orbits ? h_max : h_min + (h_max - h_min) * k / (family_orbits - 1));
   }
   const CentreModeFamily family =
-      centre_mode_family(*general_system, general_saddle, 1, h_min, h_max, family_options);
+      centre_mode_family(*system, saddle, 1, h_min, h_max, family_options);
   if (!family.complete || static_cast<int>(family.family.reported.size()) != family_orbits) {
     throw std::runtime_error("Lyapunov family incomplete: " + family.message);
   }
@@ -152,15 +147,15 @@ void run(const StudyArgs& args) {
       {"orbits", family.family.reported.size()},
       {"message", family.message},
       {"continuation_steps", family.family.summary.steps},
-      {"linear_period", 2 * kPi / saddle.normal_form.omega_p},
+      {"linear_period", 2 * kPi / saddle.normal_form.omegas.front()},
       {"seconds",
        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_family).count()}};
-  const LyapunovOrbit orbit = lyapunov_orbit(*system, general_saddle, h);
+  const LyapunovOrbit orbit = lyapunov_orbit(*system, saddle, h);
   if (!orbit.summary.converged()) {
     throw std::runtime_error("Lyapunov orbit: " + orbit.summary.BriefReport());
   }
   meta["orbit"] = orbit_json(orbit);
-  const State z_star = saddle.state();
+  const State z_star(saddle.state());
   {
     auto csv = out.csv("orbits.csv", header("curve"));
     for (const State& z : sample_periodic(*system, orbit, 360))
@@ -172,7 +167,7 @@ void run(const StudyArgs& args) {
   const auto t_tube = std::chrono::steady_clock::now();
   StableTubeOptions tube_options;
   tube_options.orbit_points = static_cast<int>(args["tube_points"]);
-  const StableTube tube(*system, general_saddle, orbit, tube_options);
+  const StableTube tube(*system, saddle, orbit, tube_options);
   const SectionChoice section{plane.coordinate, plane.displacement};
   const StableTubeTrace trace = tube.trace(section);
   if (trace.summary.points_ok != trace.summary.points) {
@@ -189,7 +184,7 @@ void run(const StudyArgs& args) {
   bisection_options.tolerance = 1e-10;
   bisection_options.neck.half_width = 0.2;
   const TransitBoundary bisection = bisection_boundary(
-      TransitProblem(system, general_saddle, plane, h, EnergyMode::kFull), bisection_options);
+      TransitProblem(system, saddle, plane, h, EnergyMode::kFull), bisection_options);
   const StableTubeTrace on_rays = tube.trace_on_rays(section, linear.ellipse, rays);
   const Curve tube_on_rays = planar_curve(on_rays), tube_trace = planar_curve(trace);
   double pointwise = 0.0;
@@ -246,7 +241,7 @@ void run(const StudyArgs& args) {
     FlowOptions flow;
     const int samples = 300;
     for (int s = 1; s < samples; ++s) flow.output_times.push_back(p.flight_time * s / samples);
-    const FlowResult r = integrate(general, p.crossing, 0.0, p.flight_time, {}, flow);
+    const FlowResult r = integrate(*system, p.crossing, 0.0, p.flight_time, {}, flow);
     if (!r.ok()) throw std::runtime_error("tube orbit: " + r.message);
     std::vector<State> path = {State(p.crossing)};
     for (const auto& sample : r.samples) path.push_back(State(sample.z));
