@@ -9,6 +9,7 @@
 #include "escape/core/format.hpp"
 #include "escape/core/linear_geometry_inputs.hpp"
 #include "escape/core/model_system.hpp"
+#include "fixed_size_forms.hpp"
 
 namespace escape {
 namespace {
@@ -26,15 +27,10 @@ std::shared_ptr<const System> checked(std::shared_ptr<const System> system) {
 // The fixed-size 2-DOF system behind a system given for a section plane.
 std::shared_ptr<const TwoDofSystem> planar_system(
     const std::shared_ptr<const DynamicalSystem>& system) {
-  auto two_dof = std::dynamic_pointer_cast<const TwoDofSystem>(checked(system));
-  if (!two_dof) {
-    throw std::invalid_argument(
-        "TransitProblem: a section plane needs a 2-DOF system with its fixed-size evaluations "
-        "(make_system of a 2-DOF model builds one); this system has " +
-        format_number(system->degrees_of_freedom()) +
-        " degrees of freedom (give the section as a coordinate and a displacement)");
-  }
-  return two_dof;
+  const TwoDofSystem& two_dof = detail::fixed_size_system(
+      *checked(system), "TransitProblem", "a section plane needs the fixed-size evaluations",
+      " (give the section as a coordinate and a displacement)");
+  return std::shared_ptr<const TwoDofSystem>(system, &two_dof);  // shares the ownership
 }
 
 SectionTrace general_trace(const Saddle& saddle, int fixed, double displacement, double energy) {
