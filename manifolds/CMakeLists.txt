@@ -1,6 +1,7 @@
 escape_add_library(manifolds
   SOURCES
     src/bisection_boundary.cpp
+    src/boundary_method.cpp
     src/linear_comparison.cpp
     src/boundary_limits.cpp
     src/boundary_comparison.cpp

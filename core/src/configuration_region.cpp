@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -270,6 +271,28 @@ Eigen::LLT<MatrixXd> momentum_hessian(const MatrixXd& hessian, int n, const char
   return llt;
 }
 
+// The region of a boundary that is bounded on its hyperplane {l . dz = 0} (a damped saddle:
+// H2 positive definite there, the transition ellipsoid): the ellipsoid's own projection onto
+// the positions. With B an orthonormal basis of the hyperplane, Q = B^T Hess B and P the
+// position rows of B, the solid ellipsoid {y^T Q y / 2 <= h} projects onto {x^T C^-1 x <= 2h}
+// with the covariance C = P Q^-1 P^T: the shape G = C^-1 of the discriminant, without its
+// cancellation, so that a very thin region (strong damping) stays a bounded ellipsoid.
+// Nothing when H2 is not positive definite on the hyperplane (the conservative tube).
+std::optional<MatrixXd> bounded_covariance(const MatrixXd& hessian, const VectorXd& l, int n) {
+  const Eigen::Index m = hessian.rows();
+  const Eigen::HouseholderQR<MatrixXd> qr{MatrixXd(l)};
+  const MatrixXd basis = (qr.householderQ() * MatrixXd::Identity(m, m)).rightCols(m - 1);
+  MatrixXd q = basis.transpose() * hessian * basis;
+  q = 0.5 * (q + q.transpose());
+  const Eigen::SelfAdjointEigenSolver<MatrixXd> eig(q);
+  const double largest = eig.eigenvalues().cwiseAbs().maxCoeff();
+  if (!(eig.eigenvalues()[0] > kRankTolerance * largest)) return std::nullopt;
+  const MatrixXd root =
+      eig.eigenvectors() * eig.eigenvalues().cwiseSqrt().cwiseInverse().asDiagonal();
+  const MatrixXd projected = basis.topRows(n) * root;  // P Q^-1/2
+  return MatrixXd(projected * projected.transpose());
+}
+
 }  // namespace
 
 RegionOfTransition transit_region(const MatrixXd& hessian, const SaddleFunctionals& f,
@@ -286,11 +309,32 @@ RegionOfTransition transit_region(const MatrixXd& hessian, const SaddleFunctiona
                                 ": the transit functional has no momentum part, so the boundary "
                                 "does not project onto a region");
   }
+  RegionOfTransition r;
+  if (const std::optional<MatrixXd> covariance = bounded_covariance(hessian, f.unstable, n)) {
+    // Semi-axes sqrt(2h c_i) from the covariance's eigenvalues, largest first.
+    const Eigen::SelfAdjointEigenSolver<MatrixXd> eig(*covariance);
+    if (!(eig.eigenvalues()[0] > 0.0)) {
+      throw std::invalid_argument(std::string(who) +
+                                  ": the projection of the bounded boundary is degenerate (its "
+                                  "covariance has the eigenvalue " +
+                                  format_number(eig.eigenvalues()[0]) + ")");
+    }
+    r.rank = n;
+    r.range_basis = eig.eigenvectors().rowwise().reverse();
+    r.null_basis.resize(n, 0);
+    r.ellipsoid.center = VectorXd::Zero(n);
+    r.ellipsoid.semi_axes = (2.0 * energy * eig.eigenvalues().reverse()).cwiseSqrt();
+    r.ellipsoid.axes = r.range_basis;
+    r.W = eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() *
+          eig.eigenvectors().transpose() / (2.0 * energy);
+    r.W = 0.5 * (r.W + r.W.transpose());
+    r.ellipsoid.shape = r.W;
+    return r;
+  }
   const MatrixXd schur = hqq - hqp * hpp.solve(MatrixXd(hqp.transpose()));
   const VectorXd g = lq - hqp * p_lp;
   MatrixXd G = schur + g * g.transpose() / denominator;
   G = 0.5 * (G + G.transpose());
-  RegionOfTransition r;
   r.W = G / (2.0 * energy);
   Eigen::SelfAdjointEigenSolver<MatrixXd> eig(G);
   const double largest = eig.eigenvalues().cwiseAbs().maxCoeff();

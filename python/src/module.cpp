@@ -40,11 +40,8 @@
 #include "escape/core/section.hpp"
 #include "escape/core/section_singularities.hpp"
 #include "escape/core/version.hpp"
-#include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/boundary_limits.hpp"
-#include "escape/manifolds/nonlinear_transition_ellipsoid.hpp"
-#include "escape/manifolds/stable_manifold_boundary.hpp"
-#include "escape/manifolds/stable_manifold_shooting.hpp"
+#include "escape/manifolds/boundary_method.hpp"
 #include "escape/manifolds/transit_boundary.hpp"
 #include "escape/manifolds/transit_problem.hpp"
 
@@ -343,13 +340,7 @@ escape::TransitProblem transit_problem(const Selection& s, double energy,
     return escape::make_transit_problem(*s.entry, s.values, s.equilibrium.name, section, energy);
   });
   std::vector<Eigen::VectorXd> states;  // on the linear trace, for the warnings
-  if (const escape::PlanarTransit* planar = problem.planar()) {
-    if (problem.reaches_section()) {
-      for (const escape::State& dz : planar->linear_trace(64).states) {
-        states.emplace_back(planar->saddle().state() + dz);
-      }
-    }
-  } else if (const escape::SectionTrace& trace = problem.linear_trace(); !trace.empty) {
+  if (const escape::SectionTrace& trace = problem.linear_trace(); !trace.empty) {
     for (const Eigen::VectorXd& x : trace.ellipsoid.sample(256)) {
       states.push_back(problem.saddle().state() + trace.displacement(x));
     }
@@ -358,59 +349,17 @@ escape::TransitProblem transit_problem(const Selection& s, double energy,
   return problem;
 }
 
-// The boundary of `method` with the options of `escape boundary`: the paper's 2-DOF methods
-// on a planar problem, the N-DOF ones otherwise.
+// The boundary of `method` with the options of `escape boundary` (boundary_method.hpp picks
+// the kernel the problem has; the manifold starts from its default surface).
 escape::TransitBoundary boundary_of(const escape::TransitProblem& problem,
                                     escape::BoundaryMethod which, int rays, int threads,
                                     double tol) {
-  const bool planar = problem.planar() != nullptr;
-  if (!planar && which != escape::BoundaryMethod::kLinear && !problem.reaches_section()) {
-    throw std::invalid_argument(escape::to_string(which) +
-                                " needs the linear trace to start from, but it is empty (" +
-                                problem.linear_trace().reason + ")");
-  }
-  escape::TransitBoundary b = interruptible([&] {
-    switch (which) {
-      case escape::BoundaryMethod::kLinear:
-        return escape::linear_boundary(problem, rays);
-      case escape::BoundaryMethod::kBisection: {
-        escape::BisectionOptions options;
-        options.rays = rays;
-        options.tolerance = tol;
-        options.threads = threads;
-        return escape::bisection_boundary(problem, options);
-      }
-      case escape::BoundaryMethod::kManifold: {
-        if (!planar) {
-          escape::ManifoldShootingOptions options;
-          options.rays = rays;
-          options.tolerance = tol;
-          options.threads = threads;
-          return escape::stable_manifold_boundary(problem, options);
-        }
-        escape::ManifoldBoundaryOptions options;
-        options.points = rays;
-        options.tolerance = tol;
-        options.threads = threads;
-        return escape::stable_manifold_boundary(problem, options);
-      }
-      case escape::BoundaryMethod::kEllipsoid: {
-        if (!planar) {
-          escape::NonlinearEllipsoidOptions options;
-          options.threads = threads;
-          return escape::nonlinear_ellipsoid_boundary(problem, rays, options);
-        }
-        escape::TwoDofNonlinearEllipsoidOptions options;
-        options.threads = threads;
-        return escape::nonlinear_ellipsoid_boundary(problem, rays, options);
-      }
-    }
-    throw std::logic_error("boundary: unhandled method '" + escape::to_string(which) + "'");
-  });
-  if (which == escape::BoundaryMethod::kLinear) return b;
-  // A RuntimeError (as `escape boundary` exits 1); a planar problem's curve needs 3 points.
-  escape::require_found_points(b, planar ? 3 : 1);
-  return b;
+  escape::BoundaryMethodOptions options;
+  options.rays = rays;
+  options.tolerance = tol;
+  options.threads = threads;
+  // A RuntimeError (as `escape boundary` exits 1) when too few points were found.
+  return interruptible([&] { return escape::compute_boundary(problem, which, options); });
 }
 
 // The nonlinear (or linear) boundary of transit orbits on a section of a model of any number
@@ -435,17 +384,7 @@ py::object boundary(const std::string& model, const py::dict& parameters,
   const escape::TransitProblem problem = transit_problem(s, energy, section);
   const escape::TransitBoundary b = boundary_of(problem, which, rays, threads, tol);
   escape::cli::add_boundary_points(b, &out);
-  if (const escape::PlanarTransit* planar = problem.planar()) {
-    const escape::TwoDofSectionTrace trace = planar->linear_trace();
-    out["linear_trace"] = escape::cli::json_linear_trace(
-        trace.empty, trace.reason,
-        trace.empty ? escape::HyperEllipsoid{} : escape::hyper_ellipsoid_of(trace.ellipse),
-        trace.toward_saddle_fraction);
-  } else {
-    const escape::SectionTrace& trace = problem.linear_trace();
-    out["linear_trace"] = escape::cli::json_linear_trace(trace.empty, trace.reason, trace.ellipsoid,
-                                                         trace.toward_saddle_fraction);
-  }
+  out["linear_trace"] = escape::cli::json_linear_trace(escape::reference_trace(problem));
   out["message"] = b.message;
   return py::module_::import("json").attr("loads")(out.dump());
 }

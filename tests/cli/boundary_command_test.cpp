@@ -463,16 +463,10 @@ TEST(cliBoundary, LinearMethodIsTheTransitionTrace) {
   EXPECT_EQ(boundary["method"], "linear");
   ASSERT_EQ(boundary["points"].size(), static_cast<std::size_t>(kRays));
   EXPECT_EQ(section_points(boundary["points"]), transition["trace"]["points"]);
-  for (const char* key : {"empty", "center", "semi_axes"}) {
-    EXPECT_EQ(boundary["linear_trace"][key], transition["trace"][key]) << key;
-  }
-  // The major axis at the transition's angle, the volume its area.
-  const Json& major = boundary["linear_trace"]["axes"][0];
-  EXPECT_NEAR(std::atan2(major[1].get<double>(), major[0].get<double>()),
-              transition["trace"]["angle"].get<double>(), 1e-15);
-  EXPECT_NEAR(boundary["linear_trace"]["volume"].get<double>(),
-              transition["trace"]["area"].get<double>(),
-              1e-15 * transition["trace"]["area"].get<double>());
+  // The same object: the transition's trace is the boundary's linear trace with its points.
+  Json trace = transition["trace"];
+  trace.erase("points");
+  EXPECT_EQ(boundary["linear_trace"], trace);
   for (const Json& p : boundary["points"]) EXPECT_NEAR(p["radius"].get<double>(), 1.0, 1e-12);
   for (const char* key :
        {"model", "parameters", "equilibrium", "energy", "energy_mode", "kind", "section"}) {

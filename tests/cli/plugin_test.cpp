@@ -64,7 +64,7 @@ TEST(cliPlugin, TransitionAndBoundaryAgree) {
   transition.insert(transition.end(), problem.begin(), problem.end());
   const Json linear = run_json(with_plugin(transition));
   EXPECT_EQ(linear["kind"], "ellipsoid");
-  EXPECT_GT(linear["trace"]["area"].get<double>(), 0.0);
+  EXPECT_GT(linear["trace"]["volume"].get<double>(), 0.0);
 
   for (const char* method : {"bisection", "manifold"}) {
     SCOPED_TRACE(method);

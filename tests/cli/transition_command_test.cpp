@@ -5,11 +5,13 @@
 
 #include <cmath>
 #include <numbers>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "escape/cli/cli.hpp"
+#include "escape/core/configuration_region.hpp"
 #include "escape/core/equilibrium.hpp"
 #include "escape/core/linearization.hpp"
 #include "escape/core/model_registry.hpp"
@@ -17,6 +19,7 @@
 #include "escape/core/normal_form.hpp"
 #include "escape/core/section.hpp"
 #include "escape/core/transition_boundary.hpp"
+#include "escape/manifolds/transit_boundary.hpp"
 #include "run_escape.hpp"
 
 namespace escape::cli {
@@ -50,8 +53,9 @@ Json transition_ball(const std::vector<std::string>& settings,
 
 TEST(cliTransition, PrintsEveryRequiredKey) {
   const Json j = transition_ball({"omega=1", "c_d=0.5"});
-  for (const char* key : {"model", "parameters", "equilibrium", "energy", "energy_mode", "kind",
-                          "section", "trace", "configuration", "lambda", "omega_p", "coupled"}) {
+  for (const char* key :
+       {"model", "parameters", "equilibrium", "energy", "energy_mode", "kind", "section", "trace",
+        "configuration", "lambda", "omega_p", "omegas", "coupled"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["model"], "ball");
@@ -74,19 +78,20 @@ TEST(cliTransition, PrintsEveryRequiredKey) {
 
   const Json& trace = j["trace"];
   for (const char* key :
-       {"empty", "points", "center", "semi_axes", "angle", "area", "toward_saddle_fraction"}) {
+       {"empty", "points", "center", "semi_axes", "axes", "volume", "toward_saddle_fraction"}) {
     EXPECT_TRUE(trace.contains(key)) << key;
   }
   EXPECT_FALSE(trace.contains("reason"));  // only for an empty trace
 
   const Json& configuration = j["configuration"];
   EXPECT_EQ(configuration["coordinates"], Json::array({"dx", "dy"}));
-  EXPECT_EQ(configuration["shape"], "ellipse");
-  for (const char* key : {"center", "semi_axes", "angle", "area"}) {
+  EXPECT_EQ(configuration["shape"], "ellipsoid");
+  EXPECT_EQ(configuration["rank"], 2);
+  for (const char* key : {"center", "semi_axes", "axes", "volume"}) {
     EXPECT_TRUE(configuration[key].is_number() || configuration[key].is_array()) << key;
   }
-  EXPECT_FALSE(configuration.contains("unstable_strip"));  // conservative only
-  EXPECT_FALSE(configuration.contains("periodic_orbit"));
+  EXPECT_FALSE(configuration.contains("unstable_region"));  // conservative only
+  EXPECT_FALSE(configuration.contains("critical_sphere"));
 }
 
 TEST(cliTransition, DampedBallTraceIsTheEllipseItReports) {
@@ -97,11 +102,10 @@ TEST(cliTransition, DampedBallTraceIsTheEllipseItReports) {
   ASSERT_EQ(trace["points"].size(), 50u);
   const double cu = trace["center"][0], cv = trace["center"][1];
   const double a = trace["semi_axes"][0], b = trace["semi_axes"][1];
-  const double angle = trace["angle"];
+  // The major axis is the first principal axis.
+  const double angle = std::atan2(trace["axes"][0][1].get<double>(), trace["axes"][0][0]);
   EXPECT_GE(a, b);
   EXPECT_GT(b, 0.0);
-  EXPECT_GT(angle, -std::numbers::pi / 2);
-  EXPECT_LE(angle, std::numbers::pi / 2);
   for (const Json& p : trace["points"]) {
     ASSERT_EQ(p.size(), 2u);
     const double du = p[0].get<double>() - cu, dv = p[1].get<double>() - cv;
@@ -109,7 +113,7 @@ TEST(cliTransition, DampedBallTraceIsTheEllipseItReports) {
     const double y = -std::sin(angle) * du + std::cos(angle) * dv;  // along the minor axis
     EXPECT_NEAR((x / a) * (x / a) + (y / b) * (y / b), 1.0, 1e-9) << p;
   }
-  const double area = trace["area"];
+  const double area = trace["volume"];  // of an ellipse: its area
   EXPECT_NEAR(area, std::numbers::pi * a * b, 1e-9 * area);
   // docs/linear-geometry.md: the trace area at omega = 1, c_d = 0.5 is 0.011045.
   EXPECT_NEAR(area, 0.011045, 1e-6);
@@ -125,36 +129,44 @@ TEST(cliTransition, DampedBallTraceIsTheEllipseItReports) {
   EXPECT_NEAR(ax * bx + ay * by, 0.0, 1e-12);
 }
 
-TEST(cliTransition, ConservativeBallHasATubeAndStrips) {
+TEST(cliTransition, ConservativeBallHasATubeAndStrips) {  // cylinders in 2 DOF
   const Json j = transition_ball({"omega=1", "c_d=0"}, {"--points", "12"});
   EXPECT_EQ(j["kind"], "tube");
   EXPECT_EQ(j["coupled"], false);
   EXPECT_EQ(j["trace"]["empty"], false);
   EXPECT_EQ(j["trace"]["points"].size(), 12u);
   const Json& configuration = j["configuration"];
-  EXPECT_EQ(configuration["shape"], "strip");
-  for (const Json* strip : {&configuration, &configuration["unstable_strip"]}) {
-    EXPECT_EQ((*strip)["shape"], "strip");
-    const double d0 = (*strip)["direction"][0], d1 = (*strip)["direction"][1];
-    const double n0 = (*strip)["normal"][0], n1 = (*strip)["normal"][1];
+  EXPECT_EQ(configuration["shape"], "cylinder");
+  for (const Json* strip : {&configuration, &configuration["unstable_region"]}) {
+    EXPECT_EQ((*strip)["shape"], "cylinder");
+    EXPECT_EQ((*strip)["rank"], 1);
+    // The strip: its normal is the cross-section's basis, its direction the unbounded one,
+    // its half width the cross-section's one semi-axis.
+    const double d0 = (*strip)["unbounded_directions"][0][0];
+    const double d1 = (*strip)["unbounded_directions"][0][1];
+    const double n0 = (*strip)["cross_section_basis"][0][0];
+    const double n1 = (*strip)["cross_section_basis"][0][1];
     EXPECT_NEAR(d0 * d0 + d1 * d1, 1.0, 1e-12);
     EXPECT_NEAR(n0 * n0 + n1 * n1, 1.0, 1e-12);
     EXPECT_NEAR(d0 * n0 + d1 * n1, 0.0, 1e-12);
-    EXPECT_GT((*strip)["half_width"].get<double>(), 0.0);
+    ASSERT_EQ((*strip)["semi_axes"].size(), 1u);
+    EXPECT_GT((*strip)["semi_axes"][0].get<double>(), 0.0);
+    EXPECT_EQ((*strip)["center"], Json::array({0.0}));
   }
-  // The periodic orbit's positions lie inside the strip.
-  const Json& orbit = configuration["periodic_orbit"];
+  // The periodic orbit's positions (the critical sphere's in 2 DOF) lie inside the strip.
+  const Json& orbit = configuration["critical_sphere"];
   ASSERT_EQ(orbit.size(), 12u);
-  const double n0 = configuration["normal"][0], n1 = configuration["normal"][1];
-  const double half_width = configuration["half_width"];
+  const double n0 = configuration["cross_section_basis"][0][0];
+  const double n1 = configuration["cross_section_basis"][0][1];
+  const double half_width = configuration["semi_axes"][0];
   for (const Json& p : orbit) {
     EXPECT_LE(std::abs(n0 * p[0].get<double>() + n1 * p[1].get<double>()), half_width * (1 + 1e-9));
   }
 }
 
 TEST(cliTransition, DampingShrinksTheTrace) {
-  const double weak = transition_ball({"omega=1", "c_d=0.2"})["trace"]["area"];
-  const double strong = transition_ball({"omega=1", "c_d=1.0"})["trace"]["area"];
+  const double weak = transition_ball({"omega=1", "c_d=0.2"})["trace"]["volume"];
+  const double strong = transition_ball({"omega=1", "c_d=1.0"})["trace"]["volume"];
   EXPECT_GT(weak, 0.0);
   EXPECT_LT(strong, weak);
 }
@@ -168,13 +180,12 @@ TEST(cliTransition, LargeDampingGivesAnEmptyTraceNotAnError) {
   EXPECT_NE(trace["reason"].get<std::string>().find("dx=-0.02"), std::string::npos);
   EXPECT_TRUE(trace["points"].is_array());
   EXPECT_TRUE(trace["points"].empty());
-  for (const char* key :
-       {"center", "semi_axes", "angle", "area", "toward_saddle_fraction", "axes", "volume"}) {
+  for (const char* key : {"center", "semi_axes", "toward_saddle_fraction", "axes", "volume"}) {
     EXPECT_TRUE(trace.contains(key)) << key;  // the keys stay, as null
     EXPECT_TRUE(trace[key].is_null()) << key;
   }
   // The ellipse of transition still exists; it just does not reach |dx| = 0.02.
-  EXPECT_EQ(j["configuration"]["shape"], "ellipse");
+  EXPECT_EQ(j["configuration"]["shape"], "ellipsoid");
 }
 
 TEST(cliTransition, OverdampedSaddleHasAThinTransitionEllipsoid) {
@@ -185,9 +196,9 @@ TEST(cliTransition, OverdampedSaddleHasAThinTransitionEllipsoid) {
                            "--section", "dx=-1e-7"});
   EXPECT_EQ(j["kind"], "ellipsoid");
   EXPECT_EQ(j["trace"]["empty"], false);
-  EXPECT_GT(j["trace"]["area"].get<double>(), 0.0);
+  EXPECT_GT(j["trace"]["volume"].get<double>(), 0.0);
   const Json& region = j["configuration"];
-  ASSERT_EQ(region["shape"], "ellipse");
+  ASSERT_EQ(region["shape"], "ellipsoid");
   const double major = region["semi_axes"][0].get<double>();
   const double minor = region["semi_axes"][1].get<double>();
   EXPECT_GT(minor, 1e-7);
@@ -276,14 +287,80 @@ TEST(cliTransition, MatchesTheLibraryBitForBit) {
   const TwoDofSectionTrace trace =
       boundary.trace(parse_section("dx=-0.02", entry.coordinate_names, eq.state), 9);
   ASSERT_FALSE(trace.empty);
-  EXPECT_EQ(j["trace"]["area"].get<double>(), trace.ellipse.area());
-  EXPECT_EQ(j["trace"]["angle"].get<double>(), trace.ellipse.angle());
+  const HyperEllipsoid ellipse = hyper_ellipsoid_of(trace.ellipse);
+  EXPECT_EQ(j["trace"]["volume"].get<double>(), ellipse.volume());
+  EXPECT_EQ(j["trace"]["axes"][0][0].get<double>(), ellipse.axes(0, 0));
+  EXPECT_EQ(j["trace"]["axes"][0][1].get<double>(), ellipse.axes(1, 0));
+  EXPECT_EQ(j["trace"]["semi_axes"][1].get<double>(), ellipse.semi_axes[1]);
   EXPECT_EQ(j["trace"]["toward_saddle_fraction"].get<double>(), trace.toward_saddle_fraction);
   for (std::size_t i = 0; i < trace.points.size(); ++i) {
     EXPECT_EQ(j["trace"]["points"][i][0].get<double>(), trace.points[i][0]);
     EXPECT_EQ(j["trace"]["points"][i][1].get<double>(), trace.points[i][1]);
   }
   EXPECT_EQ(j["lambda"].get<double>(), nf.lambda);
+}
+
+std::set<std::string> keys_of(const Json& object) {
+  std::set<std::string> out;
+  for (auto it = object.begin(); it != object.end(); ++it) out.insert(it.key());
+  return out;
+}
+
+// One JSON shape in every dimension: a 2-DOF model's trace and regions have the keys of a
+// 3-DOF model's (an ellipse's angle is that of axes[0], its area the volume; a strip's
+// normal, direction and half width are the cylinder's cross-section basis, unbounded
+// direction and semi-axis).
+TEST(cliTransition, TheKeysAreThoseOfEveryDimension) {
+  for (const char* c : {"0.1", "0"}) {
+    const Json two = transition_ball({"omega=1", std::string("c_d=") + c});
+    const Json three =
+        run_json({"transition", "--model", "rotating_saddle", "--set", std::string("c=") + c,
+                  "--energy", "0.01", "--section", "dx=-0.2"});
+    EXPECT_EQ(two["kind"], three["kind"]);
+    EXPECT_EQ(keys_of(two), keys_of(three));
+    EXPECT_EQ(keys_of(two["trace"]), keys_of(three["trace"]));
+    EXPECT_EQ(keys_of(two["configuration"]), keys_of(three["configuration"])) << c;
+    EXPECT_EQ(two["configuration"]["shape"], three["configuration"]["shape"]);
+    if (two["kind"] == "tube") {
+      EXPECT_EQ(two["configuration"]["shape"], "cylinder");
+      EXPECT_EQ(keys_of(two["configuration"]["unstable_region"]),
+                keys_of(three["configuration"]["unstable_region"]));
+      EXPECT_EQ(three["configuration"]["critical_sphere"][0].size(), 3u);
+    }
+  }
+}
+
+// The region is the N-DOF one (transit_region) and equals the paper's 2-DOF ellipse of
+// transition and strip (configuration_region).
+TEST(cliTransition, TheRegionIsThePapersEllipseOrStrip) {
+  for (const char* c_d : {"0.5", "0"}) {
+    const Json j = transition_ball({"omega=1", std::string("c_d=") + c_d});
+    const ModelEntry& entry = find_model("ball");
+    const ParameterValues values =
+        resolve_parameters("ball", entry.parameters, {{"omega", "1"}, {"c_d", c_d}});
+    const auto system = entry.make_two_dof_system(values);
+    const TwoDofEquilibrium eq =
+        solve_equilibrium(*system, State(find_equilibrium(entry, values, "saddle").guess));
+    const TwoDofLinearization lin = linearize(*system, eq.state);
+    const ConfigurationRegion region =
+        configuration_region(LinearTransitionBoundary(lin, compute_normal_form(lin), 0.01));
+    const Json& c = j["configuration"];
+    if (region.shape == RegionShape::kEllipse) {
+      const Eigen::Vector2d axes = region.ellipse.semi_axes();
+      EXPECT_NEAR(c["semi_axes"][0].get<double>(), axes[0], 1e-12 * axes[0]);
+      EXPECT_NEAR(c["semi_axes"][1].get<double>(), axes[1], 1e-12 * axes[0]);
+      EXPECT_NEAR(c["volume"].get<double>(), region.ellipse.area(), 1e-12 * region.ellipse.area());
+      const double angle = region.ellipse.angle();
+      const double ax = c["axes"][0][0], ay = c["axes"][0][1];
+      EXPECT_NEAR(std::abs(ax * std::cos(angle) + ay * std::sin(angle)), 1.0, 1e-12);
+    } else {
+      EXPECT_EQ(c["shape"], "cylinder");
+      EXPECT_NEAR(c["semi_axes"][0].get<double>(), region.strip_half_width,
+                  1e-12 * region.strip_half_width);
+      const double n0 = c["cross_section_basis"][0][0], n1 = c["cross_section_basis"][0][1];
+      EXPECT_NEAR(std::abs(n0 * region.strip_normal[0] + n1 * region.strip_normal[1]), 1.0, 1e-12);
+    }
+  }
 }
 
 TEST(cliTransition, CompactIsOneLine) {
@@ -346,9 +423,10 @@ TEST(cliTransition, HugeEnergiesGiveFiniteAreasOrAClearError) {
     const Json small = run_json(at("1e100"));
     const Json huge = run_json(at("1e200"));
     for (const char* key : {"trace", "configuration"}) {
-      if (!small[key].contains("area")) continue;  // the tube's strip has no area
-      ASSERT_TRUE(huge[key]["area"].is_number()) << key << ": " << huge[key].dump();
-      EXPECT_NEAR(huge[key]["area"].get<double>() / small[key]["area"].get<double>(), 1e100, 1e88)
+      if (small[key]["shape"] == "cylinder") continue;  // a strip's width grows like sqrt(h)
+      ASSERT_TRUE(huge[key]["volume"].is_number()) << key << ": " << huge[key].dump();
+      EXPECT_NEAR(huge[key]["volume"].get<double>() / small[key]["volume"].get<double>(), 1e100,
+                  1e88)
           << key;
     }
     std::vector<std::string> boundary = at("1e200");
@@ -356,7 +434,7 @@ TEST(cliTransition, HugeEnergiesGiveFiniteAreasOrAClearError) {
     boundary.insert(boundary.end(), {"--method", "linear"});
     const Json linear = run_json(boundary);
     EXPECT_DOUBLE_EQ(linear["linear_trace"]["volume"].get<double>(),
-                     huge["trace"]["area"].get<double>());
+                     huge["trace"]["volume"].get<double>());
     // The library's check, naming the energy, where the trace is made.
     expect_exit(at("1.7e308"), kExitFailure,
                 {"energy 1.7e+308", "is not a finite number", "too large"});
@@ -374,13 +452,13 @@ TEST(cliTransition, TinyEnergiesGiveTheEmptyTraceAndAFiniteRegion) {
   const Json unit = run_json({"transition", "--model", "ball", "--set", "c_d=0.5", "--energy", "1",
                               "--section", "dx=-0.02"});
   const Json& region = tiny["configuration"];
-  ASSERT_EQ(region["shape"], "ellipse");
+  ASSERT_EQ(region["shape"], "ellipsoid");
   const double scale = std::sqrt(1e-320);
   for (int k = 0; k < 2; ++k) {
     EXPECT_NEAR(region["semi_axes"][k].get<double>(),
                 scale * unit["configuration"]["semi_axes"][k].get<double>(), 1e-12 * scale);
   }
-  EXPECT_EQ(region["angle"], unit["configuration"]["angle"]);
+  EXPECT_EQ(region["axes"], unit["configuration"]["axes"]);
   // The tube reaches every section at every energy, but at 1e-320 its trace on dx = -0.02
   // is below the round-off of H2 there (~1e-15): refused, where it used to come out as the
   // round-off's ellipse. Above the round-off the trace's area is proportional to h.
@@ -388,7 +466,7 @@ TEST(cliTransition, TinyEnergiesGiveTheEmptyTraceAndAFiniteRegion) {
               kExitFailure, {"energy 1e-320 is below the round-off of H2 on section 'dx=-0.02'"});
   const auto tube_area = [](const char* energy) {
     return run_json({"transition", "--model", "ball", "--energy", energy, "--section",
-                     "dx=-0.02"})["trace"]["area"]
+                     "dx=-0.02"})["trace"]["volume"]
         .get<double>();
   };
   EXPECT_NEAR(tube_area("1e-13") / tube_area("1e-3"), 1e-10, 1e-10 * 1e-2);

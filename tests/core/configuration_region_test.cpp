@@ -215,24 +215,57 @@ TEST(ConfigurationRegion, ZeroVelocityCurveBoundsTheMotion) {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
+// The ball's region at h = 0.01 both ways: the 2-DOF ellipse or strip (configuration_region)
+// and the N-DOF region (transit_region).
+struct BallRegions {
+  ConfigurationRegion two;
+  RegionOfTransition n;
+};
+
+BallRegions ball_regions(const char* c_d) {
+  const ModelEntry& entry = find_model("ball");
+  const ParameterValues values = entry.resolve({{"c_d", c_d}});
+  const auto system = entry.make_two_dof_system(values);
+  const TwoDofSaddle saddle =
+      analyze_saddle(*system, State(find_equilibrium(entry, values, "saddle").guess));
+  const double h = 0.01;
+  const TwoDofLinearization& lin = saddle.linearization;
+  return {configuration_region(LinearTransitionBoundary(lin, saddle.normal_form, h)),
+          transit_region(lin.hessian, saddle_functionals(symplectic_normal_form(lin.M, lin.D)), h)};
+}
+
 TEST(RegionOfTransition, InTwoDofIsTheEllipseOrTheStrip) {
   for (const auto& [c_d, shape] : std::vector<std::pair<const char*, RegionShape>>{
            {"0.5", RegionShape::kEllipse}, {"0", RegionShape::kStrip}}) {
-    const ModelEntry& entry = find_model("ball");
-    const ParameterValues values = entry.resolve({{"c_d", c_d}});
-    const auto system = entry.make_two_dof_system(values);
-    const TwoDofSaddle saddle =
-        analyze_saddle(*system, State(find_equilibrium(entry, values, "saddle").guess));
-    const double h = 0.01;
-    const ConfigurationRegion two =
-        configuration_region(LinearTransitionBoundary(saddle.linearization, saddle.normal_form, h));
+    const auto [two, n] = ball_regions(c_d);
     ASSERT_EQ(two.shape, shape);
-    const TwoDofLinearization& lin = saddle.linearization;
-    const RegionOfTransition n =
-        transit_region(lin.hessian, saddle_functionals(symplectic_normal_form(lin.M, lin.D)), h);
     EXPECT_LT((n.W - MatrixXd(two.W)).cwiseAbs().maxCoeff(), 1e-10 * two.W.cwiseAbs().maxCoeff());
     EXPECT_EQ(n.bounded(), shape == RegionShape::kEllipse);
     EXPECT_EQ(n.rank, shape == RegionShape::kEllipse ? 2 : 1);
+  }
+}
+
+// c_d = 1e6 (a saddle x node): the ellipsoid is flattened onto dx = -1e-6 dpx and its
+// projection is an ellipse with semi-axes ~1e-2 and ~1e-7, whose shape's eigenvalues are
+// 1e10 apart. The region is the ellipsoid's own projection in any N, so it stays bounded
+// and agrees with the 2-DOF ellipse of transition.
+TEST(RegionOfTransition, AVeryThinDampedRegionStaysTheEllipseOfTransition) {
+  for (const char* c_d : {"0.5", "1e3", "1e6"}) {
+    const auto [two, n] = ball_regions(c_d);
+    ASSERT_EQ(two.shape, RegionShape::kEllipse) << c_d;
+    ASSERT_TRUE(n.bounded()) << c_d;
+    const Eigen::Vector2d axes = two.ellipse.semi_axes();
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_NEAR(n.ellipsoid.semi_axes[k], axes[k], 1e-9 * axes[k]) << c_d << " axis " << k;
+    }
+    EXPECT_NEAR(n.ellipsoid.volume(), two.ellipse.area(), 1e-9 * two.ellipse.area()) << c_d;
+    // The major axis is the 2-DOF one (up to its sign).
+    const Eigen::Vector2d major(std::cos(two.ellipse.angle()), std::sin(two.ellipse.angle()));
+    EXPECT_NEAR(std::abs(major.dot(n.ellipsoid.axes.col(0))), 1.0, 1e-9) << c_d;
+    if (std::string(c_d) == "1e6") {
+      EXPECT_LT(axes[1], 1e-6);
+      EXPECT_GT(axes[0], 1e-2);
+    }
   }
 }
 

@@ -1,6 +1,7 @@
 escape_add_test(manifolds_tests
   SOURCES
     bisection_boundary_test.cpp
+    boundary_method_test.cpp
     linear_comparison_test.cpp
     boundary_convergence_test.cpp
     boundary_comparison_test.cpp

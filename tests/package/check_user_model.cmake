@@ -26,7 +26,7 @@ endif()
 run_step(transition ${escape} transition --model quartic_saddle --set c=0.2 --energy 0.01
          --section dx=-0.1 --compact)
 string(JSON kind GET "${step_output}" kind)
-string(JSON area GET "${step_output}" trace area)
+string(JSON area GET "${step_output}" trace volume)
 if(NOT kind STREQUAL "ellipsoid" OR NOT area GREATER 0)
   message(FATAL_ERROR "package test: transition:\n${step_output}")
 endif()
@@ -39,7 +39,7 @@ if(NOT rays_ok EQUAL 16 OR NOT distance LESS 0.05)
   message(FATAL_ERROR "package test: boundary:\n${step_output}")
 endif()
 message(STATUS "quartic_saddle under the installed escape: lambda = ${lambda}, "
-               "omega_p = ${omega_p}, trace area ${area}, boundary vs linear ${distance}")
+               "omega_p = ${omega_p}, trace area (volume) ${area}, boundary vs linear ${distance}")
 
 # The installed Python module, as Debian's /usr/bin/python3 imports it from the prefix's
 # dist-packages (for the default prefix /usr/local that directory is on its sys.path), on

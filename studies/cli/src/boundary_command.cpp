@@ -26,6 +26,7 @@
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
 #include "escape/manifolds/boundary_limits.hpp"
+#include "escape/manifolds/boundary_method.hpp"
 #include "escape/manifolds/energy_section.hpp"
 #include "escape/manifolds/linear_comparison.hpp"
 #include "escape/manifolds/linear_error.hpp"
@@ -270,37 +271,33 @@ void warn_if_section_crosses_neck(const CommandContext& context, const NeckReach
   }
 }
 
-// One boundary of the problem by `method`, with the command's options: the paper's 2-DOF
-// methods on a planar problem, the N-DOF ones otherwise (transit_problem.hpp).
+// One boundary of the problem by `method`, with the command's options (boundary_method.hpp
+// picks the kernel the problem has).
 TransitBoundary compute(const CommandContext& context, const TransitProblem& problem,
                         BoundaryMethod method, const BoundaryArguments& arguments) {
-  if (method == BoundaryMethod::kLinear) return linear_boundary(problem, arguments.rays);
-  const PlanarTransit* planar = problem.planar();
-  if (!problem.reaches_section()) {
+  BoundaryMethodOptions options;
+  options.rays = arguments.rays;
+  if (method == BoundaryMethod::kLinear) return compute_boundary(problem, method, options);
+  const ReferenceTrace linear = reference_trace(problem);
+  if (linear.empty) {
     throw std::invalid_argument(
         to_string(method) + " needs a transit start point, but the linear trace is empty (" +
-        (planar ? planar->linear_trace(8).reason : problem.linear_trace().reason) +
-        "); `escape boundary --method linear` reports the empty trace as a result");
+        linear.reason + "); `escape boundary --method linear` reports the empty trace as a result");
   }
-  if (!planar && problem.linear_trace().toward_saddle_fraction < 1.0) {
+  if (linear.toward_saddle_fraction < 1.0) {
     context.err << "escape: warning: the section is not transverse on the whole linear trace ("
-                << format_number(problem.linear_trace().toward_saddle_fraction)
+                << format_number(linear.toward_saddle_fraction)
                 << " of its points move towards the saddle): where the branch towards the saddle "
                    "ends, the boundary follows its edge, not the trace\n";
   }
-  ProgressReporter progress(context.err, progress_mode(context, arguments.quiet), "boundary rays");
-  TransitBoundary b;
+  options.tolerance = arguments.tolerance;
+  options.threads = arguments.threads;
+  options.time_limit = arguments.time_limit.value_or(0.0);  // 0: the method's default
   if (method == BoundaryMethod::kBisection) {
     warn_if_section_crosses_neck(context, problem.neck_reach());
-    BisectionOptions options = bisection_options(problem, method, arguments);
-    options.progress = progress.callback();
-    b = bisection_boundary(problem, options);
-  } else if (method == BoundaryMethod::kManifold && planar) {
-    ManifoldBoundaryOptions options;
-    options.points = arguments.rays;
-    options.tolerance = arguments.tolerance;
-    options.time_limit = arguments.time_limit.value_or(0.0);  // 0: the library's default
-    options.threads = arguments.threads;
+    options.neck_half_width = bisection_options(problem, method, arguments).neck.half_width;
+  }
+  if (method == BoundaryMethod::kManifold) {
     if (arguments.start_surface == "flights") {
       options.start_surface = StartSurface::kQuadraticGraph;
     } else if (arguments.start_surface == "parameterization") {
@@ -309,28 +306,10 @@ TransitBoundary compute(const CommandContext& context, const TransitProblem& pro
       throw UsageError("--start-surface must be 'flights' or 'parameterization', got '" +
                        arguments.start_surface + "'");
     }
-    options.progress = progress.callback();
-    b = stable_manifold_boundary(problem, options);
-  } else if (method == BoundaryMethod::kManifold) {
-    ManifoldShootingOptions options;
-    options.rays = arguments.rays;
-    options.tolerance = arguments.tolerance;
-    options.threads = arguments.threads;
-    options.time_limit = arguments.time_limit.value_or(0.0);  // 0: the library's default
-    options.progress = progress.callback();
-    b = stable_manifold_boundary(problem, options);
-  } else if (planar) {  // the ellipsoid's meridians
-    TwoDofNonlinearEllipsoidOptions options;
-    options.time_limit = arguments.time_limit.value_or(0.0);
-    options.threads = arguments.threads;
-    return nonlinear_ellipsoid_boundary(problem, arguments.rays, options);
-  } else {
-    NonlinearEllipsoidOptions options;
-    options.threads = arguments.threads;
-    options.time_limit = arguments.time_limit.value_or(0.0);  // 0: the library's default
-    options.progress = progress.callback();
-    b = nonlinear_ellipsoid_boundary(problem, arguments.rays, options);
   }
+  ProgressReporter progress(context.err, progress_mode(context, arguments.quiet), "boundary rays");
+  options.progress = progress.callback();
+  TransitBoundary b = compute_boundary(problem, method, options);
   progress.finish();
   return b;
 }
@@ -409,8 +388,8 @@ std::optional<LinearErrorSummary> locate_worst_case(const CommandContext& contex
 }
 
 // What the directions of the boundary's points are, for its JSON.
-const char* directions_construction(BoundaryMethod method, bool planar) {
-  if (planar) {
+const char* directions_construction(BoundaryMethod method, DirectionFrame frame) {
+  if (frame == DirectionFrame::kSymmetric) {
     return method == BoundaryMethod::kLinear
                ? "the trace at equally spaced parameter angles from its major axis; each point's "
                  "direction and radius are where it lies"
@@ -428,20 +407,6 @@ const char* directions_construction(BoundaryMethod method, bool planar) {
                "normalized; rays x = center + r axes diag(semi_axes) u, r = 1 on the linear trace";
 }
 
-// The linear trace as the boundary's JSON prints it: the planar trace's ellipse on a planar
-// problem, the (2N-3)-ellipsoid otherwise.
-Json json_linear_trace_of(const TransitProblem& problem) {
-  if (const PlanarTransit* planar = problem.planar()) {
-    const TwoDofSectionTrace trace = planar->linear_trace();
-    return json_linear_trace(trace.empty, trace.reason,
-                             trace.empty ? HyperEllipsoid{} : hyper_ellipsoid_of(trace.ellipse),
-                             trace.toward_saddle_fraction);
-  }
-  const SectionTrace& trace = problem.linear_trace();
-  return json_linear_trace(trace.empty, trace.reason, trace.ellipsoid,
-                           trace.toward_saddle_fraction);
-}
-
 // One boundary of any method on a problem of any N, as CSV (the found points, the ellipsoid's
 // by the angle of their points) or JSON with the keys of every dimension (docs/cli.md); the
 // polygon comparison of a curve is null where the section has more than 2 free coordinates.
@@ -449,11 +414,8 @@ int write_boundary(const CommandContext& context, const TransitionSetup& setup,
                    BoundaryMethod method, const BoundaryArguments& arguments, TraceFormat format,
                    JsonStyle style) {
   const TransitProblem& problem = setup.problem;
-  const PlanarTransit* planar = problem.planar();
   const TransitBoundary b = compute(context, problem, method, arguments);
   const bool linear = method == BoundaryMethod::kLinear;
-  // A planar problem's curve needs 3 points for its polygons.
-  if (!linear) require_found_points(b, planar ? 3 : 1);
   const auto finish = [&] { return report_incomplete(context, b, format); };
   // The ellipsoid's meridians are not rays: its points are printed by their angle.
   std::vector<const BoundaryPoint*> printed;
@@ -480,11 +442,12 @@ int write_boundary(const CommandContext& context, const TransitionSetup& setup,
     if (it.key() == "kind") out["degrees_of_freedom"] = problem.degrees_of_freedom();
     out[it.key()] = it.value();
   }
-  out["directions"] = Json{{"count", arguments.rays},
-                           {"sphere_dimension", setup.free_names.size() - 1},
-                           {"construction", directions_construction(method, planar != nullptr)}};
+  out["directions"] =
+      Json{{"count", arguments.rays},
+           {"sphere_dimension", setup.free_names.size() - 1},
+           {"construction", directions_construction(method, direction_frame(problem))}};
   add_boundary_points(b, &out);
-  out["linear_trace"] = json_linear_trace_of(problem);
+  out["linear_trace"] = json_linear_trace(reference_trace(problem));
   out["comparison"] = nullptr;
   out["worst_case"] = nullptr;
   if (!linear) {
@@ -495,10 +458,10 @@ int write_boundary(const CommandContext& context, const TransitionSetup& setup,
     // The keys of every dimension, then a curve's polygons and the worst case's.
     Json comparison = comparison_to_json(compare_with_linear(b));
     Json polygons = nullptr;
-    if (planar) {
+    if (b.reference.dimension() == 2) {  // a curve: its polygon against the trace's
       Curve curve;
       for (const BoundaryPoint* p : printed) curve.emplace_back(p->point[0], p->point[1]);
-      polygons = json_comparison_with_linear(curve, planar->reference());
+      polygons = json_comparison_with_linear(curve, b.reference_ellipse());
     }
     for (const char* key : {"relative_hausdorff", "relative_area_linear", "relative_area_boundary",
                             "relative_area_overlap"}) {
@@ -549,13 +512,8 @@ int run_boundary(const CommandContext& context) {
   validate_boundary_arguments(boundary, *vm);
   const TransitionSetup setup = setup_transition(model, energy, section);
   require_method_inputs(method, setup, boundary);
-  if (const PlanarTransit* planar = setup.problem.planar()) {
-    warn_about_singularities(context.err, setup.model, section.section, planar->saddle().state(),
-                             planar->linear_trace(64));
-  } else {
-    warn_about_singularities(context.err, setup.model, section.section,
-                             setup.problem.saddle().state(), setup.problem.linear_trace());
-  }
+  warn_about_singularities(context.err, setup.model, section.section,
+                           setup.problem.saddle().state(), setup.problem.linear_trace());
   return write_boundary(context, setup, method, boundary, format, output.style());
 }
 

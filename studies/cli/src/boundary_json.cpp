@@ -65,25 +65,28 @@ Json json_manifold(const ManifoldShootingDetails& d) {
 
 // The linear trace's ellipsoid, with `empty` (and `reason` when empty; then the ellipsoid's
 // fields are null), the same keys in every dimension.
-Json json_linear_trace(bool empty, const std::string& reason, const HyperEllipsoid& ellipsoid,
-                       double toward_saddle_fraction) {
-  Json out = Json{{"empty", empty}};
-  if (empty) {
-    out["reason"] = reason;
+Json json_ellipsoid(const HyperEllipsoid& ellipsoid) {
+  Json axes = Json::array();
+  for (Eigen::Index k = 0; k < ellipsoid.axes.cols(); ++k) {
+    axes.push_back(json_matrix(Eigen::VectorXd(ellipsoid.axes.col(k))));
+  }
+  return Json{{"center", json_matrix(ellipsoid.center)},
+              {"semi_axes", json_matrix(ellipsoid.semi_axes)},
+              {"axes", std::move(axes)},
+              {"volume", ellipsoid.volume()}};
+}
+
+Json json_linear_trace(const ReferenceTrace& trace) {
+  Json out = Json{{"empty", trace.empty}};
+  if (trace.empty) {
+    out["reason"] = trace.reason;
     for (const char* key : {"center", "semi_axes", "axes", "volume", "toward_saddle_fraction"}) {
       out[key] = nullptr;
     }
     return out;
   }
-  Json axes = Json::array();
-  for (Eigen::Index k = 0; k < ellipsoid.axes.cols(); ++k) {
-    axes.push_back(json_matrix(Eigen::VectorXd(ellipsoid.axes.col(k))));
-  }
-  out["center"] = json_matrix(ellipsoid.center);
-  out["semi_axes"] = json_matrix(ellipsoid.semi_axes);
-  out["axes"] = std::move(axes);
-  out["volume"] = ellipsoid.volume();
-  out["toward_saddle_fraction"] = toward_saddle_fraction;
+  out.update(json_ellipsoid(trace.ellipsoid));
+  out["toward_saddle_fraction"] = trace.toward_saddle_fraction;
   return out;
 }
 

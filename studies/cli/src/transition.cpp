@@ -106,14 +106,6 @@ void warn_near(std::ostream& err, const ModelSetup& model, const std::string& sp
 }  // namespace
 
 void warn_about_singularities(std::ostream& err, const ModelSetup& model, const std::string& spec,
-                              const State& saddle, const TwoDofSectionTrace& trace) {
-  if (trace.empty) return;
-  std::vector<Eigen::VectorXd> states;
-  for (const State& dz : trace.states) states.emplace_back(saddle + dz);
-  warn_near(err, model, spec, states);
-}
-
-void warn_about_singularities(std::ostream& err, const ModelSetup& model, const std::string& spec,
                               const Eigen::VectorXd& saddle, const SectionTrace& trace) {
   if (trace.empty) return;
   std::vector<Eigen::VectorXd> states;
@@ -121,23 +113,6 @@ void warn_about_singularities(std::ostream& err, const ModelSetup& model, const 
     states.push_back(saddle + trace.displacement(x));
   }
   warn_near(err, model, spec, states);
-}
-
-Json json_ellipse(const Ellipse2& ellipse) {
-  return Json{
-      {"center", json_matrix(ellipse.center)},
-      {"semi_axes", json_matrix(ellipse.semi_axes())},
-      {"angle", ellipse.angle()},
-      {"area", ellipse.area()},
-  };
-}
-
-Json json_points(const std::vector<Eigen::Vector2d>& points) {
-  Json out = Json::array();
-  for (const Eigen::Vector2d& p : points) {
-    out.push_back(Json::array({p[0], p[1]}));
-  }
-  return out;
 }
 
 Json transition_header_json(const TransitionSetup& setup) {
@@ -162,62 +137,6 @@ Json transition_header_json(const TransitionSetup& setup) {
       {"displacement", problem.displacement()},
       {"free_coordinates", setup.free_names},
   };
-  return out;
-}
-
-Json json_trace(const TwoDofSectionTrace& trace) {
-  Json out = Json::object();
-  out["empty"] = trace.empty;
-  if (trace.empty) {
-    out["reason"] = trace.reason;
-  }
-  out["points"] = json_points(trace.points);
-  if (trace.empty) {
-    for (const char* key : {"center", "semi_axes", "angle", "area", "toward_saddle_fraction"}) {
-      out[key] = nullptr;
-    }
-    return out;
-  }
-  out.update(json_ellipse(trace.ellipse));
-  out["toward_saddle_fraction"] = trace.toward_saddle_fraction;
-  return out;
-}
-
-Json json_region(const ConfigurationRegion& unit_region, double energy) {
-  const double length = std::sqrt(energy);
-  if (unit_region.shape == RegionShape::kEllipse) {
-    const Ellipse2& e = unit_region.ellipse;
-    return Json{
-        {"shape", "ellipse"},
-        {"center", json_matrix(Eigen::Vector2d(length * e.center))},
-        {"semi_axes", json_matrix(Eigen::Vector2d(length * e.semi_axes()))},
-        {"angle", e.angle()},
-        {"area", energy * e.area()},
-    };
-  }
-  return Json{
-      {"shape", "strip"},
-      {"direction", json_matrix(unit_region.strip_direction)},
-      {"normal", json_matrix(unit_region.strip_normal)},
-      {"half_width", length * unit_region.strip_half_width},
-  };
-}
-
-Json json_configuration(const TransitionSetup& setup, int points) {
-  const LinearTransitionBoundary& boundary = setup.problem.planar()->linear();
-  const TwoDofLinearization& lin = setup.saddle().linearization;
-  const SaddleNormalForm& nf = setup.saddle().normal_form;
-  const std::vector<std::string>& names = setup.model.entry->coordinate_names;
-  Json out = Json{{"coordinates", Json::array({"d" + names.at(0), "d" + names.at(1)})}};
-  // The regions at unit energy, scaled to h: their shape at h (~ 1 / h) overflows for an h
-  // tiny on the model's scale, where the region itself is still a finite answer.
-  const LinearTransitionBoundary unit(lin, nf, 1.0);
-  out.update(json_region(configuration_region(unit), setup.energy()));
-  if (boundary.kind() == BoundaryKind::kTube) {
-    const LinearTransitionBoundary unstable(lin, nf, 1.0, TubeBranch::kUnstable);
-    out["unstable_strip"] = json_region(configuration_region(unstable), setup.energy());
-    out["periodic_orbit"] = json_points(periodic_orbit_projection(boundary, points));
-  }
   return out;
 }
 
@@ -270,12 +189,6 @@ void write_points_csv(std::ostream& out, const std::vector<std::string>& names,
     for (Eigen::Index i = 0; i < x.size(); ++i) out << (i == 0 ? "" : ",") << format_number(x[i]);
     out << '\n';
   }
-}
-
-void write_trace_csv(std::ostream& out, const SectionPlane& section,
-                     const TwoDofSectionTrace& trace) {
-  write_points_csv(out, section.free_names,
-                   std::vector<Eigen::VectorXd>(trace.points.begin(), trace.points.end()));
 }
 
 }  // namespace escape::cli

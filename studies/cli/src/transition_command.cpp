@@ -1,127 +1,83 @@
 // escape transition: the linear transition tube / ellipsoid at energy h, its trace on a
 // section and its projection onto positions, as JSON (default) or the trace as CSV, from the
-// transit problem of any N (the trace a (2N-3)-ellipsoid in the 2N-2 free coordinates); a
-// 2-DOF problem's planar form adds the trace's ellipse and the regions of the paper.
+// transit problem of any N with the same keys in every dimension: the trace a
+// (2N-3)-ellipsoid in the 2N-2 free coordinates (the paper's ellipse for N = 2), the region of
+// transition an N-dimensional ellipsoid or a cylinder over one (the paper's ellipse of
+// transition or strip for N = 2).
 
+#include <cmath>
+
+#include "escape/cli/boundary_json.hpp"
 #include "escape/cli/command.hpp"
 #include "escape/cli/json.hpp"
 #include "escape/cli/options.hpp"
 #include "escape/cli/transition.hpp"
 #include "escape/core/configuration_region.hpp"
-#include "escape/core/format.hpp"
+#include "escape/core/critical_sphere.hpp"
 #include "escape/core/hyper_ellipsoid.hpp"
 #include "escape/core/linear_classifier.hpp"
-#include "escape/core/linear_section_trace.hpp"
 #include "escape/core/saddle.hpp"
-#include "escape/core/section.hpp"
 #include "escape/core/symplectic_normal_form.hpp"
+#include "escape/manifolds/boundary_method.hpp"
 
 namespace escape::cli {
 namespace {
 
-// The trace's keys of any number of degrees of freedom: its principal axes (unit, in the
-// order of semi_axes, in the section's free coordinates) and the volume it encloses (for
-// 2 DOF the area), from the problem's general trace of the same boundary (null for an empty
-// trace).
-void add_n_dof_trace_keys(Json& trace, const TransitionSetup& setup) {
-  const SectionTrace& n = setup.problem.linear_trace();
-  if (n.empty) {
-    trace["axes"] = nullptr;
-    trace["volume"] = nullptr;
-    return;
-  }
-  Json axes = Json::array();
-  for (Eigen::Index k = 0; k < n.ellipsoid.axes.cols(); ++k) {
-    axes.push_back(json_matrix(Eigen::VectorXd(n.ellipsoid.axes.col(k))));
-  }
-  trace["axes"] = axes;
-  trace["volume"] = n.ellipsoid.volume();
-}
-
-Json json_hyper_ellipsoid(const HyperEllipsoid& e) {
-  Json axes = Json::array();
-  for (Eigen::Index k = 0; k < e.axes.cols(); ++k) {
-    axes.push_back(json_matrix(Eigen::VectorXd(e.axes.col(k))));
-  }
-  return Json{{"center", json_matrix(e.center)},
-              {"semi_axes", json_matrix(e.semi_axes)},
-              {"axes", axes},
-              {"volume", e.volume()}};
-}
-
-// The transition of a problem in its general form: the trace of the tube or ellipsoid on the
-// section as a (2N-3)-ellipsoid in the 2N-2 free coordinates, and the projection to positions
-// (the N-dimensional region of transition).
-Json json_general_transition(const TransitionSetup& setup, int points) {
-  const ModelEntry& entry = *setup.model.entry;
-  const Saddle& saddle = setup.problem.saddle();
-  const SymplecticNormalForm& nf = saddle.normal_form;
-  const SectionTrace& section_trace = setup.problem.linear_trace();
-  Json out = transition_header_json(setup);
-  Json trace = Json{{"empty", section_trace.empty}};
-  if (section_trace.empty) {
-    trace["reason"] = section_trace.reason;
-    for (const char* key : {"center", "semi_axes", "axes", "volume", "toward_saddle_fraction"}) {
-      trace[key] = nullptr;
-    }
-  } else {
-    trace.update(json_hyper_ellipsoid(section_trace.ellipsoid));
-    trace["toward_saddle_fraction"] = section_trace.toward_saddle_fraction;
-  }
-  Json sampled = Json::array();
-  for (const Eigen::VectorXd& x : trace_points(section_trace, points)) {
-    sampled.push_back(json_matrix(x));
-  }
-  trace["points"] = sampled;
-  out["trace"] = trace;
-
-  const int n = saddle.degrees_of_freedom();
-  Json coordinates = Json::array();
-  for (int i = 0; i < n; ++i) coordinates.push_back("d" + entry.coordinate_names.at(i));
-  const RegionOfTransition region =
-      transit_region(saddle.linearization.hessian, saddle_functionals(nf), setup.energy());
-  Json configuration = Json{{"coordinates", coordinates},
-                            {"shape", region.bounded() ? "ellipsoid" : "cylinder"},
-                            {"rank", region.rank}};
-  configuration.update(json_hyper_ellipsoid(region.ellipsoid));
-  if (!region.bounded()) {
-    Json unbounded = Json::array();
-    for (Eigen::Index k = 0; k < region.null_basis.cols(); ++k) {
-      unbounded.push_back(json_matrix(Eigen::VectorXd(region.null_basis.col(k))));
-    }
-    configuration["cross_section_basis"] = Json::array();
-    for (Eigen::Index k = 0; k < region.range_basis.cols(); ++k) {
-      configuration["cross_section_basis"].push_back(
-          json_matrix(Eigen::VectorXd(region.range_basis.col(k))));
-    }
-    configuration["unbounded_directions"] = unbounded;
-  }
-  out["configuration"] = configuration;
-  out["lambda"] = nf.lambda;
-  out["omega_p"] = nf.omegas.front();
-  out["omegas"] = nf.omegas;
-  out["coupled"] = nf.coupled;
+Json json_columns(const Eigen::MatrixXd& m) {
+  Json out = Json::array();
+  for (Eigen::Index k = 0; k < m.cols(); ++k) out.push_back(json_matrix(Eigen::VectorXd(m.col(k))));
   return out;
 }
 
-int run_general_transition(const CommandContext& context, const TransitionSetup& setup,
-                           const SectionArguments& section, const TraceOutputArguments& output) {
-  const SectionTrace& trace = setup.problem.linear_trace();
-  warn_about_singularities(context.err, setup.model, setup.section_spec,
-                           setup.problem.saddle().state(), trace);
-  if (output.format() == TraceFormat::kCsv) {
-    if (trace.empty) {
-      context.err << "escape: note: empty trace: " << trace.reason << "\n";
-    }
-    const std::vector<Eigen::VectorXd> points = trace_points(trace, section.points);
-    require_finite_points(points, setup.energy());
-    write_points_csv(context.out, setup.free_names, points);
-    return kExitSuccess;
+// A region of transition in positions: its shape, rank and ellipsoid (a cylinder's
+// cross-section, in the coordinates of cross_section_basis).
+Json json_region(const RegionOfTransition& region) {
+  Json out = Json{{"shape", region.bounded() ? "ellipsoid" : "cylinder"}, {"rank", region.rank}};
+  out.update(json_ellipsoid(region.ellipsoid));
+  if (region.bounded()) return out;
+  out["cross_section_basis"] = json_columns(region.range_basis);
+  out["unbounded_directions"] = json_columns(region.null_basis);
+  return out;
+}
+
+// The region at energy h from the region at unit energy (the linear geometry is homogeneous:
+// lengths scale like sqrt(h)), so that an h tiny on the model's scale keeps every digit of the
+// semi-axes, which at h itself would be subnormal numbers.
+RegionOfTransition region_at(const Eigen::MatrixXd& hessian, const SaddleFunctionals& f, double h) {
+  RegionOfTransition r = transit_region(hessian, f, 1.0);
+  const double length = std::sqrt(h);
+  r.W /= h;
+  r.ellipsoid.shape /= h;
+  r.ellipsoid.center *= length;
+  r.ellipsoid.semi_axes *= length;
+  return r;
+}
+
+// The projection of the boundary onto positions (displacements from the equilibrium); for a
+// tube also the unstable tube's region and the positions of `points` states of the critical
+// sphere {q1 = p1 = 0, H2 = h} (in 2 DOF the periodic orbit).
+Json json_configuration(const TransitionSetup& setup, int points) {
+  const Saddle& saddle = setup.problem.saddle();
+  const Eigen::MatrixXd& hessian = saddle.linearization.hessian;
+  const SaddleFunctionals f = saddle_functionals(saddle.normal_form);
+  const double h = setup.energy();
+  const int n = saddle.degrees_of_freedom();
+  Json coordinates = Json::array();
+  for (int i = 0; i < n; ++i) {
+    coordinates.push_back("d" +
+                          setup.model.entry->coordinate_names.at(static_cast<std::size_t>(i)));
   }
-  const Json out = json_general_transition(setup, section.points);
-  require_finite_output(out, setup.energy());
-  write_json(context.out, out, output.style());
-  return kExitSuccess;
+  Json out = Json{{"coordinates", coordinates}};
+  out.update(json_region(region_at(hessian, f, h)));
+  if (setup.problem.kind() == BoundaryKind::kTube) {
+    out["unstable_region"] = json_region(region_at(hessian, {f.stable, f.unstable}, h));
+    Json sphere = Json::array();
+    for (const Eigen::VectorXd& dz : critical_sphere(hessian, f, h, points)) {
+      sphere.push_back(json_matrix(Eigen::VectorXd(dz.head(n))));
+    }
+    out["critical_sphere"] = sphere;
+  }
+  return out;
 }
 
 }  // namespace
@@ -138,28 +94,29 @@ int run_transition(const CommandContext& context) {
   const TraceFormat format = output.format();
   validate_points(section.points);
   const TransitionSetup setup = setup_transition(model, energy, section);
-  // The planar form adds the paper's strips, wedges and ellipses to the general trace.
-  if (!setup.problem.planar()) return run_general_transition(context, setup, section, output);
-
-  const TwoDofSectionTrace trace = setup.problem.planar()->linear_trace(section.points);
-  warn_about_singularities(context.err, setup.model, section.section, setup.saddle().state(),
-                           trace);
-
+  const TransitProblem& problem = setup.problem;
+  warn_about_singularities(context.err, setup.model, setup.section_spec, problem.saddle().state(),
+                           problem.linear_trace());
+  // The trace the boundary methods refer to, with --points samples.
+  const ReferenceTrace trace = reference_trace(problem, section.points);
+  const std::vector<Eigen::VectorXd>& points = trace.points;
   if (format == TraceFormat::kCsv) {
-    if (trace.empty) {
-      context.err << "escape: note: empty trace: " << trace.reason << "\n";
-    }
-    require_finite_output(json_points(trace.points), setup.energy());
-    write_trace_csv(context.out, setup.section(), trace);
+    if (trace.empty) context.err << "escape: note: empty trace: " << trace.reason << "\n";
+    require_finite_points(points, setup.energy());
+    write_points_csv(context.out, setup.free_names, points);
     return kExitSuccess;
   }
   Json out = transition_header_json(setup);
-  out["trace"] = json_trace(trace);
-  add_n_dof_trace_keys(out["trace"], setup);
+  out["trace"] = json_linear_trace(trace);
+  Json sampled = Json::array();
+  for (const Eigen::VectorXd& x : points) sampled.push_back(json_matrix(x));
+  out["trace"]["points"] = sampled;
   out["configuration"] = json_configuration(setup, section.points);
-  out["lambda"] = setup.saddle().normal_form.lambda;
-  out["omega_p"] = setup.saddle().normal_form.omega_p;
-  out["coupled"] = setup.saddle().normal_form.coupled;
+  const SymplecticNormalForm& nf = problem.saddle().normal_form;
+  out["lambda"] = nf.lambda;
+  out["omega_p"] = nf.omegas.front();
+  out["omegas"] = nf.omegas;
+  out["coupled"] = nf.coupled;
   require_finite_output(out, setup.energy());
   write_json(context.out, out, output.style());
   return kExitSuccess;

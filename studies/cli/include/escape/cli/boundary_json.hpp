@@ -7,6 +7,7 @@
 
 #include "escape/cli/json.hpp"
 #include "escape/core/hyper_ellipsoid.hpp"
+#include "escape/manifolds/boundary_method.hpp"
 #include "escape/manifolds/transit_boundary.hpp"
 
 namespace escape::cli {
@@ -23,9 +24,12 @@ Json json_boundary_summary(const TransitBoundary& boundary);
 // {direction, reason}.
 void add_boundary_points(const TransitBoundary& boundary, Json* out);
 
-// {empty, center, semi_axes, axes, volume, toward_saddle_fraction} (with reason, and the
-// others null, when empty).
-Json json_linear_trace(bool empty, const std::string& reason, const HyperEllipsoid& ellipsoid,
-                       double toward_saddle_fraction);
+// {center, semi_axes (largest first), axes (unit, in that order), volume}, in every dimension
+// (an ellipse's angle is that of axes[0], its area the volume).
+Json json_ellipsoid(const HyperEllipsoid& ellipsoid);
+
+// {empty, json_ellipsoid's keys, toward_saddle_fraction} (with reason, and the others null,
+// when empty).
+Json json_linear_trace(const ReferenceTrace& trace);
 
 }  // namespace escape::cli

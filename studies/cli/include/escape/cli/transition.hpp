@@ -5,10 +5,9 @@
 //     (`escape transition` only; `escape boundary` has --rays) and the output choice
 //     --json | --csv (with --compact);
 //   - the set-up: model -> saddle (equilibrium, linearization, normal form) -> section ->
-//     LinearTransitionBoundary at H2 = h;
+//     transit problem at H2 = h (transit_problem.hpp), for a model of any N;
 //   - the output: the JSON header (model, parameters, equilibrium, energy, energy_mode,
-//     kind, section), the trace object, the configuration-space object, and the CSV of
-//     points on the section.
+//     kind, section), and the CSV of points on the section.
 
 #include <optional>
 #include <ostream>
@@ -18,8 +17,6 @@
 
 #include "escape/cli/json.hpp"
 #include "escape/cli/options.hpp"
-#include "escape/core/configuration_region.hpp"
-#include "escape/core/ellipse.hpp"
 #include "escape/core/linear_section_trace.hpp"
 #include "escape/core/saddle.hpp"
 #include "escape/core/section.hpp"
@@ -79,17 +76,12 @@ po::options_description trace_output_options(TraceOutputArguments& arguments);
 // Everything between the command line and a trace: the model as selected (its system moved
 // into the problem) and the transit problem, whose linear boundary is the stable one
 // (transition tube or ellipsoid) at H2 = energy.
-// A 2-DOF model's problem has its planar form (transit_problem.hpp), any other model's the
-// general form.
 struct TransitionSetup {
   ModelSetup model;
   TransitProblem problem;
   std::string section_spec;             // --section as given
   std::vector<std::string> free_names;  // the section's free coordinates, e.g. {"dy", "dpy"}
 
-  // The planar form's saddle and section plane (a 2-DOF problem's).
-  const TwoDofSaddle& saddle() const { return problem.require_planar("saddle()").saddle(); }
-  const SectionPlane& section() const { return problem.require_planar("section()").section(); }
   double energy() const { return problem.energy(); }
 };
 
@@ -102,38 +94,14 @@ TransitionSetup setup_transition(const ModelArguments& model, const EnergyArgume
                                  const SectionArguments& section);
 
 // "escape: warning: ..." on err for each singular point of the model near the section's
-// linear trace (section_singularities.hpp); nothing for an empty trace. The 2-DOF form takes
-// the trace's displacements from the saddle, the N-DOF one samples the trace.
-void warn_about_singularities(std::ostream& err, const ModelSetup& model, const std::string& spec,
-                              const State& saddle, const TwoDofSectionTrace& trace);
+// linear trace (section_singularities.hpp), sampled at 256 points; nothing for an empty trace.
 void warn_about_singularities(std::ostream& err, const ModelSetup& model, const std::string& spec,
                               const Eigen::VectorXd& saddle, const SectionTrace& trace);
-
-// {center, semi_axes [major, minor], angle, area}.
-Json json_ellipse(const Ellipse2& ellipse);
-
-// Array of [a, b] pairs.
-Json json_points(const std::vector<Eigen::Vector2d>& points);
 
 // model, parameters, equilibrium {name, coordinates, state}, energy, energy_mode, kind,
 // section {spec, coordinate, value, displacement, free_coordinates}, in this order; a
 // command appends its own keys.
 Json transition_header_json(const TransitionSetup& setup);
-
-// {empty, reason (only when empty), points, center, semi_axes, angle, area,
-// toward_saddle_fraction}; the ellipse fields and the fraction are null when empty.
-Json json_trace(const TwoDofSectionTrace& trace);
-
-// A position-space region at energy h from the region at unit energy (the linear geometry
-// is homogeneous: lengths scale like sqrt(h), areas like h): {shape: "ellipse", center,
-// semi_axes, angle, area} or {shape: "strip", direction, normal, half_width}.
-Json json_region(const ConfigurationRegion& unit_region, double energy);
-
-// The projection of the boundary onto positions (displacements from the equilibrium):
-// coordinates (names, e.g. ["dx", "dy"]), the region's keys, and for a tube also
-// unstable_strip (the unstable tube's region) and periodic_orbit (`points` positions of
-// the critical circle).
-Json json_configuration(const TransitionSetup& setup, int points);
 
 // Throws std::invalid_argument naming the first number of `out` that is not finite (JSON
 // would print it as null) and the energy, whose scale sets every length, area and
@@ -147,9 +115,5 @@ void require_finite_points(const std::vector<Eigen::VectorXd>& points, double en
 // those coordinates, numbers in round-trip precision. No points give the header alone.
 void write_points_csv(std::ostream& out, const std::vector<std::string>& names,
                       const std::vector<Eigen::VectorXd>& points);
-
-// write_points_csv of the trace's points (an empty trace gives the header alone).
-void write_trace_csv(std::ostream& out, const SectionPlane& section,
-                     const TwoDofSectionTrace& trace);
 
 }  // namespace escape::cli
