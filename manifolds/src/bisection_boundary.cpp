@@ -16,6 +16,7 @@
 #include "escape/manifolds/boundary_limits.hpp"
 #include "escape/manifolds/format_vector.hpp"
 #include "parallel_for.hpp"
+#include "planar_transit.hpp"
 #include "ray_bracket.hpp"
 
 namespace escape {
@@ -162,7 +163,7 @@ RayCost classify_start(RayContext<Dim>* ctx) {
 }
 
 std::string empty_trace_reason(const TransitProblem& problem) {
-  const PlanarTransit* planar = problem.planar();
+  const PlanarTransit* planar = detail::planar_form(problem);
   return planar ? planar->linear_trace(8).reason : problem.linear_trace().reason;
 }
 
@@ -170,7 +171,7 @@ std::string empty_trace_reason(const TransitProblem& problem) {
 NeckOptions neck_for(const TransitProblem& problem, const BisectionOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw std::invalid_argument("bisection_boundary: " + error);
-  if (!problem.planar() && options.center) {
+  if (!detail::planar_form(problem) && options.center) {
     throw std::invalid_argument(
         "bisection_boundary: options.center is a 2-DOF section point; the rays of an N-DOF "
         "problem start at the linear trace's centre");
@@ -242,7 +243,7 @@ struct BisectionRaySearch::Impl {
 
   Impl(const TransitProblem& problem, const BisectionOptions& given)
       : options(given), neck(make_neck(problem, neck_for(problem, given))) {
-    if (const PlanarTransit* p = problem.planar()) {
+    if (const PlanarTransit* p = detail::planar_form(problem)) {
       // Rays in the reference ellipse's normalized coordinates w = shape^(1/2) (uv - centre),
       // the same ones boundary_comparison.hpp and the 2-DOF manifold method use, so results
       // share angles.
@@ -378,7 +379,7 @@ TransitBoundary bisection_boundary(const TransitProblem& problem, const Bisectio
   const std::clock_t cpu_start = std::clock();
   const BisectionRaySearch search(problem, options);
   TransitBoundary result;
-  if (const PlanarTransit* planar = problem.planar()) {
+  if (const PlanarTransit* planar = detail::planar_form(problem)) {
     set_reference(&result, planar->reference());
     return solve_rays(
         search, [&](int k) { return search.solve(2.0 * std::numbers::pi * k / options.rays); },

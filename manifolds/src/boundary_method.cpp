@@ -8,6 +8,7 @@
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/nonlinear_transition_ellipsoid.hpp"
 #include "escape/manifolds/stable_manifold_shooting.hpp"
+#include "planar_transit.hpp"
 
 namespace escape {
 
@@ -41,7 +42,7 @@ TransitBoundary bisection(const TransitProblem& problem, const BoundaryMethodOpt
 }
 
 TransitBoundary manifold(const TransitProblem& problem, const BoundaryMethodOptions& o) {
-  if (problem.planar()) {
+  if (detail::planar_form(problem)) {
     ManifoldBoundaryOptions options;
     options.points = o.rays;
     options.tolerance = o.tolerance;
@@ -69,7 +70,7 @@ TransitBoundary manifold(const TransitProblem& problem, const BoundaryMethodOpti
 }
 
 TransitBoundary ellipsoid(const TransitProblem& problem, const BoundaryMethodOptions& o) {
-  if (problem.planar()) {  // its meridians report no progress
+  if (detail::planar_form(problem)) {  // its meridians report no progress
     TwoDofNonlinearEllipsoidOptions options;
     options.time_limit = o.time_limit;
     options.threads = o.threads;
@@ -117,7 +118,7 @@ TransitBoundary compute_boundary(const TransitProblem& problem, BoundaryMethod m
 ReferenceTrace reference_trace(const TransitProblem& problem, int samples) {
   require_sample_count(samples, "reference_trace: samples");
   ReferenceTrace out;
-  if (const PlanarTransit* planar = problem.planar()) {
+  if (const PlanarTransit* planar = detail::planar_form(problem)) {
     const TwoDofSectionTrace trace = planar->linear_trace(samples);
     out.empty = trace.empty;
     out.reason = trace.reason;
@@ -136,8 +137,17 @@ ReferenceTrace reference_trace(const TransitProblem& problem, int samples) {
   return out;
 }
 
+Ellipse2 reference_ellipse(const TransitProblem& problem) {
+  if (const PlanarTransit* planar = detail::planar_form(problem)) return planar->reference();
+  const SectionTrace& trace = problem.linear_trace();
+  if (trace.empty) {
+    throw std::invalid_argument("the linear trace on the section is empty (" + trace.reason + ")");
+  }
+  return ellipse_of(trace.ellipsoid);
+}
+
 DirectionFrame direction_frame(const TransitProblem& problem) {
-  return problem.planar() ? DirectionFrame::kSymmetric : DirectionFrame::kPrincipal;
+  return detail::planar_form(problem) ? DirectionFrame::kSymmetric : DirectionFrame::kPrincipal;
 }
 
 }  // namespace escape

@@ -19,6 +19,7 @@
 #include "escape/manifolds/boundary_comparison.hpp"
 #include "escape/manifolds/format_vector.hpp"
 #include "parallel_for.hpp"
+#include "planar_transit.hpp"
 
 namespace escape {
 namespace {
@@ -793,7 +794,7 @@ LinearErrorSummary locate_general(const TransitProblem& problem, const TransitBo
 LinearErrorSummary locate_linear_error(const TransitProblem& problem,
                                        const TransitBoundary& samples,
                                        const LinearErrorOptions& options) {
-  if (const PlanarTransit* planar = problem.planar()) {
+  if (const PlanarTransit* planar = detail::planar_form(problem)) {
     return locate_planar(problem, *planar, samples, options);
   }
   return locate_general(problem, samples, options);

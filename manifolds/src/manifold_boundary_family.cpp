@@ -10,6 +10,7 @@
 
 #include "escape/core/format.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
+#include "planar_transit.hpp"
 
 namespace escape {
 namespace {
@@ -30,7 +31,9 @@ Attempt attempt_member(const ManifoldFamilyBuilder& builder, double parameter,
     const TransitProblem problem = builder(parameter);
     if (!problem.reaches_section()) {
       a.failure = "no linear trace" + at + ": " +
-                  problem.require_planar("the manifold boundary family").linear_trace(8).reason;
+                  detail::require_planar_form(problem, "the manifold boundary family")
+                      .linear_trace(8)
+                      .reason;
       return a;
     }
     ManifoldBoundaryOptions boundary_options = options.boundary;
@@ -50,7 +53,8 @@ Attempt attempt_member(const ManifoldFamilyBuilder& builder, double parameter,
       }
       return a;
     }
-    const Ellipse2& reference = problem.require_planar("the manifold boundary family").reference();
+    const Ellipse2& reference =
+        detail::require_planar_form(problem, "the manifold boundary family").reference();
     a.member.reference = reference;
     a.member.linear_area = reference.area();
     std::vector<double> radii;

@@ -22,6 +22,7 @@
 #include "escape/core/root_finding.hpp"
 #include "fixed_size_forms.hpp"
 #include "parallel_for.hpp"
+#include "planar_transit.hpp"
 #include "quadratic_graph.hpp"
 
 namespace escape {
@@ -526,8 +527,8 @@ TransitBoundary TwoDofNonlinearTransitionEllipsoid::trace(const SectionPlane& pl
 
 TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblem& problem, int points,
                                              TwoDofNonlinearEllipsoidOptions options) {
-  const PlanarTransit& planar =
-      problem.require_planar("the 2-DOF nonlinear ellipsoid (TwoDofNonlinearEllipsoidOptions)");
+  const PlanarTransit& planar = detail::require_planar_form(
+      problem, "the 2-DOF nonlinear ellipsoid (TwoDofNonlinearEllipsoidOptions)");
   options.mode = problem.energy_mode();
   const TwoDofNonlinearTransitionEllipsoid ellipsoid(problem.system(), problem.saddle(),
                                                      problem.energy(), options);
@@ -971,7 +972,7 @@ TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblem& problem, int 
 }
 
 TransitBoundary nonlinear_ellipsoid_boundary(const TransitProblem& problem, int points) {
-  if (problem.planar())
+  if (detail::planar_form(problem))
     return nonlinear_ellipsoid_boundary(problem, points, TwoDofNonlinearEllipsoidOptions{});
   return nonlinear_ellipsoid_boundary(problem, points, NonlinearEllipsoidOptions{});
 }

@@ -25,6 +25,7 @@
 #include "escape/manifolds/stable_subspace_chart.hpp"
 #include "manifold_refinement.hpp"
 #include "parallel_for.hpp"
+#include "planar_transit.hpp"
 
 namespace escape {
 namespace {
@@ -36,7 +37,8 @@ constexpr double kAutoRefineRates = 10.0;
 
 // The 2-DOF method runs on a planar problem (transit_problem.hpp).
 const PlanarTransit& planar_of(const TransitProblem& problem) {
-  return problem.require_planar("the 2-DOF stable-manifold method (ManifoldBoundaryOptions)");
+  return detail::require_planar_form(problem,
+                                     "the 2-DOF stable-manifold method (ManifoldBoundaryOptions)");
 }
 
 double wrap_angle(double x) {
@@ -1099,7 +1101,8 @@ TransitBoundary stable_manifold_boundary(const TransitProblem& problem,
 }
 
 TransitBoundary stable_manifold_boundary(const TransitProblem& problem) {
-  if (problem.planar()) return stable_manifold_boundary(problem, ManifoldBoundaryOptions{});
+  if (detail::planar_form(problem))
+    return stable_manifold_boundary(problem, ManifoldBoundaryOptions{});
   return stable_manifold_boundary(problem, ManifoldShootingOptions{});
 }
 

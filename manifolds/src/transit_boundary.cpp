@@ -10,6 +10,7 @@
 #include "escape/core/format.hpp"
 #include "escape/manifolds/stable_manifold_boundary.hpp"
 #include "escape/manifolds/transit_problem.hpp"
+#include "planar_transit.hpp"
 
 namespace escape {
 
@@ -130,9 +131,17 @@ Ellipse2 TransitBoundary::reference_ellipse() const {
                            format_number(static_cast<long>(reference.dimension())) +
                            " free coordinates, an ellipse 2");
   }
+  return ellipse_of(reference);
+}
+
+Ellipse2 ellipse_of(const HyperEllipsoid& ellipsoid) {
+  if (ellipsoid.dimension() != 2) {
+    throw std::invalid_argument("ellipse_of: an ellipse has 2 coordinates, this ellipsoid " +
+                                format_number(static_cast<long>(ellipsoid.dimension())));
+  }
   Ellipse2 out;
-  out.center = reference.center;
-  out.shape = reference.shape;
+  out.center = ellipsoid.center;
+  out.shape = ellipsoid.shape;
   return out;
 }
 
@@ -248,7 +257,7 @@ TransitBoundary general_linear_boundary(const TransitProblem& problem, int rays)
 }  // namespace
 
 TransitBoundary linear_boundary(const TransitProblem& problem, int points) {
-  if (const PlanarTransit* planar = problem.planar())
+  if (const PlanarTransit* planar = detail::planar_form(problem))
     return planar_linear_boundary(*planar, points);
   return general_linear_boundary(problem, points);
 }

@@ -10,6 +10,7 @@
 #include "escape/core/linear_geometry_inputs.hpp"
 #include "escape/core/model_system.hpp"
 #include "fixed_size_forms.hpp"
+#include "planar_transit.hpp"
 
 namespace escape {
 namespace {
@@ -133,16 +134,22 @@ bool TransitProblem::reaches_section() const {
   return planar_ ? planar_->reaches_section() : !linear_trace().empty;
 }
 
-const PlanarTransit& TransitProblem::require_planar(std::string_view what) const {
-  if (!planar_) {
-    throw std::invalid_argument(
-        std::string(what) + " needs a 2-DOF problem made from a section plane; this one has " +
-        format_number(degrees_of_freedom()) + " degrees of freedom and the section {q" +
-        format_number(fixed_ + 1) + " = q" + format_number(fixed_ + 1) + "* + " +
-        format_number(displacement_) + "}");
-  }
-  return *planar_;
+namespace detail {
+
+const PlanarTransit* planar_form(const TransitProblem& problem) {
+  return problem.planar_.get();
 }
+
+const PlanarTransit& require_planar_form(const TransitProblem& problem, std::string_view what) {
+  if (const PlanarTransit* planar = planar_form(problem)) return *planar;
+  throw std::invalid_argument(
+      std::string(what) + " needs a 2-DOF problem made from a section plane; this one has " +
+      format_number(problem.degrees_of_freedom()) + " degrees of freedom and the section {q" +
+      format_number(problem.fixed() + 1) + " = q" + format_number(problem.fixed() + 1) + "* + " +
+      format_number(problem.displacement()) + "}");
+}
+
+}  // namespace detail
 
 NeckReach TransitProblem::neck_reach() const {
   if (planar_) {

@@ -27,6 +27,7 @@
 #include "escape/core/transition_boundary.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
+#include "escape/manifolds/boundary_method.hpp"
 #include "escape/manifolds/neck_classifier.hpp"
 #include "escape/manifolds/stable_manifold_boundary.hpp"
 #include "escape/manifolds/transit_problem.hpp"
@@ -93,11 +94,9 @@ void run(const StudyArgs& args) {
     const std::shared_ptr<const DynamicalSystem> system = entry.make_system(values);
     const Saddle saddle =
         analyze_saddle(*system, find_equilibrium(entry, values, k.equilibrium).guess);
-    const TransitProblem problem(system, saddle,
-                                 make_section(k.coordinate, k.displacement, entry.coordinate_names),
-                                 k.h, k.mode);
-    const SectionPlane& plane = problem.planar()->section();
-    const Ellipse2& reference = problem.planar()->reference();
+    const SectionPlane plane = make_section(k.coordinate, k.displacement, entry.coordinate_names);
+    const TransitProblem problem(system, saddle, plane, k.h, k.mode);
+    const Ellipse2 reference = reference_ellipse(problem);
 
     ManifoldBoundaryOptions manifold_options;
     manifold_options.points = rays;

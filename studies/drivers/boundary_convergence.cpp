@@ -60,6 +60,7 @@
 #include "escape/core/transition_boundary.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
+#include "escape/manifolds/boundary_method.hpp"
 #include "escape/manifolds/energy_section.hpp"
 #include "escape/manifolds/linear_error.hpp"
 #include "escape/manifolds/neck_classifier.hpp"
@@ -179,9 +180,9 @@ void run(const StudyArgs& args) {
                                    c.mode);
       if (!problem.reaches_section()) {
         throw std::runtime_error(c.name + ": empty linear trace at h = " + format_number(row.h) +
-                                 ": " + problem.planar()->linear_trace(8).reason);
+                                 ": " + reference_trace(problem, 8).reason);
       }
-      const Ellipse2& reference = problem.planar()->reference();
+      const Ellipse2 reference = reference_ellipse(problem);
       row.major = reference.semi_axes()[0];
       row.minor = reference.semi_axes()[1];
 

@@ -67,6 +67,7 @@
 #include "escape/core/section.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
+#include "escape/manifolds/boundary_method.hpp"
 #include "escape/manifolds/energy_section.hpp"
 #include "escape/manifolds/manifold_boundary_family.hpp"
 #include "escape/manifolds/neck_classifier.hpp"
@@ -184,7 +185,7 @@ Member run_member(int family, int index, const StudyArgs& args, double h, double
   const double I = args["I"];
   const TransitProblem problem = ball_problem(args, h, c_d);
   const int rays = static_cast<int>(args["rays"]);
-  const TwoDofSectionTrace linear = problem.planar()->linear_trace(rays);
+  const ReferenceTrace linear = reference_trace(problem, rays);
   m.json = {
       {"family", family == 0 ? "energy" : "damping"}, {"h", h}, {"c_d", c_d}, {"c_h", c_d / I}};
   if (linear.empty) {
@@ -199,7 +200,8 @@ Member run_member(int family, int index, const StudyArgs& args, double h, double
     }
     ++*curve_index;
   };
-  write_curve(0, linear.points);
+  const Curve linear_points(linear.points.begin(), linear.points.end());
+  write_curve(0, linear_points);
 
   const TransitBoundary bisection = bisect(problem, args);
   if (!bisection.closed()) {
@@ -207,11 +209,11 @@ Member run_member(int family, int index, const StudyArgs& args, double h, double
   }
   const Curve bisection_points = bisection.curve();
   write_curve(1, bisection_points);
-  const Ellipse2& ref = problem.planar()->reference();
+  const Ellipse2 ref = reference_ellipse(problem);
   const std::vector<double> radii = bisection.radii();
   const double bisection_area = ray_area(radii, ref);
   const double polygon = polygon_area(bisection_points);
-  const BoundaryComparison vs_linear = compare_boundaries(linear.points, bisection_points, ref);
+  const BoundaryComparison vs_linear = compare_boundaries(linear_points, bisection_points, ref);
 
   // The nonlinear ellipsoid's trace, ray by ray against bisection.
   double nonlinear_area = -1.0, ray_deviation = -1.0;

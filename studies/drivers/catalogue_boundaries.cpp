@@ -44,6 +44,7 @@
 #include "escape/core/normal_form.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
+#include "escape/manifolds/boundary_method.hpp"
 #include "escape/manifolds/stable_manifold_boundary.hpp"
 #include "escape/manifolds/transit_boundary.hpp"
 #include "escape/manifolds/transit_problem.hpp"
@@ -179,13 +180,15 @@ CaseResult run_case(const CatalogueCase& k, int rays, double tolerance, double a
     throw std::runtime_error(k.name + ": the linear trace does not reach section " +
                              k.setting.section);
   }
-  const Ellipse2& reference = problem.planar()->reference();
+  const Ellipse2 reference = reference_ellipse(problem);
+  const TwoDofSaddle saddle = two_dof_saddle(problem.saddle());
 
   CaseResult r;
   r.values = values;
-  r.normal_form = problem.planar()->saddle().normal_form;
-  r.equilibrium = problem.planar()->saddle().state();
-  r.free_names = problem.planar()->section().free_names;
+  r.normal_form = saddle.normal_form;
+  r.equilibrium = saddle.state();
+  r.free_names =
+      parse_section(k.setting.section, entry.coordinate_names, saddle.state()).free_names;
   r.damped = r.normal_form.damped.type != DampedSaddleType::kSaddleCenter;
 
   r.linear_area = reference.area();

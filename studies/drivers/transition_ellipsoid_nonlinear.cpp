@@ -46,6 +46,7 @@
 #include "escape/core/section.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
+#include "escape/manifolds/boundary_method.hpp"
 #include "escape/manifolds/energy_section.hpp"
 #include "escape/manifolds/neck_classifier.hpp"
 #include "escape/manifolds/nonlinear_transition_ellipsoid.hpp"
@@ -92,14 +93,15 @@ int main(int argc, char** argv) {
             make_ball_case("dissipative", args["omega"], args["c_d"], h, args["I"]);
         const std::shared_ptr<const DynamicalSystem> general =
             make_system(BallOnSurface(ball.parameters));
+        const SectionPlane plane = make_section(0, args["section_x"], {"x", "y", "px", "py"});
         const TransitProblem problem(
-            general, analyze_saddle(*general, Eigen::VectorXd::Zero(kStateDimension)),
-            make_section(0, args["section_x"], {"x", "y", "px", "py"}), h, EnergyMode::kFull);
-        const SectionPlane& plane = problem.planar()->section();
+            general, analyze_saddle(*general, Eigen::VectorXd::Zero(kStateDimension)), plane, h,
+            EnergyMode::kFull);
         const State saddle_state(problem.saddle().state());
-        const LinearTransitionBoundary& linear = problem.planar()->linear();
+        const TwoDofSaddle fixed = two_dof_saddle(problem.saddle());
+        const LinearTransitionBoundary linear(fixed.linearization, fixed.normal_form, h);
         const int trace_points = static_cast<int>(args["trace_points"]);
-        const TwoDofSectionTrace linear_trace = problem.planar()->linear_trace(trace_points);
+        const TwoDofSectionTrace linear_trace = linear.trace(plane, trace_points);
         if (linear_trace.empty) {
           throw std::runtime_error("the linear trace is empty: " + linear_trace.reason);
         }
@@ -114,7 +116,7 @@ int main(int argc, char** argv) {
         }
         TransitBoundary trace = ellipsoid.trace(plane, trace_points);
         if (!trace.closed()) throw std::runtime_error(trace.message);
-        const Ellipse2& reference = problem.planar()->reference();
+        const Ellipse2 reference = reference_ellipse(problem);
         place_on_rays(&trace, reference);
         std::cout << surface.summary.BriefReport() << "\n" << trace.message << "\n";
 

@@ -37,4 +37,7 @@ escape_set_warnings(boundary_n_benchmark)
 #   build/release/tests/benchmarks/stack_benchmark --benchmark_counters_tabular=true
 add_executable(stack_benchmark stack_benchmark.cpp)
 target_link_libraries(stack_benchmark PRIVATE escape::manifolds benchmark::benchmark)
+# The planar form of a transit problem (manifolds/src/planar_transit.hpp), internal to the
+# kernels: the benchmark times the fixed-size system behind it.
+target_include_directories(stack_benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../../manifolds/src)
 escape_set_warnings(stack_benchmark)

@@ -31,6 +31,7 @@
 #include "escape/manifolds/stable_manifold_boundary.hpp"
 #include "escape/manifolds/stable_manifold_shooting.hpp"
 #include "escape/manifolds/transit_problem.hpp"
+#include "planar_transit.hpp"  // the planar form, internal to the kernels
 
 namespace escape {
 namespace {
@@ -109,7 +110,8 @@ bool two_dof(const benchmark::State& state) {
 
 // A state half way from the saddle to the linear trace's first point (inside the neck).
 State half_way(const TransitProblem& p) {
-  return p.planar()->saddle().state() + 0.5 * p.planar()->linear_trace(8).states.front();
+  return detail::planar_form(p)->saddle().state() +
+         0.5 * detail::planar_form(p)->linear_trace(8).states.front();
 }
 
 void BM_VectorField(benchmark::State& state, const std::string& name) {
@@ -117,7 +119,7 @@ void BM_VectorField(benchmark::State& state, const std::string& name) {
   const State z = half_way(p.two);
   const Eigen::VectorXd zn = z;
   if (two_dof(state)) {
-    time_calls(state, [&] { return p.two.planar()->system().vector_field(z); });
+    time_calls(state, [&] { return detail::planar_form(p.two)->system().vector_field(z); });
   } else {
     time_calls(state, [&] { return p.n.system().vector_field(zn); });
   }
@@ -128,7 +130,8 @@ void BM_FieldJacobian(benchmark::State& state, const std::string& name) {
   const State z = half_way(p.two);
   const Eigen::VectorXd zn = z;
   if (two_dof(state)) {
-    time_calls(state, [&] { return p.two.planar()->system().vector_field_with_jacobian(z); });
+    time_calls(state,
+               [&] { return detail::planar_form(p.two)->system().vector_field_with_jacobian(z); });
   } else {
     time_calls(state, [&] { return p.n.system().vector_field_with_jacobian(zn); });
   }
@@ -136,10 +139,11 @@ void BM_FieldJacobian(benchmark::State& state, const std::string& name) {
 
 void BM_Saddle(benchmark::State& state, const std::string& name) {
   const Problems& p = problems(name);
-  const State guess = p.two.planar()->saddle().state();
+  const State guess = detail::planar_form(p.two)->saddle().state();
   const Eigen::VectorXd guess_n = guess;
   if (two_dof(state)) {
-    time_calls(state, [&] { return analyze_saddle(p.two.planar()->system(), guess).state(); });
+    time_calls(state,
+               [&] { return analyze_saddle(detail::planar_form(p.two)->system(), guess).state(); });
   } else {
     time_calls(state, [&] { return analyze_saddle(p.n.system(), guess_n).state(); });
   }

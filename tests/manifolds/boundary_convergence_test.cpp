@@ -14,6 +14,7 @@
 #include "escape/core/transition_boundary.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
+#include "escape/manifolds/boundary_method.hpp"
 #include "escape/manifolds/energy_section.hpp"
 #include "escape/manifolds/power_law_fit.hpp"
 #include "escape/manifolds/transit_problem.hpp"
@@ -39,7 +40,7 @@ double relative_distance(const ConvergenceCase& c, double h, double* size) {
   const TransitProblem problem =
       make_transit_problem(entry, values, c.equilibrium, section, h, c.mode);
   EXPECT_TRUE(problem.reaches_section());
-  const Ellipse2& reference = problem.planar()->reference();
+  const Ellipse2& reference = reference_ellipse(problem);
   BisectionOptions options;
   options.rays = 16;
   options.tolerance = 1e-8;

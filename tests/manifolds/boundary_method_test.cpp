@@ -11,6 +11,7 @@
 #include "escape/manifolds/nonlinear_transition_ellipsoid.hpp"
 #include "escape/manifolds/stable_manifold_boundary.hpp"
 #include "escape/manifolds/stable_manifold_shooting.hpp"
+#include "planar_transit.hpp"  // the planar form, internal to the kernels
 
 namespace escape {
 namespace {
@@ -50,7 +51,7 @@ BoundaryMethodOptions few_rays(int rays) {
 // what the common options do not set.
 TEST(ComputeBoundary, RunsThePlanarKernelsOnAPlanarProblem) {
   const TransitProblem problem = damped_ball();
-  ASSERT_NE(problem.planar(), nullptr);
+  ASSERT_TRUE(problem.has_planar_form());
   EXPECT_EQ(direction_frame(problem), DirectionFrame::kSymmetric);
 
   BisectionOptions bisection;
@@ -86,7 +87,7 @@ TEST(ComputeBoundary, RunsThePlanarKernelsOnAPlanarProblem) {
 
 TEST(ComputeBoundary, RunsTheNDofKernelsOnAThreeDofProblem) {
   const TransitProblem problem = damped_spatial_saddle();
-  ASSERT_EQ(problem.planar(), nullptr);
+  ASSERT_FALSE(problem.has_planar_form());
   EXPECT_EQ(direction_frame(problem), DirectionFrame::kPrincipal);
 
   ManifoldShootingOptions shooting;
@@ -163,7 +164,7 @@ TEST(ComputeBoundary, RefusesOptionsNamingTheValue) {
 TEST(ReferenceTrace, IsTheTraceTheMethodsReferTo) {
   const TransitProblem planar = damped_ball();
   const ReferenceTrace two = reference_trace(planar, 9);
-  const TwoDofSectionTrace trace = planar.planar()->linear_trace(9);
+  const TwoDofSectionTrace trace = detail::planar_form(planar)->linear_trace(9);
   ASSERT_FALSE(two.empty);
   EXPECT_EQ(two.ellipsoid.center, Eigen::VectorXd(trace.ellipse.center));
   EXPECT_EQ(two.ellipsoid.shape, Eigen::MatrixXd(trace.ellipse.shape));
@@ -187,6 +188,20 @@ TEST(ReferenceTrace, IsTheTraceTheMethodsReferTo) {
   EXPECT_NE(empty.reason.find("dx=-0.02"), std::string::npos) << empty.reason;
   EXPECT_TRUE(empty.points.empty());
   EXPECT_THROW(reference_trace(planar, 2), std::invalid_argument);
+
+  // As an ellipse: the rays' reference, bit for bit; refused for 4 free coordinates and for
+  // an empty trace, with its reason.
+  const Ellipse2 ellipse = reference_ellipse(planar);
+  EXPECT_EQ(ellipse.center, detail::planar_form(planar)->reference().center);
+  EXPECT_EQ(ellipse.shape, detail::planar_form(planar)->reference().shape);
+  EXPECT_EQ(ellipse_of(two.ellipsoid).shape, ellipse.shape);
+  EXPECT_THROW(reference_ellipse(spatial), std::invalid_argument);
+  try {
+    reference_ellipse(damped_ball("8"));
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("dx=-0.02"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

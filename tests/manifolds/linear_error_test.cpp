@@ -15,6 +15,7 @@
 #include "escape/core/model_registry.hpp"
 #include "escape/manifolds/bisection_boundary.hpp"
 #include "escape/manifolds/boundary_comparison.hpp"
+#include "escape/manifolds/boundary_method.hpp"
 #include "escape/manifolds/stable_manifold_boundary.hpp"
 #include "escape/manifolds/stable_manifold_shooting.hpp"
 #include "manifold_test_support.hpp"
@@ -103,13 +104,13 @@ TEST(LinearError, IsZeroOnTheLinearizedModel) {
     const TransitBoundary samples = bisection_boundary(problem, options.bisection);
     ASSERT_TRUE(samples.closed()) << samples.message;
     const LinearErrorSummary error = locate_linear_error(problem, samples, options);
-    expect_consistent(error.farthest, problem.planar()->reference());
-    expect_consistent(error.nearest, problem.planar()->reference());
+    expect_consistent(error.farthest, reference_ellipse(problem));
+    expect_consistent(error.nearest, reference_ellipse(problem));
     EXPECT_TRUE(error.converged()) << error.BriefReport();
     EXPECT_LE(error.farthest.distance, 1e-8) << error.BriefReport();
     EXPECT_GE(error.farthest.distance, max_sampled_distance(samples) - kTolerance);
     EXPECT_LE(error.nearest.distance, error.farthest.distance);
-    const double size = problem.planar()->reference().semi_axes()[0];
+    const double size = reference_ellipse(problem).semi_axes()[0];
     EXPECT_LE(error.farthest.section_distance, 1e-8 * size);
     EXPECT_EQ(error.algorithm, "LN_BOBYQA");
     EXPECT_EQ(error.samples, 24);
@@ -175,7 +176,7 @@ TEST_F(LinearErrorOnTheRotatingBall, FarthestBoundsTheSamplesAndAgreesWithADense
   ASSERT_TRUE(dense_rays().closed()) << dense_rays().message;
   const LinearErrorSummary error = locate_linear_error(*problem_, *samples_, options());
   std::cout << error.BriefReport() << "\n";
-  expect_consistent(error.farthest, problem_->planar()->reference());
+  expect_consistent(error.farthest, reference_ellipse(*problem_));
   EXPECT_TRUE(error.farthest.converged()) << to_string(error.farthest.stop);
   EXPECT_GE(error.farthest.distance, max_sampled_distance(*samples_) - kTolerance);
   EXPECT_NEAR(error.farthest.sampled_distance, max_sampled_distance(*samples_), 1e-13);
@@ -216,12 +217,12 @@ TEST_F(LinearErrorOnTheRotatingBall, FarthestBoundsTheSamplesAndAgreesWithADense
 // on the trace to the rays' tolerance, and no dense ray is nearer than it.
 TEST_F(LinearErrorOnTheRotatingBall, NearestIsACrossingOfTheTrace) {
   const LinearErrorSummary error = locate_linear_error(*problem_, *samples_, options());
-  expect_consistent(error.nearest, problem_->planar()->reference());
+  expect_consistent(error.nearest, reference_ellipse(*problem_));
   EXPECT_TRUE(error.nearest.converged()) << to_string(error.nearest.stop);
   EXPECT_LE(error.nearest.distance, kTolerance) << error.BriefReport();
   EXPECT_EQ(error.nearest.candidates, 1);  // one crossing is enough
   EXPECT_LE(error.nearest.distance, scan(dense_rays()).min + kTolerance);
-  EXPECT_LE(error.nearest.section_distance, 1e-8 * problem_->planar()->reference().semi_axes()[0]);
+  EXPECT_LE(error.nearest.section_distance, 1e-8 * reference_ellipse(*problem_).semi_axes()[0]);
 }
 
 // With the energy measured by H2 (the quadratic mode) the boundary of the rotating ball lies
@@ -246,8 +247,8 @@ TEST(LinearError, NearestWithoutACrossingAgreesWithADenseScan) {
   const LinearErrorSummary error = locate_linear_error(problem, samples, o);
   std::cout << error.BriefReport() << "\n";
   EXPECT_TRUE(error.converged()) << error.BriefReport();
-  expect_consistent(error.nearest, problem.planar()->reference());
-  expect_consistent(error.farthest, problem.planar()->reference());
+  expect_consistent(error.nearest, reference_ellipse(problem));
+  expect_consistent(error.farthest, reference_ellipse(problem));
   EXPECT_LT(error.nearest.signed_distance, 0.0);
   EXPECT_GT(error.nearest.distance, 1e-4);  // not on the trace
   EXPECT_LE(error.nearest.distance, min_sampled_distance(samples) + kTolerance);
@@ -372,7 +373,7 @@ TEST(LinearError, RejectsBadInput) {
   EXPECT_NE(message(o, samples).find("tolerance -1 is not a usable boundary tolerance"),
             std::string::npos);
   o = {};
-  o.bisection.center = problem.planar()->reference().center;
+  o.bisection.center = reference_ellipse(problem).center;
   EXPECT_NE(message(o, samples).find("center must be unset"), std::string::npos);
   // Too few points to bracket anything.
   TransitBoundary two = samples;

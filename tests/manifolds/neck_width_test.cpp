@@ -120,7 +120,7 @@ TEST(NeckWidth, AThreeBodyPrimaryBoundsTheNeck) {
       make_transit_problem(model, values, "L1", "dx=0.05", 0.05, EnergyMode::kFull);
   const NeckWidth w = problem.neck_width();
   const double mu = values.real("mu");
-  const double l1 = problem.planar()->saddle().state()[0];
+  const double l1 = problem.saddle().state()[0];
   const double moon = 1.0 - mu - l1;  // distance from L1 along x
   ASSERT_TRUE(w.turn_plus.has_value()) << w.reason;
   EXPECT_LT(*w.turn_plus, 1.3 * moon);

@@ -11,7 +11,9 @@
 #include "escape/core/model_registry.hpp"
 #include "escape/core/model_system.hpp"
 #include "escape/core/models/ball_on_surface.hpp"
+#include "escape/manifolds/boundary_method.hpp"
 #include "escape/manifolds/transit_boundary.hpp"
+#include "planar_transit.hpp"  // the planar form, internal to the kernels
 #include "test_support.hpp"
 
 namespace escape {
@@ -37,8 +39,8 @@ TEST(TransitProblem, PlanarAndGeneralFormsOfA2DofProblemAgree) {
         make_transit_problem(entry, values, c.equilibrium, c.section, c.energy);
     const TransitProblem general =
         make_transit_problem(entry, values, c.equilibrium, 0, c.displacement, c.energy);
-    ASSERT_NE(planar.planar(), nullptr);
-    EXPECT_EQ(general.planar(), nullptr);
+    ASSERT_TRUE(planar.has_planar_form());
+    EXPECT_FALSE(general.has_planar_form());
     EXPECT_EQ(planar.degrees_of_freedom(), 2);
     EXPECT_EQ(general.degrees_of_freedom(), 2);
     EXPECT_EQ(planar.fixed(), 0);
@@ -47,7 +49,7 @@ TEST(TransitProblem, PlanarAndGeneralFormsOfA2DofProblemAgree) {
     ASSERT_TRUE(general.reaches_section());
 
     // The planar problem's N-DOF saddle is its fixed-size one, bit for bit where copied.
-    const TwoDofSaddle& fixed = planar.planar()->saddle();
+    const TwoDofSaddle& fixed = detail::planar_form(planar)->saddle();
     EXPECT_EQ(planar.saddle().state(), Eigen::VectorXd(fixed.state()));
     EXPECT_EQ(planar.saddle().linearization.A, Eigen::MatrixXd(fixed.linearization.A));
     EXPECT_NEAR((planar.saddle().state() - general.saddle().state()).norm(), 0.0, 1e-14);
@@ -56,7 +58,7 @@ TEST(TransitProblem, PlanarAndGeneralFormsOfA2DofProblemAgree) {
 
     // The trace: one ellipse, seen by both forms.
     const HyperEllipsoid& e = planar.linear_trace().ellipsoid;
-    const Ellipse2& reference = planar.planar()->reference();
+    const Ellipse2& reference = reference_ellipse(planar);
     ASSERT_EQ(e.dimension(), 2);
     EXPECT_NEAR((e.center - reference.center).norm(), 0.0, 1e-12 * reference.semi_axes()[0]);
     EXPECT_NEAR(e.semi_axes[0], reference.semi_axes()[0], 1e-9 * reference.semi_axes()[0]);
@@ -92,8 +94,9 @@ TEST(TransitProblem, ThePlanarFormIsRequiredByName) {
   const TransitProblem problem =
       make_transit_problem(entry, entry.resolve({}), "L1", 0, -0.01, 1e-4);
   EXPECT_EQ(problem.degrees_of_freedom(), 3);
-  EXPECT_EQ(problem.planar(), nullptr);
-  const std::string what = testing::message_of([&] { problem.require_planar("the 2-DOF thing"); });
+  EXPECT_FALSE(problem.has_planar_form());
+  const std::string what =
+      testing::message_of([&] { detail::require_planar_form(problem, "the 2-DOF thing"); });
   EXPECT_NE(what.find("the 2-DOF thing needs a 2-DOF problem made from a section plane"),
             std::string::npos)
       << what;
@@ -111,7 +114,7 @@ TEST(TransitProblem, OneFactoryFromASectionSpecForEveryN) {
   const ModelEntry& ball = find_model("ball");
   const TransitProblem planar =
       make_transit_problem(ball, ball.resolve({}), "saddle", "dx=-0.02", 0.01);
-  ASSERT_NE(planar.planar(), nullptr);
+  ASSERT_TRUE(planar.has_planar_form());
   EXPECT_EQ(planar.kind(), BoundaryKind::kTube);
   EXPECT_EQ(planar.saddle_state(), planar.saddle().state());
   const TransitProblem damped_ball =
@@ -133,7 +136,7 @@ TEST(TransitProblem, OneFactoryFromASectionSpecForEveryN) {
                                        : cr3bp.resolve({{"drag", drag}, {"c_h", "1e-3"}});
     const TransitProblem spec = make_transit_problem(cr3bp, values, "L1", "dx=-0.01", 1e-4);
     const TransitProblem given = make_transit_problem(cr3bp, values, "L1", 0, -0.01, 1e-4);
-    EXPECT_EQ(spec.planar(), nullptr);
+    EXPECT_FALSE(spec.has_planar_form());
     EXPECT_EQ(spec.degrees_of_freedom(), 3);
     EXPECT_EQ(spec.fixed(), 0);
     EXPECT_EQ(spec.displacement(), -0.01);
@@ -202,7 +205,7 @@ TEST(TransitProblem, ASectionPlaneNeedsTheFixedSizeSystem) {
   EXPECT_TRUE(general.reaches_section());
   const std::shared_ptr<const DynamicalSystem> fixed = make_system(BallOnSurface());
   const TransitProblem planar(fixed, saddle, plane, 0.01);
-  ASSERT_NE(planar.planar(), nullptr);
+  ASSERT_TRUE(planar.has_planar_form());
   EXPECT_EQ(planar.saddle().normal_form.C, saddle.normal_form.C);
 }
 

@@ -484,7 +484,7 @@ int write_boundary(const CommandContext& context, const TransitionSetup& setup,
 void require_method_inputs(BoundaryMethod method, const TransitionSetup& setup,
                            const BoundaryArguments& arguments) {
   if (method == BoundaryMethod::kManifold && arguments.start_surface != "flights" &&
-      !setup.problem.planar()) {
+      !setup.problem.has_planar_form()) {
     throw std::invalid_argument("--start-surface " + arguments.start_surface +
                                 " is implemented for 2 degrees of freedom only; model '" +
                                 setup.model.entry->name + "' has " +

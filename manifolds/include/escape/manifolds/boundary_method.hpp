@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "escape/core/ellipse.hpp"
 #include "escape/core/hyper_ellipsoid.hpp"
 #include "escape/core/progress.hpp"
 #include "escape/manifolds/stable_manifold_boundary.hpp"
@@ -69,6 +70,11 @@ struct ReferenceTrace {
 };
 
 ReferenceTrace reference_trace(const TransitProblem& problem, int samples = 256);
+
+// The same trace as an ellipse, for a section with 2 free coordinates (a 2-DOF problem): the
+// reference of the rays. Throws std::invalid_argument with the trace's reason when it is
+// empty, and for another number of free coordinates.
+Ellipse2 reference_ellipse(const TransitProblem& problem);
 
 // The frame of the methods' directions on `problem`: kSymmetric (rays at angles, u = (cos,
 // sin)) on a planar problem, kPrincipal (sphere_directions in the trace's principal axes) on

@@ -138,6 +138,10 @@ void place_on_rays(TransitBoundary* boundary, const Ellipse2& reference);
 // A 2-DOF trace's ellipse as an ellipsoid of 2 free coordinates: the same centre and shape,
 // its semi-axes (major, minor) and their unit vectors (the major axis at ellipse.angle()).
 HyperEllipsoid hyper_ellipsoid_of(const Ellipse2& ellipse);
+// Back: an ellipsoid of 2 free coordinates as the ellipse of the same centre and shape (bit
+// for bit the ellipse hyper_ellipsoid_of was given). Throws std::invalid_argument for another
+// dimension.
+Ellipse2 ellipse_of(const HyperEllipsoid& ellipsoid);
 // A 2-DOF reference as a boundary's: the ellipse as an ellipsoid of 2 free coordinates, and
 // frame kSymmetric.
 void set_reference(TransitBoundary* boundary, const Ellipse2& reference);

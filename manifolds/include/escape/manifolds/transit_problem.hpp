@@ -8,8 +8,9 @@
 // the bounding sections that contain the section.
 //
 // A 2-DOF problem made from a section plane (the paper's problem) also has its planar form
-// (planar(): the fixed-size system and saddle, the plane, the linear tube / ellipsoid and its
-// trace's ellipse), and the methods take the paper's 2-DOF path on it: rays at angles in the
+// (has_planar_form(): the fixed-size system and saddle, the plane, the linear tube /
+// ellipsoid and its trace's ellipse, internal to the kernels), and the methods take the
+// paper's 2-DOF path on it: rays at angles in the
 // reference ellipse's symmetric frame, the stable manifold from its parameterization. A problem
 // made from a coordinate index and a displacement has no planar form and takes the N-DOF path
 // (directions in the trace's principal frame), whatever its N.
@@ -38,37 +39,15 @@
 
 namespace escape {
 
-// The planar form of a 2-DOF problem: what the 2-DOF methods need beyond the N-DOF view, in
-// fixed-size types.
-class PlanarTransit {
- public:
-  const TwoDofSystem& system() const { return *system_; }
-  const std::shared_ptr<const TwoDofSystem>& shared_system() const { return system_; }
-  const TwoDofSaddle& saddle() const { return saddle_; }
-  const SectionPlane& section() const { return section_; }
-  // The linear transition tube (conservative) or ellipsoid (damped) at H2 = h.
-  const LinearTransitionBoundary& linear() const { return linear_; }
-  // Its trace on the section with `points` samples; empty (with the reason) where the
-  // section is not reached.
-  TwoDofSectionTrace linear_trace(int points = 256) const {
-    return linear_.trace(section_, points);
-  }
-  bool reaches_section() const { return !reference_trace_.empty; }
-  // The trace's ellipse: the reference of the rays. Throws std::invalid_argument with the
-  // trace's reason when the trace is empty.
-  const Ellipse2& reference() const;
-
- private:
-  friend class TransitProblem;
-  PlanarTransit(std::shared_ptr<const TwoDofSystem> system, const TwoDofSaddle& saddle,
-                const SectionPlane& section, double energy);
-
-  std::shared_ptr<const TwoDofSystem> system_;
-  TwoDofSaddle saddle_;
-  SectionPlane section_;
-  LinearTransitionBoundary linear_;
-  TwoDofSectionTrace reference_trace_;
-};
+class TransitProblem;
+// The planar form of a 2-DOF problem made from a section plane: the fixed-size system and
+// saddle, the plane, the linear tube / ellipsoid and its trace's ellipse. Internal to the
+// 2-DOF kernels (manifolds/src/planar_transit.hpp); reference_trace (boundary_method.hpp)
+// gives its trace to everyone else.
+class PlanarTransit;
+namespace detail {
+const PlanarTransit* planar_form(const TransitProblem& problem);
+}  // namespace detail
 
 class TransitProblem {
  public:
@@ -104,14 +83,13 @@ class TransitProblem {
   // saddle, the ellipsoid otherwise.
   BoundaryKind kind() const;
 
-  // The planar form, for a 2-DOF problem made from a section plane; nullptr otherwise.
-  const PlanarTransit* planar() const { return planar_.get(); }
-  // The same, throwing std::invalid_argument naming `what` needs it where there is none.
-  const PlanarTransit& require_planar(std::string_view what) const;
+  // Whether the problem has the planar form (a 2-DOF problem made from a section plane): the
+  // methods then take the paper's 2-DOF kernels.
+  bool has_planar_form() const { return planar_ != nullptr; }
 
   // The linear trace (the reference of the rays): a (2N-3)-ellipsoid in the free
   // coordinates; empty, with the reason, where the section is not reached. For a planar
-  // problem computed on first use (the planar trace is planar()->linear_trace).
+  // problem computed on first use (the methods refer to the planar trace: reference_trace).
   const SectionTrace& linear_trace() const;
   bool reaches_section() const;
 
@@ -136,6 +114,7 @@ class TransitProblem {
                                                  double displacement, double energy);
 
   std::shared_ptr<const DynamicalSystem> system_;
+  friend const PlanarTransit* detail::planar_form(const TransitProblem& problem);
   std::shared_ptr<const PlanarTransit> planar_;
   int fixed_;
   double displacement_;
