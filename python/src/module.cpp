@@ -286,51 +286,6 @@ void warn_about_singularities(const escape::ModelEntry& model,
   }
 }
 
-py::dict transition(const std::string& model, const py::dict& parameters,
-                    const std::string& equilibrium, double energy, const std::string& section,
-                    int points) {
-  escape::require_energy_above_saddle(energy);
-  escape::require_sample_count(points);
-  const Selection s = select(model, parameters, equilibrium);
-  // The problem of `escape transition` (its planar form on a 2-DOF model); its general trace.
-  const escape::TransitProblem problem = interruptible([&] {
-    return escape::make_transit_problem(*s.entry, s.values, s.equilibrium.name, section, energy);
-  });
-  const escape::SectionTrace& trace = problem.linear_trace();
-  const Eigen::VectorXd state = problem.saddle_state();
-  if (!trace.empty) {
-    std::vector<Eigen::VectorXd> states;
-    for (const Eigen::VectorXd& x : trace.ellipsoid.sample(256)) {
-      states.push_back(state + trace.displacement(x));
-    }
-    warn_about_singularities(*s.entry, s.values, section, states);
-  }
-  py::dict out;
-  out["kind"] = escape::to_string(problem.kind());
-  out["state"] = state;
-  std::vector<std::string> free;
-  for (const int i : trace.free) free.push_back("d" + s.entry->coordinate_names.at(i));
-  out["free_coordinates"] = free;
-  out["displacement"] = problem.displacement();
-  out["empty"] = trace.empty;
-  if (trace.empty) {
-    out["reason"] = trace.reason;
-    return out;
-  }
-  out["center"] = trace.ellipsoid.center;
-  out["semi_axes"] = trace.ellipsoid.semi_axes;
-  out["axes"] = trace.ellipsoid.axes;
-  out["shape"] = trace.ellipsoid.shape;
-  out["volume"] = trace.ellipsoid.volume();
-  const std::vector<Eigen::VectorXd> sample = escape::trace_points(trace, points);
-  Eigen::MatrixXd sampled(static_cast<Eigen::Index>(sample.size()), trace.ellipsoid.dimension());
-  for (std::size_t k = 0; k < sample.size(); ++k) {
-    sampled.row(static_cast<Eigen::Index>(k)) = sample[k].transpose();
-  }
-  out["points"] = sampled;
-  return out;
-}
-
 // The transit problem of a selection (make_transit_problem: on a 2-DOF model the paper's
 // section plane, on any other the section {q_f = q_f* + d}); warns about singularities near
 // the section's linear trace.
@@ -347,6 +302,45 @@ escape::TransitProblem transit_problem(const Selection& s, double energy,
   }
   if (!states.empty()) warn_about_singularities(*s.entry, s.values, section, states);
   return problem;
+}
+
+py::dict transition(const std::string& model, const py::dict& parameters,
+                    const std::string& equilibrium, double energy, const std::string& section,
+                    int points) {
+  escape::require_energy_above_saddle(energy);
+  escape::require_sample_count(points);
+  const Selection s = select(model, parameters, equilibrium);
+  // The problem of `escape transition` and the trace it prints: the one the boundary methods
+  // refer to (the free coordinates' names from the general trace).
+  const escape::TransitProblem problem = transit_problem(s, energy, section);
+  const escape::ReferenceTrace trace = escape::reference_trace(problem, points);
+  const Eigen::VectorXd state = problem.saddle_state();
+  py::dict out;
+  out["kind"] = escape::to_string(problem.kind());
+  out["state"] = state;
+  std::vector<std::string> free;
+  for (const int i : problem.linear_trace().free) {
+    free.push_back("d" + s.entry->coordinate_names.at(i));
+  }
+  out["free_coordinates"] = free;
+  out["displacement"] = problem.displacement();
+  out["empty"] = trace.empty;
+  if (trace.empty) {
+    out["reason"] = trace.reason;
+    return out;
+  }
+  out["center"] = trace.ellipsoid.center;
+  out["semi_axes"] = trace.ellipsoid.semi_axes;
+  out["axes"] = trace.ellipsoid.axes;
+  out["shape"] = trace.ellipsoid.shape;
+  out["volume"] = trace.ellipsoid.volume();
+  Eigen::MatrixXd sampled(static_cast<Eigen::Index>(trace.points.size()),
+                          trace.ellipsoid.dimension());
+  for (std::size_t k = 0; k < trace.points.size(); ++k) {
+    sampled.row(static_cast<Eigen::Index>(k)) = trace.points[k].transpose();
+  }
+  out["points"] = sampled;
+  return out;
 }
 
 // The boundary of `method` with the options of `escape boundary` (boundary_method.hpp picks

@@ -72,10 +72,13 @@ class AgainstTheTool(unittest.TestCase):
             py = escape.transition(model, parameters, equilibrium, energy=energy,
                                    section=section, points=32)
             cli = escape.command("transition", model=model, set=parameters,
-                                 equilibrium=equilibrium, energy=energy, section=section)
-            # One transit problem behind both: the same numbers.
+                                 equilibrium=equilibrium, energy=energy, section=section,
+                                 points=32)
+            # One transit problem and one trace behind both: the same numbers.
             np.testing.assert_array_equal(py["semi_axes"], cli["trace"]["semi_axes"])
             np.testing.assert_array_equal(py["center"], cli["trace"]["center"])
+            np.testing.assert_array_equal(py["axes"], np.array(cli["trace"]["axes"]).T)
+            np.testing.assert_array_equal(py["points"], cli["trace"]["points"])
             self.assertEqual(py["volume"], cli["trace"]["volume"])
             self.assertEqual(py["kind"], cli["kind"])
             self.assertEqual(py["free_coordinates"], cli["section"]["free_coordinates"])
