@@ -24,6 +24,7 @@
 #include "parallel_for.hpp"
 #include "planar_transit.hpp"
 #include "quadratic_graph.hpp"
+#include "stable_subspace_chart.hpp"
 
 namespace escape {
 namespace {
@@ -342,12 +343,18 @@ TwoDofNonlinearTransitionEllipsoid::TwoDofNonlinearTransitionEllipsoid(
       saddle_(detail::fixed_size_saddle(saddle, kEllipsoid, kFlights, kAnySystem)),
       energy_(energy),
       options_(options),
-      chart_(ellipsoid_chart(saddle_, energy, options)) {
+      chart_(
+          std::make_shared<const StableSubspaceChart>(ellipsoid_chart(saddle_, energy, options))) {
   saddle_energy_ = system_.hamiltonian(saddle_.state());
-  tau_ = chart_.forward_time();
+  tau_ = chart_->forward_time();
   time_limit_ = options.time_limit > 0.0 ? options.time_limit
                                          : 4.0 * tau_ + 20.0 / saddle_.normal_form.damped.beta2;
-  frame_ = frame(options.pole_coordinate);
+  frame_ = std::make_shared<const Frame>(frame(options.pole_coordinate));
+}
+
+TwoDofNonlinearTransitionEllipsoid::Frame TwoDofNonlinearTransitionEllipsoid::frame(
+    int coordinate) const {
+  return chart_->frame(coordinate);
 }
 
 double TwoDofNonlinearTransitionEllipsoid::energy_of(const State& z) const {
@@ -358,17 +365,17 @@ double TwoDofNonlinearTransitionEllipsoid::energy_of(const State& z) const {
 }
 
 Eigen::Vector3d TwoDofNonlinearTransitionEllipsoid::sphere_direction(const State& z) const {
-  const Eigen::Vector3d y = chart_.sphere_coordinates(z - saddle_.state());
+  const Eigen::Vector3d y = chart_->sphere_coordinates(z - saddle_.state());
   // Frame coordinates: (e1, e2, pole) components, so that the pole is the third axis.
-  return Eigen::Vector3d(y.dot(frame_.e1), y.dot(frame_.e2), y.dot(frame_.pole)).normalized();
+  return Eigen::Vector3d(y.dot(frame_->e1), y.dot(frame_->e2), y.dot(frame_->pole)).normalized();
 }
 
 TwoDofEllipsoidPoint TwoDofNonlinearTransitionEllipsoid::shoot_direction(
     const Eigen::Vector3d& y) const {
   TwoDofEllipsoidPoint p;
   const State& eq = saddle_.state();
-  p.linear = eq + chart_.to_linear() * y;
-  p.start = eq + chart_.to_start() * y;
+  p.linear = eq + chart_->to_linear() * y;
+  p.start = eq + chart_->to_start() * y;
   const double h = energy_;
   const std::vector<TwoDofFlowEvent> events = {
       {"E = h", [this, h](double, const State& z) { return energy_of(z) - h; },
@@ -397,7 +404,7 @@ TwoDofEllipsoidPoint TwoDofNonlinearTransitionEllipsoid::shoot(const Frame& f, d
 }
 
 TwoDofEllipsoidPoint TwoDofNonlinearTransitionEllipsoid::point(double polar, double azimuth) const {
-  return shoot(frame_, polar, azimuth);
+  return shoot(*frame_, polar, azimuth);
 }
 
 TwoDofEllipsoidSurface TwoDofNonlinearTransitionEllipsoid::surface(int rows, int columns) const {
@@ -415,7 +422,7 @@ TwoDofEllipsoidSurface TwoDofNonlinearTransitionEllipsoid::surface(int rows, int
   s.summary.threads = detail::parallel_for(rows * columns, options_.threads, [&](int k) {
     const int i = k / columns, j = k % columns;
     s.points[static_cast<std::size_t>(k)] =
-        shoot(frame_, kPi * i / (rows - 1), 2.0 * kPi * j / columns);
+        shoot(*frame_, kPi * i / (rows - 1), 2.0 * kPi * j / columns);
   });
   tally_surface(s.points, tau_, start, &s.summary);
   return s;
@@ -485,7 +492,7 @@ TransitBoundary TwoDofNonlinearTransitionEllipsoid::trace(const SectionPlane& pl
       const Eigen::Vector3d y =
           std::cos(a0) * f.pole +
           std::sin(a0) * (std::cos(tp.azimuth) * f.e1 + std::sin(tp.azimuth) * f.e2);
-      const State dz = chart_.to_linear() * y;
+      const State dz = chart_->to_linear() * y;
       meridian.point = Eigen::Vector2d(dz[plane.u], dz[plane.v]);
     }
   });

@@ -22,7 +22,7 @@
 #include "escape/manifolds/boundary_limits.hpp"
 #include "escape/manifolds/stable_manifold_parameterization.hpp"
 #include "escape/manifolds/stable_manifold_shooting.hpp"
-#include "escape/manifolds/stable_subspace_chart.hpp"
+#include "stable_subspace_chart.hpp"
 #include "manifold_refinement.hpp"
 #include "parallel_for.hpp"
 #include "planar_transit.hpp"

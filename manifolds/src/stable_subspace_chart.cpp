@@ -1,4 +1,4 @@
-#include "escape/manifolds/stable_subspace_chart.hpp"
+#include "stable_subspace_chart.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>

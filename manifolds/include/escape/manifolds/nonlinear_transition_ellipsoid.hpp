@@ -34,8 +34,8 @@
 // trace() needs no parametrization: on each meridian it cuts the section between two
 // bracketing orbits, with the chord between their (exact) surface points.
 //
-// The start surface is the chart of the stable subspace (stable_subspace_chart.hpp), as for
-// the stable-manifold boundary.
+// The start surface is the chart of the stable subspace (manifolds/src/stable_subspace_chart.hpp),
+// as for the stable-manifold boundary.
 //
 //   TwoDofNonlinearTransitionEllipsoid ellipsoid(*system, saddle, /*energy=*/0.01);
 //   TwoDofEllipsoidSurface s = ellipsoid.surface(25, 48);       // W^s ∩ {E = h} on a grid
@@ -45,6 +45,7 @@
 //   TransitBoundary b = nonlinear_ellipsoid_boundary(problem, 128);  // the same, one call
 
 #include <Eigen/Core>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -56,7 +57,6 @@
 #include "escape/core/saddle.hpp"
 #include "escape/core/section.hpp"
 #include "escape/manifolds/energy_section.hpp"
-#include "escape/manifolds/stable_subspace_chart.hpp"
 #include "escape/manifolds/transit_boundary.hpp"
 #include "escape/manifolds/transit_problem.hpp"
 
@@ -184,6 +184,9 @@ struct EllipsoidReach {
   double last_step = 0.0;
 };
 
+class StableSubspaceChart;
+struct SphereFrame;
+
 class TwoDofNonlinearTransitionEllipsoid {
  public:
   // The system is the fixed-size system of a 2-DOF model (make_system builds it for one): the
@@ -225,8 +228,8 @@ class TwoDofNonlinearTransitionEllipsoid {
   EllipsoidReach reach(int coordinate, int direction) const;
 
  private:
-  using Frame = StableSubspaceChart::Frame;
-  Frame frame(int coordinate) const { return chart_.frame(coordinate); }
+  using Frame = SphereFrame;
+  Frame frame(int coordinate) const;
   TwoDofEllipsoidPoint shoot(const Frame& f, double polar, double azimuth) const;
   TwoDofEllipsoidPoint shoot_direction(const Eigen::Vector3d& y) const;
 
@@ -237,8 +240,8 @@ class TwoDofNonlinearTransitionEllipsoid {
   double saddle_energy_ = 0.0;
   double tau_ = 0.0;
   double time_limit_ = 0.0;
-  StableSubspaceChart chart_;
-  Frame frame_;
+  std::shared_ptr<const StableSubspaceChart> chart_;  // internal: stable_subspace_chart.hpp
+  std::shared_ptr<const Frame> frame_;                // of options.pole_coordinate
 };
 
 // The nonlinear transition ellipsoid of the problem (its energy and energy mode) cut by the

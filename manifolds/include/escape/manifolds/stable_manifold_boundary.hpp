@@ -56,8 +56,8 @@
 // then Newton on
 //   r1 = E(P) - h,  r2 = angle(w(P)) - theta_k   (w: normalized reference coordinates).
 //
-// The start surface is the chart of the stable subspace (stable_subspace_chart.hpp) that the
-// nonlinear transition ellipsoid uses too.
+// The start surface is the chart of the stable subspace (manifolds/src/stable_subspace_chart.hpp)
+// that the nonlinear transition ellipsoid uses too.
 //
 // Why this start surface: a sigma is off the true W^s by O(|sigma - z*|^3) (O(^2) with
 // start_order = 1), and the backward flight contracts that error by exp(-beta1 T), T the

@@ -1,4 +1,7 @@
 #pragma once
+// Internal to the 2-DOF stable-manifold boundary and nonlinear transition ellipsoid
+// (stable_manifold_boundary.cpp, nonlinear_transition_ellipsoid.cpp).
+//
 // The stable subspace E^s of a damped index-1 saddle (3-dimensional in 2 DOF), charted by
 // the unit sphere: y in S^2 maps to the point q(y) of the linear transition ellipsoid
 // L(h) = E^s ∩ {H2 = h}, and to its image exp(A tau) q(y) under the linear flow for a time
@@ -19,15 +22,16 @@
 
 namespace escape {
 
+// A frame of the chart's sphere: pole and two orthonormal directions completing it.
+struct SphereFrame {
+  Eigen::Vector3d pole, e1, e2;
+  double pole_extent = 0.0;  // max of z_i - z*_i on L(h): at the pole
+};
+
 class StableSubspaceChart {
  public:
   using Basis = Eigen::Matrix<double, kStateDimension, kStateDimension - 1>;
-
-  // A sphere frame: pole and two orthonormal directions completing it.
-  struct Frame {
-    Eigen::Vector3d pole, e1, e2;
-    double pole_extent = 0.0;  // max of z_i - z*_i on L(h): at the pole
-  };
+  using Frame = SphereFrame;
 
   // Throws std::invalid_argument for a saddle without damping (no 3-dimensional stable
   // subspace: the conservative stable set is the tube), h or tau not > 0, or H2 not
