@@ -30,6 +30,7 @@
 #include "escape/cli/boundary_json.hpp"
 #include "escape/cli/cli.hpp"
 #include "escape/cli/command.hpp"
+#include "escape/cli/transition.hpp"
 #include "escape/core/cancellation.hpp"
 #include "escape/core/format.hpp"
 #include "escape/core/linear_geometry_inputs.hpp"
@@ -294,12 +295,8 @@ escape::TransitProblem transit_problem(const Selection& s, double energy,
   escape::TransitProblem problem = interruptible([&] {
     return escape::make_transit_problem(*s.entry, s.values, s.equilibrium.name, section, energy);
   });
-  std::vector<Eigen::VectorXd> states;  // on the linear trace, for the warnings
-  if (const escape::SectionTrace& trace = problem.linear_trace(); !trace.empty) {
-    for (const Eigen::VectorXd& x : trace.ellipsoid.sample(256)) {
-      states.push_back(problem.saddle().state() + trace.displacement(x));
-    }
-  }
+  // On the linear trace, where `escape transition` and `escape boundary` look.
+  const std::vector<Eigen::VectorXd> states = escape::cli::linear_trace_states(problem);
   if (!states.empty()) warn_about_singularities(*s.entry, s.values, section, states);
   return problem;
 }

@@ -272,13 +272,13 @@ void warn_if_section_crosses_neck(const CommandContext& context, const NeckReach
 }
 
 // One boundary of the problem by `method`, with the command's options (boundary_method.hpp
-// picks the kernel the problem has).
+// picks the kernel the problem has); `linear` is the problem's reference_trace.
 TransitBoundary compute(const CommandContext& context, const TransitProblem& problem,
-                        BoundaryMethod method, const BoundaryArguments& arguments) {
+                        const ReferenceTrace& linear, BoundaryMethod method,
+                        const BoundaryArguments& arguments) {
   BoundaryMethodOptions options;
   options.rays = arguments.rays;
   if (method == BoundaryMethod::kLinear) return compute_boundary(problem, method, options);
-  const ReferenceTrace linear = reference_trace(problem);
   if (linear.empty) {
     throw std::invalid_argument(
         to_string(method) + " needs a transit start point, but the linear trace is empty (" +
@@ -414,7 +414,8 @@ int write_boundary(const CommandContext& context, const TransitionSetup& setup,
                    BoundaryMethod method, const BoundaryArguments& arguments, TraceFormat format,
                    JsonStyle style) {
   const TransitProblem& problem = setup.problem;
-  const TransitBoundary b = compute(context, problem, method, arguments);
+  const ReferenceTrace linear_trace = reference_trace(problem);
+  const TransitBoundary b = compute(context, problem, linear_trace, method, arguments);
   const bool linear = method == BoundaryMethod::kLinear;
   const auto finish = [&] { return report_incomplete(context, b, format); };
   // The ellipsoid's meridians are not rays: its points are printed by their angle.
@@ -447,7 +448,7 @@ int write_boundary(const CommandContext& context, const TransitionSetup& setup,
            {"sphere_dimension", setup.free_names.size() - 1},
            {"construction", directions_construction(method, direction_frame(problem))}};
   add_boundary_points(b, &out);
-  out["linear_trace"] = json_linear_trace(reference_trace(problem));
+  out["linear_trace"] = json_linear_trace(linear_trace);
   out["comparison"] = nullptr;
   out["worst_case"] = nullptr;
   if (!linear) {
@@ -512,8 +513,7 @@ int run_boundary(const CommandContext& context) {
   validate_boundary_arguments(boundary, *vm);
   const TransitionSetup setup = setup_transition(model, energy, section);
   require_method_inputs(method, setup, boundary);
-  warn_about_singularities(context.err, setup.model, section.section,
-                           setup.problem.saddle().state(), setup.problem.linear_trace());
+  warn_about_singularities(context.err, setup.model, section.section, setup.problem);
   return write_boundary(context, setup, method, boundary, format, output.style());
 }
 

@@ -105,14 +105,20 @@ void warn_near(std::ostream& err, const ModelSetup& model, const std::string& sp
 
 }  // namespace
 
-void warn_about_singularities(std::ostream& err, const ModelSetup& model, const std::string& spec,
-                              const Eigen::VectorXd& saddle, const SectionTrace& trace) {
-  if (trace.empty) return;
+std::vector<Eigen::VectorXd> linear_trace_states(const TransitProblem& problem) {
+  const SectionTrace& trace = problem.linear_trace();
   std::vector<Eigen::VectorXd> states;
+  if (trace.empty) return states;
   for (const Eigen::VectorXd& x : trace.ellipsoid.sample(256)) {
-    states.push_back(saddle + trace.displacement(x));
+    states.push_back(problem.saddle().state() + trace.displacement(x));
   }
-  warn_near(err, model, spec, states);
+  return states;
+}
+
+void warn_about_singularities(std::ostream& err, const ModelSetup& model, const std::string& spec,
+                              const TransitProblem& problem) {
+  const std::vector<Eigen::VectorXd> states = linear_trace_states(problem);
+  if (!states.empty()) warn_near(err, model, spec, states);
 }
 
 Json transition_header_json(const TransitionSetup& setup) {

@@ -95,8 +95,7 @@ int run_transition(const CommandContext& context) {
   validate_points(section.points);
   const TransitionSetup setup = setup_transition(model, energy, section);
   const TransitProblem& problem = setup.problem;
-  warn_about_singularities(context.err, setup.model, setup.section_spec, problem.saddle().state(),
-                           problem.linear_trace());
+  warn_about_singularities(context.err, setup.model, setup.section_spec, problem);
   // The trace the boundary methods refer to, with --points samples.
   const ReferenceTrace trace = reference_trace(problem, section.points);
   const std::vector<Eigen::VectorXd>& points = trace.points;

@@ -93,10 +93,16 @@ struct TransitionSetup {
 TransitionSetup setup_transition(const ModelArguments& model, const EnergyArguments& energy,
                                  const SectionArguments& section);
 
+// Full states at 256 points of the problem's linear trace (the (2N-3)-ellipsoid of
+// TransitProblem::linear_trace), where the singularity warnings look; none for an empty
+// trace.
+std::vector<Eigen::VectorXd> linear_trace_states(const TransitProblem& problem);
+
 // "escape: warning: ..." on err for each singular point of the model near the section's
-// linear trace (section_singularities.hpp), sampled at 256 points; nothing for an empty trace.
+// linear trace (section_singularities.hpp, at linear_trace_states); nothing for an empty
+// trace.
 void warn_about_singularities(std::ostream& err, const ModelSetup& model, const std::string& spec,
-                              const Eigen::VectorXd& saddle, const SectionTrace& trace);
+                              const TransitProblem& problem);
 
 // model, parameters, equilibrium {name, coordinates, state}, energy, energy_mode, kind,
 // section {spec, coordinate, value, displacement, free_coordinates}, in this order; a
